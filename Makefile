@@ -1,0 +1,152 @@
+# tvcert — plain Makefile (see README.md).
+#
+#   make            build build/tvcert
+#   make test       build and run every test; last line "N passed, N failed"
+#   make test SAN=1 the same under ASan+UBSan (objects in build-san/)
+#   make dossier    run the default Saito-450 survey and write out/saito450-survey/dossier.pdf
+#   make bench      benchmarks (bench/), printing tables and JSON lines
+#
+# The Debian packages the build needs are installed (apt-get) when pkg-config cannot find them.
+
+SAN ?= 0
+ifeq ($(SAN),1)
+BUILD ?= build-san
+SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+OPT := -O1
+else
+BUILD ?= build
+SANFLAGS :=
+OPT := -O2
+endif
+
+CC ?= cc
+# pkg-config modules and the Debian package that provides each
+PKG_MODULES := gsl cairo pangocairo yaml-0.1 glib-2.0 jansson cmocka ompi-c
+DEB_gsl := libgsl-dev
+DEB_cairo := libcairo2-dev
+DEB_pangocairo := libpango1.0-dev
+DEB_yaml-0.1 := libyaml-dev
+DEB_glib-2.0 := libglib2.0-dev
+DEB_jansson := libjansson-dev
+DEB_cmocka := libcmocka-dev
+DEB_ompi-c := libopenmpi-dev openmpi-bin
+# not known to pkg-config: SUNDIALS (header test), poppler-utils (pdfinfo, for the dossier tests),
+# a font for pango (DejaVu)
+SUNDIALS_HDR := /usr/include/arkode/arkode_erkstep.h
+
+# system include directories as -isystem so that -Werror applies to our code only
+sys_cflags = $(shell pkg-config --cflags $(1) 2>/dev/null | sed 's/-I/-isystem /g')
+MODEL_CFLAGS := $(call sys_cflags,gsl)
+ALL_CFLAGS := $(call sys_cflags,$(PKG_MODULES))
+LIBS := $(shell pkg-config --libs $(PKG_MODULES) 2>/dev/null) \
+        -lsundials_arkode -lsundials_cvode -lsundials_nvecserial \
+        -lsundials_sunmatrixdense -lsundials_sunlinsoldense \
+        -lsundials_sunmatrixband -lsundials_sunlinsolband -lm
+
+WARN := -Wall -Wextra -Wshadow -Wconversion -Wstrict-prototypes -Wmissing-prototypes -Werror
+CFLAGS_BASE := -std=c11 -D_GNU_SOURCE $(OPT) -g $(WARN) $(SANFLAGS) -MMD -MP -Imodels -Ipipeline -Ireports
+LDFLAGS_BASE := $(SANFLAGS)
+
+MODEL_SRC := $(sort $(wildcard models/*.c))
+PIPE_SRC := $(filter-out pipeline/main.c,$(sort $(wildcard pipeline/*.c)))
+REPORT_SRC := $(sort $(wildcard reports/*.c))
+TEST_SRC := $(sort $(wildcard tests/test_*.c))
+BENCH_SRC := $(sort $(wildcard bench/bench_*.c))
+
+MODEL_OBJ := $(MODEL_SRC:%.c=$(BUILD)/%.o)
+LIB_OBJ := $(MODEL_OBJ) $(PIPE_SRC:%.c=$(BUILD)/%.o) $(REPORT_SRC:%.c=$(BUILD)/%.o)
+TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
+LIB := $(BUILD)/libtvcert.a
+TVCERT := $(BUILD)/tvcert
+
+.SECONDARY:
+.PHONY: all deps test bench dossier diff-demo clean
+.DEFAULT_GOAL := all
+
+all: deps
+	@$(MAKE) --no-print-directory $(TVCERT)
+
+# Install the missing Debian -dev packages (apt-get update once, then install), only if something is missing.
+deps:
+	@missing=""; \
+	command -v pkg-config >/dev/null 2>&1 || missing="pkg-config"; \
+	for m in $(PKG_MODULES); do \
+	  pkg-config --exists $$m 2>/dev/null || case $$m in \
+	    gsl) missing="$$missing $(DEB_gsl)";; cairo) missing="$$missing $(DEB_cairo)";; \
+	    pangocairo) missing="$$missing $(DEB_pangocairo)";; yaml-0.1) missing="$$missing $(DEB_yaml-0.1)";; \
+	    glib-2.0) missing="$$missing $(DEB_glib-2.0)";; jansson) missing="$$missing $(DEB_jansson)";; \
+	    cmocka) missing="$$missing $(DEB_cmocka)";; ompi-c) missing="$$missing $(DEB_ompi-c)";; esac; \
+	done; \
+	[ -f $(SUNDIALS_HDR) ] || missing="$$missing libsundials-dev"; \
+	command -v mpirun >/dev/null 2>&1 || missing="$$missing openmpi-bin"; \
+	command -v pdfinfo >/dev/null 2>&1 || missing="$$missing poppler-utils"; \
+	[ -n "$$(ls /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf 2>/dev/null)" ] || missing="$$missing fonts-dejavu-core"; \
+	if [ -n "$$missing" ]; then \
+	  echo "deps: installing$$missing"; \
+	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO="sudo"; \
+	  export DEBIAN_FRONTEND=noninteractive; \
+	  $$SUDO apt-get update -qq && $$SUDO apt-get install -y -qq --no-install-recommends $$missing pkg-config >/dev/null \
+	    || { echo "deps: apt-get install failed for:$$missing" >&2; exit 1; }; \
+	fi
+
+$(BUILD)/models/%.o: models/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_BASE) $(MODEL_CFLAGS) -c $< -o $@
+
+$(BUILD)/pipeline/%.o: pipeline/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_BASE) $(ALL_CFLAGS) -c $< -o $@
+
+$(BUILD)/reports/%.o: reports/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_BASE) $(ALL_CFLAGS) -c $< -o $@
+
+$(BUILD)/tests/%.o: tests/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_BASE) -Itests $(ALL_CFLAGS) -c $< -o $@
+
+$(BUILD)/bench/%.o: bench/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_BASE) $(ALL_CFLAGS) -c $< -o $@
+
+$(LIB): $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(TVCERT): $(BUILD)/pipeline/main.o $(LIB)
+	$(CC) $(LDFLAGS_BASE) $^ $(LIBS) -o $@
+
+$(BUILD)/tests/test_%: $(BUILD)/tests/test_%.o $(BUILD)/tests/tv_test.o $(LIB)
+	$(CC) $(LDFLAGS_BASE) $^ $(LIBS) -o $@
+
+$(BUILD)/bench/bench_%: $(BUILD)/bench/bench_%.o $(LIB)
+	$(CC) $(LDFLAGS_BASE) $^ $(LIBS) -o $@
+
+test: deps
+	@$(MAKE) --no-print-directory $(TVCERT) $(TEST_BIN)
+	@TVCERT=$(abspath $(TVCERT)) SAN=$(SAN) sh tests/run.sh $(BUILD) $(TEST_BIN)
+
+bench: deps
+	@$(MAKE) --no-print-directory $(TVCERT) $(BENCH_BIN)
+	@for b in $(BENCH_BIN); do echo "== $$b"; TVCERT=$(abspath $(TVCERT)) $$b || exit 1; done
+
+dossier: deps
+	@$(MAKE) --no-print-directory $(TVCERT)
+	$(TVCERT) run cases/matrices/saito450-survey.yaml --out out/saito450-survey
+	$(TVCERT) report out/saito450-survey --template templates/regulator.yaml -o out/saito450-survey/dossier.pdf
+	@echo "dossier: out/saito450-survey/dossier.pdf"
+
+diff-demo: deps
+	@$(MAKE) --no-print-directory $(TVCERT)
+	$(TVCERT) run cases/matrices/saito450-survey.yaml --out out/saito450-survey
+	$(TVCERT) run cases/matrices/saito450-revB-survey.yaml --out out/saito450-revB-survey
+	-$(TVCERT) diff out/saito450-survey out/saito450-revB-survey -o out/diff-saito450-revA-revB/diff.pdf \
+	  --json > out/diff-saito450-revA-revB.json
+	@mkdir -p out/diff-saito450-revA-revB && mv -f out/diff-saito450-revA-revB.json out/diff-saito450-revA-revB/diff.json
+	@echo "diff: out/diff-saito450-revA-revB/diff.pdf"
+
+clean:
+	rm -rf build build-san out
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -1,0 +1,123 @@
+#include "tv_test.h"
+
+#include <glib.h>
+#include <glib/gstdio.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+
+void tvt_assert_close(double got, double want, double rtol, double atol, const char *expr,
+                      const char *file, int line)
+{
+    double tol = atol + rtol * fabs(want);
+    if (!(fabs(got - want) <= tol)) {
+        print_error("%s:%d: %s = %.12g, expected %.12g (|diff| %.3g > tol %.3g, rel %.3g)\n", file,
+                    line, expr, got, want, fabs(got - want), tol,
+                    want != 0 ? fabs(got - want) / fabs(want) : HUGE_VAL);
+        _fail(file, line);
+    }
+}
+
+void tvt_assert_between(double got, double lo, double hi, const char *expr, const char *file,
+                        int line)
+{
+    if (!(got >= lo && got <= hi)) {
+        print_error("%s:%d: %s = %.12g, expected within [%.12g, %.12g]\n", file, line, expr, got,
+                    lo, hi);
+        _fail(file, line);
+    }
+}
+
+void tvt_assert_contains(const char *haystack, const char *needle, const char *file, int line)
+{
+    if (!haystack || !strstr(haystack, needle)) {
+        print_error("%s:%d: expected to find \"%s\" in:\n%s\n", file, line, needle,
+                    haystack ? haystack : "(null)");
+        _fail(file, line);
+    }
+}
+
+char *tvt_tmpdir(const char *tag)
+{
+    char *tmpl = g_strdup_printf("%s/tvcert-%s-XXXXXX", g_get_tmp_dir(), tag);
+    if (!g_mkdtemp(tmpl)) {
+        g_free(tmpl);
+        return NULL;
+    }
+    char *out = strdup(tmpl);
+    g_free(tmpl);
+    return out;
+}
+
+void tvt_rmtree(const char *path)
+{
+    if (!path) return;
+    char *argv[] = {"rm", "-rf", (char *)path, NULL};
+    g_spawn_sync(NULL, argv, NULL, G_SPAWN_SEARCH_PATH, NULL, NULL, NULL, NULL, NULL, NULL);
+}
+
+char *tvt_write_file(const char *dir, const char *name, const char *text)
+{
+    char *p = g_build_filename(dir, name, NULL);
+    char *d = g_path_get_dirname(p);
+    g_mkdir_with_parents(d, 0755);
+    g_free(d);
+    if (!g_file_set_contents(p, text, -1, NULL)) {
+        g_free(p);
+        return NULL;
+    }
+    char *out = strdup(p);
+    g_free(p);
+    return out;
+}
+
+char *tvt_read_file(const char *path)
+{
+    gchar *s = NULL;
+    if (!g_file_get_contents(path, &s, NULL, NULL)) return NULL;
+    char *out = strdup(s);
+    g_free(s);
+    return out;
+}
+
+const char *tvt_tvcert(void)
+{
+    const char *t = getenv("TVCERT");
+    return (t && *t) ? t : "build/tvcert";
+}
+
+int tvt_run_argv(char **out, char **err, char *const *argv)
+{
+    gchar *o = NULL, *e = NULL;
+    gint status = 0;
+    GError *gerr = NULL;
+    if (!g_spawn_sync(NULL, (gchar **)argv, NULL, G_SPAWN_DEFAULT, NULL, NULL, &o, &e, &status,
+                      &gerr)) {
+        print_error("cannot run %s: %s\n", argv[0], gerr ? gerr->message : "?");
+        g_clear_error(&gerr);
+        return -1;
+    }
+    if (out) *out = strdup(o ? o : "");
+    if (err) *err = strdup(e ? e : "");
+    g_free(o);
+    g_free(e);
+    if (WIFEXITED(status)) return WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+    return -1;
+}
+
+int tvt_run_tvcert(char **out, char **err, const char *arg0, ...)
+{
+    GPtrArray *a = g_ptr_array_new();
+    g_ptr_array_add(a, (gpointer)tvt_tvcert());
+    va_list ap;
+    va_start(ap, arg0);
+    for (const char *s = arg0; s; s = va_arg(ap, const char *)) g_ptr_array_add(a, (gpointer)s);
+    va_end(ap);
+    g_ptr_array_add(a, NULL);
+    int rc = tvt_run_argv(out, err, (char *const *)a->pdata);
+    g_ptr_array_free(a, TRUE);
+    return rc;
+}

@@ -1,0 +1,50 @@
+/* tv_test: helpers shared by the cmocka test programs.
+ *
+ * Tolerance checks print both numbers and the tolerance when they fail (GSL test/gsl_test.h style);
+ * fixtures are fresh temporary directories; tvcert itself is run as a child process for CLI tests.
+ * Tests run from the repository root (make test does that).  */
+#ifndef TV_TEST_H
+#define TV_TEST_H
+
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+/* |got - want| <= atol + rtol * |want|, else the test fails with both values printed. */
+#define assert_close(got, want, rtol, atol) \
+    tvt_assert_close((double)(got), (double)(want), (rtol), (atol), #got, __FILE__, __LINE__)
+void tvt_assert_close(double got, double want, double rtol, double atol, const char *expr,
+                      const char *file, int line);
+
+/* lo <= got <= hi */
+#define assert_between(got, lo, hi) \
+    tvt_assert_between((double)(got), (lo), (hi), #got, __FILE__, __LINE__)
+void tvt_assert_between(double got, double lo, double hi, const char *expr, const char *file,
+                        int line);
+
+/* strstr(haystack, needle) != NULL, printing both when not */
+#define assert_contains(haystack, needle) \
+    tvt_assert_contains((haystack), (needle), __FILE__, __LINE__)
+void tvt_assert_contains(const char *haystack, const char *needle, const char *file, int line);
+
+/* A fresh empty temporary directory (g_mkdtemp under $TMPDIR); the caller frees the string and may
+ * remove the tree with tvt_rmtree. */
+char *tvt_tmpdir(const char *tag);
+void tvt_rmtree(const char *path);
+/* write text to dir/name, return the full path (caller frees) */
+char *tvt_write_file(const char *dir, const char *name, const char *text);
+/* read a whole file (caller frees), NULL if unreadable */
+char *tvt_read_file(const char *path);
+
+/* Run the tvcert binary ($TVCERT, else build/tvcert) with the given NULL-terminated arguments;
+ * captures stdout and stderr (caller frees with free(); either may be NULL) and returns the exit status
+ * (128+signal if killed). */
+int tvt_run_tvcert(char **out, char **err, const char *arg0, ...);
+/* the same with an argv array */
+int tvt_run_argv(char **out, char **err, char *const *argv);
+/* path of the tvcert binary */
+const char *tvt_tvcert(void);
+
+#endif
