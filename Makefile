@@ -46,6 +46,14 @@ LIBS := $(shell pkg-config --libs $(PKG_MODULES) 2>/dev/null) \
 WARN := -Wall -Wextra -Wshadow -Wconversion -Wstrict-prototypes -Wmissing-prototypes -Werror
 CFLAGS_BASE := -std=c11 -D_GNU_SOURCE $(OPT) -g $(WARN) $(SANFLAGS) -MMD -MP -Imodels -Ipipeline -Ireports
 LDFLAGS_BASE := $(SANFLAGS)
+# quiet build lines unless V=1
+ifeq ($(V),1)
+Q :=
+E := @true
+else
+Q := @
+E := @echo
+endif
 
 MODEL_SRC := $(sort $(wildcard models/*.c))
 PIPE_SRC := $(filter-out pipeline/main.c,$(sort $(wildcard pipeline/*.c)))
@@ -92,36 +100,45 @@ deps:
 
 $(BUILD)/models/%.o: models/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_BASE) $(MODEL_CFLAGS) -c $< -o $@
+	$(E) '  CC  $<'
+	$(Q)$(CC) $(CFLAGS_BASE) $(MODEL_CFLAGS) -c $< -o $@
 
 $(BUILD)/pipeline/%.o: pipeline/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_BASE) $(ALL_CFLAGS) -c $< -o $@
+	$(E) '  CC  $<'
+	$(Q)$(CC) $(CFLAGS_BASE) $(ALL_CFLAGS) -c $< -o $@
 
 $(BUILD)/reports/%.o: reports/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_BASE) $(ALL_CFLAGS) -c $< -o $@
+	$(E) '  CC  $<'
+	$(Q)$(CC) $(CFLAGS_BASE) $(ALL_CFLAGS) -c $< -o $@
 
 $(BUILD)/tests/%.o: tests/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_BASE) -Itests $(ALL_CFLAGS) -c $< -o $@
+	$(E) '  CC  $<'
+	$(Q)$(CC) $(CFLAGS_BASE) -Itests $(ALL_CFLAGS) -c $< -o $@
 
 $(BUILD)/bench/%.o: bench/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS_BASE) $(ALL_CFLAGS) -c $< -o $@
+	$(E) '  CC  $<'
+	$(Q)$(CC) $(CFLAGS_BASE) $(ALL_CFLAGS) -c $< -o $@
 
 $(LIB): $(LIB_OBJ)
 	@rm -f $@
-	ar rcs $@ $^
+	$(E) '  AR  $@'
+	$(Q)ar rcs $@ $^
 
 $(TVCERT): $(BUILD)/pipeline/main.o $(LIB)
-	$(CC) $(LDFLAGS_BASE) $^ $(LIBS) -o $@
+	$(E) '  LD  $@'
+	$(Q)$(CC) $(LDFLAGS_BASE) $^ $(LIBS) -o $@
 
 $(BUILD)/tests/test_%: $(BUILD)/tests/test_%.o $(BUILD)/tests/tv_test.o $(LIB)
-	$(CC) $(LDFLAGS_BASE) $^ $(LIBS) -o $@
+	$(E) '  LD  $@'
+	$(Q)$(CC) $(LDFLAGS_BASE) $^ $(LIBS) -o $@
 
 $(BUILD)/bench/bench_%: $(BUILD)/bench/bench_%.o $(LIB)
-	$(CC) $(LDFLAGS_BASE) $^ $(LIBS) -o $@
+	$(E) '  LD  $@'
+	$(Q)$(CC) $(LDFLAGS_BASE) $^ $(LIBS) -o $@
 
 test: deps
 	@$(MAKE) --no-print-directory $(TVCERT) $(TEST_BIN)

@@ -40,7 +40,7 @@ int eng_new(eng_model **out, const tv_engine *par, tv_err *err)
     eng_model *e = calloc(1, sizeof *e);
     if (!e) return tv_err_set(err, TV_ENOMEM, "engine: out of memory");
     e->par = *par;
-    if ((rc = kin_check(&par->geom, err))) goto fail;
+    if ((rc = kin_check(&par->geom, NULL, err))) goto fail;
     if ((rc = kin_strokes(&par->geom, e->stroke, e->tdc, NULL, err))) goto fail;
 
     const int N = par->inertia_samples;

@@ -36,7 +36,8 @@ static int geometry_error(const kin_geom *g, int j, double theta, double Y, tv_e
                       names[j], g->r[j] * 1e3, j + 1, theta * 180.0 / M_PI, fabs(Y) * 1e3);
 }
 
-int kin_eval(const kin_geom *g, double theta, kin_state *st, tv_err *err)
+/* kin_eval, also telling which rod failed (0..2) */
+static int eval_which(const kin_geom *g, double theta, kin_state *st, int *bad, tv_err *err)
 {
     double complex eth = cexp(I * theta);
     double complex C = g->r0 * eth, dC = I * g->r0 * eth;
@@ -44,8 +45,10 @@ int kin_eval(const kin_geom *g, double theta, kin_state *st, tv_err *err)
     double complex u1c = cexp(-I * g->alpha[0]);
     double complex K = C * u1c, dK = dC * u1c;
     if (rod_solve(creal(K), cimag(K), creal(dK), cimag(dK), g->r[0], &st->s[0], &st->ds[0],
-                  &st->phi[0], &st->dphi[0]))
+                  &st->phi[0], &st->dphi[0])) {
+        *bad = 0;
         return geometry_error(g, 0, theta, cimag(K), err);
+    }
     /* rod direction in the fixed frame: α1 + φ1 */
     double phi1_abs = g->alpha[0] + st->phi[0];
     for (int j = 1; j < 3; j++) {
@@ -56,8 +59,10 @@ int kin_eval(const kin_geom *g, double theta, kin_state *st, tv_err *err)
         double complex uc = cexp(-I * g->alpha[j]);
         double complex Kl = Kj * uc, dKl = dKj * uc;
         if (rod_solve(creal(Kl), cimag(Kl), creal(dKl), cimag(dKl), g->r[j], &st->s[j], &st->ds[j],
-                      &st->phi[j], &st->dphi[j]))
+                      &st->phi[j], &st->dphi[j])) {
+            *bad = j;
             return geometry_error(g, j, theta, cimag(Kl), err);
+        }
     }
     for (int j = 0; j < 3; j++) {
         double complex u = cexp(I * g->alpha[j]);
@@ -66,6 +71,12 @@ int kin_eval(const kin_geom *g, double theta, kin_state *st, tv_err *err)
         st->dg[j] = st->ds[j] * u + I * g->r_g[j] * st->dphi[j] * er;
     }
     return 0;
+}
+
+int kin_eval(const kin_geom *g, double theta, kin_state *st, tv_err *err)
+{
+    int bad;
+    return eval_which(g, theta, st, &bad, err);
 }
 
 int kin_eval_fd4(const kin_geom *g, double theta, double h, kin_state *st, tv_err *err)
@@ -89,9 +100,13 @@ int kin_eval_fd4(const kin_geom *g, double theta, double h, kin_state *st, tv_er
 
 #define CHECK_SAMPLES 3600
 
-int kin_check(const kin_geom *g, tv_err *err)
+int kin_check(const kin_geom *g, int *bad_rod, tv_err *err)
 {
+    int dummy;
+    if (!bad_rod) bad_rod = &dummy;
+    *bad_rod = -1;
     if (!(g->r0 > 0.0)) return tv_err_set(err, TV_EINPUT, "crank radius must be > 0");
+    *bad_rod = 0;
     if (!(g->r[0] > g->r0))
         return tv_err_set(err, TV_EINPUT,
                           "impossible linkage geometry: master rod (%.3f mm) must be longer than "
@@ -100,19 +115,22 @@ int kin_check(const kin_geom *g, tv_err *err)
     kin_state st;
     for (int k = 0; k < CHECK_SAMPLES; k++) {
         double th = 2.0 * M_PI * k / CHECK_SAMPLES;
-        int rc = kin_eval(g, th, &st, err);
+        int rc = eval_which(g, th, &st, bad_rod, err);
         if (rc) return rc;
         /* a rod that leans more than 75 deg from its cylinder axis is (nearly) locked: the gas force
          * then turns into side load, not torque; no working engine is built like that */
         for (int j = 0; j < 3; j++) {
             double lean = fabs(M_PI - st.phi[j]);
-            if (lean > 75.0 * M_PI / 180.0)
+            if (lean > 75.0 * M_PI / 180.0) {
+                *bad_rod = j;
                 return tv_err_set(err, TV_EINPUT,
                                   "impossible linkage geometry: rod %d leans %.1f deg from cylinder "
                                   "%d's axis at crank angle %.1f deg (limit 75 deg)",
                                   j + 1, lean * 180.0 / M_PI, j + 1, th * 180.0 / M_PI);
+            }
         }
     }
+    *bad_rod = -1;
     return 0;
 }
 

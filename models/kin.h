@@ -47,9 +47,10 @@ int kin_eval(const kin_geom *g, double theta, kin_state *st, tv_err *err);
 /* Positions with derivatives by the paper's 4th-order central difference (Eq. 4), step h rad. */
 int kin_eval_fd4(const kin_geom *g, double theta, double h, kin_state *st, tv_err *err);
 
-/* Check the geometry over a whole revolution (the square roots stay positive with margin, rods longer
- * than what they must reach).  0 or TV_EINPUT with which rod fails, by how much, at which angle. */
-int kin_check(const kin_geom *g, tv_err *err);
+/* Check the geometry over a whole revolution (every rod reaches its cylinder axis, none leans more
+ * than 75 deg).  0, or TV_EINPUT with which rod fails, by how much, at which angle; *bad_rod (may be
+ * NULL) is set to the failing rod 0..2, or -1 for the crank itself. */
+int kin_check(const kin_geom *g, int *bad_rod, tv_err *err);
 
 /* Piston strokes (max s − min s) and the crank angles of each piston's outer dead centre (TDC),
  * rad in [0, 2π).  Found by sampling and golden-section refinement. */

@@ -5,6 +5,17 @@
 
 #define TV_VERSION "0.1.0"
 
+#include "err.h"
+
+#include <glib.h>
+
+/* shared helpers: option parsing (prints the error, returns 2 on failure), error reporting
+ * (returns the exit status for the error's code), schema tag of a YAML file (caller g_frees) */
+int cli_parse(GOptionContext *ctx, int *argc, char ***argv, const char *usage_tail);
+int cli_report_error(const char *prog, const tv_err *err);
+char *cli_schema_of(const char *path, tv_err *err);
+int cli_check_engine(const char *prog, const char *path);
+
 int cli_check(int argc, char **argv);
 int cli_modes(int argc, char **argv);
 

@@ -1,0 +1,45 @@
+/* freevib: free-vibration results for reports — natural frequencies vs crank angle (paper Fig. 11),
+ * mode shapes along the shaft, and the Campbell diagram's critical speeds (engine order k/2 crossing
+ * a natural frequency band). */
+#ifndef TV_FREEVIB_H
+#define TV_FREEVIB_H
+
+#include "engine.h"
+#include "err.h"
+
+#include <jansson.h>
+
+typedef struct fv_result {
+    int npos, nmodes;
+    double *theta;            /* crank angles, rad [npos] */
+    double *f;                /* Hz [npos * nmodes], f[i*nmodes + m] */
+    double *f_min, *f_max, *f_mean; /* per mode over the revolution [nmodes] */
+    double *f_at_mean;        /* per mode with I at its mean [nmodes] */
+    int nshape;               /* shape sample points along the shaft (the FE nodes) */
+    double *shape_x;          /* m [nshape] */
+    double *shape;            /* θ normalised to max |θ| = 1 [nmodes * nshape] (I at its mean) */
+    int elements, dof;
+} fv_result;
+
+int fv_new(fv_result **out, const eng_model *e, int npos, int nmodes, tv_err *err);
+void fv_free(fv_result *r);
+
+/* critical speed of engine order `order` (0.5, 1, ...) with mode m: the speed band over which
+ * order·rpm/60 lies in [f_min, f_max] and the speed at f_mean, rev/min */
+typedef struct fv_critical {
+    double order;
+    int mode;                 /* 1-based */
+    double rpm, rpm_lo, rpm_hi;
+} fv_critical;
+
+/* All crossings of orders 0.5 … max_order (step 0.5) with modes 1..nmodes whose band overlaps
+ * [rpm_lo, rpm_hi]; returns the count (at most cap written). */
+int fv_critical_speeds(const fv_result *r, double max_order, double rpm_lo, double rpm_hi,
+                       fv_critical *out, int cap);
+
+/* {strokes_mm, inertia{mean_kg_m2, min_kg_m2, max_kg_m2, variation_pct}, modes[{f_min_hz, f_max_hz,
+ *  f_mean_hz, f_at_mean_inertia_hz}], elements, dof, sweep{theta_deg[], f_hz[[...]]},
+ *  shapes{x_mm[], theta[[...]]}} */
+json_t *fv_json(const fv_result *r, const eng_model *e);
+
+#endif
