@@ -1,0 +1,264 @@
+/* Engine file validation: every error class reports file:line:column: key.path: what (got X)
+ * (issue 2), and `tvcert check` exits 2 on bad input. Malformed files are made from the reference
+ * file by one textual change each, in a fresh temporary directory. */
+#include "tv_test.h"
+
+#include "engine_cfg.h"
+
+#include <glib.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define REF "cases/engines/saito450.yaml"
+
+static char *tmp;
+
+static int setup(void **state)
+{
+    (void)state;
+    tmp = tvt_tmpdir("ecfg");
+    return tmp ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    tvt_rmtree(tmp);
+    free(tmp);
+    return 0;
+}
+
+/* reference text with `from` replaced by `to` (must occur exactly once) written as NAME */
+static char *variant(const char *name, const char *from, const char *to)
+{
+    char *ref = tvt_read_file(REF);
+    assert_non_null(ref);
+    char *at = strstr(ref, from);
+    if (!at) print_error("'%s' not in the reference file\n", from);
+    assert_non_null(at);
+    assert_null(strstr(at + 1, from));
+    GString *s = g_string_new_len(ref, at - ref);
+    g_string_append(s, to);
+    g_string_append(s, at + strlen(from));
+    char *path = tvt_write_file(tmp, name, s->str);
+    g_string_free(s, TRUE);
+    free(ref);
+    return path;
+}
+
+/* line number (1-based) of the first occurrence of `needle` in the file */
+static int line_of(const char *path, const char *needle)
+{
+    char *t = tvt_read_file(path);
+    char *at = strstr(t, needle);
+    assert_non_null(at);
+    int line = 1;
+    for (char *c = t; c < at; c++) line += *c == '\n';
+    free(t);
+    return line;
+}
+
+/* load must fail with a message containing all of the given fragments */
+static void expect_error(const char *path, const char *const *frags)
+{
+    engine_doc *ed = NULL;
+    tv_err err = {0};
+    assert_int_equal(engine_doc_load(&ed, path, &err), TV_EINPUT);
+    assert_null(ed);
+    for (int i = 0; frags[i]; i++) assert_contains(err.msg, frags[i]);
+}
+
+static void test_reference_loads(void **state)
+{
+    (void)state;
+    engine_doc *ed = NULL;
+    tv_err err = {0};
+    assert_int_equal(engine_doc_load(&ed, REF, &err), 0);
+    assert_string_equal(ed->revision, "A");
+    assert_int_equal(ed->eng.nseg, 4);
+    assert_close(ed->eng.geom.r0, 0.01575, 1e-15, 0);
+    assert_close(ed->eng.seg[1].gj, 80e9 * 3.14159265358979 * 1.296e-9 / 2, 1e-9, 0);
+    assert_int_equal((int)strlen(ed->sha256), 64);
+    engine_doc_free(ed);
+}
+
+static void test_unknown_key(void **state)
+{
+    (void)state;
+    char *p = variant("unknown.yaml", "    crank_radius_mm: 15.75", "    crank_radius_mm: 15.75\n    crank_raduis_mm: 15.75");
+    char where[64];
+    snprintf(where, sizeof where, "unknown.yaml:%d:5: engine.geometry.crank_raduis_mm: unknown key",
+             line_of(p, "crank_raduis_mm"));
+    expect_error(p, (const char *[]){where, "did you mean 'crank_radius_mm'", NULL});
+    free(p);
+}
+
+static void test_missing_key(void **state)
+{
+    (void)state;
+    char *p = variant("missing.yaml", "  bore_mm: 30.5\n", "");
+    expect_error(p, (const char *[]){"missing.yaml:", "gas.bore_mm: missing required key", NULL});
+    free(p);
+}
+
+static void test_wrong_type(void **state)
+{
+    (void)state;
+    char *p = variant("type.yaml", "compression_ratio: 9.0", "compression_ratio: nine");
+    char where[96];
+    snprintf(where, sizeof where, "type.yaml:%d:22: gas.compression_ratio: must be a number (got 'nine')",
+             line_of(p, "compression_ratio: nine"));
+    expect_error(p, (const char *[]){where, NULL});
+    free(p);
+    p = variant("type2.yaml", "piston_mass_kg: [0.02436, 0.02436, 0.02436]", "piston_mass_kg: 0.02436");
+    expect_error(p, (const char *[]){"engine.masses.piston_mass_kg: must be a list (got a scalar)", NULL});
+    free(p);
+    p = variant("type3.yaml", "constant: false", "constant: \"no\"");
+    expect_error(p, (const char *[]){"engine.inertia.constant: must be true or false", NULL});
+    free(p);
+}
+
+static void test_non_finite(void **state)
+{
+    (void)state;
+    char *p = variant("nan.yaml", "peak_rise_full_pa: 2.5e6", "peak_rise_full_pa: .nan");
+    expect_error(p, (const char *[]){"gas.peak_rise_full_pa: must be a finite number (got .nan)", NULL});
+    free(p);
+    p = variant("inf.yaml", "inertia_kg_m2: 3.40e-3", "inertia_kg_m2: .inf");
+    expect_error(p, (const char *[]){"propeller.inertia_kg_m2: must be a finite number (got .inf)", NULL});
+    free(p);
+}
+
+static void test_out_of_range(void **state)
+{
+    (void)state;
+    char *p = variant("range.yaml", "shear_modulus_gpa: 80.0", "shear_modulus_gpa: -80");
+    expect_error(p, (const char *[]){"crankshaft.shear_modulus_gpa: must be > 0 GPa and <= 1000 GPa (got -80)", NULL});
+    free(p);
+    p = variant("range2.yaml", "compression_ratio: 9.0", "compression_ratio: 0.8");
+    expect_error(p, (const char *[]){"gas.compression_ratio: must be > 1", "(got 0.8)", NULL});
+    free(p);
+}
+
+static void test_zero_length_segment(void **state)
+{
+    (void)state;
+    char *p = variant("seg.yaml", "length_mm: 8.5,", "length_mm: 0,");
+    char where[128];
+    snprintf(where, sizeof where, "seg.yaml:%d:", line_of(p, "length_mm: 0,"));
+    expect_error(p, (const char *[]){where, "crankshaft.segments[2].length_mm: must be > 0 mm", "(got 0)", NULL});
+    free(p);
+}
+
+static void test_impossible_geometry(void **state)
+{
+    (void)state;
+    /* a slave rod of 4 mm cannot reach its cylinder axis from a knuckle pin 16.5 mm off the crank pin */
+    char *p = variant("geo.yaml", "slave_rod_length_mm: [41.0086, 41.0086]", "slave_rod_length_mm: [4.0, 41.0086]");
+    char where[128];
+    snprintf(where, sizeof where, "geo.yaml:%d:", line_of(p, "slave_rod_length_mm: [4.0"));
+    expect_error(p, (const char *[]){where, "engine.geometry: impossible linkage geometry: slave rod 2 (4.000 mm)", "(got slave_rod_length_mm = 4 mm)", NULL});
+    free(p);
+    /* a master rod shorter than the crank radius */
+    p = variant("geo2.yaml", "master_rod_length_mm: 57.0", "master_rod_length_mm: 12.0");
+    expect_error(p, (const char *[]){"master rod (12.000 mm) must be longer than the crank radius", NULL});
+    free(p);
+    /* rod mass centre beyond the rod */
+    p = variant("geo3.yaml", "rod_cg_from_wrist_pin_mm: [43.0, 10.9, 10.9]", "rod_cg_from_wrist_pin_mm: [63.0, 10.9, 10.9]");
+    expect_error(p, (const char *[]){"rod 1's mass centre lies beyond the rod", NULL});
+    free(p);
+}
+
+static void test_firing_order_mismatch(void **state)
+{
+    (void)state;
+    char *p = variant("fire.yaml", "firing_order: [1, 3, 2]", "firing_order: [1, 2, 3]");
+    expect_error(p, (const char *[]){"gas: firing order: cylinder 2 would fire at 240.0 deg but its TDC is at 120.0 deg", NULL});
+    free(p);
+}
+
+static void test_duplicate_and_syntax(void **state)
+{
+    (void)state;
+    char *p = variant("dup.yaml", "  bore_mm: 30.5\n", "  bore_mm: 30.5\n  bore_mm: 31.0\n");
+    expect_error(p, (const char *[]){"gas.bore_mm: duplicate key (first at line", NULL});
+    free(p);
+    p = variant("syntax.yaml", "  bore_mm: 30.5\n", "  bore_mm: [30.5\n");
+    engine_doc *ed = NULL;
+    tv_err err = {0};
+    assert_int_equal(engine_doc_load(&ed, p, &err), TV_EINPUT);
+    assert_contains(err.msg, "syntax.yaml:");
+    assert_contains(err.msg, "YAML syntax error");
+    free(p);
+    p = tvt_write_file(tmp, "empty.yaml", "");
+    tv_err e2 = {0};
+    assert_int_equal(engine_doc_load(&ed, p, &e2), TV_EINPUT);
+    assert_contains(e2.msg, "empty.yaml:1:1: the file is empty");
+    free(p);
+}
+
+/* Several errors are reported at once, each on its own line. */
+static void test_several_errors(void **state)
+{
+    (void)state;
+    char *ref = tvt_read_file(REF);
+    GString *s = g_string_new(ref);
+    g_string_replace(s, "bore_mm: 30.5", "bore_mm: -1", 1);
+    g_string_replace(s, "polytropic_exponent: 1.3", "polytropic_exponnt: 1.3", 1);
+    g_string_replace(s, "inertia_kg_m2: 3.40e-3", "inertia_kg_m2: heavy", 1);
+    char *p = tvt_write_file(tmp, "many.yaml", s->str);
+    engine_doc *ed = NULL;
+    tv_err err = {0};
+    assert_int_equal(engine_doc_load(&ed, p, &err), TV_EINPUT);
+    assert_contains(err.msg, "gas.bore_mm: must be > 0 mm");
+    assert_contains(err.msg, "gas.polytropic_exponnt: unknown key");
+    assert_contains(err.msg, "gas.polytropic_exponent: missing required key");
+    assert_contains(err.msg, "propeller.inertia_kg_m2: must be a number (got 'heavy')");
+    int lines = 1;
+    for (const char *c = err.msg; *c; c++) lines += *c == '\n';
+    assert_int_equal(lines, 4);
+    g_string_free(s, TRUE);
+    free(ref);
+    free(p);
+}
+
+/* tvcert check: summary and exit 0 on the reference, every error and exit 2 on a bad file */
+static void test_cli_check(void **state)
+{
+    (void)state;
+    char *out = NULL, *err = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, &err, "check", REF, NULL), 0);
+    assert_contains(out, "engine file OK");
+    assert_contains(out, "31.50 / 31.90 / 31.90 mm");
+    free(out);
+    free(err);
+    char *p = variant("cli.yaml", "compression_ratio: 9.0", "compression_ratio: nine");
+    assert_int_equal(tvt_run_tvcert(&out, &err, "check", p, NULL), 2);
+    assert_contains(err, "gas.compression_ratio: must be a number (got 'nine')");
+    free(out);
+    free(err);
+    free(p);
+    assert_int_equal(tvt_run_tvcert(&out, &err, "check", "/nonexistent/engine.yaml", NULL), 2);
+    assert_contains(err, "cannot read");
+    free(out);
+    free(err);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_reference_loads),
+        cmocka_unit_test(test_unknown_key),
+        cmocka_unit_test(test_missing_key),
+        cmocka_unit_test(test_wrong_type),
+        cmocka_unit_test(test_non_finite),
+        cmocka_unit_test(test_out_of_range),
+        cmocka_unit_test(test_zero_length_segment),
+        cmocka_unit_test(test_impossible_geometry),
+        cmocka_unit_test(test_firing_order_mismatch),
+        cmocka_unit_test(test_duplicate_and_syntax),
+        cmocka_unit_test(test_several_errors),
+        cmocka_unit_test(test_cli_check),
+    };
+    return cmocka_run_group_tests_name("engine_cfg", tests, setup, teardown);
+}
