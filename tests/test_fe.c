@@ -178,7 +178,6 @@ static void test_step_static_twist(void **state)
     assert_close(twist, T * (0.013 / (G_ST * J1) + 0.026 / (G_ST * J2)), 1e-10, 0);
     /* torque continuity: GJ θ′ is −T... here +T on both sides of the step */
     double dth1 = 0, dth2 = 0;
-    fe_field(sh, (double[]){0}, 0, NULL, NULL); /* bounds clamp path */
     double *q = calloc((size_t)sh->ndof, sizeof *q);
     for (size_t i = 0; i < n; i++) q[i + 1] = gsl_vector_get(b, i);
     fe_field(sh, q, 0.006, NULL, &dth1);
