@@ -737,6 +737,22 @@ int bem_solve(const bem_prop *p, bem_pitch pitch, const bem_oper *op, bem_work *
     return 0;
 }
 
+int bem_sweep(const bem_prop *p, bem_pitch pitch, const bem_oper *op, const double *omega, int n,
+              bem_work *w, bem_point *out, tv_err *err)
+{
+    bem_oper o = *op;
+    for (int i = 0; i < n; i++) {
+        o.omega_rad_s = omega[i];
+        int rc = bem_solve(p, pitch, &o, w, &w->res, err);
+        if (rc) return rc;
+        const bem_result *r = &w->res;
+        out[i] = (bem_point){.omega_rad_s = omega[i], .thrust_n = r->thrust_n,
+                             .torque_nm = r->torque_nm, .power_w = r->power_w, .ct = r->ct,
+                             .cq = r->cq, .cp = r->cp, .fom = r->fom, .eta = r->eta};
+    }
+    return 0;
+}
+
 /* ---------------------------------------------------------------- Eq. 10 fit */
 
 int bem_fit_torque(const bem_prop *p, bem_pitch pitch, const bem_oper *op, const double *omega, int n,

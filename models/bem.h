@@ -46,7 +46,8 @@
  *   ideal lift coefficient cl_i (the drag bucket of a 4-digit section sits there: 4412 → cl_i ≈ 0.46),
  *   cd_min = cd_min_ref (Re / re_ref)^re_exp · FF(t)/FF(0.12), re_exp = −0.2 (turbulent skin friction;
  *   low-Re sections are worse, hence the exponent is a parameter), FF(t) = 1 + 2t + 60t⁴ (Hoerner's
- *   thickness form factor).  Re = ρ |W0| c / μ with the undisturbed W0 = √(V² + (Ω r)²).
+ *   thickness form factor).  Re = ρ |W0| c / μ with the undisturbed W0 = √(V² + (Ω r)²), clamped
+ *   at 1e4 below which the law means nothing (laminar separation).
  * Tabulated polar (bem_polar, e.g. from XFoil via pipeline/polar.h): cl, cd by a monotone Steffen
  * cubic in α inside the table and the same Viterna extension from its first and last rows outside;
  * a table is taken as valid at every Re (give one measured at the propeller's typical Re).
@@ -82,8 +83,8 @@ typedef struct bem_model bem_model; /* below */
 double bem_naca_alpha0(double m, double p);
 double bem_naca_cl_ideal(double m, double p);
 /* Split a 4-digit code (e.g. 4412) into m = 0.04, p = 0.4, t = 0.12.  TV_EINPUT for a code outside
- * 1 … 9999, zero thickness, or camber without a position (p = 0 with m > 0) and vice versa is allowed
- * (m = 0, p > 0 is just symmetric). */
+ * 1 … 9999, zero thickness, or camber without a position (m > 0, p = 0); m = 0 with p > 0 is accepted
+ * (a symmetric section). */
 int bem_naca_decode(int code, double *m, double *p, double *t, tv_err *err);
 
 /* The default polar of NACA section `naca` at Reynolds number re and Mach number mach (mach is used
@@ -196,6 +197,17 @@ void bem_work_free(bem_work *w);
  * TV_ESOLVER when a station has no bracketed root (message names the station and the point). */
 int bem_solve(const bem_prop *p, bem_pitch pitch, const bem_oper *op, bem_work *w, bem_result *res,
               tv_err *err);
+
+/* Totals at one speed of a sweep */
+typedef struct bem_point {
+    double omega_rad_s, thrust_n, torque_nm, power_w;
+    double ct, cq, cp, fom, eta; /* as in bem_result */
+} bem_point;
+
+/* Solve at each of the n speeds omega[] (rad/s, >= 0) at the flight speed, density and viscosity of
+ * op; out[n] receives the totals (per-station loads: call bem_solve). */
+int bem_sweep(const bem_prop *p, bem_pitch pitch, const bem_oper *op, const double *omega, int n,
+              bem_work *w, bem_point *out, tv_err *err);
 
 /* ---- Eq. 10 fit ---- */
 

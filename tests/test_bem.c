@@ -434,8 +434,15 @@ static void test_fit_residual(void **state)
     bem_oper op = bem_oper_sea_level(0);
     for (double pin = 4; pin <= 8; pin += 2) {
         bem_fit f;
+        bem_point pt[15];
         tv_err err = {0};
         assert_int_equal(bem_fit_torque(p, helix(pin), &op, om, 15, w, &f, &err), 0);
+        assert_int_equal(bem_sweep(p, helix(pin), &op, om, 15, w, pt, &err), 0);
+        for (int i = 0; i < 15; i++) { /* the sweep is the fitted data, to the fit's residual */
+            assert_close(pt[i].omega_rad_s, om[i], 0, 0);
+            assert_close(prop_torque(f.a1, f.a2, om[i]), pt[i].torque_nm, f.max_rel + 1e-12, 0);
+            assert_close(pt[i].power_w, pt[i].torque_nm * om[i], 1e-14, 0);
+        }
         assert_true(f.rms_rel < 0.01 && f.max_rel < 0.02);
         assert_true(f.a1 > 0 && f.a2 > 0);
         double worst = 0;
