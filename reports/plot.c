@@ -1354,6 +1354,9 @@ static void draw_vspan_label(cairo_t *cr, const txt *t, const frame *f, const se
     if (w + 4 <= b - a) {
         rect r = {0.5 * (a + b) - w / 2, f->area.y0 + 2, 0.5 * (a + b) + w / 2, f->area.y0 + 2 + h};
         place_add(pl, r);
+        cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
+        cairo_rectangle(cr, r.x0 - 1.5, r.y0 - 0.5, r.x1 - r.x0 + 3, r.y1 - r.y0 + 1);
+        cairo_fill(cr);
         label_colour(cr, s->st.color);
         text_at(cr, t, t->small, s->text, r.x0, r.y0, 0, 0);
         goto done;

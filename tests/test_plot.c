@@ -432,6 +432,13 @@ static void test_bad_input(void **state)
     plot_free(NULL);
 }
 
+/* Under SAN=1: fontconfig (below pango) keeps font patterns where LeakSanitizer cannot see them;
+ * a five-line pango program "leaks" the same way. Suppress leaks whose stacks run through
+ * libfontconfig only: our own pango/cairo objects are allocated by glib and still checked. The
+ * hook is the sanitizer's documented interface (sanitizer/lsan_interface.h). */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\n"; }
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {

@@ -1,0 +1,85 @@
+/* doc: an A4 portrait PDF document builder for the dossier.
+ *
+ * Blocks are appended in reading order, then laid out on pages (210 × 297 mm, margins 20 mm left
+ * and right, body from 25 mm to 277 mm) and rendered: first the layout decides every page break
+ * (so the page count M is known), then each page is drawn with its running header
+ * "report number · engine · revision" and rule, and the footer "Page N of M". An optional title
+ * page (doc_title_page) has no running header; it keeps the "Page 1 of M" footer so that every
+ * sheet of a submitted dossier can be checked for completeness, and counts as page 1.
+ *
+ * Layout rules: headings are numbered 1, 1.1, 1.1.1 and kept with what follows (never last on a
+ * page); paragraphs split across pages with at least two lines on each side; tables split
+ * between rows, repeating their header (and "Table N (continued)"); verbatim text splits between
+ * lines; figures and key–value rows stay whole. Figures and tables are numbered in order.
+ * Headings become PDF bookmarks.
+ *
+ * Output is deterministic: the same blocks and meta give byte-identical PDFs (the creation date
+ * is meta->created, cairo's font subset tags come from the glyphs used, object order follows the
+ * drawing order). doc_write writes atomically (a temporary file in the same directory, then
+ * rename), so no half PDF is ever left; file errors are TV_EIO with the path in the message.
+ * doc_write_png renders the same pages to PNG with cairo (for a --png-dir option).
+ *
+ * Text: "markup" arguments are pango markup (<b>, <i>, <sub>, <sup>, &amp; for &); "text"
+ * arguments are plain UTF-8 shown as is. Fonts: DejaVu Sans, DejaVu Sans Mono (verbatim), all
+ * embedded as subsets.
+ *
+ * Errors: 0 or a negative TV_E* code with the message in err (NULL allowed). */
+#ifndef DOC_H
+#define DOC_H
+
+#include "err.h"
+#include "plot.h"
+#include "tbl.h"
+
+#include <time.h>
+
+typedef struct doc doc;
+
+typedef struct doc_meta {
+    const char *title;         /* document title: PDF Title, footer, title page */
+    const char *report_number; /* e.g. "TVC-450-017"; NULL = none */
+    const char *engine;        /* e.g. "Saito FA-450R3"; NULL = none */
+    const char *revision;      /* engine/report revision, e.g. "rev A"; NULL = none */
+    time_t created;            /* the caller's time (SOURCE_DATE_EPOCH or the inputs'):
+                                  PDF CreationDate and ModDate, date on the title page (UTC) */
+} doc_meta;
+
+typedef enum { DOC_JUSTIFY = 0, DOC_LEFT } doc_align;
+
+/* meta's strings are copied. */
+int doc_new(doc **out, const doc_meta *meta, tv_err *err);
+void doc_free(doc *d);
+
+/* A title page: title (plain text), subtitle lines (plain), then the report number, engine,
+ * revision and date from meta. Starts a new page and ends it. */
+int doc_title_page(doc *d, const char *title, const char *const *subtitles, int nsub,
+                   tv_err *err);
+/* Heading of level 1–3, numbered by the document (text plain, without the number). */
+int doc_heading(doc *d, int level, const char *text, tv_err *err);
+/* A paragraph (markup), justified or left aligned. */
+int doc_paragraph(doc *d, const char *markup, doc_align align, tv_err *err);
+/* Key–value list: n rows, key in bold (plain text), value wrapped (plain text). */
+int doc_keyvalue(doc *d, const char *const *keys, const char *const *values, int n,
+                 tv_err *err);
+/* A figure: the document takes ownership of p (and frees it, also when this fails). height_mm
+ * is the plot's height (clamped to the page); caption (markup) becomes "Figure N: caption". */
+int doc_figure(doc *d, plot *p, double height_mm, const char *caption_markup, tv_err *err);
+/* A table: the document takes ownership of t (and frees it, also when this fails); its caption
+ * becomes "Table N: caption" above it. */
+int doc_table(doc *d, tbl *t, tv_err *err);
+/* Preformatted text (plain, e.g. an input file) in DejaVu Sans Mono; tabs at 8 columns; lines
+ * longer than the text width wrap, marked with ↪ in the gutter; line_numbers: show source line
+ * numbers in the gutter. Splits across pages between lines. Invalid UTF-8 shows as U+FFFD. */
+int doc_verbatim(doc *d, const char *text, int line_numbers, tv_err *err);
+/* Start a new page (no-op at the top of a page). */
+int doc_page_break(doc *d, tv_err *err);
+
+/* Lay out (if not done since the last change) and give the page count. */
+int doc_page_count(doc *d, int *pages, tv_err *err);
+/* Write the PDF to pdf_path atomically. */
+int doc_write(doc *d, const char *pdf_path, tv_err *err);
+/* Write every page as dir/page-001.png … at dpi (20–600); dir must exist. Each file is written
+ * atomically; on failure earlier pages stay. */
+int doc_write_png(doc *d, const char *dir, double dpi, tv_err *err);
+
+#endif
