@@ -718,7 +718,7 @@ static void draw_title_page(const doc *d, cairo_t *cr, const block *b)
     date_string(d->created, date, sizeof date, "%Y-%m-%d %H:%M UTC");
     const char *keys[5] = {"Report number", "Engine", "Revision", "Date of issue", "Prepared with"};
     const char *vals[5] = {d->report, d->engine, d->revision, date, "tvcert"};
-    double x0 = ML + 35 * MM, kx = 45 * MM, yy = BODY_TOP + 170 * MM;
+    double x0 = ML + 35 * MM, kx = 45 * MM, yy = fmax(BODY_TOP + 170 * MM, y + 20);
     cairo_set_source_rgb(cr, 0, 0, 0);
     cairo_set_line_width(cr, 0.8);
     cairo_move_to(cr, x0, yy - 6);
@@ -823,6 +823,11 @@ static int render_page(const doc *d, cairo_t *cr, int pgi, cairo_surface_t *pdf,
     cairo_paint(cr);
     cairo_restore(cr);
     draw_header_footer(d, cr, pgi);
+    /* an item taller than a page (a giant table cell) is cut at the body's edge rather than
+     * printed over the footer */
+    cairo_save(cr);
+    cairo_rectangle(cr, 0, BODY_TOP - 3, PAGE_W, BH + 6);
+    cairo_clip(cr);
     for (int k = p->first; k < p->first + p->n; k++) {
         const place *pl = &d->pl[k];
         double y = BODY_TOP + pl->y;
@@ -863,6 +868,7 @@ static int render_page(const doc *d, cairo_t *cr, int pgi, cairo_surface_t *pdf,
             int rc = plot_draw(b->plot, cr, ML, y, TW, b->height_pt, err);
             if (rc) {
                 cairo_restore(cr);
+                cairo_restore(cr);
                 tv_err_prefix(err, "%s: ", b->label);
                 return rc;
             }
@@ -879,6 +885,7 @@ static int render_page(const doc *d, cairo_t *cr, int pgi, cairo_surface_t *pdf,
         }
         cairo_restore(cr);
     }
+    cairo_restore(cr);
     if (cairo_status(cr) != CAIRO_STATUS_SUCCESS)
         return tv_err_set(err, TV_EINTERNAL, "page %d: cairo: %s", pgi + 1,
                           cairo_status_to_string(cairo_status(cr)));

@@ -558,6 +558,43 @@ static void text_boxed(cairo_t *cr, const txt *t, const PangoFontDescription *f,
     text_at(cr, t, f, s, x, y, 0, 0);
 }
 
+/* an axis title: wrapped to at most two lines of maxw, centred in its box, ellipsized beyond */
+static PangoLayout *title_lay(const txt *t, const char *s, double maxw)
+{
+    PangoLayout *l = lay(t, t->axis, s);
+    pango_layout_set_width(l, (int)(maxw * PANGO_SCALE));
+    pango_layout_set_wrap(l, PANGO_WRAP_WORD);
+    pango_layout_set_height(l, -2);
+    pango_layout_set_ellipsize(l, PANGO_ELLIPSIZE_END);
+    pango_layout_set_alignment(l, PANGO_ALIGN_CENTER);
+    return l;
+}
+
+/* text width and height of a title layout */
+static void title_size(const txt *t, const char *s, double maxw, double *w, double *h)
+{
+    PangoLayout *l = title_lay(t, s, maxw);
+    PangoRectangle ink, lg;
+    pango_layout_get_extents(l, &ink, &lg);
+    *w = (double)lg.width / PANGO_SCALE;
+    *h = (double)lg.height / PANGO_SCALE;
+    g_object_unref(l);
+}
+
+/* draw a title layout with its box (maxw wide) centred at cx, top at y; centred on the span
+ * [a, b] when the text fits in it, else on the whole figure [fa, fb] */
+static void title_at(cairo_t *cr, const txt *t, const char *s, double maxw, double a, double b,
+                     double fa, double fb, double y)
+{
+    double w, h;
+    title_size(t, s, maxw, &w, &h);
+    double c = (w <= b - a) ? 0.5 * (a + b) : 0.5 * (fa + fb);
+    PangoLayout *l = title_lay(t, s, maxw);
+    cairo_move_to(cr, c - maxw / 2, y);
+    pango_cairo_show_layout(cr, l);
+    g_object_unref(l);
+}
+
 /* ---------------------------------------------------------------- geometry helpers */
 
 typedef struct rect {
@@ -917,8 +954,9 @@ static int compute_frame(const plot *p, const txt *t, double X, double Y, double
     f->nodata = !(ex.has && ey.has);
     double title_h = 0, xt_h = 0, yt_h = 0, lab_h = 0;
     if (p->title) text_size(t, t->title, p->title, NULL, &title_h);
-    if (p->ax[0].title) text_size(t, t->axis, p->ax[0].title, NULL, &xt_h);
-    if (p->ax[1].title) text_size(t, t->axis, p->ax[1].title, NULL, &yt_h);
+    double tw_unused;
+    if (p->ax[0].title) title_size(t, p->ax[0].title, W - 4, &tw_unused, &xt_h);
+    if (p->ax[1].title) title_size(t, p->ax[1].title, H - 4, &tw_unused, &yt_h);
     text_size(t, t->tick, "0123456789", NULL, &lab_h);
     f->tick_h = lab_h;
     int rays = has_ray_labels(p);
@@ -1556,19 +1594,14 @@ static void draw_axes(cairo_t *cr, const plot *p, const txt *t, const frame *f, 
     }
     cairo_stroke(cr);
     if (p->ax[0].title)
-        text_at(cr, t, t->axis, p->ax[0].title, 0.5 * (a.x0 + a.x1),
-                a.y1 + TICK_LEN + 1.5 + f->tick_h + 2, 0.5, 0);
+        title_at(cr, t, p->ax[0].title, W - 4, a.x0, a.x1, X, X + W,
+                 a.y1 + TICK_LEN + 1.5 + f->tick_h + 2);
     if (p->ax[1].title) {
-        double tw, th;
-        text_size(t, t->axis, p->ax[1].title, &tw, &th);
+        /* rotated: page y runs along the text; -y is "right" in the text's frame */
         cairo_save(cr);
-        cairo_translate(cr, X, 0.5 * (a.y0 + a.y1));
+        cairo_translate(cr, X, 0);
         cairo_rotate(cr, -M_PI / 2);
-        /* centred on the area; if longer than the area, keep it inside the figure */
-        double off = -tw / 2;
-        double span = (a.y1 - a.y0) / 2;
-        if (tw / 2 > span) off = -fmin(tw / 2, (Y + H) - 0.5 * (a.y0 + a.y1));
-        text_at(cr, t, t->axis, p->ax[1].title, off, 0, 0, 0);
+        title_at(cr, t, p->ax[1].title, H - 4, -a.y1, -a.y0, -(Y + H), -Y, 0);
         cairo_restore(cr);
     }
     if (p->title) text_at(cr, t, t->title, p->title, X + W / 2, Y, 0.5, 0);

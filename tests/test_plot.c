@@ -283,6 +283,30 @@ static plot *log_plot(void)
     return p;
 }
 
+/* many labelled series and a long axis title in a small figure: legend in columns, still inside */
+static plot *crowded(void)
+{
+    plot *p = NULL;
+    tv_err err = {0};
+    assert_int_equal(plot_new(&p, &err), 0);
+    plot_set_axis(p, PLOT_X, "Crank angle (deg)", PLOT_LINEAR, &err);
+    plot_set_axis(p, PLOT_Y, "Natural frequency of the first torsional mode (Hz)", PLOT_LINEAR,
+                  &err);
+    double x[73], y[73];
+    for (int k = 0; k < 12; k++) {
+        for (int i = 0; i < 73; i++) {
+            x[i] = 5.0 * i;
+            y[i] = 896 + 5 * k + 3 * sin((x[i] + 30 * k) * M_PI / 180);
+        }
+        char lab[32];
+        snprintf(lab, sizeof lab, "pitch %d in", 10 + k);
+        plot_line(p, x, y, 73, &(plot_style){.label = lab, .dash = (plot_dash)(k / 7)}, &err);
+    }
+    plot_hline(p, 950, "fundamental, paper: 956 Hz", NULL, &err);
+    plot_annotate(p, 180, 920, "TDC cyl 2", PLOT_MARK_SQUARE, PLOT_BLACK, &err);
+    return p;
+}
+
 static plot *empty_plot(void)
 {
     plot *p = NULL;
@@ -383,12 +407,14 @@ static void test_gallery(void **state)
         plot *p;
     } figs[] = {{"campbell", campbell()},           {"stress", stress_vs_speed()},
                 {"spectrum", spectrum(PLOT_LINEAR)}, {"spectrum-log", spectrum(PLOT_LOG)},
-                {"loglog", log_plot()},              {"empty", empty_plot()}};
+                {"loglog", log_plot()},              {"empty", empty_plot()},
+                {"crowded", crowded()}};
     for (size_t i = 0; i < sizeof figs / sizeof figs[0]; i++) {
         tv_err err = {0};
         char *name = g_strdup_printf("%s.png", figs[i].name);
         char *path = g_build_filename(dir, name, NULL);
-        int rc = plot_write_png(figs[i].p, path, 960, 600, 144, &err);
+        int small = strcmp(figs[i].name, "crowded") == 0;
+        int rc = plot_write_png(figs[i].p, path, small ? 480 : 960, small ? 360 : 600, 144, &err);
         if (rc) print_error("%s: %s\n", figs[i].name, err.msg);
         assert_int_equal(rc, 0);
         assert_true(png_signature(path));
