@@ -259,6 +259,20 @@ static void test_dossier(void **state)
     assert_true(g_file_get_contents(pdf2, &b2, &n2, NULL));
     assert_int_equal(n1, n2);
     assert_true(memcmp(b1, b2, n1) == 0);
+    /* and a third from another process (fresh font caches, other addresses: ASLR) */
+    char *self = g_file_read_link("/proc/self/exe", NULL);
+    assert_non_null(self);
+    char *pdf3 = g_build_filename(dir, "test-doc-process.pdf", NULL);
+    char *argv[] = {self, "--write-doc", pdf3, NULL};
+    assert_int_equal(tvt_run_argv(NULL, NULL, argv), 0);
+    gsize n3 = 0;
+    gchar *b3 = NULL;
+    assert_true(g_file_get_contents(pdf3, &b3, &n3, NULL));
+    assert_int_equal(n1, n3);
+    assert_true(memcmp(b1, b3, n1) == 0);
+    g_free(b3);
+    g_free(pdf3);
+    g_free(self);
     /* and writing the same document again too */
     assert_int_equal(doc_write(d, pdf2, &err), 0);
     g_free(b2);
@@ -484,8 +498,16 @@ static void test_bad_blocks(void **state)
 const char *__lsan_default_suppressions(void);
 const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\n"; }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    if (argc == 3 && strcmp(argv[1], "--write-doc") == 0) { /* child of test_dossier */
+        doc *d = build_doc();
+        tv_err err = {0};
+        int rc = doc_write(d, argv[2], &err);
+        if (rc) fprintf(stderr, "%s\n", err.msg);
+        doc_free(d);
+        return rc ? 1 : 0;
+    }
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dossier),
         cmocka_unit_test(test_write_errors),
