@@ -285,6 +285,7 @@ void integ_get_stats(const integ *g, integ_stats *st)
         ERKStepGetNumStepAttempts(g->mem, &st->attempts);
         ERKStepGetNumRhsEvals(g->mem, &st->rhs);
         ERKStepGetLastStep(g->mem, &h);
+        ERKStepGetNumErrTestFails(g->mem, &st->err_fails);
     } else if (g->m == INTEG_IMEX) {
         ARKStepGetNumSteps(g->mem, &st->steps);
         ARKStepGetNumStepAttempts(g->mem, &st->attempts);
@@ -292,6 +293,8 @@ void integ_get_stats(const integ *g, integ_stats *st)
         st->rhs = a + b;
         ARKStepGetNumLinSolvSetups(g->mem, &st->jac);
         ARKStepGetLastStep(g->mem, &h);
+        ARKStepGetNumErrTestFails(g->mem, &st->err_fails);
+        ARKStepGetNumNonlinSolvConvFails(g->mem, &st->conv_fails);
     } else {
         CVodeGetNumSteps(g->mem, &st->steps);
         st->attempts = st->steps;
@@ -301,6 +304,9 @@ void integ_get_stats(const integ *g, integ_stats *st)
         CVodeGetNumLinRhsEvals(g->mem, &nfe_ls);
         st->rhs += nfe_ls;
         CVodeGetLastStep(g->mem, &h);
+        CVodeGetNumErrTestFails(g->mem, &st->err_fails);
+        CVodeGetNumNonlinSolvConvFails(g->mem, &st->conv_fails);
+        CVodeGetLastOrder(g->mem, &st->order);
     }
     st->last_step = h;
     st->mean_step = st->steps > 0 ? (g->t - g->t0) / (double)st->steps : 0;

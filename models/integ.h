@@ -22,6 +22,9 @@ typedef struct integ_stats {
     long attempts;      /* step attempts */
     long rhs;           /* right-hand-side evaluations (explicit + implicit) */
     long jac;           /* Jacobian / linear-solver setups */
+    long err_fails;     /* local error test failures */
+    long conv_fails;    /* nonlinear solver convergence failures */
+    int order;          /* last method order used (BDF) */
     double mean_step;   /* (t − t0) / steps, s */
     double last_step;   /* s */
 } integ_stats;

@@ -3,7 +3,7 @@
 #ifndef TV_CLI_H
 #define TV_CLI_H
 
-#define TV_VERSION "0.1.0"
+#include "version.h"
 
 #include "err.h"
 
@@ -18,5 +18,6 @@ int cli_check_engine(const char *prog, const char *path);
 
 int cli_check(int argc, char **argv);
 int cli_modes(int argc, char **argv);
+int cli_simulate(int argc, char **argv);
 
 #endif

@@ -14,6 +14,7 @@ static const struct {
 } verbs[] = {
     {"check", cli_check, "validate an engine or matrix file and print a summary"},
     {"modes", cli_modes, "strokes, inertia, natural frequencies vs crank angle, mode shapes"},
+    {"simulate", cli_simulate, "one operating case to steady state: speeds, spectra, shear stress"},
 };
 
 static void usage(FILE *f)

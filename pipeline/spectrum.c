@@ -99,8 +99,20 @@ int spec_orders(const double *y, int ncycles, int per_cycle, double max_order, d
     return norders;
 }
 
+/* largest 2^a 3^b 5^c <= n: GSL's mixed-radix FFT is O(n²) on a large prime factor */
+static int smooth_length(int n)
+{
+    int best = 1;
+    for (long a = 1; a <= n; a *= 2)
+        for (long b = a; b <= n; b *= 3)
+            for (long c = b; c <= n; c *= 5)
+                if (c > best) best = (int)c;
+    return best;
+}
+
 int spec_hz(const double *y, int n, double dt, double *freq, double *amp, tv_err *err)
 {
+    n = smooth_length(n);
     if (n < 8) return tv_err_set(err, TV_EINPUT, "spectrum: at least 8 samples needed (got %d)", n);
     double *d = malloc((size_t)n * sizeof *d);
     if (!d) return tv_err_set(err, TV_ENOMEM, "spectrum: out of memory");

@@ -24,7 +24,8 @@ int spec_orders(const double *y, int ncycles, int per_cycle, double max_order, d
                 double *amp, double *phase, double *mean, tv_err *err);
 
 /* One-sided amplitude spectrum of a uniformly sampled signal (Hann window, mean removed): freq[k],
- * amp[k] for k = 0 … n/2; returns the number of bins or a negative TV_E code. */
+ * amp[k] for k = 0 … n'/2 where n' <= n is the largest 2^a 3^b 5^c (the first n' samples are used, so
+ * the FFT stays fast); returns the number of bins or a negative TV_E code. */
 int spec_hz(const double *y, int n, double dt, double *freq, double *amp, tv_err *err);
 
 #endif

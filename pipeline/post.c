@@ -1,0 +1,303 @@
+#include "post.h"
+
+#include "spectrum.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define CYCLE (4.0 * M_PI)
+#define RPM (30.0 / M_PI)
+#define PER_CYCLE 2048 /* angle-domain samples per 4π: orders up to 512 resolvable */
+
+void post_free(post_result *p)
+{
+    if (!p) return;
+    free(p->hz_f);
+    free(p->hz_a);
+    free(p->phase_x);
+    free(p->phase_y);
+    free(p->poinc_x);
+    free(p->poinc_y);
+    free(p->poinc_twist);
+    free(p->poinc_dtwist);
+    free(p->time_s);
+    free(p->time_rpm);
+    free(p->time_tau);
+    memset(p, 0, sizeof *p);
+}
+
+static void minmax(const double *v, int n, double *lo, double *hi)
+{
+    *lo = HUGE_VAL;
+    *hi = -HUGE_VAL;
+    for (int i = 0; i < n; i++) {
+        if (v[i] < *lo) *lo = v[i];
+        if (v[i] > *hi) *hi = v[i];
+    }
+}
+
+static double rms_dev(const double *v, int n, double mean)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++) s += (v[i] - mean) * (v[i] - mean);
+    return sqrt(s / n);
+}
+
+/* transients: the record is not periodic; report peaks and a decimated history */
+static int post_transient(const run_result *r, post_result *p, tv_err *err)
+{
+    const run_trace *tr = &r->rec;
+    const int n = tr->n;
+    p->transient = 1;
+    minmax(tr->tau, n, &p->tr_peak_min, &p->tr_peak_max);
+    p->tr_peak_min /= 1e6;
+    p->tr_peak_max /= 1e6;
+    double wlo, whi;
+    minmax(tr->wp, n, &wlo, &whi);
+    p->tr_rpm_min = wlo * RPM;
+    p->tr_rpm_max = whi * RPM;
+    p->tr_rpm_start = tr->wp[0] * RPM;
+    p->tr_rpm_end = tr->wp[n - 1] * RPM;
+    /* worst alternating stress over a sliding window of one 4π cycle of θ1 */
+    double worst = 0;
+    int j0 = 0;
+    while (j0 < n) {
+        int j1 = j0;
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
+        while (j1 < n && tr->th1[j1] - tr->th1[j0] < CYCLE) {
+            lo = fmin(lo, tr->tau[j1]);
+            hi = fmax(hi, tr->tau[j1]);
+            j1++;
+        }
+        if (j1 >= n) break;
+        worst = fmax(worst, 0.5 * (hi - lo));
+        j0 += (j1 - j0) / 8 + 1;
+    }
+    p->tr_alt_max = worst / 1e6;
+    p->shear_max = p->tr_peak_max;
+    p->shear_min = p->tr_peak_min;
+    p->shear_alt = p->tr_alt_max;
+    double s = 0;
+    for (int i = 0; i < n; i++) s += tr->tau[i];
+    p->shear_mean = s / n / 1e6;
+    p->mean_rpm = (tr->thp[n - 1] - tr->thp[0]) / (tr->t[n - 1] - tr->t[0]) * RPM;
+    /* decimated history: min and max of each bin keep the peaks visible */
+    int bins = n < 2000 ? n : 1000;
+    int per = (n + bins - 1) / bins;
+    p->time_s = malloc((size_t)(2 * bins) * sizeof(double));
+    p->time_rpm = malloc((size_t)(2 * bins) * sizeof(double));
+    p->time_tau = malloc((size_t)(2 * bins) * sizeof(double));
+    if (!p->time_s || !p->time_rpm || !p->time_tau) return tv_err_set(err, TV_ENOMEM, "post: out of memory");
+    int m = 0;
+    for (int b = 0; b * per < n; b++) {
+        int a = b * per, e = a + per < n ? a + per : n, imin = a, imax = a;
+        for (int i = a; i < e; i++) {
+            if (tr->tau[i] < tr->tau[imin]) imin = i;
+            if (tr->tau[i] > tr->tau[imax]) imax = i;
+        }
+        int first = imin < imax ? imin : imax, second = imin < imax ? imax : imin;
+        p->time_s[m] = tr->t[first], p->time_rpm[m] = tr->wp[first] * RPM, p->time_tau[m++] = tr->tau[first] / 1e6;
+        if (second != first)
+            p->time_s[m] = tr->t[second], p->time_rpm[m] = tr->wp[second] * RPM, p->time_tau[m++] = tr->tau[second] / 1e6;
+    }
+    p->ntime = m;
+    return 0;
+}
+
+int post_compute(const run_result *r, int ncyc, double f1_lo, double f1_hi, post_result *p,
+                 tv_err *err)
+{
+    memset(p, 0, sizeof *p);
+    const run_trace *tr = &r->rec;
+    const int n = tr->n;
+    if (n < 16) return tv_err_set(err, TV_EINTERNAL, "post: the record has only %d samples", n);
+    int rc = 0;
+    double *buf = NULL;
+    if (ncyc <= 0) return post_transient(r, p, err);
+
+    /* mean speed over whole cycles of θp */
+    double span = CYCLE * ncyc;
+    int iend = n - 1;
+    {
+        /* time at which θp has advanced exactly N cycles: linear in the bracketing interval */
+        double target = tr->thp[0] + span;
+        int k = 1;
+        while (k < n && tr->thp[k] < target) k++;
+        if (k >= n) return tv_err_set(err, TV_EINTERNAL, "post: the record is shorter than %d cycles", ncyc);
+        double u = (target - tr->thp[k - 1]) / (tr->thp[k] - tr->thp[k - 1]);
+        double t_end = tr->t[k - 1] + u * (tr->t[k] - tr->t[k - 1]);
+        p->mean_rpm = span / (t_end - tr->t[0]) * RPM;
+        iend = k;
+    }
+    double wmean = p->mean_rpm / RPM;
+    double lo, hi;
+    int nn = iend + 1;
+    minmax(tr->wp, nn, &lo, &hi);
+    p->fl_prop_pp = hi - lo;
+    p->fl_prop_rms = rms_dev(tr->wp, nn, wmean);
+    minmax(tr->w1, nn, &lo, &hi);
+    p->fl_eng_pp = hi - lo;
+    p->fl_eng_rms = rms_dev(tr->w1, nn, wmean);
+    minmax(tr->tau, nn, &lo, &hi);
+    p->shear_min = lo / 1e6;
+    p->shear_max = hi / 1e6;
+    p->shear_alt = 0.5 * (hi - lo) / 1e6;
+    double s = 0;
+    for (int i = 0; i < nn; i++) s += tr->tau[i];
+    p->shear_mean = s / nn / 1e6;
+
+    /* order spectra: ω_p against θp, ω_1 against θ1, shear against θp */
+    const int m = ncyc * PER_CYCLE;
+    buf = malloc((size_t)m * sizeof *buf);
+    if (!buf) return tv_err_set(err, TV_ENOMEM, "post: out of memory");
+    double amp[POST_MAX_ORDERS], mean;
+    if ((rc = spec_resample(tr->thp, tr->wp, n, tr->thp[0], ncyc, PER_CYCLE, buf, err))) goto done;
+    if ((rc = spec_orders(buf, ncyc, PER_CYCLE, 20.0, p->rms_prop, NULL, NULL, &mean, err)) < 0) goto done;
+    p->norders = rc;
+    rc = 0;
+    for (int i = 0; i < p->norders; i++) p->order[i] = 0.5 * (i + 1);
+    if ((rc = spec_resample(tr->th1, tr->w1, n, tr->th1[0], ncyc, PER_CYCLE, buf, err))) goto done;
+    if ((rc = spec_orders(buf, ncyc, PER_CYCLE, 20.0, p->rms_eng, NULL, NULL, &mean, err)) < 0) goto done;
+    if ((rc = spec_resample(tr->thp, tr->tau, n, tr->thp[0], ncyc, PER_CYCLE, buf, err))) goto done;
+    if ((rc = spec_orders(buf, ncyc, PER_CYCLE, 20.0, NULL, amp, NULL, &mean, err)) < 0) goto done;
+    rc = 0;
+    for (int i = 0; i < p->norders; i++) p->shear_amp[i] = amp[i] / 1e6;
+
+    /* one cycle against θ1: the first recorded cycle (ω_p − mean, shear) */
+    {
+        double *w = malloc((size_t)PER_CYCLE * sizeof *w), *t = malloc((size_t)PER_CYCLE * sizeof *t);
+        if (!w || !t) {
+            free(w), free(t);
+            rc = tv_err_set(err, TV_ENOMEM, "post: out of memory");
+            goto done;
+        }
+        double a0 = CYCLE * ceil(tr->th1[0] / CYCLE - 1e-9);
+        if (a0 + CYCLE > tr->th1[n - 1]) a0 = tr->th1[0];
+        rc = spec_resample(tr->th1, tr->wp, n, a0, 1, PER_CYCLE, w, err);
+        if (!rc) rc = spec_resample(tr->th1, tr->tau, n, a0, 1, PER_CYCLE, t, err);
+        for (int k = 0; !rc && k < POST_CYCLE_PTS; k++) {
+            int idx = (int)((long)k * PER_CYCLE / (POST_CYCLE_PTS - 1));
+            if (idx >= PER_CYCLE) idx = 0; /* 720 deg = 0 deg of the next cycle */
+            p->cycle_deg[k] = 720.0 * k / (POST_CYCLE_PTS - 1);
+            p->cycle_dw[k] = w[idx] - wmean;
+            p->cycle_tau[k] = t[idx] / 1e6;
+        }
+        free(w);
+        free(t);
+        if (rc) goto done;
+    }
+
+    /* Hz spectrum of ω_p (uniform time samples) */
+    {
+        double *f = malloc((size_t)(nn / 2 + 1) * sizeof *f), *a = malloc((size_t)(nn / 2 + 1) * sizeof *a);
+        if (!f || !a) {
+            free(f), free(a);
+            rc = tv_err_set(err, TV_ENOMEM, "post: out of memory");
+            goto done;
+        }
+        double dt = (tr->t[nn - 1] - tr->t[0]) / (nn - 1);
+        int nb = spec_hz(tr->wp, nn, dt, f, a, err);
+        if (nb < 0) {
+            free(f), free(a);
+            rc = nb;
+            goto done;
+        }
+        double f_top = fmax(3000.0, 2.0 * f1_hi);
+        int keep = 0;
+        while (keep < nb && f[keep] <= f_top) keep++;
+        p->nhz = keep;
+        p->hz_f = f;
+        p->hz_a = a;
+        if (f1_hi > 0) {
+            double blo = 0.85 * f1_lo, bhi = 1.15 * f1_hi;
+            for (int k = 1; k < keep; k++)
+                if (f[k] >= blo && f[k] <= bhi && a[k] > p->res_amp) p->res_amp = a[k], p->res_hz = f[k];
+            p->res_order = p->res_hz > 0 ? 60.0 * p->res_hz / p->mean_rpm : 0;
+        }
+    }
+
+    /* phase plane (θp − ω̄ t, ω_p), subsampled to ≤ 4000 points, and the Poincaré section */
+    {
+        int step = nn / 4000 + 1, np = (nn + step - 1) / step;
+        p->phase_x = malloc((size_t)np * sizeof(double));
+        p->phase_y = malloc((size_t)np * sizeof(double));
+        int q = r->npoinc;
+        p->poinc_x = malloc((size_t)(q > 0 ? q : 1) * sizeof(double));
+        p->poinc_y = malloc((size_t)(q > 0 ? q : 1) * sizeof(double));
+        p->poinc_twist = malloc((size_t)(q > 0 ? q : 1) * sizeof(double));
+        p->poinc_dtwist = malloc((size_t)(q > 0 ? q : 1) * sizeof(double));
+        if (!p->phase_x || !p->phase_y || !p->poinc_x || !p->poinc_y || !p->poinc_twist || !p->poinc_dtwist) {
+            rc = tv_err_set(err, TV_ENOMEM, "post: out of memory");
+            goto done;
+        }
+        int k = 0;
+        for (int i = 0; i < nn; i += step, k++) {
+            p->phase_x[k] = tr->thp[i] - tr->thp[0] - wmean * (tr->t[i] - tr->t[0]);
+            p->phase_y[k] = tr->wp[i];
+        }
+        p->nphase = k;
+        for (int i = 0; i < q; i++) {
+            p->poinc_x[i] = r->poinc_thp[i] - tr->thp[0] - wmean * (r->poinc_t[i] - tr->t[0]);
+            p->poinc_y[i] = r->poinc_wp[i];
+            p->poinc_twist[i] = r->poinc_twist[i];
+            p->poinc_dtwist[i] = r->poinc_dtwist[i];
+        }
+        p->npoinc = q;
+    }
+done:
+    free(buf);
+    return rc;
+}
+
+static json_t *arr(const double *v, int n, double scale)
+{
+    json_t *a = json_array();
+    for (int i = 0; i < n; i++) json_array_append_new(a, json_real(v[i] * scale));
+    return a;
+}
+
+void post_to_json(const post_result *p, json_t *o)
+{
+    json_object_set_new(o, "mean_rpm", json_real(p->mean_rpm));
+    json_object_set_new(o, "shear_mpa", json_pack("{s:f, s:f, s:f, s:f}", "mean", p->shear_mean, "max",
+                                                  p->shear_max, "min", p->shear_min, "alternating",
+                                                  p->shear_alt));
+    if (p->transient) {
+        json_object_set_new(o, "transient",
+                            json_pack("{s:f, s:f, s:f, s:f, s:f, s:f, s:f, s:o, s:o, s:o}", "peak_max_mpa",
+                                      p->tr_peak_max, "peak_min_mpa", p->tr_peak_min,
+                                      "alternating_max_mpa", p->tr_alt_max, "rpm_start", p->tr_rpm_start,
+                                      "rpm_end", p->tr_rpm_end, "rpm_max", p->tr_rpm_max, "rpm_min",
+                                      p->tr_rpm_min, "time_s", arr(p->time_s, p->ntime, 1), "rpm",
+                                      arr(p->time_rpm, p->ntime, 1), "shear_mpa",
+                                      arr(p->time_tau, p->ntime, 1)));
+        return;
+    }
+    json_t *ord = json_array(), *eord = json_array(), *sord = json_array();
+    for (int i = 0; i < p->norders; i++) {
+        json_array_append_new(ord, json_pack("{s:f, s:f}", "order", p->order[i], "rms_rad_s", p->rms_prop[i]));
+        json_array_append_new(eord, json_pack("{s:f, s:f}", "order", p->order[i], "rms_rad_s", p->rms_eng[i]));
+        json_array_append_new(sord, json_pack("{s:f, s:f}", "order", p->order[i], "amplitude_mpa", p->shear_amp[i]));
+    }
+    json_object_set_new(o, "orders", ord);
+    json_object_set_new(o, "engine_orders", eord);
+    json_object_set_new(o, "shear_orders", sord);
+    json_object_set_new(o, "fluctuation",
+                        json_pack("{s:f, s:f, s:f, s:f}", "propeller_pp_rad_s", p->fl_prop_pp,
+                                  "propeller_rms_rad_s", p->fl_prop_rms, "engine_pp_rad_s", p->fl_eng_pp,
+                                  "engine_rms_rad_s", p->fl_eng_rms));
+    json_object_set_new(o, "resonance", json_pack("{s:f, s:f, s:f}", "freq_hz", p->res_hz, "amplitude_rad_s",
+                                                  p->res_amp, "order", p->res_order));
+    json_object_set_new(o, "spectrum_hz", json_pack("{s:o, s:o}", "freq_hz", arr(p->hz_f, p->nhz, 1),
+                                                    "amplitude_rad_s", arr(p->hz_a, p->nhz, 1)));
+    json_object_set_new(o, "cycle", json_pack("{s:o, s:o, s:o}", "crank_deg", arr(p->cycle_deg, POST_CYCLE_PTS, 1),
+                                              "dw_rad_s", arr(p->cycle_dw, POST_CYCLE_PTS, 1), "shear_mpa",
+                                              arr(p->cycle_tau, POST_CYCLE_PTS, 1)));
+    json_object_set_new(o, "phase_plane", json_pack("{s:o, s:o}", "dtheta_rad", arr(p->phase_x, p->nphase, 1),
+                                                    "omega_rad_s", arr(p->phase_y, p->nphase, 1)));
+    json_object_set_new(o, "poincare", json_pack("{s:o, s:o, s:o, s:o}", "dtheta_rad", arr(p->poinc_x, p->npoinc, 1),
+                                                 "omega_rad_s", arr(p->poinc_y, p->npoinc, 1), "twist_rad",
+                                                 arr(p->poinc_twist, p->npoinc, 1), "twist_rate_rad_s",
+                                                 arr(p->poinc_dtwist, p->npoinc, 1)));
+}

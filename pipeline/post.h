@@ -1,0 +1,57 @@
+/* post: the numbers a certification engineer needs from one recorded case (issue 3).
+ *
+ * - mean speed = recorded propeller angle / recorded time over the whole cycles (MODEL.md);
+ * - angular-velocity fluctuation at the engine (θ1) and at the propeller (θp): peak-to-peak, RMS;
+ * - order spectrum of ω_p and ω_1: resampled on a uniform angle grid over N whole 4π cycles, RMS per
+ *   order 0.5 … 20 (spectrum.h); the alternating shear per order (amplitude, MPa);
+ * - a Hz spectrum of ω_p (Hann) for the narrow resonance band, with its peak near the fundamental;
+ * - shear at the torque plate: mean, max, min, alternating = (max − min)/2, MPa;
+ * - one 4π cycle of ω_p − mean and of the shear against crank angle θ1 (for plots);
+ * - phase-plane samples (θp − ω̄t, ω_p) and the Poincaré section once per cycle (paper Figs. 12–13);
+ * - for throttle transients: peaks over the whole record and the worst cycle's alternating stress. */
+#ifndef TV_POST_H
+#define TV_POST_H
+
+#include "err.h"
+#include "run.h"
+#include "sys.h"
+
+#include <jansson.h>
+
+#define POST_MAX_ORDERS 64
+#define POST_CYCLE_PTS 361
+
+typedef struct post_result {
+    double mean_rpm;
+    double fl_prop_pp, fl_prop_rms, fl_eng_pp, fl_eng_rms; /* rad/s */
+    int norders;
+    double order[POST_MAX_ORDERS];
+    double rms_prop[POST_MAX_ORDERS], rms_eng[POST_MAX_ORDERS]; /* rad/s */
+    double shear_amp[POST_MAX_ORDERS];                           /* MPa, zero-to-peak */
+    double shear_mean, shear_max, shear_min, shear_alt;          /* MPa */
+    int nhz;
+    double *hz_f, *hz_a;      /* Hz spectrum of ω_p up to hz_max, rad/s amplitude */
+    double res_hz, res_amp, res_order; /* resonance peak near the fundamental (0 if no band given) */
+    double cycle_deg[POST_CYCLE_PTS], cycle_dw[POST_CYCLE_PTS], cycle_tau[POST_CYCLE_PTS];
+    int nphase;
+    double *phase_x, *phase_y; /* θp − ω̄t (rad), ω_p (rad/s), subsampled */
+    int npoinc;
+    double *poinc_x, *poinc_y, *poinc_twist, *poinc_dtwist;
+    /* transient */
+    int transient;
+    double tr_peak_max, tr_peak_min, tr_alt_max; /* MPa over the record; worst cycle alternating */
+    double tr_rpm_start, tr_rpm_end, tr_rpm_max, tr_rpm_min;
+    int ntime;
+    double *time_s, *time_rpm, *time_tau; /* decimated time history (transients) */
+} post_result;
+
+/* f1_lo, f1_hi: the fundamental's band (Hz) for the resonance search (0, 0: skip). */
+int post_compute(const run_result *r, int record_cycles, double f1_lo, double f1_hi,
+                 post_result *p, tv_err *err);
+void post_free(post_result *p);
+
+/* Fields of the simulate JSON: mean_rpm, orders, engine_orders, shear_mpa, shear_orders,
+ * fluctuation, spectrum_hz, resonance, cycle, phase_plane, poincare, transient. */
+void post_to_json(const post_result *p, json_t *obj);
+
+#endif

@@ -1,0 +1,217 @@
+#include "simcase.h"
+
+#include "freevib.h"
+#include "modes.h"
+#include "version.h"
+
+#include <glib.h>
+#include <glib/gstdio.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#define RPM (30.0 / M_PI)
+
+void case_spec_default(case_spec *c)
+{
+    memset(c, 0, sizeof *c);
+    c->model = SYS_FLEXIBLE;
+    c->modes = -1;
+    c->pitch_in = 6;
+    c->kind = CASE_THROTTLE;
+    c->throttle = 0.5;
+    c->zeta1 = -1;
+    c->zeta_internal = -1;
+    c->method = INTEG_AUTO;
+}
+
+const char *case_model_name(enum sys_kind k)
+{
+    return k == SYS_RIGID ? "rigid" : k == SYS_FULL ? "full" : "flexible";
+}
+
+static const char *kind_name(enum case_kind k)
+{
+    return k == CASE_RPM ? "rpm" : k == CASE_TRANSIENT ? "transient" : "throttle";
+}
+
+json_t *case_spec_json(const case_spec *c)
+{
+    json_t *j = json_object();
+    json_object_set_new(j, "model", json_string(case_model_name(c->model)));
+    if (c->model == SYS_FLEXIBLE && c->modes >= 0) json_object_set_new(j, "modes", json_integer(c->modes));
+    if (c->elements > 0) json_object_set_new(j, "elements_per_segment", json_integer(c->elements));
+    json_object_set_new(j, "pitch_in", json_real(c->pitch_in));
+    json_object_set_new(j, "kind", json_string(kind_name(c->kind)));
+    if (c->kind == CASE_THROTTLE) json_object_set_new(j, "throttle", json_real(c->throttle));
+    if (c->kind == CASE_RPM) json_object_set_new(j, "target_rpm", json_real(c->target_rpm));
+    if (c->kind == CASE_TRANSIENT)
+        json_object_set_new(j, "transient", json_pack("{s:f, s:f, s:f, s:f}", "throttle_from", c->thr_from,
+                                                      "throttle_to", c->thr_to, "ramp_s", c->ramp_s,
+                                                      "hold_s", c->hold_s));
+    json_object_set_new(j, "misfire", json_integer(c->misfire));
+    if (c->zeta1 >= 0) json_object_set_new(j, "zeta_fundamental", json_real(c->zeta1));
+    if (c->zeta_internal >= 0) json_object_set_new(j, "zeta_internal_modes", json_real(c->zeta_internal));
+    if (c->duration > 0) json_object_set_new(j, "duration_s", json_real(c->duration));
+    if (c->record_cycles > 0) json_object_set_new(j, "record_cycles", json_integer(c->record_cycles));
+    if (c->rtol > 0) json_object_set_new(j, "rtol", json_real(c->rtol));
+    if (c->samples_per_rev > 0) json_object_set_new(j, "samples_per_rev", json_integer(c->samples_per_rev));
+    if (c->method != INTEG_AUTO) json_object_set_new(j, "integrator", json_string(integ_method_name(c->method)));
+    return j;
+}
+
+void simcase_out_free(simcase_out *o)
+{
+    if (!o) return;
+    json_decref(o->result);
+    if (o->have_run) {
+        run_result_free(&o->run);
+        post_free(&o->post);
+    }
+    sys_free(o->sys);
+    eng_free(o->eng);
+    memset(o, 0, sizeof *o);
+}
+
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static const char *status_of(int code)
+{
+    return code == 0 ? "ok" : code == TV_EUNREACHABLE ? "unreachable" : "failed";
+}
+
+int simcase_run(const engine_doc *ed, const case_spec *cs, volatile int *stop, simcase_out *out,
+                tv_err *err)
+{
+    memset(out, 0, sizeof *out);
+    double c0 = cpu_now();
+    const tv_sim_settings *ss = &ed->eng.sim;
+    json_t *j = json_object();
+    out->result = j;
+    json_object_set_new(j, "tool_version", json_string(TV_VERSION));
+    json_object_set_new(j, "engine", json_pack("{s:s, s:s, s:s}", "name", ed->name, "revision", ed->revision,
+                                               "sha256", ed->sha256));
+    json_object_set_new(j, "case", case_spec_json(cs));
+    json_object_set_new(j, "model", json_string(case_model_name(cs->model)));
+    json_object_set_new(j, "pitch_in", json_real(cs->pitch_in));
+    json_object_set_new(j, "misfire", json_integer(cs->misfire));
+    int rc = 0;
+    double throttle = cs->kind == CASE_TRANSIENT ? cs->thr_from : cs->throttle;
+    int modes = cs->model == SYS_FLEXIBLE ? (cs->modes >= 0 ? cs->modes : ss->retained_modes) : 0;
+    json_object_set_new(j, "modes", json_integer(modes));
+
+    if ((rc = eng_new(&out->eng, &ed->eng, err))) goto finish;
+    if (cs->elements > 0 && (rc = eng_set_elements(out->eng, cs->elements, err))) goto finish;
+    json_object_set_new(j, "elements", json_integer(out->eng->shaft->nelem));
+
+    sys_case sc = {.kind = cs->model, .modes = modes, .pitch_in = cs->pitch_in, .throttle = throttle,
+                   .throttle_end = throttle, .misfire = cs->misfire, .zeta1 = cs->zeta1,
+                   .zeta_internal = cs->zeta_internal};
+    if (cs->kind == CASE_TRANSIENT) {
+        sc.throttle_end = cs->thr_to;
+        sc.ramp_time = cs->ramp_s;
+    }
+    if (cs->kind == CASE_RPM) {
+        /* trim on the rigid model's periodic orbit (cheap), then run the requested model there */
+        sys_case rcase = sc;
+        rcase.kind = SYS_RIGID;
+        sys_model *rig = NULL;
+        if (!(rc = sys_new(&rig, out->eng, &rcase, err))) rc = run_trim(rig, cs->target_rpm / RPM, &throttle, err);
+        sys_free(rig);
+        json_object_set_new(j, "target_rpm", json_real(cs->target_rpm));
+        if (rc) goto finish;
+        sc.throttle = sc.throttle_end = throttle;
+    }
+    json_object_set_new(j, "throttle", json_real(throttle));
+    if ((rc = sys_new(&out->sys, out->eng, &sc, err))) goto finish;
+    json_object_set_new(j, "dof", json_integer(out->sys->n));
+    json_object_set_new(j, "damping", json_pack("{s:f, s:f, s:f}", "zeta_fundamental",
+                                                cs->zeta1 >= 0 ? cs->zeta1 : ed->eng.zeta_fundamental,
+                                                "zeta_internal_modes",
+                                                cs->zeta_internal >= 0 ? cs->zeta_internal : ed->eng.zeta_internal,
+                                                "beta_s", out->sys->beta));
+    run_opts o;
+    run_opts_default(&o);
+    o.method = cs->method;
+    o.rtol = cs->rtol > 0 ? cs->rtol : ss->rtol;
+    o.settle_min = cs->model == SYS_RIGID ? ss->settle_cycles_rigid : ss->settle_cycles_flexible;
+    o.settle_max = ss->max_settle_cycles;
+    o.steady_tol = ss->steady_tol;
+    o.record_cycles = cs->record_cycles > 0 ? cs->record_cycles : ss->record_cycles;
+    o.samples_per_rev = cs->samples_per_rev > 0 ? cs->samples_per_rev : ss->samples_per_rev;
+    o.duration = cs->duration;
+    o.transient_hold = cs->hold_s;
+    o.stop = stop;
+    rc = run_case(out->sys, &o, &out->run, err);
+    out->have_run = 1;
+    json_object_set_new(j, "integrator", json_string(integ_method_name(out->run.method)));
+    json_object_set_new(j, "steady_state",
+                        json_pack("{s:b, s:i, s:b, s:f, s:f}", "converged", out->run.converged, "cycles",
+                                  out->run.settle_cycles, "quasi_periodic", out->run.quasi_periodic,
+                                  "mean_change", out->run.mean_change, "fluctuation_change",
+                                  out->run.fluct_change));
+    json_object_set_new(j, "balance_rpm", json_real(out->run.omega_balance * RPM));
+    if (rc) goto finish;
+    /* natural frequency band for the resonance search */
+    double f1_lo = 0, f1_hi = 0;
+    if (cs->model != SYS_RIGID) {
+        fv_result *fv = NULL;
+        tv_err e2 = {0};
+        if (!fv_new(&fv, out->eng, 36, 1, &e2)) {
+            f1_lo = fv->f_min[0];
+            f1_hi = fv->f_max[0];
+            json_object_set_new(j, "f1_hz", json_pack("{s:f, s:f, s:f}", "min", fv->f_min[0], "max", fv->f_max[0],
+                                                      "at_mean_inertia", out->sys->f1_hz));
+        }
+        fv_free(fv);
+    }
+    int ncyc = (cs->kind == CASE_TRANSIENT) ? 0 : o.record_cycles;
+    if (cs->duration > 0) {
+        /* fixed duration: as many whole cycles as the record holds */
+        const run_trace *tr = &out->run.rec;
+        ncyc = tr->n > 1 ? (int)floor((tr->thp[tr->n - 1] - tr->thp[0]) / (4 * M_PI) - 1e-9) : 0;
+        if (ncyc < 1) ncyc = 0;
+    }
+    if ((rc = post_compute(&out->run, ncyc, f1_lo, f1_hi, &out->post, err))) goto finish;
+    post_to_json(&out->post, j);
+    if (cs->kind == CASE_RPM)
+        json_object_set_new(j, "rpm_error_pct", json_real(100.0 * (out->post.mean_rpm / cs->target_rpm - 1.0)));
+    json_object_set_new(j, "recorded_cycles", json_integer(ncyc));
+    json_object_set_new(j, "recorded_s", json_real(out->run.rec.t[out->run.rec.n - 1] - out->run.rec.t[0]));
+finish:
+    json_object_set_new(j, "status", json_string(status_of(rc)));
+    json_object_set_new(j, "reason", rc ? json_string(err->msg) : json_null());
+    if (out->have_run) {
+        json_object_set_new(j, "rhs_evals", json_integer(out->run.rhs));
+        json_object_set_new(j, "steps", json_integer(out->run.stats.steps));
+        json_object_set_new(j, "mean_step_s", json_real(out->run.stats.mean_step));
+    }
+    json_object_set_new(j, "cpu_s", json_real(cpu_now() - c0));
+    return rc;
+}
+
+int simcase_write_trace(const simcase_out *o, const char *path, tv_err *err)
+{
+    if (!o->have_run || o->run.rec.n == 0)
+        return tv_err_set(err, TV_EINTERNAL, "%s: no recorded samples to write", path);
+    const run_trace *tr = &o->run.rec;
+    GString *s = g_string_sized_new((gsize)tr->n * 120);
+    g_string_append(s, "t_s,theta1_rad,omega1_rad_s,thetap_rad,omegap_rad_s,shear_mpa,twist_rad\n");
+    for (int i = 0; i < tr->n; i++)
+        g_string_append_printf(s, "%.10e,%.12e,%.10e,%.12e,%.10e,%.8e,%.8e\n", tr->t[i], tr->th1[i], tr->w1[i],
+                               tr->thp[i], tr->wp[i], tr->tau[i] / 1e6, tr->twist[i]);
+    GError *ge = NULL;
+    int rc = 0;
+    if (!g_file_set_contents(path, s->str, (gssize)s->len, &ge)) {
+        rc = tv_err_set(err, TV_EIO, "%s: cannot write: %s", path, ge->message);
+        g_error_free(ge);
+    }
+    g_string_free(s, TRUE);
+    return rc;
+}

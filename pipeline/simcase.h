@@ -1,0 +1,65 @@
+/* simcase: one operating case from an engine file to its result (the shared core of
+ * `tvcert simulate` and of every case of `tvcert run`).
+ *
+ * A case is (pitch, throttle) with free speed, (pitch, target rpm) with the throttle trimmed, or a
+ * throttle transient (ramp from one setting to another, then a hold), each optionally with a misfiring
+ * cylinder.  The result is one JSON object (see README "Result files"); a case that cannot be run is
+ * still a result: status "failed" or "unreachable" with its reason, so that no case is ever dropped. */
+#ifndef TV_SIMCASE_H
+#define TV_SIMCASE_H
+
+#include "engine_cfg.h"
+#include "err.h"
+#include "integ.h"
+#include "post.h"
+#include "run.h"
+#include "sys.h"
+
+#include <jansson.h>
+
+enum case_kind { CASE_THROTTLE = 0, CASE_RPM = 1, CASE_TRANSIENT = 2 };
+
+typedef struct case_spec {
+    enum sys_kind model;
+    int modes;             /* retained modes (flexible); < 0: the engine file's */
+    int elements;          /* elements per segment; 0: the engine file's */
+    double pitch_in;
+    enum case_kind kind;
+    double throttle;       /* CASE_THROTTLE */
+    double target_rpm;     /* CASE_RPM */
+    double thr_from, thr_to, ramp_s, hold_s; /* CASE_TRANSIENT */
+    int misfire;           /* 0 none, 1..3 */
+    double zeta1;          /* < 0: engine file's */
+    double zeta_internal;  /* < 0: engine file's */
+    double duration;       /* > 0: integrate exactly this long, no steady-state logic */
+    int record_cycles;     /* 0: engine file's */
+    double rtol;           /* 0: engine file's */
+    int samples_per_rev;   /* 0: engine file's */
+    enum integ_method method;
+} case_spec;
+
+void case_spec_default(case_spec *c);
+const char *case_model_name(enum sys_kind k);
+/* the case settings as JSON (what the result's "case" object holds) */
+json_t *case_spec_json(const case_spec *c);
+
+typedef struct simcase_out {
+    json_t *result;        /* always set after simcase_run (status ok / failed / unreachable) */
+    eng_model *eng;
+    sys_model *sys;
+    run_result run;
+    post_result post;
+    int have_run;
+} simcase_out;
+
+/* Run a case.  Returns 0 when the case ran (status ok), else the TV_E code of the failure; in every
+ * case out->result describes it.  stop: optional interrupt flag. */
+int simcase_run(const engine_doc *ed, const case_spec *cs, volatile int *stop, simcase_out *out,
+                tv_err *err);
+void simcase_out_free(simcase_out *o);
+
+/* Recorded samples as CSV: t_s,theta1_rad,omega1_rad_s,thetap_rad,omegap_rad_s,shear_mpa,twist_rad
+ * (written to a temporary name and renamed). */
+int simcase_write_trace(const simcase_out *o, const char *path, tv_err *err);
+
+#endif
