@@ -186,6 +186,9 @@ int integ_new(integ **out, sys_model *s, enum integ_method m, double t0, const d
         rc = tv_err_set(err, TV_ENOMEM, "integrator: out of memory");
         goto fail;
     }
+    /* fused vector kernels: one loop per stage combination instead of a chain of LinearSums */
+    N_VEnableFusedOps_Serial(g->y, SUNTRUE);
+    N_VEnableFusedOps_Serial(g->atol, SUNTRUE);
     memcpy(N_VGetArrayPointer(g->y), y0, (size_t)ny * sizeof(double));
     double *at = N_VGetArrayPointer(g->atol);
     for (int i = 0; i < ny; i++) at[i] = rtol * scale[i];

@@ -84,7 +84,10 @@ static int trace_push(run_trace *tr, double t, const sys_out *o, double thr)
     return 0;
 }
 
-/* ---- rigid orbit in the θ domain: y = (ω, t), d/dθ ---- */
+/* ---- rigid orbit in the θ domain: y = (ω, t, ∂ω/∂ω0), d/dθ ----
+ *   dω/dθ = F = (Q − ½I′ω² − Q_p(ω)) / ((I + I_shaft + I_p) ω),   dt/dθ = 1/ω,
+ *   d(∂ω/∂ω0)/dθ = ∂F/∂ω · ∂ω/∂ω0,   ∂F/∂ω = −(I′ω + Q_p′(ω)) / ((I + I_sp) ω) − F/ω
+ * so that Newton's method on ω(4π) − ω0 gets its derivative from one integration. */
 
 typedef struct orbit_ctx {
     sys_model *s;
@@ -100,35 +103,40 @@ static int orbit_rhs(realtype theta, N_Vector y, N_Vector yd, void *data)
     double w = v[0], Q, I, dI;
     sys_series(s, theta, 0.0, &Q, &I, &dI);
     if (!(w > 1e-3)) return 1; /* stalled: ω → 0 */
-    double acc = (Q - 0.5 * dI * w * w - prop_torque(s->a1, s->a2, w)) / (I + s->i_total_rigid);
-    d[0] = acc / w;
+    double It = I + s->i_total_rigid;
+    double F = (Q - 0.5 * dI * w * w - prop_torque(s->a1, s->a2, w)) / (It * w);
+    double dF = -(dI * w + prop_dtorque(s->a1, s->a2, w)) / (It * w) - F / w;
+    d[0] = F;
     d[1] = 1.0 / w;
-    return isfinite(d[0]) ? 0 : 1;
+    d[2] = dF * v[2];
+    return isfinite(F) ? 0 : 1;
 }
 
-/* integrate the θ-domain orbit equation over one cycle from ω0: ω(4π), period */
-static int orbit_cycle(orbit_ctx *c, double w0, double *w_end, double *period)
+/* one cycle from ω0: ω(4π), period, ∂ω(4π)/∂ω0 */
+static int orbit_cycle(orbit_ctx *c, double w0, double *w_end, double *period, double *sens)
 {
     SUNContext ctx = NULL;
     void *mem = NULL;
     N_Vector y = NULL;
     int ok = -1;
     if (SUNContext_Create(NULL, &ctx) < 0) return -1;
-    y = N_VNew_Serial(2, ctx);
+    y = N_VNew_Serial(3, ctx);
     if (!y) goto done;
-    N_VGetArrayPointer(y)[0] = w0;
-    N_VGetArrayPointer(y)[1] = 0.0;
+    double *v = N_VGetArrayPointer(y);
+    v[0] = w0, v[1] = 0.0, v[2] = 1.0;
     mem = ERKStepCreate(orbit_rhs, 0.0, y, ctx);
     if (!mem) goto done;
     ERKStepSetUserData(mem, c);
-    ERKStepSetTableNum(mem, ARKODE_DORMAND_PRINCE_7_4_5);
+    ERKStepSetTableNum(mem, ARKODE_VERNER_8_5_6);
     ERKStepSStolerances(mem, 1e-11, 1e-12);
     ERKStepSetMaxNumSteps(mem, 200000);
     ERKStepSetErrFile(mem, NULL);
     realtype tret;
     if (ERKStepEvolve(mem, CYCLE, y, &tret, ARK_NORMAL) >= 0) {
-        *w_end = N_VGetArrayPointer(y)[0];
-        *period = N_VGetArrayPointer(y)[1];
+        v = N_VGetArrayPointer(y);
+        *w_end = v[0];
+        *period = v[1];
+        if (sens) *sens = v[2];
         ok = 0;
     }
 done:
@@ -143,16 +151,41 @@ typedef struct shoot_ctx {
     int stalled;
 } shoot_ctx;
 
-/* g(ω0) = ω(4π) − ω0: decreasing; a stall counts as "too slow" (g > 0) */
-static double shoot_fn(double w0, void *p)
+/* g(ω0) = ω(4π) − ω0: decreasing (the map contracts); a stall counts as "too slow" (g > 0) */
+static double shoot_f(double w0, void *p)
 {
     shoot_ctx *sc = p;
     double w1, T;
-    if (orbit_cycle(&sc->oc, w0, &w1, &T)) {
+    if (orbit_cycle(&sc->oc, w0, &w1, &T, NULL)) {
         sc->stalled = 1;
         return w0;
     }
     return w1 - w0;
+}
+
+static double shoot_df(double w0, void *p)
+{
+    shoot_ctx *sc = p;
+    double w1, T, d;
+    if (orbit_cycle(&sc->oc, w0, &w1, &T, &d)) {
+        sc->stalled = 1;
+        return -1.0;
+    }
+    return d - 1.0;
+}
+
+static void shoot_fdf(double w0, void *p, double *f, double *df)
+{
+    shoot_ctx *sc = p;
+    double w1, T, d;
+    if (orbit_cycle(&sc->oc, w0, &w1, &T, &d)) {
+        sc->stalled = 1;
+        *f = w0;
+        *df = -1.0;
+        return;
+    }
+    *f = w1 - w0;
+    *df = d - 1.0;
 }
 
 static int balance_speed(const sys_model *s, double *w)
@@ -164,6 +197,29 @@ static int balance_speed(const sys_model *s, double *w)
     return 0;
 }
 
+/* Brent on a bracket: the fallback when Newton from the balance speed fails (near a stall) */
+static int orbit_brent(shoot_ctx *sc, double wb, double *w0)
+{
+    gsl_function F = {shoot_f, sc};
+    double lo = 0.9 * wb, hi = 1.1 * wb, glo = shoot_f(lo, sc), ghi = shoot_f(hi, sc);
+    for (int k = 0; k < 30 && !(glo > 0 && ghi < 0); k++) {
+        if (!(glo > 0)) lo *= 0.8, glo = shoot_f(lo, sc);
+        if (!(ghi < 0)) hi *= 1.25, ghi = shoot_f(hi, sc);
+    }
+    if (!(glo > 0 && ghi < 0)) return -1;
+    gsl_root_fsolver *rs = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    if (!rs) return -1;
+    gsl_root_fsolver_set(rs, &F, lo, hi);
+    int status = GSL_CONTINUE;
+    for (int it = 0; it < 100 && status == GSL_CONTINUE; it++) {
+        if (gsl_root_fsolver_iterate(rs) != GSL_SUCCESS) break;
+        status = gsl_root_test_interval(gsl_root_fsolver_x_lower(rs), gsl_root_fsolver_x_upper(rs), 0, 1e-12 * wb);
+    }
+    *w0 = gsl_root_fsolver_root(rs);
+    gsl_root_fsolver_free(rs);
+    return status == GSL_SUCCESS ? 0 : -1;
+}
+
 int run_orbit(sys_model *s, double *omega0, double *omega_mean, tv_err *err)
 {
     double wb;
@@ -173,35 +229,37 @@ int run_orbit(sys_model *s, double *omega0, double *omega_mean, tv_err *err)
                           "%.4f N m is not positive",
                           s->cs.throttle, s->q_mot.a0 + s->cs.throttle * s->q_comb.a0);
     shoot_ctx sc = {{s, 0}, 0};
-    gsl_function F = {shoot_fn, &sc};
-    double lo = 0.9 * wb, hi = 1.1 * wb, glo = shoot_fn(lo, &sc), ghi = shoot_fn(hi, &sc);
-    for (int k = 0; k < 30 && !(glo > 0 && ghi < 0); k++) {
-        if (!(glo > 0)) lo *= 0.8, glo = shoot_fn(lo, &sc);
-        if (!(ghi < 0)) hi *= 1.25, ghi = shoot_fn(hi, &sc);
-    }
-    s->nrhs += sc.oc.nrhs;
-    if (!(glo > 0 && ghi < 0))
-        return tv_err_set(err, TV_ESOLVER, "periodic orbit: no bracket around the balance speed %.1f rev/min",
-                          wb * 30 / M_PI);
-    gsl_root_fsolver *rs = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-    if (!rs) return tv_err_set(err, TV_ENOMEM, "periodic orbit: out of memory");
-    sc.stalled = 0;
-    sc.oc.nrhs = 0;
-    gsl_root_fsolver_set(rs, &F, lo, hi);
+    /* Newton (GSL) from the mean-torque balance speed, derivative from the variational equation */
+    gsl_function_fdf FDF = {shoot_f, shoot_df, shoot_fdf, &sc};
+    gsl_root_fdfsolver *ns = gsl_root_fdfsolver_alloc(gsl_root_fdfsolver_newton);
+    if (!ns) return tv_err_set(err, TV_ENOMEM, "periodic orbit: out of memory");
+    gsl_root_fdfsolver_set(ns, &FDF, wb);
     int status = GSL_CONTINUE;
-    for (int it = 0; it < 100 && status == GSL_CONTINUE; it++) {
-        if (gsl_root_fsolver_iterate(rs) != GSL_SUCCESS) break;
-        status = gsl_root_test_interval(gsl_root_fsolver_x_lower(rs), gsl_root_fsolver_x_upper(rs), 0, 1e-12 * wb);
+    double w0 = wb, prev = wb;
+    for (int it = 0; it < 20 && status == GSL_CONTINUE && !sc.stalled; it++) {
+        if (gsl_root_fdfsolver_iterate(ns) != GSL_SUCCESS) break;
+        prev = w0;
+        w0 = gsl_root_fdfsolver_root(ns);
+        if (!(w0 > 0.2 * wb && w0 < 5 * wb)) break;
+        status = gsl_root_test_delta(w0, prev, 0, 1e-11 * wb);
     }
-    double w0 = gsl_root_fsolver_root(rs);
-    gsl_root_fsolver_free(rs);
+    gsl_root_fdfsolver_free(ns);
+    if (status != GSL_SUCCESS || sc.stalled) {
+        sc.stalled = 0;
+        if (orbit_brent(&sc, wb, &w0)) {
+            s->nrhs += sc.oc.nrhs;
+            return tv_err_set(err, sc.stalled ? TV_EUNREACHABLE : TV_ESOLVER,
+                              sc.stalled ? "the engine stalls at throttle %.3f (speed falls to zero within a cycle)"
+                                         : "periodic orbit: shooting did not converge at throttle %.3f",
+                              s->cs.throttle);
+        }
+    }
     double w1, T;
-    int rc = orbit_cycle(&sc.oc, w0, &w1, &T);
+    int rc = orbit_cycle(&sc.oc, w0, &w1, &T, NULL);
     s->nrhs += sc.oc.nrhs;
-    if (status != GSL_SUCCESS || rc)
-        return tv_err_set(err, sc.stalled ? TV_EUNREACHABLE : TV_ESOLVER,
-                          sc.stalled ? "the engine stalls at throttle %.3f (speed falls to zero within a cycle)"
-                                     : "periodic orbit: shooting did not converge at throttle %.3f",
+    if (rc)
+        return tv_err_set(err, TV_EUNREACHABLE,
+                          "the engine stalls at throttle %.3f (speed falls to zero within a cycle)",
                           s->cs.throttle);
     *omega0 = w0;
     *omega_mean = CYCLE / T;

@@ -29,8 +29,11 @@ void sys_free(sys_model *s)
     free(s->work_x);
     free(s->M);
     free(s->widx);
+    free(s->tab);
     free(s);
 }
+
+static int build_table(sys_model *s);
 
 static double *vec(int n) { return calloc((size_t)(n > 0 ? n : 1), sizeof(double)); }
 
@@ -91,6 +94,10 @@ int sys_new(sys_model **out, const eng_model *e, const sys_case *cs, tv_err *err
     }
     if ((rc = prop_coeffs(&e->par.prop, cs->pitch_in, &s->a1, &s->a2, err))) goto fail;
     if ((rc = gas_torque_series(&e->gas, cs->misfire, &s->q_mot, &s->q_comb, err))) goto fail;
+    if (build_table(s)) {
+        rc = tv_err_set(err, TV_ENOMEM, "system: out of memory");
+        goto fail;
+    }
 
     const fe_shaft *sh = e->shaft;
     int n;
@@ -216,33 +223,97 @@ double sys_throttle(const sys_model *s, double t)
     return c->throttle + f * (c->throttle_end - c->throttle);
 }
 
-/* Q (gas), I and I′ at θ from one sincos of θ/2: the inertia's harmonic k in θ is harmonic 2k in θ/2 */
-static void eval_series(const sys_model *s, double theta, double thr, double *Q, double *I, double *dI)
+/* Q (gas), I and I′ at θ from one sincos of θ/2: the inertia's harmonic k in θ is harmonic 2k in θ/2;
+ * with dq: also dQ_mot/dθ, dQ_comb/dθ (per unit throttle) and d²I/dθ² for the tables */
+static void series_full(const sys_model *s, double theta, double thr, double *Q, double *I, double *dI,
+                        double *dq)
 {
     double c1 = cos(0.5 * theta), s1 = sin(0.5 * theta);
     const fourier *qm = &s->q_mot, *qc = &s->q_comb, *in = &s->inertia;
-    double q = qm->a0 + thr * qc->a0, iv = in->a0, di = 0.0;
+    double q = qm->a0 + thr * qc->a0, iv = in->a0, di = 0.0, ddi = 0.0, dqm = 0.0, dqc = 0.0;
     double ck = 1.0, sk = 0.0;
     int kmax = qm->n > 2 * in->n ? qm->n : 2 * in->n;
     for (int k = 1; k <= kmax; k++) {
         double cn = ck * c1 - sk * s1;
         sk = sk * c1 + ck * s1;
         ck = cn;
-        if (k <= qm->n) q += (qm->a[k] + thr * qc->a[k]) * ck + (qm->b[k] + thr * qc->b[k]) * sk;
+        if (k <= qm->n) {
+            q += (qm->a[k] + thr * qc->a[k]) * ck + (qm->b[k] + thr * qc->b[k]) * sk;
+            /* d/dθ of cos(kθ/2), sin(kθ/2) */
+            dqm += 0.5 * k * (qm->b[k] * ck - qm->a[k] * sk);
+            dqc += 0.5 * k * (qc->b[k] * ck - qc->a[k] * sk);
+        }
         if (!(k & 1) && k / 2 <= in->n) {
             int h = k / 2;
             iv += in->a[h] * ck + in->b[h] * sk;
             di += h * (in->b[h] * ck - in->a[h] * sk);
+            ddi -= (double)h * h * (in->a[h] * ck + in->b[h] * sk);
         }
     }
     *Q = q;
     *I = iv;
     *dI = di;
+    if (dq) dq[0] = dqm, dq[1] = dqc, dq[2] = ddi;
+}
+
+static void eval_series(const sys_model *s, double theta, double thr, double *Q, double *I, double *dI)
+{
+    double x = fmod(theta, 4.0 * M_PI);
+    if (x < 0) x += 4.0 * M_PI;
+    const double h = 4.0 * M_PI / SYS_TABLE;
+    double u = x / h;
+    int i = (int)u;
+    if (i >= SYS_TABLE) i = SYS_TABLE - 1;
+    double t = u - i, t2 = t * t, mt = 1.0 - t;
+    double h00 = (1 + 2 * t) * mt * mt, h10 = t * mt * mt, h01 = t2 * (3 - 2 * t), h11 = t2 * (t - 1);
+    const double *a = &s->tab[6 * i], *b = a + 6;
+    double qm = h00 * a[0] + h10 * h * a[1] + h01 * b[0] + h11 * h * b[1];
+    double qc = h00 * a[2] + h10 * h * a[3] + h01 * b[2] + h11 * h * b[3];
+    *Q = qm + thr * qc;
+    *I = h00 * a[4] + h10 * h * a[5] + h01 * b[4] + h11 * h * b[5];
+    /* I′ as the derivative of the interpolant of I (keeps ½I′θ̇² consistent with I: energy exact) */
+    double d00 = 6 * t2 - 6 * t, d10 = 3 * t2 - 4 * t + 1, d01 = -d00, d11 = 3 * t2 - 2 * t;
+    *dI = (d00 * a[4] + d01 * b[4]) / h + d10 * a[5] + d11 * b[5];
+}
+
+void sys_series_exact(const sys_model *s, double theta, double t, double *Q, double *I, double *dI)
+{
+    series_full(s, theta, sys_throttle(s, t), Q, I, dI, NULL);
+}
+
+static int build_table(sys_model *s)
+{
+    s->tab = malloc((size_t)(SYS_TABLE + 1) * 6 * sizeof(double));
+    if (!s->tab) return -1;
+    for (int i = 0; i <= SYS_TABLE; i++) {
+        double th = 4.0 * M_PI * i / SYS_TABLE, Qm, Q1, I, dI, dq[3];
+        series_full(s, th, 0.0, &Qm, &I, &dI, dq);
+        series_full(s, th, 1.0, &Q1, &I, &dI, NULL);
+        double *r = &s->tab[6 * i];
+        r[0] = Qm;
+        r[1] = dq[0];
+        r[2] = Q1 - Qm;
+        r[3] = dq[1];
+        r[4] = I;
+        r[5] = dI;
+    }
+    return 0;
 }
 
 void sys_series(const sys_model *s, double theta, double t, double *Q, double *I, double *dI)
 {
     eval_series(s, theta, sys_throttle(s, t), Q, I, dI);
+}
+
+int sys_set_loads(sys_model *s, const fourier *q_mot, const fourier *q_comb, double a1, double a2)
+{
+    s->q_mot = *q_mot;
+    s->q_comb = *q_comb;
+    s->a1 = a1;
+    s->a2 = a2;
+    free(s->tab);
+    s->tab = NULL;
+    return build_table(s) ? TV_ENOMEM : 0;
 }
 
 void sys_set_throttle(sys_model *s, double throttle)

@@ -12,7 +12,10 @@
  * The engine inertia varies with θ1 only at DOF θ1, so M(θ1)⁻¹ is applied by Sherman–Morrison from a
  * precomputed M_ref⁻¹: no factorisation and no allocation inside the right-hand side.
  * Q(θ) = q_mot(θ/2) + throttle(t) · q_comb(θ/2) (gas.h); the throttle may ramp linearly in time.
- * Fourier series are evaluated by the complex recurrence from one sincos of θ1/2.
+ * The Fourier series (40 terms each) are tabulated once per case over one 4π cycle at SYS_TABLE nodes
+ * with their exact derivatives and evaluated in the right-hand side by cubic Hermite interpolation;
+ * I′ is the derivative of the interpolant of I itself, so that the energy balance stays exact
+ * (differences to the series: < 1e-9 of the torque, < 1e-10 of the inertia).
  * Units SI, angles rad. */
 #ifndef TV_SYS_H
 #define TV_SYS_H
@@ -23,6 +26,8 @@
 #include "fourier.h"
 
 enum sys_kind { SYS_RIGID = 0, SYS_FLEXIBLE = 1, SYS_FULL = 2 };
+
+#define SYS_TABLE 8192
 
 typedef struct sys_case {
     enum sys_kind kind;
@@ -55,6 +60,7 @@ typedef struct sys_model {
     double i_total_rigid;/* I_shaft + I_p (rigid model: plus I(θ)) */
     fourier inertia;     /* I(θ) */
     fourier q_mot, q_comb; /* gas torque parts, series in θ/2 */
+    double *tab;         /* SYS_TABLE+1 nodes × {Q_mot, Q_mot′, Q_comb, Q_comb′, I, I′} over 4π */
     double a1, a2;       /* propeller coefficients at the case's pitch */
     double beta;         /* stiffness-proportional damping coefficient, s */
     double f1_hz;        /* fundamental at mean inertia (0 for rigid) */
@@ -72,8 +78,13 @@ void sys_free(sys_model *s);
 /* dy/dt: 0, or 1 (recoverable: non-finite state) as SUNDIALS expects */
 int sys_rhs(double t, const double *y, double *dydt, void *params);
 
-/* Q (gas torque, N m), I and dI/dθ at θ and time t (throttle schedule applied) */
+/* Q (gas torque, N m), I and dI/dθ at θ and time t (throttle schedule applied), from the tables */
 void sys_series(const sys_model *s, double theta, double t, double *Q, double *I, double *dI);
+/* the same from the Fourier series directly (reference for tests) */
+void sys_series_exact(const sys_model *s, double theta, double t, double *Q, double *I, double *dI);
+/* Replace the gas torque series (and its tables) and/or the propeller law — for closed-form tests and
+ * studies (e.g. a constant torque, an unforced system). TV_ENOMEM on failure. */
+int sys_set_loads(sys_model *s, const fourier *q_mot, const fourier *q_comb, double a1, double a2);
 /* set a constant throttle (0..1) */
 void sys_set_throttle(sys_model *s, double throttle);
 
