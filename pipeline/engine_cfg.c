@@ -2,6 +2,7 @@
 #include "engine_cfg.h"
 
 #include "cfg.h"
+#include "polar.h"
 
 #include <glib.h>
 #include <math.h>
@@ -23,9 +24,22 @@ void engine_sim_defaults(tv_sim_settings *s)
     s->retained_modes = 1;
 }
 
+static void engine_bem_free(engine_bem *b)
+{
+    if (!b) return;
+    bem_prop_free((bem_prop *)b->prop);
+    for (int i = 0; i < b->npitch; i++) g_free(b->pitch[i].curve);
+    for (int i = 0; i < b->npolar; i++) {
+        g_free(b->polar_path[i]);
+        bem_polar_free(b->polar[i]);
+    }
+    g_free(b);
+}
+
 void engine_doc_free(engine_doc *e)
 {
     if (!e) return;
+    engine_bem_free(e->bem);
     g_free(e->path);
     g_free(e->name);
     g_free(e->revision);
@@ -205,6 +219,357 @@ static void load_crankshaft(cfg_doc *d, cfg_node *root, engine_doc *ed)
     cfg_finish_map(d, c, P);
 }
 
+/* ---- propeller: blade-element geometry ---- */
+
+#define BE "propeller.blade_element"
+#define INCH 0.0254
+#define RPM (M_PI / 30.0)
+
+/* a plain null (~, null or nothing): "no polar file for this row" */
+static int is_null(const cfg_node *n)
+{
+    const char *s = cfg_scalar(n);
+    return s && n->data.scalar.style == YAML_PLAIN_SCALAR_STYLE &&
+           (!*s || !strcmp(s, "~") || !strcmp(s, "null"));
+}
+
+/* read (once per distinct path) the polar file named by node n, for geometry row `row` */
+static void load_row_polar(cfg_doc *d, const cfg_node *n, const char *kp, const char *dir,
+                           engine_bem *b, int row)
+{
+    b->row_polar[row] = -1;
+    if (is_null(n)) return;
+    const char *name = cfg_scalar(n);
+    if (!name || !*name) {
+        cfg_errorf(d, n, kp, "must be a polar file name or ~ for the default polar (got %s)",
+                   name ? "an empty text" : (cfg_is_map(n) ? "a mapping" : "a list"));
+        return;
+    }
+    gchar *path = g_path_is_absolute(name) ? g_strdup(name) : g_build_filename(dir, name, NULL);
+    for (int i = 0; i < b->npolar; i++)
+        if (!strcmp(b->polar_path[i], path)) {
+            b->row_polar[row] = i;
+            g_free(path);
+            return;
+        }
+    /* a file that failed is not in the list: each reference to it reports the error at its own
+     * place in the engine file */
+    tv_err e = {0};
+    bem_polar *pol = NULL;
+    if (polar_load(path, &pol, &e)) {
+        cfg_errorf(d, n, kp, "%s", e.msg);
+        g_free(path);
+        return;
+    }
+    gchar *text = NULL;
+    gsize len = 0;
+    int i = b->npolar++;
+    b->polar_path[i] = path;
+    b->polar[i] = pol;
+    if (g_file_get_contents(path, &text, &len, NULL)) {
+        gchar *h = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)text, len);
+        snprintf(b->polar_sha256[i], sizeof b->polar_sha256[i], "%s", h);
+        g_free(h);
+        g_free(text);
+    }
+    b->row_polar[row] = i;
+}
+
+/* sections: the geometry rows as parallel lists, root to tip */
+#define SEC BE ".sections"
+static void load_sections(cfg_doc *d, cfg_node *be, engine_bem *b, int need_beta, const char *dir,
+                          double hub_r_over_R)
+{
+    cfg_node *s = cfg_map(d, be, BE, "sections");
+    if (!s) return;
+    bem_geom *g = &b->geom;
+    char ip[128];
+    /* r/R first: its length is the row count every other list must match */
+    cfg_node *xs = cfg_seq(d, s, SEC, "r_over_R", 2);
+    int n = cfg_seq_len(xs), ok = xs != NULL;
+    if (n > BEM_MAX_ROWS) {
+        cfg_errorf(d, xs, SEC ".r_over_R", "at most %d sections (got %d)", BEM_MAX_ROWS, n);
+        n = 0, ok = 0;
+    }
+    double prev = 0;
+    for (int i = 0; i < n; i++) {
+        cfg_node *e = cfg_seq_at(d, xs, i);
+        cfg_index(ip, sizeof ip, SEC ".r_over_R", i);
+        double v = 0;
+        if (cfg_node_double(d, e, ip, "", -HUGE_VAL, HUGE_VAL, &v)) {
+            ok = 0;
+            continue;
+        }
+        if (!(v > 0.0 && v <= 1.0)) {
+            cfg_errorf(d, e, ip, "must be > 0 and <= 1 (got %s)", cfg_scalar(e));
+            ok = 0;
+        } else if (i > 0 && ok && !(v > prev)) {
+            cfg_errorf(d, e, ip, "must increase from root to tip (got %g after %g)", v, prev);
+            ok = 0;
+        }
+        g->row[i].r_over_R = prev = v;
+    }
+    if (ok) {
+        if (g->row[n - 1].r_over_R != 1.0)
+            cfg_errorf(d, cfg_seq_at(d, xs, n - 1), cfg_index(ip, sizeof ip, SEC ".r_over_R", n - 1),
+                       "the last section must be at the tip, r/R = 1 (got %g)", g->row[n - 1].r_over_R);
+        /* the model's rows must cover hub to tip; same tolerance as bem_prop_new */
+        if (hub_r_over_R > 0 && g->row[0].r_over_R > hub_r_over_R + 1e-9)
+            cfg_errorf(d, cfg_seq_at(d, xs, 0), SEC ".r_over_R[0]",
+                       "the first section must be at or inside the blade root, r/R <= hub_radius_mm / "
+                       "(diameter_mm / 2) = %.6g (got %g)",
+                       hub_r_over_R, g->row[0].r_over_R);
+    }
+    g->nrows = n;
+    double c[BEM_MAX_ROWS], beta[BEM_MAX_ROWS];
+    int codes[BEM_MAX_ROWS];
+    if (!cfg_double_list(d, s, SEC, "chord_mm", n, BEM_MAX_ROWS, 0, 1e4, "mm", c, NULL))
+        for (int i = 0; i < n; i++) g->row[i].chord_m = c[i] * MM;
+    if (!cfg_int_list(d, s, SEC, "naca", n, BEM_MAX_ROWS, 1, 9999, codes, NULL)) {
+        cfg_node *ns = cfg_get(d, s, "naca");
+        for (int i = 0; i < n; i++) {
+            double m, pp, t;
+            tv_err e = {0};
+            if (bem_naca_decode(codes[i], &m, &pp, &t, &e))
+                cfg_errorf(d, cfg_seq_at(d, ns, i), cfg_index(ip, sizeof ip, SEC ".naca", i), "%s",
+                           e.msg);
+            g->row[i].naca = codes[i];
+        }
+    }
+    /* the built-in twist: required when the pitch settings turn it, ignored by a helix pitch */
+    if (need_beta || cfg_get(d, s, "beta_deg")) {
+        if (!cfg_double_list(d, s, SEC, "beta_deg", n, BEM_MAX_ROWS, -89, 89, "deg", beta, NULL))
+            for (int i = 0; i < n; i++) g->row[i].beta_deg = beta[i];
+    }
+    for (int i = 0; i < BEM_MAX_ROWS; i++) b->row_polar[i] = -1;
+    cfg_node *pf = cfg_get(d, s, "polar_file");
+    if (pf && cfg_is_seq(pf)) {
+        if (cfg_seq_len(pf) != n && n > 0)
+            cfg_errorf(d, pf, SEC ".polar_file",
+                       "must have one entry per section, %d (got %d); ~ for the default polar", n,
+                       cfg_seq_len(pf));
+        else
+            for (int i = 0; i < n; i++)
+                load_row_polar(d, cfg_seq_at(d, pf, i), cfg_index(ip, sizeof ip, SEC ".polar_file", i),
+                               dir, b, i);
+    } else if (pf && cfg_is_scalar(pf)) { /* one file for every section */
+        if (n > 0) load_row_polar(d, pf, SEC ".polar_file", dir, b, 0);
+        for (int i = 1; i < n; i++) b->row_polar[i] = b->row_polar[0];
+    } else if (pf) {
+        cfg_errorf(d, pf, SEC ".polar_file", "must be a file name or a list of them (got a mapping)");
+    }
+    for (int i = 0; i < n; i++)
+        g->row[i].polar = b->row_polar[i] >= 0 ? b->polar[b->row_polar[i]] : NULL;
+    cfg_finish_map(d, s, SEC);
+}
+
+/* pitch: exactly one list of settings; each becomes a prop_table row keyed by its pitch in inches */
+static void load_pitch(cfg_doc *d, cfg_node *be, engine_bem *b, double diameter_m)
+{
+    const char *P = BE ".pitch";
+    cfg_node *pm = cfg_map(d, be, BE, "pitch");
+    if (!pm) return;
+    static const char *const keys[] = {"helix_pitch_in", "pitch_75_in", "blade_angle_75_deg"};
+    static const int kinds[] = {BEM_PITCH_HELIX_IN, BEM_PITCH_NOMINAL_IN, BEM_PITCH_BETA75_DEG};
+    int which = -1;
+    for (int k = 0; k < 3; k++) {
+        cfg_node *n = cfg_get(d, pm, keys[k]);
+        if (!n) continue;
+        if (which >= 0) {
+            cfg_errorf(d, n, P, "give one of %s, %s or %s, not both %s and %s", keys[0], keys[1],
+                       keys[2], keys[which], keys[k]);
+            continue;
+        }
+        which = k;
+    }
+    if (which < 0) {
+        cfg_errorf(d, pm, P, "missing the settings: give one of %s (a constant-pitch helix), %s (the "
+                             "built-in twist turned to this pitch at 0.75 R) or %s",
+                   keys[0], keys[1], keys[2]);
+        cfg_finish_map(d, pm, P);
+        return;
+    }
+    b->pitch_kind = kinds[which];
+    b->pitch_key = keys[which];
+    int deg = b->pitch_kind == BEM_PITCH_BETA75_DEG;
+    double v[PROP_MAX_PITCH];
+    int n = 0;
+    char kp[128], ip[160];
+    cfg_join(kp, sizeof kp, P, keys[which]);
+    if (!cfg_double_list(d, pm, P, keys[which], 0, PROP_MAX_PITCH, 0, deg ? 89 : 1000,
+                         deg ? "deg" : "in", v, &n)) {
+        cfg_node *seq = cfg_get(d, pm, keys[which]);
+        int ok = 1;
+        for (int i = 0; i < n; i++) {
+            cfg_node *e = cfg_seq_at(d, seq, i);
+            cfg_index(ip, sizeof ip, kp, i);
+            if (!(v[i] > 0)) {
+                cfg_errorf(d, e, ip, "must be > 0 %s (got %g)", deg ? "deg" : "in", v[i]);
+                ok = 0;
+            } else if (i > 0 && !(v[i] > v[i - 1])) {
+                cfg_errorf(d, e, ip, "settings must be listed in ascending order (%g after %g)", v[i],
+                           v[i - 1]);
+                ok = 0;
+            }
+        }
+        if (ok) {
+            b->npitch = n;
+            for (int i = 0; i < n; i++) {
+                engine_bem_pitch *q = &b->pitch[i];
+                q->setting = v[i];
+                /* the geometric pitch at 0.75 R keys the table: P = 0.75 π D tan β75 */
+                if (deg) {
+                    q->beta75_deg = v[i];
+                    q->pitch_in = 0.75 * M_PI * diameter_m * tan(v[i] * D2R) / INCH;
+                } else {
+                    q->pitch_in = v[i];
+                    q->beta75_deg = atan(v[i] * INCH / (0.75 * M_PI * diameter_m)) / D2R;
+                }
+            }
+        }
+    }
+    cfg_finish_map(d, pm, P);
+}
+
+static void load_operating(cfg_doc *d, cfg_node *be, engine_bem *b)
+{
+    const char *P = BE ".operating";
+    b->oper = bem_oper_sea_level(0.0);
+    cfg_node *op = cfg_map(d, be, BE, "operating");
+    if (!op) return;
+    static const char *const conds[] = {"static-rig", "flight", NULL};
+    int c = 0;
+    cfg_enum(d, op, P, "condition", conds, &c);
+    b->static_rig = c == 0;
+    if (c == 1) {
+        cfg_double_gt(d, op, P, "flight_speed_m_s", 0, 340, "m/s", &b->oper.v_m_s);
+    } else {
+        cfg_node *v = cfg_get(d, op, "flight_speed_m_s");
+        if (v)
+            cfg_errorf(d, v, BE ".operating.flight_speed_m_s",
+                       "only with condition: flight (a static test rig has no flight speed)");
+    }
+    cfg_double_gt(d, op, P, "air_density_kg_m3", 0, 10, "kg/m^3", &b->oper.rho_kg_m3);
+    cfg_double_gt(d, op, P, "air_viscosity_pa_s", 0, 1e-3, "Pa s", &b->oper.mu_pa_s);
+    cfg_finish_map(d, op, P);
+}
+
+static void load_fit(cfg_doc *d, cfg_node *be, engine_bem *b)
+{
+    const char *P = BE ".fit";
+    cfg_node *f = cfg_map(d, be, BE, "fit");
+    if (!f) return;
+    int ok = !cfg_double_gt(d, f, P, "speed_min_rpm", 0, 1e6, "rev/min", &b->rpm_min);
+    ok &= !cfg_double_gt(d, f, P, "speed_max_rpm", 0, 1e6, "rev/min", &b->rpm_max);
+    if (ok && !(b->rpm_max > b->rpm_min))
+        cfg_errorf(d, cfg_get(d, f, "speed_max_rpm"), BE ".fit.speed_max_rpm",
+                   "must be greater than speed_min_rpm (%g rev/min) (got %g)", b->rpm_min, b->rpm_max);
+    cfg_int(d, f, P, "points", 3, 1000, &b->npoints);
+    b->ref_rpm = 0.5 * (b->rpm_min + b->rpm_max);
+    cfg_double_gt(d, f, P, "reference_speed_rpm", 0, 1e6, "rev/min", &b->ref_rpm);
+    cfg_finish_map(d, f, P);
+}
+
+/* optional constants of the default (thin-airfoil) section polar, bem.h's defaults otherwise */
+static void load_default_polar(cfg_doc *d, cfg_node *be, bem_model *m)
+{
+    const char *P = BE ".default_polar";
+    cfg_node *dp = cfg_map_opt(d, be, BE, "default_polar");
+    if (!dp) return;
+    cfg_double_opt(d, dp, P, "lift_slope_factor", 0.1, 2, "", &m->slope_factor);
+    cfg_double_opt(d, dp, P, "cl_max", 0.1, 3, "", &m->cl_max);
+    cfg_double_opt(d, dp, P, "cd_min_ref", 0, 0.2, "", &m->cd_min_ref);
+    cfg_double_opt(d, dp, P, "re_ref", 1e3, 1e9, "", &m->re_ref);
+    cfg_double_opt(d, dp, P, "re_exponent", -1, 0, "", &m->re_exp);
+    cfg_double_opt(d, dp, P, "k_drag", 0, 1, "", &m->k_drag);
+    cfg_double_opt(d, dp, P, "cd_max_90deg", 0, 3, "", &m->cd_max);
+    cfg_finish_map(d, dp, P);
+}
+
+static void load_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed)
+{
+    engine_bem *b = ed->bem = g_new0(engine_bem, 1);
+    bem_geom *g = &b->geom;
+    bem_model_default(&b->model);
+    double D = 0, rh = 0;
+    int okd = !cfg_double_gt(d, be, BE, "diameter_mm", 0, 1e5, "mm", &D);
+    int okh = !cfg_double_gt(d, be, BE, "hub_radius_mm", 0, 1e5, "mm", &rh);
+    if (okd && okh && !(rh < 0.5 * D)) {
+        cfg_errorf(d, cfg_get(d, be, "hub_radius_mm"), BE ".hub_radius_mm",
+                   "must be less than the tip radius, diameter_mm / 2 = %g mm (got %g)", 0.5 * D, rh);
+        okh = 0;
+    }
+    g->diameter_m = D * MM;
+    g->hub_radius_m = rh * MM;
+    cfg_int(d, be, BE, "blades", 1, 20, &g->blades);
+    cfg_int_opt(d, be, BE, "stations", 1, BEM_MAX_STATIONS, &b->model.nstations);
+    static const char *const spacings[] = {"cosine", "uniform", NULL};
+    cfg_enum_opt(d, be, BE, "station_spacing", spacings, &b->model.spacing);
+    cfg_bool_opt(d, be, BE, "tip_loss", &b->model.tip_loss);
+    cfg_bool_opt(d, be, BE, "hub_loss", &b->model.hub_loss);
+    load_default_polar(d, be, &b->model);
+    load_pitch(d, be, b, g->diameter_m);
+    gchar *dir = g_path_get_dirname(ed->path);
+    load_sections(d, be, b, b->pitch_key && b->pitch_kind != BEM_PITCH_HELIX_IN, dir,
+                  okd && okh ? rh / (0.5 * D) : -1);
+    g_free(dir);
+    load_operating(d, be, b);
+    load_fit(d, be, b);
+    cfg_finish_map(d, be, BE);
+}
+
+/* Solve the blade-element propeller (the file is valid so far): eng.prop from bem_prop_table, then
+ * the torque at each fit speed and the totals at the reference speed per pitch. */
+static void solve_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed)
+{
+    engine_bem *b = ed->bem;
+    tv_err e = {0};
+    bem_work *w = NULL;
+    bem_prop *prop = NULL;
+    bem_point *pts = g_new(bem_point, b->npoints);
+    double *om = g_new(double, b->npoints), pin[PROP_MAX_PITCH];
+    bem_fit fits[PROP_MAX_PITCH];
+    int rc = bem_prop_new(&prop, &b->geom, &b->model, &e);
+    b->prop = prop;
+    if (!rc) rc = bem_work_new(&w, b->npoints, &e);
+    if (rc) goto cleanup;
+    for (int i = 0; i < b->npoints; i++)
+        om[i] = (b->rpm_min + (b->rpm_max - b->rpm_min) * i / (b->npoints - 1)) * RPM;
+    for (int k = 0; k < b->npitch; k++) pin[k] = b->pitch[k].pitch_in;
+    /* β75 settings are keyed by their geometric pitch at 0.75 R, which is what the nominal kind takes */
+    int kind = b->pitch_kind == BEM_PITCH_HELIX_IN ? BEM_PITCH_HELIX_IN : BEM_PITCH_NOMINAL_IN;
+    rc = bem_prop_table(prop, kind, pin, b->npitch, &b->oper, om, b->npoints, w, &ed->eng.prop, fits,
+                        &e);
+    for (int k = 0; k < b->npitch && !rc; k++) {
+        engine_bem_pitch *q = &b->pitch[k];
+        bem_pitch bp = {kind, pin[k]};
+        q->fit = fits[k];
+        q->fit.pitch_in = pin[k];
+        if (!(q->fit.a2 > 0)) {
+            rc = tv_err_set(&e, TV_EINPUT,
+                            "pitch %g in: the fitted a2 is %g N m s^2, not > 0: the blade-element "
+                            "torque does not grow with speed over the fit range",
+                            pin[k], q->fit.a2);
+            break;
+        }
+        if ((rc = bem_sweep(prop, bp, &b->oper, om, b->npoints, w, pts, &e))) break;
+        q->curve = g_new(engine_bem_point, b->npoints);
+        for (int i = 0; i < b->npoints; i++)
+            q->curve[i] = (engine_bem_point){.rpm = om[i] / RPM,
+                                             .torque_bem_nm = pts[i].torque_nm,
+                                             .torque_fit_nm = prop_torque(q->fit.a1, q->fit.a2, om[i]),
+                                             .thrust_n = pts[i].thrust_n,
+                                             .power_w = pts[i].power_w};
+        double wref = b->ref_rpm * RPM;
+        if ((rc = bem_sweep(prop, bp, &b->oper, &wref, 1, w, &q->ref, &e))) break;
+    }
+cleanup:
+    if (rc) cfg_errorf(d, be, BE, "the blade-element propeller cannot be solved: %s", e.msg);
+    bem_work_free(w);
+    g_free(pts);
+    g_free(om);
+}
+
 static void load_propeller(cfg_doc *d, cfg_node *root, engine_doc *ed)
 {
     tv_engine *p = &ed->eng;
@@ -212,10 +577,25 @@ static void load_propeller(cfg_doc *d, cfg_node *root, engine_doc *ed)
     cfg_node *pr = cfg_map(d, root, "", "propeller");
     if (!pr) return;
     cfg_double_gt(d, pr, P, "inertia_kg_m2", 0, 1e4, "kg m^2", &p->prop_inertia);
-    static const char *const kinds[] = {"table", NULL};
+    static const char *const kinds[] = {"table", "blade-element", NULL};
     int kind = 0;
     cfg_enum_opt(d, pr, P, "torque", kinds, &kind);
     snprintf(ed->pitch_source, sizeof ed->pitch_source, "%s", kinds[kind]);
+    if (kind == 1) {
+        cfg_node *t = cfg_get(d, pr, "pitch_table");
+        if (t)
+            cfg_errorf(d, t, "propeller.pitch_table",
+                       "not used with torque: blade-element (the table is derived from "
+                       "blade_element); remove it or set torque: table");
+        cfg_node *be = cfg_map(d, pr, P, "blade_element");
+        if (be) load_blade_element(d, be, ed);
+        cfg_finish_map(d, pr, P);
+        return;
+    }
+    cfg_node *be = cfg_get(d, pr, "blade_element");
+    if (be)
+        cfg_errorf(d, be, "propeller.blade_element",
+                   "only with torque: blade-element (this file takes its torque from pitch_table)");
     cfg_node *tab = cfg_seq(d, pr, P, "pitch_table", 1);
     int n = cfg_seq_len(tab);
     if (n > PROP_MAX_PITCH) {
@@ -328,6 +708,9 @@ int engine_doc_load(engine_doc **out, const char *path, tv_err *err)
     load_simulation(d, root, p);
     cfg_finish_map(d, root, "");
     if (cfg_error_count(d) == 0) check_physics(d, root, ed);
+    /* the blade-element solution only from a file that is otherwise valid */
+    if (cfg_error_count(d) == 0 && ed->bem)
+        solve_blade_element(d, cfg_get(d, cfg_get(d, root, "propeller"), "blade_element"), ed);
 done:
     rc = cfg_errors_to(d, err);
     if (!rc) {

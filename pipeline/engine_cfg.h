@@ -6,14 +6,64 @@
  * keys, wrong types, non-finite and out-of-range values, and impossible geometry (a rod that cannot
  * reach its cylinder axis, a rod mass centre beyond the rod, a segment of zero length), and the
  * gas-law consistency (firing order vs cylinder angles, combustion peak vs expansion).  The document
- * reference is README.md "Engine file". */
+ * reference is README.md "Engine file".
+ *
+ * Propeller torque (`propeller.torque`): `table` gives α1, α2 per pitch (`pitch_table`); `blade-element`
+ * gives the blade geometry (`propeller.blade_element`, see cases/engines/saito450-bem.yaml) and the
+ * loader solves it with models/bem.h at load time: one Eq. 10 fit per pitch setting over the file's
+ * speed range, written into eng.prop, so nothing downstream knows where the table came from.  The
+ * fit, the blade-element torque at the fit speeds and the totals at a reference speed stay in
+ * engine_doc.bem for `tvcert check` and the dossier.  A section polar file (polar.h) is read
+ * relative to the engine file; its errors keep their own file:line:column after the engine file's
+ * location of the reference. */
 #ifndef TV_ENGINE_CFG_H
 #define TV_ENGINE_CFG_H
 
+#include "bem.h"
 #include "engine.h"
 #include "err.h"
 
 #include <jansson.h>
+
+/* One point of a pitch setting's torque curve (paper Fig. 6): the blade-element solution at a fit
+ * speed and the fitted Eq. 10 there. */
+typedef struct engine_bem_point {
+    double rpm;
+    double torque_bem_nm;   /* blade-element momentum torque */
+    double torque_fit_nm;   /* α1 ω + α2 ω² */
+    double thrust_n, power_w;
+} engine_bem_point;
+
+typedef struct engine_bem_pitch {
+    double setting;         /* as given in the file: inches, or degrees for blade_angle_75_deg */
+    double pitch_in;        /* the key of this row in eng.prop (geometric pitch at 0.75 R, inches) */
+    double beta75_deg;      /* blade angle at 0.75 R */
+    bem_fit fit;            /* α1, α2 and the relative residuals (RMS, max) over the fit speeds */
+    bem_point ref;          /* totals at ref_rpm: torque, thrust, power, ct, cq, cp, figure of merit */
+    engine_bem_point *curve;/* fit.n points at the fit speeds, ascending (owned) */
+} engine_bem_pitch;
+
+/* A blade-element propeller as loaded and solved (SI inside the bem structs). */
+typedef struct engine_bem {
+    int pitch_kind;         /* BEM_PITCH_* of the file's pitch settings */
+    const char *pitch_key;  /* the file's key: helix_pitch_in, pitch_75_in or blade_angle_75_deg */
+    bem_geom geom;          /* rows in SI; row[i].polar points into polar[] */
+    bem_model model;
+    bem_oper oper;          /* flight speed (0: static rig), air density, viscosity; omega unused */
+    int static_rig;
+    double rpm_min, rpm_max, ref_rpm;
+    int npoints;            /* fit speeds, evenly spaced over rpm_min … rpm_max */
+    int npitch;
+    engine_bem_pitch pitch[PROP_MAX_PITCH];
+    const bem_prop *prop;   /* the discretised blade (immutable, owned): bem_sweep/bem_solve on it with
+                               your own bem_work give any other curve */
+    int npolar;             /* distinct polar files */
+    char *polar_path[BEM_MAX_ROWS];      /* as resolved (engine file's directory + the file's text) */
+    char polar_sha256[BEM_MAX_ROWS][65]; /* of each polar file's bytes: a content hash of the case
+                                            must include them, the engine file names them only */
+    bem_polar *polar[BEM_MAX_ROWS];
+    int row_polar[BEM_MAX_ROWS]; /* index into polar[] per geometry row, -1: default polar */
+} engine_bem;
 
 typedef struct engine_doc {
     char *path;             /* as given */
@@ -23,7 +73,8 @@ typedef struct engine_doc {
     char sha256[65];        /* of the file bytes */
     json_t *data;           /* the parsed document (numbers as numbers), for hashes and diffs */
     char seg_name[ENG_MAX_SEG][64];
-    char pitch_source[32];  /* "table" (or "blade-element") */
+    char pitch_source[32];  /* "table" or "blade-element" */
+    engine_bem *bem;        /* blade-element propeller (owned); NULL for torque: table */
     tv_engine eng;          /* SI numbers for models/ */
 } engine_doc;
 
