@@ -42,6 +42,53 @@ char *cli_schema_of(const char *path, tv_err *err)
     return out;
 }
 
+/* the blade-element propeller: geometry in one line, then the derived Eq. 10 table with its fit
+ * residuals and the blade-element totals at the reference speed */
+static void print_bem_summary(const engine_bem *b, const prop_table *t)
+{
+    const bem_geom *g = &b->geom;
+    int nfile = 0;
+    for (int i = 0; i < g->nrows; i++) nfile += b->row_polar[i] >= 0;
+    printf("             D %.1f mm (%.2f in), hub radius %.1f mm, %d blades, %d sections, %d stations "
+           "(%s%s%s)\n",
+           g->diameter_m * 1e3, g->diameter_m / 0.0254, g->hub_radius_m * 1e3, g->blades, g->nrows,
+           b->model.nstations, b->model.spacing == BEM_SPACING_UNIFORM ? "uniform" : "cosine",
+           b->model.tip_loss ? ", tip loss" : "", b->model.hub_loss ? ", hub loss" : "");
+    printf("             polars: %d of %d sections from %d file(s), the others NACA thin-airfoil default\n",
+           nfile, g->nrows, b->npolar);
+    if (b->static_rig)
+        printf("             static test rig, air %.4g kg/m^3, %.4g Pa s\n", b->oper.rho_kg_m3,
+               b->oper.mu_pa_s);
+    else
+        printf("             flight %.4g m/s, air %.4g kg/m^3, %.4g Pa s\n", b->oper.v_m_s,
+               b->oper.rho_kg_m3, b->oper.mu_pa_s);
+    int positive = 1; /* bem_fit_torque weights 1/Q^2 only when every torque is positive */
+    for (int i = 0; i < b->npitch; i++)
+        for (int j = 0; j < b->npoints; j++) positive &= b->pitch[i].curve[j].torque_bem_nm > 0;
+    static const char *const how[] = {"constant-pitch helix, sections' beta_deg unused",
+                                      "built-in twist turned to this pitch at 0.75 R",
+                                      "built-in twist turned to this blade angle at 0.75 R"};
+    printf("             pitch settings %s: %s\n", b->pitch_key, how[b->pitch_kind]);
+    printf("             Eq. 10 fitted at %d speeds %.0f .. %.0f rev/min (%s)\n", b->npoints,
+           b->rpm_min, b->rpm_max, positive ? "relative least squares" : "unweighted");
+    printf("             pitch in  beta75 deg  a1 N m s    a2 N m s^2   fit rms %%  max %%\n");
+    for (int i = 0; i < b->npitch; i++) {
+        const engine_bem_pitch *q = &b->pitch[i];
+        printf("             %8.3f  %10.2f  %.4e  %.4e  %9.3f  %6.3f\n", t->pitch_in[i], q->beta75_deg,
+               t->a1[i], t->a2[i], 100 * q->fit.rms_rel, 100 * q->fit.max_rel);
+    }
+    double w = b->ref_rpm * M_PI / 30;
+    printf("             at %.0f rev/min: pitch in  Q BEM N m  Q Eq.10 N m  thrust N  power W  FoM%s\n",
+           b->ref_rpm, b->static_rig ? "" : "    eta");
+    for (int i = 0; i < b->npitch; i++) {
+        const engine_bem_pitch *q = &b->pitch[i];
+        printf("             %17.3f  %9.4f  %11.4f  %8.2f  %7.1f  %.3f", t->pitch_in[i], q->ref.torque_nm,
+               prop_torque(t->a1[i], t->a2[i], w), q->ref.thrust_n, q->ref.power_w, q->ref.fom);
+        if (!b->static_rig) printf("  %.3f", q->ref.eta);
+        printf("\n");
+    }
+}
+
 static void print_engine_summary(const engine_doc *ed, const eng_model *e, double f_lo, double f_hi)
 {
     const tv_engine *p = &ed->eng;
@@ -60,9 +107,11 @@ static void print_engine_summary(const engine_doc *ed, const eng_model *e, doubl
                ed->seg_name[s][0] ? ed->seg_name[s] : "-", p->seg[s].length * 1e3,
                p->seg_radius[s] * 1e3, p->seg[s].rhoj * p->seg[s].length);
     printf("  propeller  I_p %.3e kg m^2, torque from %s:\n", p->prop_inertia, ed->pitch_source);
-    for (int i = 0; i < p->prop.n; i++)
-        printf("             pitch %5.2f in  a1 %.4e N m s  a2 %.4e N m s^2\n", p->prop.pitch_in[i],
-               p->prop.a1[i], p->prop.a2[i]);
+    if (ed->bem) print_bem_summary(ed->bem, &p->prop);
+    else
+        for (int i = 0; i < p->prop.n; i++)
+            printf("             pitch %5.2f in  a1 %.4e N m s  a2 %.4e N m s^2\n", p->prop.pitch_in[i],
+                   p->prop.a1[i], p->prop.a2[i]);
     printf("  damping    zeta fundamental %.3f, internal modes %.3f\n", p->zeta_fundamental,
            p->zeta_internal);
     printf("  frequency  fundamental %.1f .. %.1f Hz over a revolution (I frozen)\n", f_lo, f_hi);
