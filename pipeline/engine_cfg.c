@@ -466,7 +466,13 @@ static void load_fit(cfg_doc *d, cfg_node *be, engine_bem *b)
                    "must be greater than speed_min_rpm (%g rev/min) (got %g)", b->rpm_min, b->rpm_max);
     cfg_int(d, f, P, "points", 3, 1000, &b->npoints);
     b->ref_rpm = 0.5 * (b->rpm_min + b->rpm_max);
-    cfg_double_gt(d, f, P, "reference_speed_rpm", 0, 1e6, "rev/min", &b->ref_rpm);
+    if (cfg_get(d, f, "reference_speed_rpm")) /* optional, > 0 */
+        cfg_double_gt(d, f, P, "reference_speed_rpm", 0, 1e6, "rev/min", &b->ref_rpm);
+    /* Eq. 10 has no constant term: it fits a static rig well (< 1 % here) but not a propeller in
+     * flight over a wide speed range (Q ~ A ω² + B V ω + C V²); never hand a poor fit to the physics */
+    double pct = 5.0;
+    if (cfg_get(d, f, "max_residual_pct")) cfg_double_gt(d, f, P, "max_residual_pct", 0, 100, "%", &pct);
+    b->max_rel_allowed = pct / 100.0;
     cfg_finish_map(d, f, P);
 }
 
@@ -518,6 +524,13 @@ static void load_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed)
     cfg_finish_map(d, be, BE);
 }
 
+/* |fit − BEM| / |BEM| as bem_fit_torque measures it */
+static double rel_residual(const engine_bem_point *c)
+{
+    double q = c->torque_bem_nm, f = c->torque_fit_nm;
+    return fabs(q != 0.0 ? (f - q) / q : f);
+}
+
 /* Solve the blade-element propeller (the file is valid so far): eng.prop from bem_prop_table, then
  * the torque at each fit speed and the totals at the reference speed per pitch. */
 static void solve_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed)
@@ -560,6 +573,19 @@ static void solve_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed)
                                              .torque_fit_nm = prop_torque(q->fit.a1, q->fit.a2, om[i]),
                                              .thrust_n = pts[i].thrust_n,
                                              .power_w = pts[i].power_w};
+        if (q->fit.max_rel > b->max_rel_allowed) {
+            int worst = 0;
+            for (int i = 1; i < b->npoints; i++)
+                if (rel_residual(&q->curve[i]) > rel_residual(&q->curve[worst])) worst = i;
+            cfg_node *fn = cfg_get(d, be, "fit");
+            cfg_errorf(d, cfg_get(d, fn, "max_residual_pct") ? cfg_get(d, fn, "max_residual_pct") : fn,
+                       BE ".fit",
+                       "pitch %g in: Eq. 10 misses the blade-element torque by %.3g %% at %.0f rev/min "
+                       "(%.4g N m fitted, %.4g N m computed), more than max_residual_pct = %g %%; "
+                       "narrow the speed range",
+                       pin[k], 100 * q->fit.max_rel, q->curve[worst].rpm, q->curve[worst].torque_fit_nm,
+                       q->curve[worst].torque_bem_nm, 100 * b->max_rel_allowed);
+        }
         double wref = b->ref_rpm * RPM;
         if ((rc = bem_sweep(prop, bp, &b->oper, &wref, 1, w, &q->ref, &e))) break;
     }

@@ -53,6 +53,7 @@ typedef struct engine_bem {
     int static_rig;
     double rpm_min, rpm_max, ref_rpm;
     int npoints;            /* fit speeds, evenly spaced over rpm_min … rpm_max */
+    double max_rel_allowed; /* a fit whose max relative residual exceeds this is rejected */
     int npitch;
     engine_bem_pitch pitch[PROP_MAX_PITCH];
     const bem_prop *prop;   /* the discretised blade (immutable, owned): bem_sweep/bem_solve on it with
