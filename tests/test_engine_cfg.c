@@ -222,6 +222,34 @@ static void test_several_errors(void **state)
     free(p);
 }
 
+/* the reference engine keeps its α table; blade-element keys do not belong to a table propeller */
+static void test_torque_source(void **state)
+{
+    (void)state;
+    engine_doc *ed = NULL;
+    tv_err err = {0};
+    assert_int_equal(engine_doc_load(&ed, REF, &err), 0);
+    assert_string_equal(ed->pitch_source, "table");
+    assert_null(ed->bem);
+    assert_int_equal(ed->eng.prop.n, 3);
+    assert_close(ed->eng.prop.a2[2], 1.11e-5, 0, 0);
+    engine_doc_free(ed);
+    char *p = variant("tq.yaml", "  torque: table\n", "  torque: table\n  blade_element: {blades: 2}\n");
+    char where[128];
+    snprintf(where, sizeof where, "tq.yaml:%d:18: propeller.blade_element: only with torque: blade-element",
+             line_of(p, "blade_element:"));
+    expect_error(p, (const char *[]){where, NULL});
+    free(p);
+    p = variant("tq2.yaml", "  torque: table\n", "  torque: bem\n");
+    expect_error(p, (const char *[]){"propeller.torque: must be one of table, blade-element (got 'bem')", NULL});
+    free(p);
+    /* blade-element without its section */
+    p = variant("tq3.yaml", "  torque: table\n", "  torque: blade-element\n");
+    expect_error(p, (const char *[]){"propeller.blade_element: missing required section",
+                                     "propeller.pitch_table: not used with torque: blade-element", NULL});
+    free(p);
+}
+
 /* tvcert check: summary and exit 0 on the reference, every error and exit 2 on a bad file */
 static void test_cli_check(void **state)
 {
@@ -258,6 +286,7 @@ int main(void)
         cmocka_unit_test(test_firing_order_mismatch),
         cmocka_unit_test(test_duplicate_and_syntax),
         cmocka_unit_test(test_several_errors),
+        cmocka_unit_test(test_torque_source),
         cmocka_unit_test(test_cli_check),
     };
     return cmocka_run_group_tests_name("engine_cfg", tests, setup, teardown);
