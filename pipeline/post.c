@@ -172,7 +172,7 @@ int post_compute(const run_result *r, int ncyc, double f1_lo, double f1_hi, post
             rc = tv_err_set(err, TV_ENOMEM, "post: out of memory");
             goto done;
         }
-        double a0 = CYCLE * ceil(tr->th1[0] / CYCLE - 1e-9);
+        double a0 = CYCLE * ceil(tr->th1[0] / CYCLE);
         if (a0 + CYCLE > tr->th1[n - 1]) a0 = tr->th1[0];
         rc = spec_resample(tr->th1, tr->wp, n, a0, 1, PER_CYCLE, w, err);
         if (!rc) rc = spec_resample(tr->th1, tr->tau, n, a0, 1, PER_CYCLE, t, err);
@@ -214,6 +214,15 @@ int post_compute(const run_result *r, int ncyc, double f1_lo, double f1_hi, post
             for (int k = 1; k < keep; k++)
                 if (f[k] >= blo && f[k] <= bhi && a[k] > p->res_amp) p->res_amp = a[k], p->res_hz = f[k];
             p->res_order = p->res_hz > 0 ? 60.0 * p->res_hz / p->mean_rpm : 0;
+            double wsum = 0, osum = 0;
+            for (int i = 0; i < p->norders; i++) {
+                double fo = p->order[i] * p->mean_rpm / 60.0;
+                if (p->order[i] < 5 || fo < 0.8 * f1_lo || fo > 1.2 * f1_hi) continue;
+                double w2 = p->rms_prop[i] * p->rms_prop[i];
+                wsum += w2;
+                osum += w2 * p->order[i];
+            }
+            p->res_centroid = wsum > 0 ? osum / wsum : 0;
         }
     }
 
@@ -287,8 +296,9 @@ void post_to_json(const post_result *p, json_t *o)
                         json_pack("{s:f, s:f, s:f, s:f}", "propeller_pp_rad_s", p->fl_prop_pp,
                                   "propeller_rms_rad_s", p->fl_prop_rms, "engine_pp_rad_s", p->fl_eng_pp,
                                   "engine_rms_rad_s", p->fl_eng_rms));
-    json_object_set_new(o, "resonance", json_pack("{s:f, s:f, s:f}", "freq_hz", p->res_hz, "amplitude_rad_s",
-                                                  p->res_amp, "order", p->res_order));
+    json_object_set_new(o, "resonance", json_pack("{s:f, s:f, s:f, s:f}", "freq_hz", p->res_hz, "amplitude_rad_s",
+                                                  p->res_amp, "order", p->res_order, "centroid_order",
+                                                  p->res_centroid));
     json_object_set_new(o, "spectrum_hz", json_pack("{s:o, s:o}", "freq_hz", arr(p->hz_f, p->nhz, 1),
                                                     "amplitude_rad_s", arr(p->hz_a, p->nhz, 1)));
     json_object_set_new(o, "cycle", json_pack("{s:o, s:o, s:o}", "crank_deg", arr(p->cycle_deg, POST_CYCLE_PTS, 1),

@@ -32,6 +32,8 @@ typedef struct post_result {
     int nhz;
     double *hz_f, *hz_a;      /* Hz spectrum of ω_p up to hz_max, rad/s amplitude */
     double res_hz, res_amp, res_order; /* resonance peak near the fundamental (0 if no band given) */
+    double res_centroid;      /* power-weighted mean order of the orders whose frequency lies in the
+                                 fundamental's band (±20 %): moves continuously with speed */
     double cycle_deg[POST_CYCLE_PTS], cycle_dw[POST_CYCLE_PTS], cycle_tau[POST_CYCLE_PTS];
     int nphase;
     double *phase_x, *phase_y; /* θp − ω̄t (rad), ω_p (rad/s), subsampled */
