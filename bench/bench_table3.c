@@ -118,6 +118,53 @@ int main(void)
                 rows[i].paper_s, rows[i].paper_s / m.cpu_s, m.mean_step * 1e6, rows[i].paper_step_ms, m.alt_mpa, m.setup_s * 1e3, m.rhs);
     }
     printf("%s]}\n", json);
+
+    /* the start (rigid periodic-orbit search), included above, on its own */
+    {
+        eng_model *e = NULL;
+        sys_model *s = NULL;
+        sys_case cs = {.kind = SYS_FLEXIBLE, .modes = 1, .pitch_in = 6, .throttle = 0.5, .throttle_end = 0.5,
+                       .zeta1 = zeta, .zeta_internal = -1};
+        if (!eng_new(&e, &ed->eng, &err) && !sys_new(&s, e, &cs, &err)) {
+            double best = HUGE_VAL, w0, wm;
+            for (int r = 0; r < 5; r++) {
+                double t0 = cpu();
+                run_orbit(s, &w0, &wm, &err);
+                best = fmin(best, cpu() - t0);
+            }
+            fprintf(stderr, "periodic-orbit start (part of every row above): %.2f ms\n", best * 1e3);
+            printf("{\"bench\":\"orbit_start\",\"cpu_ms\":%.3f}\n", best * 1e3);
+        }
+        sys_free(s);
+        eng_free(e);
+    }
+
+    /* a whole certification case: steady state + 16 recorded cycles */
+    fprintf(stderr, "\nWhole case (start on the orbit, settle, 16 cycles recorded), 6 in, 50 %%, zeta1 %.2f:\n", zeta);
+    struct { const char *name; enum sys_kind k; int modes, el; } whole[] = {
+        {"rigid", SYS_RIGID, 0, 0}, {"reduced, 1 mode", SYS_FLEXIBLE, 1, 0}, {"full, 8 elements", SYS_FULL, 0, 2}};
+    printf("{\"bench\":\"whole_case\",\"rows\":[");
+    for (size_t i = 0; i < sizeof whole / sizeof whole[0]; i++) {
+        meas m = measure(ed, whole[i].k, whole[i].modes, whole[i].el, zeta, 0, INTEG_AUTO, rtol, 2);
+        fprintf(stderr, "  %-20s %9.1f ms integration + %5.1f ms set-up, %ld RHS\n", whole[i].name, m.cpu_s * 1e3, m.setup_s * 1e3, m.rhs);
+        printf("%s{\"model\":\"%s\",\"cpu_ms\":%.2f,\"setup_ms\":%.2f}", i ? "," : "", whole[i].name, m.cpu_s * 1e3, m.setup_s * 1e3);
+    }
+    printf("]}\n");
+
+    /* the paper's claim: the reduced model's cost does not depend on the number of elements */
+    fprintf(stderr, "\nReduced model (1 mode), 0.1 s, cost vs elements (target: flat within +-20 %% from 4 to 64):\n");
+    printf("{\"bench\":\"elements\",\"rows\":[");
+    double lo = HUGE_VAL, hi = 0;
+    for (int k = 0, el = 1; el <= 16; el *= 2, k++) {
+        meas m = measure(ed, SYS_FLEXIBLE, 1, el, zeta, 0.1, INTEG_ERK, rtol, 3);
+        lo = fmin(lo, m.cpu_s);
+        hi = fmax(hi, m.cpu_s);
+        fprintf(stderr, "  %3d elements: %7.2f ms (set-up %6.1f ms), mean step %.2f us, alt %.4f MPa\n", 4 * el, m.cpu_s * 1e3,
+                m.setup_s * 1e3, m.mean_step * 1e6, m.alt_mpa);
+        printf("%s{\"elements\":%d,\"cpu_ms\":%.3f,\"setup_ms\":%.2f,\"alt_mpa\":%.5f}", k ? "," : "", 4 * el, m.cpu_s * 1e3, m.setup_s * 1e3, m.alt_mpa);
+    }
+    printf("],\"max_over_min\":%.3f}\n", hi / lo);
+    fprintf(stderr, "  max/min = %.3f\n", hi / lo);
     engine_doc_free(ed);
     return 0;
 }

@@ -40,23 +40,32 @@ static double quartic(const gas_model *gm, int j, double u, double c)
 
 static double quartic_max(const gas_model *gm, int j, double c)
 {
-    enum { N = 4000 };
+    enum { N = 512 };
     double best = -HUGE_VAL;
     int kb = 0;
     for (int k = 0; k <= N; k++) {
         double v = quartic(gm, j, (double)k / N, c);
         if (v > best) best = v, kb = k;
     }
-    /* parabolic refinement through the neighbours */
+    /* golden-section refinement in the neighbouring intervals (the quartic is smooth and unimodal
+     * there); at an end point the maximum is the end value */
     if (kb > 0 && kb < N) {
-        double h = 1.0 / N, u = (double)kb / N;
-        double fm = quartic(gm, j, u - h, c), f0 = best, fp = quartic(gm, j, u + h, c);
-        double den = fm - 2.0 * f0 + fp;
-        if (den < 0) {
-            double du = 0.5 * h * (fm - fp) / den;
-            double v = quartic(gm, j, u + du, c);
-            if (v > best) best = v;
+        const double gr = 0.5 * (sqrt(5.0) - 1.0);
+        double a = (double)(kb - 1) / N, b = (double)(kb + 1) / N;
+        double x1 = b - gr * (b - a), x2 = a + gr * (b - a);
+        double f1 = quartic(gm, j, x1, c), f2 = quartic(gm, j, x2, c);
+        for (int it = 0; it < 60; it++) {
+            if (f1 > f2) {
+                b = x2, x2 = x1, f2 = f1;
+                x1 = b - gr * (b - a);
+                f1 = quartic(gm, j, x1, c);
+            } else {
+                a = x1, x1 = x2, f1 = f2;
+                x2 = a + gr * (b - a);
+                f2 = quartic(gm, j, x2, c);
+            }
         }
+        best = fmax(best, fmax(f1, f2));
     }
     return best;
 }
@@ -114,7 +123,7 @@ int gas_init(gas_model *gm, const kin_geom *g, const gas_params *p, tv_err *err)
                               "the end of combustion (%.4g Pa) for cylinder %d; no clamped quartic "
                               "can join them",
                               peak, gm->E[j], j + 1);
-        for (int it = 0; it < 200; it++) {
+        for (int it = 0; it < 120; it++) {
             double mid = 0.5 * (lo + hi);
             if (quartic_max(gm, j, mid) < peak)
                 lo = mid;

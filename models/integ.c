@@ -204,6 +204,11 @@ int integ_new(integ **out, sys_model *s, enum integ_method m, double t0, const d
         CHK(ERKStepSetTableNum(g->mem, ARKODE_DORMAND_PRINCE_7_4_5));
         CHK(ERKStepSVtolerances(g->mem, rtol, g->atol));
         CHK(ERKStepSetMaxNumSteps(g->mem, max_steps));
+        /* outputs by cubic Hermite interpolation (y and f at the step ends, no extra RHS calls):
+         * the flexible model's steps are set by the stiff internal modes' stability, ~16 µs, where a
+         * cubic reproduces the ~900 Hz fundamental to ~1e-7; the rigid model's long steps keep
+         * ARKODE's default higher-degree interpolant */
+        if (s->kind != SYS_RIGID) CHK(ERKStepSetInterpolantDegree(g->mem, 3));
     } else if (m == INTEG_IMEX) {
         if (build_imex_jacobian(g)) {
             rc = tv_err_set(err, TV_ENOMEM, "integrator: out of memory");

@@ -8,6 +8,7 @@
 
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_errno.h>
+#include <gsl/gsl_fft_halfcomplex.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <stdlib.h>
@@ -281,23 +282,49 @@ void sys_series_exact(const sys_model *s, double theta, double t, double *Q, dou
     series_full(s, theta, sys_throttle(s, t), Q, I, dI, NULL);
 }
 
+/* Values on the table grid θ_i = 4π i/N of a series given in x = θ/2 (harmonic m of x), by one
+ * inverse FFT: exact at the nodes, O(N log N).  col: output column (stride 6). */
+static int grid_from_coeffs(double *hc, const double *a, const double *b, int nh, int stride_harm,
+                            double a0, double *out, int col)
+{
+    const int N = SYS_TABLE;
+    memset(hc, 0, (size_t)N * sizeof *hc);
+    hc[0] = a0;
+    for (int k = 1; k <= nh; k++) {
+        int m = k * stride_harm; /* harmonic of x */
+        if (2 * m >= N) break;
+        /* radix-2 half-complex packing: Re z_m at m, Im z_m at N − m */
+        hc[m] = 0.5 * a[k];
+        hc[N - m] = -0.5 * b[k];
+    }
+    /* GSL's halfcomplex "backward" transform is the unnormalised inverse: x_j = Σ_k z_k e^{2πijk/N} */
+    if (gsl_fft_halfcomplex_radix2_backward(hc, 1, (size_t)N) != GSL_SUCCESS) return -1;
+    for (int i = 0; i < N; i++) out[6 * i + col] = hc[i];
+    out[6 * N + col] = hc[0]; /* the node at 4π closes the period */
+    return 0;
+}
+
 static int build_table(sys_model *s)
 {
-    s->tab = malloc((size_t)(SYS_TABLE + 1) * 6 * sizeof(double));
-    if (!s->tab) return -1;
-    for (int i = 0; i <= SYS_TABLE; i++) {
-        double th = 4.0 * M_PI * i / SYS_TABLE, Qm, Q1, I, dI, dq[3];
-        series_full(s, th, 0.0, &Qm, &I, &dI, dq);
-        series_full(s, th, 1.0, &Q1, &I, &dI, NULL);
-        double *r = &s->tab[6 * i];
-        r[0] = Qm;
-        r[1] = dq[0];
-        r[2] = Q1 - Qm;
-        r[3] = dq[1];
-        r[4] = I;
-        r[5] = dI;
+    const int N = SYS_TABLE;
+    s->tab = malloc((size_t)(N + 1) * 6 * sizeof(double));
+    double *hc = malloc((size_t)N * sizeof *hc);
+    double da[FOURIER_MAX_TERMS + 1], db[FOURIER_MAX_TERMS + 1];
+    int rc = (!s->tab || !hc) ? -1 : 0;
+    const fourier *qs[2] = {&s->q_mot, &s->q_comb};
+    for (int p = 0; p < 2 && !rc; p++) {
+        const fourier *q = qs[p];
+        rc |= grid_from_coeffs(hc, q->a, q->b, q->n, 1, q->a0, s->tab, 2 * p);
+        /* d/dθ of a cos(kθ/2) + b sin(kθ/2) = (k/2)(b cos − a sin) */
+        for (int k = 1; k <= q->n; k++) da[k] = 0.5 * k * q->b[k], db[k] = -0.5 * k * q->a[k];
+        rc |= grid_from_coeffs(hc, da, db, q->n, 1, 0.0, s->tab, 2 * p + 1);
     }
-    return 0;
+    const fourier *in = &s->inertia;
+    if (!rc) rc |= grid_from_coeffs(hc, in->a, in->b, in->n, 2, in->a0, s->tab, 4);
+    for (int k = 1; k <= in->n; k++) da[k] = k * in->b[k], db[k] = -k * in->a[k];
+    if (!rc) rc |= grid_from_coeffs(hc, da, db, in->n, 2, 0.0, s->tab, 5);
+    free(hc);
+    return rc;
 }
 
 void sys_series(const sys_model *s, double theta, double t, double *Q, double *I, double *dI)

@@ -82,6 +82,33 @@ static void test_rigid_constant_torque_balance(void **state)
     eng_free(e);
 }
 
+/* The right-hand side's tabulated gas torque and inertia against the Fourier series themselves. */
+static void test_tables_match_series(void **state)
+{
+    (void)state;
+    eng_model *e = model(0);
+    sys_case cs = {.kind = SYS_RIGID, .pitch_in = 6, .throttle = 0.385, .throttle_end = 0.385, .zeta1 = -1, .zeta_internal = -1};
+    sys_model *s = NULL;
+    tv_err err = {0};
+    assert_int_equal(sys_new(&s, e, &cs, &err), 0);
+    double wq = 0, wi = 0, wd = 0, qs = 0;
+    for (int k = 0; k < 20000; k++) {
+        double th = 0.0123 + 4 * M_PI * k / 20000.0 * 1.37, Q, I, dI, Qe, Ie, dIe;
+        sys_series(s, th, 0, &Q, &I, &dI);
+        sys_series_exact(s, th, 0, &Qe, &Ie, &dIe);
+        wq = fmax(wq, fabs(Q - Qe));
+        qs = fmax(qs, fabs(Qe));
+        wi = fmax(wi, fabs(I - Ie) / Ie);
+        wd = fmax(wd, fabs(dI - dIe) / Ie);
+    }
+    print_message("# table vs series: torque %.2e of its peak, inertia %.2e, I' %.2e (relative to I)\n", wq / qs, wi, wd);
+    assert_true(wq / qs < 1e-7);
+    assert_true(wi < 1e-10);
+    assert_true(wd < 1e-7);
+    sys_free(s);
+    eng_free(e);
+}
+
 /* Undamped, unforced flexible model (varying inertia on): total energy is conserved to the integrator
  * tolerance over 1 s, from a start with twist and rigid rotation. */
 static void test_energy_conserved_unforced(void **state)
@@ -399,6 +426,7 @@ static void test_cli_simulate(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_tables_match_series),
         cmocka_unit_test(test_rigid_constant_torque_balance),
         cmocka_unit_test(test_energy_conserved_unforced),
         cmocka_unit_test(test_cms_all_modes_matches_full),
