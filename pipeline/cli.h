@@ -18,5 +18,6 @@ int cli_check_engine(const char *prog, const char *path);
 
 int cli_check(int argc, char **argv);
 int cli_modes(int argc, char **argv);
+int cli_encoder(int argc, char **argv);
 
 #endif

@@ -995,7 +995,8 @@ static int number_teeth(work *w, unsigned char **dirty_rev, long *nrev_out)
             if (k + 1 < K) dev_l = fmax(dev_l, fabs((w->ed[k + 1].t - w->ed[k].t) / rf - 1));
             const int drop = after_gap || dev_l < dev_k ? L : k;
             rc = add_defect(w, ENC_DEF_EXTRA_EDGE, w->ed[drop].t, 0, -1, 0,
-                            "spurious edge %.3g pitch after the previous one removed", q);
+                            "spurious edge removed (%.3g pitch from its neighbour%s)", q,
+                            after_gap ? "; the first edge after a gap: the signal's recovery" : "");
             if (rc) goto cleanup;
             if (drop == k) break;
             na--; /* drop L, then test k against the arrival before it */
@@ -1179,35 +1180,35 @@ static int estimate_pitch(work *w, const unsigned char *dirty, long nrev)
         return tv_err_set(w->err, TV_ENOMEM, "%s: out of memory", w->c->path);
     }
     for (int j = 0; j < T; j++) r->pitch_rad[j] = 2 * M_PI / T;
-    int nr = 0;
+    int nr = 0, ncy = 0;
     for (long rv = 0; rv + 1 < nrev; rv += 2) {
         if (dirty[rv] || dirty[rv + 1]) continue;
         const int i0 = find_tooth(r->tooth, r->narr, rv * T);
         if (i0 < 0 || i0 + 2 * T >= r->narr || r->tooth[i0 + 2 * T] != rv * T + 2 * T) continue;
-        for (int h = 0; h < 2; h++) {
-            const int b = i0 + h * T;
-            const double mean = (r->t_arr[b + T] - r->t_arr[b]) / T;
-            for (int j = 0; j < T; j++) {
-                double q = (r->t_arr[b + j + 1] - r->t_arr[b + j]) / mean;
-                sum[j] += q;
-                sq[j] += q * q;
-            }
-            nr++;
+        const double m1 = (r->t_arr[i0 + T] - r->t_arr[i0]) / T, m2 = (r->t_arr[i0 + 2 * T] - r->t_arr[i0 + T]) / T;
+        for (int j = 0; j < T; j++) {
+            /* the cycle's two revolutions together: half orders cancel */
+            const double q = 0.5 * ((r->t_arr[i0 + j + 1] - r->t_arr[i0 + j]) / m1 +
+                                    (r->t_arr[i0 + T + j + 1] - r->t_arr[i0 + T + j]) / m2);
+            sum[j] += q;
+            sq[j] += q * q;
         }
+        nr += 2;
+        ncy++;
     }
     r->comp_revolutions = nr;
-    if (nr >= 2) {
+    if (ncy >= 1) {
         double tot = 0, dev2 = 0, devmax = 0, semmax = 0;
-        for (int j = 0; j < T; j++) tot += sum[j] / nr;
+        for (int j = 0; j < T; j++) tot += sum[j] / ncy;
         for (int j = 0; j < T; j++) {
-            const double m = sum[j] / nr;
+            const double m = sum[j] / ncy;
             r->pitch_rad[j] = 2 * M_PI * m / tot;
             const double dev = 100 * (r->pitch_rad[j] * T / (2 * M_PI) - 1);
             dev2 += dev * dev;
             devmax = fmax(devmax, fabs(dev));
-            if (nr > 1) {
-                double var = (sq[j] - nr * m * m) / (nr - 1);
-                semmax = fmax(semmax, 100 * sqrt(fmax(var, 0) / nr));
+            if (ncy > 1) {
+                const double var = (sq[j] - ncy * m * m) / (ncy - 1);
+                semmax = fmax(semmax, 100 * sqrt(fmax(var, 0) / ncy));
             }
         }
         r->pitch_dev_rms_pct = sqrt(dev2 / T);
@@ -1516,8 +1517,9 @@ int enc_process(const enc_capture *c, const enc_opts *o, enc_result **out, tv_er
         }
     } else {
         snprintf(r->comp_note, sizeof r->comp_note,
-                 "not applied (default): integer orders include tooth-spacing error; estimate from %d "
-                 "clean revolutions shown",
+                 "not applied (default): the integer orders include any tooth-spacing error; the "
+                 "estimate below (from %d clean revolutions) holds spacing error and true "
+                 "once-per-revolution vibration together, which one steady capture cannot separate",
                  r->comp_revolutions);
     }
     if ((rc = speeds_and_spectra(&w))) goto cleanup;
@@ -1529,7 +1531,7 @@ int enc_process(const enc_capture *c, const enc_opts *o, enc_result **out, tv_er
             while (k + 1 < r->narr && r->t_arr[k + 1] <= d->time_s) k++;
             r->defects[i].revolution = (int)(r->tooth[k] / T) + 1;
         }
-    qsort(r->defects, (size_t)r->ndefects, sizeof *r->defects, cmp_defect);
+    if (r->ndefects > 1) qsort(r->defects, (size_t)r->ndefects, sizeof *r->defects, cmp_defect);
     *out = r;
     r = NULL;
 cleanup:
@@ -1632,7 +1634,7 @@ void enc_result_print(const enc_result *r, const enc_capture *c, FILE *f)
             r->order_limit, r->display_order_limit);
     fprintf(f, "tooth pitch  %s\n", r->comp_note);
     if (r->comp_revolutions >= 2)
-        fprintf(f, "             estimate: deviation %.3f %% RMS, %.3f %% max (standard error <= %.3f %%)\n",
+        fprintf(f, "             pitch estimate: deviation %.3f %% RMS, %.3f %% max (standard error <= %.3f %%)\n",
                 r->pitch_dev_rms_pct, r->pitch_dev_max_pct, r->pitch_sem_max_pct);
     if (r->hz_peak > 0)
         fprintf(f, "Hz peak      %.1f Hz (order %.2f), %.4f rad/s amplitude (above order 5)\n", r->hz_peak,

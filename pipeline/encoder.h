@@ -199,7 +199,7 @@ typedef struct enc_result {
     double *pitch_rad;       /* teeth values (nominal 2π/teeth when no estimate) */
     double pitch_dev_rms_pct, pitch_dev_max_pct; /* of the estimate from nominal */
     double pitch_sem_max_pct; /* largest standard error of a tooth's estimate */
-    char comp_note[256];     /* why it was (not) applied */
+    char comp_note[320];     /* why it was (not) applied */
     /* defects */
     int ndefects;
     enc_defect *defects;

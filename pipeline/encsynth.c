@@ -30,7 +30,7 @@ void encsyn_opts_default(encsyn_opts *o)
     o->phase_teeth = 0.5;
     o->seed = 1;
     o->dropout_gain = 0.03;
-    o->glitch_width_s = 4e-6;
+    o->glitch_width_s = 1.5e-5;
 }
 
 /* history interpolation: cubic Hermite in t with slopes ω */
@@ -146,7 +146,7 @@ int encsyn_render(const encsyn_opts *o, const double *t, const double *theta, co
     }
     long missing[ENCSYN_MAX_DEFECTS];
     memcpy(missing, o->missing, sizeof missing);
-    qsort(missing, (size_t)o->nmissing, sizeof *missing, cmp_long);
+    if (o->nmissing > 1) qsort(missing, (size_t)o->nmissing, sizeof *missing, cmp_long);
     double th_first, om_first;
     hist_eval(&h, t0, &th_first, &om_first);
     const double e0 = th_first + o->phase_teeth * D;

@@ -47,7 +47,7 @@ typedef struct encsyn_opts {
     double dropout_gain;     /* 0.03 */
     int nglitch;
     double glitch_t[ENCSYN_MAX_DEFECTS]; /* s */
-    double glitch_v, glitch_width_s;     /* 0 (= amp_v), 4e-6 s */
+    double glitch_v, glitch_width_s;     /* 0 (= amp_v), 1.5e-5 s */
 } encsyn_opts;
 
 void encsyn_opts_default(encsyn_opts *o);

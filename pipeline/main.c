@@ -14,6 +14,7 @@ static const struct {
 } verbs[] = {
     {"check", cli_check, "validate an engine or matrix file and print a summary"},
     {"modes", cli_modes, "strokes, inertia, natural frequencies vs crank angle, mode shapes"},
+    {"encoder", cli_encoder, "rig encoder capture -> angular speed, order spectrum, defects"},
 };
 
 static void usage(FILE *f)

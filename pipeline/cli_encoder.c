@@ -1,0 +1,277 @@
+/* cli_encoder: `tvcert encoder` — process a rig encoder capture, or write a synthetic one. */
+#include "cli.h"
+
+#include "encoder.h"
+#include "encsynth.h"
+
+#include <glib.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct enc_cli {
+    int teeth, json, compensate, plain_fit, analytic;
+    double max_order;
+    char *out_dir, *synth_trace, *output, *node, *engine, *notes;
+    double rate, noise, pitch_err, pitch_in, throttle, t_start, duration, rpm, res_hz, res_amp, zeta;
+    gint64 seed;
+    char **orders;
+    char *command; /* the command line, for the sidecar notes */
+} enc_cli;
+
+/* "ORDER=AMP[@PHASE_DEG]" */
+static int parse_order(const char *s, double *order, double *amp, double *phase)
+{
+    char *end;
+    *order = strtod(s, &end);
+    if (end == s || *end != '=') return -1;
+    const char *p = end + 1;
+    *amp = strtod(p, &end);
+    if (end == p) return -1;
+    *phase = 0;
+    if (*end == '@') {
+        p = end + 1;
+        *phase = strtod(p, &end) * M_PI / 180;
+        if (end == p) return -1;
+    }
+    return *end == '\0' && *order > 0 && isfinite(*amp) ? 0 : -1;
+}
+
+static int synthesize(const char *prog, const enc_cli *a)
+{
+    tv_err err = {0};
+    double *t = NULL, *th = NULL, *w = NULL;
+    int n = 0, rc = 0;
+    enc_capture *c = NULL;
+    GString *src = g_string_new(NULL);
+    double nominal = NAN;
+    if (!a->output) {
+        fprintf(stderr, "%s: --synthesize needs -o CAPTURE.csv|CAPTURE.bin (see --help)\n", prog);
+        rc = 2;
+        goto done;
+    }
+    if (a->analytic) {
+        encsyn_analytic an = {.rpm = a->rpm, .res_hz = a->res_hz, .res_amp = a->res_amp, .res_zeta = a->zeta};
+        if (!(a->rpm > 0)) {
+            fprintf(stderr, "%s: --synthesize-analytic needs --rpm N (> 0)\n", prog);
+            rc = 2;
+            goto done;
+        }
+        for (int i = 0; a->orders && a->orders[i]; i++) {
+            if (an.n == ENCSYN_MAX_ORDERS ||
+                parse_order(a->orders[i], &an.order[an.n], &an.amp[an.n], &an.phase[an.n])) {
+                fprintf(stderr, "%s: --order %s: expected ORDER=AMP_RAD_S[@PHASE_DEG] (at most %d)\n", prog,
+                        a->orders[i], ENCSYN_MAX_ORDERS);
+                rc = 2;
+                goto done;
+            }
+            an.n++;
+        }
+        const double dur = a->duration > 0 ? a->duration : 0.4;
+        if ((rc = encsyn_analytic_history(&an, dur + 0.01, 4096, &t, &th, &w, &n, &err))) goto fail;
+        g_string_append_printf(src, "speed history: analytic, omega(theta) = %.6g rad/s (%g rev/min)", an.rpm * M_PI / 30,
+                               an.rpm);
+        for (int i = 0; i < an.n; i++)
+            g_string_append_printf(src, " + %g cos(%g theta + %g deg)", an.amp[i], an.order[i],
+                                   an.phase[i] * 180 / M_PI);
+        if (an.res_amp != 0 && an.res_hz > 0)
+            g_string_append_printf(src, " + resonance %g Hz (order %.3f at this speed), %g rad/s at "
+                                        "resonance, zeta %g, on the half orders within +-3",
+                                   an.res_hz, 60 * an.res_hz / an.rpm, an.res_amp, an.res_zeta > 0 ? an.res_zeta : 0.03);
+        nominal = an.rpm;
+    } else {
+        const int node = !a->node || !strcmp(a->node, "prop") ? 1 : (!strcmp(a->node, "engine") ? 0 : -1);
+        if (node < 0) {
+            fprintf(stderr, "%s: --node must be prop (the torque plate) or engine (got %s)\n", prog, a->node);
+            rc = 2;
+            goto done;
+        }
+        if ((rc = encsyn_read_trace(a->synth_trace, node, &t, &th, &w, &n, &err))) goto fail;
+        g_string_append_printf(src, "speed history: %s, %s node", a->synth_trace,
+                               node ? "propeller end (torque plate)" : "engine");
+    }
+    encsyn_opts o;
+    encsyn_opts_default(&o);
+    if (a->teeth > 0) o.teeth = a->teeth;
+    if (isfinite(a->rate)) o.rate_hz = a->rate;
+    if (isfinite(a->noise)) o.noise_v = a->noise;
+    if (isfinite(a->pitch_err)) o.pitch_error_pct = a->pitch_err;
+    if (a->seed >= 0) o.seed = (unsigned long)a->seed;
+    if (isfinite(a->t_start)) o.t_start_s = a->t_start;
+    if (a->duration > 0) o.duration_s = a->duration;
+    if ((rc = encsyn_render(&o, t, th, w, n, &c, &err))) goto fail;
+    if (!a->analytic) { /* the label: the history's mean speed over the rendered window */
+        const double t0 = c->t[0], t1 = c->t[c->n - 1];
+        int i0 = 0, i1 = n - 1;
+        while (i0 + 1 < n && t[i0 + 1] <= t0) i0++;
+        while (i1 > 0 && t[i1 - 1] >= t1) i1--;
+        if (t[i1] > t[i0]) nominal = (th[i1] - th[i0]) / (t[i1] - t[i0]) * 30 / M_PI;
+    }
+    c->meta.nominal_rpm = nominal;
+    if (isfinite(a->pitch_in)) c->meta.pitch_in = a->pitch_in;
+    if (isfinite(a->throttle)) c->meta.throttle = a->throttle;
+    if (a->engine) c->meta.engine = strdup(a->engine);
+    {
+        char *notes = g_strdup_printf("%s; %s%s%s; made by: %s", src->str, c->meta.notes,
+                                      a->notes ? "; " : "", a->notes ? a->notes : "", a->command);
+        free(c->meta.notes);
+        c->meta.notes = strdup(notes);
+        g_free(notes);
+    }
+    if ((rc = encsyn_write(c, a->output, &err))) goto fail;
+    {
+        char *side = enc_sidecar_path(a->output);
+        printf("%s: synthetic capture, %d samples at %g Hz (%.4f s), %d teeth, labelled %.1f rev/min; "
+               "sidecar %s\n",
+               a->output, c->n, c->meta.rate_hz, c->n / c->meta.rate_hz, c->meta.teeth, nominal, side);
+        free(side);
+    }
+    goto done;
+fail:
+    rc = cli_report_error(prog, &err);
+done:
+    g_string_free(src, TRUE);
+    enc_capture_free(c);
+    free(t);
+    free(th);
+    free(w);
+    return rc;
+}
+
+static int analyse(const char *prog, const char *path, const enc_cli *a)
+{
+    tv_err err = {0};
+    enc_capture *c = NULL;
+    enc_result *r = NULL;
+    int rc = enc_load(path, &c, &err);
+    if (!rc) {
+        enc_opts o;
+        enc_opts_default(&o);
+        o.teeth = a->teeth;
+        o.compensate = a->compensate;
+        o.plain_fit = a->plain_fit;
+        o.max_order = a->max_order;
+        rc = enc_process(c, &o, &r, &err);
+    }
+    if (!rc && a->out_dir) rc = enc_write_outputs(r, c, a->out_dir, &err);
+    if (rc) {
+        rc = cli_report_error(prog, &err);
+        goto done;
+    }
+    if (a->json) {
+        json_t *j = enc_result_json(r, c);
+        char *s = json_dumps(j, JSON_INDENT(1) | JSON_REAL_PRECISION(10));
+        puts(s);
+        free(s);
+        json_decref(j);
+    } else {
+        enc_result_print(r, c, stdout);
+        if (a->out_dir)
+            printf("\nwritten: %s/{speed_time.csv, speed_angle.csv, arrivals.csv, pitch.csv, encoder.json}\n",
+                   a->out_dir);
+    }
+done:
+    enc_result_free(r);
+    enc_capture_free(c);
+    return rc;
+}
+
+int cli_encoder(int argc, char **argv)
+{
+    enc_cli a = {.max_order = 0, .rate = NAN, .noise = NAN, .pitch_err = NAN, .pitch_in = NAN,
+                 .throttle = NAN, .t_start = NAN, .seed = -1, .res_hz = 0, .zeta = 0};
+    GOptionEntry entries[] = {
+        {"teeth", 0, 0, G_OPTION_ARG_INT, &a.teeth, "teeth on the encoder ring (default: the sidecar's, else 64)", "N"},
+        {"json", 0, 0, G_OPTION_ARG_NONE, &a.json, "one JSON object on stdout", NULL},
+        {"out", 0, 0, G_OPTION_ARG_FILENAME, &a.out_dir, "also write the speed series and results into DIR", "DIR"},
+        {"compensate", 0, 0, G_OPTION_ARG_NONE, &a.compensate,
+         "correct the tooth spacing from the capture itself (removes true integer orders too)", NULL},
+        {"max-order", 0, 0, G_OPTION_ARG_DOUBLE, &a.max_order, "highest order listed (default teeth/4, at most teeth/2)", "X"},
+        {"plain-fit", 0, 0, G_OPTION_ARG_NONE, &a.plain_fit, "the paper's unweighted 20-80 % edge fit", NULL},
+        {"synthesize", 0, 0, G_OPTION_ARG_FILENAME, &a.synth_trace,
+         "write a synthetic capture from simulate's trace.csv instead", "TRACE.csv"},
+        {"synthesize-analytic", 0, 0, G_OPTION_ARG_NONE, &a.analytic,
+         "write a synthetic capture from an analytic speed history (--rpm, --order, --resonance)", NULL},
+        {"output", 'o', 0, G_OPTION_ARG_FILENAME, &a.output, "synthetic capture to write (.csv or .bin)", "FILE"},
+        {"node", 0, 0, G_OPTION_ARG_STRING, &a.node, "trace node: prop (torque plate, default) or engine", "NODE"},
+        {"rate", 0, 0, G_OPTION_ARG_DOUBLE, &a.rate, "sample rate (Hz, default 100000)", "HZ"},
+        {"noise", 0, 0, G_OPTION_ARG_DOUBLE, &a.noise, "Gaussian noise (V RMS, default 0.002)", "V"},
+        {"pitch-error", 0, 0, G_OPTION_ARG_DOUBLE, &a.pitch_err, "tooth pitch error, +- % uniform (default 0)", "PCT"},
+        {"seed", 0, 0, G_OPTION_ARG_INT64, &a.seed, "random seed (default 1)", "N"},
+        {"t-start", 0, 0, G_OPTION_ARG_DOUBLE, &a.t_start, "first sample time (s, default: the history's start)", "S"},
+        {"duration", 0, 0, G_OPTION_ARG_DOUBLE, &a.duration, "capture length (s; default: all, analytic 0.4)", "S"},
+        {"pitch", 0, 0, G_OPTION_ARG_DOUBLE, &a.pitch_in, "propeller pitch for the sidecar (in)", "IN"},
+        {"throttle", 0, 0, G_OPTION_ARG_DOUBLE, &a.throttle, "throttle for the sidecar (0..1)", "X"},
+        {"engine", 0, 0, G_OPTION_ARG_STRING, &a.engine, "engine name for the sidecar", "NAME"},
+        {"notes", 0, 0, G_OPTION_ARG_STRING, &a.notes, "text appended to the sidecar notes", "TEXT"},
+        {"rpm", 0, 0, G_OPTION_ARG_DOUBLE, &a.rpm, "analytic: mean speed (rev/min)", "N"},
+        {"order", 0, 0, G_OPTION_ARG_STRING_ARRAY, &a.orders, "analytic: a speed order, amplitude rad/s (repeat)",
+         "O=A[@DEG]"},
+        {"resonance", 0, 0, G_OPTION_ARG_DOUBLE, &a.res_hz, "analytic: resonance frequency (Hz)", "HZ"},
+        {"resonance-amp", 0, 0, G_OPTION_ARG_DOUBLE, &a.res_amp, "analytic: amplitude at resonance (rad/s)", "A"},
+        {"zeta", 0, 0, G_OPTION_ARG_DOUBLE, &a.zeta, "analytic: resonance damping ratio (default 0.03)", "Z"},
+        {NULL, 0, 0, 0, NULL, NULL, NULL}};
+    GOptionContext *ctx = g_option_context_new("CAPTURE - encoder capture -> angular speed, order spectrum, defects");
+    g_option_context_add_main_entries(ctx, entries, NULL);
+    g_option_context_set_summary(
+        ctx,
+        "Processes a toothed-wheel pickup capture (CSV 'time s, volts' or raw little-endian int16, with\n"
+        "the sidecar NAME.yaml; formats: pipeline/encoder.h): leading edges timed by a least-squares\n"
+        "line, speed per tooth interval, order spectrum over whole 4 pi cycles, defects (missing/extra\n"
+        "edges, dropouts) reported with what was done.  Orders above teeth/2 alias; teeth/4 is the\n"
+        "conservative display limit.\n\n"
+        "  tvcert encoder CAPTURE [--teeth 64] [--json] [--out DIR] [--compensate]\n"
+        "  tvcert encoder --synthesize TRACE.csv -o CAPTURE.(csv|bin) [--teeth 64] [--rate 100000]\n"
+        "                 [--noise V] [--pitch-error PCT] [--seed N] [--pitch IN --throttle X --engine NAME]\n"
+        "  tvcert encoder --synthesize-analytic --rpm 3640 --order 1.5=5 --order 1=1 \\\n"
+        "                 --resonance 930 --resonance-amp 0.5 -o CAPTURE.bin [...]\n\n"
+        "Exit status: 0 ok, 2 bad input.");
+    {
+        GString *cmd = g_string_new("tvcert encoder");
+        for (int i = 1; i < argc; i++) {
+            const int plain = argv[i][0] && strspn(argv[i], "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                         "0123456789_./=@:+-,") == strlen(argv[i]);
+            char *q = plain ? g_strdup(argv[i]) : g_shell_quote(argv[i]);
+            g_string_append_printf(cmd, " %s", q);
+            g_free(q);
+        }
+        a.command = g_string_free(cmd, FALSE);
+    }
+    int rc = cli_parse(ctx, &argc, &argv, NULL);
+    g_option_context_free(ctx);
+    if (rc) goto done;
+    if (a.teeth < 0 || a.max_order < 0) {
+        fprintf(stderr, "%s: --teeth and --max-order must be positive\n", argv[0]);
+        rc = 2;
+        goto done;
+    }
+    if (a.synth_trace || a.analytic) {
+        if (argc != 1 || (a.synth_trace && a.analytic)) {
+            fprintf(stderr, "%s: --synthesize TRACE.csv or --synthesize-analytic, with -o FILE and no "
+                            "capture argument (see --help)\n",
+                    argv[0]);
+            rc = 2;
+            goto done;
+        }
+        rc = synthesize(argv[0], &a);
+        goto done;
+    }
+    if (argc != 2) {
+        fprintf(stderr, "%s: give one capture file (see --help)\n", argv[0]);
+        rc = 2;
+        goto done;
+    }
+    rc = analyse(argv[0], argv[1], &a);
+done:
+    g_free(a.out_dir);
+    g_free(a.synth_trace);
+    g_free(a.output);
+    g_free(a.node);
+    g_free(a.engine);
+    g_free(a.notes);
+    g_strfreev(a.orders);
+    g_free(a.command);
+    return rc;
+}
