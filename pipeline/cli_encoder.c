@@ -247,6 +247,11 @@ int cli_encoder(int argc, char **argv)
         rc = 2;
         goto done;
     }
+    if ((isfinite(a.throttle) && !(a.throttle >= 0 && a.throttle <= 1)) || (isfinite(a.pitch_in) && !(a.pitch_in > 0))) {
+        fprintf(stderr, "%s: --throttle must be within 0..1 and --pitch > 0 in\n", argv[0]);
+        rc = 2;
+        goto done;
+    }
     if (a.synth_trace || a.analytic) {
         if (argc != 1 || (a.synth_trace && a.analytic)) {
             fprintf(stderr, "%s: --synthesize TRACE.csv or --synthesize-analytic, with -o FILE and no "

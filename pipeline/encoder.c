@@ -1338,14 +1338,14 @@ static int speeds_and_spectra(work *w)
             r->rms[i] /= sinc(M_PI * r->order[i] / T);
         }
     }
-    /* uniform time grid (Steffen) and the Hz spectrum */
+    /* uniform time grid (Akima) and the Hz spectrum */
     if (r->nspeed >= 3) {
         const double t0 = r->t_mid[0], t1 = r->t_mid[r->nspeed - 1];
         r->dt_s = w->o->dt_s > 0 ? w->o->dt_s : 1e-4;
         r->ntime = (int)floor((t1 - t0) / r->dt_s) + 1;
         r->t_grid0 = t0;
         r->omega_time = malloc((size_t)r->ntime * sizeof *r->omega_time);
-        gsl_interp *it = gsl_interp_alloc(gsl_interp_steffen, (size_t)r->nspeed);
+        gsl_interp *it = gsl_interp_alloc(gsl_interp_akima, (size_t)r->nspeed);
         gsl_interp_accel *acc = gsl_interp_accel_alloc();
         if (!r->omega_time || !it || !acc) {
             gsl_interp_free(it);
@@ -1428,6 +1428,7 @@ int enc_process(const enc_capture *c, const enc_opts *o, enc_result **out, tv_er
     }
     w.T = T;
     r->teeth = T;
+    r->teeth_source = c->meta.teeth > 0 ? "sidecar" : (o->teeth > 0 ? "option" : "assumed: no sidecar, no option");
     r->order_limit = T / 2.0;
     r->display_order_limit = T / 4.0;
     r->max_order_used = o->max_order > 0 ? fmin(o->max_order, r->order_limit) : r->display_order_limit;
@@ -1564,6 +1565,7 @@ json_t *enc_result_json(const enc_result *r, const enc_capture *c)
     json_object_set_new(j, "nominal_rpm", num_or_null(m->nominal_rpm));
     json_object_set_new(j, "notes", str_or_null(m->notes));
     json_object_set_new(j, "teeth", json_integer(r->teeth));
+    json_object_set_new(j, "teeth_source", json_string(r->teeth_source));
     json_object_set_new(j, "edges", json_integer(r->narr));
     json_object_set_new(j, "edges_found", json_integer(r->edges_found));
     json_object_set_new(j, "mean_rpm", json_real(r->mean_rpm));
@@ -1622,9 +1624,9 @@ void enc_result_print(const enc_result *r, const enc_capture *c, FILE *f)
         if (isfinite(m->nominal_rpm)) fprintf(f, ", %g rev/min", m->nominal_rpm);
         fprintf(f, "\n");
     }
-    fprintf(f, "teeth        %d; %d leading edges found, %d used; fit median %.0f samples, %d edges "
-               "with fewer than 3\n",
-            r->teeth, r->edges_found, r->narr, r->median_fit_samples, r->edges_few_samples);
+    fprintf(f, "teeth        %d (%s); %d leading edges found, %d used; fit median %.0f samples, %d "
+               "edges with fewer than 3\n",
+            r->teeth, r->teeth_source, r->edges_found, r->narr, r->median_fit_samples, r->edges_few_samples);
     fprintf(f, "mean speed   %.2f rev/min (%.4f rad/s) over %d whole 4π cycles, t = %.5f .. %.5f s\n",
             r->mean_rpm, r->mean_rad_s, r->ncycles, r->t_start_s, r->t_end_s);
     if (r->window_note[0]) fprintf(f, "             %s\n", r->window_note);

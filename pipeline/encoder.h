@@ -13,7 +13,7 @@
  * Beside it, `NAME.yaml` (same name, extension replaced) describes the capture; it is required for raw
  * files and optional for CSV (if present it is validated and its sample rate must agree with the time
  * column within 1 %):
- *      tvcert: capture/1
+ *      tvcert: capture/1                # required (the schema)
  *      sample_rate_hz: 100000           # required
  *      adc: {min_v: 0, max_v: 5, bits: 16, coding: signed}   # min_v, max_v, bits required
  *      teeth: 64                        # required: teeth on the encoder ring
@@ -26,43 +26,56 @@
  *      format: raw_int16_le             # or csv; must agree with the extension when given
  *      notes: free text (for synthetic captures: how it was generated)
  * Unknown keys, missing required keys and bad values are errors (file:line:column: key: what).
+ * A CSV without a sidecar is taken as 0–5 V, 16 bits (used only for the flat-signal and clipping
+ * checks), 64 teeth unless enc_opts.teeth says otherwise, and not labelled synthetic or real.
  *
  * Processing (enc_process)
  * ------------------------
  * 1. The mean voltage is removed; leading (rising) edges are found with hysteresis at ±25 % of the
  *    robust signal swing (2nd–98th percentile) about its centre.
- * 2. For each edge the local low and high levels L, H are the medians of the neighbouring plateaus; a
- *    least-squares straight line is fitted to the contiguous samples between L + 20 % and L + 80 % of
- *    the local swing (at least 3 samples; else 10–90 %; else the two samples bracketing the middle) and
- *    its crossing with the local middle level (L + H)/2 is the tooth's arrival time.  With the mean
- *    removed that level is the paper's "0 V line" for a steady pulse train; following the local level
- *    keeps the timing unbiased while the amplitude changes with speed.
+ * 2. Arrival time of each edge: a least-squares straight line through the contiguous samples on the
+ *    edge's main portion, between L + 10 % and L + 90 % of the local swing (L, H: medians of the
+ *    neighbouring plateaus), weighted by sin² across that band, crossed with the timing level.  The
+ *    weights make a sample entering or leaving the band move the line continuously: with the
+ *    paper's plain 20–80 % fit (enc_opts.plain_fit) the arrival jumps by up to 0.04 sample as the
+ *    sampling phase drifts, which shows as speed "fluctuation" of ~0.1 rad/s at 3,640 rev/min.  At
+ *    least 3 samples are fitted (else the two bracketing the level are interpolated; counted).
+ *    The timing level is the signal's mean over whole tooth periods (the middle level, teeth and
+ *    spaces being of equal width, i.e. the paper's "0 V line" of the mean-removed signal), as the
+ *    median over about one revolution of per-period means: the mean over exactly one period does not
+ *    depend on where the samples fall, the median ignores periods broken by defects, and the level
+ *    follows slow amplitude and offset changes.  (Per-edge plateau levels vary with the sampling
+ *    phase by ~1 % of the swing: ten times too much for timing.)
  * 3. Defects: an interval shorter than 0.7 of the local median interval (median over ±teeth/2
- *    intervals) is an extra edge: whichever of the two candidate edges leaves the intervals closest to
- *    one pitch is dropped.  An interval longer than 1.4 medians spans n teeth: n is chosen by comparing
- *    its duration with the same teeth one engine cycle (4π) earlier or later, scaled by the speed ratio
- *    (local mean interval when no such cycle exists).  n = 2 is a missing edge, n ≥ 3 a dropout; either
- *    is bridged (the tooth count advances by n, the interval gives no speed sample, the speed is
- *    interpolated across, the revolutions touched are left out of the compensation).  If n is
- *    ambiguous (more than 0.3 tooth from an integer), the capture is split there and only its longest
- *    continuous part is analysed.  Edges whose swing is below half the median swing are kept and
- *    reported as low amplitude; samples at the ADC limits are reported as clipping.
+ *    intervals) holds an extra edge: whichever of the two candidate edges leaves the intervals closest
+ *    to one pitch is dropped (the first edge after a gap, a dropout's recovery step, is the suspect).
+ *    An interval longer than 1.4 medians spans n pitches; after it, an edge is trusted only when two
+ *    normal intervals follow it (earlier ones are the recovery's and are discarded).  n is chosen by
+ *    comparing the gap with the same teeth one engine cycle (4π) earlier or later, scaled by the speed
+ *    ratio (else with the mean interval on either side); the first or next two edges after the gap are
+ *    tried as its end.  n = 2 is a missing edge, n ≥ 3 a dropout; either is bridged: the tooth count
+ *    advances by n, the interval gives no speed sample, the revolutions touched are left out of the
+ *    tooth-spacing estimate.  If n stays ambiguous (more than 0.3 pitch from an integer) the capture is
+ *    split there and only its longest continuous part is analysed.  Runs of edges with less than half
+ *    the median swing are reported (kept); samples at the ADC limits are reported as clipping.
  * 4. Speed: ω = Δφ/Δt for each pair of consecutive teeth, at the mid-time (time grid) and mid-angle
- *    (angle grid), the angle φ being the tooth count × 2π/teeth — or, with compensation, the sum of
- *    the measured tooth pitches.
- * 5. Tooth-spacing compensation (Resor, Trethewey & Maynard, JSV 286 (2005) 897–920): over every clean
- *    4π cycle (two revolutions, so that half orders cancel), interval_j / mean interval of its
- *    revolution is averaged per tooth j; normalised to 2π it is tooth j's angular pitch.  LIMITATION:
- *    anything periodic once per revolution is indistinguishable from pitch error in one steady capture,
- *    so the compensation also removes true integer-order vibration (orders 1, 2, 3 … of an engine).  It
- *    is therefore off unless asked for (enc_opts.compensate); the estimate is always computed and
- *    reported.
- * 6. Angle domain: the interval speeds are resampled over whole 4π cycles with spec_resample (a natural
- *    cubic spline, which keeps band-limited content up to the encoder's Nyquist order far better than a
- *    monotone scheme) and analysed with spec_orders.  Each order k is divided by the interval-averaging
- *    gain sinc(πk/teeth) (a tooth interval measures the mean speed over one pitch).  Time domain: the
- *    same speeds resampled on a uniform time grid with GSL's Steffen interpolation (the "adaptive cubic"
- *    of the paper: monotone, no overshoot at the gaps bridged over defects) and spec_hz.
+ *    (angle grid), φ being the tooth count × 2π/teeth — or, with compensation, the sum of the measured
+ *    tooth pitches.  It is the mean speed over one pitch.
+ * 5. Tooth-spacing compensation (Resor, Trethewey & Maynard, JSV 286 (2005) 897–920): for every clean
+ *    4π cycle (two revolutions together, so that half orders cancel), interval_j / mean interval of
+ *    its revolution is averaged per tooth j over the cycles; normalised to 2π it is tooth j's angular
+ *    pitch.  LIMITATION: anything periodic once per revolution is indistinguishable from pitch error in
+ *    one steady capture, so the compensation also removes true integer-order vibration (orders 1, 2,
+ *    3 … of the engine).  It is therefore applied only when asked for (enc_opts.compensate); the
+ *    estimate is always computed and reported.
+ * 6. Angle domain: whole 4π cycles of the interval speeds — within the longest run that has no bridged
+ *    gap above teeth/8 pitches, when such a run holds a whole cycle — are resampled with spec_resample
+ *    (natural cubic spline) and analysed with spec_orders; each order k is then divided by the
+ *    interval-averaging gain sinc(πk/teeth) (0.94 at order 12.5, 0.90 at 16 for 64 teeth).  The spline
+ *    rather than a monotone scheme: it keeps band-limited content up to the Nyquist order.  Time
+ *    domain: the same speeds on a uniform time grid by GSL's Akima interpolation (the paper's
+ *    "adaptive cubic": local, no overshoot beside a bridged gap; closer than Steffen's monotone variant
+ *    at high orders), analysed with spec_hz for the largest peak above order 5.
  * 7. Order limits: a teeth-tooth wheel samples the speed teeth times per revolution, so content above
  *    order teeth/2 (32 for 64 teeth) aliases (order_limit); the paper's teeth/4 (16) is the
  *    conservative display limit (display_order_limit) and the default for the reported orders.
@@ -163,6 +176,7 @@ typedef struct enc_defect {
 
 typedef struct enc_result {
     int teeth;
+    const char *teeth_source; /* "sidecar", "option" or "assumed: ..." (static string) */
     int edges_found;         /* leading edges detected in the signal */
     int edges_few_samples;   /* of which fitted on fewer than 3 samples */
     double median_fit_samples;
