@@ -1428,6 +1428,9 @@ int enc_process(const enc_capture *c, const enc_opts *o, enc_result **out, tv_er
     }
     w.T = T;
     r->teeth = T;
+    r->plain_fit = o->plain_fit;
+    r->fit_lo = o->fit_lo > 0 ? o->fit_lo : (o->plain_fit ? 0.2 : 0.1);
+    r->fit_hi = o->fit_hi > 0 ? o->fit_hi : (o->plain_fit ? 0.8 : 0.9);
     r->teeth_source = c->meta.teeth > 0 ? "sidecar" : (o->teeth > 0 ? "option" : "assumed: no sidecar, no option");
     r->order_limit = T / 2.0;
     r->display_order_limit = T / 4.0;
@@ -1589,7 +1592,9 @@ json_t *enc_result_json(const enc_result *r, const enc_capture *c)
     json_object_set_new(j, "hz_peak", r->hz_peak > 0 ? json_pack("{s:f, s:f, s:f}", "hz", r->hz_peak, "order",
                                                                   r->hz_peak_order, "amp_rad_s", r->hz_peak_amp)
                                                      : json_null());
-    json_object_set_new(j, "edge_fit", json_pack("{s:f, s:f, s:f, s:i, s:f}", "lo", 0.2, "hi", 0.8,
+    json_object_set_new(j, "edge_fit", json_pack("{s:s, s:f, s:f, s:f, s:i, s:f}", "weights",
+                                                 r->plain_fit ? "equal (paper)" : "sin2 taper", "lo",
+                                                 r->fit_lo, "hi", r->fit_hi,
                                                  "median_samples", r->median_fit_samples,
                                                  "few_sample_edges", r->edges_few_samples,
                                                  "median_swing_v", r->median_swing_v));

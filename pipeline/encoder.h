@@ -179,6 +179,8 @@ typedef struct enc_result {
     const char *teeth_source; /* "sidecar", "option" or "assumed: ..." (static string) */
     int edges_found;         /* leading edges detected in the signal */
     int edges_few_samples;   /* of which fitted on fewer than 3 samples */
+    double fit_lo, fit_hi;   /* band of the edge fit (fractions of the local swing) */
+    int plain_fit;           /* 1: unweighted (the paper), 0: sin²-tapered */
     double median_fit_samples;
     double median_swing_v;   /* median local swing of the edges (V) */
     /* accepted arrivals of the analysed part: time (s), tooth index (0 = first edge), angle (rad) */
