@@ -8,6 +8,7 @@
 #include "modes.h"
 
 #include <gsl/gsl_errno.h>
+#include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -222,6 +223,34 @@ static void test_propeller_table(void **state)
     engine_doc_free(ed);
 }
 
+/* tvcert modes --json: the documented fields, consistent with the library, and refinement */
+static void test_cli_modes_json(void **state)
+{
+    (void)state;
+    char *out = NULL, *err = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, &err, "modes", REF, "--json", "--elements-per-segment", "3", NULL), 0);
+    json_error_t je;
+    json_t *j = json_loads(out, 0, &je);
+    assert_non_null(j);
+    assert_int_equal(json_array_size(json_object_get(j, "strokes_mm")), 3);
+    assert_close(json_number_value(json_array_get(json_object_get(j, "strokes_mm"), 1)), 31.9, 0, 0.1);
+    json_t *in = json_object_get(j, "inertia");
+    assert_between(json_number_value(json_object_get(in, "variation_pct")), 3, 7);
+    assert_true(json_number_value(json_object_get(in, "min_kg_m2")) < json_number_value(json_object_get(in, "mean_kg_m2")));
+    json_t *m0 = json_array_get(json_object_get(j, "modes"), 0);
+    assert_close(json_number_value(json_object_get(m0, "f_min_hz")), 896, 0.03, 0);
+    assert_close(json_number_value(json_object_get(m0, "f_max_hz")), 956, 0.03, 0);
+    assert_true(json_number_value(json_object_get(m0, "f_mean_hz")) > json_number_value(json_object_get(m0, "f_min_hz")));
+    assert_int_equal(json_integer_value(json_object_get(j, "elements")), 12);
+    assert_int_equal(json_integer_value(json_object_get(j, "dof")), 50);
+    json_decref(j);
+    free(out);
+    free(err);
+    assert_int_equal(tvt_run_tvcert(&out, &err, "modes", "--positions", "2", REF, NULL), 2);
+    free(out);
+    free(err);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -233,6 +262,7 @@ int main(void)
         cmocka_unit_test(test_reference_frequencies),
         cmocka_unit_test(test_gas_torque),
         cmocka_unit_test(test_propeller_table),
+        cmocka_unit_test(test_cli_modes_json),
     };
     return cmocka_run_group_tests_name("kin", tests, NULL, NULL);
 }
