@@ -15,9 +15,11 @@ int cli_parse(GOptionContext *ctx, int *argc, char ***argv, const char *usage_ta
 int cli_report_error(const char *prog, const tv_err *err);
 char *cli_schema_of(const char *path, tv_err *err);
 int cli_check_engine(const char *prog, const char *path);
+int cli_check_matrix(const char *prog, const char *path);
 
 int cli_check(int argc, char **argv);
 int cli_modes(int argc, char **argv);
 int cli_simulate(int argc, char **argv);
+int cli_run(int argc, char **argv);
 
 #endif

@@ -161,8 +161,9 @@ int cli_check(int argc, char **argv)
         fprintf(stderr, "%s\n", err.msg);
         return 2;
     }
+    int is_matrix = schema && !strcmp(schema, "matrix/1");
     g_free(schema);
-    return cli_check_engine(argv[0], argv[1]);
+    return is_matrix ? cli_check_matrix(argv[0], argv[1]) : cli_check_engine(argv[0], argv[1]);
 }
 
 int cli_modes(int argc, char **argv)

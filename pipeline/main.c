@@ -15,6 +15,7 @@ static const struct {
     {"check", cli_check, "validate an engine or matrix file and print a summary"},
     {"modes", cli_modes, "strokes, inertia, natural frequencies vs crank angle, mode shapes"},
     {"simulate", cli_simulate, "one operating case to steady state: speeds, spectra, shear stress"},
+    {"run", cli_run, "a survey matrix in parallel into a result store (cached, resumable)"},
 };
 
 static void usage(FILE *f)

@@ -1,0 +1,405 @@
+/* batch: parallel, resumable matrix runs (fork per case; shards; MPI ranks). */
+#include "batch.h"
+
+#include "simcase.h"
+#include "store.h"
+
+#include <errno.h>
+#include <glib.h>
+#include <math.h>
+#include <mpi.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+/* Worker exit codes (anything else, or a signal, is a failed case) */
+#define EXIT_RECORDED 0      /* result.json written */
+#define EXIT_STORE 74        /* the store could not be written (message on stderr) */
+#define EXIT_INTERRUPTED 75  /* stopped by SIGINT/SIGTERM: nothing recorded */
+
+/* The stop flag: the one piece of process state here, because a signal handler can reach nothing
+ * else.  The parent's handler sets it; forked workers inherit the handler and hand the flag to
+ * simcase_run (its `stop`). */
+static volatile int stop_flag;
+
+static void on_stop(int sig)
+{
+    stop_flag = sig;
+}
+
+static void on_child(int sig)
+{
+    (void)sig; /* only to interrupt ppoll */
+}
+
+void batch_opts_default(batch_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->prog = "tvcert run";
+    o->jobs = 1;
+    o->log = stderr;
+}
+
+static double now_s(void)
+{
+    return (double)g_get_monotonic_time() * 1e-6;
+}
+
+/* ---- progress ----------------------------------------------------------------------------- */
+
+typedef struct progress {
+    const batch_opts *o;
+    int total, done, failed, unreach, cached, ran;
+    double t0, last_draw;
+    int drawn;
+    char prefix[32];
+} progress;
+
+static void fmt_hms(char *b, size_t cap, double s)
+{
+    if (!isfinite(s) || s < 0) s = 0;
+    long t = lround(s);
+    if (t >= 3600) snprintf(b, cap, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+    else snprintf(b, cap, "%02ld:%02ld", t / 60, t % 60);
+}
+
+static void draw_bar(progress *p, int running)
+{
+    FILE *f = p->o->log;
+    double el = now_s() - p->t0;
+    int todo = p->total - p->done;
+    char e[32], eta[32] = "--:--";
+    fmt_hms(e, sizeof e, el);
+    if (p->ran > 0) fmt_hms(eta, sizeof eta, el / p->ran * todo);
+    const int W = 30;
+    int fill = p->total > 0 ? (int)((long)W * p->done / p->total) : W;
+    char bar[64];
+    for (int i = 0; i < W; i++) bar[i] = i < fill ? '#' : '.';
+    bar[W] = '\0';
+    fprintf(f, "\r%s[%s] %d/%d done, %d failed, %d running | %s elapsed, ETA %s\033[K", p->prefix, bar, p->done,
+            p->total, p->failed, running, e, eta);
+    fflush(f);
+    p->drawn = 1;
+    p->last_draw = now_s();
+}
+
+static void clear_bar(progress *p)
+{
+    if (p->drawn) {
+        fprintf(p->o->log, "\r\033[K");
+        p->drawn = 0;
+    }
+}
+
+static void case_done(progress *p, const mx_case *c, const char *status, double secs, int running)
+{
+    p->done++;
+    p->ran++;
+    p->failed += !strcmp(status, "failed");
+    p->unreach += !strcmp(status, "unreachable");
+    if (p->o->progress_bar) draw_bar(p, running);
+    else if (!p->o->quiet) {
+        fprintf(p->o->log, "%s[%d/%d] %s %s %.2f s\n", p->prefix, p->done, p->total, c->id, status, secs);
+        fflush(p->o->log);
+    }
+}
+
+/* ---- workers ------------------------------------------------------------------------------ */
+
+/* the child: run one case and record it; never returns */
+static void worker(const mx_matrix *m, const store *s, const mx_case *c, const batch_opts *o, pid_t parent,
+                   const sigset_t *mask)
+{
+    signal(SIGCHLD, SIG_DFL);
+    sigprocmask(SIG_SETMASK, mask, NULL);
+    prctl(PR_SET_PDEATHSIG, SIGTERM); /* an orphan worker stops (a killed run loses it anyway) */
+    if (getppid() != parent || stop_flag) _exit(EXIT_INTERRUPTED);
+    store_case_clear(s, c);
+    if (o->fault_crash && !strcmp(o->fault_crash, c->id)) abort();
+    simcase_out so;
+    tv_err err = {0};
+    int rc = simcase_run(m->engine, &c->spec, &stop_flag, &so, &err);
+    if (rc == TV_EINTERRUPT || (rc && stop_flag)) _exit(EXIT_INTERRUPTED);
+    tv_err we = {0};
+    if (store_case_write(s, c, so.result, &so, &we)) {
+        fprintf(o->log, "\n%s: %s\n", o->prog, we.msg);
+        fflush(o->log);
+        _exit(EXIT_STORE);
+    }
+    /* _exit: the parent's stdio buffers and atexit handlers (MPI's among them) are not the worker's */
+    _exit(EXIT_RECORDED);
+}
+
+typedef struct slot {
+    pid_t pid;
+    int idx;
+    double t0;
+} slot;
+
+/* Run cases todo[0..n) with o->jobs workers.  Returns 0, TV_EINTERRUPT or TV_EIO. */
+static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n, const batch_opts *o,
+                     progress *p, tv_err *err)
+{
+    int jobs = o->jobs > 0 ? o->jobs : 1;
+    slot *sl = g_new0(slot, jobs);
+    int running = 0, next = 0, io_fail = 0, forwarded = 0, rc = 0;
+    sigset_t block, old;
+    sigemptyset(&block);
+    sigaddset(&block, SIGCHLD);
+    sigprocmask(SIG_BLOCK, &block, &old);
+    sigset_t wait_mask = old;
+    sigdelset(&wait_mask, SIGCHLD);
+    pid_t self = getpid();
+    for (;;) {
+        while (!stop_flag && !io_fail && running < jobs && next < n) {
+            const mx_case *c = &m->cases[todo[next]];
+            fflush(NULL);
+            pid_t pid = fork();
+            if (pid == 0) worker(m, s, c, o, self, &old);
+            if (pid < 0) {
+                if (running > 0) break; /* try again when a worker ends */
+                rc = tv_err_set(err, TV_EIO, "cannot start a worker process: %s", g_strerror(errno));
+                io_fail = 1;
+                break;
+            }
+            int k = 0;
+            while (sl[k].pid) k++;
+            sl[k] = (slot){pid, todo[next], now_s()};
+            running++;
+            next++;
+        }
+        if (running == 0) break;
+        if (stop_flag && !forwarded) {
+            for (int k = 0; k < jobs; k++)
+                if (sl[k].pid) kill(sl[k].pid, SIGTERM);
+            forwarded = 1;
+        }
+        int status = 0;
+        pid_t w = waitpid(-1, &status, WNOHANG);
+        if (w <= 0) {
+            struct timespec ts = {0, 250000000};
+            ppoll(NULL, 0, &ts, &wait_mask);
+            if (o->progress_bar && now_s() - p->last_draw > 0.5) draw_bar(p, running);
+            continue;
+        }
+        int k = 0;
+        while (k < jobs && sl[k].pid != w) k++;
+        if (k == jobs) continue; /* not ours */
+        const mx_case *c = &m->cases[sl[k].idx];
+        double secs = now_s() - sl[k].t0;
+        sl[k].pid = 0;
+        running--;
+        if (WIFEXITED(status) && WEXITSTATUS(status) == EXIT_RECORDED) {
+            json_t *r = NULL;
+            const char *st = "failed";
+            if (store_case_cached(s, c, &r)) st = json_string_value(json_object_get(r, "status"));
+            case_done(p, c, st, secs, running);
+            json_decref(r);
+            continue;
+        }
+        if (WIFEXITED(status) && WEXITSTATUS(status) == EXIT_INTERRUPTED) continue;
+        if (WIFEXITED(status) && WEXITSTATUS(status) == EXIT_STORE) {
+            if (!io_fail) rc = tv_err_set(err, TV_EIO, "the result store %s cannot be written (see above)", store_dir(s));
+            io_fail = 1;
+            continue;
+        }
+        if (stop_flag) continue; /* killed while stopping: not a result */
+        char reason[160];
+        if (WIFSIGNALED(status))
+            snprintf(reason, sizeof reason, "worker killed by signal %d (%s)", WTERMSIG(status),
+                     strsignal(WTERMSIG(status)));
+        else
+            snprintf(reason, sizeof reason, "worker exited with status %d without a result", WEXITSTATUS(status));
+        json_t *r = store_failed_result(m, c, reason);
+        tv_err we = {0};
+        store_case_clear(s, c);
+        if (store_case_write(s, c, r, NULL, &we)) {
+            clear_bar(p);
+            fprintf(o->log, "%s: %s\n", o->prog, we.msg);
+            if (!io_fail) rc = tv_err_set(err, TV_EIO, "the result store %s cannot be written (see above)", store_dir(s));
+            io_fail = 1;
+        } else {
+            case_done(p, c, "failed", secs, running);
+        }
+        json_decref(r);
+    }
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    g_free(sl);
+    if (o->progress_bar) {
+        draw_bar(p, 0);
+        fputc('\n', o->log);
+        p->drawn = 0;
+    }
+    if (rc) return rc;
+    return stop_flag ? TV_EINTERRUPT : 0;
+}
+
+/* ---- the run ------------------------------------------------------------------------------ */
+
+static void count_results(const mx_matrix *m, json_t *const *r, const int *sel, int nsel, batch_stats *st)
+{
+    st->ok = st->failed = st->unreachable = st->pending = 0;
+    for (int i = 0; i < nsel; i++) {
+        const json_t *x = r[sel[i]];
+        const char *s = x ? json_string_value(json_object_get(x, "status")) : NULL;
+        if (!x) st->pending++;
+        else if (s && !strcmp(s, "ok")) st->ok++;
+        else if (s && !strcmp(s, "unreachable")) st->unreachable++;
+        else st->failed++;
+    }
+    (void)m;
+}
+
+typedef struct sigsave {
+    struct sigaction intr, term, chld;
+} sigsave;
+
+static void install_signals(sigsave *sv)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sigemptyset(&sa.sa_mask);
+    sa.sa_handler = on_stop; /* no SA_RESTART: a signal wakes the scheduler */
+    sigaction(SIGINT, &sa, &sv->intr);
+    sigaction(SIGTERM, &sa, &sv->term);
+    sa.sa_handler = on_child;
+    sigaction(SIGCHLD, &sa, &sv->chld);
+}
+
+static void restore_signals(const sigsave *sv)
+{
+    sigaction(SIGINT, &sv->intr, NULL);
+    sigaction(SIGTERM, &sv->term, NULL);
+    sigaction(SIGCHLD, &sv->chld, NULL);
+}
+
+int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_stats *st, tv_err *err)
+{
+    memset(st, 0, sizeof *st);
+    st->total = m->ncase;
+    st->nranks = 1;
+    double t0 = now_s();
+    int rank = 0, size = 1, rc = 0;
+    store *s = NULL;
+    json_t **res = NULL;
+    int *todo = g_new0(int, m->ncase + 1), *sel = g_new0(int, m->ncase + 1), nsel = 0, ntodo = 0;
+    sigsave sv;
+    stop_flag = 0;
+    install_signals(&sv);
+    if (o->mpi) {
+        MPI_Init(NULL, NULL);
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+        MPI_Comm_size(MPI_COMM_WORLD, &size);
+        install_signals(&sv); /* after MPI_Init, which may install its own */
+        st->rank = rank;
+        st->nranks = size;
+    }
+    int full = o->shard_n == 0; /* a full run writes inputs, freevib and the manifest */
+    enum store_lock mode = !full ? STORE_SHARED : rank == 0 ? STORE_EXCLUSIVE : STORE_NOLOCK;
+    int open_rc = 0;
+    if (rank == 0) open_rc = store_open(&s, dir, mode, o->fault_write, err);
+    if (o->mpi) MPI_Bcast(&open_rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (open_rc) {
+        if (rank != 0) tv_err_set(err, open_rc, "rank 0 could not open the result store %s", dir);
+        rc = open_rc;
+        goto cleanup;
+    }
+    if (rank != 0 && (rc = store_open(&s, dir, STORE_NOLOCK, o->fault_write, err))) goto cleanup;
+
+    for (int k = 0; k < m->ncase; k++)
+        if (!o->shard_n || k % o->shard_n == o->shard_i - 1) sel[nsel++] = k;
+    st->selected = nsel;
+    int prep_rc = 0;
+    if (rank == 0) {
+        if (full && !o->merge_only) {
+            if (!prep_rc) prep_rc = store_write_inputs(s, m, err);
+            if (!prep_rc) prep_rc = store_write_freevib(s, m, err);
+        }
+        for (int i = 0; i < nsel; i++) {
+            int cached = !o->force && store_case_cached(s, &m->cases[sel[i]], NULL);
+            if (cached) st->cached++;
+            else todo[ntodo++] = sel[i];
+        }
+    }
+    if (o->mpi) {
+        MPI_Bcast(&prep_rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
+        MPI_Bcast(&ntodo, 1, MPI_INT, 0, MPI_COMM_WORLD);
+        MPI_Bcast(todo, ntodo, MPI_INT, 0, MPI_COMM_WORLD);
+        MPI_Bcast(&st->cached, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    }
+    if (prep_rc) {
+        if (rank != 0) tv_err_set(err, prep_rc, "rank 0 could not prepare the result store %s", dir);
+        rc = prep_rc;
+        goto cleanup;
+    }
+    /* this rank's share of the pending cases */
+    int nmine = 0;
+    for (int i = 0; i < ntodo; i++)
+        if (i % size == rank) todo[nmine++] = todo[i];
+    progress p = {.o = o, .total = nmine, .t0 = t0, .last_draw = 0};
+    if (o->mpi) snprintf(p.prefix, sizeof p.prefix, "rank %d: ", rank);
+    if (rank == 0 && !o->quiet)
+        fprintf(o->log, "%s: %d cases%s, %d cached, %d to run with %d worker%s%s%s\n", o->prog, nsel,
+                o->shard_n ? " in this shard" : "", st->cached, o->merge_only ? 0 : ntodo, o->jobs,
+                o->jobs == 1 ? "" : "s", o->mpi ? " per rank" : "", o->mpi ? (size == 1 ? ", 1 rank" : "") : "");
+    if (rank == 0 && o->mpi && size > 1 && !o->quiet) fprintf(o->log, "%s: %d MPI ranks\n", o->prog, size);
+    int run_rc = 0;
+    if (!o->merge_only) run_rc = run_cases(m, s, todo, nmine, o, &p, err);
+    st->ran = p.ran;
+    int flags[2] = {run_rc == TV_EINTERRUPT || stop_flag, run_rc == TV_EIO};
+    if (o->mpi) {
+        MPI_Allreduce(MPI_IN_PLACE, flags, 2, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+        MPI_Allreduce(MPI_IN_PLACE, &st->ran, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+        if (flags[1] && run_rc != TV_EIO) tv_err_set(err, TV_EIO, "another rank could not write the result store");
+    }
+    st->interrupted = flags[0];
+    int counts[4] = {0};
+    if (rank == 0) {
+        res = store_read_results(s, m);
+        count_results(m, res, sel, nsel, st);
+        if (full) {
+            tv_err we = {0};
+            if (store_write_manifest(s, m, res, &we)) {
+                fprintf(o->log, "%s: %s\n", o->prog, we.msg);
+                if (!flags[1]) tv_err_set(err, TV_EIO, "%s", we.msg);
+                flags[1] = 1;
+            }
+        }
+        counts[0] = st->ok, counts[1] = st->failed, counts[2] = st->unreachable, counts[3] = st->pending;
+    }
+    if (o->mpi) {
+        MPI_Bcast(counts, 4, MPI_INT, 0, MPI_COMM_WORLD);
+        MPI_Bcast(flags, 2, MPI_INT, 0, MPI_COMM_WORLD);
+        st->ok = counts[0], st->failed = counts[1], st->unreachable = counts[2], st->pending = counts[3];
+    }
+    rc = flags[1] ? TV_EIO : flags[0] ? TV_EINTERRUPT : 0;
+    if (rc == TV_EIO && !err->code) tv_err_set(err, TV_EIO, "the result store %s cannot be written", dir);
+    if (rc == TV_EINTERRUPT) tv_err_set(err, TV_EINTERRUPT, "interrupted");
+cleanup:
+    if (res) {
+        for (int i = 0; i < m->ncase; i++) json_decref(res[i]);
+        g_free(res);
+    }
+    if (o->mpi) MPI_Barrier(MPI_COMM_WORLD); /* rank 0 keeps the lock until every rank is done */
+    store_close(s);
+    struct rusage ru;
+    if (!getrusage(RUSAGE_CHILDREN, &ru)) st->worker_maxrss_kb = ru.ru_maxrss;
+    if (o->mpi) {
+        long mx = st->worker_maxrss_kb;
+        MPI_Allreduce(MPI_IN_PLACE, &mx, 1, MPI_LONG, MPI_MAX, MPI_COMM_WORLD);
+        st->worker_maxrss_kb = mx;
+        MPI_Finalize();
+    }
+    restore_signals(&sv);
+    st->wall_s = now_s() - t0;
+    g_free(todo);
+    g_free(sel);
+    return rc;
+}

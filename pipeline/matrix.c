@@ -1,0 +1,1033 @@
+/* matrix: survey matrix files → cases with ids and content hashes; limits; assessment. */
+#include "matrix.h"
+
+#include "cfg.h"
+#include "version.h"
+
+#include <glib.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MX_MAX_LIST 5000 /* values in one speed/throttle list or range */
+
+static const char *const group_names[MX_NGROUP] = {"speed_sweep", "throttle", "misfire", "transient",
+                                                   "extra"};
+
+const char *mx_group_name(mx_group g)
+{
+    return (g >= 0 && g < MX_NGROUP) ? group_names[g] : "?";
+}
+
+/* ---- canonical JSON and hashes ------------------------------------------------------------ */
+
+/* a deep copy with every number a real (so that `6` and `6.0` hash alike) and -0 as 0 */
+static json_t *canon(const json_t *j)
+{
+    switch (json_typeof(j)) {
+    case JSON_OBJECT: {
+        json_t *o = json_object();
+        const char *k;
+        json_t *v;
+        json_object_foreach((json_t *)j, k, v) json_object_set_new(o, k, canon(v));
+        return o;
+    }
+    case JSON_ARRAY: {
+        json_t *a = json_array();
+        size_t i;
+        json_t *v;
+        json_array_foreach(j, i, v) json_array_append_new(a, canon(v));
+        return a;
+    }
+    case JSON_INTEGER:
+    case JSON_REAL: {
+        double x = json_number_value(j);
+        return json_real(x == 0 ? 0.0 : x);
+    }
+    default:
+        return json_deep_copy(j);
+    }
+}
+
+char *mx_canonical_json(const json_t *j)
+{
+    json_t *c = canon(j);
+    char *s = json_dumps(c, JSON_COMPACT | JSON_SORT_KEYS | JSON_REAL_PRECISION(17) | JSON_ENCODE_ANY);
+    json_decref(c);
+    return s;
+}
+
+void mx_case_hash(const json_t *engine_data, const char (*polar_sha256)[65], int npolar,
+                  const json_t *case_json, const char *tool_version, char out[65])
+{
+    json_t *h = json_object();
+    json_object_set_new(h, "tool_version", json_string(tool_version));
+    json_object_set(h, "engine", (json_t *)engine_data);
+    if (npolar > 0) {
+        json_t *a = json_array();
+        for (int i = 0; i < npolar; i++) json_array_append_new(a, json_string(polar_sha256[i]));
+        json_object_set_new(h, "polar_sha256", a);
+    }
+    json_object_set(h, "case", (json_t *)case_json);
+    char *s = mx_canonical_json(h);
+    gchar *sum = g_compute_checksum_for_string(G_CHECKSUM_SHA256, s, -1);
+    snprintf(out, 65, "%s", sum);
+    g_free(sum);
+    free(s);
+    json_decref(h);
+}
+
+/* ---- limits ------------------------------------------------------------------------------- */
+
+double mx_allowable_mpa(const mx_limits *l)
+{
+    return l->allowable_mpa;
+}
+
+void mx_limits_derive(mx_limits *l)
+{
+    if (l->endurance_ratio > 0 && l->uts_mpa > 0) l->endurance_unnotched_mpa = l->endurance_ratio * l->uts_mpa;
+    if (!l->allowable_given && l->kf_notch > 0 && l->safety_factor > 0)
+        l->allowable_mpa = l->endurance_unnotched_mpa * l->k_surface * l->k_size * l->k_reliability /
+                           (l->kf_notch * l->safety_factor);
+    /* 14 CFR 33.43(a): idle to 110 % of max continuous or 103 % of take-off, whichever is higher */
+    /* (rounded to 1e-6 rev/min so that 1.1 x 5500 is 6050, not 6050.000000000001) */
+    l->survey_lo_rpm = l->idle_rpm;
+    l->survey_hi_rpm = round(1e6 * fmax(1.10 * l->max_continuous_rpm, 1.03 * l->takeoff_rpm)) / 1e6;
+    /* CS-E 340(a): ... 110 % MCS, 105 % take-off or the maximum overspeed, the highest */
+    l->cse340_rpm = round(1e6 * fmax(fmax(1.10 * l->max_continuous_rpm, 1.05 * l->takeoff_rpm), l->overspeed_rpm)) / 1e6;
+}
+
+json_t *mx_limits_json(const mx_limits *l)
+{
+    json_t *j = json_object();
+    json_object_set_new(j, "material", json_string(l->material));
+    json_object_set_new(j, "uts_mpa", json_real(l->uts_mpa));
+    json_object_set_new(j, "endurance_unnotched_mpa", json_real(l->endurance_unnotched_mpa));
+    json_object_set_new(j, "endurance_ratio", json_real(l->endurance_ratio));
+    json_object_set_new(j, "factors", json_pack("{s:f, s:f, s:f, s:f}", "surface", l->k_surface, "size",
+                                                l->k_size, "reliability", l->k_reliability, "notch_kf",
+                                                l->kf_notch));
+    json_object_set_new(j, "safety_factor", json_real(l->safety_factor));
+    json_object_set_new(j, "allowable_given", json_boolean(l->allowable_given));
+    json_object_set_new(j, "allowable_alternating_mpa", json_real(l->allowable_mpa));
+    json_object_set_new(j, "idle_rpm", json_real(l->idle_rpm));
+    json_object_set_new(j, "max_continuous_rpm", json_real(l->max_continuous_rpm));
+    json_object_set_new(j, "takeoff_rpm", json_real(l->takeoff_rpm));
+    json_object_set_new(j, "overspeed_rpm", l->overspeed_rpm > 0 ? json_real(l->overspeed_rpm) : json_null());
+    json_object_set_new(j, "survey_rpm", json_pack("[f, f]", l->survey_lo_rpm, l->survey_hi_rpm));
+    json_object_set_new(j, "survey_rule", json_string("14 CFR 33.43(a): idle to max(110 % of maximum "
+                                                      "continuous, 103 % of take-off)"));
+    json_object_set_new(j, "cse340_rpm", json_real(l->cse340_rpm));
+    json_object_set_new(j, "cse340_rule", json_string("CS-E 340(a): idle to max(110 % of maximum "
+                                                      "continuous, 105 % of take-off, maximum overspeed)"));
+    return j;
+}
+
+static double num_or(const json_t *o, const char *k, double dflt)
+{
+    json_t *v = json_object_get(o, k);
+    return json_is_number(v) ? json_number_value(v) : dflt;
+}
+
+int mx_limits_from_json(const json_t *j, mx_limits *l, tv_err *err)
+{
+    memset(l, 0, sizeof *l);
+    if (!json_is_object(j)) return tv_err_set(err, TV_EINPUT, "limits: not an object");
+    const char *mat = json_string_value(json_object_get(j, "material"));
+    snprintf(l->material, sizeof l->material, "%s", mat ? mat : "");
+    json_t *f = json_object_get(j, "factors");
+    l->uts_mpa = num_or(j, "uts_mpa", 0);
+    l->endurance_unnotched_mpa = num_or(j, "endurance_unnotched_mpa", 0);
+    l->endurance_ratio = num_or(j, "endurance_ratio", 0);
+    l->k_surface = num_or(f, "surface", 1);
+    l->k_size = num_or(f, "size", 1);
+    l->k_reliability = num_or(f, "reliability", 1);
+    l->kf_notch = num_or(f, "notch_kf", 1);
+    l->safety_factor = num_or(j, "safety_factor", 1);
+    l->allowable_given = json_is_true(json_object_get(j, "allowable_given"));
+    l->allowable_mpa = num_or(j, "allowable_alternating_mpa", NAN);
+    l->idle_rpm = num_or(j, "idle_rpm", NAN);
+    l->max_continuous_rpm = num_or(j, "max_continuous_rpm", NAN);
+    l->takeoff_rpm = num_or(j, "takeoff_rpm", NAN);
+    l->overspeed_rpm = num_or(j, "overspeed_rpm", 0);
+    if (!(l->allowable_mpa > 0) || isnan(l->idle_rpm) || isnan(l->max_continuous_rpm) || isnan(l->takeoff_rpm))
+        return tv_err_set(err, TV_EINPUT, "limits: allowable_alternating_mpa, idle_rpm, max_continuous_rpm "
+                                          "and takeoff_rpm are required");
+    /* keep the stored allowable (it is what the run assessed against) */
+    double a = l->allowable_mpa;
+    int given = l->allowable_given;
+    l->allowable_given = 1;
+    mx_limits_derive(l);
+    l->allowable_given = given;
+    l->allowable_mpa = a;
+    return 0;
+}
+
+/* ---- assessment --------------------------------------------------------------------------- */
+
+void mx_assess(const mx_limits *l, const json_t *r, mx_assessment *a)
+{
+    a->allowable_mpa = l->allowable_mpa;
+    a->alternating_mpa = NAN;
+    a->margin = NAN;
+    const char *st = json_string_value(json_object_get(r, "status"));
+    if (!st || !strcmp(st, "failed")) {
+        a->v = MX_V_FAILED_TO_RUN, a->verdict = MX_FAILED_TO_RUN;
+        return;
+    }
+    if (!strcmp(st, "unreachable")) {
+        a->v = MX_V_UNREACHABLE, a->verdict = MX_UNREACHABLE;
+        return;
+    }
+    json_t *tr = json_object_get(r, "transient");
+    double alt = json_is_object(tr) ? num_or(tr, "alternating_max_mpa", NAN)
+                                    : num_or(json_object_get(r, "shear_mpa"), "alternating", NAN);
+    if (!isfinite(alt)) {
+        a->v = MX_V_FAILED_TO_RUN, a->verdict = MX_FAILED_TO_RUN; /* "ok" without a stress is no pass */
+        return;
+    }
+    a->alternating_mpa = alt;
+    a->margin = alt > 0 ? l->allowable_mpa / alt - 1.0 : INFINITY;
+    a->v = a->margin >= 0 ? MX_V_PASS : MX_V_FAIL;
+    a->verdict = a->margin >= 0 ? MX_PASS : MX_FAIL;
+}
+
+typedef struct sweep_pt {
+    double pitch, rpm, alt, margin;
+    int ok;
+} sweep_pt;
+
+static int pt_cmp(const void *a, const void *b)
+{
+    const sweep_pt *p = a, *q = b;
+    if (p->pitch != q->pitch) return p->pitch < q->pitch ? -1 : 1;
+    if (p->rpm != q->rpm) return p->rpm < q->rpm ? -1 : 1;
+    return 0;
+}
+
+/* speed where the linearly interpolated alternating stress equals the allowable (margin 0) */
+static double crossing(const sweep_pt *a, const sweep_pt *b, double allow)
+{
+    if (a->alt == b->alt) return 0.5 * (a->rpm + b->rpm);
+    return a->rpm + (b->rpm - a->rpm) * (allow - a->alt) / (b->alt - a->alt);
+}
+
+int mx_restricted_bands(const mx_limits *l, json_t *const *results, int n, mx_band *out, int cap)
+{
+    sweep_pt *p = g_new0(sweep_pt, n > 0 ? n : 1);
+    int np = 0;
+    for (int i = 0; i < n; i++) {
+        json_t *c = json_object_get(results[i], "case");
+        const char *kind = json_string_value(json_object_get(c, "kind"));
+        if (!kind || strcmp(kind, "rpm") || num_or(c, "misfire", 0) != 0) continue;
+        mx_assessment a;
+        mx_assess(l, results[i], &a);
+        p[np++] = (sweep_pt){num_or(c, "pitch_in", NAN), num_or(c, "target_rpm", NAN), a.alternating_mpa,
+                             a.margin, a.v == MX_V_PASS || a.v == MX_V_FAIL};
+    }
+    qsort(p, (size_t)np, sizeof *p, pt_cmp);
+    int nb = 0;
+    for (int i = 0; i < np; i++) {
+        if (!p[i].ok || !(p[i].margin < 0)) continue;
+        mx_band b = {.pitch_in = p[i].pitch, .margin_min = p[i].margin, .rpm_worst = p[i].rpm};
+        int prev_ok = i > 0 && p[i - 1].pitch == p[i].pitch && p[i - 1].ok;
+        b.lo_open = !prev_ok;
+        b.rpm_lo = prev_ok ? crossing(&p[i - 1], &p[i], l->allowable_mpa) : p[i].rpm;
+        int j = i;
+        while (j + 1 < np && p[j + 1].pitch == p[i].pitch && p[j + 1].ok && p[j + 1].margin < 0) {
+            j++;
+            if (p[j].margin < b.margin_min) b.margin_min = p[j].margin, b.rpm_worst = p[j].rpm;
+        }
+        int next_ok = j + 1 < np && p[j + 1].pitch == p[i].pitch && p[j + 1].ok;
+        b.hi_open = !next_ok;
+        b.rpm_hi = next_ok ? crossing(&p[j], &p[j + 1], l->allowable_mpa) : p[j].rpm;
+        if (nb < cap) out[nb] = b;
+        nb++;
+        i = j;
+    }
+    g_free(p);
+    return nb;
+}
+
+json_t *mx_bands_json(const mx_band *b, int n)
+{
+    json_t *a = json_array();
+    for (int i = 0; i < n; i++)
+        json_array_append_new(a, json_pack("{s:f, s:f, s:f, s:b, s:b, s:f, s:f}", "pitch_in", b[i].pitch_in,
+                                           "rpm_lo", b[i].rpm_lo, "rpm_hi", b[i].rpm_hi, "lo_open",
+                                           b[i].lo_open, "hi_open", b[i].hi_open, "margin_min",
+                                           b[i].margin_min, "rpm_worst", b[i].rpm_worst));
+    return a;
+}
+
+/* ---- manifest pieces ---------------------------------------------------------------------- */
+
+json_t *mx_model_json(const mx_matrix *m)
+{
+    const case_spec *b = &m->base;
+    json_t *j = json_object();
+    json_object_set_new(j, "kind", json_string(case_model_name(b->model)));
+    int modes = b->model == SYS_FLEXIBLE ? (b->modes >= 0 ? b->modes : m->engine->eng.sim.retained_modes) : 0;
+    json_object_set_new(j, "modes", json_integer(modes));
+    json_object_set_new(j, "zeta_fundamental",
+                        json_real(b->zeta1 >= 0 ? b->zeta1 : m->engine->eng.zeta_fundamental));
+    json_object_set_new(j, "zeta_internal_modes",
+                        json_real(b->zeta_internal >= 0 ? b->zeta_internal : m->engine->eng.zeta_internal));
+    json_object_set_new(j, "elements_per_segment", b->elements > 0 ? json_integer(b->elements) : json_null());
+    json_object_set_new(j, "record_cycles",
+                        json_integer(m->record_cycles > 0 ? m->record_cycles : m->engine->eng.sim.record_cycles));
+    json_object_set_new(j, "rtol", json_real(b->rtol > 0 ? b->rtol : m->engine->eng.sim.rtol));
+    json_object_set_new(j, "integrator", json_string(b->method == INTEG_AUTO ? "auto" : integ_method_name(b->method)));
+    json_object_set_new(j, "samples_per_rev",
+                        json_integer(b->samples_per_rev > 0 ? b->samples_per_rev : m->engine->eng.sim.samples_per_rev));
+    return j;
+}
+
+json_t *mx_case_settings_json(const mx_case *c)
+{
+    json_t *j = case_spec_json(&c->spec);
+    json_object_set_new(j, "group", json_string(mx_group_name(c->group)));
+    return j;
+}
+
+int mx_find(const mx_matrix *m, const char *id)
+{
+    for (int i = 0; i < m->ncase; i++)
+        if (!strcmp(m->cases[i].id, id)) return i;
+    return -1;
+}
+
+void mx_free(mx_matrix *m)
+{
+    if (!m) return;
+    g_free(m->path);
+    g_free(m->name);
+    g_free(m->description);
+    g_free(m->engine_path);
+    json_decref(m->data);
+    engine_doc_free(m->engine);
+    g_free(m->cases);
+    g_free(m);
+}
+
+/* ---- loading ------------------------------------------------------------------------------ */
+
+/* a/b/../c → a/c, ./a → a (lexical; keeps leading ..) */
+static char *normalize_path(const char *p)
+{
+    int abs = p[0] == '/';
+    gchar **parts = g_strsplit(p, "/", -1);
+    GPtrArray *out = g_ptr_array_new();
+    for (int i = 0; parts[i]; i++) {
+        const char *s = parts[i];
+        if (!*s || !strcmp(s, ".")) continue;
+        if (!strcmp(s, "..") && out->len > 0 && strcmp(g_ptr_array_index(out, out->len - 1), "..")) {
+            g_ptr_array_remove_index(out, out->len - 1);
+            continue;
+        }
+        if (!strcmp(s, "..") && abs) continue;
+        g_ptr_array_add(out, (gpointer)s);
+    }
+    g_ptr_array_add(out, NULL);
+    gchar *j = g_strjoinv("/", (gchar **)out->pdata);
+    char *r = abs ? g_strconcat("/", j, NULL) : (*j ? g_strdup(j) : g_strdup("."));
+    g_free(j);
+    g_ptr_array_free(out, TRUE);
+    g_strfreev(parts);
+    return r;
+}
+
+/* parse state */
+typedef struct ld {
+    cfg_doc *d;
+    mx_matrix *m;
+    GArray *cases;          /* mx_case */
+    GHashTable *ids;        /* id → GINT(index + 1) */
+    int limits_ok;          /* rated speeds usable for idle / survey / cse340 */
+    int prop_ok;
+    double pitch_lo, pitch_hi;
+} ld;
+
+/* a number for an id: 6 → "6", 6.5 → "6.5" */
+static void fmt_num(char *buf, size_t cap, double v)
+{
+    if (fabs(v - round(v)) < 1e-9) snprintf(buf, cap, "%.0f", round(v));
+    else snprintf(buf, cap, "%.6g", v);
+}
+
+/* throttle as a percentage for an id: 0.5 → "050", 1 → "100", 0.505 → "050.5" */
+static void fmt_pct(char *buf, size_t cap, double thr)
+{
+    double p = 100 * thr;
+    if (fabs(p - round(p)) < 1e-9) snprintf(buf, cap, "%03.0f", round(p));
+    else snprintf(buf, cap, "%s%.6g", p < 10 ? "00" : p < 100 ? "0" : "", p);
+}
+
+static int id_valid(const char *s)
+{
+    size_t n = strlen(s);
+    if (n == 0 || n >= MX_ID_MAX || s[0] == '.' || s[0] == '-') return 0;
+    for (size_t i = 0; i < n; i++)
+        if (!g_ascii_isalnum(s[i]) && s[i] != '.' && s[i] != '-' && s[i] != '_') return 0;
+    return 1;
+}
+
+static void gen_id(char *id, size_t cap, const case_spec *c)
+{
+    char p[32], a[32], b[32], t[160];
+    fmt_num(p, sizeof p, c->pitch_in);
+    if (c->kind == CASE_RPM) {
+        fmt_num(a, sizeof a, c->target_rpm);
+        snprintf(t, sizeof t, "p%s-n%s", p, a);
+    } else if (c->kind == CASE_THROTTLE) {
+        fmt_pct(a, sizeof a, c->throttle);
+        snprintf(t, sizeof t, "p%s-t%s", p, a);
+    } else {
+        fmt_pct(a, sizeof a, c->thr_from);
+        fmt_pct(b, sizeof b, c->thr_to);
+        snprintf(t, sizeof t, "p%s-tr%s-%s", p, a, b);
+    }
+    if (c->misfire) {
+        size_t n = strlen(t);
+        snprintf(t + n, sizeof t - n, "-misfire%d", c->misfire);
+    }
+    g_strlcpy(id, t, cap);
+}
+
+/* add a case made at node n (explicit id: NULL to generate) */
+static void add_case(ld *L, const cfg_node *n, const char *path, mx_group g, const case_spec *cs,
+                     const char *explicit_id)
+{
+    mx_case c;
+    memset(&c, 0, sizeof c);
+    c.group = g;
+    c.spec = *cs;
+    c.line = cfg_line(n);
+    c.column = cfg_column(n);
+    if (explicit_id) snprintf(c.id, sizeof c.id, "%s", explicit_id);
+    else gen_id(c.id, sizeof c.id, cs);
+    gpointer prev = g_hash_table_lookup(L->ids, c.id);
+    if (prev) {
+        const mx_case *o = &g_array_index(L->cases, mx_case, GPOINTER_TO_INT(prev) - 1);
+        cfg_errorf(L->d, n, path,
+                   "duplicate case id '%s' (the case from line %d, column %d has it); give one of them "
+                   "an explicit id",
+                   c.id, o->line, o->column);
+        return;
+    }
+    if (L->cases->len >= MX_MAX_CASES) {
+        if (L->cases->len == MX_MAX_CASES)
+            cfg_errorf(L->d, n, path, "more than %d cases in one matrix", MX_MAX_CASES);
+        return;
+    }
+    g_array_append_val(L->cases, c);
+    g_hash_table_insert(L->ids, g_strdup(c.id), GINT_TO_POINTER((int)L->cases->len));
+}
+
+/* a list of numbers with their nodes; duplicates are errors */
+typedef struct numlist {
+    int n;
+    double v[MX_MAX_LIST];
+    const cfg_node *node[MX_MAX_LIST];
+} numlist;
+
+static void check_dups(ld *L, numlist *nl, const char *kp, const char *what)
+{
+    for (int i = 1; i < nl->n; i++)
+        for (int k = 0; k < i; k++)
+            if (fabs(nl->v[i] - nl->v[k]) <= 1e-9 * fmax(1, fabs(nl->v[k]))) {
+                char ib[600];
+                cfg_errorf(L->d, nl->node[i], cfg_index(ib, sizeof ib, kp, i),
+                           "%s %g is listed twice (first at line %d, column %d)", what, nl->v[i],
+                           cfg_line(nl->node[k]), cfg_column(nl->node[k]));
+                break;
+            }
+}
+
+/* pitches: a list of numbers within the propeller table */
+static int parse_pitches(ld *L, const cfg_node *map, const char *path, const char *key, numlist *out)
+{
+    char kb[512], ib[600];
+    const char *kp = cfg_join(kb, sizeof kb, path, key);
+    cfg_node *s = cfg_seq(L->d, map, path, key, 1);
+    out->n = 0;
+    if (!s) return -1;
+    int rc = 0;
+    for (int i = 0; i < cfg_seq_len(s) && out->n < 64; i++) {
+        cfg_node *it = cfg_seq_at(L->d, s, i);
+        double v;
+        if (cfg_node_double(L->d, it, cfg_index(ib, sizeof ib, kp, i), "in", 0.1, 100, &v)) {
+            rc = -1;
+            continue;
+        }
+        if (L->prop_ok && (v < L->pitch_lo - 1e-9 || v > L->pitch_hi + 1e-9)) {
+            cfg_errorf(L->d, it, ib, "pitch %g in is outside the engine's propeller table (%g .. %g in)", v,
+                       L->pitch_lo, L->pitch_hi);
+            rc = -1;
+            continue;
+        }
+        out->node[out->n] = it;
+        out->v[out->n++] = v;
+    }
+    if (cfg_seq_len(s) > 64) cfg_errorf(L->d, s, kp, "at most 64 pitches (got %d)", cfg_seq_len(s));
+    check_dups(L, out, kp, "pitch");
+    return rc;
+}
+
+/* throttles: a list of numbers in 0..1 */
+static void parse_throttles(ld *L, const cfg_node *s, const char *kp, numlist *out)
+{
+    char ib[600];
+    out->n = 0;
+    if (!cfg_is_seq(s)) {
+        cfg_errorf(L->d, s, kp, "must be a list of throttle settings 0..1");
+        return;
+    }
+    for (int i = 0; i < cfg_seq_len(s) && out->n < MX_MAX_LIST; i++) {
+        cfg_node *it = cfg_seq_at(L->d, s, i);
+        double v;
+        if (cfg_node_double(L->d, it, cfg_index(ib, sizeof ib, kp, i), "", 0, 1, &v)) continue;
+        out->node[out->n] = it;
+        out->v[out->n++] = v;
+    }
+    check_dups(L, out, kp, "throttle");
+}
+
+/* a speed bound: a number or one of the rated-speed names */
+static int speed_bound(ld *L, const cfg_node *map, const char *kp, const char *key, double *out)
+{
+    char kb[600];
+    const char *p = cfg_join(kb, sizeof kb, kp, key);
+    cfg_node *n = cfg_get(L->d, map, key);
+    if (!n) {
+        cfg_errorf(L->d, map, p, "missing required key");
+        return -1;
+    }
+    const mx_limits *l = &L->m->limits;
+    static const char *const names[] = {"idle", "max_continuous", "takeoff", "survey", "cse340", NULL};
+    const char *s = cfg_scalar(n);
+    for (int i = 0; s && names[i]; i++)
+        if (!strcmp(s, names[i])) {
+            if (!L->limits_ok) return -1; /* the limits' own errors say why */
+            double v[] = {l->idle_rpm, l->max_continuous_rpm, l->takeoff_rpm, l->survey_hi_rpm, l->cse340_rpm};
+            *out = v[i];
+            return 0;
+        }
+    if (cfg_is_scalar(n) && s && !g_ascii_isdigit(s[0]) && s[0] != '.' && s[0] != '-' && s[0] != '+') {
+        cfg_errorf(L->d, n, p,
+                   "must be a speed in rev/min or one of idle, max_continuous, takeoff, survey, cse340 (got '%s')",
+                   s);
+        return -1;
+    }
+    return cfg_node_double(L->d, n, p, "rev/min", 1, 100000, out);
+}
+
+/* speeds: a list of rev/min or {from, to, step}; the range includes `to` even when the steps do not
+ * land on it (a survey must reach its upper speed). */
+static void parse_speeds(ld *L, const cfg_node *s, const char *kp, numlist *out)
+{
+    char ib[600];
+    out->n = 0;
+    if (cfg_is_seq(s)) {
+        if (cfg_seq_len(s) > MX_MAX_LIST)
+            cfg_errorf(L->d, s, kp, "at most %d speeds (got %d)", MX_MAX_LIST, cfg_seq_len(s));
+        for (int i = 0; i < cfg_seq_len(s) && out->n < MX_MAX_LIST; i++) {
+            cfg_node *it = cfg_seq_at(L->d, s, i);
+            double v;
+            if (cfg_node_double(L->d, it, cfg_index(ib, sizeof ib, kp, i), "rev/min", 1, 100000, &v)) continue;
+            out->node[out->n] = it;
+            out->v[out->n++] = v;
+        }
+        check_dups(L, out, kp, "speed");
+        return;
+    }
+    if (!cfg_is_map(s)) {
+        cfg_errorf(L->d, s, kp, "must be a list of speeds or a range {from, to, step} (rev/min)");
+        return;
+    }
+    double from = NAN, to = NAN, step = NAN;
+    int bad = speed_bound(L, s, kp, "from", &from) | speed_bound(L, s, kp, "to", &to);
+    bad |= cfg_double_gt(L->d, s, kp, "step", 0, 100000, "rev/min", &step);
+    cfg_finish_map(L->d, s, kp);
+    if (bad) return;
+    if (!(to > from)) {
+        cfg_errorf(L->d, s, kp, "from (%g rev/min) must be below to (%g rev/min)", from, to);
+        return;
+    }
+    double span = (to - from) / step;
+    if (span + 2 > MX_MAX_LIST) {
+        char sb[600];
+        cfg_errorf(L->d, cfg_get(L->d, s, "step"), cfg_join(sb, sizeof sb, kp, "step"),
+                   "a step of %g rev/min makes %.0f speeds from %g to %g rev/min (at most %d)", step,
+                   floor(span) + 1, from, to, MX_MAX_LIST);
+        return;
+    }
+    int n = (int)floor(span + 1e-9) + 1;
+    for (int i = 0; i < n; i++) {
+        out->node[out->n] = s;
+        out->v[out->n++] = round((from + i * step) * 1e6) / 1e6;
+    }
+    if (out->v[out->n - 1] < to - 1e-6) {
+        out->node[out->n] = s;
+        out->v[out->n++] = round(to * 1e6) / 1e6;
+    }
+}
+
+static void parse_model(ld *L, const cfg_node *root)
+{
+    cfg_doc *d = L->d;
+    case_spec *b = &L->m->base;
+    case_spec_default(b);
+    cfg_node *mo = cfg_map(d, root, "", "model");
+    if (mo) {
+        static const char *const kinds[] = {"rigid", "flexible", "full", NULL};
+        int k = SYS_FLEXIBLE;
+        if (!cfg_enum(d, mo, "model", "kind", kinds, &k)) b->model = (enum sys_kind)k;
+        cfg_node *mn = cfg_get(d, mo, "modes");
+        if (mn && b->model != SYS_FLEXIBLE)
+            cfg_errorf(d, mn, "model.modes", "retained modes apply to the flexible model only (kind is %s)",
+                       case_model_name(b->model));
+        else
+            cfg_int_opt(d, mo, "model", "modes", 0, 64, &b->modes);
+        cfg_double(d, mo, "model", "zeta_fundamental", 0, 0.99, "", &b->zeta1);
+        cfg_double_opt(d, mo, "model", "zeta_internal_modes", 0, 0.99, "", &b->zeta_internal);
+        cfg_int_opt(d, mo, "model", "elements_per_segment", 1, 64, &b->elements);
+        static const char *const meth[] = {"auto", "erk", "imex", "bdf", NULL};
+        int mi = 0;
+        if (!cfg_enum_opt(d, mo, "model", "integrator", meth, &mi)) b->method = (enum integ_method)mi;
+        cfg_double_opt(d, mo, "model", "rtol", 1e-14, 1e-2, "", &b->rtol);
+        cfg_int_opt(d, mo, "model", "samples_per_rev", 64, 65536, &b->samples_per_rev);
+        cfg_finish_map(d, mo, "model");
+    }
+    cfg_int_opt(d, root, "", "record_cycles", 1, 1000, &L->m->record_cycles);
+    b->record_cycles = L->m->record_cycles;
+}
+
+static void parse_limits(ld *L, const cfg_node *root)
+{
+    cfg_doc *d = L->d;
+    mx_limits *l = &L->m->limits;
+    memset(l, 0, sizeof *l);
+    l->k_surface = l->k_size = l->k_reliability = l->kf_notch = l->safety_factor = 1;
+    int e0 = cfg_error_count(d);
+    cfg_node *li = cfg_map(d, root, "", "limits");
+    if (!li) return;
+    const char *P = "limits";
+    cfg_node *given = cfg_get(d, li, "allowable_alternating_mpa");
+    l->allowable_given = given != NULL;
+    if (given) cfg_double_gt(d, li, P, "allowable_alternating_mpa", 0, 5000, "MPa", &l->allowable_mpa);
+    const char *mat = NULL;
+    if (given ? !cfg_string_opt(d, li, P, "material", &mat) : !cfg_string(d, li, P, "material", &mat))
+        snprintf(l->material, sizeof l->material, "%s", mat ? mat : "");
+    /* with a given allowable the material data are documentary and optional */
+    int (*num)(cfg_doc *, const cfg_node *, const char *, const char *, double, double, const char *,
+               double *) = given ? cfg_double_opt : cfg_double_gt;
+    num(d, li, P, "uts_mpa", 0, 5000, "MPa", &l->uts_mpa);
+    cfg_node *er = cfg_get(d, li, "endurance_ratio"), *em = cfg_get(d, li, "endurance_unnotched_mpa");
+    if (er && em)
+        cfg_errorf(d, em, "limits.endurance_unnotched_mpa", "give endurance_ratio or endurance_unnotched_mpa, not both");
+    else if (er)
+        cfg_double(d, li, P, "endurance_ratio", 0.05, 0.7, "", &l->endurance_ratio);
+    else if (em) {
+        if (!cfg_double_gt(d, li, P, "endurance_unnotched_mpa", 0, 5000, "MPa", &l->endurance_unnotched_mpa) &&
+            l->uts_mpa > 0 && l->endurance_unnotched_mpa >= l->uts_mpa)
+            cfg_errorf(d, em, "limits.endurance_unnotched_mpa",
+                       "an endurance limit must be below the ultimate strength %g MPa (got %g)", l->uts_mpa,
+                       l->endurance_unnotched_mpa);
+    } else if (!given)
+        cfg_errorf(d, li, "limits.endurance_ratio", "missing required key (or endurance_unnotched_mpa)");
+    cfg_node *f = given ? cfg_map_opt(d, li, P, "factors") : cfg_map(d, li, P, "factors");
+    if (f) {
+        const char *F = "limits.factors";
+        num(d, f, F, "surface", 0, 1, "", &l->k_surface);
+        num(d, f, F, "size", 0, 1, "", &l->k_size);
+        cfg_double_opt(d, f, F, "reliability", 0.01, 1, "", &l->k_reliability); /* default 1 */
+        if (given) cfg_double_opt(d, f, F, "notch_kf", 1, 10, "", &l->kf_notch);
+        else cfg_double(d, f, F, "notch_kf", 1, 10, "", &l->kf_notch);
+        cfg_finish_map(d, f, F);
+    }
+    if (given) cfg_double_opt(d, li, P, "safety_factor", 1, 10, "", &l->safety_factor);
+    else cfg_double(d, li, P, "safety_factor", 1, 10, "", &l->safety_factor);
+    cfg_node *rr = cfg_map(d, li, P, "rated_rpm");
+    int rated_ok = 0;
+    if (rr) {
+        const char *R = "limits.rated_rpm";
+        int e1 = cfg_error_count(d);
+        cfg_double_gt(d, rr, R, "idle", 0, 100000, "rev/min", &l->idle_rpm);
+        cfg_double_gt(d, rr, R, "max_continuous", 0, 100000, "rev/min", &l->max_continuous_rpm);
+        cfg_double_gt(d, rr, R, "takeoff", 0, 100000, "rev/min", &l->takeoff_rpm);
+        cfg_node *ov = cfg_get(d, rr, "overspeed");
+        if (ov && !(cfg_scalar(ov) && (!strcmp(cfg_scalar(ov), "none") || !strcmp(cfg_scalar(ov), "null") ||
+                                       !strcmp(cfg_scalar(ov), "~") || !*cfg_scalar(ov))))
+            cfg_double_gt(d, rr, R, "overspeed", 0, 100000, "rev/min", &l->overspeed_rpm);
+        cfg_finish_map(d, rr, R);
+        if (cfg_error_count(d) == e1) {
+            rated_ok = 1;
+            if (!(l->idle_rpm < l->max_continuous_rpm)) {
+                cfg_errorf(d, cfg_get(d, rr, "idle"), "limits.rated_rpm.idle",
+                           "must be below max_continuous %g rev/min (got %g)", l->max_continuous_rpm, l->idle_rpm);
+                rated_ok = 0;
+            }
+            if (l->takeoff_rpm < l->max_continuous_rpm) {
+                cfg_errorf(d, cfg_get(d, rr, "takeoff"), "limits.rated_rpm.takeoff",
+                           "must be at least max_continuous %g rev/min (got %g)", l->max_continuous_rpm,
+                           l->takeoff_rpm);
+                rated_ok = 0;
+            }
+            if (l->overspeed_rpm > 0 && l->overspeed_rpm <= l->takeoff_rpm) {
+                cfg_errorf(d, ov, "limits.rated_rpm.overspeed", "must be above takeoff %g rev/min (got %g)",
+                           l->takeoff_rpm, l->overspeed_rpm);
+                rated_ok = 0;
+            }
+        }
+    }
+    cfg_finish_map(d, li, P);
+    mx_limits_derive(l);
+    if (cfg_error_count(d) == e0 && !(l->allowable_mpa > 0))
+        cfg_errorf(d, li, P, "the allowable alternating stress comes out %g MPa", l->allowable_mpa);
+    L->limits_ok = rated_ok;
+}
+
+/* `id:` of an entry that makes n cases */
+static const char *entry_id(ld *L, const cfg_node *e, const char *kp, int n)
+{
+    const char *id = NULL;
+    char kb[600];
+    if (cfg_string_opt(L->d, e, kp, "id", &id) || !id) return NULL;
+    if (!id_valid(id)) {
+        cfg_errorf(L->d, cfg_get(L->d, e, "id"), cfg_join(kb, sizeof kb, kp, "id"),
+                   "a case id is 1 to %d letters, digits, '.', '-' or '_', not starting with '.' or '-' (got '%s')",
+                   MX_ID_MAX - 1, id);
+        return NULL;
+    }
+    if (n != 1) {
+        cfg_errorf(L->d, cfg_get(L->d, e, "id"), cfg_join(kb, sizeof kb, kp, "id"),
+                   "an explicit id names one case, but this entry makes %d", n);
+        return NULL;
+    }
+    return id;
+}
+
+static void parse_axes(ld *L, const cfg_node *root, numlist *pitches)
+{
+    cfg_doc *d = L->d;
+    cfg_node *ax = cfg_map(d, root, "", "axes");
+    pitches->n = 0;
+    if (!ax) return;
+    parse_pitches(L, ax, "axes", "pitches_in", pitches);
+    L->m->npitch = pitches->n;
+    for (int i = 0; i < pitches->n; i++) L->m->pitch_in[i] = pitches->v[i];
+    static const char *const exp[] = {"cross", "none", NULL};
+    int expand = 0;
+    cfg_enum_opt(d, ax, "axes", "expand", exp, &expand);
+    numlist *thr = g_new0(numlist, 1), *spd = g_new0(numlist, 1);
+    cfg_node *tn = cfg_get(d, ax, "throttles"), *sn = cfg_get(d, ax, "speeds_rpm");
+    if (tn) parse_throttles(L, tn, "axes.throttles", thr);
+    if (sn) parse_speeds(L, sn, "axes.speeds_rpm", spd);
+    cfg_finish_map(d, ax, "axes");
+    if (expand == 0) {
+        for (int p = 0; p < pitches->n; p++) {
+            case_spec c = L->m->base;
+            c.pitch_in = pitches->v[p];
+            c.kind = CASE_THROTTLE;
+            for (int i = 0; i < thr->n; i++) {
+                c.throttle = thr->v[i];
+                add_case(L, thr->node[i], "axes.throttles", MX_THROTTLE, &c, NULL);
+            }
+            c.kind = CASE_RPM;
+            c.throttle = 0;
+            for (int i = 0; i < spd->n; i++) {
+                c.target_rpm = spd->v[i];
+                add_case(L, spd->node[i], "axes.speeds_rpm", MX_SPEED, &c, NULL);
+            }
+        }
+    }
+    g_free(thr);
+    g_free(spd);
+}
+
+/* entry pitches: its own pitches_in, else the axes' */
+static void entry_pitches(ld *L, const cfg_node *e, const char *kp, const numlist *axes, numlist *out)
+{
+    if (cfg_get(L->d, e, "pitches_in")) parse_pitches(L, e, kp, "pitches_in", out);
+    else if (axes->n == 0) cfg_errorf(L->d, e, kp, "pitches_in: missing (and axes.pitches_in gives none)");
+    else *out = *axes;
+}
+
+static void parse_misfires(ld *L, const cfg_node *root, const numlist *axes)
+{
+    cfg_doc *d = L->d;
+    cfg_node *s = cfg_get(d, root, "misfires");
+    if (!s) return;
+    if (!cfg_is_seq(s)) {
+        cfg_errorf(d, s, "misfires", "must be a list of {cylinder, pitches_in, speeds_rpm | throttles}");
+        return;
+    }
+    numlist *pl = g_new0(numlist, 1), *sp = g_new0(numlist, 1), *th = g_new0(numlist, 1);
+    for (int i = 0; i < cfg_seq_len(s); i++) {
+        char kp[64], kb[600];
+        cfg_index(kp, sizeof kp, "misfires", i);
+        cfg_node *e = cfg_seq_at(d, s, i);
+        if (!cfg_is_map(e)) {
+            cfg_errorf(d, e, kp, "must be a mapping {cylinder, pitches_in, speeds_rpm | throttles}");
+            continue;
+        }
+        int cyl = 0;
+        cfg_int(d, e, kp, "cylinder", 1, 3, &cyl);
+        entry_pitches(L, e, kp, axes, pl);
+        cfg_node *sn = cfg_get(d, e, "speeds_rpm"), *tn = cfg_get(d, e, "throttles");
+        sp->n = th->n = 0;
+        if (sn) parse_speeds(L, sn, cfg_join(kb, sizeof kb, kp, "speeds_rpm"), sp);
+        if (tn) parse_throttles(L, tn, cfg_join(kb, sizeof kb, kp, "throttles"), th);
+        if (!sn && !tn) cfg_errorf(d, e, kp, "give speeds_rpm or throttles (or both)");
+        const char *id = entry_id(L, e, kp, pl->n * (sp->n + th->n));
+        cfg_finish_map(d, e, kp);
+        if (!cyl) continue;
+        for (int p = 0; p < pl->n; p++) {
+            case_spec c = L->m->base;
+            c.pitch_in = pl->v[p];
+            c.misfire = cyl;
+            c.kind = CASE_RPM;
+            for (int k = 0; k < sp->n; k++) {
+                c.target_rpm = sp->v[k];
+                add_case(L, sp->node[k], kp, MX_MISFIRE, &c, id);
+            }
+            c.kind = CASE_THROTTLE;
+            c.target_rpm = 0;
+            for (int k = 0; k < th->n; k++) {
+                c.throttle = th->v[k];
+                add_case(L, th->node[k], kp, MX_MISFIRE, &c, id);
+            }
+        }
+    }
+    g_free(pl);
+    g_free(sp);
+    g_free(th);
+}
+
+/* {from, to, ramp_s, hold_s} into c */
+static int parse_transient(ld *L, const cfg_node *e, const char *kp, case_spec *c)
+{
+    int e0 = cfg_error_count(L->d);
+    c->kind = CASE_TRANSIENT;
+    c->hold_s = 1.0;
+    cfg_double(L->d, e, kp, "from", 0, 1, "", &c->thr_from);
+    cfg_double(L->d, e, kp, "to", 0, 1, "", &c->thr_to);
+    cfg_double_gt(L->d, e, kp, "ramp_s", 0, 600, "s", &c->ramp_s);
+    cfg_double_opt(L->d, e, kp, "hold_s", 0, 600, "s", &c->hold_s);
+    return cfg_error_count(L->d) == e0 ? 0 : -1;
+}
+
+static void parse_transients(ld *L, const cfg_node *root, const numlist *axes)
+{
+    cfg_doc *d = L->d;
+    cfg_node *s = cfg_get(d, root, "transients");
+    if (!s) return;
+    if (!cfg_is_seq(s)) {
+        cfg_errorf(d, s, "transients", "must be a list of {from, to, ramp_s, hold_s, pitches_in}");
+        return;
+    }
+    numlist *pl = g_new0(numlist, 1);
+    for (int i = 0; i < cfg_seq_len(s); i++) {
+        char kp[64];
+        cfg_index(kp, sizeof kp, "transients", i);
+        cfg_node *e = cfg_seq_at(d, s, i);
+        if (!cfg_is_map(e)) {
+            cfg_errorf(d, e, kp, "must be a mapping {from, to, ramp_s, hold_s, pitches_in}");
+            continue;
+        }
+        case_spec c = L->m->base;
+        int bad = parse_transient(L, e, kp, &c);
+        entry_pitches(L, e, kp, axes, pl);
+        const char *id = entry_id(L, e, kp, pl->n);
+        cfg_finish_map(d, e, kp);
+        if (bad) continue;
+        for (int p = 0; p < pl->n; p++) {
+            c.pitch_in = pl->v[p];
+            add_case(L, e, kp, MX_TRANSIENT, &c, id);
+        }
+    }
+    g_free(pl);
+}
+
+static void parse_extra(ld *L, const cfg_node *root)
+{
+    cfg_doc *d = L->d;
+    cfg_node *s = cfg_get(d, root, "cases");
+    if (!s) return;
+    if (!cfg_is_seq(s)) {
+        cfg_errorf(d, s, "cases", "must be a list of {pitch_in, throttle | rpm | transient, ...}");
+        return;
+    }
+    for (int i = 0; i < cfg_seq_len(s); i++) {
+        char kp[64], kb[600];
+        cfg_index(kp, sizeof kp, "cases", i);
+        cfg_node *e = cfg_seq_at(d, s, i);
+        if (!cfg_is_map(e)) {
+            cfg_errorf(d, e, kp, "must be a mapping {pitch_in, throttle | rpm | transient, ...}");
+            continue;
+        }
+        int e0 = cfg_error_count(d);
+        case_spec c = L->m->base;
+        if (!cfg_double(d, e, kp, "pitch_in", 0.1, 100, "in", &c.pitch_in) && L->prop_ok &&
+            (c.pitch_in < L->pitch_lo - 1e-9 || c.pitch_in > L->pitch_hi + 1e-9))
+            cfg_errorf(d, cfg_get(d, e, "pitch_in"), cfg_join(kb, sizeof kb, kp, "pitch_in"),
+                       "pitch %g in is outside the engine's propeller table (%g .. %g in)", c.pitch_in,
+                       L->pitch_lo, L->pitch_hi);
+        cfg_node *tn = cfg_get(d, e, "throttle"), *rn = cfg_get(d, e, "rpm"), *xn = cfg_get(d, e, "transient");
+        if ((tn != NULL) + (rn != NULL) + (xn != NULL) != 1)
+            cfg_errorf(d, e, kp, "give exactly one of throttle, rpm or transient");
+        else if (tn) {
+            c.kind = CASE_THROTTLE;
+            cfg_double(d, e, kp, "throttle", 0, 1, "", &c.throttle);
+        } else if (rn) {
+            c.kind = CASE_RPM;
+            cfg_double_gt(d, e, kp, "rpm", 0, 100000, "rev/min", &c.target_rpm);
+        } else if (!cfg_is_map(xn)) {
+            cfg_errorf(d, xn, cfg_join(kb, sizeof kb, kp, "transient"), "must be a mapping {from, to, ramp_s, hold_s}");
+        } else {
+            cfg_join(kb, sizeof kb, kp, "transient");
+            parse_transient(L, xn, kb, &c);
+            cfg_finish_map(d, xn, kb);
+        }
+        cfg_int_opt(d, e, kp, "misfire", 0, 3, &c.misfire);
+        cfg_double_opt(d, e, kp, "rtol", 1e-300, 1e-2, "", &c.rtol);
+        cfg_int_opt(d, e, kp, "record_cycles", 1, 1000, &c.record_cycles);
+        const char *id = entry_id(L, e, kp, 1);
+        cfg_finish_map(d, e, kp);
+        if (cfg_error_count(d) == e0) add_case(L, e, kp, MX_EXTRA, &c, id);
+    }
+}
+
+/* engine: path relative to the matrix; its own errors are appended to `extra` */
+static void load_engine(ld *L, const cfg_node *root, GString *extra)
+{
+    cfg_doc *d = L->d;
+    const char *rel = NULL;
+    if (cfg_string(d, root, "", "engine", &rel)) return;
+    cfg_node *n = cfg_get(d, root, "engine");
+    gchar *dir = g_path_get_dirname(L->m->path);
+    gchar *joined = g_path_is_absolute(rel) ? g_strdup(rel) : g_build_filename(dir, rel, NULL);
+    L->m->engine_path = normalize_path(joined);
+    g_free(joined);
+    g_free(dir);
+    if (!g_file_test(L->m->engine_path, G_FILE_TEST_IS_REGULAR)) {
+        cfg_errorf(d, n, "engine", "no engine file '%s' (looked for %s, relative to the matrix file)", rel,
+                   L->m->engine_path);
+        return;
+    }
+    tv_err e = {0};
+    if (engine_doc_load(&L->m->engine, L->m->engine_path, &e)) {
+        cfg_errorf(d, n, "engine", "'%s' is not a valid engine file:", rel);
+        if (extra->len) g_string_append_c(extra, '\n');
+        g_string_append(extra, e.msg);
+        return;
+    }
+    const prop_table *t = &L->m->engine->eng.prop;
+    if (t->n > 0) {
+        L->prop_ok = 1;
+        L->pitch_lo = t->pitch_in[0];
+        L->pitch_hi = t->pitch_in[t->n - 1];
+    }
+}
+
+int mx_load(mx_matrix **out, const char *path, tv_err *err)
+{
+    *out = NULL;
+    cfg_doc *d = NULL;
+    int rc = cfg_load(&d, path, err);
+    if (rc) return rc;
+    mx_matrix *m = g_new0(mx_matrix, 1);
+    m->path = g_strdup(path);
+    ld L = {.d = d, .m = m, .cases = g_array_new(FALSE, TRUE, sizeof(mx_case)),
+            .ids = g_hash_table_new_full(g_str_hash, g_str_equal, g_free, NULL)};
+    GString *extra = g_string_new(NULL);
+    numlist *pitches = g_new0(numlist, 1);
+    cfg_node *root = cfg_root(d);
+    if (!cfg_is_map(root)) {
+        cfg_errorf(d, root, "", "a matrix file is a mapping of sections (engine, model, limits, axes, ...)");
+        goto done;
+    }
+    const char *schema = NULL, *s = NULL;
+    if (!cfg_string(d, root, "", "tvcert", &schema) && strcmp(schema, "matrix/1"))
+        cfg_errorf(d, cfg_get(d, root, "tvcert"), "tvcert",
+                   "this is not a matrix file of a version tvcert reads: expected 'matrix/1' (got '%s')", schema);
+    if (!cfg_string_opt(d, root, "", "name", &s) && s) {
+        if (!id_valid(s))
+            cfg_errorf(d, cfg_get(d, root, "name"), "name",
+                       "a matrix name is letters, digits, '.', '-' or '_' (it names the result store; got '%s')", s);
+        m->name = g_strdup(s);
+    } else {
+        gchar *b = g_path_get_basename(path);
+        char *dot = strrchr(b, '.');
+        if (dot && dot != b) *dot = '\0';
+        m->name = g_strdup(b);
+        g_free(b);
+    }
+    s = NULL;
+    if (!cfg_string_opt(d, root, "", "description", &s) && s) m->description = g_strdup(s);
+    load_engine(&L, root, extra);
+    parse_model(&L, root);
+    parse_limits(&L, root);
+    parse_axes(&L, root, pitches);
+    parse_misfires(&L, root, pitches);
+    parse_transients(&L, root, pitches);
+    parse_extra(&L, root);
+    cfg_finish_map(d, root, "");
+    if (cfg_error_count(d) == 0 && L.cases->len == 0)
+        cfg_errorf(d, root, "", "the matrix makes no cases (axes.expand: none and no misfires, transients or cases)");
+    if (cfg_error_count(d) == 0 && m->engine && m->base.model == SYS_FLEXIBLE && m->base.modes >= 0) {
+        /* retained modes beyond the shaft's internal DOF cannot be built: say so now, not per case */
+        eng_model *e = NULL;
+        tv_err ee = {0};
+        if (!eng_new(&e, &m->engine->eng, &ee) && (m->base.elements <= 0 || !eng_set_elements(e, m->base.elements, &ee))) {
+            int internal = e->shaft->ndof - 2;
+            if (m->base.modes > internal)
+                cfg_errorf(d, cfg_get(d, cfg_get(d, root, "model"), "modes"), "model.modes",
+                           "the crankshaft model has %d internal DOF: at most %d retained modes (got %d)", internal,
+                           internal, m->base.modes);
+        }
+        eng_free(e);
+    }
+done:
+    rc = cfg_errors_to(d, err);
+    if (rc && extra->len && err) {
+        size_t n = strlen(err->msg);
+        snprintf(err->msg + n, sizeof err->msg - n, "\n%s", extra->str);
+    }
+    if (!rc) {
+        m->data = cfg_to_json(d);
+        gchar *text = NULL;
+        gsize len = 0;
+        if (g_file_get_contents(path, &text, &len, NULL)) {
+            gchar *h = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)text, len);
+            snprintf(m->sha256, sizeof m->sha256, "%s", h);
+            g_free(h);
+            g_free(text);
+        }
+        m->ncase = (int)L.cases->len;
+        m->cases = (mx_case *)g_array_free(L.cases, FALSE);
+        L.cases = NULL;
+        const engine_bem *b = m->engine->bem;
+        for (int i = 0; i < m->ncase; i++) {
+            mx_case *c = &m->cases[i];
+            json_t *cj = case_spec_json(&c->spec);
+            mx_case_hash(m->engine->data, b ? b->polar_sha256 : NULL, b ? b->npolar : 0, cj, TV_VERSION, c->hash);
+            json_decref(cj);
+            m->count[c->group]++;
+        }
+    }
+    if (L.cases) g_array_free(L.cases, TRUE);
+    g_hash_table_destroy(L.ids);
+    g_string_free(extra, TRUE);
+    g_free(pitches);
+    cfg_free(d);
+    if (rc) {
+        mx_free(m);
+        return rc;
+    }
+    *out = m;
+    return 0;
+}

@@ -1,0 +1,557 @@
+/* store: result store files, atomic writes, the lock, the manifest. */
+#include "store.h"
+
+#include "freevib.h"
+#include "version.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <glib.h>
+#include <glib/gstdio.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+struct store {
+    char *dir;
+    char *lock_path;
+    int lock_fd;             /* -1: no lock held */
+    enum store_lock mode;
+    char *fault_write;       /* test hook */
+};
+
+const char *store_dir(const store *s)
+{
+    return s->dir;
+}
+
+/* ---- atomic writes ------------------------------------------------------------------------ */
+
+static int write_all(int fd, const char *p, size_t n)
+{
+    while (n > 0) {
+        ssize_t w = write(fd, p, n);
+        if (w < 0) {
+            if (errno == EINTR) continue;
+            return -1;
+        }
+        p += w;
+        n -= (size_t)w;
+    }
+    return 0;
+}
+
+int store_write(const store *s, const char *rel, const void *data, size_t len, tv_err *err)
+{
+    char *path = g_build_filename(s->dir, rel, NULL);
+    char *dir = g_path_get_dirname(path);
+    char *tmp = g_strdup_printf("%s.tmp-%ld", path, (long)getpid());
+    int rc = 0, fd = -1;
+    if (g_mkdir_with_parents(dir, 0755)) {
+        rc = tv_err_set(err, TV_EIO, "cannot write %s: cannot create %s: %s", path, dir, g_strerror(errno));
+        goto cleanup;
+    }
+    fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        rc = tv_err_set(err, TV_EIO, "cannot write %s: %s", path, g_strerror(errno));
+        goto cleanup;
+    }
+    if (s->fault_write && *s->fault_write && strstr(rel, s->fault_write)) {
+        /* a full disk: part of the data reaches the temporary file, then ENOSPC */
+        (void)write_all(fd, data, len / 2);
+        rc = tv_err_set(err, TV_EIO, "cannot write %s: %s (injected by TVCERT_FAULT_WRITE)", path,
+                        g_strerror(ENOSPC));
+        goto cleanup;
+    }
+    if (write_all(fd, data, len) || fsync(fd)) {
+        rc = tv_err_set(err, TV_EIO, "cannot write %s: %s", path, g_strerror(errno));
+        goto cleanup;
+    }
+    if (close(fd)) {
+        fd = -1;
+        rc = tv_err_set(err, TV_EIO, "cannot write %s: %s", path, g_strerror(errno));
+        goto cleanup;
+    }
+    fd = -1;
+    if (rename(tmp, path)) {
+        rc = tv_err_set(err, TV_EIO, "cannot write %s: rename: %s", path, g_strerror(errno));
+        goto cleanup;
+    }
+cleanup:
+    if (fd >= 0) close(fd);
+    if (rc) unlink(tmp);
+    g_free(tmp);
+    g_free(dir);
+    g_free(path);
+    return rc;
+}
+
+char *store_json_text(const json_t *j)
+{
+    char *t = json_dumps(j, JSON_INDENT(1) | JSON_SORT_KEYS | JSON_REAL_PRECISION(17));
+    if (!t) return NULL;
+    size_t n = strlen(t);
+    char *out = malloc(n + 2);
+    if (!out) {
+        free(t);
+        return NULL;
+    }
+    memcpy(out, t, n);
+    out[n] = '\n';
+    out[n + 1] = '\0';
+    free(t);
+    return out;
+}
+
+int store_write_json(const store *s, const char *rel, const json_t *j, tv_err *err)
+{
+    char *t = store_json_text(j);
+    if (!t) return tv_err_set(err, TV_ENOMEM, "cannot format %s/%s", s->dir, rel);
+    int rc = store_write(s, rel, t, strlen(t), err);
+    free(t);
+    return rc;
+}
+
+/* ---- lock --------------------------------------------------------------------------------- */
+
+static long lock_holder(int fd)
+{
+    char buf[64] = {0};
+    ssize_t n = pread(fd, buf, sizeof buf - 1, 0);
+    long pid = 0;
+    if (n > 0) sscanf(buf, "pid %ld", &pid);
+    return pid;
+}
+
+static int take_lock(store *s, tv_err *err)
+{
+    for (int attempt = 0; attempt < 20; attempt++) {
+        int fd = open(s->lock_path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (fd < 0) return tv_err_set(err, TV_EIO, "cannot create the lock file %s: %s", s->lock_path, g_strerror(errno));
+        int op = (s->mode == STORE_SHARED ? LOCK_SH : LOCK_EX) | LOCK_NB;
+        if (flock(fd, op)) {
+            int e = errno;
+            long pid = lock_holder(fd);
+            close(fd);
+            if (e == EWOULDBLOCK) {
+                char who[48] = "";
+                if (pid > 0) snprintf(who, sizeof who, " (pid %ld)", pid);
+                return tv_err_set(err, TV_EIO,
+                                  "%s is in use by another tvcert run%s: refusing to write to it at the same "
+                                  "time (lock file %s); wait for that run to finish or stop it",
+                                  s->dir, who, s->lock_path);
+            }
+            return tv_err_set(err, TV_EIO, "cannot lock %s: %s", s->lock_path, g_strerror(e));
+        }
+        /* the previous holder may have removed the file between our open and flock: lock the file
+         * that is at the path now */
+        struct stat a, b;
+        if (fstat(fd, &a) || stat(s->lock_path, &b) || a.st_ino != b.st_ino || a.st_dev != b.st_dev) {
+            close(fd);
+            continue;
+        }
+        char buf[48];
+        int n = snprintf(buf, sizeof buf, "pid %ld\n", (long)getpid());
+        if (ftruncate(fd, 0) == 0) (void)pwrite(fd, buf, (size_t)n, 0);
+        s->lock_fd = fd;
+        return 0;
+    }
+    return tv_err_set(err, TV_EIO, "cannot lock %s: it keeps being replaced", s->lock_path);
+}
+
+/* a temporary file of a killed run: <name>.tmp-<pid> (store_write) or <name>.XXXXXX
+ * (g_file_set_contents, used by simcase_write_trace) next to a store file */
+static int is_temporary(const char *name)
+{
+    static const char *const known[] = {"result.json.", "trace.csv.", "manifest.json.", "freevib.json."};
+    if (strstr(name, ".tmp-")) return 1;
+    for (size_t i = 0; i < sizeof known / sizeof known[0]; i++)
+        if (!strncmp(name, known[i], strlen(known[i])) && strlen(name) == strlen(known[i]) + 6) return 1;
+    return 0;
+}
+
+/* remove the temporaries a killed run left (exclusive holders only: a shard's temporaries may belong
+ * to a shard that is still running) */
+static void remove_temporaries(const char *dir, int depth)
+{
+    GDir *d = g_dir_open(dir, 0, NULL);
+    if (!d) return;
+    const char *name;
+    while ((name = g_dir_read_name(d))) {
+        char *p = g_build_filename(dir, name, NULL);
+        if (g_file_test(p, G_FILE_TEST_IS_DIR)) {
+            if (depth > 0) remove_temporaries(p, depth - 1);
+        } else if (is_temporary(name)) {
+            unlink(p);
+        }
+        g_free(p);
+    }
+    g_dir_close(d);
+}
+
+int store_open(store **out, const char *dir, enum store_lock mode, const char *fault_write, tv_err *err)
+{
+    *out = NULL;
+    store *s = g_new0(store, 1);
+    s->dir = g_strdup(dir);
+    s->lock_path = g_build_filename(dir, ".lock", NULL);
+    s->lock_fd = -1;
+    s->mode = mode;
+    s->fault_write = fault_write ? g_strdup(fault_write) : NULL;
+    int rc = 0;
+    char *cases = g_build_filename(dir, "cases", NULL);
+    if (g_mkdir_with_parents(cases, 0755)) {
+        rc = tv_err_set(err, TV_EIO, "cannot create the result store %s: %s", cases, g_strerror(errno));
+        goto cleanup;
+    }
+    if (mode != STORE_NOLOCK && (rc = take_lock(s, err))) goto cleanup;
+    if (mode == STORE_EXCLUSIVE) remove_temporaries(dir, 2);
+cleanup:
+    g_free(cases);
+    if (rc) {
+        store_close(s);
+        return rc;
+    }
+    *out = s;
+    return 0;
+}
+
+void store_close(store *s)
+{
+    if (!s) return;
+    if (s->lock_fd >= 0) {
+        /* remove the lock file only when nobody else holds it (a shared holder first tries to become
+         * the only one); removing it while holding the lock keeps take_lock's inode check sound */
+        if (s->mode == STORE_EXCLUSIVE || flock(s->lock_fd, LOCK_EX | LOCK_NB) == 0) unlink(s->lock_path);
+        close(s->lock_fd);
+    }
+    g_free(s->dir);
+    g_free(s->lock_path);
+    g_free(s->fault_write);
+    g_free(s);
+}
+
+/* ---- cases -------------------------------------------------------------------------------- */
+
+char *store_case_rel(const char *id, const char *file)
+{
+    return g_build_filename("cases", id, file, NULL);
+}
+
+static char *case_path(const store *s, const mx_case *c, const char *file)
+{
+    return g_build_filename(s->dir, "cases", c->id, file, NULL);
+}
+
+int store_case_cached(const store *s, const mx_case *c, json_t **result)
+{
+    if (result) *result = NULL;
+    char *rp = case_path(s, c, "result.json");
+    json_t *j = json_load_file(rp, 0, NULL);
+    g_free(rp);
+    if (!j) return 0;
+    const char *id = json_string_value(json_object_get(j, "id"));
+    const char *h = json_string_value(json_object_get(j, "hash"));
+    const char *st = json_string_value(json_object_get(j, "status"));
+    int ok = id && h && st && !strcmp(id, c->id) && !strcmp(h, c->hash) &&
+             (!strcmp(st, "ok") || !strcmp(st, "failed") || !strcmp(st, "unreachable"));
+    if (ok && !strcmp(st, "ok")) {
+        char *tp = case_path(s, c, "trace.csv");
+        ok = g_file_test(tp, G_FILE_TEST_IS_REGULAR);
+        g_free(tp);
+    }
+    if (ok && result) *result = json_incref(j);
+    json_decref(j);
+    return ok;
+}
+
+void store_case_clear(const store *s, const mx_case *c)
+{
+    char *rp = case_path(s, c, "result.json"), *tp = case_path(s, c, "trace.csv");
+    unlink(rp);
+    unlink(tp);
+    g_free(rp);
+    g_free(tp);
+}
+
+int store_case_write(const store *s, const mx_case *c, json_t *result, const simcase_out *so, tv_err *err)
+{
+    json_object_set_new(result, "id", json_string(c->id));
+    json_object_set_new(result, "hash", json_string(c->hash));
+    const char *st = json_string_value(json_object_get(result, "status"));
+    int rc = 0;
+    char *tr = store_case_rel(c->id, "trace.csv"), *rr = store_case_rel(c->id, "result.json");
+    if (so && st && !strcmp(st, "ok")) {
+        /* simcase_write_trace writes to a temporary name and renames (g_file_set_contents) */
+        char *dir = g_build_filename(s->dir, "cases", c->id, NULL), *tp = g_build_filename(dir, "trace.csv", NULL);
+        if (g_mkdir_with_parents(dir, 0755))
+            rc = tv_err_set(err, TV_EIO, "cannot write %s: cannot create %s: %s", tp, dir, g_strerror(errno));
+        else if (s->fault_write && *s->fault_write && strstr(tr, s->fault_write))
+            rc = tv_err_set(err, TV_EIO, "cannot write %s: %s (injected by TVCERT_FAULT_WRITE)", tp, g_strerror(ENOSPC));
+        else if (simcase_write_trace(so, tp, err))
+            rc = TV_EIO;
+        g_free(tp);
+        g_free(dir);
+    }
+    if (!rc) rc = store_write_json(s, rr, result, err);
+    g_free(tr);
+    g_free(rr);
+    return rc;
+}
+
+json_t *store_failed_result(const mx_matrix *m, const mx_case *c, const char *reason)
+{
+    const engine_doc *ed = m->engine;
+    json_t *j = json_object();
+    json_object_set_new(j, "tool_version", json_string(TV_VERSION));
+    json_object_set_new(j, "engine", json_pack("{s:s, s:s, s:s}", "name", ed->name, "revision", ed->revision,
+                                               "sha256", ed->sha256));
+    json_object_set_new(j, "case", case_spec_json(&c->spec));
+    json_object_set_new(j, "model", json_string(case_model_name(c->spec.model)));
+    json_object_set_new(j, "pitch_in", json_real(c->spec.pitch_in));
+    json_object_set_new(j, "misfire", json_integer(c->spec.misfire));
+    json_object_set_new(j, "status", json_string("failed"));
+    json_object_set_new(j, "reason", json_string(reason));
+    return j;
+}
+
+/* ---- inputs, freevib ---------------------------------------------------------------------- */
+
+typedef struct input {
+    const char *role;
+    char *path;      /* as recorded (normalised) */
+    char sha[65];
+    char *copy;      /* inputs/<name> */
+} input;
+
+static char *file_sha(const char *path)
+{
+    gchar *t = NULL;
+    gsize n = 0;
+    if (!g_file_get_contents(path, &t, &n, NULL)) return g_strdup("");
+    char *h = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)t, n);
+    g_free(t);
+    return h;
+}
+
+static int list_inputs(const mx_matrix *m, input *in, int cap)
+{
+    int n = 0;
+    in[n++] = (input){"matrix", g_strdup(m->path), "", NULL};
+    snprintf(in[0].sha, 65, "%s", m->sha256);
+    in[n] = (input){"engine", g_strdup(m->engine_path), "", NULL};
+    snprintf(in[n++].sha, 65, "%s", m->engine->sha256);
+    const engine_bem *b = m->engine->bem;
+    for (int i = 0; b && i < b->npolar && n < cap; i++) {
+        in[n] = (input){"polar", g_strdup(b->polar_path[i]), "", NULL};
+        snprintf(in[n++].sha, 65, "%s", b->polar_sha256[i]);
+    }
+    /* copy names: the base name, made unique by a numeric prefix in list order */
+    for (int i = 0; i < n; i++) {
+        char *base = g_path_get_basename(in[i].path);
+        char *name = g_strdup(base);
+        for (int k = 2;; k++) {
+            int clash = 0;
+            for (int j = 0; j < i; j++) clash |= !strcmp(in[j].copy + strlen("inputs/"), name);
+            if (!clash) break;
+            g_free(name);
+            name = g_strdup_printf("%d-%s", k, base);
+        }
+        in[i].copy = g_strconcat("inputs/", name, NULL);
+        g_free(name);
+        g_free(base);
+    }
+    return n;
+}
+
+static void free_inputs(input *in, int n)
+{
+    for (int i = 0; i < n; i++) {
+        g_free(in[i].path);
+        g_free(in[i].copy);
+    }
+}
+
+json_t *store_inputs_json(const mx_matrix *m)
+{
+    input in[BEM_MAX_ROWS + 2];
+    int n = list_inputs(m, in, BEM_MAX_ROWS + 2);
+    json_t *a = json_array();
+    for (int i = 0; i < n; i++) {
+        if (!in[i].sha[0]) {
+            char *h = file_sha(in[i].path);
+            snprintf(in[i].sha, 65, "%s", h);
+            g_free(h);
+        }
+        json_array_append_new(a, json_pack("{s:s, s:s, s:s, s:s}", "role", in[i].role, "path", in[i].path,
+                                           "sha256", in[i].sha, "copy", in[i].copy));
+    }
+    free_inputs(in, n);
+    return a;
+}
+
+int store_write_inputs(const store *s, const mx_matrix *m, tv_err *err)
+{
+    input in[BEM_MAX_ROWS + 2];
+    int n = list_inputs(m, in, BEM_MAX_ROWS + 2), rc = 0;
+    for (int i = 0; i < n && !rc; i++) {
+        gchar *t = NULL;
+        gsize len = 0;
+        GError *ge = NULL;
+        if (!g_file_get_contents(in[i].path, &t, &len, &ge)) {
+            rc = tv_err_set(err, TV_EIO, "cannot copy the %s file %s into the store: %s", in[i].role, in[i].path,
+                            ge->message);
+            g_error_free(ge);
+            break;
+        }
+        rc = store_write(s, in[i].copy, t, len, err);
+        g_free(t);
+    }
+    free_inputs(in, n);
+    return rc;
+}
+
+int store_write_freevib(const store *s, const mx_matrix *m, tv_err *err)
+{
+    eng_model *e = NULL;
+    fv_result *fv = NULL;
+    json_t *j = NULL;
+    int rc = eng_new(&e, &m->engine->eng, err);
+    if (!rc && m->base.elements > 0) rc = eng_set_elements(e, m->base.elements, err);
+    if (rc) goto cleanup;
+    int nmodes = e->shaft->ndof - 1 < 3 ? e->shaft->ndof - 1 : 3;
+    if ((rc = fv_new(&fv, e, 72, nmodes, err))) goto cleanup;
+    j = fv_json(fv, e);
+    const mx_limits *l = &m->limits;
+    fv_critical cr[512];
+    int nc = fv_critical_speeds(fv, 20, l->survey_lo_rpm, l->survey_hi_rpm, cr, 512);
+    json_t *a = json_array();
+    for (int i = 0; i < nc && i < 512; i++)
+        json_array_append_new(a, json_pack("{s:f, s:i, s:f, s:f, s:f}", "order", cr[i].order, "mode", cr[i].mode,
+                                           "rpm", cr[i].rpm, "rpm_lo", cr[i].rpm_lo, "rpm_hi", cr[i].rpm_hi));
+    json_object_set_new(j, "critical_speeds", a);
+    json_object_set_new(j, "positions", json_integer(72));
+    json_object_set_new(j, "max_order", json_real(20));
+    json_object_set_new(j, "survey_rpm", json_pack("[f, f]", l->survey_lo_rpm, l->survey_hi_rpm));
+    rc = store_write_json(s, "freevib.json", j, err);
+cleanup:
+    if (rc) tv_err_prefix(err, "freevib.json: ");
+    json_decref(j);
+    fv_free(fv);
+    eng_free(e);
+    return rc;
+}
+
+/* ---- manifest ----------------------------------------------------------------------------- */
+
+json_t *store_slim_result(const json_t *r)
+{
+    if (!r) return NULL;
+    json_t *o = json_object();
+    static const char *const keep[] = {"status", "reason", "case", "shear_mpa", "mean_rpm", "throttle", "hash", "id"};
+    for (size_t i = 0; i < sizeof keep / sizeof keep[0]; i++) {
+        json_t *v = json_object_get(r, keep[i]);
+        if (v) json_object_set_new(o, keep[i], json_deep_copy(v));
+    }
+    json_t *tr = json_object_get(r, "transient");
+    if (json_is_object(tr)) {
+        json_t *t = json_object();
+        const char *k;
+        json_t *v;
+        json_object_foreach(tr, k, v) if (!json_is_array(v)) json_object_set_new(t, k, json_deep_copy(v));
+        json_object_set_new(o, "transient", t);
+    }
+    return o;
+}
+
+json_t **store_read_results(const store *s, const mx_matrix *m)
+{
+    json_t **r = g_new0(json_t *, m->ncase > 0 ? m->ncase : 1);
+    for (int i = 0; i < m->ncase; i++) {
+        json_t *full = NULL;
+        if (store_case_cached(s, &m->cases[i], &full)) r[i] = store_slim_result(full);
+        json_decref(full);
+    }
+    return r;
+}
+
+static json_t *num_or_null(double v)
+{
+    return isfinite(v) ? json_real(v) : json_null();
+}
+
+json_t *store_manifest_json(const mx_matrix *m, json_t *const *results)
+{
+    json_t *j = json_object();
+    json_object_set_new(j, "tvcert_version", json_string(TV_VERSION));
+    json_object_set_new(j, "matrix", json_pack("{s:s, s:s, s:s, s:O}", "name", m->name, "path", m->path, "sha256",
+                                               m->sha256, "data", m->data));
+    const engine_doc *ed = m->engine;
+    json_object_set_new(j, "engine", json_pack("{s:s, s:s, s:s, s:s, s:O}", "path", m->engine_path, "sha256",
+                                               ed->sha256, "name", ed->name, "revision", ed->revision, "data",
+                                               ed->data));
+    json_object_set_new(j, "inputs", store_inputs_json(m));
+    json_object_set_new(j, "model", mx_model_json(m));
+    json_object_set_new(j, "limits", mx_limits_json(&m->limits));
+    json_t *cases = json_array();
+    int nok = 0, nfail = 0, nunr = 0, npend = 0, vpass = 0, vfail = 0;
+    json_t **done = g_new0(json_t *, m->ncase > 0 ? m->ncase : 1);
+    int ndone = 0;
+    for (int i = 0; i < m->ncase; i++) {
+        const mx_case *c = &m->cases[i];
+        const json_t *r = results ? results[i] : NULL;
+        json_t *e = json_object();
+        json_object_set_new(e, "id", json_string(c->id));
+        json_object_set_new(e, "hash", json_string(c->hash));
+        json_object_set_new(e, "settings", mx_case_settings_json(c));
+        if (!r) {
+            npend++;
+            json_object_set_new(e, "status", json_string("pending"));
+            json_object_set_new(e, "reason", json_string("not run yet (interrupted or another shard's case)"));
+        } else {
+            done[ndone++] = (json_t *)r;
+            const char *st = json_string_value(json_object_get(r, "status"));
+            json_t *reason = json_object_get(r, "reason");
+            json_object_set_new(e, "status", json_string(st ? st : "failed"));
+            json_object_set_new(e, "reason", reason ? json_deep_copy(reason) : json_null());
+            nok += st && !strcmp(st, "ok");
+            nunr += st && !strcmp(st, "unreachable");
+            nfail += !st || !strcmp(st, "failed");
+            mx_assessment a;
+            mx_assess(&m->limits, r, &a);
+            vpass += a.v == MX_V_PASS;
+            vfail += a.v == MX_V_FAIL;
+            json_object_set_new(e, "assessment", json_pack("{s:s, s:o, s:o, s:f}", "verdict", a.verdict,
+                                                           "alternating_mpa", num_or_null(a.alternating_mpa),
+                                                           "margin", num_or_null(a.margin), "allowable_mpa",
+                                                           a.allowable_mpa));
+            json_t *mr = json_object_get(r, "mean_rpm");
+            if (json_is_number(mr)) json_object_set_new(e, "mean_rpm", json_real(json_number_value(mr)));
+            json_t *th = json_object_get(r, "throttle");
+            if (json_is_number(th)) json_object_set_new(e, "throttle", json_real(json_number_value(th)));
+        }
+        json_array_append_new(cases, e);
+    }
+    json_object_set_new(j, "cases", cases);
+    json_object_set_new(j, "summary", json_pack("{s:i, s:i, s:i, s:i, s:i, s:i, s:i}", "total", m->ncase, "ok", nok,
+                                                "failed", nfail, "unreachable", nunr, "pending", npend, "pass",
+                                                vpass, "fail", vfail));
+    json_object_set_new(j, "complete", json_boolean(npend == 0));
+    mx_band bands[256];
+    int nb = mx_restricted_bands(&m->limits, done, ndone, bands, 256);
+    json_object_set_new(j, "restricted", mx_bands_json(bands, nb < 256 ? nb : 256));
+    g_free(done);
+    return j;
+}
+
+int store_write_manifest(const store *s, const mx_matrix *m, json_t *const *results, tv_err *err)
+{
+    json_t *j = store_manifest_json(m, results);
+    int rc = store_write_json(s, "manifest.json", j, err);
+    json_decref(j);
+    return rc;
+}

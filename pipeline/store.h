@@ -1,0 +1,81 @@
+/* store: the result store of a matrix run (DESIGN.md §5), read by the dossier and the diff.
+ *
+ *   DIR/manifest.json           tool version, matrix and engine (path, sha256, parsed data), inputs,
+ *                               model, limits, every case in matrix order with its status, summary,
+ *                               restricted speed bands.  No timestamps, no host names.
+ *   DIR/cases/<id>/result.json  the simcase result JSON plus "id" and "hash"
+ *   DIR/cases/<id>/trace.csv    recorded samples (ok cases only)
+ *   DIR/freevib.json            fv_json (72 positions, 3 modes) + "critical_speeds" in the survey range
+ *   DIR/inputs/<file>           verbatim copies of the matrix, engine and polar files
+ *   DIR/.lock                   only while a run holds the store (flock; names the holder's pid)
+ *
+ * Every file is written to DIR/.../<name>.tmp-<pid> in the same directory, fsync'd and renamed, so a
+ * killed run never leaves half a file under a real name; an exclusive open removes the temporaries a
+ * killed run left.  A case is cached when its result.json holds the same id and hash (and, for an ok
+ * case, trace.csv exists); result.json is written last, so its presence marks a finished case.
+ * JSON is written with sorted keys, one-space indent and 17 significant digits: results are
+ * byte-identical between runs except "cpu_s" (machine-dependent CPU time) in result.json. */
+#ifndef TV_STORE_H
+#define TV_STORE_H
+
+#include "err.h"
+#include "matrix.h"
+#include "simcase.h"
+
+#include <jansson.h>
+#include <stddef.h>
+
+typedef struct store store;
+
+enum store_lock {
+    STORE_EXCLUSIVE = 0, /* a full run: nobody else may use the store */
+    STORE_SHARED = 1,    /* a --shard run: other shards may run at the same time, a full run may not */
+    STORE_NOLOCK = 2     /* an MPI rank other than 0: rank 0 holds the lock for the whole run */
+};
+
+/* Create DIR (and cases/, inputs/) if needed and take the lock.  A store held by another run is
+ * refused: TV_EIO with "DIR is in use by another tvcert run (pid N) ...".  A lock left by a dead
+ * process is taken over (flock locks die with their process).  fault_write: test hook (see
+ * store_write), NULL normally. */
+int store_open(store **out, const char *dir, enum store_lock mode, const char *fault_write, tv_err *err);
+/* Release the lock (removing the lock file when no other holder remains); accepts NULL. */
+void store_close(store *s);
+const char *store_dir(const store *s);
+
+/* Write DIR/rel atomically (parents created).  TV_EIO "cannot write DIR/rel: why".  Test hook: when
+ * fault_write is a substring of rel, the write fails as if the disk were full. */
+int store_write(const store *s, const char *rel, const void *data, size_t len, tv_err *err);
+/* JSON with sorted keys, indent 1, 17 digits, trailing newline */
+int store_write_json(const store *s, const char *rel, const json_t *j, tv_err *err);
+char *store_json_text(const json_t *j); /* the same text (caller free()s) */
+
+/* ---- cases ---- */
+/* "cases/<id>/<file>" (caller g_free()s) */
+char *store_case_rel(const char *id, const char *file);
+/* 1 when the store holds this case's finished result with the same hash; *result (optional) then
+ * gets the parsed result.json (caller decrefs). 0 otherwise (missing, unreadable, other hash). */
+int store_case_cached(const store *s, const mx_case *c, json_t **result);
+/* Remove a case's result.json then trace.csv (before it is rerun). */
+void store_case_clear(const store *s, const mx_case *c);
+/* Record a finished case: result gets "id" and "hash"; trace.csv first (when so has a record and
+ * the status is ok), result.json last. */
+int store_case_write(const store *s, const mx_case *c, json_t *result, const simcase_out *so, tv_err *err);
+/* The result of a case whose worker died (status failed, reason given), written by the parent. */
+json_t *store_failed_result(const mx_matrix *m, const mx_case *c, const char *reason);
+
+/* ---- run-level files ---- */
+/* [{role, path, sha256, copy}] of the matrix, engine and polar files (deterministic copy names) */
+json_t *store_inputs_json(const mx_matrix *m);
+int store_write_inputs(const store *s, const mx_matrix *m, tv_err *err);
+int store_write_freevib(const store *s, const mx_matrix *m, tv_err *err);
+/* The small part of a result the manifest needs (status, reason, case, shear, transient peaks,
+ * mean speed, throttle); NULL → NULL. */
+json_t *store_slim_result(const json_t *r);
+/* Slim results of every case from the store (NULL where the case has not finished); caller frees
+ * each and the array. */
+json_t **store_read_results(const store *s, const mx_matrix *m);
+/* The manifest of the store holding `results` (slim or full result JSONs, NULL = pending). */
+json_t *store_manifest_json(const mx_matrix *m, json_t *const *results);
+int store_write_manifest(const store *s, const mx_matrix *m, json_t *const *results, tv_err *err);
+
+#endif
