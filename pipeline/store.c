@@ -67,7 +67,9 @@ int store_write(const store *s, const char *rel, const void *data, size_t len, t
                         g_strerror(ENOSPC));
         goto cleanup;
     }
-    if (write_all(fd, data, len) || fsync(fd)) {
+    /* no fsync: a process killed at any moment leaves the old file or the new one whole (rename);
+     * what a power loss might truncate, the next run's cache check finds unreadable and reruns */
+    if (write_all(fd, data, len)) {
         rc = tv_err_set(err, TV_EIO, "cannot write %s: %s", path, g_strerror(errno));
         goto cleanup;
     }
@@ -260,8 +262,12 @@ int store_case_cached(const store *s, const mx_case *c, json_t **result)
     int ok = id && h && st && !strcmp(id, c->id) && !strcmp(h, c->hash) &&
              (!strcmp(st, "ok") || !strcmp(st, "failed") || !strcmp(st, "unreachable"));
     if (ok && !strcmp(st, "ok")) {
+        /* the trace must be there whole: its size is in the result */
         char *tp = case_path(s, c, "trace.csv");
-        ok = g_file_test(tp, G_FILE_TEST_IS_REGULAR);
+        GStatBuf sb;
+        json_t *tb = json_object_get(j, "trace_bytes");
+        ok = g_stat(tp, &sb) == 0 && S_ISREG(sb.st_mode) && json_is_integer(tb) &&
+             (json_int_t)sb.st_size == json_integer_value(tb);
         g_free(tp);
     }
     if (ok && result) *result = json_incref(j);
@@ -294,6 +300,10 @@ int store_case_write(const store *s, const mx_case *c, json_t *result, const sim
             rc = tv_err_set(err, TV_EIO, "cannot write %s: %s (injected by TVCERT_FAULT_WRITE)", tp, g_strerror(ENOSPC));
         else if (simcase_write_trace(so, tp, err))
             rc = TV_EIO;
+        else {
+            GStatBuf sb;
+            if (g_stat(tp, &sb) == 0) json_object_set_new(result, "trace_bytes", json_integer((json_int_t)sb.st_size));
+        }
         g_free(tp);
         g_free(dir);
     }

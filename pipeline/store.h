@@ -3,16 +3,18 @@
  *   DIR/manifest.json           tool version, matrix and engine (path, sha256, parsed data), inputs,
  *                               model, limits, every case in matrix order with its status, summary,
  *                               restricted speed bands.  No timestamps, no host names.
- *   DIR/cases/<id>/result.json  the simcase result JSON plus "id" and "hash"
+ *   DIR/cases/<id>/result.json  the simcase result JSON plus "id", "hash" and "trace_bytes" (ok cases)
  *   DIR/cases/<id>/trace.csv    recorded samples (ok cases only)
  *   DIR/freevib.json            fv_json (72 positions, 3 modes) + "critical_speeds" in the survey range
  *   DIR/inputs/<file>           verbatim copies of the matrix, engine and polar files
  *   DIR/.lock                   only while a run holds the store (flock; names the holder's pid)
  *
- * Every file is written to DIR/.../<name>.tmp-<pid> in the same directory, fsync'd and renamed, so a
- * killed run never leaves half a file under a real name; an exclusive open removes the temporaries a
- * killed run left.  A case is cached when its result.json holds the same id and hash (and, for an ok
- * case, trace.csv exists); result.json is written last, so its presence marks a finished case.
+ * Every file is written to a temporary name in the same directory (<name>.tmp-<pid>; trace.csv through
+ * g_file_set_contents, <name>.XXXXXX) and renamed, so a killed run never leaves half a file under a
+ * real name; an exclusive open removes the temporaries a killed run left.  A case is cached when its
+ * result.json parses and holds the same id and hash (and, for an ok case, trace.csv has the size
+ * recorded in it); result.json is written last, so its presence marks a finished case.  No fsync: what
+ * a power loss might truncate, the next run finds unreadable and reruns.
  * JSON is written with sorted keys, one-space indent and 17 significant digits: results are
  * byte-identical between runs except "cpu_s" (machine-dependent CPU time) in result.json. */
 #ifndef TV_STORE_H
