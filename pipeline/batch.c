@@ -318,7 +318,7 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
     st->selected = nsel;
     int prep_rc = 0;
     if (rank == 0) {
-        if (full && !o->merge_only) {
+        if (full) {
             if (!prep_rc) prep_rc = store_write_inputs(s, m, err);
             if (!prep_rc) prep_rc = store_write_freevib(s, m, err);
         }
@@ -345,11 +345,15 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
         if (i % size == rank) todo[nmine++] = todo[i];
     progress p = {.o = o, .total = nmine, .t0 = t0, .last_draw = 0};
     if (o->mpi) snprintf(p.prefix, sizeof p.prefix, "rank %d: ", rank);
-    if (rank == 0 && !o->quiet)
-        fprintf(o->log, "%s: %d cases%s, %d cached, %d to run with %d worker%s%s%s\n", o->prog, nsel,
-                o->shard_n ? " in this shard" : "", st->cached, o->merge_only ? 0 : ntodo, o->jobs,
-                o->jobs == 1 ? "" : "s", o->mpi ? " per rank" : "", o->mpi ? (size == 1 ? ", 1 rank" : "") : "");
-    if (rank == 0 && o->mpi && size > 1 && !o->quiet) fprintf(o->log, "%s: %d MPI ranks\n", o->prog, size);
+    if (rank == 0 && !o->quiet) {
+        char ranks[48] = "";
+        if (o->mpi) snprintf(ranks, sizeof ranks, " per rank on %d MPI rank%s", size, size == 1 ? "" : "s");
+        if (o->merge_only)
+            fprintf(o->log, "%s: merge: %d cases, %d finished, %d missing\n", o->prog, nsel, st->cached, ntodo);
+        else
+            fprintf(o->log, "%s: %d cases%s, %d cached, %d to run with %d worker%s%s\n", o->prog, nsel,
+                    o->shard_n ? " in this shard" : "", st->cached, ntodo, o->jobs, o->jobs == 1 ? "" : "s", ranks);
+    }
     int run_rc = 0;
     if (!o->merge_only) run_rc = run_cases(m, s, todo, nmine, o, &p, err);
     st->ran = p.ran;

@@ -161,7 +161,7 @@ int cli_check(int argc, char **argv)
         fprintf(stderr, "%s\n", err.msg);
         return 2;
     }
-    int is_matrix = schema && !strcmp(schema, "matrix/1");
+    int is_matrix = schema && !strncmp(schema, "matrix/", 7); /* matrix/1, or a version it rejects */
     g_free(schema);
     return is_matrix ? cli_check_matrix(argv[0], argv[1]) : cli_check_engine(argv[0], argv[1]);
 }

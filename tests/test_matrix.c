@@ -1,0 +1,437 @@
+/* Survey matrix files (issue 4): expansion into cases with ids and content hashes, the hash's
+ * sensitivity (changes with an engine value, a case setting or the tool version; not with comments,
+ * whitespace or 6 vs 6.0), validation errors with file:line:column, the limits and the assessment
+ * API (margins, verdicts, restricted speed bands). */
+#include "tv_test.h"
+
+#include "matrix.h"
+#include "version.h"
+
+#include <glib.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define SMOKE "cases/matrices/smoke.yaml"
+#define SURVEY "cases/matrices/saito450-survey.yaml"
+#define ENGINE "cases/engines/saito450.yaml"
+
+static char *tmp;
+
+static int setup(void **state)
+{
+    (void)state;
+    tmp = tvt_tmpdir("matrix");
+    return tmp ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    tvt_rmtree(tmp);
+    free(tmp);
+    return 0;
+}
+
+/* text with `from` replaced by `to` (from must occur exactly once; NULL from: unchanged) */
+static char *edit(const char *text, const char *from, const char *to)
+{
+    if (!from) return strdup(text);
+    const char *at = strstr(text, from);
+    if (!at) print_error("'%s' not in the text\n", from);
+    assert_non_null(at);
+    assert_null(strstr(at + 1, from));
+    GString *s = g_string_new_len(text, at - text);
+    g_string_append(s, to);
+    g_string_append(s, at + strlen(from));
+    return g_string_free(s, FALSE);
+}
+
+/* the smoke matrix with one edit, next to a copy of the engine file with one edit, in dir/NAME/ */
+static char *fixture(const char *name, const char *mfrom, const char *mto, const char *efrom, const char *eto)
+{
+    char *m0 = tvt_read_file(SMOKE), *e0 = tvt_read_file(ENGINE);
+    assert_non_null(m0);
+    assert_non_null(e0);
+    char *m1 = edit(m0, "engine: ../engines/saito450.yaml", "engine: saito450.yaml");
+    char *m2 = edit(m1, mfrom, mto), *e1 = edit(e0, efrom, eto);
+    char *dir = g_build_filename(tmp, name, NULL);
+    free(tvt_write_file(dir, "saito450.yaml", e1));
+    char *path = tvt_write_file(dir, "smoke.yaml", m2);
+    assert_non_null(path);
+    g_free(dir);
+    free(m0), free(e0), free(m1), g_free(m2), g_free(e1);
+    return path;
+}
+
+/* 1-based line of the first occurrence of needle */
+static int line_of(const char *path, const char *needle)
+{
+    char *t = tvt_read_file(path);
+    assert_non_null(t);
+    char *at = strstr(t, needle);
+    assert_non_null(at);
+    int line = 1;
+    for (char *p = t; p < at; p++) line += *p == '\n';
+    free(t);
+    return line;
+}
+
+static mx_matrix *load_ok(const char *path)
+{
+    mx_matrix *m = NULL;
+    tv_err err = {0};
+    int rc = mx_load(&m, path, &err);
+    if (rc) print_error("%s\n", err.msg);
+    assert_int_equal(rc, 0);
+    return m;
+}
+
+/* load must fail with a message containing want (formatted with the file's path) */
+static void load_fails(const char *path, const char *want)
+{
+    mx_matrix *m = NULL;
+    tv_err err = {0};
+    assert_int_equal(mx_load(&m, path, &err), TV_EINPUT);
+    assert_null(m);
+    assert_contains(err.msg, want);
+}
+
+static void test_smoke_expansion(void **state)
+{
+    (void)state;
+    mx_matrix *m = load_ok(SMOKE);
+    static const char *const ids[] = {"p6-n3000", "p6-n5000", "p8-n3000", "p8-n5000", "p6-n3000-misfire2",
+                                      "p6-tr030-060"};
+    static const mx_group groups[] = {MX_SPEED, MX_SPEED, MX_SPEED, MX_SPEED, MX_MISFIRE, MX_TRANSIENT};
+    assert_int_equal(m->ncase, 6);
+    for (int i = 0; i < 6; i++) {
+        const mx_case *c = &m->cases[i];
+        assert_string_equal(c->id, ids[i]);
+        assert_int_equal(c->group, groups[i]);
+        assert_int_equal(strlen(c->hash), 64);
+        assert_int_equal(c->spec.model, SYS_FLEXIBLE);
+        assert_int_equal(c->spec.modes, 1);
+        assert_close(c->spec.zeta1, 0.02, 0, 0);
+        assert_int_equal(c->spec.record_cycles, 2);
+        assert_int_equal(c->spec.samples_per_rev, 256);
+        for (int k = 0; k < i; k++) assert_string_not_equal(c->hash, m->cases[k].hash);
+    }
+    assert_close(m->cases[1].spec.target_rpm, 5000, 0, 0);
+    assert_close(m->cases[2].spec.pitch_in, 8, 0, 0);
+    assert_int_equal(m->cases[4].spec.misfire, 2);
+    assert_int_equal(m->cases[5].spec.kind, CASE_TRANSIENT);
+    assert_close(m->cases[5].spec.thr_from, 0.3, 0, 0);
+    assert_close(m->cases[5].spec.thr_to, 0.6, 0, 0);
+    assert_close(m->cases[5].spec.ramp_s, 0.05, 0, 0);
+    assert_int_equal(mx_find(m, "p8-n5000"), 3);
+    assert_int_equal(mx_find(m, "p8-n5001"), -1);
+    assert_string_equal(m->name, "smoke");
+    assert_string_equal(m->engine_path, "cases/engines/saito450.yaml");
+    /* limits: allowable 372 x 0.68 x 0.95 x 0.814 / (2.5 x 1.5), survey per 14 CFR 33.43 */
+    const mx_limits *l = &m->limits;
+    assert_close(l->endurance_unnotched_mpa, 372, 1e-12, 0);
+    assert_close(mx_allowable_mpa(l), 372 * 0.68 * 0.95 * 0.814 / 3.75, 1e-12, 0);
+    assert_close(l->survey_lo_rpm, 1800, 0, 0);
+    assert_close(l->survey_hi_rpm, 6050, 0, 0);  /* 110 % of 5500 > 103 % of 5800 = 5974 */
+    assert_close(l->cse340_rpm, 6090, 0, 0);     /* 105 % of 5800 */
+    mx_free(m);
+}
+
+static void test_survey_expansion(void **state)
+{
+    (void)state;
+    mx_matrix *m = load_ok(SURVEY);
+    /* 3 pitches x (1800 .. 6050 step 50 = 86 speeds + full throttle), 3 misfires x (9 speeds + full
+     * throttle), 2 transients, the paper's 50 % case */
+    assert_int_equal(m->count[MX_SPEED], 3 * 86);
+    assert_int_equal(m->count[MX_THROTTLE], 3);
+    assert_int_equal(m->count[MX_MISFIRE], 30);
+    assert_int_equal(m->count[MX_TRANSIENT], 2);
+    assert_int_equal(m->count[MX_EXTRA], 1);
+    assert_int_equal(m->ncase, 294);
+    assert_string_equal(m->cases[0].id, "p4-t100");
+    assert_string_equal(m->cases[1].id, "p4-n1800");
+    assert_string_equal(m->cases[86].id, "p4-n6050");
+    assert_true(mx_find(m, "p6-t050") == m->ncase - 1);
+    assert_true(mx_find(m, "p6-n5800-misfire3") >= 0);
+    assert_true(mx_find(m, "p6-t100-misfire1") >= 0);
+    assert_true(mx_find(m, "p6-tr030-100") >= 0);
+    assert_true(mx_find(m, "p6-tr100-030") >= 0);
+    assert_close(m->limits.survey_hi_rpm, 6050, 0, 0);
+    assert_close(m->limits.allowable_mpa, 52.1637248, 1e-9, 0);
+    assert_close(m->cases[mx_find(m, "p6-t050")].spec.throttle, 0.5, 0, 0);
+    mx_free(m);
+}
+
+static const char *hash_of(const mx_matrix *m, const char *id)
+{
+    int i = mx_find(m, id);
+    if (i < 0) print_error("no case %s\n", id);
+    assert_true(i >= 0);
+    return m->cases[i].hash;
+}
+
+static void test_hash_sensitivity(void **state)
+{
+    (void)state;
+    mx_matrix *base = load_ok(fixture("base", NULL, NULL, NULL, NULL));
+    mx_matrix *ref = load_ok(SMOKE);
+    /* the same content elsewhere: the same hashes */
+    for (int i = 0; i < base->ncase; i++) assert_string_equal(base->cases[i].hash, ref->cases[i].hash);
+    mx_free(ref);
+
+    /* comments, whitespace, flow vs block style, 6 vs 6.0: no change */
+    mx_matrix *m = load_ok(fixture("cosmetic", "axes:\n  pitches_in: [6, 8]",
+                                   "# a comment\naxes:\n\n  pitches_in:   [6.0,   8]   # trailing", "shear_modulus_gpa: 80.0",
+                                   "shear_modulus_gpa:   80   # same value, other spelling"));
+    for (int i = 0; i < base->ncase; i++) assert_string_equal(m->cases[i].hash, base->cases[i].hash);
+    mx_free(m);
+
+    /* an engine value: every case changes */
+    m = load_ok(fixture("engine", NULL, NULL, "shear_modulus_gpa: 80.0", "shear_modulus_gpa: 80.5"));
+    for (int i = 0; i < base->ncase; i++) assert_string_not_equal(m->cases[i].hash, base->cases[i].hash);
+    mx_free(m);
+    /* an engine text that does not change a value of the model (the description) still changes the
+     * engine data, hence the hash: the hash covers every value of the file */
+    m = load_ok(fixture("engdesc", NULL, NULL, "assumptions of the reference parameter set.", "assumptions."));
+    assert_string_not_equal(hash_of(m, "p6-n3000"), hash_of(base, "p6-n3000"));
+    mx_free(m);
+
+    /* a case setting: only the cases it touches */
+    m = load_ok(fixture("speed", "speeds_rpm: [3000, 5000]", "speeds_rpm: [3000, 5100]", NULL, NULL));
+    assert_string_equal(hash_of(m, "p6-n3000"), hash_of(base, "p6-n3000"));
+    assert_string_equal(hash_of(m, "p6-tr030-060"), hash_of(base, "p6-tr030-060"));
+    assert_true(mx_find(m, "p6-n5000") < 0);
+    assert_string_not_equal(hash_of(m, "p6-n5100"), hash_of(base, "p6-n5000"));
+    mx_free(m);
+    m = load_ok(fixture("ramp", "ramp_s: 0.05", "ramp_s: 0.06", NULL, NULL));
+    assert_string_not_equal(hash_of(m, "p6-tr030-060"), hash_of(base, "p6-tr030-060"));
+    assert_string_equal(hash_of(m, "p6-n5000"), hash_of(base, "p6-n5000"));
+    mx_free(m);
+    /* a model setting: every case */
+    m = load_ok(fixture("zeta", "zeta_fundamental: 0.02", "zeta_fundamental: 0.03", NULL, NULL));
+    for (int i = 0; i < base->ncase; i++) assert_string_not_equal(m->cases[i].hash, base->cases[i].hash);
+    mx_free(m);
+    m = load_ok(fixture("cycles", "record_cycles: 2", "record_cycles: 3", NULL, NULL));
+    for (int i = 0; i < base->ncase; i++) assert_string_not_equal(m->cases[i].hash, base->cases[i].hash);
+    mx_free(m);
+    /* the limits assess results, they do not change them: no rerun */
+    m = load_ok(fixture("limits", "safety_factor: 1.5", "safety_factor: 1.25", NULL, NULL));
+    for (int i = 0; i < base->ncase; i++) assert_string_equal(m->cases[i].hash, base->cases[i].hash);
+    assert_close(m->limits.allowable_mpa, base->limits.allowable_mpa * 1.5 / 1.25, 1e-12, 0);
+    mx_free(m);
+
+    /* the tool version */
+    json_t *cj = case_spec_json(&base->cases[0].spec);
+    char h1[65], h2[65];
+    mx_case_hash(base->engine->data, NULL, 0, cj, TV_VERSION, h1);
+    assert_string_equal(h1, base->cases[0].hash);
+    mx_case_hash(base->engine->data, NULL, 0, cj, "99.0.0", h2);
+    assert_string_not_equal(h1, h2);
+    /* a blade-element propeller's polar files are part of it */
+    const char polar[1][65] = {"0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef"};
+    mx_case_hash(base->engine->data, polar, 1, cj, TV_VERSION, h2);
+    assert_string_not_equal(h1, h2);
+    json_decref(cj);
+    /* canonical JSON: sorted keys, integers as reals */
+    json_t *a = json_pack("{s:i, s:f, s:[i, f]}", "b", 6, "a", 0.5, "c", 1, -0.0);
+    char *t = mx_canonical_json(a);
+    assert_string_equal(t, "{\"a\":0.5,\"b\":6.0,\"c\":[1.0,0.0]}");
+    free(t);
+    json_decref(a);
+    mx_free(base);
+}
+
+/* one edit of the smoke matrix must be rejected with this message at this line:column */
+static void expect_error(const char *name, const char *from, const char *to, const char *line_needle, int column,
+                         const char *what)
+{
+    char *path = fixture(name, from, to, NULL, NULL);
+    char want[1024];
+    snprintf(want, sizeof want, "%s:%d:%d: %s", path, line_of(path, line_needle), column, what);
+    load_fails(path, want);
+    /* tvcert check: the same message, exit 2 */
+    char *out = NULL, *err = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, &err, "check", path, NULL), 2);
+    assert_contains(err, want);
+    assert_contains(err, "is not a valid matrix file");
+    free(out), free(err), g_free(path);
+}
+
+static void test_errors(void **state)
+{
+    (void)state;
+    expect_error("unknown", "  modes: 1\n", "  modes: 1\n  mode_count: 2\n", "mode_count", 3,
+                 "model.mode_count: unknown key");
+    expect_error("noengine", "engine: saito450.yaml", "engine: ../engines/nope.yaml", "engine:", 9,
+                 "engine: no engine file '../engines/nope.yaml'");
+    expect_error("dupid", "transients:", "cases:\n  - {pitch_in: 8, rpm: 5000}\ntransients:", "{pitch_in: 8, rpm",
+                 5, "cases[0]: duplicate case id 'p8-n5000' (the case from line");
+    expect_error("dupexplicit", "transients:", "cases:\n  - {pitch_in: 8, rpm: 4000, id: p6-n5000}\ntransients:",
+                 "{pitch_in: 8, rpm: 4000", 5, "cases[0]: duplicate case id 'p6-n5000'");
+    expect_error("step0", "speeds_rpm: [3000, 5000]", "speeds_rpm: {from: 3000, to: 5000, step: 0}", "step: 0", 44,
+                 "axes.speeds_rpm.step: must be > 0 rev/min");
+    expect_error("stepneg", "speeds_rpm: [3000, 5000]", "speeds_rpm:\n    from: 3000\n    to: 5000\n    step: -50",
+                 "step: -50", 11, "axes.speeds_rpm.step: must be > 0 rev/min");
+    expect_error("stepfine", "speeds_rpm: [3000, 5000]", "speeds_rpm:\n    from: 3000\n    to: 5000\n    step: 0.01",
+                 "step: 0.01", 11, "axes.speeds_rpm.step: a step of 0.01 rev/min makes 200001 speeds");
+    expect_error("steptype", "speeds_rpm: [3000, 5000]", "speeds_rpm:\n    from: 3000\n    to: 5000\n    step: fifty",
+                 "step: fifty", 11, "axes.speeds_rpm.step: must be a number (got 'fifty')");
+    expect_error("backwards", "speeds_rpm: [3000, 5000]", "speeds_rpm:\n    from: survey\n    to: 2000\n    step: 50",
+                 "from: survey", 5, "axes.speeds_rpm: from (6050 rev/min) must be below to (2000 rev/min)");
+    expect_error("pitch", "pitches_in: [6, 8]", "pitches_in: [6, 9]", "pitches_in: [6, 9]", 19,
+                 "axes.pitches_in[1]: pitch 9 in is outside the engine's propeller table (4 .. 8 in)");
+    expect_error("nomaterial", "  uts_mpa: 1240\n", "", "material: AMS", 3, "limits.uts_mpa: missing required key");
+    expect_error("type", "record_cycles: 2", "record_cycles: two", "record_cycles", 16,
+                 "record_cycles: must be an integer");
+    expect_error("misfire", "cylinder: 2", "cylinder: 4", "cylinder: 4", 16, "misfires[0].cylinder:");
+    expect_error("schema", "tvcert: matrix/1", "tvcert: matrix/2", "tvcert:", 9,
+                 "tvcert: this is not a matrix file of a version tvcert reads");
+    expect_error("rated", "takeoff: 5800", "takeoff: 5000", "takeoff: 5000", 58,
+                 "limits.rated_rpm.takeoff: must be at least max_continuous 5500 rev/min (got 5000)");
+    /* a missing engine key, and several errors at once */
+    char *path = fixture("several", "engine: saito450.yaml\n", "", NULL, NULL);
+    char *p2 = g_strdup_printf("%s.2.yaml", path);
+    char *t = tvt_read_file(path), *t2 = edit(t, "kind: flexible", "kind: bendy");
+    g_file_set_contents(p2, t2, -1, NULL);
+    mx_matrix *m = NULL;
+    tv_err err = {0};
+    assert_int_equal(mx_load(&m, p2, &err), TV_EINPUT);
+    assert_contains(err.msg, "engine: missing required key");
+    assert_contains(err.msg, "model.kind: must be one of");
+    free(t), g_free(t2), g_free(p2), g_free(path);
+    /* an invalid engine file: the matrix's location, then the engine's own file:line:column */
+    path = fixture("badengine", NULL, NULL, "shear_modulus_gpa: 80.0", "shear_modulus_gpa: -80.0");
+    err = (tv_err){0};
+    assert_int_equal(mx_load(&m, path, &err), TV_EINPUT);
+    assert_contains(err.msg, "engine: 'saito450.yaml' is not a valid engine file:");
+    assert_contains(err.msg, "saito450.yaml:");
+    assert_contains(err.msg, "crankshaft.shear_modulus_gpa:");
+    g_free(path);
+}
+
+static void test_cli_check(void **state)
+{
+    (void)state;
+    char *out = NULL, *err = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, &err, "check", SURVEY, NULL), 0);
+    assert_contains(out, "matrix file OK");
+    assert_contains(out, "294: 258 speed sweep, 3 throttle, 30 misfire, 2 transient, 1 extra");
+    assert_contains(out, "1800 .. 6050 rev/min (14 CFR 33.43");
+    assert_contains(out, "CS-E 340 for reference: up to 6090 rev/min");
+    assert_contains(out, "allowable  52.16 MPa");
+    free(out), free(err);
+    /* an engine file still checks as an engine */
+    assert_int_equal(tvt_run_tvcert(&out, &err, "check", ENGINE, NULL), 0);
+    assert_contains(out, "engine file OK");
+    free(out), free(err);
+}
+
+/* a result JSON with a status and a steady or transient alternating stress */
+static json_t *result(const char *status, double pitch, double rpm, double alt, int transient)
+{
+    json_t *c = json_pack("{s:s, s:f, s:f, s:i}", "kind", transient ? "transient" : "rpm", "pitch_in", pitch,
+                          "target_rpm", rpm, "misfire", 0);
+    json_t *r = json_pack("{s:s, s:o}", "status", status, "case", c);
+    if (!strcmp(status, "ok")) {
+        if (transient)
+            json_object_set_new(r, "transient", json_pack("{s:f}", "alternating_max_mpa", alt));
+        json_object_set_new(r, "shear_mpa", json_pack("{s:f}", "alternating", transient ? alt / 2 : alt));
+    }
+    return r;
+}
+
+static void test_assessment(void **state)
+{
+    (void)state;
+    mx_limits l;
+    memset(&l, 0, sizeof l);
+    l.allowable_mpa = 40;
+    mx_assessment a;
+    json_t *r = result("ok", 6, 3000, 31.25, 0);
+    mx_assess(&l, r, &a);
+    assert_string_equal(a.verdict, "PASS");
+    assert_int_equal(a.v, MX_V_PASS);
+    assert_close(a.margin, 40 / 31.25 - 1, 1e-15, 0);
+    json_decref(r);
+    r = result("ok", 6, 3000, 47.5, 0);
+    mx_assess(&l, r, &a);
+    assert_string_equal(a.verdict, "FAIL");
+    assert_close(a.margin, 40 / 47.5 - 1, 1e-15, 0);
+    json_decref(r);
+    r = result("ok", 6, 0, 50, 1); /* a transient: the worst cycle, not the record's mean cycle */
+    mx_assess(&l, r, &a);
+    assert_close(a.alternating_mpa, 50, 0, 0);
+    assert_string_equal(a.verdict, "FAIL");
+    json_decref(r);
+    r = result("failed", 6, 3000, 0, 0);
+    mx_assess(&l, r, &a);
+    assert_string_equal(a.verdict, "FAILED-TO-RUN");
+    assert_true(isnan(a.margin));
+    json_decref(r);
+    r = result("unreachable", 6, 3000, 0, 0);
+    mx_assess(&l, r, &a);
+    assert_string_equal(a.verdict, "UNREACHABLE");
+    json_decref(r);
+
+    /* bands: pitch 6 crosses 40 MPa between 3000 (30) and 3500 (50) → 3250, back between 4000 (45)
+     * and 4500 (35) → 4250; pitch 8 is negative from 5000 to its last reachable speed (open end);
+     * pitch 4 negative only at its first point (open low end); misfire and transients ignored */
+    json_t *rs[] = {result("ok", 6, 4000, 45, 0), result("ok", 6, 3000, 30, 0), result("ok", 6, 3500, 50, 0),
+                    result("ok", 6, 4500, 35, 0), result("ok", 8, 4500, 38, 0), result("ok", 8, 5000, 44, 0),
+                    result("unreachable", 8, 5500, 0, 0), result("ok", 4, 2000, 41, 0), result("ok", 4, 2500, 39, 0),
+                    result("ok", 6, 0, 99, 1)};
+    int n = (int)(sizeof rs / sizeof rs[0]);
+    json_t *mf = result("ok", 6, 5000, 80, 0);
+    json_object_set_new(json_object_get(mf, "case"), "misfire", json_integer(2));
+    json_t *all[16];
+    for (int i = 0; i < n; i++) all[i] = rs[i];
+    all[n] = mf;
+    mx_band b[8];
+    int nb = mx_restricted_bands(&l, all, n + 1, b, 8);
+    assert_int_equal(nb, 3);
+    assert_close(b[0].pitch_in, 4, 0, 0);
+    assert_close(b[0].rpm_lo, 2000, 0, 0);
+    assert_true(b[0].lo_open);
+    assert_close(b[0].rpm_hi, 2250, 1e-12, 0);
+    assert_false(b[0].hi_open);
+    assert_close(b[1].pitch_in, 6, 0, 0);
+    assert_close(b[1].rpm_lo, 3250, 1e-12, 0);
+    assert_close(b[1].rpm_hi, 4250, 1e-12, 0);
+    assert_false(b[1].lo_open || b[1].hi_open);
+    assert_close(b[1].margin_min, 40.0 / 50 - 1, 1e-15, 0);
+    assert_close(b[1].rpm_worst, 3500, 0, 0);
+    assert_close(b[2].pitch_in, 8, 0, 0);
+    assert_close(b[2].rpm_lo, 4500 + 500 * 2.0 / 6.0, 1e-12, 0);
+    assert_close(b[2].rpm_hi, 5000, 0, 0);
+    assert_true(b[2].hi_open);
+    json_t *bj = mx_bands_json(b, nb);
+    assert_int_equal(json_array_size(bj), 3);
+    json_decref(bj);
+    for (int i = 0; i <= n; i++) json_decref(all[i]);
+
+    /* the limits round-trip through the manifest's JSON */
+    mx_matrix *m = load_ok(SMOKE);
+    json_t *lj = mx_limits_json(&m->limits);
+    mx_limits back;
+    tv_err err = {0};
+    assert_int_equal(mx_limits_from_json(lj, &back, &err), 0);
+    assert_close(back.allowable_mpa, m->limits.allowable_mpa, 0, 0);
+    assert_close(back.survey_hi_rpm, 6050, 0, 0);
+    assert_close(back.cse340_rpm, 6090, 0, 0);
+    assert_close(back.kf_notch, 2.5, 0, 0);
+    assert_string_equal(back.material, m->limits.material);
+    json_decref(lj);
+    mx_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_smoke_expansion), cmocka_unit_test(test_survey_expansion),
+        cmocka_unit_test(test_hash_sensitivity), cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_cli_check), cmocka_unit_test(test_assessment),
+    };
+    return cmocka_run_group_tests_name("matrix", tests, setup, teardown);
+}
