@@ -87,6 +87,16 @@ static mx_matrix *load_ok(const char *path)
     return m;
 }
 
+/* load a fixture (the path is freed) */
+static mx_matrix *load_fixture(const char *name, const char *mfrom, const char *mto, const char *efrom,
+                               const char *eto)
+{
+    char *path = fixture(name, mfrom, mto, efrom, eto);
+    mx_matrix *m = load_ok(path);
+    free(path);
+    return m;
+}
+
 /* load must fail with a message containing want (formatted with the file's path) */
 static void load_fails(const char *path, const char *want)
 {
@@ -175,49 +185,49 @@ static const char *hash_of(const mx_matrix *m, const char *id)
 static void test_hash_sensitivity(void **state)
 {
     (void)state;
-    mx_matrix *base = load_ok(fixture("base", NULL, NULL, NULL, NULL));
+    mx_matrix *base = load_fixture("base", NULL, NULL, NULL, NULL);
     mx_matrix *ref = load_ok(SMOKE);
     /* the same content elsewhere: the same hashes */
     for (int i = 0; i < base->ncase; i++) assert_string_equal(base->cases[i].hash, ref->cases[i].hash);
     mx_free(ref);
 
     /* comments, whitespace, flow vs block style, 6 vs 6.0: no change */
-    mx_matrix *m = load_ok(fixture("cosmetic", "axes:\n  pitches_in: [6, 8]",
+    mx_matrix *m = load_fixture("cosmetic", "axes:\n  pitches_in: [6, 8]",
                                    "# a comment\naxes:\n\n  pitches_in:   [6.0,   8]   # trailing", "shear_modulus_gpa: 80.0",
-                                   "shear_modulus_gpa:   80   # same value, other spelling"));
+                                   "shear_modulus_gpa:   80   # same value, other spelling");
     for (int i = 0; i < base->ncase; i++) assert_string_equal(m->cases[i].hash, base->cases[i].hash);
     mx_free(m);
 
     /* an engine value: every case changes */
-    m = load_ok(fixture("engine", NULL, NULL, "shear_modulus_gpa: 80.0", "shear_modulus_gpa: 80.5"));
+    m = load_fixture("engine", NULL, NULL, "shear_modulus_gpa: 80.0", "shear_modulus_gpa: 80.5");
     for (int i = 0; i < base->ncase; i++) assert_string_not_equal(m->cases[i].hash, base->cases[i].hash);
     mx_free(m);
     /* an engine text that does not change a value of the model (the description) still changes the
      * engine data, hence the hash: the hash covers every value of the file */
-    m = load_ok(fixture("engdesc", NULL, NULL, "assumptions of the reference parameter set.", "assumptions."));
+    m = load_fixture("engdesc", NULL, NULL, "assumptions of the reference parameter set.", "assumptions.");
     assert_string_not_equal(hash_of(m, "p6-n3000"), hash_of(base, "p6-n3000"));
     mx_free(m);
 
     /* a case setting: only the cases it touches */
-    m = load_ok(fixture("speed", "speeds_rpm: [3000, 5000]", "speeds_rpm: [3000, 5100]", NULL, NULL));
+    m = load_fixture("speed", "speeds_rpm: [3000, 5000]", "speeds_rpm: [3000, 5100]", NULL, NULL);
     assert_string_equal(hash_of(m, "p6-n3000"), hash_of(base, "p6-n3000"));
     assert_string_equal(hash_of(m, "p6-tr030-060"), hash_of(base, "p6-tr030-060"));
     assert_true(mx_find(m, "p6-n5000") < 0);
     assert_string_not_equal(hash_of(m, "p6-n5100"), hash_of(base, "p6-n5000"));
     mx_free(m);
-    m = load_ok(fixture("ramp", "ramp_s: 0.05", "ramp_s: 0.06", NULL, NULL));
+    m = load_fixture("ramp", "ramp_s: 0.05", "ramp_s: 0.06", NULL, NULL);
     assert_string_not_equal(hash_of(m, "p6-tr030-060"), hash_of(base, "p6-tr030-060"));
     assert_string_equal(hash_of(m, "p6-n5000"), hash_of(base, "p6-n5000"));
     mx_free(m);
     /* a model setting: every case */
-    m = load_ok(fixture("zeta", "zeta_fundamental: 0.02", "zeta_fundamental: 0.03", NULL, NULL));
+    m = load_fixture("zeta", "zeta_fundamental: 0.02", "zeta_fundamental: 0.03", NULL, NULL);
     for (int i = 0; i < base->ncase; i++) assert_string_not_equal(m->cases[i].hash, base->cases[i].hash);
     mx_free(m);
-    m = load_ok(fixture("cycles", "record_cycles: 2", "record_cycles: 3", NULL, NULL));
+    m = load_fixture("cycles", "record_cycles: 2", "record_cycles: 3", NULL, NULL);
     for (int i = 0; i < base->ncase; i++) assert_string_not_equal(m->cases[i].hash, base->cases[i].hash);
     mx_free(m);
     /* the limits assess results, they do not change them: no rerun */
-    m = load_ok(fixture("limits", "safety_factor: 1.5", "safety_factor: 1.25", NULL, NULL));
+    m = load_fixture("limits", "safety_factor: 1.5", "safety_factor: 1.25", NULL, NULL);
     for (int i = 0; i < base->ncase; i++) assert_string_equal(m->cases[i].hash, base->cases[i].hash);
     assert_close(m->limits.allowable_mpa, base->limits.allowable_mpa * 1.5 / 1.25, 1e-12, 0);
     mx_free(m);
@@ -256,7 +266,7 @@ static void expect_error(const char *name, const char *from, const char *to, con
     assert_int_equal(tvt_run_tvcert(&out, &err, "check", path, NULL), 2);
     assert_contains(err, want);
     assert_contains(err, "is not a valid matrix file");
-    free(out), free(err), g_free(path);
+    free(out), free(err), free(path);
 }
 
 static void test_errors(void **state)
@@ -300,7 +310,7 @@ static void test_errors(void **state)
     assert_int_equal(mx_load(&m, p2, &err), TV_EINPUT);
     assert_contains(err.msg, "engine: missing required key");
     assert_contains(err.msg, "model.kind: must be one of");
-    free(t), g_free(t2), g_free(p2), g_free(path);
+    free(t), g_free(t2), g_free(p2), free(path);
     /* an invalid engine file: the matrix's location, then the engine's own file:line:column */
     path = fixture("badengine", NULL, NULL, "shear_modulus_gpa: 80.0", "shear_modulus_gpa: -80.0");
     err = (tv_err){0};
@@ -308,7 +318,7 @@ static void test_errors(void **state)
     assert_contains(err.msg, "engine: 'saito450.yaml' is not a valid engine file:");
     assert_contains(err.msg, "saito450.yaml:");
     assert_contains(err.msg, "crankshaft.shear_modulus_gpa:");
-    g_free(path);
+    free(path);
 }
 
 static void test_cli_check(void **state)
