@@ -143,9 +143,10 @@ typedef struct slot {
     double t0;
 } slot;
 
-/* Run cases todo[0..n) with o->jobs workers.  Returns 0, TV_EINTERRUPT or TV_EIO. */
+/* Run cases todo[0..n) with o->jobs workers; res[case] gets each finished case's slim result.
+ * Returns 0, TV_EINTERRUPT or TV_EIO. */
 static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n, const batch_opts *o,
-                     progress *p, tv_err *err)
+                     progress *p, json_t **res, tv_err *err)
 {
     int jobs = o->jobs > 0 ? o->jobs : 1;
     slot *sl = g_new0(slot, jobs);
@@ -199,7 +200,11 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
         if (WIFEXITED(status) && WEXITSTATUS(status) == EXIT_RECORDED) {
             json_t *r = NULL;
             const char *st = "failed";
-            if (store_case_cached(s, c, &r)) st = json_string_value(json_object_get(r, "status"));
+            if (store_case_cached(s, c, &r)) {
+                st = json_string_value(json_object_get(r, "status"));
+                json_decref(res[sl[k].idx]);
+                res[sl[k].idx] = store_slim_result(r);
+            }
             case_done(p, c, st, secs, running);
             json_decref(r);
             continue;
@@ -226,6 +231,8 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
             if (!io_fail) rc = tv_err_set(err, TV_EIO, "the result store %s cannot be written (see above)", store_dir(s));
             io_fail = 1;
         } else {
+            json_decref(res[sl[k].idx]);
+            res[sl[k].idx] = store_slim_result(r);
             case_done(p, c, "failed", secs, running);
         }
         json_decref(r);
@@ -288,7 +295,7 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
     double t0 = now_s();
     int rank = 0, size = 1, rc = 0;
     store *s = NULL;
-    json_t **res = NULL;
+    json_t **res = g_new0(json_t *, m->ncase + 1); /* slim results as they become known */
     int *todo = g_new0(int, m->ncase + 1), *sel = g_new0(int, m->ncase + 1), nsel = 0, ntodo = 0;
     sigsave sv;
     stop_flag = 0;
@@ -323,9 +330,14 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
             if (!prep_rc) prep_rc = store_write_freevib(s, m, err);
         }
         for (int i = 0; i < nsel; i++) {
-            int cached = !o->force && store_case_cached(s, &m->cases[sel[i]], NULL);
-            if (cached) st->cached++;
-            else todo[ntodo++] = sel[i];
+            json_t *r = NULL;
+            if (!o->force && store_case_cached(s, &m->cases[sel[i]], &r)) {
+                st->cached++;
+                res[sel[i]] = store_slim_result(r);
+                json_decref(r);
+            } else {
+                todo[ntodo++] = sel[i];
+            }
         }
     }
     if (o->mpi) {
@@ -355,7 +367,7 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
                     o->shard_n ? " in this shard" : "", st->cached, ntodo, o->jobs, o->jobs == 1 ? "" : "s", ranks);
     }
     int run_rc = 0;
-    if (!o->merge_only) run_rc = run_cases(m, s, todo, nmine, o, &p, err);
+    if (!o->merge_only) run_rc = run_cases(m, s, todo, nmine, o, &p, res, err);
     st->ran = p.ran;
     int flags[2] = {run_rc == TV_EINTERRUPT || stop_flag, run_rc == TV_EIO};
     if (o->mpi) {
@@ -366,7 +378,7 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
     st->interrupted = flags[0];
     int counts[4] = {0};
     if (rank == 0) {
-        res = store_read_results(s, m);
+        store_read_missing(s, m, res); /* other ranks' cases; --force cases that did not run */
         count_results(m, res, sel, nsel, st);
         if (full) {
             tv_err we = {0};
@@ -387,10 +399,8 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
     if (rc == TV_EIO && !err->code) tv_err_set(err, TV_EIO, "the result store %s cannot be written", dir);
     if (rc == TV_EINTERRUPT) tv_err_set(err, TV_EINTERRUPT, "interrupted");
 cleanup:
-    if (res) {
-        for (int i = 0; i < m->ncase; i++) json_decref(res[i]);
-        g_free(res);
-    }
+    for (int i = 0; i < m->ncase; i++) json_decref(res[i]);
+    g_free(res);
     if (o->mpi) MPI_Barrier(MPI_COMM_WORLD); /* rank 0 keeps the lock until every rank is done */
     store_close(s);
     struct rusage ru;

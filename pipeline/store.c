@@ -478,14 +478,19 @@ json_t *store_slim_result(const json_t *r)
     return o;
 }
 
+void store_read_missing(const store *s, const mx_matrix *m, json_t **res)
+{
+    for (int i = 0; i < m->ncase; i++) {
+        json_t *full = NULL;
+        if (!res[i] && store_case_cached(s, &m->cases[i], &full)) res[i] = store_slim_result(full);
+        json_decref(full);
+    }
+}
+
 json_t **store_read_results(const store *s, const mx_matrix *m)
 {
     json_t **r = g_new0(json_t *, m->ncase > 0 ? m->ncase : 1);
-    for (int i = 0; i < m->ncase; i++) {
-        json_t *full = NULL;
-        if (store_case_cached(s, &m->cases[i], &full)) r[i] = store_slim_result(full);
-        json_decref(full);
-    }
+    store_read_missing(s, m, r);
     return r;
 }
 

@@ -76,6 +76,8 @@ json_t *store_slim_result(const json_t *r);
 /* Slim results of every case from the store (NULL where the case has not finished); caller frees
  * each and the array. */
 json_t **store_read_results(const store *s, const mx_matrix *m);
+/* The same into res[ncase], for the entries that are NULL only. */
+void store_read_missing(const store *s, const mx_matrix *m, json_t **res);
 /* The manifest of the store holding `results` (slim or full result JSONs, NULL = pending). */
 json_t *store_manifest_json(const mx_matrix *m, json_t *const *results);
 int store_write_manifest(const store *s, const mx_matrix *m, json_t *const *results, tv_err *err);

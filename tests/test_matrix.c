@@ -5,6 +5,7 @@
 #include "tv_test.h"
 
 #include "matrix.h"
+#include "store.h"
 #include "version.h"
 
 #include <glib.h>
@@ -321,6 +322,41 @@ static void test_errors(void **state)
     free(path);
 }
 
+/* a blade-element engine with a section polar file: the polar's bytes are part of every hash (the
+ * engine file only names it), and it is an input of the store */
+static const char polar_a[] = "alpha CL CD\n-8.0 -0.42 0.0300\n-4.0 0.00 0.0160\n0.0 0.42 0.0110\n"
+                              "4.0 0.84 0.0130\n8.0 1.18 0.0210\n12.0 1.30 0.0420\n";
+
+static void test_polar_hash(void **state)
+{
+    (void)state;
+    char *e0 = tvt_read_file("cases/engines/saito450-bem.yaml"), *m0 = tvt_read_file(SMOKE);
+    assert_non_null(e0);
+    char *e1 = edit(e0, "      naca: [", "      polar_file: n4412.dat\n      naca: [");
+    char *m1 = edit(m0, "engine: ../engines/saito450.yaml", "engine: bem.yaml");
+    char *dir = g_build_filename(tmp, "bem", NULL);
+    free(tvt_write_file(dir, "bem.yaml", e1));
+    free(tvt_write_file(dir, "n4412.dat", polar_a));
+    char *mp = tvt_write_file(dir, "smoke.yaml", m1);
+    mx_matrix *a = load_ok(mp);
+    assert_int_equal(a->engine->bem->npolar, 1);
+    char *polar_b = edit(polar_a, "1.30 0.0420", "1.31 0.0420");
+    free(tvt_write_file(dir, "n4412.dat", polar_b));
+    mx_matrix *b = load_ok(mp);
+    for (int i = 0; i < a->ncase; i++) assert_string_not_equal(a->cases[i].hash, b->cases[i].hash);
+    /* the store's inputs: matrix, engine, polar */
+    json_t *in = store_inputs_json(b);
+    assert_int_equal(json_array_size(in), 3);
+    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 2), "role")), "polar");
+    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 2), "copy")), "inputs/n4412.dat");
+    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 2), "sha256")), b->engine->bem->polar_sha256[0]);
+    json_decref(in);
+    mx_free(b);
+    free(polar_b);
+    free(e0), free(m0), g_free(e1), g_free(m1), free(mp), g_free(dir);
+    mx_free(a);
+}
+
 static void test_cli_check(void **state)
 {
     (void)state;
@@ -441,7 +477,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_smoke_expansion), cmocka_unit_test(test_survey_expansion),
         cmocka_unit_test(test_hash_sensitivity), cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_cli_check), cmocka_unit_test(test_assessment),
+        cmocka_unit_test(test_polar_hash), cmocka_unit_test(test_cli_check), cmocka_unit_test(test_assessment),
     };
     return cmocka_run_group_tests_name("matrix", tests, setup, teardown);
 }
