@@ -20,9 +20,9 @@
 #include <unistd.h>
 
 /* Worker exit codes (anything else, or a signal, is a failed case) */
-#define EXIT_RECORDED 0      /* result.json written */
-#define EXIT_STORE 74        /* the store could not be written (message on stderr) */
-#define EXIT_INTERRUPTED 75  /* stopped by SIGINT/SIGTERM: nothing recorded */
+#define EXIT_RECORDED 0     /* result.json written */
+#define EXIT_STORE 74       /* the store could not be written (message on stderr) */
+#define EXIT_INTERRUPTED 75 /* stopped by SIGINT/SIGTERM: nothing recorded */
 
 /* The stop flag: the one piece of process state here, because a signal handler can reach nothing
  * else.  The parent's handler sets it; forked workers inherit the handler and hand the flag to
@@ -66,8 +66,10 @@ static void fmt_hms(char *b, size_t cap, double s)
 {
     if (!isfinite(s) || s < 0) s = 0;
     long t = lround(s);
-    if (t >= 3600) snprintf(b, cap, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-    else snprintf(b, cap, "%02ld:%02ld", t / 60, t % 60);
+    if (t >= 3600)
+        snprintf(b, cap, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+    else
+        snprintf(b, cap, "%02ld:%02ld", t / 60, t % 60);
 }
 
 static void draw_bar(progress *p, int running)
@@ -81,10 +83,11 @@ static void draw_bar(progress *p, int running)
     const int W = 30;
     int fill = p->total > 0 ? (int)((long)W * p->done / p->total) : W;
     char bar[64];
-    for (int i = 0; i < W; i++) bar[i] = i < fill ? '#' : '.';
+    for (int i = 0; i < W; i++)
+        bar[i] = i < fill ? '#' : '.';
     bar[W] = '\0';
-    fprintf(f, "\r%s[%s] %d/%d done, %d failed, %d running | %s elapsed, ETA %s\033[K", p->prefix, bar, p->done,
-            p->total, p->failed, running, e, eta);
+    fprintf(f, "\r%s[%s] %d/%d done, %d failed, %d running | %s elapsed, ETA %s\033[K", p->prefix,
+            bar, p->done, p->total, p->failed, running, e, eta);
     fflush(f);
     p->drawn = 1;
     p->last_draw = now_s();
@@ -104,9 +107,11 @@ static void case_done(progress *p, const mx_case *c, const char *status, double 
     p->ran++;
     p->failed += !strcmp(status, "failed");
     p->unreach += !strcmp(status, "unreachable");
-    if (p->o->progress_bar) draw_bar(p, running);
+    if (p->o->progress_bar)
+        draw_bar(p, running);
     else if (!p->o->quiet) {
-        fprintf(p->o->log, "%s[%d/%d] %s %s %.2f s\n", p->prefix, p->done, p->total, c->id, status, secs);
+        fprintf(p->o->log, "%s[%d/%d] %s %s %.2f s\n", p->prefix, p->done, p->total, c->id, status,
+                secs);
         fflush(p->o->log);
     }
 }
@@ -114,8 +119,8 @@ static void case_done(progress *p, const mx_case *c, const char *status, double 
 /* ---- workers ------------------------------------------------------------------------------ */
 
 /* the child: run one case and record it; never returns */
-static void worker(const mx_matrix *m, const store *s, const mx_case *c, const batch_opts *o, pid_t parent,
-                   const sigset_t *mask)
+static void worker(const mx_matrix *m, const store *s, const mx_case *c, const batch_opts *o,
+                   pid_t parent, const sigset_t *mask)
 {
     signal(SIGCHLD, SIG_DFL);
     sigprocmask(SIG_SETMASK, mask, NULL);
@@ -133,7 +138,7 @@ static void worker(const mx_matrix *m, const store *s, const mx_case *c, const b
         fflush(o->log);
         _exit(EXIT_STORE);
     }
-    /* _exit: the parent's stdio buffers and atexit handlers (MPI's among them) are not the worker's */
+    /* _exit: the parent's stdio buffers and atexit handlers (MPI's) are not the worker's */
     _exit(EXIT_RECORDED);
 }
 
@@ -145,8 +150,8 @@ typedef struct slot {
 
 /* Run cases todo[0..n) with o->jobs workers; res[case] gets each finished case's slim result.
  * Returns 0, TV_EINTERRUPT or TV_EIO. */
-static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n, const batch_opts *o,
-                     progress *p, json_t **res, tv_err *err)
+static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
+                     const batch_opts *o, progress *p, json_t **res, tv_err *err)
 {
     int jobs = o->jobs > 0 ? o->jobs : 1;
     slot *sl = g_new0(slot, jobs);
@@ -166,12 +171,14 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
             if (pid == 0) worker(m, s, c, o, self, &old);
             if (pid < 0) {
                 if (running > 0) break; /* try again when a worker ends */
-                rc = tv_err_set(err, TV_EIO, "cannot start a worker process: %s", g_strerror(errno));
+                rc =
+                    tv_err_set(err, TV_EIO, "cannot start a worker process: %s", g_strerror(errno));
                 io_fail = 1;
                 break;
             }
             int k = 0;
-            while (sl[k].pid) k++;
+            while (sl[k].pid)
+                k++;
             sl[k] = (slot){pid, todo[next], now_s()};
             running++;
             next++;
@@ -191,7 +198,8 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
             continue;
         }
         int k = 0;
-        while (k < jobs && sl[k].pid != w) k++;
+        while (k < jobs && sl[k].pid != w)
+            k++;
         if (k == jobs) continue; /* not ours */
         const mx_case *c = &m->cases[sl[k].idx];
         double secs = now_s() - sl[k].t0;
@@ -211,7 +219,9 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
         }
         if (WIFEXITED(status) && WEXITSTATUS(status) == EXIT_INTERRUPTED) continue;
         if (WIFEXITED(status) && WEXITSTATUS(status) == EXIT_STORE) {
-            if (!io_fail) rc = tv_err_set(err, TV_EIO, "the result store %s cannot be written (see above)", store_dir(s));
+            if (!io_fail)
+                rc = tv_err_set(err, TV_EIO, "the result store %s cannot be written (see above)",
+                                store_dir(s));
             io_fail = 1;
             continue;
         }
@@ -221,14 +231,17 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
             snprintf(reason, sizeof reason, "worker killed by signal %d (%s)", WTERMSIG(status),
                      strsignal(WTERMSIG(status)));
         else
-            snprintf(reason, sizeof reason, "worker exited with status %d without a result", WEXITSTATUS(status));
+            snprintf(reason, sizeof reason, "worker exited with status %d without a result",
+                     WEXITSTATUS(status));
         json_t *r = store_failed_result(m, c, reason);
         tv_err we = {0};
         store_case_clear(s, c);
         if (store_case_write(s, c, r, NULL, &we)) {
             clear_bar(p);
             fprintf(o->log, "%s: %s\n", o->prog, we.msg);
-            if (!io_fail) rc = tv_err_set(err, TV_EIO, "the result store %s cannot be written (see above)", store_dir(s));
+            if (!io_fail)
+                rc = tv_err_set(err, TV_EIO, "the result store %s cannot be written (see above)",
+                                store_dir(s));
             io_fail = 1;
         } else {
             json_decref(res[sl[k].idx]);
@@ -250,16 +263,21 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
 
 /* ---- the run ------------------------------------------------------------------------------ */
 
-static void count_results(const mx_matrix *m, json_t *const *r, const int *sel, int nsel, batch_stats *st)
+static void count_results(const mx_matrix *m, json_t *const *r, const int *sel, int nsel,
+                          batch_stats *st)
 {
     st->ok = st->failed = st->unreachable = st->pending = 0;
     for (int i = 0; i < nsel; i++) {
         const json_t *x = r[sel[i]];
         const char *s = x ? json_string_value(json_object_get(x, "status")) : NULL;
-        if (!x) st->pending++;
-        else if (s && !strcmp(s, "ok")) st->ok++;
-        else if (s && !strcmp(s, "unreachable")) st->unreachable++;
-        else st->failed++;
+        if (!x)
+            st->pending++;
+        else if (s && !strcmp(s, "ok"))
+            st->ok++;
+        else if (s && !strcmp(s, "unreachable"))
+            st->unreachable++;
+        else
+            st->failed++;
     }
     (void)m;
 }
@@ -287,7 +305,8 @@ static void restore_signals(const sigsave *sv)
     sigaction(SIGCHLD, &sv->chld, NULL);
 }
 
-int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_stats *st, tv_err *err)
+int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_stats *st,
+              tv_err *err)
 {
     memset(st, 0, sizeof *st);
     st->total = m->ncase;
@@ -347,7 +366,8 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
         MPI_Bcast(&st->cached, 1, MPI_INT, 0, MPI_COMM_WORLD);
     }
     if (prep_rc) {
-        if (rank != 0) tv_err_set(err, prep_rc, "rank 0 could not prepare the result store %s", dir);
+        if (rank != 0)
+            tv_err_set(err, prep_rc, "rank 0 could not prepare the result store %s", dir);
         rc = prep_rc;
         goto cleanup;
     }
@@ -359,12 +379,15 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
     if (o->mpi) snprintf(p.prefix, sizeof p.prefix, "rank %d: ", rank);
     if (rank == 0 && !o->quiet) {
         char ranks[48] = "";
-        if (o->mpi) snprintf(ranks, sizeof ranks, " per rank on %d MPI rank%s", size, size == 1 ? "" : "s");
+        if (o->mpi)
+            snprintf(ranks, sizeof ranks, " per rank on %d MPI rank%s", size, size == 1 ? "" : "s");
         if (o->merge_only)
-            fprintf(o->log, "%s: merge: %d cases, %d finished, %d missing\n", o->prog, nsel, st->cached, ntodo);
+            fprintf(o->log, "%s: merge: %d cases, %d finished, %d missing\n", o->prog, nsel,
+                    st->cached, ntodo);
         else
-            fprintf(o->log, "%s: %d cases%s, %d cached, %d to run with %d worker%s%s\n", o->prog, nsel,
-                    o->shard_n ? " in this shard" : "", st->cached, ntodo, o->jobs, o->jobs == 1 ? "" : "s", ranks);
+            fprintf(o->log, "%s: %d cases%s, %d cached, %d to run with %d worker%s%s\n", o->prog,
+                    nsel, o->shard_n ? " in this shard" : "", st->cached, ntodo, o->jobs,
+                    o->jobs == 1 ? "" : "s", ranks);
     }
     int run_rc = 0;
     if (!o->merge_only) run_rc = run_cases(m, s, todo, nmine, o, &p, res, err);
@@ -373,7 +396,8 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
     if (o->mpi) {
         MPI_Allreduce(MPI_IN_PLACE, flags, 2, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
         MPI_Allreduce(MPI_IN_PLACE, &st->ran, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-        if (flags[1] && run_rc != TV_EIO) tv_err_set(err, TV_EIO, "another rank could not write the result store");
+        if (flags[1] && run_rc != TV_EIO)
+            tv_err_set(err, TV_EIO, "another rank could not write the result store");
     }
     st->interrupted = flags[0];
     int counts[4] = {0};
@@ -388,18 +412,22 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
                 flags[1] = 1;
             }
         }
-        counts[0] = st->ok, counts[1] = st->failed, counts[2] = st->unreachable, counts[3] = st->pending;
+        counts[0] = st->ok, counts[1] = st->failed, counts[2] = st->unreachable,
+        counts[3] = st->pending;
     }
     if (o->mpi) {
         MPI_Bcast(counts, 4, MPI_INT, 0, MPI_COMM_WORLD);
         MPI_Bcast(flags, 2, MPI_INT, 0, MPI_COMM_WORLD);
-        st->ok = counts[0], st->failed = counts[1], st->unreachable = counts[2], st->pending = counts[3];
+        st->ok = counts[0], st->failed = counts[1], st->unreachable = counts[2],
+        st->pending = counts[3];
     }
     rc = flags[1] ? TV_EIO : flags[0] ? TV_EINTERRUPT : 0;
-    if (rc == TV_EIO && !err->code) tv_err_set(err, TV_EIO, "the result store %s cannot be written", dir);
+    if (rc == TV_EIO && !err->code)
+        tv_err_set(err, TV_EIO, "the result store %s cannot be written", dir);
     if (rc == TV_EINTERRUPT) tv_err_set(err, TV_EINTERRUPT, "interrupted");
 cleanup:
-    for (int i = 0; i < m->ncase; i++) json_decref(res[i]);
+    for (int i = 0; i < m->ncase; i++)
+        json_decref(res[i]);
     g_free(res);
     if (o->mpi) MPI_Barrier(MPI_COMM_WORLD); /* rank 0 keeps the lock until every rank is done */
     store_close(s);

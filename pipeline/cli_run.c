@@ -14,24 +14,30 @@
 
 static void print_limits(const mx_limits *l)
 {
-    printf("  rated      idle %.0f, maximum continuous %.0f, take-off %.0f rev/min, overspeed ", l->idle_rpm,
-           l->max_continuous_rpm, l->takeoff_rpm);
-    if (l->overspeed_rpm > 0) printf("%.0f rev/min\n", l->overspeed_rpm);
-    else printf("none\n");
-    printf("  survey     %.0f .. %.0f rev/min (14 CFR 33.43: max(110 %% MCS = %.0f, 103 %% take-off = %.0f));\n"
+    printf("  rated      idle %.0f, maximum continuous %.0f, take-off %.0f rev/min, overspeed ",
+           l->idle_rpm, l->max_continuous_rpm, l->takeoff_rpm);
+    if (l->overspeed_rpm > 0)
+        printf("%.0f rev/min\n", l->overspeed_rpm);
+    else
+        printf("none\n");
+    printf("  survey     %.0f .. %.0f rev/min (14 CFR 33.43: max(110 %% MCS = %.0f, 103 %% "
+           "take-off = %.0f));\n"
            "             CS-E 340 for reference: up to %.0f rev/min\n",
-           l->survey_lo_rpm, l->survey_hi_rpm, 1.10 * l->max_continuous_rpm, 1.03 * l->takeoff_rpm, l->cse340_rpm);
+           l->survey_lo_rpm, l->survey_hi_rpm, 1.10 * l->max_continuous_rpm, 1.03 * l->takeoff_rpm,
+           l->cse340_rpm);
     if (l->material[0]) printf("  material   %s\n", l->material);
     if (l->allowable_given) {
-        printf("  allowable  %.2f MPa alternating shear at the torque plate (given in the file)\n", l->allowable_mpa);
+        printf("  allowable  %.2f MPa alternating shear at the torque plate (given in the file)\n",
+               l->allowable_mpa);
         return;
     }
     printf("  endurance  %.1f MPa unnotched shear", l->endurance_unnotched_mpa);
     if (l->endurance_ratio > 0) printf(" (%.3f x UTS %.0f MPa)", l->endurance_ratio, l->uts_mpa);
-    printf("\n  allowable  %.2f MPa alternating shear at the torque plate = %.1f x surface %.3f x size %.3f x\n"
+    printf("\n  allowable  %.2f MPa alternating shear at the torque plate = %.1f x surface %.3f x "
+           "size %.3f x\n"
            "             reliability %.3f / (spline-root Kf %.2f x safety factor %.2f)\n",
-           l->allowable_mpa, l->endurance_unnotched_mpa, l->k_surface, l->k_size, l->k_reliability, l->kf_notch,
-           l->safety_factor);
+           l->allowable_mpa, l->endurance_unnotched_mpa, l->k_surface, l->k_size, l->k_reliability,
+           l->kf_notch, l->safety_factor);
 }
 
 int cli_check_matrix(const char *prog, const char *path)
@@ -50,25 +56,30 @@ int cli_check_matrix(const char *prog, const char *path)
     printf("  sha256     %s\n", m->sha256);
     printf("  engine     %s: %s, revision %s\n", m->engine_path, ed->name, ed->revision);
     printf("  model      %s", json_string_value(json_object_get(mj, "kind")));
-    if (m->base.model == SYS_FLEXIBLE) printf(", %lld retained mode(s)", json_integer_value(json_object_get(mj, "modes")));
+    if (m->base.model == SYS_FLEXIBLE)
+        printf(", %lld retained mode(s)", json_integer_value(json_object_get(mj, "modes")));
     printf(", zeta1 %.3f, ", json_real_value(json_object_get(mj, "zeta_fundamental")));
-    if (m->base.elements > 0) printf("%d elements per segment", m->base.elements);
-    else printf("the engine file's elements");
+    if (m->base.elements > 0)
+        printf("%d elements per segment", m->base.elements);
+    else
+        printf("the engine file's elements");
     printf(", %lld recorded cycles\n", json_integer_value(json_object_get(mj, "record_cycles")));
     json_decref(mj);
     printf("  pitches   ");
-    for (int i = 0; i < m->npitch; i++) printf(" %g%s", m->pitch_in[i], i + 1 < m->npitch ? "," : " in\n");
+    for (int i = 0; i < m->npitch; i++)
+        printf(" %g%s", m->pitch_in[i], i + 1 < m->npitch ? "," : " in\n");
     if (m->npitch == 0) printf(" (none on the axes)\n");
-    printf("  cases      %d: %d speed sweep, %d throttle, %d misfire, %d transient, %d extra\n", m->ncase,
-           m->count[MX_SPEED], m->count[MX_THROTTLE], m->count[MX_MISFIRE], m->count[MX_TRANSIENT],
-           m->count[MX_EXTRA]);
+    printf("  cases      %d: %d speed sweep, %d throttle, %d misfire, %d transient, %d extra\n",
+           m->ncase, m->count[MX_SPEED], m->count[MX_THROTTLE], m->count[MX_MISFIRE],
+           m->count[MX_TRANSIENT], m->count[MX_EXTRA]);
     double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (int i = 0; i < m->ncase; i++)
         if (m->cases[i].group == MX_SPEED)
             lo = fmin(lo, m->cases[i].spec.target_rpm), hi = fmax(hi, m->cases[i].spec.target_rpm);
     if (m->count[MX_SPEED]) printf("  speeds     %.0f .. %.0f rev/min\n", lo, hi);
     print_limits(&m->limits);
-    if (m->count[MX_SPEED] && m->npitch && (lo > m->limits.survey_lo_rpm + 1e-6 || hi < m->limits.survey_hi_rpm - 1e-6))
+    if (m->count[MX_SPEED] && m->npitch &&
+        (lo > m->limits.survey_lo_rpm + 1e-6 || hi < m->limits.survey_hi_rpm - 1e-6))
         printf("  note       the speed sweep does not cover the survey range\n");
     mx_free(m);
     return 0;
@@ -84,7 +95,8 @@ static void print_findings(const char *dir)
     json_t *cases = json_object_get(j, "cases"), *e;
     size_t i;
     int shown = 0;
-    json_array_foreach(cases, i, e) {
+    json_array_foreach(cases, i, e)
+    {
         const char *st = json_string_value(json_object_get(e, "status"));
         if (st && !strcmp(st, "failed") && shown++ < 20)
             printf("  failed     %s: %s\n", json_string_value(json_object_get(e, "id")),
@@ -95,15 +107,21 @@ static void print_findings(const char *dir)
     if (json_array_size(r) == 0 && json_array_size(cases) > 0)
         printf("  restricted none: every speed-sweep case that ran is within %.2f MPa\n",
                json_real_value(json_object_get(lim, "allowable_alternating_mpa")));
-    json_array_foreach(r, i, e) {
-        printf("  restricted pitch %g in: %s%.0f .. %.0f%s rev/min (margin down to %.3f at %.0f rev/min)\n",
-               json_real_value(json_object_get(e, "pitch_in")), json_is_true(json_object_get(e, "lo_open")) ? "<= " : "",
-               json_real_value(json_object_get(e, "rpm_lo")), json_real_value(json_object_get(e, "rpm_hi")),
+    json_array_foreach(r, i, e)
+    {
+        printf("  restricted pitch %g in: %s%.0f .. %.0f%s rev/min (margin down to %.3f at %.0f "
+               "rev/min)\n",
+               json_real_value(json_object_get(e, "pitch_in")),
+               json_is_true(json_object_get(e, "lo_open")) ? "<= " : "",
+               json_real_value(json_object_get(e, "rpm_lo")),
+               json_real_value(json_object_get(e, "rpm_hi")),
                json_is_true(json_object_get(e, "hi_open")) ? " or beyond" : "",
-               json_real_value(json_object_get(e, "margin_min")), json_real_value(json_object_get(e, "rpm_worst")));
+               json_real_value(json_object_get(e, "margin_min")),
+               json_real_value(json_object_get(e, "rpm_worst")));
     }
     json_t *sum = json_object_get(j, "summary");
-    printf("  verdicts   %lld PASS, %lld FAIL (allowable %.2f MPa)\n", json_integer_value(json_object_get(sum, "pass")),
+    printf("  verdicts   %lld PASS, %lld FAIL (allowable %.2f MPa)\n",
+           json_integer_value(json_object_get(sum, "pass")),
            json_integer_value(json_object_get(sum, "fail")),
            json_real_value(json_object_get(lim, "allowable_alternating_mpa")));
     json_decref(j);
@@ -114,25 +132,35 @@ int cli_run(int argc, char **argv)
     int jobs = 0, force = 0, mpi = 0, merge = 0, quiet = 0;
     char *out = NULL, *shard = NULL;
     GOptionEntry entries[] = {
-        {"jobs", 'j', 0, G_OPTION_ARG_INT, &jobs, "worker processes (default: all cores; with --mpi 1 per rank)", "N"},
-        {"out", 'o', 0, G_OPTION_ARG_STRING, &out, "result store directory (default out/<matrix name>)", "DIR"},
+        {"jobs", 'j', 0, G_OPTION_ARG_INT, &jobs,
+         "worker processes (default: all cores; with --mpi 1 per rank)", "N"},
+        {"out", 'o', 0, G_OPTION_ARG_STRING, &out,
+         "result store directory (default out/<matrix name>)", "DIR"},
         {"force", 'f', 0, G_OPTION_ARG_NONE, &force, "rerun every case, cached or not", NULL},
-        {"shard", 0, 0, G_OPTION_ARG_STRING, &shard, "run only slice I of N (case index mod N = I-1); merge with a run without --shard", "I/N"},
-        {"mpi", 0, 0, G_OPTION_ARG_NONE, &mpi, "spread the cases over MPI ranks (mpirun -np N tvcert run ... --mpi)", NULL},
-        {"merge", 0, 0, G_OPTION_ARG_NONE, &merge, "run nothing: write the manifest of what the store holds (exit 1 if cases are missing)", NULL},
+        {"shard", 0, 0, G_OPTION_ARG_STRING, &shard,
+         "run only slice I of N (case index mod N = I-1); merge with a run without --shard", "I/N"},
+        {"mpi", 0, 0, G_OPTION_ARG_NONE, &mpi,
+         "spread the cases over MPI ranks (mpirun -np N tvcert run ... --mpi)", NULL},
+        {"merge", 0, 0, G_OPTION_ARG_NONE, &merge,
+         "run nothing: write the manifest of what the store holds (exit 1 if cases are missing)",
+         NULL},
         {"quiet", 'q', 0, G_OPTION_ARG_NONE, &quiet, "no progress output", NULL},
         {NULL, 0, 0, 0, NULL, NULL, NULL}};
-    GOptionContext *ctx = g_option_context_new("MATRIX.yaml - run a survey matrix into a result store");
+    GOptionContext *ctx =
+        g_option_context_new("MATRIX.yaml - run a survey matrix into a result store");
     g_option_context_add_main_entries(ctx, entries, NULL);
     g_option_context_set_summary(
-        ctx, "Expands the matrix into cases, runs each in its own worker process and records it in\n"
-             "DIR/cases/<id>/{result.json,trace.csv}; writes DIR/manifest.json, DIR/freevib.json and copies\n"
-             "of the inputs into DIR/inputs/.  Cases whose content hash is unchanged are not rerun, so an\n"
-             "interrupted or killed run is resumed by running the same command again.  Shards: run\n"
-             "'--shard I/N' for I = 1..N (any scheduler), then once without --shard to merge.\n"
-             "Results are reproducible byte for byte except result.json's \"cpu_s\" (CPU time).\n"
-             "Exit status: 0 all cases ok or unreachable, 1 some failed, 2 bad input or the store is\n"
-             "unusable (in use by another run, cannot be written), 130 interrupted.");
+        ctx,
+        "Expands the matrix into cases, runs each in its own worker process and records it in\n"
+        "DIR/cases/<id>/{result.json,trace.csv}; writes DIR/manifest.json, DIR/freevib.json and "
+        "copies\n"
+        "of the inputs into DIR/inputs/.  Cases whose content hash is unchanged are not rerun, so "
+        "an\n"
+        "interrupted or killed run is resumed by running the same command again.  Shards: run\n"
+        "'--shard I/N' for I = 1..N (any scheduler), then once without --shard to merge.\n"
+        "Results are reproducible byte for byte except result.json's \"cpu_s\" (CPU time).\n"
+        "Exit status: 0 all cases ok or unreachable, 1 some failed, 2 bad input or the store is\n"
+        "unusable (in use by another run, cannot be written), 130 interrupted.");
     int rc = cli_parse(ctx, &argc, &argv, NULL);
     g_option_context_free(ctx);
     mx_matrix *m = NULL;
@@ -161,9 +189,10 @@ int cli_run(int argc, char **argv)
     o.jobs = jobs > 0 ? jobs : mpi ? 1 : (int)g_get_num_processors();
     if (shard) {
         char tail = 0;
-        if (sscanf(shard, "%d/%d%c", &o.shard_i, &o.shard_n, &tail) != 2 || o.shard_n < 1 || o.shard_i < 1 ||
-            o.shard_i > o.shard_n) {
-            fprintf(stderr, "%s: --shard must be I/N with 1 <= I <= N (got '%s')\n", argv[0], shard);
+        if (sscanf(shard, "%d/%d%c", &o.shard_i, &o.shard_n, &tail) != 2 || o.shard_n < 1 ||
+            o.shard_i < 1 || o.shard_i > o.shard_n) {
+            fprintf(stderr, "%s: --shard must be I/N with 1 <= I <= N (got '%s')\n", argv[0],
+                    shard);
             goto done;
         }
         if (mpi || merge) {
@@ -177,7 +206,8 @@ int cli_run(int argc, char **argv)
         goto done;
     }
     if (schema && strcmp(schema, "matrix/1")) {
-        fprintf(stderr, "%s: %s is a '%s' file, not a matrix (tvcert: matrix/1)\n", argv[0], argv[1], schema);
+        fprintf(stderr, "%s: %s is a '%s' file, not a matrix (tvcert: matrix/1)\n", argv[0],
+                argv[1], schema);
         g_free(schema);
         goto done;
     }
@@ -196,28 +226,35 @@ int cli_run(int argc, char **argv)
     }
     if (br == TV_EIO) {
         fprintf(stderr, "%s: %s\n", argv[0], err.msg);
-        if (st.pending) fprintf(stderr, "%s: %d of %d cases remain; finished results are kept\n", argv[0], st.pending, st.selected);
+        if (st.pending)
+            fprintf(stderr, "%s: %d of %d cases remain; finished results are kept\n", argv[0],
+                    st.pending, st.selected);
         rc = 2;
         goto done;
     }
     if (!quiet) {
-        printf("%s: %d cases%s: %d ok, %d unreachable, %d failed, %d pending (%d run now, %d cached) in %.1f s\n",
-               dir, st.selected, o.shard_n ? " in this shard" : "", st.ok, st.unreachable, st.failed, st.pending,
-               st.ran, st.cached, st.wall_s);
+        printf("%s: %d cases%s: %d ok, %d unreachable, %d failed, %d pending (%d run now, %d "
+               "cached) in %.1f s\n",
+               dir, st.selected, o.shard_n ? " in this shard" : "", st.ok, st.unreachable,
+               st.failed, st.pending, st.ran, st.cached, st.wall_s);
         if (!o.shard_n) print_findings(dir);
         fflush(stdout);
     }
     if (br == TV_EINTERRUPT) {
-        fprintf(stderr, "%s: interrupted: %d of %d cases remain; run the same command again to finish them\n",
-                argv[0], st.pending, st.selected);
+        fprintf(
+            stderr,
+            "%s: interrupted: %d of %d cases remain; run the same command again to finish them\n",
+            argv[0], st.pending, st.selected);
         rc = 130;
         goto done;
     }
     if (o.shard_n && !quiet)
-        printf("%s: shard %d/%d done; after every shard, run '%s %s --out %s' (without --shard) to merge\n", argv[0],
-               o.shard_i, o.shard_n, argv[0], argv[1], dir);
+        printf("%s: shard %d/%d done; after every shard, run '%s %s --out %s' (without --shard) to "
+               "merge\n",
+               argv[0], o.shard_i, o.shard_n, argv[0], argv[1], dir);
     if (merge && st.pending) {
-        fprintf(stderr, "%s: %d of %d cases are missing from %s\n", argv[0], st.pending, st.selected, dir);
+        fprintf(stderr, "%s: %d of %d cases are missing from %s\n", argv[0], st.pending,
+                st.selected, dir);
         rc = 1;
         goto done;
     }

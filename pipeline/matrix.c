@@ -12,8 +12,8 @@
 
 #define MX_MAX_LIST 5000 /* values in one speed/throttle list or range */
 
-static const char *const group_names[MX_NGROUP] = {"speed_sweep", "throttle", "misfire", "transient",
-                                                   "extra"};
+static const char *const group_names[MX_NGROUP] = {"speed_sweep", "throttle", "misfire",
+                                                   "transient", "extra"};
 
 const char *mx_group_name(mx_group g)
 {
@@ -53,7 +53,8 @@ static json_t *canon(const json_t *j)
 char *mx_canonical_json(const json_t *j)
 {
     json_t *c = canon(j);
-    char *s = json_dumps(c, JSON_COMPACT | JSON_SORT_KEYS | JSON_REAL_PRECISION(17) | JSON_ENCODE_ANY);
+    char *s =
+        json_dumps(c, JSON_COMPACT | JSON_SORT_KEYS | JSON_REAL_PRECISION(17) | JSON_ENCODE_ANY);
     json_decref(c);
     return s;
 }
@@ -66,7 +67,8 @@ void mx_case_hash(const json_t *engine_data, const char (*polar_sha256)[65], int
     json_object_set(h, "engine", (json_t *)engine_data);
     if (npolar > 0) {
         json_t *a = json_array();
-        for (int i = 0; i < npolar; i++) json_array_append_new(a, json_string(polar_sha256[i]));
+        for (int i = 0; i < npolar; i++)
+            json_array_append_new(a, json_string(polar_sha256[i]));
         json_object_set_new(h, "polar_sha256", a);
     }
     json_object_set(h, "case", (json_t *)case_json);
@@ -87,16 +89,19 @@ double mx_allowable_mpa(const mx_limits *l)
 
 void mx_limits_derive(mx_limits *l)
 {
-    if (l->endurance_ratio > 0 && l->uts_mpa > 0) l->endurance_unnotched_mpa = l->endurance_ratio * l->uts_mpa;
+    if (l->endurance_ratio > 0 && l->uts_mpa > 0)
+        l->endurance_unnotched_mpa = l->endurance_ratio * l->uts_mpa;
     if (!l->allowable_given && l->kf_notch > 0 && l->safety_factor > 0)
-        l->allowable_mpa = l->endurance_unnotched_mpa * l->k_surface * l->k_size * l->k_reliability /
-                           (l->kf_notch * l->safety_factor);
+        l->allowable_mpa = l->endurance_unnotched_mpa * l->k_surface * l->k_size *
+                           l->k_reliability / (l->kf_notch * l->safety_factor);
     /* 14 CFR 33.43(a): idle to 110 % of max continuous or 103 % of take-off, whichever is higher */
     /* (rounded to 1e-6 rev/min so that 1.1 x 5500 is 6050, not 6050.000000000001) */
     l->survey_lo_rpm = l->idle_rpm;
     l->survey_hi_rpm = round(1e6 * fmax(1.10 * l->max_continuous_rpm, 1.03 * l->takeoff_rpm)) / 1e6;
     /* CS-E 340(a): ... 110 % MCS, 105 % take-off or the maximum overspeed, the highest */
-    l->cse340_rpm = round(1e6 * fmax(fmax(1.10 * l->max_continuous_rpm, 1.05 * l->takeoff_rpm), l->overspeed_rpm)) / 1e6;
+    l->cse340_rpm = round(1e6 * fmax(fmax(1.10 * l->max_continuous_rpm, 1.05 * l->takeoff_rpm),
+                                     l->overspeed_rpm)) /
+                    1e6;
 }
 
 json_t *mx_limits_json(const mx_limits *l)
@@ -106,22 +111,26 @@ json_t *mx_limits_json(const mx_limits *l)
     json_object_set_new(j, "uts_mpa", json_real(l->uts_mpa));
     json_object_set_new(j, "endurance_unnotched_mpa", json_real(l->endurance_unnotched_mpa));
     json_object_set_new(j, "endurance_ratio", json_real(l->endurance_ratio));
-    json_object_set_new(j, "factors", json_pack("{s:f, s:f, s:f, s:f}", "surface", l->k_surface, "size",
-                                                l->k_size, "reliability", l->k_reliability, "notch_kf",
-                                                l->kf_notch));
+    json_object_set_new(j, "factors",
+                        json_pack("{s:f, s:f, s:f, s:f}", "surface", l->k_surface, "size",
+                                  l->k_size, "reliability", l->k_reliability, "notch_kf",
+                                  l->kf_notch));
     json_object_set_new(j, "safety_factor", json_real(l->safety_factor));
     json_object_set_new(j, "allowable_given", json_boolean(l->allowable_given));
     json_object_set_new(j, "allowable_alternating_mpa", json_real(l->allowable_mpa));
     json_object_set_new(j, "idle_rpm", json_real(l->idle_rpm));
     json_object_set_new(j, "max_continuous_rpm", json_real(l->max_continuous_rpm));
     json_object_set_new(j, "takeoff_rpm", json_real(l->takeoff_rpm));
-    json_object_set_new(j, "overspeed_rpm", l->overspeed_rpm > 0 ? json_real(l->overspeed_rpm) : json_null());
+    json_object_set_new(j, "overspeed_rpm",
+                        l->overspeed_rpm > 0 ? json_real(l->overspeed_rpm) : json_null());
     json_object_set_new(j, "survey_rpm", json_pack("[f, f]", l->survey_lo_rpm, l->survey_hi_rpm));
-    json_object_set_new(j, "survey_rule", json_string("14 CFR 33.43(a): idle to max(110 % of maximum "
-                                                      "continuous, 103 % of take-off)"));
+    json_object_set_new(j, "survey_rule",
+                        json_string("14 CFR 33.43(a): idle to max(110 % of maximum "
+                                    "continuous, 103 % of take-off)"));
     json_object_set_new(j, "cse340_rpm", json_real(l->cse340_rpm));
-    json_object_set_new(j, "cse340_rule", json_string("CS-E 340(a): idle to max(110 % of maximum "
-                                                      "continuous, 105 % of take-off, maximum overspeed)"));
+    json_object_set_new(j, "cse340_rule",
+                        json_string("CS-E 340(a): idle to max(110 % of maximum "
+                                    "continuous, 105 % of take-off, maximum overspeed)"));
     return j;
 }
 
@@ -152,9 +161,11 @@ int mx_limits_from_json(const json_t *j, mx_limits *l, tv_err *err)
     l->max_continuous_rpm = num_or(j, "max_continuous_rpm", NAN);
     l->takeoff_rpm = num_or(j, "takeoff_rpm", NAN);
     l->overspeed_rpm = num_or(j, "overspeed_rpm", 0);
-    if (!(l->allowable_mpa > 0) || isnan(l->idle_rpm) || isnan(l->max_continuous_rpm) || isnan(l->takeoff_rpm))
-        return tv_err_set(err, TV_EINPUT, "limits: allowable_alternating_mpa, idle_rpm, max_continuous_rpm "
-                                          "and takeoff_rpm are required");
+    if (!(l->allowable_mpa > 0) || isnan(l->idle_rpm) || isnan(l->max_continuous_rpm) ||
+        isnan(l->takeoff_rpm))
+        return tv_err_set(err, TV_EINPUT,
+                          "limits: allowable_alternating_mpa, idle_rpm, max_continuous_rpm "
+                          "and takeoff_rpm are required");
     /* keep the stored allowable (it is what the run assessed against) */
     double a = l->allowable_mpa;
     int given = l->allowable_given;
@@ -185,7 +196,8 @@ void mx_assess(const mx_limits *l, const json_t *r, mx_assessment *a)
     double alt = json_is_object(tr) ? num_or(tr, "alternating_max_mpa", NAN)
                                     : num_or(json_object_get(r, "shear_mpa"), "alternating", NAN);
     if (!isfinite(alt)) {
-        a->v = MX_V_FAILED_TO_RUN, a->verdict = MX_FAILED_TO_RUN; /* "ok" without a stress is no pass */
+        a->v = MX_V_FAILED_TO_RUN,
+        a->verdict = MX_FAILED_TO_RUN; /* "ok" without a stress is no pass */
         return;
     }
     a->alternating_mpa = alt;
@@ -224,8 +236,8 @@ int mx_restricted_bands(const mx_limits *l, json_t *const *results, int n, mx_ba
         if (!kind || strcmp(kind, "rpm") || num_or(c, "misfire", 0) != 0) continue;
         mx_assessment a;
         mx_assess(l, results[i], &a);
-        p[np++] = (sweep_pt){num_or(c, "pitch_in", NAN), num_or(c, "target_rpm", NAN), a.alternating_mpa,
-                             a.margin, a.v == MX_V_PASS || a.v == MX_V_FAIL};
+        p[np++] = (sweep_pt){num_or(c, "pitch_in", NAN), num_or(c, "target_rpm", NAN),
+                             a.alternating_mpa, a.margin, a.v == MX_V_PASS || a.v == MX_V_FAIL};
     }
     qsort(p, (size_t)np, sizeof *p, pt_cmp);
     int nb = 0;
@@ -255,10 +267,10 @@ json_t *mx_bands_json(const mx_band *b, int n)
 {
     json_t *a = json_array();
     for (int i = 0; i < n; i++)
-        json_array_append_new(a, json_pack("{s:f, s:f, s:f, s:b, s:b, s:f, s:f}", "pitch_in", b[i].pitch_in,
-                                           "rpm_lo", b[i].rpm_lo, "rpm_hi", b[i].rpm_hi, "lo_open",
-                                           b[i].lo_open, "hi_open", b[i].hi_open, "margin_min",
-                                           b[i].margin_min, "rpm_worst", b[i].rpm_worst));
+        json_array_append_new(
+            a, json_pack("{s:f, s:f, s:f, s:b, s:b, s:f, s:f}", "pitch_in", b[i].pitch_in, "rpm_lo",
+                         b[i].rpm_lo, "rpm_hi", b[i].rpm_hi, "lo_open", b[i].lo_open, "hi_open",
+                         b[i].hi_open, "margin_min", b[i].margin_min, "rpm_worst", b[i].rpm_worst));
     return a;
 }
 
@@ -269,19 +281,27 @@ json_t *mx_model_json(const mx_matrix *m)
     const case_spec *b = &m->base;
     json_t *j = json_object();
     json_object_set_new(j, "kind", json_string(case_model_name(b->model)));
-    int modes = b->model == SYS_FLEXIBLE ? (b->modes >= 0 ? b->modes : m->engine->eng.sim.retained_modes) : 0;
+    int modes = b->model == SYS_FLEXIBLE
+                    ? (b->modes >= 0 ? b->modes : m->engine->eng.sim.retained_modes)
+                    : 0;
     json_object_set_new(j, "modes", json_integer(modes));
     json_object_set_new(j, "zeta_fundamental",
                         json_real(b->zeta1 >= 0 ? b->zeta1 : m->engine->eng.zeta_fundamental));
-    json_object_set_new(j, "zeta_internal_modes",
-                        json_real(b->zeta_internal >= 0 ? b->zeta_internal : m->engine->eng.zeta_internal));
-    json_object_set_new(j, "elements_per_segment", b->elements > 0 ? json_integer(b->elements) : json_null());
-    json_object_set_new(j, "record_cycles",
-                        json_integer(m->record_cycles > 0 ? m->record_cycles : m->engine->eng.sim.record_cycles));
+    json_object_set_new(
+        j, "zeta_internal_modes",
+        json_real(b->zeta_internal >= 0 ? b->zeta_internal : m->engine->eng.zeta_internal));
+    json_object_set_new(j, "elements_per_segment",
+                        b->elements > 0 ? json_integer(b->elements) : json_null());
+    json_object_set_new(
+        j, "record_cycles",
+        json_integer(m->record_cycles > 0 ? m->record_cycles : m->engine->eng.sim.record_cycles));
     json_object_set_new(j, "rtol", json_real(b->rtol > 0 ? b->rtol : m->engine->eng.sim.rtol));
-    json_object_set_new(j, "integrator", json_string(b->method == INTEG_AUTO ? "auto" : integ_method_name(b->method)));
+    json_object_set_new(
+        j, "integrator",
+        json_string(b->method == INTEG_AUTO ? "auto" : integ_method_name(b->method)));
     json_object_set_new(j, "samples_per_rev",
-                        json_integer(b->samples_per_rev > 0 ? b->samples_per_rev : m->engine->eng.sim.samples_per_rev));
+                        json_integer(b->samples_per_rev > 0 ? b->samples_per_rev
+                                                            : m->engine->eng.sim.samples_per_rev));
     return j;
 }
 
@@ -323,7 +343,8 @@ static char *normalize_path(const char *p)
     for (int i = 0; parts[i]; i++) {
         const char *s = parts[i];
         if (!*s || !strcmp(s, ".")) continue;
-        if (!strcmp(s, "..") && out->len > 0 && strcmp(g_ptr_array_index(out, out->len - 1), "..")) {
+        if (!strcmp(s, "..") && out->len > 0 &&
+            strcmp(g_ptr_array_index(out, out->len - 1), "..")) {
             g_ptr_array_remove_index(out, out->len - 1);
             continue;
         }
@@ -343,9 +364,9 @@ static char *normalize_path(const char *p)
 typedef struct ld {
     cfg_doc *d;
     mx_matrix *m;
-    GArray *cases;          /* mx_case */
-    GHashTable *ids;        /* id → GINT(index + 1) */
-    int limits_ok;          /* rated speeds usable for idle / survey / cse340 */
+    GArray *cases;   /* mx_case */
+    GHashTable *ids; /* id → GINT(index + 1) */
+    int limits_ok;   /* rated speeds usable for idle / survey / cse340 */
     int prop_ok;
     double pitch_lo, pitch_hi;
 } ld;
@@ -353,16 +374,20 @@ typedef struct ld {
 /* a number for an id: 6 → "6", 6.5 → "6.5" */
 static void fmt_num(char *buf, size_t cap, double v)
 {
-    if (fabs(v - round(v)) < 1e-9) snprintf(buf, cap, "%.0f", round(v));
-    else snprintf(buf, cap, "%.6g", v);
+    if (fabs(v - round(v)) < 1e-9)
+        snprintf(buf, cap, "%.0f", round(v));
+    else
+        snprintf(buf, cap, "%.6g", v);
 }
 
 /* throttle as a percentage for an id: 0.5 → "050", 1 → "100", 0.505 → "050.5" */
 static void fmt_pct(char *buf, size_t cap, double thr)
 {
     double p = 100 * thr;
-    if (fabs(p - round(p)) < 1e-9) snprintf(buf, cap, "%03.0f", round(p));
-    else snprintf(buf, cap, "%s%.6g", p < 10 ? "00" : p < 100 ? "0" : "", p);
+    if (fabs(p - round(p)) < 1e-9)
+        snprintf(buf, cap, "%03.0f", round(p));
+    else
+        snprintf(buf, cap, "%s%.6g", p < 10 ? "00" : p < 100 ? "0" : "", p);
 }
 
 static int id_valid(const char *s)
@@ -406,15 +431,18 @@ static void add_case(ld *L, const cfg_node *n, const char *path, mx_group g, con
     c.spec = *cs;
     c.line = cfg_line(n);
     c.column = cfg_column(n);
-    if (explicit_id) snprintf(c.id, sizeof c.id, "%s", explicit_id);
-    else gen_id(c.id, sizeof c.id, cs);
+    if (explicit_id)
+        snprintf(c.id, sizeof c.id, "%s", explicit_id);
+    else
+        gen_id(c.id, sizeof c.id, cs);
     gpointer prev = g_hash_table_lookup(L->ids, c.id);
     if (prev) {
         const mx_case *o = &g_array_index(L->cases, mx_case, GPOINTER_TO_INT(prev) - 1);
-        cfg_errorf(L->d, n, path,
-                   "duplicate case id '%s' (the case from line %d, column %d has it); give one of them "
-                   "an explicit id",
-                   c.id, o->line, o->column);
+        cfg_errorf(
+            L->d, n, path,
+            "duplicate case id '%s' (the case from line %d, column %d has it); give one of them "
+            "an explicit id",
+            c.id, o->line, o->column);
         return;
     }
     if (L->cases->len >= MX_MAX_CASES) {
@@ -447,7 +475,8 @@ static void check_dups(ld *L, numlist *nl, const char *kp, const char *what)
 }
 
 /* pitches: a list of numbers within the propeller table */
-static int parse_pitches(ld *L, const cfg_node *map, const char *path, const char *key, numlist *out)
+static int parse_pitches(ld *L, const cfg_node *map, const char *path, const char *key,
+                         numlist *out)
 {
     char kb[512], ib[600];
     const char *kp = cfg_join(kb, sizeof kb, path, key);
@@ -463,7 +492,8 @@ static int parse_pitches(ld *L, const cfg_node *map, const char *path, const cha
             continue;
         }
         if (L->prop_ok && (v < L->pitch_lo - 1e-9 || v > L->pitch_hi + 1e-9)) {
-            cfg_errorf(L->d, it, ib, "pitch %g in is outside the engine's propeller table (%g .. %g in)", v,
+            cfg_errorf(L->d, it, ib,
+                       "pitch %g in is outside the engine's propeller table (%g .. %g in)", v,
                        L->pitch_lo, L->pitch_hi);
             rc = -1;
             continue;
@@ -506,18 +536,22 @@ static int speed_bound(ld *L, const cfg_node *map, const char *kp, const char *k
         return -1;
     }
     const mx_limits *l = &L->m->limits;
-    static const char *const names[] = {"idle", "max_continuous", "takeoff", "survey", "cse340", NULL};
+    static const char *const names[] = {"idle",   "max_continuous", "takeoff",
+                                        "survey", "cse340",         NULL};
     const char *s = cfg_scalar(n);
     for (int i = 0; s && names[i]; i++)
         if (!strcmp(s, names[i])) {
             if (!L->limits_ok) return -1; /* the limits' own errors say why */
-            double v[] = {l->idle_rpm, l->max_continuous_rpm, l->takeoff_rpm, l->survey_hi_rpm, l->cse340_rpm};
+            double v[] = {l->idle_rpm, l->max_continuous_rpm, l->takeoff_rpm, l->survey_hi_rpm,
+                          l->cse340_rpm};
             *out = v[i];
             return 0;
         }
-    if (cfg_is_scalar(n) && s && !g_ascii_isdigit(s[0]) && s[0] != '.' && s[0] != '-' && s[0] != '+') {
+    if (cfg_is_scalar(n) && s && !g_ascii_isdigit(s[0]) && s[0] != '.' && s[0] != '-' &&
+        s[0] != '+') {
         cfg_errorf(L->d, n, p,
-                   "must be a speed in rev/min or one of idle, max_continuous, takeoff, survey, cse340 (got '%s')",
+                   "must be a speed in rev/min or one of idle, max_continuous, takeoff, survey, "
+                   "cse340 (got '%s')",
                    s);
         return -1;
     }
@@ -536,7 +570,9 @@ static void parse_speeds(ld *L, const cfg_node *s, const char *kp, numlist *out)
         for (int i = 0; i < cfg_seq_len(s) && out->n < MX_MAX_LIST; i++) {
             cfg_node *it = cfg_seq_at(L->d, s, i);
             double v;
-            if (cfg_node_double(L->d, it, cfg_index(ib, sizeof ib, kp, i), "rev/min", 1, 100000, &v)) continue;
+            if (cfg_node_double(L->d, it, cfg_index(ib, sizeof ib, kp, i), "rev/min", 1, 100000,
+                                &v))
+                continue;
             out->node[out->n] = it;
             out->v[out->n++] = v;
         }
@@ -560,8 +596,8 @@ static void parse_speeds(ld *L, const cfg_node *s, const char *kp, numlist *out)
     if (span + 2 > MX_MAX_LIST) {
         char sb[600];
         cfg_errorf(L->d, cfg_get(L->d, s, "step"), cfg_join(sb, sizeof sb, kp, "step"),
-                   "a step of %g rev/min makes %.0f speeds from %g to %g rev/min (at most %d)", step,
-                   floor(span) + 1, from, to, MX_MAX_LIST);
+                   "a step of %g rev/min makes %.0f speeds from %g to %g rev/min (at most %d)",
+                   step, floor(span) + 1, from, to, MX_MAX_LIST);
         return;
     }
     int n = (int)floor(span + 1e-9) + 1;
@@ -587,7 +623,8 @@ static void parse_model(ld *L, const cfg_node *root)
         if (!cfg_enum(d, mo, "model", "kind", kinds, &k)) b->model = (enum sys_kind)k;
         cfg_node *mn = cfg_get(d, mo, "modes");
         if (mn && b->model != SYS_FLEXIBLE)
-            cfg_errorf(d, mn, "model.modes", "retained modes apply to the flexible model only (kind is %s)",
+            cfg_errorf(d, mn, "model.modes",
+                       "retained modes apply to the flexible model only (kind is %s)",
                        case_model_name(b->model));
         else
             cfg_int_opt(d, mo, "model", "modes", 0, 64, &b->modes);
@@ -596,7 +633,8 @@ static void parse_model(ld *L, const cfg_node *root)
         cfg_int_opt(d, mo, "model", "elements_per_segment", 1, 64, &b->elements);
         static const char *const meth[] = {"auto", "erk", "imex", "bdf", NULL};
         int mi = 0;
-        if (!cfg_enum_opt(d, mo, "model", "integrator", meth, &mi)) b->method = (enum integ_method)mi;
+        if (!cfg_enum_opt(d, mo, "model", "integrator", meth, &mi))
+            b->method = (enum integ_method)mi;
         cfg_double_opt(d, mo, "model", "rtol", 1e-14, 1e-2, "", &b->rtol);
         cfg_int_opt(d, mo, "model", "samples_per_rev", 64, 65536, &b->samples_per_rev);
         cfg_finish_map(d, mo, "model");
@@ -617,39 +655,49 @@ static void parse_limits(ld *L, const cfg_node *root)
     const char *P = "limits";
     cfg_node *given = cfg_get(d, li, "allowable_alternating_mpa");
     l->allowable_given = given != NULL;
-    if (given) cfg_double_gt(d, li, P, "allowable_alternating_mpa", 0, 5000, "MPa", &l->allowable_mpa);
+    if (given)
+        cfg_double_gt(d, li, P, "allowable_alternating_mpa", 0, 5000, "MPa", &l->allowable_mpa);
     const char *mat = NULL;
-    if (given ? !cfg_string_opt(d, li, P, "material", &mat) : !cfg_string(d, li, P, "material", &mat))
+    if (given ? !cfg_string_opt(d, li, P, "material", &mat)
+              : !cfg_string(d, li, P, "material", &mat))
         snprintf(l->material, sizeof l->material, "%s", mat ? mat : "");
     /* with a given allowable the material data are documentary and optional */
-    int (*num)(cfg_doc *, const cfg_node *, const char *, const char *, double, double, const char *,
-               double *) = given ? cfg_double_opt : cfg_double_gt;
+    int (*num)(cfg_doc *, const cfg_node *, const char *, const char *, double, double,
+               const char *, double *) = given ? cfg_double_opt : cfg_double_gt;
     num(d, li, P, "uts_mpa", 0, 5000, "MPa", &l->uts_mpa);
-    cfg_node *er = cfg_get(d, li, "endurance_ratio"), *em = cfg_get(d, li, "endurance_unnotched_mpa");
+    cfg_node *er = cfg_get(d, li, "endurance_ratio"),
+             *em = cfg_get(d, li, "endurance_unnotched_mpa");
     if (er && em)
-        cfg_errorf(d, em, "limits.endurance_unnotched_mpa", "give endurance_ratio or endurance_unnotched_mpa, not both");
+        cfg_errorf(d, em, "limits.endurance_unnotched_mpa",
+                   "give endurance_ratio or endurance_unnotched_mpa, not both");
     else if (er)
         cfg_double(d, li, P, "endurance_ratio", 0.05, 0.7, "", &l->endurance_ratio);
     else if (em) {
-        if (!cfg_double_gt(d, li, P, "endurance_unnotched_mpa", 0, 5000, "MPa", &l->endurance_unnotched_mpa) &&
+        if (!cfg_double_gt(d, li, P, "endurance_unnotched_mpa", 0, 5000, "MPa",
+                           &l->endurance_unnotched_mpa) &&
             l->uts_mpa > 0 && l->endurance_unnotched_mpa >= l->uts_mpa)
             cfg_errorf(d, em, "limits.endurance_unnotched_mpa",
-                       "an endurance limit must be below the ultimate strength %g MPa (got %g)", l->uts_mpa,
-                       l->endurance_unnotched_mpa);
+                       "an endurance limit must be below the ultimate strength %g MPa (got %g)",
+                       l->uts_mpa, l->endurance_unnotched_mpa);
     } else if (!given)
-        cfg_errorf(d, li, "limits.endurance_ratio", "missing required key (or endurance_unnotched_mpa)");
+        cfg_errorf(d, li, "limits.endurance_ratio",
+                   "missing required key (or endurance_unnotched_mpa)");
     cfg_node *f = given ? cfg_map_opt(d, li, P, "factors") : cfg_map(d, li, P, "factors");
     if (f) {
         const char *F = "limits.factors";
         num(d, f, F, "surface", 0, 1, "", &l->k_surface);
         num(d, f, F, "size", 0, 1, "", &l->k_size);
         cfg_double_opt(d, f, F, "reliability", 0.01, 1, "", &l->k_reliability); /* default 1 */
-        if (given) cfg_double_opt(d, f, F, "notch_kf", 1, 10, "", &l->kf_notch);
-        else cfg_double(d, f, F, "notch_kf", 1, 10, "", &l->kf_notch);
+        if (given)
+            cfg_double_opt(d, f, F, "notch_kf", 1, 10, "", &l->kf_notch);
+        else
+            cfg_double(d, f, F, "notch_kf", 1, 10, "", &l->kf_notch);
         cfg_finish_map(d, f, F);
     }
-    if (given) cfg_double_opt(d, li, P, "safety_factor", 1, 10, "", &l->safety_factor);
-    else cfg_double(d, li, P, "safety_factor", 1, 10, "", &l->safety_factor);
+    if (given)
+        cfg_double_opt(d, li, P, "safety_factor", 1, 10, "", &l->safety_factor);
+    else
+        cfg_double(d, li, P, "safety_factor", 1, 10, "", &l->safety_factor);
     cfg_node *rr = cfg_map(d, li, P, "rated_rpm");
     int rated_ok = 0;
     if (rr) {
@@ -659,26 +707,29 @@ static void parse_limits(ld *L, const cfg_node *root)
         cfg_double_gt(d, rr, R, "max_continuous", 0, 100000, "rev/min", &l->max_continuous_rpm);
         cfg_double_gt(d, rr, R, "takeoff", 0, 100000, "rev/min", &l->takeoff_rpm);
         cfg_node *ov = cfg_get(d, rr, "overspeed");
-        if (ov && !(cfg_scalar(ov) && (!strcmp(cfg_scalar(ov), "none") || !strcmp(cfg_scalar(ov), "null") ||
-                                       !strcmp(cfg_scalar(ov), "~") || !*cfg_scalar(ov))))
+        if (ov && !(cfg_scalar(ov) &&
+                    (!strcmp(cfg_scalar(ov), "none") || !strcmp(cfg_scalar(ov), "null") ||
+                     !strcmp(cfg_scalar(ov), "~") || !*cfg_scalar(ov))))
             cfg_double_gt(d, rr, R, "overspeed", 0, 100000, "rev/min", &l->overspeed_rpm);
         cfg_finish_map(d, rr, R);
         if (cfg_error_count(d) == e1) {
             rated_ok = 1;
             if (!(l->idle_rpm < l->max_continuous_rpm)) {
                 cfg_errorf(d, cfg_get(d, rr, "idle"), "limits.rated_rpm.idle",
-                           "must be below max_continuous %g rev/min (got %g)", l->max_continuous_rpm, l->idle_rpm);
+                           "must be below max_continuous %g rev/min (got %g)",
+                           l->max_continuous_rpm, l->idle_rpm);
                 rated_ok = 0;
             }
             if (l->takeoff_rpm < l->max_continuous_rpm) {
                 cfg_errorf(d, cfg_get(d, rr, "takeoff"), "limits.rated_rpm.takeoff",
-                           "must be at least max_continuous %g rev/min (got %g)", l->max_continuous_rpm,
-                           l->takeoff_rpm);
+                           "must be at least max_continuous %g rev/min (got %g)",
+                           l->max_continuous_rpm, l->takeoff_rpm);
                 rated_ok = 0;
             }
             if (l->overspeed_rpm > 0 && l->overspeed_rpm <= l->takeoff_rpm) {
-                cfg_errorf(d, ov, "limits.rated_rpm.overspeed", "must be above takeoff %g rev/min (got %g)",
-                           l->takeoff_rpm, l->overspeed_rpm);
+                cfg_errorf(d, ov, "limits.rated_rpm.overspeed",
+                           "must be above takeoff %g rev/min (got %g)", l->takeoff_rpm,
+                           l->overspeed_rpm);
                 rated_ok = 0;
             }
         }
@@ -698,7 +749,8 @@ static const char *entry_id(ld *L, const cfg_node *e, const char *kp, int n)
     if (cfg_string_opt(L->d, e, kp, "id", &id) || !id) return NULL;
     if (!id_valid(id)) {
         cfg_errorf(L->d, cfg_get(L->d, e, "id"), cfg_join(kb, sizeof kb, kp, "id"),
-                   "a case id is 1 to %d letters, digits, '.', '-' or '_', not starting with '.' or '-' (got '%s')",
+                   "a case id is 1 to %d letters, digits, '.', '-' or '_', not starting with '.' "
+                   "or '-' (got '%s')",
                    MX_ID_MAX - 1, id);
         return NULL;
     }
@@ -718,7 +770,8 @@ static void parse_axes(ld *L, const cfg_node *root, numlist *pitches)
     if (!ax) return;
     parse_pitches(L, ax, "axes", "pitches_in", pitches);
     L->m->npitch = pitches->n;
-    for (int i = 0; i < pitches->n; i++) L->m->pitch_in[i] = pitches->v[i];
+    for (int i = 0; i < pitches->n; i++)
+        L->m->pitch_in[i] = pitches->v[i];
     static const char *const exp[] = {"cross", "none", NULL};
     int expand = 0;
     cfg_enum_opt(d, ax, "axes", "expand", exp, &expand);
@@ -749,11 +802,15 @@ static void parse_axes(ld *L, const cfg_node *root, numlist *pitches)
 }
 
 /* entry pitches: its own pitches_in, else the axes' */
-static void entry_pitches(ld *L, const cfg_node *e, const char *kp, const numlist *axes, numlist *out)
+static void entry_pitches(ld *L, const cfg_node *e, const char *kp, const numlist *axes,
+                          numlist *out)
 {
-    if (cfg_get(L->d, e, "pitches_in")) parse_pitches(L, e, kp, "pitches_in", out);
-    else if (axes->n == 0) cfg_errorf(L->d, e, kp, "pitches_in: missing (and axes.pitches_in gives none)");
-    else *out = *axes;
+    if (cfg_get(L->d, e, "pitches_in"))
+        parse_pitches(L, e, kp, "pitches_in", out);
+    else if (axes->n == 0)
+        cfg_errorf(L->d, e, kp, "pitches_in: missing (and axes.pitches_in gives none)");
+    else
+        *out = *axes;
 }
 
 static void parse_misfires(ld *L, const cfg_node *root, const numlist *axes)
@@ -762,7 +819,8 @@ static void parse_misfires(ld *L, const cfg_node *root, const numlist *axes)
     cfg_node *s = cfg_get(d, root, "misfires");
     if (!s) return;
     if (!cfg_is_seq(s)) {
-        cfg_errorf(d, s, "misfires", "must be a list of {cylinder, pitches_in, speeds_rpm | throttles}");
+        cfg_errorf(d, s, "misfires",
+                   "must be a list of {cylinder, pitches_in, speeds_rpm | throttles}");
         return;
     }
     numlist *pl = g_new0(numlist, 1), *sp = g_new0(numlist, 1), *th = g_new0(numlist, 1);
@@ -771,7 +829,8 @@ static void parse_misfires(ld *L, const cfg_node *root, const numlist *axes)
         cfg_index(kp, sizeof kp, "misfires", i);
         cfg_node *e = cfg_seq_at(d, s, i);
         if (!cfg_is_map(e)) {
-            cfg_errorf(d, e, kp, "must be a mapping {cylinder, pitches_in, speeds_rpm | throttles}");
+            cfg_errorf(d, e, kp,
+                       "must be a mapping {cylinder, pitches_in, speeds_rpm | throttles}");
             continue;
         }
         int cyl = 0;
@@ -874,9 +933,10 @@ static void parse_extra(ld *L, const cfg_node *root)
         if (!cfg_double(d, e, kp, "pitch_in", 0.1, 100, "in", &c.pitch_in) && L->prop_ok &&
             (c.pitch_in < L->pitch_lo - 1e-9 || c.pitch_in > L->pitch_hi + 1e-9))
             cfg_errorf(d, cfg_get(d, e, "pitch_in"), cfg_join(kb, sizeof kb, kp, "pitch_in"),
-                       "pitch %g in is outside the engine's propeller table (%g .. %g in)", c.pitch_in,
-                       L->pitch_lo, L->pitch_hi);
-        cfg_node *tn = cfg_get(d, e, "throttle"), *rn = cfg_get(d, e, "rpm"), *xn = cfg_get(d, e, "transient");
+                       "pitch %g in is outside the engine's propeller table (%g .. %g in)",
+                       c.pitch_in, L->pitch_lo, L->pitch_hi);
+        cfg_node *tn = cfg_get(d, e, "throttle"), *rn = cfg_get(d, e, "rpm"),
+                 *xn = cfg_get(d, e, "transient");
         if ((tn != NULL) + (rn != NULL) + (xn != NULL) != 1)
             cfg_errorf(d, e, kp, "give exactly one of throttle, rpm or transient");
         else if (tn) {
@@ -886,7 +946,8 @@ static void parse_extra(ld *L, const cfg_node *root)
             c.kind = CASE_RPM;
             cfg_double_gt(d, e, kp, "rpm", 0, 100000, "rev/min", &c.target_rpm);
         } else if (!cfg_is_map(xn)) {
-            cfg_errorf(d, xn, cfg_join(kb, sizeof kb, kp, "transient"), "must be a mapping {from, to, ramp_s, hold_s}");
+            cfg_errorf(d, xn, cfg_join(kb, sizeof kb, kp, "transient"),
+                       "must be a mapping {from, to, ramp_s, hold_s}");
         } else {
             cfg_join(kb, sizeof kb, kp, "transient");
             parse_transient(L, xn, kb, &c);
@@ -914,7 +975,8 @@ static void load_engine(ld *L, const cfg_node *root, GString *extra)
     g_free(joined);
     g_free(dir);
     if (!g_file_test(L->m->engine_path, G_FILE_TEST_IS_REGULAR)) {
-        cfg_errorf(d, n, "engine", "no engine file '%s' (looked for %s, relative to the matrix file)", rel,
+        cfg_errorf(d, n, "engine",
+                   "no engine file '%s' (looked for %s, relative to the matrix file)", rel,
                    L->m->engine_path);
         return;
     }
@@ -941,23 +1003,30 @@ int mx_load(mx_matrix **out, const char *path, tv_err *err)
     if (rc) return rc;
     mx_matrix *m = g_new0(mx_matrix, 1);
     m->path = g_strdup(path);
-    ld L = {.d = d, .m = m, .cases = g_array_new(FALSE, TRUE, sizeof(mx_case)),
+    ld L = {.d = d,
+            .m = m,
+            .cases = g_array_new(FALSE, TRUE, sizeof(mx_case)),
             .ids = g_hash_table_new_full(g_str_hash, g_str_equal, g_free, NULL)};
     GString *extra = g_string_new(NULL);
     numlist *pitches = g_new0(numlist, 1);
     cfg_node *root = cfg_root(d);
     if (!cfg_is_map(root)) {
-        cfg_errorf(d, root, "", "a matrix file is a mapping of sections (engine, model, limits, axes, ...)");
+        cfg_errorf(d, root, "",
+                   "a matrix file is a mapping of sections (engine, model, limits, axes, ...)");
         goto done;
     }
     const char *schema = NULL, *s = NULL;
     if (!cfg_string(d, root, "", "tvcert", &schema) && strcmp(schema, "matrix/1"))
-        cfg_errorf(d, cfg_get(d, root, "tvcert"), "tvcert",
-                   "this is not a matrix file of a version tvcert reads: expected 'matrix/1' (got '%s')", schema);
+        cfg_errorf(
+            d, cfg_get(d, root, "tvcert"), "tvcert",
+            "this is not a matrix file of a version tvcert reads: expected 'matrix/1' (got '%s')",
+            schema);
     if (!cfg_string_opt(d, root, "", "name", &s) && s) {
         if (!id_valid(s))
             cfg_errorf(d, cfg_get(d, root, "name"), "name",
-                       "a matrix name is letters, digits, '.', '-' or '_' (it names the result store; got '%s')", s);
+                       "a matrix name is letters, digits, '.', '-' or '_' (it names the result "
+                       "store; got '%s')",
+                       s);
         m->name = g_strdup(s);
     } else {
         gchar *b = g_path_get_basename(path);
@@ -977,17 +1046,22 @@ int mx_load(mx_matrix **out, const char *path, tv_err *err)
     parse_extra(&L, root);
     cfg_finish_map(d, root, "");
     if (cfg_error_count(d) == 0 && L.cases->len == 0)
-        cfg_errorf(d, root, "", "the matrix makes no cases (axes.expand: none and no misfires, transients or cases)");
-    if (cfg_error_count(d) == 0 && m->engine && m->base.model == SYS_FLEXIBLE && m->base.modes >= 0) {
-        /* retained modes beyond the shaft's internal DOF cannot be built: say so now, not per case */
+        cfg_errorf(
+            d, root, "",
+            "the matrix makes no cases (axes.expand: none and no misfires, transients or cases)");
+    if (cfg_error_count(d) == 0 && m->engine && m->base.model == SYS_FLEXIBLE &&
+        m->base.modes >= 0) {
+        /* retained modes beyond the shaft's internal DOF: say so now, not once per case */
         eng_model *e = NULL;
         tv_err ee = {0};
-        if (!eng_new(&e, &m->engine->eng, &ee) && (m->base.elements <= 0 || !eng_set_elements(e, m->base.elements, &ee))) {
+        if (!eng_new(&e, &m->engine->eng, &ee) &&
+            (m->base.elements <= 0 || !eng_set_elements(e, m->base.elements, &ee))) {
             int internal = e->shaft->ndof - 2;
             if (m->base.modes > internal)
-                cfg_errorf(d, cfg_get(d, cfg_get(d, root, "model"), "modes"), "model.modes",
-                           "the crankshaft model has %d internal DOF: at most %d retained modes (got %d)", internal,
-                           internal, m->base.modes);
+                cfg_errorf(
+                    d, cfg_get(d, cfg_get(d, root, "model"), "modes"), "model.modes",
+                    "the crankshaft model has %d internal DOF: at most %d retained modes (got %d)",
+                    internal, internal, m->base.modes);
         }
         eng_free(e);
     }
@@ -1014,7 +1088,8 @@ done:
         for (int i = 0; i < m->ncase; i++) {
             mx_case *c = &m->cases[i];
             json_t *cj = case_spec_json(&c->spec);
-            mx_case_hash(m->engine->data, b ? b->polar_sha256 : NULL, b ? b->npolar : 0, cj, TV_VERSION, c->hash);
+            mx_case_hash(m->engine->data, b ? b->polar_sha256 : NULL, b ? b->npolar : 0, cj,
+                         TV_VERSION, c->hash);
             json_decref(cj);
             m->count[c->group]++;
         }

@@ -19,9 +19,9 @@
 struct store {
     char *dir;
     char *lock_path;
-    int lock_fd;             /* -1: no lock held */
+    int lock_fd; /* -1: no lock held */
     enum store_lock mode;
-    char *fault_write;       /* test hook */
+    char *fault_write; /* test hook */
 };
 
 const char *store_dir(const store *s)
@@ -52,7 +52,8 @@ int store_write(const store *s, const char *rel, const void *data, size_t len, t
     char *tmp = g_strdup_printf("%s.tmp-%ld", path, (long)getpid());
     int rc = 0, fd = -1;
     if (g_mkdir_with_parents(dir, 0755)) {
-        rc = tv_err_set(err, TV_EIO, "cannot write %s: cannot create %s: %s", path, dir, g_strerror(errno));
+        rc = tv_err_set(err, TV_EIO, "cannot write %s: cannot create %s: %s", path, dir,
+                        g_strerror(errno));
         goto cleanup;
     }
     fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -133,7 +134,9 @@ static int take_lock(store *s, tv_err *err)
 {
     for (int attempt = 0; attempt < 20; attempt++) {
         int fd = open(s->lock_path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-        if (fd < 0) return tv_err_set(err, TV_EIO, "cannot create the lock file %s: %s", s->lock_path, g_strerror(errno));
+        if (fd < 0)
+            return tv_err_set(err, TV_EIO, "cannot create the lock file %s: %s", s->lock_path,
+                              g_strerror(errno));
         int op = (s->mode == STORE_SHARED ? LOCK_SH : LOCK_EX) | LOCK_NB;
         if (flock(fd, op)) {
             int e = errno;
@@ -142,17 +145,19 @@ static int take_lock(store *s, tv_err *err)
             if (e == EWOULDBLOCK) {
                 char who[48] = "";
                 if (pid > 0) snprintf(who, sizeof who, " (pid %ld)", pid);
-                return tv_err_set(err, TV_EIO,
-                                  "%s is in use by another tvcert run%s: refusing to write to it at the same "
-                                  "time (lock file %s); wait for that run to finish or stop it",
-                                  s->dir, who, s->lock_path);
+                return tv_err_set(
+                    err, TV_EIO,
+                    "%s is in use by another tvcert run%s: refusing to write to it at the same "
+                    "time (lock file %s); wait for that run to finish or stop it",
+                    s->dir, who, s->lock_path);
             }
             return tv_err_set(err, TV_EIO, "cannot lock %s: %s", s->lock_path, g_strerror(e));
         }
         /* the previous holder may have removed the file between our open and flock: lock the file
          * that is at the path now */
         struct stat a, b;
-        if (fstat(fd, &a) || stat(s->lock_path, &b) || a.st_ino != b.st_ino || a.st_dev != b.st_dev) {
+        if (fstat(fd, &a) || stat(s->lock_path, &b) || a.st_ino != b.st_ino ||
+            a.st_dev != b.st_dev) {
             close(fd);
             continue;
         }
@@ -169,15 +174,17 @@ static int take_lock(store *s, tv_err *err)
  * (g_file_set_contents, used by simcase_write_trace) next to a store file */
 static int is_temporary(const char *name)
 {
-    static const char *const known[] = {"result.json.", "trace.csv.", "manifest.json.", "freevib.json."};
+    static const char *const known[] = {"result.json.", "trace.csv.", "manifest.json.",
+                                        "freevib.json."};
     if (strstr(name, ".tmp-")) return 1;
     for (size_t i = 0; i < sizeof known / sizeof known[0]; i++)
-        if (!strncmp(name, known[i], strlen(known[i])) && strlen(name) == strlen(known[i]) + 6) return 1;
+        if (!strncmp(name, known[i], strlen(known[i])) && strlen(name) == strlen(known[i]) + 6)
+            return 1;
     return 0;
 }
 
-/* remove the temporaries a killed run left (exclusive holders only: a shard's temporaries may belong
- * to a shard that is still running) */
+/* remove the temporaries a killed run left (exclusive holders only: a shard's temporaries may
+ * belong to a shard that is still running) */
 static void remove_temporaries(const char *dir, int depth)
 {
     GDir *d = g_dir_open(dir, 0, NULL);
@@ -195,7 +202,8 @@ static void remove_temporaries(const char *dir, int depth)
     g_dir_close(d);
 }
 
-int store_open(store **out, const char *dir, enum store_lock mode, const char *fault_write, tv_err *err)
+int store_open(store **out, const char *dir, enum store_lock mode, const char *fault_write,
+               tv_err *err)
 {
     *out = NULL;
     store *s = g_new0(store, 1);
@@ -207,7 +215,8 @@ int store_open(store **out, const char *dir, enum store_lock mode, const char *f
     int rc = 0;
     char *cases = g_build_filename(dir, "cases", NULL);
     if (g_mkdir_with_parents(cases, 0755)) {
-        rc = tv_err_set(err, TV_EIO, "cannot create the result store %s: %s", cases, g_strerror(errno));
+        rc = tv_err_set(err, TV_EIO, "cannot create the result store %s: %s", cases,
+                        g_strerror(errno));
         goto cleanup;
     }
     if (mode != STORE_NOLOCK && (rc = take_lock(s, err))) goto cleanup;
@@ -226,9 +235,11 @@ void store_close(store *s)
 {
     if (!s) return;
     if (s->lock_fd >= 0) {
-        /* remove the lock file only when nobody else holds it (a shared holder first tries to become
-         * the only one); removing it while holding the lock keeps take_lock's inode check sound */
-        if (s->mode == STORE_EXCLUSIVE || flock(s->lock_fd, LOCK_EX | LOCK_NB) == 0) unlink(s->lock_path);
+        /* remove the lock file only when nobody else holds it (a shared holder first tries to
+         * become the only one); removing it while holding the lock keeps take_lock's inode check
+         * sound */
+        if (s->mode == STORE_EXCLUSIVE || flock(s->lock_fd, LOCK_EX | LOCK_NB) == 0)
+            unlink(s->lock_path);
         close(s->lock_fd);
     }
     g_free(s->dir);
@@ -284,7 +295,8 @@ void store_case_clear(const store *s, const mx_case *c)
     g_free(tp);
 }
 
-int store_case_write(const store *s, const mx_case *c, json_t *result, const simcase_out *so, tv_err *err)
+int store_case_write(const store *s, const mx_case *c, json_t *result, const simcase_out *so,
+                     tv_err *err)
 {
     json_object_set_new(result, "id", json_string(c->id));
     json_object_set_new(result, "hash", json_string(c->hash));
@@ -293,16 +305,20 @@ int store_case_write(const store *s, const mx_case *c, json_t *result, const sim
     char *tr = store_case_rel(c->id, "trace.csv"), *rr = store_case_rel(c->id, "result.json");
     if (so && st && !strcmp(st, "ok")) {
         /* simcase_write_trace writes to a temporary name and renames (g_file_set_contents) */
-        char *dir = g_build_filename(s->dir, "cases", c->id, NULL), *tp = g_build_filename(dir, "trace.csv", NULL);
+        char *dir = g_build_filename(s->dir, "cases", c->id, NULL),
+             *tp = g_build_filename(dir, "trace.csv", NULL);
         if (g_mkdir_with_parents(dir, 0755))
-            rc = tv_err_set(err, TV_EIO, "cannot write %s: cannot create %s: %s", tp, dir, g_strerror(errno));
+            rc = tv_err_set(err, TV_EIO, "cannot write %s: cannot create %s: %s", tp, dir,
+                            g_strerror(errno));
         else if (s->fault_write && *s->fault_write && strstr(tr, s->fault_write))
-            rc = tv_err_set(err, TV_EIO, "cannot write %s: %s (injected by TVCERT_FAULT_WRITE)", tp, g_strerror(ENOSPC));
+            rc = tv_err_set(err, TV_EIO, "cannot write %s: %s (injected by TVCERT_FAULT_WRITE)", tp,
+                            g_strerror(ENOSPC));
         else if (simcase_write_trace(so, tp, err))
             rc = TV_EIO;
         else {
             GStatBuf sb;
-            if (g_stat(tp, &sb) == 0) json_object_set_new(result, "trace_bytes", json_integer((json_int_t)sb.st_size));
+            if (g_stat(tp, &sb) == 0)
+                json_object_set_new(result, "trace_bytes", json_integer((json_int_t)sb.st_size));
         }
         g_free(tp);
         g_free(dir);
@@ -318,8 +334,9 @@ json_t *store_failed_result(const mx_matrix *m, const mx_case *c, const char *re
     const engine_doc *ed = m->engine;
     json_t *j = json_object();
     json_object_set_new(j, "tool_version", json_string(TV_VERSION));
-    json_object_set_new(j, "engine", json_pack("{s:s, s:s, s:s}", "name", ed->name, "revision", ed->revision,
-                                               "sha256", ed->sha256));
+    json_object_set_new(j, "engine",
+                        json_pack("{s:s, s:s, s:s}", "name", ed->name, "revision", ed->revision,
+                                  "sha256", ed->sha256));
     json_object_set_new(j, "case", case_spec_json(&c->spec));
     json_object_set_new(j, "model", json_string(case_model_name(c->spec.model)));
     json_object_set_new(j, "pitch_in", json_real(c->spec.pitch_in));
@@ -333,9 +350,9 @@ json_t *store_failed_result(const mx_matrix *m, const mx_case *c, const char *re
 
 typedef struct input {
     const char *role;
-    char *path;      /* as recorded (normalised) */
+    char *path; /* as recorded (normalised) */
     char sha[65];
-    char *copy;      /* inputs/<name> */
+    char *copy; /* inputs/<name> */
 } input;
 
 static char *file_sha(const char *path)
@@ -366,7 +383,8 @@ static int list_inputs(const mx_matrix *m, input *in, int cap)
         char *name = g_strdup(base);
         for (int k = 2;; k++) {
             int clash = 0;
-            for (int j = 0; j < i; j++) clash |= !strcmp(in[j].copy + strlen("inputs/"), name);
+            for (int j = 0; j < i; j++)
+                clash |= !strcmp(in[j].copy + strlen("inputs/"), name);
             if (!clash) break;
             g_free(name);
             name = g_strdup_printf("%d-%s", k, base);
@@ -397,8 +415,8 @@ json_t *store_inputs_json(const mx_matrix *m)
             snprintf(in[i].sha, 65, "%s", h);
             g_free(h);
         }
-        json_array_append_new(a, json_pack("{s:s, s:s, s:s, s:s}", "role", in[i].role, "path", in[i].path,
-                                           "sha256", in[i].sha, "copy", in[i].copy));
+        json_array_append_new(a, json_pack("{s:s, s:s, s:s, s:s}", "role", in[i].role, "path",
+                                           in[i].path, "sha256", in[i].sha, "copy", in[i].copy));
     }
     free_inputs(in, n);
     return a;
@@ -413,8 +431,8 @@ int store_write_inputs(const store *s, const mx_matrix *m, tv_err *err)
         gsize len = 0;
         GError *ge = NULL;
         if (!g_file_get_contents(in[i].path, &t, &len, &ge)) {
-            rc = tv_err_set(err, TV_EIO, "cannot copy the %s file %s into the store: %s", in[i].role, in[i].path,
-                            ge->message);
+            rc = tv_err_set(err, TV_EIO, "cannot copy the %s file %s into the store: %s",
+                            in[i].role, in[i].path, ge->message);
             g_error_free(ge);
             break;
         }
@@ -441,8 +459,9 @@ int store_write_freevib(const store *s, const mx_matrix *m, tv_err *err)
     int nc = fv_critical_speeds(fv, 20, l->survey_lo_rpm, l->survey_hi_rpm, cr, 512);
     json_t *a = json_array();
     for (int i = 0; i < nc && i < 512; i++)
-        json_array_append_new(a, json_pack("{s:f, s:i, s:f, s:f, s:f}", "order", cr[i].order, "mode", cr[i].mode,
-                                           "rpm", cr[i].rpm, "rpm_lo", cr[i].rpm_lo, "rpm_hi", cr[i].rpm_hi));
+        json_array_append_new(a, json_pack("{s:f, s:i, s:f, s:f, s:f}", "order", cr[i].order,
+                                           "mode", cr[i].mode, "rpm", cr[i].rpm, "rpm_lo",
+                                           cr[i].rpm_lo, "rpm_hi", cr[i].rpm_hi));
     json_object_set_new(j, "critical_speeds", a);
     json_object_set_new(j, "positions", json_integer(72));
     json_object_set_new(j, "max_order", json_real(20));
@@ -462,7 +481,8 @@ json_t *store_slim_result(const json_t *r)
 {
     if (!r) return NULL;
     json_t *o = json_object();
-    static const char *const keep[] = {"status", "reason", "case", "shear_mpa", "mean_rpm", "throttle", "hash", "id"};
+    static const char *const keep[] = {"status",   "reason",   "case", "shear_mpa",
+                                       "mean_rpm", "throttle", "hash", "id"};
     for (size_t i = 0; i < sizeof keep / sizeof keep[0]; i++) {
         json_t *v = json_object_get(r, keep[i]);
         if (v) json_object_set_new(o, keep[i], json_deep_copy(v));
@@ -472,7 +492,8 @@ json_t *store_slim_result(const json_t *r)
         json_t *t = json_object();
         const char *k;
         json_t *v;
-        json_object_foreach(tr, k, v) if (!json_is_array(v)) json_object_set_new(t, k, json_deep_copy(v));
+        json_object_foreach(tr, k, v) if (!json_is_array(v))
+            json_object_set_new(t, k, json_deep_copy(v));
         json_object_set_new(o, "transient", t);
     }
     return o;
@@ -503,12 +524,14 @@ json_t *store_manifest_json(const mx_matrix *m, json_t *const *results)
 {
     json_t *j = json_object();
     json_object_set_new(j, "tvcert_version", json_string(TV_VERSION));
-    json_object_set_new(j, "matrix", json_pack("{s:s, s:s, s:s, s:O}", "name", m->name, "path", m->path, "sha256",
-                                               m->sha256, "data", m->data));
+    json_object_set_new(j, "matrix",
+                        json_pack("{s:s, s:s, s:s, s:O}", "name", m->name, "path", m->path,
+                                  "sha256", m->sha256, "data", m->data));
     const engine_doc *ed = m->engine;
-    json_object_set_new(j, "engine", json_pack("{s:s, s:s, s:s, s:s, s:O}", "path", m->engine_path, "sha256",
-                                               ed->sha256, "name", ed->name, "revision", ed->revision, "data",
-                                               ed->data));
+    json_object_set_new(j, "engine",
+                        json_pack("{s:s, s:s, s:s, s:s, s:O}", "path", m->engine_path, "sha256",
+                                  ed->sha256, "name", ed->name, "revision", ed->revision, "data",
+                                  ed->data));
     json_object_set_new(j, "inputs", store_inputs_json(m));
     json_object_set_new(j, "model", mx_model_json(m));
     json_object_set_new(j, "limits", mx_limits_json(&m->limits));
@@ -526,7 +549,8 @@ json_t *store_manifest_json(const mx_matrix *m, json_t *const *results)
         if (!r) {
             npend++;
             json_object_set_new(e, "status", json_string("pending"));
-            json_object_set_new(e, "reason", json_string("not run yet (interrupted or another shard's case)"));
+            json_object_set_new(e, "reason",
+                                json_string("not run yet (interrupted or another shard's case)"));
         } else {
             done[ndone++] = (json_t *)r;
             const char *st = json_string_value(json_object_get(r, "status"));
@@ -540,21 +564,25 @@ json_t *store_manifest_json(const mx_matrix *m, json_t *const *results)
             mx_assess(&m->limits, r, &a);
             vpass += a.v == MX_V_PASS;
             vfail += a.v == MX_V_FAIL;
-            json_object_set_new(e, "assessment", json_pack("{s:s, s:o, s:o, s:f}", "verdict", a.verdict,
-                                                           "alternating_mpa", num_or_null(a.alternating_mpa),
-                                                           "margin", num_or_null(a.margin), "allowable_mpa",
-                                                           a.allowable_mpa));
+            json_object_set_new(e, "assessment",
+                                json_pack("{s:s, s:o, s:o, s:f}", "verdict", a.verdict,
+                                          "alternating_mpa", num_or_null(a.alternating_mpa),
+                                          "margin", num_or_null(a.margin), "allowable_mpa",
+                                          a.allowable_mpa));
             json_t *mr = json_object_get(r, "mean_rpm");
-            if (json_is_number(mr)) json_object_set_new(e, "mean_rpm", json_real(json_number_value(mr)));
+            if (json_is_number(mr))
+                json_object_set_new(e, "mean_rpm", json_real(json_number_value(mr)));
             json_t *th = json_object_get(r, "throttle");
-            if (json_is_number(th)) json_object_set_new(e, "throttle", json_real(json_number_value(th)));
+            if (json_is_number(th))
+                json_object_set_new(e, "throttle", json_real(json_number_value(th)));
         }
         json_array_append_new(cases, e);
     }
     json_object_set_new(j, "cases", cases);
-    json_object_set_new(j, "summary", json_pack("{s:i, s:i, s:i, s:i, s:i, s:i, s:i}", "total", m->ncase, "ok", nok,
-                                                "failed", nfail, "unreachable", nunr, "pending", npend, "pass",
-                                                vpass, "fail", vfail));
+    json_object_set_new(j, "summary",
+                        json_pack("{s:i, s:i, s:i, s:i, s:i, s:i, s:i}", "total", m->ncase, "ok",
+                                  nok, "failed", nfail, "unreachable", nunr, "pending", npend,
+                                  "pass", vpass, "fail", vfail));
     json_object_set_new(j, "complete", json_boolean(npend == 0));
     mx_band bands[256];
     int nb = mx_restricted_bands(&m->limits, done, ndone, bands, 256);

@@ -1,12 +1,12 @@
 /* tvcert run (issue 4): the parallel, resumable batch and its result store, through the binary.
  *
  * A reference store of the smoke matrix is run once (-j 1).  Every other way of producing the store
- * must give the same files: -j 2, --force, killed with SIGKILL mid-way and resumed, interrupted with
- * SIGINT and resumed, after a write failure and a rerun, over MPI ranks, in shards merged.  "The same":
- * identical file lists and bytes, except result.json's "cpu_s" line (machine-dependent CPU time).
- * Also: a case that fails at run time (the solver gives up), one that is unreachable (the engine
- * stalls) and one whose worker crashes are recorded with their reasons while the others run (exit 1);
- * a second run on a store in use is refused; a stale lock is taken over. */
+ * must give the same files: -j 2, --force, killed with SIGKILL mid-way and resumed, interrupted
+ * with SIGINT and resumed, after a write failure and a rerun, over MPI ranks, in shards merged.
+ * "The same": identical file lists and bytes, except result.json's "cpu_s" line (machine-dependent
+ * CPU time). Also: a case that fails at run time (the solver gives up), one that is unreachable
+ * (the engine stalls) and one whose worker crashes are recorded with their reasons while the others
+ * run (exit 1); a second run on a store in use is refused; a stale lock is taken over. */
 #include "tv_test.h"
 
 #include <errno.h>
@@ -46,7 +46,8 @@ static int run(char **out, char **err, const char *const *extra_env, char *const
     gchar *o = NULL, *e = NULL;
     gint status = 0;
     GError *ge = NULL;
-    if (!g_spawn_sync(NULL, (gchar **)argv, env, G_SPAWN_SEARCH_PATH, NULL, NULL, &o, &e, &status, &ge)) {
+    if (!g_spawn_sync(NULL, (gchar **)argv, env, G_SPAWN_SEARCH_PATH, NULL, NULL, &o, &e, &status,
+                      &ge)) {
         print_error("cannot run %s: %s\n", argv[0], ge->message);
         g_error_free(ge);
         g_strfreev(env);
@@ -73,7 +74,8 @@ static int run_smoke(char **out, char **err, const char *const *env, const char 
     g_ptr_array_add(a, (gpointer)dir);
     va_list ap;
     va_start(ap, dir);
-    for (const char *s = va_arg(ap, const char *); s; s = va_arg(ap, const char *)) g_ptr_array_add(a, (gpointer)s);
+    for (const char *s = va_arg(ap, const char *); s; s = va_arg(ap, const char *))
+        g_ptr_array_add(a, (gpointer)s);
     va_end(ap);
     g_ptr_array_add(a, NULL);
     int rc = run(out, err, env, (char *const *)a->pdata);
@@ -96,7 +98,8 @@ static GPid start_smoke(const char *dir, const char *errfile)
     assert_true(efd >= 0);
     GPid pid = 0;
     GError *ge = NULL;
-    gboolean ok = g_spawn_async_with_fds(NULL, argv, NULL, G_SPAWN_DO_NOT_REAP_CHILD | G_SPAWN_STDOUT_TO_DEV_NULL,
+    gboolean ok = g_spawn_async_with_fds(NULL, argv, NULL,
+                                         G_SPAWN_DO_NOT_REAP_CHILD | G_SPAWN_STDOUT_TO_DEV_NULL,
                                          own_group, NULL, &pid, -1, -1, efd, &ge);
     close(efd);
     if (!ok) print_error("cannot start tvcert: %s\n", ge->message);
@@ -107,7 +110,8 @@ static GPid start_smoke(const char *dir, const char *errfile)
 static int wait_exit(GPid pid)
 {
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
     if (WIFEXITED(status)) return WEXITSTATUS(status);
     if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
     return -1;
@@ -135,7 +139,8 @@ static int count_results(const char *dir)
 static void wait_results(const char *dir, int n, double timeout_s)
 {
     gint64 end = g_get_monotonic_time() + (gint64)(timeout_s * 1e6);
-    while (count_results(dir) < n && g_get_monotonic_time() < end) g_usleep(2000);
+    while (count_results(dir) < n && g_get_monotonic_time() < end)
+        g_usleep(2000);
     assert_true(count_results(dir) >= n);
 }
 
@@ -192,7 +197,8 @@ static char *without_cpu(const char *t)
 /* the two stores hold the same files with the same bytes (result.json: but for cpu_s) */
 static void assert_same_store(const char *a, const char *b)
 {
-    GPtrArray *fa = g_ptr_array_new_with_free_func(g_free), *fb = g_ptr_array_new_with_free_func(g_free);
+    GPtrArray *fa = g_ptr_array_new_with_free_func(g_free),
+              *fb = g_ptr_array_new_with_free_func(g_free);
     list_files(a, NULL, fa);
     list_files(b, NULL, fb);
     g_ptr_array_sort(fa, cmp_str);
@@ -246,7 +252,8 @@ static json_t *case_of(json_t *man, const char *id)
 {
     json_t *c;
     size_t i;
-    json_array_foreach(json_object_get(man, "cases"), i, c) if (!strcmp(json_string_value(json_object_get(c, "id")), id)) return c;
+    json_array_foreach(json_object_get(man, "cases"), i,
+                       c) if (!strcmp(json_string_value(json_object_get(c, "id")), id)) return c;
     print_error("no case %s in the manifest\n", id);
     fail();
     return NULL;
@@ -286,15 +293,20 @@ static void test_reference_store(void **state)
     assert_int_equal(json_integer_value(json_object_get(s, "unreachable")), 1);
     assert_int_equal(json_integer_value(json_object_get(s, "failed")), 0);
     assert_true(json_is_true(json_object_get(m, "complete")));
-    assert_string_equal(json_string_value(json_object_get(case_of(m, "p8-n5000"), "status")), "unreachable");
-    assert_string_equal(json_string_value(json_object_get(json_object_get(case_of(m, "p6-n3000"), "assessment"), "verdict")),
+    assert_string_equal(json_string_value(json_object_get(case_of(m, "p8-n5000"), "status")),
+                        "unreachable");
+    assert_string_equal(json_string_value(json_object_get(
+                            json_object_get(case_of(m, "p6-n3000"), "assessment"), "verdict")),
                         "PASS");
     assert_int_equal(json_array_size(json_object_get(m, "inputs")), 2);
-    assert_string_equal(json_string_value(json_object_get(json_array_get(json_object_get(m, "inputs"), 1), "copy")),
-                        "inputs/saito450.yaml");
+    assert_string_equal(
+        json_string_value(json_object_get(json_array_get(json_object_get(m, "inputs"), 1), "copy")),
+        "inputs/saito450.yaml");
     json_t *lim = json_object_get(m, "limits");
-    assert_close(json_real_value(json_array_get(json_object_get(lim, "survey_rpm"), 1)), 6050, 0, 0);
-    assert_close(json_real_value(json_object_get(lim, "allowable_alternating_mpa")), 52.1637248, 1e-9, 0);
+    assert_close(json_real_value(json_array_get(json_object_get(lim, "survey_rpm"), 1)), 6050, 0,
+                 0);
+    assert_close(json_real_value(json_object_get(lim, "allowable_alternating_mpa")), 52.1637248,
+                 1e-9, 0);
     json_decref(m);
     /* a result holds its id and hash; an unreachable case has no trace */
     char *rp = g_build_filename(ref, "cases", "p6-n3000", "result.json", NULL);
@@ -302,7 +314,8 @@ static void test_reference_store(void **state)
     assert_non_null(r);
     assert_string_equal(json_string_value(json_object_get(r, "id")), "p6-n3000");
     assert_int_equal(strlen(json_string_value(json_object_get(r, "hash"))), 64);
-    assert_string_equal(json_string_value(json_object_get(json_object_get(r, "case"), "kind")), "rpm");
+    assert_string_equal(json_string_value(json_object_get(json_object_get(r, "case"), "kind")),
+                        "rpm");
     json_decref(r);
     g_free(rp);
     char *tp = g_build_filename(ref, "cases", "p8-n5000", "trace.csv", NULL);
@@ -311,7 +324,8 @@ static void test_reference_store(void **state)
     char *fv = g_build_filename(ref, "freevib.json", NULL);
     json_t *f = json_load_file(fv, 0, NULL);
     assert_true(json_array_size(json_object_get(f, "critical_speeds")) > 0);
-    assert_int_equal(json_array_size(json_object_get(json_object_get(f, "sweep"), "theta_deg")), 72);
+    assert_int_equal(json_array_size(json_object_get(json_object_get(f, "sweep"), "theta_deg")),
+                     72);
     json_decref(f);
     g_free(fv);
     /* a second run finds everything cached and changes nothing */
@@ -330,7 +344,7 @@ static void test_parallel_equals_serial(void **state)
     char *p = store("parallel"), *out = NULL, *err = NULL;
     assert_int_equal(run_smoke(&out, &err, NULL, p, "-j", "2", NULL), 0);
     assert_contains(err, "6 to run with 2 workers");
-    assert_contains(err, "[6/6] ");     /* plain log lines when stderr is not a terminal */
+    assert_contains(err, "[6/6] "); /* plain log lines when stderr is not a terminal */
     assert_contains(err, " p8-n5000 unreachable ");
     assert_same_store(ref, p);
     free(out), free(err);
@@ -344,7 +358,8 @@ static void test_parallel_equals_serial(void **state)
 static void test_kill_and_resume(void **state)
 {
     (void)state;
-    char *k = store("killed"), *ef = store("killed.err"), *lock = g_build_filename(k, ".lock", NULL);
+    char *k = store("killed"), *ef = store("killed.err"),
+         *lock = g_build_filename(k, ".lock", NULL);
     GPid pid = start_smoke(k, ef);
     wait_results(k, 1, 60);
     kill(-pid, SIGKILL); /* the run and its workers */
@@ -352,7 +367,7 @@ static void test_kill_and_resume(void **state)
     int n = count_results(k);
     assert_true(n >= 1 && n < 6);
     char *mp = g_build_filename(k, "manifest.json", NULL);
-    assert_false(g_file_test(mp, G_FILE_TEST_EXISTS)); /* nothing half written under a real name */
+    assert_false(g_file_test(mp, G_FILE_TEST_EXISTS));  /* nothing half written under a real name */
     assert_true(g_file_test(lock, G_FILE_TEST_EXISTS)); /* stale: its process is dead */
     char *out = NULL, *err = NULL;
     assert_int_equal(run_smoke(&out, &err, NULL, k, "-j", "2", NULL), 0);
@@ -423,7 +438,9 @@ static void test_failed_cases(void **state)
     json_t *c = case_of(m, "p6-n3500-tight");
     assert_string_equal(json_string_value(json_object_get(c, "status")), "failed");
     assert_contains(json_string_value(json_object_get(c, "reason")), "too much accuracy requested");
-    assert_string_equal(json_string_value(json_object_get(json_object_get(c, "assessment"), "verdict")), "FAILED-TO-RUN");
+    assert_string_equal(
+        json_string_value(json_object_get(json_object_get(c, "assessment"), "verdict")),
+        "FAILED-TO-RUN");
     c = case_of(m, "p6-t001");
     assert_string_equal(json_string_value(json_object_get(c, "status")), "unreachable");
     assert_contains(json_string_value(json_object_get(c, "reason")), "stall");
@@ -494,10 +511,13 @@ static void test_shards_merged(void **state)
     char *mp = g_build_filename(d, "manifest.json", NULL);
     /* shards 1 and 2 at the same time (they share the store), then a merge that finds shard 3's
      * cases missing, then shard 3 and the merge */
-    char *argv1[] = {(char *)tvt_tvcert(), "run", SMOKE, "--out", d, "-j", "1", "--shard", "1/3", NULL};
+    char *argv1[] = {
+        (char *)tvt_tvcert(), "run", SMOKE, "--out", d, "-j", "1", "--shard", "1/3", NULL};
     GPid pid = 0;
-    assert_true(g_spawn_async(NULL, argv1, NULL, G_SPAWN_DO_NOT_REAP_CHILD | G_SPAWN_STDOUT_TO_DEV_NULL |
-                                                     G_SPAWN_STDERR_TO_DEV_NULL, NULL, NULL, &pid, NULL));
+    assert_true(g_spawn_async(NULL, argv1, NULL,
+                              G_SPAWN_DO_NOT_REAP_CHILD | G_SPAWN_STDOUT_TO_DEV_NULL |
+                                  G_SPAWN_STDERR_TO_DEV_NULL,
+                              NULL, NULL, &pid, NULL));
     assert_int_equal(run_smoke(&out, &err, NULL, d, "-j", "1", "--shard", "2/3", NULL), 0);
     assert_contains(out, "shard 2/3 done");
     free(out), free(err);
@@ -532,8 +552,20 @@ static void test_mpi(void **state)
         skip();
     }
     char *d = store("mpi"), *out = NULL, *err = NULL;
-    char *argv[] = {mpirun, "--oversubscribe", "--allow-run-as-root", "-np", "2", (char *)tvt_tvcert(), "run", SMOKE,
-                    "--out", d, "--mpi", "-j", "1", NULL};
+    char *argv[] = {mpirun,
+                    "--oversubscribe",
+                    "--allow-run-as-root",
+                    "-np",
+                    "2",
+                    (char *)tvt_tvcert(),
+                    "run",
+                    SMOKE,
+                    "--out",
+                    d,
+                    "--mpi",
+                    "-j",
+                    "1",
+                    NULL};
     /* Open MPI's own allocations at exit are not ours to fix */
     const char *env[] = {"ASAN_OPTIONS=detect_leaks=0", NULL};
     int rc = run(&out, &err, getenv("SAN") && !strcmp(getenv("SAN"), "1") ? env : NULL, argv);
@@ -548,10 +580,14 @@ static void test_mpi(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_reference_store),   cmocka_unit_test(test_parallel_equals_serial),
-        cmocka_unit_test(test_kill_and_resume),   cmocka_unit_test(test_interrupt_and_resume),
-        cmocka_unit_test(test_failed_cases),      cmocka_unit_test(test_concurrent_run_refused),
-        cmocka_unit_test(test_write_failure),     cmocka_unit_test(test_shards_merged),
+        cmocka_unit_test(test_reference_store),
+        cmocka_unit_test(test_parallel_equals_serial),
+        cmocka_unit_test(test_kill_and_resume),
+        cmocka_unit_test(test_interrupt_and_resume),
+        cmocka_unit_test(test_failed_cases),
+        cmocka_unit_test(test_concurrent_run_refused),
+        cmocka_unit_test(test_write_failure),
+        cmocka_unit_test(test_shards_merged),
         cmocka_unit_test(test_mpi),
     };
     return cmocka_run_group_tests_name("batch", tests, setup, teardown);

@@ -49,7 +49,8 @@ static char *edit(const char *text, const char *from, const char *to)
 }
 
 /* the smoke matrix with one edit, next to a copy of the engine file with one edit, in dir/NAME/ */
-static char *fixture(const char *name, const char *mfrom, const char *mto, const char *efrom, const char *eto)
+static char *fixture(const char *name, const char *mfrom, const char *mto, const char *efrom,
+                     const char *eto)
 {
     char *m0 = tvt_read_file(SMOKE), *e0 = tvt_read_file(ENGINE);
     assert_non_null(m0);
@@ -73,7 +74,8 @@ static int line_of(const char *path, const char *needle)
     char *at = strstr(t, needle);
     assert_non_null(at);
     int line = 1;
-    for (char *p = t; p < at; p++) line += *p == '\n';
+    for (char *p = t; p < at; p++)
+        line += *p == '\n';
     free(t);
     return line;
 }
@@ -89,8 +91,8 @@ static mx_matrix *load_ok(const char *path)
 }
 
 /* load a fixture (the path is freed) */
-static mx_matrix *load_fixture(const char *name, const char *mfrom, const char *mto, const char *efrom,
-                               const char *eto)
+static mx_matrix *load_fixture(const char *name, const char *mfrom, const char *mto,
+                               const char *efrom, const char *eto)
 {
     char *path = fixture(name, mfrom, mto, efrom, eto);
     mx_matrix *m = load_ok(path);
@@ -112,9 +114,10 @@ static void test_smoke_expansion(void **state)
 {
     (void)state;
     mx_matrix *m = load_ok(SMOKE);
-    static const char *const ids[] = {"p6-n3000", "p6-n5000", "p8-n3000", "p8-n5000", "p6-n3000-misfire2",
-                                      "p6-tr030-060"};
-    static const mx_group groups[] = {MX_SPEED, MX_SPEED, MX_SPEED, MX_SPEED, MX_MISFIRE, MX_TRANSIENT};
+    static const char *const ids[] = {"p6-n3000", "p6-n5000",          "p8-n3000",
+                                      "p8-n5000", "p6-n3000-misfire2", "p6-tr030-060"};
+    static const mx_group groups[] = {MX_SPEED, MX_SPEED,   MX_SPEED,
+                                      MX_SPEED, MX_MISFIRE, MX_TRANSIENT};
     assert_int_equal(m->ncase, 6);
     for (int i = 0; i < 6; i++) {
         const mx_case *c = &m->cases[i];
@@ -126,7 +129,8 @@ static void test_smoke_expansion(void **state)
         assert_close(c->spec.zeta1, 0.02, 0, 0);
         assert_int_equal(c->spec.record_cycles, 2);
         assert_int_equal(c->spec.samples_per_rev, 256);
-        for (int k = 0; k < i; k++) assert_string_not_equal(c->hash, m->cases[k].hash);
+        for (int k = 0; k < i; k++)
+            assert_string_not_equal(c->hash, m->cases[k].hash);
     }
     assert_close(m->cases[1].spec.target_rpm, 5000, 0, 0);
     assert_close(m->cases[2].spec.pitch_in, 8, 0, 0);
@@ -144,8 +148,8 @@ static void test_smoke_expansion(void **state)
     assert_close(l->endurance_unnotched_mpa, 372, 1e-12, 0);
     assert_close(mx_allowable_mpa(l), 372 * 0.68 * 0.95 * 0.814 / 3.75, 1e-12, 0);
     assert_close(l->survey_lo_rpm, 1800, 0, 0);
-    assert_close(l->survey_hi_rpm, 6050, 0, 0);  /* 110 % of 5500 > 103 % of 5800 = 5974 */
-    assert_close(l->cse340_rpm, 6090, 0, 0);     /* 105 % of 5800 */
+    assert_close(l->survey_hi_rpm, 6050, 0, 0); /* 110 % of 5500 > 103 % of 5800 = 5974 */
+    assert_close(l->cse340_rpm, 6090, 0, 0);    /* 105 % of 5800 */
     mx_free(m);
 }
 
@@ -189,23 +193,28 @@ static void test_hash_sensitivity(void **state)
     mx_matrix *base = load_fixture("base", NULL, NULL, NULL, NULL);
     mx_matrix *ref = load_ok(SMOKE);
     /* the same content elsewhere: the same hashes */
-    for (int i = 0; i < base->ncase; i++) assert_string_equal(base->cases[i].hash, ref->cases[i].hash);
+    for (int i = 0; i < base->ncase; i++)
+        assert_string_equal(base->cases[i].hash, ref->cases[i].hash);
     mx_free(ref);
 
     /* comments, whitespace, flow vs block style, 6 vs 6.0: no change */
     mx_matrix *m = load_fixture("cosmetic", "axes:\n  pitches_in: [6, 8]",
-                                   "# a comment\naxes:\n\n  pitches_in:   [6.0,   8]   # trailing", "shear_modulus_gpa: 80.0",
-                                   "shear_modulus_gpa:   80   # same value, other spelling");
-    for (int i = 0; i < base->ncase; i++) assert_string_equal(m->cases[i].hash, base->cases[i].hash);
+                                "# a comment\naxes:\n\n  pitches_in:   [6.0,   8]   # trailing",
+                                "shear_modulus_gpa: 80.0",
+                                "shear_modulus_gpa:   80   # same value, other spelling");
+    for (int i = 0; i < base->ncase; i++)
+        assert_string_equal(m->cases[i].hash, base->cases[i].hash);
     mx_free(m);
 
     /* an engine value: every case changes */
     m = load_fixture("engine", NULL, NULL, "shear_modulus_gpa: 80.0", "shear_modulus_gpa: 80.5");
-    for (int i = 0; i < base->ncase; i++) assert_string_not_equal(m->cases[i].hash, base->cases[i].hash);
+    for (int i = 0; i < base->ncase; i++)
+        assert_string_not_equal(m->cases[i].hash, base->cases[i].hash);
     mx_free(m);
     /* an engine text that does not change a value of the model (the description) still changes the
      * engine data, hence the hash: the hash covers every value of the file */
-    m = load_fixture("engdesc", NULL, NULL, "assumptions of the reference parameter set.", "assumptions.");
+    m = load_fixture("engdesc", NULL, NULL, "assumptions of the reference parameter set.",
+                     "assumptions.");
     assert_string_not_equal(hash_of(m, "p6-n3000"), hash_of(base, "p6-n3000"));
     mx_free(m);
 
@@ -222,14 +231,17 @@ static void test_hash_sensitivity(void **state)
     mx_free(m);
     /* a model setting: every case */
     m = load_fixture("zeta", "zeta_fundamental: 0.02", "zeta_fundamental: 0.03", NULL, NULL);
-    for (int i = 0; i < base->ncase; i++) assert_string_not_equal(m->cases[i].hash, base->cases[i].hash);
+    for (int i = 0; i < base->ncase; i++)
+        assert_string_not_equal(m->cases[i].hash, base->cases[i].hash);
     mx_free(m);
     m = load_fixture("cycles", "record_cycles: 2", "record_cycles: 3", NULL, NULL);
-    for (int i = 0; i < base->ncase; i++) assert_string_not_equal(m->cases[i].hash, base->cases[i].hash);
+    for (int i = 0; i < base->ncase; i++)
+        assert_string_not_equal(m->cases[i].hash, base->cases[i].hash);
     mx_free(m);
     /* the limits assess results, they do not change them: no rerun */
     m = load_fixture("limits", "safety_factor: 1.5", "safety_factor: 1.25", NULL, NULL);
-    for (int i = 0; i < base->ncase; i++) assert_string_equal(m->cases[i].hash, base->cases[i].hash);
+    for (int i = 0; i < base->ncase; i++)
+        assert_string_equal(m->cases[i].hash, base->cases[i].hash);
     assert_close(m->limits.allowable_mpa, base->limits.allowable_mpa * 1.5 / 1.25, 1e-12, 0);
     mx_free(m);
 
@@ -255,8 +267,8 @@ static void test_hash_sensitivity(void **state)
 }
 
 /* one edit of the smoke matrix must be rejected with this message at this line:column */
-static void expect_error(const char *name, const char *from, const char *to, const char *line_needle, int column,
-                         const char *what)
+static void expect_error(const char *name, const char *from, const char *to,
+                         const char *line_needle, int column, const char *what)
 {
     char *path = fixture(name, from, to, NULL, NULL);
     char want[1024];
@@ -277,30 +289,40 @@ static void test_errors(void **state)
                  "model.mode_count: unknown key");
     expect_error("noengine", "engine: saito450.yaml", "engine: ../engines/nope.yaml", "engine:", 9,
                  "engine: no engine file '../engines/nope.yaml'");
-    expect_error("dupid", "transients:", "cases:\n  - {pitch_in: 8, rpm: 5000}\ntransients:", "{pitch_in: 8, rpm",
-                 5, "cases[0]: duplicate case id 'p8-n5000' (the case from line");
-    expect_error("dupexplicit", "transients:", "cases:\n  - {pitch_in: 8, rpm: 4000, id: p6-n5000}\ntransients:",
+    expect_error("dupid", "transients:", "cases:\n  - {pitch_in: 8, rpm: 5000}\ntransients:",
+                 "{pitch_in: 8, rpm", 5,
+                 "cases[0]: duplicate case id 'p8-n5000' (the case from line");
+    expect_error("dupexplicit",
+                 "transients:", "cases:\n  - {pitch_in: 8, rpm: 4000, id: p6-n5000}\ntransients:",
                  "{pitch_in: 8, rpm: 4000", 5, "cases[0]: duplicate case id 'p6-n5000'");
-    expect_error("step0", "speeds_rpm: [3000, 5000]", "speeds_rpm: {from: 3000, to: 5000, step: 0}", "step: 0", 44,
+    expect_error("step0", "speeds_rpm: [3000, 5000]", "speeds_rpm: {from: 3000, to: 5000, step: 0}",
+                 "step: 0", 44, "axes.speeds_rpm.step: must be > 0 rev/min");
+    expect_error("stepneg", "speeds_rpm: [3000, 5000]",
+                 "speeds_rpm:\n    from: 3000\n    to: 5000\n    step: -50", "step: -50", 11,
                  "axes.speeds_rpm.step: must be > 0 rev/min");
-    expect_error("stepneg", "speeds_rpm: [3000, 5000]", "speeds_rpm:\n    from: 3000\n    to: 5000\n    step: -50",
-                 "step: -50", 11, "axes.speeds_rpm.step: must be > 0 rev/min");
-    expect_error("stepfine", "speeds_rpm: [3000, 5000]", "speeds_rpm:\n    from: 3000\n    to: 5000\n    step: 0.01",
-                 "step: 0.01", 11, "axes.speeds_rpm.step: a step of 0.01 rev/min makes 200001 speeds");
-    expect_error("steptype", "speeds_rpm: [3000, 5000]", "speeds_rpm:\n    from: 3000\n    to: 5000\n    step: fifty",
-                 "step: fifty", 11, "axes.speeds_rpm.step: must be a number (got 'fifty')");
-    expect_error("backwards", "speeds_rpm: [3000, 5000]", "speeds_rpm:\n    from: survey\n    to: 2000\n    step: 50",
-                 "from: survey", 5, "axes.speeds_rpm: from (6050 rev/min) must be below to (2000 rev/min)");
-    expect_error("pitch", "pitches_in: [6, 8]", "pitches_in: [6, 9]", "pitches_in: [6, 9]", 19,
-                 "axes.pitches_in[1]: pitch 9 in is outside the engine's propeller table (4 .. 8 in)");
-    expect_error("nomaterial", "  uts_mpa: 1240\n", "", "material: AMS", 3, "limits.uts_mpa: missing required key");
+    expect_error("stepfine", "speeds_rpm: [3000, 5000]",
+                 "speeds_rpm:\n    from: 3000\n    to: 5000\n    step: 0.01", "step: 0.01", 11,
+                 "axes.speeds_rpm.step: a step of 0.01 rev/min makes 200001 speeds");
+    expect_error("steptype", "speeds_rpm: [3000, 5000]",
+                 "speeds_rpm:\n    from: 3000\n    to: 5000\n    step: fifty", "step: fifty", 11,
+                 "axes.speeds_rpm.step: must be a number (got 'fifty')");
+    expect_error("backwards", "speeds_rpm: [3000, 5000]",
+                 "speeds_rpm:\n    from: survey\n    to: 2000\n    step: 50", "from: survey", 5,
+                 "axes.speeds_rpm: from (6050 rev/min) must be below to (2000 rev/min)");
+    expect_error(
+        "pitch", "pitches_in: [6, 8]", "pitches_in: [6, 9]", "pitches_in: [6, 9]", 19,
+        "axes.pitches_in[1]: pitch 9 in is outside the engine's propeller table (4 .. 8 in)");
+    expect_error("nomaterial", "  uts_mpa: 1240\n", "", "material: AMS", 3,
+                 "limits.uts_mpa: missing required key");
     expect_error("type", "record_cycles: 2", "record_cycles: two", "record_cycles", 16,
                  "record_cycles: must be an integer");
-    expect_error("misfire", "cylinder: 2", "cylinder: 4", "cylinder: 4", 16, "misfires[0].cylinder:");
+    expect_error("misfire", "cylinder: 2", "cylinder: 4", "cylinder: 4", 16,
+                 "misfires[0].cylinder:");
     expect_error("schema", "tvcert: matrix/1", "tvcert: matrix/2", "tvcert:", 9,
                  "tvcert: this is not a matrix file of a version tvcert reads");
-    expect_error("rated", "takeoff: 5800", "takeoff: 5000", "takeoff: 5000", 58,
-                 "limits.rated_rpm.takeoff: must be at least max_continuous 5500 rev/min (got 5000)");
+    expect_error(
+        "rated", "takeoff: 5800", "takeoff: 5000", "takeoff: 5000", 58,
+        "limits.rated_rpm.takeoff: must be at least max_continuous 5500 rev/min (got 5000)");
     /* a missing engine key, and several errors at once */
     char *path = fixture("several", "engine: saito450.yaml\n", "", NULL, NULL);
     char *p2 = g_strdup_printf("%s.2.yaml", path);
@@ -343,13 +365,16 @@ static void test_polar_hash(void **state)
     char *polar_b = edit(polar_a, "1.30 0.0420", "1.31 0.0420");
     free(tvt_write_file(dir, "n4412.dat", polar_b));
     mx_matrix *b = load_ok(mp);
-    for (int i = 0; i < a->ncase; i++) assert_string_not_equal(a->cases[i].hash, b->cases[i].hash);
+    for (int i = 0; i < a->ncase; i++)
+        assert_string_not_equal(a->cases[i].hash, b->cases[i].hash);
     /* the store's inputs: matrix, engine, polar */
     json_t *in = store_inputs_json(b);
     assert_int_equal(json_array_size(in), 3);
     assert_string_equal(json_string_value(json_object_get(json_array_get(in, 2), "role")), "polar");
-    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 2), "copy")), "inputs/n4412.dat");
-    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 2), "sha256")), b->engine->bem->polar_sha256[0]);
+    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 2), "copy")),
+                        "inputs/n4412.dat");
+    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 2), "sha256")),
+                        b->engine->bem->polar_sha256[0]);
     json_decref(in);
     mx_free(b);
     free(polar_b);
@@ -377,13 +402,14 @@ static void test_cli_check(void **state)
 /* a result JSON with a status and a steady or transient alternating stress */
 static json_t *result(const char *status, double pitch, double rpm, double alt, int transient)
 {
-    json_t *c = json_pack("{s:s, s:f, s:f, s:i}", "kind", transient ? "transient" : "rpm", "pitch_in", pitch,
-                          "target_rpm", rpm, "misfire", 0);
+    json_t *c = json_pack("{s:s, s:f, s:f, s:i}", "kind", transient ? "transient" : "rpm",
+                          "pitch_in", pitch, "target_rpm", rpm, "misfire", 0);
     json_t *r = json_pack("{s:s, s:o}", "status", status, "case", c);
     if (!strcmp(status, "ok")) {
         if (transient)
             json_object_set_new(r, "transient", json_pack("{s:f}", "alternating_max_mpa", alt));
-        json_object_set_new(r, "shear_mpa", json_pack("{s:f}", "alternating", transient ? alt / 2 : alt));
+        json_object_set_new(r, "shear_mpa",
+                            json_pack("{s:f}", "alternating", transient ? alt / 2 : alt));
     }
     return r;
 }
@@ -424,15 +450,17 @@ static void test_assessment(void **state)
     /* bands: pitch 6 crosses 40 MPa between 3000 (30) and 3500 (50) → 3250, back between 4000 (45)
      * and 4500 (35) → 4250; pitch 8 is negative from 5000 to its last reachable speed (open end);
      * pitch 4 negative only at its first point (open low end); misfire and transients ignored */
-    json_t *rs[] = {result("ok", 6, 4000, 45, 0), result("ok", 6, 3000, 30, 0), result("ok", 6, 3500, 50, 0),
-                    result("ok", 6, 4500, 35, 0), result("ok", 8, 4500, 38, 0), result("ok", 8, 5000, 44, 0),
-                    result("unreachable", 8, 5500, 0, 0), result("ok", 4, 2000, 41, 0), result("ok", 4, 2500, 39, 0),
-                    result("ok", 6, 0, 99, 1)};
+    json_t *rs[] = {result("ok", 6, 4000, 45, 0),         result("ok", 6, 3000, 30, 0),
+                    result("ok", 6, 3500, 50, 0),         result("ok", 6, 4500, 35, 0),
+                    result("ok", 8, 4500, 38, 0),         result("ok", 8, 5000, 44, 0),
+                    result("unreachable", 8, 5500, 0, 0), result("ok", 4, 2000, 41, 0),
+                    result("ok", 4, 2500, 39, 0),         result("ok", 6, 0, 99, 1)};
     int n = (int)(sizeof rs / sizeof rs[0]);
     json_t *mf = result("ok", 6, 5000, 80, 0);
     json_object_set_new(json_object_get(mf, "case"), "misfire", json_integer(2));
     json_t *all[16];
-    for (int i = 0; i < n; i++) all[i] = rs[i];
+    for (int i = 0; i < n; i++)
+        all[i] = rs[i];
     all[n] = mf;
     mx_band b[8];
     int nb = mx_restricted_bands(&l, all, n + 1, b, 8);
@@ -455,7 +483,8 @@ static void test_assessment(void **state)
     json_t *bj = mx_bands_json(b, nb);
     assert_int_equal(json_array_size(bj), 3);
     json_decref(bj);
-    for (int i = 0; i <= n; i++) json_decref(all[i]);
+    for (int i = 0; i <= n; i++)
+        json_decref(all[i]);
 
     /* the limits round-trip through the manifest's JSON */
     mx_matrix *m = load_ok(SMOKE);
@@ -475,9 +504,10 @@ static void test_assessment(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_smoke_expansion), cmocka_unit_test(test_survey_expansion),
+        cmocka_unit_test(test_smoke_expansion),  cmocka_unit_test(test_survey_expansion),
         cmocka_unit_test(test_hash_sensitivity), cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_polar_hash), cmocka_unit_test(test_cli_check), cmocka_unit_test(test_assessment),
+        cmocka_unit_test(test_polar_hash),       cmocka_unit_test(test_cli_check),
+        cmocka_unit_test(test_assessment),
     };
     return cmocka_run_group_tests_name("matrix", tests, setup, teardown);
 }
