@@ -217,7 +217,10 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
             json_decref(r);
             continue;
         }
-        if (WIFEXITED(status) && WEXITSTATUS(status) == EXIT_INTERRUPTED) continue;
+        /* a worker that stopped on SIGINT/SIGTERM while this run was not stopping was signalled
+         * from outside, alone: like a crash, that is a result (failed, with the reason) */
+        int stopped = WIFEXITED(status) && WEXITSTATUS(status) == EXIT_INTERRUPTED;
+        if (stopped && stop_flag) continue;
         if (WIFEXITED(status) && WEXITSTATUS(status) == EXIT_STORE) {
             if (!io_fail)
                 rc = tv_err_set(err, TV_EIO, "the result store %s cannot be written (see above)",
@@ -227,7 +230,9 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
         }
         if (stop_flag) continue; /* killed while stopping: not a result */
         char reason[160];
-        if (WIFSIGNALED(status))
+        if (stopped)
+            snprintf(reason, sizeof reason, "worker stopped by a signal sent to it alone");
+        else if (WIFSIGNALED(status))
             snprintf(reason, sizeof reason, "worker killed by signal %d (%s)", WTERMSIG(status),
                      strsignal(WTERMSIG(status)));
         else

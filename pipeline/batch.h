@@ -7,7 +7,8 @@
  * SIGINT/SIGTERM: the workers are told to stop (simcase_run's stop flag ends a case with
  * TV_EINTERRUPT; an interrupted case is not recorded), the manifest of what finished is written and
  * batch_run returns TV_EINTERRUPT.  SIGKILL at any moment loses only the cases that were running:
- * every file is renamed into place whole, and a rerun finishes the rest.
+ * every file is renamed into place whole, and a rerun finishes the rest.  (A worker signalled alone,
+ * from outside, while the run goes on is a failed case, like a crash.)
  *
  * Shards (--shard I/N, 1 <= I <= N): case k (0-based, matrix order) belongs to shard (k mod N) + 1.
  * Shard runs share the store (a shared lock: several shards may run at once, a full run may not) and

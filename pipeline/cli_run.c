@@ -206,7 +206,7 @@ int cli_run(int argc, char **argv)
         goto done;
     }
     if (schema && strcmp(schema, "matrix/1")) {
-        fprintf(stderr, "%s: %s is a '%s' file, not a matrix (tvcert: matrix/1)\n", argv[0],
+        fprintf(stderr, "%s: %s is not a matrix file (its tag is 'tvcert: %s', not matrix/1)\n", argv[0],
                 argv[1], schema);
         g_free(schema);
         goto done;

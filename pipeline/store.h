@@ -1,8 +1,14 @@
 /* store: the result store of a matrix run (DESIGN.md §5), read by the dossier and the diff.
  *
- *   DIR/manifest.json           tool version, matrix and engine (path, sha256, parsed data), inputs,
- *                               model, limits, every case in matrix order with its status, summary,
- *                               restricted speed bands.  No timestamps, no host names.
+ *   DIR/manifest.json           {tvcert_version, matrix {name, path, sha256, data}, engine {path,
+ *                               sha256, name, revision, data}, inputs [{role, path, sha256, copy}],
+ *                               model, limits (mx_limits_json), cases [{id, hash, status, reason,
+ *                               settings (case_spec_json + group), assessment {verdict,
+ *                               alternating_mpa, margin, allowable_mpa}, mean_rpm, throttle}] in
+ *                               matrix order, summary {total, ok, failed, unreachable, pending, pass,
+ *                               fail}, complete, restricted [mx_bands_json]}.  status is ok, failed
+ *                               or unreachable; "pending" only in the manifest of an interrupted
+ *                               run (complete: false).  No timestamps, no host names.
  *   DIR/cases/<id>/result.json  the simcase result JSON plus "id", "hash" and "trace_bytes" (ok cases)
  *   DIR/cases/<id>/trace.csv    recorded samples (ok cases only)
  *   DIR/freevib.json            fv_json (72 positions, 3 modes) + "critical_speeds" in the survey range
