@@ -7,6 +7,9 @@
 # case, misfires of each cylinder and two throttle transients.
 #
 # Run:   build/tvcert run cases/matrices/saito450-survey.yaml          (→ out/saito450-survey)
+#        294 cases, ~18 s with -j 2 on two cores (bench/bench_batch.c); rerunning reuses every case
+#        whose content hash is unchanged.  Elsewhere: mpirun -np N build/tvcert run ... --mpi, or
+#        --shard I/N for I = 1..N on any scheduler followed by one run without --shard (the merge).
 # Check: build/tvcert check cases/matrices/saito450-survey.yaml
 #
 # The limits below are stated with their source or reasoning (DESIGN.md §4b).  They are chosen for
