@@ -16,6 +16,7 @@ static const struct {
     {"modes", cli_modes, "strokes, inertia, natural frequencies vs crank angle, mode shapes"},
     {"simulate", cli_simulate, "one operating case to steady state: speeds, spectra, shear stress"},
     {"encoder", cli_encoder, "rig encoder capture -> angular speed, order spectrum, defects"},
+    {"run", cli_run, "a survey matrix in parallel into a result store (cached, resumable)"},
 };
 
 static void usage(FILE *f)
