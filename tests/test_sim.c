@@ -342,6 +342,23 @@ static void test_unreachable_and_failures(void **state)
     assert_int_equal(simcase_run(ed, &cs, &stop, &so, &err), TV_EINTERRUPT);
     assert_string_equal(json_string_value(json_object_get(so.result, "status")), "failed");
     simcase_out_free(&so);
+    /* an integrator that runs out of its step budget reports SUNDIALS' own reason */
+    eng_model *e = model(0);
+    sys_case sc = {.kind = SYS_FLEXIBLE, .modes = 1, .pitch_in = 6, .throttle = 0.5, .throttle_end = 0.5, .zeta1 = 0.02, .zeta_internal = -1};
+    sys_model *s = NULL;
+    tv_err e3 = {0};
+    assert_int_equal(sys_new(&s, e, &sc, &e3), 0);
+    run_opts o;
+    run_opts_default(&o);
+    o.max_steps = 1;
+    o.samples_per_rev = 16;
+    run_result r;
+    assert_int_equal(run_case(s, &o, &r, &e3), TV_ESOLVER);
+    assert_contains(e3.msg, "ERK Dormand-Prince 5(4) failed at t = ");
+    assert_contains(e3.msg, "mxstep steps taken before reaching tout");
+    run_result_free(&r);
+    sys_free(s);
+    eng_free(e);
 }
 
 /* Misfire: a cylinder that does not fire lowers the speed at fixed throttle and adds half-order
