@@ -37,22 +37,9 @@ static int teardown(void **state)
     return 0;
 }
 
-/* saito450-bem.yaml with `from` replaced by `to` (must occur exactly once), written as tmp/NAME */
 static char *variant(const char *name, const char *from, const char *to)
 {
-    char *ref = tvt_read_file(BEMREF);
-    assert_non_null(ref);
-    char *at = strstr(ref, from);
-    if (!at) print_error("'%s' not in %s\n", from, BEMREF);
-    assert_non_null(at);
-    assert_null(strstr(at + 1, from));
-    GString *s = g_string_new_len(ref, at - ref);
-    g_string_append(s, to);
-    g_string_append(s, at + strlen(from));
-    char *path = tvt_write_file(tmp, name, s->str);
-    g_string_free(s, TRUE);
-    free(ref);
-    return path;
+    return tvt_variant(BEMREF, tmp, name, from, to);
 }
 
 /* "NAME:line:column" of the first `needle` in the file, the column `off` characters into it */

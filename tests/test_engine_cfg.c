@@ -28,34 +28,14 @@ static int teardown(void **state)
     return 0;
 }
 
-/* reference text with `from` replaced by `to` (must occur exactly once) written as NAME */
 static char *variant(const char *name, const char *from, const char *to)
 {
-    char *ref = tvt_read_file(REF);
-    assert_non_null(ref);
-    char *at = strstr(ref, from);
-    if (!at) print_error("'%s' not in the reference file\n", from);
-    assert_non_null(at);
-    assert_null(strstr(at + 1, from));
-    GString *s = g_string_new_len(ref, at - ref);
-    g_string_append(s, to);
-    g_string_append(s, at + strlen(from));
-    char *path = tvt_write_file(tmp, name, s->str);
-    g_string_free(s, TRUE);
-    free(ref);
-    return path;
+    return tvt_variant(REF, tmp, name, from, to);
 }
 
-/* line number (1-based) of the first occurrence of `needle` in the file */
 static int line_of(const char *path, const char *needle)
 {
-    char *t = tvt_read_file(path);
-    char *at = strstr(t, needle);
-    assert_non_null(at);
-    int line = 1;
-    for (char *c = t; c < at; c++) line += *c == '\n';
-    free(t);
-    return line;
+    return tvt_line_of(path, needle);
 }
 
 /* load must fail with a message containing all of the given fragments */

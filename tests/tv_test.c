@@ -73,6 +73,38 @@ char *tvt_write_file(const char *dir, const char *name, const char *text)
     return out;
 }
 
+char *tvt_variant(const char *src, const char *dir, const char *name, const char *from, const char *to)
+{
+    char *ref = tvt_read_file(src);
+    if (!ref) print_error("cannot read %s\n", src);
+    assert_non_null(ref);
+    char *at = strstr(ref, from);
+    if (!at) print_error("'%s' not in %s\n", from, src);
+    assert_non_null(at);
+    if (strstr(at + 1, from)) print_error("'%s' occurs more than once in %s\n", from, src);
+    assert_null(strstr(at + 1, from));
+    GString *s = g_string_new_len(ref, at - ref);
+    g_string_append(s, to);
+    g_string_append(s, at + strlen(from));
+    char *path = tvt_write_file(dir, name, s->str);
+    g_string_free(s, TRUE);
+    free(ref);
+    return path;
+}
+
+int tvt_line_of(const char *path, const char *needle)
+{
+    char *t = tvt_read_file(path);
+    assert_non_null(t);
+    char *at = strstr(t, needle);
+    if (!at) print_error("'%s' not in %s\n", needle, path);
+    assert_non_null(at);
+    int line = 1;
+    for (char *c = t; c < at; c++) line += *c == '\n';
+    free(t);
+    return line;
+}
+
 char *tvt_read_file(const char *path)
 {
     gchar *s = NULL;

@@ -35,6 +35,12 @@ char *tvt_tmpdir(const char *tag);
 void tvt_rmtree(const char *path);
 /* write text to dir/name, return the full path (caller frees) */
 char *tvt_write_file(const char *dir, const char *name, const char *text);
+/* The text of file src with `from` replaced by `to` (`from` must occur exactly once, else the test
+ * fails), written as dir/name; returns the path (caller frees).  For "one textual change each"
+ * malformed-input fixtures. */
+char *tvt_variant(const char *src, const char *dir, const char *name, const char *from, const char *to);
+/* 1-based line of the first occurrence of needle in the file (the test fails if absent) */
+int tvt_line_of(const char *path, const char *needle);
 /* read a whole file (caller frees), NULL if unreadable */
 char *tvt_read_file(const char *path);
 
