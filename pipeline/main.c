@@ -17,6 +17,7 @@ static const struct {
     {"simulate", cli_simulate, "one operating case to steady state: speeds, spectra, shear stress"},
     {"encoder", cli_encoder, "rig encoder capture -> angular speed, order spectrum, defects"},
     {"run", cli_run, "a survey matrix in parallel into a result store (cached, resumable)"},
+    {"diff", cli_diff, "two result stores (engine revisions) case by case; exit 1/3 on changes"},
 };
 
 static void usage(FILE *f)
