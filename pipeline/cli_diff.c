@@ -1,5 +1,5 @@
-/* cli_diff: `tvcert diff RESULTS_A RESULTS_B` — what a design change did to the certification results
- * (diff.h has the rules; reports/diffpdf.h draws the PDF). */
+/* cli_diff: `tvcert diff RESULTS_A RESULTS_B` — what a design change did to the certification
+ * results (diff.h has the rules; reports/diffpdf.h draws the PDF). */
 #include "cli.h"
 
 #include "diff.h"
@@ -52,18 +52,18 @@ int cli_diff(int argc, char **argv)
     int json = 0, all = 0;
     double rel = DIF_REL_TOL, abs_mpa = DIF_ABS_TOL_MPA;
     char *pdf = NULL;
-    GOptionEntry entries[] = {
-        {"output", 'o', 0, G_OPTION_ARG_FILENAME, &pdf,
-         "also write the diff as a PDF (overlay plots, change tables)", "FILE.pdf"},
-        {"json", 0, 0, G_OPTION_ARG_NONE, &json, "one JSON object on stdout instead of the text",
-         NULL},
-        {"rel-tol", 0, 0, G_OPTION_ARG_DOUBLE, &rel,
-         "relative tolerance (default 0.01 = 1 %)", "X"},
-        {"abs-tol-mpa", 0, 0, G_OPTION_ARG_DOUBLE, &abs_mpa,
-         "absolute tolerance of stresses in MPa (default 0.1)", "Y"},
-        {"all", 'a', 0, G_OPTION_ARG_NONE, &all,
-         "text: list every matched case, not only the changed ones", NULL},
-        {NULL, 0, 0, 0, NULL, NULL, NULL}};
+    GOptionEntry entries[] = {{"output", 'o', 0, G_OPTION_ARG_FILENAME, &pdf,
+                               "also write the diff as a PDF (overlay plots, change tables)",
+                               "FILE.pdf"},
+                              {"json", 0, 0, G_OPTION_ARG_NONE, &json,
+                               "one JSON object on stdout instead of the text", NULL},
+                              {"rel-tol", 0, 0, G_OPTION_ARG_DOUBLE, &rel,
+                               "relative tolerance (default 0.01 = 1 %)", "X"},
+                              {"abs-tol-mpa", 0, 0, G_OPTION_ARG_DOUBLE, &abs_mpa,
+                               "absolute tolerance of stresses in MPa (default 0.1)", "Y"},
+                              {"all", 'a', 0, G_OPTION_ARG_NONE, &all,
+                               "text: list every matched case, not only the changed ones", NULL},
+                              {NULL, 0, 0, 0, NULL, NULL, NULL}};
     GOptionContext *ctx = g_option_context_new(
         "RESULTS_A RESULTS_B - what changed between two result stores of the same matrix");
     g_option_context_add_main_entries(ctx, entries, NULL);
@@ -77,8 +77,10 @@ int cli_diff(int argc, char **argv)
         "verdict changes, worse negative margins, then the largest relative stress changes.\n"
         "A stress has changed when |d| > rel-tol x |A| and |d| > abs-tol-mpa; a speed or a\n"
         "frequency when |d| > rel-tol x |A|.\n"
-        "Exit status: 0 no change beyond tolerance; 1 changes beyond tolerance; 3 a case PASS in A\n"
-        "is FAIL in B (a margin turned negative); 2 bad input, an incomplete store, or result sets\n"
+        "Exit status: 0 no change beyond tolerance; 1 changes beyond tolerance; 3 a case PASS in "
+        "A\n"
+        "is FAIL in B (a margin turned negative); 2 bad input, an incomplete store, or result "
+        "sets\n"
         "that are not comparable (different matrices, limits or model: what differs is listed).");
     int rc = cli_parse(ctx, &argc, &argv, NULL);
     g_option_context_free(ctx);
@@ -114,7 +116,8 @@ int cli_diff(int argc, char **argv)
                                    r->incomp[i].path, r->incomp[i].a ? r->incomp[i].a : "(absent)",
                                    r->incomp[i].b ? r->incomp[i].b : "(absent)");
         if (r->nincomp > 8) g_string_append_printf(m, "; and %d more", r->nincomp - 8);
-        fprintf(stderr, "%s: incomparable result sets: %s and %s come from different matrices: %s\n",
+        fprintf(stderr,
+                "%s: incomparable result sets: %s and %s come from different matrices: %s\n",
                 argv[0], argv[1], argv[2], m->str);
         g_string_free(m, TRUE);
     }

@@ -83,8 +83,8 @@ static json_t *load_json(const char *path, int *code, tv_err *err)
     if (!g_file_test(path, G_FILE_TEST_EXISTS)) {
         *code = tv_err_set(err, TV_EIO, "%s: no such file", path);
     } else if (je.line > 0) {
-        *code = tv_err_set(err, TV_EINPUT, "%s:%d:%d: not valid JSON: %s", path, je.line,
-                           je.column, je.text);
+        *code = tv_err_set(err, TV_EINPUT, "%s:%d:%d: not valid JSON: %s", path, je.line, je.column,
+                           je.text);
     } else {
         *code = tv_err_set(err, TV_EIO, "cannot read %s: %s", path, je.text);
     }
@@ -103,8 +103,8 @@ static void case_label(dif_sidecase *c)
         snprintf(what, sizeof what, "throttle %.0f %%", 100 * jnum(s, "throttle"));
     } else if (!strcmp(c->kind, "transient")) {
         const json_t *t = json_object_get(s, "transient");
-        snprintf(what, sizeof what, "throttle %.0f → %.0f %% in %g s", 100 * jnum(t, "throttle_from"),
-                 100 * jnum(t, "throttle_to"), jnum(t, "ramp_s"));
+        snprintf(what, sizeof what, "throttle %.0f → %.0f %% in %g s",
+                 100 * jnum(t, "throttle_from"), 100 * jnum(t, "throttle_to"), jnum(t, "ramp_s"));
     } else {
         snprintf(what, sizeof what, "%s", c->kind);
     }
@@ -131,7 +131,8 @@ static void case_values(dif_sidecase *c, const json_t *r, const mx_limits *l)
     const json_t *f1 = json_object_get(r, "f1_hz");
     c->f1_min_hz = jnum(f1, "min");
     c->f1_max_hz = jnum(f1, "max");
-    for (int i = 0; i < DIF_NORD; i++) c->amp[i] = NAN;
+    for (int i = 0; i < DIF_NORD; i++)
+        c->amp[i] = NAN;
     size_t i;
     json_t *e;
     json_array_foreach(json_object_get(r, "shear_orders"), i, e)
@@ -149,8 +150,7 @@ static int read_freevib(dif_side *s, tv_err *err)
     int rc = 0;
     json_t *j = load_json(path, &rc, err);
     if (!j) {
-        if (rc == TV_EIO)
-            tv_err_prefix(err, "%s is incomplete: ", s->dir);
+        if (rc == TV_EIO) tv_err_prefix(err, "%s is incomplete: ", s->dir);
         rc = TV_EINPUT;
         goto cleanup;
     }
@@ -292,8 +292,7 @@ static int side_load(dif_side *s, const char *dir, GPtrArray *warn, tv_err *err)
         if (strcmp(mv, c->as.verdict))
             g_ptr_array_add(warn, g_strdup_printf("%s: case %s: the manifest says %s, its "
                                                   "result.json gives %s (result.json is used)",
-                                                  dir, id, *mv ? mv : "no verdict",
-                                                  c->as.verdict));
+                                                  dir, id, *mv ? mv : "no verdict", c->as.verdict));
         slim[i] = store_slim_result(r);
         json_decref(r);
     }
@@ -303,7 +302,8 @@ static int side_load(dif_side *s, const char *dir, GPtrArray *warn, tv_err *err)
     s->bands = g_new0(mx_band, s->nband + 1);
     mx_restricted_bands(&s->limits, slim, s->ncase, s->bands, s->nband);
 cleanup:
-    for (int k = 0; slim && k < s->ncase; k++) json_decref(slim[k]);
+    for (int k = 0; slim && k < s->ncase; k++)
+        json_decref(slim[k]);
     g_free(slim);
     g_free(mpath);
     return rc;
@@ -343,15 +343,15 @@ static int leaf_equal(const json_t *a, const json_t *b)
 }
 
 typedef struct jdiff_ctx {
-    GArray *out;              /* dif_param */
+    GArray *out; /* dif_param */
     const char *source;
     const char *const *documentary; /* top-level keys marked documentary (NULL-terminated) */
 } jdiff_ctx;
 
 static void add_param(jdiff_ctx *c, const char *path, const json_t *a, const json_t *b)
 {
-    dif_param p = {.source = c->source, .path = g_strdup(path), .a = value_text(a),
-                   .b = value_text(b)};
+    dif_param p = {
+        .source = c->source, .path = g_strdup(path), .a = value_text(a), .b = value_text(b)};
     for (int i = 0; c->documentary && c->documentary[i]; i++)
         if (!strcmp(path, c->documentary[i])) p.documentary = 1;
     g_array_append_val(c->out, p);
@@ -559,7 +559,8 @@ static void match_cases(dif_result *r)
     for (int j = 0; j < r->b.ncase; j++)
         if (!used[j]) r->only_b[r->nonly_b++] = j;
     qsort(r->cases, (size_t)r->ncase, sizeof *r->cases, case_cmp);
-    for (int k = 0; k < r->ncase; k++) r->cases[k].rank = k + 1;
+    for (int k = 0; k < r->ncase; k++)
+        r->cases[k].rank = k + 1;
     g_free(used);
     g_hash_table_destroy(byk);
 }
@@ -642,7 +643,8 @@ static void compare_crit(dif_result *r)
         dif_crit *d = &r->crit[r->ncrit++];
         d->order = A->crit[i].order, d->mode = A->crit[i].mode, d->a = A->crit[i];
         int j = 0;
-        while (j < B->ncrit && (used[j] || B->crit[j].order != d->order || B->crit[j].mode != d->mode))
+        while (j < B->ncrit &&
+               (used[j] || B->crit[j].order != d->order || B->crit[j].mode != d->mode))
             j++;
         if (j == B->ncrit) {
             d->change = DIF_VANISHED;
@@ -692,7 +694,8 @@ static void summarise(dif_result *r)
     dif_summary *s = &r->sum;
     memset(s, 0, sizeof *s);
     s->params = r->nparam;
-    for (int i = 0; i < r->nparam; i++) s->params_physical += !r->params[i].documentary;
+    for (int i = 0; i < r->nparam; i++)
+        s->params_physical += !r->params[i].documentary;
     s->matched = r->ncase;
     s->only_a = r->nonly_a, s->only_b = r->nonly_b;
     for (int i = 0; i < r->ncase; i++) {
@@ -715,7 +718,8 @@ static void summarise(dif_result *r)
         s->crit_vanished += r->crit[i].change == DIF_VANISHED;
         s->crit_moved += r->crit[i].change == DIF_MOVED;
     }
-    for (int m = 0; m < r->nmode; m++) s->modes_changed += r->modes[m].flagged;
+    for (int m = 0; m < r->nmode; m++)
+        s->modes_changed += r->modes[m].flagged;
     if (r->a.nmode != r->b.nmode) s->modes_changed++;
 }
 
@@ -762,11 +766,14 @@ int dif_new(dif_result **out, const char *dir_a, const char *dir_b, const dif_op
     GArray *incomp = g_array_new(FALSE, TRUE, sizeof(dif_param));
     GPtrArray *warn = g_ptr_array_new();
     int rc = 0;
-    if (o) r->opts = *o;
-    else dif_opts_default(&r->opts);
+    if (o)
+        r->opts = *o;
+    else
+        dif_opts_default(&r->opts);
     if (!(r->opts.rel_tol >= 0 && isfinite(r->opts.rel_tol)) ||
         !(r->opts.abs_tol_mpa >= 0 && isfinite(r->opts.abs_tol_mpa))) {
-        rc = tv_err_set(err, TV_EINPUT, "tolerances must be finite and >= 0 (got rel %g, abs %g MPa)",
+        rc = tv_err_set(err, TV_EINPUT,
+                        "tolerances must be finite and >= 0 (got rel %g, abs %g MPa)",
                         r->opts.rel_tol, r->opts.abs_tol_mpa);
         goto cleanup;
     }
@@ -774,8 +781,8 @@ int dif_new(dif_result **out, const char *dir_a, const char *dir_b, const dif_op
     if ((rc = side_load(&r->b, dir_b, warn, err))) goto cleanup;
     const json_t *ma = r->a.manifest, *mb = r->b.manifest;
     if (strcmp(r->a.tool_version, r->b.tool_version))
-        g_ptr_array_add(warn, g_strdup_printf(
-                                  "the stores were made by different tvcert versions (%s, %s): "
+        g_ptr_array_add(
+            warn, g_strdup_printf("the stores were made by different tvcert versions (%s, %s): "
                                   "results may differ for reasons other than the inputs",
                                   r->a.tool_version, r->b.tool_version));
     /* what changed in the inputs */
@@ -788,8 +795,10 @@ int dif_new(dif_result **out, const char *dir_a, const char *dir_b, const dif_op
     for (guint i = 0; i < params->len; i++) {
         const dif_param *p = &g_array_index(params, dif_param, i);
         if (strcmp(p->source, "matrix") || p->documentary) continue;
-        dif_param q = {.source = "matrix", .path = g_strdup(p->path),
-                       .a = p->a ? g_strdup(p->a) : NULL, .b = p->b ? g_strdup(p->b) : NULL};
+        dif_param q = {.source = "matrix",
+                       .path = g_strdup(p->path),
+                       .a = p->a ? g_strdup(p->a) : NULL,
+                       .b = p->b ? g_strdup(p->b) : NULL};
         g_array_append_val(incomp, q);
     }
     diff_docs(incomp, "manifest", "limits", json_object_get(ma, "limits"),
@@ -804,6 +813,14 @@ int dif_new(dif_result **out, const char *dir_a, const char *dir_b, const dif_op
         compare_modes(r);
     }
 cleanup:
+    /* physical changes first, documentary ones after (each in document order) */
+    for (guint i = 0, k = 0; i < params->len; i++) {
+        dif_param p = g_array_index(params, dif_param, i);
+        if (p.documentary) continue;
+        memmove(&g_array_index(params, dif_param, k + 1), &g_array_index(params, dif_param, k),
+                (i - k) * sizeof(dif_param));
+        g_array_index(params, dif_param, k++) = p;
+    }
     r->nparam = (int)params->len;
     r->params = (dif_param *)(void *)g_array_free(params, FALSE);
     r->nincomp = (int)incomp->len;
@@ -875,8 +892,8 @@ static void case_changes(const dif_result *r, const dif_case *c, GPtrArray *out)
     if (c->flags & DIF_F_VERDICT)
         g_ptr_array_add(out, g_strdup_printf("verdict %s", dif_transition(c, t, sizeof t)));
     if (c->flags & DIF_F_WORSE_FAIL)
-        g_ptr_array_add(out, g_strdup_printf("negative margin worse: %.3f → %.3f", c->margin.a,
-                                             c->margin.b));
+        g_ptr_array_add(
+            out, g_strdup_printf("negative margin worse: %.3f → %.3f", c->margin.a, c->margin.b));
     if (c->alt_mpa.flagged)
         g_ptr_array_add(out, g_strdup_printf("alternating shear %.2f → %.2f MPa (%+.1f %%)",
                                              c->alt_mpa.a, c->alt_mpa.b, 100 * c->alt_mpa.rel));
@@ -891,8 +908,8 @@ static void case_changes(const dif_result *r, const dif_case *c, GPtrArray *out)
             g_ptr_array_add(out, g_strdup_printf("order %g amplitude %.2f → %.2f MPa", c->order[k],
                                                  c->order_amp[k].a, c->order_amp[k].b));
     if (c->flags & DIF_F_DOMINANT)
-        g_ptr_array_add(out, g_strdup_printf("dominant order %g → %g", c->dominant_a,
-                                             c->dominant_b));
+        g_ptr_array_add(out,
+                        g_strdup_printf("dominant order %g → %g", c->dominant_a, c->dominant_b));
     if (c->flags & DIF_F_ID)
         g_ptr_array_add(out, g_strdup_printf("matched by settings: id %s in A, %s in B",
                                              r->a.cases[c->ia].id, r->b.cases[c->ib].id));
@@ -902,8 +919,8 @@ static void case_changes(const dif_result *r, const dif_case *c, GPtrArray *out)
 
 static json_t *num_obj(const dif_num *n)
 {
-    return json_pack("{s:o, s:o, s:o, s:o, s:b}", "a", num_json(n->a), "b", num_json(n->b),
-                     "delta", num_json(n->delta), "rel", num_json(n->rel), "flagged", n->flagged);
+    return json_pack("{s:o, s:o, s:o, s:o, s:b}", "a", num_json(n->a), "b", num_json(n->b), "delta",
+                     num_json(n->delta), "rel", num_json(n->rel), "flagged", n->flagged);
 }
 
 static json_t *str_or_null(const char *s)
@@ -932,8 +949,8 @@ static json_t *params_json(const dif_param *p, int n, int with_doc)
 {
     json_t *a = json_array();
     for (int i = 0; i < n; i++) {
-        json_t *e = json_pack("{s:s, s:s, s:o, s:o}", "source", p[i].source, "path", p[i].path,
-                              "a", str_or_null(p[i].a), "b", str_or_null(p[i].b));
+        json_t *e = json_pack("{s:s, s:s, s:o, s:o}", "source", p[i].source, "path", p[i].path, "a",
+                              str_or_null(p[i].a), "b", str_or_null(p[i].b));
         if (with_doc) json_object_set_new(e, "documentary", json_boolean(p[i].documentary));
         json_array_append_new(a, e);
     }
@@ -962,8 +979,8 @@ static json_t *band_json(const mx_band *b)
 
 static json_t *crit_json(const fv_critical *c)
 {
-    return json_pack("{s:f, s:i, s:f, s:f, s:f}", "order", c->order, "mode", c->mode, "rpm",
-                     c->rpm, "rpm_lo", c->rpm_lo, "rpm_hi", c->rpm_hi);
+    return json_pack("{s:f, s:i, s:f, s:f, s:f}", "order", c->order, "mode", c->mode, "rpm", c->rpm,
+                     "rpm_lo", c->rpm_lo, "rpm_hi", c->rpm_hi);
 }
 
 static json_t *case_json(const dif_result *r, const dif_case *c)
@@ -973,7 +990,8 @@ static json_t *case_json(const dif_result *r, const dif_case *c)
     json_t *ch = json_array();
     GPtrArray *words = g_ptr_array_new_with_free_func(g_free);
     case_changes(r, c, words);
-    for (guint i = 0; i < words->len; i++) json_array_append_new(ch, json_string(words->pdata[i]));
+    for (guint i = 0; i < words->len; i++)
+        json_array_append_new(ch, json_string(words->pdata[i]));
     g_ptr_array_free(words, TRUE);
     json_t *orders = json_array();
     for (int k = 0; k < c->norder; k++) {
@@ -991,8 +1009,9 @@ static json_t *case_json(const dif_result *r, const dif_case *c)
     json_object_set_new(j, "flagged", json_boolean(c->flagged));
     json_object_set_new(j, "changes", ch);
     json_object_set_new(j, "status", json_pack("{s:s, s:s}", "a", a->status, "b", b->status));
-    json_object_set_new(j, "reason", json_pack("{s:o, s:o}", "a", str_or_null(a->reason), "b",
-                                               str_or_null(b->reason)));
+    json_object_set_new(
+        j, "reason",
+        json_pack("{s:o, s:o}", "a", str_or_null(a->reason), "b", str_or_null(b->reason)));
     json_object_set_new(j, "verdict",
                         json_pack("{s:s, s:s, s:b, s:s}", "a", verdict_name(c->va), "b",
                                   verdict_name(c->vb), "changed", c->va != c->vb, "transition",
@@ -1003,8 +1022,9 @@ static json_t *case_json(const dif_result *r, const dif_case *c)
     json_object_set_new(j, "margin", num_obj(&c->margin));
     json_object_set_new(j, "f1_min_hz", num_obj(&c->f1_min_hz));
     json_object_set_new(j, "f1_max_hz", num_obj(&c->f1_max_hz));
-    json_object_set_new(j, "dominant_order", json_pack("{s:o, s:o}", "a", num_json(c->dominant_a),
-                                                       "b", num_json(c->dominant_b)));
+    json_object_set_new(
+        j, "dominant_order",
+        json_pack("{s:o, s:o}", "a", num_json(c->dominant_a), "b", num_json(c->dominant_b)));
     json_object_set_new(j, "orders", orders);
     return j;
 }
@@ -1019,8 +1039,8 @@ json_t *dif_json(const dif_result *r)
     json_object_set_new(j, "b", side_json(&r->b));
     json_object_set_new(
         j, "tolerances",
-        json_pack("{s:f, s:f, s:s}", "rel_tol", r->opts.rel_tol, "abs_tol_mpa",
-                  r->opts.abs_tol_mpa, "rule",
+        json_pack("{s:f, s:f, s:s}", "rel_tol", r->opts.rel_tol, "abs_tol_mpa", r->opts.abs_tol_mpa,
+                  "rule",
                   "stresses: |delta| > rel_tol |A| and |delta| > abs_tol_mpa; speeds and "
                   "frequencies: |delta| > rel_tol |A|"));
     json_object_set_new(j, "comparable", json_boolean(r->comparable));
@@ -1029,44 +1049,42 @@ json_t *dif_json(const dif_result *r)
     json_object_set_new(j, "only_in_a", only_json(&r->a, r->only_a, r->nonly_a));
     json_object_set_new(j, "only_in_b", only_json(&r->b, r->only_b, r->nonly_b));
     json_t *cases = json_array();
-    for (int i = 0; i < r->ncase; i++) json_array_append_new(cases, case_json(r, &r->cases[i]));
+    for (int i = 0; i < r->ncase; i++)
+        json_array_append_new(cases, case_json(r, &r->cases[i]));
     json_object_set_new(j, "cases", cases);
     json_t *modes = json_array();
     for (int m = 0; m < r->nmode; m++)
-        json_array_append_new(modes, json_pack("{s:i, s:o, s:o, s:o, s:b}", "mode",
-                                               r->modes[m].mode, "f_min_hz",
-                                               num_obj(&r->modes[m].f_min_hz), "f_max_hz",
-                                               num_obj(&r->modes[m].f_max_hz), "f_mean_hz",
-                                               num_obj(&r->modes[m].f_mean_hz), "flagged",
-                                               r->modes[m].flagged));
+        json_array_append_new(
+            modes, json_pack("{s:i, s:o, s:o, s:o, s:b}", "mode", r->modes[m].mode, "f_min_hz",
+                             num_obj(&r->modes[m].f_min_hz), "f_max_hz",
+                             num_obj(&r->modes[m].f_max_hz), "f_mean_hz",
+                             num_obj(&r->modes[m].f_mean_hz), "flagged", r->modes[m].flagged));
     json_object_set_new(j, "natural_frequencies", modes);
-    json_t *bands = json_pack("{s:[], s:[], s:[], s:[]}", "appeared", "vanished", "moved",
-                              "unchanged");
+    json_t *bands =
+        json_pack("{s:[], s:[], s:[], s:[]}", "appeared", "vanished", "moved", "unchanged");
     for (int i = 0; i < r->nband; i++) {
         const dif_band *b = &r->bands[i];
-        json_t *e = b->change == DIF_APPEARED   ? band_json(&b->b)
-                    : b->change == DIF_VANISHED ? band_json(&b->a)
-                                                : json_pack("{s:f, s:o, s:o, s:o, s:o}", "pitch_in",
-                                                            b->pitch_in, "a", band_json(&b->a), "b",
-                                                            band_json(&b->b), "rpm_lo",
-                                                            num_obj(&b->rpm_lo), "rpm_hi",
-                                                            num_obj(&b->rpm_hi));
+        json_t *e = b->change == DIF_APPEARED ? band_json(&b->b)
+                    : b->change == DIF_VANISHED
+                        ? band_json(&b->a)
+                        : json_pack("{s:f, s:o, s:o, s:o, s:o}", "pitch_in", b->pitch_in, "a",
+                                    band_json(&b->a), "b", band_json(&b->b), "rpm_lo",
+                                    num_obj(&b->rpm_lo), "rpm_hi", num_obj(&b->rpm_hi));
         json_array_append_new(json_object_get(bands, dif_change_name(b->change)), e);
     }
     json_object_set_new(j, "bands", bands);
-    json_t *crit = json_pack("{s:[], s:[], s:[], s:i}", "moved", "appeared", "vanished",
-                             "unchanged", r->ncrit - s->crit_moved - s->crit_appeared -
-                                              s->crit_vanished);
+    json_t *crit =
+        json_pack("{s:[], s:[], s:[], s:i}", "moved", "appeared", "vanished", "unchanged",
+                  r->ncrit - s->crit_moved - s->crit_appeared - s->crit_vanished);
     for (int i = 0; i < r->ncrit; i++) {
         const dif_crit *c = &r->crit[i];
         if (c->change == DIF_SAME) continue;
-        json_t *e = c->change == DIF_APPEARED   ? crit_json(&c->b)
-                    : c->change == DIF_VANISHED ? crit_json(&c->a)
-                                                : json_pack("{s:f, s:i, s:o, s:o, s:o}", "order",
-                                                            c->order, "mode", c->mode, "a",
-                                                            crit_json(&c->a), "b",
-                                                            crit_json(&c->b), "rpm",
-                                                            num_obj(&c->rpm));
+        json_t *e =
+            c->change == DIF_APPEARED ? crit_json(&c->b)
+            : c->change == DIF_VANISHED
+                ? crit_json(&c->a)
+                : json_pack("{s:f, s:i, s:o, s:o, s:o}", "order", c->order, "mode", c->mode, "a",
+                            crit_json(&c->a), "b", crit_json(&c->b), "rpm", num_obj(&c->rpm));
         json_array_append_new(json_object_get(crit, dif_change_name(c->change)), e);
     }
     json_object_set_new(j, "critical_speeds", crit);
@@ -1097,7 +1115,8 @@ json_t *dif_json(const dif_result *r)
         json_object_set_new(sum, items[i].k, json_integer(items[i].v));
     json_object_set_new(j, "summary", sum);
     json_t *w = json_array();
-    for (int i = 0; i < r->nwarn; i++) json_array_append_new(w, json_string(r->warnings[i]));
+    for (int i = 0; i < r->nwarn; i++)
+        json_array_append_new(w, json_string(r->warnings[i]));
     json_object_set_new(j, "warnings", w);
     json_object_set_new(j, "exit_status", json_integer(r->exit_status));
     json_object_set_new(j, "exit_reason", json_string(r->exit_reason));
@@ -1109,8 +1128,10 @@ json_t *dif_json(const dif_result *r)
 /* "%.*f" of v, or "—" (NAN) */
 static const char *fmt(char *buf, size_t n, const char *f, double v)
 {
-    if (!isfinite(v)) snprintf(buf, n, "—");
-    else snprintf(buf, n, f, v);
+    if (!isfinite(v))
+        snprintf(buf, n, "—");
+    else
+        snprintf(buf, n, f, v);
     return buf;
 }
 
@@ -1119,13 +1140,15 @@ static void pad(FILE *f, const char *s, int width)
 {
     long n = g_utf8_strlen(s, -1);
     fputs(s, f);
-    for (long i = n; i < width; i++) fputc(' ', f);
+    for (long i = n; i < width; i++)
+        fputc(' ', f);
 }
 
 /* s right-aligned in width characters */
 static void rpad(FILE *f, const char *s, int width)
 {
-    for (long i = g_utf8_strlen(s, -1); i < width; i++) fputc(' ', f);
+    for (long i = g_utf8_strlen(s, -1); i < width; i++)
+        fputc(' ', f);
     fputs(s, f);
 }
 
@@ -1153,7 +1176,8 @@ static void print_band(FILE *f, const mx_band *b)
 
 static void print_side(FILE *f, const char *tag, const dif_side *s)
 {
-    fprintf(f, "  %s  %s: matrix %s (sha256 %.12s), engine %s revision %s (sha256 %.12s), %d cases\n",
+    fprintf(f,
+            "  %s  %s: matrix %s (sha256 %.12s), engine %s revision %s (sha256 %.12s), %d cases\n",
             tag, s->dir, s->matrix_name, s->matrix_sha256, s->engine_name,
             *s->engine_revision ? s->engine_revision : "?", s->engine_sha256, s->ncase);
 }
@@ -1173,8 +1197,10 @@ static void print_case(FILE *f, const dif_result *r, const dif_case *c)
 {
     const dif_sidecase *a = &r->a.cases[c->ia], *b = &r->b.cases[c->ib];
     char t[64], s1[32], s2[32], s3[32], s4[32], s5[32], id[2 * MX_ID_MAX + 4];
-    if (strcmp(a->id, b->id)) snprintf(id, sizeof id, "%s=%s", a->id, b->id);
-    else snprintf(id, sizeof id, "%s", a->id);
+    if (strcmp(a->id, b->id))
+        snprintf(id, sizeof id, "%s=%s", a->id, b->id);
+    else
+        snprintf(id, sizeof id, "%s", a->id);
     fprintf(f, "  %4d%s ", c->rank, c->flagged ? "*" : " ");
     pad(f, id, 18);
     fputc(' ', f);
@@ -1218,11 +1244,13 @@ void dif_print_text(const dif_result *r, FILE *f, int all_cases)
     fprintf(f, "tvcert diff\n");
     print_side(f, "A", &r->a);
     print_side(f, "B", &r->b);
-    fprintf(f, "  tolerance  stresses |Δ| > %g %% of |A| and > %g MPa; speeds, frequencies |Δ| > %g "
-               "%% of |A|\n\n",
+    fprintf(f,
+            "  tolerance  stresses |Δ| > %g %% of |A| and > %g MPa; speeds, frequencies |Δ| > %g "
+            "%% of |A|\n\n",
             100 * r->opts.rel_tol, r->opts.abs_tol_mpa, 100 * r->opts.rel_tol);
     fprintf(f, "Changed input parameters: %d", s->params_physical);
-    if (s->params > s->params_physical) fprintf(f, " (+ %d documentary)", s->params - s->params_physical);
+    if (s->params > s->params_physical)
+        fprintf(f, " (+ %d documentary)", s->params - s->params_physical);
     fputc('\n', f);
     print_params(f, r->params, r->nparam);
     if (!r->comparable) {
@@ -1241,15 +1269,17 @@ void dif_print_text(const dif_result *r, FILE *f, int all_cases)
     }
     for (int k = 0; k < 2; k++) {
         const dif_side *sd = k ? &r->b : &r->a;
-        fprintf(f, "%s %s: %d PASS, %d FAIL, %d UNREACHABLE, %d FAILED-TO-RUN (allowable %.2f MPa)\n",
+        fprintf(f,
+                "%s %s: %d PASS, %d FAIL, %d UNREACHABLE, %d FAILED-TO-RUN (allowable %.2f MPa)\n",
                 k ? "         " : "\nVerdicts", k ? "B" : "A", sd->nverdict[MX_V_PASS],
                 sd->nverdict[MX_V_FAIL], sd->nverdict[MX_V_UNREACHABLE],
                 sd->nverdict[MX_V_FAILED_TO_RUN], sd->limits.allowable_mpa);
     }
     fprintf(f, "Verdict changes: %d (%d PASS → FAIL, %d FAIL → PASS, %d other)\n",
             s->verdict_changes, s->pass_to_fail, s->fail_to_pass, s->other_verdict_changes);
-    fprintf(f, "\nRestricted speed ranges (margin < 0; ≤ / ≥: an open end, the range may extend "
-               "beyond): %d appeared, %d vanished, %d moved\n",
+    fprintf(f,
+            "\nRestricted speed ranges (margin < 0; ≤ / ≥: an open end, the range may extend "
+            "beyond): %d appeared, %d vanished, %d moved\n",
             s->bands_appeared, s->bands_vanished, s->bands_moved);
     if (r->nband == 0) fprintf(f, "  none on either side\n");
     for (int i = 0; i < r->nband; i++) {
@@ -1260,14 +1290,15 @@ void dif_print_text(const dif_result *r, FILE *f, int all_cases)
         if (b->change == DIF_MOVED || b->change == DIF_SAME) {
             fprintf(f, " → ");
             print_band(f, &b->b);
-            fprintf(f, " (ends %+.0f / %+.0f rev/min; worst margin %.3f → %.3f)\n",
-                    b->rpm_lo.delta, b->rpm_hi.delta, b->a.margin_min, b->b.margin_min);
+            fprintf(f, " (ends %+.0f / %+.0f rev/min; worst margin %.3f → %.3f)\n", b->rpm_lo.delta,
+                    b->rpm_hi.delta, b->a.margin_min, b->b.margin_min);
         } else {
             fprintf(f, " (worst margin %.3f at %.0f rev/min)\n", x->margin_min, x->rpm_worst);
         }
     }
-    fprintf(f, "\nCritical speeds (order × natural frequency band in the survey range %.0f .. %.0f "
-               "rev/min): %d moved, %d appeared, %d vanished, %d unchanged\n",
+    fprintf(f,
+            "\nCritical speeds (order × natural frequency band in the survey range %.0f .. %.0f "
+            "rev/min): %d moved, %d appeared, %d vanished, %d unchanged\n",
             r->a.limits.survey_lo_rpm, r->a.limits.survey_hi_rpm, s->crit_moved, s->crit_appeared,
             s->crit_vanished, r->ncrit - s->crit_moved - s->crit_appeared - s->crit_vanished);
     for (int i = 0; i < r->ncrit; i++) {
@@ -1284,8 +1315,9 @@ void dif_print_text(const dif_result *r, FILE *f, int all_cases)
                     c->b.rpm_lo, c->b.rpm_hi);
         fprintf(f, "\n");
     }
-    fprintf(f, "\nCases: %d matched, %d changed beyond tolerance (*), %d within; %d only in A, %d "
-               "only in B\n",
+    fprintf(f,
+            "\nCases: %d matched, %d changed beyond tolerance (*), %d within; %d only in A, %d "
+            "only in B\n",
             s->matched, s->flagged, s->within, s->only_a, s->only_b);
     for (int i = 0; i < r->nonly_a; i++) {
         const dif_sidecase *c = &r->a.cases[r->only_a[i]];
@@ -1300,7 +1332,8 @@ void dif_print_text(const dif_result *r, FILE *f, int all_cases)
         fprintf(f, " %s\n", c->as.verdict);
     }
     int shown = 0;
-    for (int i = 0; i < r->ncase; i++) shown += all_cases || r->cases[i].flagged;
+    for (int i = 0; i < r->ncase; i++)
+        shown += all_cases || r->cases[i].flagged;
     if (shown) {
         fprintf(f, "  rank  %-18s %-40s ", "case", "settings");
         pad(f, "verdict A → B", 27);
@@ -1316,6 +1349,7 @@ void dif_print_text(const dif_result *r, FILE *f, int all_cases)
         fprintf(f, "  (%d case(s) within tolerance not listed: --all lists them)\n", s->within);
 result:
     if (r->nwarn) fprintf(f, "\nWarnings:\n");
-    for (int i = 0; i < r->nwarn; i++) fprintf(f, "  %s\n", r->warnings[i]);
+    for (int i = 0; i < r->nwarn; i++)
+        fprintf(f, "  %s\n", r->warnings[i]);
     fprintf(f, "\nResult: exit %d — %s\n", r->exit_status, r->exit_reason);
 }

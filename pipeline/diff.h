@@ -30,9 +30,9 @@
  * the alternating shear|, largest first, then A's matrix order.
  *
  * Exit status (dif_result.exit_status): 2 incomparable (or, from the CLI, bad input); 3 a case PASS
- * in A is FAIL in B (a margin turned negative); 1 any other change beyond tolerance (a flagged case,
- * a case only in A or only in B, a restricted speed range that appeared, vanished or moved, a moved
- * / appeared / vanished critical speed, a natural frequency beyond tolerance); 0 otherwise —
+ * in A is FAIL in B (a margin turned negative); 1 any other change beyond tolerance (a flagged
+ * case, a case only in A or only in B, a restricted speed range that appeared, vanished or moved, a
+ * moved / appeared / vanished critical speed, a natural frequency beyond tolerance); 0 otherwise —
  * changed input parameters alone do not count, only what they did to the results.
  *
  * Ownership: dif_new allocates everything in the result; dif_free frees it (NULL allowed).  The
@@ -47,11 +47,11 @@
 #include <jansson.h>
 #include <stdio.h>
 
-#define DIF_REL_TOL 0.01     /* default relative tolerance */
-#define DIF_ABS_TOL_MPA 0.1  /* default absolute tolerance of stresses, MPa */
-#define DIF_TOP_ORDERS 3     /* dominant shear orders taken from each side */
+#define DIF_REL_TOL 0.01    /* default relative tolerance */
+#define DIF_ABS_TOL_MPA 0.1 /* default absolute tolerance of stresses, MPa */
+#define DIF_TOP_ORDERS 3    /* dominant shear orders taken from each side */
 #define DIF_MAX_ORDERS (2 * DIF_TOP_ORDERS)
-#define DIF_NORD 40          /* shear orders 0.5 ... 20 */
+#define DIF_NORD 40 /* shear orders 0.5 ... 20 */
 #define DIF_MAX_MODES 3
 
 typedef struct dif_opts {
@@ -73,15 +73,15 @@ typedef struct dif_num {
 typedef struct dif_sidecase {
     char id[MX_ID_MAX];
     char hash[65];
-    json_t *settings;   /* manifest settings (owned) */
-    char *key;          /* canonical JSON of settings without "group" (the match key) */
-    char label[128];    /* "6 in, 5300 rev/min", "8 in, throttle 100 %, cylinder 2 misfire" */
-    char kind[16];      /* rpm, throttle, transient */
+    json_t *settings; /* manifest settings (owned) */
+    char *key;        /* canonical JSON of settings without "group" (the match key) */
+    char label[128];  /* "6 in, 5300 rev/min", "8 in, throttle 100 %, cylinder 2 misfire" */
+    char kind[16];    /* rpm, throttle, transient */
     double pitch_in, target_rpm; /* target_rpm NAN unless kind rpm */
     int misfire;
-    char status[16];    /* ok, failed, unreachable */
-    char *reason;       /* NULL if none */
-    mx_assessment as;   /* recomputed from result.json with the manifest's limits */
+    char status[16];                   /* ok, failed, unreachable */
+    char *reason;                      /* NULL if none */
+    mx_assessment as;                  /* recomputed from result.json with the manifest's limits */
     double mean_rpm, max_mpa, alt_mpa; /* max: transient peak for transients */
     double f1_min_hz, f1_max_hz;
     double amp[DIF_NORD]; /* shear amplitude per order (order = (i+1)/2), NAN if absent */
@@ -91,7 +91,7 @@ typedef struct dif_sidecase {
 typedef struct dif_side {
     char *dir;
     char manifest_sha256[65];
-    json_t *manifest;   /* the whole manifest (owned); the strings below point into it */
+    json_t *manifest; /* the whole manifest (owned); the strings below point into it */
     const char *tool_version, *matrix_name, *matrix_path, *matrix_sha256;
     const char *engine_name, *engine_revision, *engine_path, *engine_sha256;
     mx_limits limits;
@@ -99,45 +99,45 @@ typedef struct dif_side {
     dif_sidecase *cases; /* manifest order */
     int nverdict[4];     /* cases per enum mx_verdict */
     int nband;
-    mx_band *bands;      /* mx_restricted_bands of this side */
+    mx_band *bands; /* mx_restricted_bands of this side */
     int nmode;
     double f_min_hz[DIF_MAX_MODES], f_max_hz[DIF_MAX_MODES], f_mean_hz[DIF_MAX_MODES];
     int ncrit;
-    fv_critical *crit;   /* freevib critical_speeds (survey range) */
+    fv_critical *crit; /* freevib critical_speeds (survey range) */
 } dif_side;
 
 /* A changed input value (or, in incomp[], a difference that makes the sets incomparable). */
 typedef struct dif_param {
-    const char *source;  /* "engine" (engine.data), "matrix" (matrix.data), "inputs" (polar files),
-                            "manifest" (its limits and model; incomp only) — static strings */
-    char *path;          /* JSON path inside it: crankshaft.segments[1].radius_stiffness_mm,
-                            limits.factors.notch_kf */
-    char *a, *b;         /* the values as text (numbers %.15g, strings quoted, else compact
-                            JSON); NULL = absent on that side */
-    int documentary;     /* name, revision, description, the matrix's engine path */
+    const char *source; /* "engine" (engine.data), "matrix" (matrix.data), "inputs" (polar files),
+                           "manifest" (its limits and model; incomp only) — static strings */
+    char *path;         /* JSON path inside it: crankshaft.segments[1].radius_stiffness_mm,
+                           limits.factors.notch_kf */
+    char *a, *b;        /* the values as text (numbers %.15g, strings quoted, else compact
+                           JSON); NULL = absent on that side */
+    int documentary;    /* name, revision, description, the matrix's engine path */
 } dif_param;
 
 enum {
     DIF_F_VERDICT = 1 << 0,      /* verdict changed */
     DIF_F_PASS_TO_FAIL = 1 << 1, /* PASS in A, FAIL in B: the margin turned negative */
     DIF_F_FAIL_TO_PASS = 1 << 2,
-    DIF_F_WORSE_FAIL = 1 << 3,   /* FAIL in both, margin worse beyond tolerance */
-    DIF_F_STRESS = 1 << 4,       /* alternating or max shear beyond tolerance */
-    DIF_F_SPEED = 1 << 5,        /* mean speed beyond tolerance */
-    DIF_F_ORDERS = 1 << 6,       /* a dominant order's amplitude beyond tolerance */
-    DIF_F_DOMINANT = 1 << 7,     /* the largest shear order is another one (information) */
-    DIF_F_ID = 1 << 8            /* matched by settings under another id (information) */
+    DIF_F_WORSE_FAIL = 1 << 3, /* FAIL in both, margin worse beyond tolerance */
+    DIF_F_STRESS = 1 << 4,     /* alternating or max shear beyond tolerance */
+    DIF_F_SPEED = 1 << 5,      /* mean speed beyond tolerance */
+    DIF_F_ORDERS = 1 << 6,     /* a dominant order's amplitude beyond tolerance */
+    DIF_F_DOMINANT = 1 << 7,   /* the largest shear order is another one (information) */
+    DIF_F_ID = 1 << 8          /* matched by settings under another id (information) */
 };
 
 typedef struct dif_case {
-    int ia, ib;          /* index in a.cases, b.cases */
-    int rank;            /* 1-based position in cases[] */
-    int tier;            /* 0 PASS→FAIL, 1 other verdict change, 2 worse FAIL, 3 flagged, 4 within */
-    int flagged;         /* changed beyond tolerance */
-    unsigned flags;      /* DIF_F_* */
+    int ia, ib;     /* index in a.cases, b.cases */
+    int rank;       /* 1-based position in cases[] */
+    int tier;       /* 0 PASS→FAIL, 1 other verdict change, 2 worse FAIL, 3 flagged, 4 within */
+    int flagged;    /* changed beyond tolerance */
+    unsigned flags; /* DIF_F_* */
     enum mx_verdict va, vb;
     dif_num mean_rpm, max_mpa, alt_mpa, margin, f1_min_hz, f1_max_hz;
-    int norder;          /* union of the dominant orders of A and B, ascending */
+    int norder; /* union of the dominant orders of A and B, ascending */
     double order[DIF_MAX_ORDERS];
     dif_num order_amp[DIF_MAX_ORDERS];
     double dominant_a, dominant_b; /* largest shear order of each side, NAN if none */
@@ -163,7 +163,7 @@ typedef struct dif_crit {
 } dif_crit;
 
 typedef struct dif_mode {
-    int mode;            /* 1-based */
+    int mode; /* 1-based */
     dif_num f_min_hz, f_max_hz, f_mean_hz;
     int flagged;
 } dif_mode;
@@ -183,29 +183,29 @@ typedef struct dif_result {
     dif_side a, b;
     int comparable;
     int nincomp;
-    dif_param *incomp;   /* why not comparable */
+    dif_param *incomp; /* why not comparable */
     int nparam;
-    dif_param *params;   /* engine.data, matrix.data and input-file differences */
+    dif_param *params; /* engine.data, matrix.data and input-file differences */
     int nonly_a, nonly_b;
     int *only_a, *only_b; /* indices into a.cases / b.cases */
     int ncase;
-    dif_case *cases;     /* matched cases, most significant first */
+    dif_case *cases; /* matched cases, most significant first */
     int nband;
-    dif_band *bands;     /* ascending pitch and speed; SAME ones included */
+    dif_band *bands; /* ascending pitch and speed; SAME ones included */
     int ncrit;
-    dif_crit *crit;      /* ascending order, mode; SAME ones included */
+    dif_crit *crit; /* ascending order, mode; SAME ones included */
     int nmode;
     dif_mode modes[DIF_MAX_MODES];
     dif_summary sum;
     int nwarn;
-    char **warnings;     /* tool versions differ, manifest verdicts that disagree with result.json */
-    int exit_status;     /* 0, 1, 2 or 3 (see above) */
+    char **warnings; /* tool versions differ, manifest verdicts that disagree with result.json */
+    int exit_status; /* 0, 1, 2 or 3 (see above) */
     char exit_reason[256];
 } dif_result;
 
-/* Read both stores and compare them.  TV_EIO: a manifest cannot be read (missing directory or file);
- * TV_EINPUT: not a tvcert manifest, an incomplete or inconsistent store, bad options.  The message
- * names the store and the file.  An incomparable pair is a success with comparable = 0. */
+/* Read both stores and compare them.  TV_EIO: a manifest cannot be read (missing directory or
+ * file); TV_EINPUT: not a tvcert manifest, an incomplete or inconsistent store, bad options.  The
+ * message names the store and the file.  An incomparable pair is a success with comparable = 0. */
 int dif_new(dif_result **out, const char *dir_a, const char *dir_b, const dif_opts *o, tv_err *err);
 void dif_free(dif_result *r);
 
