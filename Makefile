@@ -4,6 +4,7 @@
 #   make test       build and run every test; last line "N passed, N failed"
 #   make test SAN=1 the same under ASan+UBSan (objects in build-san/)
 #   make dossier    run the default Saito-450 survey and write out/saito450-survey/dossier.pdf
+#   make diff-demo  run revisions A and B of the survey, write out/diff-saito450-revA-revB/diff.{pdf,json}
 #   make bench      benchmarks (bench/), printing tables and JSON lines
 #
 # The Debian packages the build needs are installed (apt-get) when pkg-config cannot find them.
@@ -154,14 +155,19 @@ dossier: deps
 	$(TVCERT) report out/saito450-survey --template templates/regulator.yaml -o out/saito450-survey/dossier.pdf
 	@echo "dossier: out/saito450-survey/dossier.pdf"
 
+# Both revisions' surveys (cached: only changed cases rerun), the text diff on the terminal, then
+# diff.json and diff.pdf.  tvcert diff exits 1 or 3 when the results changed (expected here: the
+# revision is a design change); only 2 (bad input, incomparable stores) stops make.
+DIFF_DEMO := out/diff-saito450-revA-revB
 diff-demo: deps
 	@$(MAKE) --no-print-directory $(TVCERT)
 	$(TVCERT) run cases/matrices/saito450-survey.yaml --out out/saito450-survey
 	$(TVCERT) run cases/matrices/saito450-revB-survey.yaml --out out/saito450-revB-survey
-	-$(TVCERT) diff out/saito450-survey out/saito450-revB-survey -o out/diff-saito450-revA-revB/diff.pdf \
-	  --json > out/diff-saito450-revA-revB.json
-	@mkdir -p out/diff-saito450-revA-revB && mv -f out/diff-saito450-revA-revB.json out/diff-saito450-revA-revB/diff.json
-	@echo "diff: out/diff-saito450-revA-revB/diff.pdf"
+	@mkdir -p $(DIFF_DEMO)
+	@$(TVCERT) diff out/saito450-survey out/saito450-revB-survey; rc=$$?; [ $$rc != 2 ] || exit 2
+	@$(TVCERT) diff out/saito450-survey out/saito450-revB-survey -o $(DIFF_DEMO)/diff.pdf \
+	  --json > $(DIFF_DEMO)/diff.json; rc=$$?; [ $$rc != 2 ] || exit 2; \
+	  echo "diff: $(DIFF_DEMO)/diff.pdf and $(DIFF_DEMO)/diff.json (tvcert diff exit status $$rc)"
 
 clean:
 	rm -rf build build-san out
