@@ -199,11 +199,11 @@ static int cases_table(doc *d, const dif_result *r, int within, const char *capt
     tbl_set_caption(t, caption, err);
     /* fixed widths where the last column must keep room; automatic for the short table */
     tbl_set_column(t, 0, "#", TBL_RIGHT, within ? 0 : 8, err);
-    tbl_set_column(t, 1, "Case", TBL_LEFT, within ? 0 : 32, err);
-    tbl_set_column(t, 2, "Verdict A → B", TBL_LEFT, within ? 0 : 28, err);
-    tbl_set_column(t, 3, "τ<sub>alt</sub> A → B (MPa)", TBL_RIGHT, within ? 0 : 27, err);
+    tbl_set_column(t, 1, "Case", TBL_LEFT, within ? 0 : 31, err);
+    tbl_set_column(t, 2, "Verdict A → B", TBL_LEFT, within ? 0 : 27, err);
+    tbl_set_column(t, 3, "τ<sub>alt</sub> A → B (MPa)", TBL_RIGHT, within ? 0 : 29, err);
     tbl_set_column(t, 4, "Δ %", TBL_RIGHT, within ? 0 : 12, err);
-    tbl_set_column(t, 5, "Margin A → B", TBL_RIGHT, within ? 0 : 27, err);
+    tbl_set_column(t, 5, "Margin A → B", TBL_RIGHT, within ? 0 : 30, err);
     if (!within) tbl_set_column(t, 6, "Other changes (B vs A)", TBL_LEFT, 0, err);
     for (int i = 0; i < r->ncase && !rc; i++) {
         const dif_case *c = &r->cases[i];
@@ -373,9 +373,21 @@ static int shear_figure(doc *d, const dif_result *r, double pitch, tv_err *err)
                          .color = k ? PLOT_VERMILION : PLOT_BLUE,
                          .dash = k ? PLOT_DASHED : PLOT_SOLID,
                          .marker = k ? PLOT_MARK_SQUARE : PLOT_MARK_CIRCLE,
-                         .marker_size = 2.6};
-        plot_line(p, x, y, n, &st, err);
+                         .marker_size = 3};
+        if (n >= 2)
+            plot_line(p, x, y, n, &st, err);
+        else
+            plot_scatter(p, x, y, n, &st, err); /* a line needs two points */
     }
+    /* stresses from zero (a cropped axis would exaggerate the change), room above the allowable */
+    double top = r->a.limits.allowable_mpa;
+    for (int k = 0; k < 2; k++) {
+        const dif_side *s = k ? &r->b : &r->a;
+        size_t n = sweep(s, pitch, x, y);
+        for (size_t i = 0; i < n; i++)
+            if (isfinite(y[i])) top = fmax(top, y[i]);
+    }
+    plot_set_range(p, PLOT_Y, 0, 1.12 * top, err);
     snprintf(lab, sizeof lab, "allowable %.1f MPa", r->a.limits.allowable_mpa);
     plot_hline(p, r->a.limits.allowable_mpa, lab,
                &(plot_style){.color = PLOT_BLACK, .dash = PLOT_DASHED, .width = 1.0}, err);
