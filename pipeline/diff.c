@@ -425,7 +425,7 @@ static void diff_inputs(GArray *out, const json_t *a, const json_t *b)
             const json_t *hb = json_object_get(s == 0 ? other : e, "sha256");
             if (ha && hb && json_equal((json_t *)ha, (json_t *)hb)) continue;
             char *path = g_strdup_printf("%s.sha256", copy);
-            add_param(&c, path, s == 0 ? ha : NULL, s == 0 ? hb : ha);
+            add_param(&c, path, ha, hb); /* NULL on the side without the file */
             g_free(path);
         }
     }

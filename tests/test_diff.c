@@ -434,6 +434,49 @@ static void test_missing_extra_renamed(void **state)
     free(out), free(oa), free(ob), g_free(src), g_free(dst), g_free(from), g_free(to), g_free(x);
 }
 
+/* input changes that leave the results alone: listed, key by key, but exit 0 */
+static void test_parameters_only(void **state)
+{
+    (void)state;
+    char *x = copy_of_a("params");
+    json_t *m = load(x, "manifest.json");
+    json_t *ed = json_object_get(json_object_get(m, "engine"), "data");
+    json_object_set_new(json_object_get(ed, "crankshaft"), "shear_modulus_gpa", json_real(81.25));
+    json_t *pt = json_object_get(json_object_get(ed, "propeller"), "pitch_table");
+    json_array_append_new(
+        pt, json_pack("{s:f, s:f, s:f}", "pitch_in", 10.0, "a1_nm_s", 1.05e-3, "a2_nm_s2", 1.5e-5));
+    json_object_del(json_object_get(ed, "damping"), "zeta_internal_modes");
+    json_array_append_new(json_object_get(m, "inputs"),
+                          json_pack("{s:s, s:s, s:s, s:s}", "role", "polar", "path", "p.csv",
+                                    "sha256", "ab12", "copy", "inputs/p.csv"));
+    save(x, "manifest.json", m);
+    json_decref(m);
+    int rc;
+    json_t *d = diff_json(store_a, x, &rc, NULL, NULL);
+    assert_int_equal(rc, 0);
+    assert_int_equal(summary_int(d, "changed_parameters"), 4);
+    const char *want[4][4] = {{"engine", "crankshaft.shear_modulus_gpa", "80", "81.25"},
+                              {"engine", "damping.zeta_internal_modes", "0", NULL},
+                              {"engine", "propeller.pitch_table[3]", NULL,
+                               "{\"a1_nm_s\":0.00105,\"a2_nm_s2\":1.5e-5,\"pitch_in\":10.0}"},
+                              {"inputs", "inputs/p.csv.sha256", NULL, "\"ab12\""}};
+    for (int k = 0; k < 4; k++) {
+        json_t *e = json_array_get(json_object_get(d, "changed_parameters"), (size_t)k);
+        assert_string_equal(json_string_value(json_object_get(e, "source")), want[k][0]);
+        assert_string_equal(json_string_value(json_object_get(e, "path")), want[k][1]);
+        for (int s = 0; s < 2; s++) {
+            json_t *v = json_object_get(e, s ? "b" : "a");
+            if (want[k][2 + s])
+                assert_string_equal(json_string_value(v), want[k][2 + s]);
+            else
+                assert_true(json_is_null(v));
+        }
+    }
+    json_decref(d);
+    tvt_rmtree(x);
+    g_free(x);
+}
+
 static void test_tolerances(void **state)
 {
     (void)state;
@@ -674,6 +717,7 @@ int main(void)
         cmocka_unit_test(test_self),
         cmocka_unit_test(test_rev_a_rev_b),
         cmocka_unit_test(test_missing_extra_renamed),
+        cmocka_unit_test(test_parameters_only),
         cmocka_unit_test(test_tolerances),
         cmocka_unit_test(test_verdicts_and_bands),
         cmocka_unit_test(test_incomparable),
