@@ -77,6 +77,17 @@ int cli_check_matrix(const char *prog, const char *path)
         if (m->cases[i].group == MX_SPEED)
             lo = fmin(lo, m->cases[i].spec.target_rpm), hi = fmax(hi, m->cases[i].spec.target_rpm);
     if (m->count[MX_SPEED]) printf("  speeds     %.0f .. %.0f rev/min\n", lo, hi);
+    for (int i = 0; i < m->nmeas; i++) {
+        const mx_measurement *me = &m->meas[i];
+        const mx_case *c = &m->cases[me->case_index];
+        printf("  %s %s -> %s (%s", i ? "          " : "captures  ", me->capture, c->id,
+               me->synthetic == 1 ? "synthetic" : me->synthetic == 0 ? "rig data" : "not labelled");
+        if (isfinite(me->nominal_rpm)) printf(", nominal %.0f rev/min", me->nominal_rpm);
+        printf(")\n");
+        char note[320];
+        if (c->spec.kind == CASE_RPM && mx_measurement_note(me, c->spec.target_rpm, note, sizeof note))
+            printf("             note: %s\n", note);
+    }
     print_limits(&m->limits);
     if (m->count[MX_SPEED] && m->npitch &&
         (lo > m->limits.survey_lo_rpm + 1e-6 || hi < m->limits.survey_hi_rpm - 1e-6))

@@ -2,6 +2,7 @@
 #include "matrix.h"
 
 #include "cfg.h"
+#include "encoder.h"
 #include "version.h"
 
 #include <glib.h>
@@ -329,6 +330,11 @@ void mx_free(mx_matrix *m)
     json_decref(m->data);
     engine_doc_free(m->engine);
     g_free(m->cases);
+    for (int i = 0; i < m->nmeas; i++) {
+        g_free(m->meas[i].capture);
+        g_free(m->meas[i].sidecar);
+    }
+    g_free(m->meas);
     g_free(m);
 }
 
@@ -366,6 +372,7 @@ typedef struct ld {
     mx_matrix *m;
     GArray *cases;   /* mx_case */
     GHashTable *ids; /* id → GINT(index + 1) */
+    GArray *meas;    /* mx_measurement */
     int limits_ok;   /* rated speeds usable for idle / survey / cse340 */
     int prop_ok;
     double pitch_lo, pitch_hi;
@@ -399,7 +406,8 @@ static int id_valid(const char *s)
     return 1;
 }
 
-static void gen_id(char *id, size_t cap, const case_spec *c)
+/* generated id; a case whose model is not the matrix's gets the model's name appended */
+static void gen_id(char *id, size_t cap, const case_spec *c, enum sys_kind base_model)
 {
     char p[32], a[32], b[32], t[160];
     fmt_num(p, sizeof p, c->pitch_in);
@@ -418,6 +426,10 @@ static void gen_id(char *id, size_t cap, const case_spec *c)
         size_t n = strlen(t);
         snprintf(t + n, sizeof t - n, "-misfire%d", c->misfire);
     }
+    if (c->model != base_model) {
+        size_t n = strlen(t);
+        snprintf(t + n, sizeof t - n, "-%s", case_model_name(c->model));
+    }
     g_strlcpy(id, t, cap);
 }
 
@@ -434,7 +446,7 @@ static void add_case(ld *L, const cfg_node *n, const char *path, mx_group g, con
     if (explicit_id)
         snprintf(c.id, sizeof c.id, "%s", explicit_id);
     else
-        gen_id(c.id, sizeof c.id, cs);
+        gen_id(c.id, sizeof c.id, cs, L->m->base.model);
     gpointer prev = g_hash_table_lookup(L->ids, c.id);
     if (prev) {
         const mx_case *o = &g_array_index(L->cases, mx_case, GPOINTER_TO_INT(prev) - 1);
@@ -954,11 +966,179 @@ static void parse_extra(ld *L, const cfg_node *root)
             cfg_finish_map(d, xn, kb);
         }
         cfg_int_opt(d, e, kp, "misfire", 0, 3, &c.misfire);
+        /* a model of its own (the dossier overlays e.g. rigid and flexible at one operating point) */
+        static const char *const kinds[] = {"rigid", "flexible", "full", NULL};
+        int k = -1;
+        if (!cfg_enum_opt(d, e, kp, "model", kinds, &k) && k >= 0) c.model = (enum sys_kind)k;
+        cfg_node *mn = cfg_get(d, e, "modes");
+        if (mn && c.model != SYS_FLEXIBLE)
+            cfg_errorf(d, mn, cfg_join(kb, sizeof kb, kp, "modes"),
+                       "retained modes apply to the flexible model only (this case's model is %s)",
+                       case_model_name(c.model));
+        else
+            cfg_int_opt(d, e, kp, "modes", 0, 64, &c.modes);
         cfg_double_opt(d, e, kp, "rtol", 1e-300, 1e-2, "", &c.rtol);
         cfg_int_opt(d, e, kp, "record_cycles", 1, 1000, &c.record_cycles);
         const char *id = entry_id(L, e, kp, 1);
         cfg_finish_map(d, e, kp);
         if (cfg_error_count(d) == e0) add_case(L, e, kp, MX_EXTRA, &c, id);
+    }
+}
+
+static char *file_sha256(const char *path)
+{
+    gchar *t = NULL;
+    gsize n = 0;
+    if (!g_file_get_contents(path, &t, &n, NULL)) return NULL;
+    char *h = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)t, n);
+    g_free(t);
+    return h;
+}
+
+/* path relative to the matrix file's directory (absolute paths stay), lexically normalised */
+static char *matrix_relative(const mx_matrix *m, const char *rel)
+{
+    gchar *dir = g_path_get_dirname(m->path);
+    gchar *joined = g_path_is_absolute(rel) ? g_strdup(rel) : g_build_filename(dir, rel, NULL);
+    char *r = normalize_path(joined);
+    g_free(joined);
+    g_free(dir);
+    return r;
+}
+
+int mx_measurement_note(const mx_measurement *me, double case_rpm, char *buf, size_t cap)
+{
+    if (cap) buf[0] = '\0';
+    if (!isfinite(me->nominal_rpm) || !isfinite(case_rpm) || !(case_rpm > 0)) return 0;
+    double dev = me->nominal_rpm / case_rpm - 1;
+    if (fabs(dev) <= MX_NOMINAL_TOL) return 0;
+    snprintf(buf, cap,
+             "the capture's nominal speed %.1f rev/min is %+.1f %% from the case's %.1f rev/min "
+             "(more than %.0f %%): the comparison is of different operating points",
+             me->nominal_rpm, 100 * dev, case_rpm, 100 * MX_NOMINAL_TOL);
+    return 1;
+}
+
+/* measurements: [{capture, case}]; after the cases (ids must be known).  Capture load errors (the
+ * encoder's file:line:column) are appended to `extra`. */
+static void parse_measurements(ld *L, const cfg_node *root, GString *extra)
+{
+    cfg_doc *d = L->d;
+    cfg_node *s = cfg_get(d, root, "measurements");
+    if (!s) return;
+    if (!cfg_is_seq(s)) {
+        cfg_errorf(d, s, "measurements", "must be a list of {capture: FILE, case: ID}");
+        return;
+    }
+    for (int i = 0; i < cfg_seq_len(s); i++) {
+        char kp[64], kc[600], kk[600];
+        cfg_index(kp, sizeof kp, "measurements", i);
+        cfg_join(kc, sizeof kc, kp, "capture");
+        cfg_join(kk, sizeof kk, kp, "case");
+        cfg_node *e = cfg_seq_at(d, s, i);
+        if (!cfg_is_map(e)) {
+            cfg_errorf(d, e, kp, "must be a mapping {capture: FILE, case: ID}");
+            continue;
+        }
+        const char *rel = NULL, *cid = NULL;
+        int bad = cfg_string(d, e, kp, "capture", &rel);
+        bad |= cfg_string(d, e, kp, "case", &cid);
+        cfg_finish_map(d, e, kp);
+        if (bad) continue;
+        cfg_node *cn = cfg_get(d, e, "capture"), *kn = cfg_get(d, e, "case");
+        mx_measurement me;
+        memset(&me, 0, sizeof me);
+        me.line = cfg_line(e);
+        me.column = cfg_column(e);
+        me.nominal_rpm = me.pitch_in = me.throttle = NAN;
+        me.synthetic = -1;
+        gpointer ci = g_hash_table_lookup(L->ids, cid);
+        if (!ci)
+            cfg_errorf(d, kn, kk, "no case '%s' in this matrix (a capture is attached to one of its "
+                                  "cases, by id)",
+                       cid);
+        me.case_index = ci ? GPOINTER_TO_INT(ci) - 1 : -1;
+        const mx_case *kc_case = ci ? &g_array_index(L->cases, mx_case, me.case_index) : NULL;
+        if (kc_case && kc_case->spec.kind == CASE_TRANSIENT) {
+            cfg_errorf(d, kn, kk,
+                       "case '%s' is a throttle transient: a capture is compared with a steady "
+                       "case (its cycle and order spectrum)",
+                       cid);
+            kc_case = NULL;
+        }
+        me.capture = matrix_relative(L->m, rel);
+        if (!g_file_test(me.capture, G_FILE_TEST_IS_REGULAR)) {
+            cfg_errorf(d, cn, kc, "no capture file '%s' (looked for %s, relative to the matrix file)",
+                       rel, me.capture);
+            g_free(me.capture);
+            continue;
+        }
+        enc_capture *cap = NULL;
+        tv_err ee = {0};
+        if (enc_load(me.capture, &cap, &ee)) {
+            cfg_errorf(d, cn, kc, "'%s' is not a capture tvcert can read:", rel);
+            if (extra->len) g_string_append_c(extra, '\n');
+            g_string_append(extra, ee.msg);
+            g_free(me.capture);
+            continue;
+        }
+        const enc_meta *mt = &cap->meta;
+        me.synthetic = mt->synthetic;
+        me.teeth = mt->teeth;
+        me.nominal_rpm = mt->nominal_rpm;
+        me.pitch_in = mt->pitch_in;
+        me.throttle = mt->throttle;
+        if (mt->sidecar) me.sidecar = g_strdup(mt->sidecar);
+        enc_capture_free(cap);
+        if (kc_case && isfinite(me.pitch_in) && fabs(me.pitch_in - kc_case->spec.pitch_in) > 1e-6)
+            cfg_errorf(d, kn, kk,
+                       "the capture's sidecar %s says pitch_in %g in, but case '%s' is at %g in",
+                       me.sidecar ? me.sidecar : "", me.pitch_in, cid, kc_case->spec.pitch_in);
+        char *h = file_sha256(me.capture), *hs = me.sidecar ? file_sha256(me.sidecar) : NULL;
+        snprintf(me.sha256, sizeof me.sha256, "%s", h ? h : "");
+        snprintf(me.sidecar_sha256, sizeof me.sidecar_sha256, "%s", hs ? hs : "");
+        g_free(h);
+        g_free(hs);
+        /* result name: the capture's name without its extension; the case id appended when two
+         * entries share a name (one capture attached to two cases) */
+        gchar *base = g_path_get_basename(me.capture);
+        char *dot = strrchr(base, '.');
+        if (dot && dot != base) *dot = '\0';
+        for (char *p = base; *p; p++)
+            if (!g_ascii_isalnum(*p) && *p != '.' && *p != '-' && *p != '_') *p = '_';
+        snprintf(me.stem, sizeof me.stem, "%s", base);
+        g_free(base);
+        for (int pass = 0; pass < 2 && me.case_index >= 0; pass++) {
+            const mx_measurement *o = NULL;
+            for (guint k = 0; k < L->meas->len && !o; k++) {
+                const mx_measurement *x = &g_array_index(L->meas, mx_measurement, k);
+                if (!strcmp(x->capture, me.capture) && x->case_index == me.case_index) {
+                    cfg_errorf(d, e, kp,
+                               "capture '%s' is attached to case '%s' twice (also at line %d, "
+                               "column %d)",
+                               rel, cid, x->line, x->column);
+                    me.case_index = -1;
+                }
+                if (!strcmp(x->stem, me.stem)) o = x;
+            }
+            if (!o || me.case_index < 0) break;
+            if (pass == 0) {
+                size_t n = strlen(me.stem);
+                snprintf(me.stem + n, sizeof me.stem - n, "--%s", cid);
+            } else {
+                cfg_errorf(d, e, kp,
+                           "two captures named like '%s' are attached to case '%s' (the other at "
+                           "line %d, column %d): rename one",
+                           rel, cid, o->line, o->column);
+                me.case_index = -1;
+            }
+        }
+        if (me.case_index < 0 || cfg_error_count(d) > 0) {
+            g_free(me.capture);
+            g_free(me.sidecar);
+            continue;
+        }
+        g_array_append_val(L->meas, me);
     }
 }
 
@@ -1006,7 +1186,8 @@ int mx_load(mx_matrix **out, const char *path, tv_err *err)
     ld L = {.d = d,
             .m = m,
             .cases = g_array_new(FALSE, TRUE, sizeof(mx_case)),
-            .ids = g_hash_table_new_full(g_str_hash, g_str_equal, g_free, NULL)};
+            .ids = g_hash_table_new_full(g_str_hash, g_str_equal, g_free, NULL),
+            .meas = g_array_new(FALSE, TRUE, sizeof(mx_measurement))};
     GString *extra = g_string_new(NULL);
     numlist *pitches = g_new0(numlist, 1);
     cfg_node *root = cfg_root(d);
@@ -1044,6 +1225,7 @@ int mx_load(mx_matrix **out, const char *path, tv_err *err)
     parse_misfires(&L, root, pitches);
     parse_transients(&L, root, pitches);
     parse_extra(&L, root);
+    parse_measurements(&L, root, extra);
     cfg_finish_map(d, root, "");
     if (cfg_error_count(d) == 0 && L.cases->len == 0)
         cfg_errorf(
@@ -1084,6 +1266,9 @@ done:
         m->ncase = (int)L.cases->len;
         m->cases = (mx_case *)g_array_free(L.cases, FALSE);
         L.cases = NULL;
+        m->nmeas = (int)L.meas->len;
+        m->meas = (mx_measurement *)g_array_free(L.meas, FALSE);
+        L.meas = NULL;
         const engine_bem *b = m->engine->bem;
         for (int i = 0; i < m->ncase; i++) {
             mx_case *c = &m->cases[i];
@@ -1095,6 +1280,11 @@ done:
         }
     }
     if (L.cases) g_array_free(L.cases, TRUE);
+    for (guint i = 0; L.meas && i < L.meas->len; i++) {
+        g_free(g_array_index(L.meas, mx_measurement, i).capture);
+        g_free(g_array_index(L.meas, mx_measurement, i).sidecar);
+    }
+    if (L.meas) g_array_free(L.meas, TRUE);
     g_hash_table_destroy(L.ids);
     g_string_free(extra, TRUE);
     g_free(pitches);

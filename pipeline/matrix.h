@@ -24,11 +24,23 @@
  *   misfires:   [{cylinder: 2, pitches_in: [6], speeds_rpm: ..., throttles: [...], id}]
  *   transients: [{from: 0.3, to: 0.6, ramp_s: 0.2, hold_s: 0.3, pitches_in: [6], id}]
  *   cases:      [{pitch_in: 6, throttle: 0.5 | rpm: 4000 | transient: {from, to, ramp_s, hold_s},
- *                 misfire: 0..3, rtol, record_cycles, id}]     explicit extra cases
+ *                 misfire: 0..3, rtol, record_cycles, model: rigid|flexible|full, modes: K, id}]
+ *                                    explicit extra cases; `model` (and `modes`, flexible only)
+ *                                    override the matrix's model for that case alone
+ *   measurements: [{capture: ../measurements/x.bin, case: p6-n3640}]
+ *                                    rig encoder captures (encoder.h; path relative to the matrix
+ *                                    file) attached to a steady case of this matrix, for the
+ *                                    measured-vs-simulated comparison (correlate.h)
  *
  * Case ids are stable and readable: p6-n3600 (speed), p6-t050 (throttle %), p6-n3600-misfire2,
- * p6-tr030-060 (transient from 30 % to 60 % throttle); an explicit `id:` replaces the generated one.
- * Ids are unique within a matrix.  The content hash of a case is the SHA-256 of canonical JSON
+ * p6-tr030-060 (transient from 30 % to 60 % throttle), p6-t050-rigid (a case whose model differs
+ * from the matrix's); an explicit `id:` replaces the generated one.  Ids are unique within a matrix.
+ *
+ * A measurement is checked when the matrix is loaded: its case must exist and be steady (not a
+ * transient); the capture and its sidecar must load (the encoder's own file:line:column message
+ * follows the matrix's); a pitch given in the sidecar must be the case's.  A nominal speed more than
+ * 2 % from the case's target is allowed and noted (mx_measurement_note).  Measurements do not enter
+ * any case hash: attaching a capture reruns no case.  The content hash of a case is the SHA-256 of canonical JSON
  * (sorted keys, compact, every number a 17-digit real) of {tool_version, engine: engine_doc.data,
  * polar_sha256: [...] (blade-element propellers), case: case_spec_json}: comments, whitespace and
  * `6` vs `6.0` do not change it, any value does.  The limits are not part of it (they do not change
@@ -82,6 +94,20 @@ typedef struct mx_limits {
     double cse340_rpm;              /* CS-E 340 upper speed */
 } mx_limits;
 
+/* An encoder capture attached to a case (the `measurements:` list). */
+typedef struct mx_measurement {
+    char *capture;       /* resolved against the matrix directory, lexically normalised */
+    char *sidecar;       /* its sidecar (NAME.yaml) when there is one, else NULL (a bare CSV) */
+    char sha256[65];     /* of the capture's bytes */
+    char sidecar_sha256[65]; /* of the sidecar's bytes ("" without one) */
+    char stem[MX_ID_MAX + 80]; /* result name: measurements/<stem>.json (unique in the matrix) */
+    int case_index;      /* into mx_matrix.cases */
+    int synthetic;       /* the sidecar's label: 1 synthetic, 0 rig data, -1 not labelled */
+    int teeth;           /* the sidecar's, 0 if not given */
+    double nominal_rpm, pitch_in, throttle; /* the sidecar's, NAN when not given */
+    int line, column;    /* matrix-file position of the entry */
+} mx_measurement;
+
 typedef struct mx_matrix {
     char *path;          /* as given */
     char *name;
@@ -99,6 +125,8 @@ typedef struct mx_matrix {
     mx_case *cases;      /* in matrix order: axes (pitch-major: throttles, then speeds), misfires,
                             transients, cases */
     int count[MX_NGROUP];
+    int nmeas;
+    mx_measurement *meas; /* in matrix order */
 } mx_matrix;
 
 /* Load and validate a matrix file and its engine file.  TV_EINPUT with every message (one per line)
@@ -107,6 +135,12 @@ int mx_load(mx_matrix **out, const char *path, tv_err *err);
 void mx_free(mx_matrix *m);
 
 const char *mx_group_name(mx_group g);
+
+#define MX_NOMINAL_TOL 0.02 /* a capture's nominal speed this far from its case's is noted */
+/* The note on a capture whose nominal speed is more than 2 % from case_rpm (the case's target speed,
+ * or for a free-speed case its simulated mean speed; NAN: unknown), into buf; returns 1 when there
+ * is a note, 0 (buf "") otherwise. */
+int mx_measurement_note(const mx_measurement *me, double case_rpm, char *buf, size_t cap);
 /* index of the case with this id, or -1 */
 int mx_find(const mx_matrix *m, const char *id);
 

@@ -5,6 +5,7 @@
 #include "tv_test.h"
 
 #include "matrix.h"
+#include "simcase.h"
 #include "store.h"
 #include "version.h"
 
@@ -56,6 +57,13 @@ static char *fixture(const char *name, const char *mfrom, const char *mto, const
     assert_non_null(m0);
     assert_non_null(e0);
     char *m1 = edit(m0, "engine: ../engines/saito450.yaml", "engine: saito450.yaml");
+    /* the smoke matrix's capture, by absolute path (the fixture lives elsewhere) */
+    char *cwd = g_get_current_dir(), *abs_meas = g_strdup_printf("%s/cases/measurements/", cwd);
+    char *m1b = edit(m1, "../measurements/", abs_meas);
+    free(m1);
+    m1 = m1b;
+    g_free(cwd);
+    g_free(abs_meas);
     char *m2 = edit(m1, mfrom, mto), *e1 = edit(e0, efrom, eto);
     char *dir = g_build_filename(tmp, name, NULL);
     free(tvt_write_file(dir, "saito450.yaml", e1));
@@ -78,6 +86,21 @@ static int line_of(const char *path, const char *needle)
         line += *p == '\n';
     free(t);
     return line;
+}
+
+/* 1-based column of the first occurrence of needle in its line */
+static int column_of(const char *path, const char *needle)
+{
+    char *t = tvt_read_file(path);
+    assert_non_null(t);
+    char *at = strstr(t, needle);
+    assert_non_null(at);
+    char *bol = at;
+    while (bol > t && bol[-1] != '\n')
+        bol--;
+    int col = (int)(at - bol) + 1;
+    free(t);
+    return col;
 }
 
 static mx_matrix *load_ok(const char *path)
@@ -143,6 +166,30 @@ static void test_smoke_expansion(void **state)
     assert_int_equal(mx_find(m, "p8-n5001"), -1);
     assert_string_equal(m->name, "smoke");
     assert_string_equal(m->engine_path, "cases/engines/saito450.yaml");
+    /* one attached capture: resolved against the matrix file, hashed, labelled from its sidecar */
+    assert_int_equal(m->nmeas, 1);
+    const mx_measurement *me = &m->meas[0];
+    assert_string_equal(me->capture, "cases/measurements/saito450-p6-2760rpm-synthetic.csv");
+    assert_string_equal(me->sidecar, "cases/measurements/saito450-p6-2760rpm-synthetic.yaml");
+    assert_string_equal(me->stem, "saito450-p6-2760rpm-synthetic");
+    assert_string_equal(m->cases[me->case_index].id, "p6-n3000");
+    assert_int_equal(me->synthetic, 1);
+    assert_int_equal(me->teeth, 64);
+    assert_close(me->pitch_in, 6, 0, 0);
+    assert_close(me->nominal_rpm, 2760.036115, 1e-12, 0);
+    gchar *bytes = NULL;
+    gsize nb = 0;
+    assert_true(g_file_get_contents(me->capture, &bytes, &nb, NULL));
+    gchar *sum = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)bytes, nb);
+    assert_string_equal(me->sha256, sum);
+    g_free(sum), g_free(bytes);
+    assert_int_equal(strlen(me->sidecar_sha256), 64);
+    /* 8 % below the case's target speed: noted, not an error */
+    char note[320];
+    assert_int_equal(mx_measurement_note(me, 3000, note, sizeof note), 1);
+    assert_contains(note, "2760.0 rev/min is -8.0 % from the case's 3000.0 rev/min");
+    assert_int_equal(mx_measurement_note(me, 2800, note, sizeof note), 0); /* 1.4 % */
+    assert_string_equal(note, "");
     /* limits: allowable 372 x 0.68 x 0.95 x 0.814 / (2.5 x 1.5), survey per 14 CFR 33.43 */
     const mx_limits *l = &m->limits;
     assert_close(l->endurance_unnotched_mpa, 372, 1e-12, 0);
@@ -158,17 +205,43 @@ static void test_survey_expansion(void **state)
     (void)state;
     mx_matrix *m = load_ok(SURVEY);
     /* 3 pitches x (1800 .. 6050 step 50 = 86 speeds + full throttle), 3 misfires x (9 speeds + full
-     * throttle), 2 transients, the paper's 50 % case */
+     * throttle), 2 transients, the paper's 50 % case and its rigid twin, the rig's 4 test speeds */
     assert_int_equal(m->count[MX_SPEED], 3 * 86);
     assert_int_equal(m->count[MX_THROTTLE], 3);
     assert_int_equal(m->count[MX_MISFIRE], 30);
     assert_int_equal(m->count[MX_TRANSIENT], 2);
-    assert_int_equal(m->count[MX_EXTRA], 1);
-    assert_int_equal(m->ncase, 294);
+    assert_int_equal(m->count[MX_EXTRA], 6);
+    assert_int_equal(m->ncase, 299);
     assert_string_equal(m->cases[0].id, "p4-t100");
     assert_string_equal(m->cases[1].id, "p4-n1800");
     assert_string_equal(m->cases[86].id, "p4-n6050");
-    assert_true(mx_find(m, "p6-t050") == m->ncase - 1);
+    assert_true(mx_find(m, "p6-t050") == m->ncase - 6);
+    /* the rigid twin of the reference case: same operating point, its own model, id and hash */
+    const mx_case *flex = &m->cases[mx_find(m, "p6-t050")];
+    const mx_case *rig = &m->cases[mx_find(m, "p6-t050-rigid")];
+    assert_int_equal(flex->spec.model, SYS_FLEXIBLE);
+    assert_int_equal(rig->spec.model, SYS_RIGID);
+    assert_close(rig->spec.throttle, flex->spec.throttle, 0, 0);
+    assert_close(rig->spec.pitch_in, flex->spec.pitch_in, 0, 0);
+    assert_string_not_equal(rig->hash, flex->hash);
+    /* the four shipped captures, each on its own test-speed case */
+    static const char *const test_ids[] = {"p6-n2760", "p6-n3640", "p6-n3890", "p6-n4060"};
+    static const double test_rpm[] = {2760, 3640, 3890, 4060};
+    assert_int_equal(m->nmeas, 4);
+    for (int i = 0; i < 4; i++) {
+        const mx_measurement *me = &m->meas[i];
+        const mx_case *c = &m->cases[me->case_index];
+        assert_string_equal(c->id, test_ids[i]);
+        assert_int_equal(c->group, MX_EXTRA);
+        assert_int_equal(c->spec.kind, CASE_RPM);
+        assert_close(c->spec.target_rpm, test_rpm[i], 0, 0);
+        assert_close(c->spec.pitch_in, 6, 0, 0);
+        assert_int_equal(me->synthetic, 1);
+        char note[320];
+        assert_int_equal(mx_measurement_note(me, c->spec.target_rpm, note, sizeof note), 0);
+        assert_contains(me->capture, "cases/measurements/saito450-p6-");
+    }
+    assert_string_equal(m->meas[1].stem, "saito450-p6-3640rpm-synthetic");
     assert_true(mx_find(m, "p6-n5800-misfire3") >= 0);
     assert_true(mx_find(m, "p6-t100-misfire1") >= 0);
     assert_true(mx_find(m, "p6-tr030-100") >= 0);
@@ -272,6 +345,7 @@ static void expect_error(const char *name, const char *from, const char *to,
 {
     char *path = fixture(name, from, to, NULL, NULL);
     char want[1024];
+    if (column <= 0) column = column_of(path, line_needle); /* 0: where the needle starts */
     snprintf(want, sizeof want, "%s:%d:%d: %s", path, line_of(path, line_needle), column, what);
     load_fails(path, want);
     /* tvcert check: the same message, exit 2 */
@@ -344,6 +418,128 @@ static void test_errors(void **state)
     free(path);
 }
 
+/* measurements: every way an attached capture can be wrong, at the entry's file:line:column */
+static void test_measurement_errors(void **state)
+{
+    (void)state;
+    expect_error("meas-case", "case: p6-n3000}", "case: p6-n9999}", "p6-n9999", 0,
+                 "measurements[0].case: no case 'p6-n9999' in this matrix");
+    char *cwd = g_get_current_dir(), *abs_cap = g_strdup_printf(
+                                          "%s/cases/measurements/saito450-p6-2760rpm-synthetic.csv", cwd);
+    expect_error("meas-file", abs_cap, "nope.bin", "nope.bin", 0,
+                 "measurements[0].capture: no capture file 'nope.bin' (looked for ");
+    char *pitch_msg = g_strdup_printf(
+        "measurements[0].case: the capture's sidecar "
+        "%s/cases/measurements/saito450-p6-2760rpm-synthetic.yaml says pitch_in 6 in, but case "
+        "'p8-n3000' is at 8 in",
+        cwd);
+    expect_error("meas-pitch", "case: p6-n3000}", "case: p8-n3000}", "p8-n3000}", 0, pitch_msg);
+    g_free(pitch_msg);
+    expect_error("meas-transient", "case: p6-n3000}", "case: p6-tr030-060}", "p6-tr030-060}", 0,
+                 "measurements[0].case: case 'p6-tr030-060' is a throttle transient");
+    expect_error("meas-key", "case: p6-n3000}", "case: p6-n3000, teeth: 64}", "teeth: 64}", 0,
+                 "measurements[0].teeth: unknown key");
+    expect_error("meas-nocase", ", case: p6-n3000}", "}", "{capture:", 0,
+                 "measurements[0].case: missing required key");
+    /* the same capture on the same case twice */
+    char *twice = g_strdup_printf("%s, case: p6-n3000}\n  - {capture: %s, case: p6-n3000}", abs_cap,
+                                  abs_cap);
+    char *orig = g_strdup_printf("%s, case: p6-n3000}", abs_cap);
+    char *path = fixture("meas-twice2", orig, twice, NULL, NULL);
+    char want[1024];
+    snprintf(want, sizeof want, "%s:%d:5: measurements[1]: capture '%s' is attached to case "
+                                "'p6-n3000' twice (also at line %d, column 5)",
+             path, line_of(path, "  - {capture") + 1, abs_cap, line_of(path, "  - {capture"));
+    load_fails(path, want);
+    free(path), g_free(twice), g_free(orig);
+    /* one capture on two cases: two results, the second named after its case */
+    char *two = g_strdup_printf("%s, case: p6-n3000}\n  - {capture: %s, case: p6-n3000-misfire2}",
+                                abs_cap, abs_cap);
+    orig = g_strdup_printf("%s, case: p6-n3000}", abs_cap);
+    mx_matrix *m = load_fixture("meas-two", orig, two, NULL, NULL);
+    assert_int_equal(m->nmeas, 2);
+    assert_string_equal(m->meas[0].stem, "saito450-p6-2760rpm-synthetic");
+    assert_string_equal(m->meas[1].stem, "saito450-p6-2760rpm-synthetic--p6-n3000-misfire2");
+    mx_free(m);
+    g_free(two), g_free(orig);
+
+    /* a capture whose sidecar is broken: the matrix's position, then the encoder's own message */
+    char *dir = g_build_filename(tmp, "badcap", NULL);
+    char *side0 = tvt_read_file("cases/measurements/saito450-p6-3640rpm-synthetic.yaml");
+    char *side1 = edit(side0, "teeth: 64", "teeth: sixty-four");
+    gchar *bin = NULL;
+    gsize nbin = 0;
+    assert_true(g_file_get_contents("cases/measurements/saito450-p6-3640rpm-synthetic.bin", &bin,
+                                    &nbin, NULL));
+    char *binp = g_build_filename(dir, "cap.bin", NULL);
+    free(tvt_write_file(dir, "cap.yaml", side1));
+    assert_true(g_file_set_contents(binp, bin, (gssize)nbin, NULL));
+    char *to = g_strdup_printf("%s, case: p6-n3000}", binp);
+    orig = g_strdup_printf("%s, case: p6-n3000}", abs_cap);
+    path = fixture("meas-sidecar", orig, to, NULL, NULL);
+    mx_matrix *bad = NULL;
+    tv_err err = {0};
+    assert_int_equal(mx_load(&bad, path, &err), TV_EINPUT);
+    snprintf(want, sizeof want, "%s:%d:%d: measurements[0].capture: '%s' is not a capture tvcert can read:",
+             path, line_of(path, binp), column_of(path, binp), binp);
+    assert_contains(err.msg, want);
+    char *sidep = g_build_filename(dir, "cap.yaml", NULL);
+    snprintf(want, sizeof want, "%s:%d:8: teeth: ", sidep, line_of(sidep, "teeth: sixty"));
+    assert_contains(err.msg, want);
+    /* a truncated raw file (an odd number of bytes) does not load either */
+    assert_true(g_file_set_contents(binp, bin, 1001, NULL));
+    free(tvt_write_file(dir, "cap.yaml", side0));
+    err = (tv_err){0};
+    assert_int_equal(mx_load(&bad, path, &err), TV_EINPUT);
+    assert_contains(err.msg, "1001 bytes is not a whole number of 16-bit samples");
+    free(path), g_free(to), g_free(orig), g_free(sidep), g_free(binp), g_free(bin), free(side0);
+    g_free(side1), g_free(dir), g_free(abs_cap), g_free(cwd);
+}
+
+/* a case with a model of its own: its id says so, its hash differs, and it runs with that model */
+static void test_model_override(void **state)
+{
+    (void)state;
+    mx_matrix *base = load_fixture("ov-base", NULL, NULL, NULL, NULL);
+    mx_matrix *m = load_fixture("ov", "transients:",
+                                "cases:\n  - {pitch_in: 6, rpm: 3000, model: rigid}\n"
+                                "  - {pitch_in: 6, rpm: 3000, model: flexible, modes: 2, id: p6-n3000-m2}\n"
+                                "transients:",
+                                NULL, NULL);
+    assert_int_equal(m->ncase, base->ncase + 2);
+    int ir = mx_find(m, "p6-n3000-rigid"), i2 = mx_find(m, "p6-n3000-m2");
+    assert_true(ir >= 0 && i2 >= 0);
+    const mx_case *r = &m->cases[ir];
+    assert_int_equal(r->spec.model, SYS_RIGID);
+    assert_int_equal(r->group, MX_EXTRA);
+    assert_string_not_equal(r->hash, hash_of(m, "p6-n3000"));
+    assert_string_not_equal(m->cases[i2].hash, hash_of(m, "p6-n3000"));
+    assert_int_equal(m->cases[i2].spec.modes, 2);
+    for (int i = 0; i < base->ncase; i++) /* the other cases do not change */
+        assert_string_equal(hash_of(m, base->cases[i].id), base->cases[i].hash);
+    /* it runs rigid (the matrix's other settings kept) */
+    simcase_out so;
+    tv_err err = {0};
+    int rc = simcase_run(m->engine, &r->spec, NULL, &so, &err);
+    if (rc) print_error("%s\n", err.msg);
+    assert_int_equal(rc, 0);
+    assert_string_equal(json_string_value(json_object_get(so.result, "model")), "rigid");
+    assert_int_equal(json_integer_value(json_object_get(so.result, "modes")), 0);
+    assert_string_equal(
+        json_string_value(json_object_get(json_object_get(so.result, "case"), "model")), "rigid");
+    assert_close(json_number_value(json_object_get(so.result, "mean_rpm")), 3000, 2e-3, 0);
+    simcase_out_free(&so);
+    mx_free(m);
+    mx_free(base);
+    expect_error("ov-modes", "transients:",
+                 "cases:\n  - {pitch_in: 6, rpm: 3000, model: rigid, modes: 1}\ntransients:",
+                 "1}\ntransients", 0,
+                 "cases[0].modes: retained modes apply to the flexible model only (this case's "
+                 "model is rigid)");
+    expect_error("ov-kind", "transients:", "cases:\n  - {pitch_in: 6, rpm: 3000, model: stiff}\ntransients:",
+                 "stiff}", 0, "cases[0].model: must be one of");
+}
+
 /* a blade-element engine with a section polar file: the polar's bytes are part of every hash (the
  * engine file only names it), and it is an input of the store */
 static const char polar_a[] = "alpha CL CD\n-8.0 -0.42 0.0300\n-4.0 0.00 0.0160\n0.0 0.42 0.0110\n"
@@ -355,7 +551,10 @@ static void test_polar_hash(void **state)
     char *e0 = tvt_read_file("cases/engines/saito450-bem.yaml"), *m0 = tvt_read_file(SMOKE);
     assert_non_null(e0);
     char *e1 = edit(e0, "      naca: [", "      polar_file: n4412.dat\n      naca: [");
-    char *m1 = edit(m0, "engine: ../engines/saito450.yaml", "engine: bem.yaml");
+    char *m1a = edit(m0, "engine: ../engines/saito450.yaml", "engine: bem.yaml");
+    char *cwd = g_get_current_dir(), *abs_meas = g_strdup_printf("%s/cases/measurements/", cwd);
+    char *m1 = edit(m1a, "../measurements/", abs_meas);
+    free(m1a), g_free(cwd), g_free(abs_meas);
     char *dir = g_build_filename(tmp, "bem", NULL);
     free(tvt_write_file(dir, "bem.yaml", e1));
     free(tvt_write_file(dir, "n4412.dat", polar_a));
@@ -388,7 +587,9 @@ static void test_cli_check(void **state)
     char *out = NULL, *err = NULL;
     assert_int_equal(tvt_run_tvcert(&out, &err, "check", SURVEY, NULL), 0);
     assert_contains(out, "matrix file OK");
-    assert_contains(out, "294: 258 speed sweep, 3 throttle, 30 misfire, 2 transient, 1 extra");
+    assert_contains(out, "299: 258 speed sweep, 3 throttle, 30 misfire, 2 transient, 6 extra");
+    assert_contains(out, "cases/measurements/saito450-p6-3640rpm-synthetic.bin -> p6-n3640 (synthetic, "
+                         "nominal 3640 rev/min)");
     assert_contains(out, "1800 .. 6050 rev/min (14 CFR 33.43");
     assert_contains(out, "CS-E 340 for reference: up to 6090 rev/min");
     assert_contains(out, "allowable  52.16 MPa");
@@ -506,6 +707,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_smoke_expansion),  cmocka_unit_test(test_survey_expansion),
         cmocka_unit_test(test_hash_sensitivity), cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_measurement_errors), cmocka_unit_test(test_model_override),
         cmocka_unit_test(test_polar_hash),       cmocka_unit_test(test_cli_check),
         cmocka_unit_test(test_assessment),
     };

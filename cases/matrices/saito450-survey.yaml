@@ -4,12 +4,14 @@
 # (one retained Craig-Bampton mode, paper Sec. 4.2) with 2 % damping of the fundamental, surveyed
 # from idle to the 14 CFR 33.43 upper speed in 50 rev/min steps (CS-E 340(a) asks for 50 rev/min
 # increments) at three propeller pitches, plus full throttle at each pitch, the paper's 50 % throttle
-# case, misfires of each cylinder and two throttle transients.
+# case (and its rigid-model twin), misfires of each cylinder, two throttle transients, and the rig's
+# four test speeds with their encoder captures attached.
 #
 # Run:   build/tvcert run cases/matrices/saito450-survey.yaml          (→ out/saito450-survey)
-#        294 cases, ~18 s with -j 2 on two cores (bench/bench_batch.c); rerunning reuses every case
-#        whose content hash is unchanged.  Elsewhere: mpirun -np N build/tvcert run ... --mpi, or
-#        --shard I/N for I = 1..N on any scheduler followed by one run without --shard (the merge).
+#        299 cases and 4 captures, ~18 s with -j 2 on two cores (bench/bench_batch.c); rerunning
+#        reuses every case whose content hash is unchanged (the captures are reprocessed every run,
+#        ~0.1 s each).  Elsewhere: mpirun -np N build/tvcert run ... --mpi, or --shard I/N for
+#        I = 1..N on any scheduler followed by one run without --shard (the merge).
 # Check: build/tvcert check cases/matrices/saito450-survey.yaml
 #
 # The limits below are stated with their source or reasoning (DESIGN.md §4b).  They are chosen for
@@ -104,3 +106,24 @@ cases:
   # [paper Sec. 4.1] the paper's reference case: 6 in pitch, 50 % throttle (~4050 rev/min, near the
   # 13.5-order resonance of the 896-956 Hz fundamental)
   - {pitch_in: 6, throttle: 0.5}
+  # [paper Sec. 4.1, Figs. 8-11] its rigid-body twin, so that the dossier can overlay rigid and
+  # flexible at the reference point (what the crankshaft's flexibility adds); the rigid model's
+  # shear is from the transmitted torque and misses the resonance: it is not a certification case
+  - {pitch_in: 6, throttle: 0.5, model: rigid, id: p6-t050-rigid}
+  # [paper Sec. 5, Figs. 20-23] the four test speeds of the rig at 6 in pitch, for the captures
+  # below (the 50 rev/min sweep does not land on them)
+  - {pitch_in: 6, rpm: 2760, id: p6-n2760}
+  - {pitch_in: 6, rpm: 3640, id: p6-n3640}
+  - {pitch_in: 6, rpm: 3890, id: p6-n3890}
+  - {pitch_in: 6, rpm: 4060, id: p6-n4060}
+
+# [paper Sec. 5] 64-tooth encoder captures at the torque plate, compared with the cases above (order
+# spectrum 0.5 .. 16, one aligned 4-pi cycle, mean speed).  These four are SYNTHETIC stand-ins
+# (labelled so in their sidecars): made from simulated torque-plate speed histories of this engine
+# file with +-0.1 % tooth-pitch error and 2 mV noise, so they agree with the model by construction
+# except for the encoder's own effects; replace them by rig captures when there are some.
+measurements:
+  - {capture: ../measurements/saito450-p6-2760rpm-synthetic.csv, case: p6-n2760}
+  - {capture: ../measurements/saito450-p6-3640rpm-synthetic.bin, case: p6-n3640}
+  - {capture: ../measurements/saito450-p6-3890rpm-synthetic.bin, case: p6-n3890}
+  - {capture: ../measurements/saito450-p6-4060rpm-synthetic.bin, case: p6-n4060}
