@@ -1,0 +1,93 @@
+/* correlate: a processed encoder capture (encoder.h) against the simulated case it was attached to
+ * (simcase.h result JSON) — the measured-vs-simulated comparison of paper §5, Figs. 20–23.
+ *
+ * Order table
+ *   Orders 0.5 … max_order (the encoder's display limit teeth/4 = 16 for 64 teeth, the paper's): the
+ *   measured RMS (enc_result.rms: whole 4π cycles, corrected for interval averaging), the simulated RMS
+ *   of the propeller-side speed (the result's `orders`, ω_p: the encoder ring sits on the torque plate),
+ *   and ratio = measured / simulated (NAN when the simulated value is 0).  Orders 1, 1½, 2, 3 are the
+ *   key orders (the paper's firing spike 1½ and the 1, 2, 3 it discusses) and are flagged.
+ *
+ * Cycle
+ *   Measured: the ensemble mean of the capture's analysed 4π cycles (enc_result.omega_angle), minus its
+ *   mean.  Simulated: the result's `cycle.dw_rad_s` (one 4π cycle of ω_p − mean against the crank angle
+ *   θ1; the shaft's twist, a few mrad, is neglected).  Both are taken as Fourier series in the cycle
+ *   (harmonic h = order h/2) and compared over the same band, orders 0.5 … band_max_order (default:
+ *   the display limit, so the cycle shows exactly the content of the order table); the measured
+ *   harmonics are divided by the encoder's interval-averaging gain sinc(π·order/teeth), as its order
+ *   spectrum is.  What the band leaves out of the simulated cycle is reported (above_band_rms_rad_s).
+ *   Alignment: the capture has no TDC reference, so the measured cycle, whose angle φ counts from the
+ *   start of the encoder's analysis window (enc_result.angle0), is read at φ = θ + shift with the shift
+ *   in [0, 720) crank degrees that maximises the circular cross-correlation ∫ m(θ + s)·s_sim(θ) dθ
+ *   (searched on a 0.05° grid, refined by a parabola through the best three points).  A nearly
+ *   3-fold-symmetric cycle (firing every 240°) has three close maxima; the largest is taken, the
+ *   runner-up 240° away is reported (second_peak_ratio) so that a reader can see how decisive it was.
+ *   Both are then evaluated on the common grid 0, 2, …, 720° (COR_CYCLE_PTS points, 720° = 0°).
+ *   Agreement: nrms = RMS(measured − simulated) / RMS(simulated) over the grid, and the correlation
+ *   coefficient of the two curves.
+ *
+ * Mean speed: the encoder's (whole analysed cycles) and the result's mean_rpm, and their difference.
+ *
+ * No allocation beyond the fixed-size result; no files. */
+#ifndef TV_CORRELATE_H
+#define TV_CORRELATE_H
+
+#include "encoder.h"
+#include "err.h"
+
+#include <jansson.h>
+
+#define COR_MAX_ORDERS 64
+#define COR_CYCLE_PTS 361 /* 0 … 720° in 2° steps, as the simulated cycle */
+#define COR_MAX_HARM 256  /* harmonics of the 4π cycle: orders up to 128 */
+
+typedef struct cor_opts {
+    double max_order;      /* last order of the table; 0: the encoder's display limit (teeth/4) */
+    double band_max_order; /* cycle comparison band; 0: = max_order */
+} cor_opts;
+
+void cor_opts_default(cor_opts *o);
+
+typedef struct cor_result {
+    int synthetic;         /* the capture's label: 1, 0, -1 unknown */
+    int teeth;
+    int norders;
+    double order[COR_MAX_ORDERS];
+    double measured_rms[COR_MAX_ORDERS], simulated_rms[COR_MAX_ORDERS]; /* rad/s */
+    double ratio[COR_MAX_ORDERS];   /* measured / simulated, NAN if simulated is 0 */
+    int key[COR_MAX_ORDERS];        /* 1 for orders 1, 1.5, 2, 3 */
+    double max_order;
+    /* cycle */
+    double band_max_order;
+    int cycles_averaged;
+    double crank_deg[COR_CYCLE_PTS];
+    double measured_dw[COR_CYCLE_PTS], simulated_dw[COR_CYCLE_PTS]; /* rad/s about each mean */
+    double shift_deg;               /* measured angle φ = crank angle θ + shift_deg */
+    double second_peak_ratio;       /* best cross-correlation 240° or 480° away / the maximum */
+    double nrms;                    /* RMS(measured − simulated) / RMS(simulated) */
+    double correlation;             /* Pearson coefficient of the two curves */
+    double measured_cycle_rms, simulated_cycle_rms; /* rad/s, over the band */
+    double above_band_rms;          /* simulated cycle content above the band (rad/s RMS) */
+    /* mean speed */
+    double mean_rpm_measured, mean_rpm_simulated;
+} cor_result;
+
+/* Compare.  er: a processed capture; synthetic: its label (enc_meta.synthetic); case_result: the
+ * simulated case's result JSON (status ok, with orders, cycle and mean_rpm).  TV_EINPUT with a reason
+ * when the case result cannot be compared (not ok, a transient without a cycle, fields missing) or
+ * the capture has no analysed cycle.  o may be NULL (defaults). */
+int cor_compute(const enc_result *er, int synthetic, const json_t *case_result, const cor_opts *o,
+                cor_result *out, tv_err *err);
+
+/* {orders: [{order, measured_rms_rad_s, simulated_rms_rad_s, ratio, key}], key_orders: [1, 1.5, 2,
+ *  3], max_order, cycle: {crank_deg[], measured_dw_rad_s[], simulated_dw_rad_s[], shift_deg,
+ *  shift_note, second_peak_ratio, nrms_difference, correlation, measured_rms_rad_s,
+ *  simulated_rms_rad_s, band_max_order, above_band_rms_rad_s, cycles_averaged}, mean_rpm: {measured,
+ *  simulated, difference, difference_pct}, synthetic: true | false | null}.  Non-finite numbers are
+ * null.  Caller owns the reference. */
+json_t *cor_json(const cor_result *r);
+
+/* The ratio of one order (NAN if not in the table). */
+double cor_ratio(const cor_result *r, double order);
+
+#endif
