@@ -266,6 +266,86 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
     return stop_flag ? TV_EINTERRUPT : 0;
 }
 
+/* ---- captures ----------------------------------------------------------------------------- */
+
+/* Process the attached captures (store.h) after the cases: each in its own forked worker, like a case,
+ * so that a capture that crashes the processing is a failed measurement and not a lost run.  meas[k]
+ * gets measurement k's JSON; it stays NULL (pending) when its case has not finished or the run is
+ * stopping.  Returns 0 or TV_EIO (the store cannot be written). */
+static int run_captures(const mx_matrix *m, const store *s, const batch_opts *o, json_t *const *res,
+                        json_t **meas, batch_stats *st, tv_err *err)
+{
+    int rc = 0;
+    for (int k = 0; k < m->nmeas && !rc && !stop_flag; k++) {
+        const mx_measurement *me = &m->meas[k];
+        const mx_case *c = &m->cases[me->case_index];
+        if (!res[me->case_index]) continue; /* its case is pending */
+        char *rel = store_measurement_rel(me);
+        double t0 = now_s();
+        fflush(NULL);
+        pid_t pid = fork();
+        if (pid == 0) {
+            signal(SIGCHLD, SIG_DFL);
+            prctl(PR_SET_PDEATHSIG, SIGTERM);
+            if (o->fault_crash && !strcmp(o->fault_crash, me->stem)) abort();
+            json_t *full = NULL;
+            store_case_cached(s, c, &full);
+            json_t *mj = store_measurement_json(m, k, full);
+            tv_err we = {0};
+            int wr = store_write_json(s, rel, mj, &we);
+            if (wr) fprintf(o->log, "%s: %s\n", o->prog, we.msg);
+            _exit(wr ? EXIT_STORE : EXIT_RECORDED);
+        }
+        json_t *mj = NULL;
+        char reason[200] = "";
+        if (pid < 0) {
+            snprintf(reason, sizeof reason, "cannot start a worker process: %s", g_strerror(errno));
+        } else {
+            int status = 0;
+            while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+            }
+            if (WIFEXITED(status) && WEXITSTATUS(status) == EXIT_RECORDED) {
+                char *path = g_build_filename(store_dir(s), rel, NULL);
+                mj = json_load_file(path, 0, NULL);
+                g_free(path);
+                if (!mj) snprintf(reason, sizeof reason, "the worker's result cannot be read back");
+            } else if (WIFEXITED(status) && WEXITSTATUS(status) == EXIT_STORE) {
+                rc = tv_err_set(err, TV_EIO, "the result store %s cannot be written (see above)",
+                                store_dir(s));
+            } else if (WIFSIGNALED(status)) {
+                snprintf(reason, sizeof reason, "worker killed by signal %d (%s)", WTERMSIG(status),
+                         strsignal(WTERMSIG(status)));
+            } else {
+                snprintf(reason, sizeof reason, "worker exited with status %d without a result",
+                         WEXITSTATUS(status));
+            }
+        }
+        if (!mj && !rc) {
+            mj = store_measurement_failed(m, k, reason);
+            rc = store_write_json(s, rel, mj, err);
+        }
+        if (mj) {
+            const char *stt = json_string_value(json_object_get(mj, "status"));
+            int ok = stt && !strcmp(stt, "ok");
+            st->meas_ok += ok;
+            st->meas_failed += !ok;
+            if (!o->quiet) {
+                json_t *cy = json_object_get(json_object_get(mj, "correlation"), "cycle");
+                if (ok)
+                    fprintf(o->log, "capture %s -> %s ok %.2f s (cycle nrms %.3f)\n", me->stem,
+                            c->id, now_s() - t0,
+                            json_number_value(json_object_get(cy, "nrms_difference")));
+                else
+                    fprintf(o->log, "capture %s -> %s failed: %s\n", me->stem, c->id,
+                            json_string_value(json_object_get(mj, "reason")));
+            }
+        }
+        meas[k] = mj;
+        g_free(rel);
+    }
+    return rc;
+}
+
 /* ---- the run ------------------------------------------------------------------------------ */
 
 static void count_results(const mx_matrix *m, json_t *const *r, const int *sel, int nsel,
@@ -406,12 +486,17 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
     }
     st->interrupted = flags[0];
     int counts[4] = {0};
+    json_t **meas = g_new0(json_t *, m->nmeas + 1);
     if (rank == 0) {
         store_read_missing(s, m, res); /* other ranks' cases; --force cases that did not run */
         count_results(m, res, sel, nsel, st);
         if (full) {
+            st->meas_total = m->nmeas;
+            if (!flags[0] && !flags[1] && run_captures(m, s, o, res, meas, st, err)) flags[1] = 1;
+            for (int k = 0; k < m->nmeas; k++)
+                st->meas_pending += !meas[k];
             tv_err we = {0};
-            if (store_write_manifest(s, m, res, &we)) {
+            if (store_write_manifest(s, m, res, meas, &we)) {
                 fprintf(o->log, "%s: %s\n", o->prog, we.msg);
                 if (!flags[1]) tv_err_set(err, TV_EIO, "%s", we.msg);
                 flags[1] = 1;
@@ -430,6 +515,9 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
     if (rc == TV_EIO && !err->code)
         tv_err_set(err, TV_EIO, "the result store %s cannot be written", dir);
     if (rc == TV_EINTERRUPT) tv_err_set(err, TV_EINTERRUPT, "interrupted");
+    for (int k = 0; k < m->nmeas; k++)
+        json_decref(meas[k]);
+    g_free(meas);
 cleanup:
     for (int i = 0; i < m->ncase; i++)
         json_decref(res[i]);

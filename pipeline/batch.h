@@ -16,7 +16,11 @@
  * cached, runs whatever is missing and writes inputs/, freevib.json and the complete manifest
  * (merge_only: run nothing, only write the manifest of what is there).
  * MPI (--mpi): rank 0 takes the store's lock, prepares it and hands pending case k to rank k mod size;
- * every rank runs its cases with `jobs` local workers; rank 0 writes the manifest. */
+ * every rank runs its cases with `jobs` local workers; rank 0 writes the manifest.
+ * Captures (the matrix's measurements): after the cases, a full run (or merge) on rank 0 processes
+ * every attached capture whose case has finished, one forked worker each, into
+ * measurements/<stem>.json (store.h); a capture that cannot be processed is a failed measurement with
+ * its reason and changes no case.  Skipped (pending) when the run is interrupted. */
 #ifndef TV_BATCH_H
 #define TV_BATCH_H
 
@@ -35,7 +39,8 @@ typedef struct batch_opts {
     int progress_bar;        /* 1: one updating line on `log` (a terminal); 0: one line per case */
     int quiet;               /* no per-case lines */
     FILE *log;               /* progress and messages (stderr) */
-    const char *fault_crash; /* test hook: the worker of this case id aborts (TVCERT_FAULT_CRASH) */
+    const char *fault_crash; /* test hook: the worker of this case id or capture stem aborts
+                                (TVCERT_FAULT_CRASH) */
     const char *fault_write; /* test hook: store writes whose path contains this fail (TVCERT_FAULT_WRITE) */
 } batch_opts;
 
@@ -47,6 +52,7 @@ typedef struct batch_stats {
     int cached, ran;         /* of the selected: found finished, run now */
     int ok, failed, unreachable, pending; /* of the selected, after the run */
     int interrupted;         /* stopped by SIGINT/SIGTERM */
+    int meas_total, meas_ok, meas_failed, meas_pending; /* attached captures (full runs only) */
     int rank, nranks;        /* MPI (0, 1 otherwise) */
     double wall_s;
     long worker_maxrss_kb;   /* largest worker's peak resident set (getrusage RUSAGE_CHILDREN) */

@@ -130,6 +130,39 @@ static void print_findings(const char *dir)
                json_real_value(json_object_get(e, "margin_min")),
                json_real_value(json_object_get(e, "rpm_worst")));
     }
+    json_array_foreach(json_object_get(j, "measurements"), i, e)
+    {
+        const char *st = json_string_value(json_object_get(e, "status"));
+        const char *cap = json_string_value(json_object_get(e, "capture"));
+        const char *cid = json_string_value(json_object_get(e, "case"));
+        const char *w = json_string_value(json_object_get(e, "warning"));
+        if (!st || strcmp(st, "ok")) {
+            printf("  capture    %s -> %s %s: %s\n", cap, cid, st ? st : "failed",
+                   json_string_value(json_object_get(e, "reason")));
+            continue;
+        }
+        /* the headline numbers, from the measurement's file */
+        char *rp = g_build_filename(dir, json_string_value(json_object_get(e, "result")), NULL);
+        json_t *mj = json_load_file(rp, 0, NULL);
+        g_free(rp);
+        json_t *cor = json_object_get(mj, "correlation");
+        json_t *cy = json_object_get(cor, "cycle"), *mr = json_object_get(cor, "mean_rpm");
+        double r15 = NAN;
+        size_t q;
+        json_t *o;
+        json_array_foreach(json_object_get(cor, "orders"), q, o) if (json_number_value(
+                                                                      json_object_get(o, "order")) == 1.5)
+            r15 = json_number_value(json_object_get(o, "ratio"));
+        printf("  capture    %s -> %s%s: order 1.5 measured/simulated %.3f, cycle RMS difference "
+               "%.1f %% (shift %.1f deg), mean %.1f / %.1f rev/min\n",
+               cap, cid, json_is_true(json_object_get(e, "synthetic")) ? " (synthetic)" : "", r15,
+               100 * json_number_value(json_object_get(cy, "nrms_difference")),
+               json_number_value(json_object_get(cy, "shift_deg")),
+               json_number_value(json_object_get(mr, "measured")),
+               json_number_value(json_object_get(mr, "simulated")));
+        if (w) printf("             note: %s\n", w);
+        json_decref(mj);
+    }
     json_t *sum = json_object_get(j, "summary");
     printf("  verdicts   %lld PASS, %lld FAIL (allowable %.2f MPa)\n",
            json_integer_value(json_object_get(sum, "pass")),
@@ -169,8 +202,11 @@ int cli_run(int argc, char **argv)
         "an\n"
         "interrupted or killed run is resumed by running the same command again.  Shards: run\n"
         "'--shard I/N' for I = 1..N (any scheduler), then once without --shard to merge.\n"
+        "Attached captures (the matrix's measurements:) are processed after the cases, every run,\n"
+        "into DIR/measurements/<name>.json (encoder result and the comparison with the case).\n"
         "Results are reproducible byte for byte except result.json's \"cpu_s\" (CPU time).\n"
-        "Exit status: 0 all cases ok or unreachable, 1 some failed, 2 bad input or the store is\n"
+        "Exit status: 0 all cases ok or unreachable and all captures processed, 1 some case or\n"
+        "capture failed, 2 bad input or the store is\n"
         "unusable (in use by another run, cannot be written), 130 interrupted.");
     int rc = cli_parse(ctx, &argc, &argv, NULL);
     g_option_context_free(ctx);
@@ -248,6 +284,9 @@ int cli_run(int argc, char **argv)
                "cached) in %.1f s\n",
                dir, st.selected, o.shard_n ? " in this shard" : "", st.ok, st.unreachable,
                st.failed, st.pending, st.ran, st.cached, st.wall_s);
+        if (st.meas_total)
+            printf("%s: %d captures: %d ok, %d failed, %d pending\n", dir, st.meas_total,
+                   st.meas_ok, st.meas_failed, st.meas_pending);
         if (!o.shard_n) print_findings(dir);
         fflush(stdout);
     }
@@ -269,7 +308,7 @@ int cli_run(int argc, char **argv)
         rc = 1;
         goto done;
     }
-    rc = st.failed ? 1 : 0;
+    rc = st.failed || st.meas_failed ? 1 : 0; /* a failed capture is a failed item */
 done:
     mx_free(m);
     g_free(dir);

@@ -1,6 +1,8 @@
 /* store: result store files, atomic writes, the lock, the manifest. */
 #include "store.h"
 
+#include "correlate.h"
+#include "encoder.h"
 #include "freevib.h"
 #include "version.h"
 
@@ -355,6 +357,12 @@ typedef struct input {
     char *copy; /* inputs/<name> */
 } input;
 
+typedef struct inputs {
+    int n;
+    input *in;
+    int *meas_capture, *meas_sidecar; /* per measurement: index into in (sidecar -1: none) */
+} inputs;
+
 static char *file_sha(const char *path)
 {
     gchar *t = NULL;
@@ -365,81 +373,131 @@ static char *file_sha(const char *path)
     return h;
 }
 
-static int list_inputs(const mx_matrix *m, input *in, int cap)
+static int copy_taken(const inputs *L, int upto, const char *name)
 {
-    int n = 0;
-    in[n++] = (input){"matrix", g_strdup(m->path), "", NULL};
-    snprintf(in[0].sha, 65, "%s", m->sha256);
-    in[n] = (input){"engine", g_strdup(m->engine_path), "", NULL};
-    snprintf(in[n++].sha, 65, "%s", m->engine->sha256);
-    const engine_bem *b = m->engine->bem;
-    for (int i = 0; b && i < b->npolar && n < cap; i++) {
-        in[n] = (input){"polar", g_strdup(b->polar_path[i]), "", NULL};
-        snprintf(in[n++].sha, 65, "%s", b->polar_sha256[i]);
-    }
-    /* copy names: the base name, made unique by a numeric prefix in list order */
-    for (int i = 0; i < n; i++) {
-        char *base = g_path_get_basename(in[i].path);
-        char *name = g_strdup(base);
-        for (int k = 2;; k++) {
-            int clash = 0;
-            for (int j = 0; j < i; j++)
-                clash |= !strcmp(in[j].copy + strlen("inputs/"), name);
-            if (!clash) break;
-            g_free(name);
-            name = g_strdup_printf("%d-%s", k, base);
-        }
-        in[i].copy = g_strconcat("inputs/", name, NULL);
-        g_free(name);
-        g_free(base);
-    }
-    return n;
+    for (int j = 0; j < upto; j++)
+        if (L->in[j].copy && !strcmp(L->in[j].copy + strlen("inputs/"), name)) return 1;
+    return 0;
 }
 
-static void free_inputs(input *in, int n)
+/* the index of an input with this role and path, or -1 */
+static int find_input(const inputs *L, const char *role, const char *path)
 {
-    for (int i = 0; i < n; i++) {
-        g_free(in[i].path);
-        g_free(in[i].copy);
+    for (int j = 0; j < L->n; j++)
+        if (!strcmp(L->in[j].role, role) && !strcmp(L->in[j].path, path)) return j;
+    return -1;
+}
+
+static void add_input(inputs *L, const char *role, const char *path, const char *sha)
+{
+    input *x = &L->in[L->n++];
+    *x = (input){role, g_strdup(path), "", NULL};
+    snprintf(x->sha, sizeof x->sha, "%s", sha ? sha : "");
+}
+
+static void list_inputs(const mx_matrix *m, inputs *L)
+{
+    const engine_bem *b = m->engine->bem;
+    int cap = 2 + (b ? b->npolar : 0) + 2 * m->nmeas;
+    L->in = g_new0(input, cap);
+    L->meas_capture = g_new0(int, m->nmeas + 1);
+    L->meas_sidecar = g_new0(int, m->nmeas + 1);
+    L->n = 0;
+    add_input(L, "matrix", m->path, m->sha256);
+    add_input(L, "engine", m->engine_path, m->engine->sha256);
+    for (int i = 0; b && i < b->npolar; i++)
+        add_input(L, "polar", b->polar_path[i], b->polar_sha256[i]);
+    int first_capture = L->n;
+    /* captures and their sidecars, once each (a capture may be attached to several cases) */
+    for (int k = 0; k < m->nmeas; k++) {
+        const mx_measurement *me = &m->meas[k];
+        int c = find_input(L, "capture", me->capture);
+        if (c < 0) {
+            c = L->n;
+            add_input(L, "capture", me->capture, me->sha256);
+            if (me->sidecar) add_input(L, "capture-sidecar", me->sidecar, me->sidecar_sha256);
+        }
+        L->meas_capture[k] = c;
+        L->meas_sidecar[k] = me->sidecar ? find_input(L, "capture-sidecar", me->sidecar) : -1;
     }
+    /* copy names: the base name, made unique by a numeric prefix in list order; a capture and its
+     * sidecar get the same prefix, so that the copy of a capture still finds its sidecar */
+    for (int i = 0; i < L->n; i++) {
+        if (L->in[i].copy) continue;
+        int pair = i >= first_capture && !strcmp(L->in[i].role, "capture") && i + 1 < L->n &&
+                   !strcmp(L->in[i + 1].role, "capture-sidecar");
+        char *base = g_path_get_basename(L->in[i].path);
+        char *base2 = pair ? g_path_get_basename(L->in[i + 1].path) : NULL;
+        char *name = g_strdup(base), *name2 = base2 ? g_strdup(base2) : NULL;
+        for (int k = 2; copy_taken(L, i, name) || (name2 && copy_taken(L, i, name2)); k++) {
+            g_free(name);
+            g_free(name2);
+            name = g_strdup_printf("%d-%s", k, base);
+            name2 = base2 ? g_strdup_printf("%d-%s", k, base2) : NULL;
+        }
+        L->in[i].copy = g_strconcat("inputs/", name, NULL);
+        if (pair) L->in[i + 1].copy = g_strconcat("inputs/", name2, NULL);
+        g_free(name);
+        g_free(name2);
+        g_free(base);
+        g_free(base2);
+    }
+}
+
+static void free_inputs(inputs *L)
+{
+    for (int i = 0; i < L->n; i++) {
+        g_free(L->in[i].path);
+        g_free(L->in[i].copy);
+    }
+    g_free(L->in);
+    g_free(L->meas_capture);
+    g_free(L->meas_sidecar);
 }
 
 json_t *store_inputs_json(const mx_matrix *m)
 {
-    input in[BEM_MAX_ROWS + 2];
-    int n = list_inputs(m, in, BEM_MAX_ROWS + 2);
+    inputs L;
+    list_inputs(m, &L);
     json_t *a = json_array();
-    for (int i = 0; i < n; i++) {
-        if (!in[i].sha[0]) {
-            char *h = file_sha(in[i].path);
-            snprintf(in[i].sha, 65, "%s", h);
+    for (int i = 0; i < L.n; i++) {
+        input *x = &L.in[i];
+        if (!x->sha[0]) {
+            char *h = file_sha(x->path);
+            snprintf(x->sha, 65, "%s", h);
             g_free(h);
         }
-        json_array_append_new(a, json_pack("{s:s, s:s, s:s, s:s}", "role", in[i].role, "path",
-                                           in[i].path, "sha256", in[i].sha, "copy", in[i].copy));
+        json_array_append_new(a, json_pack("{s:s, s:s, s:s, s:s}", "role", x->role, "path",
+                                           x->path, "sha256", x->sha, "copy", x->copy));
     }
-    free_inputs(in, n);
+    free_inputs(&L);
     return a;
 }
 
 int store_write_inputs(const store *s, const mx_matrix *m, tv_err *err)
 {
-    input in[BEM_MAX_ROWS + 2];
-    int n = list_inputs(m, in, BEM_MAX_ROWS + 2), rc = 0;
-    for (int i = 0; i < n && !rc; i++) {
+    inputs L;
+    list_inputs(m, &L);
+    int rc = 0;
+    for (int i = 0; i < L.n && !rc; i++) {
         gchar *t = NULL;
         gsize len = 0;
         GError *ge = NULL;
-        if (!g_file_get_contents(in[i].path, &t, &len, &ge)) {
+        if (!g_file_get_contents(L.in[i].path, &t, &len, &ge)) {
+            if (!strncmp(L.in[i].role, "capture", 7)) {
+                /* a capture that went missing fails its measurement (with the reason), not the run */
+                g_error_free(ge);
+                continue;
+            }
             rc = tv_err_set(err, TV_EIO, "cannot copy the %s file %s into the store: %s",
-                            in[i].role, in[i].path, ge->message);
+                            L.in[i].role, L.in[i].path, ge->message);
             g_error_free(ge);
             break;
         }
-        rc = store_write(s, in[i].copy, t, len, err);
+        rc = store_write(s, L.in[i].copy, t, len, err);
         g_free(t);
     }
-    free_inputs(in, n);
+    free_inputs(&L);
     return rc;
 }
 
@@ -473,6 +531,151 @@ cleanup:
     fv_free(fv);
     eng_free(e);
     return rc;
+}
+
+/* ---- measurements ------------------------------------------------------------------------- */
+
+char *store_measurement_rel(const mx_measurement *me)
+{
+    return g_strdup_printf("measurements/%s.json", me->stem);
+}
+
+static json_t *str_or_null(const char *s)
+{
+    return s && *s ? json_string(s) : json_null();
+}
+
+static json_t *finite_or_null(double v)
+{
+    return isfinite(v) ? json_real(v) : json_null();
+}
+
+void store_measurement_hash(const mx_matrix *m, int k, char out[65])
+{
+    const mx_measurement *me = &m->meas[k];
+    json_t *h = json_pack("{s:s, s:s, s:s, s:s}", "tool_version", TV_VERSION, "capture_sha256",
+                          me->sha256, "sidecar_sha256", me->sidecar_sha256, "case_hash",
+                          m->cases[me->case_index].hash);
+    char *t = mx_canonical_json(h);
+    gchar *sum = g_compute_checksum_for_string(G_CHECKSUM_SHA256, t, -1);
+    snprintf(out, 65, "%s", sum);
+    g_free(sum);
+    free(t);
+    json_decref(h);
+}
+
+/* the fields every measurement JSON has, status failed until proven otherwise */
+static json_t *measurement_base(const mx_matrix *m, int k)
+{
+    const mx_measurement *me = &m->meas[k];
+    const mx_case *c = &m->cases[me->case_index];
+    char hash[65];
+    store_measurement_hash(m, k, hash);
+    json_t *j = json_object();
+    json_object_set_new(j, "tool_version", json_string(TV_VERSION));
+    json_object_set_new(j, "capture", json_string(me->capture));
+    json_object_set_new(j, "sha256", json_string(me->sha256));
+    json_object_set_new(j, "sidecar", str_or_null(me->sidecar));
+    json_object_set_new(j, "sidecar_sha256", str_or_null(me->sidecar_sha256));
+    json_object_set_new(j, "case", json_string(c->id));
+    json_object_set_new(j, "case_hash", json_string(c->hash));
+    json_object_set_new(j, "hash", json_string(hash));
+    json_object_set_new(j, "synthetic", me->synthetic < 0 ? json_null() : json_boolean(me->synthetic));
+    json_object_set_new(j, "nominal_rpm", finite_or_null(me->nominal_rpm));
+    json_object_set_new(j, "status", json_string("failed"));
+    json_object_set_new(j, "reason", json_null());
+    json_object_set_new(j, "warning", json_null());
+    json_object_set_new(j, "encoder", json_null());
+    json_object_set_new(j, "correlation", json_null());
+    return j;
+}
+
+json_t *store_measurement_failed(const mx_matrix *m, int k, const char *reason)
+{
+    json_t *j = measurement_base(m, k);
+    json_object_set_new(j, "reason", json_string(reason));
+    return j;
+}
+
+json_t *store_measurement_json(const mx_matrix *m, int k, const json_t *case_result)
+{
+    const mx_measurement *me = &m->meas[k];
+    const mx_case *c = &m->cases[me->case_index];
+    json_t *j = measurement_base(m, k);
+    enc_capture *cap = NULL;
+    enc_result *er = NULL;
+    tv_err err = {0};
+    char *sha = file_sha(me->capture);
+    if (strcmp(sha, me->sha256)) {
+        tv_err_set(&err, TV_EINPUT,
+                   "%s changed (or went missing) after the matrix was loaded: SHA-256 %s, was %s",
+                   me->capture, *sha ? sha : "(unreadable)", me->sha256);
+        goto cleanup;
+    }
+    if (enc_load(me->capture, &cap, &err)) goto cleanup;
+    enc_opts eo;
+    enc_opts_default(&eo); /* default processing; the teeth are the sidecar's */
+    if (enc_process(cap, &eo, &er, &err)) goto cleanup;
+    json_object_set_new(j, "encoder", enc_result_json(er, cap));
+    /* the speed the case ran at: its target, or for a free-speed case what it reached */
+    double case_rpm = c->spec.kind == CASE_RPM ? c->spec.target_rpm : NAN;
+    json_t *mr = json_object_get(case_result, "mean_rpm");
+    if (!isfinite(case_rpm) && json_is_number(mr)) case_rpm = json_number_value(mr);
+    char note[320];
+    if (mx_measurement_note(me, case_rpm, note, sizeof note))
+        json_object_set_new(j, "warning", json_string(note));
+    if (!case_result) {
+        tv_err_set(&err, TV_EINPUT, "case %s has no result in the store", c->id);
+        goto cleanup;
+    }
+    cor_result cr;
+    if (cor_compute(er, cap->meta.synthetic, case_result, NULL, &cr, &err)) {
+        tv_err_prefix(&err, "case %s: ", c->id);
+        goto cleanup;
+    }
+    json_object_set_new(j, "correlation", cor_json(&cr));
+    json_object_set_new(j, "status", json_string("ok"));
+cleanup:
+    if (err.code) json_object_set_new(j, "reason", json_string(err.msg));
+    g_free(sha);
+    enc_result_free(er);
+    enc_capture_free(cap);
+    return j;
+}
+
+/* the manifest's entry of measurement k: mj its JSON (NULL: not processed in this run) */
+static json_t *measurement_entry(const mx_matrix *m, int k, const json_t *mj, const inputs *L)
+{
+    const mx_measurement *me = &m->meas[k];
+    char *rel = store_measurement_rel(me);
+    int ci = L->meas_capture[k], si = L->meas_sidecar[k];
+    json_t *e = json_object();
+    json_object_set_new(e, "capture", json_string(me->capture));
+    json_object_set_new(e, "sha256", json_string(me->sha256));
+    json_object_set_new(e, "copy", json_string(L->in[ci].copy));
+    json_object_set_new(e, "sidecar", str_or_null(me->sidecar));
+    json_object_set_new(e, "sidecar_copy", si >= 0 ? json_string(L->in[si].copy) : json_null());
+    json_object_set_new(e, "case", json_string(m->cases[me->case_index].id));
+    json_object_set_new(e, "synthetic", me->synthetic < 0 ? json_null() : json_boolean(me->synthetic));
+    json_object_set_new(e, "nominal_rpm", finite_or_null(me->nominal_rpm));
+    json_object_set_new(e, "result", json_string(rel));
+    const char *st = mj ? json_string_value(json_object_get(mj, "status")) : NULL;
+    if (!mj) {
+        json_object_set_new(e, "status", json_string("pending"));
+        json_object_set_new(e, "reason",
+                            json_string("not processed: the run was interrupted before the captures"));
+        json_object_set_new(e, "hash", json_null());
+        json_object_set_new(e, "warning", json_null());
+    } else {
+        json_t *why = json_object_get(mj, "reason"), *w = json_object_get(mj, "warning"),
+               *h = json_object_get(mj, "hash");
+        json_object_set_new(e, "status", json_string(st && !strcmp(st, "ok") ? "ok" : "failed"));
+        json_object_set_new(e, "reason", why ? json_deep_copy(why) : json_null());
+        json_object_set_new(e, "hash", h ? json_deep_copy(h) : json_null());
+        json_object_set_new(e, "warning", w ? json_deep_copy(w) : json_null());
+    }
+    g_free(rel);
+    return e;
 }
 
 /* ---- manifest ----------------------------------------------------------------------------- */
@@ -520,7 +723,7 @@ static json_t *num_or_null(double v)
     return isfinite(v) ? json_real(v) : json_null();
 }
 
-json_t *store_manifest_json(const mx_matrix *m, json_t *const *results)
+json_t *store_manifest_json(const mx_matrix *m, json_t *const *results, json_t *const *meas)
 {
     json_t *j = json_object();
     json_object_set_new(j, "tvcert_version", json_string(TV_VERSION));
@@ -588,12 +791,20 @@ json_t *store_manifest_json(const mx_matrix *m, json_t *const *results)
     int nb = mx_restricted_bands(&m->limits, done, ndone, bands, 256);
     json_object_set_new(j, "restricted", mx_bands_json(bands, nb < 256 ? nb : 256));
     g_free(done);
+    inputs L;
+    list_inputs(m, &L);
+    json_t *ms = json_array();
+    for (int k = 0; k < m->nmeas; k++)
+        json_array_append_new(ms, measurement_entry(m, k, meas ? meas[k] : NULL, &L));
+    free_inputs(&L);
+    json_object_set_new(j, "measurements", ms);
     return j;
 }
 
-int store_write_manifest(const store *s, const mx_matrix *m, json_t *const *results, tv_err *err)
+int store_write_manifest(const store *s, const mx_matrix *m, json_t *const *results,
+                         json_t *const *meas, tv_err *err)
 {
-    json_t *j = store_manifest_json(m, results);
+    json_t *j = store_manifest_json(m, results, meas);
     int rc = store_write_json(s, "manifest.json", j, err);
     json_decref(j);
     return rc;

@@ -6,13 +6,26 @@
  *                               settings (case_spec_json + group), assessment {verdict,
  *                               alternating_mpa, margin, allowable_mpa}, mean_rpm, throttle}] in
  *                               matrix order, summary {total, ok, failed, unreachable, pending, pass,
- *                               fail}, complete, restricted [mx_bands_json]}.  status is ok, failed
- *                               or unreachable; "pending" only in the manifest of an interrupted
- *                               run (complete: false).  No timestamps, no host names.
+ *                               fail}, complete, restricted [mx_bands_json], measurements [...]}.
+ *                               status is ok, failed or unreachable; "pending" only in the manifest
+ *                               of an interrupted run (complete: false).  No timestamps, no host
+ *                               names.  inputs roles: matrix, engine, polar, capture,
+ *                               capture-sidecar (each file once, even if attached to two cases).
+ *                               measurements, in matrix order: [{capture, sha256, copy, sidecar,
+ *                               sidecar_copy, case, synthetic, nominal_rpm, result
+ *                               ("measurements/<stem>.json"), status (ok | failed | pending), reason,
+ *                               warning, hash}]
  *   DIR/cases/<id>/result.json  the simcase result JSON plus "id", "hash" and "trace_bytes" (ok cases)
  *   DIR/cases/<id>/trace.csv    recorded samples (ok cases only)
+ *   DIR/measurements/<stem>.json  one attached capture (store_measurement_json): {tool_version,
+ *                               capture, sha256, sidecar, sidecar_sha256, case, case_hash, hash,
+ *                               synthetic, nominal_rpm, status (ok | failed), reason, warning (the
+ *                               nominal speed > 2 % from the case's, else null), encoder
+ *                               (enc_result_json, null if the capture could not be processed),
+ *                               correlation (cor_json, null unless ok)}
  *   DIR/freevib.json            fv_json (72 positions, 3 modes) + "critical_speeds" in the survey range
- *   DIR/inputs/<file>           verbatim copies of the matrix, engine and polar files
+ *   DIR/inputs/<file>           verbatim copies of the matrix, engine, polar, capture and sidecar files
+ *                               (a capture and its sidecar keep a common name, so the copy loads)
  *   DIR/.lock                   only while a run holds the store (flock; names the holder's pid)
  *
  * Every file is written to a temporary name in the same directory (<name>.tmp-<pid>; trace.csv through
@@ -22,7 +35,15 @@
  * recorded in it); result.json is written last, so its presence marks a finished case.  No fsync: what
  * a power loss might truncate, the next run finds unreadable and reruns.
  * JSON is written with sorted keys, one-space indent and 17 significant digits: results are
- * byte-identical between runs except "cpu_s" (machine-dependent CPU time) in result.json. */
+ * byte-identical between runs except "cpu_s" (machine-dependent CPU time) in result.json.
+ *
+ * Captures are not cached: every full run (and --merge) processes every attached capture again, after
+ * the cases (~0.1 s each), and rewrites measurements/<stem>.json — with the same bytes when nothing
+ * changed, since the processing is deterministic.  What a measurement depends on: the capture's and
+ * its sidecar's bytes, the attached case's result (fixed by the case hash) and the tool version;
+ * "hash" = SHA-256 of the canonical JSON {tool_version, capture_sha256, sidecar_sha256, case_hash}
+ * names that state, so a reader can check a measurement against the files it came from.  A shard
+ * run processes no capture (the merge does). */
 #ifndef TV_STORE_H
 #define TV_STORE_H
 
@@ -71,9 +92,26 @@ int store_case_write(const store *s, const mx_case *c, json_t *result, const sim
 /* The result of a case whose worker died (status failed, reason given), written by the parent. */
 json_t *store_failed_result(const mx_matrix *m, const mx_case *c, const char *reason);
 
+/* ---- measurements ---- */
+/* "measurements/<stem>.json" (caller g_free()s) */
+char *store_measurement_rel(const mx_measurement *me);
+/* the measurement's content hash (see above); out: 65 bytes */
+void store_measurement_hash(const mx_matrix *m, int k, char out[65]);
+/* Process attached capture k (m->meas[k]): check its bytes against the hash taken at load, enc_load,
+ * enc_process with default options (teeth from the sidecar), then cor_compute against case_result
+ * (the case's full result JSON from the store; NULL when it has none).  Always returns the JSON
+ * (caller decrefs): status ok, or failed with the reason (the encoder JSON is kept when the capture
+ * itself was processed). */
+json_t *store_measurement_json(const mx_matrix *m, int k, const json_t *case_result);
+/* The same shape for a capture whose processing could not even report (its worker died). */
+json_t *store_measurement_failed(const mx_matrix *m, int k, const char *reason);
+
 /* ---- run-level files ---- */
-/* [{role, path, sha256, copy}] of the matrix, engine and polar files (deterministic copy names) */
+/* [{role, path, sha256, copy}] of the matrix, engine, polar, capture and capture-sidecar files
+ * (deterministic copy names) */
 json_t *store_inputs_json(const mx_matrix *m);
+/* Copy them into DIR/inputs/.  TV_EIO when one cannot be read or written — except a capture or its
+ * sidecar that cannot be read: that is left to its measurement to report (failed, with the reason). */
 int store_write_inputs(const store *s, const mx_matrix *m, tv_err *err);
 int store_write_freevib(const store *s, const mx_matrix *m, tv_err *err);
 /* The small part of a result the manifest needs (status, reason, case, shear, transient peaks,
@@ -84,8 +122,10 @@ json_t *store_slim_result(const json_t *r);
 json_t **store_read_results(const store *s, const mx_matrix *m);
 /* The same into res[ncase], for the entries that are NULL only. */
 void store_read_missing(const store *s, const mx_matrix *m, json_t **res);
-/* The manifest of the store holding `results` (slim or full result JSONs, NULL = pending). */
-json_t *store_manifest_json(const mx_matrix *m, json_t *const *results);
-int store_write_manifest(const store *s, const mx_matrix *m, json_t *const *results, tv_err *err);
+/* The manifest of the store holding `results` (slim or full result JSONs, NULL = pending) and the
+ * measurements meas[m->nmeas] (their JSONs, NULL = pending; meas NULL: all pending). */
+json_t *store_manifest_json(const mx_matrix *m, json_t *const *results, json_t *const *meas);
+int store_write_manifest(const store *s, const mx_matrix *m, json_t *const *results,
+                         json_t *const *meas, tv_err *err);
 
 #endif

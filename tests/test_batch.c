@@ -6,7 +6,9 @@
  * "The same": identical file lists and bytes, except result.json's "cpu_s" line (machine-dependent
  * CPU time). Also: a case that fails at run time (the solver gives up), one that is unreachable
  * (the engine stalls) and one whose worker crashes are recorded with their reasons while the others
- * run (exit 1); a second run on a store in use is refused; a stale lock is taken over. */
+ * run (exit 1); a second run on a store in use is refused; a stale lock is taken over.  The smoke
+ * matrix's attached capture: an input with its hash, a measurement file and a manifest entry, in
+ * every one of those stores alike; captures that cannot be processed are failed measurements. */
 #include "tv_test.h"
 
 #include <errno.h>
@@ -22,6 +24,19 @@
 #include <unistd.h>
 
 #define SMOKE "cases/matrices/smoke.yaml"
+#define CAPTURE_NAME "saito450-p6-2760rpm-synthetic"
+#define CAPTURE "cases/measurements/" CAPTURE_NAME ".csv" /* smoke's attached capture */
+
+/* SHA-256 hex of a file (caller g_free()s) */
+static char *sha_of(const char *path)
+{
+    gchar *t = NULL;
+    gsize n = 0;
+    assert_true(g_file_get_contents(path, &t, &n, NULL));
+    char *h = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)t, n);
+    g_free(t);
+    return h;
+}
 
 static char *tmp, *ref;
 
@@ -298,10 +313,62 @@ static void test_reference_store(void **state)
     assert_string_equal(json_string_value(json_object_get(
                             json_object_get(case_of(m, "p6-n3000"), "assessment"), "verdict")),
                         "PASS");
-    assert_int_equal(json_array_size(json_object_get(m, "inputs")), 2);
-    assert_string_equal(
-        json_string_value(json_object_get(json_array_get(json_object_get(m, "inputs"), 1), "copy")),
-        "inputs/saito450.yaml");
+    json_t *in = json_object_get(m, "inputs");
+    assert_int_equal(json_array_size(in), 4); /* matrix, engine, capture, its sidecar */
+    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 1), "copy")),
+                        "inputs/saito450.yaml");
+    /* the attached capture: an input with its SHA-256, copied with its sidecar */
+    json_t *ci = json_array_get(in, 2), *si = json_array_get(in, 3);
+    assert_string_equal(json_string_value(json_object_get(ci, "role")), "capture");
+    assert_string_equal(json_string_value(json_object_get(ci, "path")), CAPTURE);
+    assert_string_equal(json_string_value(json_object_get(ci, "copy")), "inputs/" CAPTURE_NAME ".csv");
+    char *want_sha = sha_of(CAPTURE);
+    assert_string_equal(json_string_value(json_object_get(ci, "sha256")), want_sha);
+    assert_string_equal(json_string_value(json_object_get(si, "role")), "capture-sidecar");
+    assert_string_equal(json_string_value(json_object_get(si, "copy")), "inputs/" CAPTURE_NAME ".yaml");
+    char *side_sha = sha_of("cases/measurements/" CAPTURE_NAME ".yaml");
+    assert_string_equal(json_string_value(json_object_get(si, "sha256")), side_sha);
+    char *copy = g_build_filename(ref, "inputs", CAPTURE_NAME ".csv", NULL);
+    char *copy_sha = sha_of(copy);
+    assert_string_equal(copy_sha, want_sha);
+    g_free(copy), g_free(copy_sha), g_free(side_sha);
+    /* the manifest's measurement entry and the measurement file */
+    json_t *ms = json_object_get(m, "measurements");
+    assert_int_equal(json_array_size(ms), 1);
+    json_t *me = json_array_get(ms, 0);
+    assert_string_equal(json_string_value(json_object_get(me, "capture")), CAPTURE);
+    assert_string_equal(json_string_value(json_object_get(me, "sha256")), want_sha);
+    assert_string_equal(json_string_value(json_object_get(me, "copy")), "inputs/" CAPTURE_NAME ".csv");
+    assert_string_equal(json_string_value(json_object_get(me, "case")), "p6-n3000");
+    assert_true(json_is_true(json_object_get(me, "synthetic")));
+    assert_close(json_number_value(json_object_get(me, "nominal_rpm")), 2760.036115, 1e-12, 0);
+    assert_string_equal(json_string_value(json_object_get(me, "result")),
+                        "measurements/" CAPTURE_NAME ".json");
+    assert_string_equal(json_string_value(json_object_get(me, "status")), "ok");
+    assert_true(json_is_null(json_object_get(me, "reason")));
+    assert_contains(json_string_value(json_object_get(me, "warning")), "-8.0 % from the case's 3000.0");
+    char *mp = g_build_filename(ref, "measurements", CAPTURE_NAME ".json", NULL);
+    json_t *mj = json_load_file(mp, 0, NULL);
+    assert_non_null(mj);
+    assert_string_equal(json_string_value(json_object_get(mj, "capture")), CAPTURE);
+    assert_string_equal(json_string_value(json_object_get(mj, "sha256")), want_sha);
+    assert_string_equal(json_string_value(json_object_get(mj, "case")), "p6-n3000");
+    assert_string_equal(json_string_value(json_object_get(mj, "status")), "ok");
+    assert_true(json_is_true(json_object_get(mj, "synthetic")));
+    assert_string_equal(json_string_value(json_object_get(mj, "hash")),
+                        json_string_value(json_object_get(me, "hash")));
+    json_t *enc = json_object_get(mj, "encoder"), *cor = json_object_get(mj, "correlation");
+    assert_close(json_number_value(json_object_get(enc, "mean_rpm")), 2760, 1e-3, 0);
+    assert_int_equal(json_integer_value(json_object_get(enc, "teeth")), 64);
+    assert_int_equal(json_array_size(json_object_get(cor, "orders")), 32);
+    assert_int_equal(json_array_size(json_object_get(json_object_get(cor, "cycle"), "crank_deg")),
+                     361);
+    assert_true(json_is_number(json_object_get(json_object_get(cor, "cycle"), "shift_deg")));
+    assert_close(json_number_value(json_object_get(json_object_get(cor, "mean_rpm"), "simulated")),
+                 3000, 1e-3, 0);
+    json_decref(mj);
+    g_free(mp);
+    g_free(want_sha);
     json_t *lim = json_object_get(m, "limits");
     assert_close(json_real_value(json_array_get(json_object_get(lim, "survey_rpm"), 1)), 6050, 0,
                  0);
@@ -462,6 +529,89 @@ static void test_failed_cases(void **state)
     free(out), free(err), g_free(mp), g_free(d);
 }
 
+/* Captures that cannot be processed: a truncated raw file (too short for one 4π cycle) and one whose
+ * worker crashes (test hook) are failed measurements with their reasons; the cases and the good
+ * capture are unaffected; exit 1. */
+static void test_failed_captures(void **state)
+{
+    (void)state;
+    char *cwd = g_get_current_dir(), *dir = g_build_filename(tmp, "caps", NULL);
+    g_mkdir_with_parents(dir, 0755);
+    gchar *bin = NULL, *side = NULL;
+    gsize nbin = 0;
+    assert_true(g_file_get_contents("cases/measurements/saito450-p6-3640rpm-synthetic.bin", &bin,
+                                    &nbin, NULL));
+    assert_true(g_file_get_contents("cases/measurements/saito450-p6-3640rpm-synthetic.yaml", &side,
+                                    NULL, NULL));
+    char *tb = g_build_filename(dir, "truncated.bin", NULL), *ts = g_build_filename(dir, "truncated.yaml", NULL);
+    char *cb = g_build_filename(dir, "crashes.bin", NULL), *cs = g_build_filename(dir, "crashes.yaml", NULL);
+    assert_true(g_file_set_contents(tb, bin, 2000, NULL)); /* 1000 samples: 10 ms */
+    assert_true(g_file_set_contents(ts, side, -1, NULL));
+    assert_true(g_file_set_contents(cb, bin, (gssize)nbin, NULL));
+    assert_true(g_file_set_contents(cs, side, -1, NULL));
+    char *text = g_strdup_printf(
+        "tvcert: matrix/1\n"
+        "engine: %s/cases/engines/saito450.yaml\n"
+        "model: {kind: flexible, modes: 1, zeta_fundamental: 0.02, samples_per_rev: 256}\n"
+        "record_cycles: 2\n"
+        "limits:\n"
+        "  allowable_alternating_mpa: 52\n"
+        "  rated_rpm: {idle: 1800, max_continuous: 5500, takeoff: 5800}\n"
+        "axes: {pitches_in: [6], speeds_rpm: [3000, 3640]}\n"
+        "measurements:\n"
+        "  - {capture: caps/truncated.bin, case: p6-n3640}\n"
+        "  - {capture: caps/crashes.bin, case: p6-n3640}\n"
+        "  - {capture: %s/" CAPTURE ", case: p6-n3000}\n",
+        cwd, cwd);
+    char *mp = tvt_write_file(tmp, "caps.yaml", text), *d = store("caps-store");
+    char *out = NULL, *err = NULL;
+    const char *env[] = {"TVCERT_FAULT_CRASH=crashes", NULL};
+    char *argv[] = {(char *)tvt_tvcert(), "run", mp, "--out", d, "-j", "2", NULL};
+    assert_int_equal(run(&out, &err, env, argv), 1);
+    assert_contains(out, "3 captures: 1 ok, 2 failed, 0 pending");
+    assert_contains(out, "truncated.bin -> p6-n3640 failed: ");
+    assert_contains(out, "too few edges for one whole 4π cycle");
+    assert_contains(err, "capture crashes -> p6-n3640 failed: worker killed by signal 6");
+    json_t *m = manifest(d);
+    json_t *s = json_object_get(m, "summary");
+    assert_int_equal(json_integer_value(json_object_get(s, "ok")), 2); /* the cases: unaffected */
+    assert_int_equal(json_integer_value(json_object_get(s, "failed")), 0);
+    json_t *ms = json_object_get(m, "measurements");
+    assert_int_equal(json_array_size(ms), 3);
+    json_t *t = json_array_get(ms, 0), *c = json_array_get(ms, 1), *g = json_array_get(ms, 2);
+    assert_string_equal(json_string_value(json_object_get(t, "status")), "failed");
+    assert_contains(json_string_value(json_object_get(t, "reason")), "truncated.bin: too few edges");
+    assert_string_equal(json_string_value(json_object_get(t, "result")), "measurements/truncated.json");
+    assert_string_equal(json_string_value(json_object_get(c, "status")), "failed");
+    assert_contains(json_string_value(json_object_get(c, "reason")), "worker killed by signal 6");
+    assert_string_equal(json_string_value(json_object_get(g, "status")), "ok");
+    /* the failed measurement is a file too, with its reason and no comparison */
+    char *tp = g_build_filename(d, "measurements", "truncated.json", NULL);
+    json_t *tj = json_load_file(tp, 0, NULL);
+    assert_non_null(tj);
+    assert_string_equal(json_string_value(json_object_get(tj, "status")), "failed");
+    assert_contains(json_string_value(json_object_get(tj, "reason")), "too few edges");
+    assert_true(json_is_null(json_object_get(tj, "correlation")));
+    assert_true(json_is_null(json_object_get(tj, "encoder")));
+    json_decref(tj);
+    g_free(tp);
+    json_decref(m);
+    free(out), free(err);
+    /* without the crash: that capture is processed; the truncated one still fails (exit 1); the cases
+     * are cached */
+    assert_int_equal(run(&out, &err, NULL, argv), 1);
+    assert_contains(out, "(0 run now, 2 cached)");
+    assert_contains(out, "3 captures: 2 ok, 1 failed, 0 pending");
+    free(out), free(err);
+    /* a capture removed after the matrix was checked, before the run... is found at load: bad input */
+    assert_int_equal(g_unlink(tb), 0);
+    assert_int_equal(run(&out, &err, NULL, argv), 2);
+    assert_contains(err, "measurements[0].capture: no capture file 'caps/truncated.bin'");
+    free(out), free(err);
+    g_free(text), g_free(mp), g_free(d), g_free(tb), g_free(ts), g_free(cb), g_free(cs);
+    g_free(bin), g_free(side), g_free(dir), g_free(cwd);
+}
+
 static void test_concurrent_run_refused(void **state)
 {
     (void)state;
@@ -585,6 +735,7 @@ int main(void)
         cmocka_unit_test(test_kill_and_resume),
         cmocka_unit_test(test_interrupt_and_resume),
         cmocka_unit_test(test_failed_cases),
+        cmocka_unit_test(test_failed_captures),
         cmocka_unit_test(test_concurrent_run_refused),
         cmocka_unit_test(test_write_failure),
         cmocka_unit_test(test_shards_merged),

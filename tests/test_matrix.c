@@ -496,6 +496,39 @@ static void test_measurement_errors(void **state)
     g_free(side1), g_free(dir), g_free(abs_cap), g_free(cwd);
 }
 
+/* a capture whose sidecar's name is taken in inputs/ (by the engine file): the capture and its
+ * sidecar move to a common new name, so that the copy still loads */
+static void test_capture_copy_names(void **state)
+{
+    (void)state;
+    char *dir = g_build_filename(tmp, "names", NULL);
+    g_mkdir_with_parents(dir, 0755);
+    gchar *bin = NULL, *side = NULL;
+    gsize nbin = 0;
+    assert_true(g_file_get_contents("cases/measurements/saito450-p6-3640rpm-synthetic.bin", &bin,
+                                    &nbin, NULL));
+    assert_true(g_file_get_contents("cases/measurements/saito450-p6-3640rpm-synthetic.yaml", &side,
+                                    NULL, NULL));
+    char *b = g_build_filename(dir, "saito450.bin", NULL), *y = g_build_filename(dir, "saito450.yaml", NULL);
+    assert_true(g_file_set_contents(b, bin, (gssize)nbin, NULL));
+    assert_true(g_file_set_contents(y, side, -1, NULL));
+    char *cwd = g_get_current_dir();
+    char *from = g_strdup_printf("%s/cases/measurements/saito450-p6-2760rpm-synthetic.csv", cwd);
+    mx_matrix *m = load_fixture("names-m", from, b, NULL, NULL);
+    json_t *in = store_inputs_json(m);
+    assert_int_equal(json_array_size(in), 4);
+    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 1), "copy")),
+                        "inputs/saito450.yaml");
+    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 2), "copy")),
+                        "inputs/2-saito450.bin");
+    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 3), "copy")),
+                        "inputs/2-saito450.yaml");
+    assert_string_equal(m->meas[0].stem, "saito450");
+    json_decref(in);
+    mx_free(m);
+    g_free(from), g_free(cwd), g_free(b), g_free(y), g_free(bin), g_free(side), g_free(dir);
+}
+
 /* a case with a model of its own: its id says so, its hash differs, and it runs with that model */
 static void test_model_override(void **state)
 {
@@ -566,9 +599,12 @@ static void test_polar_hash(void **state)
     mx_matrix *b = load_ok(mp);
     for (int i = 0; i < a->ncase; i++)
         assert_string_not_equal(a->cases[i].hash, b->cases[i].hash);
-    /* the store's inputs: matrix, engine, polar */
+    /* the store's inputs: matrix, engine, polar (then the capture and its sidecar) */
     json_t *in = store_inputs_json(b);
-    assert_int_equal(json_array_size(in), 3);
+    assert_int_equal(json_array_size(in), 5);
+    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 3), "role")), "capture");
+    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 4), "role")),
+                        "capture-sidecar");
     assert_string_equal(json_string_value(json_object_get(json_array_get(in, 2), "role")), "polar");
     assert_string_equal(json_string_value(json_object_get(json_array_get(in, 2), "copy")),
                         "inputs/n4412.dat");
@@ -707,7 +743,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_smoke_expansion),  cmocka_unit_test(test_survey_expansion),
         cmocka_unit_test(test_hash_sensitivity), cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_measurement_errors), cmocka_unit_test(test_model_override),
+        cmocka_unit_test(test_measurement_errors), cmocka_unit_test(test_capture_copy_names),
+        cmocka_unit_test(test_model_override),
         cmocka_unit_test(test_polar_hash),       cmocka_unit_test(test_cli_check),
         cmocka_unit_test(test_assessment),
     };
