@@ -268,10 +268,10 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
 
 /* ---- captures ----------------------------------------------------------------------------- */
 
-/* Process the attached captures (store.h) after the cases: each in its own forked worker, like a case,
- * so that a capture that crashes the processing is a failed measurement and not a lost run.  meas[k]
- * gets measurement k's JSON; it stays NULL (pending) when its case has not finished or the run is
- * stopping.  Returns 0 or TV_EIO (the store cannot be written). */
+/* Process the attached captures (store.h) after the cases: each in its own forked worker, like a
+ * case, so that a capture that crashes the processing is a failed measurement and not a lost run.
+ * meas[k] gets measurement k's JSON; it stays NULL (pending) when its case has not finished or the
+ * run is stopping.  Returns 0 or TV_EIO (the store cannot be written). */
 static int run_captures(const mx_matrix *m, const store *s, const batch_opts *o, json_t *const *res,
                         json_t **meas, batch_stats *st, tv_err *err)
 {

@@ -81,11 +81,14 @@ int cli_check_matrix(const char *prog, const char *path)
         const mx_measurement *me = &m->meas[i];
         const mx_case *c = &m->cases[me->case_index];
         printf("  %s %s -> %s (%s", i ? "          " : "captures  ", me->capture, c->id,
-               me->synthetic == 1 ? "synthetic" : me->synthetic == 0 ? "rig data" : "not labelled");
+               me->synthetic == 1   ? "synthetic"
+               : me->synthetic == 0 ? "rig data"
+                                    : "not labelled");
         if (isfinite(me->nominal_rpm)) printf(", nominal %.0f rev/min", me->nominal_rpm);
         printf(")\n");
         char note[320];
-        if (c->spec.kind == CASE_RPM && mx_measurement_note(me, c->spec.target_rpm, note, sizeof note))
+        if (c->spec.kind == CASE_RPM &&
+            mx_measurement_note(me, c->spec.target_rpm, note, sizeof note))
             printf("             note: %s\n", note);
     }
     print_limits(&m->limits);
@@ -150,9 +153,11 @@ static void print_findings(const char *dir)
         double r15 = NAN;
         size_t q;
         json_t *o;
-        json_array_foreach(json_object_get(cor, "orders"), q, o) if (json_number_value(
-                                                                      json_object_get(o, "order")) == 1.5)
-            r15 = json_number_value(json_object_get(o, "ratio"));
+        json_array_foreach(json_object_get(cor, "orders"), q, o)
+        {
+            if (json_number_value(json_object_get(o, "order")) == 1.5)
+                r15 = json_number_value(json_object_get(o, "ratio"));
+        }
         printf("  capture    %s -> %s%s: order 1.5 measured/simulated %.3f, cycle RMS difference "
                "%.1f %% (shift %.1f deg), mean %.1f / %.1f rev/min\n",
                cap, cid, json_is_true(json_object_get(e, "synthetic")) ? " (synthetic)" : "", r15,
@@ -253,8 +258,8 @@ int cli_run(int argc, char **argv)
         goto done;
     }
     if (schema && strcmp(schema, "matrix/1")) {
-        fprintf(stderr, "%s: %s is not a matrix file (its tag is 'tvcert: %s', not matrix/1)\n", argv[0],
-                argv[1], schema);
+        fprintf(stderr, "%s: %s is not a matrix file (its tag is 'tvcert: %s', not matrix/1)\n",
+                argv[0], argv[1], schema);
         g_free(schema);
         goto done;
     }

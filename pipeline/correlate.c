@@ -32,7 +32,10 @@ static double sim_order(const json_t *orders, double order)
 {
     size_t i;
     const json_t *e;
-    json_array_foreach(orders, i, e) if (fabs(num(e, "order") - order) < 1e-9) return num(e, "rms_rad_s");
+    json_array_foreach(orders, i, e)
+    {
+        if (fabs(num(e, "order") - order) < 1e-9) return num(e, "rms_rad_s");
+    }
     return NAN;
 }
 
@@ -79,13 +82,15 @@ int cor_compute(const enc_result *er, int synthetic, const json_t *res, const co
     const json_t *orders = json_object_get(res, "orders"), *cyc = json_object_get(res, "cycle");
     const json_t *cdeg = json_object_get(cyc, "crank_deg"), *cdw = json_object_get(cyc, "dw_rad_s");
     if (!json_is_array(orders) || !json_is_array(cdeg) || !json_is_array(cdw))
-        return tv_err_set(err, TV_EINPUT,
-                          "the simulated case's result has no steady cycle (orders, cycle.crank_deg, "
-                          "cycle.dw_rad_s): a transient case cannot be compared with a capture");
+        return tv_err_set(
+            err, TV_EINPUT,
+            "the simulated case's result has no steady cycle (orders, cycle.crank_deg, "
+            "cycle.dw_rad_s): a transient case cannot be compared with a capture");
     int ns = (int)json_array_size(cdeg);
     if (ns < 16 || (int)json_array_size(cdw) != ns)
-        return tv_err_set(err, TV_EINPUT, "the simulated cycle has %d angles and %d speeds (need >= 16 each)",
-                          ns, (int)json_array_size(cdw));
+        return tv_err_set(err, TV_EINPUT,
+                          "the simulated cycle has %d angles and %d speeds (need >= 16 each)", ns,
+                          (int)json_array_size(cdw));
     double a_first = json_number_value(json_array_get(cdeg, 0));
     double a_last = json_number_value(json_array_get(cdeg, (size_t)ns - 1));
     int nu = a_last - a_first >= 720 - 1e-6 ? ns - 1 : ns; /* 720° repeats 0° */
@@ -186,7 +191,8 @@ int cor_compute(const enc_result *er, int synthetic, const json_t *res, const co
     if (shift >= 720 - 1e-9) shift = 0;
     out->shift_deg = shift;
     double d = shift * M_PI / 180, c0 = xcorr(Xr, Xi, nh, d);
-    double c240 = fmax(xcorr(Xr, Xi, nh, d + 240 * M_PI / 180), xcorr(Xr, Xi, nh, d + 480 * M_PI / 180));
+    double c240 =
+        fmax(xcorr(Xr, Xi, nh, d + 240 * M_PI / 180), xcorr(Xr, Xi, nh, d + 480 * M_PI / 180));
     out->second_peak_ratio = c0 > 0 ? c240 / c0 : NAN;
 
     /* ---- the common grid ---- */
@@ -249,9 +255,10 @@ json_t *cor_json(const cor_result *r)
     json_object_set_new(j, "max_order", json_real(r->max_order));
     json_object_set_new(
         j, "orders_note",
-        json_string("measured: RMS over the capture's whole 4π cycles, corrected for interval "
-                    "averaging; simulated: propeller-side (torque plate) speed of the case; ratio = "
-                    "measured / simulated"));
+        json_string(
+            "measured: RMS over the capture's whole 4π cycles, corrected for interval "
+            "averaging; simulated: propeller-side (torque plate) speed of the case; ratio = "
+            "measured / simulated"));
     json_t *c = json_object();
     json_object_set_new(c, "crank_deg", arr(r->crank_deg, COR_CYCLE_PTS));
     json_object_set_new(c, "measured_dw_rad_s", arr(r->measured_dw, COR_CYCLE_PTS));
@@ -259,9 +266,10 @@ json_t *cor_json(const cor_result *r)
     json_object_set_new(c, "shift_deg", json_real(r->shift_deg));
     json_object_set_new(
         c, "shift_note",
-        json_string("the capture has no TDC reference: the measured cycle (angle counted from the "
-                    "start of the encoder's analysis window) is read at crank angle + shift_deg, the "
-                    "shift that maximises the circular cross-correlation with the simulated cycle"));
+        json_string(
+            "the capture has no TDC reference: the measured cycle (angle counted from the "
+            "start of the encoder's analysis window) is read at crank angle + shift_deg, the "
+            "shift that maximises the circular cross-correlation with the simulated cycle"));
     json_object_set_new(c, "second_peak_ratio", num_or_null(r->second_peak_ratio));
     json_object_set_new(c, "nrms_difference", num_or_null(r->nrms));
     json_object_set_new(c, "correlation", num_or_null(r->correlation));
@@ -278,10 +286,11 @@ json_t *cor_json(const cor_result *r)
     json_object_set_new(j, "cycle", c);
     double dm = r->mean_rpm_measured - r->mean_rpm_simulated;
     json_object_set_new(j, "mean_rpm",
-                        json_pack("{s:o, s:o, s:o, s:o}", "measured", num_or_null(r->mean_rpm_measured),
-                                  "simulated", num_or_null(r->mean_rpm_simulated), "difference",
-                                  num_or_null(dm), "difference_pct",
-                                  num_or_null(100 * dm / r->mean_rpm_simulated)));
-    json_object_set_new(j, "synthetic", r->synthetic < 0 ? json_null() : json_boolean(r->synthetic));
+                        json_pack("{s:o, s:o, s:o, s:o}", "measured",
+                                  num_or_null(r->mean_rpm_measured), "simulated",
+                                  num_or_null(r->mean_rpm_simulated), "difference", num_or_null(dm),
+                                  "difference_pct", num_or_null(100 * dm / r->mean_rpm_simulated)));
+    json_object_set_new(j, "synthetic",
+                        r->synthetic < 0 ? json_null() : json_boolean(r->synthetic));
     return j;
 }

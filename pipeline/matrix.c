@@ -966,7 +966,8 @@ static void parse_extra(ld *L, const cfg_node *root)
             cfg_finish_map(d, xn, kb);
         }
         cfg_int_opt(d, e, kp, "misfire", 0, 3, &c.misfire);
-        /* a model of its own (the dossier overlays e.g. rigid and flexible at one operating point) */
+        /* a model of its own (the dossier overlays e.g. rigid and flexible at one operating point)
+         */
         static const char *const kinds[] = {"rigid", "flexible", "full", NULL};
         int k = -1;
         if (!cfg_enum_opt(d, e, kp, "model", kinds, &k) && k >= 0) c.model = (enum sys_kind)k;
@@ -1054,8 +1055,9 @@ static void parse_measurements(ld *L, const cfg_node *root, GString *extra)
         me.synthetic = -1;
         gpointer ci = g_hash_table_lookup(L->ids, cid);
         if (!ci)
-            cfg_errorf(d, kn, kk, "no case '%s' in this matrix (a capture is attached to one of its "
-                                  "cases, by id)",
+            cfg_errorf(d, kn, kk,
+                       "no case '%s' in this matrix (a capture is attached to one of its "
+                       "cases, by id)",
                        cid);
         me.case_index = ci ? GPOINTER_TO_INT(ci) - 1 : -1;
         const mx_case *kc_case = ci ? &g_array_index(L->cases, mx_case, me.case_index) : NULL;
@@ -1068,8 +1070,9 @@ static void parse_measurements(ld *L, const cfg_node *root, GString *extra)
         }
         me.capture = matrix_relative(L->m, rel);
         if (!g_file_test(me.capture, G_FILE_TEST_IS_REGULAR)) {
-            cfg_errorf(d, cn, kc, "no capture file '%s' (looked for %s, relative to the matrix file)",
-                       rel, me.capture);
+            cfg_errorf(d, cn, kc,
+                       "no capture file '%s' (looked for %s, relative to the matrix file)", rel,
+                       me.capture);
             g_free(me.capture);
             continue;
         }

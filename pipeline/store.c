@@ -467,8 +467,8 @@ json_t *store_inputs_json(const mx_matrix *m)
             snprintf(x->sha, 65, "%s", h);
             g_free(h);
         }
-        json_array_append_new(a, json_pack("{s:s, s:s, s:s, s:s}", "role", x->role, "path",
-                                           x->path, "sha256", x->sha, "copy", x->copy));
+        json_array_append_new(a, json_pack("{s:s, s:s, s:s, s:s}", "role", x->role, "path", x->path,
+                                           "sha256", x->sha, "copy", x->copy));
     }
     free_inputs(&L);
     return a;
@@ -485,7 +485,8 @@ int store_write_inputs(const store *s, const mx_matrix *m, tv_err *err)
         GError *ge = NULL;
         if (!g_file_get_contents(L.in[i].path, &t, &len, &ge)) {
             if (!strncmp(L.in[i].role, "capture", 7)) {
-                /* a capture that went missing fails its measurement (with the reason), not the run */
+                /* a capture that went missing fails its measurement (with the reason), not the run
+                 */
                 g_error_free(ge);
                 continue;
             }
@@ -553,9 +554,9 @@ static json_t *finite_or_null(double v)
 void store_measurement_hash(const mx_matrix *m, int k, char out[65])
 {
     const mx_measurement *me = &m->meas[k];
-    json_t *h = json_pack("{s:s, s:s, s:s, s:s}", "tool_version", TV_VERSION, "capture_sha256",
-                          me->sha256, "sidecar_sha256", me->sidecar_sha256, "case_hash",
-                          m->cases[me->case_index].hash);
+    json_t *h =
+        json_pack("{s:s, s:s, s:s, s:s}", "tool_version", TV_VERSION, "capture_sha256", me->sha256,
+                  "sidecar_sha256", me->sidecar_sha256, "case_hash", m->cases[me->case_index].hash);
     char *t = mx_canonical_json(h);
     gchar *sum = g_compute_checksum_for_string(G_CHECKSUM_SHA256, t, -1);
     snprintf(out, 65, "%s", sum);
@@ -580,7 +581,8 @@ static json_t *measurement_base(const mx_matrix *m, int k)
     json_object_set_new(j, "case", json_string(c->id));
     json_object_set_new(j, "case_hash", json_string(c->hash));
     json_object_set_new(j, "hash", json_string(hash));
-    json_object_set_new(j, "synthetic", me->synthetic < 0 ? json_null() : json_boolean(me->synthetic));
+    json_object_set_new(j, "synthetic",
+                        me->synthetic < 0 ? json_null() : json_boolean(me->synthetic));
     json_object_set_new(j, "nominal_rpm", finite_or_null(me->nominal_rpm));
     json_object_set_new(j, "status", json_string("failed"));
     json_object_set_new(j, "reason", json_null());
@@ -656,14 +658,15 @@ static json_t *measurement_entry(const mx_matrix *m, int k, const json_t *mj, co
     json_object_set_new(e, "sidecar", str_or_null(me->sidecar));
     json_object_set_new(e, "sidecar_copy", si >= 0 ? json_string(L->in[si].copy) : json_null());
     json_object_set_new(e, "case", json_string(m->cases[me->case_index].id));
-    json_object_set_new(e, "synthetic", me->synthetic < 0 ? json_null() : json_boolean(me->synthetic));
+    json_object_set_new(e, "synthetic",
+                        me->synthetic < 0 ? json_null() : json_boolean(me->synthetic));
     json_object_set_new(e, "nominal_rpm", finite_or_null(me->nominal_rpm));
     json_object_set_new(e, "result", json_string(rel));
     const char *st = mj ? json_string_value(json_object_get(mj, "status")) : NULL;
     if (!mj) {
         json_object_set_new(e, "status", json_string("pending"));
-        json_object_set_new(e, "reason",
-                            json_string("not processed: the run was interrupted before the captures"));
+        json_object_set_new(
+            e, "reason", json_string("not processed: the run was interrupted before the captures"));
         json_object_set_new(e, "hash", json_null());
         json_object_set_new(e, "warning", json_null());
     } else {

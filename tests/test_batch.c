@@ -321,11 +321,13 @@ static void test_reference_store(void **state)
     json_t *ci = json_array_get(in, 2), *si = json_array_get(in, 3);
     assert_string_equal(json_string_value(json_object_get(ci, "role")), "capture");
     assert_string_equal(json_string_value(json_object_get(ci, "path")), CAPTURE);
-    assert_string_equal(json_string_value(json_object_get(ci, "copy")), "inputs/" CAPTURE_NAME ".csv");
+    assert_string_equal(json_string_value(json_object_get(ci, "copy")),
+                        "inputs/" CAPTURE_NAME ".csv");
     char *want_sha = sha_of(CAPTURE);
     assert_string_equal(json_string_value(json_object_get(ci, "sha256")), want_sha);
     assert_string_equal(json_string_value(json_object_get(si, "role")), "capture-sidecar");
-    assert_string_equal(json_string_value(json_object_get(si, "copy")), "inputs/" CAPTURE_NAME ".yaml");
+    assert_string_equal(json_string_value(json_object_get(si, "copy")),
+                        "inputs/" CAPTURE_NAME ".yaml");
     char *side_sha = sha_of("cases/measurements/" CAPTURE_NAME ".yaml");
     assert_string_equal(json_string_value(json_object_get(si, "sha256")), side_sha);
     char *copy = g_build_filename(ref, "inputs", CAPTURE_NAME ".csv", NULL);
@@ -338,7 +340,8 @@ static void test_reference_store(void **state)
     json_t *me = json_array_get(ms, 0);
     assert_string_equal(json_string_value(json_object_get(me, "capture")), CAPTURE);
     assert_string_equal(json_string_value(json_object_get(me, "sha256")), want_sha);
-    assert_string_equal(json_string_value(json_object_get(me, "copy")), "inputs/" CAPTURE_NAME ".csv");
+    assert_string_equal(json_string_value(json_object_get(me, "copy")),
+                        "inputs/" CAPTURE_NAME ".csv");
     assert_string_equal(json_string_value(json_object_get(me, "case")), "p6-n3000");
     assert_true(json_is_true(json_object_get(me, "synthetic")));
     assert_close(json_number_value(json_object_get(me, "nominal_rpm")), 2760.036115, 1e-12, 0);
@@ -346,7 +349,8 @@ static void test_reference_store(void **state)
                         "measurements/" CAPTURE_NAME ".json");
     assert_string_equal(json_string_value(json_object_get(me, "status")), "ok");
     assert_true(json_is_null(json_object_get(me, "reason")));
-    assert_contains(json_string_value(json_object_get(me, "warning")), "-8.0 % from the case's 3000.0");
+    assert_contains(json_string_value(json_object_get(me, "warning")),
+                    "-8.0 % from the case's 3000.0");
     char *mp = g_build_filename(ref, "measurements", CAPTURE_NAME ".json", NULL);
     json_t *mj = json_load_file(mp, 0, NULL);
     assert_non_null(mj);
@@ -529,9 +533,9 @@ static void test_failed_cases(void **state)
     free(out), free(err), g_free(mp), g_free(d);
 }
 
-/* Captures that cannot be processed: a truncated raw file (too short for one 4π cycle) and one whose
- * worker crashes (test hook) are failed measurements with their reasons; the cases and the good
- * capture are unaffected; exit 1. */
+/* Captures that cannot be processed: a truncated raw file (too short for one 4π cycle) and one
+ * whose worker crashes (test hook) are failed measurements with their reasons; the cases and the
+ * good capture are unaffected; exit 1. */
 static void test_failed_captures(void **state)
 {
     (void)state;
@@ -543,8 +547,10 @@ static void test_failed_captures(void **state)
                                     &nbin, NULL));
     assert_true(g_file_get_contents("cases/measurements/saito450-p6-3640rpm-synthetic.yaml", &side,
                                     NULL, NULL));
-    char *tb = g_build_filename(dir, "truncated.bin", NULL), *ts = g_build_filename(dir, "truncated.yaml", NULL);
-    char *cb = g_build_filename(dir, "crashes.bin", NULL), *cs = g_build_filename(dir, "crashes.yaml", NULL);
+    char *tb = g_build_filename(dir, "truncated.bin", NULL),
+         *ts = g_build_filename(dir, "truncated.yaml", NULL);
+    char *cb = g_build_filename(dir, "crashes.bin", NULL),
+         *cs = g_build_filename(dir, "crashes.yaml", NULL);
     assert_true(g_file_set_contents(tb, bin, 2000, NULL)); /* 1000 samples: 10 ms */
     assert_true(g_file_set_contents(ts, side, -1, NULL));
     assert_true(g_file_set_contents(cb, bin, (gssize)nbin, NULL));
@@ -580,8 +586,10 @@ static void test_failed_captures(void **state)
     assert_int_equal(json_array_size(ms), 3);
     json_t *t = json_array_get(ms, 0), *c = json_array_get(ms, 1), *g = json_array_get(ms, 2);
     assert_string_equal(json_string_value(json_object_get(t, "status")), "failed");
-    assert_contains(json_string_value(json_object_get(t, "reason")), "truncated.bin: too few edges");
-    assert_string_equal(json_string_value(json_object_get(t, "result")), "measurements/truncated.json");
+    assert_contains(json_string_value(json_object_get(t, "reason")),
+                    "truncated.bin: too few edges");
+    assert_string_equal(json_string_value(json_object_get(t, "result")),
+                        "measurements/truncated.json");
     assert_string_equal(json_string_value(json_object_get(c, "status")), "failed");
     assert_contains(json_string_value(json_object_get(c, "reason")), "worker killed by signal 6");
     assert_string_equal(json_string_value(json_object_get(g, "status")), "ok");
@@ -597,13 +605,14 @@ static void test_failed_captures(void **state)
     g_free(tp);
     json_decref(m);
     free(out), free(err);
-    /* without the crash: that capture is processed; the truncated one still fails (exit 1); the cases
-     * are cached */
+    /* without the crash: that capture is processed; the truncated one still fails (exit 1); the
+     * cases are cached */
     assert_int_equal(run(&out, &err, NULL, argv), 1);
     assert_contains(out, "(0 run now, 2 cached)");
     assert_contains(out, "3 captures: 2 ok, 1 failed, 0 pending");
     free(out), free(err);
-    /* a capture removed after the matrix was checked, before the run... is found at load: bad input */
+    /* a capture removed after the matrix was checked, before the run... is found at load: bad input
+     */
     assert_int_equal(g_unlink(tb), 0);
     assert_int_equal(run(&out, &err, NULL, argv), 2);
     assert_contains(err, "measurements[0].capture: no capture file 'caps/truncated.bin'");

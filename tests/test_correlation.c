@@ -1,7 +1,7 @@
-/* Measured vs simulated (issue 7, "Correlation"): a capture synthesised from a simulated case agrees
- * with that case (1½-order ratio, aligned cycle, mean speed) and clearly not with a case at another
- * speed; the alignment's shift follows a rotation of the simulated cycle; the shipped 3640 rev/min
- * capture against its case; results that cannot be compared are refused with a reason. */
+/* Measured vs simulated (issue 7, "Correlation"): a capture synthesised from a simulated case
+ * agrees with that case (1½-order ratio, aligned cycle, mean speed) and clearly not with a case at
+ * another speed; the alignment's shift follows a rotation of the simulated cycle; the shipped 3640
+ * rev/min capture against its case; results that cannot be compared are refused with a reason. */
 #include "tv_test.h"
 
 #include "correlate.h"
@@ -104,8 +104,9 @@ static void test_same_and_other_case(void **state)
     int nkey = 0;
     for (int i = 0; i < same.norders; i++) {
         nkey += same.key[i];
-        if (same.key[i]) assert_true(same.order[i] == 1 || same.order[i] == 1.5 ||
-                                     same.order[i] == 2 || same.order[i] == 3);
+        if (same.key[i])
+            assert_true(same.order[i] == 1 || same.order[i] == 1.5 || same.order[i] == 2 ||
+                        same.order[i] == 3);
     }
     assert_int_equal(nkey, 4);
     assert_close(cor_ratio(&same, 1.5), 1, 0.02, 0);
@@ -122,8 +123,8 @@ static void test_same_and_other_case(void **state)
     assert_close(same.measured_dw[0], same.measured_dw[COR_CYCLE_PTS - 1], 0, 1e-9);
     assert_close(same.measured_cycle_rms, same.simulated_cycle_rms, 0.02, 0);
 
-    /* the same capture against a case 1100 rev/min faster: clearly worse (the cycle's shape, ruled by
-     * the 1½ order, changes slowly with speed: the mean speed is what tells them apart most) */
+    /* the same capture against a case 1100 rev/min faster: clearly worse (the cycle's shape, ruled
+     * by the 1½ order, changes slowly with speed: the mean speed is what tells them apart most) */
     assert_int_equal(cor_compute(r, 1, b.result, NULL, &other, &err), 0);
     print_cor("3420 capture vs 4520 case", &other);
     assert_true(fabs(cor_ratio(&other, 1.5) - 1) > 0.05);
@@ -166,8 +167,8 @@ static void test_same_and_other_case(void **state)
     simcase_out_free(&b);
 }
 
-/* Rotating the simulated cycle by 90 degrees moves the shift by 90 degrees and changes nothing else:
- * the alignment is a circular cross-correlation. */
+/* Rotating the simulated cycle by 90 degrees moves the shift by 90 degrees and changes nothing
+ * else: the alignment is a circular cross-correlation. */
 static void test_shift_follows_rotation(void **state)
 {
     (void)state;
@@ -184,14 +185,16 @@ static void test_shift_follows_rotation(void **state)
     const int k = 45;                       /* 90 degrees of 2-degree steps */
     for (int i = 0; i <= n; i++) {
         int src = ((i - k) % n + n) % n; /* rotated(θ) = original(θ − 90°) */
-        json_array_set_new(dw, (size_t)i, json_real(json_real_value(json_array_get(orig, (size_t)src))));
+        json_array_set_new(dw, (size_t)i,
+                           json_real(json_real_value(json_array_get(orig, (size_t)src))));
     }
     assert_int_equal(cor_compute(r, 1, rot, NULL, &c1, &err), 0);
     double d = fmod(c0.shift_deg - c1.shift_deg + 720, 720);
     assert_close(d, 90, 0, 0.05);
     assert_close(c1.nrms, c0.nrms, 1e-6, 1e-9);
     assert_close(c1.correlation, c0.correlation, 1e-9, 1e-12);
-    /* the measured curve moves with it: measured(θ) aligned to rotated = measured aligned at θ − 90° */
+    /* the measured curve moves with it: measured(θ) aligned to rotated = measured aligned at θ −
+     * 90° */
     for (int i = 0; i < COR_CYCLE_PTS; i += 17)
         assert_close(c1.measured_dw[i], c0.measured_dw[((i - k) % n + n) % n], 0, 1e-9);
     json_decref(rot);

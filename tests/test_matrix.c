@@ -424,8 +424,8 @@ static void test_measurement_errors(void **state)
     (void)state;
     expect_error("meas-case", "case: p6-n3000}", "case: p6-n9999}", "p6-n9999", 0,
                  "measurements[0].case: no case 'p6-n9999' in this matrix");
-    char *cwd = g_get_current_dir(), *abs_cap = g_strdup_printf(
-                                          "%s/cases/measurements/saito450-p6-2760rpm-synthetic.csv", cwd);
+    char *cwd = g_get_current_dir(),
+         *abs_cap = g_strdup_printf("%s/cases/measurements/saito450-p6-2760rpm-synthetic.csv", cwd);
     expect_error("meas-file", abs_cap, "nope.bin", "nope.bin", 0,
                  "measurements[0].capture: no capture file 'nope.bin' (looked for ");
     char *pitch_msg = g_strdup_printf(
@@ -442,13 +442,14 @@ static void test_measurement_errors(void **state)
     expect_error("meas-nocase", ", case: p6-n3000}", "}", "{capture:", 0,
                  "measurements[0].case: missing required key");
     /* the same capture on the same case twice */
-    char *twice = g_strdup_printf("%s, case: p6-n3000}\n  - {capture: %s, case: p6-n3000}", abs_cap,
-                                  abs_cap);
+    char *twice =
+        g_strdup_printf("%s, case: p6-n3000}\n  - {capture: %s, case: p6-n3000}", abs_cap, abs_cap);
     char *orig = g_strdup_printf("%s, case: p6-n3000}", abs_cap);
     char *path = fixture("meas-twice2", orig, twice, NULL, NULL);
     char want[1024];
-    snprintf(want, sizeof want, "%s:%d:5: measurements[1]: capture '%s' is attached to case "
-                                "'p6-n3000' twice (also at line %d, column 5)",
+    snprintf(want, sizeof want,
+             "%s:%d:5: measurements[1]: capture '%s' is attached to case "
+             "'p6-n3000' twice (also at line %d, column 5)",
              path, line_of(path, "  - {capture") + 1, abs_cap, line_of(path, "  - {capture"));
     load_fails(path, want);
     free(path), g_free(twice), g_free(orig);
@@ -480,8 +481,9 @@ static void test_measurement_errors(void **state)
     mx_matrix *bad = NULL;
     tv_err err = {0};
     assert_int_equal(mx_load(&bad, path, &err), TV_EINPUT);
-    snprintf(want, sizeof want, "%s:%d:%d: measurements[0].capture: '%s' is not a capture tvcert can read:",
-             path, line_of(path, binp), column_of(path, binp), binp);
+    snprintf(want, sizeof want,
+             "%s:%d:%d: measurements[0].capture: '%s' is not a capture tvcert can read:", path,
+             line_of(path, binp), column_of(path, binp), binp);
     assert_contains(err.msg, want);
     char *sidep = g_build_filename(dir, "cap.yaml", NULL);
     snprintf(want, sizeof want, "%s:%d:8: teeth: ", sidep, line_of(sidep, "teeth: sixty"));
@@ -509,7 +511,8 @@ static void test_capture_copy_names(void **state)
                                     &nbin, NULL));
     assert_true(g_file_get_contents("cases/measurements/saito450-p6-3640rpm-synthetic.yaml", &side,
                                     NULL, NULL));
-    char *b = g_build_filename(dir, "saito450.bin", NULL), *y = g_build_filename(dir, "saito450.yaml", NULL);
+    char *b = g_build_filename(dir, "saito450.bin", NULL),
+         *y = g_build_filename(dir, "saito450.yaml", NULL);
     assert_true(g_file_set_contents(b, bin, (gssize)nbin, NULL));
     assert_true(g_file_set_contents(y, side, -1, NULL));
     char *cwd = g_get_current_dir();
@@ -534,11 +537,12 @@ static void test_model_override(void **state)
 {
     (void)state;
     mx_matrix *base = load_fixture("ov-base", NULL, NULL, NULL, NULL);
-    mx_matrix *m = load_fixture("ov", "transients:",
-                                "cases:\n  - {pitch_in: 6, rpm: 3000, model: rigid}\n"
-                                "  - {pitch_in: 6, rpm: 3000, model: flexible, modes: 2, id: p6-n3000-m2}\n"
-                                "transients:",
-                                NULL, NULL);
+    mx_matrix *m =
+        load_fixture("ov", "transients:",
+                     "cases:\n  - {pitch_in: 6, rpm: 3000, model: rigid}\n"
+                     "  - {pitch_in: 6, rpm: 3000, model: flexible, modes: 2, id: p6-n3000-m2}\n"
+                     "transients:",
+                     NULL, NULL);
     assert_int_equal(m->ncase, base->ncase + 2);
     int ir = mx_find(m, "p6-n3000-rigid"), i2 = mx_find(m, "p6-n3000-m2");
     assert_true(ir >= 0 && i2 >= 0);
@@ -569,8 +573,9 @@ static void test_model_override(void **state)
                  "1}\ntransients", 0,
                  "cases[0].modes: retained modes apply to the flexible model only (this case's "
                  "model is rigid)");
-    expect_error("ov-kind", "transients:", "cases:\n  - {pitch_in: 6, rpm: 3000, model: stiff}\ntransients:",
-                 "stiff}", 0, "cases[0].model: must be one of");
+    expect_error("ov-kind", "transients:",
+                 "cases:\n  - {pitch_in: 6, rpm: 3000, model: stiff}\ntransients:", "stiff}", 0,
+                 "cases[0].model: must be one of");
 }
 
 /* a blade-element engine with a section polar file: the polar's bytes are part of every hash (the
@@ -602,7 +607,8 @@ static void test_polar_hash(void **state)
     /* the store's inputs: matrix, engine, polar (then the capture and its sidecar) */
     json_t *in = store_inputs_json(b);
     assert_int_equal(json_array_size(in), 5);
-    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 3), "role")), "capture");
+    assert_string_equal(json_string_value(json_object_get(json_array_get(in, 3), "role")),
+                        "capture");
     assert_string_equal(json_string_value(json_object_get(json_array_get(in, 4), "role")),
                         "capture-sidecar");
     assert_string_equal(json_string_value(json_object_get(json_array_get(in, 2), "role")), "polar");
@@ -624,8 +630,9 @@ static void test_cli_check(void **state)
     assert_int_equal(tvt_run_tvcert(&out, &err, "check", SURVEY, NULL), 0);
     assert_contains(out, "matrix file OK");
     assert_contains(out, "299: 258 speed sweep, 3 throttle, 30 misfire, 2 transient, 6 extra");
-    assert_contains(out, "cases/measurements/saito450-p6-3640rpm-synthetic.bin -> p6-n3640 (synthetic, "
-                         "nominal 3640 rev/min)");
+    assert_contains(out,
+                    "cases/measurements/saito450-p6-3640rpm-synthetic.bin -> p6-n3640 (synthetic, "
+                    "nominal 3640 rev/min)");
     assert_contains(out, "1800 .. 6050 rev/min (14 CFR 33.43");
     assert_contains(out, "CS-E 340 for reference: up to 6090 rev/min");
     assert_contains(out, "allowable  52.16 MPa");
@@ -741,12 +748,11 @@ static void test_assessment(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_smoke_expansion),  cmocka_unit_test(test_survey_expansion),
-        cmocka_unit_test(test_hash_sensitivity), cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_smoke_expansion),    cmocka_unit_test(test_survey_expansion),
+        cmocka_unit_test(test_hash_sensitivity),   cmocka_unit_test(test_errors),
         cmocka_unit_test(test_measurement_errors), cmocka_unit_test(test_capture_copy_names),
-        cmocka_unit_test(test_model_override),
-        cmocka_unit_test(test_polar_hash),       cmocka_unit_test(test_cli_check),
-        cmocka_unit_test(test_assessment),
+        cmocka_unit_test(test_model_override),     cmocka_unit_test(test_polar_hash),
+        cmocka_unit_test(test_cli_check),          cmocka_unit_test(test_assessment),
     };
     return cmocka_run_group_tests_name("matrix", tests, setup, teardown);
 }
