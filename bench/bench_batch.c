@@ -75,11 +75,12 @@ int main(void)
     }
     const char *ev = getenv("BENCH_BATCH_EVERY");
     int every = ev ? atoi(ev) : 1;
-    if (every > 1) { /* a subset: every k-th case, in matrix order */
-        int n = 0;
+    if (every > 1) { /* a subset: every k-th case, in matrix order (and the captures on them) */
+        int n = 0, *keep = g_new(int, m->ncase + 1);
         for (int i = 0; i < m->ncase; i += every)
-            m->cases[n++] = m->cases[i];
-        m->ncase = n;
+            keep[n++] = i;
+        mx_keep_cases(m, keep, n);
+        g_free(keep);
     }
     printf("survey matrix %s: %d cases%s (%d speed sweep, %d throttle, %d misfire, %d transient, "
            "%d extra),\n"

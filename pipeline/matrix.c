@@ -320,6 +320,34 @@ int mx_find(const mx_matrix *m, const char *id)
     return -1;
 }
 
+void mx_keep_cases(mx_matrix *m, const int *keep, int n)
+{
+    int *to = g_new(int, m->ncase + 1); /* old index → new, -1 dropped */
+    for (int i = 0; i < m->ncase; i++)
+        to[i] = -1;
+    for (int k = 0; k < n; k++) {
+        to[keep[k]] = k;
+        m->cases[k] = m->cases[keep[k]];
+    }
+    memset(m->count, 0, sizeof m->count);
+    for (int k = 0; k < n; k++)
+        m->count[m->cases[k].group]++;
+    int nm = 0;
+    for (int i = 0; i < m->nmeas; i++) {
+        mx_measurement me = m->meas[i];
+        if (to[me.case_index] < 0) {
+            g_free(me.capture);
+            g_free(me.sidecar);
+            continue;
+        }
+        me.case_index = to[me.case_index];
+        m->meas[nm++] = me;
+    }
+    m->nmeas = nm;
+    m->ncase = n;
+    g_free(to);
+}
+
 void mx_free(mx_matrix *m)
 {
     if (!m) return;

@@ -143,6 +143,9 @@ const char *mx_group_name(mx_group g);
 int mx_measurement_note(const mx_measurement *me, double case_rpm, char *buf, size_t cap);
 /* index of the case with this id, or -1 */
 int mx_find(const mx_matrix *m, const char *id);
+/* Keep only the cases keep[0..n) (ascending indices), in that order; measurements follow their case
+ * (those of a dropped case are dropped).  For benchmarks and tests that run a subset. */
+void mx_keep_cases(mx_matrix *m, const int *keep, int n);
 
 /* SHA-256 of the canonical JSON of {tool_version, engine, polar_sha256 (npolar > 0), case}.
  * out: 65 bytes. */

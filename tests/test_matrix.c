@@ -249,6 +249,16 @@ static void test_survey_expansion(void **state)
     assert_close(m->limits.survey_hi_rpm, 6050, 0, 0);
     assert_close(m->limits.allowable_mpa, 52.1637248, 1e-9, 0);
     assert_close(m->cases[mx_find(m, "p6-t050")].spec.throttle, 0.5, 0, 0);
+    /* a subset of the cases (bench_batch): the captures follow their cases or go with them */
+    int keep[] = {0, mx_find(m, "p6-n3640"), mx_find(m, "p6-n4060")};
+    mx_keep_cases(m, keep, 3);
+    assert_int_equal(m->ncase, 3);
+    assert_int_equal(m->count[MX_EXTRA], 2);
+    assert_int_equal(m->count[MX_THROTTLE], 1);
+    assert_int_equal(m->nmeas, 2);
+    assert_string_equal(m->cases[m->meas[0].case_index].id, "p6-n3640");
+    assert_string_equal(m->cases[m->meas[1].case_index].id, "p6-n4060");
+    assert_string_equal(m->meas[1].stem, "saito450-p6-4060rpm-synthetic");
     mx_free(m);
 }
 
