@@ -24,7 +24,13 @@
  *   runner-up 240° away is reported (second_peak_ratio) so that a reader can see how decisive it was.
  *   Both are then evaluated on the common grid 0, 2, …, 720° (COR_CYCLE_PTS points, 720° = 0°).
  *   Agreement: nrms = RMS(measured − simulated) / RMS(simulated) over the grid, and the correlation
- *   coefficient of the two curves.
+ *   coefficient of the two curves.  A capture's tooth-pitch error (±0.1 % in the shipped synthetic
+ *   ones) is once-per-revolution content at every integer order: it alone gives nrms ≈ 5–9 % at
+ *   2760–4060 rev/min, comparable to what an 1100 rev/min error in the case's speed does, so read
+ *   nrms with the order table (the 1½ order is not affected) and the mean speeds.
+ *   Known limit of the input: post.c samples its cycle at the 2048-point grid index ⌊2k·2048/720⌋, up
+ *   to 0.35° before the stated crank_deg[k]; the systematic part goes into the shift, the jitter
+ *   (0.1° RMS) costs ~2 % of an order-13.5 component's amplitude.
  *
  * Mean speed: the encoder's (whole analysed cycles) and the result's mean_rpm, and their difference.
  *
