@@ -599,6 +599,9 @@ static void test_incomparable(void **state)
     g_string_replace(v, "notch_kf: 2.5", "notch_kf: 2.8", 1);
     g_string_replace(v, "engine: ../engines/saito450.yaml", eng, 1);
     g_string_replace(v, "name: smoke", "name: smoke-kf28", 1);
+    char *cap = g_strdup_printf("capture: %s/cases/measurements/", cwd);
+    g_string_replace(v, "capture: ../measurements/", cap, 0);
+    g_free(cap);
     char *mpath = tvt_write_file(tmp, "smoke-kf28.yaml", v->str);
     char *kf = g_build_filename(tmp, "smoke-kf28", NULL);
     char *err = NULL;

@@ -98,3 +98,24 @@ cases:
   # [paper Sec. 4.1] the paper's reference case: 6 in pitch, 50 % throttle (~4050 rev/min, near the
   # 13.5-order resonance of the 896-956 Hz fundamental)
   - {pitch_in: 6, throttle: 0.5}
+  # [paper Sec. 4.1, Figs. 8-11] its rigid-body twin, so that the dossier can overlay rigid and
+  # flexible at the reference point (what the crankshaft's flexibility adds); the rigid model's
+  # shear is from the transmitted torque and misses the resonance: it is not a certification case
+  - {pitch_in: 6, throttle: 0.5, model: rigid, id: p6-t050-rigid}
+  # [paper Sec. 5, Figs. 20-23] the four test speeds of the rig at 6 in pitch, for the captures
+  # below (the 50 rev/min sweep does not land on them)
+  - {pitch_in: 6, rpm: 2760, id: p6-n2760}
+  - {pitch_in: 6, rpm: 3640, id: p6-n3640}
+  - {pitch_in: 6, rpm: 3890, id: p6-n3890}
+  - {pitch_in: 6, rpm: 4060, id: p6-n4060}
+
+# [paper Sec. 5] 64-tooth encoder captures at the torque plate, compared with the cases above (order
+# spectrum 0.5 .. 16, one aligned 4-pi cycle, mean speed).  These four are SYNTHETIC stand-ins
+# (labelled so in their sidecars): made from simulated torque-plate speed histories of this engine
+# file with +-0.1 % tooth-pitch error and 2 mV noise, so they agree with the model by construction
+# except for the encoder's own effects; replace them by rig captures when there are some.
+measurements:
+  - {capture: ../measurements/saito450-p6-2760rpm-synthetic.csv, case: p6-n2760}
+  - {capture: ../measurements/saito450-p6-3640rpm-synthetic.bin, case: p6-n3640}
+  - {capture: ../measurements/saito450-p6-3890rpm-synthetic.bin, case: p6-n3890}
+  - {capture: ../measurements/saito450-p6-4060rpm-synthetic.bin, case: p6-n4060}

@@ -5,7 +5,7 @@ tvcert: matrix/1
 name: smoke-revB
 description: >-
   Two pitches x two target speeds (8 in cannot reach 5000 rev/min: unreachable), one misfire and
-  one throttle transient.
+  one throttle transient; one synthetic encoder capture attached.
 engine: ../engines/saito450-revB.yaml
 model:
   kind: flexible
@@ -27,3 +27,8 @@ misfires:
   - {cylinder: 2, pitches_in: [6], speeds_rpm: [3000]}
 transients:
   - {from: 0.3, to: 0.6, ramp_s: 0.05, hold_s: 0.05, pitches_in: [6]}
+# the 2760 rev/min synthetic capture against the nearest case: its nominal speed is 8 % below the
+# case's, which the measurement records as a note (the store and manifest mechanics are what this
+# tests; tests/test_correlation.c tests the comparison itself)
+measurements:
+  - {capture: ../measurements/saito450-p6-2760rpm-synthetic.csv, case: p6-n3000}
