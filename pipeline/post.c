@@ -164,9 +164,11 @@ int post_compute(const run_result *r, int ncyc, double f1_lo, double f1_hi, post
     rc = 0;
     for (int i = 0; i < p->norders; i++) p->shear_amp[i] = amp[i] / 1e6;
 
-    /* one cycle against θ1: the first recorded cycle (ω_p − mean, shear) */
+    /* one cycle against θ1: the first recorded cycle (ω_p − mean, shear), sampled exactly at the
+     * stated crank angles (0, 2, …, 718 deg; the 720 deg point closes the cycle) */
     {
-        double *w = malloc((size_t)PER_CYCLE * sizeof *w), *t = malloc((size_t)PER_CYCLE * sizeof *t);
+        const int m1 = POST_CYCLE_PTS - 1;
+        double *w = malloc((size_t)m1 * sizeof *w), *t = malloc((size_t)m1 * sizeof *t);
         if (!w || !t) {
             free(w), free(t);
             rc = tv_err_set(err, TV_ENOMEM, "post: out of memory");
@@ -174,12 +176,11 @@ int post_compute(const run_result *r, int ncyc, double f1_lo, double f1_hi, post
         }
         double a0 = CYCLE * ceil(tr->th1[0] / CYCLE);
         if (a0 + CYCLE > tr->th1[n - 1]) a0 = tr->th1[0];
-        rc = spec_resample(tr->th1, tr->wp, n, a0, 1, PER_CYCLE, w, err);
-        if (!rc) rc = spec_resample(tr->th1, tr->tau, n, a0, 1, PER_CYCLE, t, err);
+        rc = spec_resample(tr->th1, tr->wp, n, a0, 1, m1, w, err);
+        if (!rc) rc = spec_resample(tr->th1, tr->tau, n, a0, 1, m1, t, err);
         for (int k = 0; !rc && k < POST_CYCLE_PTS; k++) {
-            int idx = (int)((long)k * PER_CYCLE / (POST_CYCLE_PTS - 1));
-            if (idx >= PER_CYCLE) idx = 0; /* 720 deg = 0 deg of the next cycle */
-            p->cycle_deg[k] = 720.0 * k / (POST_CYCLE_PTS - 1);
+            int idx = k < m1 ? k : 0;
+            p->cycle_deg[k] = 720.0 * k / m1;
             p->cycle_dw[k] = w[idx] - wmean;
             p->cycle_tau[k] = t[idx] / 1e6;
         }
