@@ -29,6 +29,7 @@
 #define BODY_TOP (25 * MM)
 #define BH (252 * MM)
 #define EPS 0.01
+#define PANEL_GAP (6 * MM) /* between the panels of a figure row */
 
 #define SANS "DejaVu Sans"
 #define MONO "DejaVu Sans Mono"
@@ -50,6 +51,8 @@ typedef struct block {
     char **a, **b;       /* subtitles (a); keys (a) and values (b) */
     int n;
     plot *plot;
+    plot *more[DOC_ROW_MAX - 1]; /* figure row: the panels right of the first */
+    int npanel;                  /* figure: panels side by side (1 = a plain figure) */
     double height_pt;
     char *caption;       /* figure caption (markup) */
     tbl *table;
@@ -177,6 +180,7 @@ static void block_free(block *b)
     free(b->b);
     free(b->caption);
     plot_free(b->plot);
+    for (int i = 0; i < DOC_ROW_MAX - 1; i++) plot_free(b->more[i]);
     tbl_free(b->table);
 }
 
@@ -311,12 +315,26 @@ int doc_keyvalue(doc *d, const char *const *keys, const char *const *values, int
 
 int doc_figure(doc *d, plot *p, double height_mm, const char *caption_markup, tv_err *err)
 {
+    return doc_figure_row(d, &p, 1, height_mm, caption_markup, err);
+}
+
+int doc_figure_row(doc *d, plot *const *panels, int n, double height_mm,
+                   const char *caption_markup, tv_err *err)
+{
     int rc = 0;
-    block b = {.kind = B_FIGURE, .plot = p, .height_pt = height_mm * MM};
-    if (!p) {
-        rc = tv_err_set(err, TV_EINPUT, "document block %d: figure without a plot", d->nblk + 1);
-        goto cleanup;
+    block b = {.kind = B_FIGURE, .height_pt = height_mm * MM, .npanel = n};
+    if (n < 1 || n > DOC_ROW_MAX) {
+        for (int i = 0; panels && i < n && i < 64; i++) plot_free(panels[i]);
+        return tv_err_set(err, TV_EINPUT, "document block %d: a figure row holds 1 to %d panels (got %d)",
+                          d->nblk + 1, DOC_ROW_MAX, n);
     }
+    b.plot = panels[0];
+    for (int i = 1; i < n; i++) b.more[i - 1] = panels[i];
+    for (int i = 0; i < n; i++)
+        if (!panels[i]) {
+            rc = tv_err_set(err, TV_EINPUT, "document block %d: figure without a plot", d->nblk + 1);
+            goto cleanup;
+        }
     if (!(height_mm >= 20)) {
         rc = tv_err_set(err, TV_EINPUT, "document block %d: figure height %g mm (at least 20)",
                         d->nblk + 1, height_mm);
@@ -865,7 +883,11 @@ static int render_page(const doc *d, cairo_t *cr, int pgi, cairo_surface_t *pdf,
             show(cr, b->vl[it->i], ML + b->keyw + 10, y + 1);
             break;
         case I_FIGURE: {
-            int rc = plot_draw(b->plot, cr, ML, y, TW, b->height_pt, err);
+            int np = b->npanel > 0 ? b->npanel : 1, rc = 0;
+            double pw = (TW - PANEL_GAP * (np - 1)) / np;
+            for (int k2 = 0; k2 < np && !rc; k2++)
+                rc = plot_draw(k2 ? b->more[k2 - 1] : b->plot, cr, ML + k2 * (pw + PANEL_GAP), y,
+                               pw, b->height_pt, err);
             if (rc) {
                 cairo_restore(cr);
                 cairo_restore(cr);

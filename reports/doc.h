@@ -64,6 +64,12 @@ int doc_keyvalue(doc *d, const char *const *keys, const char *const *values, int
 /* A figure: the document takes ownership of p (and frees it, also when this fails). height_mm
  * is the plot's height (clamped to the page); caption (markup) becomes "Figure N: caption". */
 int doc_figure(doc *d, plot *p, double height_mm, const char *caption_markup, tv_err *err);
+/* A row of n (1..DOC_ROW_MAX) figures side by side sharing one caption ("(a) … (b) …"), each
+ * (text width − gaps) / n wide and height_mm high; takes ownership of every panel (freed also
+ * when this fails). */
+#define DOC_ROW_MAX 4
+int doc_figure_row(doc *d, plot *const *panels, int n, double height_mm,
+                   const char *caption_markup, tv_err *err);
 /* A table: the document takes ownership of t (and frees it, also when this fails); its caption
  * becomes "Table N: caption" above it. */
 int doc_table(doc *d, tbl *t, tv_err *err);

@@ -37,6 +37,7 @@ typedef struct axis_def {
     plot_scale scale;
     int fixed;
     double lo, hi;
+    double step; /* plot_set_tick_step: > 0 asks for ticks at multiples of it */
 } axis_def;
 
 struct plot {
@@ -156,6 +157,15 @@ int plot_set_range(plot *p, plot_axis ax, double lo, double hi, tv_err *err)
 }
 
 void plot_set_legend(plot *p, plot_legend where) { p->legend = where; }
+
+int plot_set_tick_step(plot *p, plot_axis ax, double step, tv_err *err)
+{
+    if (ax != PLOT_X && ax != PLOT_Y) return tv_err_set(err, TV_EINPUT, "plot: bad axis %d", ax);
+    if (!isfinite(step) || step < 0)
+        return tv_err_set(err, TV_EINPUT, "plot: tick step must be finite and >= 0, got %g", step);
+    p->ax[ax].step = step;
+    return 0;
+}
 
 /* append a series: copies style, label and the arrays (each may be NULL) */
 static int add_series(plot *p, skind kind, const plot_style *st, const char *text,
@@ -821,7 +831,25 @@ static void axis_ticks(const axis_def *ad, const ext *e, int max_ticks, axinfo *
     double t[MAX_TICKS];
     int n;
     ai->step = 0;
-    if (lg) n = plot_log_ticks(lo, hi, max_ticks, t, MAX_TICKS);
+    n = 0;
+    if (!lg && ad->step > 0 && hi > lo) {
+        /* the caller's step, when it gives 2 .. max_ticks ticks covering the range */
+        /* the step, or 2, 4, 8 … times it when the labels would not fit */
+        for (double st = ad->step; n == 0 && (hi - lo) / st >= 1 - 1e-9; st *= 2) {
+            double k0 = floor(lo / st + 1e-9), k1 = ceil(hi / st - 1e-9);
+            if (ad->fixed) {
+                k0 = ceil(lo / st - 1e-9);
+                k1 = floor(hi / st + 1e-9);
+            }
+            if (k1 - k0 >= 1 && k1 - k0 + 1 <= max_ticks && k1 - k0 + 1 <= MAX_TICKS) {
+                for (double k = k0; k <= k1 + 0.5; k++) t[n++] = k * st;
+                ai->step = st;
+            }
+        }
+    }
+    if (n) {
+        /* ticks from the step (the range below ends on them) */
+    } else if (lg) n = plot_log_ticks(lo, hi, max_ticks, t, MAX_TICKS);
     else n = plot_nice_ticks(lo, hi, max_ticks, t, MAX_TICKS, &ai->step);
     if (n < 2) { /* cannot happen for validated input; keep a usable axis */
         t[0] = lo;

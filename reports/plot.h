@@ -82,6 +82,10 @@ int plot_set_axis(plot *p, plot_axis ax, const char *title, plot_scale scale, tv
  * is widened to nice tick values. */
 int plot_set_range(plot *p, plot_axis ax, double lo, double hi, tv_err *err);
 void plot_set_legend(plot *p, plot_legend where);
+/* Ticks at the multiples of step on a linear axis (e.g. 90 for crank angles), or of 2, 4, 8 …
+ * times step when the labels would not fit; nice ticks when none fits (and for step 0, the
+ * default). */
+int plot_set_tick_step(plot *p, plot_axis ax, double step, tv_err *err);
 
 /* Series. n may be 0 (an empty series draws nothing). */
 int plot_line(plot *p, const double *x, const double *y, size_t n, const plot_style *st,
