@@ -1,0 +1,360 @@
+/* figs: see figs.h.  Each builder is a thin, opinionated layer on plot.h: axis titles with units,
+ * the dossier's conventions for limit lines, bands and overlays, and ranges that start at zero
+ * where a zero means something (stress, torque, frequency). */
+#include "figs.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+const char *fig_order_text(double order, char *buf, size_t cap)
+{
+    double twice = round(2 * order);
+    if (fabs(2 * order - twice) > 1e-6) {
+        snprintf(buf, cap, "%.2f", order);
+        return buf;
+    }
+    long k = (long)twice;
+    if (k == 1)
+        snprintf(buf, cap, "½");
+    else if (k % 2)
+        snprintf(buf, cap, "%ld½", k / 2);
+    else
+        snprintf(buf, cap, "%ld", k / 2);
+    return buf;
+}
+
+static int new_plot(plot **out, const char *xt, const char *yt, plot_scale ys, tv_err *err)
+{
+    *out = NULL;
+    int rc = plot_new(out, err);
+    if (rc) return rc;
+    if ((rc = plot_set_axis(*out, PLOT_X, xt, PLOT_LINEAR, err)) ||
+        (rc = plot_set_axis(*out, PLOT_Y, yt, ys, err))) {
+        plot_free(*out);
+        *out = NULL;
+    }
+    return rc;
+}
+
+/* the style of a curve by its variant */
+static plot_style curve_style(const fig_xy *c)
+{
+    plot_style st = {.label = c->label, .color = c->color};
+    int markers = c->markers && c->n <= 40; /* denser markers would hide the line */
+    if (c->variant == FIG_B) {
+        st.dash = PLOT_DASHED;
+        st.width = 1.1;
+        if (markers) st.marker = PLOT_MARK_CROSS, st.marker_size = 5;
+    } else {
+        st.width = 1.3;
+        if (markers) st.marker = PLOT_MARK_CIRCLE, st.marker_size = 4.5;
+    }
+    return st;
+}
+
+static int add_curves(plot *p, const fig_xy *c, int n, tv_err *err)
+{
+    for (int i = 0; i < n; i++) {
+        plot_style st = curve_style(&c[i]);
+        int rc = plot_line(p, c[i].x, c[i].y, c[i].n, &st, err);
+        if (rc) return rc;
+    }
+    return 0;
+}
+
+/* largest finite y over the curves (0 if none) */
+static double curves_ymax(const fig_xy *c, int n)
+{
+    double m = 0;
+    for (int i = 0; i < n; i++)
+        for (size_t k = 0; k < c[i].n; k++)
+            if (isfinite(c[i].y[k]) && c[i].y[k] > m) m = c[i].y[k];
+    return m;
+}
+
+static int add_bands(plot *p, const fig_span *b, int nb, tv_err *err)
+{
+    for (int i = 0; i < nb; i++) {
+        char lab[96];
+        const char *text = b[i].label;
+        if (!text) {
+            snprintf(lab, sizeof lab, "restricted %s%.0f–%.0f%s", b[i].lo_open ? "≤" : "", b[i].lo,
+                     b[i].hi, b[i].hi_open ? "+" : "");
+            text = lab;
+        }
+        if (!*text) text = NULL;
+        double lo = b[i].lo, hi = b[i].hi;
+        if (hi - lo < 20) { /* a band found between two neighbours may be narrow: keep it visible */
+            double mid = 0.5 * (lo + hi);
+            lo = mid - 10;
+            hi = mid + 10;
+        }
+        int rc = plot_vspan(p, lo, hi, text, PLOT_VERMILION, err);
+        if (rc) return rc;
+    }
+    return 0;
+}
+
+static int finish(plot **out, plot *p, int rc)
+{
+    if (rc) {
+        plot_free(p);
+        *out = NULL;
+        return rc;
+    }
+    *out = p;
+    return 0;
+}
+
+int fig_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
+                        const fig_span *bands, int nbands, double survey_lo_rpm,
+                        double survey_hi_rpm, const fig_point *points, int npoints, tv_err *err)
+{
+    plot *p = NULL;
+    int rc = new_plot(&p, "Mean speed (rev/min)", "Alternating shear at the torque plate (MPa)",
+                      PLOT_LINEAR, err);
+    if (rc) return rc;
+    double top = fmax(curves_ymax(curves, ncurves), isfinite(allowable_mpa) ? allowable_mpa : 0);
+    for (int i = 0; i < npoints; i++)
+        if (isfinite(points[i].y)) top = fmax(top, points[i].y);
+    if (!(rc = add_bands(p, bands, nbands, err)))
+        rc = plot_set_range(p, PLOT_Y, 0, top > 0 ? 1.12 * top : 1, err);
+    if (!rc && survey_hi_rpm > survey_lo_rpm) {
+        plot_style st = {.color = PLOT_GREY, .width = 0.7, .dash = PLOT_DOTTED};
+        char lab[64];
+        snprintf(lab, sizeof lab, "survey %.0f", survey_lo_rpm);
+        rc = plot_vline(p, survey_lo_rpm, lab, &st, err);
+        snprintf(lab, sizeof lab, "survey %.0f", survey_hi_rpm);
+        if (!rc) rc = plot_vline(p, survey_hi_rpm, lab, &st, err);
+    }
+    if (!rc) rc = add_curves(p, curves, ncurves, err);
+    for (int i = 0; i < npoints && !rc; i++)
+        rc = plot_annotate(p, points[i].x, points[i].y, points[i].text,
+                           points[i].marker ? points[i].marker : PLOT_MARK_SQUARE,
+                           points[i].color ? points[i].color : PLOT_BLACK, err);
+    if (!rc && isfinite(allowable_mpa) && allowable_mpa > 0) {
+        char lab[64];
+        snprintf(lab, sizeof lab, "allowable %.1f MPa", allowable_mpa);
+        plot_style st = {.color = PLOT_VERMILION, .width = 1.2, .dash = PLOT_DASHED};
+        rc = plot_hline(p, allowable_mpa, lab, &st, err);
+    }
+    return finish(out, p, rc);
+}
+
+int fig_order_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
+                              const fig_span *bands, int nbands, tv_err *err)
+{
+    plot *p = NULL;
+    int rc = new_plot(&p, "Mean speed (rev/min)", "Shear amplitude of the order (MPa)", PLOT_LINEAR,
+                      err);
+    if (rc) return rc;
+    double top = fmax(curves_ymax(curves, ncurves), 0);
+    if (isfinite(allowable_mpa) && allowable_mpa > 0 && allowable_mpa < 2.5 * top)
+        top = fmax(top, allowable_mpa);
+    else
+        allowable_mpa = NAN; /* far above every order: the line would flatten the curves */
+    if (!(rc = add_bands(p, bands, nbands, err)))
+        rc = plot_set_range(p, PLOT_Y, 0, top > 0 ? 1.12 * top : 1, err);
+    if (!rc) rc = add_curves(p, curves, ncurves, err);
+    if (!rc && isfinite(allowable_mpa)) {
+        char lab[64];
+        snprintf(lab, sizeof lab, "allowable %.1f MPa (total)", allowable_mpa);
+        plot_style st = {.color = PLOT_VERMILION, .width = 1.0, .dash = PLOT_DASHED};
+        rc = plot_hline(p, allowable_mpa, lab, &st, err);
+    }
+    return finish(out, p, rc);
+}
+
+int fig_campbell(plot **out, const fig_campbell_data *cd, tv_err *err)
+{
+    plot *p = NULL;
+    int rc = new_plot(&p, "Engine speed (rev/min)", "Frequency (Hz)", PLOT_LINEAR, err);
+    if (rc) return rc;
+    if (!(cd->rpm_max > 0) || !(cd->f_max_hz > 0)) {
+        plot_free(p);
+        return tv_err_set(err, TV_EINPUT,
+                          "Campbell diagram: speed and frequency ranges must be > 0");
+    }
+    rc = plot_set_range(p, PLOT_X, 0, cd->rpm_max, err);
+    if (!rc) rc = plot_set_range(p, PLOT_Y, 0, cd->f_max_hz, err);
+    if (!rc && cd->op_hi_rpm > cd->op_lo_rpm) {
+        char lab[80];
+        snprintf(lab, sizeof lab, "survey range %.0f–%.0f rev/min", cd->op_lo_rpm, cd->op_hi_rpm);
+        rc = plot_vspan(p, cd->op_lo_rpm, cd->op_hi_rpm, lab, PLOT_GREEN, err);
+    }
+    int nord = (int)floor(2 * cd->max_order + 1e-9);
+    for (int k = 1; k <= nord && !rc; k++) {
+        char lab[16];
+        double order = 0.5 * k;
+        fig_order_text(order, lab, sizeof lab);
+        plot_style st = {.color = k % 2 ? PLOT_LIGHTGREY : PLOT_GREY, .width = k % 2 ? 0.45 : 0.6};
+        rc = plot_ray(p, order / 60.0, lab, &st, err);
+    }
+    double xs[2] = {0, cd->rpm_max};
+    static const plot_color mc[3] = {PLOT_BLUE, PLOT_PURPLE, PLOT_SKY};
+    for (int m = 0; m < cd->nmodes && !rc; m++) {
+        if (!(cd->f_lo[m] < cd->f_max_hz)) continue;
+        char lab[96];
+        snprintf(lab, sizeof lab, "mode %d: %.0f–%.0f Hz over a revolution", m + 1, cd->f_lo[m],
+                 cd->f_hi[m]);
+        double lo[2] = {cd->f_lo[m], cd->f_lo[m]}, hi[2] = {cd->f_hi[m], cd->f_hi[m]};
+        plot_style bs = {.label = lab, .color = mc[m % 3]};
+        rc = plot_band(p, xs, lo, hi, 2, &bs, err);
+        double mid[2] = {cd->f_mid[m], cd->f_mid[m]};
+        plot_style ls = {.color = mc[m % 3], .width = 1.0};
+        if (!rc) rc = plot_line(p, xs, mid, 2, &ls, err);
+    }
+    for (int i = 0; i < cd->ncrit && !rc; i++)
+        rc = plot_annotate(p, cd->crit_rpm[i], cd->crit_hz[i],
+                           cd->crit_text ? cd->crit_text[i] : NULL, PLOT_MARK_CIRCLE,
+                           PLOT_VERMILION, err);
+    if (!rc) plot_set_legend(p, PLOT_LEGEND_TOP_LEFT);
+    return finish(out, p, rc);
+}
+
+int fig_freq_vs_angle(plot **out, const fig_xy *curves, int ncurves, tv_err *err)
+{
+    plot *p = NULL;
+    int rc = new_plot(&p, "Crank angle (°)", "Natural frequency (Hz)", PLOT_LINEAR, err);
+    if (rc) return rc;
+    double xmax = 0, ylo = HUGE_VAL, yhi = -HUGE_VAL;
+    for (int i = 0; i < ncurves; i++)
+        for (size_t k = 0; k < curves[i].n; k++) {
+            xmax = fmax(xmax, curves[i].x[k]);
+            if (isfinite(curves[i].y[k]))
+                ylo = fmin(ylo, curves[i].y[k]), yhi = fmax(yhi, curves[i].y[k]);
+        }
+    if (xmax > 300 && xmax <= 360) {
+        rc = plot_set_range(p, PLOT_X, 0, 360, err);
+        if (!rc) rc = plot_set_tick_step(p, PLOT_X, 45, err);
+    }
+    /* a margin above and below: the variation is the information, the curve must not touch the
+     * frame */
+    if (!rc && yhi > ylo) {
+        double pad = 0.15 * (yhi - ylo);
+        rc = plot_set_range(p, PLOT_Y, ylo - pad, yhi + pad, err);
+    }
+    if (!rc) rc = add_curves(p, curves, ncurves, err);
+    return finish(out, p, rc);
+}
+
+int fig_mode_shapes(plot **out, const fig_xy *curves, int ncurves, const double *seg_x_mm, int nseg,
+                    tv_err *err)
+{
+    plot *p = NULL;
+    int rc = new_plot(&p, "Position along the crankshaft from the engine (mm)",
+                      "Twist amplitude (normalised)", PLOT_LINEAR, err);
+    if (rc) return rc;
+    rc = plot_set_range(p, PLOT_Y, -1.1, 1.1, err);
+    plot_style st = {.color = PLOT_LIGHTGREY, .width = 0.6, .dash = PLOT_DOTTED};
+    for (int i = 0; i < nseg && seg_x_mm && !rc; i++)
+        rc = plot_vline(p, seg_x_mm[i], NULL, &st, err);
+    plot_style zs = {.color = PLOT_GREY, .width = 0.5};
+    if (!rc) rc = plot_hline(p, 0, NULL, &zs, err);
+    if (!rc) rc = add_curves(p, curves, ncurves, err);
+    return finish(out, p, rc);
+}
+
+int fig_order_spectrum(plot **out, const fig_bars *series, int nseries, const char *ylabel,
+                       int log_y, double max_order, double order_limit, tv_err *err)
+{
+    plot *p = NULL;
+    int rc = new_plot(&p, "Engine order", ylabel, log_y ? PLOT_LOG : PLOT_LINEAR, err);
+    if (rc) return rc;
+    double omax = 0, vmax = 0, vmin = HUGE_VAL;
+    for (int s = 0; s < nseries; s++)
+        for (size_t k = 0; k < series[s].n; k++) {
+            omax = fmax(omax, series[s].order[k]);
+            double v = series[s].value[k];
+            if (isfinite(v) && v > 0) vmax = fmax(vmax, v), vmin = fmin(vmin, v);
+        }
+    if (max_order > 0) omax = max_order;
+    rc = plot_set_range(p, PLOT_X, 0, omax > 0 ? omax + 0.5 : 1, err);
+    if (!rc && log_y && vmax > 0) {
+        /* four decades below the largest order at most: the noise floor is not information */
+        double lo = fmax(vmin, vmax * 1e-4);
+        rc = plot_set_range(p, PLOT_Y, pow(10, floor(log10(lo))), pow(10, ceil(log10(vmax * 1.5))),
+                            err);
+    } else if (!rc && !log_y) {
+        rc = plot_set_range(p, PLOT_Y, 0, vmax > 0 ? 1.12 * vmax : 1, err);
+    }
+    static const plot_color sc[2] = {PLOT_BLUE, PLOT_ORANGE};
+    for (int s = 0; s < nseries && !rc; s++) {
+        plot_style st = {.label = series[s].label, .color = sc[s % 2]};
+        rc = plot_bars(p, series[s].order, series[s].value, series[s].n, 0.8, &st, err);
+    }
+    if (!rc && order_limit > 0 && order_limit < omax + 0.5) {
+        plot_style st = {.color = PLOT_GREY, .width = 0.8, .dash = PLOT_DASHDOT};
+        char lab[64];
+        snprintf(lab, sizeof lab, "encoder limit, order %.0f", order_limit);
+        rc = plot_vline(p, order_limit, lab, &st, err);
+    }
+    return finish(out, p, rc);
+}
+
+static int xy_plot(plot **out, const char *xt, const fig_xy *curves, int ncurves,
+                   const char *ylabel, double hline, const char *hline_label, double xlo,
+                   double xhi, tv_err *err)
+{
+    plot *p = NULL;
+    int rc = new_plot(&p, xt, ylabel, PLOT_LINEAR, err);
+    if (rc) return rc;
+    if (xhi > xlo) rc = plot_set_range(p, PLOT_X, xlo, xhi, err);
+    if (!rc && xhi - xlo == 720) rc = plot_set_tick_step(p, PLOT_X, 90, err); /* a 4π cycle */
+    if (!rc) rc = add_curves(p, curves, ncurves, err);
+    if (!rc && isfinite(hline)) {
+        plot_style st = {.color = PLOT_VERMILION, .width = 1.0, .dash = PLOT_DASHED};
+        rc = plot_hline(p, hline, hline_label, &st, err);
+    }
+    return finish(out, p, rc);
+}
+
+int fig_cycle(plot **out, const fig_xy *curves, int ncurves, const char *ylabel, double hline,
+              const char *hline_label, tv_err *err)
+{
+    return xy_plot(out, "Crank angle over one 4π cycle (°)", curves, ncurves, ylabel, hline,
+                   hline_label, 0, 720, err);
+}
+
+int fig_time_history(plot **out, const fig_xy *curves, int ncurves, const char *ylabel,
+                     double hline, const char *hline_label, tv_err *err)
+{
+    return xy_plot(out, "Time (s)", curves, ncurves, ylabel, hline, hline_label, 0, 0, err);
+}
+
+int fig_prop_torque(plot **out, const fig_prop *pp, int np, double rpm_lo, double rpm_hi,
+                    tv_err *err)
+{
+    plot *p = NULL;
+    int rc = new_plot(&p, "Propeller speed (rev/min)", "Propeller torque (N·m)", PLOT_LINEAR, err);
+    if (rc) return rc;
+    if (!(rpm_hi > rpm_lo)) {
+        plot_free(p);
+        return tv_err_set(err, TV_EINPUT, "propeller torque figure: empty speed range");
+    }
+    static const plot_color pc[4] = {PLOT_BLUE, PLOT_VERMILION, PLOT_GREEN, PLOT_PURPLE};
+    static const plot_marker pm[3] = {PLOT_MARK_CIRCLE, PLOT_MARK_SQUARE, PLOT_MARK_TRIANGLE};
+    enum { N = 60 };
+    rc = plot_set_range(p, PLOT_X, 0, rpm_hi, err);
+    for (int i = 0; i < np && !rc; i++) {
+        double x[N], y[N];
+        for (int k = 0; k < N; k++) {
+            x[k] = rpm_lo + (rpm_hi - rpm_lo) * k / (N - 1);
+            double w = x[k] * M_PI / 30;
+            y[k] = pp[i].a1_nm_s * w + pp[i].a2_nm_s2 * w * w;
+        }
+        char lab[96];
+        snprintf(lab, sizeof lab, "%s%s", pp[i].label ? pp[i].label : "",
+                 pp[i].npts ? ", Eq. 10 fit" : "");
+        plot_style st = {.label = lab, .color = pc[i % 4], .width = 1.2};
+        rc = plot_line(p, x, y, N, &st, err);
+        if (!rc && pp[i].npts) {
+            snprintf(lab, sizeof lab, "%s, blade element", pp[i].label ? pp[i].label : "");
+            plot_style ms = {.label = lab, .color = pc[i % 4], .marker = pm[i % 3]};
+            rc = plot_scatter(p, pp[i].pts_rpm, pp[i].pts_nm, pp[i].npts, &ms, err);
+        }
+    }
+    if (!rc) plot_set_legend(p, PLOT_LEGEND_TOP_LEFT);
+    return finish(out, p, rc);
+}
