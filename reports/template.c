@@ -524,7 +524,7 @@ static void block_options(loader *L, tpl_block *b, const cfg_node *v, const char
         cfg_errorf(L->d, v, path, "options must be a mapping");
         return;
     }
-    static const char *const ROWS[] = {"all", "not-pass", NULL};
+    static const char *const ROWS[] = {"all", "not-pass", "fail", NULL};
     static const char *const LAYOUT[] = {"per-pitch", "overlay", NULL};
     switch (b->kind) {
     case TPL_SUMMARY_TABLE:

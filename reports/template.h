@@ -71,7 +71,8 @@ typedef enum tpl_block_kind {
 const char *tpl_block_name(tpl_block_kind k);
 
 /* rows of the summary table */
-enum { TPL_ROWS_ALL = 0, TPL_ROWS_NOT_PASS = 1 };
+/* rows of the summary table: all; every verdict but PASS; FAIL and FAILED-TO-RUN only */
+enum { TPL_ROWS_ALL = 0, TPL_ROWS_NOT_PASS = 1, TPL_ROWS_FAIL = 2 };
 
 typedef struct tpl_block {
     tpl_block_kind kind;
@@ -80,7 +81,7 @@ typedef struct tpl_block {
     int sel_all;         /* every case */
     unsigned sel_groups; /* bit g: every case of matrix group g (mx_group: speed_sweep 0,
                             throttle 1, misfire 2, transient 3, extra 4) */
-    int sel_worst;       /* the lowest-margin case of each pitch */
+    int sel_worst;       /* the lowest-margin speed-sweep case of each pitch */
     int sel_restricted;  /* the lowest-margin case of each restricted band */
     int sel_not_pass;    /* every case whose verdict is not PASS */
     char **ids;          /* explicit ids (NULL-terminated; NULL = none) */

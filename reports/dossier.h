@@ -1,0 +1,76 @@
+/* dossier: the certification dossier of a result store (pipeline/store.h), laid out by a template
+ * (template.h) into a document (doc.h).
+ *
+ * The store is the only input: manifest.json (inputs and their SHA-256, limits, case list and
+ * verdicts, restricted bands), cases/<id>/result.json, freevib.json, inputs/ (verbatim copies)
+ * and, when present, the manifest's `measurements` list with measurements/<stem>.json.  Nothing
+ * is simulated here.  Derived data the store does not hold (the blade-element torque curves of
+ * the propeller) are handed in by the caller as plain numbers (dos_extra).
+ *
+ * Every case of the manifest appears in the summary table with its verdict (PASS, FAIL,
+ * FAILED-TO-RUN with its reason, UNREACHABLE with its reason, PENDING in an interrupted store);
+ * case pages are drawn for the cases the template selects.  The document is deterministic: the
+ * same store, template and options give a byte-identical PDF (the date is the caller's).
+ *
+ * Errors: 0 or a negative TV_E* code with the message in err (TV_EIO: the store cannot be read,
+ * TV_EINPUT: it is not a result store, or a template placeholder has no value). */
+#ifndef DOS_DOSSIER_H
+#define DOS_DOSSIER_H
+
+#include "doc.h"
+#include "err.h"
+#include "template.h"
+
+#include <jansson.h>
+#include <time.h>
+
+typedef struct dos_store dos_store;
+
+/* Read the store in dir (manifest, every result, free vibration, input copies, measurements).
+ * Result files are reduced to what the dossier needs as they are read (the full result of a
+ * case page is read again when its page is drawn). */
+int dos_store_load(dos_store **out, const char *dir, tv_err *err);
+void dos_store_free(dos_store *s);
+
+int dos_store_ncases(const dos_store *s);
+/* 1 when the manifest says the run is complete (no pending case) */
+int dos_store_complete(const dos_store *s);
+/* The newest modification time of the store's input copies (the date of the survey's inputs),
+ * or 0 when none can be read. */
+time_t dos_store_inputs_time(const dos_store *s);
+/* The copy (store-relative, e.g. "inputs/saito450.yaml") of the engine file, or NULL. */
+const char *dos_store_engine_copy(const dos_store *s);
+const char *dos_store_dir(const dos_store *s);
+/* Verdict counts over every case: pass, fail, failed (to run), unreachable, pending. */
+void dos_store_counts(const dos_store *s, int *pass, int *fail, int *failed, int *unreachable,
+                      int *pending);
+
+/* Blade-element propeller data (one per pitch), computed by the caller from the engine file. */
+typedef struct dos_prop_pitch {
+    double pitch_in, beta75_deg;
+    double a1_nm_s, a2_nm_s2; /* Eq. 10 fit */
+    double rms_rel, max_rel;  /* fit residuals, relative */
+    double ref_rpm, ref_torque_nm, ref_thrust_n, ref_power_w, ref_ct, ref_cq;
+    int npts;
+    const double *rpm, *torque_bem_nm, *torque_fit_nm; /* the fit speeds */
+} dos_prop_pitch;
+
+typedef struct dos_extra {
+    int nprop; /* 0: none (a table propeller, or not available) */
+    const dos_prop_pitch *prop;
+    const char *prop_note;  /* why the blade-element curves are missing (NULL: not so) */
+    const char *prop_model; /* e.g. "20 stations, Prandtl tip loss, static rig" */
+} dos_extra;
+
+typedef struct dos_opts {
+    time_t created;              /* date of issue (SOURCE_DATE_EPOCH or dos_store_inputs_time) */
+    const char *date_source;     /* in words, e.g. "SOURCE_DATE_EPOCH" */
+    const char *template_sha256; /* of the template file (shown with the inputs); NULL: none */
+    const char *template_text;   /* the template file, for the appendix; NULL: left out */
+    const dos_extra *extra;      /* NULL: none */
+} dos_opts;
+
+/* Build the dossier.  *out is a new document (doc_free it) to write with doc_write. */
+int dos_build(doc **out, const dos_store *s, const tpl_template *t, const dos_opts *o, tv_err *err);
+
+#endif
