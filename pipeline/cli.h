@@ -22,5 +22,6 @@ int cli_modes(int argc, char **argv);
 int cli_simulate(int argc, char **argv);
 int cli_encoder(int argc, char **argv);
 int cli_run(int argc, char **argv);
+int cli_report(int argc, char **argv);
 
 #endif

@@ -17,6 +17,7 @@ static const struct {
     {"simulate", cli_simulate, "one operating case to steady state: speeds, spectra, shear stress"},
     {"encoder", cli_encoder, "rig encoder capture -> angular speed, order spectrum, defects"},
     {"run", cli_run, "a survey matrix in parallel into a result store (cached, resumable)"},
+    {"report", cli_report, "the certification dossier (PDF) of a result store, by a template"},
 };
 
 static void usage(FILE *f)

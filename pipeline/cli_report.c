@@ -1,0 +1,255 @@
+/* cli_report: `tvcert report RESULTS_DIR [--template T] [-o FILE.pdf] [--png-dir DIR]` — the
+ * certification dossier of a result store (reports/dossier.h, laid out by templates/NAME.yaml).
+ *
+ * The pipeline part of the dossier: option parsing, the date of issue (SOURCE_DATE_EPOCH, else the
+ * date of the store's input copies — never the wall clock, so a rerun gives the same bytes), the
+ * template's own SHA-256, and the derived data the store does not hold: for a blade-element
+ * propeller the engine file is loaded again from the store's copy (engine_doc_load) to hand its
+ * torque curves to the renderer as plain numbers.  Nothing is simulated. */
+#include "cli.h"
+
+#include "dossier.h"
+#include "engine_cfg.h"
+#include "template.h"
+
+#include <errno.h>
+#include <glib.h>
+#include <glib/gstdio.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* the blade-element curves of the engine copy in the store; *note says why when there are none */
+typedef struct prop_data {
+    engine_doc *ed;
+    int n;
+    dos_prop_pitch p[PROP_MAX_PITCH];
+    double *buf;
+    char note[512];
+    char model[160];
+} prop_data;
+
+static void prop_load(prop_data *pd, const dos_store *s)
+{
+    memset(pd, 0, sizeof *pd);
+    const char *copy = dos_store_engine_copy(s);
+    if (!copy) {
+        snprintf(pd->note, sizeof pd->note, "the store holds no copy of the engine file");
+        return;
+    }
+    char *path = g_build_filename(dos_store_dir(s), copy, NULL);
+    tv_err err = {0};
+    if (engine_doc_load(&pd->ed, path, &err)) {
+        /* e.g. a polar file referenced by a path that the copy's directory does not have */
+        snprintf(pd->note, sizeof pd->note,
+                 "the store's copy of the engine file does not load: %.400s", err.msg);
+        g_free(path);
+        return;
+    }
+    g_free(path);
+    const engine_bem *b = pd->ed->bem;
+    if (!b) return; /* a table propeller: the store's engine data are enough */
+    snprintf(pd->model, sizeof pd->model, "%d stations%s, %s", b->model.nstations,
+             b->model.tip_loss ? ", Prandtl tip loss" : "",
+             b->static_rig ? "static rig" : "in flight");
+    pd->n = b->npitch;
+    pd->buf =
+        g_new0(double, 3 * (size_t)(b->npoints > 0 ? b->npoints : 1) * (size_t)(b->npitch + 1));
+    for (int i = 0; i < b->npitch; i++) {
+        const engine_bem_pitch *q = &b->pitch[i];
+        dos_prop_pitch *o = &pd->p[i];
+        int n = q->fit.n;
+        if (n > b->npoints) n = b->npoints;
+        double *rpm = pd->buf + (size_t)(3 * i) * (size_t)b->npoints;
+        double *qb = rpm + b->npoints, *qf = qb + b->npoints;
+        for (int k = 0; k < n; k++) {
+            rpm[k] = q->curve[k].rpm;
+            qb[k] = q->curve[k].torque_bem_nm;
+            qf[k] = q->curve[k].torque_fit_nm;
+        }
+        *o = (dos_prop_pitch){.pitch_in = q->pitch_in,
+                              .beta75_deg = q->beta75_deg,
+                              .a1_nm_s = q->fit.a1,
+                              .a2_nm_s2 = q->fit.a2,
+                              .rms_rel = q->fit.rms_rel,
+                              .max_rel = q->fit.max_rel,
+                              .ref_rpm = b->ref_rpm,
+                              .ref_torque_nm = q->ref.torque_nm,
+                              .ref_thrust_n = q->ref.thrust_n,
+                              .ref_power_w = q->ref.power_w,
+                              .ref_ct = q->ref.ct,
+                              .ref_cq = q->ref.cq,
+                              .npts = n,
+                              .rpm = rpm,
+                              .torque_bem_nm = qb,
+                              .torque_fit_nm = qf};
+    }
+}
+
+static void prop_free(prop_data *pd)
+{
+    engine_doc_free(pd->ed);
+    g_free(pd->buf);
+}
+
+/* SOURCE_DATE_EPOCH (reproducible-builds.org) when set and valid */
+static int source_date(time_t *t, const char *prog)
+{
+    const char *e = getenv("SOURCE_DATE_EPOCH");
+    if (!e || !*e) return 0;
+    char *end = NULL;
+    errno = 0;
+    long long v = strtoll(e, &end, 10);
+    if (errno || *end || v < 0) {
+        fprintf(stderr, "%s: SOURCE_DATE_EPOCH must be a number of seconds (got '%s'); ignored\n",
+                prog, e);
+        return 0;
+    }
+    *t = (time_t)v;
+    return 1;
+}
+
+int cli_report(int argc, char **argv)
+{
+    char *tpath = NULL, *out = NULL, *pngdir = NULL;
+    double dpi = 50;
+    int quiet = 0;
+    GOptionEntry entries[] = {{"template", 't', 0, G_OPTION_ARG_STRING, &tpath,
+                               "dossier template (default templates/regulator.yaml)", "T"},
+                              {"output", 'o', 0, G_OPTION_ARG_STRING, &out,
+                               "PDF to write (default RESULTS_DIR/dossier.pdf)", "FILE.pdf"},
+                              {"png-dir", 0, 0, G_OPTION_ARG_STRING, &pngdir,
+                               "also write every page as DIR/page-NNN.png (created if needed)",
+                               "DIR"},
+                              {"png-dpi", 0, 0, G_OPTION_ARG_DOUBLE, &dpi,
+                               "resolution of the PNG pages (default 50)", "N"},
+                              {"quiet", 'q', 0, G_OPTION_ARG_NONE, &quiet, "no summary line", NULL},
+                              {NULL, 0, 0, 0, NULL, NULL, NULL}};
+    GOptionContext *ctx =
+        g_option_context_new("RESULTS_DIR - the certification dossier of a result store");
+    g_option_context_add_main_entries(ctx, entries, NULL);
+    g_option_context_set_summary(
+        ctx,
+        "Lays out the results of 'tvcert run' (RESULTS_DIR/manifest.json, cases/, freevib.json,\n"
+        "inputs/) as a PDF dossier following a template (templates/regulator.yaml: the full\n"
+        "certification dossier; templates/summary.yaml: a short engineering summary).  Every case\n"
+        "of the store is listed with its verdict; nothing is simulated.  The date of issue is\n"
+        "SOURCE_DATE_EPOCH when set, else the date of the store's input copies, so rendering the\n"
+        "same store twice gives byte-identical PDFs.\n"
+        "Exit status: 0 written, 1 written but the store is incomplete (an interrupted run),\n"
+        "2 bad template (file:line:column), unreadable store or output not writable.");
+    int rc = cli_parse(ctx, &argc, &argv, NULL);
+    g_option_context_free(ctx);
+    tpl_template *t = NULL;
+    dos_store *s = NULL;
+    doc *d = NULL;
+    char *ttext = NULL, *tsha = NULL, *pdf = NULL;
+    prop_data pd;
+    memset(&pd, 0, sizeof pd);
+    tv_err err = {0};
+    if (rc) goto done;
+    rc = 2;
+    if (argc != 2) {
+        fprintf(stderr, "%s: give one result directory (see --help)\n", argv[0]);
+        goto done;
+    }
+    if (!(dpi >= 20 && dpi <= 600)) {
+        fprintf(stderr, "%s: --png-dpi must be 20..600 (got %g)\n", argv[0], dpi);
+        goto done;
+    }
+    const char *tp = tpath ? tpath : "templates/regulator.yaml";
+    if (tpl_load(&t, tp, &err)) {
+        fprintf(stderr, "%s\n%s: %s is not a valid template\n", err.msg, argv[0], tp);
+        goto done;
+    }
+    gsize tlen = 0;
+    if (g_file_get_contents(tp, &ttext, &tlen, NULL))
+        tsha = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)ttext, tlen);
+    if (dos_store_load(&s, argv[1], &err)) {
+        rc = cli_report_error(argv[0], &err);
+        goto done;
+    }
+    time_t created = 0;
+    const char *date_source = "SOURCE_DATE_EPOCH";
+    if (!source_date(&created, argv[0])) {
+        created = dos_store_inputs_time(s);
+        date_source = "date of the input files in the result store";
+    }
+    prop_load(&pd, s);
+    dos_extra extra = {.nprop = pd.n,
+                       .prop = pd.p,
+                       .prop_note = pd.note[0] ? pd.note : NULL,
+                       .prop_model = pd.model[0] ? pd.model : NULL};
+    dos_opts o = {.created = created,
+                  .date_source = date_source,
+                  .template_sha256 = tsha,
+                  .template_text = ttext,
+                  .extra = &extra};
+    gint64 t0 = g_get_monotonic_time();
+    if (dos_build(&d, s, t, &o, &err)) {
+        rc = cli_report_error(argv[0], &err);
+        goto done;
+    }
+    pdf = out ? g_strdup(out) : g_build_filename(argv[1], "dossier.pdf", NULL);
+    if (doc_write(d, pdf, &err)) {
+        rc = cli_report_error(argv[0], &err);
+        goto done;
+    }
+    if (pngdir) {
+        if (g_mkdir_with_parents(pngdir, 0755)) {
+            fprintf(stderr, "%s: cannot create %s: %s\n", argv[0], pngdir, g_strerror(errno));
+            goto done;
+        }
+        if (doc_write_png(d, pngdir, dpi, &err)) {
+            rc = cli_report_error(argv[0], &err);
+            goto done;
+        }
+        /* pages of an earlier, longer dossier would be mistaken for this one's */
+        int np = 0;
+        doc_page_count(d, &np, &err);
+        for (int k = np + 1;; k++) {
+            char name[32];
+            snprintf(name, sizeof name, "page-%03d.png", k);
+            char *old = g_build_filename(pngdir, name, NULL);
+            int gone = g_unlink(old);
+            g_free(old);
+            if (gone) break;
+        }
+    }
+    int pages = 0, pass, fail, failed, unr, pend;
+    doc_page_count(d, &pages, &err);
+    dos_store_counts(s, &pass, &fail, &failed, &unr, &pend);
+    if (!quiet)
+        printf("%s: %d pages, %d cases (%d PASS, %d FAIL, %d FAILED-TO-RUN, %d UNREACHABLE%s), "
+               "template %s, %.1f s\n",
+               pdf, pages, dos_store_ncases(s), pass, fail, failed, unr,
+               pend ? ", some PENDING" : "", t->name, (double)(g_get_monotonic_time() - t0) / 1e6);
+    rc = dos_store_complete(s) ? 0 : 1;
+    if (rc)
+        fprintf(stderr,
+                "%s: %s is incomplete (%d case(s) pending): the dossier says so; finish the run "
+                "with 'tvcert run' first\n",
+                argv[0], argv[1], pend);
+done:
+    doc_free(d);
+    dos_store_free(s);
+    tpl_free(t);
+    prop_free(&pd);
+    g_free(ttext);
+    g_free(tsha);
+    g_free(pdf);
+    g_free(tpath);
+    g_free(out);
+    g_free(pngdir);
+    return rc;
+}
+
+/* Under SAN=1: fontconfig (below pango) keeps font patterns where LeakSanitizer cannot see them
+ * (tests/test_doc.c has the same hook).  Suppress leaks whose stacks run through libfontconfig
+ * only; everything allocated by tvcert, glib, pango and cairo is still checked.  The hook is the
+ * sanitizer's documented interface (sanitizer/lsan_interface.h) and is inert without it. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\n"; }
