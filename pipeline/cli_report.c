@@ -252,4 +252,7 @@ done:
  * only; everything allocated by tvcert, glib, pango and cairo is still checked.  The hook is the
  * sanitizer's documented interface (sanitizer/lsan_interface.h) and is inert without it. */
 const char *__lsan_default_suppressions(void);
-const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\n"; }
+const char *__lsan_default_suppressions(void)
+{
+    return "leak:libfontconfig.so\n";
+}

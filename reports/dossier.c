@@ -1918,7 +1918,9 @@ static void blk_summary_table(builder *B, const tpl_block *b)
         shown++;
     }
     if (shown == 0) {
-        const char *cells[] = {"—", "", "", "", "", "", "", "", "", b->rows == TPL_ROWS_FAIL ? "none FAILS" : "every case PASSES"};
+        const char *cells[] = {
+            "—", "", "", "", "",
+            "",  "", "", "", b->rows == TPL_ROWS_FAIL ? "none FAILS" : "every case PASSES"};
         row(B, t, cells);
     }
     table_done(B, t);
@@ -2112,8 +2114,9 @@ static void blk_stress_vs_speed(builder *B, const tpl_block *b)
             nsq += pts[i].marker == PLOT_MARK_SQUARE;
         if (nsq) g_string_append(cap, "; squares: free-speed throttle cases");
         if (npts > nsq)
-            g_string_append(cap, ". Red crosses on the speed axis and gaps in the curve: cases that "
-                                 "failed to run");
+            g_string_append(cap,
+                            ". Red crosses on the speed axis and gaps in the curve: cases that "
+                            "failed to run");
         g_string_append(cap, ". The curve ends where the pitch can go no faster");
         char *esc = g_markup_escape_text(cap->str, -1);
         figure(B, p, b->overlay ? 85 : 78, esc);
@@ -3155,10 +3158,14 @@ static void blk_appendix_inputs(builder *B, const tpl_block *b)
         char *h = g_strdup_printf("%s file %s", d->role, d->path);
         heading(B, 2, h);
         g_free(h);
-        para_left(B, "SHA-256 <tt>%s</tt>%s; store copy %s, %zu bytes.", d->sha256,
-                  d->text && !strcmp(d->actual, d->sha256) ? " (verified)"
-                                                           : " (<b>the copy does not match</b>)",
-                  d->copy, d->len);
+        if (d->text && !strcmp(d->actual, d->sha256))
+            para_left(B, "SHA-256 <tt>%s</tt> (verified); store copy %s, %zu bytes.", d->sha256,
+                      d->copy, d->len);
+        else
+            para_left(B,
+                      "SHA-256 <tt>%s</tt> as recorded (<b>the copy does not match: its SHA-256 is "
+                      "%s</b>); store copy %s, %zu bytes.",
+                      d->sha256, d->actual[0] ? d->actual : "unreadable", d->copy, d->len);
         if (d->text)
             TRY(doc_verbatim(B->d, d->text, b->line_numbers, B->err));
         else
