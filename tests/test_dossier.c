@@ -1,0 +1,780 @@
+/* tvcert report: the certification dossier of a result store, checked with poppler (pdfinfo,
+ * pdffonts, pdftotext).
+ *
+ * The smoke matrix is run once into a fresh store; from it: the regulator dossier (page count as
+ * the document states it and as the layout computes it, every font embedded, every case id with
+ * its verdict, every input hash, the Campbell diagram), a byte-identical rerun (and a date from
+ * SOURCE_DATE_EPOCH), a case whose worker crashes (TVCERT_FAULT_CRASH) shown FAILED-TO-RUN with
+ * its reason, template errors at file:line:column (unknown key, unknown placeholder, unknown
+ * block, wrong type, YAML syntax), the summary template, and a store extended by hand with a
+ * rigid-model twin of a case and a synthetic measurement (rigid/flexible overlay, correlation
+ * pages).  Also the two rendering extensions: figure rows (doc_figure_row) and tick steps.
+ * Set TVCERT_DOSSIER_KEEP=DIR to keep the PDFs for a look. */
+#include "tv_test.h"
+
+#include "doc.h"
+#include "dossier.h"
+#include "figs.h"
+#include "plot.h"
+#include "template.h"
+
+#include <glib.h>
+#include <glib/gstdio.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define SMOKE "cases/matrices/smoke.yaml"
+#define REG "templates/regulator.yaml"
+
+static char *tmp, *store;
+
+/* ---- helpers ------------------------------------------------------------------------------- */
+
+static char *path_in(const char *dir, const char *name)
+{
+    return g_build_filename(dir, name, NULL);
+}
+
+static char *tool6(const char *exe_name, const char *a1, const char *a2, const char *a3,
+                   const char *a4, const char *a5, const char *a6)
+{
+    char *exe = g_find_program_in_path(exe_name);
+    if (!exe) {
+        print_error("%s not found on PATH (poppler-utils)\n", exe_name);
+        fail();
+    }
+    char *argv[8] = {exe,        (char *)a1, (char *)a2, (char *)a3,
+                     (char *)a4, (char *)a5, (char *)a6, NULL};
+    char *out = NULL, *err = NULL;
+    int rc = tvt_run_argv(&out, &err, argv);
+    if (rc) print_error("%s failed (%d): %s\n", exe_name, rc, err ? err : "");
+    assert_int_equal(rc, 0);
+    free(err);
+    g_free(exe);
+    return out;
+}
+
+static char *tool(const char *exe_name, const char *a1, const char *a2, const char *a3,
+                  const char *a4, const char *a5)
+{
+    return tool6(exe_name, a1, a2, a3, a4, a5, NULL);
+}
+
+static int pdf_pages(const char *pdf)
+{
+    char *info = tool("pdfinfo", pdf, NULL, NULL, NULL, NULL);
+    const char *p = strstr(info, "Pages:");
+    assert_non_null(p);
+    int n = atoi(p + 6);
+    free(info);
+    return n;
+}
+
+/* pdftotext -layout of the whole document */
+static char *pdf_text(const char *pdf)
+{
+    return tool("pdftotext", "-layout", pdf, "-", NULL, NULL);
+}
+
+static void keep(const char *pdf, const char *name)
+{
+    const char *dir = getenv("TVCERT_DOSSIER_KEEP");
+    if (!dir || !*dir) return;
+    g_mkdir_with_parents(dir, 0755);
+    char *dst = path_in(dir, name);
+    gchar *bytes = NULL;
+    gsize len = 0;
+    if (g_file_get_contents(pdf, &bytes, &len, NULL))
+        g_file_set_contents(dst, bytes, (gssize)len, NULL);
+    g_free(bytes);
+    g_free(dst);
+}
+
+static void copy_tree(const char *from, const char *to)
+{
+    char *argv[] = {"/bin/cp", "-r", (char *)from, (char *)to, NULL};
+    assert_int_equal(tvt_run_argv(NULL, NULL, argv), 0);
+}
+
+static char *report(const char *dir, const char *tpl, const char *pdf, int want_rc)
+{
+    char *out = NULL, *err = NULL;
+    int rc = tvt_run_tvcert(&out, &err, "report", dir, "--template", tpl, "-o", pdf, NULL);
+    if (rc != want_rc) print_error("tvcert report exit %d (want %d)\n%s%s", rc, want_rc, out, err);
+    assert_int_equal(rc, want_rc);
+    free(out);
+    return err;
+}
+
+/* the line of the -layout text where id stands as a word at the start of a table row */
+static const char *row_of(const char *text, const char *id)
+{
+    size_t n = strlen(id);
+    for (const char *p = strstr(text, id); p; p = strstr(p + 1, id)) {
+        int start = p == text || p[-1] == '\n' || p[-1] == ' ';
+        if (start && (p[n] == ' ')) {
+            const char *ls = p;
+            while (ls > text && ls[-1] != '\n')
+                ls--;
+            int only_space = 1;
+            for (const char *q = ls; q < p; q++)
+                only_space &= *q == ' ';
+            if (only_space) return p;
+        }
+    }
+    return NULL;
+}
+
+static char *line_at(const char *p)
+{
+    const char *e = strchr(p, '\n');
+    return g_strndup(p, e ? (size_t)(e - p) : strlen(p));
+}
+
+static json_t *load(const char *dir, const char *rel)
+{
+    char *p = path_in(dir, rel);
+    json_t *j = json_load_file(p, 0, NULL);
+    if (!j) print_error("cannot read %s\n", p);
+    assert_non_null(j);
+    g_free(p);
+    return j;
+}
+
+static void save(const char *dir, const char *rel, const json_t *j)
+{
+    char *p = path_in(dir, rel);
+    char *d = g_path_get_dirname(p);
+    g_mkdir_with_parents(d, 0755);
+    assert_int_equal(json_dump_file(j, p, JSON_INDENT(1) | JSON_SORT_KEYS), 0);
+    g_free(d);
+    g_free(p);
+}
+
+/* ---- fixture: the smoke store, run once ----------------------------------------------------- */
+
+static int setup(void **state)
+{
+    (void)state;
+    tmp = tvt_tmpdir("dossier");
+    store = path_in(tmp, "smoke");
+    char *out = NULL, *err = NULL;
+    int rc = tvt_run_tvcert(&out, &err, "run", SMOKE, "--out", store, "-q", "-j", "2", NULL);
+    if (rc) fprintf(stderr, "tvcert run: %d\n%s%s", rc, out, err);
+    free(out);
+    free(err);
+    return rc;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    if (!getenv("TVCERT_DOSSIER_KEEP")) tvt_rmtree(tmp);
+    g_free(store);
+    g_free(tmp);
+    return 0;
+}
+
+/* ---- the regulator dossier of the smoke store --------------------------------------------- */
+
+static void test_regulator_dossier(void **state)
+{
+    (void)state;
+    char *pdf = path_in(tmp, "reg.pdf");
+    free(report(store, REG, pdf, 0));
+    keep(pdf, "smoke-regulator.pdf");
+    int pages = pdf_pages(pdf);
+    /* the count the document states in its footers */
+    char *p1 = tool6("pdftotext", "-f", "1", "-l", "1", pdf, "-");
+    char want[64];
+    snprintf(want, sizeof want, "Page 1 of %d", pages);
+    assert_contains(p1, want);
+    free(p1);
+    /* and the count the layout computes for the same store and template */
+    dos_store *s = NULL;
+    tpl_template *t = NULL;
+    doc *d = NULL;
+    tv_err err = {0};
+    assert_int_equal(dos_store_load(&s, store, &err), 0);
+    assert_int_equal(tpl_load(&t, REG, &err), 0);
+    char *ttext = tvt_read_file(REG);
+    dos_opts o = {.created = dos_store_inputs_time(s),
+                  .date_source = "test",
+                  .template_text = ttext,
+                  .template_sha256 = "0"};
+    assert_int_equal(dos_build(&d, s, t, &o, &err), 0);
+    int laid = 0;
+    assert_int_equal(doc_page_count(d, &laid, &err), 0);
+    assert_int_equal(laid, pages);
+    assert_int_equal(dos_store_ncases(s), 6);
+    doc_free(d);
+    tpl_free(t);
+    dos_store_free(s);
+    free(ttext);
+    /* every font embedded */
+    char *fonts = tool("pdffonts", pdf, NULL, NULL, NULL, NULL);
+    int nfont = 0;
+    char **lines = g_strsplit(fonts, "\n", -1);
+    for (int i = 2; lines[i]; i++) {
+        if (!*lines[i]) continue;
+        char name[128], type[64], emb[8];
+        /* name type... encoding emb sub uni id: "yes"/"no" columns after the encoding */
+        assert_true(sscanf(lines[i], "%127s %63s", name, type) == 2);
+        const char *y = strstr(lines[i], " yes ");
+        const char *no = strstr(lines[i], " no ");
+        snprintf(emb, sizeof emb, "%s", y && (!no || y < no) ? "yes" : "no");
+        if (strcmp(emb, "yes")) print_error("font not embedded: %s\n", lines[i]);
+        assert_string_equal(emb, "yes");
+        nfont++;
+    }
+    assert_true(nfont >= 3);
+    g_strfreev(lines);
+    free(fonts);
+    /* every case id with a verdict on its row of the results table; the hashes; Campbell */
+    char *text = pdf_text(pdf);
+    json_t *m = load(store, "manifest.json"), *e;
+    size_t i;
+    json_array_foreach(json_object_get(m, "cases"), i, e)
+    {
+        const char *id = json_string_value(json_object_get(e, "id"));
+        const char *r = row_of(text, id);
+        if (!r) print_error("case %s has no row in the dossier\n", id);
+        assert_non_null(r);
+        char *ln = line_at(r);
+        const char *v =
+            json_string_value(json_object_get(json_object_get(e, "assessment"), "verdict"));
+        if (!strstr(ln, v)) print_error("row of %s lacks its verdict %s: %s\n", id, v, ln);
+        assert_non_null(strstr(ln, v));
+        g_free(ln);
+    }
+    json_array_foreach(json_object_get(m, "inputs"), i, e)
+        assert_contains(text, json_string_value(json_object_get(e, "sha256")));
+    assert_contains(text, "Campbell");
+    assert_contains(text, "UNREACHABLE");
+    assert_contains(text, "Restricted speed ranges: none.");
+    assert_contains(text, "No test-rig captures attached");
+    assert_contains(text, "target 5000 rev/min is above what full throttle reaches");
+    json_decref(m);
+    free(text);
+    g_free(pdf);
+}
+
+/* ---- byte for byte ------------------------------------------------------------------------- */
+
+static void test_reproducible(void **state)
+{
+    (void)state;
+    char *a = path_in(tmp, "a.pdf"), *b = path_in(tmp, "b.pdf");
+    free(report(store, REG, a, 0));
+    free(report(store, REG, b, 0));
+    gchar *x = NULL, *y = NULL;
+    gsize nx = 0, ny = 0;
+    assert_true(g_file_get_contents(a, &x, &nx, NULL));
+    assert_true(g_file_get_contents(b, &y, &ny, NULL));
+    assert_int_equal(nx, ny);
+    assert_memory_equal(x, y, nx);
+    g_free(x);
+    g_free(y);
+    /* SOURCE_DATE_EPOCH sets the date of issue (and still gives identical bytes) */
+    g_setenv("SOURCE_DATE_EPOCH", "1700000000", TRUE);
+    free(report(store, REG, a, 0));
+    free(report(store, REG, b, 0));
+    g_unsetenv("SOURCE_DATE_EPOCH");
+    assert_true(g_file_get_contents(a, &x, &nx, NULL));
+    assert_true(g_file_get_contents(b, &y, &ny, NULL));
+    assert_int_equal(nx, ny);
+    assert_memory_equal(x, y, nx);
+    g_free(x);
+    g_free(y);
+    char *text = pdf_text(a);
+    assert_contains(text, "2023-11-14 (SOURCE_DATE_EPOCH)");
+    free(text);
+    g_free(a);
+    g_free(b);
+}
+
+/* ---- a case that failed to run ------------------------------------------------------------ */
+
+static void test_failed_case(void **state)
+{
+    (void)state;
+    char *copy = path_in(tmp, "crashed");
+    copy_tree(store, copy);
+    char *res = g_build_filename(copy, "cases", "p6-n5000", "result.json", NULL);
+    assert_int_equal(g_unlink(res), 0);
+    g_free(res);
+    /* the worker of that case aborts: the batch records it failed with the reason */
+    g_setenv("TVCERT_FAULT_CRASH", "p6-n5000", TRUE);
+    char *out = NULL, *err = NULL;
+    int rc = tvt_run_tvcert(&out, &err, "run", SMOKE, "--out", copy, "-q", NULL);
+    g_unsetenv("TVCERT_FAULT_CRASH");
+    assert_int_equal(rc, 1);
+    free(out);
+    free(err);
+    json_t *m = load(copy, "manifest.json"), *e;
+    size_t i;
+    const char *reason = NULL;
+    json_array_foreach(json_object_get(m, "cases"), i,
+                       e) if (!strcmp(json_string_value(json_object_get(e, "id")), "p6-n5000"))
+        reason = json_string_value(json_object_get(e, "reason"));
+    assert_non_null(reason);
+    char *pdf = path_in(tmp, "crashed.pdf");
+    free(report(copy, REG, pdf, 0));
+    keep(pdf, "smoke-crashed.pdf");
+    char *text = pdf_text(pdf);
+    const char *r = row_of(text, "p6-n5000");
+    assert_non_null(r);
+    char *ln = line_at(r);
+    assert_contains(ln, "FAILED-TO-RUN");
+    g_free(ln);
+    /* the reason in the notes (pdftotext may break a long reason over lines: its first words) */
+    char head[40];
+    snprintf(head, sizeof head, "%.30s", reason);
+    assert_contains(text, head);
+    assert_contains(text, "The survey is incomplete");
+    assert_contains(text, "cannot be assessed");
+    free(text);
+    json_decref(m);
+    g_free(pdf);
+    g_free(copy);
+}
+
+/* ---- templates ------------------------------------------------------------------------------ */
+
+static void expect_error(const char *text, const char *want)
+{
+    tpl_template *t = NULL;
+    tv_err err = {0};
+    int rc = tpl_load_string(&t, "bad.yaml", text, &err);
+    assert_int_equal(rc, TV_EINPUT);
+    assert_null(t);
+    assert_contains(err.msg, want);
+}
+
+#define HEAD "tvcert: template/1\ntitle: \"T {engine.name}\"\nreport_number: \"N-{matrix.name}\"\n"
+
+static void test_template_errors(void **state)
+{
+    (void)state;
+    /* an unknown key, with a hint */
+    expect_error(HEAD "sections:\n  - title: A\n    blokcs: [campbell]\n",
+                 "bad.yaml:6:5: sections[0].blokcs: unknown key (did you mean 'blocks'?)");
+    /* an unknown placeholder, at the column of its brace, with a hint */
+    expect_error(
+        HEAD "sections:\n  - title: A\n    text: |\n      first line\n      the {engine.nmae} x\n",
+        "bad.yaml:8:11: sections[0].text: unknown placeholder {engine.nmae} (did you mean "
+        "{engine.name}?)");
+    expect_error("tvcert: template/1\ntitle: \"Survey {foo.bar}\"\nreport_number: x\nsections: "
+                 "[{title: A}]\n",
+                 "bad.yaml:2:16: title: unknown placeholder {foo.bar}");
+    /* unknown block, block options of the wrong type, a bad case kind */
+    expect_error(
+        HEAD "sections:\n  - title: A\n    blocks: [campbel]\n",
+        "bad.yaml:6:14: sections[0].blocks[0]: unknown block 'campbel' (did you mean 'campbell'?)");
+    expect_error(HEAD "sections:\n  - title: A\n    level: deep\n",
+                 "bad.yaml:6:12: sections[0].level");
+    expect_error(HEAD
+                 "sections:\n  - title: A\n    blocks:\n      - case-pages: {kinds: [sweep]}\n",
+                 "sections[0].blocks[0].case-pages.kinds[0]: must be one of speed_sweep");
+    expect_error(HEAD "sections:\n  - title: A\n    blocks:\n      - campbell: {colour: red}\n",
+                 "sections[0].blocks[0].campbell.colour: unknown key");
+    expect_error(HEAD "sections:\n  - title: A\n    text: \"a { brace\"\n",
+                 "'{' without a closing '}'");
+    /* YAML syntax */
+    expect_error(HEAD "sections:\n  - title: [A\n", "bad.yaml:");
+    /* every problem at once */
+    tpl_template *t = NULL;
+    tv_err err = {0};
+    assert_int_equal(
+        tpl_load_string(&t, "bad.yaml",
+                        "tvcert: template/1\ntitle: \"{x.y}\"\nreport_number: \"{z}\"\n"
+                        "sectoins: []\n",
+                        &err),
+        TV_EINPUT);
+    assert_contains(err.msg, "{x.y}");
+    assert_contains(err.msg, "{z}");
+    assert_contains(err.msg, "sectoins: unknown key");
+    assert_contains(err.msg, "sections: missing required key");
+    /* the CLI: exit 2 with the message */
+    char *bad = tvt_write_file(tmp, "bad.yaml", HEAD "sections:\n  - title: \"{summary.fial}\"\n");
+    char *pdf = path_in(tmp, "never.pdf");
+    char *e2 = report(store, bad, pdf, 2);
+    char want[512];
+    snprintf(want, sizeof want,
+             "%s:5:13: sections[0].title: unknown placeholder {summary.fial} (did you "
+             "mean {summary.fail}?)",
+             bad);
+    assert_contains(e2, want);
+    assert_false(g_file_test(pdf, G_FILE_TEST_EXISTS));
+    free(e2);
+    free(bad);
+    g_free(pdf);
+    /* the shipped templates load; every documented key is known */
+    assert_int_equal(tpl_load(&t, REG, &err), 0);
+    tpl_free(t);
+    assert_int_equal(tpl_load(&t, "templates/summary.yaml", &err), 0);
+    tpl_free(t);
+    const tpl_key *keys;
+    int nk = tpl_keys(&keys);
+    assert_true(nk > 40);
+    for (int i = 0; i < nk; i++)
+        assert_true(tpl_key_known(keys[i].name));
+}
+
+static const char *lk(const char *key, void *ctx)
+{
+    (void)ctx;
+    return !strcmp(key, "a.b") ? "2.385" : NULL;
+}
+
+static void test_template_expand(void **state)
+{
+    (void)state;
+    char *out = NULL;
+    tv_err err = {0};
+    assert_int_equal(tpl_expand("x {a.b} {{literal}} }} y", lk, NULL, "t", &out, &err), 0);
+    assert_string_equal(out, "x 2.385 {literal} } y");
+    g_free(out);
+    assert_int_equal(tpl_expand("{c.d}", lk, NULL, "t", &out, &err), TV_EINPUT);
+    assert_contains(err.msg, "placeholder {c.d} has no value");
+}
+
+static void test_summary_template(void **state)
+{
+    (void)state;
+    char *pdf = path_in(tmp, "summary.pdf");
+    free(report(store, "templates/summary.yaml", pdf, 0));
+    keep(pdf, "smoke-summary.pdf");
+    int pages = pdf_pages(pdf);
+    assert_true(pages >= 2 && pages <= 6);
+    char *text = pdf_text(pdf);
+    assert_contains(text, "Torsional vibration survey summary");
+    assert_contains(text, "Finding");
+    assert_contains(text, "1 UNREACHABLE"); /* counted, not listed: no case FAILS */
+    assert_contains(text, "none FAILS");
+    assert_null(strstr(text, "Appendix"));
+    free(text);
+    g_free(pdf);
+}
+
+/* ---- rigid twin and a synthetic measurement, added by hand -------------------------------- */
+
+static json_t *array_scaled(const json_t *a, double k, double phase)
+{
+    json_t *o = json_array();
+    size_t i;
+    json_t *e;
+    json_array_foreach((json_t *)a, i, e) json_array_append_new(
+        o, json_real(json_number_value(e) * k * (1 + 0.05 * sin(0.3 * (double)i + phase))));
+    return o;
+}
+
+static void test_overlay_and_measurements(void **state)
+{
+    (void)state;
+    char *copy = path_in(tmp, "extended");
+    copy_tree(store, copy);
+    /* the rigid model of p6-n3000, as a per-case model override would record it */
+    char *dir = g_build_filename(copy, "cases", "p6-n3000-rigid", NULL);
+    char *out = NULL, *err = NULL;
+    int rc =
+        tvt_run_tvcert(&out, &err, "simulate", "cases/engines/saito450.yaml", "--pitch", "6",
+                       "--rpm", "3000", "--model", "rigid", "--cycles", "2", "--out", dir, NULL);
+    if (rc) print_error("simulate: %s%s", out, err);
+    assert_int_equal(rc, 0);
+    free(out);
+    free(err);
+    json_t *m = load(copy, "manifest.json"), *cases = json_object_get(m, "cases"), *e, *twin = NULL;
+    size_t i;
+    json_array_foreach(cases, i, e) if (!strcmp(json_string_value(json_object_get(e, "id")),
+                                                "p6-n3000")) twin = json_deep_copy(e);
+    assert_non_null(twin);
+    json_t *rr = load(dir, "result.json");
+    json_object_set_new(twin, "id", json_string("p6-n3000-rigid"));
+    json_t *st = json_object_get(twin, "settings");
+    json_object_set_new(st, "model", json_string("rigid"));
+    json_object_del(st, "modes");
+    json_object_set_new(st, "group", json_string("extra"));
+    json_object_set(twin, "mean_rpm", json_object_get(rr, "mean_rpm"));
+    json_array_append_new(cases, twin);
+    /* a synthetic capture correlated with p6-n3000 */
+    json_t *r = load(copy, "cases/p6-n3000/result.json");
+    json_t *cyc = json_object_get(r, "cycle");
+    json_t *ords = json_object_get(r, "orders");
+    json_t *so = json_array(), *sm = json_array(), *ss = json_array(), *tab = json_array();
+    json_array_foreach(ords, i, e)
+    {
+        double o = json_number_value(json_object_get(e, "order"));
+        double v = json_number_value(json_object_get(e, "rms_rad_s"));
+        if (o > 16) break;
+        json_array_append_new(so, json_real(o));
+        json_array_append_new(ss, json_real(v));
+        json_array_append_new(sm, json_real(v * (1.1 + 0.1 * sin(o))));
+        if (o == 1 || o == 1.5 || o == 2 || o == 3)
+            json_array_append_new(tab,
+                                  json_pack("{s:f, s:f, s:f, s:f}", "order", o,
+                                            "measured_rms_rad_s", v * (1.1 + 0.1 * sin(o)),
+                                            "simulated_rms_rad_s", v, "ratio", 1.1 + 0.1 * sin(o)));
+    }
+    json_t *mres = json_pack(
+        "{s:s, s:b, s:f, s:i, s:f, s:f, s:[], s:{s:o, s:{s:O, s:o, s:O}, s:{s:o, s:o, s:o}}}",
+        "capture", "cases/measurements/saito450-p6-2760rpm-synthetic.csv", "synthetic", 1,
+        "mean_rpm", 3001.5, "teeth", 64, "order_limit", 32.0, "display_order_limit", 16.0,
+        "defects", "correlation", "orders", tab, "cycle", "crank_deg",
+        json_object_get(cyc, "crank_deg"), "measured_dw_rad_s",
+        array_scaled(json_object_get(cyc, "dw_rad_s"), 1.05, 0.7), "simulated_dw_rad_s",
+        json_object_get(cyc, "dw_rad_s"), "spectra", "order", so, "measured", sm, "simulated", ss);
+    assert_non_null(mres);
+    save(copy, "measurements/saito450-p6-2760rpm-synthetic.json", mres);
+    json_object_set_new(
+        m, "measurements",
+        json_pack("[{s:s, s:s, s:s, s:s, s:b, s:s}]", "capture",
+                  "cases/measurements/saito450-p6-2760rpm-synthetic.csv", "sha256",
+                  "5e1f0c1d2b3a49586776859a0b1c2d3e4f5061728394a5b6c7d8e9f0a1b2c3d4", "copy",
+                  "measurements/saito450-p6-2760rpm-synthetic.csv", "case", "p6-n3000", "synthetic",
+                  1, "result", "measurements/saito450-p6-2760rpm-synthetic.json"));
+    save(copy, "manifest.json", m);
+    /* a template with the case pages of the twins only and the measurements */
+    char *tpl =
+        tvt_write_file(tmp, "twins.yaml",
+                       "tvcert: template/1\ntitle: Twins\nreport_number: \"R-{report.inputs_id}\"\n"
+                       "sections:\n  - title: Cases\n    blocks:\n      - case-pages: {ids: "
+                       "[p6-n3000, nonexistent-case]}\n"
+                       "  - title: Measurements\n    blocks: [measurements, summary-table]\n");
+    char *pdf = path_in(tmp, "extended.pdf");
+    free(report(copy, tpl, pdf, 0));
+    keep(pdf, "smoke-extended.pdf");
+    char *text = pdf_text(pdf);
+    assert_contains(text, "p6-n3000-rigid (rigid model)"); /* named on the flexible case's page */
+    assert_contains(text, "dashed: rigid model of the same operating point");
+    assert_contains(text, "nonexistent-case, which is not in this store");
+    assert_contains(text, "SYNTHETIC");
+    assert_contains(text, "Ratio measured / simulated");
+    assert_contains(text, "1.184"); /* order 1: 1.1 + 0.1 sin 1 */
+    assert_contains(text, "5e1f0c1d2b3a49586776859a0b1c2d3e4f5061728394a5b6c7d8e9f0a1b2c3d4");
+    const char *row = row_of(text, "p6-n3000-rigid");
+    assert_non_null(row);
+    char *ln = line_at(row);
+    assert_contains(ln, "extra, rigid");
+    assert_contains(ln, "PASS");
+    g_free(ln);
+    free(text);
+    json_decref(mres);
+    json_decref(r);
+    json_decref(rr);
+    json_decref(m);
+    free(tpl);
+    g_free(pdf);
+    g_free(dir);
+    g_free(copy);
+}
+
+/* ---- a blade-element propeller: the derived table and its torque curves -------------------- */
+
+static void test_blade_element_store(void **state)
+{
+    (void)state;
+    char *cwd = g_get_current_dir();
+    char *mx =
+        g_strdup_printf("tvcert: matrix/1\nname: bem\nengine: %s/cases/engines/saito450-bem.yaml\n"
+                        "model: {kind: rigid, zeta_fundamental: 0.02, samples_per_rev: 256}\n"
+                        "record_cycles: 2\n"
+                        "limits: {allowable_alternating_mpa: 52.0, rated_rpm: {idle: 1800, "
+                        "max_continuous: 5500, takeoff: 5800}}\n"
+                        "axes: {pitches_in: [6], speeds_rpm: [3000]}\n",
+                        cwd);
+    char *mxp = tvt_write_file(tmp, "bem.yaml", mx);
+    char *bs = path_in(tmp, "bem");
+    char *out = NULL, *err = NULL;
+    int rc = tvt_run_tvcert(&out, &err, "run", mxp, "--out", bs, "-q", NULL);
+    if (rc) print_error("run: %s%s", out, err);
+    assert_int_equal(rc, 0);
+    free(out);
+    free(err);
+    char *tpl =
+        tvt_write_file(tmp, "prop.yaml",
+                       "tvcert: template/1\ntitle: Propeller\nreport_number: P\n"
+                       "sections:\n  - title: Propeller\n    blocks: [configuration-propeller, "
+                       "criterion, compliance]\n");
+    char *pdf = path_in(tmp, "bem.pdf");
+    free(report(bs, tpl, pdf, 0));
+    keep(pdf, "bem-propeller.pdf");
+    char *text = pdf_text(pdf);
+    assert_contains(text, "derived by the blade-element method");
+    assert_contains(text, "Fit RMS / max");
+    assert_contains(text, "given directly in the survey matrix");
+    free(text);
+    free(tpl);
+    g_free(pdf);
+    g_free(bs);
+    free(mxp);
+    g_free(mx);
+    g_free(cwd);
+}
+
+/* ---- rendering extensions: figure rows, tick steps, figure builders ------------------------ */
+
+static void test_figure_row_and_ticks(void **state)
+{
+    (void)state;
+    tv_err err = {0};
+    doc *d = NULL;
+    doc_meta meta = {.title = "Rows", .created = 1700000000};
+    assert_int_equal(doc_new(&d, &meta, &err), 0);
+    double x[73], y[73];
+    for (int i = 0; i < 73; i++) {
+        x[i] = 10.0 * i;
+        y[i] = 2.385 * sin(3 * x[i] * M_PI / 360);
+    }
+    fig_xy c = {.label = "curve", .x = x, .y = y, .n = 73};
+    plot *p[3] = {NULL, NULL, NULL};
+    assert_int_equal(fig_cycle(&p[0], &c, 1, "Left axis (rad/s)", NAN, NULL, &err), 0);
+    double o[4] = {0.5, 1, 1.5, 2}, v[4] = {0.1, 0.2, 2.385, 0.05};
+    fig_bars b = {"bars", o, v, 4};
+    assert_int_equal(fig_order_spectrum(&p[1], &b, 1, "Right axis (MPa)", 1, 4, 0, &err), 0);
+    assert_int_equal(doc_figure_row(d, p, 2, 60, "two panels", &err), 0);
+    /* full width: the 4π cycle axis ticks every 90°; half width (above): every 360° */
+    plot *full = NULL;
+    assert_int_equal(fig_cycle(&full, &c, 1, "Full-width axis (rad/s)", 1.5, "limit 1.5", &err), 0);
+    assert_int_equal(doc_figure(d, full, 60, "one panel", &err), 0);
+    /* a row of more than DOC_ROW_MAX panels is refused (and its panels freed) */
+    plot *many[DOC_ROW_MAX + 1];
+    for (int i = 0; i <= DOC_ROW_MAX; i++)
+        assert_int_equal(plot_new(&many[i], &err), 0);
+    assert_int_equal(doc_figure_row(d, many, DOC_ROW_MAX + 1, 60, "too many", &err), TV_EINPUT);
+    err = (tv_err){0};
+    char *pdf = path_in(tmp, "rows.pdf");
+    assert_int_equal(doc_write(d, pdf, &err), 0);
+    doc_free(d);
+    char *text = pdf_text(pdf);
+    assert_contains(text, "Left axis (rad/s)");
+    assert_contains(text, "Right axis (MPa)");
+    assert_contains(text, "Full-width axis (rad/s)");
+    assert_contains(text, "limit 1.5");
+    assert_contains(text, "630");
+    free(text);
+    assert_int_equal(plot_new(&p[2], &err), 0);
+    assert_int_equal(plot_set_tick_step(p[2], PLOT_X, -1, &err), TV_EINPUT);
+    plot_free(p[2]);
+    char buf[16];
+    assert_string_equal(fig_order_text(0.5, buf, sizeof buf), "½");
+    assert_string_equal(fig_order_text(13.5, buf, sizeof buf), "13½");
+    assert_string_equal(fig_order_text(14, buf, sizeof buf), "14");
+    g_free(pdf);
+}
+
+/* every documented placeholder resolves against a real store */
+static void test_every_key_resolves(void **state)
+{
+    (void)state;
+    const tpl_key *keys;
+    int nk = tpl_keys(&keys);
+    GString *y = g_string_new("tvcert: template/1\ntitle: K\nreport_number: N\nsections:\n"
+                              "  - title: Keys\n    text: |\n");
+    for (int i = 0; i < nk; i++)
+        g_string_append_printf(y, "      %s = [{%s}]\n\n", keys[i].name, keys[i].name);
+    tpl_template *t = NULL;
+    dos_store *s = NULL;
+    doc *d = NULL;
+    tv_err err = {0};
+    assert_int_equal(tpl_load_string(&t, "keys.yaml", y->str, &err), 0);
+    assert_int_equal(dos_store_load(&s, store, &err), 0);
+    dos_opts o = {.created = 1700000000, .date_source = "test"};
+    int rc = dos_build(&d, s, t, &o, &err);
+    if (rc) print_error("%s\n", err.msg);
+    assert_int_equal(rc, 0);
+    char *pdf = path_in(tmp, "keys.pdf");
+    assert_int_equal(doc_write(d, pdf, &err), 0);
+    char *text = pdf_text(pdf);
+    assert_contains(text, "engine.revision = [A]");
+    assert_contains(text, "limits.survey_rpm.1 = [6050]");
+    assert_contains(text, "summary.unreachable = [1]");
+    assert_contains(text, "report.date = [2023-11-14]");
+    assert_contains(text, "restricted.text = [none]");
+    free(text);
+    g_free(pdf);
+    doc_free(d);
+    dos_store_free(s);
+    tpl_free(t);
+    g_string_free(y, TRUE);
+}
+
+/* an interrupted run (a pending case) and an input copy edited after the run: both said plainly */
+static void test_incomplete_and_altered_store(void **state)
+{
+    (void)state;
+    char *copy = path_in(tmp, "altered");
+    copy_tree(store, copy);
+    json_t *m = load(copy, "manifest.json"), *e;
+    size_t i;
+    json_array_foreach(json_object_get(m, "cases"), i,
+                       e) if (!strcmp(json_string_value(json_object_get(e, "id")), "p8-n3000"))
+        json_object_set_new(e, "status", json_string("pending"));
+    json_object_set_new(m, "complete", json_false());
+    save(copy, "manifest.json", m);
+    char *inp = g_build_filename(copy, "inputs", "smoke.yaml", NULL);
+    char *txt = tvt_read_file(inp);
+    assert_non_null(txt);
+    char *edited = g_strconcat(txt, "# edited after the run\n", NULL);
+    assert_true(g_file_set_contents(inp, edited, -1, NULL));
+    char *pdf = path_in(tmp, "altered.pdf");
+    char *err = report(copy, REG, pdf, 1);
+    assert_contains(err, "incomplete");
+    free(err);
+    char *text = pdf_text(pdf);
+    const char *r = row_of(text, "p8-n3000");
+    assert_non_null(r);
+    char *ln = line_at(r);
+    assert_contains(ln, "PENDING");
+    g_free(ln);
+    assert_contains(text, "INCOMPLETE");
+    assert_contains(text, "not match the SHA-256 recorded");
+    assert_contains(text, "(the copy does not match: its SHA-256 is");
+    free(text);
+    g_free(pdf);
+    g_free(edited);
+    free(txt);
+    g_free(inp);
+    json_decref(m);
+    g_free(copy);
+}
+
+static void test_not_a_store(void **state)
+{
+    (void)state;
+    char *pdf = path_in(tmp, "none.pdf");
+    char *e = report(tmp, REG, pdf, 2); /* tmp has no manifest.json */
+    assert_contains(e, "manifest.json");
+    free(e);
+    g_free(pdf);
+}
+
+/* Under SAN=1: fontconfig's font patterns (below pango) are invisible to LeakSanitizer; the same
+ * documented hook as tests/test_doc.c suppresses leaks whose stacks run through it only. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void)
+{
+    return "leak:libfontconfig.so\n";
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_regulator_dossier),
+        cmocka_unit_test(test_reproducible),
+        cmocka_unit_test(test_failed_case),
+        cmocka_unit_test(test_template_errors),
+        cmocka_unit_test(test_template_expand),
+        cmocka_unit_test(test_summary_template),
+        cmocka_unit_test(test_overlay_and_measurements),
+        cmocka_unit_test(test_blade_element_store),
+        cmocka_unit_test(test_figure_row_and_ticks),
+        cmocka_unit_test(test_every_key_resolves),
+        cmocka_unit_test(test_incomplete_and_altered_store),
+        cmocka_unit_test(test_not_a_store),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
