@@ -255,7 +255,9 @@ static void test_regulator_dossier(void **state)
     assert_contains(text, "Campbell");
     assert_contains(text, "UNREACHABLE");
     assert_contains(text, "Restricted speed ranges: none.");
-    assert_contains(text, "No test-rig captures attached");
+    /* smoke.yaml attaches one synthetic capture: its section names it and says it is synthetic */
+    assert_contains(text, "saito450-p6-2760rpm-synthetic");
+    assert_contains(text, "synthetic");
     assert_contains(text, "target 5000 rev/min is above what full throttle reaches");
     json_decref(m);
     free(text);
