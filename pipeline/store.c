@@ -497,6 +497,15 @@ int store_write_inputs(const store *s, const mx_matrix *m, tv_err *err)
         }
         rc = store_write(s, L.in[i].copy, t, len, err);
         g_free(t);
+        /* the copy keeps the source's modification time: the dossier dates itself from its inputs
+         * (without SOURCE_DATE_EPOCH), so a rerun of unchanged inputs must not move that date */
+        struct stat st;
+        if (!rc && stat(L.in[i].path, &st) == 0) {
+            char *dst = g_build_filename(store_dir(s), L.in[i].copy, NULL);
+            struct timespec ts[2] = {st.st_atim, st.st_mtim};
+            utimensat(AT_FDCWD, dst, ts, 0);
+            g_free(dst);
+        }
     }
     free_inputs(&L);
     return rc;

@@ -958,13 +958,7 @@ static void blk_input_hashes(builder *B)
             tbl_set_cell_style(t, -1, 2, TBL_MONO | TBL_BAD, NULL);
         }
     }
-    for (int i = 0; i < s->nmeas; i++) {
-        const json_t *e = s->meas[i].entry;
-        const char *cells[] = {"capture", jstr(e, "capture") ? jstr(e, "capture") : "?",
-                               jstr(e, "sha256") ? jstr(e, "sha256") : "?"};
-        row(B, t, cells);
-        tbl_set_cell_style(t, -1, 2, TBL_MONO, NULL);
-    }
+    /* the captures attached to cases are inputs of the run (roles capture, capture-sidecar) */
     if (B->o->template_sha256) {
         const char *cells[] = {"template", B->t->path, B->o->template_sha256};
         row(B, t, cells);
@@ -2916,6 +2910,8 @@ static void blk_measurements(builder *B)
             continue;
         }
         const json_t *r = m->r, *corr = json_object_get(r, "correlation");
+        /* the encoder's own result (store.h: measurements/<stem>.json {.., encoder, correlation}) */
+        const json_t *er = json_object_get(r, "encoder") ? json_object_get(r, "encoder") : r;
         char a[32], b2[32], c2[32];
         const char *cid = jstr(e, "case");
         int ci = -1;
@@ -2926,10 +2922,10 @@ static void blk_measurements(builder *B)
                                      ci >= 0 ? F(b2, "%.0f rev/min", s->c[ci].mean_rpm) : "");
         char *enc = g_strdup_printf(
             "%s teeth, order limit %s (display limit %s); %zu signal defect(s) found",
-            F(c2, "%.0f", jnum(r, "teeth")), F(d2, "%g", jnum(r, "order_limit")),
-            F(a, "%g", jnum(r, "display_order_limit")),
-            json_array_size(json_object_get(r, "defects")));
-        char mrpm[32];
+            F(c2, "%.0f", jnum(er, "teeth")), F(d2, "%g", jnum(er, "order_limit")),
+            F(a, "%g", jnum(er, "display_order_limit")),
+            json_array_size(json_object_get(er, "defects")));
+        char mrpm[64];
         const char *keys[] = {"Capture",    "SHA-256",        "Nature",
                               "Mean speed", "Simulated case", "Encoder"};
         const char *vals[] = {
@@ -2937,7 +2933,7 @@ static void blk_measurements(builder *B)
             jstr(e, "sha256") ? jstr(e, "sha256") : "?",
             syn ? "SYNTHETIC: generated from a simulated speed history, not measured"
                 : "measured on the test rig",
-            F(mrpm, "%.0f rev/min (from the capture)", jnum(r, "mean_rpm")),
+            F(mrpm, "%.1f rev/min (from the capture)", jnum(er, "mean_rpm")),
             simc,
             enc};
         TRY(doc_keyvalue(B->d, keys, vals, 6, B->err));
@@ -2951,10 +2947,16 @@ static void blk_measurements(builder *B)
         double *deg = darr(jpath(corr, "cycle.crank_deg"), &n);
         double *mw = darr(jpath(corr, "cycle.measured_dw_rad_s"), &n1);
         double *sw = darr(jpath(corr, "cycle.simulated_dw_rad_s"), &n2);
-        size_t no, nm, ns;
-        double *so = darr(jpath(corr, "spectra.order"), &no);
-        double *sm = darr(jpath(corr, "spectra.measured"), &nm);
-        double *ss = darr(jpath(corr, "spectra.simulated"), &ns);
+        /* RMS order spectra from the correlation's order table (correlate.h) */
+        const json_t *otab = json_object_get(corr, "orders");
+        size_t no = json_array_size(otab), nm = no, ns = no;
+        double *so = g_new0(double, no + 1), *sm = g_new0(double, no + 1), *ss = g_new0(double, no + 1);
+        for (size_t k = 0; k < no; k++) {
+            const json_t *o = json_array_get(otab, k);
+            so[k] = jnum(o, "order");
+            sm[k] = jnum(o, "measured_rms_rad_s");
+            ss[k] = jnum(o, "simulated_rms_rad_s");
+        }
         plot *p[2] = {NULL, NULL};
         const char *mlab = syn ? "synthetic capture" : "measured";
         if (n > 1 && n1 == n && n2 == n) {
@@ -2969,8 +2971,8 @@ static void blk_measurements(builder *B)
             fig_bars bs[2] = {{"simulated", so, ss, no}, {mlab, so, sm, no}};
             if (!B->rc)
                 B->rc = fig_order_spectrum(&p[1], bs, 2, "Speed fluctuation, RMS (rad/s)", 1,
-                                           fmax(16, jnum(r, "display_order_limit")),
-                                           jnum(r, "display_order_limit"), B->err);
+                                           fmax(16, jnum(er, "display_order_limit")),
+                                           jnum(er, "display_order_limit"), B->err);
         }
         int np = (p[0] != NULL) + (p[1] != NULL);
         if (np && !B->rc) {
@@ -2999,7 +3001,9 @@ static void blk_measurements(builder *B)
             const char *heads[] = {"Order", "Measured RMS (rad/s)", "Simulated RMS (rad/s)",
                                    "Ratio measured / simulated"};
             char cap[160];
-            snprintf(cap, sizeof cap, "%s against simulation at the main orders",
+            snprintf(cap, sizeof cap,
+                     "%s against simulation at the main orders 1, 1½, 2 and 3 (all orders 0.5 … 16 "
+                     "are in the figure)",
                      syn ? "Synthetic capture" : "Measurement");
             tbl *t = table(B, 4, cap, heads, "rrrr");
             size_t k;
@@ -3007,6 +3011,8 @@ static void blk_measurements(builder *B)
             json_array_foreach(ords, k, o)
             {
                 if (!t) break;
+                /* the key orders (correlate.h marks them); older results without the flag: all */
+                if (json_object_get(o, "key") && !json_is_true(json_object_get(o, "key"))) continue;
                 char c0[16], c1[32], c3[32], c4[32];
                 fig_order_text(jnum(o, "order"), c0, sizeof c0);
                 F(c1, "%.4f", jnum(o, "measured_rms_rad_s"));
@@ -3166,7 +3172,12 @@ static void blk_appendix_inputs(builder *B, const tpl_block *b)
                       "SHA-256 <tt>%s</tt> as recorded (<b>the copy does not match: its SHA-256 is "
                       "%s</b>); store copy %s, %zu bytes.",
                       d->sha256, d->actual[0] ? d->actual : "unreadable", d->copy, d->len);
-        if (d->text)
+        if (!strcmp(d->role, "capture"))
+            /* sampled data (40 000 lines of volts, or raw int16) is not text for a reader: the
+             * SHA-256 identifies it and its sidecar, reproduced next, describes it */
+            para_left(B, "Encoder capture data, %zu bytes: not reproduced in print; the SHA-256 above "
+                         "identifies the file, its sidecar follows.", d->len);
+        else if (d->text)
             TRY(doc_verbatim(B->d, d->text, b->line_numbers, B->err));
         else
             para(B, "The copy cannot be read from the store.");
