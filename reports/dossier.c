@@ -8,6 +8,7 @@
 #include "dossier.h"
 
 #include "figs.h"
+#include "rpt.h"
 #include "matrix.h"
 #include "version.h"
 
@@ -43,14 +44,6 @@ typedef struct dcase {
     int band;    /* restricted band index + 1, 0 none */
 } dcase;
 
-typedef struct dinput {
-    char *role, *path, *sha256, *copy;
-    char *text; /* the copy's bytes (NUL-terminated), NULL when unreadable */
-    size_t len;
-    char actual[65]; /* SHA-256 of the copy, "" when unreadable */
-    time_t mtime;
-} dinput;
-
 typedef struct dmeas {
     json_t *entry; /* manifest entry (borrowed) */
     json_t *r;     /* measurements/<stem>.json (owned), NULL when unreadable */
@@ -64,8 +57,7 @@ struct dos_store {
     mx_limits lim;
     int ncase;
     dcase *c;
-    int ninput;
-    dinput *in;
+    rpt_inputs inputs; /* manifest inputs, copies re-hashed */
     int nmeas;
     dmeas *meas;
     int has_meas_list; /* manifest.measurements exists */
@@ -98,28 +90,7 @@ static const char *jstr(const json_t *j, const char *path)
     return json_string_value(jpath(j, path));
 }
 
-/* a number with a real minus sign; NaN → "—" */
-static const char *fnum(char *buf, size_t cap, const char *fmt, double v)
-{
-    if (!isfinite(v)) {
-        snprintf(buf, cap, "—");
-        return buf;
-    }
-    char t[40];
-    snprintf(t, sizeof t, fmt, v);
-    if (t[0] == '-')
-        snprintf(buf, cap, "−%s", t + 1);
-    else
-        snprintf(buf, cap, "%s", t);
-    return buf;
-}
-
-#define F(buf, fmt, v) fnum(buf, sizeof buf, fmt, v)
-
-static char *sha256_hex(const void *data, size_t len)
-{
-    return g_compute_checksum_for_data(G_CHECKSUM_SHA256, data, len);
-}
+#define F(buf, fmt, v) RPT_F(buf, fmt, v)
 
 static const char *group_label(int g)
 {
@@ -312,28 +283,7 @@ int dos_store_load(dos_store **out, const char *dir, tv_err *err)
     }
     s->freevib = load_json(dir, "freevib.json", NULL);
     /* inputs: recompute each copy's SHA-256 (the dossier certifies what the store holds) */
-    json_t *ins = json_object_get(s->manifest, "inputs");
-    s->ninput = (int)json_array_size(ins);
-    s->in = g_new0(dinput, s->ninput > 0 ? s->ninput : 1);
-    for (int i = 0; i < s->ninput; i++) {
-        json_t *e = json_array_get(ins, (size_t)i);
-        dinput *d = &s->in[i];
-        d->role = g_strdup(jstr(e, "role") ? jstr(e, "role") : "input");
-        d->path = g_strdup(jstr(e, "path") ? jstr(e, "path") : "?");
-        d->sha256 = g_strdup(jstr(e, "sha256") ? jstr(e, "sha256") : "");
-        d->copy = g_strdup(jstr(e, "copy") ? jstr(e, "copy") : "");
-        char *cp = g_build_filename(dir, d->copy, NULL);
-        gsize len = 0;
-        if (*d->copy && g_file_get_contents(cp, &d->text, &len, NULL)) {
-            d->len = len;
-            char *h = sha256_hex(d->text, len);
-            snprintf(d->actual, sizeof d->actual, "%s", h);
-            g_free(h);
-            GStatBuf sb;
-            if (g_stat(cp, &sb) == 0) d->mtime = sb.st_mtime;
-        }
-        g_free(cp);
-    }
+    rpt_inputs_load(&s->inputs, dir, s->manifest);
     /* cases */
     s->ncase = (int)json_array_size(cases);
     s->c = g_new0(dcase, s->ncase > 0 ? s->ncase : 1);
@@ -428,14 +378,7 @@ void dos_store_free(dos_store *s)
         g_free(s->c[i].opkey);
     }
     g_free(s->c);
-    for (int i = 0; i < s->ninput; i++) {
-        g_free(s->in[i].role);
-        g_free(s->in[i].path);
-        g_free(s->in[i].sha256);
-        g_free(s->in[i].copy);
-        g_free(s->in[i].text);
-    }
-    g_free(s->in);
+    rpt_inputs_clear(&s->inputs);
     for (int i = 0; i < s->nmeas; i++) {
         json_decref(s->meas[i].r);
         g_free(s->meas[i].problem);
@@ -465,16 +408,13 @@ int dos_store_complete(const dos_store *s)
 
 time_t dos_store_inputs_time(const dos_store *s)
 {
-    time_t t = 0;
-    for (int i = 0; i < s->ninput; i++)
-        if (s->in[i].mtime > t) t = s->in[i].mtime;
-    return t;
+    return rpt_inputs_time(&s->inputs);
 }
 
 const char *dos_store_engine_copy(const dos_store *s)
 {
-    for (int i = 0; i < s->ninput; i++)
-        if (!strcmp(s->in[i].role, "engine") && s->in[i].text) return s->in[i].copy;
+    for (int i = 0; i < s->inputs.n; i++)
+        if (!strcmp(s->inputs.in[i].role, "engine") && s->inputs.in[i].text) return s->inputs.in[i].copy;
     return NULL;
 }
 
@@ -498,145 +438,17 @@ void dos_store_counts(const dos_store *s, int *pass, int *fail, int *failed, int
 
 /* ------------------------------------------------------------------ the builder */
 
+/* The rendering context (rpt.h: document, template, placeholder values, first error) and what
+ * the dossier's blocks need besides. */
 typedef struct builder {
-    doc *d;
+    rpt R;
     const dos_store *s;
-    const tpl_template *t;
     const dos_opts *o;
-    GHashTable *val; /* placeholder → value */
-    tv_err *err;
-    int rc;
     int worst;           /* lowest-margin ok case, -1 */
     int restricted_figs; /* stress figures drawn (for cross-references) */
 } builder;
 
-#define TRY(expr)                                                                                  \
-    do {                                                                                           \
-        if (!B->rc) B->rc = (expr);                                                                \
-    } while (0)
-
-static void put(builder *B, const char *key, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static void put(builder *B, const char *key, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    char *v = g_strdup_vprintf(fmt, ap);
-    va_end(ap);
-    g_hash_table_replace(B->val, g_strdup(key), v);
-}
-
-static const char *lookup(const char *key, void *ctx)
-{
-    return g_hash_table_lookup(((builder *)ctx)->val, key);
-}
-
-/* expand a raw template text (plain); caller g_free()s; NULL on error (B->rc set) */
-static char *expand(builder *B, const char *raw, const char *where)
-{
-    char *out = NULL;
-    if (B->rc) return NULL;
-    B->rc = tpl_expand(raw, lookup, B, where, &out, B->err);
-    if (B->rc) tv_err_prefix(B->err, "%s: ", B->t->path);
-    return out;
-}
-
-static void para(builder *B, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-/* a paragraph of markup: the format's own markup stays, every argument is escaped */
-static void para(builder *B, const char *fmt, ...)
-{
-    if (B->rc) return;
-    va_list ap;
-    va_start(ap, fmt);
-    char *m = g_markup_vprintf_escaped(fmt, ap);
-    va_end(ap);
-    B->rc = doc_paragraph(B->d, m, DOC_JUSTIFY, B->err);
-    g_free(m);
-}
-
-static void para_left(builder *B, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void para_left(builder *B, const char *fmt, ...)
-{
-    if (B->rc) return;
-    va_list ap;
-    va_start(ap, fmt);
-    char *m = g_markup_vprintf_escaped(fmt, ap);
-    va_end(ap);
-    B->rc = doc_paragraph(B->d, m, DOC_LEFT, B->err);
-    g_free(m);
-}
-
-static void heading(builder *B, int level, const char *text)
-{
-    TRY(doc_heading(B->d, level, text, B->err));
-}
-
-static void figure(builder *B, plot *p, double h_mm, const char *caption)
-{
-    if (B->rc) {
-        plot_free(p);
-        return;
-    }
-    B->rc = doc_figure(B->d, p, h_mm, caption, B->err);
-}
-
-static void figure_row(builder *B, plot **p, int n, double h_mm, const char *caption)
-{
-    if (B->rc) {
-        for (int i = 0; i < n; i++)
-            plot_free(p[i]);
-        return;
-    }
-    B->rc = doc_figure_row(B->d, p, n, h_mm, caption, B->err);
-}
-
-/* a table with headers (markup) and alignments; NULL on error */
-static tbl *table(builder *B, int ncols, const char *caption, const char *const *heads,
-                  const char *align)
-{
-    if (B->rc) return NULL;
-    tbl *t = NULL;
-    if ((B->rc = tbl_new(&t, ncols, B->err))) return NULL;
-    if (caption) B->rc = tbl_set_caption(t, caption, B->err);
-    for (int i = 0; i < ncols && !B->rc; i++)
-        B->rc = tbl_set_column(t, i, heads[i], align && align[i] == 'r' ? TBL_RIGHT : TBL_LEFT, 0,
-                               B->err);
-    if (B->rc) {
-        tbl_free(t);
-        return NULL;
-    }
-    return t;
-}
-
-/* the same with fixed column widths (mm; 0 = automatic) */
-static tbl *table_w(builder *B, int ncols, const char *caption, const char *const *heads,
-                    const char *align, const double *width_mm)
-{
-    tbl *t = table(B, ncols, caption, heads, align);
-    for (int i = 0; t && i < ncols && !B->rc; i++)
-        B->rc = tbl_set_column(t, i, heads[i], align && align[i] == 'r' ? TBL_RIGHT : TBL_LEFT,
-                               width_mm[i], B->err);
-    if (B->rc) {
-        tbl_free(t);
-        return NULL;
-    }
-    return t;
-}
-
-static void row(builder *B, tbl *t, const char *const *cells)
-{
-    if (!B->rc && t) B->rc = tbl_add_row(t, cells, B->err);
-}
-
-static void table_done(builder *B, tbl *t)
-{
-    if (!t) return;
-    if (B->rc) {
-        tbl_free(t);
-        return;
-    }
-    B->rc = doc_table(B->d, t, B->err);
-}
+#define TRY(expr) RPT_TRY(&B->R, expr)
 
 static unsigned verdict_style(const dcase *c)
 {
@@ -733,104 +545,93 @@ static void fill_values(builder *B, const char *finding)
     const json_t *m = s->manifest;
     const mx_limits *l = &s->lim;
     char b1[64];
-    put(B, "tool.version", "%s", jstr(m, "tvcert_version") ? jstr(m, "tvcert_version") : "?");
-    put(B, "engine.name", "%s", jstr(m, "engine.name") ? jstr(m, "engine.name") : "?");
-    put(B, "engine.revision", "%s", jstr(m, "engine.revision") ? jstr(m, "engine.revision") : "?");
-    put(B, "engine.path", "%s", jstr(m, "engine.path") ? jstr(m, "engine.path") : "?");
-    put(B, "engine.sha256", "%s", jstr(m, "engine.sha256") ? jstr(m, "engine.sha256") : "?");
-    put(B, "engine.description", "%s",
+    rpt_put(&B->R, "tool.version", "%s", jstr(m, "tvcert_version") ? jstr(m, "tvcert_version") : "?");
+    rpt_put(&B->R, "engine.name", "%s", jstr(m, "engine.name") ? jstr(m, "engine.name") : "?");
+    rpt_put(&B->R, "engine.revision", "%s", jstr(m, "engine.revision") ? jstr(m, "engine.revision") : "?");
+    rpt_put(&B->R, "engine.path", "%s", jstr(m, "engine.path") ? jstr(m, "engine.path") : "?");
+    rpt_put(&B->R, "engine.sha256", "%s", jstr(m, "engine.sha256") ? jstr(m, "engine.sha256") : "?");
+    rpt_put(&B->R, "engine.description", "%s",
         jstr(m, "engine.data.description") ? jstr(m, "engine.data.description") : "none");
-    put(B, "matrix.name", "%s", jstr(m, "matrix.name") ? jstr(m, "matrix.name") : "?");
-    put(B, "matrix.path", "%s", jstr(m, "matrix.path") ? jstr(m, "matrix.path") : "?");
-    put(B, "matrix.sha256", "%s", jstr(m, "matrix.sha256") ? jstr(m, "matrix.sha256") : "?");
-    put(B, "matrix.description", "%s",
+    rpt_put(&B->R, "matrix.name", "%s", jstr(m, "matrix.name") ? jstr(m, "matrix.name") : "?");
+    rpt_put(&B->R, "matrix.path", "%s", jstr(m, "matrix.path") ? jstr(m, "matrix.path") : "?");
+    rpt_put(&B->R, "matrix.sha256", "%s", jstr(m, "matrix.sha256") ? jstr(m, "matrix.sha256") : "?");
+    rpt_put(&B->R, "matrix.description", "%s",
         jstr(m, "matrix.data.description") ? jstr(m, "matrix.data.description") : "none");
-    put(B, "model.kind", "%s", jstr(m, "model.kind") ? jstr(m, "model.kind") : "?");
-    put(B, "model.modes", "%s", F(b1, "%.0f", jnum(m, "model.modes")));
-    put(B, "model.zeta_fundamental", "%s", F(b1, "%g", jnum(m, "model.zeta_fundamental")));
-    put(B, "model.record_cycles", "%s", F(b1, "%.0f", jnum(m, "model.record_cycles")));
-    put(B, "model.samples_per_rev", "%s", F(b1, "%.0f", jnum(m, "model.samples_per_rev")));
-    put(B, "model.rtol", "%s", F(b1, "%g", jnum(m, "model.rtol")));
-    put(B, "model.integrator", "%s",
+    rpt_put(&B->R, "model.kind", "%s", jstr(m, "model.kind") ? jstr(m, "model.kind") : "?");
+    rpt_put(&B->R, "model.modes", "%s", F(b1, "%.0f", jnum(m, "model.modes")));
+    rpt_put(&B->R, "model.zeta_fundamental", "%s", F(b1, "%g", jnum(m, "model.zeta_fundamental")));
+    rpt_put(&B->R, "model.record_cycles", "%s", F(b1, "%.0f", jnum(m, "model.record_cycles")));
+    rpt_put(&B->R, "model.samples_per_rev", "%s", F(b1, "%.0f", jnum(m, "model.samples_per_rev")));
+    rpt_put(&B->R, "model.rtol", "%s", F(b1, "%g", jnum(m, "model.rtol")));
+    rpt_put(&B->R, "model.integrator", "%s",
         jstr(m, "model.integrator") ? jstr(m, "model.integrator") : "auto");
-    put(B, "limits.material", "%s", l->material[0] ? l->material : "not stated");
-    put(B, "limits.uts_mpa", "%s", l->uts_mpa > 0 ? F(b1, "%.0f", l->uts_mpa) : "not given");
-    put(B, "limits.endurance_ratio", "%s",
+    rpt_put(&B->R, "limits.material", "%s", l->material[0] ? l->material : "not stated");
+    rpt_put(&B->R, "limits.uts_mpa", "%s", l->uts_mpa > 0 ? F(b1, "%.0f", l->uts_mpa) : "not given");
+    rpt_put(&B->R, "limits.endurance_ratio", "%s",
         l->endurance_ratio > 0 ? F(b1, "%.3g", l->endurance_ratio) : "not given");
-    put(B, "limits.endurance_unnotched_mpa", "%s",
+    rpt_put(&B->R, "limits.endurance_unnotched_mpa", "%s",
         l->allowable_given ? "not given" : F(b1, "%.1f", l->endurance_unnotched_mpa));
-    put(B, "limits.factors.surface", "%s", F(b1, "%.3g", l->k_surface));
-    put(B, "limits.factors.size", "%s", F(b1, "%.3g", l->k_size));
-    put(B, "limits.factors.reliability", "%s", F(b1, "%.3g", l->k_reliability));
-    put(B, "limits.factors.notch_kf", "%s", F(b1, "%.3g", l->kf_notch));
-    put(B, "limits.safety_factor", "%s", F(b1, "%.3g", l->safety_factor));
-    put(B, "limits.allowable_alternating_mpa", "%s", F(b1, "%.1f", l->allowable_mpa));
-    put(B, "limits.idle_rpm", "%.0f", l->idle_rpm);
-    put(B, "limits.max_continuous_rpm", "%.0f", l->max_continuous_rpm);
-    put(B, "limits.takeoff_rpm", "%.0f", l->takeoff_rpm);
+    rpt_put(&B->R, "limits.factors.surface", "%s", F(b1, "%.3g", l->k_surface));
+    rpt_put(&B->R, "limits.factors.size", "%s", F(b1, "%.3g", l->k_size));
+    rpt_put(&B->R, "limits.factors.reliability", "%s", F(b1, "%.3g", l->k_reliability));
+    rpt_put(&B->R, "limits.factors.notch_kf", "%s", F(b1, "%.3g", l->kf_notch));
+    rpt_put(&B->R, "limits.safety_factor", "%s", F(b1, "%.3g", l->safety_factor));
+    rpt_put(&B->R, "limits.allowable_alternating_mpa", "%s", F(b1, "%.1f", l->allowable_mpa));
+    rpt_put(&B->R, "limits.idle_rpm", "%.0f", l->idle_rpm);
+    rpt_put(&B->R, "limits.max_continuous_rpm", "%.0f", l->max_continuous_rpm);
+    rpt_put(&B->R, "limits.takeoff_rpm", "%.0f", l->takeoff_rpm);
     if (l->overspeed_rpm > 0)
-        put(B, "limits.overspeed_rpm", "%.0f", l->overspeed_rpm);
+        rpt_put(&B->R, "limits.overspeed_rpm", "%.0f", l->overspeed_rpm);
     else
-        put(B, "limits.overspeed_rpm", "none declared");
-    put(B, "limits.survey_rpm.0", "%.0f", l->survey_lo_rpm);
-    put(B, "limits.survey_rpm.1", "%.0f", l->survey_hi_rpm);
-    put(B, "limits.cse340_rpm", "%.0f", l->cse340_rpm);
-    put(B, "limits.survey_rule", "%s",
+        rpt_put(&B->R, "limits.overspeed_rpm", "none declared");
+    rpt_put(&B->R, "limits.survey_rpm.0", "%.0f", l->survey_lo_rpm);
+    rpt_put(&B->R, "limits.survey_rpm.1", "%.0f", l->survey_hi_rpm);
+    rpt_put(&B->R, "limits.cse340_rpm", "%.0f", l->cse340_rpm);
+    rpt_put(&B->R, "limits.survey_rule", "%s",
         jstr(m, "limits.survey_rule") ? jstr(m, "limits.survey_rule")
                                       : "14 CFR 33.43(a): idle to max(110 % of maximum continuous, "
                                         "103 % of take-off)");
-    put(B, "limits.cse340_rule", "%s",
+    rpt_put(&B->R, "limits.cse340_rule", "%s",
         jstr(m, "limits.cse340_rule") ? jstr(m, "limits.cse340_rule")
                                       : "CS-E 340(a): idle to max(110 % of maximum continuous, 105 "
                                         "% of take-off, maximum overspeed)");
     int pass, fail, failed, unr, pend;
     dos_store_counts(s, &pass, &fail, &failed, &unr, &pend);
-    put(B, "summary.total", "%d", s->ncase);
-    put(B, "summary.ok", "%d", pass + fail);
-    put(B, "summary.failed", "%d", failed);
-    put(B, "summary.unreachable", "%d", unr);
-    put(B, "summary.pending", "%d", pend);
-    put(B, "summary.pass", "%d", pass);
-    put(B, "summary.fail", "%d", fail);
+    rpt_put(&B->R, "summary.total", "%d", s->ncase);
+    rpt_put(&B->R, "summary.ok", "%d", pass + fail);
+    rpt_put(&B->R, "summary.failed", "%d", failed);
+    rpt_put(&B->R, "summary.unreachable", "%d", unr);
+    rpt_put(&B->R, "summary.pending", "%d", pend);
+    rpt_put(&B->R, "summary.pass", "%d", pass);
+    rpt_put(&B->R, "summary.fail", "%d", fail);
     char *pl = pitch_list(s);
-    put(B, "pitches.list", "%s", pl);
+    rpt_put(&B->R, "pitches.list", "%s", pl);
     g_free(pl);
-    put(B, "restricted.count", "%d", s->nband);
+    rpt_put(&B->R, "restricted.count", "%d", s->nband);
     char *rt = restricted_text(s);
-    put(B, "restricted.text", "%s", rt);
+    rpt_put(&B->R, "restricted.text", "%s", rt);
     g_free(rt);
     int w = B->worst;
-    put(B, "worst.id", "%s", w >= 0 ? s->c[w].id : "none");
-    put(B, "worst.margin", "%s", w >= 0 ? F(b1, "%+.3f", s->c[w].a.margin) : "—");
-    put(B, "worst.alternating_mpa", "%s", w >= 0 ? F(b1, "%.2f", s->c[w].a.alternating_mpa) : "—");
-    put(B, "worst.rpm", "%s", w >= 0 ? F(b1, "%.0f", s->c[w].mean_rpm) : "—");
-    put(B, "worst.verdict", "%s", w >= 0 ? s->c[w].verdict : "—");
+    rpt_put(&B->R, "worst.id", "%s", w >= 0 ? s->c[w].id : "none");
+    rpt_put(&B->R, "worst.margin", "%s", w >= 0 ? F(b1, "%+.3f", s->c[w].a.margin) : "—");
+    rpt_put(&B->R, "worst.alternating_mpa", "%s", w >= 0 ? F(b1, "%.2f", s->c[w].a.alternating_mpa) : "—");
+    rpt_put(&B->R, "worst.rpm", "%s", w >= 0 ? F(b1, "%.0f", s->c[w].mean_rpm) : "—");
+    rpt_put(&B->R, "worst.verdict", "%s", w >= 0 ? s->c[w].verdict : "—");
     const json_t *fv = s->freevib;
     json_t *modes = json_object_get(fv, "modes");
-    put(B, "freevib.f1_min_hz", "%s", F(b1, "%.0f", jnum(json_array_get(modes, 0), "f_min_hz")));
-    put(B, "freevib.f1_max_hz", "%s", F(b1, "%.0f", jnum(json_array_get(modes, 0), "f_max_hz")));
-    put(B, "freevib.f1_mean_hz", "%s", F(b1, "%.0f", jnum(json_array_get(modes, 0), "f_mean_hz")));
-    put(B, "freevib.f2_mean_hz", "%s", F(b1, "%.0f", jnum(json_array_get(modes, 1), "f_mean_hz")));
-    put(B, "freevib.critical_count", "%zu",
+    rpt_put(&B->R, "freevib.f1_min_hz", "%s", F(b1, "%.0f", jnum(json_array_get(modes, 0), "f_min_hz")));
+    rpt_put(&B->R, "freevib.f1_max_hz", "%s", F(b1, "%.0f", jnum(json_array_get(modes, 0), "f_max_hz")));
+    rpt_put(&B->R, "freevib.f1_mean_hz", "%s", F(b1, "%.0f", jnum(json_array_get(modes, 0), "f_mean_hz")));
+    rpt_put(&B->R, "freevib.f2_mean_hz", "%s", F(b1, "%.0f", jnum(json_array_get(modes, 1), "f_mean_hz")));
+    rpt_put(&B->R, "freevib.critical_count", "%zu",
         json_array_size(json_object_get(fv, "critical_speeds")));
-    put(B, "measurements.count", "%d", s->nmeas);
-    put(B, "compliance.finding", "%s", finding);
-    /* inputs id: SHA-256 over the inputs' SHA-256 in manifest order */
-    GString *g = g_string_new(NULL);
-    for (int i = 0; i < s->ninput; i++)
-        g_string_append(g, s->in[i].sha256);
-    char *h = sha256_hex(g->str, g->len);
-    put(B, "report.inputs_id", "%.12s", h);
-    g_free(h);
-    g_string_free(g, TRUE);
-    char date[32];
-    struct tm tm;
-    time_t ct = B->o->created;
-    if (!gmtime_r(&ct, &tm)) memset(&tm, 0, sizeof tm);
-    strftime(date, sizeof date, "%Y-%m-%d", &tm);
-    put(B, "report.date", "%s", date);
-    put(B, "report.date_source", "%s",
-        B->o->date_source ? B->o->date_source : "given by the caller");
+    rpt_put(&B->R, "measurements.count", "%d", s->nmeas);
+    rpt_put(&B->R, "compliance.finding", "%s", finding);
+    const rpt_inputs *sets[1] = {&s->inputs};
+    char *id = rpt_inputs_id(sets, 1);
+    rpt_put(&B->R, "report.inputs_id", "%s", id);
+    g_free(id);
+    rpt_put_date(&B->R, B->o->created, B->o->date_source);
 }
 
 /* ------------------------------------------------------------------ compliance */
@@ -893,12 +694,12 @@ static void blk_document_control(builder *B)
     const json_t *m = s->manifest;
     int pass, fail, failed, unr, pend;
     dos_store_counts(s, &pass, &fail, &failed, &unr, &pend);
-    char *eng = g_strdup_printf("%s, revision %s", (char *)lookup("engine.name", B),
-                                (char *)lookup("engine.revision", B));
-    char *mat = g_strdup_printf("%s (%s)", (char *)lookup("matrix.name", B),
-                                (char *)lookup("matrix.path", B));
-    char *date = g_strdup_printf("%s (%s)", (char *)lookup("report.date", B),
-                                 (char *)lookup("report.date_source", B));
+    char *eng = g_strdup_printf("%s, revision %s", (char *)rpt_get("engine.name", &B->R),
+                                (char *)rpt_get("engine.revision", &B->R));
+    char *mat = g_strdup_printf("%s (%s)", (char *)rpt_get("matrix.name", &B->R),
+                                (char *)rpt_get("matrix.path", &B->R));
+    char *date = g_strdup_printf("%s (%s)", (char *)rpt_get("report.date", &B->R),
+                                 (char *)rpt_get("report.date_source", &B->R));
     char *tool =
         g_strdup_printf("results: tvcert %s; dossier: tvcert %s",
                         jstr(m, "tvcert_version") ? jstr(m, "tvcert_version") : "?", TV_VERSION);
@@ -906,16 +707,16 @@ static void blk_document_control(builder *B)
                                   s->ncase, pass, fail, failed, unr, pend ? ", pending " : "",
                                   pend ? "(the run is incomplete)" : "");
     char *model = g_strdup_printf("%s, %s retained mode(s), ζ₁ = %s",
-                                  (char *)lookup("model.kind", B), (char *)lookup("model.modes", B),
-                                  (char *)lookup("model.zeta_fundamental", B));
-    char *tplv = g_strdup_printf("%s (%s)", B->t->name, B->t->path);
+                                  (char *)rpt_get("model.kind", &B->R), (char *)rpt_get("model.modes", &B->R),
+                                  (char *)rpt_get("model.zeta_fundamental", &B->R));
+    char *tplv = g_strdup_printf("%s (%s)", B->R.t->name, B->R.t->path);
     const char *keys[] = {"Report number", "Title",         "Engine",       "Engine file",
                           "Survey matrix", "Date of issue", "Tool version", "Model",
                           "Cases",         "Store",         "Template",     "Inputs id"};
-    const char *vals[] = {lookup("report.number", B),
-                          lookup("report.title", B),
+    const char *vals[] = {rpt_get("report.number", &B->R),
+                          rpt_get("report.title", &B->R),
                           eng,
-                          lookup("engine.path", B),
+                          rpt_get("engine.path", &B->R),
                           mat,
                           date,
                           tool,
@@ -925,8 +726,8 @@ static void blk_document_control(builder *B)
                               ? "complete (every case of the matrix has a result)"
                               : "INCOMPLETE: the run was interrupted; rerun tvcert run",
                           tplv,
-                          lookup("report.inputs_id", B)};
-    TRY(doc_keyvalue(B->d, keys, vals, (int)(sizeof keys / sizeof keys[0]), B->err));
+                          rpt_get("report.inputs_id", &B->R)};
+    TRY(doc_keyvalue(B->R.d, keys, vals, (int)(sizeof keys / sizeof keys[0]), B->R.err));
     g_free(eng);
     g_free(mat);
     g_free(date);
@@ -938,40 +739,18 @@ static void blk_document_control(builder *B)
 
 static void blk_input_hashes(builder *B)
 {
-    const dos_store *s = B->s;
-    const char *heads[] = {"Role", "File", "SHA-256"};
-    tbl *t = table(B, 3,
-                   "Input files of the survey with their SHA-256, as recorded by the run; each "
-                   "copy in the store was hashed again for this dossier",
-                   heads, "lll");
-    if (!t) return;
-    tbl_set_column(t, 0, "Role", TBL_LEFT, 17, NULL);
-    tbl_set_column(t, 2, "SHA-256", TBL_LEFT, 106, NULL);
-    int bad = 0;
-    for (int i = 0; i < s->ninput; i++) {
-        const dinput *d = &s->in[i];
-        const char *cells[] = {d->role, d->path, d->sha256};
-        row(B, t, cells);
-        tbl_set_cell_style(t, -1, 2, TBL_MONO, NULL);
-        if (!d->text || strcmp(d->actual, d->sha256)) {
-            bad++;
-            tbl_set_cell_style(t, -1, 2, TBL_MONO | TBL_BAD, NULL);
-        }
-    }
-    /* the captures attached to cases are inputs of the run (roles capture, capture-sidecar) */
-    if (B->o->template_sha256) {
-        const char *cells[] = {"template", B->t->path, B->o->template_sha256};
-        row(B, t, cells);
-        tbl_set_cell_style(t, -1, 2, TBL_MONO, NULL);
-    }
-    table_done(B, t);
+    const rpt_inputs *sets[1] = {&B->s->inputs};
+    int bad = rpt_inputs_table(&B->R, sets, NULL, 1,
+                               "Input files of the survey with their SHA-256, as recorded by the "
+                               "run; each copy in the store was hashed again for this dossier",
+                               "template", B->R.t->path, B->o->template_sha256);
     if (bad == 0)
-        para(B,
+        rpt_para(&B->R,
              "The copy of each input file held in the result store (<i>inputs/</i>) has the "
              "SHA-256 recorded by the run: the appendix reproduces exactly the files the results "
              "were computed from.");
     else
-        para(B,
+        rpt_para(&B->R,
              "<b>Warning: %d input cop%s in the store do%s not match the SHA-256 recorded by the "
              "run (shown in red)</b>: the store has been altered after the run; the results cannot "
              "be traced to the inputs shown in the appendix.",
@@ -984,7 +763,7 @@ static void blk_survey_range(builder *B)
     const mx_limits *l = &s->lim;
     char a[64], b[64], c[64], d[64], e[64];
     const char *heads[] = {"Speed", "rev/min", "Source"};
-    tbl *t = table(B, 3, "Rated speeds and the survey range", heads, "lrl");
+    tbl *t = rpt_table(&B->R, 3, "Rated speeds and the survey range", heads, "lrl");
     if (!t) return;
     F(a, "%.0f", l->idle_rpm);
     F(b, "%.0f", l->max_continuous_rpm);
@@ -992,16 +771,16 @@ static void blk_survey_range(builder *B)
     const char *r1[] = {"Idle", a, "survey matrix (rated speeds)"};
     const char *r2[] = {"Maximum continuous", b, "survey matrix"};
     const char *r3[] = {"Take-off", c, "survey matrix"};
-    row(B, t, r1);
-    row(B, t, r2);
-    row(B, t, r3);
+    rpt_row(&B->R, t, r1);
+    rpt_row(&B->R, t, r2);
+    rpt_row(&B->R, t, r3);
     if (l->overspeed_rpm > 0) {
         F(d, "%.0f", l->overspeed_rpm);
         const char *r4[] = {"Maximum overspeed", d, "survey matrix"};
-        row(B, t, r4);
+        rpt_row(&B->R, t, r4);
     } else {
         const char *r4[] = {"Maximum overspeed", "none", "none declared (no governor)"};
-        row(B, t, r4);
+        rpt_row(&B->R, t, r4);
     }
     char lo[32], hi[32], rule[160], rule2[200];
     F(lo, "%.0f", l->survey_lo_rpm);
@@ -1012,7 +791,7 @@ static void blk_survey_range(builder *B)
     char range[160];
     snprintf(range, sizeof range, "%s – %s", lo, hi);
     const char *r5[] = {"Survey range (33.43)", range, rule};
-    row(B, t, r5);
+    rpt_row(&B->R, t, r5);
     tbl_set_row_style(t, -1, TBL_BOLD, NULL);
     F(e, "%.0f", l->cse340_rpm);
     snprintf(rule2, sizeof rule2,
@@ -1022,8 +801,8 @@ static void blk_survey_range(builder *B)
     char range2[160];
     snprintf(range2, sizeof range2, "%s – %s", lo, e);
     const char *r6[] = {"Survey range (CS-E 340)", range2, rule2};
-    row(B, t, r6);
-    table_done(B, t);
+    rpt_row(&B->R, t, r6);
+    rpt_table_done(&B->R, t);
     /* what the matrix covers */
     double smin = HUGE_VAL, smax = -HUGE_VAL;
     int nsweep = 0, nthr = 0, nmis = 0, ntr = 0, nex = 0;
@@ -1051,8 +830,8 @@ static void blk_survey_range(builder *B)
     }
     char *pl = pitch_list(s);
     if (nsweep)
-        para(
-            B,
+        rpt_para(
+            &B->R,
             "The matrix sweeps %.0f to %.0f rev/min at %s pitch (%d steady target-speed cases), "
             "with %d free-speed throttle case(s), %d misfire case(s), %d throttle transient(s) and "
             "%d further case(s): %d cases in all. %s",
@@ -1061,12 +840,12 @@ static void blk_survey_range(builder *B)
                 ? "The sweep does NOT cover the whole 33.43 survey range."
                 : "The sweep covers the whole 33.43 survey range.");
     else
-        para(B,
+        rpt_para(&B->R,
              "The matrix has no speed sweep: %d throttle, %d misfire, %d transient and %d further "
              "case(s).",
              nthr, nmis, ntr, nex);
     if (nsweep && smax < l->cse340_rpm - 0.5)
-        para(B,
+        rpt_para(&B->R,
              "CS-E 340 would extend the survey to %.0f rev/min; speeds above %.0f rev/min were not "
              "run, so this dossier shows compliance with the 33.43 range only.",
              l->cse340_rpm, smax);
@@ -1078,57 +857,57 @@ static void blk_criterion(builder *B)
     const mx_limits *l = &B->s->lim;
     char v[10][48];
     const char *heads[] = {"Quantity", "Value", "Note"};
-    tbl *t = table(B, 3, "The criterion: allowable alternating shear stress at the torque plate",
+    tbl *t = rpt_table(&B->R, 3, "The criterion: allowable alternating shear stress at the torque plate",
                    heads, "lrl");
     if (!t) return;
     if (l->allowable_given) {
         F(v[0], "%.2f MPa", l->allowable_mpa);
         const char *r[] = {"Allowable alternating shear", v[0],
                            "given directly in the survey matrix"};
-        row(B, t, r);
+        rpt_row(&B->R, t, r);
     } else {
         int n = 0;
         if (l->uts_mpa > 0) {
             F(v[n], "%.0f MPa", l->uts_mpa);
             const char *r[] = {"Ultimate tensile strength", v[n++], l->material};
-            row(B, t, r);
+            rpt_row(&B->R, t, r);
         }
         if (l->endurance_ratio > 0) {
             F(v[n], "%.3g", l->endurance_ratio);
             const char *r[] = {"Shear endurance / UTS", v[n++],
                                "unnotched, wrought steel in torsion"};
-            row(B, t, r);
+            rpt_row(&B->R, t, r);
         }
         F(v[n], "%.1f MPa", l->endurance_unnotched_mpa);
         const char *r0[] = {"Unnotched shear endurance limit", v[n++], ""};
-        row(B, t, r0);
+        rpt_row(&B->R, t, r0);
         F(v[n], "%.3g", l->k_surface);
         const char *r1[] = {"Surface factor", v[n++], "Marin, spline root as machined"};
-        row(B, t, r1);
+        rpt_row(&B->R, t, r1);
         F(v[n], "%.3g", l->k_size);
         const char *r2[] = {"Size factor", v[n++], "Marin, in torsion"};
-        row(B, t, r2);
+        rpt_row(&B->R, t, r2);
         F(v[n], "%.3g", l->k_reliability);
         const char *r3[] = {"Reliability factor", v[n++], ""};
-        row(B, t, r3);
+        rpt_row(&B->R, t, r3);
         F(v[n], "%.3g", l->kf_notch);
         const char *r4[] = {"Fatigue notch factor K_f", v[n++],
                             "spline root next to the torque plate"};
-        row(B, t, r4);
+        rpt_row(&B->R, t, r4);
         F(v[n], "%.3g", l->safety_factor);
         const char *r5[] = {"Safety factor", v[n++], "on the reduced endurance limit"};
-        row(B, t, r5);
+        rpt_row(&B->R, t, r5);
         char eq[200];
         snprintf(eq, sizeof eq, "= %.1f × %.3g × %.3g × %.3g / (%.3g × %.3g)",
                  l->endurance_unnotched_mpa, l->k_surface, l->k_size, l->k_reliability, l->kf_notch,
                  l->safety_factor);
         F(v[n], "%.2f MPa", l->allowable_mpa);
         const char *r6[] = {"Allowable alternating shear", v[n++], eq};
-        row(B, t, r6);
+        rpt_row(&B->R, t, r6);
         tbl_set_row_style(t, -1, TBL_BOLD, NULL);
     }
-    table_done(B, t);
-    para(B,
+    rpt_table_done(&B->R, t);
+    rpt_para(&B->R,
          "The alternating shear stress of a steady case is half the peak-to-peak range of the "
          "shear stress at the crankshaft–torque plate interface over the recorded cycles "
          "(τ = G·R·θ′ at the propeller end of the flexible crankshaft); for a transient it is the "
@@ -1285,7 +1064,7 @@ static void param_rows(builder *B, tbl *t, const json_t *o, const char *prefix,
         GString *g = g_string_new(NULL);
         value_text(v, g);
         const char *cells[] = {full, g->str, unit};
-        row(B, t, cells);
+        rpt_row(&B->R, t, cells);
         g_string_free(g, TRUE);
     }
 }
@@ -1293,17 +1072,17 @@ static void param_rows(builder *B, tbl *t, const json_t *o, const char *prefix,
 static void param_table(builder *B, const char *caption, const json_t *o, const char *const *skip)
 {
     if (!json_is_object(o)) {
-        para(B, "%s: not recorded in the store.", caption);
+        rpt_para(&B->R, "%s: not recorded in the store.", caption);
         return;
     }
     const char *heads[] = {"Parameter", "Value", "Unit"};
-    tbl *t = table(B, 3, NULL, heads, "lll");
+    tbl *t = rpt_table(&B->R, 3, NULL, heads, "lll");
     if (!t) return;
     char *cap = g_markup_escape_text(caption, -1);
     tbl_set_caption(t, cap, NULL);
     g_free(cap);
     param_rows(B, t, o, NULL, skip);
-    table_done(B, t);
+    rpt_table_done(&B->R, t);
 }
 
 /* a list of objects as a table: columns from the keys of the first */
@@ -1350,7 +1129,7 @@ static void list_table(builder *B, const char *caption, const json_t *arr)
         align[c] = json_is_number(json_object_get(first, g_ptr_array_index(keys, c))) ? 'r' : 'l';
     }
     char *cap = g_markup_escape_text(caption, -1);
-    tbl *t = table(B, nc, cap, (const char *const *)heads, align);
+    tbl *t = rpt_table(&B->R, nc, cap, (const char *const *)heads, align);
     g_free(cap);
     json_array_foreach((json_t *)arr, i, e)
     {
@@ -1362,12 +1141,12 @@ static void list_table(builder *B, const char *caption, const json_t *arr)
             if (v) value_text(v, g);
             cells[c] = g_string_free(g, FALSE);
         }
-        row(B, t, (const char *const *)cells);
+        rpt_row(&B->R, t, (const char *const *)cells);
         for (int c = 0; c < nc; c++)
             g_free(cells[c]);
         g_free(cells);
     }
-    table_done(B, t);
+    rpt_table_done(&B->R, t);
     for (int c = 0; c < nc; c++)
         g_free(heads[c]);
     g_free(heads);
@@ -1384,10 +1163,10 @@ static void blk_conf_engine(builder *B)
 {
     const json_t *e = engine_data(B);
     const char *keys[] = {"Engine", "Revision", "File", "SHA-256", "Description"};
-    const char *vals[] = {lookup("engine.name", B), lookup("engine.revision", B),
-                          lookup("engine.path", B), lookup("engine.sha256", B),
-                          lookup("engine.description", B)};
-    TRY(doc_keyvalue(B->d, keys, vals, 5, B->err));
+    const char *vals[] = {rpt_get("engine.name", &B->R), rpt_get("engine.revision", &B->R),
+                          rpt_get("engine.path", &B->R), rpt_get("engine.sha256", &B->R),
+                          rpt_get("engine.description", &B->R)};
+    TRY(doc_keyvalue(B->R.d, keys, vals, 5, B->R.err));
     param_table(B, "Engine: masses and inertias of the linkage", jpath(e, "engine.masses"), NULL);
     param_table(B, "Engine: effective inertia sampling and derivative", jpath(e, "engine.inertia"),
                 NULL);
@@ -1449,7 +1228,7 @@ static void blk_conf_propeller(builder *B)
             json_decref(arr);
         }
         if (!x || x->nprop == 0) {
-            para(B, "The blade-element torque curves could not be derived for this dossier: %s.",
+            rpt_para(&B->R, "The blade-element torque curves could not be derived for this dossier: %s.",
                  x && x->prop_note ? x->prop_note : "the engine file was not loaded");
             return;
         }
@@ -1466,7 +1245,7 @@ static void blk_conf_propeller(builder *B)
                  "Pitch table derived by the blade-element method (%s) and its Eq. 10 fit; Q, T "
                  "and C<sub>Q</sub> at %.0f rev/min",
                  x->prop_model ? x->prop_model : "blade-element momentum", x->prop[0].ref_rpm);
-        tbl *t = table(B, 8, cap, heads, "rrrrrrrr");
+        tbl *t = rpt_table(&B->R, 8, cap, heads, "rrrrrrrr");
         fig_prop *fp = g_new0(fig_prop, x->nprop);
         char(*lab)[32] = g_malloc0(sizeof *lab * (size_t)x->nprop);
         for (int i = 0; i < x->nprop; i++)
@@ -1489,15 +1268,15 @@ static void blk_conf_propeller(builder *B)
             F(c[6], "%.1f", pp->ref_thrust_n);
             F(c[7], "%.5f", pp->ref_cq);
             const char *cells[] = {c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]};
-            row(B, t, cells);
+            rpt_row(&B->R, t, cells);
             snprintf(lab[i], sizeof lab[i], "%g in", pp->pitch_in);
             fp[i] = (fig_prop){lab[i],  pp->a1_nm_s,       pp->a2_nm_s2,
                                pp->rpm, pp->torque_bem_nm, (size_t)pp->npts};
         }
-        table_done(B, t);
+        rpt_table_done(&B->R, t);
         plot *pl = NULL;
-        if (!B->rc) B->rc = fig_prop_torque(&pl, fp, x->nprop, 0, rpm_hi, B->err);
-        figure(B, pl, 80,
+        if (!B->R.rc) B->R.rc = fig_prop_torque(&pl, fp, x->nprop, 0, rpm_hi, B->R.err);
+        rpt_figure(&B->R, pl, 80,
                "Propeller torque against speed for each pitch (as the paper's Fig. 6): the "
                "blade-element solution at the fit speeds (markers) and the Eq. 10 fit "
                "Q = α<sub>1</sub>ω + α<sub>2</sub>ω² used by the simulation (lines)");
@@ -1517,8 +1296,8 @@ static void blk_conf_propeller(builder *B)
         fp[i] = (fig_prop){lab[i], jnum(e, "a1_nm_s"), jnum(e, "a2_nm_s2"), NULL, NULL, 0};
     }
     plot *pl = NULL;
-    if (!B->rc) B->rc = fig_prop_torque(&pl, fp, n, 0, rpm_hi, B->err);
-    figure(B, pl, 70, "Propeller torque against speed for each pitch setting of the table");
+    if (!B->R.rc) B->R.rc = fig_prop_torque(&pl, fp, n, 0, rpm_hi, B->R.err);
+    rpt_figure(&B->R, pl, 70, "Propeller torque against speed for each pitch setting of the table");
     g_free(fp);
     g_free(lab);
 }
@@ -1529,7 +1308,7 @@ static void blk_conf_damping(builder *B)
     param_table(B, "Damping in the engine file", jpath(engine_data(B), "damping"), NULL);
     char z[32];
     double zm = jnum(m, "model.zeta_fundamental");
-    para(B,
+    rpt_para(&B->R,
          "The survey matrix sets the damping ratio of the fundamental to ζ₁ = %s%s "
          "(stiffness-proportional shaft damping C = β·K<sub>shaft</sub>, β from ζ₁ with the engine "
          "inertia at its mean; a modal ratio on the fixed-interface modes alone would not damp the "
@@ -1556,7 +1335,7 @@ static void blk_conf_model(builder *B)
         const dcase *c = &s->c[i];
         if (strcmp(c->status, "ok") || !c->r) continue;
         char a[32], b[32], d[32], e[32];
-        para(B,
+        rpt_para(&B->R,
              "As run (case %s): %s model with %s retained internal mode(s), %s finite elements, %s "
              "degrees of freedom, integrator %s, mean step %s µs; each steady case is integrated "
              "until the mean speed and the fluctuation change by less than the steady-state "
@@ -1566,7 +1345,7 @@ static void blk_conf_model(builder *B)
              F(d, "%.0f", jnum(c->r, "dof")),
              jstr(c->r, "integrator") ? jstr(c->r, "integrator") : "?",
              F(e, "%.2f", 1e6 * jnum(c->r, "mean_step_s")),
-             (char *)lookup("model.record_cycles", B));
+             (char *)rpt_get("model.record_cycles", &B->R));
         break;
     }
 }
@@ -1575,7 +1354,7 @@ static void blk_conf_model(builder *B)
 
 static void no_freevib(builder *B)
 {
-    para(B, "The store holds no free-vibration results (freevib.json is missing).");
+    rpt_para(&B->R, "The store holds no free-vibration results (freevib.json is missing).");
 }
 
 static void blk_freq_vs_angle(builder *B)
@@ -1588,7 +1367,7 @@ static void blk_freq_vs_angle(builder *B)
         return;
     }
     int nm = (int)json_array_size(json_array_get(fh, 0));
-    for (int m = 0; m < nm && m < 2 && !B->rc; m++) {
+    for (int m = 0; m < nm && m < 2 && !B->R.rc; m++) {
         double *x = g_new(double, n + 1), *y = g_new(double, n + 1);
         for (size_t i = 0; i < n; i++) {
             x[i] = json_number_value(json_array_get(th, i));
@@ -1601,19 +1380,19 @@ static void blk_freq_vs_angle(builder *B)
         snprintf(lab, sizeof lab, "mode %d", m + 1);
         fig_xy c = {.label = lab, .x = x, .y = y, .n = n + 1, .color = m ? PLOT_PURPLE : PLOT_BLUE};
         plot *p = NULL;
-        B->rc = fig_freq_vs_angle(&p, &c, 1, B->err);
+        B->R.rc = fig_freq_vs_angle(&p, &c, 1, B->R.err);
         json_t *md = json_array_get(json_object_get(fv, "modes"), (size_t)m);
         char *cap = g_strdup_printf(
             "%s natural frequency against crank angle with the engine inertia frozen at each "
             "angle%s: %.0f to %.0f Hz over a revolution, %.0f Hz with the mean inertia",
             m == 0 ? "Fundamental" : "Second", m == 0 ? " (as the paper's Fig. 11)" : "",
             jnum(md, "f_min_hz"), jnum(md, "f_max_hz"), jnum(md, "f_at_mean_inertia_hz"));
-        figure(B, p, m == 0 ? 70 : 55, cap);
+        rpt_figure(&B->R, p, m == 0 ? 70 : 55, cap);
         g_free(cap);
         g_free(x);
         g_free(y);
     }
-    para(B,
+    rpt_para(&B->R,
          "The engine's effective inertia varies by %.1f %% of its mean over a revolution; the "
          "fundamental, which lives mostly in the engine and propeller inertias joined by the "
          "crankshaft, follows it, while the higher modes are modes of the shaft alone and hardly "
@@ -1659,8 +1438,8 @@ static void blk_mode_shapes(builder *B, const tpl_block *b)
         bx[nb++] = acc;
     }
     plot *p = NULL;
-    if (!B->rc) B->rc = fig_mode_shapes(&p, c, nm, bx, nb, B->err);
-    figure(B, p, 65,
+    if (!B->R.rc) B->R.rc = fig_mode_shapes(&p, c, nm, bx, nb, B->R.err);
+    rpt_figure(&B->R, p, 65,
            "Mode shapes along the crankshaft (engine inertia at its mean), twist normalised to a "
            "largest value of 1; dotted lines: segment boundaries. Node 1 carries the engine, the "
            "last node the propeller");
@@ -1719,7 +1498,7 @@ static void blk_campbell(builder *B, const tpl_block *b)
                             .crit_hz = cf,
                             .crit_text = (const char *const *)ct};
     plot *p = NULL;
-    if (!B->rc) B->rc = fig_campbell(&p, &cd, B->err);
+    if (!B->R.rc) B->R.rc = fig_campbell(&p, &cd, B->R.err);
     char *cap;
     if (nm > 1 && lo[1] > fmax_hz)
         cap = g_strdup_printf(
@@ -1735,7 +1514,7 @@ static void blk_campbell(builder *B, const tpl_block *b)
                               "critical speeds inside it (circles; those inside a restricted speed "
                               "range labelled with their order)",
                               b->max_order, nc);
-    figure(B, p, 115, cap);
+    rpt_figure(&B->R, p, 115, cap);
     g_free(cap);
     for (int i = 0; i < nc; i++)
         g_free(ct[i]);
@@ -1753,7 +1532,7 @@ static void blk_critical_speeds(builder *B)
         return;
     }
     if (!json_array_size(cs)) {
-        para(B,
+        rpt_para(&B->R,
              "No engine order from ½ to 20 crosses a natural frequency inside the survey range "
              "%.0f–%.0f rev/min.",
              s->lim.survey_lo_rpm, s->lim.survey_hi_rpm);
@@ -1767,7 +1546,7 @@ static void blk_critical_speeds(builder *B)
         "Critical speeds inside the survey range %.0f–%.0f rev/min: engine order × speed = "
         "natural frequency (mean over a revolution); the band follows the frequency's variation",
         s->lim.survey_lo_rpm, s->lim.survey_hi_rpm);
-    tbl *t = table(B, 5, cap, heads, "rrrrl");
+    tbl *t = rpt_table(&B->R, 5, cap, heads, "rrrrl");
     size_t i;
     json_t *e;
     json_array_foreach(cs, i, e)
@@ -1785,11 +1564,11 @@ static void blk_critical_speeds(builder *B)
                 g_string_append_printf(g, "%sR%d (%g in)", g->len ? ", " : "", k + 1, b->pitch_in);
         }
         const char *cells[] = {o, m, r, bnd, g->str};
-        row(B, t, cells);
+        rpt_row(&B->R, t, cells);
         if (g->len) tbl_set_row_style(t, -1, TBL_BAD, NULL);
         g_string_free(g, TRUE);
     }
-    table_done(B, t);
+    rpt_table_done(&B->R, t);
 }
 
 /* ------------------------------------------------------------------ blocks: results */
@@ -1823,7 +1602,7 @@ static void blk_summary_table(builder *B, const tpl_block *b)
     const dos_store *s = B->s;
     int pass, fail, failed, unr, pend;
     dos_store_counts(s, &pass, &fail, &failed, &unr, &pend);
-    para(B,
+    rpt_para(&B->R,
          "<b>%d cases: %d PASS, %d FAIL, %d FAILED-TO-RUN, %d UNREACHABLE%s.</b> Allowable "
          "alternating shear %.2f MPa. Every case of the matrix is listed%s; the notes after the "
          "table "
@@ -1855,7 +1634,7 @@ static void blk_summary_table(builder *B, const tpl_block *b)
                                           : "Results of every case");
     /* widths measured for the longest entries: a misfire id, "FAILED-TO-RUN ¹²" */
     static const double W[10] = {32.5, 18.5, 11, 15, 13, 12.5, 12, 12.5, 13, 30};
-    tbl *t = table_w(B, 10, cap, heads, "llrrrrrrrl", W);
+    tbl *t = rpt_table_w(&B->R, 10, cap, heads, "llrrrrrrrl", W);
     if (!t) return;
     /* notes: reasons of non-ok cases and out-of-range speeds */
     GPtrArray *notes = g_ptr_array_new_with_free_func(g_free);
@@ -1905,7 +1684,7 @@ static void blk_summary_table(builder *B, const tpl_block *b)
         } else
             snprintf(verdict, sizeof verdict, "%s", c->verdict);
         const char *cells[] = {c->id, kind, pit, thr, rpm, tmax, talt, tall, ms, verdict};
-        row(B, t, cells);
+        rpt_row(&B->R, t, cells);
         tbl_set_cell_style(t, -1, 0, TBL_MONO, NULL);
         tbl_set_cell_style(t, -1, 9, verdict_style(c), NULL);
         if (c->band) tbl_set_row_style(t, -1, TBL_SHADE, NULL);
@@ -1915,12 +1694,12 @@ static void blk_summary_table(builder *B, const tpl_block *b)
         const char *cells[] = {
             "—", "", "", "", "",
             "",  "", "", "", b->rows == TPL_ROWS_FAIL ? "none FAILS" : "every case PASSES"};
-        row(B, t, cells);
+        rpt_row(&B->R, t, cells);
     }
-    table_done(B, t);
+    rpt_table_done(&B->R, t);
     if (notes->len) {
         const char *h2[] = {"Note", "Case", "Reason"};
-        tbl *t2 = table(B, 3,
+        tbl *t2 = rpt_table(&B->R, 3,
                         "Notes to the results table: why a case did not run, and cases outside "
                         "the survey range",
                         h2, "rll");
@@ -1928,10 +1707,10 @@ static void blk_summary_table(builder *B, const tpl_block *b)
             char n[16];
             snprintf(n, sizeof n, "%u", i + 1);
             const char *cells[] = {n, g_ptr_array_index(note_ids, i), g_ptr_array_index(notes, i)};
-            row(B, t2, cells);
+            rpt_row(&B->R, t2, cells);
             tbl_set_cell_style(t2, -1, 1, TBL_MONO, NULL);
         }
-        table_done(B, t2);
+        rpt_table_done(&B->R, t2);
     }
     /* the case notes are per build: clear them for the next summary table */
     for (int i = 0; i < s->ncase; i++)
@@ -2003,9 +1782,9 @@ static void blk_stress_vs_speed(builder *B, const tpl_block *b)
 {
     const dos_store *s = B->s;
     int *idx = g_new(int, s->ncase + 1);
-    if (s->npitch == 0) para(B, "The store holds no speed-sweep case.");
+    if (s->npitch == 0) rpt_para(&B->R, "The store holds no speed-sweep case.");
     int groups = b->overlay ? 1 : s->npitch;
-    for (int gi = 0; gi < groups && !B->rc; gi++) {
+    for (int gi = 0; gi < groups && !B->R.rc; gi++) {
         fig_xy cur[24];
         double *bufs[24];
         int ncur = 0;
@@ -2074,7 +1853,7 @@ static void blk_stress_vs_speed(builder *B, const tpl_block *b)
             for (int i = 0; i < ncur; i++)
                 g_free(bufs[i]);
             if (!b->overlay)
-                para(B, "Pitch %g in: no speed-sweep case ran (see the results table).",
+                rpt_para(&B->R, "Pitch %g in: no speed-sweep case ran (see the results table).",
                      s->pitch[gi]);
             continue;
         }
@@ -2083,8 +1862,8 @@ static void blk_stress_vs_speed(builder *B, const tpl_block *b)
         GString *bands = g_string_new(NULL);
         int nb = bands_of(s, b->overlay ? NAN : s->pitch[gi], sp, MAX_BANDS, blab, bands);
         plot *p = NULL;
-        B->rc = fig_stress_vs_speed(&p, cur, ncur, s->lim.allowable_mpa, sp, nb,
-                                    s->lim.survey_lo_rpm, s->lim.survey_hi_rpm, pts, npts, B->err);
+        B->R.rc = fig_stress_vs_speed(&p, cur, ncur, s->lim.allowable_mpa, sp, nb,
+                                    s->lim.survey_lo_rpm, s->lim.survey_hi_rpm, pts, npts, B->R.err);
         GString *cap = g_string_new(NULL);
         if (b->overlay)
             g_string_append_printf(cap, "Alternating shear at the torque plate against mean speed, "
@@ -2113,7 +1892,7 @@ static void blk_stress_vs_speed(builder *B, const tpl_block *b)
                             "failed to run");
         g_string_append(cap, ". The curve ends where the pitch can go no faster");
         char *esc = g_markup_escape_text(cap->str, -1);
-        figure(B, p, b->overlay ? 85 : 78, esc);
+        rpt_figure(&B->R, p, b->overlay ? 85 : 78, esc);
         g_free(esc);
         g_string_free(cap, TRUE);
         for (int i = 0; i < ncur; i++)
@@ -2154,7 +1933,7 @@ static void blk_order_stress_vs_speed(builder *B, const tpl_block *b)
 {
     const dos_store *s = B->s;
     int *idx = g_new(int, s->ncase + 1);
-    for (int pi = 0; pi < s->npitch && !B->rc; pi++) {
+    for (int pi = 0; pi < s->npitch && !B->R.rc; pi++) {
         const char *models[3];
         if (sweep_models(s, s->pitch[pi], models) == 0) continue;
         int n = sweep_of(s, s->pitch[pi], models[0], idx, s->ncase);
@@ -2207,7 +1986,7 @@ static void blk_order_stress_vs_speed(builder *B, const tpl_block *b)
         char blab[MAX_BANDS][16];
         int nb = bands_of(s, s->pitch[pi], sp, MAX_BANDS, blab, NULL);
         plot *p = NULL;
-        B->rc = fig_order_stress_vs_speed(&p, cur, nshow, s->lim.allowable_mpa, sp, nb, B->err);
+        B->R.rc = fig_order_stress_vs_speed(&p, cur, nshow, s->lim.allowable_mpa, sp, nb, B->R.err);
         GString *cap = g_string_new(NULL);
         g_string_append_printf(cap,
                                "Pitch %g in: harmonic analysis of the torque-plate shear, "
@@ -2223,7 +2002,7 @@ static void blk_order_stress_vs_speed(builder *B, const tpl_block *b)
                                "where order × speed meets a natural frequency (Campbell diagram)",
                                nb ? "; shaded: restricted speed ranges" : "");
         char *esc = g_markup_escape_text(cap->str, -1);
-        figure(B, p, 72, esc);
+        rpt_figure(&B->R, p, 72, esc);
         g_free(esc);
         g_string_free(cap, TRUE);
         g_free(x);
@@ -2252,12 +2031,12 @@ static void blk_restricted(builder *B)
 {
     const dos_store *s = B->s;
     if (s->nband == 0) {
-        para(B,
+        rpt_para(&B->R,
              "<b>Restricted speed ranges: none.</b> Every speed-sweep case that ran has a "
              "non-negative margin of safety against the allowable alternating shear of %.2f MPa.",
              s->lim.allowable_mpa);
     } else {
-        para(B,
+        rpt_para(&B->R,
              "<b>The survey shows %d restricted speed range%s</b>, where the alternating shear at "
              "the "
              "torque plate of the steady speed sweep exceeds the allowable of %.2f MPa. The ends "
@@ -2270,7 +2049,7 @@ static void blk_restricted(builder *B)
         for (int k = 0; k < s->nband; k++) {
             char *w = band_words(s, &s->band[k]);
             char m[32];
-            para(B, "• R%d, pitch %g in: %s; margin of safety down to %s at %.0f rev/min.", k + 1,
+            rpt_para(&B->R, "• R%d, pitch %g in: %s; margin of safety down to %s at %.0f rev/min.", k + 1,
                  s->band[k].pitch_in, w, F(m, "%+.3f", s->band[k].margin_min),
                  s->band[k].rpm_worst);
             g_free(w);
@@ -2282,7 +2061,7 @@ static void blk_restricted(builder *B)
                                "Worst MS",
                                "At (rev/min)",
                                "Critical speeds inside (order, rev/min)"};
-        tbl *t = table(B, 7,
+        tbl *t = rpt_table(&B->R, 7,
                        "Restricted speed ranges (negative margin of the steady speed sweep), as "
                        "marked R1, R2, … on the figures",
                        heads, "lrrrrrl");
@@ -2298,10 +2077,10 @@ static void blk_restricted(builder *B)
             char rn[16];
             snprintf(rn, sizeof rn, "R%d", k + 1);
             const char *cells[] = {rn, c[0], c[1], c[2], c[3], c[4], cr};
-            row(B, t, cells);
+            rpt_row(&B->R, t, cells);
             g_free(cr);
         }
-        table_done(B, t);
+        rpt_table_done(&B->R, t);
     }
     /* other steady cases that fail (not part of a sweep band) */
     GString *g = g_string_new(NULL);
@@ -2318,7 +2097,7 @@ static void blk_restricted(builder *B)
         n++;
     }
     if (n)
-        para(B, "Outside the speed sweep, %d case%s also fail%s: %s.", n, n == 1 ? "" : "s",
+        rpt_para(&B->R, "Outside the speed sweep, %d case%s also fail%s: %s.", n, n == 1 ? "" : "s",
              n == 1 ? "s" : "", g->str);
     g_string_free(g, TRUE);
 }
@@ -2427,7 +2206,7 @@ static void case_facts(builder *B, const dcase *c)
         vals[n] = partner;
         n++;
     }
-    TRY(doc_keyvalue(B->d, keys, vals, n, B->err));
+    TRY(doc_keyvalue(B->R.d, keys, vals, n, B->R.err));
     g_free(set);
     g_free(res);
     g_free(ass);
@@ -2443,18 +2222,18 @@ static void transient_figures(builder *B, const dcase *c, const json_t *r)
     double *rpm = darr(json_object_get(tr, "rpm"), &n2);
     double *tau = darr(json_object_get(tr, "shear_mpa"), &n3);
     if (n == 0 || n2 != n || n3 != n) {
-        para(B, "The store holds no time history for %s.", c->id);
+        rpt_para(&B->R, "The store holds no time history for %s.", c->id);
         goto done;
     }
     fig_xy a = {.x = t, .y = rpm, .n = n, .color = PLOT_BLUE};
     fig_xy b = {.x = t, .y = tau, .n = n, .color = PLOT_BLUE};
     plot *p[2] = {NULL, NULL};
-    if (!B->rc)
-        B->rc = fig_time_history(&p[0], &a, 1, "Propeller speed (rev/min)", NAN, NULL, B->err);
-    if (!B->rc)
-        B->rc =
-            fig_time_history(&p[1], &b, 1, "Shear at the torque plate (MPa)", NAN, NULL, B->err);
-    if (B->rc) {
+    if (!B->R.rc)
+        B->R.rc = fig_time_history(&p[0], &a, 1, "Propeller speed (rev/min)", NAN, NULL, B->R.err);
+    if (!B->R.rc)
+        B->R.rc =
+            fig_time_history(&p[1], &b, 1, "Shear at the torque plate (MPa)", NAN, NULL, B->R.err);
+    if (B->R.rc) {
         plot_free(p[0]);
         plot_free(p[1]);
         goto done;
@@ -2467,7 +2246,7 @@ static void transient_figures(builder *B, const dcase *c, const json_t *r)
         c->id, c->thr_from, c->thr_to, F(pk1, "%.2f", jnum(tr, "peak_max_mpa")),
         F(pk2, "%.2f", jnum(tr, "peak_min_mpa")), F(alt, "%.2f", jnum(tr, "alternating_max_mpa")),
         c->a.allowable_mpa);
-    figure_row(B, p, 2, 62, cap);
+    rpt_figure_row(&B->R, p, 2, 62, cap);
     g_free(cap);
 done:
     g_free(t);
@@ -2479,15 +2258,15 @@ static void case_page(builder *B, int ci)
 {
     const dos_store *s = B->s;
     const dcase *c = &s->c[ci];
-    TRY(doc_page_break(B->d, B->err));
+    TRY(doc_page_break(B->R.d, B->R.err));
     char *h = g_strdup_printf("Case %s: %s", c->id, c->verdict);
-    heading(B, 2, h);
+    rpt_heading(&B->R, 2, h);
     g_free(h);
     case_facts(B, c);
     if (strcmp(c->status, "ok")) return;
     json_t *r = full_result(s, c);
     if (!r) {
-        para(B, "The result file of %s cannot be read from the store: no figures.", c->id);
+        rpt_para(&B->R, "The result file of %s cannot be read from the store: no figures.", c->id);
         return;
     }
     if (!strcmp(c->kind, "transient")) {
@@ -2518,14 +2297,14 @@ static void case_page(builder *B, int ci)
                          .variant = FIG_B,
                          .color = PLOT_VERMILION}};
         plot *p = NULL;
-        if (!B->rc)
-            B->rc = fig_cycle(&p, cv, rb ? 2 : 1, "Speed fluctuation at the propeller (rad/s)", NAN,
-                              NULL, B->err);
+        if (!B->R.rc)
+            B->R.rc = fig_cycle(&p, cv, rb ? 2 : 1, "Speed fluctuation at the propeller (rad/s)", NAN,
+                              NULL, B->R.err);
         char *cap = g_markup_printf_escaped(
             "%s: propeller speed minus its mean over the first recorded 4π cycle%s", c->id,
             rb ? " (solid: flexible crankshaft; dashed: rigid model of the same operating point)"
                : "");
-        figure(B, p, 52, cap);
+        rpt_figure(&B->R, p, 52, cap);
         g_free(cap);
         /* the criterion is on half the peak-to-peak range: around the mid-range (max + min) / 2 the
          * lines ± allowable are reached exactly when a case fails */
@@ -2541,12 +2320,12 @@ static void case_page(builder *B, int ci)
         p = NULL;
         char ll[64];
         snprintf(ll, sizeof ll, "mid-range ± allowable (%.1f MPa)", c->a.allowable_mpa);
-        if (!B->rc)
-            B->rc = fig_cycle(&p, ct, rb ? 2 : 1, "Shear at the torque plate (MPa)", lim[0], ll,
-                              B->err);
-        if (!B->rc) {
+        if (!B->R.rc)
+            B->R.rc = fig_cycle(&p, ct, rb ? 2 : 1, "Shear at the torque plate (MPa)", lim[0], ll,
+                              B->R.err);
+        if (!B->R.rc) {
             plot_style st = {.color = PLOT_VERMILION, .width = 1.0, .dash = PLOT_DASHED};
-            B->rc = plot_hline(p, lim[1], NULL, &st, B->err);
+            B->R.rc = plot_hline(p, lim[1], NULL, &st, B->R.err);
         }
         cap = g_markup_printf_escaped(
             "%s: shear stress at the torque plate over the same cycle; dashed red: the mid-range "
@@ -2554,7 +2333,7 @@ static void case_page(builder *B, int ci)
             "a "
             "failing case reaches them in some recorded cycle",
             c->id);
-        figure(B, p, 52, cap);
+        rpt_figure(&B->R, p, 52, cap);
         g_free(cap);
     }
     /* spectra: speed (RMS per order) and shear (amplitude per order) */
@@ -2570,13 +2349,13 @@ static void case_page(builder *B, int ci)
         fig_bars b1[2] = {{rb ? la : NULL, oa, va, no}, {lb, ob, vb, nob}};
         fig_bars b2[2] = {{rb ? la : NULL, sa, sva, ns}, {lb, sb, svb, nsb}};
         plot *p[2] = {NULL, NULL};
-        if (!B->rc)
-            B->rc = fig_order_spectrum(&p[0], b1, rb ? 2 : 1, "Speed fluctuation, RMS (rad/s)", 1,
-                                       20, 0, B->err);
-        if (!B->rc)
-            B->rc = fig_order_spectrum(&p[1], b2, rb ? 2 : 1, "Shear amplitude (MPa)", 1, 20, 0,
-                                       B->err);
-        if (B->rc) {
+        if (!B->R.rc)
+            B->R.rc = fig_order_spectrum(&p[0], b1, rb ? 2 : 1, "Speed fluctuation, RMS (rad/s)", 1,
+                                       20, 0, B->R.err);
+        if (!B->R.rc)
+            B->R.rc = fig_order_spectrum(&p[1], b2, rb ? 2 : 1, "Shear amplitude (MPa)", 1, 20, 0,
+                                       B->R.err);
+        if (B->R.rc) {
             plot_free(p[0]);
             plot_free(p[1]);
         } else {
@@ -2584,7 +2363,7 @@ static void case_page(builder *B, int ci)
                 "%s: order spectra over the recorded cycles, orders ½ to 20: (a) RMS speed "
                 "fluctuation at the propeller, (b) shear amplitude at the torque plate%s",
                 c->id, rb ? " (blue: flexible, orange: rigid)" : "");
-            figure_row(B, p, 2, 58, cap);
+            rpt_figure_row(&B->R, p, 2, 58, cap);
             g_free(cap);
         }
     }
@@ -2637,7 +2416,7 @@ static void blk_case_pages(builder *B, const tpl_block *b)
         for (int i = 0; i < s->ncase; i++)
             found |= !strcmp(b->ids[k], s->c[i].id);
         if (!found)
-            para(B, "The template asks for case %s, which is not in this store.", b->ids[k]);
+            rpt_para(&B->R, "The template asks for case %s, which is not in this store.", b->ids[k]);
     }
     int nres = 0;
     for (int i = 0; i < s->ncase; i++) {
@@ -2645,9 +2424,9 @@ static void blk_case_pages(builder *B, const tpl_block *b)
         nres += sel[i] && !strcmp(s->c[i].status, "ok");
     }
     if (n == 0)
-        para(B, "No case matches the template's selection for case pages.");
+        rpt_para(&B->R, "No case matches the template's selection for case pages.");
     else
-        para(B,
+        rpt_para(&B->R,
              "%d of the %d cases %s selected for case pages (the template's selection; every case "
              "is in the results table); %d with results, one page each%s.",
              n, s->ncase, n == 1 ? "is" : "are", nres,
@@ -2655,18 +2434,18 @@ static void blk_case_pages(builder *B, const tpl_block *b)
     if (nres < n) {
         const char *heads[] = {"Case", "Verdict", "Reason"};
         static const double W[3] = {32, 27, 0};
-        tbl *t = table_w(B, 3, "Selected cases without results (no case page)", heads, "lll", W);
+        tbl *t = rpt_table_w(&B->R, 3, "Selected cases without results (no case page)", heads, "lll", W);
         for (int i = 0; i < s->ncase && t; i++) {
             const dcase *c = &s->c[i];
             if (!sel[i] || !strcmp(c->status, "ok")) continue;
             const char *cells[] = {c->id, c->verdict, c->reason ? c->reason : "not run"};
-            row(B, t, cells);
+            rpt_row(&B->R, t, cells);
             tbl_set_cell_style(t, -1, 0, TBL_MONO, NULL);
             tbl_set_cell_style(t, -1, 1, verdict_style(c), NULL);
         }
-        table_done(B, t);
+        rpt_table_done(&B->R, t);
     }
-    for (int i = 0; i < s->ncase && !B->rc; i++)
+    for (int i = 0; i < s->ncase && !B->R.rc; i++)
         if (sel[i] && !strcmp(s->c[i].status, "ok")) case_page(B, i);
     g_free(sel);
 }
@@ -2678,7 +2457,7 @@ static void blk_transients(builder *B, const tpl_block *b)
     for (int i = 0; i < s->ncase; i++)
         n += !strcmp(s->c[i].kind, "transient");
     if (n == 0) {
-        para(B, "The survey has no transient case.");
+        rpt_para(&B->R, "The survey has no transient case.");
         return;
     }
     const char *heads[] = {"Case",
@@ -2692,7 +2471,7 @@ static void blk_transients(builder *B, const tpl_block *b)
                            "Verdict"};
     static const double W[9] = {25, 11, 20, 16, 26, 23, 18, 14, 17};
     tbl *t =
-        table_w(B, 9, "Throttle transients: peak shear and the worst one-cycle alternating shear",
+        rpt_table_w(&B->R, 9, "Throttle transients: peak shear and the worst one-cycle alternating shear",
                 heads, "lrrrrrrrl", W);
     for (int i = 0; i < s->ncase && t; i++) {
         const dcase *c = &s->c[i];
@@ -2713,17 +2492,17 @@ static void blk_transients(builder *B, const tpl_block *b)
         F(c6, "%.2f", c->a.alternating_mpa);
         F(c7, "%+.3f", c->a.margin);
         const char *cells[] = {c->id, c1, c2, c3, c4, c5, c6, c7, c->verdict};
-        row(B, t, cells);
+        rpt_row(&B->R, t, cells);
         tbl_set_cell_style(t, -1, 0, TBL_MONO, NULL);
         tbl_set_cell_style(t, -1, 8, verdict_style(c), NULL);
     }
-    table_done(B, t);
+    rpt_table_done(&B->R, t);
     if (!b->histories) return;
-    for (int i = 0; i < s->ncase && !B->rc; i++) {
+    for (int i = 0; i < s->ncase && !B->R.rc; i++) {
         const dcase *c = &s->c[i];
         if (strcmp(c->kind, "transient")) continue;
         if (strcmp(c->status, "ok")) {
-            para(B, "%s: %s — %s.", c->id, c->verdict, c->reason ? c->reason : "no results");
+            rpt_para(&B->R, "%s: %s — %s.", c->id, c->verdict, c->reason ? c->reason : "no results");
             continue;
         }
         json_t *r = full_result(s, c);
@@ -2757,7 +2536,7 @@ static void blk_misfires(builder *B, const tpl_block *b)
             if (s->c[i].misfire < 8) cyl[s->c[i].misfire] = 1;
         }
     if (n == 0) {
-        para(B, "The survey has no misfire case.");
+        rpt_para(&B->R, "The survey has no misfire case.");
         return;
     }
     const char *heads[] = {"Case",
@@ -2770,7 +2549,7 @@ static void blk_misfires(builder *B, const tpl_block *b)
                            "MS",
                            "Verdict"};
     static const double W[9] = {32.5, 18, 11, 21, 14.5, 13, 20, 13, 27};
-    tbl *t = table_w(B, 9,
+    tbl *t = rpt_table_w(&B->R, 9,
                      "Single-cylinder misfire: the cylinder does not fire; beside it the same "
                      "operating point with every cylinder firing",
                      heads, "lrrrrrrrl", W);
@@ -2795,14 +2574,14 @@ static void blk_misfires(builder *B, const tpl_block *b)
         F(c6, "%.2f", tw >= 0 ? s->c[tw].a.alternating_mpa : NAN);
         F(c7, "%+.3f", c->a.margin);
         const char *cells[] = {c->id, c1, c2, c3, c4, c5, c6, c7, c->verdict};
-        row(B, t, cells);
+        rpt_row(&B->R, t, cells);
         tbl_set_cell_style(t, -1, 0, TBL_MONO, NULL);
         tbl_set_cell_style(t, -1, 8, verdict_style(c), NULL);
     }
-    table_done(B, t);
+    rpt_table_done(&B->R, t);
     if (!b->histories) return;
     /* alternating shear vs speed for each misfiring cylinder, against normal firing */
-    for (int pi = 0; pi < s->npitch && !B->rc; pi++) {
+    for (int pi = 0; pi < s->npitch && !B->R.rc; pi++) {
         fig_xy cur[9];
         double *bufs[9];
         char lab[9][48];
@@ -2853,14 +2632,14 @@ static void blk_misfires(builder *B, const tpl_block *b)
             continue;
         }
         plot *p = NULL;
-        B->rc = fig_stress_vs_speed(&p, cur, ncur, s->lim.allowable_mpa, NULL, 0,
-                                    s->lim.survey_lo_rpm, s->lim.survey_hi_rpm, NULL, 0, B->err);
+        B->R.rc = fig_stress_vs_speed(&p, cur, ncur, s->lim.allowable_mpa, NULL, 0,
+                                    s->lim.survey_lo_rpm, s->lim.survey_hi_rpm, NULL, 0, B->R.err);
         char *cap = g_markup_printf_escaped(
             "Pitch %g in: alternating shear at the torque plate against mean speed with one "
             "cylinder "
             "misfiring (target-speed cases), and with every cylinder firing (grey, dashed)",
             s->pitch[pi]);
-        figure(B, p, 72, cap);
+        rpt_figure(&B->R, p, 72, cap);
         g_free(cap);
         for (int i = 0; i < ncur; i++)
             g_free(bufs[i]);
@@ -2873,8 +2652,8 @@ static void blk_measurements(builder *B)
 {
     const dos_store *s = B->s;
     if (!s->has_meas_list || s->nmeas == 0) {
-        para(
-            B,
+        rpt_para(
+            &B->R,
             "<b>No test-rig captures attached</b> to this result store: the analysis has not been "
             "correlated with measured torsional vibration in this dossier (14 CFR 33.43(b) accepts "
             "computed stresses only when the analysis is validated by test).");
@@ -2883,7 +2662,7 @@ static void blk_measurements(builder *B)
     int nsyn = 0;
     for (int i = 0; i < s->nmeas; i++)
         nsyn += json_is_true(json_object_get(s->meas[i].entry, "synthetic"));
-    para(B,
+    rpt_para(&B->R,
          "%d test-rig capture%s attached%s. Each is processed like the paper's rig data (64-tooth "
          "encoder at the torque plate, leading-edge timing, order spectrum over whole 4π cycles) "
          "and "
@@ -2894,18 +2673,18 @@ static void blk_measurements(builder *B)
              ? " A SYNTHETIC capture is generated from a simulated speed history, not measured: it "
                "checks the processing chain, not the model, and is no evidence of correlation."
              : "");
-    for (int i = 0; i < s->nmeas && !B->rc; i++) {
+    for (int i = 0; i < s->nmeas && !B->R.rc; i++) {
         const dmeas *m = &s->meas[i];
         const json_t *e = m->entry;
         int syn = json_is_true(json_object_get(e, "synthetic"));
         const char *cap_name = jstr(e, "capture") ? jstr(e, "capture") : "?";
         char *base = g_path_get_basename(cap_name);
         char *h = g_strdup_printf("Capture %s%s", base, syn ? " (SYNTHETIC)" : "");
-        heading(B, 2, h);
+        rpt_heading(&B->R, 2, h);
         g_free(h);
         g_free(base);
         if (!m->r) {
-            para(B, "The capture's result cannot be read from the store: %s.",
+            rpt_para(&B->R, "The capture's result cannot be read from the store: %s.",
                  m->problem ? m->problem : "?");
             continue;
         }
@@ -2936,11 +2715,11 @@ static void blk_measurements(builder *B)
             F(mrpm, "%.1f rev/min (from the capture)", jnum(er, "mean_rpm")),
             simc,
             enc};
-        TRY(doc_keyvalue(B->d, keys, vals, 6, B->err));
+        TRY(doc_keyvalue(B->R.d, keys, vals, 6, B->R.err));
         g_free(simc);
         g_free(enc);
         if (!json_is_object(corr)) {
-            para(B, "No correlation with a simulated case is recorded for this capture.");
+            rpt_para(&B->R, "No correlation with a simulated case is recorded for this capture.");
             continue;
         }
         size_t n, n1, n2;
@@ -2963,19 +2742,19 @@ static void blk_measurements(builder *B)
             fig_xy cv[2] = {
                 {.label = "simulated", .x = deg, .y = sw, .n = n, .color = PLOT_BLUE},
                 {.label = mlab, .x = deg, .y = mw, .n = n, .variant = FIG_B, .color = PLOT_ORANGE}};
-            if (!B->rc)
-                B->rc = fig_cycle(&p[0], cv, 2, "Speed fluctuation at the torque plate (rad/s)",
-                                  NAN, NULL, B->err);
+            if (!B->R.rc)
+                B->R.rc = fig_cycle(&p[0], cv, 2, "Speed fluctuation at the torque plate (rad/s)",
+                                  NAN, NULL, B->R.err);
         }
         if (no && nm == no && ns == no) {
             fig_bars bs[2] = {{"simulated", so, ss, no}, {mlab, so, sm, no}};
-            if (!B->rc)
-                B->rc = fig_order_spectrum(&p[1], bs, 2, "Speed fluctuation, RMS (rad/s)", 1,
+            if (!B->R.rc)
+                B->R.rc = fig_order_spectrum(&p[1], bs, 2, "Speed fluctuation, RMS (rad/s)", 1,
                                            fmax(16, jnum(er, "display_order_limit")),
-                                           jnum(er, "display_order_limit"), B->err);
+                                           jnum(er, "display_order_limit"), B->R.err);
         }
         int np = (p[0] != NULL) + (p[1] != NULL);
-        if (np && !B->rc) {
+        if (np && !B->R.rc) {
             plot *pp[2];
             int k = 0;
             if (p[0]) pp[k++] = p[0];
@@ -2984,7 +2763,7 @@ static void blk_measurements(builder *B)
                 "%s against case %s (as the paper's Figs. 20–23): %s%s%s", mlab, cid ? cid : "?",
                 p[0] ? "(a) speed fluctuation over one 4π cycle" : "", p[0] && p[1] ? ", (b) " : "",
                 p[1] ? "RMS order spectrum (simulated blue, capture orange)" : "");
-            figure_row(B, pp, k, 62, cap);
+            rpt_figure_row(&B->R, pp, k, 62, cap);
             g_free(cap);
         } else {
             plot_free(p[0]);
@@ -3005,7 +2784,7 @@ static void blk_measurements(builder *B)
                      "%s against simulation at the main orders 1, 1½, 2 and 3 (all orders 0.5 … 16 "
                      "are in the figure)",
                      syn ? "Synthetic capture" : "Measurement");
-            tbl *t = table(B, 4, cap, heads, "rrrr");
+            tbl *t = rpt_table(&B->R, 4, cap, heads, "rrrr");
             size_t k;
             json_t *o;
             json_array_foreach(ords, k, o)
@@ -3019,9 +2798,9 @@ static void blk_measurements(builder *B)
                 F(c3, "%.4f", jnum(o, "simulated_rms_rad_s"));
                 F(c4, "%.3f", jnum(o, "ratio"));
                 const char *cells[] = {c0, c1, c3, c4};
-                row(B, t, cells);
+                rpt_row(&B->R, t, cells);
             }
-            table_done(B, t);
+            rpt_table_done(&B->R, t);
         }
     }
 }
@@ -3035,13 +2814,13 @@ static void blk_compliance(builder *B)
     int pass, fail, failed, unr, pend;
     dos_store_counts(s, &pass, &fail, &failed, &unr, &pend);
     char m[32], m2[160];
-    para(B,
+    rpt_para(&B->R,
          "The survey of the %s, revision %s, with the matrix %s comprises %d case%s for the survey "
          "range %.0f–%.0f rev/min at %s pitch: %d PASS, %d FAIL, %d FAILED-TO-RUN, %d "
          "UNREACHABLE%s.",
-         (char *)lookup("engine.name", B), (char *)lookup("engine.revision", B),
-         (char *)lookup("matrix.name", B), s->ncase, s->ncase == 1 ? "" : "s", l->survey_lo_rpm,
-         l->survey_hi_rpm, (char *)lookup("pitches.list", B), pass, fail, failed, unr,
+         (char *)rpt_get("engine.name", &B->R), (char *)rpt_get("engine.revision", &B->R),
+         (char *)rpt_get("matrix.name", &B->R), s->ncase, s->ncase == 1 ? "" : "s", l->survey_lo_rpm,
+         l->survey_hi_rpm, (char *)rpt_get("pitches.list", &B->R), pass, fail, failed, unr,
          pend ? " and some PENDING" : "");
     if (failed || pend) {
         GString *g = g_string_new(NULL);
@@ -3049,7 +2828,7 @@ static void blk_compliance(builder *B)
         for (int i = 0; i < s->ncase; i++)
             if (s->c[i].a.v == MX_V_FAILED_TO_RUN || !strcmp(s->c[i].verdict, "PENDING"))
                 g_string_append_printf(g, "%s%s", k++ ? ", " : "", s->c[i].id);
-        para(B,
+        rpt_para(&B->R,
              "<b>The survey is incomplete</b>: %d case%s did not produce a result (%s). No finding "
              "of compliance can be made for the conditions they cover until they are rerun "
              "successfully.",
@@ -3061,7 +2840,7 @@ static void blk_compliance(builder *B)
         int w = -1;
         for (int k = 0; k < s->nband; k++)
             if (w < 0 || s->band[k].margin_min < s->band[w].margin_min) w = k;
-        para(B,
+        rpt_para(&B->R,
              "<b>The survey shows restricted speed ranges</b> — %s — in which the computed "
              "alternating shear stress at the torque plate exceeds the allowable of %.2f MPa "
              "(margin "
@@ -3087,7 +2866,7 @@ static void blk_compliance(builder *B)
         }
         if (groups[gk] == MX_TRANSIENT) ntr_fail = k;
         if (k)
-            para(B, "%d %s case%s fail%s: %s.", k, kinds[gk], k == 1 ? "" : "s", k == 1 ? "s" : "",
+            rpt_para(&B->R, "%d %s case%s fail%s: %s.", k, kinds[gk], k == 1 ? "" : "s", k == 1 ? "s" : "",
                  g->str);
         g_string_free(g, TRUE);
     }
@@ -3096,21 +2875,21 @@ static void blk_compliance(builder *B)
         const dcase *c = &s->c[i];
         if (c->a.v != MX_V_FAIL || in_survey(s, c->mean_rpm) || c->mean_rpm < l->survey_lo_rpm)
             continue;
-        para(B,
+        rpt_para(&B->R,
              "%s runs at %.0f rev/min, above the survey range and the rated take-off speed of %.0f "
              "rev/min, and fails there: with %g in pitch the throttle must be limited so that the "
              "rated speeds are not exceeded.",
              c->id, c->mean_rpm, l->takeoff_rpm, c->pitch);
     }
     if (unr)
-        para(B,
+        rpt_para(&B->R,
              "%d case%s UNREACHABLE: the speed lies above what full throttle gives with that pitch "
              "(or misfire); the engine cannot run there, so no stress is assessed.",
              unr, unr == 1 ? " is" : "s are");
     /* the finding */
     char *fs = finding_sentence(s);
     if (failed || pend) {
-        para(B, "<b>Finding: the compliance of the engine–propeller combination %s.</b>", fs);
+        rpt_para(&B->R, "<b>Finding: the compliance of the engine–propeller combination %s.</b>", fs);
     } else if (fail || s->nband) {
         GString *g = g_string_new(NULL);
         for (int pi = 0; pi < s->npitch; pi++) {
@@ -3119,8 +2898,8 @@ static void blk_compliance(builder *B)
                 any |= fabs(s->band[k].pitch_in - s->pitch[pi]) < 1e-9;
             if (any) g_string_append_printf(g, "%s%g in", g->len ? " and " : "", s->pitch[pi]);
         }
-        para(
-            B,
+        rpt_para(
+            &B->R,
             "<b>Finding: the engine–propeller combination, as analysed, does not meet 14 CFR 33.43 "
             "(CS-E 340) over the whole survey range without restriction.</b> %s%s%s%s",
             g->len ? "Steady operation in the restricted speed ranges at " : "",
@@ -3133,13 +2912,13 @@ static void blk_compliance(builder *B)
                      : "");
         g_string_free(g, TRUE);
     } else if (pass && !sweep_covers(s, m2, sizeof m2)) {
-        para(B,
+        rpt_para(&B->R,
              "<b>Finding: the engine–propeller combination %s.</b> No compliance finding can be "
              "made for the speeds that were not surveyed.",
              fs);
     } else if (pass) {
         int w = B->worst;
-        para(B,
+        rpt_para(&B->R,
              "<b>Finding: in every case of the survey the computed alternating shear stress at the "
              "torque plate is within the allowable of %.2f MPa</b>; the lowest margin of safety is "
              "%s "
@@ -3147,10 +2926,10 @@ static void blk_compliance(builder *B)
              l->allowable_mpa, w >= 0 ? F(m, "%+.3f", s->c[w].a.margin) : "—",
              w >= 0 ? s->c[w].id : "—", w >= 0 ? s->c[w].mean_rpm : NAN);
     } else {
-        para(B, "<b>Finding: %s.</b>", fs);
+        rpt_para(&B->R, "<b>Finding: %s.</b>", fs);
     }
     g_free(fs);
-    para(B,
+    rpt_para(&B->R,
          "This finding rests on the model and assumptions stated in this dossier (damping ratio, "
          "propeller torque law, material allowable)%s.",
          s->nmeas ? "" : " and has not been correlated with test-rig measurements");
@@ -3159,39 +2938,39 @@ static void blk_compliance(builder *B)
 static void blk_appendix_inputs(builder *B, const tpl_block *b)
 {
     const dos_store *s = B->s;
-    for (int i = 0; i < s->ninput && !B->rc; i++) {
-        const dinput *d = &s->in[i];
+    for (int i = 0; i < s->inputs.n && !B->R.rc; i++) {
+        const rpt_input *d = &s->inputs.in[i];
         char *h = g_strdup_printf("%s file %s", d->role, d->path);
-        heading(B, 2, h);
+        rpt_heading(&B->R, 2, h);
         g_free(h);
         if (d->text && !strcmp(d->actual, d->sha256))
-            para_left(B, "SHA-256 <tt>%s</tt> (verified); store copy %s, %zu bytes.", d->sha256,
+            rpt_para_left(&B->R, "SHA-256 <tt>%s</tt> (verified); store copy %s, %zu bytes.", d->sha256,
                       d->copy, d->len);
         else
-            para_left(B,
+            rpt_para_left(&B->R,
                       "SHA-256 <tt>%s</tt> as recorded (<b>the copy does not match: its SHA-256 is "
                       "%s</b>); store copy %s, %zu bytes.",
                       d->sha256, d->actual[0] ? d->actual : "unreadable", d->copy, d->len);
         if (!strcmp(d->role, "capture"))
             /* sampled data (40 000 lines of volts, or raw int16) is not text for a reader: the
              * SHA-256 identifies it and its sidecar, reproduced next, describes it */
-            para_left(B, "Encoder capture data, %zu bytes: not reproduced in print; the SHA-256 above "
+            rpt_para_left(&B->R, "Encoder capture data, %zu bytes: not reproduced in print; the SHA-256 above "
                          "identifies the file, its sidecar follows.", d->len);
         else if (d->text)
-            TRY(doc_verbatim(B->d, d->text, b->line_numbers, B->err));
+            TRY(doc_verbatim(B->R.d, d->text, b->line_numbers, B->R.err));
         else
-            para(B, "The copy cannot be read from the store.");
+            rpt_para(&B->R, "The copy cannot be read from the store.");
     }
     if (B->o->template_text) {
-        char *h = g_strdup_printf("template file %s", B->t->path);
-        heading(B, 2, h);
+        char *h = g_strdup_printf("template file %s", B->R.t->path);
+        rpt_heading(&B->R, 2, h);
         g_free(h);
         if (B->o->template_sha256)
-            para_left(B,
+            rpt_para_left(&B->R,
                       "SHA-256 <tt>%s</tt>; the template of this dossier (not an input of the "
                       "results).",
                       B->o->template_sha256);
-        TRY(doc_verbatim(B->d, B->o->template_text, b->line_numbers, B->err));
+        TRY(doc_verbatim(B->R.d, B->o->template_text, b->line_numbers, B->R.err));
     }
 }
 
@@ -3275,81 +3054,33 @@ static void render_block(builder *B, const tpl_block *b)
     case TPL_APPENDIX_INPUTS:
         blk_appendix_inputs(B, b);
         break;
-    case TPL_PAGE_BREAK:
-        TRY(doc_page_break(B->d, B->err));
-        break;
-    case TPL_NBLOCK:
+    case TPL_PAGE_BREAK: /* rpt_render starts the page */
+    default:             /* diff blocks: refused when the template was read */
         break;
     }
+}
+
+static void block_cb(rpt *R, const tpl_block *b, void *ctx)
+{
+    (void)R;
+    render_block(ctx, b);
 }
 
 int dos_build(doc **out, const dos_store *s, const tpl_template *t, const dos_opts *o, tv_err *err)
 {
     *out = NULL;
-    builder B0 = {.s = s, .t = t, .o = o, .err = err, .worst = worst_case(s, NAN)};
+    if (t->kind != TPL_KIND_DOSSIER)
+        return tv_err_set(err, TV_EINPUT,
+                          "%s: a %s template, not a dossier template (render it with tvcert %s)",
+                          t->path, tpl_kind_name(t->kind), t->kind == TPL_KIND_DIFF ? "diff -o" : "?");
+    builder B0 = {.s = s, .o = o, .worst = worst_case(s, NAN)};
     builder *B = &B0;
-    B->val = g_hash_table_new_full(g_str_hash, g_str_equal, g_free, g_free);
+    rpt_init(&B->R, t, err);
     char *finding = finding_sentence(s);
     fill_values(B, finding);
     g_free(finding);
-    char *title = NULL, *number = NULL, *heng = NULL, *hrev = NULL;
-    /* the title and number first: other texts may quote them */
-    title = expand(B, t->title, "title");
-    if (title) put(B, "report.title", "%s", title);
-    number = expand(B, t->report_number, "report_number");
-    if (number) put(B, "report.number", "%s", number);
-    heng = expand(B, t->header_engine ? t->header_engine : "{engine.name}", "header.engine");
-    hrev = expand(B, t->header_revision ? t->header_revision : "rev {engine.revision}",
-                  "header.revision");
-    if (!B->rc) {
-        doc_meta meta = {.title = title,
-                         .report_number = number,
-                         .engine = heng,
-                         .revision = hrev,
-                         .created = o->created};
-        B->rc = doc_new(&B->d, &meta, err);
-    }
-    /* title page */
-    if (!B->rc) {
-        GPtrArray *subs = g_ptr_array_new_with_free_func(g_free);
-        for (int i = 0; t->subtitles && t->subtitles[i] && !B->rc; i++) {
-            char *sx = expand(B, t->subtitles[i], "subtitle");
-            if (sx) g_ptr_array_add(subs, sx);
-        }
-        char *ver = g_strdup_printf("tvcert %s", TV_VERSION);
-        g_ptr_array_add(subs, ver);
-        TRY(doc_title_page(B->d, title, (const char *const *)subs->pdata, (int)subs->len, err));
-        g_ptr_array_free(subs, TRUE);
-    }
-    for (int i = 0; i < t->nsec && !B->rc; i++) {
-        const tpl_section *sec = &t->sec[i];
-        char where[64];
-        snprintf(where, sizeof where, "sections[%d]", i);
-        if (sec->page_break) TRY(doc_page_break(B->d, err));
-        char *h = expand(B, sec->title, where);
-        if (h) heading(B, sec->level, h);
-        g_free(h);
-        for (int k = 0; sec->paras && sec->paras[k] && !B->rc; k++) {
-            char *px = expand(B, sec->paras[k], where);
-            if (px) {
-                char *m = g_markup_escape_text(px, -1);
-                TRY(doc_paragraph(B->d, m, DOC_JUSTIFY, err));
-                g_free(m);
-            }
-            g_free(px);
-        }
-        for (int k = 0; k < sec->nblocks && !B->rc; k++)
-            render_block(B, &sec->blocks[k]);
-    }
-    g_free(title);
-    g_free(number);
-    g_free(heng);
-    g_free(hrev);
-    g_hash_table_destroy(B->val);
-    if (B->rc) {
-        doc_free(B->d);
-        return B->rc;
-    }
-    *out = B->d;
-    return 0;
+    int rc = rpt_render(out, &B->R, o->created, "{engine.name}", "rev {engine.revision}", block_cb,
+                        B);
+    rpt_clear(&B->R);
+    return rc;
 }

@@ -34,14 +34,59 @@ static const char *const BLOCK_NAMES[TPL_NBLOCK] = {"document-control",
                                                     "measurements",
                                                     "compliance",
                                                     "appendix-inputs",
-                                                    "page-break"};
+                                                    "page-break",
+                                                    "verdict-summary",
+                                                    "changed-parameters",
+                                                    "verdict-transitions",
+                                                    "case-changes",
+                                                    "restricted-changes",
+                                                    "critical-speed-changes",
+                                                    "natural-frequencies",
+                                                    "stress-overlay",
+                                                    "campbell-overlay",
+                                                    "only-in-a",
+                                                    "only-in-b",
+                                                    "incomparable",
+                                                    "warnings",
+                                                    "conclusion"};
 
 const char *tpl_block_name(tpl_block_kind k)
 {
     return (k >= 0 && k < TPL_NBLOCK) ? BLOCK_NAMES[k] : "?";
 }
 
-static const tpl_key KEYS[] = {
+static const char *const KIND_NAMES[TPL_NKIND + 1] = {"dossier", "diff", NULL};
+
+const char *tpl_kind_name(tpl_kind k)
+{
+    return (k >= 0 && k < TPL_NKIND) ? KIND_NAMES[k] : "?";
+}
+
+int tpl_block_for(tpl_block_kind k, tpl_kind kind)
+{
+    if (k == TPL_DOCUMENT_CONTROL || k == TPL_INPUT_HASHES || k == TPL_PAGE_BREAK) return 1;
+    int diff = k >= TPL_DIFF_VERDICT_SUMMARY && k < TPL_NBLOCK;
+    return kind == TPL_KIND_DIFF ? diff : !diff;
+}
+
+/* the block of the other kind that does the same job (for the hint of an error), or -1 */
+static int block_equivalent(tpl_block_kind k)
+{
+    static const int PAIRS[][2] = {{TPL_CAMPBELL, TPL_DIFF_CAMPBELL_OVERLAY},
+                                   {TPL_STRESS_VS_SPEED, TPL_DIFF_STRESS_OVERLAY},
+                                   {TPL_CRITICAL_SPEEDS, TPL_DIFF_CRITICAL},
+                                   {TPL_RESTRICTED, TPL_DIFF_RESTRICTED},
+                                   {TPL_SUMMARY_TABLE, TPL_DIFF_CASE_CHANGES},
+                                   {TPL_COMPLIANCE, TPL_DIFF_CONCLUSION},
+                                   {TPL_FREQ_VS_ANGLE, TPL_DIFF_FREQUENCIES}};
+    for (size_t i = 0; i < sizeof PAIRS / sizeof PAIRS[0]; i++) {
+        if ((int)k == PAIRS[i][0]) return PAIRS[i][1];
+        if ((int)k == PAIRS[i][1]) return PAIRS[i][0];
+    }
+    return -1;
+}
+
+static const tpl_key DOSSIER_KEYS[] = {
     {"report.number", "the report number (the template's report_number pattern, expanded)"},
     {"report.title", "the document title"},
     {"report.date", "date of issue, YYYY-MM-DD (SOURCE_DATE_EPOCH, else the inputs' date)"},
@@ -107,16 +152,105 @@ static const tpl_key KEYS[] = {
     {"compliance.finding", "one sentence: meets / does not meet / cannot be assessed"},
 };
 
-int tpl_keys(const tpl_key **keys)
+/* the keys of a diff template: a.* and b.* for each store, diff.* for the comparison */
+#define SIDE_KEYS(S, W)                                                                            \
+    {S ".dir", "result store directory of " W},                                                   \
+        {S ".tool.version", "tvcert version that produced " W "'s results"},                       \
+        {S ".engine.name", "engine name of " W},                                                   \
+        {S ".engine.revision", "engine design revision of " W},                                    \
+        {S ".engine.path", "engine file of " W " as given to its run"},                            \
+        {S ".engine.sha256", "SHA-256 of " W "'s engine file"},                                    \
+        {S ".matrix.name", "survey matrix name of " W},                                            \
+        {S ".matrix.path", "matrix file of " W " as given to its run"},                            \
+        {S ".matrix.sha256", "SHA-256 of " W "'s matrix file"},                                    \
+        {S ".inputs_id", "first 12 hex digits of the SHA-256 over " W "'s input hashes"},          \
+        {S ".summary.total", "cases of " W},                                                       \
+        {S ".summary.pass", "PASS cases of " W},                                                   \
+        {S ".summary.fail", "FAIL cases of " W},                                                   \
+        {S ".summary.failed", "cases of " W " that failed to run"},                                \
+        {S ".summary.unreachable", "UNREACHABLE cases of " W},                                     \
+        {S ".restricted.count", "restricted speed ranges of " W},                                  \
+        {S ".restricted.text", W "'s restricted speed ranges in words (or \"none\")"},            \
+        {S ".worst.id", "the case of " W " with the lowest margin of safety"},                     \
+        {S ".worst.margin", "its margin of safety"},                                               \
+        {S ".freevib.f1_min_hz", "fundamental natural frequency of " W ", lowest, Hz"},            \
+        {S ".freevib.f1_max_hz", "fundamental natural frequency of " W ", highest, Hz"}
+
+static const tpl_key DIFF_KEYS[] = {
+    {"report.number", "the report number (the template's report_number pattern, expanded)"},
+    {"report.title", "the document title"},
+    {"report.date", "date of issue, YYYY-MM-DD (SOURCE_DATE_EPOCH, else the inputs' date)"},
+    {"report.date_source", "where the date comes from, in words"},
+    {"report.inputs_id", "first 12 hex digits of the SHA-256 over both stores' input hashes"},
+    {"tool.version", "tvcert version that drew the diff"},
+    SIDE_KEYS("a", "A"),
+    SIDE_KEYS("b", "B"),
+    {"limits.allowable_alternating_mpa", "allowable alternating shear (A's; B's is the same when "
+                                         "the stores are comparable), MPa"},
+    {"limits.survey_rpm.0", "lower end of the survey range (A's), rev/min"},
+    {"limits.survey_rpm.1", "upper end of the survey range (A's), rev/min"},
+    {"limits.material", "crankshaft material (A's)"},
+    {"pitches.list", "the pitch settings of either store, e.g. \"4, 6 and 8 in\""},
+    {"diff.exit_status", "exit status of tvcert diff: 0, 1, 3 or 2"},
+    {"diff.exit_reason", "the exit status in words, with the counts"},
+    {"diff.result", "no change beyond tolerance / changes beyond tolerance / a margin turned "
+                    "negative / not comparable"},
+    {"diff.comparable", "yes or no"},
+    {"diff.summary.matched", "cases matched by their settings"},
+    {"diff.summary.flagged", "matched cases changed beyond tolerance"},
+    {"diff.summary.within", "matched cases within tolerance"},
+    {"diff.summary.verdict_changes", "cases whose verdict changed"},
+    {"diff.summary.pass_to_fail", "cases PASS in A and FAIL in B"},
+    {"diff.summary.fail_to_pass", "cases FAIL in A and PASS in B"},
+    {"diff.summary.other_verdict_changes", "verdict changes to or from UNREACHABLE or "
+                                           "FAILED-TO-RUN"},
+    {"diff.summary.worse_fail", "cases FAIL in both whose margin got worse beyond tolerance"},
+    {"diff.summary.only_a", "cases only in A"},
+    {"diff.summary.only_b", "cases only in B"},
+    {"diff.summary.bands_appeared", "restricted speed ranges that appeared in B"},
+    {"diff.summary.bands_vanished", "restricted speed ranges of A that vanished in B"},
+    {"diff.summary.bands_moved", "restricted speed ranges that moved"},
+    {"diff.summary.critical_moved", "critical speeds that moved beyond tolerance"},
+    {"diff.summary.critical_appeared", "critical speeds that came into the survey range"},
+    {"diff.summary.critical_vanished", "critical speeds that left the survey range"},
+    {"diff.summary.modes_changed", "natural frequencies changed beyond tolerance"},
+    {"diff.summary.parameters", "input values that differ (documentary ones included)"},
+    {"diff.summary.parameters_physical", "input values that differ, without names, revision, "
+                                         "descriptions and paths"},
+    {"diff.parameters.text", "the physical input changes in words (or \"none\")"},
+    {"diff.tolerance.rel", "relative tolerance (e.g. 0.01)"},
+    {"diff.tolerance.rel_pct", "relative tolerance in per cent (e.g. 1)"},
+    {"diff.tolerance.abs_mpa", "absolute tolerance of stresses, MPa"},
+    {"diff.tolerance.rule", "the tolerance rule in words"},
+    {"diff.f1.text", "the fundamental's band A → B in words (or \"not available\")"},
+    {"diff.top.id", "the most significant changed case (A's id; \"none\")"},
+    {"diff.top.change", "its change in words"},
+    {"diff.conclusion", "one sentence: what revision B did to the certification results"},
+};
+
+static const tpl_key *key_table(tpl_kind kind, size_t *n)
 {
-    *keys = KEYS;
-    return (int)(sizeof KEYS / sizeof KEYS[0]);
+    if (kind == TPL_KIND_DIFF) {
+        *n = sizeof DIFF_KEYS / sizeof DIFF_KEYS[0];
+        return DIFF_KEYS;
+    }
+    *n = sizeof DOSSIER_KEYS / sizeof DOSSIER_KEYS[0];
+    return DOSSIER_KEYS;
 }
 
-int tpl_key_known(const char *name)
+int tpl_keys(tpl_kind kind, const tpl_key **keys)
 {
-    for (size_t i = 0; i < sizeof KEYS / sizeof KEYS[0]; i++)
-        if (!strcmp(KEYS[i].name, name)) return 1;
+    size_t n = 0;
+    *keys = key_table(kind, &n);
+    return (int)n;
+}
+
+int tpl_key_known(tpl_kind kind, const char *name)
+{
+    size_t n = 0;
+    const tpl_key *k = key_table(kind, &n);
+    for (size_t i = 0; i < n; i++)
+        if (!strcmp(k[i].name, name)) return 1;
     return 0;
 }
 
@@ -226,6 +360,7 @@ int tpl_expand(const char *raw, tpl_lookup lookup, void *ctx, const char *where,
 typedef struct loader {
     cfg_doc *d;
     const char *text; /* the raw file, for placeholder positions */
+    tpl_kind kind;    /* of the template: which keys and blocks are known */
 } loader;
 
 /* byte offset of (line, column) (0-based, column in characters as libyaml counts them) */
@@ -327,17 +462,34 @@ static void check_cb(const char *key, size_t len, size_t at, void *vc)
     check_ctx *c = vc;
     char *k = g_strndup(key, len);
     size_t off = locate(c, key, len);
-    if (!tpl_key_known(k)) {
+    if (!tpl_key_known(c->L->kind, k)) {
         const char *hint = NULL;
         int best = 4;
-        for (size_t i = 0; i < sizeof KEYS / sizeof KEYS[0]; i++) {
-            int dd = key_distance(k, KEYS[i].name);
-            if (dd < best) best = dd, hint = KEYS[i].name;
+        size_t nk = 0;
+        const tpl_key *keys = key_table(c->L->kind, &nk);
+        for (size_t i = 0; i < nk; i++) {
+            int dd = key_distance(k, keys[i].name);
+            if (dd < best) best = dd, hint = keys[i].name;
         }
-        char *msg = hint ? g_strdup_printf("unknown placeholder {%s} (did you mean {%s}?)", k, hint)
-                         : g_strdup_printf("unknown placeholder {%s} (the keys are listed in "
-                                           "README.md, \"Dossier templates\")",
-                                           k);
+        /* a key of the other kind of template: say so (a dossier has one store, a diff two) */
+        tpl_kind other = c->L->kind == TPL_KIND_DIFF ? TPL_KIND_DOSSIER : TPL_KIND_DIFF;
+        char *why = tpl_key_known(other, k)
+                        ? g_strdup_printf(" in a %s template ({%s} is a %s placeholder)",
+                                          tpl_kind_name(c->L->kind), k, tpl_kind_name(other))
+                        : g_strdup("");
+        if (!hint && c->L->kind == TPL_KIND_DIFF && tpl_key_known(other, k)) {
+            /* {engine.name} → {a.engine.name}: the same key of store A, when there is one */
+            char *ak = g_strdup_printf("a.%s", k);
+            for (size_t i = 0; i < nk && !hint; i++)
+                if (!strcmp(keys[i].name, ak)) hint = keys[i].name;
+            g_free(ak);
+        }
+        char *msg =
+            hint ? g_strdup_printf("unknown placeholder {%s}%s (did you mean {%s}?)", k, why, hint)
+                 : g_strdup_printf("unknown placeholder {%s}%s (the keys of a %s template are "
+                                   "listed by tpl_keys in reports/template.c)",
+                                   k, why, tpl_kind_name(c->L->kind));
+        g_free(why);
         if (off == (size_t)-1)
             cfg_errorf(c->L->d, c->n, c->path, "%s", msg);
         else
@@ -445,13 +597,15 @@ static void unknown_block(loader *L, const cfg_node *n, const char *path, const 
     const char *hint = NULL;
     int best = 4;
     for (int k = 0; k < TPL_NBLOCK; k++) {
+        if (!tpl_block_for((tpl_block_kind)k, L->kind)) continue;
         int dd = key_distance(s, BLOCK_NAMES[k]);
         if (dd < best) best = dd, hint = BLOCK_NAMES[k];
     }
     if (hint)
         cfg_errorf(L->d, n, path, "unknown block '%s' (did you mean '%s'?)", s, hint);
     else
-        cfg_errorf(L->d, n, path, "unknown block '%s' (see reports/template.h for the list)", s);
+        cfg_errorf(L->d, n, path, "unknown block '%s' of a %s template (see reports/template.h for "
+                   "the list)", s, tpl_kind_name(L->kind));
 }
 
 static const char *const GROUPS[] = {"speed_sweep", "throttle", "misfire",
@@ -549,6 +703,18 @@ static void block_options(loader *L, tpl_block *b, const cfg_node *v, const char
     case TPL_MISFIRES:
         cfg_bool_opt(L->d, v, path, "histories", &b->histories);
         break;
+    case TPL_DIFF_CASE_CHANGES: {
+        static const char *const DROWS[] = {"flagged", "all", "within", NULL};
+        cfg_enum_opt(L->d, v, path, "rows", DROWS, &b->rows);
+        cfg_int_opt(L->d, v, path, "max_rows", 0, 100000, &b->max_rows);
+        break;
+    }
+    case TPL_DIFF_CHANGED_PARAMETERS:
+        cfg_bool_opt(L->d, v, path, "documentary", &b->documentary);
+        break;
+    case TPL_DIFF_CAMPBELL_OVERLAY:
+        cfg_double_opt(L->d, v, path, "max_order", 1, 40, "", &b->max_order);
+        break;
     default:
         break; /* no options: every key is unknown */
     }
@@ -564,7 +730,8 @@ static void parse_block(loader *L, tpl_block *b, cfg_node *e, const char *path)
                      .max_order = 20,
                      .modes = 2,
                      .line_numbers = 1,
-                     .histories = 1};
+                     .histories = 1,
+                     .documentary = 1};
     cfg_node *name_node = e, *opts = NULL;
     if (cfg_is_map(e)) {
         if (cfg_map_len(e) != 1) {
@@ -584,6 +751,18 @@ static void parse_block(loader *L, tpl_block *b, cfg_node *e, const char *path)
     int k = s ? block_by_name(s) : -1;
     if (k < 0) {
         unknown_block(L, name_node, path, s ? s : "?");
+        return;
+    }
+    if (!tpl_block_for((tpl_block_kind)k, L->kind)) {
+        /* it exists, but draws from one store (a dossier block) or from two (a diff block) */
+        int eq = block_equivalent((tpl_block_kind)k);
+        cfg_errorf(L->d, name_node, path,
+                   "block '%s' is a %s block: it cannot be used in a %s template (%s)%s%s%s", s,
+                   L->kind == TPL_KIND_DIFF ? "dossier" : "diff", tpl_kind_name(L->kind),
+                   L->kind == TPL_KIND_DIFF ? "it draws from one result store; a diff has two"
+                                            : "it compares two result stores; set kind: diff",
+                   eq >= 0 ? " (did you mean '" : "", eq >= 0 ? BLOCK_NAMES[eq] : "",
+                   eq >= 0 ? "'?)" : "");
         return;
     }
     b->kind = (tpl_block_kind)k;
@@ -639,6 +818,10 @@ static int load_doc(tpl_template **out, cfg_doc *d, const char *path, const char
     const char *tag = NULL;
     if (!cfg_string(d, root, "", "tvcert", &tag) && strcmp(tag, "template/1"))
         cfg_errorf(d, cfg_get(d, root, "tvcert"), "tvcert", "must be template/1 (got '%s')", tag);
+    /* the kind first: it decides which placeholders and blocks the rest may use */
+    int kind = TPL_KIND_DOSSIER;
+    cfg_enum_opt(d, root, "", "kind", KIND_NAMES, &kind);
+    t->kind = L.kind = (tpl_kind)kind;
     const char *name = NULL, *desc = NULL;
     cfg_string_opt(d, root, "", "name", &name);
     cfg_string_opt(d, root, "", "description", &desc);

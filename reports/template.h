@@ -1,10 +1,25 @@
-/* template: the dossier template file (templates/NAME.yaml, `tvcert: template/1`).
+/* template: the report template file (templates/NAME.yaml, `tvcert: template/1`).
  *
- * A template says what a dossier holds and in which order: the title, subtitles, the report
+ * A template says what a report holds and in which order: the title, subtitles, the report
  * number pattern and the running-header fields, then sections, each with a title, fixed text and
- * named blocks (tables and figures drawn from the result store by reports/dossier.c).
+ * named blocks (tables and figures).  Two kinds of report read templates:
+ *
+ *   kind: dossier (the default)  the certification dossier of one result store, rendered by
+ *                                `tvcert report` (reports/dossier.c); placeholders {engine.name},
+ *                                {summary.fail}, ...;
+ *   kind: diff                   the revision diff of two result stores A and B, rendered by
+ *                                `tvcert diff A B -o diff.pdf` (reports/diffpdf.c); placeholders
+ *                                {a.engine.revision}, {b.engine.revision}, {diff.exit_status},
+ *                                {diff.summary.pass_to_fail}, {diff.tolerance.rel_pct}, ...
+ *
+ * The kind decides which placeholders and blocks are known: a dossier key or block in a diff
+ * template (and the reverse) is an error at its file:line:column, naming the other kind and,
+ * where there is one, the equivalent ("campbell is a dossier block ...; did you mean
+ * 'campbell-overlay'?").  document-control, input-hashes and page-break exist in both (the diff's
+ * show both stores).  The keys of each kind are listed by tpl_keys.
  *
  *   tvcert: template/1
+ *   kind: dossier                            optional: dossier (default) or diff
  *   name: regulator                          optional (default: the file name)
  *   description: ...                         optional
  *   title: "Torsional vibration survey: {engine.name}"
@@ -63,16 +78,40 @@ typedef enum tpl_block_kind {
     TPL_MEASUREMENTS,    /* test-rig captures vs simulation, or "no test-rig captures attached" */
     TPL_COMPLIANCE,      /* the compliance statement drawn from the numbers */
     TPL_APPENDIX_INPUTS, /* every input file verbatim */
-    TPL_PAGE_BREAK,      /* a new page */
+    TPL_PAGE_BREAK,      /* a new page (both kinds) */
+    /* kind: diff (reports/diffpdf.c); document-control and input-hashes above exist there too:
+     * both stores' identities, and both stores' input files with their SHA-256 */
+    TPL_DIFF_VERDICT_SUMMARY,    /* verdict-summary: the result (exit status), counts A | B | Δ */
+    TPL_DIFF_CHANGED_PARAMETERS, /* changed-parameters: input values that differ, key by key */
+    TPL_DIFF_VERDICT_TRANSITIONS, /* verdict-transitions: cases whose verdict changed */
+    TPL_DIFF_CASE_CHANGES,  /* case-changes: A, B, Δ, Δ %, flagged, most significant first */
+    TPL_DIFF_RESTRICTED,    /* restricted-changes: restricted ranges appeared / vanished / moved */
+    TPL_DIFF_CRITICAL,      /* critical-speed-changes: critical speeds moved / (dis)appeared */
+    TPL_DIFF_FREQUENCIES,   /* natural-frequencies: A vs B */
+    TPL_DIFF_STRESS_OVERLAY,   /* stress-overlay: alternating shear vs speed per pitch, A and B */
+    TPL_DIFF_CAMPBELL_OVERLAY, /* campbell-overlay: both revisions' frequency bands */
+    TPL_DIFF_ONLY_IN_A,        /* only-in-a: cases no case of B matches */
+    TPL_DIFF_ONLY_IN_B,        /* only-in-b */
+    TPL_DIFF_INCOMPARABLE,     /* incomparable: why A and B cannot be compared (or that they can) */
+    TPL_DIFF_WARNINGS,         /* warnings of the comparison (or nothing) */
+    TPL_DIFF_CONCLUSION,       /* conclusion: what the change did, drawn from the numbers */
     TPL_NBLOCK
 } tpl_block_kind;
 
+/* the report kinds a template is for */
+typedef enum tpl_kind { TPL_KIND_DOSSIER = 0, TPL_KIND_DIFF = 1, TPL_NKIND } tpl_kind;
+const char *tpl_kind_name(tpl_kind k); /* "dossier", "diff" */
+
 /* the block's name in a template ("case-pages") */
 const char *tpl_block_name(tpl_block_kind k);
+/* 1 when block k can be used in a template of kind */
+int tpl_block_for(tpl_block_kind k, tpl_kind kind);
 
 /* rows of the summary table */
 /* rows of the summary table: all; every verdict but PASS; FAIL and FAILED-TO-RUN only */
 enum { TPL_ROWS_ALL = 0, TPL_ROWS_NOT_PASS = 1, TPL_ROWS_FAIL = 2 };
+/* rows of the case-changes table: flagged (default), every matched case, within tolerance only */
+enum { TPL_DROWS_FLAGGED = 0, TPL_DROWS_ALL = 1, TPL_DROWS_WITHIN = 2 };
 
 typedef struct tpl_block {
     tpl_block_kind kind;
@@ -85,13 +124,17 @@ typedef struct tpl_block {
     int sel_restricted;  /* the lowest-margin case of each restricted band */
     int sel_not_pass;    /* every case whose verdict is not PASS */
     char **ids;          /* explicit ids (NULL-terminated; NULL = none) */
-    /* summary-table */
-    int rows; /* TPL_ROWS_* */
+    /* summary-table: TPL_ROWS_*; case-changes: TPL_DROWS_* */
+    int rows;
+    /* case-changes: at most this many rows (0: all) */
+    int max_rows;
+    /* changed-parameters: list the documentary ones too (names, revision, paths; default 1) */
+    int documentary;
     /* stress-vs-speed */
     int overlay; /* 1: every pitch in one figure; 0: one figure per pitch */
     /* order-stress-vs-speed */
     int orders; /* dominant orders shown (1..8, default 4) */
-    /* campbell */
+    /* campbell, campbell-overlay */
     double max_order; /* highest engine order line (default 20) */
     /* mode-shapes */
     int modes; /* modes drawn (default 2) */
@@ -113,6 +156,7 @@ typedef struct tpl_section {
 
 typedef struct tpl_template {
     char *path;
+    tpl_kind kind;
     char *name;
     char *description;     /* may be NULL */
     char *title;           /* raw */
@@ -129,14 +173,14 @@ int tpl_load(tpl_template **out, const char *path, tv_err *err);
 int tpl_load_string(tpl_template **out, const char *name, const char *text, tv_err *err);
 void tpl_free(tpl_template *t);
 
-/* The documented placeholder keys: name and a one-line description, in documentation order.
- * Returns the count; *keys points to a static table. */
+/* The documented placeholder keys of a kind: name and a one-line description, in documentation
+ * order.  Returns the count; *keys points to a static table. */
 typedef struct tpl_key {
     const char *name;
     const char *what;
 } tpl_key;
-int tpl_keys(const tpl_key **keys);
-int tpl_key_known(const char *name);
+int tpl_keys(tpl_kind kind, const tpl_key **keys);
+int tpl_key_known(tpl_kind kind, const char *name);
 
 /* Replace every {key} of raw by lookup(key, ctx) (a string owned by the callee; NULL: the key
  * has no value, an error naming `where`); "{{" / "}}" give braces.  *out: a new string the

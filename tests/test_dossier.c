@@ -420,10 +420,10 @@ static void test_template_errors(void **state)
     assert_int_equal(tpl_load(&t, "templates/summary.yaml", &err), 0);
     tpl_free(t);
     const tpl_key *keys;
-    int nk = tpl_keys(&keys);
+    int nk = tpl_keys(TPL_KIND_DOSSIER, &keys);
     assert_true(nk > 40);
     for (int i = 0; i < nk; i++)
-        assert_true(tpl_key_known(keys[i].name));
+        assert_true(tpl_key_known(TPL_KIND_DOSSIER, keys[i].name));
 }
 
 static const char *lk(const char *key, void *ctx)
@@ -673,7 +673,7 @@ static void test_every_key_resolves(void **state)
 {
     (void)state;
     const tpl_key *keys;
-    int nk = tpl_keys(&keys);
+    int nk = tpl_keys(TPL_KIND_DOSSIER, &keys);
     GString *y = g_string_new("tvcert: template/1\ntitle: K\nreport_number: N\nsections:\n"
                               "  - title: Keys\n    text: |\n");
     for (int i = 0; i < nk; i++)

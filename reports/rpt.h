@@ -1,0 +1,124 @@
+/* rpt: what the template-driven reports share — the dossier of one result store (dossier.c) and
+ * the revision diff of two (diffpdf.c).
+ *
+ *   - the rendering context (rpt): the document being built, the template, the placeholder values
+ *     and the first error; every helper below does nothing once an error is recorded, so a block
+ *     renderer is a straight sequence of calls with one check at the end;
+ *   - the template walk (rpt_render): the document's meta and title page from the template, then
+ *     each section (page break, numbered heading, text with its placeholders expanded, blocks
+ *     through the caller's block function);
+ *   - paragraphs (markup formats whose arguments are escaped), headings, figures, tables and
+ *     key–value lists; numbers with a real minus sign and "—" for a missing value;
+ *   - the input files of a store (manifest "inputs", the copies in DIR/inputs/ re-hashed): their
+ *     table with the SHA-256, the newest copy's modification time (the date of issue when
+ *     SOURCE_DATE_EPOCH is not set) and the inputs id.
+ *
+ * Nothing here knows what a case or a diff is. */
+#ifndef RPT_H
+#define RPT_H
+
+#include "doc.h"
+#include "err.h"
+#include "template.h"
+
+#include <glib.h>
+#include <jansson.h>
+#include <time.h>
+
+typedef struct rpt {
+    doc *d;                 /* NULL until rpt_render has created it */
+    const tpl_template *t;  /* the template being rendered */
+    GHashTable *val;        /* placeholder key → value (strings owned by the table) */
+    tv_err *err;
+    int rc;                 /* the first error (0: none) */
+} rpt;
+
+/* A context for template t; errors go to err.  rpt_clear frees the values (not the document). */
+void rpt_init(rpt *R, const tpl_template *t, tv_err *err);
+void rpt_clear(rpt *R);
+
+/* Set placeholder key to a printf-formatted value (plain text). */
+void rpt_put(rpt *R, const char *key, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* The value of key, or NULL.  (Also the tpl_lookup of rpt_expand: ctx is the rpt.) */
+const char *rpt_get(const char *key, void *R);
+/* Expand a raw template text (plain); the caller g_free()s; NULL after an error (R->rc set, the
+ * message prefixed with the template's path). where names the template key in the message. */
+char *rpt_expand(rpt *R, const char *raw, const char *where);
+
+/* Record the status of a doc/tbl call (keeps the first error). */
+#define RPT_TRY(R, expr)                                                                           \
+    do {                                                                                           \
+        if (!(R)->rc) (R)->rc = (expr);                                                            \
+    } while (0)
+
+/* A paragraph of markup: the format's own markup stays, every argument is escaped. */
+void rpt_para(rpt *R, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void rpt_para_left(rpt *R, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void rpt_heading(rpt *R, int level, const char *text);
+/* Figures take p (freed also after an earlier error). */
+void rpt_figure(rpt *R, plot *p, double h_mm, const char *caption_markup);
+void rpt_figure_row(rpt *R, plot **p, int n, double h_mm, const char *caption_markup);
+void rpt_keyvalue(rpt *R, const char *const *keys, const char *const *vals, int n);
+
+/* A table with headers (markup) and alignments (align[i] 'r': right, else left; NULL: all left);
+ * NULL after an error.  rpt_table_w: with widths in mm (0: automatic). */
+tbl *rpt_table(rpt *R, int ncols, const char *caption_markup, const char *const *heads,
+               const char *align);
+tbl *rpt_table_w(rpt *R, int ncols, const char *caption_markup, const char *const *heads,
+                 const char *align, const double *width_mm);
+void rpt_row(rpt *R, tbl *t, const char *const *cells);
+/* Hand the table to the document (or free it after an error); t may be NULL. */
+void rpt_table_done(rpt *R, tbl *t);
+
+/* printf of one number with a real minus sign; NaN → "—".  RPT_F for a char array buffer. */
+const char *rpt_num(char *buf, size_t cap, const char *fmt, double v);
+#define RPT_F(buf, fmt, v) rpt_num(buf, sizeof buf, fmt, v)
+
+/* report.date (YYYY-MM-DD, UTC) and report.date_source (NULL: "given by the caller"). */
+void rpt_put_date(rpt *R, time_t created, const char *date_source);
+
+/* Lay out the whole template: report.title and report.number are expanded first (and put, so
+ * that other texts may quote them), then the running header (header.engine / header.revision, or
+ * the given default patterns), doc_new with created as the date, the title page (subtitles and
+ * "tvcert VERSION"), and every section with its blocks rendered by block(R, b, ctx).  *out: the
+ * new document (caller doc_free()s), NULL on error (R->rc). */
+typedef void (*rpt_block_fn)(rpt *R, const tpl_block *b, void *ctx);
+int rpt_render(doc **out, rpt *R, time_t created, const char *default_header_engine,
+               const char *default_header_revision, rpt_block_fn block, void *ctx);
+
+/* ---- the input files of a result store ---- */
+
+typedef struct rpt_input {
+    char *role, *path, *sha256, *copy; /* as the manifest records them */
+    char *text;                        /* the copy's bytes (NUL-terminated), NULL when unreadable */
+    size_t len;
+    char actual[65]; /* SHA-256 of the copy, "" when unreadable */
+    time_t mtime;    /* of the copy, 0 when unreadable */
+} rpt_input;
+
+typedef struct rpt_inputs {
+    int n;
+    rpt_input *in;
+} rpt_inputs;
+
+/* Read manifest.inputs of the store in dir and every copy (re-hashed).  Unreadable copies are
+ * kept with text NULL (the table shows them).  rpt_inputs_clear frees (a zeroed set is fine). */
+void rpt_inputs_load(rpt_inputs *out, const char *dir, const json_t *manifest);
+void rpt_inputs_clear(rpt_inputs *s);
+/* The newest modification time of the copies (the date of the inputs), 0 when none is readable. */
+time_t rpt_inputs_time(const rpt_inputs *s);
+/* Copies that are unreadable or do not match the recorded SHA-256. */
+int rpt_inputs_bad(const rpt_input *in);
+int rpt_inputs_nbad(const rpt_inputs *s);
+/* Append every recorded SHA-256 to acc (for the inputs id: the first 12 hex digits of the SHA-256
+ * of the concatenation; rpt_inputs_id does that over nsets sets). */
+char *rpt_inputs_id(const rpt_inputs *const *sets, int nsets);
+/* The table of the input files: one row per input, "Role | File | SHA-256", with a first column
+ * "Set" holding side[k] when side is not NULL (the diff: A, B); a copy that does not match its
+ * recorded hash is shown red with its own hash.  extra_role/path/sha256 (NULL: none): one more
+ * row (the template file).  Returns the number of bad copies. */
+int rpt_inputs_table(rpt *R, const rpt_inputs *const *sets, const char *const *side, int nsets,
+                     const char *caption_markup, const char *extra_role, const char *extra_path,
+                     const char *extra_sha256);
+
+#endif
