@@ -1765,7 +1765,11 @@ static int bands_of(const dos_store *s, double pitch, fig_span *out, int cap, ch
         if (!isfinite(pitch) || fabs(s->band[k].pitch_in - pitch) < 1e-9) {
             const mx_band *b = &s->band[k];
             snprintf(lab[n], 16, "R%d", k + 1);
-            out[n] = (fig_span){b->rpm_lo, b->rpm_hi, b->lo_open, b->hi_open, lab[n]};
+            out[n] = (fig_span){.lo = b->rpm_lo,
+                                .hi = b->rpm_hi,
+                                .lo_open = b->lo_open,
+                                .hi_open = b->hi_open,
+                                .label = lab[n]};
             if (caption)
                 g_string_append_printf(caption, "%s%s = %s%.0f–%.0f%s rev/min%s", n ? ", " : "",
                                        lab[n], b->lo_open ? "≤ " : "", b->rpm_lo, b->rpm_hi,

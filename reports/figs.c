@@ -90,7 +90,14 @@ static int add_bands(plot *p, const fig_span *b, int nb, tv_err *err)
             lo = mid - 10;
             hi = mid + 10;
         }
-        int rc = plot_vspan(p, lo, hi, text, PLOT_VERMILION, err);
+        plot_color col = b[i].color ? b[i].color : PLOT_VERMILION;
+        int rc = plot_vspan(p, lo, hi, text, col, err);
+        if (!rc && b[i].variant == FIG_B) {
+            /* in grey print two shaded bands look alike: B's edges are dashed */
+            plot_style st = {.color = col, .width = 0.8, .dash = PLOT_DASHED};
+            rc = plot_vline(p, lo, NULL, &st, err);
+            if (!rc) rc = plot_vline(p, hi, NULL, &st, err);
+        }
         if (rc) return rc;
     }
     return 0;
@@ -107,9 +114,10 @@ static int finish(plot **out, plot *p, int rc)
     return 0;
 }
 
-int fig_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
-                        const fig_span *bands, int nbands, double survey_lo_rpm,
-                        double survey_hi_rpm, const fig_point *points, int npoints, tv_err *err)
+static int stress_plot(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
+                       const fig_span *bands, int nbands, double survey_lo_rpm,
+                       double survey_hi_rpm, const fig_point *points, int npoints,
+                       plot_color allow_color, tv_err *err)
 {
     plot *p = NULL;
     int rc = new_plot(&p, "Mean speed (rev/min)", "Alternating shear at the torque plate (MPa)",
@@ -136,10 +144,26 @@ int fig_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, double al
     if (!rc && isfinite(allowable_mpa) && allowable_mpa > 0) {
         char lab[64];
         snprintf(lab, sizeof lab, "allowable %.1f MPa", allowable_mpa);
-        plot_style st = {.color = PLOT_VERMILION, .width = 1.2, .dash = PLOT_DASHED};
+        plot_style st = {.color = allow_color, .width = 1.2, .dash = PLOT_DASHED};
         rc = plot_hline(p, allowable_mpa, lab, &st, err);
     }
     return finish(out, p, rc);
+}
+
+int fig_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
+                        const fig_span *bands, int nbands, double survey_lo_rpm,
+                        double survey_hi_rpm, const fig_point *points, int npoints, tv_err *err)
+{
+    return stress_plot(out, curves, ncurves, allowable_mpa, bands, nbands, survey_lo_rpm,
+                       survey_hi_rpm, points, npoints, PLOT_VERMILION, err);
+}
+
+int fig_stress_overlay(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
+                       const fig_span *bands, int nbands, double survey_lo_rpm,
+                       double survey_hi_rpm, tv_err *err)
+{
+    return stress_plot(out, curves, ncurves, allowable_mpa, bands, nbands, survey_lo_rpm,
+                       survey_hi_rpm, NULL, 0, PLOT_BLACK, err);
 }
 
 int fig_order_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
@@ -166,7 +190,56 @@ int fig_order_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, dou
     return finish(out, p, rc);
 }
 
-int fig_campbell(plot **out, const fig_campbell_data *cd, tv_err *err)
+/* one result set's modes and critical speeds on a Campbell diagram: side -1 alone (mode colours,
+ * labelled critical speeds), 0 / 1 as revision A / B of an overlay (side colours and dashes) */
+static int campbell_side(plot *p, const fig_campbell_data *cd, int side, const char *label,
+                         double f_max_hz, tv_err *err)
+{
+    int rc = 0;
+    double xs[2] = {0, cd->rpm_max};
+    static const plot_color mc[3] = {PLOT_BLUE, PLOT_PURPLE, PLOT_SKY};
+    static const plot_color sc[2] = {PLOT_BLUE, PLOT_VERMILION};
+    for (int m = 0; m < cd->nmodes && !rc; m++) {
+        if (!(cd->f_lo[m] < f_max_hz)) continue;
+        char lab[128];
+        plot_color col = side < 0 ? mc[m % 3] : sc[side];
+        if (side < 0)
+            snprintf(lab, sizeof lab, "mode %d: %.0f–%.0f Hz over a revolution", m + 1,
+                     cd->f_lo[m], cd->f_hi[m]);
+        else
+            snprintf(lab, sizeof lab, "%s: mode %d, %.0f–%.0f Hz", label ? label : "?", m + 1,
+                     cd->f_lo[m], cd->f_hi[m]);
+        double lo[2] = {cd->f_lo[m], cd->f_lo[m]}, hi[2] = {cd->f_hi[m], cd->f_hi[m]};
+        double mid[2] = {cd->f_mid[m], cd->f_mid[m]};
+        if (side < 0) {
+            plot_style bs = {.label = lab, .color = col};
+            rc = plot_band(p, xs, lo, hi, 2, &bs, err);
+            plot_style ls = {.color = col, .width = 1.0};
+            if (!rc) rc = plot_line(p, xs, mid, 2, &ls, err);
+            continue;
+        }
+        /* an overlay: the band's edges drawn too, dashed for B, so the two bands part in print */
+        plot_style bs = {.color = col};
+        rc = plot_band(p, xs, lo, hi, 2, &bs, err);
+        plot_style es = {.color = col, .width = 0.6, .dash = side ? PLOT_DASHED : PLOT_SOLID};
+        if (!rc) rc = plot_line(p, xs, lo, 2, &es, err);
+        if (!rc) rc = plot_line(p, xs, hi, 2, &es, err);
+        plot_style ls = {.label = lab,
+                         .color = col,
+                         .width = 1.3,
+                         .dash = side ? PLOT_DASHED : PLOT_SOLID};
+        if (!rc) rc = plot_line(p, xs, mid, 2, &ls, err);
+    }
+    for (int i = 0; i < cd->ncrit && !rc; i++)
+        rc = plot_annotate(p, cd->crit_rpm[i], cd->crit_hz[i],
+                           side < 0 && cd->crit_text ? cd->crit_text[i] : NULL,
+                           side == 1 ? PLOT_MARK_CROSS : PLOT_MARK_CIRCLE,
+                           side < 0 ? PLOT_VERMILION : sc[side], err);
+    return rc;
+}
+
+/* axes, survey range and the engine-order rays of cd */
+static int campbell_frame(plot **out, const fig_campbell_data *cd, tv_err *err)
 {
     plot *p = NULL;
     int rc = new_plot(&p, "Engine speed (rev/min)", "Frequency (Hz)", PLOT_LINEAR, err);
@@ -191,24 +264,32 @@ int fig_campbell(plot **out, const fig_campbell_data *cd, tv_err *err)
         plot_style st = {.color = k % 2 ? PLOT_LIGHTGREY : PLOT_GREY, .width = k % 2 ? 0.45 : 0.6};
         rc = plot_ray(p, order / 60.0, lab, &st, err);
     }
-    double xs[2] = {0, cd->rpm_max};
-    static const plot_color mc[3] = {PLOT_BLUE, PLOT_PURPLE, PLOT_SKY};
-    for (int m = 0; m < cd->nmodes && !rc; m++) {
-        if (!(cd->f_lo[m] < cd->f_max_hz)) continue;
-        char lab[96];
-        snprintf(lab, sizeof lab, "mode %d: %.0f–%.0f Hz over a revolution", m + 1, cd->f_lo[m],
-                 cd->f_hi[m]);
-        double lo[2] = {cd->f_lo[m], cd->f_lo[m]}, hi[2] = {cd->f_hi[m], cd->f_hi[m]};
-        plot_style bs = {.label = lab, .color = mc[m % 3]};
-        rc = plot_band(p, xs, lo, hi, 2, &bs, err);
-        double mid[2] = {cd->f_mid[m], cd->f_mid[m]};
-        plot_style ls = {.color = mc[m % 3], .width = 1.0};
-        if (!rc) rc = plot_line(p, xs, mid, 2, &ls, err);
+    if (rc) {
+        plot_free(p);
+        return rc;
     }
-    for (int i = 0; i < cd->ncrit && !rc; i++)
-        rc = plot_annotate(p, cd->crit_rpm[i], cd->crit_hz[i],
-                           cd->crit_text ? cd->crit_text[i] : NULL, PLOT_MARK_CIRCLE,
-                           PLOT_VERMILION, err);
+    *out = p;
+    return 0;
+}
+
+int fig_campbell(plot **out, const fig_campbell_data *cd, tv_err *err)
+{
+    plot *p = NULL;
+    int rc = campbell_frame(&p, cd, err);
+    if (rc) return rc;
+    rc = campbell_side(p, cd, -1, NULL, cd->f_max_hz, err);
+    if (!rc) plot_set_legend(p, PLOT_LEGEND_TOP_LEFT);
+    return finish(out, p, rc);
+}
+
+int fig_campbell_overlay(plot **out, const fig_campbell_data *a, const fig_campbell_data *b,
+                         const char *label_a, const char *label_b, tv_err *err)
+{
+    plot *p = NULL;
+    int rc = campbell_frame(&p, a, err);
+    if (rc) return rc;
+    rc = campbell_side(p, a, 0, label_a, a->f_max_hz, err);
+    if (!rc) rc = campbell_side(p, b, 1, label_b, a->f_max_hz, err);
     if (!rc) plot_set_legend(p, PLOT_LEGEND_TOP_LEFT);
     return finish(out, p, rc);
 }

@@ -32,7 +32,9 @@ typedef struct fig_xy {
 typedef struct fig_span {
     double lo, hi;
     int lo_open, hi_open;
-    const char *label; /* NULL: "restricted lo–hi rev/min"; "": no label */
+    const char *label;   /* NULL: "restricted lo–hi rev/min"; "": no label */
+    fig_variant variant; /* FIG_A shaded; FIG_B shaded with dashed edges (two result sets) */
+    plot_color color;    /* PLOT_AUTO: vermilion */
 } fig_span;
 
 /* single points drawn as markers with a short text (e.g. the full-throttle case of a pitch) */
@@ -49,6 +51,13 @@ typedef struct fig_point {
 int fig_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
                         const fig_span *bands, int nbands, double survey_lo_rpm,
                         double survey_hi_rpm, const fig_point *points, int npoints, tv_err *err);
+
+/* The same for two result sets (revision A vs B): the curves carry their variants and colours,
+ * the bands theirs (both sides' restricted ranges); the allowable is drawn black, so that it
+ * cannot be taken for a curve of B in vermilion. */
+int fig_stress_overlay(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
+                       const fig_span *bands, int nbands, double survey_lo_rpm,
+                       double survey_hi_rpm, tv_err *err);
 
 /* Per-order alternating shear amplitude vs mean speed for a few orders (one curve each, labelled
  * "order 1½"); the allowable line is drawn for scale when > 0. */
@@ -71,6 +80,12 @@ typedef struct fig_campbell_data {
     const char *const *crit_text;
 } fig_campbell_data;
 int fig_campbell(plot **out, const fig_campbell_data *cd, tv_err *err);
+/* Both revisions in one Campbell diagram: the axes, order lines and survey range from a; the
+ * frequency bands, mean lines and critical speeds of a (blue, solid edges, circles) and b
+ * (vermilion, dashed edges, crosses), labelled "label_a: mode 1 …" / "label_b: …" in the legend;
+ * critical-speed texts are not drawn (the table gives them). */
+int fig_campbell_overlay(plot **out, const fig_campbell_data *a, const fig_campbell_data *b,
+                         const char *label_a, const char *label_b, tv_err *err);
 
 /* Natural frequency vs crank angle (paper Fig. 11): one curve per mode given. */
 int fig_freq_vs_angle(plot **out, const fig_xy *curves, int ncurves, tv_err *err);
