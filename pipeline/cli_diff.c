@@ -1,10 +1,15 @@
-/* cli_diff: `tvcert diff RESULTS_A RESULTS_B` — what a design change did to the certification
- * results (diff.h has the rules; reports/diffpdf.h draws the PDF). */
+/* cli_diff: `tvcert diff RESULTS_A RESULTS_B [-o diff.pdf [--template T]]` — what a design change
+ * did to the certification results (diff.h has the rules; reports/diffpdf.h lays the PDF out by a
+ * diff template, templates/diff.yaml by default).  The PDF's date: SOURCE_DATE_EPOCH when set,
+ * else the newer of the two stores' input-copy dates (as the dossier's), so that the same two
+ * stores give the same bytes.  The exit status is the diff's (0, 1, 3); 2 for bad input, an
+ * incomparable pair, a bad template or a PDF that cannot be written. */
 #include "cli.h"
 
 #include "diff.h"
 #include "diffpdf.h"
 #include "store.h"
+#include "template.h"
 
 #include <errno.h>
 #include <glib.h>
@@ -15,27 +20,6 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
-
-/* the PDF's date: SOURCE_DATE_EPOCH when set (reproducible builds), else the newer manifest's time,
- * so that the same two stores give the same PDF bytes */
-static time_t pdf_time(const char *dir_a, const char *dir_b)
-{
-    const char *sde = getenv("SOURCE_DATE_EPOCH");
-    if (sde && *sde) {
-        char *end = NULL;
-        long long t = strtoll(sde, &end, 10);
-        if (end && !*end && t >= 0) return (time_t)t;
-    }
-    time_t t = 0;
-    const char *dirs[2] = {dir_a, dir_b};
-    for (int i = 0; i < 2; i++) {
-        char *p = g_build_filename(dirs[i], "manifest.json", NULL);
-        GStatBuf st;
-        if (!g_stat(p, &st) && st.st_mtime > t) t = st.st_mtime;
-        g_free(p);
-    }
-    return t;
-}
 
 /* the error as one JSON object on stdout (--json: machines always get JSON) */
 static void json_error(const char *msg)
@@ -51,10 +35,14 @@ int cli_diff(int argc, char **argv)
 {
     int json = 0, all = 0;
     double rel = DIF_REL_TOL, abs_mpa = DIF_ABS_TOL_MPA;
-    char *pdf = NULL;
+    char *pdf = NULL, *tpath = NULL;
     GOptionEntry entries[] = {{"output", 'o', 0, G_OPTION_ARG_FILENAME, &pdf,
                                "also write the diff as a PDF (overlay plots, change tables)",
                                "FILE.pdf"},
+                              {"template", 't', 0, G_OPTION_ARG_FILENAME, &tpath,
+                               "diff template of the PDF (kind: diff; default "
+                               "templates/diff.yaml)",
+                               "T"},
                               {"json", 0, 0, G_OPTION_ARG_NONE, &json,
                                "one JSON object on stdout instead of the text", NULL},
                               {"rel-tol", 0, 0, G_OPTION_ARG_DOUBLE, &rel,
@@ -77,14 +65,20 @@ int cli_diff(int argc, char **argv)
         "verdict changes, worse negative margins, then the largest relative stress changes.\n"
         "A stress has changed when |d| > rel-tol x |A| and |d| > abs-tol-mpa; a speed or a\n"
         "frequency when |d| > rel-tol x |A|.\n"
+        "With -o, the PDF is laid out by a diff template (templates/diff.yaml, or --template),\n"
+        "dated SOURCE_DATE_EPOCH when set, else by the newer of the two stores' input files.\n"
         "Exit status: 0 no change beyond tolerance; 1 changes beyond tolerance; 3 a case PASS in "
         "A\n"
         "is FAIL in B (a margin turned negative); 2 bad input, an incomplete store, or result "
         "sets\n"
-        "that are not comparable (different matrices, limits or model: what differs is listed).");
+        "that are not comparable (different matrices, limits or model: what differs is listed),\n"
+        "a bad template (file:line:column) or a PDF that cannot be written.");
     int rc = cli_parse(ctx, &argc, &argv, NULL);
     g_option_context_free(ctx);
     dif_result *r = NULL;
+    tpl_template *t = NULL;
+    doc *d = NULL;
+    char *ttext = NULL, *tsha = NULL;
     tv_err err = {0};
     if (rc) goto done;
     rc = 2;
@@ -93,6 +87,29 @@ int cli_diff(int argc, char **argv)
         if (json) json_error("give two result directories");
         goto done;
     }
+    if (tpath && !pdf) {
+        fprintf(stderr, "%s: --template needs -o FILE.pdf\n", argv[0]);
+        if (json) json_error("--template needs -o FILE.pdf");
+        goto done;
+    }
+    /* the template first: a bad one is reported before the stores are read */
+    const char *tp = tpath ? tpath : "templates/diff.yaml";
+    if (pdf && tpl_load(&t, tp, &err)) {
+        fprintf(stderr, "%s\n%s: %s is not a valid diff template\n", err.msg, argv[0], tp);
+        if (json) json_error(err.msg);
+        goto done;
+    }
+    if (t && t->kind != TPL_KIND_DIFF) {
+        fprintf(stderr,
+                "%s:1:1: kind: a %s template; tvcert diff needs a diff template (kind: diff), "
+                "e.g. templates/diff.yaml\n",
+                tp, tpl_kind_name(t->kind));
+        if (json) json_error("not a diff template");
+        goto done;
+    }
+    gsize tlen = 0;
+    if (t && g_file_get_contents(tp, &ttext, &tlen, NULL))
+        tsha = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)ttext, tlen);
     dif_opts o = {.rel_tol = rel, .abs_tol_mpa = abs_mpa};
     if (dif_new(&r, argv[1], argv[2], &o, &err)) {
         fprintf(stderr, "%s: %s\n", argv[0], err.msg);
@@ -122,14 +139,21 @@ int cli_diff(int argc, char **argv)
         g_string_free(m, TRUE);
     }
     if (pdf) {
-        char *d = g_path_get_dirname(pdf);
-        if (g_mkdir_with_parents(d, 0755)) {
-            fprintf(stderr, "%s: cannot create %s: %s\n", argv[0], d, g_strerror(errno));
-            g_free(d);
+        char *dir = g_path_get_dirname(pdf);
+        if (g_mkdir_with_parents(dir, 0755)) {
+            fprintf(stderr, "%s: cannot create %s: %s\n", argv[0], dir, g_strerror(errno));
+            g_free(dir);
             goto done;
         }
-        g_free(d);
-        if (dpdf_write(r, pdf, pdf_time(argv[1], argv[2]), &err)) {
+        g_free(dir);
+        time_t created = 0;
+        const char *date_source = "SOURCE_DATE_EPOCH";
+        if (!cli_source_date(&created, argv[0])) {
+            created = dpdf_inputs_time(r);
+            date_source = "date of the input files in the result stores (the newer)";
+        }
+        dpdf_opts po = {.created = created, .date_source = date_source, .template_sha256 = tsha};
+        if (dpdf_build(&d, r, t, &po, &err) || doc_write(d, pdf, &err)) {
             fprintf(stderr, "%s: %s\n", argv[0], err.msg);
             goto done;
         }
@@ -137,7 +161,12 @@ int cli_diff(int argc, char **argv)
     }
     rc = r->exit_status;
 done:
+    doc_free(d);
+    tpl_free(t);
     dif_free(r);
+    g_free(ttext);
+    g_free(tsha);
     g_free(pdf);
+    g_free(tpath);
     return rc;
 }

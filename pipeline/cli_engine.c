@@ -6,6 +6,7 @@
 #include "modes.h"
 #include "freevib.h"
 
+#include <errno.h>
 #include <glib.h>
 #include <jansson.h>
 #include <math.h>
@@ -29,6 +30,22 @@ int cli_report_error(const char *prog, const tv_err *err)
 {
     fprintf(stderr, "%s: %s\n", prog, err->msg);
     return err->code == TV_EINPUT || err->code == TV_EIO ? 2 : 1;
+}
+
+int cli_source_date(time_t *t, const char *prog)
+{
+    const char *e = getenv("SOURCE_DATE_EPOCH");
+    if (!e || !*e) return 0;
+    char *end = NULL;
+    errno = 0;
+    long long v = strtoll(e, &end, 10);
+    if (errno || *end || v < 0) {
+        fprintf(stderr, "%s: SOURCE_DATE_EPOCH must be a number of seconds (got '%s'); ignored\n",
+                prog, e);
+        return 0;
+    }
+    *t = (time_t)v;
+    return 1;
 }
 
 /* schema tag of a YAML file ("engine/1", "matrix/1", ...) or NULL */

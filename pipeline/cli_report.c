@@ -95,23 +95,6 @@ static void prop_free(prop_data *pd)
     g_free(pd->buf);
 }
 
-/* SOURCE_DATE_EPOCH (reproducible-builds.org) when set and valid */
-static int source_date(time_t *t, const char *prog)
-{
-    const char *e = getenv("SOURCE_DATE_EPOCH");
-    if (!e || !*e) return 0;
-    char *end = NULL;
-    errno = 0;
-    long long v = strtoll(e, &end, 10);
-    if (errno || *end || v < 0) {
-        fprintf(stderr, "%s: SOURCE_DATE_EPOCH must be a number of seconds (got '%s'); ignored\n",
-                prog, e);
-        return 0;
-    }
-    *t = (time_t)v;
-    return 1;
-}
-
 int cli_report(int argc, char **argv)
 {
     char *tpath = NULL, *out = NULL, *pngdir = NULL;
@@ -174,7 +157,7 @@ int cli_report(int argc, char **argv)
     }
     time_t created = 0;
     const char *date_source = "SOURCE_DATE_EPOCH";
-    if (!source_date(&created, argv[0])) {
+    if (!cli_source_date(&created, argv[0])) {
         created = dos_store_inputs_time(s);
         date_source = "date of the input files in the result store";
     }

@@ -1,20 +1,43 @@
-/* diffpdf: the revision diff (pipeline/diff.h) as an A4 PDF, drawn with plot/tbl/doc: a summary,
- * the changed input parameters, overlay plots of A and B (alternating shear against speed per
- * pitch with the allowable and the restricted ranges of each side; the Campbell diagram with the
- * natural frequency bands and critical speeds of each side) and the change tables, most
- * significant first.  Everything it shows comes from the dif_result (nothing is recomputed), so a
- * template renderer can replace it later without changing the numbers. */
+/* diffpdf: the revision diff (pipeline/diff.h) as a PDF laid out by a diff template
+ * (templates/diff.yaml: `tvcert: template/1`, `kind: diff`; template.h), with the dossier's
+ * rendering (rpt.h: headings, tables, figures, input hashes; figs.h: the overlay figures).
+ *
+ * The blocks of a diff template (template.h, TPL_DIFF_*): document-control (both stores, the
+ * tolerances, the date), input-hashes (both stores' input files with their SHA-256, every copy
+ * re-hashed), verdict-summary, changed-parameters, verdict-transitions, case-changes (A, B, Δ,
+ * Δ %, what is flagged; most significant first), restricted-changes, critical-speed-changes,
+ * natural-frequencies, stress-overlay (alternating shear vs speed per pitch: A solid blue, B
+ * dashed vermilion, the allowable, both sides' restricted bands), campbell-overlay, only-in-a,
+ * only-in-b, incomparable, warnings, conclusion, page-break.  Blocks that compare cases say so in
+ * one sentence when the stores are not comparable.
+ *
+ * Everything shown comes from the dif_result and the two stores' input copies; nothing is
+ * recomputed, so the PDF and `tvcert diff --json` agree.  The document is deterministic: the same
+ * stores, template and options give byte-identical PDFs (the date is the caller's).
+ *
+ * Errors: 0 or a negative TV_E* code with the message in err (TV_EINPUT: not a diff template, or a
+ * placeholder without a value). */
 #ifndef DIFFPDF_H
 #define DIFFPDF_H
 
 #include "diff.h"
 #include "doc.h"
+#include "template.h"
 
 #include <time.h>
 
-/* Build the document (caller doc_free()s).  created: the PDF date (see doc_meta). */
-int dpdf_build(doc **out, const dif_result *r, time_t created, tv_err *err);
-/* Build and write it atomically to pdf_path (the directory must exist). TV_EIO names the path. */
-int dpdf_write(const dif_result *r, const char *pdf_path, time_t created, tv_err *err);
+typedef struct dpdf_opts {
+    time_t created;              /* date of issue: SOURCE_DATE_EPOCH or dpdf_inputs_time */
+    const char *date_source;     /* in words; NULL: "given by the caller" */
+    const char *template_sha256; /* of the template file (listed with the inputs); NULL: none */
+} dpdf_opts;
+
+/* The newer of the two stores' input-copy modification times (as the dossier's date of issue),
+ * 0 when no copy can be read. */
+time_t dpdf_inputs_time(const dif_result *r);
+
+/* Build the document (caller doc_free()s) from template t (kind diff). */
+int dpdf_build(doc **out, const dif_result *r, const tpl_template *t, const dpdf_opts *o,
+               tv_err *err);
 
 #endif

@@ -739,8 +739,7 @@ static void blk_document_control(builder *B)
 
 static void blk_input_hashes(builder *B)
 {
-    const rpt_inputs *sets[1] = {&B->s->inputs};
-    int bad = rpt_inputs_table(&B->R, sets, NULL, 1,
+    int bad = rpt_inputs_table(&B->R, &B->s->inputs,
                                "Input files of the survey with their SHA-256, as recorded by the "
                                "run; each copy in the store was hashed again for this dossier",
                                "template", B->R.t->path, B->o->template_sha256);

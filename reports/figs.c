@@ -200,7 +200,7 @@ static int campbell_side(plot *p, const fig_campbell_data *cd, int side, const c
     static const plot_color mc[3] = {PLOT_BLUE, PLOT_PURPLE, PLOT_SKY};
     static const plot_color sc[2] = {PLOT_BLUE, PLOT_VERMILION};
     for (int m = 0; m < cd->nmodes && !rc; m++) {
-        if (!(cd->f_lo[m] < f_max_hz)) continue;
+        if (!(cd->f_lo[m] < f_max_hz) || !(cd->f_hi[m] > cd->f_min_hz)) continue;
         char lab[128];
         plot_color col = side < 0 ? mc[m % 3] : sc[side];
         if (side < 0)
@@ -244,13 +244,13 @@ static int campbell_frame(plot **out, const fig_campbell_data *cd, tv_err *err)
     plot *p = NULL;
     int rc = new_plot(&p, "Engine speed (rev/min)", "Frequency (Hz)", PLOT_LINEAR, err);
     if (rc) return rc;
-    if (!(cd->rpm_max > 0) || !(cd->f_max_hz > 0)) {
+    if (!(cd->rpm_max > 0) || !(cd->f_max_hz > cd->f_min_hz) || !(cd->f_min_hz >= 0)) {
         plot_free(p);
         return tv_err_set(err, TV_EINPUT,
                           "Campbell diagram: speed and frequency ranges must be > 0");
     }
     rc = plot_set_range(p, PLOT_X, 0, cd->rpm_max, err);
-    if (!rc) rc = plot_set_range(p, PLOT_Y, 0, cd->f_max_hz, err);
+    if (!rc) rc = plot_set_range(p, PLOT_Y, cd->f_min_hz, cd->f_max_hz, err);
     if (!rc && cd->op_hi_rpm > cd->op_lo_rpm) {
         char lab[80];
         snprintf(lab, sizeof lab, "survey range %.0f–%.0f rev/min", cd->op_lo_rpm, cd->op_hi_rpm);

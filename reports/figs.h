@@ -68,7 +68,9 @@ int fig_order_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, dou
  * bands over the whole speed axis, with f_mid[m] as a line), engine-order lines 0.5 … max_order
  * (step 0.5; labelled at the edge: "1½", "2", …), the operating range shaded, the critical speeds
  * (rpm[i], f[i]) marked with their labels (text[i] may be NULL).  rpm_max: right end of the axis;
- * f_max_hz: top of the frequency axis (modes above it are left out of the drawing). */
+ * f_max_hz: top of the frequency axis (modes above it are left out of the drawing); f_min_hz: its
+ * bottom (0, the default, or higher to look closely at a band: the orders that stay below it
+ * are not drawn). */
 typedef struct fig_campbell_data {
     int nmodes;
     const double *f_lo, *f_hi, *f_mid;
@@ -78,6 +80,7 @@ typedef struct fig_campbell_data {
     int ncrit;
     const double *crit_rpm, *crit_hz;
     const char *const *crit_text;
+    double f_min_hz;
 } fig_campbell_data;
 int fig_campbell(plot **out, const fig_campbell_data *cd, tv_err *err);
 /* Both revisions in one Campbell diagram: the axes, order lines and survey range from a; the

@@ -325,34 +325,28 @@ char *rpt_inputs_id(const rpt_inputs *const *sets, int nsets)
     return id;
 }
 
-int rpt_inputs_table(rpt *R, const rpt_inputs *const *sets, const char *const *side, int nsets,
-                     const char *caption, const char *extra_role, const char *extra_path,
-                     const char *extra_sha256)
+int rpt_inputs_table(rpt *R, const rpt_inputs *in, const char *caption, const char *extra_role,
+                     const char *extra_path, const char *extra_sha256)
 {
-    const int off = side ? 1 : 0, nc = 3 + off;
-    const char *heads[4] = {"Set", "Role", "File", "SHA-256"};
-    const char *const *h = side ? heads : heads + 1;
-    tbl *t = rpt_table(R, nc, caption, h, "llll");
+    const char *heads[] = {"Role", "File", "SHA-256"};
+    const double w[] = {17, 0, 106}; /* a SHA-256 in mono on one line */
+    tbl *t = rpt_table_w(R, 3, caption, heads, "lll", w);
     if (!t) return 0;
-    if (side) tbl_set_column(t, 0, "Set", TBL_LEFT, 10, NULL);
-    tbl_set_column(t, off, "Role", TBL_LEFT, 17, NULL);
-    tbl_set_column(t, off + 2, "SHA-256", TBL_LEFT, 106, NULL);
     int bad = 0;
-    for (int k = 0; k < nsets; k++)
-        for (int i = 0; i < sets[k]->n; i++) {
-            const rpt_input *d = &sets[k]->in[i];
-            const char *cells[4] = {side ? side[k] : NULL, d->role, d->path, d->sha256};
-            rpt_row(R, t, side ? cells : cells + 1);
-            tbl_set_cell_style(t, -1, off + 2, TBL_MONO, NULL);
-            if (rpt_inputs_bad(d)) {
-                bad++;
-                tbl_set_cell_style(t, -1, off + 2, TBL_MONO | TBL_BAD, NULL);
-            }
+    for (int i = 0; i < in->n; i++) {
+        const rpt_input *d = &in->in[i];
+        const char *cells[] = {d->role, d->path, d->sha256};
+        rpt_row(R, t, cells);
+        tbl_set_cell_style(t, -1, 2, TBL_MONO, NULL);
+        if (rpt_inputs_bad(d)) {
+            bad++;
+            tbl_set_cell_style(t, -1, 2, TBL_MONO | TBL_BAD, NULL);
         }
+    }
     if (extra_sha256) {
-        const char *cells[4] = {side ? "" : NULL, extra_role, extra_path, extra_sha256};
-        rpt_row(R, t, side ? cells : cells + 1);
-        tbl_set_cell_style(t, -1, off + 2, TBL_MONO, NULL);
+        const char *cells[] = {extra_role, extra_path, extra_sha256};
+        rpt_row(R, t, cells);
+        tbl_set_cell_style(t, -1, 2, TBL_MONO, NULL);
     }
     rpt_table_done(R, t);
     return bad;

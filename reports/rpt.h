@@ -113,12 +113,11 @@ int rpt_inputs_nbad(const rpt_inputs *s);
 /* Append every recorded SHA-256 to acc (for the inputs id: the first 12 hex digits of the SHA-256
  * of the concatenation; rpt_inputs_id does that over nsets sets). */
 char *rpt_inputs_id(const rpt_inputs *const *sets, int nsets);
-/* The table of the input files: one row per input, "Role | File | SHA-256", with a first column
- * "Set" holding side[k] when side is not NULL (the diff: A, B); a copy that does not match its
- * recorded hash is shown red with its own hash.  extra_role/path/sha256 (NULL: none): one more
- * row (the template file).  Returns the number of bad copies. */
-int rpt_inputs_table(rpt *R, const rpt_inputs *const *sets, const char *const *side, int nsets,
-                     const char *caption_markup, const char *extra_role, const char *extra_path,
-                     const char *extra_sha256);
+/* The table of a store's input files: "Role | File | SHA-256", one row per input; a copy that
+ * does not match its recorded hash (or cannot be read) has its hash in red.  extra_role, _path,
+ * _sha256 (extra_sha256 NULL: none): one more row (the template file).  Returns the number of
+ * bad copies. */
+int rpt_inputs_table(rpt *R, const rpt_inputs *in, const char *caption_markup,
+                     const char *extra_role, const char *extra_path, const char *extra_sha256);
 
 #endif

@@ -222,7 +222,8 @@ static const tpl_key DIFF_KEYS[] = {
     {"diff.tolerance.rel_pct", "relative tolerance in per cent (e.g. 1)"},
     {"diff.tolerance.abs_mpa", "absolute tolerance of stresses, MPa"},
     {"diff.tolerance.rule", "the tolerance rule in words"},
-    {"diff.f1.text", "the fundamental's band A → B in words (or \"not available\")"},
+    {"diff.f1.text", "the fundamental's band, A's to B's: \"898–954 Hz to 969–1029 Hz\" (or "
+                     "\"not available\")"},
     {"diff.top.id", "the most significant changed case (A's id; \"none\")"},
     {"diff.top.change", "its change in words"},
     {"diff.conclusion", "one sentence: what revision B did to the certification results"},
