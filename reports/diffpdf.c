@@ -192,34 +192,48 @@ static char *case_words(const dif_result *r, const dif_case *c)
     return g_string_free(g, FALSE);
 }
 
-/* the conclusion in one sentence */
+/* how the text names a side: "revision B", or "result set B" when both carry the same revision */
+static const char *side_name(const dif_result *r, int k, char *buf, size_t n)
+{
+    if (!strcmp(rev_of(&r->a), rev_of(&r->b)))
+        snprintf(buf, n, "result set %s", k ? "B" : "A");
+    else
+        snprintf(buf, n, "revision %s", rev_of(side_of(r, k)));
+    return buf;
+}
+
+/* the conclusion in one sentence, its subject B: "Revision B turns ..." */
 static char *conclusion_sentence(const dif_result *r)
 {
     const dif_summary *s = &r->sum;
-    const char *ra = rev_of(&r->a), *rb = rev_of(&r->b);
+    char na[64], nb[64];
+    side_name(r, 0, na, sizeof na);
+    side_name(r, 1, nb, sizeof nb);
+    nb[0] = (char)g_ascii_toupper(nb[0]);
     if (!r->comparable)
-        return g_strdup_printf("cannot be compared with revision %s: the two result sets come "
-                               "from different matrices, limits or model settings",
-                               ra);
+        return g_strdup_printf("%s cannot be compared with %s: the two result sets come from "
+                               "different matrices, limits or model settings",
+                               nb, na);
     if (s->pass_to_fail)
-        return g_strdup_printf("turns %d case(s) that pass with revision %s into failures: it is "
-                               "not acceptable without a new assessment of those cases",
-                               s->pass_to_fail, ra);
+        return g_strdup_printf("%s turns %d case(s) that pass with %s into failures: it is not "
+                               "acceptable without a new assessment of those cases",
+                               nb, s->pass_to_fail, na);
     if (r->exit_status == 0)
-        return g_strdup_printf("leaves every certification result of revision %s unchanged "
-                               "within tolerance",
-                               ra);
+        return g_strdup_printf("%s leaves every certification result of %s unchanged within "
+                               "tolerance",
+                               nb, na);
     int fail_b = r->b.nverdict[MX_V_FAIL];
     if (s->fail_to_pass && fail_b == 0 && r->b.nband == 0)
-        return g_strdup_printf("removes every failure of revision %s (%d case(s) now pass) and "
-                               "leaves no restricted speed range",
-                               ra, s->fail_to_pass);
+        return g_strdup_printf("%s removes every failure of %s (%d case(s) now pass) and leaves "
+                               "no restricted speed range",
+                               nb, na, s->fail_to_pass);
     if (s->fail_to_pass)
-        return g_strdup_printf("turns %d failing case(s) of revision %s into passes and none the "
-                               "other way, but %d case(s) still fail and %d restricted speed "
-                               "range(s) remain with revision %s",
-                               s->fail_to_pass, ra, fail_b, r->b.nband, rb);
-    return g_strdup_printf("changes %d case(s) beyond tolerance without changing a verdict", s->flagged);
+        return g_strdup_printf("%s turns %d failing case(s) of %s into passes and none the other "
+                               "way, but %d case(s) still fail and %d restricted speed range(s) "
+                               "remain",
+                               nb, s->fail_to_pass, na, fail_b, r->b.nband);
+    return g_strdup_printf("%s changes %d case(s) beyond tolerance without changing a verdict", nb,
+                           s->flagged);
 }
 
 static void fill_values(dbuilder *B)
@@ -1053,20 +1067,24 @@ static void blk_conclusion(dbuilder *B)
     const dif_result *r = B->r;
     const dif_summary *s = &r->sum;
     rpt *R = &B->R;
-    const char *ra = rev_of(&r->a), *rb = rev_of(&r->b);
+    char ra[64], rb[64], Rb[64];
+    side_name(r, 0, ra, sizeof ra);
+    side_name(r, 1, rb, sizeof rb);
+    snprintf(Rb, sizeof Rb, "%s", rb);
+    Rb[0] = (char)g_ascii_toupper(Rb[0]);
     if (!r->comparable) {
         rpt_para(R,
-                 "<b>Conclusion: revision %s %s.</b> %d difference(s) of matrix, limits or model "
-                 "are listed above; rerun one revision with the other's matrix to compare them.",
-                 rb, rpt_get("diff.conclusion", R), r->nincomp);
+                 "<b>Conclusion: %s.</b> %d difference(s) of matrix, limits or model are listed "
+                 "above; rerun one revision with the other's matrix to compare them.",
+                 rpt_get("diff.conclusion", R), r->nincomp);
         return;
     }
     char *pw = params_words(r);
     if (s->params_physical)
-        rpt_para_left(R, "Revision %s differs from revision %s in %d physical input value%s: %s.", rb,
-                 ra, s->params_physical, s->params_physical == 1 ? "" : "s", pw);
+        rpt_para_left(R, "%s differs from %s in %d physical input value%s: %s.", Rb, ra,
+                      s->params_physical, s->params_physical == 1 ? "" : "s", pw);
     else
-        rpt_para(R, "Revisions %s and %s do not differ in any physical input value.", ra, rb);
+        rpt_para(R, "%s and %s do not differ in any physical input value.", Rb, ra);
     g_free(pw);
     rpt_para(R,
              "Of the %d cases matched by their settings, %d changed beyond tolerance (%s) and %d "
@@ -1074,14 +1092,14 @@ static void blk_conclusion(dbuilder *B)
              s->matched, s->flagged, rpt_get("diff.tolerance.rule", R), s->within);
     if (s->pass_to_fail) {
         char *ids = id_list(r, DIF_F_PASS_TO_FAIL, 12);
-        rpt_para(R, "<b>%d case%s that pass%s with revision %s fail%s with revision %s</b>: %s.",
+        rpt_para(R, "<b>%d case%s that pass%s with %s fail%s with %s</b>: %s.",
                  s->pass_to_fail, s->pass_to_fail == 1 ? "" : "s",
                  s->pass_to_fail == 1 ? "es" : "", ra, s->pass_to_fail == 1 ? "s" : "", rb, ids);
         g_free(ids);
     }
     if (s->fail_to_pass) {
         char *ids = id_list(r, DIF_F_FAIL_TO_PASS, 12);
-        rpt_para(R, "%d case%s that fail%s with revision %s pass%s with revision %s: %s.",
+        rpt_para(R, "%d case%s that fail%s with %s pass%s with %s: %s.",
                  s->fail_to_pass, s->fail_to_pass == 1 ? "" : "s",
                  s->fail_to_pass == 1 ? "s" : "", ra, s->fail_to_pass == 1 ? "es" : "", rb, ids);
         g_free(ids);
@@ -1127,10 +1145,10 @@ static void blk_conclusion(dbuilder *B)
     char *wa = bands_words(&r->a), *wb = bands_words(&r->b);
     if (r->a.nband || r->b.nband)
         rpt_para(R,
-                 "Restricted speed ranges: %d appeared, %d vanished, %d moved. Revision %s has %d "
-                 "(%s), revision %s has %d (%s).",
-                 s->bands_appeared, s->bands_vanished, s->bands_moved, ra, r->a.nband, wa, rb,
-                 r->b.nband, wb);
+                 "Restricted speed ranges: %d appeared, %d vanished, %d moved. %c%s has %d (%s), "
+                 "%s has %d (%s).",
+                 s->bands_appeared, s->bands_vanished, s->bands_moved, g_ascii_toupper(ra[0]),
+                 ra + 1, r->a.nband, wa, rb, r->b.nband, wb);
     else
         rpt_para(R, "Neither revision has a restricted speed range.");
     g_free(wa);
@@ -1145,12 +1163,12 @@ static void blk_conclusion(dbuilder *B)
         rpt_para(R, "%d case(s) of A and %d of B have no counterpart and are not compared.",
                  s->only_a, s->only_b);
     int fb = r->b.nverdict[MX_V_FAIL], fr = r->b.nverdict[MX_V_FAILED_TO_RUN];
-    rpt_para(R, "<b>Conclusion: revision %s %s.</b>%s", rb, rpt_get("diff.conclusion", R),
+    rpt_para(R, "<b>Conclusion: %s.</b>%s", rpt_get("diff.conclusion", R),
              fr ? " Some cases of B failed to run: its survey cannot be assessed in full."
              : fb || r->b.nband
-                 ? " Revision B itself does not meet 14 CFR 33.43 / CS-E 340 over the whole "
-                   "survey range without restriction; its own dossier states the restrictions."
-                 : " Every case of revision B that runs passes, with no restricted speed range.");
+                 ? " B itself does not meet 14 CFR 33.43 / CS-E 340 over the whole survey range "
+                   "without restriction; its own dossier states the restrictions."
+                 : " Every case of B that runs passes, with no restricted speed range.");
 }
 
 /* ------------------------------------------------------------------ the document */

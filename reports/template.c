@@ -226,7 +226,8 @@ static const tpl_key DIFF_KEYS[] = {
                      "\"not available\")"},
     {"diff.top.id", "the most significant changed case (A's id; \"none\")"},
     {"diff.top.change", "its change in words"},
-    {"diff.conclusion", "one sentence: what revision B did to the certification results"},
+    {"diff.conclusion", "one sentence, its subject B: what revision B did to the certification "
+                        "results (\"Revision B turns ...\")"},
 };
 
 static const tpl_key *key_table(tpl_kind kind, size_t *n)

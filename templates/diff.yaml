@@ -31,7 +31,7 @@ sections:
   - title: Result
     page_break: true
     text: |
-      In one sentence: revision {b.engine.revision} {diff.conclusion}.
+      In one sentence: {diff.conclusion}.
     blocks: [verdict-summary]
 
   - title: Changed input parameters
