@@ -37,6 +37,26 @@
  *         - case-pages: {kinds: [throttle, misfire, transient, extra], worst_per_pitch: true,
  *                        restricted: true, ids: [p6-n4000]}
  *
+ * A diff template has the same shape with kind: diff and the diff's blocks (options in braces):
+ *
+ *   tvcert: template/1
+ *   kind: diff
+ *   title: "Revision diff: {a.engine.name}, revision {a.engine.revision} → {b.engine.revision}"
+ *   report_number: "TVD-{a.matrix.name}-{a.engine.revision}-{b.engine.revision}-{report.inputs_id}"
+ *   sections:
+ *     - title: Result
+ *       text: "Exit status {diff.exit_status}: {diff.conclusion}."
+ *       blocks: [document-control, input-hashes, verdict-summary, changed-parameters,
+ *                verdict-transitions]
+ *     - title: Cases
+ *       blocks:
+ *         - case-changes: {rows: flagged, max_rows: 40}     rows: flagged | all | within
+ *         - changed-parameters: {documentary: false}        leave out names, paths, revision
+ *         - campbell-overlay: {max_order: 20}
+ *         - stress-overlay                                   and, without options:
+ *                        restricted-changes, natural-frequencies, critical-speed-changes,
+ *                        only-in-a, only-in-b, incomparable, warnings, conclusion, page-break
+ *
  * Text is plain (no markup); a placeholder {key} is replaced by a value from the results (the
  * keys are listed by tpl_keys, and in README.md); "{{" and "}}" are literal braces.  Every
  * problem (YAML syntax, unknown key or block, wrong type, unknown placeholder, unterminated
