@@ -32,7 +32,9 @@ typedef struct fig_xy {
 typedef struct fig_span {
     double lo, hi;
     int lo_open, hi_open;
-    const char *label; /* NULL: "restricted lo–hi rev/min"; "": no label */
+    const char *label;   /* NULL: "restricted lo–hi rev/min"; "": no label */
+    fig_variant variant; /* FIG_A shaded; FIG_B shaded with dashed edges (two result sets) */
+    plot_color color;    /* PLOT_AUTO: vermilion */
 } fig_span;
 
 /* single points drawn as markers with a short text (e.g. the full-throttle case of a pitch) */
@@ -50,6 +52,13 @@ int fig_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, double al
                         const fig_span *bands, int nbands, double survey_lo_rpm,
                         double survey_hi_rpm, const fig_point *points, int npoints, tv_err *err);
 
+/* The same for two result sets (revision A vs B): the curves carry their variants and colours,
+ * the bands theirs (both sides' restricted ranges); the allowable is drawn black, so that it
+ * cannot be taken for a curve of B in vermilion. */
+int fig_stress_overlay(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
+                       const fig_span *bands, int nbands, double survey_lo_rpm,
+                       double survey_hi_rpm, tv_err *err);
+
 /* Per-order alternating shear amplitude vs mean speed for a few orders (one curve each, labelled
  * "order 1½"); the allowable line is drawn for scale when > 0. */
 int fig_order_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
@@ -59,7 +68,9 @@ int fig_order_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, dou
  * bands over the whole speed axis, with f_mid[m] as a line), engine-order lines 0.5 … max_order
  * (step 0.5; labelled at the edge: "1½", "2", …), the operating range shaded, the critical speeds
  * (rpm[i], f[i]) marked with their labels (text[i] may be NULL).  rpm_max: right end of the axis;
- * f_max_hz: top of the frequency axis (modes above it are left out of the drawing). */
+ * f_max_hz: top of the frequency axis (modes above it are left out of the drawing); f_min_hz: its
+ * bottom (0, the default, or higher to look closely at a band: the orders that stay below it
+ * are not drawn). */
 typedef struct fig_campbell_data {
     int nmodes;
     const double *f_lo, *f_hi, *f_mid;
@@ -69,8 +80,15 @@ typedef struct fig_campbell_data {
     int ncrit;
     const double *crit_rpm, *crit_hz;
     const char *const *crit_text;
+    double f_min_hz;
 } fig_campbell_data;
 int fig_campbell(plot **out, const fig_campbell_data *cd, tv_err *err);
+/* Both revisions in one Campbell diagram: the axes, order lines and survey range from a; the
+ * frequency bands, mean lines and critical speeds of a (blue, solid edges, circles) and b
+ * (vermilion, dashed edges, crosses), labelled "label_a: mode 1 …" / "label_b: …" in the legend;
+ * critical-speed texts are not drawn (the table gives them). */
+int fig_campbell_overlay(plot **out, const fig_campbell_data *a, const fig_campbell_data *b,
+                         const char *label_a, const char *label_b, tv_err *err);
 
 /* Natural frequency vs crank angle (paper Fig. 11): one curve per mode given. */
 int fig_freq_vs_angle(plot **out, const fig_xy *curves, int ncurves, tv_err *err);
