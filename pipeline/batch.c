@@ -148,6 +148,29 @@ typedef struct slot {
     double t0;
 } slot;
 
+/* rough simulated seconds of a case, for the dispatch order */
+static double case_cost(const mx_case *c)
+{
+    const case_spec *cs = &c->spec;
+    if (cs->duration > 0) return cs->duration;
+    if (cs->kind == CASE_TRANSIENT) return cs->ramp_s + cs->hold_s + 0.1;
+    return 0.3;
+}
+
+/* stable insertion sort by descending cost (a few hundred cases) */
+static void sort_by_cost(const mx_matrix *m, int *todo, int n)
+{
+    for (int i = 1; i < n; i++) {
+        int v = todo[i], j = i;
+        double cv = case_cost(&m->cases[v]);
+        while (j > 0 && case_cost(&m->cases[todo[j - 1]]) < cv) {
+            todo[j] = todo[j - 1];
+            j--;
+        }
+        todo[j] = v;
+    }
+}
+
 /* Run cases todo[0..n) with o->jobs workers; res[case] gets each finished case's slim result.
  * Returns 0, TV_EINTERRUPT or TV_EIO. */
 static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
@@ -444,6 +467,9 @@ int batch_run(const mx_matrix *m, const char *dir, const batch_opts *o, batch_st
             }
         }
     }
+    /* longest cases first (a transient simulates ramp + hold seconds, a steady case ~0.3 s), so that
+     * no worker is left alone with a long case at the end; the store does not depend on the order */
+    sort_by_cost(m, todo, ntodo);
     if (o->mpi) {
         MPI_Bcast(&prep_rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
         MPI_Bcast(&ntodo, 1, MPI_INT, 0, MPI_COMM_WORLD);
