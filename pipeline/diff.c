@@ -1,6 +1,8 @@
 /* diff: two result stores compared case by case (see diff.h for the rules). */
 #include "diff.h"
 
+#include "cfg.h"
+
 #include "store.h"
 #include "version.h"
 
@@ -62,16 +64,6 @@ static int id_ok(const char *s)
     for (const char *p = s; *p; p++)
         if (!g_ascii_isalnum(*p) && *p != '.' && *p != '-' && *p != '_') return 0;
     return 1;
-}
-
-static char *file_sha256(const char *path)
-{
-    gchar *data = NULL;
-    gsize len = 0;
-    if (!g_file_get_contents(path, &data, &len, NULL)) return NULL;
-    char *s = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)data, len);
-    g_free(data);
-    return s;
 }
 
 /* load a JSON file: TV_EIO if it cannot be opened, TV_EINPUT if it does not parse */
@@ -197,9 +189,7 @@ static int side_load(dif_side *s, const char *dir, GPtrArray *warn, tv_err *err)
         if (rc == TV_EIO) tv_err_prefix(err, "%s is not a result store: ", dir);
         goto cleanup;
     }
-    char *sha = file_sha256(mpath);
-    snprintf(s->manifest_sha256, sizeof s->manifest_sha256, "%s", sha ? sha : "");
-    g_free(sha);
+    cfg_file_sha256(mpath, s->manifest_sha256);
     const json_t *m = s->manifest;
     const json_t *cases = json_object_get(m, "cases");
     static const char *const need[] = {"matrix", "engine", "limits", "model"};

@@ -261,17 +261,10 @@ static void load_row_polar(cfg_doc *d, const cfg_node *n, const char *kp, const 
         g_free(path);
         return;
     }
-    gchar *text = NULL;
-    gsize len = 0;
     int i = b->npolar++;
     b->polar_path[i] = path;
     b->polar[i] = pol;
-    if (g_file_get_contents(path, &text, &len, NULL)) {
-        gchar *h = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)text, len);
-        snprintf(b->polar_sha256[i], sizeof b->polar_sha256[i], "%s", h);
-        g_free(h);
-        g_free(text);
-    }
+    cfg_file_sha256(path, b->polar_sha256[i]);
     b->row_polar[row] = i;
 }
 
@@ -741,14 +734,7 @@ done:
     rc = cfg_errors_to(d, err);
     if (!rc) {
         ed->data = cfg_to_json(d);
-        gchar *text = NULL;
-        gsize len = 0;
-        if (g_file_get_contents(path, &text, &len, NULL)) {
-            gchar *h = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)text, len);
-            snprintf(ed->sha256, sizeof ed->sha256, "%s", h);
-            g_free(h);
-            g_free(text);
-        }
+        cfg_file_sha256(path, ed->sha256);
     }
     cfg_free(d);
     if (rc) {

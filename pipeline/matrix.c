@@ -1014,16 +1014,6 @@ static void parse_extra(ld *L, const cfg_node *root)
     }
 }
 
-static char *file_sha256(const char *path)
-{
-    gchar *t = NULL;
-    gsize n = 0;
-    if (!g_file_get_contents(path, &t, &n, NULL)) return NULL;
-    char *h = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)t, n);
-    g_free(t);
-    return h;
-}
-
 /* path relative to the matrix file's directory (absolute paths stay), lexically normalised */
 static char *matrix_relative(const mx_matrix *m, const char *rel)
 {
@@ -1125,11 +1115,9 @@ static void parse_measurements(ld *L, const cfg_node *root, GString *extra)
             cfg_errorf(d, kn, kk,
                        "the capture's sidecar %s says pitch_in %g in, but case '%s' is at %g in",
                        me.sidecar ? me.sidecar : "", me.pitch_in, cid, kc_case->spec.pitch_in);
-        char *h = file_sha256(me.capture), *hs = me.sidecar ? file_sha256(me.sidecar) : NULL;
-        snprintf(me.sha256, sizeof me.sha256, "%s", h ? h : "");
-        snprintf(me.sidecar_sha256, sizeof me.sidecar_sha256, "%s", hs ? hs : "");
-        g_free(h);
-        g_free(hs);
+        cfg_file_sha256(me.capture, me.sha256);
+        me.sidecar_sha256[0] = '\0';
+        if (me.sidecar) cfg_file_sha256(me.sidecar, me.sidecar_sha256);
         /* result name: the capture's name without its extension; the case id appended when two
          * entries share a name (one capture attached to two cases) */
         gchar *base = g_path_get_basename(me.capture);
@@ -1286,14 +1274,7 @@ done:
     }
     if (!rc) {
         m->data = cfg_to_json(d);
-        gchar *text = NULL;
-        gsize len = 0;
-        if (g_file_get_contents(path, &text, &len, NULL)) {
-            gchar *h = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)text, len);
-            snprintf(m->sha256, sizeof m->sha256, "%s", h);
-            g_free(h);
-            g_free(text);
-        }
+        cfg_file_sha256(path, m->sha256);
         m->ncase = (int)L.cases->len;
         m->cases = (mx_case *)g_array_free(L.cases, FALSE);
         L.cases = NULL;

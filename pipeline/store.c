@@ -1,6 +1,8 @@
 /* store: result store files, atomic writes, the lock, the manifest. */
 #include "store.h"
 
+#include "cfg.h"
+
 #include "correlate.h"
 #include "encoder.h"
 #include "freevib.h"
@@ -363,16 +365,6 @@ typedef struct inputs {
     int *meas_capture, *meas_sidecar; /* per measurement: index into in (sidecar -1: none) */
 } inputs;
 
-static char *file_sha(const char *path)
-{
-    gchar *t = NULL;
-    gsize n = 0;
-    if (!g_file_get_contents(path, &t, &n, NULL)) return g_strdup("");
-    char *h = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)t, n);
-    g_free(t);
-    return h;
-}
-
 static int copy_taken(const inputs *L, int upto, const char *name)
 {
     for (int j = 0; j < upto; j++)
@@ -462,11 +454,7 @@ json_t *store_inputs_json(const mx_matrix *m)
     json_t *a = json_array();
     for (int i = 0; i < L.n; i++) {
         input *x = &L.in[i];
-        if (!x->sha[0]) {
-            char *h = file_sha(x->path);
-            snprintf(x->sha, 65, "%s", h);
-            g_free(h);
-        }
+        if (!x->sha[0]) cfg_file_sha256(x->path, x->sha);
         json_array_append_new(a, json_pack("{s:s, s:s, s:s, s:s}", "role", x->role, "path", x->path,
                                            "sha256", x->sha, "copy", x->copy));
     }
@@ -616,7 +604,8 @@ json_t *store_measurement_json(const mx_matrix *m, int k, const json_t *case_res
     enc_capture *cap = NULL;
     enc_result *er = NULL;
     tv_err err = {0};
-    char *sha = file_sha(me->capture);
+    char sha[65];
+    cfg_file_sha256(me->capture, sha);
     if (strcmp(sha, me->sha256)) {
         tv_err_set(&err, TV_EINPUT,
                    "%s changed (or went missing) after the matrix was loaded: SHA-256 %s, was %s",
@@ -648,7 +637,6 @@ json_t *store_measurement_json(const mx_matrix *m, int k, const json_t *case_res
     json_object_set_new(j, "status", json_string("ok"));
 cleanup:
     if (err.code) json_object_set_new(j, "reason", json_string(err.msg));
-    g_free(sha);
     enc_result_free(er);
     enc_capture_free(cap);
     return j;
