@@ -914,31 +914,12 @@ static int render_page(const doc *d, cairo_t *cr, int pgi, cairo_surface_t *pdf,
     return 0;
 }
 
-static cairo_status_t to_bytes(void *closure, const unsigned char *data, unsigned int len)
-{
-    g_byte_array_append((GByteArray *)closure, data, len);
-    return CAIRO_STATUS_SUCCESS;
-}
-
-/* g_file_set_contents: temporary file in the same directory, fsync, rename; the temporary is
- * removed on failure */
-static int save_bytes(const char *path, const GByteArray *b, tv_err *err)
-{
-    GError *ge = NULL;
-    if (!g_file_set_contents(path, (const gchar *)b->data, (gssize)b->len, &ge)) {
-        int rc = tv_err_set(err, TV_EIO, "%s: cannot write: %s", path, ge ? ge->message : "?");
-        g_clear_error(&ge);
-        return rc;
-    }
-    return 0;
-}
-
 int doc_write(doc *d, const char *pdf_path, tv_err *err)
 {
     int rc = ensure_layout(d, err);
     if (rc) return rc;
     GByteArray *bytes = g_byte_array_new();
-    cairo_surface_t *s = cairo_pdf_surface_create_for_stream(to_bytes, bytes, PAGE_W, PAGE_H);
+    cairo_surface_t *s = cairo_pdf_surface_create_for_stream(plot_byte_sink, bytes, PAGE_W, PAGE_H);
     cairo_t *cr = NULL;
     if (cairo_surface_status(s)) {
         rc = tv_err_set(err, TV_EINTERNAL, "%s: cairo: %s", pdf_path,
@@ -969,7 +950,7 @@ int doc_write(doc *d, const char *pdf_path, tv_err *err)
                         cairo_status_to_string(cairo_surface_status(s)));
         goto cleanup;
     }
-    rc = save_bytes(pdf_path, bytes, err);
+    rc = plot_save_bytes(pdf_path, bytes, err);
 cleanup:
     if (cr) cairo_destroy(cr);
     cairo_surface_destroy(s);
@@ -997,9 +978,9 @@ int doc_write_png(doc *d, const char *dir, double dpi, tv_err *err)
         char *path = g_build_filename(dir, name, NULL);
         rc = render_page(d, cr, p, NULL, NULL, err);
         cairo_destroy(cr);
-        if (!rc && cairo_surface_write_to_png_stream(s, to_bytes, bytes) != CAIRO_STATUS_SUCCESS)
+        if (!rc && cairo_surface_write_to_png_stream(s, plot_byte_sink, bytes) != CAIRO_STATUS_SUCCESS)
             rc = tv_err_set(err, TV_EINTERNAL, "%s: cannot encode PNG", path);
-        if (!rc) rc = save_bytes(path, bytes, err);
+        if (!rc) rc = plot_save_bytes(path, bytes, err);
         g_free(path);
         cairo_surface_destroy(s);
         g_byte_array_unref(bytes);

@@ -1843,7 +1843,7 @@ cleanup:
 
 /* ---------------------------------------------------------------- files */
 
-static cairo_status_t to_bytes(void *closure, const unsigned char *data, unsigned int len)
+cairo_status_t plot_byte_sink(void *closure, const unsigned char *data, unsigned int len)
 {
     g_byte_array_append((GByteArray *)closure, data, len);
     return CAIRO_STATUS_SUCCESS;
@@ -1851,7 +1851,7 @@ static cairo_status_t to_bytes(void *closure, const unsigned char *data, unsigne
 
 /* write atomically: g_file_set_contents writes a temporary file in the same directory and renames
  * it, removing the temporary on failure */
-static int save_bytes(const char *path, const GByteArray *b, tv_err *err)
+int plot_save_bytes(const char *path, const GByteArray *b, tv_err *err)
 {
     GError *ge = NULL;
     if (!g_file_set_contents(path, (const gchar *)b->data, (gssize)b->len, &ge)) {
@@ -1899,11 +1899,11 @@ int plot_write_png(const plot *p, const char *path, int width_px, int height_px,
     }
     double k = dpi / 72.0;
     if ((rc = draw_on(p, s, width_px / k, height_px / k, k, err))) goto cleanup;
-    if (cairo_surface_write_to_png_stream(s, to_bytes, b) != CAIRO_STATUS_SUCCESS) {
+    if (cairo_surface_write_to_png_stream(s, plot_byte_sink, b) != CAIRO_STATUS_SUCCESS) {
         rc = surface_fail(s, path, err);
         goto cleanup;
     }
-    rc = save_bytes(path, b, err);
+    rc = plot_save_bytes(path, b, err);
 cleanup:
     if (s) cairo_surface_destroy(s);
     g_byte_array_unref(b);
@@ -1924,7 +1924,7 @@ int plot_write_svg(const plot *p, const char *path, double width_pt, double heig
     GByteArray *b = g_byte_array_new();
     cairo_surface_t *s = NULL;
     if ((rc = vector_size_ok(path, width_pt, height_pt, err))) goto cleanup;
-    s = cairo_svg_surface_create_for_stream(to_bytes, b, width_pt, height_pt);
+    s = cairo_svg_surface_create_for_stream(plot_byte_sink, b, width_pt, height_pt);
     if (cairo_surface_status(s)) {
         rc = surface_fail(s, path, err);
         goto cleanup;
@@ -1935,7 +1935,7 @@ int plot_write_svg(const plot *p, const char *path, double width_pt, double heig
         rc = surface_fail(s, path, err);
         goto cleanup;
     }
-    rc = save_bytes(path, b, err);
+    rc = plot_save_bytes(path, b, err);
 cleanup:
     if (s) cairo_surface_destroy(s);
     g_byte_array_unref(b);
@@ -1949,7 +1949,7 @@ int plot_write_pdf(const plot *p, const char *path, double width_pt, double heig
     GByteArray *b = g_byte_array_new();
     cairo_surface_t *s = NULL;
     if ((rc = vector_size_ok(path, width_pt, height_pt, err))) goto cleanup;
-    s = cairo_pdf_surface_create_for_stream(to_bytes, b, width_pt, height_pt);
+    s = cairo_pdf_surface_create_for_stream(plot_byte_sink, b, width_pt, height_pt);
     if (cairo_surface_status(s)) {
         rc = surface_fail(s, path, err);
         goto cleanup;
@@ -1969,7 +1969,7 @@ int plot_write_pdf(const plot *p, const char *path, double width_pt, double heig
         rc = surface_fail(s, path, err);
         goto cleanup;
     }
-    rc = save_bytes(path, b, err);
+    rc = plot_save_bytes(path, b, err);
 cleanup:
     if (s) cairo_surface_destroy(s);
     g_byte_array_unref(b);

@@ -16,6 +16,7 @@
 #include "err.h"
 
 #include <cairo.h>
+#include <glib.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <time.h>
@@ -149,5 +150,10 @@ int plot_log_ticks(double lo, double hi, int max_ticks, double *ticks, int cap);
  * distinct ticks. step is the linear step (ignored for PLOT_LOG). */
 void plot_tick_labels(const double *ticks, int n, double step, plot_scale scale,
                       char (*labels)[PLOT_LABEL_MAX]);
+
+/* Output helpers shared with doc.c: a cairo write function appending to a GByteArray, and an atomic
+ * write of the bytes (temporary file in the same directory, then rename; TV_EIO with the path). */
+cairo_status_t plot_byte_sink(void *closure, const unsigned char *data, unsigned int len);
+int plot_save_bytes(const char *path, const GByteArray *b, tv_err *err);
 
 #endif
