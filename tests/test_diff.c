@@ -24,36 +24,11 @@ static char *tmp, *store_a, *store_b;
 
 /* ---- helpers ------------------------------------------------------------------------------- */
 
-/* tvcert ARGS... (NULL-terminated): exit status, stdout and stderr (caller frees) */
-static int tvcert(char **out, char **err, ...)
-{
-    GPtrArray *a = g_ptr_array_new();
-    g_ptr_array_add(a, (gpointer)tvt_tvcert());
-    va_list ap;
-    va_start(ap, err);
-    for (const char *s = va_arg(ap, const char *); s; s = va_arg(ap, const char *))
-        g_ptr_array_add(a, (gpointer)s);
-    va_end(ap);
-    g_ptr_array_add(a, NULL);
-    char *o = NULL, *e = NULL;
-    int rc = tvt_run_argv(&o, &e, (char *const *)a->pdata);
-    g_ptr_array_free(a, TRUE);
-    if (out)
-        *out = o;
-    else
-        free(o);
-    if (err)
-        *err = e;
-    else
-        free(e);
-    return rc;
-}
-
 /* tvcert diff A B --json [extra args]: the parsed JSON (caller decrefs) and the exit status */
 static json_t *diff_json(const char *a, const char *b, int *rc, const char *x1, const char *x2)
 {
     char *out = NULL, *err = NULL;
-    *rc = tvcert(&out, &err, "diff", a, b, "--json", x1, x2, NULL);
+    *rc = tvt_run_tvcert(&out, &err, "diff", a, b, "--json", x1, x2, NULL);
     json_error_t je;
     json_t *j = json_loads(out, 0, &je);
     if (!j)
@@ -177,11 +152,11 @@ static int setup(void **state)
     store_a = g_build_filename(tmp, "smoke-A", NULL);
     store_b = g_build_filename(tmp, "smoke-B", NULL);
     char *e = NULL;
-    int rc = tvcert(NULL, &e, "run", "cases/matrices/smoke.yaml", "--out", store_a, "-q", NULL);
+    int rc = tvt_run_tvcert(NULL, &e, "run", "cases/matrices/smoke.yaml", "--out", store_a, "-q", NULL);
     if (rc == 0) {
         free(e);
         rc =
-            tvcert(NULL, &e, "run", "cases/matrices/smoke-revB.yaml", "--out", store_b, "-q", NULL);
+            tvt_run_tvcert(NULL, &e, "run", "cases/matrices/smoke-revB.yaml", "--out", store_b, "-q", NULL);
     }
     if (rc) fprintf(stderr, "# setup: tvcert run failed (%d): %s\n", rc, e);
     free(e);
@@ -227,7 +202,7 @@ static void test_self(void **state)
     }
     json_decref(d);
     char *out = NULL;
-    rc = tvcert(&out, NULL, "diff", store_a, store_a, NULL);
+    rc = tvt_run_tvcert(&out, NULL, "diff", store_a, store_a, NULL);
     assert_int_equal(rc, 0);
     assert_contains(out, "Changed input parameters: 0");
     assert_contains(out, "Result: exit 0");
@@ -343,7 +318,7 @@ static void test_rev_a_rev_b(void **state)
     json_decref(d);
     /* the text report and the PDF */
     char *pdf = g_build_filename(tmp, "AB", "diff.pdf", NULL), *out = NULL, *err = NULL;
-    rc = tvcert(&out, &err, "diff", store_a, store_b, "-o", pdf, NULL);
+    rc = tvt_run_tvcert(&out, &err, "diff", store_a, store_b, "-o", pdf, NULL);
     assert_int_equal(rc, want);
     assert_contains(out, "engine  crankshaft.segments[1].radius_stiffness_mm: 6 → 6.5");
     assert_contains(out, "revision: \"A\" → \"B\"   (documentary)");
@@ -427,7 +402,7 @@ static void test_missing_extra_renamed(void **state)
     assert_int_equal(summary_int(d, "flagged"), 0);
     json_decref(d);
     char *out = NULL;
-    rc = tvcert(&out, NULL, "diff", store_a, x, NULL);
+    rc = tvt_run_tvcert(&out, NULL, "diff", store_a, x, NULL);
     assert_int_equal(rc, 1);
     assert_contains(out, "only in A  p8-n3000");
     assert_contains(out, "only in B  p6-n4000");
@@ -578,7 +553,7 @@ static void test_verdicts_and_bands(void **state)
                                                   "delta")) < 0);
     json_decref(d);
     char *out = NULL;
-    rc = tvcert(&out, NULL, "diff", store_a, f1, NULL);
+    rc = tvt_run_tvcert(&out, NULL, "diff", store_a, f1, NULL);
     assert_int_equal(rc, 3);
     assert_contains(out, "appeared  6 in");
     assert_contains(out, "PASS → FAIL");
@@ -605,7 +580,7 @@ static void test_incomparable(void **state)
     char *mpath = tvt_write_file(tmp, "smoke-kf28.yaml", v->str);
     char *kf = g_build_filename(tmp, "smoke-kf28", NULL);
     char *err = NULL;
-    assert_int_equal(tvcert(NULL, &err, "run", mpath, "--out", kf, "-q", NULL), 0);
+    assert_int_equal(tvt_run_tvcert(NULL, &err, "run", mpath, "--out", kf, "-q", NULL), 0);
     free(err);
     int rc;
     json_t *d = diff_json(store_a, kf, &rc, NULL, NULL);
@@ -619,7 +594,7 @@ static void test_incomparable(void **state)
     assert_null(incomp_entry(d, "engine")); /* the engine path is documentary */
     assert_int_equal(json_array_size(json_object_get(d, "cases")), 0);
     json_decref(d);
-    rc = tvcert(NULL, &err, "diff", store_a, kf, NULL);
+    rc = tvt_run_tvcert(NULL, &err, "diff", store_a, kf, NULL);
     assert_int_equal(rc, 2);
     assert_contains(err, "incomparable");
     assert_contains(err, "limits.factors.notch_kf: 2.5 → 2.8");
@@ -634,7 +609,7 @@ static void test_incomparable(void **state)
     json_array_set_new(sp, 1, json_integer(5500));
     save(ax, "manifest.json", m);
     json_decref(m);
-    rc = tvcert(NULL, &err, "diff", store_a, ax, NULL);
+    rc = tvt_run_tvcert(NULL, &err, "diff", store_a, ax, NULL);
     assert_int_equal(rc, 2);
     assert_contains(err, "axes.speeds_rpm[1]: 5000 → 5500");
     free(err);
@@ -643,7 +618,7 @@ static void test_incomparable(void **state)
     json_object_set_new(json_object_get(m, "model"), "zeta_fundamental", json_real(0.03));
     save(mo, "manifest.json", m);
     json_decref(m);
-    rc = tvcert(NULL, &err, "diff", store_a, mo, NULL);
+    rc = tvt_run_tvcert(NULL, &err, "diff", store_a, mo, NULL);
     assert_int_equal(rc, 2);
     assert_contains(err, "model.zeta_fundamental: 0.02 → 0.03");
     free(err);
@@ -657,13 +632,13 @@ static void test_bad_input(void **state)
     (void)state;
     char *err = NULL, *out = NULL;
     char *none = g_build_filename(tmp, "does-not-exist", NULL);
-    assert_int_equal(tvcert(NULL, &err, "diff", store_a, none, NULL), 2);
+    assert_int_equal(tvt_run_tvcert(NULL, &err, "diff", store_a, none, NULL), 2);
     assert_contains(err, "no such result store");
     free(err);
     /* an empty directory: no manifest; --json still gives JSON */
     char *empty = g_build_filename(tmp, "empty", NULL);
     g_mkdir_with_parents(empty, 0755);
-    assert_int_equal(tvcert(&out, &err, "diff", empty, store_a, "--json", NULL), 2);
+    assert_int_equal(tvt_run_tvcert(&out, &err, "diff", empty, store_a, "--json", NULL), 2);
     assert_contains(err, "manifest.json");
     json_t *j = json_loads(out, 0, NULL);
     assert_non_null(j);
@@ -678,18 +653,18 @@ static void test_bad_input(void **state)
     json_object_set_new(manifest_case(m, "p6-n3000"), "status", json_string("pending"));
     save(inc, "manifest.json", m);
     json_decref(m);
-    assert_int_equal(tvcert(NULL, &err, "diff", store_a, inc, NULL), 2);
+    assert_int_equal(tvt_run_tvcert(NULL, &err, "diff", store_a, inc, NULL), 2);
     assert_contains(err, "is incomplete: 1 of 6 cases pending");
     free(err);
     char *miss = copy_of_a("missing-result");
     char *rp = g_build_filename(miss, "cases", "p8-n3000", "result.json", NULL);
     assert_int_equal(g_unlink(rp), 0);
-    assert_int_equal(tvcert(NULL, &err, "diff", miss, store_a, NULL), 2);
+    assert_int_equal(tvt_run_tvcert(NULL, &err, "diff", miss, store_a, NULL), 2);
     assert_contains(err, "is incomplete: case p8-n3000");
     free(err);
     char *bad = copy_of_a("corrupt");
     char *junk = tvt_write_file(bad, "cases/p6-n3000/result.json", "{\"id\": \"p6-n3000\",");
-    assert_int_equal(tvcert(NULL, &err, "diff", store_a, bad, NULL), 2);
+    assert_int_equal(tvt_run_tvcert(NULL, &err, "diff", store_a, bad, NULL), 2);
     assert_contains(err, "not valid JSON");
     free(err);
     /* a result.json of another case under this id */
@@ -698,16 +673,16 @@ static void test_bad_input(void **state)
     json_object_set_new(r, "hash", json_string("0000"));
     save(other, "cases/p6-n3000/result.json", r);
     json_decref(r);
-    assert_int_equal(tvcert(NULL, &err, "diff", store_a, other, NULL), 2);
+    assert_int_equal(tvt_run_tvcert(NULL, &err, "diff", store_a, other, NULL), 2);
     assert_contains(err, "belongs to another case");
     free(err);
     /* options */
-    assert_int_equal(tvcert(NULL, &err, "diff", store_a, store_a, "--rel-tol", "-1", NULL), 2);
+    assert_int_equal(tvt_run_tvcert(NULL, &err, "diff", store_a, store_a, "--rel-tol", "-1", NULL), 2);
     assert_contains(err, "tolerances");
     free(err);
-    assert_int_equal(tvcert(NULL, &err, "diff", store_a, NULL), 2);
+    assert_int_equal(tvt_run_tvcert(NULL, &err, "diff", store_a, NULL), 2);
     free(err);
-    assert_int_equal(tvcert(&out, NULL, "diff", "--help", NULL), 0);
+    assert_int_equal(tvt_run_tvcert(&out, NULL, "diff", "--help", NULL), 0);
     assert_contains(out, "Exit status");
     free(out);
     g_free(none), g_free(empty), g_free(inc), g_free(miss), g_free(rp), g_free(bad), free(junk);

@@ -38,54 +38,9 @@ static char *path_in(const char *dir, const char *name)
     return g_build_filename(dir, name, NULL);
 }
 
-/* tvcert ARGS... (NULL-terminated): exit status; stdout and stderr (caller frees, or NULL) */
-static int tvcert(char **out, char **err, ...)
-{
-    GPtrArray *a = g_ptr_array_new();
-    g_ptr_array_add(a, (gpointer)tvt_tvcert());
-    va_list ap;
-    va_start(ap, err);
-    for (const char *s = va_arg(ap, const char *); s; s = va_arg(ap, const char *))
-        g_ptr_array_add(a, (gpointer)s);
-    va_end(ap);
-    g_ptr_array_add(a, NULL);
-    char *o = NULL, *e = NULL;
-    int rc = tvt_run_argv(&o, &e, (char *const *)a->pdata);
-    g_ptr_array_free(a, TRUE);
-    if (out)
-        *out = o;
-    else
-        free(o);
-    if (err)
-        *err = e;
-    else
-        free(e);
-    return rc;
-}
-
-/* a poppler tool with up to six arguments (NULL-terminated): its stdout (caller frees) */
-static char *tool(const char *exe_name, const char *a1, const char *a2, const char *a3,
-                  const char *a4, const char *a5, const char *a6)
-{
-    char *exe = g_find_program_in_path(exe_name);
-    if (!exe) {
-        print_error("%s not found on PATH (poppler-utils)\n", exe_name);
-        fail();
-    }
-    char *argv[8] = {exe,        (char *)a1, (char *)a2, (char *)a3,
-                     (char *)a4, (char *)a5, (char *)a6, NULL};
-    char *out = NULL, *err = NULL;
-    int rc = tvt_run_argv(&out, &err, argv);
-    if (rc) print_error("%s failed (%d): %s\n", exe_name, rc, err ? err : "");
-    assert_int_equal(rc, 0);
-    free(err);
-    g_free(exe);
-    return out;
-}
-
 static int pdf_pages(const char *pdf)
 {
-    char *info = tool("pdfinfo", pdf, NULL, NULL, NULL, NULL, NULL);
+    char *info = tvt_run_tool("pdfinfo", pdf, NULL, NULL, NULL, NULL, NULL);
     const char *p = strstr(info, "Pages:");
     assert_non_null(p);
     int n = atoi(p + 6);
@@ -95,7 +50,7 @@ static int pdf_pages(const char *pdf)
 
 static char *pdf_text(const char *pdf)
 {
-    return tool("pdftotext", "-layout", pdf, "-", NULL, NULL, NULL);
+    return tvt_run_tool("pdftotext", "-layout", pdf, "-", NULL, NULL, NULL);
 }
 
 static void keep(const char *pdf, const char *name)
@@ -116,8 +71,8 @@ static void keep(const char *pdf, const char *name)
 static int diff_pdf(const char *a, const char *b, const char *pdf, const char *tpl, char **err)
 {
     char *out = NULL;
-    int rc = tpl ? tvcert(&out, err, "diff", a, b, "-o", pdf, "--template", tpl, NULL)
-                 : tvcert(&out, err, "diff", a, b, "-o", pdf, NULL);
+    int rc = tpl ? tvt_run_tvcert(&out, err, "diff", a, b, "-o", pdf, "--template", tpl, NULL)
+                 : tvt_run_tvcert(&out, err, "diff", a, b, "-o", pdf, NULL);
     free(out);
     return rc;
 }
@@ -186,11 +141,11 @@ static int setup(void **state)
     store_b = path_in(tmp, "smoke-B");
     store_f = path_in(tmp, "smoke-A-fail");
     char *e = NULL;
-    int rc = tvcert(NULL, &e, "run", "cases/matrices/smoke.yaml", "--out", store_a, "-q", NULL);
+    int rc = tvt_run_tvcert(NULL, &e, "run", "cases/matrices/smoke.yaml", "--out", store_a, "-q", NULL);
     if (rc == 0) {
         free(e);
         rc =
-            tvcert(NULL, &e, "run", "cases/matrices/smoke-revB.yaml", "--out", store_b, "-q", NULL);
+            tvt_run_tvcert(NULL, &e, "run", "cases/matrices/smoke-revB.yaml", "--out", store_b, "-q", NULL);
     }
     if (rc) {
         fprintf(stderr, "# setup: tvcert run failed (%d): %s\n", rc, e);
@@ -242,7 +197,7 @@ static void test_diff_pdf(void **state)
     keep(pdf, "smoke-diff.pdf");
     int pages = pdf_pages(pdf);
     assert_true(pages >= 5 && pages <= 14);
-    char *p1 = tool("pdftotext", "-f", "1", "-l", "1", pdf, "-");
+    char *p1 = tvt_run_tool("pdftotext", "-f", "1", "-l", "1", pdf, "-");
     char want[64];
     snprintf(want, sizeof want, "Page 1 of %d", pages);
     assert_contains(p1, want);
@@ -266,7 +221,7 @@ static void test_diff_pdf(void **state)
         if (r->cases[i].flagged) g_ptr_array_add(flagged, r->a.cases[r->cases[i].ia].id);
     assert_true(flagged->len > 0);
     /* every font embedded */
-    char *fonts = tool("pdffonts", pdf, NULL, NULL, NULL, NULL, NULL);
+    char *fonts = tvt_run_tool("pdffonts", pdf, NULL, NULL, NULL, NULL, NULL);
     char **lines = g_strsplit(fonts, "\n", -1);
     int nfont = 0;
     for (int i = 2; lines[i]; i++) {
@@ -548,7 +503,7 @@ static void test_bad_templates(void **state)
     free(err);
     assert_false(g_file_test(pdf, G_FILE_TEST_EXISTS));
     assert_int_equal(
-        tvcert(NULL, &err, "report", store_a, "--template", DIFF_TPL, "-o", pdf, NULL), 2);
+        tvt_run_tvcert(NULL, &err, "report", store_a, "--template", DIFF_TPL, "-o", pdf, NULL), 2);
     assert_contains(err, "a diff template, not a dossier template");
     free(err);
     assert_false(g_file_test(pdf, G_FILE_TEST_EXISTS));

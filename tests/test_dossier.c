@@ -38,34 +38,9 @@ static char *path_in(const char *dir, const char *name)
     return g_build_filename(dir, name, NULL);
 }
 
-static char *tool6(const char *exe_name, const char *a1, const char *a2, const char *a3,
-                   const char *a4, const char *a5, const char *a6)
-{
-    char *exe = g_find_program_in_path(exe_name);
-    if (!exe) {
-        print_error("%s not found on PATH (poppler-utils)\n", exe_name);
-        fail();
-    }
-    char *argv[8] = {exe,        (char *)a1, (char *)a2, (char *)a3,
-                     (char *)a4, (char *)a5, (char *)a6, NULL};
-    char *out = NULL, *err = NULL;
-    int rc = tvt_run_argv(&out, &err, argv);
-    if (rc) print_error("%s failed (%d): %s\n", exe_name, rc, err ? err : "");
-    assert_int_equal(rc, 0);
-    free(err);
-    g_free(exe);
-    return out;
-}
-
-static char *tool(const char *exe_name, const char *a1, const char *a2, const char *a3,
-                  const char *a4, const char *a5)
-{
-    return tool6(exe_name, a1, a2, a3, a4, a5, NULL);
-}
-
 static int pdf_pages(const char *pdf)
 {
-    char *info = tool("pdfinfo", pdf, NULL, NULL, NULL, NULL);
+    char *info = tvt_run_tool("pdfinfo", pdf, NULL, NULL, NULL, NULL, NULL);
     const char *p = strstr(info, "Pages:");
     assert_non_null(p);
     int n = atoi(p + 6);
@@ -76,7 +51,7 @@ static int pdf_pages(const char *pdf)
 /* pdftotext -layout of the whole document */
 static char *pdf_text(const char *pdf)
 {
-    return tool("pdftotext", "-layout", pdf, "-", NULL, NULL);
+    return tvt_run_tool("pdftotext", "-layout", pdf, "-", NULL, NULL, NULL);
 }
 
 static void keep(const char *pdf, const char *name)
@@ -188,7 +163,7 @@ static void test_regulator_dossier(void **state)
     keep(pdf, "smoke-regulator.pdf");
     int pages = pdf_pages(pdf);
     /* the count the document states in its footers */
-    char *p1 = tool6("pdftotext", "-f", "1", "-l", "1", pdf, "-");
+    char *p1 = tvt_run_tool("pdftotext", "-f", "1", "-l", "1", pdf, "-");
     char want[64];
     snprintf(want, sizeof want, "Page 1 of %d", pages);
     assert_contains(p1, want);
@@ -215,7 +190,7 @@ static void test_regulator_dossier(void **state)
     dos_store_free(s);
     free(ttext);
     /* every font embedded */
-    char *fonts = tool("pdffonts", pdf, NULL, NULL, NULL, NULL);
+    char *fonts = tvt_run_tool("pdffonts", pdf, NULL, NULL, NULL, NULL, NULL);
     int nfont = 0;
     char **lines = g_strsplit(fonts, "\n", -1);
     for (int i = 2; lines[i]; i++) {

@@ -114,6 +114,25 @@ char *tvt_read_file(const char *path)
     return out;
 }
 
+char *tvt_run_tool(const char *exe_name, const char *a1, const char *a2, const char *a3,
+                   const char *a4, const char *a5, const char *a6)
+{
+    char *exe = g_find_program_in_path(exe_name);
+    if (!exe) {
+        print_error("%s not found on PATH\n", exe_name);
+        fail();
+    }
+    char *argv[8] = {exe,        (char *)a1, (char *)a2, (char *)a3,
+                     (char *)a4, (char *)a5, (char *)a6, NULL};
+    char *out = NULL, *err = NULL;
+    int rc = tvt_run_argv(&out, &err, argv);
+    if (rc) print_error("%s failed (%d): %s\n", exe_name, rc, err ? err : "");
+    assert_int_equal(rc, 0);
+    free(err);
+    g_free(exe);
+    return out;
+}
+
 const char *tvt_tvcert(void)
 {
     const char *t = getenv("TVCERT");

@@ -50,6 +50,11 @@ char *tvt_read_file(const char *path);
 int tvt_run_tvcert(char **out, char **err, const char *arg0, ...);
 /* the same with an argv array */
 int tvt_run_argv(char **out, char **err, char *const *argv);
+/* Run a program found on PATH (e.g. a poppler tool) with up to six arguments (NULL-terminated, NULLs
+ * after the last are ignored); the test fails if it is missing or exits non-zero. Returns its stdout
+ * (caller frees). */
+char *tvt_run_tool(const char *exe_name, const char *a1, const char *a2, const char *a3,
+                   const char *a4, const char *a5, const char *a6);
 /* path of the tvcert binary */
 const char *tvt_tvcert(void);
 
