@@ -38,21 +38,6 @@ static char *path_in(const char *dir, const char *name)
     return g_build_filename(dir, name, NULL);
 }
 
-static int pdf_pages(const char *pdf)
-{
-    char *info = tvt_run_tool("pdfinfo", pdf, NULL, NULL, NULL, NULL, NULL);
-    const char *p = strstr(info, "Pages:");
-    assert_non_null(p);
-    int n = atoi(p + 6);
-    free(info);
-    return n;
-}
-
-static char *pdf_text(const char *pdf)
-{
-    return tvt_run_tool("pdftotext", "-layout", pdf, "-", NULL, NULL, NULL);
-}
-
 static void keep(const char *pdf, const char *name)
 {
     const char *dir = getenv("TVCERT_DIFF_KEEP");
@@ -195,7 +180,7 @@ static void test_diff_pdf(void **state)
     assert_int_equal(rc, 1); /* the diff's own exit status: changes beyond tolerance */
     free(err);
     keep(pdf, "smoke-diff.pdf");
-    int pages = pdf_pages(pdf);
+    int pages = tvt_pdf_pages(pdf);
     assert_true(pages >= 5 && pages <= 14);
     char *p1 = tvt_run_tool("pdftotext", "-f", "1", "-l", "1", pdf, "-");
     char want[64];
@@ -234,7 +219,7 @@ static void test_diff_pdf(void **state)
     assert_true(nfont >= 3);
     g_strfreev(lines);
     free(fonts);
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     /* the changed parameter by its path, both revisions' labels, the result */
     assert_contains(text, "crankshaft.segments[1].radius_stiffness_mm");
     assert_contains(text, "Revision diff: Saito");
@@ -282,7 +267,7 @@ static void test_verdict_transitions(void **state)
     assert_int_equal(diff_pdf(store_a, store_f, pdf, NULL, &err), 3);
     free(err);
     keep(pdf, "smoke-diff-pass-to-fail.pdf");
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     char *ln = row_of(text, "p6-n5000", "PASS → FAIL"); /* the case table */
     if (!ln) print_error("no row of p6-n5000 with PASS → FAIL in\n%s", text);
     assert_non_null(ln);
@@ -298,7 +283,7 @@ static void test_verdict_transitions(void **state)
     free(text);
     assert_int_equal(diff_pdf(store_f, store_a, pdf, NULL, &err), 1);
     free(err);
-    text = pdf_text(pdf);
+    text = tvt_pdf_text(pdf);
     ln = row_of(text, "p6-n5000", "FAIL → PASS");
     assert_non_null(ln);
     g_free(ln);
@@ -335,7 +320,7 @@ static void test_reproducible(void **state)
     struct tm tm;
     gmtime_r(&newest, &tm);
     strftime(date, sizeof date, "%Y-%m-%d (date of the input files", &tm);
-    char *text = pdf_text(x);
+    char *text = tvt_pdf_text(x);
     assert_contains(text, date);
     free(text);
     g_setenv("SOURCE_DATE_EPOCH", "1700000000", TRUE);
@@ -345,7 +330,7 @@ static void test_reproducible(void **state)
     free(err);
     g_unsetenv("SOURCE_DATE_EPOCH");
     assert_same_bytes(x, y);
-    text = pdf_text(x);
+    text = tvt_pdf_text(x);
     assert_contains(text, "2023-11-14 (SOURCE_DATE_EPOCH)");
     free(text);
     g_free(x);
@@ -379,7 +364,7 @@ static void test_every_key_resolves(void **state)
     assert_int_equal(rc, 0);
     char *pdf = path_in(tmp, "keys.pdf");
     assert_int_equal(doc_write(d, pdf, &err), 0);
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     assert_contains(text, "a.engine.revision = [A]");
     assert_contains(text, "b.engine.revision = [A]"); /* the edited copy of A */
     assert_contains(text, "diff.exit_status = [3]");
@@ -413,7 +398,7 @@ static void test_block_options(void **state)
     if (rc != 1) print_error("%s", err);
     assert_int_equal(rc, 1);
     free(err);
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     assert_contains(text, "Every matched case, most significant first");
     assert_contains(text, "the first 3 of 6");
     assert_contains(text, "crankshaft.segments[1].radius_stiffness_mm");
@@ -440,7 +425,7 @@ static void test_incomparable(void **state)
     assert_int_equal(diff_pdf(store_a, mo, pdf, NULL, &err), 2);
     assert_contains(err, "incomparable");
     free(err);
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     assert_contains(text, "A and B are not comparable");
     assert_contains(text, "model.zeta_fundamental");
     assert_contains(text, "Result: exit status 2");

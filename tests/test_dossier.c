@@ -38,22 +38,6 @@ static char *path_in(const char *dir, const char *name)
     return g_build_filename(dir, name, NULL);
 }
 
-static int pdf_pages(const char *pdf)
-{
-    char *info = tvt_run_tool("pdfinfo", pdf, NULL, NULL, NULL, NULL, NULL);
-    const char *p = strstr(info, "Pages:");
-    assert_non_null(p);
-    int n = atoi(p + 6);
-    free(info);
-    return n;
-}
-
-/* pdftotext -layout of the whole document */
-static char *pdf_text(const char *pdf)
-{
-    return tvt_run_tool("pdftotext", "-layout", pdf, "-", NULL, NULL, NULL);
-}
-
 static void keep(const char *pdf, const char *name)
 {
     const char *dir = getenv("TVCERT_DOSSIER_KEEP");
@@ -161,7 +145,7 @@ static void test_regulator_dossier(void **state)
     char *pdf = path_in(tmp, "reg.pdf");
     free(report(store, REG, pdf, 0));
     keep(pdf, "smoke-regulator.pdf");
-    int pages = pdf_pages(pdf);
+    int pages = tvt_pdf_pages(pdf);
     /* the count the document states in its footers */
     char *p1 = tvt_run_tool("pdftotext", "-f", "1", "-l", "1", pdf, "-");
     char want[64];
@@ -209,7 +193,7 @@ static void test_regulator_dossier(void **state)
     g_strfreev(lines);
     free(fonts);
     /* every case id with a verdict on its row of the results table; the hashes; Campbell */
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     json_t *m = load(store, "manifest.json"), *e;
     size_t i;
     json_array_foreach(json_object_get(m, "cases"), i, e)
@@ -266,7 +250,7 @@ static void test_reproducible(void **state)
     assert_memory_equal(x, y, nx);
     g_free(x);
     g_free(y);
-    char *text = pdf_text(a);
+    char *text = tvt_pdf_text(a);
     assert_contains(text, "2023-11-14 (SOURCE_DATE_EPOCH)");
     free(text);
     g_free(a);
@@ -301,7 +285,7 @@ static void test_failed_case(void **state)
     char *pdf = path_in(tmp, "crashed.pdf");
     free(report(copy, REG, pdf, 0));
     keep(pdf, "smoke-crashed.pdf");
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     const char *r = row_of(text, "p6-n5000");
     assert_non_null(r);
     char *ln = line_at(r);
@@ -425,9 +409,9 @@ static void test_summary_template(void **state)
     char *pdf = path_in(tmp, "summary.pdf");
     free(report(store, "templates/summary.yaml", pdf, 0));
     keep(pdf, "smoke-summary.pdf");
-    int pages = pdf_pages(pdf);
+    int pages = tvt_pdf_pages(pdf);
     assert_true(pages >= 2 && pages <= 6);
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     assert_contains(text, "Torsional vibration survey summary");
     assert_contains(text, "Finding");
     assert_contains(text, "1 UNREACHABLE"); /* counted, not listed: no case FAILS */
@@ -524,7 +508,7 @@ static void test_overlay_and_measurements(void **state)
     char *pdf = path_in(tmp, "extended.pdf");
     free(report(copy, tpl, pdf, 0));
     keep(pdf, "smoke-extended.pdf");
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     assert_contains(text, "p6-n3000-rigid (rigid model)"); /* named on the flexible case's page */
     assert_contains(text, "dashed: rigid model of the same operating point");
     assert_contains(text, "nonexistent-case, which is not in this store");
@@ -579,7 +563,7 @@ static void test_blade_element_store(void **state)
     char *pdf = path_in(tmp, "bem.pdf");
     free(report(bs, tpl, pdf, 0));
     keep(pdf, "bem-propeller.pdf");
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     assert_contains(text, "derived by the blade-element method");
     assert_contains(text, "Fit RMS / max");
     assert_contains(text, "given directly in the survey matrix");
@@ -626,7 +610,7 @@ static void test_figure_row_and_ticks(void **state)
     char *pdf = path_in(tmp, "rows.pdf");
     assert_int_equal(doc_write(d, pdf, &err), 0);
     doc_free(d);
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     assert_contains(text, "Left axis (rad/s)");
     assert_contains(text, "Right axis (MPa)");
     assert_contains(text, "Full-width axis (rad/s)");
@@ -665,7 +649,7 @@ static void test_every_key_resolves(void **state)
     assert_int_equal(rc, 0);
     char *pdf = path_in(tmp, "keys.pdf");
     assert_int_equal(doc_write(d, pdf, &err), 0);
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     assert_contains(text, "engine.revision = [A]");
     assert_contains(text, "limits.survey_rpm.1 = [6050]");
     assert_contains(text, "summary.unreachable = [1]");
@@ -701,7 +685,7 @@ static void test_incomplete_and_altered_store(void **state)
     char *err = report(copy, REG, pdf, 1);
     assert_contains(err, "incomplete");
     free(err);
-    char *text = pdf_text(pdf);
+    char *text = tvt_pdf_text(pdf);
     const char *r = row_of(text, "p8-n3000");
     assert_non_null(r);
     char *ln = line_at(r);

@@ -133,6 +133,21 @@ char *tvt_run_tool(const char *exe_name, const char *a1, const char *a2, const c
     return out;
 }
 
+int tvt_pdf_pages(const char *pdf)
+{
+    char *info = tvt_run_tool("pdfinfo", pdf, NULL, NULL, NULL, NULL, NULL);
+    const char *p = strstr(info, "Pages:");
+    assert_non_null(p);
+    int n = atoi(p + 6);
+    free(info);
+    return n;
+}
+
+char *tvt_pdf_text(const char *pdf)
+{
+    return tvt_run_tool("pdftotext", "-layout", pdf, "-", NULL, NULL, NULL);
+}
+
 const char *tvt_tvcert(void)
 {
     const char *t = getenv("TVCERT");

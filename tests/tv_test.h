@@ -55,6 +55,9 @@ int tvt_run_argv(char **out, char **err, char *const *argv);
  * (caller frees). */
 char *tvt_run_tool(const char *exe_name, const char *a1, const char *a2, const char *a3,
                    const char *a4, const char *a5, const char *a6);
+/* pdfinfo's page count; pdftotext -layout of the whole document (caller frees) */
+int tvt_pdf_pages(const char *pdf);
+char *tvt_pdf_text(const char *pdf);
 /* path of the tvcert binary */
 const char *tvt_tvcert(void);
 
