@@ -2,6 +2,8 @@
  * spectra (the method and the formats are described in encoder.h). */
 #include "encoder.h"
 
+#include "textline.h"
+
 #include "cfg.h"
 #include "spectrum.h"
 
@@ -90,39 +92,9 @@ cleanup:
 
 /* ---- CSV ------------------------------------------------------------------------------------- */
 
-typedef struct field {
-    size_t b, e; /* byte offsets within the line, trimmed */
-} field;
+typedef tl_field field;
 
 #define CSV_MAX_FIELDS 64
-
-static size_t split_csv(const char *s, size_t len, field *f, size_t max)
-{
-    size_t n = 0, b = 0;
-    for (size_t i = 0; i <= len; i++) {
-        if (i == len || s[i] == ',') {
-            size_t fb = b, fe = i;
-            while (fb < fe && isspace((unsigned char)s[fb])) fb++;
-            while (fe > fb && isspace((unsigned char)s[fe - 1])) fe--;
-            if (n < max) f[n] = (field){fb, fe};
-            n++;
-            b = i + 1;
-        }
-    }
-    return n;
-}
-
-static int parse_num(const char *s, field f, double *v)
-{
-    char buf[128];
-    size_t n = f.e - f.b;
-    if (n == 0 || n >= sizeof buf) return 0;
-    memcpy(buf, s + f.b, n);
-    buf[n] = '\0';
-    char *end;
-    *v = strtod(buf, &end);
-    return *end == '\0' && end != buf;
-}
 
 void enc_csv_clear(enc_csv *t)
 {
@@ -172,9 +144,9 @@ int enc_csv_read(const char *path, int ncol, const char *const *names, const cha
         size_t first = 0;
         while (first < ll && isspace((unsigned char)line[first])) first++;
         if (first == ll || line[first] == '#') continue;
-        size_t nt = split_csv(line, ll, f, CSV_MAX_FIELDS);
+        size_t nt = tl_split_csv(line, ll, f, CSV_MAX_FIELDS);
         double v0;
-        if (!header_seen && out->nrow == 0 && (names || !parse_num(line, f[0], &v0))) {
+        if (!header_seen && out->nrow == 0 && (names || !tl_parse_num(line, f[0], &v0))) {
             header_seen = 1;
             header_line = lineno;
             if (names) {
@@ -234,7 +206,7 @@ int enc_csv_read(const char *path, int ncol, const char *const *names, const cha
         for (int k = 0; k < nwant; k++) {
             field fk = f[idx[k]];
             double v;
-            int ok = parse_num(line, fk, &v);
+            int ok = tl_parse_num(line, fk, &v);
             if (!ok || !isfinite(v)) {
                 size_t fl = fk.e - fk.b;
                 rc = tv_err_set(err, TV_EINPUT, "%s:%d:%zu: column %d%s%s%s: %s (got \"%.*s\")",

@@ -1,6 +1,8 @@
 /* polar: section polar table reader (formats: polar.h). */
 #include "polar.h"
 
+#include "textline.h"
+
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -13,9 +15,7 @@
 #define POLAR_MAX_FIELDS 64
 
 /* one token of a line: [b, e) byte offsets */
-typedef struct tok {
-    size_t b, e;
-} tok;
+typedef tl_field tok;
 
 typedef struct parser {
     const char *name;
@@ -38,49 +38,6 @@ static void quote(char *buf, size_t n, const char *s, size_t len)
 {
     if (len > 40) len = 40;
     snprintf(buf, n, "\"%.*s\"", (int)len, s);
-}
-
-static size_t split_ws(const char *s, size_t len, tok *t, size_t max)
-{
-    size_t n = 0, i = 0;
-    while (i < len && n < max) {
-        while (i < len && isspace((unsigned char)s[i])) i++;
-        if (i >= len) break;
-        size_t b = i;
-        while (i < len && !isspace((unsigned char)s[i])) i++;
-        t[n++] = (tok){b, i};
-    }
-    return n;
-}
-
-/* comma fields, each trimmed of surrounding blanks (an empty field is b == e at its position) */
-static size_t split_csv(const char *s, size_t len, tok *t, size_t max)
-{
-    size_t n = 0, b = 0;
-    for (size_t i = 0; i <= len && n < max; i++) {
-        if (i == len || s[i] == ',') {
-            size_t fb = b, fe = i;
-            while (fb < fe && isspace((unsigned char)s[fb])) fb++;
-            while (fe > fb && isspace((unsigned char)s[fe - 1])) fe--;
-            t[n++] = (tok){fb, fe};
-            b = i + 1;
-        }
-    }
-    return n;
-}
-
-/* the whole token is a number (finite or not) */
-static int parse_num(const char *s, tok t, double *v)
-{
-    char buf[128];
-    size_t n = t.e - t.b;
-    if (n == 0 || n >= sizeof buf) return 0;
-    memcpy(buf, s + t.b, n);
-    buf[n] = '\0';
-    char *end;
-    errno = 0;
-    *v = strtod(buf, &end);
-    return *end == '\0' && end != buf;
 }
 
 static int tok_is(const char *s, tok t, const char *word)
@@ -137,7 +94,7 @@ static int data_row(parser *ps, const tok *t, size_t nt, const int idx[3], const
         tok f = t[idx[k]];
         quote(got, sizeof got, ps->line + f.b, f.e - f.b);
         char what[64];
-        if (!parse_num(ps->line, f, &v[k])) {
+        if (!tl_parse_num(ps->line, f, &v[k])) {
             snprintf(what, sizeof what, "%s%s: not a number", col_name[k], k == 0 ? unit : "");
             return fail(ps, f.b, what, got);
         }
@@ -215,7 +172,7 @@ int polar_parse(const char *text, size_t len, const char *name, polar_data **out
         if (skip_line(&ps)) continue;
         if (mode < 0) mode = memchr(ps.line, ',', ps.len) ? 1 : 0;
         if (mode == 1) break;
-        split_ws(ps.line, ps.len, t, 1);
+        tl_split_ws(ps.line, ps.len, t, 1);
         if (tok_is(ps.line, t[0], "alpha")) {
             header_line = ps.lineno;
             break;
@@ -230,15 +187,16 @@ int polar_parse(const char *text, size_t len, const char *name, polar_data **out
     ps.lineno = 0;
     while (next_line(&ps, text, len, &pos)) {
         if (skip_line(&ps)) continue;
-        size_t nt = mode ? split_csv(ps.line, ps.len, t, POLAR_MAX_FIELDS)
-                         : split_ws(ps.line, ps.len, t, POLAR_MAX_FIELDS);
+        size_t nt = mode ? tl_split_csv(ps.line, ps.len, t, POLAR_MAX_FIELDS)
+                         : tl_split_ws(ps.line, ps.len, t, POLAR_MAX_FIELDS);
+        if (nt > POLAR_MAX_FIELDS) nt = POLAR_MAX_FIELDS; /* columns beyond are never read */
         double v;
         if (mode == 0 && ps.lineno < header_line) continue; /* free text above the header */
         if (mode == 0 && ps.lineno == header_line) {
             if ((rc = header_columns(&ps, t, nt, idx, 0))) goto cleanup;
             continue;
         }
-        if (!data && !parse_num(ps.line, t[0], &v)) {
+        if (!data && !tl_parse_num(ps.line, t[0], &v)) {
             if (mode == 1) { /* CSV: the one header line, then data */
                 if ((rc = header_columns(&ps, t, nt, idx, 1))) goto cleanup;
                 data = 1;
