@@ -119,8 +119,8 @@ static void case_done(progress *p, const mx_case *c, const char *status, double 
 /* ---- workers ------------------------------------------------------------------------------ */
 
 /* the child: run one case and record it; never returns */
-static void worker(const mx_matrix *m, const store *s, const mx_case *c, const batch_opts *o,
-                   pid_t parent, const sigset_t *mask)
+static void worker(const mx_matrix *m, const simcase_prep *prep, const store *s, const mx_case *c,
+                   const batch_opts *o, pid_t parent, const sigset_t *mask)
 {
     signal(SIGCHLD, SIG_DFL);
     sigprocmask(SIG_SETMASK, mask, NULL);
@@ -130,7 +130,7 @@ static void worker(const mx_matrix *m, const store *s, const mx_case *c, const b
     if (o->fault_crash && !strcmp(o->fault_crash, c->id)) abort();
     simcase_out so;
     tv_err err = {0};
-    int rc = simcase_run(m->engine, &c->spec, &stop_flag, &so, &err);
+    int rc = simcase_run_prepared(m->engine, prep, &c->spec, &stop_flag, &so, &err);
     if (rc == TV_EINTERRUPT || (rc && stop_flag)) _exit(EXIT_INTERRUPTED);
     tv_err we = {0};
     if (store_case_write(s, c, so.result, &so, &we)) {
@@ -176,6 +176,13 @@ static void sort_by_cost(const mx_matrix *m, int *todo, int n)
 static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
                      const batch_opts *o, progress *p, json_t **res, tv_err *err)
 {
+    /* the engine-side model every case shares, built once here and inherited by the forked workers
+     * (a failure is left to each case, which then records its own reason) */
+    simcase_prep *prep = NULL;
+    if (n > 0) {
+        tv_err pe = {0};
+        simcase_prep_new(&prep, m->engine, m->base.elements, &pe);
+    }
     int jobs = o->jobs > 0 ? o->jobs : 1;
     slot *sl = g_new0(slot, jobs);
     int running = 0, next = 0, io_fail = 0, forwarded = 0, rc = 0;
@@ -191,7 +198,7 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
             const mx_case *c = &m->cases[todo[next]];
             fflush(NULL);
             pid_t pid = fork();
-            if (pid == 0) worker(m, s, c, o, self, &old);
+            if (pid == 0) worker(m, prep, s, c, o, self, &old);
             if (pid < 0) {
                 if (running > 0) break; /* try again when a worker ends */
                 rc =
@@ -280,6 +287,7 @@ static int run_cases(const mx_matrix *m, const store *s, const int *todo, int n,
     }
     sigprocmask(SIG_SETMASK, &old, NULL);
     g_free(sl);
+    simcase_prep_free(prep);
     if (o->progress_bar) {
         draw_bar(p, 0);
         fputc('\n', o->log);

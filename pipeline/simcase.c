@@ -86,8 +86,51 @@ static const char *status_of(int code)
     return code == 0 ? "ok" : code == TV_EUNREACHABLE ? "unreachable" : "failed";
 }
 
+void simcase_prep_free(simcase_prep *p)
+{
+    if (!p) return;
+    eng_free(p->eng);
+    g_free(p);
+}
+
+/* the fundamental's band over a revolution (36 positions) */
+static void f1_band(const eng_model *e, int *have, double *lo, double *hi)
+{
+    fv_result *fv = NULL;
+    tv_err e2 = {0};
+    *have = 0;
+    if (!fv_new(&fv, e, 36, 1, &e2)) {
+        *have = 1;
+        *lo = fv->f_min[0];
+        *hi = fv->f_max[0];
+    }
+    fv_free(fv);
+}
+
+int simcase_prep_new(simcase_prep **out, const engine_doc *ed, int elements, tv_err *err)
+{
+    simcase_prep *p = g_new0(simcase_prep, 1);
+    int rc = eng_new(&p->eng, &ed->eng, err);
+    if (!rc && elements > 0) rc = eng_set_elements(p->eng, elements, err);
+    if (rc) {
+        simcase_prep_free(p);
+        *out = NULL;
+        return rc;
+    }
+    p->elements = elements;
+    f1_band(p->eng, &p->have_f1, &p->f1_lo, &p->f1_hi);
+    *out = p;
+    return 0;
+}
+
 int simcase_run(const engine_doc *ed, const case_spec *cs, volatile int *stop, simcase_out *out,
                 tv_err *err)
+{
+    return simcase_run_prepared(ed, NULL, cs, stop, out, err);
+}
+
+int simcase_run_prepared(const engine_doc *ed, const simcase_prep *prep, const case_spec *cs,
+                         volatile int *stop, simcase_out *out, tv_err *err)
 {
     memset(out, 0, sizeof *out);
     double c0 = cpu_now();
@@ -106,9 +149,19 @@ int simcase_run(const engine_doc *ed, const case_spec *cs, volatile int *stop, s
     int modes = cs->model == SYS_FLEXIBLE ? (cs->modes >= 0 ? cs->modes : ss->retained_modes) : 0;
     json_object_set_new(j, "modes", json_integer(modes));
 
-    if ((rc = eng_new(&out->eng, &ed->eng, err))) goto finish;
-    if (cs->elements > 0 && (rc = eng_set_elements(out->eng, cs->elements, err))) goto finish;
-    json_object_set_new(j, "elements", json_integer(out->eng->shaft->nelem));
+    const eng_model *E = NULL;
+    int have_f1 = 0;
+    double f1_lo = 0, f1_hi = 0;
+    if (prep && prep->elements == (cs->elements > 0 ? cs->elements : 0)) {
+        E = prep->eng;
+        have_f1 = prep->have_f1, f1_lo = prep->f1_lo, f1_hi = prep->f1_hi;
+    } else {
+        if ((rc = eng_new(&out->eng, &ed->eng, err))) goto finish;
+        if (cs->elements > 0 && (rc = eng_set_elements(out->eng, cs->elements, err))) goto finish;
+        E = out->eng;
+        if (cs->model != SYS_RIGID) f1_band(E, &have_f1, &f1_lo, &f1_hi);
+    }
+    json_object_set_new(j, "elements", json_integer(E->shaft->nelem));
 
     sys_case sc = {.kind = cs->model, .modes = modes, .pitch_in = cs->pitch_in, .throttle = throttle,
                    .throttle_end = throttle, .misfire = cs->misfire, .zeta1 = cs->zeta1,
@@ -122,14 +175,14 @@ int simcase_run(const engine_doc *ed, const case_spec *cs, volatile int *stop, s
         sys_case rcase = sc;
         rcase.kind = SYS_RIGID;
         sys_model *rig = NULL;
-        if (!(rc = sys_new(&rig, out->eng, &rcase, err))) rc = run_trim(rig, cs->target_rpm / RPM, &throttle, err);
+        if (!(rc = sys_new(&rig, E, &rcase, err))) rc = run_trim(rig, cs->target_rpm / RPM, &throttle, err);
         sys_free(rig);
         json_object_set_new(j, "target_rpm", json_real(cs->target_rpm));
         if (rc) goto finish;
         sc.throttle = sc.throttle_end = throttle;
     }
     json_object_set_new(j, "throttle", json_real(throttle));
-    if ((rc = sys_new(&out->sys, out->eng, &sc, err))) goto finish;
+    if ((rc = sys_new(&out->sys, E, &sc, err))) goto finish;
     json_object_set_new(j, "dof", json_integer(out->sys->n));
     json_object_set_new(j, "damping", json_pack("{s:f, s:f, s:f}", "zeta_fundamental",
                                                 cs->zeta1 >= 0 ? cs->zeta1 : ed->eng.zeta_fundamental,
@@ -159,18 +212,11 @@ int simcase_run(const engine_doc *ed, const case_spec *cs, volatile int *stop, s
     json_object_set_new(j, "balance_rpm", json_real(out->run.omega_balance * RPM));
     if (rc) goto finish;
     /* natural frequency band for the resonance search */
-    double f1_lo = 0, f1_hi = 0;
-    if (cs->model != SYS_RIGID) {
-        fv_result *fv = NULL;
-        tv_err e2 = {0};
-        if (!fv_new(&fv, out->eng, 36, 1, &e2)) {
-            f1_lo = fv->f_min[0];
-            f1_hi = fv->f_max[0];
-            json_object_set_new(j, "f1_hz", json_pack("{s:f, s:f, s:f}", "min", fv->f_min[0], "max", fv->f_max[0],
-                                                      "at_mean_inertia", out->sys->f1_hz));
-        }
-        fv_free(fv);
-    }
+    if (cs->model != SYS_RIGID && have_f1)
+        json_object_set_new(j, "f1_hz", json_pack("{s:f, s:f, s:f}", "min", f1_lo, "max", f1_hi,
+                                                  "at_mean_inertia", out->sys->f1_hz));
+    else
+        f1_lo = f1_hi = 0;
     int ncyc = (cs->kind == CASE_TRANSIENT) ? 0 : o.record_cycles;
     if (cs->duration > 0) {
         /* fixed duration: as many whole cycles as the record holds */

@@ -45,17 +45,34 @@ json_t *case_spec_json(const case_spec *c);
 
 typedef struct simcase_out {
     json_t *result;        /* always set after simcase_run (status ok / failed / unreachable) */
-    eng_model *eng;
+    eng_model *eng;        /* owned, when the case built its own engine model (else NULL) */
     sys_model *sys;
     run_result run;
     post_result post;
     int have_run;
 } simcase_out;
 
+/* What every case of one engine shares: the engine-side model (kinematics, inertia series, gas law,
+ * crankshaft) and the fundamental's band over a revolution (for the resonance search).  Built once —
+ * the batch builds it before it forks its workers — instead of once per case. */
+typedef struct simcase_prep {
+    eng_model *eng;
+    int elements;          /* elements per segment it was built with (0: the engine file's) */
+    int have_f1;
+    double f1_lo, f1_hi;   /* Hz */
+} simcase_prep;
+
+int simcase_prep_new(simcase_prep **out, const engine_doc *ed, int elements, tv_err *err);
+void simcase_prep_free(simcase_prep *p);
+
 /* Run a case.  Returns 0 when the case ran (status ok), else the TV_E code of the failure; in every
  * case out->result describes it.  stop: optional interrupt flag. */
 int simcase_run(const engine_doc *ed, const case_spec *cs, volatile int *stop, simcase_out *out,
                 tv_err *err);
+/* The same with a shared preparation (NULL, or one built for other elements: the case builds its own);
+ * prep must outlive out. */
+int simcase_run_prepared(const engine_doc *ed, const simcase_prep *prep, const case_spec *cs,
+                         volatile int *stop, simcase_out *out, tv_err *err);
 void simcase_out_free(simcase_out *o);
 
 /* Recorded samples as CSV: t_s,theta1_rad,omega1_rad_s,thetap_rad,omegap_rad_s,shear_mpa,twist_rad
