@@ -63,6 +63,15 @@ typedef struct crit_limits {
     char cert_source[CRIT_SRC];
     double survey_lo_rpm, survey_hi_rpm; /* 14 CFR 33.43 */
     double cse340_rpm;              /* CS-E 340 upper speed */
+    /* The transient criterion's S–N curve and allowable damage sum (fatigue.h, limits.sn_curve):
+     * 0 (and "") a value the matrix does not give — fatigue.h's default with its source is used */
+    double sn_f_1000;               /* fraction of τ_u at 10³ cycles */
+    double sn_knee_cycles;          /* cycles at the knee */
+    double sn_k2;                   /* second slope below the knee (0: infinite life) */
+    int sn_k2_given;                /* 1: limits.sn_curve.below_knee declared (k2 0 = infinite) */
+    double sn_d_allow;              /* allowable Miner damage sum */
+    char sn_f_1000_source[CRIT_SRC], sn_knee_source[CRIT_SRC], sn_k2_source[CRIT_SRC],
+        sn_d_allow_source[CRIT_SRC];
 } crit_limits;
 
 /* k_e of a reliability (percent, 50 <= pct < 100): 1 − 0.08·Φ⁻¹(pct/100); of z standard deviations:

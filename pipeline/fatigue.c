@@ -144,9 +144,32 @@ int fat_bin_ranges(const fat_cycle *c, size_t n, double width, double *count, si
 
 static int in_unit(double v) { return v > 0 && v <= 1; }
 
+void fat_params_of_limits(const crit_limits *l, fat_sn_params *p, double *d_allow)
+{
+    if (p)
+        *p = (fat_sn_params){.f_1000 = l->sn_f_1000 > 0 ? l->sn_f_1000 : FAT_SN_F_1000,
+                             .n_knee = l->sn_knee_cycles > 0 ? l->sn_knee_cycles : FAT_SN_N_KNEE,
+                             .k2 = l->sn_k2_given ? l->sn_k2 : 0};
+    if (d_allow) *d_allow = l->sn_d_allow > 0 ? l->sn_d_allow : FAT_D_ALLOW;
+}
+
+static const char *src_or(const char *given, const char *dflt) { return *given ? given : dflt; }
+
+fat_sources fat_sources_of_limits(const crit_limits *l)
+{
+    return (fat_sources){src_or(l->sn_f_1000_source, FAT_SRC_F_1000),
+                         src_or(l->sn_knee_source, FAT_SRC_KNEE),
+                         src_or(l->sn_k2_source, FAT_SRC_K2),
+                         src_or(l->sn_d_allow_source, FAT_SRC_D_ALLOW)};
+}
+
 int fat_sn_from_limits(const crit_limits *l, const fat_sn_params *p, fat_sn *sn, tv_err *err)
 {
-    const fat_sn_params par = p ? *p : FAT_SN_PARAMS_DEFAULT;
+    fat_sn_params par;
+    if (p)
+        par = *p;
+    else
+        fat_params_of_limits(l, &par, NULL);
     const char *W = "fatigue: S-N curve";
     if (l->allowable_given)
         return tv_err_set(err, TV_EINPUT,

@@ -116,7 +116,7 @@ typedef struct fat_sn {
     double safety_factor;  /* the steady criterion's, applied on stress by fat_miner */
 } fat_sn;
 
-/* The curve of the limits' critical section.  p NULL: FAT_SN_PARAMS_DEFAULT.  TV_EINPUT (with the
+/* The curve of the limits' critical section.  p NULL: the limits' own (fat_params_of_limits).  TV_EINPUT (with the
  * value in the message) when the limits give the allowable directly (no material data to build a
  * curve from), when UTS, τe', a Marin factor, K_f or SF is missing or out of range, when
  * τ_e >= τ_1000 (the endurance limit must lie below the 10³-cycle strength: a positive slope), or
@@ -149,6 +149,26 @@ double fat_sn_strength(const fat_sn *sn, double n_cycles);
  * testing under variable amplitude loading") for steel and aluminium.  It comes on top of the
  * safety factor on stress, which on this curve is a factor SF^k_sn on life. */
 #define FAT_D_ALLOW 0.3
+
+/* The sources of the defaults, as the dossier states them when the matrix gives no
+ * limits.sn_curve entry (matrix_limits.c): */
+#define FAT_SRC_F_1000                                                                            \
+    "tvcert default: Juvinall & Marshek, Fundamentals of Machine Component Design, Table 8.1 "     \
+    "(0.9 S_us at 10^3 cycles in torsion)"
+#define FAT_SRC_KNEE "tvcert default: the endurance limit taken as established at 10^7 cycles"
+#define FAT_SRC_K2 "tvcert default: infinite life below the knee (no second slope)"
+#define FAT_SRC_D_ALLOW                                                                           \
+    "tvcert default: FKM guideline (Analytical strength assessment of components, 6th ed., "      \
+    "2012) and Sonsino, Int. J. Fatigue 29 (2007): allowable damage sum 0.3 for steel"
+
+/* The curve's parameters and the allowable damage sum of the limits (limits.sn_curve; a value
+ * the matrix does not give: the default above), and the source of each (the matrix's text or
+ * the default's).  Any pointer may be NULL. */
+void fat_params_of_limits(const crit_limits *l, fat_sn_params *p, double *d_allow);
+typedef struct fat_sources {
+    const char *f_1000, *knee, *k2, *d_allow;
+} fat_sources;
+fat_sources fat_sources_of_limits(const crit_limits *l);
 
 typedef struct fat_miner_params {
     enum crit_mean mean_stress; /* the steady criterion's treatment (limits.mean_stress) */

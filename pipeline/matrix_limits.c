@@ -28,6 +28,13 @@
  *     misfire_step_rpm: 50                            the most adverse misfiring cylinder (found
  *                                                     from the matrix's misfires: cases) swept
  *                                                     idle .. survey top at this step
+ *     sn_curve:                                       the transient criterion's S–N curve
+ *       strength_1000: {value: 0.9, source: ...}      τ_1000 / τ_u at 10³ cycles (fatigue.h)
+ *       knee_cycles: {value: 1.0e7, source: ...}      where the curve meets the endurance limit
+ *       below_knee: {second_slope: 0, source: ...}    0: infinite life; else N ∝ τ^-k2
+ *       damage_allowed: {value: 0.3, source: ...}     the allowable Miner sum
+ *                                                     (each optional: fatigue.h's default with its
+ *                                                     source; the curve must have a positive slope)
  *     certification_propeller: {pitch_in: 6, source: ...}   the endurance-test propeller: each
  *                                                     rated point is run on it and judged
  *                                                     (criterion.h); the other pitches of the
@@ -37,6 +44,8 @@
  *
  * Every source is required: a verdict never rests on a value whose origin is not stated. */
 #include "matrix_int.h"
+
+#include "fatigue.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -206,6 +215,45 @@ static void parse_mean(cfg_doc *d, const cfg_node *li, crit_limits *l)
     cfg_finish_map(d, n, P);
 }
 
+/* limits.sn_curve: the transient criterion's S–N curve (fatigue.h), then the curve built from the
+ * material data, so that an inconsistent curve (no positive slope, a second slope steeper than
+ * the first) is an error of the file, not of a transient case later */
+static void parse_sn(cfg_doc *d, const cfg_node *li, crit_limits *l, int material_ok)
+{
+    const char *P = "limits.sn_curve";
+    cfg_node *n = cfg_map_opt(d, li, "limits", "sn_curve");
+    if (n) {
+        if (l->allowable_given)
+            cfg_errorf(d, n, P,
+                       "an S-N curve is built from the material data; with the allowable given "
+                       "directly there is none to build it from");
+        if (cfg_get(d, n, "strength_1000"))
+            sourced(d, n, P, "strength_1000", 0, 1, &l->sn_f_1000, l->sn_f_1000_source,
+                    sizeof l->sn_f_1000_source);
+        if (cfg_get(d, n, "knee_cycles"))
+            sourced(d, n, P, "knee_cycles", 1e3, 1e10, &l->sn_knee_cycles, l->sn_knee_source,
+                    sizeof l->sn_knee_source);
+        cfg_node *bk = cfg_map_opt(d, n, P, "below_knee");
+        if (bk) {
+            const char *B = "limits.sn_curve.below_knee";
+            l->sn_k2_given = 1;
+            cfg_double(d, bk, B, "second_slope", 0, 100, "", &l->sn_k2);
+            source(d, bk, B, "source", l->sn_k2_source, sizeof l->sn_k2_source);
+            cfg_finish_map(d, bk, B);
+        }
+        if (cfg_get(d, n, "damage_allowed"))
+            sourced(d, n, P, "damage_allowed", 0, 1, &l->sn_d_allow, l->sn_d_allow_source,
+                    sizeof l->sn_d_allow_source);
+        cfg_finish_map(d, n, P);
+    }
+    if (l->allowable_given || !material_ok) return;
+    fat_sn sn;
+    tv_err e = {0};
+    if (fat_sn_from_limits(l, NULL, &sn, &e))
+        cfg_errorf(d, n ? n : cfg_get(d, li, "material"), n ? P : "limits.material", "%s",
+                   e.msg);
+}
+
 /* the rated speeds; returns 1 when they are usable (idle / survey / cse340 can be derived) */
 static int parse_rated(cfg_doc *d, const cfg_node *li, crit_limits *l)
 {
@@ -305,6 +353,7 @@ int mx_parse_limits(cfg_doc *d, const cfg_node *root, crit_limits *l)
         if (l->safety_factor < 1) l->safety_factor = 1;
         parse_mean(d, li, l);
     }
+    const int material_ok = cfg_error_count(d) == e0;
     int rated_ok = parse_rated(d, li, l);
     cfg_node *un = cfg_map_opt(d, li, P, "uncertainty");
     if (un) {
@@ -323,8 +372,9 @@ int mx_parse_limits(cfg_doc *d, const cfg_node *root, crit_limits *l)
         source(d, cp, C, "source", l->cert_source, sizeof l->cert_source);
         cfg_finish_map(d, cp, C);
     }
-    cfg_finish_map(d, li, P);
     crit_limits_derive(l);
+    parse_sn(d, li, l, material_ok);
+    cfg_finish_map(d, li, P);
     if (cfg_error_count(d) == e0 && !(l->allowable_mpa > 0))
         cfg_errorf(d, li, P, "the allowable alternating stress comes out %g MPa", l->allowable_mpa);
     return rated_ok;

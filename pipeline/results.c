@@ -3,6 +3,7 @@
 #include "results.h"
 
 #include "base.h"
+#include "fatigue.h"
 #include "results_int.h"
 #include "version.h"
 
@@ -772,6 +773,20 @@ json_t *res_limits_json(const crit_limits *l)
     json_object_set_new(j, "survey_rule", json_string(CRIT_SURVEY_RULE));
     json_object_set_new(j, "cse340_rpm", json_real(l->cse340_rpm));
     json_object_set_new(j, "cse340_rule", json_string(CRIT_CSE340_RULE));
+    if (!l->allowable_given) {
+        /* the transient criterion's curve as assessed: the matrix's values or the defaults,
+         * each with its source */
+        fat_sn_params sp;
+        double da;
+        fat_params_of_limits(l, &sp, &da);
+        const fat_sources fs = fat_sources_of_limits(l);
+        json_object_set_new(
+            j, "sn_curve",
+            json_pack("{s:f, s:f, s:f, s:f, s:{s:s, s:s, s:s, s:s}}", "strength_1000", sp.f_1000,
+                      "knee_cycles", sp.n_knee, "second_slope", sp.k2, "damage_allowed", da,
+                      "sources", "strength_1000", fs.f_1000, "knee_cycles", fs.knee,
+                      "second_slope", fs.k2, "damage_allowed", fs.d_allow));
+    }
     return j;
 }
 
@@ -844,6 +859,19 @@ int res_limits_from_json(const json_t *j, crit_limits *l, const char *what, tv_e
     const json_t *cp = rd_get(j, "certification_propeller");
     l->cert_pitch_in = num_or(cp, "pitch_in", 0);
     rd_copy(l->cert_source, CRIT_SRC, rd_str(&R, cp, "source", 0));
+    const json_t *sn = rd_get(j, "sn_curve"); /* optional: older stores assessed on the defaults */
+    if (json_is_object(sn)) {
+        const json_t *ss = rd_get(sn, "sources");
+        l->sn_f_1000 = num_or(sn, "strength_1000", 0);
+        l->sn_knee_cycles = num_or(sn, "knee_cycles", 0);
+        l->sn_k2 = num_or(sn, "second_slope", 0);
+        l->sn_k2_given = rd_get(sn, "second_slope") != NULL;
+        l->sn_d_allow = num_or(sn, "damage_allowed", 0);
+        rd_copy(l->sn_f_1000_source, CRIT_SRC, rd_str(&R, ss, "strength_1000", 0));
+        rd_copy(l->sn_knee_source, CRIT_SRC, rd_str(&R, ss, "knee_cycles", 0));
+        rd_copy(l->sn_k2_source, CRIT_SRC, rd_str(&R, ss, "second_slope", 0));
+        rd_copy(l->sn_d_allow_source, CRIT_SRC, rd_str(&R, ss, "damage_allowed", 0));
+    }
     crit_limits_derive_ranges(l);
     return R.rc;
 }

@@ -133,6 +133,7 @@ int trn_miner_assess(const crit_limits *l, const post_result *p, double passages
     for (int i = 0; i < p->nrf; i++)
         c[i] = (fat_cycle){p->rf_range[i], p->rf_mean[i], p->rf_count[i]};
     fat_miner_params mp = {l->mean_stress, passages, FAT_D_ALLOW};
+    fat_params_of_limits(l, NULL, &mp.d_allow);
     rc = fat_miner(&t.sn, c, (size_t)p->nrf, &mp, &t.d, err);
     free(c);
     if (!rc) *m = t;

@@ -126,13 +126,12 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
         "the shear history at the critical section, %s): %.1f cycles counted. S–N curve of the "
         "section from the steady criterion's material data and factors (reduction k = "
         "k<sub>a</sub>·k<sub>b</sub>·k<sub>e</sub>/K<sub>f</sub> = %.4f): τ<sub>1000</sub> = "
-        "%.3g × τ<sub>u</sub> %.1f MPa%s × k = %.2f MPa at 10³ cycles (Juvinall &amp; Marshek "
-        "Table 8.1, 0.9 S<sub>us</sub>), τ<sub>e</sub> = τ<sub>e</sub>′ × k = %.2f MPa at the "
-        "knee N<sub>e</sub> = 10<sup>%.3g</sup> (the endurance limit at 10⁷ cycles), slope "
+        "%.3g × τ<sub>u</sub> %.1f MPa%s × k = %.2f MPa at 10³ cycles, τ<sub>e</sub> = "
+        "τ<sub>e</sub>′ × k = %.2f MPa at the knee N<sub>e</sub> = 10<sup>%.3g</sup> (sources: "
+        "table of the transient criterion in the criterion section), slope "
         "k<sub>SN</sub> = %.2f (N ∝ τ<sup>−k</sup>), %s below the knee; each cycle's amplitude "
         "× SF %.2f%s. Damage per passage D = %.3g; %.0f declared passages (the matrix's "
-        "<i>passages</i>) give D × n = %.3g against D<sub>allow</sub> = %.2g (FKM guideline, "
-        "Sonsino 2007): damage ratio %.3g, %s passages allowed, damage margin %s; worst "
+        "<i>passages</i>) give D × n = %.3g against D<sub>allow</sub> = %.3g: damage ratio %.3g, %s passages allowed, damage margin %s; worst "
         "equivalent amplitude (× SF) %.2f MPa against the knee %.2f MPa%s: <b>%s</b>.",
         c->id, l->section[0] ? l->section : "the torque plate", r->post.rf_counted, sn->reduction,
         sn->f_1000, sn->tau_u_mpa, sn->tau_u_from_uts ? " (0.67 × UTS, Shigley Eq. 6-54)" : "",

@@ -3,6 +3,7 @@
 #include "dossier_int.h"
 
 #include "version.h"
+#include "fatigue.h"
 
 /* ------------------------------------------------------------------ compliance */
 
@@ -270,6 +271,59 @@ static const char *limit_text(const crit_limits *l, size_t at)
     return at == NOSRC ? "" : (const char *)l + at;
 }
 
+/* the transient criterion's S–N curve (fatigue.h) as a table: each parameter with its source */
+static void sn_table(builder *B, const crit_limits *l)
+{
+    int ntr = 0;
+    for (int i = 0; i < B->s->ncase; i++) ntr += B->s->c[i].group == MX_TRANSIENT;
+    fat_sn sn;
+    tv_err e = {0};
+    if (!ntr) return; /* no transient: the curve judges nothing here */
+    if (fat_sn_from_limits(l, NULL, &sn, &e)) {
+        rpt_para(&B->R, "<b>Transient criterion:</b> no S–N curve (%s).", e.msg);
+        return;
+    }
+    double d_allow;
+    fat_params_of_limits(l, NULL, &d_allow);
+    const fat_sources fs = fat_sources_of_limits(l);
+    const char *heads[] = {"Quantity", "Value", "How obtained", "Source"};
+    static const double W[] = {42, 22, 44, 0};
+    tbl *t = rpt_table_w(&B->R, 4,
+                         "The transient criterion: S–N curve of the critical section and the "
+                         "allowable Miner damage sum",
+                         heads, "lrll", W);
+    if (!t) return;
+    char v[48], how[200];
+    F(v, "%.1f MPa", sn.tau_u_mpa);
+    const char *r0[] = {"Ultimate shear strength τu", v,
+                        sn.tau_u_from_uts ? "0.67 × Su (Shigley Eq. 6-54)" : "given",
+                        sn.tau_u_from_uts ? limit_text(l, offsetof(crit_limits, material_source))
+                                          : l->mean_reason};
+    rpt_row(&B->R, t, r0);
+    F(v, "%.4g", sn.f_1000);
+    snprintf(how, sizeof how, "τ1000 = %.4g × τu × k = %.2f MPa (k = ka·kb·ke/Kf = %.4f)",
+             sn.f_1000, sn.tau_1000_mpa, sn.reduction);
+    const char *r1[] = {"Strength at 10³ cycles / τu", v, how, fs.f_1000};
+    rpt_row(&B->R, t, r1);
+    F(v, "%.3g", sn.n_knee);
+    snprintf(how, sizeof how, "τe = τe′ × k = %.2f MPa; slope kSN = %.3f (N ∝ τ^−kSN)",
+             sn.tau_e_mpa, sn.k_sn);
+    const char *r2[] = {"Cycles at the knee Ne", v, how, fs.knee};
+    rpt_row(&B->R, t, r2);
+    if (sn.k2 > 0)
+        F(v, "%.3g", sn.k2);
+    else
+        snprintf(v, sizeof v, "none");
+    const char *r3[] = {"Second slope below the knee", v,
+                        sn.k2 > 0 ? "N = Ne·(τe/τa)^k2" : "infinite life below τe", fs.k2};
+    rpt_row(&B->R, t, r3);
+    F(v, "%.3g", d_allow);
+    const char *r4[] = {"Allowable damage sum Dallow", v,
+                        "D × declared passages ≤ Dallow (on top of SF on stress)", fs.d_allow};
+    rpt_row(&B->R, t, r4);
+    rpt_table_done(&B->R, t);
+}
+
 void dos_blk_criterion(builder *B)
 {
     const crit_limits *l = &B->s->lim;
@@ -330,6 +384,11 @@ void dos_blk_criterion(builder *B)
                      "recorded with its result.",
                      l->mean_reason);
     }
+    fat_sn_params sp;
+    double d_allow;
+    fat_params_of_limits(l, &sp, &d_allow);
+    char knee[32];
+    F(knee, "%.3g", sp.n_knee);
     rpt_para(&B->R,
          "The alternating shear stress of a steady case is half the peak-to-peak range of the "
          "shear stress at the crankshaft–torque plate interface over the recorded cycles "
@@ -337,12 +396,14 @@ void dos_blk_criterion(builder *B)
          "MS = τ<sub>allow</sub> / τ<sub>alt</sub> − 1; a case PASSES when MS ≥ 0. A throttle "
          "transient is judged by the transient criterion instead: Miner damage of the rainflow "
          "cycles of its shear history (ASTM E1049) on the S–N curve of the same material data "
-         "(τ<sub>e</sub> at 10⁷ cycles, 0.9 τ<sub>u</sub> at 10³, every factor and SF applied), "
-         "for its declared passages, against D<sub>allow</sub> = 0.3; its margin is the damage "
+         "(τ<sub>e</sub> at %s cycles, %.3g τ<sub>u</sub> at 10³, every factor and SF applied), "
+         "for its declared passages, against D<sub>allow</sub> = %.3g; its margin is the damage "
          "margin D<sub>allow</sub>/(D·n) − 1 (section Transient conditions). A speed range "
          "where the margin of the speed sweep is negative is a restricted speed range. The stress "
          "is computed at one section, the torque plate; the other sections of the shaft are not "
-         "assessed in this dossier.");
+         "assessed in this dossier.",
+         knee, sp.f_1000, d_allow);
+    if (!l->allowable_given) sn_table(B, l);
 }
 
 /* ------------------------------------------------------------------ compliance, appendix */

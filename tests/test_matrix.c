@@ -5,6 +5,7 @@
 #include "tv_test.h"
 
 #include "base.h"
+#include "fatigue.h"
 #include "matrix.h"
 #include "results.h"
 #include "simcase.h"
@@ -447,6 +448,31 @@ static void test_errors(void **state)
                  "limits.reliability: must be a percentage 50 .. 99.99");
     expect_error("qrange", "q: 0.85,", "q: 1.2,", "notch: {kt", 84,
                  "limits.notch.q: must be");
+    /* the transient criterion's S-N curve (limits.sn_curve): validated when the file is read.
+     * 0.3 x tau_u = 0.3 x 0.67 x 1240 = 249 MPa at 10^3 cycles lies below the endurance limit
+     * 0.5 x 0.577 x 1240 = 358 MPa: no positive slope */
+    const char *MS = "  mean_stress: {method: none,";
+    expect_error("sn-slope", MS,
+                 "  sn_curve:\n    strength_1000: {value: 0.3, source: a test}\n"
+                 "  mean_stress: {method: none,",
+                 "    strength_1000", 5,
+                 "limits.sn_curve: fatigue: S-N curve: the endurance limit 357.74 MPa must lie "
+                 "below the strength at 10^3 cycles 0.3 x 830.8 = 249.24 MPa");
+    /* with the default f = 0.9 the first slope is k = 4 / log10(0.9 x 0.67 / 0.2885) = 12.493:
+     * a second slope of 5 would make the curve steeper below the knee than above it */
+    expect_error("sn-k2", MS,
+                 "  sn_curve:\n    below_knee: {second_slope: 5, source: a test}\n"
+                 "  mean_stress: {method: none,",
+                 "    below_knee", 5, "limits.sn_curve: fatigue: S-N curve: the second slope 5 must be "
+                 "at least the first, 1/b = 12.4933");
+    expect_error("sn-src", MS,
+                 "  sn_curve:\n    damage_allowed: {value: 0.5}\n  mean_stress: {method: none,",
+                 "damage_allowed", 21, "limits.sn_curve.damage_allowed.source: missing required key");
+    expect_error("sn-range", MS,
+                 "  sn_curve:\n    damage_allowed: {value: 1.5, source: a test}\n"
+                 "  mean_stress: {method: none,",
+                 "1.5, source: a test}", 0,
+                 "limits.sn_curve.damage_allowed.value: must be > 0 and <= 1 (got 1.5)");
     expect_error("endurance", "    bending_endurance_ratio: 0.5\n    torsion_factor: 0.577\n",
                  "    shear_endurance_mpa: 1100\n", "shear_endurance_mpa", 26,
                  "limits.material.shear_endurance_mpa: a shear endurance limit must be well below the ultimate strength");
@@ -797,7 +823,42 @@ static void test_assessment(void **state)
     assert_string_equal(back.reliability_level, "99 %");
     assert_string_equal(back.kt_source, m->limits.kt_source);
     assert_string_equal(back.material, m->limits.material);
+    /* the smoke matrix declares no S-N curve: the defaults, stated with their sources */
+    fat_sn_params sp;
+    double da;
+    fat_params_of_limits(&back, &sp, &da);
+    assert_close(sp.f_1000, FAT_SN_F_1000, 0, 0);
+    assert_close(sp.n_knee, 1e7, 0, 0);
+    assert_close(sp.k2, 0, 0, 0);
+    assert_close(da, FAT_D_ALLOW, 0, 0);
+    assert_string_equal(fat_sources_of_limits(&back).d_allow, FAT_SRC_D_ALLOW);
     json_decref(lj);
+    mx_free(m);
+
+    /* the reference survey declares its curve: the values and sources as given, through the
+     * manifest's JSON, and the transient's curve built from them */
+    m = load_ok(SURVEY);
+    assert_close(m->limits.sn_f_1000, 0.779, 0, 0);
+    assert_close(m->limits.sn_k2, 30, 0, 0);
+    assert_true(m->limits.sn_k2_given);
+    lj = res_limits_json(&m->limits);
+    assert_int_equal(res_limits_from_json(lj, &back, "limits", &err), 0);
+    json_decref(lj);
+    fat_params_of_limits(&back, &sp, &da);
+    assert_close(sp.f_1000, 0.779, 0, 0);
+    assert_close(sp.n_knee, 1e7, 0, 0);
+    assert_close(sp.k2, 30, 0, 0);
+    assert_close(da, 0.3, 0, 0);
+    assert_string_equal(back.sn_k2_source, m->limits.sn_k2_source);
+    assert_contains(fat_sources_of_limits(&back).f_1000, "Shigley");
+    fat_sn sn;
+    assert_int_equal(fat_sn_from_limits(&back, NULL, &sn, &err), 0);
+    /* tau_1000 = 0.779 x 0.67 x 1240 x k, the knee the allowable x SF, k2 >= k = 15.54 */
+    const double k = 0.68 * 0.95 * back.k_reliability / back.kf_notch;
+    assert_close(sn.tau_1000_mpa, 0.779 * 0.67 * 1240 * k, 1e-13, 0);
+    assert_close(sn.tau_e_mpa, back.allowable_mpa * 1.5, 1e-12, 0);
+    assert_close(sn.k_sn, 4 / log10(0.779 * 0.67 / (0.5 * 0.577)), 1e-12, 0);
+    assert_true(sn.k2 >= sn.k_sn);
     mx_free(m);
 }
 

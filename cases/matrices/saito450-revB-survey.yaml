@@ -98,8 +98,37 @@ limits:
       the alternating shear endurance (Sines; Shigley Sec. 6-14, "torsional fatigue strength under
       fluctuating stresses" is unaffected by the mean shear up to the yield); the computed mean
       shear at the torque plate is a few MPa
-  # -> allowable alternating shear = 1240 x 0.5 x 0.58 x 0.68 x 0.95 x 0.8139 / (2.53 x 1.5)
-  #    = 49.8 MPa, computed by tvcert without rounding
+  # -> allowable alternating shear = 1240 x 0.5 x 0.577 x 0.68 x 0.95 x 0.8139 / (2.53 x 1.5)
+  #    = 49.56 MPa, computed by tvcert without rounding
+  # The transient criterion's S-N curve (Miner damage of the rainflow cycles): from the same
+  # material data, between the strength at 10^3 cycles and the reduced endurance limit at the knee.
+  sn_curve:
+    strength_1000:
+      # Shigley's fraction for a 1240 MPa (180 ksi) steel, f = 1.06 - 2.8e-3 Sut + 6.9e-6 Sut^2
+      # (Sut in kpsi) = 0.7796, rounded down; lower than the 0.9 S_us of Juvinall & Marshek for
+      # torsion: the cautious choice for a high-strength steel (it shortens every life above the knee)
+      value: 0.779
+      source: >-
+        Shigley's Mechanical Engineering Design (10th ed.), Eq. 6-10 / Fig. 6-18 (fatigue strength
+        fraction f at 10^3 cycles, Sut = 180 ksi: 0.7796), rounded down
+    knee_cycles:
+      value: 1.0e7
+      source: >-
+        the endurance limit estimate is taken as established at 10^7 cycles (steel, AMS 6414
+        rotating-beam data basis); a knee at 10^6 would shorten the lives between the points
+    below_knee:
+      # Haibach's fictitious second slope k2 = 2 k - 1 keeps cycles below the knee damaging once
+      # the large ones of a resonance passage have started a crack (k = 1/b = 15.54 for this curve:
+      # 2k - 1 = 30.07, rounded down: a lower k2 shortens the lives below the knee)
+      second_slope: 30
+      source: >-
+        FKM guideline (Analytical strength assessment of components, 6th ed., 2012), Haibach's
+        modification k2 = 2k - 1 with k = 15.5 of this curve
+    damage_allowed:
+      value: 0.3
+      source: >-
+        FKM guideline (6th ed., 2012) allowable damage sum for steel under variable amplitude;
+        Sonsino, Int. J. Fatigue 29 (2007) 2246-2258
   rated_rpm:
     # lowest steady speed quoted for engines of this class (Saito's practical range starts ~1800)
     idle: 1800
