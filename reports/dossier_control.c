@@ -301,22 +301,31 @@ static void sn_table(builder *B, const crit_limits *l)
                                           : l->mean_reason};
     rpt_row(&B->R, t, r0);
     F(v, "%.4g", sn.f_1000);
-    snprintf(how, sizeof how, "τ1000 = %.4g × τu × k = %.2f MPa (k = ka·kb·ke/Kf = %.4f)",
+    snprintf(how, sizeof how,
+             "τ<sub>1000</sub> = %.4g × τ<sub>u</sub> × k = %.2f MPa (k = k<sub>a</sub>·k<sub>b</sub>"
+             "·k<sub>e</sub>/K<sub>f</sub> = %.4f)",
              sn.f_1000, sn.tau_1000_mpa, sn.reduction);
     const char *r1[] = {"Strength at 10³ cycles / τu", v, how, fs.f_1000};
     rpt_row(&B->R, t, r1);
-    F(v, "%.3g", sn.n_knee);
-    snprintf(how, sizeof how, "τe = τe′ × k = %.2f MPa; slope kSN = %.3f (N ∝ τ^−kSN)",
+    TRY(tbl_set_cell_style(t, -1, 2, TBL_MARKUP, B->R.err));
+    rpt_count(v, sizeof v, sn.n_knee);
+    snprintf(how, sizeof how,
+             "τ<sub>e</sub> = τ<sub>e</sub>′ × k = %.2f MPa; slope k<sub>SN</sub> = %.2f "
+             "(N ∝ τ<sup>−k<sub>SN</sub></sup>)",
              sn.tau_e_mpa, sn.k_sn);
     const char *r2[] = {"Cycles at the knee Ne", v, how, fs.knee};
     rpt_row(&B->R, t, r2);
+    TRY(tbl_set_cell_style(t, -1, 2, TBL_MARKUP, B->R.err));
     if (sn.k2 > 0)
         F(v, "%.3g", sn.k2);
     else
         snprintf(v, sizeof v, "none");
     const char *r3[] = {"Second slope below the knee", v,
-                        sn.k2 > 0 ? "N = Ne·(τe/τa)^k2" : "infinite life below τe", fs.k2};
+                        sn.k2 > 0 ? "N = N<sub>e</sub>·(τ<sub>e</sub>/τ<sub>a</sub>)<sup>k2</sup>"
+                                  : "infinite life below τ<sub>e</sub>",
+                        fs.k2};
     rpt_row(&B->R, t, r3);
+    TRY(tbl_set_cell_style(t, -1, 2, TBL_MARKUP, B->R.err));
     F(v, "%.3g", d_allow);
     const char *r4[] = {"Allowable damage sum Dallow", v,
                         "D × declared passages ≤ Dallow (on top of SF on stress)", fs.d_allow};
@@ -387,8 +396,8 @@ void dos_blk_criterion(builder *B)
     fat_sn_params sp;
     double d_allow;
     fat_params_of_limits(l, &sp, &d_allow);
-    char knee[32];
-    F(knee, "%.3g", sp.n_knee);
+    char knee[48];
+    rpt_count(knee, sizeof knee, sp.n_knee);
     rpt_para(&B->R,
          "The alternating shear stress of a steady case is half the peak-to-peak range of the "
          "shear stress at the crankshaft–torque plate interface over the recorded cycles "

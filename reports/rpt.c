@@ -160,6 +160,18 @@ const char *rpt_num(char *buf, size_t cap, const char *fmt, double v)
     return buf;
 }
 
+const char *rpt_count(char *buf, size_t cap, double v)
+{
+    static const char *const SUP[10] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
+    const double lg = v > 0 && isfinite(v) ? log10(v) : NAN;
+    if (!(fabs(lg - round(lg)) < 1e-12) || lg < 1 || lg > 99) return rpt_num(buf, cap, "%.3g", v);
+    char e[4];
+    snprintf(e, sizeof e, "%d", (int)round(lg));
+    snprintf(buf, cap, "10");
+    for (const char *d = e; *d; d++) g_strlcat(buf, SUP[*d - '0'], cap);
+    return buf;
+}
+
 void rpt_put_date(rpt *R, time_t created, const char *date_source)
 {
     char date[32];

@@ -77,6 +77,9 @@ void rpt_table_done(rpt *R, tbl *t);
 /* printf of one number with a real minus sign; NaN → "—".  RPT_F for a char array buffer. */
 const char *rpt_num(char *buf, size_t cap, const char *fmt, double v);
 #define RPT_F(buf, fmt, v) rpt_num(buf, sizeof buf, fmt, v)
+/* A count of cycles or passages: an exact power of ten as 10 with a superscript exponent (10⁷),
+ * else three figures ("%.3g", as rpt_num). */
+const char *rpt_count(char *buf, size_t cap, double v);
 
 /* report.date (YYYY-MM-DD, UTC) and report.date_source (NULL: "given by the caller"). */
 void rpt_put_date(rpt *R, time_t created, const char *date_source);

@@ -136,7 +136,7 @@ limits:
       second_slope: 30
       source: >-
         FKM guideline (Analytical strength assessment of components, 6th ed., 2012), Haibach's
-        modification k2 = 2k - 1 with k = 15.5 of this curve
+        modification k2 = 2k - 1 = 30.07 with k = 15.54 of this curve, rounded down to 30
     damage_allowed:
       value: 0.3
       source: >-
