@@ -88,6 +88,7 @@ void mx_free(mx_matrix *m)
     g_free(m->description);
     g_free(m->engine_path);
     json_decref(m->data);
+    json_decref(m->sources);
     engine_doc_free(m->engine);
     g_free(m->cases);
     for (int i = 0; i < m->nmeas; i++) {
@@ -990,7 +991,7 @@ int mx_load(mx_matrix **out, const char *path, tv_err *err)
     if (cfg_error_count(d) == 0) add_rated_cases(&L, root);
     sens_parse(d, root, m->engine, &m->base, &m->limits, &m->sens);
     parse_measurements(&L, root, extra);
-    json_decref(cfg_sources(d)); /* source tags are checked here as in the engine file */
+    m->sources = cfg_sources(d); /* source tags are checked here as in the engine file */
     docctl *dc = g_new0(docctl, 1); /* validated here; the report reads it from the store's copy */
     docctl_parse(d, root, dc);
     g_free(dc);

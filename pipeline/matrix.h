@@ -109,6 +109,7 @@ typedef struct mx_matrix {
     char *description;   /* may be NULL */
     char sha256[65];     /* of the file bytes */
     json_t *data;        /* the parsed document */
+    json_t *sources;     /* its source tags: key path → tag (cfg_sources; an empty object: none) */
     char *engine_path;   /* resolved against the matrix directory, lexically normalised */
     engine_doc *engine;  /* owned */
     case_spec base;      /* model settings every case shares */

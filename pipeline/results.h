@@ -432,6 +432,7 @@ typedef struct res_manifest {
     char *matrix_name, *matrix_path;
     char matrix_sha256[65];
     res_doc *matrix_data;         /* the parsed matrix file (owned) */
+    res_doc *matrix_sources;      /* its source tags: key path → tag (NULL none) */
     char *engine_path, *engine_name, *engine_revision;
     char engine_sha256[65];
     res_doc *engine_data;         /* the parsed engine file (owned) */

@@ -37,6 +37,7 @@ void res_manifest_clear(res_manifest *m)
     res_doc_free(m->matrix_data);
     res_doc_free(m->engine_data);
     res_doc_free(m->engine_sources);
+    res_doc_free(m->matrix_sources);
     res_doc_free(m->model_doc);
     res_doc_free(m->limits_doc);
     for (int i = 0; i < m->ninput; i++) {
@@ -481,6 +482,9 @@ json_t *res_manifest_to_json(const res_manifest *m)
                         json_pack("{s:s, s:s, s:s, s:s, s:o}", "path", m->engine_path, "sha256",
                                   m->engine_sha256, "name", m->engine_name, "revision",
                                   m->engine_revision, "data", res_doc_to_json(m->engine_data)));
+    if (m->matrix_sources)
+        json_object_set_new(json_object_get(j, "matrix"), "sources",
+                            res_doc_to_json(m->matrix_sources));
     if (m->engine_sources)
         json_object_set_new(json_object_get(j, "engine"), "sources",
                             res_doc_to_json(m->engine_sources));
@@ -520,6 +524,7 @@ int res_manifest_from_json(const json_t *j, res_manifest *m, const char *what, t
     m->matrix_path = g_strdup(rd_str(&R, mx, "path", 0) ? rd_str(&R, mx, "path", 0) : "?");
     rd_copy(m->matrix_sha256, sizeof m->matrix_sha256, rd_str(&R, mx, "sha256", 0));
     m->matrix_data = res_doc_from_json(rd_get(mx, "data"));
+    m->matrix_sources = res_doc_from_json(json_object_get(mx, "sources")); /* optional */
     m->engine_path = g_strdup(rd_str(&R, en, "path", 0) ? rd_str(&R, en, "path", 0) : "?");
     m->engine_name = g_strdup(rd_str(&R, en, "name", 0) ? rd_str(&R, en, "name", 0) : "?");
     m->engine_revision =

@@ -1004,6 +1004,8 @@ void store_manifest_build(const mx_matrix *m, const res_entry *ents,
     out->matrix_path = g_strdup(m->path);
     snprintf(out->matrix_sha256, sizeof out->matrix_sha256, "%s", m->sha256);
     out->matrix_data = res_doc_from_json(m->data);
+    out->matrix_sources =
+        m->sources && json_object_size(m->sources) ? res_doc_from_json(m->sources) : NULL;
     const engine_doc *ed = m->engine;
     out->engine_path = g_strdup(m->engine_path);
     out->engine_name = g_strdup(ed->name);

@@ -131,11 +131,11 @@ static const res_doc *member(const res_doc *o, const char *key)
     return NULL;
 }
 
-/* The source tag of the engine file's value at key path (its own tag, else the nearest tagged
- * value it belongs to: a tagged flow map or list), in words; "not stated" when untagged. */
-static const char *src_of(const builder *B, const char *path)
+/* The source tag of the value at key path in a file's recorded tags src (its own tag, else the
+ * nearest tagged value it belongs to: a tagged flow map or list), in words; "not stated" when
+ * untagged; NULL without tags. */
+static const char *src_in(const res_doc *src, const char *path)
 {
-    const res_doc *src = B->s->mf->engine_sources;
     if (!src || !path) return NULL;
     char p[256];
     snprintf(p, sizeof p, "%s", path);
@@ -158,6 +158,11 @@ static const char *src_of(const builder *B, const char *path)
         else if (cut) *cut = '\0';
         else return "not stated";
     }
+}
+
+static const char *src_of(const builder *B, const char *path)
+{
+    return src_in(B->s->mf->engine_sources, path);
 }
 
 /* rows "parameter | value | unit [| source]" of a map's scalar and list members (maps of maps
@@ -505,10 +510,48 @@ void dos_blk_conf_limits(builder *B)
                 B->s->mf->limits_doc, NULL);
 }
 
+/* The survey's model settings as the run used them, with where each comes from: the matrix
+ * (its source tag, matrix key model.K or K), else the engine file or tvcert's default. */
+static void model_table(builder *B)
+{
+    const res_manifest *mf = B->s->mf;
+    const res_doc *o = mf->model_doc;
+    if (!o || o->type != RES_DOC_MAP) {
+        rpt_para(&B->R, "Model settings of the survey (matrix): not recorded in the store.");
+        return;
+    }
+    const char *heads[] = {"Parameter", "Value", "Unit", "Source"};
+    tbl *t = rpt_table(&B->R, 4, "Model settings of the survey (the matrix's, else the engine "
+                                 "file's or tvcert's default)",
+                       heads, "llll");
+    if (!t) return;
+    for (int m = 0; m < o->n; m++) {
+        const res_doc *v = &o->kid[m];
+        if (v->type == RES_DOC_MAP || v->type == RES_DOC_LIST) continue;
+        char label[160], kp[160];
+        const char *unit;
+        split_key(v->key, label, sizeof label, &unit);
+        snprintf(kp, sizeof kp, "model.%s", v->key);
+        if (!res_doc_get(mf->matrix_data, kp)) snprintf(kp, sizeof kp, "%s", v->key);
+        const char *src = "engine file or default";
+        if (res_doc_get(mf->matrix_data, kp)) {
+            const char *tag = src_in(mf->matrix_sources, kp);
+            src = tag ? tag : "matrix";
+            if (tag && !strcmp(tag, "not stated")) src = "matrix (not stated)";
+        }
+        GString *g = g_string_new(NULL);
+        value_text(v, g);
+        const char *cells[] = {label, g->str, unit, src};
+        rpt_row(&B->R, t, cells);
+        g_string_free(g, TRUE);
+    }
+    rpt_table_done(&B->R, t);
+}
+
 void dos_blk_conf_model(builder *B)
 {
     const dos_store *s = B->s;
-    param_table(B, "Model settings of the survey (matrix)", s->mf->model_doc, NULL);
+    model_table(B);
     eng_table(B, "Simulation settings in the engine file", "simulation", NULL);
     /* what the run actually used, from the first case that ran */
     for (int i = 0; i < s->ncase; i++) {

@@ -2,7 +2,10 @@
  * α table is exactly what models/bem.h gives for the same geometry; polar files referenced from the
  * engine file; every malformed blade_element section rejected with file:line:column and key path;
  * `tvcert check` prints the derived table.  Malformed files are made from saito450-bem.yaml by one
- * textual change each, in a fresh temporary directory. */
+ * textual change each, in a fresh temporary directory — of a copy with the source tags (!paper,
+ * !assumption, ...) taken out, so that each edit names the plain YAML it changes and the columns of
+ * the expected errors are those of the plain text (the tags themselves are checked in
+ * test_engine_cfg and by test_tagged_equals_plain here). */
 #include "tv_test.h"
 
 #include "bem.h"
@@ -21,12 +24,26 @@
 #define RPM (M_PI / 30.0)
 
 static char *tmp;
+static char *plain; /* saito450-bem.yaml without its source tags, in tmp */
 
 static int setup(void **state)
 {
     (void)state;
     tmp = tvt_tmpdir("ebem");
-    return tmp ? 0 : -1;
+    if (!tmp) return -1;
+    char *ref = tvt_read_file(BEMREF);
+    if (!ref) return -1;
+    GString *s = g_string_new(ref);
+    static const char *const TAGS[] = {"paper", "assumption", "derived", "calibrated", NULL};
+    for (int k = 0; TAGS[k]; k++) {
+        char t[32];
+        snprintf(t, sizeof t, " !%s ", TAGS[k]);
+        g_string_replace(s, t, " ", 0);
+    }
+    plain = tvt_write_file(tmp, "plain.yaml", s->str);
+    g_string_free(s, TRUE);
+    free(ref);
+    return plain ? 0 : -1;
 }
 
 static int teardown(void **state)
@@ -34,12 +51,13 @@ static int teardown(void **state)
     (void)state;
     tvt_rmtree(tmp);
     free(tmp);
+    free(plain);
     return 0;
 }
 
 static char *variant(const char *name, const char *from, const char *to)
 {
-    return tvt_variant(BEMREF, tmp, name, from, to);
+    return tvt_variant(plain, tmp, name, from, to);
 }
 
 /* "NAME:line:column" of the first `needle` in the file, the column `off` characters into it */
@@ -246,7 +264,7 @@ static void test_blade_angle_settings(void **state)
         free(zc);
     }
     /* a twist-turning setting needs the built-in twist */
-    char *ref = tvt_read_file(BEMREF);
+    char *ref = tvt_read_file(plain);
     GString *s = g_string_new(ref);
     g_string_replace(s, "helix_pitch_in: [4, 6, 8]", "pitch_75_in: [4, 6]", 1);
     char *b0 = strstr(s->str, "      beta_deg:"), *e0 = strchr(b0, '\n');
@@ -502,7 +520,7 @@ static void test_malformed_settings(void **state)
                                      "propeller.blade_elements: unknown key (did you mean 'blade_element'?)", NULL});
     free(p);
     /* several errors at once, each with its place */
-    char *ref = tvt_read_file(BEMREF);
+    char *ref = tvt_read_file(plain);
     GString *s = g_string_new(ref);
     g_string_replace(s, "[25, 30, 33, 35,", "[25, 30, -33, 35,", 1);
     g_string_replace(s, "0.35, 0.45, 0.55", "0.35, 0.33, 0.55", 1);
@@ -539,10 +557,37 @@ static void test_cli_check_bem(void **state)
     free(p);
 }
 
+/* the shipped file's source tags: every value of the engine and the propeller is tagged, and the
+ * tags change nothing the loader reads (the plain copy gives the same document) */
+static void test_tagged_equals_plain(void **state)
+{
+    (void)state;
+    engine_doc *et = load_ok(BEMREF), *ep = load_ok(plain);
+    assert_true(json_equal(et->data, ep->data));
+    assert_int_equal(json_object_size(ep->sources), 0);
+    assert_true(json_object_size(et->sources) >= 60);
+    static const char *const WANT[][2] = {
+        {"propeller.blade_element.diameter_mm", "paper"},
+        {"propeller.blade_element.blades", "assumption"},
+        {"propeller.blade_element.sections.beta_deg", "derived"},
+        {"propeller.blade_element.pitch.helix_pitch_in", "paper"},
+        {"propeller.blade_element.fit.points", "assumption"},
+        {"engine.masses.extra_inertia_kg_m2", "calibrated"},
+        {"crankshaft.segments[3]", "paper"}};
+    for (size_t i = 0; i < sizeof WANT / sizeof WANT[0]; i++) {
+        const char *tag = json_string_value(json_object_get(et->sources, WANT[i][0]));
+        if (!tag || strcmp(tag, WANT[i][1])) print_error("%s: %s\n", WANT[i][0], tag ? tag : "untagged");
+        assert_string_equal(tag ? tag : "", WANT[i][1]);
+    }
+    engine_doc_free(et);
+    engine_doc_free(ep);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_tagged_equals_plain),
         cmocka_unit_test(test_bem_engine_loads),
         cmocka_unit_test(test_blade_angle_settings),
         cmocka_unit_test(test_flight_condition),

@@ -678,7 +678,7 @@ static void test_polar_hash(void **state)
     (void)state;
     char *e0 = tvt_read_file("cases/engines/saito450-bem.yaml"), *m0 = tvt_read_file(SMOKE);
     assert_non_null(e0);
-    char *e1 = edit(e0, "      naca: [", "      polar_file: n4412.dat\n      naca: [");
+    char *e1 = edit(e0, "      naca: !assumption [", "      polar_file: n4412.dat\n      naca: !assumption [");
     char *m1a = edit(m0, "engine: ../engines/saito450.yaml", "engine: bem.yaml");
     char *cwd = g_get_current_dir(), *abs_meas = g_strdup_printf("%s/cases/measurements/", cwd);
     char *m1 = edit(m1a, "../measurements/", abs_meas);

@@ -20,152 +20,153 @@ description: >-
 engine:
   geometry:
     # [derived] master stroke 31.5 mm (paper Sec. 2.1) = 2 r0 for the centred slider-crank of Eq. 1
-    crank_radius_mm: 15.75
+    crank_radius_mm: !derived 15.75
     # [derived] r_G1 = 43.0 mm from the wrist pin (paper Sec. 2.1) + 14.0 mm from the crank pin
     # (paper Table 1) = 57.0 mm; rod ratio r1/r0 = 3.62, typical of model engines
-    master_rod_length_mm: 57.0
+    master_rod_length_mm: !derived 57.0
     # [calibrated] b1, b2 (Fig. 2, not printed): solved with slave_rod_length_mm so that the slave
     # strokes are 31.9 mm (paper Sec. 2.1) and the slaves reach the master's TDC height
-    knuckle_radius_mm: [16.5476, 16.5476]
+    knuckle_radius_mm: !calibrated [16.5476, 16.5476]
     # [assumption] beta1, beta2 (Fig. 2, not printed): knuckle pins at the cylinder angle, i.e.
     # 120 deg from the rod axis (beta = 60 deg in Eq. 2-3)
-    knuckle_angle_deg: [60.0, 60.0]
+    knuckle_angle_deg: !assumption [60.0, 60.0]
     # [calibrated] r2, r3: see knuckle_radius_mm
-    slave_rod_length_mm: [41.0086, 41.0086]
+    slave_rod_length_mm: !calibrated [41.0086, 41.0086]
     # [paper Sec. 2.1, Fig. 2] cylinder centre lines, counter-clockwise from cylinder 1
-    cylinder_angles_deg: [0.0, 120.0, 240.0]
+    cylinder_angles_deg: !paper [0.0, 120.0, 240.0]
     # [paper Sec. 2.1 text] r_G of Eq. 5 from the wrist pin (Table 1's "16.8 from P2" conflicts with
     # the text's 10.9; the text value is the one Eq. 5 defines; effect on I < 0.3 %)
-    rod_cg_from_wrist_pin_mm: [43.0, 10.9, 10.9]
+    rod_cg_from_wrist_pin_mm: !paper [43.0, 10.9, 10.9]
   masses:
     # [paper Table 1] piston + wrist pin, cylinders 1, 2, 3
-    piston_mass_kg: [0.02436, 0.02436, 0.02436]
+    piston_mass_kg: !paper [0.02436, 0.02436, 0.02436]
     # [paper Table 1] master rod, slave rod + pin (2), slave rod + pin (3)
-    rod_mass_kg: [0.03109, 0.001639, 0.001639]
+    rod_mass_kg: !paper [0.03109, 0.001639, 0.001639]
     # [paper Table 1] about each rod's mass centre, kept as printed (the slave values imply an
     # impossible 68 mm radius of gyration; 7.5e-8 would change mean I by -1.5 %)
-    rod_inertia_cg_kg_m2: [1.5347e-5, 7.5120e-6, 7.5124e-6]
+    rod_inertia_cg_kg_m2: !paper [1.5347e-5, 7.5120e-6, 7.5124e-6]
     # [paper Table 1, footnote a] counterweight, about the crank axis
-    counterweight_inertia_kg_m2: 5.8679e-5
+    counterweight_inertia_kg_m2: !paper 5.8679e-5
     # [paper Table 1] crank pin, taken as about the crank axis (see the reference file)
-    crank_pin_inertia_kg_m2: 2.7122e-6
+    crank_pin_inertia_kg_m2: !paper 2.7122e-6
     # [calibrated] rotating parts Table 1 does not list; sets the frozen-inertia fundamental band to
     # 898-954 Hz (paper Fig. 11: 896-956 Hz)
-    extra_inertia_kg_m2: 1.78e-5
+    extra_inertia_kg_m2: !calibrated 1.78e-5
   inertia:
     # [paper Sec. 4.1, Fig. 15] true replaces I(theta) by its mean (I' = 0)
-    constant: false
+    constant: !paper false
     # [paper Sec. 2.1] I(theta) at 1024 positions per revolution, 40 Fourier terms (Eq. 7)
-    samples: 1024
-    fourier_terms: 40
+    samples: !paper 1024
+    fourier_terms: !paper 40
   # [paper Eq. 4] 4th-order central difference for ds/dtheta, dphi/dtheta (or: analytic)
-  derivative_method: fd4
+  derivative_method: !paper fd4
   # [paper Sec. 2.1] angular step of Eq. 4
-  fd_step_deg: 0.0351
+  fd_step_deg: !paper 0.0351
 
 gas:
   # [derived] 69.6 cc (4.25 cu in) / sum of the strokes -> A_p = 730 mm^2
-  bore_mm: 30.5
+  bore_mm: !derived 30.5
   # [assumption] typical of model four-stroke glow engines; shared clearance volume
-  compression_ratio: 9.0
+  compression_ratio: !assumption 9.0
   # [assumption] compression and expansion
-  polytropic_exponent: 1.3
+  polytropic_exponent: !assumption 1.3
   # [assumption] ambient intake, exhaust and crankcase; torque uses p - p_crankcase
-  intake_pressure_pa: 101325.0
-  exhaust_pressure_pa: 101325.0
-  crankcase_pressure_pa: 101325.0
+  intake_pressure_pa: !assumption 101325.0
+  exhaust_pressure_pa: !assumption 101325.0
+  crankcase_pressure_pa: !assumption 101325.0
   # [paper Sec. 2.2] combustion from 35 deg BTDC to 40 deg ATDC (clamped quartic)
-  combustion_start_btdc_deg: 35.0
-  combustion_end_atdc_deg: 40.0
+  combustion_start_btdc_deg: !paper 35.0
+  combustion_end_atdc_deg: !paper 40.0
   # [assumption] peak combustion rise above the motored curve at full throttle (scales with throttle)
-  peak_rise_full_pa: 2.5e6
+  peak_rise_full_pa: !assumption 2.5e6
   # [calibrated] expansion line = motored x (1 + throttle (r - 1)); 6" pitch at throttle 0.5 runs at
   # ~4050 rev/min (paper Sec. 4.1: 13.5-14 order resonance of a 896-956 Hz mode)
-  expansion_pressure_ratio_full: 2.842
+  expansion_pressure_ratio_full: !calibrated 2.842
   # [assumption] exhaust valve opens 50 deg BBDC; blowdown complete 20 deg ABDC (smoothstep)
-  exhaust_valve_open_atdc_deg: 130.0
-  blowdown_end_atdc_deg: 200.0
+  exhaust_valve_open_atdc_deg: !assumption 130.0
+  blowdown_end_atdc_deg: !assumption 200.0
   # [assumption] the only even-interval firing order of a 3-cylinder radial four-stroke
-  firing_order: [1, 3, 2]
-  firing_interval_deg: 240.0
+  firing_order: !assumption [1, 3, 2]
+  firing_interval_deg: !assumption 240.0
   # [assumption] samples of Q over a 4 pi cycle; [paper Eq. 9] 40 terms in theta/2
-  samples_per_cycle: 4096
-  fourier_terms: 40
+  samples_per_cycle: !assumption 4096
+  fourier_terms: !paper 40
 
 crankshaft:
   # [assumption] steel
-  shear_modulus_gpa: 80.0
-  density_kg_m3: 7850.0
+  shear_modulus_gpa: !assumption 80.0
+  density_kg_m3: !assumption 7850.0
   # [assumption] 2 per segment = the paper's "8 finite elements" (Table 3)
-  elements_per_segment: 2
+  elements_per_segment: !assumption 2
   # [paper Table 2, Fig. 1] from the engine (node 1) to the propeller (last node).  inertia_kg_m2 is
   # the segment's own (Table 2); radius_stiffness_mm the radius for J = pi R^4 / 2 (for the splined
   # steps 2 and 3 the root radius, 6.0 mm: a spline's stiffness is governed by its root)
   segments:
-    - {name: step 1, length_mm: 13.0, radius_stiffness_mm: 10.0, inertia_kg_m2: 1.59e-6}
-    - {name: step 2 (spline), length_mm: 26.0, radius_stiffness_mm: 6.0, radius_major_mm: 7.5, inertia_kg_m2: 0.76e-6}
-    - {name: step 3 (spline), length_mm: 8.5, radius_stiffness_mm: 6.0, radius_major_mm: 6.5, inertia_kg_m2: 0.18e-6}
-    - {name: step 4 (torque plate), length_mm: 14.0, radius_stiffness_mm: 6.0, inertia_kg_m2: 0.22e-6}
+    - !paper {name: step 1, length_mm: 13.0, radius_stiffness_mm: 10.0, inertia_kg_m2: 1.59e-6}
+    - !paper {name: step 2 (spline), length_mm: 26.0, radius_stiffness_mm: 6.0, radius_major_mm: 7.5, inertia_kg_m2: 0.76e-6}
+    - !paper {name: step 3 (spline), length_mm: 8.5, radius_stiffness_mm: 6.0, radius_major_mm: 6.5, inertia_kg_m2: 0.18e-6}
+    - !paper {name: step 4 (torque plate), length_mm: 14.0, radius_stiffness_mm: 6.0, inertia_kg_m2: 0.22e-6}
 
 propeller:
   # [paper Table 2] propeller assembly (propeller, torque plate, washer, nut, covered shaft)
-  inertia_kg_m2: 3.40e-3
+  inertia_kg_m2: !paper 3.40e-3
   # Q_p = a1 w + a2 w^2 (paper Eq. 10) per pitch setting, fitted at load time to the blade-element
   # torque over fit.speed_*; `tvcert check` prints the derived table and the fit residuals
   torque: blade-element
   blade_element:
     # [paper Sec. 1, Sec. 5] SOLO 24" propeller: 24 in = 609.6 mm
-    diameter_mm: 609.6
+    diameter_mm: !paper 609.6
     # [assumption] blade root (start of the aerofoil) 25 mm from the axis
-    hub_radius_mm: 25.0
-    blades: 2
+    hub_radius_mm: !assumption 25.0
+    # [assumption] two blades (the paper does not give the blade count; the usual 24" model propeller)
+    blades: !assumption 2
     # [paper Sec. 2.3] 20 blade-element stations (cosine-spaced between root and tip, Prandtl tip loss)
-    stations: 20
+    stations: !paper 20
     # [assumption] planform of a wooden two-blade 24" propeller: chord widest at 0.35-0.45 R, NACA 44xx
     # sections 20 % thick at the root and 12 % from mid-blade out (tests/test_bem.c fixture).  Section
     # polars: the thin-airfoil default of models/bem.h (no polar_file given)
     sections:
-      r_over_R: [0.0820, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.92, 0.97, 1.00]
-      chord_mm: [25, 30, 33, 35, 35, 34, 32, 29, 25, 21, 16, 10]
-      naca: [4420, 4418, 4415, 4413, 4412, 4412, 4412, 4412, 4412, 4412, 4412, 4412]
+      r_over_R: !assumption [0.0820, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.92, 0.97, 1.00]
+      chord_mm: !assumption [25, 30, 33, 35, 35, 34, 32, 29, 25, 21, 16, 10]
+      naca: !assumption [4420, 4418, 4415, 4413, 4412, 4412, 4412, 4412, 4412, 4412, 4412, 4412]
       # built-in twist: the 6" constant-pitch helix, atan(6 in / (2 pi r)).  NOT used by the
       # helix_pitch_in settings below (each is its own helix); used by pitch_75_in/blade_angle_75_deg
-      beta_deg: [44.13, 27.95, 17.66, 12.81, 10.03, 8.23, 6.98, 6.06, 5.35, 4.94, 4.69, 4.55]
+      beta_deg: !derived [44.13, 27.95, 17.66, 12.81, 10.03, 8.23, 6.98, 6.06, 5.35, 4.94, 4.69, 4.55]
     # [paper Sec. 2.3, Fig. 6] the three pitch settings; [assumption] each a constant-pitch helix
     pitch:
-      helix_pitch_in: [4, 6, 8]
+      helix_pitch_in: !paper [4, 6, 8]
     # [assumption] the engine runs on a test rig (paper Sec. 5, Fig. 17): no flight speed; ISA
     # sea-level air
     operating:
-      condition: static-rig
-      air_density_kg_m3: 1.225
-      air_viscosity_pa_s: 1.789e-5
+      condition: !assumption static-rig
+      air_density_kg_m3: !assumption 1.225
+      air_viscosity_pa_s: !assumption 1.789e-5
     # [assumption] Eq. 10 fitted every 500 rev/min from 2000 rev/min to 9000 rev/min (above the
     # paper's 8000 rev/min maximum with the 6" pitch, Sec. 3); totals reported at 4000 rev/min
     fit:
-      speed_min_rpm: 2000
-      speed_max_rpm: 9000
-      points: 15
-      reference_speed_rpm: 4000
+      speed_min_rpm: !assumption 2000
+      speed_max_rpm: !assumption 9000
+      points: !assumption 15
+      reference_speed_rpm: !assumption 4000
 
 damping:
   # [paper] none.  Modal damping ratio of the retained fixed-interface (Craig-Bampton) modes; these
   # are shaft modes at 25 kHz and up, so this does NOT damp the 900 Hz fundamental
-  zeta_internal_modes: 0.0
+  zeta_internal_modes: !paper 0.0
   # [paper: 0] stiffness-proportional shaft damping C = beta K with beta set so that the fundamental
   # (I frozen at its mean) has this ratio; certification matrices set 0.02 (MODEL.md)
-  zeta_fundamental: 0.0
+  zeta_fundamental: !paper 0.0
 
 simulation:
   # [assumption] relative tolerance; absolute tolerances are rtol x the scale of each state
-  rtol: 1.0e-8
+  rtol: !assumption 1.0e-8
   # [assumption] rigid model starts on its periodic orbit, flexible on the rigid orbit with the
   # quasi-static twist: a short settle suffices
-  settle_cycles_rigid: 2
-  settle_cycles_flexible: 2
+  settle_cycles_rigid: !assumption 2
+  settle_cycles_flexible: !assumption 2
   # [issue 3] 16 thermodynamic (4 pi) cycles recorded
-  record_cycles: 16
+  record_cycles: !assumption 16
   # output samples per revolution (resampled in crank angle for spectra)
-  samples_per_rev: 1024
+  samples_per_rev: !assumption 1024
   # [paper Sec. 4.2, Fig. 16] one internal mode is "satisfactory"
-  retained_modes: 1
+  retained_modes: !paper 1

@@ -41,16 +41,16 @@ document:
 
 model:
   # [paper Sec. 4.2, Fig. 16] the reduced model with one internal mode reproduces the full one
-  kind: flexible
-  modes: 1
+  kind: !paper flexible
+  modes: !paper 1
   # [MODEL.md, DESIGN.md §4] certification runs damp the ~900 Hz fundamental with 2 % of critical
   # (stiffness-proportional shaft damping); the paper's undamped model has no steady state
-  zeta_fundamental: 0.02
-  # [measured, see the batch bench] 512 samples per revolution and 8 recorded cycles change the
-  # alternating shear by < 0.03 % against 1024 and 16 (the engine file's), at half the cost and a
-  # quarter of the trace size (1 MB per case)
-  samples_per_rev: 512
-record_cycles: 8
+  zeta_fundamental: !assumption 0.02
+  # [derived from a convergence measurement, see the batch bench] 512 samples per revolution and
+  # 8 recorded cycles change the alternating shear by < 0.03 % against 1024 and 16 (the engine
+  # file's), at half the cost and a quarter of the trace size (1 MB per case)
+  samples_per_rev: !derived 512
+record_cycles: !derived 8
 
 limits:
   # The critical section: the spline root next to the torque plate, where the crankshaft's
