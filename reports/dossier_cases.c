@@ -293,14 +293,15 @@ static void case_page(builder *B, int ci)
                          .y = dwb,
                          .n = nb2 == nb ? nb : 0,
                          .variant = FIG_B,
-                         .color = PLOT_VERMILION}};
+                         .color = PLOT_GREY}};
         plot *p = NULL;
         if (!B->R.rc)
             B->R.rc = fig_cycle(&p, cv, rb ? 2 : 1, "Speed fluctuation at the propeller (rad/s)", NAN,
                               NULL, B->R.err);
         char *cap = g_markup_printf_escaped(
             "%s: propeller speed minus its mean over the first recorded 4π cycle%s", c->id,
-            rb ? " (solid: flexible crankshaft; dashed: rigid model of the same operating point)"
+            rb ? " (solid blue: flexible crankshaft; dashed grey: rigid model of the same operating "
+                 "point)"
                : "");
         rpt_figure(&B->R, p, 52, cap);
         g_free(cap);
@@ -314,7 +315,7 @@ static void case_page(builder *B, int ci)
                          .y = taub,
                          .n = nb3 == nb ? nb : 0,
                          .variant = FIG_B,
-                         .color = PLOT_VERMILION}};
+                         .color = PLOT_GREY}};
         p = NULL;
         char ll[64];
         snprintf(ll, sizeof ll, "mid-range ± allowable (%.2f MPa)", c->a.allowable_mpa);
@@ -343,8 +344,9 @@ static void case_page(builder *B, int ci)
         nsb = order_arrays(rb, 1, &sb, &svb);
     }
     if (no && ns) {
-        fig_bars b1[2] = {{rb ? la : NULL, oa, va, no}, {lb, ob, vb, nob}};
-        fig_bars b2[2] = {{rb ? la : NULL, sa, sva, ns}, {lb, sb, svb, nsb}};
+        /* the other model grey, as on the cycle figures (vermilion is the allowable's) */
+        fig_bars b1[2] = {{rb ? la : NULL, oa, va, no, PLOT_BLUE}, {lb, ob, vb, nob, PLOT_GREY}};
+        fig_bars b2[2] = {{rb ? la : NULL, sa, sva, ns, PLOT_BLUE}, {lb, sb, svb, nsb, PLOT_GREY}};
         plot *p[2] = {NULL, NULL};
         if (!B->R.rc)
             B->R.rc = fig_order_spectrum(&p[0], b1, rb ? 2 : 1, "Speed fluctuation, RMS (rad/s)", 1,
@@ -359,7 +361,7 @@ static void case_page(builder *B, int ci)
             char *cap = g_markup_printf_escaped(
                 "%s: order spectra over the recorded cycles, orders ½ to 20: (a) RMS speed "
                 "fluctuation at the propeller, (b) shear amplitude at the torque plate%s",
-                c->id, rb ? " (blue: flexible, orange: rigid)" : "");
+                c->id, rb ? " (blue: flexible, grey: rigid)" : "");
             rpt_figure_row(&B->R, p, 2, 58, cap);
             g_free(cap);
         }

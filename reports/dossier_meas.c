@@ -103,7 +103,7 @@ void dos_blk_measurements(builder *B)
                                   NAN, NULL, B->R.err);
         }
         if (no && nm == no && ns == no) {
-            fig_bars bs[2] = {{"simulated", so, ss, no}, {mlab, so, sm, no}};
+            fig_bars bs[2] = {{"simulated", so, ss, no, PLOT_BLUE}, {mlab, so, sm, no, PLOT_ORANGE}};
             if (!B->R.rc)
                 B->R.rc = fig_order_spectrum(&p[1], bs, 2, "Speed fluctuation, RMS (rad/s)", 1,
                                            fmax(16, he ? er->display_order_limit : NAN),

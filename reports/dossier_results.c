@@ -221,9 +221,6 @@ static int bands_of(const dos_store *s, double pitch, fig_span *out, int cap, ch
     return n;
 }
 
-static const plot_color PITCH_COLOURS[] = {PLOT_BLUE,   PLOT_GREEN, PLOT_PURPLE,
-                                           PLOT_ORANGE, PLOT_SKY,   PLOT_BLACK};
-
 void dos_blk_stress_vs_speed(builder *B, const tpl_block *b)
 {
     const dos_bopt *op = b->opts;
@@ -268,7 +265,7 @@ void dos_blk_stress_vs_speed(builder *B, const tpl_block *b)
                                      .y = xy + n + 1,
                                      .n = (size_t)k,
                                      .variant = strcmp(models[mi], "rigid") ? FIG_A : FIG_B,
-                                     .color = PITCH_COLOURS[pi % 6],
+                                     .color = fig_pitch_color(pi),
                                      .markers = 1};
                 ncur++;
             }
@@ -277,7 +274,7 @@ void dos_blk_stress_vs_speed(builder *B, const tpl_block *b)
                     snprintf(lab[ncur], sizeof lab[ncur], "%g in, frequency domain", s->pitch[pi]);
                 else
                     snprintf(lab[ncur], sizeof lab[ncur], "frequency domain");
-                plot_color hc = op->overlay ? PITCH_COLOURS[pi % 6] : PLOT_BLACK;
+                plot_color hc = op->overlay ? fig_pitch_color(pi) : PLOT_BLACK;
                 if (dos_harm_curve(s, s->pitch[pi], hc, lab[ncur], &cur[ncur], &bufs[ncur]))
                     ncur++, nharm++;
             }

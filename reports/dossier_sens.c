@@ -106,8 +106,9 @@ static void figure(builder *B, const res_findings *fd, double pitch)
     fig_xy cur[RES_MAX_SENS + 2];
     double *buf[RES_MAX_SENS + 2];
     int ncur = 0;
-    static const plot_color COL[] = {PLOT_BLUE,   PLOT_VERMILION, PLOT_GREEN,
-                                     PLOT_PURPLE, PLOT_ORANGE,    PLOT_SKY};
+    /* never vermilion: the allowable's colour */
+    static const plot_color COL[] = {PLOT_BLUE,   PLOT_GREEN, PLOT_PURPLE,
+                                     PLOT_ORANGE, PLOT_SKY,   PLOT_LIGHTGREY};
     /* the baseline, then each variation: a pair of variations of one input shares a colour,
      * the first solid, the second dashed (the shipped matrix lists them in pairs) */
     for (int k = -1; k < fd->nsens; k++) {
@@ -144,7 +145,8 @@ static void figure(builder *B, const res_findings *fd, double pitch)
              "Sensitivity study, %g in (certification) propeller: alternating shear at the torque "
              "plate against mean speed for the baseline (black) and each variation, with the "
              "envelope (grey dashed: the largest stress of the baseline and every variation at each "
-             "speed of the baseline), the allowable (%.2f MPa, dashed) and the survey range (dotted). A "
+             "speed of the baseline), the allowable (%.2f MPa, vermilion dashed) and the survey range "
+             "(dotted). A "
              "curve ends where its propeller load can go no faster",
              pitch, s->lim.allowable_mpa);
     char *esc = g_markup_escape_text(cap_text, -1);

@@ -385,7 +385,9 @@ int fig_order_spectrum(plot **out, const fig_bars *series, int nseries, const ch
     }
     static const plot_color sc[2] = {PLOT_BLUE, PLOT_ORANGE};
     for (int s = 0; s < nseries && !rc; s++) {
-        plot_style st = {.label = series[s].label, .color = sc[s % 2], .stem = 1};
+        plot_style st = {.label = series[s].label,
+                         .color = series[s].color ? series[s].color : sc[s % 2],
+                         .stem = 1};
         rc = plot_bars(p, series[s].order, series[s].value, series[s].n, 0.8, &st, err);
     }
     if (!rc && order_limit > 0 && order_limit < omax + 0.5) {
@@ -427,6 +429,13 @@ int fig_time_history(plot **out, const fig_xy *curves, int ncurves, const char *
     return xy_plot(out, "Time (s)", curves, ncurves, ylabel, hline, hline_label, 0, 0, err);
 }
 
+plot_color fig_pitch_color(int i)
+{
+    static const plot_color PITCH[] = {PLOT_BLUE,   PLOT_GREEN, PLOT_PURPLE,
+                                       PLOT_ORANGE, PLOT_SKY,   PLOT_BLACK};
+    return PITCH[(i < 0 ? -i : i) % 6];
+}
+
 int fig_prop_torque(plot **out, const fig_prop *pp, int np, double rpm_lo, double rpm_hi,
                     tv_err *err)
 {
@@ -437,7 +446,6 @@ int fig_prop_torque(plot **out, const fig_prop *pp, int np, double rpm_lo, doubl
         plot_free(p);
         return tv_err_set(err, TV_EINPUT, "propeller torque figure: empty speed range");
     }
-    static const plot_color pc[4] = {PLOT_BLUE, PLOT_VERMILION, PLOT_GREEN, PLOT_PURPLE};
     static const plot_marker pm[3] = {PLOT_MARK_CIRCLE, PLOT_MARK_SQUARE, PLOT_MARK_TRIANGLE};
     enum { N = 60 };
     rc = plot_set_range(p, PLOT_X, 0, rpm_hi, err);
@@ -451,11 +459,11 @@ int fig_prop_torque(plot **out, const fig_prop *pp, int np, double rpm_lo, doubl
         char lab[96];
         snprintf(lab, sizeof lab, "%s%s", pp[i].label ? pp[i].label : "",
                  pp[i].npts ? ", Eq. 10 fit" : "");
-        plot_style st = {.label = lab, .color = pc[i % 4], .width = 1.2};
+        plot_style st = {.label = lab, .color = fig_pitch_color(i), .width = 1.2};
         rc = plot_line(p, x, y, N, &st, err);
         if (!rc && pp[i].npts) {
             snprintf(lab, sizeof lab, "%s, blade element", pp[i].label ? pp[i].label : "");
-            plot_style ms = {.label = lab, .color = pc[i % 4], .marker = pm[i % 3]};
+            plot_style ms = {.label = lab, .color = fig_pitch_color(i), .marker = pm[i % 3]};
             rc = plot_scatter(p, pp[i].pts_rpm, pp[i].pts_nm, pp[i].npts, &ms, err);
         }
     }

@@ -114,6 +114,7 @@ typedef struct fig_bars {
     const char *label;
     const double *order, *value;
     size_t n;
+    plot_color color; /* PLOT_AUTO: blue for the first series, orange for the second */
 } fig_bars;
 int fig_order_spectrum(plot **out, const fig_bars *series, int nseries, const char *ylabel,
                        int log_y, double max_order, double order_limit, tv_err *err);
@@ -136,6 +137,10 @@ typedef struct fig_prop {
     const double *pts_rpm, *pts_nm; /* blade-element torque points (NULL: table propeller) */
     size_t npts;
 } fig_prop;
+/* The colour of the i-th pitch (in ascending order) on every figure that tells pitches apart:
+ * blue, green, purple, orange, sky, black — never vermilion, the allowable's. */
+plot_color fig_pitch_color(int i);
+
 int fig_prop_torque(plot **out, const fig_prop *p, int np, double rpm_lo, double rpm_hi,
                     tv_err *err);
 

@@ -1056,7 +1056,7 @@ static void test_figure_row_and_ticks(void **state)
     plot *p[3] = {NULL, NULL, NULL};
     assert_int_equal(fig_cycle(&p[0], &c, 1, "Left axis (rad/s)", NAN, NULL, &err), 0);
     double o[4] = {0.5, 1, 1.5, 2}, v[4] = {0.1, 0.2, 2.385, 0.05};
-    fig_bars b = {"bars", o, v, 4};
+    fig_bars b = {"bars", o, v, 4, PLOT_AUTO};
     assert_int_equal(fig_order_spectrum(&p[1], &b, 1, "Right axis (MPa)", 1, 4, 0, &err), 0);
     assert_int_equal(doc_figure_row(d, p, 2, 60, "two panels", &err), 0);
     /* full width: the 4π cycle axis ticks every 90°; half width (above): every 360° */
