@@ -581,7 +581,7 @@ static int layout_block(doc *d, int bi, int *hnum, int *nfig, int *ntab, tv_err 
 static int new_page(doc *d, int title)
 {
     if (grow((void **)&d->pg, d->npg, &d->cappg, sizeof *d->pg)) return -1;
-    d->pg[d->npg++] = (page){d->npl, 0, title};
+    d->pg[d->npg++] = (page){d->npl, 0, title, 0, 0};
     return 0;
 }
 
@@ -613,6 +613,7 @@ static int paginate(doc *d)
         const item *it = &d->it[i];
         if (it->kind == I_BREAK) {
             if (!empty) {
+                d->pg[d->npg - 1].fill = y;
                 if (new_page(d, 0)) return -1;
                 y = 0;
                 empty = 1;
@@ -620,6 +621,7 @@ static int paginate(doc *d)
             continue;
         }
         if (it->kind == I_TITLE) {
+            d->pg[d->npg - 1].fill = y;
             if (!empty && new_page(d, 1)) return -1;
             d->pg[d->npg - 1].title = 1;
             if (add_place(d, i, 0)) return -1;
@@ -644,6 +646,8 @@ static int paginate(doc *d)
                 brk = 1; /* an over-long chain: at least keep this item with the next */
         }
         if (brk) {
+            d->pg[d->npg - 1].fill = y;
+            d->pg[d->npg - 1].overflow = 1;
             if (new_page(d, 0)) return -1;
             y = 0;
             empty = 1;
@@ -658,6 +662,7 @@ static int paginate(doc *d)
         y += it->h;
         empty = 0;
     }
+    d->pg[d->npg - 1].fill = y;
     /* drop a trailing empty page (a break or title page at the end) */
     if (d->npg > 1 && d->pg[d->npg - 1].n == 0) d->npg--;
     return 0;
@@ -688,6 +693,17 @@ int doc_ensure_layout(doc *d, tv_err *err)
             }
         }
     d->laid_out = 1;
+    return 0;
+}
+
+int doc_page_fill(doc *d, int pageno, double *fill, int *overflow, tv_err *err)
+{
+    int rc = doc_ensure_layout(d, err);
+    if (rc) return rc;
+    if (pageno < 1 || pageno > d->npg)
+        return tv_err_set(err, TV_EINPUT, "document: no page %d (of %d)", pageno, d->npg);
+    *fill = d->pg[pageno - 1].fill / BH;
+    *overflow = d->pg[pageno - 1].overflow;
     return 0;
 }
 

@@ -93,6 +93,10 @@ int doc_page_break(doc *d, tv_err *err);
 
 /* Lay out (if not done since the last change) and give the page count. */
 int doc_page_count(doc *d, int *pages, tv_err *err);
+/* How full page (1-based) is: the fraction of the body height its items use, and whether it
+ * ended because the next item (or the chain kept with it) did not fit — 0 for a page ended by a
+ * page break, a title page or the end of the document.  TV_EINPUT for no such page. */
+int doc_page_fill(doc *d, int page, double *fill, int *overflow, tv_err *err);
 /* Write the PDF to pdf_path atomically. */
 int doc_write(doc *d, const char *pdf_path, tv_err *err);
 /* Write every page as dir/page-001.png … at dpi (20–600); dir must exist. Each file is written

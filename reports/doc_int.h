@@ -74,6 +74,8 @@ typedef struct place {
 typedef struct page {
     int first, n; /* placements */
     int title;
+    double fill;  /* body height used, mm */
+    int overflow; /* 1: ended because the next item (or chain kept together) did not fit */
 } page;
 
 struct doc {

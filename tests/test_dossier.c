@@ -169,6 +169,22 @@ static void test_regulator_dossier(void **state)
     int laid = 0;
     assert_int_equal(doc_page_count(d, &laid, &err), 0);
     assert_int_equal(laid, pages);
+    /* page economy: no page is left less than half full because what came next did not fit
+     * (a figure or a table kept with its caption moved on); a page may end short only where the
+     * template starts a new chapter */
+    int nshort = 0;
+    for (int pg = 1; pg <= laid; pg++) {
+        double fill = 0;
+        int overflow = 0;
+        assert_int_equal(doc_page_fill(d, pg, &fill, &overflow, &err), 0);
+        assert_true(fill >= 0 && fill <= 1 + 1e-9);
+        if (overflow && fill < 0.5) print_error("page %d ends %.0f %% full\n", pg, 100 * fill);
+        nshort += overflow && fill < 0.5;
+    }
+    assert_int_equal(nshort, 0);
+    double f0 = 0;
+    int o0 = 0;
+    assert_int_equal(doc_page_fill(d, laid + 1, &f0, &o0, &err), TV_EINPUT);
     assert_int_equal(dos_store_ncases(s), 6);
     doc_free(d);
     tpl_free(t);
@@ -971,7 +987,7 @@ static void test_overlay_and_measurements(void **state)
     keep(pdf, "smoke-extended.pdf");
     char *text = tvt_pdf_text(pdf);
     assert_contains(text, "p6-n3000-rigid (rigid model)"); /* named on the flexible case's page */
-    assert_contains(text, "dashed: rigid model of the same operating point");
+    assert_contains(text, "dashed grey: rigid model of the same operating");
     assert_contains(text, "nonexistent-case, which is not in this store");
     assert_contains(text, "SYNTHETIC");
     assert_contains(text, "Ratio measured / simulated");
