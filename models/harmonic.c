@@ -190,18 +190,14 @@ static double refine(int nh, const int *m, const double *T, double phi0, double 
     return best;
 }
 
-void harm_synth(harm_work *w, int nh, const int *m, const double *T, double *half_pp,
-                double *sum_mag)
+void harm_synth_range(harm_work *w, int nh, const int *m, const double *T, double *vmax,
+                      double *vmin)
 {
     const int N = w->nsamp;
-    double sum = 0.0;
-    for (int j = 0; j < nh; j++) sum += hypot(T[2 * j], T[2 * j + 1]);
-    if (sum_mag) *sum_mag = sum;
-    if (!half_pp) return;
-    if (nh == 0 || sum == 0.0) {
-        *half_pp = 0.0;
-        return;
-    }
+    *vmax = *vmin = 0.0;
+    int any = 0;
+    for (int j = 0; j < nh; j++) any |= T[2 * j] != 0.0 || T[2 * j + 1] != 0.0;
+    if (!any) return;
     memset(w->sig, 0, (size_t)N * sizeof *w->sig);
     for (int j = 0; j < nh; j++) {
         double a = T[2 * j], b = T[2 * j + 1];
@@ -220,7 +216,22 @@ void harm_synth(harm_work *w, int nh, const int *m, const double *T, double *hal
         if (w->sig[k] < w->sig[imin]) imin = k;
     }
     double dphi = 2.0 * M_PI / N;
-    double fmax_ = refine(nh, m, T, imax * dphi, w->sig[imax], +1, dphi);
-    double fmin_ = refine(nh, m, T, imin * dphi, w->sig[imin], -1, dphi);
+    *vmax = refine(nh, m, T, imax * dphi, w->sig[imax], +1, dphi);
+    *vmin = refine(nh, m, T, imin * dphi, w->sig[imin], -1, dphi);
+}
+
+void harm_synth(harm_work *w, int nh, const int *m, const double *T, double *half_pp,
+                double *sum_mag)
+{
+    double sum = 0.0;
+    for (int j = 0; j < nh; j++) sum += hypot(T[2 * j], T[2 * j + 1]);
+    if (sum_mag) *sum_mag = sum;
+    if (!half_pp) return;
+    if (nh == 0 || sum == 0.0) {
+        *half_pp = 0.0;
+        return;
+    }
+    double fmax_, fmin_;
+    harm_synth_range(w, nh, m, T, &fmax_, &fmin_);
     *half_pp = 0.5 * (fmax_ - fmin_);
 }

@@ -56,6 +56,10 @@ void harm_section(int n, const double *row, const double *x, double *T);
  * half_pp: (max − min)/2; sum_mag: Σ|T_j|; either may be NULL.  Allocates nothing. */
 void harm_synth(harm_work *w, int nh, const int *m, const double *T, double *half_pp,
                 double *sum_mag);
+/* The same signal's extremes over the period (refined likewise): *vmax, *vmin (0, 0 for a zero
+ * signal); half_pp of harm_synth is (vmax − vmin)/2.  Allocates nothing. */
+void harm_synth_range(harm_work *w, int nh, const int *m, const double *T, double *vmax,
+                      double *vmin);
 
 /* |z| and arg z in degrees (−180, 180] of one complex value z[2] */
 double harm_abs(const double *z);

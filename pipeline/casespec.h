@@ -31,6 +31,9 @@ typedef struct case_spec {
     double rtol;           /* 0: engine file's */
     int samples_per_rev;   /* 0: engine file's */
     enum integ_method method;
+    int harmonic;          /* 1: computed in the frequency domain (harmscreen.h: a screening case,
+                              linear, mean inertia, at the balancing throttle; CASE_RPM only) with
+                              `model` the shaft it linearises; 0: integrated in the time domain */
     /* a sensitivity variation (sensitivity.h): its name ("" the baseline) and the engine-file
      * values it scales, each 0 when not scaled (the engine file's own) */
     char variation[24];

@@ -58,14 +58,21 @@ void fnd_print_matrix(FILE *f, const mx_matrix *m)
     fprintf(f, "  name       %s (results: out/%s)\n", m->name, m->name);
     fprintf(f, "  sha256     %s\n", m->sha256);
     fprintf(f, "  engine     %s: %s, revision %s\n", m->engine_path, ed->name, ed->revision);
-    fprintf(f, "  model      %s", case_model_name(md.kind));
+    if (md.harmonic)
+        fprintf(f, "  model      harmonic (frequency-domain screening: linear, mean inertia) on the "
+                   "%s shaft", case_model_name(md.kind));
+    else
+        fprintf(f, "  model      %s", case_model_name(md.kind));
     if (m->base.model == SYS_FLEXIBLE) fprintf(f, ", %d retained mode(s)", md.modes);
     fprintf(f, ", zeta1 %.3f, ", md.zeta_fundamental);
     if (m->base.elements > 0)
         fprintf(f, "%d elements per segment", m->base.elements);
     else
         fprintf(f, "the engine file's elements");
-    fprintf(f, ", %d recorded cycles\n", md.record_cycles);
+    if (md.harmonic)
+        fprintf(f, "\n");
+    else
+        fprintf(f, ", %d recorded cycles\n", md.record_cycles);
     fprintf(f, "  pitches   ");
     for (int i = 0; i < m->npitch; i++)
         fprintf(f, " %g%s", m->pitch_in[i], i + 1 < m->npitch ? "," : " in\n");

@@ -409,14 +409,29 @@ static void parse_model(ld *L, const cfg_node *root)
     case_spec_default(b);
     cfg_node *mo = cfg_map(d, root, "", "model");
     if (mo) {
-        static const char *const kinds[] = {"rigid", "flexible", "full", NULL};
+        /* harmonic: the frequency-domain screening survey (harmscreen.h) on the shaft `shaft` */
+        static const char *const kinds[] = {"rigid", "flexible", "full", "harmonic", NULL};
         int k = SYS_FLEXIBLE;
-        if (!cfg_enum(d, mo, "model", "kind", kinds, &k)) b->model = (enum sys_kind)k;
+        if (!cfg_enum(d, mo, "model", "kind", kinds, &k)) {
+            b->harmonic = k == 3;
+            b->model = k == 3 ? SYS_FLEXIBLE : (enum sys_kind)k;
+        }
+        if (b->harmonic) {
+            static const char *const shafts[] = {"flexible", "full", NULL};
+            int sk = 0;
+            if (!cfg_enum(d, mo, "model", "shaft", shafts, &sk))
+                b->model = sk ? SYS_FULL : SYS_FLEXIBLE;
+            mx_screen_model_check(d, mo);
+        } else if (cfg_get(d, mo, "shaft")) {
+            cfg_errorf(d, cfg_get(d, mo, "shaft"), "model.shaft",
+                       "the shaft to linearise applies to kind: harmonic only (kind is %s)",
+                       case_model_name(b->model));
+        }
         cfg_node *mn = cfg_get(d, mo, "modes");
         if (mn && b->model != SYS_FLEXIBLE)
             cfg_errorf(d, mn, "model.modes",
-                       "retained modes apply to the flexible model only (kind is %s)",
-                       case_model_name(b->model));
+                       "retained modes apply to the flexible model only (%s is %s)",
+                       b->harmonic ? "shaft" : "kind", case_model_name(b->model));
         else
             cfg_limit_key_int(d, mo, "model", "modes", LIM_RETAINED_MODES, 0, &b->modes);
         cfg_limit_key(d, mo, "model", "zeta_fundamental", LIM_ZETA1, 1, &b->zeta1);
@@ -983,6 +998,7 @@ int mx_load(mx_matrix **out, const char *path, tv_err *err)
     load_engine(&L, root, extra);
     parse_model(&L, root);
     L.limits_ok = mx_parse_limits(L.d, root, &L.m->limits);
+    if (m->base.harmonic) mx_screen_check(d, root);
     parse_axes(&L, root, pitches);
     parse_misfires(&L, root, pitches);
     parse_transients(&L, root, pitches);

@@ -9,4 +9,10 @@
  * when the rated speeds are usable (the speed ranges that name them can be expanded). */
 int mx_parse_limits(cfg_doc *d, const cfg_node *root, crit_limits *l);
 
+/* A screening survey (model kind harmonic, matrix_screen.c): refuse at its place every section
+ * and key the frequency-domain method cannot compute (mx_screen_check, on the root) and the
+ * model map's integration settings (mx_screen_model_check). */
+void mx_screen_check(cfg_doc *d, const cfg_node *root);
+void mx_screen_model_check(cfg_doc *d, const cfg_node *model);
+
 #endif

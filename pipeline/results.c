@@ -166,6 +166,9 @@ json_t *res_spec_json(const case_spec *c)
 {
     json_t *j = json_object();
     json_object_set_new(j, "model", json_string(case_model_name(c->model)));
+    /* only a frequency-domain case names its method: a time-domain case's hash is the one it had
+     * before the method existed */
+    if (c->harmonic) json_object_set_new(j, "method", json_string("harmonic"));
     if (c->model == SYS_FLEXIBLE && c->modes >= 0)
         json_object_set_new(j, "modes", json_integer(c->modes));
     if (c->elements > 0) json_object_set_new(j, "elements_per_segment", json_integer(c->elements));
@@ -244,6 +247,10 @@ int res_spec_from_json(const json_t *j, case_spec *c, const char *what, tv_err *
     case_spec_default(c);
     if (!json_is_object(j)) return rd_fail(&R, "case", "not an object");
     if (parse_model(rd_str(&R, j, "model", 1), &c->model)) rd_fail(&R, "model", "unknown model");
+    const char *meth = rd_str(&R, j, "method", 0);
+    if (meth && strcmp(meth, "harmonic") && strcmp(meth, "time-domain"))
+        rd_fail(&R, "method", "not harmonic or time-domain");
+    c->harmonic = meth && !strcmp(meth, "harmonic");
     c->modes = (int)rd_int(&R, j, "modes", 0, -1);
     c->elements = (int)rd_int(&R, j, "elements_per_segment", 0, 0);
     c->pitch_in = rd_num(&R, j, "pitch_in", 1);
@@ -909,8 +916,8 @@ static char *spec_key(const case_spec *c, int operating)
     json_t *j = res_spec_json(c);
     if (operating) {
         static const char *const MODEL_KEYS[] = {
-            "model", "modes", "elements_per_segment", "zeta_fundamental", "zeta_internal_modes",
-            "record_cycles", "rtol", "samples_per_rev", "integrator", NULL};
+            "model", "method", "modes", "elements_per_segment", "zeta_fundamental",
+            "zeta_internal_modes", "record_cycles", "rtol", "samples_per_rev", "integrator", NULL};
         for (int i = 0; MODEL_KEYS[i]; i++)
             json_object_del(j, MODEL_KEYS[i]);
     }

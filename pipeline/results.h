@@ -28,8 +28,8 @@
  *   manifest.json (res_manifest): tvcert_store (store.h's STORE_FORMAT: written here, recognised
  *     by store_identify), tvcert_version, matrix {name, path, sha256, data}, engine {path,
  *     sha256, name, revision, data}, inputs [{role, path, sha256, copy}], model {kind, modes,
- *     zeta_fundamental, zeta_internal_modes, elements_per_segment, record_cycles, rtol, integrator,
- *     samples_per_rev}, limits {material, uts_mpa, endurance_unnotched_mpa, endurance_ratio,
+ *     method (screening only: "harmonic"), zeta_fundamental, zeta_internal_modes,
+ *     elements_per_segment, record_cycles, rtol, integrator, samples_per_rev}, limits {material, uts_mpa, endurance_unnotched_mpa, endurance_ratio,
  *     factors {surface, size, reliability, notch_kf}, safety_factor, allowable_given,
  *     allowable_alternating_mpa, idle_rpm, max_continuous_rpm, takeoff_rpm, overspeed_rpm,
  *     survey_rpm [lo, hi], survey_rule, cse340_rpm, cse340_rule}, cases [{id, hash, settings
@@ -324,7 +324,9 @@ char *res_doc_text(const res_doc *d);
 
 
 typedef struct res_model {        /* the matrix's model settings as run */
-    enum sys_kind kind;
+    enum sys_kind kind;           /* a screening survey: the shaft the harmonic method linearises */
+    int harmonic;                 /* 1: a frequency-domain screening survey (matrix kind harmonic;
+                                     manifest model.method "harmonic", absent otherwise) */
     int modes;
     double zeta_fundamental, zeta_internal_modes;
     int elements_per_segment;     /* 0: the engine file's */

@@ -81,6 +81,7 @@ static json_t *model_json(const res_model *md)
 {
     json_t *j = json_object();
     json_object_set_new(j, "kind", json_string(case_model_name(md->kind)));
+    if (md->harmonic) json_object_set_new(j, "method", json_string("harmonic"));
     json_object_set_new(j, "modes", json_integer(md->modes));
     json_object_set_new(j, "zeta_fundamental", json_real(md->zeta_fundamental));
     json_object_set_new(j, "zeta_internal_modes", json_real(md->zeta_internal_modes));
@@ -99,6 +100,8 @@ static void read_model(rd *R, const json_t *j, res_model *md)
     const char *k = rd_str(R, j, "kind", 1);
     md->kind = k && !strcmp(k, "rigid") ? SYS_RIGID : k && !strcmp(k, "full") ? SYS_FULL
                                                                               : SYS_FLEXIBLE;
+    const char *meth = rd_str(R, j, "method", 0);
+    md->harmonic = meth && !strcmp(meth, "harmonic");
     md->modes = (int)rd_int(R, j, "modes", 0, 0);
     md->zeta_fundamental = rd_num(R, j, "zeta_fundamental", 0);
     md->zeta_internal_modes = rd_num(R, j, "zeta_internal_modes", 0);

@@ -1,6 +1,7 @@
 #include "simcase.h"
 
 #include "freevib.h"
+#include "harmscreen.h"
 #include "modes.h"
 #include "results.h"
 #include "sensitivity.h"
@@ -111,6 +112,12 @@ int simcase_run_hooks(const engine_doc *ed, const simcase_prep *prep, const case
     res_case *r = &out->res;
     simcase_result_base(r, ed, cs);
     int rc = 0;
+    if (cs->harmonic) { /* a screening case: solved in the frequency domain, nothing integrated */
+        int same = prep && !cs->variation[0] && prep->elements == (cs->elements > 0 ? cs->elements : 0);
+        rc = harmscreen_case(ed, same ? prep->eng : NULL, cs, r, err);
+        r->cpu_s = cpu_now() - c0;
+        return rc;
+    }
     double throttle = cs->kind == CASE_TRANSIENT ? cs->thr_from : cs->throttle;
     int modes = cs->model == SYS_FLEXIBLE ? (cs->modes >= 0 ? cs->modes : ss->retained_modes) : 0;
     r->has_modes = 1;

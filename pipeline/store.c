@@ -509,8 +509,8 @@ int store_case_cached(const store *s, const mx_case *c, res_case *full)
     g_free(rel);
     if (!ok) return 0;
     ok = !strcmp(r.id, c->id) && !strcmp(r.hash, c->hash);
-    if (ok && r.status == RES_OK) {
-        /* the trace must be there whole: its size is in the result */
+    if (ok && r.status == RES_OK && !r.spec.harmonic) {
+        /* the trace must be there whole: its size is in the result (a screening case has none) */
         char *tr = store_case_rel(c->id, STORE_TRACE_FILE);
         int fd = open_rel(s, tr);
         struct stat sb;
@@ -553,7 +553,7 @@ int store_case_write(const store *s, const mx_case *c, res_case *r, const simcas
     int rc = 0;
     int bulk = 1; /* the series a trace file holds stay out of result.json once it is written */
     char *tr = store_case_rel(c->id, STORE_TRACE_FILE), *rr = store_case_rel(c->id, "result.json");
-    if (so && r->status == RES_OK) {
+    if (so && r->status == RES_OK && so->have_run) { /* a screening case has no trace */
         simcase_trace st;
         unsigned char *buf = NULL;
         size_t len = 0;
@@ -831,6 +831,7 @@ void store_model_of(const mx_matrix *m, res_model *md)
     const tv_sim_settings *ss = &m->engine->eng.sim;
     memset(md, 0, sizeof *md);
     md->kind = b->model;
+    md->harmonic = b->harmonic;
     md->modes = b->model == SYS_FLEXIBLE ? (b->modes >= 0 ? b->modes : ss->retained_modes) : 0;
     md->zeta_fundamental = b->zeta1 >= 0 ? b->zeta1 : m->engine->eng.zeta_fundamental;
     md->zeta_internal_modes =
