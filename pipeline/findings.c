@@ -211,8 +211,7 @@ void fnd_print_run(FILE *f, const char *dir)
         fprintf(f, "  baseline   %s (without the sensitivity study)\n",
                 res_compliance_name(fd->compliance_baseline));
     fprintf(f, "  finding    the survey %s\n",
-            fd->compliance == RES_NOT_ASSESSED ? "is not assessed against the ratings (no "
-                                                 "certification propeller declared)"
+            fd->compliance == RES_NOT_ASSESSED ? "is not assessed against the ratings"
             : fd->compliance == RES_INCOMPLETE ? "is incomplete: no finding"
                                                : res_compliance_name(fd->compliance));
     for (int k = 0; k < fd->nreason && fd->compliance != RES_SHOWS_COMPLIANCE; k++)

@@ -11,6 +11,10 @@
  *   model: {kind: rigid|flexible|full, modes: K (flexible), zeta_fundamental: 0.02,
  *           zeta_internal_modes, elements_per_segment, integrator: auto|erk|imex|bdf, rtol,
  *           samples_per_rev}
+ *          or {kind: harmonic, shaft: flexible|full, modes, zeta_fundamental,
+ *           zeta_internal_modes, elements_per_segment}: a frequency-domain screening survey
+ *           (harmscreen.h; base.harmonic = 1, base.model the shaft), whose matrix may hold
+ *           steady target-speed cases only: matrix_screen.c refuses the rest at its place
  *   record_cycles: 16                recorded 4π cycles per steady case
  *   limits:                          DESIGN.md §4b; see saito450-survey.yaml for the reasoning
  *     material, uts_mpa, endurance_ratio | endurance_unnotched_mpa,

@@ -365,7 +365,8 @@ typedef struct res_meas_entry {   /* one attached capture in the manifest */
 /* The findings of a run (store_manifest_build): the rated points on the certification propeller
  * and the overall finding, by this rule: INCOMPLETE when a case failed to run or is pending (no
  * finding can be made for what it covers); NOT_ASSESSED when no certification propeller is
- * declared; NO_COMPLIANCE when a rated point is not substantiated or not reachable, or a
+ * declared, or when a frequency-domain screening survey (model kind harmonic) would otherwise
+ * show compliance (a linear screening cannot: it may miss what raises the stress); NO_COMPLIANCE when a rated point is not substantiated or not reachable, or a
  * transient case fails (its transient criterion: res_case_assess); SHOWS_COMPLIANCE otherwise — restricted ranges away from the ratings are
  * placards, misfire cases establish conditions of safe operation (14 CFR 33.43(d)) and are not
  * part of it.  With a sensitivity study the worst case governs: the finding is the worst of the

@@ -965,6 +965,14 @@ static void findings_of(const mx_matrix *m, const res_manifest *mf, res_findings
                       "certification_propeller): the rated points are not assessed");
     } else if (f->nreason) {
         f->compliance = RES_NO_COMPLIANCE;
+    } else if (m->base.harmonic) {
+        /* a screening's linear numbers can show where the allowable is exceeded, never that it
+         * is not: what the linearisation leaves out (secondary resonances, the band of the
+         * fundamental, the nonlinear loads) may raise the stress */
+        f->compliance = RES_NOT_ASSESSED;
+        add_reason(f, "a frequency-domain screening survey (linear, mean inertia, no secondary "
+                      "resonances) cannot show compliance: every rated point passes the "
+                      "screening; the time-domain survey of the same matrix must show it");
     } else {
         f->compliance = RES_SHOWS_COMPLIANCE;
     }

@@ -26,6 +26,18 @@ void dos_case_row(builder *B, tbl *t, const dcase *c, const char *const *cells, 
     tbl_set_cell_style(t, -1, verdict_col, dos_verdict_style(c), NULL);
 }
 
+int dos_screening(const dos_store *s)
+{
+    return s->mf && s->mf->model.harmonic;
+}
+
+const char *dos_method_note(const dos_store *s)
+{
+    return dos_screening(s) ? ". Frequency-domain screening survey (linear, mean inertia, no "
+                              "secondary resonances), not the time-domain survey"
+                            : "";
+}
+
 int dos_in_survey(const dos_store *s, double rpm)
 {
     return rpm >= s->lim.survey_lo_rpm - 0.5 && rpm <= s->lim.survey_hi_rpm + 0.5;
@@ -243,6 +255,22 @@ static void fill_values(builder *B, const char *finding)
     rpt_put(&B->R, "summary.pending", "%d", pend);
     rpt_put(&B->R, "summary.pass", "%d", pass);
     rpt_put(&B->R, "summary.fail", "%d", fail);
+    /* what the survey is: the time-domain survey, or the frequency-domain screening */
+    int scr = dos_screening(s);
+    rpt_put(&B->R, "survey.title", "%s",
+            scr ? "Frequency-domain screening survey" : "Torsional vibration survey");
+    rpt_put(&B->R, "survey.method", "%s",
+            scr ? "the frequency-domain screening method: the model linearised about each mean "
+                  "speed with the engine inertia at its mean, solved order by order at the "
+                  "throttle that balances the propeller (linear, mean inertia, no secondary "
+                  "resonances, no band of the fundamental over a revolution): a screening, not "
+                  "the time-domain survey"
+                : "a nonlinear time-domain model");
+    rpt_put(&B->R, "survey.cases", "%s",
+            scr ? "steady cases only, each at the throttle that balances the propeller (the "
+                  "frequency domain cannot compute free-speed, misfire or transient cases: "
+                  "those belong to the time-domain survey)"
+                : "with free-speed, single-cylinder misfire and throttle-transient cases");
     char *pl = dos_pitch_list(s);
     rpt_put(&B->R, "pitches.list", "%s", pl);
     g_free(pl);
@@ -408,6 +436,9 @@ static const tpl_key KEYS[] = {
     {"summary.pending", "cases not run yet (an incomplete store)"},
     {"summary.pass", "cases with a PASS verdict"},
     {"summary.fail", "cases with a FAIL verdict"},
+    {"survey.title", "Torsional vibration survey, or Frequency-domain screening survey (matrix kind harmonic)"},
+    {"survey.method", "how the cases are computed, in words (a nonlinear time-domain model, or the screening method)"},
+    {"survey.cases", "what kinds of cases the survey holds, in words"},
     {"pitches.list", "the pitch settings of the matrix, e.g. \"4, 6 and 8 in\""},
     {"restricted.count", "number of restricted speed bands"},
     {"restricted.text", "the restricted speed bands in words (or \"none\")"},

@@ -299,10 +299,14 @@ static void case_page(builder *B, int ci)
         if (!B->R.rc)
             B->R.rc = fig_cycle(&p, cv, rb ? 2 : 1, "Speed fluctuation at the propeller (rad/s)", NAN,
                               NULL, B->R.err);
+        const int scr = ra->spec.harmonic; /* a screening case: no recorded cycle */
         char *cap = g_markup_printf_escaped(
-            "%s: propeller speed minus its mean over the first recorded 4π cycle%s", c->id,
+            "%s: propeller speed minus its mean over %s%s%s", c->id,
+            scr ? "the 4π cycle synthesised from the frequency-domain orders"
+                : "the first recorded 4π cycle",
             rb ? " (solid: flexible crankshaft; dashed: rigid model of the same operating point)"
-               : "");
+               : "",
+            dos_method_note(B->s));
         rpt_figure(&B->R, p, 52, cap);
         g_free(cap);
         /* the criterion is on half the peak-to-peak range: around the mid-range (max + min) / 2 the
@@ -328,10 +332,10 @@ static void case_page(builder *B, int ci)
         }
         cap = g_markup_printf_escaped(
             "%s: shear stress at the torque plate over the same cycle; dashed vermilion: the mid-range "
-            "(max + min)/2 of the recorded shear ± the allowable alternating stress: the shear of "
-            "a "
-            "failing case reaches them in some recorded cycle",
-            c->id);
+            "(max + min)/2 of the %s shear ± the allowable alternating stress: the shear of "
+            "a failing case reaches them in some %s%s",
+            c->id, scr ? "synthesised" : "recorded", scr ? "part of the cycle" : "recorded cycle",
+            dos_method_note(B->s));
         rpt_figure(&B->R, p, 52, cap);
         g_free(cap);
     }
@@ -358,9 +362,10 @@ static void case_page(builder *B, int ci)
             plot_free(p[1]);
         } else {
             char *cap = g_markup_printf_escaped(
-                "%s: order spectra over the recorded cycles, orders ½ to 20: (a) RMS speed "
-                "fluctuation at the propeller, (b) shear amplitude at the torque plate%s",
-                c->id, rb ? " (blue: flexible, orange: rigid)" : "");
+                "%s: order spectra %s, orders ½ to 20: (a) RMS speed "
+                "fluctuation at the propeller, (b) shear amplitude at the torque plate%s%s",
+                c->id, ra->spec.harmonic ? "of the frequency-domain solution" : "over the recorded cycles",
+                rb ? " (blue: flexible, orange: rigid)" : "", dos_method_note(B->s));
             rpt_figure_row(&B->R, p, 2, 58, cap);
             g_free(cap);
         }

@@ -515,6 +515,23 @@ void dos_blk_conf_model(builder *B)
         const dcase *c = &s->c[i];
         if (strcmp(c->status, "ok") || !c->r) continue;
         char a[32], b[32], d[32], e[32];
+        if (c->r->spec.harmonic) {
+            rpt_para(&B->R,
+                     "As run (case %s): the frequency-domain screening method on the %s shaft "
+                     "with %s retained internal mode%s, %s finite elements, %s degrees of "
+                     "freedom: the model linearised about the case's speed with the engine "
+                     "inertia at its mean, each engine order ½ … %.0f one complex solve at the "
+                     "throttle that balances the propeller, the alternating shear the half "
+                     "peak-to-peak of their sum over the 4π cycle. Nothing is integrated: the "
+                     "integrator, tolerance, samples and recorded cycles above are not used.",
+                     c->id, case_model_name(c->r->model),
+                     F(a, "%.0f", c->r->has_modes ? (double)c->r->modes : NAN),
+                     c->r->has_modes && c->r->modes == 1 ? "" : "s",
+                     F(b, "%.0f", c->r->has_elements ? (double)c->r->elements : NAN),
+                     F(d, "%.0f", c->r->has_dof ? (double)c->r->dof : NAN),
+                     c->r->post.norders > 0 ? c->r->post.order[c->r->post.norders - 1] : NAN);
+            break;
+        }
         rpt_para(&B->R,
              "As run (case %s): %s model with %s retained internal mode%s, %s finite elements, %s "
              "degrees of freedom, integrator %s, mean step %s µs; each steady case is integrated "

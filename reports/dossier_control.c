@@ -225,7 +225,7 @@ void dos_blk_survey_range(builder *B)
     if (nsweep && smax < l->cse340_rpm - 0.5)
         rpt_para(&B->R,
              "CS-E 340 would extend the survey to %.0f rev/min; speeds above %.0f rev/min were not "
-             "run, so this dossier shows compliance with the 33.43 range only.",
+             "run, so this dossier can show compliance with the 33.43 range only.",
              l->cse340_rpm, smax);
     g_free(pl);
 }

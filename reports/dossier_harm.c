@@ -38,7 +38,9 @@ int dos_harm_curve(const dos_store *s, double pitch, plot_color col, const char 
 
 const char *dos_harm_caption(const dos_store *s)
 {
-    (void)s;
+    if (dos_screening(s))
+        return "; thin line: the same frequency-domain solution every 5 rev/min between the "
+               "computed cases (harmonic.json)";
     return "; thin line: the frequency domain (the linear harmonic solution about each mean speed "
            "at the throttle that balances the propeller, harmonic.json)";
 }
@@ -118,6 +120,17 @@ void dos_harm_compare(builder *B, double pitch)
 {
     const dos_store *s = B->s;
     const res_harmonic *h = s->harmonic;
+    if (dos_screening(s)) {
+        /* the cases are frequency-domain themselves: comparing the method with itself is no
+         * cross-check, and the time-domain survey is not in this store */
+        rpt_para(&B->R,
+                 "Pitch %g in: the computed cases are the frequency-domain screening itself "
+                 "(linear, mean inertia, no secondary resonances); no time-domain comparison is "
+                 "made here. The time-domain survey, which keeps what the linear model leaves "
+                 "out, is a separate run of the matrix with kind flexible or full.",
+                 pitch);
+        return;
+    }
     if (!h || *h->reason) return; /* dos_harm_note says why */
     const res_harm_pitch *hp = res_harmonic_pitch(h, pitch);
     if (!hp) {

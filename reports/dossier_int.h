@@ -141,6 +141,12 @@ static inline int dos_is_sweep(const dcase *c)
 }
 
 /* ---- dossier.c: what several blocks say alike ---- */
+/* a frequency-domain screening survey (matrix model kind harmonic: the manifest's model.method) */
+int dos_screening(const dos_store *s);
+/* what every table and figure of case results says of a screening survey: "" for a time-domain
+ * survey, else ". Frequency-domain screening survey (...), not the time-domain survey" (a
+ * sentence fragment to append to a caption, no final full stop) */
+const char *dos_method_note(const dos_store *s);
 unsigned dos_verdict_style(const dcase *c);
 /* a row of a case table: the id (column 0) in monospace, the verdict's cell in its colour */
 void dos_case_row(builder *B, tbl *t, const dcase *c, const char *const *cells, int verdict_col);

@@ -70,10 +70,11 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
              "τ<sub>allow</sub>/τ<sub>alt</sub> − 1 (a transient: its worst cycle's speed and "
              "stress, and its damage margin D<sub>allow</sub>/(D·n) − 1 of the transient "
              "criterion; shaded: inside a restricted speed range; a raised number: the note of "
-             "that number after the table)",
+             "that number after the table)%s",
              op->rows == DOS_ROWS_NOT_PASS ? "Cases that do not PASS"
              : op->rows == DOS_ROWS_FAIL   ? "Cases that FAIL or FAILED-TO-RUN"
-                                          : "Results of every case");
+                                          : "Results of every case",
+             dos_method_note(B->s));
     /* widths measured for the longest entries: a misfire id, "FAILED-TO-RUN ¹²" */
     static const double W[10] = {32.5, 18.5, 11, 15, 13, 12.5, 12, 12.5, 13, 30};
     tbl *t = rpt_table_w(&B->R, 10, cap, heads, "llrrrrrrrl", W);
@@ -261,7 +262,8 @@ void dos_blk_stress_vs_speed(builder *B, const tpl_block *b)
                 snprintf(lab[ncur], sizeof lab[ncur], "%g in%s%s", s->pitch[pi], nm > 1 ? ", " : "",
                          nm > 1 ? models[mi] : "");
                 if (harm && !op->overlay && nm == 1)
-                    snprintf(lab[ncur], sizeof lab[ncur], "time domain");
+                    snprintf(lab[ncur], sizeof lab[ncur], "%s",
+                             dos_screening(s) ? "cases (frequency domain)" : "time domain");
                 bufs[ncur] = xy;
                 cur[ncur] = (fig_xy){.label = (op->overlay || nm > 1 || harm) ? lab[ncur] : NULL,
                                      .x = xy,
@@ -276,7 +278,8 @@ void dos_blk_stress_vs_speed(builder *B, const tpl_block *b)
                 if (op->overlay)
                     snprintf(lab[ncur], sizeof lab[ncur], "%g in, frequency domain", s->pitch[pi]);
                 else
-                    snprintf(lab[ncur], sizeof lab[ncur], "frequency domain");
+                    snprintf(lab[ncur], sizeof lab[ncur], "%s",
+                             dos_screening(s) ? "every 5 rev/min" : "frequency domain");
                 plot_color hc = op->overlay ? PITCH_COLOURS[pi % 6] : PLOT_BLACK;
                 if (dos_harm_curve(s, s->pitch[pi], hc, lab[ncur], &cur[ncur], &bufs[ncur]))
                     ncur++, nharm++;
@@ -360,6 +363,7 @@ void dos_blk_stress_vs_speed(builder *B, const tpl_block *b)
                             ". Red crosses on the speed axis and gaps in the curve: cases that "
                             "failed to run");
         g_string_append(cap, ". The curve ends where the pitch can go no faster");
+        g_string_append(cap, dos_method_note(s));
         char *esc = g_markup_escape_text(cap->str, -1);
         rpt_figure(&B->R, p, op->overlay ? 85 : 78, esc);
         g_free(esc);
@@ -482,8 +486,9 @@ void dos_blk_order_stress_vs_speed(builder *B, const tpl_block *b)
         }
         g_string_append_printf(cap,
                                ") against mean speed%s. A resonance shows as a peak of one order "
-                               "where order × speed meets a natural frequency (Campbell diagram)",
-                               nb ? "; shaded: restricted speed ranges" : "");
+                               "where order × speed meets a natural frequency (Campbell diagram)%s",
+                               nb ? "; shaded: restricted speed ranges" : "",
+                               dos_method_note(s));
         char *esc = g_markup_escape_text(cap->str, -1);
         rpt_figure(&B->R, p, 72, esc);
         g_free(esc);
@@ -542,10 +547,11 @@ void dos_blk_restricted(builder *B)
         const char *heads[] = {"Range",        "Pitch (in)", "Computed (rev/min)",
                                "Widened (rev/min)", "Worst MS", "At (rev/min)",
                                "Class",        "Critical speeds inside (order, rev/min)"};
-        tbl *t = rpt_table(&B->R, 8,
-                       "Restricted speed ranges (negative margin of the steady speed sweep), as "
-                       "marked R1, R2, … on the figures",
-                       heads, "lrrrrrll");
+        char *rcap = g_strdup_printf("Restricted speed ranges (negative margin of the steady "
+                                     "speed sweep), as marked R1, R2, … on the figures%s",
+                                     dos_method_note(s));
+        tbl *t = rpt_table(&B->R, 8, rcap, heads, "lrrrrrll");
+        g_free(rcap);
         for (int k = 0; k < s->nband && t; k++) {
             const crit_band *b = &s->band[k];
             char c[6][64];

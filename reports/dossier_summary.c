@@ -96,6 +96,14 @@ void dos_blk_executive_summary(builder *B)
     const crit_limits *l = &s->lim;
     const res_findings *fd = &s->mf->findings;
     char m[32];
+    if (dos_screening(s))
+        rpt_para(&B->R,
+                 "<b>This is a frequency-domain screening survey</b> (linear, mean inertia, no "
+                 "secondary resonances): every case is the steady response at the throttle that "
+                 "balances the propeller, computed order by order on the model linearised about "
+                 "its speed, not integrated in time. It has no free-speed, misfire or transient "
+                 "cases. It can show where the allowable is exceeded; it cannot show compliance, "
+                 "which rests on the time-domain survey.");
     /* the finding in one sentence, with its reasons */
     /* the reasons that are not a rated point's (those are the table below) */
     GString *why = g_string_new(NULL);

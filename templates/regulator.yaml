@@ -7,7 +7,7 @@ tvcert: template/1
 name: regulator
 description: Full certification dossier, every case listed, case pages for the cases that matter.
 
-title: "Torsional vibration survey: {engine.name}"
+title: "{survey.title}: {engine.name}"
 subtitle:
   - "Crankshaft torsional vibration and torque-plate stresses, 14 CFR 33.43 / CS-E 340"
   - "Engine revision {engine.revision}, survey matrix {matrix.name}"
@@ -60,8 +60,8 @@ sections:
       the maximum continuous speed and 103 % of the take-off speed, under steady-state and
       transient conditions; CS-E 340 asks for the same survey up to 105 % of the take-off speed and
       the maximum overspeed. Here the survey runs from {limits.survey_rpm.0} to
-      {limits.survey_rpm.1} rev/min at {pitches.list} pitch, at 50 rev/min intervals, with
-      free-speed, single-cylinder misfire and throttle-transient cases.
+      {limits.survey_rpm.1} rev/min at {pitches.list} pitch, at 50 rev/min intervals,
+      {survey.cases}.
 
       The vibration stress assessed is the alternating shear stress at the crankshaft–torque plate
       interface, where the propeller torque enters the shaft next to the spline root. It is
@@ -73,7 +73,7 @@ sections:
     level: 2
     text: |
       This dossier is an analysis: the torsional vibration of the crankshaft–propeller line
-      computed by a nonlinear time-domain model. It supports, and does not replace, the engine
+      computed by {survey.method}. It supports, and does not replace, the engine
       vibration survey by test that 14 CFR 33.43(a) requires (Amendment 33-33 made this explicit)
       and that CS-E 340 asks for. Bending vibration, the stresses at sections other than the
       {limits.section}, and the accessory drives and mountings of 33.43(c) are not covered. The

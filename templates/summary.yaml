@@ -7,7 +7,7 @@ tvcert: template/1
 name: summary
 description: Engineering summary of a torsional vibration survey.
 
-title: "Torsional vibration survey summary: {engine.name}"
+title: "{survey.title} summary: {engine.name}"
 subtitle:
   - "Engine revision {engine.revision}, survey matrix {matrix.name}"
   - "Engineering summary, not for submission"

@@ -227,6 +227,33 @@ static void test_screening_run(void **state)
     assert_int_equal(rc, 0);
     assert_int_equal(st.cached, nid);
     assert_int_equal(st.ran, 0);
+    /* the dossier says what it is: on the cover, the scope, the summary and each results figure
+     * and table; it compares no method with itself and makes no compliance finding */
+    char *pdf = g_build_filename(tmp, "screening.pdf", NULL), *out = NULL, *rerr = NULL;
+    rc = tvt_run_tvcert(&out, &rerr, "report", dir, "-o", pdf, NULL);
+    if (rc) print_error("tvcert report: %d\n%s%s", rc, out, rerr);
+    assert_int_equal(rc, 0);
+    char *text = tvt_pdf_text(pdf);
+    assert_non_null(text);
+    for (char *q = text; *q; q++)
+        if (*q == '\n') *q = ' ';
+    assert_contains(text, "Frequency-domain screening survey: Saito FA-450R3D");
+    assert_contains(text, "computed by the frequency-domain screening method");
+    assert_contains(text, "This is a frequency-domain screening survey");
+    assert_contains(text, "steady cases only, each at the throttle that balances the propeller");
+    assert_contains(text, "no time-domain comparison is made here");
+    assert_contains(text, "Nothing is integrated");
+    assert_contains(text, "cannot show compliance");
+    assert_null(strstr(text, "shows compliance with"));
+    assert_null(strstr(text, "nonlinear time-domain model"));
+    /* the caption note: on the stress figures and the results table at least */
+    int notes = 0;
+    for (const char *q = text; (q = strstr(q, "not the time-domain survey")); q++) notes++;
+    assert_true(notes >= 5);
+    free(text);
+    free(out);
+    free(rerr);
+    g_free(pdf);
     json_decref(h4);
     json_decref(h6);
     json_decref(h8);
