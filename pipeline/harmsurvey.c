@@ -42,6 +42,7 @@ int harmsurvey_run(const mx_matrix *m, res_harmonic *out, tv_err *err)
 {
     (void)err;
     memset(out, 0, sizeof *out);
+    out->order_min_peak_mpa = NAN;
     const case_spec *b = &m->base;
     const crit_limits *l = &m->limits;
     out->rpm_step = HARMSURVEY_STEP_RPM;
@@ -59,6 +60,7 @@ int harmsurvey_run(const mx_matrix *m, res_harmonic *out, tv_err *err)
     survey_span(m, &lo, &hi);
     double pitch[65];
     int np = survey_pitches(m, pitch, 65);
+    out->order_min_peak_mpa = HARMSURVEY_ORDER_SHARE * l->allowable_mpa;
     out->p = g_new0(res_harm_pitch, np > 0 ? np : 1);
     for (int i = 0; i < np; i++) {
         harmcase_spec hs;
@@ -82,6 +84,7 @@ int harmsurvey_run(const mx_matrix *m, res_harmonic *out, tv_err *err)
             harmcase_out_clear(&ho);
             res_harmonic_clear(out);
             out->rpm_step = HARMSURVEY_STEP_RPM;
+            out->order_min_peak_mpa = NAN;
             snprintf(out->reason, sizeof out->reason, "pitch %g in: %.200s", pitch[i], he.msg);
             return rc == TV_ENOMEM ? rc : 0;
         }
@@ -100,6 +103,32 @@ int harmsurvey_run(const mx_matrix *m, res_harmonic *out, tv_err *err)
             q->shear_alt_mpa[k] = ho.ok[k] ? sec->torque_alt[k] * spn : NAN;
             q->shear_sum_mpa[k] = ho.ok[k] ? sec->torque_sum[k] * spn : NAN;
         }
+        /* the orders that matter: a peak over the sweep, or at a critical speed's damped peak,
+         * of at least the rule's share of the allowable (every order when it is not finite) */
+        const double keep_at = out->order_min_peak_mpa;
+        int *keep = g_new0(int, ho.norders > 0 ? ho.norders : 1);
+        for (int j = 0; j < ho.norders; j++) {
+            double pk = 0;
+            for (int k = 0; k < ho.nrpm; k++)
+                if (ho.ok[k]) pk = fmax(pk, sec->amp[(size_t)j * (size_t)ho.nrpm + (size_t)k] * spn);
+            for (int k = 0; k < ho.ncrit; k++)
+                if (fabs(ho.crit[k].order - ho.order[j]) < 1e-9)
+                    pk = fmax(pk, ho.crit[k].order_torque_nm * spn);
+            keep[j] = !(pk < keep_at);
+            q->norder += keep[j];
+        }
+        q->order = g_new(double, q->norder > 0 ? q->norder : 1);
+        q->order_shear_mpa = g_new(double, (size_t)(q->norder > 0 ? q->norder : 1) *
+                                               (size_t)(ho.nrpm > 0 ? ho.nrpm : 1));
+        for (int j = 0, o = 0; j < ho.norders; j++) {
+            if (!keep[j]) continue;
+            q->order[o] = ho.order[j];
+            for (int k = 0; k < ho.nrpm; k++)
+                q->order_shear_mpa[(size_t)o * (size_t)ho.nrpm + (size_t)k] =
+                    ho.ok[k] ? sec->amp[(size_t)j * (size_t)ho.nrpm + (size_t)k] * spn : NAN;
+            o++;
+        }
+        g_free(keep);
         q->ncrit = ho.ncrit;
         q->crit = g_new0(res_harm_crit, ho.ncrit > 0 ? ho.ncrit : 1);
         for (int k = 0; k < ho.ncrit; k++) {

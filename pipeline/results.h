@@ -50,7 +50,8 @@
  *     throttle_mode "balance", max_order, rpm_step, section "torque plate", stress_per_nm_mpa,
  *     pitches [{pitch_in, rpm[], throttle[], shear_mpa_alt[], shear_mpa_sum[] (null:
  *     unreachable), criticals [{order, mode_hz, rpm_crossing, rpm_peak, order_shear_mpa,
- *     shear_mpa_alt}]}].
+ *     shear_mpa_alt}], orders* [{order, shear_mpa[] (zero-to-peak per speed, null:
+ *     unreachable)}]}], order_min_peak_mpa* (the rule that chose them; * absent in older files).
  *   measurements/<stem>.json (res_measurement): tool_version, capture, sha256, sidecar,
  *     sidecar_sha256, case, case_hash, hash, synthetic, nominal_rpm, status, reason, warning, encoder
  *     (enc_result_json, or null), correlation (res_cor_json, or null).
@@ -223,6 +224,12 @@ typedef struct res_harm_pitch {
     double *rpm, *throttle, *shear_alt_mpa, *shear_sum_mpa; /* g_new'd [nrpm] */
     int ncrit;
     res_harm_crit *crit;    /* g_new'd, largest order amplitude first */
+    /* the orders that matter (harmsurvey.h's rule, res_harmonic.order_min_peak_mpa): each order's
+     * shear amplitude, zero-to-peak, at every speed (NaN unreachable); 0 orders in a file written
+     * before they were stored */
+    int norder;
+    double *order;          /* g_new'd [norder], ascending */
+    double *order_shear_mpa; /* g_new'd [norder × nrpm], order-major */
 } res_harm_pitch;
 
 typedef struct res_harmonic {
@@ -231,6 +238,8 @@ typedef struct res_harmonic {
     int dof, modes, constant_inertia;
     double zeta1, beta_s, f1_hz, max_order, rpm_step;
     double stress_per_nm_mpa; /* torque plate, MPa per N·m */
+    double order_min_peak_mpa; /* the per-order rule: an order is kept when its peak over the
+                                  sweep reaches this (NaN: no orders stored, an older file) */
     double cpu_s;           /* the sweeps' CPU time: not stored (the file is byte-identical
                                between runs) */
     int npitch;

@@ -16,6 +16,7 @@ void res_harmonic_clear(res_harmonic *h)
         res_harm_pitch *q = &h->p[i];
         g_free(q->rpm), g_free(q->throttle), g_free(q->shear_alt_mpa), g_free(q->shear_sum_mpa);
         g_free(q->crit);
+        g_free(q->order), g_free(q->order_shear_mpa);
     }
     g_free(h->p);
     memset(h, 0, sizeof *h);
@@ -38,6 +39,8 @@ json_t *res_harmonic_to_json(const res_harmonic *h)
     json_object_set_new(j, "rpm_step", base_json_num(h->rpm_step));
     json_object_set_new(j, "section", json_string("torque plate"));
     json_object_set_new(j, "stress_per_nm_mpa", base_json_num(h->stress_per_nm_mpa));
+    if (isfinite(h->order_min_peak_mpa))
+        json_object_set_new(j, "order_min_peak_mpa", base_json_num(h->order_min_peak_mpa));
     json_t *ps = json_array();
     for (int i = 0; i < h->npitch; i++) {
         const res_harm_pitch *q = &h->p[i];
@@ -52,12 +55,21 @@ json_t *res_harmonic_to_json(const res_harmonic *h)
                               base_json_num(c->order_shear_mpa), "shear_mpa_alt",
                               base_json_num(c->shear_mpa_alt)));
         }
-        json_array_append_new(
-            ps, json_pack("{s:f, s:o, s:o, s:o, s:o, s:o}", "pitch_in", q->pitch_in, "rpm",
-                          wr_arr(q->rpm, q->nrpm), "throttle", wr_arr_or_null(q->throttle, q->nrpm),
-                          "shear_mpa_alt", wr_arr_or_null(q->shear_alt_mpa, q->nrpm),
-                          "shear_mpa_sum", wr_arr_or_null(q->shear_sum_mpa, q->nrpm), "criticals",
-                          cr));
+        json_t *pj =
+            json_pack("{s:f, s:o, s:o, s:o, s:o, s:o}", "pitch_in", q->pitch_in, "rpm",
+                      wr_arr(q->rpm, q->nrpm), "throttle", wr_arr_or_null(q->throttle, q->nrpm),
+                      "shear_mpa_alt", wr_arr_or_null(q->shear_alt_mpa, q->nrpm),
+                      "shear_mpa_sum", wr_arr_or_null(q->shear_sum_mpa, q->nrpm), "criticals", cr);
+        if (q->norder > 0) {
+            json_t *os = json_array();
+            for (int k = 0; k < q->norder; k++)
+                json_array_append_new(
+                    os, json_pack("{s:o, s:o}", "order", base_json_num(q->order[k]), "shear_mpa",
+                                  wr_arr_or_null(q->order_shear_mpa + (size_t)k * (size_t)q->nrpm,
+                                                 q->nrpm)));
+            json_object_set_new(pj, "orders", os);
+        }
+        json_array_append_new(ps, pj);
     }
     json_object_set_new(j, "pitches", ps);
     return j;
@@ -93,6 +105,7 @@ int res_harmonic_from_json(const json_t *j, res_harmonic *h, const char *what, t
     h->max_order = rd_num(&R, j, "max_order", 0);
     h->rpm_step = rd_num(&R, j, "rpm_step", 0);
     h->stress_per_nm_mpa = rd_num(&R, j, "stress_per_nm_mpa", 0);
+    h->order_min_peak_mpa = rd_num(&R, j, "order_min_peak_mpa", 0); /* NaN: an older file */
     const json_t *ps = rd_get(j, "pitches");
     if (!json_is_array(ps)) rd_fail(&R, "pitches", ps ? "not an array" : "missing");
     int np = (int)json_array_size(ps);
@@ -124,6 +137,19 @@ int res_harmonic_from_json(const json_t *j, res_harmonic *h, const char *what, t
             o->rpm_peak = rd_num(&R, c, "rpm_peak", 0);
             o->order_shear_mpa = rd_num(&R, c, "order_shear_mpa", 0);
             o->shear_mpa_alt = rd_num(&R, c, "shear_mpa_alt", 0);
+        }
+        const json_t *os = rd_get(e, "orders"); /* absent in a file written before them */
+        if (os && !json_is_array(os)) rd_fail(&R, "orders", "not an array");
+        q->norder = os ? (int)json_array_size(os) : 0;
+        q->order = g_new0(double, q->norder > 0 ? q->norder : 1);
+        q->order_shear_mpa = g_new0(double, (size_t)(q->norder > 0 ? q->norder : 1) * (size_t)(n > 0 ? n : 1));
+        for (int k = 0; k < q->norder && !R.rc; k++) {
+            const json_t *o = json_array_get(os, (size_t)k);
+            q->order[k] = rd_num(&R, o, "order", 1);
+            if (k > 0 && !(q->order[k] > q->order[k - 1])) rd_fail(&R, "orders", "not ascending");
+            double *v = arr_n(&R, o, "shear_mpa", n);
+            memcpy(q->order_shear_mpa + (size_t)k * (size_t)n, v, (size_t)n * sizeof *v);
+            g_free(v);
         }
     }
     if (R.rc) res_harmonic_clear(h);

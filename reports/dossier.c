@@ -336,6 +336,7 @@ static void fill_values(builder *B, const char *finding)
     X("campbell", dos_blk_campbell, 1, O_CAMPBELL, "campbell-overlay")                             \
     X("critical-speeds", dos_blk_critical_speeds, 0, NULL, "critical-speed-changes")               \
     X("critical-speed-severity", dos_blk_critical_severity, 0, NULL, NULL)                         \
+    X("harmonic-orders", dos_blk_harm_orders, 0, NULL, NULL)                                       \
     X("summary-table", dos_blk_summary_table, 1, O_SUMMARY, "case-changes")                        \
     X("stress-vs-speed", dos_blk_stress_vs_speed, 1, O_STRESS, "stress-overlay")                   \
     X("order-stress-vs-speed", dos_blk_order_stress_vs_speed, 1, O_ORDERS, NULL)                   \

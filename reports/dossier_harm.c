@@ -281,3 +281,138 @@ void dos_blk_critical_severity(builder *B)
                      rest == 1 ? "its" : "their");
     }
 }
+
+/* ---- the order stresses of the fine sweep, per pitch ------------------------------------- */
+
+#define ORDER_MAJOR 5 /* orders drawn in colour: the largest peaks in the survey range */
+
+typedef struct ord_peak {
+    int k;          /* index into the pitch's stored orders */
+    double peak;    /* largest amplitude inside the survey range, MPa */
+} ord_peak;
+
+static int by_peak_desc(const void *a, const void *b)
+{
+    double x = ((const ord_peak *)a)->peak, y = ((const ord_peak *)b)->peak;
+    return (x < y) - (x > y);
+}
+
+static int by_order_index(const void *a, const void *b)
+{
+    return ((const ord_peak *)a)->k - ((const ord_peak *)b)->k;
+}
+
+void dos_blk_harm_orders(builder *B)
+{
+    const dos_store *s = B->s;
+    const res_harmonic *h = s->harmonic;
+    const crit_limits *l = &s->lim;
+    if (!h || !h->npitch) {
+        rpt_para(&B->R, "The store holds no frequency-domain sweep (harmonic.json): no order "
+                        "stresses against speed.");
+        return;
+    }
+    int drawn = 0;
+    for (int p = 0; p < h->npitch && !B->R.rc; p++) {
+        const res_harm_pitch *hp = &h->p[p];
+        if (hp->norder == 0 || hp->nrpm < 2) continue;
+        const int n = hp->nrpm;
+        ord_peak *op = g_new(ord_peak, hp->norder);
+        for (int k = 0; k < hp->norder; k++) {
+            double pk = 0;
+            for (int i = 0; i < n; i++) {
+                double v = hp->order_shear_mpa[(size_t)k * (size_t)n + (size_t)i];
+                if (hp->rpm[i] >= l->survey_lo_rpm && hp->rpm[i] <= l->survey_hi_rpm && isfinite(v))
+                    pk = fmax(pk, v);
+            }
+            op[k] = (ord_peak){k, pk};
+        }
+        qsort(op, (size_t)hp->norder, sizeof *op, by_peak_desc);
+        int nmaj = hp->norder < ORDER_MAJOR ? hp->norder : ORDER_MAJOR;
+        qsort(op, (size_t)nmaj, sizeof *op, by_order_index); /* the legend in order */
+        fig_xy *maj = g_new0(fig_xy, nmaj > 0 ? nmaj : 1);
+        fig_xy *min = g_new0(fig_xy, hp->norder);
+        char(*lab)[32] = g_malloc0(sizeof *lab * (size_t)(nmaj > 0 ? nmaj : 1));
+        GString *majtext = g_string_new(NULL);
+        for (int q = 0; q < nmaj; q++) {
+            char o[16];
+            fig_order_text(hp->order[op[q].k], o, sizeof o);
+            snprintf(lab[q], sizeof lab[q], "order %s", o);
+            g_string_append_printf(majtext, "%s%s", q ? ", " : "", o);
+            maj[q] = (fig_xy){.label = lab[q], .x = hp->rpm,
+                              .y = hp->order_shear_mpa + (size_t)op[q].k * (size_t)n,
+                              .n = (size_t)n, .color = PLOT_AUTO, .markers = 0};
+        }
+        int nmin = 0;
+        for (int q = nmaj; q < hp->norder; q++)
+            min[nmin++] = (fig_xy){.x = hp->rpm,
+                                   .y = hp->order_shear_mpa + (size_t)op[q].k * (size_t)n,
+                                   .n = (size_t)n};
+        /* the critical speeds of the severity table (the survey range, the most severe first)
+         * at their damped peaks, labelled with the order */
+        double floor_mpa = isfinite(h->order_min_peak_mpa) && h->order_min_peak_mpa > 0
+                               ? h->order_min_peak_mpa
+                               : l->allowable_mpa / 100;
+        fig_point pts[SEVERITY_ROWS];
+        char ptxt[SEVERITY_ROWS][16];
+        int npt = 0;
+        for (int k = 0; k < hp->ncrit && npt < SEVERITY_ROWS; k++) {
+            const res_harm_crit *c = &hp->crit[k];
+            if (c->rpm_crossing < l->survey_lo_rpm || c->rpm_crossing > l->survey_hi_rpm) continue;
+            if (!(c->order_shear_mpa >= floor_mpa)) continue;
+            fig_order_text(c->order, ptxt[npt], sizeof ptxt[npt]);
+            pts[npt] = (fig_point){c->rpm_peak, c->order_shear_mpa, ptxt[npt], PLOT_MARK_CIRCLE,
+                                   PLOT_BLACK};
+            npt++;
+        }
+        plot *pl = NULL;
+        B->R.rc = fig_order_sweep(&pl, maj, nmaj, min, nmin, pts, npt, l->allowable_mpa,
+                                  0.5 * floor_mpa, l->survey_lo_rpm, l->survey_hi_rpm, B->R.err);
+        if (!B->R.rc)
+            B->R.rc = fig_rated_lines(pl, l->max_continuous_rpm, l->takeoff_rpm, l->overspeed_rpm,
+                                      B->R.err);
+        int cert = l->cert_pitch_in > 0 && fabs(hp->pitch_in - l->cert_pitch_in) < 1e-9;
+        char fl[32], z[32], al[32];
+        GString *cap = g_string_new(NULL);
+        g_string_append_printf(
+            cap,
+            "Pitch %g in%s: shear amplitude at the torque plate of each engine order against "
+            "mean speed, from the frequency-domain sweep every %g rev/min (harmonic.json: the "
+            "linear model about each mean speed at the throttle that balances the propeller, "
+            "ζ₁ = %s; log scale). Coloured: the %d orders with the largest peak in the survey "
+            "range (%s); light grey: the other %d orders stored — every order whose peak over the "
+            "sweep, or at a critical speed's damped peak, reaches 1 %% of the allowable (%s MPa); "
+            "smaller orders are not stored. ",
+            hp->pitch_in, cert ? " (certification propeller)" : "", h->rpm_step,
+            F(z, "%g", h->zeta1), nmaj, majtext->str, nmin, F(fl, "%.3g", floor_mpa));
+        if (npt)
+            g_string_append_printf(cap,
+                                   "Dots: the damped peak of the %d most severe critical speed%s "
+                                   "in the survey range above that level, labelled with the order "
+                                   "(the ranked table). ",
+                                   npt, npt == 1 ? "" : "s");
+        else
+            g_string_append(cap, "No critical speed in the survey range reaches that level. ");
+        g_string_append_printf(cap,
+                               "Dashed: the allowable %s MPa, which the synthesised sum of the "
+                               "orders must stay under (no order alone need reach it); dotted: "
+                               "the survey range, from idle %.0f to %.0f rev/min; dash-dot: the "
+                               "rated speeds%s",
+                               F(al, "%.2f", l->allowable_mpa), l->survey_lo_rpm,
+                               l->survey_hi_rpm, dos_method_note(s));
+        char *esc = g_markup_escape_text(cap->str, -1);
+        rpt_figure(&B->R, pl, 80, esc);
+        g_free(esc);
+        g_string_free(cap, TRUE);
+        g_string_free(majtext, TRUE);
+        g_free(lab);
+        g_free(maj);
+        g_free(min);
+        g_free(op);
+        drawn++;
+    }
+    if (!drawn && !B->R.rc)
+        rpt_para(&B->R, "harmonic.json holds no order stresses per speed (a store written before "
+                        "they were kept): running the matrix again adds them without rerunning a "
+                        "case.");
+}

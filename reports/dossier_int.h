@@ -217,6 +217,8 @@ const char *dos_harm_caption(const dos_store *s);
 void dos_harm_compare(builder *B, double pitch);
 void dos_harm_note(builder *B);
 void dos_blk_critical_severity(builder *B);
+/* the frequency-domain sweep's order stresses against speed, one figure per pitch stored */
+void dos_blk_harm_orders(builder *B);
 /* dossier_cases.c */
 void dos_blk_case_pages(builder *B, const tpl_block *b);
 void dos_blk_transients(builder *B, const tpl_block *b);

@@ -212,6 +212,44 @@ int fig_order_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, dou
     return finish(out, p, rc);
 }
 
+int fig_order_sweep(plot **out, const fig_xy *major, int nmajor, const fig_xy *minor, int nminor,
+                    const fig_point *peaks, int npeaks, double allowable_mpa, double y_floor,
+                    double survey_lo_rpm, double survey_hi_rpm, tv_err *err)
+{
+    plot *p = NULL;
+    int rc = new_plot(&p, "Mean speed (rev/min)", "Shear amplitude of the order (MPa)", PLOT_LOG,
+                      err);
+    if (rc) return rc;
+    double top = fmax(curves_ymax(major, nmajor), curves_ymax(minor, nminor));
+    if (isfinite(allowable_mpa) && allowable_mpa > 0) top = fmax(top, allowable_mpa);
+    if (!(y_floor > 0) || !(top > y_floor)) y_floor = top > 0 ? top / 100 : 0.01;
+    rc = plot_set_range(p, PLOT_Y, y_floor, top > 0 ? 1.6 * top : 1, err);
+    if (!rc && survey_hi_rpm > survey_lo_rpm) {
+        plot_style st = {.color = PLOT_GREY, .width = 0.7, .dash = PLOT_DOTTED};
+        char lab[64];
+        snprintf(lab, sizeof lab, "survey %.0f", survey_lo_rpm);
+        rc = plot_vline(p, survey_lo_rpm, lab, &st, err);
+        snprintf(lab, sizeof lab, "survey %.0f", survey_hi_rpm);
+        if (!rc) rc = plot_vline(p, survey_hi_rpm, lab, &st, err);
+    }
+    for (int i = 0; i < nminor && !rc; i++) {
+        plot_style st = {.color = PLOT_LIGHTGREY, .width = 0.5};
+        rc = plot_line(p, minor[i].x, minor[i].y, minor[i].n, &st, err);
+    }
+    if (!rc) rc = add_curves(p, major, nmajor, err);
+    for (int i = 0; i < npeaks && !rc; i++)
+        rc = plot_annotate(p, peaks[i].x, peaks[i].y, peaks[i].text,
+                           peaks[i].marker ? peaks[i].marker : PLOT_MARK_CIRCLE,
+                           peaks[i].color ? peaks[i].color : PLOT_BLACK, err);
+    if (!rc && isfinite(allowable_mpa) && allowable_mpa > 0) {
+        char lab[64];
+        snprintf(lab, sizeof lab, "allowable %.2f MPa (total)", allowable_mpa);
+        plot_style st = {.color = PLOT_VERMILION, .width = 1.0, .dash = PLOT_DASHED};
+        rc = plot_hline(p, allowable_mpa, lab, &st, err);
+    }
+    return finish(out, p, rc);
+}
+
 /* one result set's modes and critical speeds on a Campbell diagram: side -1 alone (mode colours,
  * labelled critical speeds), 0 / 1 as revision A / B of an overlay (side colours and dashes) */
 static int campbell_side(plot *p, const fig_campbell_data *cd, int side, const char *label,

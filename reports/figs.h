@@ -72,6 +72,16 @@ int fig_stress_overlay(plot **out, const fig_xy *curves, int ncurves, double all
 int fig_order_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
                               const fig_span *bands, int nbands, tv_err *err);
 
+/* The frequency-domain sweep's order stresses against speed on a log stress axis from y_floor
+ * (the smallest stress worth showing, > 0) to above the allowable: the major curves (coloured,
+ * in the legend), the minor ones (thin light grey, no legend entry), each critical speed's peak
+ * as a marked point with its text (the order), the allowable line (total: an order alone need
+ * not reach it), the survey range's ends dotted (the lower one is idle); the rated lines are
+ * fig_rated_lines'. */
+int fig_order_sweep(plot **out, const fig_xy *major, int nmajor, const fig_xy *minor, int nminor,
+                    const fig_point *peaks, int npeaks, double allowable_mpa, double y_floor,
+                    double survey_lo_rpm, double survey_hi_rpm, tv_err *err);
+
 /* Campbell diagram: natural frequency bands of nmodes modes (f_lo[m]..f_hi[m], Hz, drawn as
  * bands over the whole speed axis, with f_mid[m] as a line), engine-order lines 0.5 … max_order
  * (step 0.5; labelled at the edge: "1½", "2", …), the operating range shaded, the critical speeds

@@ -133,7 +133,7 @@ sections:
     blocks: [natural-frequency-table, frequency-vs-angle, mode-shapes]
   - title: Campbell diagram and critical speeds
     level: 2
-    blocks: [campbell, critical-speeds, critical-speed-severity]
+    blocks: [campbell, critical-speeds, critical-speed-severity, harmonic-orders]
 
   - title: Results summary
     page_break: true

@@ -7,6 +7,9 @@
  * named. */
 #include "tv_test.h"
 
+#include "harmcase.h"
+#include "harmsurvey.h"
+#include "matrix.h"
 #include "results.h"
 #include "store.h"
 
@@ -216,6 +219,10 @@ static void test_dossier_comparison(void **state)
     assert_contains(t, "Pitch 8 in: the time-domain and the frequency-domain alternating shear "
                        "agree within");
     assert_contains(t, "at the one computed speed of the sweep, 3000 rev/min");
+    /* the order figures of the fine sweep: one per pitch, the rule stated */
+    assert_contains(t, "Pitch 6 in: shear amplitude at the torque plate of each engine order");
+    assert_contains(t, "Pitch 8 in: shear amplitude at the torque plate of each engine order");
+    assert_contains(t, "reaches 1 % of the allowable");
     free(t);
 }
 
@@ -251,6 +258,113 @@ static void test_dossier_flags(void **state)
     g_free(copy);
 }
 
+/* the orders per speed: the codec (and a file from before them), and the smoke store's orders
+ * against harmcase's own sweep at the same speeds: the same numbers, and stored exactly when
+ * their peak reaches 1 % of the allowable */
+static void test_orders(void **state)
+{
+    (void)state;
+    res_harmonic a, b;
+    fill(&a);
+    res_harm_pitch *q = &a.p[0];
+    a.order_min_peak_mpa = 0.49563;
+    q->norder = 2;
+    q->order = g_new(double, 2);
+    q->order[0] = 1.5, q->order[1] = 13.5;
+    q->order_shear_mpa = g_new(double, 8);
+    const double v[8] = {12.385, 12.41, NAN, NAN, 0.713, 0.8125, NAN, NAN};
+    memcpy(q->order_shear_mpa, v, sizeof v);
+    json_t *j = res_harmonic_to_json(&a);
+    tv_err err = {0};
+    assert_int_equal(res_harmonic_from_json(j, &b, "h.json", &err), 0);
+    assert_int_equal(b.p[0].norder, 2);
+    assert_true(b.p[0].order[1] == 13.5 && b.order_min_peak_mpa == 0.49563);
+    assert_true(b.p[0].order_shear_mpa[5] == 0.8125 && b.p[0].order_shear_mpa[0] == 12.385);
+    assert_true(isnan(b.p[0].order_shear_mpa[6]));
+    json_t *j2 = res_harmonic_to_json(&b);
+    assert_true(json_equal(j, j2));
+    json_decref(j2);
+    res_harmonic_clear(&b);
+    /* a file from before the orders: none, and the rule unknown */
+    json_object_del(json_array_get(json_object_get(j, "pitches"), 0), "orders");
+    json_object_del(j, "order_min_peak_mpa");
+    assert_int_equal(res_harmonic_from_json(j, &b, "h.json", &err), 0);
+    assert_int_equal(b.p[0].norder, 0);
+    assert_true(isnan(b.order_min_peak_mpa));
+    res_harmonic_clear(&b);
+    /* orders not ascending: an error naming the key */
+    json_decref(j);
+    q->order[1] = 1.0;
+    j = res_harmonic_to_json(&a);
+    assert_int_equal(res_harmonic_from_json(j, &b, "h.json", &err), TV_EINPUT);
+    assert_contains(err.msg, "orders");
+    json_decref(j);
+    res_harmonic_clear(&a);
+
+    /* the smoke store against the sweep computed here */
+    store_rd *r = NULL;
+    assert_int_equal(store_rd_open(&r, smoke_dir, STORE_RD_COMPLETE, &err), 0);
+    const res_harmonic *h = store_rd_harmonic(r);
+    assert_non_null(h);
+    const res_manifest *mf = store_rd_manifest(r);
+    const double keep_at = 0.01 * mf->limits.allowable_mpa;
+    assert_close(h->order_min_peak_mpa, keep_at, 1e-15, 0);
+    mx_matrix *m = NULL;
+    assert_int_equal(mx_load(&m, SMOKE, &err), 0);
+    for (int p = 0; p < h->npitch; p++) {
+        const res_harm_pitch *hp = &h->p[p];
+        harmcase_spec hs;
+        harmcase_spec_default(&hs);
+        hs.pitch_in = hp->pitch_in;
+        hs.balance = 1;
+        hs.rpm_from = hp->rpm[0];
+        hs.rpm_to = hp->rpm[hp->nrpm - 1];
+        hs.rpm_step = HARMSURVEY_STEP_RPM;
+        hs.model = m->base.model;
+        hs.modes = m->base.modes;
+        hs.zeta1 = m->base.zeta1;
+        hs.zeta_internal = m->base.zeta_internal;
+        hs.elements = m->base.elements;
+        harmcase_out ho;
+        assert_int_equal(harmcase_run(m->engine, &hs, &ho, &err), 0);
+        assert_int_equal(ho.nrpm, hp->nrpm);
+        const double spn = ho.sec[0].stress_per_nm / 1e6;
+        int stored = 0;
+        for (int jo = 0; jo < ho.norders; jo++) {
+            double pk = 0;
+            for (int i = 0; i < ho.nrpm; i++)
+                if (ho.ok[i]) pk = fmax(pk, ho.sec[0].amp[(size_t)jo * (size_t)ho.nrpm + (size_t)i] * spn);
+            for (int k = 0; k < ho.ncrit; k++)
+                if (ho.crit[k].order == ho.order[jo]) pk = fmax(pk, ho.crit[k].order_torque_nm * spn);
+            int at = -1;
+            for (int k = 0; k < hp->norder; k++)
+                if (hp->order[k] == ho.order[jo]) at = k;
+            if (pk >= keep_at) {
+                assert_true(at >= 0); /* every order that reaches the rule is there */
+                stored++;
+                for (int i = 0; i < ho.nrpm; i += 37) {
+                    double want = ho.ok[i] ? ho.sec[0].amp[(size_t)jo * (size_t)ho.nrpm + (size_t)i] * spn : NAN;
+                    double got = hp->order_shear_mpa[(size_t)at * (size_t)hp->nrpm + (size_t)i];
+                    if (isnan(want))
+                        assert_true(isnan(got));
+                    else
+                        assert_close(got, want, 1e-12, 0);
+                }
+            } else {
+                assert_int_equal(at, -1); /* and none below it */
+            }
+        }
+        assert_int_equal(hp->norder, stored);
+        /* the major order 1½ dominates the reciprocating three-cylinder engine: always kept */
+        int has15 = 0;
+        for (int k = 0; k < hp->norder; k++) has15 |= hp->order[k] == 1.5;
+        assert_true(has15);
+        harmcase_out_clear(&ho);
+    }
+    mx_free(m);
+    store_rd_free(r);
+}
+
 /* a store written before harmonic.json (none) renders, and says so; a damaged one is named */
 static void test_old_and_damaged_store(void **state)
 {
@@ -269,6 +383,8 @@ static void test_old_and_damaged_store(void **state)
     store_rd_free(r);
     char *t = dossier_text(copy, "old.pdf", 0, NULL);
     assert_contains(t, "No frequency-domain cross-check: the store has no harmonic.json");
+    assert_contains(t, "The store holds no frequency-domain sweep (harmonic.json): no order "
+                       "stresses against speed");
     assert_null(strstr(t, "frequency-domain alternating shear"));
     assert_null(strstr(t, "thin line: the frequency domain"));
     free(t);
@@ -294,6 +410,7 @@ int main(void)
         cmocka_unit_test(test_dossier_comparison),
         cmocka_unit_test(test_dossier_flags),
         cmocka_unit_test(test_old_and_damaged_store),
+        cmocka_unit_test(test_orders),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
