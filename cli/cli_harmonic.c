@@ -36,7 +36,7 @@ int cli_harmonic(int argc, char **argv)
 {
     double pitch = NAN, throttle = NAN, damping = NAN, orders = NAN;
     int modes = -1, elements = 0, json = 0, balance = 0, constant = 0;
-    char *range = NULL, *csv = NULL, *model = NULL;
+    char *range = NULL, *csv = NULL, *model = NULL, *load = NULL;
     char rr[3][64], rhelp[256];
     snprintf(rhelp, sizeof rhelp, "mean speeds FROM:TO:STEP (required): FROM, TO [%s], STEP [%s]",
              lim_range(LIM_RPM, rr[0], sizeof rr[0]), lim_range(LIM_RPM_STEP, rr[1], sizeof rr[1]));
@@ -46,6 +46,10 @@ int cli_harmonic(int argc, char **argv)
         CLI_NUM("throttle", 't', "throttle at every speed (the mean load takes the rest)", "X"),
         {"balance", 0, 0, G_OPTION_ARG_NONE, &balance,
          "instead of --throttle: the throttle balancing the propeller at each speed", NULL},
+        {"load", 0, 0, G_OPTION_ARG_FILENAME, &load,
+         "instead of --throttle: the throttle from a CSV table of rpm,throttle rows (header "
+         "optional), linear between rows; every speed of the sweep inside the table",
+         "FILE"},
         CLI_NUM("orders", 0, "highest order solved, a multiple of 0.5 (default: the gas series')",
                 "MAX"),
         {"model", 'm', 0, G_OPTION_ARG_STRING, &model, "flexible (Craig-Bampton, default) | full",
@@ -78,6 +82,11 @@ int cli_harmonic(int argc, char **argv)
         "order magnitudes and their shear stresses, and each order's amplitude and phase.\n"
         "The varying inertia's parametric effects and the nonlinear propeller are left out:\n"
         "the time domain (simulate) keeps them.  Every number is range-checked.\n"
+        "The load: --throttle X at every speed (the mean load takes the rest, as on a\n"
+        "dynamometer), --balance (the propeller's own operating line), or --load FILE, a CSV\n"
+        "of rpm,throttle rows (a header line rpm,throttle optional; rpm increasing, throttle\n"
+        "0..1; errors as FILE:line:column) interpolated linearly at each speed; a speed of\n"
+        "the sweep outside the table is refused.\n"
         "Exit status: 0 ok, 1 a speed could not be solved, 2 bad input.");
     int rc = cli_parse(ctx, &argc, &argv, entries, nums);
     g_option_context_free(ctx);
@@ -85,6 +94,7 @@ int cli_harmonic(int argc, char **argv)
     harmcase_spec_default(&hs);
     engine_doc *ed = NULL;
     harmcase_out out = {0};
+    harmcase_load lt = {0};
     tv_err err = {0};
     if (rc) goto done;
     rc = 2;
@@ -96,8 +106,8 @@ int cli_harmonic(int argc, char **argv)
         fprintf(stderr, "%s: --pitch and --rpm are required\n", argv[0]);
         goto done;
     }
-    if (isnan(throttle) == !balance) {
-        fprintf(stderr, "%s: give exactly one of --throttle or --balance\n", argv[0]);
+    if (!isnan(throttle) + balance + (load != NULL) != 1) {
+        fprintf(stderr, "%s: give exactly one of --throttle, --balance or --load\n", argv[0]);
         goto done;
     }
     if (!isnan(orders) && 2 * orders != floor(2 * orders)) {
@@ -123,7 +133,14 @@ int cli_harmonic(int argc, char **argv)
     }
     hs.pitch_in = pitch;
     hs.balance = balance;
-    hs.throttle = balance ? NAN : throttle;
+    hs.throttle = balance || load ? NAN : throttle;
+    if (load) {
+        if (harmcase_load_read(load, &lt, &err)) {
+            fprintf(stderr, "%s: %s\n", argv[0], err.msg);
+            goto done;
+        }
+        hs.load = &lt;
+    }
     hs.max_order = isnan(orders) ? 0 : orders;
     hs.modes = modes;
     hs.zeta1 = isnan(damping) ? -1 : damping;
@@ -161,7 +178,9 @@ int cli_harmonic(int argc, char **argv)
     rc = 0;
 done:
     harmcase_out_clear(&out);
+    harmcase_load_clear(&lt);
     engine_doc_free(ed);
+    g_free(load);
     g_free(range);
     g_free(csv);
     g_free(model);

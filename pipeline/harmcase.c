@@ -67,12 +67,21 @@ int harmcase_speed_count(double from, double to, double step, int *n, tv_err *er
     return 0;
 }
 
-/* the order's amplitude at rpm (throttle fixed or balancing): < 0 when unreachable */
+/* the throttle at rpm: fixed, from the load table, or balancing (-1: unreachable) */
+static int spec_throttle(const harmeng *H, const harmcase_spec *hs, double rpm, double *thr)
+{
+    tv_err e2 = {0};
+    *thr = hs->throttle;
+    if (hs->balance) return harmeng_balance_throttle(H, rpm / RPM, thr, &e2) ? -1 : 0;
+    if (hs->load) return harmcase_load_at(hs->load, rpm, thr);
+    return 0;
+}
+
+/* the order's amplitude at rpm: < 0 when unreachable */
 static int order_amp(harmeng *H, const harmcase_spec *hs, int j, double rpm, double *amp, tv_err *err)
 {
-    double w = rpm / RPM, thr = hs->throttle, T[2];
-    tv_err e2 = {0};
-    if (hs->balance && harmeng_balance_throttle(H, w, &thr, &e2)) {
+    double w = rpm / RPM, thr, T[2];
+    if (spec_throttle(H, hs, rpm, &thr)) {
         *amp = -1;
         return 0;
     }
@@ -129,10 +138,9 @@ static int find_criticals(harmeng *H, const harmcase_spec *hs, harmcase_out *out
             c->rpm_crossing = nc;
             c->rpm_peak = xp;
             c->order_torque_nm = vp;
-            double w = xp / RPM, thr = hs->throttle, T[2 * FOURIER_MAX_TERMS];
-            tv_err e2 = {0};
+            double w = xp / RPM, thr, T[2 * FOURIER_MAX_TERMS];
             c->torque_alt_nm = NAN;
-            if (!hs->balance || !harmeng_balance_throttle(H, w, &thr, &e2)) {
+            if (!spec_throttle(H, hs, xp, &thr)) {
                 if ((rc = harmeng_speed(H, w, thr, T, &c->torque_alt_nm, NULL, err))) return rc;
             }
         }
@@ -154,7 +162,18 @@ int harmcase_run(const engine_doc *ed, const harmcase_spec *hs, harmcase_out *ou
                                         "model has no shaft to carry a section torque)");
         goto done;
     }
-    if (!hs->balance && !(hs->throttle >= 0 && hs->throttle <= 1)) {
+    if (hs->load && !hs->balance) {
+        const harmcase_load *L = hs->load;
+        double last = hs->rpm_from + (n - 1) * hs->rpm_step;
+        if (L->n < 1 || hs->rpm_from < L->rpm[0] - 1e-9 || last > L->rpm[L->n - 1] + 1e-9) {
+            rc = tv_err_set(err, TV_EINPUT,
+                            "--load: %s covers %g .. %g rev/min; the sweep %g .. %g rev/min "
+                            "goes outside it (the table is not extrapolated)",
+                            L->path, L->n ? L->rpm[0] : NAN, L->n ? L->rpm[L->n - 1] : NAN,
+                            hs->rpm_from, last);
+            goto done;
+        }
+    } else if (!hs->balance && !(hs->throttle >= 0 && hs->throttle <= 1)) {
         rc = tv_err_set(err, TV_EINPUT, "harmonic: throttle must be within 0 .. 1 (got %g)", hs->throttle);
         goto done;
     }
@@ -164,8 +183,9 @@ int harmcase_run(const engine_doc *ed, const harmcase_spec *hs, harmcase_out *ou
     if (hs->elements > 0 && (rc = eng_set_elements(E, hs->elements, err))) goto done;
     int modes = hs->model == SYS_FLEXIBLE ? (hs->modes >= 0 ? hs->modes : ed->eng.sim.retained_modes) : 0;
     sys_case sc = {.kind = hs->model, .modes = modes, .pitch_in = hs->pitch_in,
-                   .throttle = hs->balance ? 0.0 : hs->throttle,
-                   .throttle_end = hs->balance ? 0.0 : hs->throttle, .zeta1 = hs->zeta1,
+                   /* the model's own throttle is not used: each speed has its own */
+                   .throttle = hs->balance || hs->load ? 0.0 : hs->throttle,
+                   .throttle_end = hs->balance || hs->load ? 0.0 : hs->throttle, .zeta1 = hs->zeta1,
                    .zeta_internal = hs->zeta_internal};
     if ((rc = sys_new(&S, E, &sc, err))) goto done;
     double max_order = hs->max_order > 0 ? hs->max_order : 0.5 * S->q_mot.n;
@@ -198,15 +218,15 @@ int harmcase_run(const engine_doc *ed, const harmcase_spec *hs, harmcase_out *ou
     out->modes = modes;
     out->model = hs->model;
     out->balance = hs->balance;
+    if (hs->load && !hs->balance) snprintf(out->load_path, sizeof out->load_path, "%s", hs->load->path);
     out->constant_inertia = par.constant_inertia;
     double c1 = cpu_now();
     out->setup_cpu_s = c1 - c0;
     double T[2 * FOURIER_MAX_TERMS];
     for (int i = 0; i < n; i++) {
-        double rpm = hs->rpm_from + i * hs->rpm_step, w = rpm / RPM, thr = hs->throttle;
+        double rpm = hs->rpm_from + i * hs->rpm_step, w = rpm / RPM, thr;
         out->rpm[i] = rpm;
-        tv_err e2 = {0};
-        if (hs->balance && harmeng_balance_throttle(H, w, &thr, &e2)) {
+        if (spec_throttle(H, hs, rpm, &thr)) {
             out->throttle[i] = sec->torque_alt[i] = sec->torque_sum[i] = NAN;
             for (int j = 0; j < nh; j++) sec->amp[at(j, n, i)] = sec->phase[at(j, n, i)] = NAN;
             continue;
@@ -245,8 +265,12 @@ void harmcase_print(FILE *f, const harmcase_out *o)
             case_model_name(o->model), modes, o->dof,
             o->constant_inertia ? "constant (its mean)" : "mean + inertia torque -1/2 I' w^2",
             o->f1_hz);
-    fprintf(f, "pitch        %.2f in, throttle %s\n", o->pitch_in,
-            o->balance ? "balancing the propeller at each speed" : "fixed");
+    if (o->load_path[0])
+        fprintf(f, "pitch        %.2f in, throttle from the load table %s (linear in speed)\n",
+                o->pitch_in, o->load_path);
+    else
+        fprintf(f, "pitch        %.2f in, throttle %s\n", o->pitch_in,
+                o->balance ? "balancing the propeller at each speed" : "fixed");
     int nsec = o->nsec;
     for (int s = 0; s < nsec; s++) {
         const harmcase_section *sc = &o->sec[s];
@@ -310,7 +334,9 @@ int harmcase_print_json(FILE *f, const harmcase_out *o, tv_err *err)
     json_object_set_new(j, "beta_s", json_real(o->beta));
     json_object_set_new(j, "f1_hz", json_real(o->f1_hz));
     json_object_set_new(j, "constant_inertia", json_boolean(o->constant_inertia));
-    json_object_set_new(j, "throttle_mode", json_string(o->balance ? "balance" : "fixed"));
+    json_object_set_new(j, "throttle_mode",
+                        json_string(o->balance ? "balance" : o->load_path[0] ? "load" : "fixed"));
+    if (o->load_path[0]) json_object_set_new(j, "load_file", json_string(o->load_path));
     json_object_set_new(j, "rpm", jarr(o->rpm, o->nrpm, 1, 1));
     json_object_set_new(j, "throttle", jarr(o->throttle, o->nrpm, 1, 1));
     json_object_set_new(j, "orders", jarr(o->order, o->norders, 1, 1));

@@ -15,7 +15,8 @@
  * JSON (`--json`, one object; stresses MPa, torques N·m, speeds rev/min):
  *   {"method": "harmonic", "engine": ..., "revision": ..., "engine_sha256": ..., "pitch_in": ...,
  *    "model": "flexible"|"full", "dof": n, "zeta_fundamental": ..., "beta_s": ..., "f1_hz": ...,
- *    "constant_inertia": bool, "throttle_mode": "fixed"|"balance",
+ *    "constant_inertia": bool, "throttle_mode": "fixed"|"balance"|"load", "load_file"
+ *    (throttle_mode load: the table's path),
  *    "rpm": [...], "throttle": [...], "orders": [...],
  *    "sections": [{"name": ..., "stress_per_nm_mpa": ..., "vibratory_torque_nm": [...],
  *                  "torque_sum_nm": [...], "shear_mpa_alt": [...], "shear_mpa_sum": [...],
@@ -37,10 +38,28 @@
 
 #define HARMCASE_MAX_SPEEDS 100000
 
+/* The load as a table (`--load FILE`, harmload.c): rows `rpm,throttle` (an optional header line
+ * `rpm,throttle` first; comma-separated, blank lines ignored), rpm > 0 strictly increasing,
+ * throttle 0 … 1; the throttle at a speed is interpolated linearly between the rows (at a row,
+ * its value).  A speed outside rpm[0] … rpm[n−1] has no throttle: no extrapolation.  Errors are
+ * FILE:line:column: rpm|throttle|row: what (got X), TV_EINPUT. */
+typedef struct harmcase_load {
+    char path[512];
+    int n;
+    double *rpm, *throttle; /* g_new'd [n] */
+} harmcase_load;
+
+int harmcase_load_read(const char *path, harmcase_load *L, tv_err *err);
+void harmcase_load_clear(harmcase_load *L);
+/* the throttle at rpm: 0, or -1 outside the table */
+int harmcase_load_at(const harmcase_load *L, double rpm, double *throttle);
+
 typedef struct harmcase_spec {
     double pitch_in;
     int balance;           /* 1: throttle from the mean-torque balance at each speed */
-    double throttle;       /* balance = 0: the throttle at every speed */
+    const harmcase_load *load; /* non-NULL (balance 0): the throttle from this table at each
+                                  speed; every speed of the sweep must lie inside it (TV_EINPUT) */
+    double throttle;       /* balance = 0, no load: the throttle at every speed */
     double rpm_from, rpm_to, rpm_step; /* rev/min, from <= to, step > 0 */
     double max_order;      /* highest order (multiple of 0.5); <= 0: all the gas series has */
     enum sys_kind model;   /* SYS_FLEXIBLE (default) or SYS_FULL */
@@ -86,6 +105,7 @@ typedef struct harmcase_out {
     char engine[128], revision[64], sha256[65];
     double pitch_in, zeta1, beta, f1_hz;
     int dof, modes, balance, constant_inertia;
+    char load_path[512];   /* the load table's file ("" none: fixed throttle or balance) */
     enum sys_kind model;
     int ncrit;             /* criticals, largest order amplitude first */
     harmcase_critical crit[HARMCASE_MAX_CRITICALS];

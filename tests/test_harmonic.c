@@ -419,7 +419,7 @@ static void test_cli_harmonic(void **state)
         {{"--rpm", "50:3000:10", "--orders", "2"}, "--rpm FROM: must be 100 .. 30000"},
         {{"--rpm", "2000:3000:0", "--orders", "2"}, "--rpm STEP"},
         {{"--rpm", "2000:3000:10", "--model", "rigid"}, "flexible or full"},
-        {{"--rpm", "2000:3000:10", "--balance", "--json"}, "exactly one of --throttle or --balance"},
+        {{"--rpm", "2000:3000:10", "--balance", "--json"}, "exactly one of --throttle, --balance or --load"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         out = errs = NULL;
@@ -436,6 +436,101 @@ static void test_cli_harmonic(void **state)
     tvt_rmtree(dir);
     g_free(dir);
     g_free(csv);
+}
+
+/* `harmonic --json` of REF at 6 in over the sweep with the load options given (NULL-terminated) */
+static json_t *harm_json(const char *sweep, const char *o1, const char *o2)
+{
+    char *out = NULL, *errs = NULL;
+    int rc = tvt_run_tvcert(&out, &errs, "harmonic", REF, "--pitch", "6", "--rpm", sweep,
+                            "--damping", "0.02", "--json", o1, o2, NULL);
+    if (rc) print_error("harmonic %s %s: %d\n%s", o1, o2 ? o2 : "", rc, errs);
+    assert_int_equal(rc, 0);
+    json_error_t je;
+    json_t *j = json_loads(out, 0, &je);
+    assert_non_null(j);
+    free(out);
+    free(errs);
+    return j;
+}
+
+static double sec_at(json_t *j, const char *key, int i)
+{
+    json_t *sec = json_array_get(json_object_get(j, "sections"), 0);
+    return json_real_value(json_array_get(json_object_get(sec, key), (size_t)i));
+}
+
+/* --load FILE: a constant table gives exactly --throttle's numbers (1e-12), a linear one at each
+ * speed those of --throttle at the interpolated value; bad tables are refused at
+ * FILE:line:column, a sweep outside the table too (exit 2) */
+static void test_cli_load(void **state)
+{
+    (void)state;
+    char *dir = tvt_tmpdir("harmload");
+    char *flat = tvt_write_file(dir, "flat.csv", "rpm,throttle\n1800,0.6375\n3100,0.6375\r\n6000,0.6375\n\n");
+    json_t *a = harm_json("2000:5000:250", "--load", flat), *b = harm_json("2000:5000:250", "--throttle", "0.6375");
+    assert_string_equal(json_string_value(json_object_get(a, "throttle_mode")), "load");
+    assert_string_equal(json_string_value(json_object_get(a, "load_file")), flat);
+    for (int i = 0; i < 13; i++) {
+        assert_close(json_real_value(json_array_get(json_object_get(a, "throttle"), (size_t)i)), 0.6375, 0, 0);
+        assert_close(sec_at(a, "shear_mpa_alt", i), sec_at(b, "shear_mpa_alt", i), 1e-12, 0);
+        assert_close(sec_at(a, "shear_mpa_sum", i), sec_at(b, "shear_mpa_sum", i), 1e-12, 0);
+    }
+    json_decref(a);
+    json_decref(b);
+    /* linear: 0.3 at 2000, 0.7 at 4000 rev/min (no header): 0.4 at 2500, 0.5 at 3000, ... */
+    char *lin = tvt_write_file(dir, "lin.csv", "2000, 0.3\n4000,0.7\n");
+    a = harm_json("2000:4000:500", "--load", lin);
+    static const char *const thr[5] = {"0.3", "0.4", "0.5", "0.6", "0.7"};
+    for (int i = 0; i < 5; i++) {
+        char sp[32];
+        snprintf(sp, sizeof sp, "%d:%d:1", 2000 + 500 * i, 2000 + 500 * i);
+        b = harm_json(sp, "--throttle", thr[i]);
+        assert_close(json_real_value(json_array_get(json_object_get(a, "throttle"), (size_t)i)),
+                     atof(thr[i]), 1e-15, 0);
+        assert_close(sec_at(a, "shear_mpa_alt", i), sec_at(b, "shear_mpa_alt", 0), 1e-12, 0);
+        json_decref(b);
+    }
+    json_decref(a);
+    static const struct {
+        const char *name, *text, *sweep, *msg;
+    } bad[] = {
+        {"down.csv", "rpm,throttle\n2000,0.3\n1900,0.4\n", "2000:2000:1", "down.csv:3:1: rpm: must increase from row to row (got 1900 after 2000)"},
+        {"hi.csv", "2000,0.3\n3000, 1.2\n", "2000:2000:1", "hi.csv:2:7: throttle: must be within 0 .. 1 (got 1.2)"},
+        {"three.csv", "2000,0.3,1\n", "2000:2000:1", "three.csv:1:1: row: expected two comma-separated fields rpm,throttle (got 3)"},
+        {"semi.csv", "rpm;throttle\n2000;0.3\n", "2000:2000:1", "semi.csv:1:1: row: expected two"},
+        {"word.csv", "2000,0.3\nabc,0.4\n", "2000:2000:1", "word.csv:2:1: rpm: not a number (got 'abc')"},
+        {"late.csv", "2000,0.3\nrpm,throttle\n", "2000:2000:1", "late.csv:2:1: rpm: not a number"},
+        {"empty.csv", "\n\n", "2000:2000:1", "empty.csv: no rows of rpm,throttle"},
+        {"short.csv", "2000,0.3\n4000,0.7\n", "2000:4100:100", "covers 2000 .. 4000 rev/min; the sweep 2000 .. 4100 rev/min goes outside it"},
+        {"low.csv", "2000,0.3\n4000,0.7\n", "1950:3000:50", "the table is not extrapolated"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char *p = tvt_write_file(dir, bad[i].name, bad[i].text), *out = NULL, *errs = NULL;
+        int rc = tvt_run_tvcert(&out, &errs, "harmonic", REF, "--pitch", "6", "--rpm", bad[i].sweep,
+                                "--load", p, NULL);
+        if (rc != 2 || !strstr(errs, bad[i].msg)) print_error("%s: exit %d\n%s", bad[i].name, rc, errs);
+        assert_int_equal(rc, 2);
+        assert_contains(errs, bad[i].msg);
+        free(out);
+        free(errs);
+        g_free(p);
+    }
+    char *out = NULL, *errs = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, &errs, "harmonic", REF, "--pitch", "6", "--rpm",
+                                    "2000:2000:1", "--load", "/nonexistent/x.csv", NULL), 2);
+    assert_contains(errs, "cannot read");
+    free(out);
+    free(errs);
+    assert_int_equal(tvt_run_tvcert(&out, &errs, "harmonic", REF, "--pitch", "6", "--rpm",
+                                    "2000:2000:1", "--load", lin, "--balance", NULL), 2);
+    assert_contains(errs, "exactly one of --throttle, --balance or --load");
+    free(out);
+    free(errs);
+    g_free(flat);
+    g_free(lin);
+    tvt_rmtree(dir);
+    g_free(dir);
 }
 
 /* Critical speeds: the crossing of order 13.5 with the linear model's fundamental is 60 f1/13.5 with
@@ -489,7 +584,7 @@ int main(void)
         cmocka_unit_test(test_geared_system),        cmocka_unit_test(test_singular_system),
         cmocka_unit_test(test_synthesis),            cmocka_unit_test(test_engine_excitation),
         cmocka_unit_test(test_time_domain_agreement), cmocka_unit_test(test_cli_harmonic),
-        cmocka_unit_test(test_criticals),
+        cmocka_unit_test(test_criticals),            cmocka_unit_test(test_cli_load),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
