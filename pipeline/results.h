@@ -148,7 +148,8 @@ int res_case_from_json(const json_t *j, res_case *r, const char *what, tv_err *e
  * without a tool version change.  A sensitivity variation's case (sensitivity.h) adds "variation"
  * {name, shear_modulus_factor?, propeller_load_factor?, gas_peak_rise_factor?} (the factors it
  * sets; its damping is zeta_fundamental); a baseline case has no such key, so its hash is the one
- * it had before the study existed. */
+ * it had before the study existed.  A screening case (harmscreen.h) adds "method": "harmonic"
+ * ("model" is then the shaft it linearises); a time-domain case has no "method" key. */
 json_t *res_spec_json(const case_spec *c);
 int res_spec_from_json(const json_t *j, case_spec *c, const char *what, tv_err *err);
 
