@@ -88,7 +88,8 @@ int exp_tables_write(const store_rd *r, const char *dir, char **names, tv_err *e
                                      "throttle_from", "throttle_to",  "misfire_cylinder",
                                      "variation",    "status",        "mean_rpm",
                                      "alternating_mpa", "allowable_mpa", "margin",
-                                     "verdict",      "reason",        NULL};
+                                     "verdict",      "reason",        "method",
+                                     NULL};
     header(&c, HC);
     for (int i = 0; i < m->ncase; i++) {
         const res_entry *e = &m->cases[i];
@@ -110,6 +111,8 @@ int exp_tables_write(const store_rd *r, const char *dir, char **names, tv_err *e
         num(&c, e->has_assessment ? e->a.margin : NAN);
         field(&c, e->has_assessment ? e->a.verdict : NULL);
         field(&c, e->reason);
+        /* last, so that the columns before keep their places: how the case was computed */
+        field(&c, s->harmonic ? "harmonic" : "time-domain");
         row_end(&c);
     }
     if ((rc = save(&c, dir, "cases.csv", nm, err))) goto done;

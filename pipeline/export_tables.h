@@ -2,7 +2,8 @@
  * tools (`tvcert export STORE --tables`), read through the one store reader (store.h):
  *
  *   cases.csv                every case: settings, status, mean speed, alternating shear,
- *                            allowable, margin, verdict, reason
+ *                            allowable, margin, verdict, reason, method (time-domain,
+ *                            or harmonic: a screening case, harmscreen.h)
  *   orders.csv               the shear amplitude of every order of every steady case that ran
  *                            (long format: one row per case and order)
  *   critical_speeds.csv      the critical speeds in the survey range (freevib.json)
