@@ -18,9 +18,13 @@ static void case_facts(builder *B, const dcase *c)
     char kind[48], a[32], b[32], d[32], e[32], f[32];
     dos_case_kind_text(c, kind, sizeof kind);
     char *set;
+    const int scr = c->r && c->r->spec.harmonic; /* a screening case: nothing integrated */
     if (!strcmp(c->kind, "rpm"))
         set = g_strdup_printf("%s, pitch %g in, target mean speed %.0f rev/min%s%s", kind, c->pitch,
-                              c->target_rpm, isfinite(c->throttle) ? ", throttle trimmed to " : "",
+                              c->target_rpm,
+                              !isfinite(c->throttle) ? ""
+                              : scr ? ", throttle balancing the propeller "
+                                    : ", throttle trimmed to ",
                               isfinite(c->throttle) ? F(a, "%.3f", c->throttle) : "");
     else if (!strcmp(c->kind, "transient"))
         set = g_strdup_printf("%s, pitch %g in, throttle %.2f → %.2f ramped over %g s, held %g s",
@@ -51,7 +55,15 @@ static void case_facts(builder *B, const dcase *c)
         ass = g_strdup(c->verdict);
     }
     char *model = NULL;
-    if (c->r && !strcmp(c->status, "ok")) {
+    if (scr && !strcmp(c->status, "ok"))
+        model = g_strdup_printf("frequency-domain screening on the %s shaft, %s DOF: linearised "
+                                "about this speed at the mean inertia, orders ½ … %s each one "
+                                "complex solve; nothing integrated",
+                                c->model, F(a, "%.0f", c->r->has_dof ? (double)c->r->dof : NAN),
+                                F(b, "%g", c->r->post.norders > 0
+                                               ? c->r->post.order[c->r->post.norders - 1]
+                                               : NAN));
+    else if (c->r && !strcmp(c->status, "ok")) {
         const res_case *r = c->r;
         /* a resonance peak is recorded for steady cases that found one (transients have none) */
         int rz = r->has_post && !r->post.transient && r->post.res_hz > 0;
@@ -444,7 +456,10 @@ void dos_blk_transients(builder *B, const tpl_block *b)
     for (int i = 0; i < s->ncase; i++)
         n += !strcmp(s->c[i].kind, "transient");
     if (n == 0) {
-        rpt_para(&B->R, "The survey has no transient case.");
+        rpt_para(&B->R, "The survey has no transient case%s.",
+                 dos_screening(B->s) ? " (a frequency-domain screening survey cannot compute one: "
+                                       "the time-domain survey holds them)"
+                                     : "");
         return;
     }
     const char *heads[] = {"Case",
@@ -545,7 +560,10 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
             if (s->c[i].misfire < 8) cyl[s->c[i].misfire] = 1;
         }
     if (n == 0) {
-        rpt_para(&B->R, "The survey has no misfire case.");
+        rpt_para(&B->R, "The survey has no misfire case%s.",
+                 dos_screening(B->s) ? " (a frequency-domain screening survey cannot compute one: "
+                                       "the time-domain survey holds them)"
+                                     : "");
         return;
     }
     /* 14 CFR 33.43(d): the conditions of safe operation with the most adverse cylinder out */

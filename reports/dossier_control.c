@@ -332,7 +332,7 @@ void dos_blk_criterion(builder *B)
     }
     rpt_para(&B->R,
          "The alternating shear stress of a steady case is half the peak-to-peak range of the "
-         "shear stress at the crankshaft–torque plate interface over the recorded cycles "
+         "shear stress at the crankshaft–torque plate interface over %s "
          "(τ = G·R·θ′ at the propeller end of the flexible crankshaft). The margin of safety is "
          "MS = τ<sub>allow</sub> / τ<sub>alt</sub> − 1; a case PASSES when MS ≥ 0. A throttle "
          "transient is judged by the transient criterion instead: Miner damage of the rainflow "
@@ -342,7 +342,10 @@ void dos_blk_criterion(builder *B)
          "margin D<sub>allow</sub>/(D·n) − 1 (section Transient conditions). A speed range "
          "where the margin of the speed sweep is negative is a restricted speed range. The stress "
          "is computed at one section, the torque plate; the other sections of the shaft are not "
-         "assessed in this dossier.");
+         "assessed in this dossier.",
+         dos_screening(B->s) ? "the 4π cycle synthesised from its engine orders (the "
+                               "frequency-domain screening: linear, mean inertia)"
+                             : "the recorded cycles");
 }
 
 /* ------------------------------------------------------------------ compliance, appendix */
