@@ -28,8 +28,8 @@
  *   manifest.json (res_manifest): tvcert_store (store.h's STORE_FORMAT: written here, recognised
  *     by store_identify), tvcert_version, matrix {name, path, sha256, data}, engine {path,
  *     sha256, name, revision, data}, inputs [{role, path, sha256, copy}], model {kind, modes,
- *     zeta_fundamental, zeta_internal_modes, elements_per_segment, record_cycles, rtol, integrator,
- *     samples_per_rev}, limits {material, uts_mpa, endurance_unnotched_mpa, endurance_ratio,
+ *     method (screening only: "harmonic"), zeta_fundamental, zeta_internal_modes,
+ *     elements_per_segment, record_cycles, rtol, integrator, samples_per_rev}, limits {material, uts_mpa, endurance_unnotched_mpa, endurance_ratio,
  *     factors {surface, size, reliability, notch_kf}, safety_factor, allowable_given,
  *     allowable_alternating_mpa, idle_rpm, max_continuous_rpm, takeoff_rpm, overspeed_rpm,
  *     survey_rpm [lo, hi], survey_rule, cse340_rpm, cse340_rule}, cases [{id, hash, settings
@@ -50,7 +50,8 @@
  *     throttle_mode "balance", max_order, rpm_step, section "torque plate", stress_per_nm_mpa,
  *     pitches [{pitch_in, rpm[], throttle[], shear_mpa_alt[], shear_mpa_sum[] (null:
  *     unreachable), criticals [{order, mode_hz, rpm_crossing, rpm_peak, order_shear_mpa,
- *     shear_mpa_alt}]}].
+ *     shear_mpa_alt}], orders* [{order, shear_mpa[] (zero-to-peak per speed, null:
+ *     unreachable)}]}], order_min_peak_mpa* (the rule that chose them; * absent in older files).
  *   measurements/<stem>.json (res_measurement): tool_version, capture, sha256, sidecar,
  *     sidecar_sha256, case, case_hash, hash, synthetic, nominal_rpm, status, reason, warning, encoder
  *     (enc_result_json, or null), correlation (res_cor_json, or null).
@@ -147,7 +148,8 @@ int res_case_from_json(const json_t *j, res_case *r, const char *what, tv_err *e
  * without a tool version change.  A sensitivity variation's case (sensitivity.h) adds "variation"
  * {name, shear_modulus_factor?, propeller_load_factor?, gas_peak_rise_factor?} (the factors it
  * sets; its damping is zeta_fundamental); a baseline case has no such key, so its hash is the one
- * it had before the study existed. */
+ * it had before the study existed.  A screening case (harmscreen.h) adds "method": "harmonic"
+ * ("model" is then the shaft it linearises); a time-domain case has no "method" key. */
 json_t *res_spec_json(const case_spec *c);
 int res_spec_from_json(const json_t *j, case_spec *c, const char *what, tv_err *err);
 
@@ -223,6 +225,12 @@ typedef struct res_harm_pitch {
     double *rpm, *throttle, *shear_alt_mpa, *shear_sum_mpa; /* g_new'd [nrpm] */
     int ncrit;
     res_harm_crit *crit;    /* g_new'd, largest order amplitude first */
+    /* the orders that matter (harmsurvey.h's rule, res_harmonic.order_min_peak_mpa): each order's
+     * shear amplitude, zero-to-peak, at every speed (NaN unreachable); 0 orders in a file written
+     * before they were stored */
+    int norder;
+    double *order;          /* g_new'd [norder], ascending */
+    double *order_shear_mpa; /* g_new'd [norder × nrpm], order-major */
 } res_harm_pitch;
 
 typedef struct res_harmonic {
@@ -231,6 +239,8 @@ typedef struct res_harmonic {
     int dof, modes, constant_inertia;
     double zeta1, beta_s, f1_hz, max_order, rpm_step;
     double stress_per_nm_mpa; /* torque plate, MPa per N·m */
+    double order_min_peak_mpa; /* the per-order rule: an order is kept when its peak over the
+                                  sweep reaches this (NaN: no orders stored, an older file) */
     double cpu_s;           /* the sweeps' CPU time: not stored (the file is byte-identical
                                between runs) */
     int npitch;
@@ -324,7 +334,9 @@ char *res_doc_text(const res_doc *d);
 
 
 typedef struct res_model {        /* the matrix's model settings as run */
-    enum sys_kind kind;
+    enum sys_kind kind;           /* a screening survey: the shaft the harmonic method linearises */
+    int harmonic;                 /* 1: a frequency-domain screening survey (matrix kind harmonic;
+                                     manifest model.method "harmonic", absent otherwise) */
     int modes;
     double zeta_fundamental, zeta_internal_modes;
     int elements_per_segment;     /* 0: the engine file's */
@@ -363,7 +375,8 @@ typedef struct res_meas_entry {   /* one attached capture in the manifest */
 /* The findings of a run (store_manifest_build): the rated points on the certification propeller
  * and the overall finding, by this rule: INCOMPLETE when a case failed to run or is pending (no
  * finding can be made for what it covers); NOT_ASSESSED when no certification propeller is
- * declared; NO_COMPLIANCE when a rated point is not substantiated or not reachable, or a
+ * declared, or when a frequency-domain screening survey (model kind harmonic) would otherwise
+ * show compliance (a linear screening cannot: it may miss what raises the stress); NO_COMPLIANCE when a rated point is not substantiated or not reachable, or a
  * transient case fails (its transient criterion: res_case_assess); SHOWS_COMPLIANCE otherwise — restricted ranges away from the ratings are
  * placards, misfire cases establish conditions of safe operation (14 CFR 33.43(d)) and are not
  * part of it.  With a sensitivity study the worst case governs: the finding is the worst of the

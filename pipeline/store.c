@@ -509,8 +509,8 @@ int store_case_cached(const store *s, const mx_case *c, res_case *full)
     g_free(rel);
     if (!ok) return 0;
     ok = !strcmp(r.id, c->id) && !strcmp(r.hash, c->hash);
-    if (ok && r.status == RES_OK) {
-        /* the trace must be there whole: its size is in the result */
+    if (ok && r.status == RES_OK && !r.spec.harmonic) {
+        /* the trace must be there whole: its size is in the result (a screening case has none) */
         char *tr = store_case_rel(c->id, STORE_TRACE_FILE);
         int fd = open_rel(s, tr);
         struct stat sb;
@@ -553,7 +553,7 @@ int store_case_write(const store *s, const mx_case *c, res_case *r, const simcas
     int rc = 0;
     int bulk = 1; /* the series a trace file holds stay out of result.json once it is written */
     char *tr = store_case_rel(c->id, STORE_TRACE_FILE), *rr = store_case_rel(c->id, "result.json");
-    if (so && r->status == RES_OK) {
+    if (so && r->status == RES_OK && so->have_run) { /* a screening case has no trace */
         simcase_trace st;
         unsigned char *buf = NULL;
         size_t len = 0;
@@ -831,6 +831,7 @@ void store_model_of(const mx_matrix *m, res_model *md)
     const tv_sim_settings *ss = &m->engine->eng.sim;
     memset(md, 0, sizeof *md);
     md->kind = b->model;
+    md->harmonic = b->harmonic;
     md->modes = b->model == SYS_FLEXIBLE ? (b->modes >= 0 ? b->modes : ss->retained_modes) : 0;
     md->zeta_fundamental = b->zeta1 >= 0 ? b->zeta1 : m->engine->eng.zeta_fundamental;
     md->zeta_internal_modes =
@@ -964,6 +965,14 @@ static void findings_of(const mx_matrix *m, const res_manifest *mf, res_findings
                       "certification_propeller): the rated points are not assessed");
     } else if (f->nreason) {
         f->compliance = RES_NO_COMPLIANCE;
+    } else if (m->base.harmonic) {
+        /* a screening's linear numbers can show where the allowable is exceeded, never that it
+         * is not: what the linearisation leaves out (secondary resonances, the band of the
+         * fundamental, the nonlinear loads) may raise the stress */
+        f->compliance = RES_NOT_ASSESSED;
+        add_reason(f, "a frequency-domain screening survey (linear, mean inertia, no secondary "
+                      "resonances) cannot show compliance: every rated point passes the "
+                      "screening; the time-domain survey of the same matrix must show it");
     } else {
         f->compliance = RES_SHOWS_COMPLIANCE;
     }

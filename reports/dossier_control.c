@@ -226,7 +226,7 @@ void dos_blk_survey_range(builder *B)
     if (nsweep && smax < l->cse340_rpm - 0.5)
         rpt_para(&B->R,
              "CS-E 340 would extend the survey to %.0f rev/min; speeds above %.0f rev/min were not "
-             "run, so this dossier shows compliance with the 33.43 range only.",
+             "run, so this dossier can show compliance with the 33.43 range only.",
              l->cse340_rpm, smax);
     g_free(pl);
 }
@@ -400,7 +400,7 @@ void dos_blk_criterion(builder *B)
     rpt_count(knee, sizeof knee, sp.n_knee);
     rpt_para(&B->R,
          "The alternating shear stress of a steady case is half the peak-to-peak range of the "
-         "shear stress at the crankshaft–torque plate interface over the recorded cycles "
+         "shear stress at the crankshaft–torque plate interface over %s "
          "(τ = G·R·θ′ at the propeller end of the flexible crankshaft). The margin of safety is "
          "MS = τ<sub>allow</sub> / τ<sub>alt</sub> − 1; a case PASSES when MS ≥ 0. A throttle "
          "transient is judged by the transient criterion instead: Miner damage of the rainflow "
@@ -411,6 +411,9 @@ void dos_blk_criterion(builder *B)
          "where the margin of the speed sweep is negative is a restricted speed range. The stress "
          "is computed at one section, the torque plate; the other sections of the shaft are not "
          "assessed in this dossier.",
+         dos_screening(B->s) ? "the 4π cycle synthesised from its engine orders (the "
+                               "frequency-domain screening: linear, mean inertia)"
+                             : "the recorded cycles",
          knee, sp.f_1000, d_allow);
     if (!l->allowable_given) sn_table(B, l);
 }
