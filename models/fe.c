@@ -159,6 +159,16 @@ cleanup:
     return rc;
 }
 
+int fe_dtheta_dof(const fe_shaft *s, int seg, int end, double *factor)
+{
+    if (seg < 0 || seg >= s->nseg || (end != 0 && end != 1)) return -1;
+    int node = 0; /* first node of segment seg */
+    for (int k = 0; k < seg; k++) node += 2 * s->seg[k].nelem;
+    if (end) node += 2 * s->seg[seg].nelem;
+    *factor = (end && seg + 1 < s->nseg) ? s->seg[seg + 1].gj / s->seg[seg].gj : 1.0;
+    return 2 * node + 1;
+}
+
 double fe_static_stiffness(const fe_shaft *s)
 {
     double flex = 0.0;

@@ -50,6 +50,13 @@ void fe_free(fe_shaft *s);
 static inline int fe_dof_theta_p(const fe_shaft *s) { return s->ndof - 2; }
 static inline int fe_dof_dtheta_p(const fe_shaft *s) { return s->ndof - 1; }
 
+/* The independent DOF that carries θ′ at one end of a segment, and the factor that gives that
+ * segment's own θ′ from it (θ′ = factor · q[dof]): seg 0 … nseg−1 from the engine, end 0 the engine
+ * end, 1 the propeller end.  At a step the stored θ′ is the propeller-side segment's (above), so the
+ * propeller end of segment s < nseg−1 has factor GJ_{s+1}/GJ_s (Eq. 21, corrected); every other end
+ * factor 1.  Returns −1 for a segment or end out of range. */
+int fe_dtheta_dof(const fe_shaft *s, int seg, int end, double *factor);
+
 /* Series static stiffness Σ L/(GJ) inverted, N·m/rad */
 double fe_static_stiffness(const fe_shaft *s);
 

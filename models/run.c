@@ -41,6 +41,7 @@ static void trace_free(run_trace *t)
     free(t->twist);
     free(t->dtwist);
     free(t->thr);
+    for (int k = 0; k < SYS_MAX_SECTIONS; k++) free(t->sec_tau[k]);
     memset(t, 0, sizeof *t);
 }
 
@@ -71,6 +72,8 @@ static int trace_push(run_trace *tr, double t, const sys_out *o, double thr)
             grow(&tr->wp, cap) || grow(&tr->tau, cap) || grow(&tr->twist, cap) ||
             grow(&tr->dtwist, cap) || grow(&tr->thr, cap))
             return -1;
+        for (int k = 0; k < tr->nsec; k++)
+            if (grow(&tr->sec_tau[k], cap)) return -1;
         tr->cap = cap;
     }
     int i = tr->n++;
@@ -83,6 +86,7 @@ static int trace_push(run_trace *tr, double t, const sys_out *o, double thr)
     tr->twist[i] = o->twist;
     tr->dtwist[i] = o->omega1 - o->omegap;
     tr->thr[i] = thr;
+    for (int k = 0; k < tr->nsec; k++) tr->sec_tau[k][i] = o->sec_shear[k];
     return 0;
 }
 
@@ -444,6 +448,7 @@ int run_case(sys_model *s, const run_opts *o, run_result *r, tv_err *err)
     integ *g = NULL;
     double *y = NULL, *dy = NULL, *scale = NULL;
     memset(r, 0, sizeof *r);
+    r->rec.nsec = s->nsec;
     r->quasi_periodic = s->kind != SYS_RIGID && s->beta == 0.0;
     double w0, wm;
     /* the steady part of a transient is the start throttle */

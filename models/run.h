@@ -74,6 +74,8 @@ void run_opts_default(run_opts *o);
 typedef struct run_trace {
     int n, cap;
     double *t, *th1, *w1, *thp, *wp, *tau, *twist, *dtwist, *thr;
+    int nsec;                          /* the model's stress sections (sys_model.nsec) */
+    double *sec_tau[SYS_MAX_SECTIONS]; /* shear at each, Pa [n] */
 } run_trace;
 
 typedef struct run_result {

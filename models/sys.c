@@ -23,6 +23,7 @@ void sys_free(sys_model *s)
     free(s->K);
     free(s->C);
     free(s->shear_row);
+    free(s->sec_row);
     free(s->Kqs);
     free(s->work_q);
     free(s->work_qd);
@@ -101,6 +102,20 @@ int sys_new(sys_model **out, const eng_model *e, const sys_case *cs, tv_err *err
     }
 
     const fe_shaft *sh = e->shaft;
+    if (cs->nsec < 0 || cs->nsec > SYS_MAX_SECTIONS) {
+        rc = tv_err_set(err, TV_EINPUT, "at most %d stress sections (got %d)", SYS_MAX_SECTIONS, cs->nsec);
+        goto fail;
+    }
+    for (int k = 0; k < cs->nsec; k++) {
+        double f;
+        if (fe_dtheta_dof(sh, cs->sec[k].seg, cs->sec[k].end, &f) < 0 || !(cs->sec[k].radius > 0)) {
+            rc = tv_err_set(err, TV_EINPUT,
+                            "stress section %d: segment %d of %d, end %d, radius %g m is not on the "
+                            "crankshaft",
+                            k + 1, cs->sec[k].seg + 1, sh->nseg, cs->sec[k].end, cs->sec[k].radius);
+            goto fail;
+        }
+    }
     int n;
     switch (cs->kind) {
     case SYS_RIGID: n = 1; break;
@@ -140,8 +155,23 @@ int sys_new(sys_model **out, const eng_model *e, const sys_case *cs, tv_err *err
         s->M[0] = s->I_ref + s->i_total_rigid;
         s->Minv[0] = 1.0 / s->M[0];
         s->u[0] = s->Minv[0];
-        *out = s;
+        *out = s; /* no twist: no section */
         return 0;
+    }
+    s->nsec = cs->nsec;
+    s->sec_row = calloc((size_t)(s->nsec > 0 ? s->nsec : 1) * (size_t)n, sizeof(double));
+    if (!s->sec_row) {
+        rc = tv_err_set(err, TV_ENOMEM, "system: out of memory");
+        goto fail;
+    }
+    for (int k = 0; k < s->nsec; k++) {
+        double f = 1;
+        int dof = fe_dtheta_dof(sh, cs->sec[k].seg, cs->sec[k].end, &f);
+        double *row = &s->sec_row[k * n];
+        if (cs->kind == SYS_FLEXIBLE) /* θ′ = f · T_dof · z: through the reduction basis */
+            for (int j = 0; j < n; j++) row[j] = f * gsl_matrix_get(cm->T, (size_t)dof, (size_t)j);
+        else
+            row[dof] = f;
     }
     if (cs->kind == SYS_FLEXIBLE) {
         s->i1 = cms_idx_theta1(cm);
@@ -438,6 +468,12 @@ void sys_outputs(const sys_model *s, const double *y, const double *dydt, sys_ou
     double dth = 0.0;
     for (int j = 0; j < n - 1; j++) dth += s->shear_row[s->widx[j]] * y[1 + j];
     o->shear = -s->G * s->R * dth;
+    for (int k = 0; k < s->nsec; k++) {
+        const double *row = &s->sec_row[k * n];
+        double d = 0.0;
+        for (int j = 0; j < n - 1; j++) d += row[s->widx[j]] * y[1 + j];
+        o->sec_shear[k] = -s->G * s->cs.sec[k].radius * d;
+    }
 }
 
 double sys_energy(const sys_model *s, const double *y)

@@ -28,6 +28,17 @@
 enum sys_kind { SYS_RIGID = 0, SYS_FLEXIBLE = 1, SYS_FULL = 2 };
 
 #define SYS_TABLE 8192
+#define SYS_MAX_SECTIONS 8
+
+/* A stress section of the crankshaft: one end of one segment, with the radius its shear is
+ * computed at, τ = G·R·θ′ with θ′ that segment's twist rate there (fe_dtheta_dof).  In the full
+ * model θ′ is a DOF; in the reduced model it is recovered through the Craig–Bampton basis
+ * (θ′ = T_row · z); the rigid model has no twist and computes no section. */
+typedef struct sys_section {
+    int seg;       /* 0 … nseg−1 from the engine */
+    int end;       /* 0 engine end, 1 propeller end */
+    double radius; /* m, > 0 */
+} sys_section;
 
 typedef struct sys_case {
     enum sys_kind kind;
@@ -40,6 +51,8 @@ typedef struct sys_case {
     int misfire;          /* 0 none, 1..3: that cylinder does not fire */
     double zeta1;         /* target damping ratio of the fundamental (< 0: the engine file's) */
     double zeta_internal; /* modal ratio on retained internal modes (< 0: the engine file's) */
+    int nsec;             /* stress sections (0 … SYS_MAX_SECTIONS; rigid: ignored) */
+    sys_section sec[SYS_MAX_SECTIONS];
 } sys_case;
 
 typedef struct sys_model {
@@ -57,6 +70,8 @@ typedef struct sys_model {
     double I_ref;        /* engine inertia inside M_ref (its mean) */
     double *K, *C;       /* n×n row-major */
     double *shear_row;   /* θ′ at the torque plate = shear_row · q [n] (flexible, full) */
+    int nsec;            /* stress sections computed (cs.nsec; 0 for the rigid model) */
+    double *sec_row;     /* θ′ at section k = sec_row[k·n …] · q  [nsec × n] */
     double i_total_rigid;/* I_shaft + I_p (rigid model: plus I(θ)) */
     fourier inertia;     /* I(θ) */
     fourier q_mot, q_comb; /* gas torque parts, series in θ/2 */
@@ -72,6 +87,7 @@ typedef struct sys_model {
     int stopped;         /* set by a caller to make the RHS fail (interrupt) */
 } sys_model;
 
+/* TV_EINPUT also for a stress section whose segment, end or radius is out of range. */
 int sys_new(sys_model **out, const eng_model *e, const sys_case *cs, tv_err *err);
 void sys_free(sys_model *s);
 
@@ -98,6 +114,7 @@ typedef struct sys_out {
     double theta1, omega1, thetap, omegap; /* rad, rad/s */
     double shear;                           /* Pa at the torque plate, drive positive */
     double twist;                           /* θ1 − θp, rad */
+    double sec_shear[SYS_MAX_SECTIONS];     /* Pa at each stress section (s->nsec), drive positive */
 } sys_out;
 void sys_outputs(const sys_model *s, const double *y, const double *dydt, sys_out *o);
 

@@ -11,6 +11,17 @@
 
 enum case_kind { CASE_THROTTLE = 0, CASE_RPM = 1, CASE_TRANSIENT = 2 };
 
+/* A named stress section where the shear is recorded (the matrix's limits.sections, matrix_limits.c;
+ * the certification criterion of each is in criterion.h crit_section).  Part of the case's settings
+ * and so of its content hash, but only when there are sections: a matrix without them keeps every
+ * hash it had. */
+typedef struct case_section {
+    char name[80];
+    int segment;           /* crankshaft.segments index from the engine, 0-based (the files: 1-based) */
+    int end;               /* 0 engine end, 1 propeller end */
+    double radius_m;       /* stress radius; 0: that segment's stiffness radius */
+} case_section;
+
 typedef struct case_spec {
     enum sys_kind model;
     int modes;             /* retained modes (flexible); < 0: the engine file's */
@@ -38,6 +49,8 @@ typedef struct case_spec {
                                     by its square root) */
     double prop_load_factor;     /* propeller torque: alpha1 and alpha2 x */
     double gas_peak_factor;      /* gas.peak_rise_full_pa x */
+    int nsec;                    /* stress sections besides the torque plate's shear (0: none) */
+    case_section sec[SYS_MAX_SECTIONS];
 } case_spec;
 
 /* The defaults of a transient's maximum hold and passages (matrix keys max_hold_s, passages).

@@ -57,11 +57,55 @@ void crit_limits_derive(crit_limits *l)
         l->endurance_unnotched_mpa = l->endurance_ratio * l->uts_mpa;
     if (isfinite(l->reliability_z) && l->reliability_level[0])
         l->k_reliability = crit_reliability_factor(l->reliability_z);
+    for (int k = 0; k < l->nsec; k++) {
+        crit_section *x = &l->sec[k];
+        if (x->kt >= 1 && x->q >= 0 && !x->kf_source[0]) x->kf_notch = 1 + x->q * (x->kt - 1);
+        if (x->kf_notch > 0 && l->safety_factor > 0)
+            x->allowable_mpa = l->endurance_unnotched_mpa * l->k_surface * x->k_size *
+                               l->k_reliability / (x->kf_notch * l->safety_factor);
+    }
+    if (l->nsec > 0) { /* the single section's fields are sec[0]'s (criterion.h) */
+        const crit_section *x = &l->sec[0];
+        snprintf(l->section, sizeof l->section, "%s", x->name);
+        l->k_size = x->k_size;
+        snprintf(l->size_source, sizeof l->size_source, "%s", x->size_source);
+        l->kt = x->kt, l->q = x->q, l->kf_notch = x->kf_notch;
+        snprintf(l->kt_source, sizeof l->kt_source, "%s", x->kt_source);
+        snprintf(l->q_source, sizeof l->q_source, "%s", x->q_source);
+        snprintf(l->kf_source, sizeof l->kf_source, "%s", x->kf_source);
+    }
     if (l->kt >= 1 && l->q >= 0 && !l->kf_source[0]) l->kf_notch = 1 + l->q * (l->kt - 1);
     if (!l->allowable_given && l->kf_notch > 0 && l->safety_factor > 0)
         l->allowable_mpa = l->endurance_unnotched_mpa * l->k_surface * l->k_size *
                            l->k_reliability / (l->kf_notch * l->safety_factor);
     crit_limits_derive_ranges(l);
+}
+
+void crit_section_limits(const crit_limits *l, int k, crit_limits *out)
+{
+    *out = *l;
+    out->nsec = 0;
+    if (k < 0 || k >= l->nsec) return;
+    const crit_section *x = &l->sec[k];
+    snprintf(out->section, sizeof out->section, "%s", x->name);
+    out->k_size = x->k_size;
+    snprintf(out->size_source, sizeof out->size_source, "%s", x->size_source);
+    out->kt = x->kt, out->q = x->q, out->kf_notch = x->kf_notch;
+    snprintf(out->kt_source, sizeof out->kt_source, "%s", x->kt_source);
+    snprintf(out->q_source, sizeof out->q_source, "%s", x->q_source);
+    snprintf(out->kf_source, sizeof out->kf_source, "%s", x->kf_source);
+    out->allowable_mpa = x->allowable_mpa; /* as derived (or as a store recorded it) */
+}
+
+int crit_governing(const crit_assessment *a, int n)
+{
+    int g = -1;
+    for (int k = 0; k < n; k++) {
+        if (a[k].v == CRIT_V_FAILED_TO_RUN) return k; /* no stress is no pass */
+        if (!isfinite(a[k].margin) && a[k].margin != INFINITY) continue;
+        if (g < 0 || a[k].margin < a[g].margin) g = k;
+    }
+    return g < 0 && n > 0 ? 0 : g;
 }
 
 double crit_allowable_at(const crit_limits *l, double mean_mpa)

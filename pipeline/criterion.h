@@ -27,6 +27,27 @@
 
 enum crit_mean { CRIT_MEAN_NONE = 0, CRIT_MEAN_GOODMAN = 1 };
 
+/* A named critical section of the shaft (limits.sections: matrix_limits.c): where on the crankshaft
+ * (one end of one segment), the radius its shear is computed at, and its own Marin size factor and
+ * notch; the material, surface factor, reliability, safety factor and mean-stress treatment are the
+ * limits' own.  Its allowable is τe'·k_a·k_b·k_e / (K_f·SF) as above with k_b and K_f its own. */
+#define CRIT_MAX_SECTIONS 8
+typedef struct crit_section {
+    char name[80];
+    int segment;                    /* crankshaft.segments index from the engine, 0-based */
+    int end;                        /* 0 engine end, 1 propeller end */
+    double radius_mm;               /* the stress radius (the segment's stiffness radius unless given) */
+    int radius_given;
+    char radius_source[CRIT_SRC];   /* a given radius's source ("" for the stiffness radius) */
+    double k_size;
+    char size_source[CRIT_SRC];
+    double kt, q;                   /* 0 when K_f is measured */
+    char kt_source[CRIT_SRC], q_source[CRIT_SRC];
+    double kf_notch;
+    char kf_source[CRIT_SRC];       /* a measured K_f's source ("" when from K_t and q) */
+    double allowable_mpa;           /* at zero mean stress */
+} crit_section;
+
 typedef struct crit_limits {
     char material[160];
     char material_source[CRIT_SRC]; /* of the UTS */
@@ -63,6 +84,11 @@ typedef struct crit_limits {
     char cert_source[CRIT_SRC];
     double survey_lo_rpm, survey_hi_rpm; /* 14 CFR 33.43 */
     double cse340_rpm;              /* CS-E 340 upper speed */
+    /* the named critical sections (0: the single section above).  With sections the fields of the
+     * single section above (section, k_size, kt, q, kf_notch, their sources, allowable_mpa) are
+     * those of sec[0], the torque plate, whose shear the traces, spectra and figures show. */
+    int nsec;
+    crit_section sec[CRIT_MAX_SECTIONS];
 } crit_limits;
 
 /* k_e of a reliability (percent, 50 <= pct < 100): 1 − 0.08·Φ⁻¹(pct/100); of z standard deviations:
@@ -83,9 +109,13 @@ double crit_size_factor(double d_mm);
 #define CRIT_CSE340_RULE                                                                           \
     "CS-E 340(a): idle to max(110 % of maximum continuous, 105 % of take-off, maximum overspeed)"
 
-/* Recompute the endurance limit (from the ratio), the allowable (unless given) and the speed
- * ranges from the inputs. */
+/* Recompute the endurance limit (from the ratio), the allowable (unless given), each section's K_f
+ * and allowable (and the single section's fields from sec[0]) and the speed ranges from the
+ * inputs. */
 void crit_limits_derive(crit_limits *l);
+/* The limits of section k alone: l with that section's name, size factor, notch and allowable as
+ * the single section (nsec 0), for crit_assess_mean and the S-N curve of fatigue.h. */
+void crit_section_limits(const crit_limits *l, int k, crit_limits *out);
 /* The same, keeping the allowable as recorded (a store's limits: what the run assessed against). */
 void crit_limits_derive_ranges(crit_limits *l);
 
@@ -125,6 +155,10 @@ void crit_assess_mean(const crit_limits *l, enum crit_outcome outcome, double al
                       double mean_mpa, crit_assessment *a);
 /* the allowable alternating shear of a case with mean shear mean_mpa (MPa) */
 double crit_allowable_at(const crit_limits *l, double mean_mpa);
+/* The governing section of per-section assessments a[0..n): the lowest margin among those that
+ * ran with a stress (ties: the first listed); a section that did not run (FAILED-TO-RUN) governs
+ * over any that did; -1 when n is 0. */
+int crit_governing(const crit_assessment *a, int n);
 
 /* One point of a speed sweep: a steady target-speed case without misfire. */
 typedef struct crit_point {

@@ -982,7 +982,16 @@ int mx_load(mx_matrix **out, const char *path, tv_err *err)
     if (!cfg_string_opt(d, root, "", "description", &s) && s) m->description = g_strdup(s);
     load_engine(&L, root, extra);
     parse_model(&L, root);
-    L.limits_ok = mx_parse_limits(L.d, root, &L.m->limits);
+    L.limits_ok = mx_parse_limits(L.d, root, m->engine ? &m->engine->eng : NULL, &L.m->limits);
+    /* the sections' shear is recorded by every case (casespec.h: then part of its hash) */
+    for (int k = 0; k < m->limits.nsec && k < SYS_MAX_SECTIONS; k++) {
+        const crit_section *x = &m->limits.sec[k];
+        case_section *c = &m->base.sec[m->base.nsec++];
+        snprintf(c->name, sizeof c->name, "%s", x->name);
+        c->segment = x->segment;
+        c->end = x->end;
+        c->radius_m = x->radius_given ? x->radius_mm * 1e-3 : 0;
+    }
     parse_axes(&L, root, pitches);
     parse_misfires(&L, root, pitches);
     parse_transients(&L, root, pitches);

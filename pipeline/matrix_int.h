@@ -4,9 +4,12 @@
 
 #include "cfg.h"
 #include "criterion.h"
+#include "engine.h"
 
-/* The `limits:` section of root into l (matrix_limits.c; every error recorded in d).  Returns 1
- * when the rated speeds are usable (the speed ranges that name them can be expanded). */
-int mx_parse_limits(cfg_doc *d, const cfg_node *root, crit_limits *l);
+/* The `limits:` section of root into l (matrix_limits.c; every error recorded in d).  eng: the
+ * engine file's data, for the sections' segments and radii (NULL when it did not load: not
+ * checked).  Returns 1 when the rated speeds are usable (the speed ranges that name them can be
+ * expanded). */
+int mx_parse_limits(cfg_doc *d, const cfg_node *root, const tv_engine *eng, crit_limits *l);
 
 #endif

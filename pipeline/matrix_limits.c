@@ -32,11 +32,27 @@
  *                                                     rated point is run on it and judged
  *                                                     (criterion.h); the other pitches of the
  *                                                     axes are load brackets
+ *     sections:                                       optional: every named critical section, each
+ *       - name: torque-plate spline root              with its own size factor and notch (the
+ *         segment: 4                                  material, surface factor, reliability, safety
+ *         end: propeller                              factor and mean-stress treatment above are
+ *         radius_mm: {value: 6.0, source: ...}        shared); segment 1 .. the engine file's
+ *         size: {value, source} | {diameter_mm: 12}   crankshaft.segments count, end engine |
+ *               | {diameter_mm: section}              propeller; radius optional (default that
+ *         notch: {kt, kt_source, q, q_source} | {kf, source}   segment's stiffness radius);
+ *                                                     diameter_mm: section is twice the stress
+ *                                                     radius.  The first is the torque plate (the
+ *                                                     last segment's propeller end at its stiffness
+ *                                                     radius: the shear the traces and figures show);
+ *                                                     with sections the single section's `section`,
+ *                                                     factors.size and notch are not given
  *   or, with the allowable known from elsewhere:
  *     allowable_alternating_mpa: 52, allowable_source: ..., rated_rpm: {...}
  *
  * Every source is required: a verdict never rests on a value whose origin is not stated. */
 #include "matrix_int.h"
+
+#include "engine.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -244,6 +260,141 @@ static int parse_rated(cfg_doc *d, const cfg_node *li, crit_limits *l)
     return ok;
 }
 
+/* one entry of limits.sections (eng: the engine file, NULL when it did not load) */
+static void parse_section(cfg_doc *d, const cfg_node *n, const char *P, const tv_engine *eng,
+                          crit_limits *l, crit_section *x)
+{
+    char kp[96];
+    const char *name = NULL;
+    if (!cfg_string(d, n, P, "name", &name)) {
+        if (!*name || strlen(name) >= sizeof x->name)
+            cfg_errorf(d, cfg_get(d, n, "name"), cfg_join(kp, sizeof kp, P, "name"),
+                       "must be 1 .. %zu characters (got '%s')", sizeof x->name - 1, name);
+        snprintf(x->name, sizeof x->name, "%s", name);
+        for (int k = 0; k < l->nsec; k++)
+            if (!strcmp(l->sec[k].name, x->name))
+                cfg_errorf(d, cfg_get(d, n, "name"), cfg_join(kp, sizeof kp, P, "name"),
+                           "names a section already listed (got '%s')", name);
+    }
+    int nseg = eng ? eng->nseg : ENG_MAX_SEG, seg = 0;
+    if (!cfg_get(d, n, "segment")) {
+        cfg_errorf(d, n, cfg_join(kp, sizeof kp, P, "segment"),
+                   "missing required key: the crankshaft.segments entry of the engine file (1 .. %d) "
+                   "the section lies on",
+                   nseg);
+    } else if (cfg_int(d, n, P, "segment", 1, 100000, &seg) == 0) {
+        if (seg > nseg)
+            cfg_errorf(d, cfg_get(d, n, "segment"), cfg_join(kp, sizeof kp, P, "segment"),
+                       "must be 1 .. %d: the engine file's crankshaft has %d segments (got %d)",
+                       nseg, nseg, seg);
+        x->segment = seg - 1;
+    }
+    static const char *const ENDS[] = {"engine", "propeller", NULL};
+    cfg_enum(d, n, P, "end", ENDS, &x->end);
+    cfg_join(kp, sizeof kp, P, "radius_mm");
+    cfg_node *rn = cfg_map_opt(d, n, P, "radius_mm");
+    if (rn) {
+        x->radius_given = 1;
+        cfg_double_gt(d, rn, kp, "value", 0, 1000, "mm", &x->radius_mm);
+        source(d, rn, kp, "source", x->radius_source, sizeof x->radius_source);
+        cfg_finish_map(d, rn, kp);
+    } else if (eng && x->segment < eng->nseg) {
+        x->radius_mm = eng->seg_radius[x->segment] * 1e3;
+    }
+    /* the size factor: {value, source}, {diameter_mm: N} or {diameter_mm: section} */
+    cfg_join(kp, sizeof kp, P, "size");
+    cfg_node *sz = cfg_map(d, n, P, "size");
+    if (sz) {
+        cfg_node *dm = cfg_get(d, sz, "diameter_mm");
+        if (dm) {
+            double dmm = 0;
+            const char *t = cfg_scalar(dm);
+            int at_section = t && !strcmp(t, "section");
+            if (at_section) {
+                dmm = 2 * x->radius_mm;
+            } else if (cfg_double_gt(d, sz, kp, "diameter_mm", 0, 254, "mm", &dmm)) {
+                dmm = 0;
+            }
+            if (dmm > 0) {
+                x->k_size = crit_size_factor(dmm);
+                snprintf(x->size_source, sizeof x->size_source,
+                         "Marin size factor in torsion for a %g mm section%s, 1.24·d^-0.107 "
+                         "(Shigley, Mechanical Engineering Design, Eq. 6-20)",
+                         dmm, at_section ? " (twice the stress radius)" : "");
+            }
+        } else {
+            cfg_double_gt(d, sz, kp, "value", 0, 1, "", &x->k_size);
+            source(d, sz, kp, "source", x->size_source, sizeof x->size_source);
+        }
+        cfg_finish_map(d, sz, kp);
+    }
+    cfg_join(kp, sizeof kp, P, "notch");
+    cfg_node *no = cfg_map(d, n, P, "notch");
+    if (no) {
+        if (cfg_get(d, no, "kf")) {
+            cfg_double(d, no, kp, "kf", 1, 10, "", &x->kf_notch);
+            source(d, no, kp, "source", x->kf_source, sizeof x->kf_source);
+        } else {
+            cfg_double(d, no, kp, "kt", 1, 10, "", &x->kt);
+            source(d, no, kp, "kt_source", x->kt_source, sizeof x->kt_source);
+            cfg_double(d, no, kp, "q", 0, 1, "", &x->q);
+            source(d, no, kp, "q_source", x->q_source, sizeof x->q_source);
+        }
+        cfg_finish_map(d, no, kp);
+    }
+    cfg_finish_map(d, n, P);
+}
+
+/* limits.sections: at most CRIT_MAX_SECTIONS, the first the torque plate */
+static void parse_sections(cfg_doc *d, const cfg_node *li, cfg_node *f, const tv_engine *eng,
+                           crit_limits *l)
+{
+    cfg_node *ss = cfg_get(d, li, "sections");
+    if (!ss) return;
+    const char *P = "limits.sections";
+    if (!cfg_is_seq(ss) || cfg_seq_len(ss) < 1 || cfg_seq_len(ss) > CRIT_MAX_SECTIONS) {
+        cfg_errorf(d, ss, P, "must be a list of 1 .. %d sections (got %s)", CRIT_MAX_SECTIONS,
+                   cfg_is_seq(ss) ? "a longer or empty list" : "no list");
+        return;
+    }
+    /* the single section's keys would be a second, disagreeing statement of sec[0] */
+    static const char *const SINGLE[] = {"section", "notch"};
+    for (size_t i = 0; i < 2; i++)
+        if (cfg_get(d, li, SINGLE[i])) {
+            char kp[64];
+            cfg_errorf(d, cfg_get(d, li, SINGLE[i]), cfg_join(kp, sizeof kp, "limits", SINGLE[i]),
+                       "with limits.sections each section gives its own name and notch: remove "
+                       "this key (got it besides %d sections)",
+                       cfg_seq_len(ss));
+        }
+    if (f && cfg_get(d, f, "size"))
+        cfg_errorf(d, cfg_get(d, f, "size"), "limits.factors.size",
+                   "with limits.sections each section gives its own size factor: remove this key");
+    for (int i = 0; i < cfg_seq_len(ss); i++) {
+        char kp[48];
+        cfg_index(kp, sizeof kp, P, i);
+        cfg_node *n = cfg_seq_at(d, ss, i);
+        if (!cfg_is_map(n)) {
+            cfg_errorf(d, n, kp, "must be a mapping {name, segment, end, size, notch}");
+            continue;
+        }
+        crit_section x;
+        memset(&x, 0, sizeof x);
+        x.k_size = 1;
+        x.kf_notch = 1;
+        parse_section(d, n, kp, eng, l, &x);
+        if (i == 0 && eng && cfg_get(d, n, "segment") &&
+            (x.segment != eng->nseg - 1 || x.end != 1 || x.radius_given))
+            cfg_errorf(d, n, kp,
+                       "the first section must be the torque plate: segment %d, end propeller, at "
+                       "its stiffness radius (the shear the traces, spectra and figures show; got "
+                       "segment %d, end %s%s)",
+                       eng->nseg, x.segment + 1, x.end ? "propeller" : "engine",
+                       x.radius_given ? ", a given radius" : "");
+        l->sec[l->nsec++] = x;
+    }
+}
+
 /* keys of the former schema, named with what replaced them */
 static void former_keys(cfg_doc *d, const cfg_node *li)
 {
@@ -265,7 +416,7 @@ static void former_keys(cfg_doc *d, const cfg_node *li)
     }
 }
 
-int mx_parse_limits(cfg_doc *d, const cfg_node *root, crit_limits *l)
+int mx_parse_limits(cfg_doc *d, const cfg_node *root, const tv_engine *eng, crit_limits *l)
 {
     memset(l, 0, sizeof *l);
     l->k_surface = l->k_size = l->k_reliability = l->kf_notch = l->safety_factor = 1;
@@ -278,6 +429,10 @@ int mx_parse_limits(cfg_doc *d, const cfg_node *root, crit_limits *l)
     l->allowable_given = given != NULL;
     former_keys(d, li);
     if (given) {
+        if (cfg_get(d, li, "sections"))
+            cfg_errorf(d, cfg_get(d, li, "sections"), "limits.sections",
+                       "each section's allowable is derived from the material data: not with "
+                       "allowable_alternating_mpa given");
         cfg_double_gt(d, li, P, "allowable_alternating_mpa", 0, 5000, "MPa", &l->allowable_mpa);
         source(d, li, P, "allowable_source", l->allowable_source, sizeof l->allowable_source);
         const char *sec = NULL, *mat = NULL;
@@ -288,18 +443,22 @@ int mx_parse_limits(cfg_doc *d, const cfg_node *root, crit_limits *l)
             snprintf(l->material, sizeof l->material, "%s", mat);
     } else {
         const char *sec = NULL;
-        if (!cfg_string(d, li, P, "section", &sec)) snprintf(l->section, sizeof l->section, "%s", sec);
+        int multi = cfg_get(d, li, "sections") != NULL;
+        if (!multi && !cfg_string(d, li, P, "section", &sec))
+            snprintf(l->section, sizeof l->section, "%s", sec);
         parse_material(d, li, l);
         cfg_node *f = cfg_map(d, li, P, "factors");
         if (f) {
             parse_marin(d, f, "surface", "finish", l, &l->k_surface, l->surface_source,
                         sizeof l->surface_source);
-            parse_marin(d, f, "size", "diameter_mm", l, &l->k_size, l->size_source,
-                        sizeof l->size_source);
-            cfg_finish_map(d, f, "limits.factors");
+            if (!multi)
+                parse_marin(d, f, "size", "diameter_mm", l, &l->k_size, l->size_source,
+                            sizeof l->size_source);
         }
+        if (multi) parse_sections(d, li, f, eng, l);
+        if (f) cfg_finish_map(d, f, "limits.factors");
         parse_reliability(d, li, l);
-        parse_notch(d, li, l);
+        if (!multi) parse_notch(d, li, l);
         sourced(d, li, P, "safety_factor", 1, 10, &l->safety_factor, l->sf_source,
                 sizeof l->sf_source);
         if (l->safety_factor < 1) l->safety_factor = 1;

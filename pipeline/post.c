@@ -34,6 +34,11 @@ void post_free(post_result *p)
     free(p->rf_range);
     free(p->rf_mean);
     free(p->rf_count);
+    for (int k = 0; k < SYS_MAX_SECTIONS; k++) {
+        free(p->sec[k].rf_range);
+        free(p->sec[k].rf_mean);
+        free(p->sec[k].rf_count);
+    }
     memset(p, 0, sizeof *p);
 }
 
@@ -54,6 +59,55 @@ static double rms_dev(const double *v, int n, double mean)
     return sqrt(s / n);
 }
 
+/* worst alternating stress (Pa) of the history tau over a sliding window of one 4π cycle of θ1 */
+static double worst_window(const run_trace *tr, const double *tau)
+{
+    const int n = tr->n;
+    double worst = 0;
+    int j0 = 0;
+    while (j0 < n) {
+        int j1 = j0;
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
+        while (j1 < n && tr->th1[j1] - tr->th1[j0] < CYCLE) {
+            lo = fmin(lo, tau[j1]);
+            hi = fmax(hi, tau[j1]);
+            j1++;
+        }
+        if (j1 >= n) break;
+        worst = fmax(worst, 0.5 * (hi - lo));
+        j0 += (j1 - j0) / 8 + 1;
+    }
+    return worst;
+}
+
+/* the stress sections over samples 0 .. nn−1 (steady) or the whole transient record */
+static int post_sections(const run_trace *tr, int nn, int transient, post_result *p, tv_err *err)
+{
+    p->nsec = tr->nsec;
+    for (int k = 0; k < tr->nsec; k++) {
+        post_section *x = &p->sec[k];
+        const double *tau = tr->sec_tau[k];
+        double lo, hi, sum = 0;
+        minmax(tau, nn, &lo, &hi);
+        for (int i = 0; i < nn; i++) sum += tau[i];
+        x->min = lo / 1e6;
+        x->max = hi / 1e6;
+        x->mean = sum / nn / 1e6;
+        x->alt = (transient ? worst_window(tr, tau) : 0.5 * (hi - lo)) / 1e6;
+        if (!transient) continue;
+        /* the rainflow cycles of this section's history: trn_rainflow on a view whose shear is it */
+        run_trace view = *tr;
+        view.tau = (double *)tau;
+        post_result rf;
+        memset(&rf, 0, sizeof rf);
+        int rc = trn_rainflow(&view, &rf, err);
+        x->nrf = rf.nrf, x->rf_range = rf.rf_range, x->rf_mean = rf.rf_mean, x->rf_count = rf.rf_count;
+        x->rf_counted = rf.rf_counted;
+        if (rc) return rc;
+    }
+    return 0;
+}
+
 /* transients: the record is not periodic; report peaks and a decimated history */
 static int post_transient(const run_result *r, post_result *p, tv_err *err)
 {
@@ -69,22 +123,7 @@ static int post_transient(const run_result *r, post_result *p, tv_err *err)
     p->tr_rpm_max = whi * RPM;
     p->tr_rpm_start = tr->wp[0] * RPM;
     p->tr_rpm_end = tr->wp[n - 1] * RPM;
-    /* worst alternating stress over a sliding window of one 4π cycle of θ1 */
-    double worst = 0;
-    int j0 = 0;
-    while (j0 < n) {
-        int j1 = j0;
-        double lo = HUGE_VAL, hi = -HUGE_VAL;
-        while (j1 < n && tr->th1[j1] - tr->th1[j0] < CYCLE) {
-            lo = fmin(lo, tr->tau[j1]);
-            hi = fmax(hi, tr->tau[j1]);
-            j1++;
-        }
-        if (j1 >= n) break;
-        worst = fmax(worst, 0.5 * (hi - lo));
-        j0 += (j1 - j0) / 8 + 1;
-    }
-    p->tr_alt_max = worst / 1e6;
+    p->tr_alt_max = worst_window(tr, tr->tau) / 1e6;
     p->shear_max = p->tr_peak_max;
     p->shear_min = p->tr_peak_min;
     p->shear_alt = p->tr_alt_max;
@@ -116,7 +155,8 @@ static int post_transient(const run_result *r, post_result *p, tv_err *err)
     p->tr_ramp_end_s = r->t_ramp_end;
     p->tr_hold_s = r->hold_s;
     int rc = trn_cycles(tr, p, err);
-    return rc ? rc : trn_rainflow(tr, p, err);
+    if (!rc) rc = trn_rainflow(tr, p, err);
+    return rc ? rc : post_sections(tr, n, 1, p, err);
 }
 
 int post_compute(const run_result *r, int ncyc, double f1_lo, double f1_hi, post_result *p,
@@ -160,6 +200,7 @@ int post_compute(const run_result *r, int ncyc, double f1_lo, double f1_hi, post
     double s = 0;
     for (int i = 0; i < nn; i++) s += tr->tau[i];
     p->shear_mean = s / nn / 1e6;
+    if ((rc = post_sections(tr, nn, 0, p, err))) return rc;
 
     /* order spectra: ω_p against θp, ω_1 against θ1, shear against θp */
     const int m = ncyc * PER_CYCLE;

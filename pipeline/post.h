@@ -6,6 +6,9 @@
  *   order 0.5 … 20 (spectrum.h); the alternating shear per order (amplitude, MPa);
  * - a Hz spectrum of ω_p (Hann) for the narrow resonance band, with its peak near the fundamental;
  * - shear at the torque plate: mean, max, min, alternating = (max − min)/2, MPa;
+ * - the same at each stress section of the model (sys.h sys_section; the matrix's limits.sections),
+ *   over the same samples; for a transient its peaks over the record, the worst 4π window's
+ *   alternating shear (as the torque plate's tr_alt_max) and the rainflow cycles of its history;
  * - one 4π cycle of ω_p − mean and of the shear against crank angle θ1 (for plots);
  * - phase-plane samples (θp − ω̄t, ω_p) and the Poincaré section once per cycle (paper Figs. 12–13);
  * - for throttle transients: peaks over the whole record and the worst cycle's alternating stress,
@@ -19,6 +22,16 @@
 
 #define POST_MAX_ORDERS 64
 #define POST_CYCLE_PTS 361
+
+/* the shear at one stress section, MPa */
+typedef struct post_section {
+    double radius_mm;           /* the stress radius it was computed at (set by the caller) */
+    double mean, max, min, alt; /* steady: over the record; transient: peaks over the record and the
+                                   worst window's alternating */
+    int nrf;                    /* transients: the rainflow cycles of its history (as rf_* below) */
+    double *rf_range, *rf_mean, *rf_count;
+    double rf_counted;
+} post_section;
 
 typedef struct post_result {
     double mean_rpm;
@@ -56,6 +69,8 @@ typedef struct post_result {
     int nrf;
     double *rf_range, *rf_mean, *rf_count;
     double rf_counted;
+    int nsec;                 /* stress sections (the model's; 0 rigid or none declared) */
+    post_section sec[SYS_MAX_SECTIONS];
 } post_result;
 
 /* f1_lo, f1_hi: the fundamental's band (Hz) for the resonance search (0, 0: skip). */

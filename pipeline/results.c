@@ -201,6 +201,17 @@ json_t *res_spec_json(const case_spec *c)
             json_object_set_new(v, "gas_peak_rise_factor", json_real(c->gas_peak_factor));
         json_object_set_new(j, "variation", v);
     }
+    if (c->nsec > 0) { /* only then: the hashes of a matrix without sections keep */
+        json_t *a = json_array();
+        for (int k = 0; k < c->nsec; k++) {
+            const case_section *x = &c->sec[k];
+            json_t *o = json_pack("{s:s, s:i, s:s}", "name", x->name, "segment", x->segment + 1,
+                                  "end", x->end ? "propeller" : "engine");
+            if (x->radius_m > 0) json_object_set_new(o, "radius_mm", json_real(x->radius_m * 1e3));
+            json_array_append_new(a, o);
+        }
+        json_object_set_new(j, "sections", a);
+    }
     return j;
 }
 
@@ -298,6 +309,20 @@ int res_spec_from_json(const json_t *j, case_spec *c, const char *what, tv_err *
             *at[i] = isfinite(z) && z > 0 ? z : 0;
         }
     }
+    const json_t *sa = rd_get(j, "sections");
+    if (sa && (!json_is_array(sa) || json_array_size(sa) > SYS_MAX_SECTIONS))
+        rd_fail(&R, "sections", "not a list of at most 8 sections");
+    for (size_t q = 0; json_is_array(sa) && q < json_array_size(sa) && q < SYS_MAX_SECTIONS; q++) {
+        const json_t *o = json_array_get(sa, q);
+        case_section *x = &c->sec[c->nsec++];
+        rd_copy(x->name, sizeof x->name, rd_str(&R, o, "name", 1));
+        x->segment = (int)rd_int(&R, o, "segment", 1, 1) - 1;
+        const char *en = rd_str(&R, o, "end", 1);
+        x->end = en && !strcmp(en, "propeller");
+        if (en && !x->end && strcmp(en, "engine")) rd_fail(&R, "sections.end", "not engine or propeller");
+        z = rd_num(&R, o, "radius_mm", 0);
+        x->radius_m = isfinite(z) && z > 0 ? z * 1e-3 : 0;
+    }
     return R.rc;
 }
 
@@ -358,18 +383,66 @@ int res_case_miner(const crit_limits *l, const res_case *r, trn_miner *m, tv_err
     return trn_miner_assess(l, &r->post, r->spec.passages, m, err);
 }
 
-void res_case_assess(const crit_limits *l, const res_case *r, crit_assessment *a)
+int res_case_has_sections(const crit_limits *l, const res_case *r)
 {
+    if (l->nsec <= 0 || !r->has_post || r->post.nsec != l->nsec || r->spec.nsec != l->nsec) return 0;
+    for (int k = 0; k < l->nsec; k++)
+        if (strcmp(r->spec.sec[k].name, l->sec[k].name)) return 0;
+    return 1;
+}
+
+int res_case_section_miner(const crit_limits *l, const res_case *r, int k, trn_miner *m, tv_err *err)
+{
+    if (!res_case_has_sections(l, r) || k < 0 || k >= l->nsec)
+        return tv_err_set(err, TV_EINPUT, "the result holds no shear at section %d", k + 1);
+    if (!r->post.transient || r->spec.kind != CASE_TRANSIENT)
+        return tv_err_set(err, TV_EINPUT, "not a transient case that ran");
+    crit_limits lk;
+    crit_section_limits(l, k, &lk);
+    const post_section *x = &r->post.sec[k];
+    post_result view; /* the section's rainflow cycles where trn_miner_assess reads them */
+    memset(&view, 0, sizeof view);
+    view.transient = 1;
+    view.nrf = x->nrf, view.rf_range = x->rf_range, view.rf_mean = x->rf_mean;
+    view.rf_count = x->rf_count, view.rf_counted = x->rf_counted;
+    return trn_miner_assess(&lk, &view, r->spec.passages, m, err);
+}
+
+/* one section's (or the single section's) verdict from its alternating and mean shear */
+static void assess_one(const crit_limits *l, const res_case *r, int k, crit_assessment *a)
+{
+    double alt = k < 0 ? res_case_alternating(r) : r->post.sec[k].alt;
+    double mean = k < 0 ? (r->has_post ? r->post.shear_mean : 0) : r->post.sec[k].mean;
+    crit_limits lk;
+    if (k >= 0) crit_section_limits(l, k, &lk);
+    const crit_limits *L = k >= 0 ? &lk : l;
     /* the mean shear over the record: the Goodman line's mean stress (criterion.h) */
-    crit_assess_mean(l, res_outcome(r->status), res_case_alternating(r),
-                     r->has_post ? r->post.shear_mean : 0, a);
+    crit_assess_mean(L, res_outcome(r->status), alt, mean, a);
     /* a transient that ran: the transient criterion, Miner damage (transient.h), when the limits
      * give an S-N curve; else the worst cycle against the steady allowable, as above */
     trn_miner m;
     tv_err e = {0};
     if (a->v == CRIT_V_PASS || a->v == CRIT_V_FAIL) {
-        if (!res_case_miner(l, r, &m, &e)) trn_assess(&m, a->alternating_mpa, a->allowable_mpa, a);
+        int rc = k < 0 ? res_case_miner(l, r, &m, &e) : res_case_section_miner(l, r, k, &m, &e);
+        if (!rc) trn_assess(&m, a->alternating_mpa, a->allowable_mpa, a);
     }
+}
+
+int res_case_assess_sections(const crit_limits *l, const res_case *r, crit_assessment *sa)
+{
+    if (!res_case_has_sections(l, r)) return -1;
+    for (int k = 0; k < l->nsec; k++) assess_one(l, r, k, &sa[k]);
+    return crit_governing(sa, l->nsec);
+}
+
+void res_case_assess(const crit_limits *l, const res_case *r, crit_assessment *a)
+{
+    crit_assessment sa[CRIT_MAX_SECTIONS];
+    int g = res_case_assess_sections(l, r, sa);
+    if (g >= 0)
+        *a = sa[g]; /* the case's margin is its lowest section's */
+    else
+        assess_one(l, r, -1, a);
 }
 
 static json_t *order_list(const double *order, const double *v, int n, const char *key)
@@ -496,6 +569,29 @@ static void post_json(const post_result *p, json_t *o, unsigned flags)
     }
 }
 
+/* the shear at each stress section (post.h post_section) with its place on the shaft */
+static json_t *sections_json(const res_case *r)
+{
+    json_t *a = json_array();
+    for (int k = 0; k < r->post.nsec; k++) {
+        const post_section *x = &r->post.sec[k];
+        const case_section *c = &r->spec.sec[k];
+        json_t *o = json_pack("{s:s, s:i, s:s, s:f}", "name", c->name, "segment", c->segment + 1,
+                              "end", c->end ? "propeller" : "engine", "radius_mm", x->radius_mm);
+        json_object_set_new(o, "shear_mpa",
+                            json_pack("{s:f, s:f, s:f, s:f}", "mean", x->mean, "max", x->max, "min",
+                                      x->min, "alternating", x->alt));
+        if (r->post.transient)
+            json_object_set_new(o, "rainflow",
+                                json_pack("{s:f, s:o, s:o, s:o}", "counted", x->rf_counted,
+                                          "range_mpa", wr_arr(x->rf_range, x->nrf), "mean_mpa",
+                                          wr_arr(x->rf_mean, x->nrf), "count",
+                                          wr_arr(x->rf_count, x->nrf)));
+        json_array_append_new(a, o);
+    }
+    return a;
+}
+
 json_t *res_case_to_json(const res_case *r, unsigned flags)
 {
     json_t *j = json_object();
@@ -534,6 +630,7 @@ json_t *res_case_to_json(const res_case *r, unsigned flags)
                                       "at_mean_inertia", r->f1_mean_inertia_hz));
     if (r->has_post) {
         post_json(&r->post, j, flags);
+        if (r->post.nsec > 0) json_object_set_new(j, "sections", sections_json(r));
         if (r->has_rpm_error) json_object_set_new(j, "rpm_error_pct", json_real(r->rpm_error_pct));
         json_object_set_new(j, "recorded_cycles", json_integer(r->recorded_cycles));
         json_object_set_new(j, "recorded_s", json_real(r->recorded_s));
@@ -549,6 +646,42 @@ json_t *res_case_to_json(const res_case *r, unsigned flags)
     if (r->trace_bytes >= 0)
         json_object_set_new(j, "trace_bytes", json_integer((json_int_t)r->trace_bytes));
     return j;
+}
+
+/* an ok case's sections back (optional: results without limits.sections have none) */
+static void read_sections(rd *R, const json_t *j, res_case *r)
+{
+    const json_t *a = rd_get(j, "sections");
+    if (!a) return;
+    if (!json_is_array(a) || json_array_size(a) > SYS_MAX_SECTIONS ||
+        (int)json_array_size(a) != r->spec.nsec) {
+        rd_fail(R, "sections", "not one entry per section of the case");
+        return;
+    }
+    post_result *p = &r->post;
+    p->nsec = (int)json_array_size(a);
+    for (int k = 0; k < p->nsec; k++) {
+        const json_t *o = json_array_get(a, (size_t)k);
+        post_section *x = &p->sec[k];
+        const char *nm = rd_str(R, o, "name", 1);
+        if (nm && strcmp(nm, r->spec.sec[k].name)) rd_fail(R, "sections.name", "not the case's");
+        x->radius_mm = rd_num(R, o, "radius_mm", 1);
+        const json_t *sh = rd_get(o, "shear_mpa");
+        x->mean = rd_num(R, sh, "mean", 1);
+        x->max = rd_num(R, sh, "max", 1);
+        x->min = rd_num(R, sh, "min", 1);
+        x->alt = rd_num(R, sh, "alternating", 1);
+        const json_t *rf = rd_get(o, "rainflow");
+        if (json_is_object(rf)) {
+            int n[3];
+            x->rf_counted = rd_num(R, rf, "counted", 1);
+            x->rf_range = rd_darr(R, rf, "range_mpa", &n[0], 1);
+            x->rf_mean = rd_darr(R, rf, "mean_mpa", &n[1], 1);
+            x->rf_count = rd_darr(R, rf, "count", &n[2], 1);
+            if (n[0] != n[1] || n[0] != n[2]) rd_fail(R, "sections.rainflow", "arrays of unequal length");
+            x->nrf = n[0];
+        }
+    }
 }
 
 /* an order list [{order, key}] into order[] and v[] (at most POST_MAX_ORDERS) */
@@ -704,6 +837,7 @@ int res_case_from_json(const json_t *j, res_case *r, const char *what, tv_err *e
     }
     if ((r->has_post = rd_get(j, "shear_mpa") != NULL)) {
         read_post(&R, j, &r->post);
+        read_sections(&R, j, r);
         r->has_rpm_error = rd_get(j, "rpm_error_pct") != NULL;
         r->rpm_error_pct = rd_num(&R, j, "rpm_error_pct", r->has_rpm_error);
         r->recorded_cycles = (int)rd_int(&R, j, "recorded_cycles", 1, 0);
@@ -772,6 +906,27 @@ json_t *res_limits_json(const crit_limits *l)
     json_object_set_new(j, "survey_rule", json_string(CRIT_SURVEY_RULE));
     json_object_set_new(j, "cse340_rpm", json_real(l->cse340_rpm));
     json_object_set_new(j, "cse340_rule", json_string(CRIT_CSE340_RULE));
+    if (l->nsec > 0) { /* only then: the manifests of matrices without sections keep their bytes */
+        json_t *a = json_array();
+        for (int k = 0; k < l->nsec; k++) {
+            const crit_section *x = &l->sec[k];
+            json_t *o = json_pack("{s:s, s:i, s:s, s:f, s:b, s:s, s:f, s:s}", "name", x->name,
+                                  "segment", x->segment + 1, "end",
+                                  x->end ? "propeller" : "engine", "radius_mm", x->radius_mm,
+                                  "radius_given", x->radius_given, "radius_source",
+                                  x->radius_source, "size", x->k_size, "size_source",
+                                  x->size_source);
+            json_object_set_new(o, "notch",
+                                json_pack("{s:o, s:o, s:f, s:s, s:s, s:s}", "kt",
+                                          base_json_num(x->kt > 0 ? x->kt : NAN), "q",
+                                          base_json_num(x->kt > 0 ? x->q : NAN), "kf", x->kf_notch,
+                                          "kt_source", x->kt_source, "q_source", x->q_source,
+                                          "kf_source", x->kf_source));
+            json_object_set_new(o, "allowable_alternating_mpa", json_real(x->allowable_mpa));
+            json_array_append_new(a, o);
+        }
+        json_object_set_new(j, "sections", a);
+    }
     return j;
 }
 
@@ -844,6 +999,30 @@ int res_limits_from_json(const json_t *j, crit_limits *l, const char *what, tv_e
     const json_t *cp = rd_get(j, "certification_propeller");
     l->cert_pitch_in = num_or(cp, "pitch_in", 0);
     rd_copy(l->cert_source, CRIT_SRC, rd_str(&R, cp, "source", 0));
+    const json_t *sa = rd_get(j, "sections"); /* optional: stores before named sections have none */
+    if (sa && (!json_is_array(sa) || json_array_size(sa) > CRIT_MAX_SECTIONS))
+        rd_fail(&R, "limits.sections", "not a list of at most 8 sections");
+    for (size_t q = 0; json_is_array(sa) && q < json_array_size(sa) && q < CRIT_MAX_SECTIONS; q++) {
+        const json_t *o = json_array_get(sa, q);
+        crit_section *x = &l->sec[l->nsec++];
+        rd_copy(x->name, sizeof x->name, rd_str(&R, o, "name", 1));
+        x->segment = (int)rd_int(&R, o, "segment", 1, 1) - 1;
+        const char *en = rd_str(&R, o, "end", 1);
+        x->end = en && !strcmp(en, "propeller");
+        x->radius_mm = rd_num(&R, o, "radius_mm", 1);
+        x->radius_given = rd_bool(o, "radius_given");
+        rd_copy(x->radius_source, CRIT_SRC, rd_str(&R, o, "radius_source", 0));
+        x->k_size = num_or(o, "size", 1);
+        rd_copy(x->size_source, CRIT_SRC, rd_str(&R, o, "size_source", 0));
+        const json_t *n = rd_get(o, "notch");
+        x->kt = num_or(n, "kt", 0);
+        x->q = num_or(n, "q", 0);
+        x->kf_notch = num_or(n, "kf", 1);
+        rd_copy(x->kt_source, CRIT_SRC, rd_str(&R, n, "kt_source", 0));
+        rd_copy(x->q_source, CRIT_SRC, rd_str(&R, n, "q_source", 0));
+        rd_copy(x->kf_source, CRIT_SRC, rd_str(&R, n, "kf_source", 0));
+        x->allowable_mpa = rd_num(&R, o, "allowable_alternating_mpa", 1); /* as assessed */
+    }
     crit_limits_derive_ranges(l);
     return R.rc;
 }

@@ -131,8 +131,19 @@ double res_case_peak_max(const res_case *r);
 double res_case_peak_min(const res_case *r);
 /* The verdict of a case: a steady case by crit_assess_mean (its alternating and mean shear); a
  * transient by the transient criterion, res_case_miner's Miner damage (transient.h trn_assess),
- * or, when the limits give no S-N curve, its worst cycle as a steady case. */
+ * or, when the limits give no S-N curve, its worst cycle as a steady case.  With named sections
+ * (l->nsec > 0) and a result that holds their shear, each section is judged so against its own
+ * limits (crit_section_limits) and the case's verdict is its governing section's (crit_governing:
+ * the lowest margin); a result without them (the rigid model has no twist; a failed or unreachable
+ * case; a store written before sections) is judged at the single section as before. */
 void res_case_assess(const crit_limits *l, const res_case *r, crit_assessment *a);
+/* 1 when r holds the shear at every section of l, in l's order by name */
+int res_case_has_sections(const crit_limits *l, const res_case *r);
+/* Each section's verdict into sa[0..l->nsec); returns the governing section, -1 (sa untouched)
+ * when r does not hold the sections (res_case_has_sections). */
+int res_case_assess_sections(const crit_limits *l, const res_case *r, crit_assessment *sa);
+/* The Miner damage of a transient at section k (its own rainflow cycles and limits). */
+int res_case_section_miner(const crit_limits *l, const res_case *r, int k, trn_miner *m, tv_err *err);
 /* The Miner damage of a transient that ran (its rainflow cycles, its declared passages).
  * TV_EINPUT: not a transient that ran, no rainflow cycles recorded, no S-N curve in the limits. */
 int res_case_miner(const crit_limits *l, const res_case *r, trn_miner *m, tv_err *err);
@@ -344,8 +355,13 @@ typedef struct res_entry {        /* one case in the manifest */
     crit_assessment a;
     double mean_rpm, throttle;    /* NAN when not recorded */
     double dominant_order, dominant_mpa; /* the largest shear order of a steady case, NAN none */
-    int has_miner;                /* a transient assessed by Miner damage (res_case_miner) */
+    int has_miner;                /* a transient assessed by Miner damage (res_case_miner; with
+                                     sections its governing section's) */
     trn_miner miner;
+    /* named sections (limits.sections): each one's verdict and the governing one (-1: none, the
+     * single section's assessment above; nsec 0 then) */
+    int nsec, governing;
+    crit_assessment sec_a[CRIT_MAX_SECTIONS];
 } res_entry;
 
 void res_entry_clear(res_entry *e); /* frees the reason, zeroes e */

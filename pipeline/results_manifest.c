@@ -68,6 +68,7 @@ void res_entry_clear(res_entry *e)
     if (!e) return;
     g_free(e->reason);
     memset(e, 0, sizeof *e);
+    e->governing = -1;
 }
 
 int res_manifest_find(const res_manifest *m, const char *id)
@@ -197,6 +198,18 @@ static json_t *entry_json(const res_entry *e)
                                       e->a.allowable_mpa));
     if (e->has_assessment && e->has_miner)
         json_object_set_new(json_object_get(j, "assessment"), "miner", res_miner_json(&e->miner));
+    if (e->has_assessment && e->nsec > 0 && e->governing >= 0) { /* named sections only */
+        json_t *a = json_array(), *as = json_object_get(j, "assessment");
+        for (int k = 0; k < e->nsec; k++) {
+            const crit_assessment *x = &e->sec_a[k];
+            json_array_append_new(
+                a, json_pack("{s:s, s:s, s:o, s:o, s:f}", "name", e->spec.sec[k].name, "verdict",
+                             x->verdict, "alternating_mpa", base_json_num(x->alternating_mpa),
+                             "margin", base_json_num(x->margin), "allowable_mpa", x->allowable_mpa));
+        }
+        json_object_set_new(as, "sections", a);
+        json_object_set_new(as, "governing_section", json_string(e->spec.sec[e->governing].name));
+    }
     if (isfinite(e->mean_rpm)) json_object_set_new(j, "mean_rpm", json_real(e->mean_rpm));
     if (isfinite(e->dominant_order))
         json_object_set_new(j, "dominant_order",
@@ -240,6 +253,28 @@ static void read_entry(rd *R, const json_t *j, res_entry *e, int i)
         e->a.allowable_mpa = rd_num(R, a, "allowable_mpa", 0);
         const json_t *mj = rd_get(a, "miner");
         if ((e->has_miner = json_is_object(mj))) read_miner(R, mj, &e->miner);
+        const json_t *sa = rd_get(a, "sections"); /* optional: named sections only */
+        e->governing = -1;
+        if (json_is_array(sa) && (int)json_array_size(sa) == e->spec.nsec) {
+            e->nsec = e->spec.nsec;
+            const char *gname = rd_str(R, a, "governing_section", 1);
+            for (int k = 0; k < e->nsec; k++) {
+                const json_t *x = json_array_get(sa, (size_t)k);
+                crit_assessment *c = &e->sec_a[k];
+                if (crit_verdict_parse(rd_str(R, x, "verdict", 0), &c->v)) c->v = CRIT_V_FAILED_TO_RUN;
+                c->verdict = crit_verdict_name(c->v);
+                c->alternating_mpa = rd_num(R, x, "alternating_mpa", 0);
+                c->margin = rd_num(R, x, "margin", 0);
+                c->allowable_mpa = rd_num(R, x, "allowable_mpa", 0);
+                if (gname && !strcmp(gname, e->spec.sec[k].name)) e->governing = k;
+            }
+            if (e->governing < 0) {
+                rd_fail(R, "assessment.governing_section", "not one of the case's sections");
+                e->nsec = 0;
+            }
+        } else if (sa) {
+            rd_fail(R, "assessment.sections", "not one entry per section of the case");
+        }
     }
     e->mean_rpm = rd_num(R, j, "mean_rpm", 0);
     e->throttle = rd_num(R, j, "throttle", 0);

@@ -137,6 +137,14 @@ int simcase_run_hooks(const engine_doc *ed, const simcase_prep *prep, const case
     sys_case sc = {.kind = cs->model, .modes = modes, .pitch_in = cs->pitch_in, .throttle = throttle,
                    .throttle_end = throttle, .misfire = cs->misfire, .zeta1 = cs->zeta1,
                    .zeta_internal = cs->zeta_internal};
+    /* the stress sections: radius the segment's stiffness radius unless given */
+    sc.nsec = cs->nsec;
+    for (int k = 0; k < cs->nsec && k < SYS_MAX_SECTIONS; k++) {
+        const case_section *x = &cs->sec[k];
+        int ok = x->segment >= 0 && x->segment < E->par.nseg;
+        sc.sec[k] = (sys_section){x->segment, x->end,
+                                  x->radius_m > 0 ? x->radius_m : ok ? E->par.seg_radius[x->segment] : 0};
+    }
     if (cs->kind == CASE_TRANSIENT) {
         sc.throttle_end = cs->thr_to;
         sc.ramp_time = cs->ramp_s;
@@ -208,6 +216,7 @@ int simcase_run_hooks(const engine_doc *ed, const simcase_prep *prep, const case
     }
     if ((rc = post_compute(&out->run, ncyc, f1_lo, f1_hi, &r->post, err))) goto finish;
     r->has_post = 1;
+    for (int k = 0; k < r->post.nsec; k++) r->post.sec[k].radius_mm = sc.sec[k].radius * 1e3;
     if (cs->kind == CASE_RPM) {
         r->has_rpm_error = 1;
         r->rpm_error_pct = 100.0 * (r->post.mean_rpm / cs->target_rpm - 1.0);

@@ -604,7 +604,14 @@ void store_entry(const mx_matrix *m, int i, const res_case *r, res_entry *e)
     e->has_assessment = 1;
     res_case_assess(&m->limits, r, &e->a);
     tv_err me = {0};
-    e->has_miner = r->spec.kind == CASE_TRANSIENT && !res_case_miner(&m->limits, r, &e->miner, &me);
+    e->governing = res_case_assess_sections(&m->limits, r, e->sec_a);
+    e->nsec = e->governing >= 0 ? m->limits.nsec : 0;
+    if (e->governing >= 0)
+        e->has_miner = r->spec.kind == CASE_TRANSIENT &&
+                       !res_case_section_miner(&m->limits, r, e->governing, &e->miner, &me);
+    else
+        e->has_miner =
+            r->spec.kind == CASE_TRANSIENT && !res_case_miner(&m->limits, r, &e->miner, &me);
     if (r->has_post) e->mean_rpm = r->post.mean_rpm;
     if (r->has_throttle) e->throttle = r->throttle;
     for (int k = 0; r->has_post && !r->post.transient && k < r->post.norders; k++)

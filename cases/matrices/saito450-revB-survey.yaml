@@ -40,10 +40,8 @@ model:
 record_cycles: 8
 
 limits:
-  # The critical section: the spline root next to the torque plate, where the crankshaft's
-  # torque reaches the propeller hub through the smallest section (radius 6.0 mm, engine file
-  # step 4); the stress tvcert computes is the shear there (tau = G R theta').
-  section: spline root at the torque plate (12 mm root diameter)
+  # The critical sections are listed below (sections:), each with its own size factor and notch;
+  # the material, surface finish, reliability, safety factor and mean-stress treatment are shared.
   material:
     name: AMS 6414 (4340 VAR) quenched and tempered, Ftu 1240 MPa (180 ksi)
     uts_mpa: 1240
@@ -59,32 +57,68 @@ limits:
       Shigley's Mechanical Engineering Design (10th ed.), Eq. 6-8 (S'e = 0.5 Sut, Sut <= 1400 MPa)
       and Eq. 6-54 (torsion: 0.577 of the bending endurance, distortion energy)
   factors:
-    # Marin factors of the spline root (values rounded down from the formulas: conservative)
+    # Marin surface factor (value rounded down from the formula: conservative); the same machined
+    # finish at both sections below (the size factor is each section's own)
     surface:
       value: 0.68
       source: >-
         Marin surface factor of a machined (hobbed/shaped), not ground, spline root:
         ka = 4.51 Sut^-0.265 = 0.683 at 1240 MPa (Shigley Table 6-2), rounded down
-    size:
-      value: 0.95
-      source: >-
-        Marin size factor in torsion for the 12 mm root diameter: kb = 1.24 d^-0.107 = 0.951
-        (Shigley Eq. 6-20), rounded down
   # The endurance estimate is a mean value; 99 % reliability is asked for a part whose failure is
   # not contained (ke = 1 - 0.08 z, z = 2.326: 0.8139)
   reliability: 99 %
-  notch:
-    # Peterson's Stress Concentration Factors (3rd ed.), splined shafts in torsion: flat-root
-    # side-fit spline Kt ~ 2.8; notch sensitivity q from the Kuhn-Hardrath / Peterson curve for a
-    # 1240 MPa steel at a ~0.3 mm root radius: q ~ 0.85; Kf = 1 + q (Kt - 1) = 2.53
-    kt: 2.8
-    kt_source: >-
-      Peterson's Stress Concentration Factors, 3rd ed., Chart 2.84 (splined shaft in torsion,
-      flat root, side fit): Kt = 2.8
-    q: 0.85
-    q_source: >-
-      notch sensitivity in torsion for Sut = 1240 MPa at r = 0.3 mm (Shigley Fig. 6-21, after
-      Peterson / Kuhn-Hardrath): q = 0.85
+  sections:
+    # 1. The torque-plate spline root (engine file step 4, radius 6.0 mm): the crankshaft's torque
+    #    reaches the propeller hub through the smallest section, and the spline teeth notch it.
+    #    It is listed first: the shear history, spectra and figures of the dossier are its own
+    #    (tau = G R theta' at the propeller end of the last segment).
+    - name: torque-plate spline root
+      segment: 4
+      end: propeller
+      size:
+        value: 0.95
+        source: >-
+          Marin size factor in torsion for the 12 mm root diameter: kb = 1.24 d^-0.107 = 0.951
+          (Shigley Eq. 6-20), rounded down
+      notch:
+        # Peterson's Stress Concentration Factors (3rd ed.), splined shafts in torsion: flat-root
+        # side-fit spline Kt ~ 2.8; notch sensitivity q from the Kuhn-Hardrath / Peterson curve
+        # for a 1240 MPa steel at a ~0.3 mm root radius: q ~ 0.85; Kf = 1 + q (Kt - 1) = 2.53
+        kt: 2.8
+        kt_source: >-
+          Peterson's Stress Concentration Factors, 3rd ed., Chart 2.84 (splined shaft in torsion,
+          flat root, side fit): Kt = 2.8
+        q: 0.85
+        q_source: >-
+          notch sensitivity in torsion for Sut = 1240 MPa at r = 0.3 mm (Shigley Fig. 6-21, after
+          Peterson / Kuhn-Hardrath): q = 0.85
+    # 2. The crank-journal shoulder fillet: the step from the 20 mm journal (engine file step 1,
+    #    radius 10 mm) down to the shaft of step 2 (its 12 mm root diameter in revision A): the
+    #    whole torque passes the smaller diameter d at a shoulder fillet, a stress raiser in
+    #    torsion, next to the engine where the fundamental's twist is largest.  The stress is at
+    #    the engine end of segment 2, at its stiffness radius (the same key in both revisions: 6.0
+    #    mm in A, 6.5 mm in B).
+    - name: crank-journal shoulder fillet
+      segment: 2
+      end: engine
+      size:
+        # computed from the section's own diameter (twice its stress radius): 12 mm -> 0.9505
+        # (B: 13 mm -> 0.9424), not rounded
+        diameter_mm: section
+      notch:
+        # ASSUMED geometry (no drawing of the fillet is available): fillet radius r = 0.6 mm, so
+        # r/d = 0.05 and D/d = 20/12 = 1.67 (revision B: 20/13 = 1.54, r/d 0.046); Peterson's
+        # stepped shaft in torsion at r/d = 0.05 gives Kts about 1.5 (D/d 1.2) to 1.65 (D/d 2):
+        # 1.65, the upper value, is taken for both revisions (conservative)
+        kt: 1.65
+        kt_source: >-
+          [assumption: r/d = 0.05, D/d = 1.67 (B: 1.54), no fillet drawing] round shaft with a
+          shoulder fillet in torsion (Peterson's Stress Concentration Factors; Shigley Fig.
+          A-15-8), read at r/d = 0.05 on the D/d = 2 curve, above D/d 1.67: Kts = 1.65
+        q: 0.9
+        q_source: >-
+          [assumption: r = 0.6 mm] notch sensitivity in torsion for Sut = 1240 MPa at r = 0.6 mm
+          (Shigley Fig. 6-21, after Peterson / Kuhn-Hardrath): q = 0.9, read from the chart
   safety_factor:
     value: 1.5
     source: >-
@@ -98,8 +132,10 @@ limits:
       the alternating shear endurance (Sines; Shigley Sec. 6-14, "torsional fatigue strength under
       fluctuating stresses" is unaffected by the mean shear up to the yield); the computed mean
       shear at the torque plate is a few MPa
-  # -> allowable alternating shear = 1240 x 0.5 x 0.58 x 0.68 x 0.95 x 0.8139 / (2.53 x 1.5)
-  #    = 49.8 MPa, computed by tvcert without rounding
+  # -> allowable alternating shear at the spline root = 1240 x 0.5 x 0.577 x 0.68 x 0.95 x 0.8139
+  #    / (2.53 x 1.5) = 49.56 MPa; at the journal fillet 1240 x 0.5 x 0.577 x 0.68 x 0.9505 x
+  #    0.8139 / (1.585 x 1.5) = 79.15 MPa (B: kb 0.9424 at 13 mm, 78.48 MPa): computed by tvcert
+  #    without rounding
   rated_rpm:
     # lowest steady speed quoted for engines of this class (Saito's practical range starts ~1800)
     idle: 1800
