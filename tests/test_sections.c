@@ -1,0 +1,308 @@
+/* Stress at every named critical section (issue 12, item 1): the shear at a section from the state
+ * (sys.h sys_section) against the closed form of a statically twisted shaft, full against reduced
+ * with every mode kept, the governing section of a case, and the matrix's limits.sections errors
+ * at file:line:column. */
+#include "tv_test.h"
+
+#include "engine_cfg.h"
+#include "matrix.h"
+#include "results.h"
+#include "sys.h"
+
+#include <glib.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define REF "cases/engines/saito450.yaml"
+#define SURVEY "cases/matrices/saito450-survey.yaml"
+
+static engine_doc *ed;
+
+static int setup(void **state)
+{
+    (void)state;
+    return tvt_engine_load(&ed, REF);
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    engine_doc_free(ed);
+    return 0;
+}
+
+static eng_model *model(int constant_inertia)
+{
+    tv_engine p = ed->eng;
+    p.constant_inertia = constant_inertia;
+    eng_model *e = NULL;
+    tv_err err = {0};
+    assert_int_equal(eng_new(&e, &p, &err), 0);
+    return e;
+}
+
+/* every end of every segment (8 for the reference shaft's 4), the propeller end of segment 3 at a
+ * given radius 5.385 mm instead of its stiffness radius */
+static int all_ends(const eng_model *e, sys_section *sec)
+{
+    int n = 0;
+    for (int s = 0; s < e->par.nseg; s++)
+        for (int end = 0; end < 2 && n < SYS_MAX_SECTIONS; end++)
+            sec[n++] = (sys_section){s, end, (s == 2 && end == 1) ? 5.385e-3 : e->par.seg_radius[s]};
+    return n;
+}
+
+/* The shaft twisted statically by a constant torque T: the engine's gas torque T, the propeller's
+ * T at the speed (a1 = T/ω, a2 = 0), constant inertia: no acceleration, so every section carries T
+ * and its shear is T·R/J with J = GJ/G of its segment.  Full model and the reduced one with a
+ * single mode (the constraint modes hold the static shape exactly) — within 1e-9. */
+static void test_static_twist_closed_form(void **state)
+{
+    (void)state;
+    eng_model *e = model(1);
+    const double T = 2.385, w = 431.7, G = e->par.shear_modulus;
+    for (int kind = SYS_FLEXIBLE; kind <= SYS_FULL; kind++) {
+        sys_case cs = {.kind = (enum sys_kind)kind, .modes = 1, .pitch_in = 6, .throttle = 0.5,
+                       .throttle_end = 0.5, .zeta1 = 0.02, .zeta_internal = -1};
+        cs.nsec = all_ends(e, cs.sec);
+        sys_model *s = NULL;
+        tv_err err = {0};
+        assert_int_equal(sys_new(&s, e, &cs, &err), 0);
+        assert_int_equal(s->nsec, 8);
+        fourier qm = {0}, qc = {0};
+        qm.n = qc.n = 1;
+        qm.a0 = T;
+        assert_int_equal(sys_set_loads(s, &qm, &qc, T / w, 0), 0);
+        double *qt = calloc((size_t)s->n, sizeof *qt), *y = calloc((size_t)s->ny, sizeof *y);
+        sys_quasi_static(s, 0.731, w, 0.0, qt);
+        sys_pack_state(s, 0.731, w, qt, NULL, y);
+        sys_out o;
+        sys_outputs(s, y, NULL, &o);
+        for (int k = 0; k < s->nsec; k++) {
+            const sys_section *x = &cs.sec[k];
+            double J = e->par.seg[x->seg].gj / G, want = T * x->radius / J;
+            print_message("# %s seg %d end %d R %.3f mm: %.9g MPa (T R / J %.9g)\n",
+                          kind == SYS_FULL ? "full" : "reduced k=1", x->seg + 1, x->end,
+                          x->radius * 1e3, o.sec_shear[k] / 1e6, want / 1e6);
+            assert_close(o.sec_shear[k], want, 1e-9, 0);
+        }
+        /* the torque plate's section is the single section's shear, to the last bit */
+        assert_close(o.sec_shear[7], o.shear, 1e-15, 0);
+        free(qt);
+        free(y);
+        sys_free(s);
+    }
+    eng_free(e);
+}
+
+/* A dynamic load (the engine's own gas torque and varying inertia at a crank angle, the whole
+ * system accelerating: the shaft's inertia makes the torque differ along it): the reduced model
+ * with every internal mode kept is a change of basis of the full one, so each section's shear is
+ * the same within 1e-9 (of the largest). */
+static void test_full_equals_reduced_all_modes(void **state)
+{
+    (void)state;
+    eng_model *e = model(0);
+    double tau[2][SYS_MAX_SECTIONS];
+    int nsec = 0;
+    for (int m = 0; m < 2; m++) {
+        sys_case cs = {.kind = m ? SYS_FULL : SYS_FLEXIBLE, .modes = e->shaft->ndof - 2,
+                       .pitch_in = 6, .throttle = 0.63, .throttle_end = 0.63, .zeta1 = 0.02,
+                       .zeta_internal = 0.01};
+        cs.nsec = nsec = all_ends(e, cs.sec);
+        sys_model *s = NULL;
+        tv_err err = {0};
+        assert_int_equal(sys_new(&s, e, &cs, &err), 0);
+        double *qt = calloc((size_t)s->n, sizeof *qt), *y = calloc((size_t)s->ny, sizeof *y);
+        sys_quasi_static(s, 2.385, 455.0, 0.0, qt);
+        sys_pack_state(s, 2.385, 455.0, qt, NULL, y);
+        sys_out o;
+        sys_outputs(s, y, NULL, &o);
+        memcpy(tau[m], o.sec_shear, sizeof tau[m]);
+        free(qt);
+        free(y);
+        sys_free(s);
+    }
+    double big = 0, spread = 0;
+    for (int k = 0; k < nsec; k++) big = fmax(big, fabs(tau[1][k]));
+    for (int k = 0; k < nsec; k++) {
+        print_message("# section %d: full %.12g, reduced %.12g MPa\n", k, tau[1][k] / 1e6,
+                      tau[0][k] / 1e6);
+        assert_close(tau[0][k], tau[1][k], 0, 1e-9 * big);
+        spread = fmax(spread, fabs(tau[1][k] - tau[1][nsec - 1]));
+    }
+    /* the load is not uniform: the sections' shears do differ (else the test could not fail on a
+     * wrong row) */
+    assert_true(spread > 1e-4 * big);
+    eng_free(e);
+}
+
+/* Two sections of hand-computed limits (tvt_hand_limits): A with the limits' own notch, B a
+ * sharper notch (K_t 3.15) and a smaller size factor; B carries a little less alternating shear
+ * but its allowable is lower, so B governs; each allowable and margin by hand. */
+static void test_lower_allowable_governs(void **state)
+{
+    (void)state;
+    crit_limits l = tvt_hand_limits();
+    l.nsec = 2;
+    crit_section *a = &l.sec[0], *b = &l.sec[1];
+    memset(a, 0, 2 * sizeof *a);
+    snprintf(a->name, sizeof a->name, "A");
+    a->segment = 3, a->end = 1, a->radius_mm = 6, a->k_size = 0.883, a->kt = 2.385, a->q = 0.78;
+    snprintf(b->name, sizeof b->name, "B");
+    b->segment = 1, b->end = 0, b->radius_mm = 6, b->k_size = 0.861, b->kt = 3.15, b->q = 0.81;
+    crit_limits_derive(&l);
+    double te = 1086.5 * 0.47 * 0.577, ke = 1 - 0.08 * crit_reliability_z(99.9);
+    double allow_a = te * 0.712 * 0.883 * ke / ((1 + 0.78 * 1.385) * 1.65);
+    double allow_b = te * 0.712 * 0.861 * ke / ((1 + 0.81 * 2.15) * 1.65);
+    assert_close(a->allowable_mpa, allow_a, 1e-12, 0);
+    assert_close(b->allowable_mpa, allow_b, 1e-12, 0);
+    assert_close(l.allowable_mpa, allow_a, 1e-12, 0); /* the single section's fields: sec[0]'s */
+    assert_true(allow_b < allow_a);
+
+    res_case r;
+    res_case_init(&r);
+    r.status = RES_OK;
+    r.has_post = 1;
+    r.spec.nsec = r.post.nsec = 2;
+    snprintf(r.spec.sec[0].name, sizeof r.spec.sec[0].name, "A");
+    snprintf(r.spec.sec[1].name, sizeof r.spec.sec[1].name, "B");
+    r.post.shear_alt = r.post.sec[0].alt = 31.7;
+    r.post.shear_mean = r.post.sec[0].mean = r.post.sec[1].mean = 4.2;
+    r.post.sec[1].alt = 30.9;
+    crit_assessment sa[CRIT_MAX_SECTIONS], ca;
+    int g = res_case_assess_sections(&l, &r, sa);
+    res_case_assess(&l, &r, &ca);
+    assert_int_equal(g, 1);
+    assert_close(sa[0].margin, allow_a / 31.7 - 1, 1e-12, 0);
+    assert_close(sa[1].margin, allow_b / 30.9 - 1, 1e-12, 0);
+    assert_close(ca.margin, sa[1].margin, 0, 0);
+    assert_close(ca.allowable_mpa, allow_b, 1e-12, 0);
+    assert_string_equal(ca.verdict, sa[1].verdict);
+    /* equal margins: the first listed governs; a result without the sections (the rigid model,
+     * a store from before them): judged at the single section, sec[0]'s */
+    r.post.sec[1].alt = 31.7 * allow_b / allow_a;
+    assert_int_equal(res_case_assess_sections(&l, &r, sa), crit_governing(sa, 2));
+    r.post.nsec = 0;
+    assert_int_equal(res_case_assess_sections(&l, &r, sa), -1);
+    res_case_assess(&l, &r, &ca);
+    assert_close(ca.margin, allow_a / 31.7 - 1, 1e-12, 0);
+    r.post.nsec = 2;
+    res_case_clear(&r);
+}
+
+/* the survey matrix with one text replaced, in a fresh folder, loaded: its error text (caller
+ * frees), the path in *path (caller frees) */
+static char *load_variant(const char *from, const char *to, char **path)
+{
+    char *dir = tvt_tmpdir("sections");
+    char *abs = g_canonicalize_filename("cases/engines/saito450.yaml", NULL);
+    char *eng_line = g_strdup_printf("engine: %s", abs);
+    /* the engine by its absolute path; the captures (relative to the matrix) left out */
+    char *ref = tvt_read_file(SURVEY);
+    char *cut = strstr(ref, "\nmeasurements:\n");
+    assert_non_null(cut);
+    cut[1] = '\0';
+    char *p0 = tvt_write_file(dir, "m0.yaml", ref);
+    char *p1 = tvt_variant(p0, dir, "m1.yaml", "engine: ../engines/saito450.yaml", eng_line);
+    *path = tvt_variant(p1, dir, "m.yaml", from, to);
+    free(ref);
+    g_free(p0);
+    mx_matrix *m = NULL;
+    tv_err err = {0};
+    int rc = mx_load(&m, *path, &err);
+    mx_free(m);
+    g_free(abs);
+    g_free(eng_line);
+    g_free(p1);
+    g_free(dir);
+    return rc ? g_strdup(err.msg) : NULL;
+}
+
+static void expect_error(const char *from, const char *to, const char *needle, const char *keypath,
+                         const char *what)
+{
+    char *path = NULL, *msg = load_variant(from, to, &path);
+    assert_non_null(msg);
+    char *text = tvt_read_file(path);
+    const char *at = strstr(text, needle);
+    assert_non_null(at);
+    int line = 1, col = 1;
+    for (const char *c = text; c < at; c++) {
+        if (*c == '\n') line++, col = 1;
+        else col++;
+    }
+    char *want = g_strdup_printf("%s:%d:%d: %s: %s", path, line, col, keypath, what);
+    print_message("# %s\n", msg);
+    tvt_assert_contains(msg, want, __FILE__, __LINE__);
+    g_free(want);
+    free(text);
+    g_free(msg);
+    char *dir = g_path_get_dirname(path);
+    tvt_rmtree(dir);
+    g_free(dir);
+    g_free(path);
+}
+
+/* limits.sections errors name the file, line and column of the offending value */
+static void test_matrix_errors(void **state)
+{
+    (void)state;
+    /* the reference survey loads as shipped, with its two sections */
+    mx_matrix *m = NULL;
+    tv_err err = {0};
+    assert_int_equal(mx_load(&m, SURVEY, &err), 0);
+    assert_int_equal(m->limits.nsec, 2);
+    assert_close(m->limits.sec[0].allowable_mpa, 49.56271753897754, 1e-12, 0);
+    assert_close(m->limits.allowable_mpa, m->limits.sec[0].allowable_mpa, 0, 0);
+    assert_close(m->limits.sec[1].radius_mm, 6.0, 0, 0);
+    assert_int_equal(m->cases[0].spec.nsec, 2);
+    mx_free(m);
+    /* a segment beyond the engine file's crankshaft */
+    expect_error("      segment: 2\n", "      segment: 7\n", "7\n      end: engine",
+                 "limits.sections[1].segment",
+                 "must be 1 .. 4: the engine file's crankshaft has 4 segments (got 7)");
+    /* a notch without the source of its K_t */
+    expect_error("        kt: 1.65\n        kt_source: >-\n", "        kt: 1.65\n        kt_from: >-\n",
+                 "kt: 1.65", "limits.sections[1].notch.kt_source", "missing required key");
+    expect_error("        kt: 1.65\n        kt_source: >-\n", "        kt: 1.65\n        kt_source: \"\"\n        kq: >-\n",
+                 "\"\"\n        kq", "limits.sections[1].notch.kt_source",
+                 "must say where the value comes from (got an empty text)");
+    /* the first section is the torque plate */
+    expect_error("      segment: 4\n", "      segment: 3\n", "name: torque-plate spline root",
+                 "limits.sections[0]", "the first section must be the torque plate");
+    /* the single section's notch besides sections */
+    expect_error("  reliability: 99 %\n", "  reliability: 99 %\n  notch: {kf: 2, source: x}\n",
+                 "{kf: 2", "limits.notch", "with limits.sections each section gives its own");
+}
+
+/* Without sections nothing changes: a case's settings carry no "sections" key (its content hash
+ * is the one it had), the smoke matrix's cases record none */
+static void test_no_sections_no_change(void **state)
+{
+    (void)state;
+    mx_matrix *m = NULL;
+    tv_err err = {0};
+    assert_int_equal(mx_load(&m, "cases/matrices/smoke.yaml", &err), 0);
+    assert_int_equal(m->limits.nsec, 0);
+    for (int i = 0; i < m->ncase; i++) {
+        assert_int_equal(m->cases[i].spec.nsec, 0);
+        json_t *j = res_spec_json(&m->cases[i].spec);
+        assert_null(json_object_get(j, "sections"));
+        json_decref(j);
+    }
+    mx_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_static_twist_closed_form),
+        cmocka_unit_test(test_full_equals_reduced_all_modes),
+        cmocka_unit_test(test_lower_allowable_governs),
+        cmocka_unit_test(test_matrix_errors),
+        cmocka_unit_test(test_no_sections_no_change),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
