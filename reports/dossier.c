@@ -224,7 +224,10 @@ static void fill_values(builder *B, const char *finding)
     for (size_t i = 0; i < NROWS(LIMIT_RPM); i++)
         rpt_put(&B->R, LIMIT_RPM[i].key, "%.0f", dos_limit(l, LIMIT_RPM[i].at));
     rpt_put(&B->R, "limits.material", "%s", l->material[0] ? l->material : "not stated");
-    rpt_put(&B->R, "limits.section", "%s", l->section[0] ? l->section : "critical section");
+    if (l->nsec > 0) /* the named sections are all assessed (the criterion's table of them) */
+        rpt_put(&B->R, "limits.section", "%d named critical sections of the criterion", l->nsec);
+    else
+        rpt_put(&B->R, "limits.section", "%s", l->section[0] ? l->section : "critical section");
     rpt_put(&B->R, "limits.uts_mpa", "%s", l->uts_mpa > 0 ? F(b1, "%.0f", l->uts_mpa) : "not given");
     rpt_put(&B->R, "limits.endurance_ratio", "%s",
         l->endurance_ratio > 0 ? F(b1, "%.3g", l->endurance_ratio) : "not given");
@@ -361,7 +364,7 @@ static const tpl_key KEYS[] = {
     {"report.title", "the document title"},
     {"report.date", "date of issue, YYYY-MM-DD (document.date of the matrix, else SOURCE_DATE_EPOCH, else today)"},
     {"report.date_source", "where the date comes from, in words"},
-    {"limits.section", "the critical section the stresses are computed at"},
+    {"limits.section", "the critical section the stresses are computed at (with named sections: how many)"},
     {"document.applicant", "the applicant (document: section of the matrix; 'not stated')"},
     {"document.status", "issued, or DRAFT with the reason"},
     {"report.inputs_id", "first 12 hex digits of the SHA-256 over every input's SHA-256"},

@@ -39,10 +39,25 @@ static void case_facts(builder *B, const dcase *c)
                               "min %s MPa, alternating %s MPa",
                               F(a, "%.1f", c->mean_rpm), F(b, "%.2f", c->tau_mean),
                               F(d, "%.2f", c->tau_max), F(e, "%.2f", c->tau_min),
-                              F(f, "%.2f", c->a.alternating_mpa));
-        char m[32];
-        ass = g_strdup_printf("allowable %.2f MPa, margin of safety %s: %s%s", c->a.allowable_mpa,
-                              F(m, "%+.3f", c->a.margin), c->verdict,
+                              F(f, "%.2f", c->r ? res_case_alternating(c->r) : c->a.alternating_mpa));
+        if (c->r && c->r->post.nsec > 0) { /* every named section's alternating shear */
+            GString *g = g_string_new(res);
+            g_string_append(g, "; alternating at the named sections:");
+            for (int k = 0; k < c->r->post.nsec; k++)
+                g_string_append_printf(g, "%s %s %.2f MPa", k ? "," : "", c->r->spec.sec[k].name,
+                                       c->r->post.sec[k].alt);
+            g_free(res);
+            res = g_string_free(g, FALSE);
+        }
+        char m[32], gv[160] = "";
+        if (c->governing >= 0 && c->governing < s->lim.nsec)
+            g_snprintf(gv, sizeof gv, " at the governing section, the %s",
+                       s->lim.sec[c->governing].name);
+        else if (s->lim.nsec > 0 && c->r && c->r->model == SYS_RIGID)
+            g_snprintf(gv, sizeof gv, " at the torque plate (rigid model: no twist, the named "
+                                      "sections not assessed)");
+        ass = g_strdup_printf("allowable %.2f MPa%s, margin of safety %s: %s%s", c->a.allowable_mpa,
+                              gv, F(m, "%+.3f", c->a.margin), c->verdict,
                               c->band                      ? " (inside a restricted speed range)"
                               : !dos_in_survey(s, c->mean_rpm) ? " (outside the survey range)"
                                                            : "");
@@ -231,11 +246,11 @@ static void transient_figures(builder *B, const dcase *c, const res_case *r)
     }
     plot *q[2] = {NULL, NULL};
     if (!B->R.rc)
-        B->R.rc = envelope_plot(&q[0], "Time (s)", tm, tr->cyc_alt, pk, nc, c->a.allowable_mpa, w,
+        B->R.rc = envelope_plot(&q[0], "Time (s)", tm, tr->cyc_alt, pk, nc, c->plate_allow_mpa, w,
                                 B->R.err);
     if (!B->R.rc)
         B->R.rc = envelope_plot(&q[1], "Mean engine speed of the cycle (rev/min)", tr->cyc_rpm,
-                                tr->cyc_alt, pk, nc, c->a.allowable_mpa, w, B->R.err);
+                                tr->cyc_alt, pk, nc, c->plate_allow_mpa, w, B->R.err);
     if (B->R.rc) {
         plot_free(q[0]);
         plot_free(q[1]);
@@ -246,7 +261,7 @@ static void transient_figures(builder *B, const dcase *c, const res_case *r)
             "engine speed, with the allowable %.2f MPa (the S–N curve's knee: cycles below it do "
             "no damage). Worst cycle: %.3f–%.3f s at %.0f rev/min, alternating %.2f MPa, peak "
             "%.2f / %.2f MPa",
-            c->id, nc, c->a.allowable_mpa, tr->cyc_t0[w], tr->cyc_t1[w], tr->cyc_rpm[w],
+            c->id, nc, c->plate_allow_mpa, tr->cyc_t0[w], tr->cyc_t1[w], tr->cyc_rpm[w],
             tr->cyc_alt[w], tr->cyc_max[w], tr->cyc_min[w]);
         rpt_figure_row(&B->R, q, 2, 62, cap2);
         g_free(cap2);
@@ -308,7 +323,7 @@ static void case_page(builder *B, int ci)
         /* the criterion is on half the peak-to-peak range: around the mid-range (max + min) / 2 the
          * lines ± allowable are reached exactly when a case fails */
         double mid = 0.5 * (ra->post.shear_max + ra->post.shear_min);
-        double lim[2] = {mid + c->a.allowable_mpa, mid - c->a.allowable_mpa};
+        double lim[2] = {mid + c->plate_allow_mpa, mid - c->plate_allow_mpa}; /* the plate's */
         fig_xy ct[2] = {{.label = rb ? la : NULL, .x = deg, .y = tau, .n = n, .color = PLOT_BLUE},
                         {.label = lb,
                          .x = degb,
@@ -318,7 +333,7 @@ static void case_page(builder *B, int ci)
                          .color = PLOT_VERMILION}};
         p = NULL;
         char ll[64];
-        snprintf(ll, sizeof ll, "mid-range ± allowable (%.2f MPa)", c->a.allowable_mpa);
+        snprintf(ll, sizeof ll, "mid-range ± allowable (%.2f MPa)", c->plate_allow_mpa);
         if (!B->R.rc)
             B->R.rc = fig_cycle(&p, ct, rb ? 2 : 1, "Shear at the torque plate (MPa)", lim[0], ll,
                               B->R.err);

@@ -270,6 +270,53 @@ static const char *limit_text(const crit_limits *l, size_t at)
     return at == NOSRC ? "" : (const char *)l + at;
 }
 
+/* The named critical sections (limits.sections): where each is, its radius, notch, size factor and
+ * allowable (crit_limits_derive, unrounded), with the sources of its factors */
+static void sections_table(builder *B, const crit_limits *l)
+{
+    const char *heads[] = {"Section", "Location", "R mm", "Kt", "q", "Kf", "kb", "τallow MPa",
+                           "Source of Kt, q (or Kf) and kb"};
+    static const double W[] = {24, 20, 10, 9, 10, 12, 13, 14, 0};
+    tbl *t = rpt_table_w(&B->R, 9,
+                         "The named critical sections: each with its own notch and size factor, "
+                         "the material, surface, reliability and safety factors above shared",
+                         heads, "llrrrrrrl", W);
+    if (!t) return;
+    for (int k = 0; k < l->nsec; k++) {
+        const crit_section *x = &l->sec[k];
+        char loc[96], rr[24], kt[24], q[24], kf[24], kb[24], al[24];
+        snprintf(loc, sizeof loc, "segment %d, %s end", x->segment + 1,
+                 x->end ? "propeller" : "engine");
+        F(rr, "%.2f", x->radius_mm);
+        if (x->kt > 0) {
+            F(kt, "%.4g", x->kt);
+            F(q, "%.4g", x->q);
+        } else {
+            snprintf(kt, sizeof kt, "—");
+            snprintf(q, sizeof q, "—");
+        }
+        F(kf, "%.4g", x->kf_notch);
+        F(kb, "%.4g", x->k_size);
+        F(al, "%.2f", x->allowable_mpa);
+        char *src = x->kt > 0 ? g_strdup_printf("Kt: %s; q: %s; kb: %s%s%s", x->kt_source,
+                                                x->q_source, x->size_source,
+                                                x->radius_given ? "; R: " : "", x->radius_source)
+                              : g_strdup_printf("Kf (measured): %s; kb: %s%s%s", x->kf_source,
+                                                x->size_source, x->radius_given ? "; R: " : "",
+                                                x->radius_source);
+        const char *r[] = {x->name, loc, rr, kt, q, kf, kb, al, src};
+        rpt_row(&B->R, t, r);
+        g_free(src);
+    }
+    rpt_table_done(&B->R, t);
+    rpt_para(&B->R,
+             "R is the radius the shear is computed at (τ = G·R·θ′ with θ′ that segment's twist "
+             "rate at the section: a degree of freedom of the full model, recovered through the "
+             "reduction basis in the reduced one); without a given radius it is the segment's "
+             "stiffness radius. The first section is the torque plate of the table above; the rigid "
+             "model has no twist and is judged at the torque plate only.");
+}
+
 void dos_blk_criterion(builder *B)
 {
     const crit_limits *l = &B->s->lim;
@@ -340,9 +387,12 @@ void dos_blk_criterion(builder *B)
          "(τ<sub>e</sub> at 10⁷ cycles, 0.9 τ<sub>u</sub> at 10³, every factor and SF applied), "
          "for its declared passages, against D<sub>allow</sub> = 0.3; its margin is the damage "
          "margin D<sub>allow</sub>/(D·n) − 1 (section Transient conditions). A speed range "
-         "where the margin of the speed sweep is negative is a restricted speed range. The stress "
-         "is computed at one section, the torque plate; the other sections of the shaft are not "
-         "assessed in this dossier.");
+         "where the margin of the speed sweep is negative is a restricted speed range.%s",
+         l->nsec > 0 ? " Each named section below is judged so with its own allowable; a "
+                       "case's margin is its lowest section's, the governing section." :
+                       " The stress is computed at one section, the torque plate; the other "
+                       "sections of the shaft are not assessed in this dossier.");
+    if (l->nsec > 0) sections_table(B, l);
 }
 
 /* ------------------------------------------------------------------ compliance, appendix */

@@ -54,6 +54,9 @@ typedef struct dcase {
     int partner; /* index of the same operating point with the other model, -1 */
     int note;    /* footnote number in the summary table, 0 none */
     int band;    /* restricted band index + 1, 0 none */
+    int governing; /* the governing named section (lim.sec index), -1 none (no sections, rigid) */
+    double plate_allow_mpa, plate_alt_mpa; /* the torque plate's allowable and alternating shear
+                                              (its figures'; = a's without named sections) */
 } dcase;
 
 typedef struct dmeas {

@@ -42,18 +42,25 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                  " Of these, %d PASS and %d FAIL with a cylinder misfiring, a failure condition "
                  "assessed on its own (14 CFR 33.43(d)).",
                  mpass, mfail);
+    GString *secs = g_string_new(NULL); /* the allowable, or each named section's */
+    if (s->lim.nsec == 0) g_string_append_printf(secs, "%.2f MPa", s->lim.allowable_mpa);
+    for (int k = 0; k < s->lim.nsec; k++)
+        g_string_append_printf(secs, "%s%.2f MPa at the %s", k ? ", " : "",
+                               s->lim.sec[k].allowable_mpa, s->lim.sec[k].name);
+    if (s->lim.nsec > 0) g_string_append(secs, " (at zero mean stress)");
     rpt_para(&B->R,
          "<b>%d cases: %d PASS, %d FAIL, %d FAILED-TO-RUN, %d UNREACHABLE%s.</b>%s Allowable "
-         "alternating shear %.2f MPa. Every case of the matrix is listed%s; the notes after the "
+         "alternating shear %s. Every case of the matrix is listed%s; the notes after the "
          "table "
          "give the reason of every case that did not run and flag the cases outside the survey "
          "range.",
-         s->ncase, pass, fail, failed, unr, pend ? ", some PENDING" : "", mis, s->lim.allowable_mpa,
+         s->ncase, pass, fail, failed, unr, pend ? ", some PENDING" : "", mis, secs->str,
          op->rows == DOS_ROWS_NOT_PASS ? " in the full dossier; this table lists only the cases "
                                         "that do not PASS"
          : op->rows == DOS_ROWS_FAIL ? " in the full dossier; this table lists only the cases that "
                                       "FAIL or FAILED-TO-RUN"
                                     : "");
+    g_string_free(secs, TRUE);
     const char *heads[] = {"Case",
                            "Kind",
                            "Pitch (in)",
@@ -66,14 +73,18 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                            "Verdict"};
     char cap[512];
     snprintf(cap, sizeof cap,
-             "%s: peak and alternating shear at the torque plate, margin of safety MS = "
+             "%s: %s, margin of safety MS = "
              "τ<sub>allow</sub>/τ<sub>alt</sub> − 1 (a transient: its worst cycle's speed and "
              "stress, and its damage margin D<sub>allow</sub>/(D·n) − 1 of the transient "
              "criterion; shaded: inside a restricted speed range; a raised number: the note of "
              "that number after the table)",
              op->rows == DOS_ROWS_NOT_PASS ? "Cases that do not PASS"
              : op->rows == DOS_ROWS_FAIL   ? "Cases that FAIL or FAILED-TO-RUN"
-                                          : "Results of every case");
+                                          : "Results of every case",
+             s->lim.nsec > 0 ? "peak shear at the torque plate, alternating shear and allowable "
+                               "at each case's governing section (the torque plate unless its "
+                               "note names another)"
+                             : "peak and alternating shear at the torque plate");
     /* widths measured for the longest entries: a misfire id, "FAILED-TO-RUN ¹²" */
     static const double W[10] = {32.5, 18.5, 11, 15, 13, 12.5, 12, 12.5, 13, 30};
     tbl *t = rpt_table_w(&B->R, 10, cap, heads, "llrrrrrrrl", W);
@@ -113,6 +124,13 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                                   "rev/min%s",
                                   c->mean_rpm, s->lim.survey_lo_rpm, s->lim.survey_hi_rpm,
                                   c->a.v == CRIT_V_FAIL ? "; the case fails there" : "");
+        if (c->governing > 0 && c->governing < s->lim.nsec) { /* not the torque plate */
+            char *g = g_strdup_printf("governing section: the %s", s->lim.sec[c->governing].name);
+            char *both = why ? g_strdup_printf("%s; %s", why, g) : g_strdup(g);
+            g_free(why);
+            g_free(g);
+            why = both;
+        }
         if (why) {
             g_ptr_array_add(notes, why);
             g_ptr_array_add(note_ids, (gpointer)c->id);
@@ -142,8 +160,11 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
     if (notes->len) {
         const char *h2[] = {"Note", "Case", "Reason"};
         tbl *t2 = rpt_table(&B->R, 3,
-                        "Notes to the results table: why a case did not run, and cases outside "
-                        "the survey range",
+                        s->lim.nsec > 0 ? "Notes to the results table: why a case did not run, "
+                                          "cases outside the survey range, and a governing "
+                                          "section other than the torque plate"
+                                        : "Notes to the results table: why a case did not run, "
+                                          "and cases outside the survey range",
                         h2, "rll");
         for (guint i = 0; i < notes->len && t2; i++) {
             char n[16];
@@ -254,7 +275,7 @@ void dos_blk_stress_vs_speed(builder *B, const tpl_block *b)
                     const dcase *c = &s->c[idx[j]];
                     if (!strcmp(c->status, "unreachable")) continue; /* beyond the reachable end */
                     xy[k] = strcmp(c->status, "ok") ? c->target_rpm : c->mean_rpm;
-                    xy[n + 1 + k] = strcmp(c->status, "ok") ? NAN : c->a.alternating_mpa;
+                    xy[n + 1 + k] = strcmp(c->status, "ok") ? NAN : c->plate_alt_mpa;
                     k++;
                 }
                 nsweep += k;
@@ -308,7 +329,7 @@ void dos_blk_stress_vs_speed(builder *B, const tpl_block *b)
                 if (op->overlay)
                     snprintf(ptxt[npts], sizeof ptxt[npts], "%g in, %.0f %%%s%s", c->pitch,
                              100 * c->throttle_set, other ? ", " : "", other ? c->model : "");
-                pts[npts] = (fig_point){c->mean_rpm, c->a.alternating_mpa, ptxt[npts],
+                pts[npts] = (fig_point){c->mean_rpm, c->plate_alt_mpa, ptxt[npts],
                                         other ? PLOT_MARK_TRIANGLE : PLOT_MARK_SQUARE, PLOT_BLACK};
                 npts++;
             }
@@ -360,6 +381,18 @@ void dos_blk_stress_vs_speed(builder *B, const tpl_block *b)
                             ". Red crosses on the speed axis and gaps in the curve: cases that "
                             "failed to run");
         g_string_append(cap, ". The curve ends where the pitch can go no faster");
+        if (s->lim.nsec > 0) {
+            int other = 0;
+            for (int i = 0; i < s->ncase; i++)
+                other += s->c[i].governing > 0 && fabs(s->c[i].pitch - s->pitch[gi]) < 1e-9;
+            g_string_append_printf(cap,
+                                   ". The torque plate is the first of %d named sections; %s",
+                                   s->lim.nsec,
+                                   other ? "where another governs (the results table's notes) "
+                                           "its margin, not this curve's, decides the verdict and "
+                                           "the restricted ranges"
+                                         : "it governs every case shown");
+        }
         char *esc = g_markup_escape_text(cap->str, -1);
         rpt_figure(&B->R, p, op->overlay ? 85 : 78, esc);
         g_free(esc);

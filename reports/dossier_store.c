@@ -73,16 +73,22 @@ static void fill_case(dos_store *s, dcase *c)
         c->throttle = e->throttle;
         c->tau_max = c->tau_min = c->tau_mean = NAN;
     }
+    c->governing = -1;
     if (e->status == RES_PENDING) {
         memset(&c->a, 0, sizeof c->a);
-        c->a.allowable_mpa = s->lim.allowable_mpa;
-        c->a.alternating_mpa = c->a.margin = NAN;
+        c->a.allowable_mpa = c->plate_allow_mpa = s->lim.allowable_mpa;
+        c->a.alternating_mpa = c->a.margin = c->plate_alt_mpa = NAN;
         c->verdict = "PENDING";
         return;
     }
     if (r) {
         res_case_assess(&s->lim, r, &c->a);
+        crit_assessment sa[CRIT_MAX_SECTIONS];
+        c->governing = res_case_assess_sections(&s->lim, r, sa);
+        if (c->governing >= 0) /* sec[0]: the plate */
+            c->plate_allow_mpa = sa[0].allowable_mpa, c->plate_alt_mpa = sa[0].alternating_mpa;
     } else {
+        c->governing = e->nsec > 0 ? e->governing : -1;
         /* result.json unreadable: the manifest's assessment, and say so */
         crit_assess(&s->lim, res_outcome(e->status), NAN, &c->a);
         if (e->has_assessment) {
@@ -95,6 +101,7 @@ static void fill_case(dos_store *s, dcase *c)
         }
     }
     c->verdict = c->a.verdict;
+    if (c->governing < 0) c->plate_allow_mpa = c->a.allowable_mpa, c->plate_alt_mpa = c->a.alternating_mpa;
 }
 
 static int cmp_double(const void *a, const void *b)

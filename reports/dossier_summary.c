@@ -135,7 +135,9 @@ void dos_blk_executive_summary(builder *B)
     snprintf(cap, sizeof cap,
              "Per propeller pitch: what its steady cases reached, and the lowest margin of safety "
              "inside the survey range %.0f–%.0f rev/min (normal operation; at the %s)",
-             l->survey_lo_rpm, l->survey_hi_rpm, l->section[0] ? l->section : "critical section");
+             l->survey_lo_rpm, l->survey_hi_rpm,
+             l->nsec > 0 ? "governing section of each case"
+                         : l->section[0] ? l->section : "critical section");
     tbl *t = rpt_table_w(&B->R, 6, cap, heads, "llrrrl", W);
     for (int p = 0; p < s->npitch && t; p++) {
         const pitch_row *r = &pr[p];
@@ -240,10 +242,15 @@ void dos_blk_executive_summary(builder *B)
                            "\n%d. The survey of 14 CFR 33.43(a) is an engine test: this analysis "
                            "defines where it must look and does not replace it.",
                            ++n);
+    char secs[160];
+    if (l->nsec > 0)
+        snprintf(secs, sizeof secs, "%d named critical sections", l->nsec);
+    else
+        snprintf(secs, sizeof secs, "%s", l->section[0] ? l->section : "critical section");
     g_string_append_printf(open,
                            "\n%d. Not covered: bending vibration, stresses at sections other than the "
                            "%s, accessory drives and mountings (33.43(c)).",
-                           ++n, l->section[0] ? l->section : "critical section");
+                           ++n, secs);
     int synth = 0;
     for (int i = 0; i < s->nmeas; i++) synth += s->meas[i].e && s->meas[i].e->synthetic;
     if (!s->nmeas)
@@ -275,7 +282,7 @@ void dos_blk_compliance_matrix(builder *B)
             ntr++;
             ntr_fail += s->c[i].a.v == CRIT_V_FAIL;
         }
-    char a_txt[400], b_txt[400], d_txt[300], cse[400];
+    char a_txt[400], b_txt[600], d_txt[300], cse[400];
     const char *a_st, *b_st, *d_st, *cse_st;
     /* (a) the survey range, steady and transient, on the endurance-test propeller */
     if (cert >= 0 && isfinite(pr[cert].reached) && pr[cert].reached >= l->survey_hi_rpm - 0.5) {
@@ -313,6 +320,20 @@ void dos_blk_compliance_matrix(builder *B)
                  rated_bad, fd->nrated,
                  ntr_fail ? ", transients failing the transient criterion (Miner damage)" : "",
                  l->allowable_mpa, l->section);
+    }
+    /* with named sections: where the lowest margin of the survey is */
+    if (l->nsec > 0) {
+        const dcase *w = NULL;
+        for (int k = 0; k < s->ncase; k++) {
+            const dcase *c = &s->c[k];
+            if (c->governing >= 0 && isfinite(c->a.margin) && (!w || c->a.margin < w->a.margin))
+                w = c;
+        }
+        size_t n = strlen(b_txt);
+        if (w)
+            snprintf(b_txt + n, sizeof b_txt - n,
+                     " The lowest margin, %+.3f (%s), is at the governing section %s.",
+                     w->a.margin, w->id, l->sec[w->governing].name);
     }
     /* (d) misfire */
     if (fd->misfire_cylinder) {
