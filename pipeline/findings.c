@@ -47,6 +47,14 @@ static void print_limits(FILE *f, const crit_limits *l)
             "             reliability %.4f / (Kf %.4g x safety factor %.2f)\n",
             l->allowable_mpa, l->endurance_unnotched_mpa, l->k_surface, l->k_size, l->k_reliability,
             l->kf_notch, l->safety_factor);
+    for (int k = 0; k < l->nsec; k++) { /* the named sections (the first is the one above) */
+        const crit_section *x = &l->sec[k];
+        fprintf(f, "  section %d  %s: segment %d, %s end, R %.4g mm%s; Kf %.4g", k + 1, x->name,
+                x->segment + 1, x->end ? "propeller" : "engine", x->radius_mm,
+                x->radius_given ? " (given)" : " (stiffness radius)", x->kf_notch);
+        if (x->kt > 0) fprintf(f, " = 1 + q %.3g x (Kt %.3g - 1)", x->q, x->kt);
+        fprintf(f, ", size %.4g: allowable %.2f MPa\n", x->k_size, x->allowable_mpa);
+    }
 }
 
 void fnd_print_matrix(FILE *f, const mx_matrix *m)

@@ -15,7 +15,9 @@
  *   limits:                          DESIGN.md §4b; see saito450-survey.yaml for the reasoning
  *     material, uts_mpa, endurance_ratio | endurance_unnotched_mpa,
  *     factors: {surface, size, reliability (optional), notch_kf}, safety_factor
- *     (or allowable_alternating_mpa directly), rated_rpm: {idle, max_continuous, takeoff, overspeed}
+ *     (or allowable_alternating_mpa directly), rated_rpm: {idle, max_continuous, takeoff, overspeed},
+ *     sections: [{name, segment, end, radius_mm, size, notch}] (optional, matrix_limits.c: the
+ *     named critical sections; their places are copied into every case's settings, base.nsec)
  *   axes:
  *     pitches_in: [4, 6, 8]
  *     throttles: [1.0]               free-speed cases

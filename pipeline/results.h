@@ -22,6 +22,9 @@
  *     resonance* {freq_hz, amplitude_rad_s, order, centroid_order}, cycle* {crank_deg[], dw_rad_s[],
  *     shear_mpa[]}, spectrum_hz+ {freq_hz[], amplitude_rad_s[]}, phase_plane+ {dtheta_rad[],
  *     omega_rad_s[]}, poincare+ {dtheta_rad[], omega_rad_s[], twist_rad[], twist_rate_rad_s[]},
+ *     sections* [{name, segment (1-based), end (engine | propeller), radius_mm, shear_mpa {mean, max,
+ *     min, alternating}, rainflow {counted, range_mpa[], mean_mpa[], count[]} (transients)}] (only
+ *     with named sections, flexible and full models: the case's settings name them),
  *     rpm_error_pct*, recorded_cycles*, recorded_s*, status (ok | failed | unreachable), reason
  *     (string or null), rhs_evals*, steps*, mean_step_s*, cpu_s; in a store also id, hash and
  *     trace_bytes (ok cases).  * only when the run got that far; + only with RES_JSON_BULK.
@@ -32,12 +35,16 @@
  *     samples_per_rev}, limits {material, uts_mpa, endurance_unnotched_mpa, endurance_ratio,
  *     factors {surface, size, reliability, notch_kf}, safety_factor, allowable_given,
  *     allowable_alternating_mpa, idle_rpm, max_continuous_rpm, takeoff_rpm, overspeed_rpm,
- *     survey_rpm [lo, hi], survey_rule, cse340_rpm, cse340_rule}, cases [{id, hash, settings
+ *     survey_rpm [lo, hi], survey_rule, cse340_rpm, cse340_rule, sections [{name, segment, end,
+ *     radius_mm, radius_given, radius_source, size, size_source, notch {kt, q, kf, kt_source,
+ *     q_source, kf_source}, allowable_alternating_mpa}] (named sections only)}, cases [{id, hash, settings
  *     (res_spec_json + group), status, reason, assessment {verdict, alternating_mpa, margin,
  *     allowable_mpa, miner* {sn {tau_u_mpa, tau_u_from_uts, reduction, f_1000, n_knee, k2,
  *     tau_1000_mpa, tau_e_mpa, b, k_sn, safety_factor}, d_passage, passages, d_total, d_allow,
  *     damage_ratio, passages_allowed, worst_eq_mpa, cycles_damaging, cycles_beyond, pass}
- *     (transients)}, mean_rpm, throttle}], summary {total, ok, failed, unreachable, pending, pass,
+ *     (transients; with sections the governing section's), sections [{name, verdict,
+ *     alternating_mpa, margin, allowable_mpa}] and governing_section (named sections only)},
+ *     mean_rpm, throttle}], summary {total, ok, failed, unreachable, pending, pass,
  *     fail}, complete, restricted [{pitch_in, rpm_lo, rpm_hi, lo_open, hi_open, margin_min,
  *     rpm_worst}], measurements [{capture, sha256, copy, sidecar, sidecar_copy, case, synthetic,
  *     nominal_rpm, result, status, reason, hash, warning}].
