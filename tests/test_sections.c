@@ -192,6 +192,107 @@ static void test_lower_allowable_governs(void **state)
     res_case_clear(&r);
 }
 
+/* The rigid model records no section (no twist); a section off the shaft is refused */
+static void test_rigid_and_bad_section(void **state)
+{
+    (void)state;
+    eng_model *e = model(0);
+    sys_case cs = {.kind = SYS_RIGID, .pitch_in = 6, .throttle = 0.5, .throttle_end = 0.5,
+                   .zeta1 = -1, .zeta_internal = -1};
+    cs.nsec = all_ends(e, cs.sec);
+    sys_model *s = NULL;
+    tv_err err = {0};
+    assert_int_equal(sys_new(&s, e, &cs, &err), 0);
+    assert_int_equal(s->nsec, 0);
+    sys_free(s);
+    cs.kind = SYS_FULL;
+    cs.sec[3].seg = 4; /* the reference shaft has segments 0 .. 3 */
+    assert_int_equal(sys_new(&s, e, &cs, &err), TV_EINPUT);
+    tvt_assert_contains(err.msg, "stress section 4: segment 5 of 4", __FILE__, __LINE__);
+    assert_null(s);
+    eng_free(e);
+}
+
+/* result.json's sections and the manifest's limits.sections read back as written */
+static void test_json_roundtrip(void **state)
+{
+    (void)state;
+    res_case r, b;
+    res_case_init(&r);
+    r.status = RES_OK;
+    r.has_post = 1;
+    r.spec.kind = CASE_TRANSIENT;
+    r.post.transient = 1;
+    r.post.mean_rpm = 4321.5;
+    r.post.shear_mean = 4.2, r.post.shear_max = r.post.tr_peak_max = 38.85;
+    r.post.shear_min = r.post.tr_peak_min = -31.3;
+    r.post.shear_alt = r.post.tr_alt_max = 35.075;
+    r.post.tr_rpm_start = r.post.tr_rpm_end = r.post.tr_rpm_max = r.post.tr_rpm_min = 4321.5;
+    r.post.tr_ramp_start_s = r.post.tr_ramp_end_s = r.post.tr_hold_s = 0.5;
+    r.post.cyc_worst = -1;
+    r.recorded_s = 2.5;
+    r.spec.nsec = r.post.nsec = 2;
+    for (int k = 0; k < 2; k++) {
+        snprintf(r.spec.sec[k].name, sizeof r.spec.sec[k].name, "section %c", 'A' + k);
+        r.spec.sec[k].segment = 3 - 2 * k;
+        r.spec.sec[k].end = 1 - k;
+        r.spec.sec[k].radius_m = k ? 5.385e-3 : 0;
+        post_section *x = &r.post.sec[k];
+        x->radius_mm = k ? 5.385 : 6.0;
+        x->mean = 4.2 + k, x->max = 38.85 + k, x->min = -31.3 - k, x->alt = 35.075 + k;
+        x->nrf = 2;
+        x->rf_range = malloc(2 * sizeof(double));
+        x->rf_mean = malloc(2 * sizeof(double));
+        x->rf_count = malloc(2 * sizeof(double));
+        x->rf_range[0] = 70.14, x->rf_range[1] = 3.02;
+        x->rf_mean[0] = 4.1, x->rf_mean[1] = -0.3;
+        x->rf_count[0] = 0.5, x->rf_count[1] = 17;
+        x->rf_counted = 17.5;
+    }
+    json_t *j = res_case_to_json(&r, 0);
+    tv_err err = {0};
+    int rc = res_case_from_json(j, &b, "result.json", &err);
+    if (rc) print_error("%s\n", err.msg);
+    assert_int_equal(rc, 0);
+    assert_int_equal(b.post.nsec, 2);
+    assert_int_equal(b.spec.nsec, 2);
+    for (int k = 0; k < 2; k++) {
+        assert_string_equal(b.spec.sec[k].name, r.spec.sec[k].name);
+        assert_int_equal(b.spec.sec[k].segment, r.spec.sec[k].segment);
+        assert_int_equal(b.spec.sec[k].end, r.spec.sec[k].end);
+        assert_close(b.spec.sec[k].radius_m, r.spec.sec[k].radius_m, 1e-15, 0);
+        const post_section *x = &r.post.sec[k], *y = &b.post.sec[k];
+        assert_close(y->radius_mm, x->radius_mm, 0, 0);
+        assert_close(y->alt, x->alt, 0, 0);
+        assert_close(y->mean, x->mean, 0, 0);
+        assert_int_equal(y->nrf, 2);
+        assert_close(y->rf_range[0], 70.14, 0, 0);
+        assert_close(y->rf_count[1], 17, 0, 0);
+        assert_close(y->rf_counted, 17.5, 0, 0);
+    }
+    json_decref(j);
+    res_case_clear(&b);
+    res_case_clear(&r);
+
+    mx_matrix *m = NULL;
+    assert_int_equal(mx_load(&m, SURVEY, &err), 0);
+    json_t *lj = res_limits_json(&m->limits);
+    crit_limits l;
+    assert_int_equal(res_limits_from_json(lj, &l, "manifest.json", &err), 0);
+    assert_int_equal(l.nsec, 2);
+    for (int k = 0; k < 2; k++) {
+        assert_string_equal(l.sec[k].name, m->limits.sec[k].name);
+        assert_close(l.sec[k].allowable_mpa, m->limits.sec[k].allowable_mpa, 0, 0);
+        assert_close(l.sec[k].kf_notch, m->limits.sec[k].kf_notch, 0, 0);
+        assert_close(l.sec[k].k_size, m->limits.sec[k].k_size, 0, 0);
+        assert_int_equal(l.sec[k].segment, m->limits.sec[k].segment);
+        assert_int_equal(l.sec[k].end, m->limits.sec[k].end);
+        assert_string_equal(l.sec[k].kt_source, m->limits.sec[k].kt_source);
+    }
+    json_decref(lj);
+    mx_free(m);
+}
+
 /* the survey matrix with one text replaced, in a fresh folder, loaded: its error text (caller
  * frees), the path in *path (caller frees) */
 static char *load_variant(const char *from, const char *to, char **path)
@@ -234,7 +335,9 @@ static void expect_error(const char *from, const char *to, const char *needle, c
         else col++;
     }
     char *want = g_strdup_printf("%s:%d:%d: %s: %s", path, line, col, keypath, what);
-    print_message("# %s\n", msg);
+    gchar **lines = g_strsplit(msg, "\n", -1); /* every line a comment of the test output */
+    for (gchar **l = lines; *l; l++) print_message("# %s\n", *l);
+    g_strfreev(lines);
     tvt_assert_contains(msg, want, __FILE__, __LINE__);
     g_free(want);
     free(text);
@@ -301,6 +404,8 @@ int main(void)
         cmocka_unit_test(test_static_twist_closed_form),
         cmocka_unit_test(test_full_equals_reduced_all_modes),
         cmocka_unit_test(test_lower_allowable_governs),
+        cmocka_unit_test(test_rigid_and_bad_section),
+        cmocka_unit_test(test_json_roundtrip),
         cmocka_unit_test(test_matrix_errors),
         cmocka_unit_test(test_no_sections_no_change),
     };
