@@ -113,6 +113,26 @@ int exp_tables_write(const store_rd *r, const char *dir, char **names, tv_err *e
         row_end(&c);
     }
     if ((rc = save(&c, dir, "cases.csv", nm, err))) goto done;
+    /* named sections (limits.sections): each case's verdict at each, the governing one marked */
+    if (m->limits.nsec > 0) {
+        static const char *const HS[] = {"id", "section", "alternating_mpa", "allowable_mpa",
+                                         "margin", "verdict", "governing", NULL};
+        header(&c, HS);
+        for (int i = 0; i < m->ncase; i++) {
+            const res_entry *e = &m->cases[i];
+            for (int k = 0; e->has_assessment && k < e->nsec; k++) {
+                field(&c, e->id);
+                field(&c, e->spec.sec[k].name);
+                num(&c, e->sec_a[k].alternating_mpa);
+                num(&c, e->sec_a[k].allowable_mpa);
+                num(&c, e->sec_a[k].margin);
+                field(&c, e->sec_a[k].verdict);
+                inum(&c, k == e->governing);
+                row_end(&c);
+            }
+        }
+        if ((rc = save(&c, dir, "sections.csv", nm, err))) goto done;
+    }
     /* orders of the steady cases */
     static const char *const HO[] = {"id", "pitch_in", "mean_rpm", "order", "shear_amplitude_mpa",
                                      NULL};

@@ -2,7 +2,10 @@
  * tools (`tvcert export STORE --tables`), read through the one store reader (store.h):
  *
  *   cases.csv                every case: settings, status, mean speed, alternating shear,
- *                            allowable, margin, verdict, reason
+ *                            allowable, margin, verdict, reason (a case's governing section's,
+ *                            with named sections)
+ *   sections.csv             only with named sections (limits.sections): per case and section the
+ *                            alternating shear, allowable, margin, verdict, governing (1 / 0)
  *   orders.csv               the shear amplitude of every order of every steady case that ran
  *                            (long format: one row per case and order)
  *   critical_speeds.csv      the critical speeds in the survey range (freevib.json)
