@@ -326,14 +326,18 @@ void dos_blk_compliance_matrix(builder *B)
         const dcase *w = NULL;
         for (int k = 0; k < s->ncase; k++) {
             const dcase *c = &s->c[k];
-            if (c->governing >= 0 && isfinite(c->a.margin) && (!w || c->a.margin < w->a.margin))
+            /* misfire cases establish conditions of safe operation, not 33.43(b) */
+            if (c->governing >= 0 && !c->misfire && isfinite(c->a.margin) &&
+                (!w || c->a.margin < w->a.margin))
                 w = c;
         }
         size_t n = strlen(b_txt);
         if (w)
             snprintf(b_txt + n, sizeof b_txt - n,
-                     " The lowest margin, %+.3f (%s), is at the governing section %s.",
-                     w->a.margin, w->id, l->sec[w->governing].name);
+                     " The lowest margin, %+.3f (%s%s), is at its governing section, the %s.",
+                     w->a.margin, w->id,
+                     strcmp(w->kind, "transient") ? "" : ", a transient's damage margin",
+                     l->sec[w->governing].name);
     }
     /* (d) misfire */
     if (fd->misfire_cylinder) {
