@@ -132,7 +132,7 @@ void dos_harm_compare(builder *B, double pitch)
         if (!dos_is_sweep(c) || fabs(c->pitch - pitch) > 1e-9 || c->misfire ||
             strcmp(c->status, "ok") || !c->model || strcmp(c->model, h->model))
             continue;
-        double td = c->a.alternating_mpa, fd = res_harmonic_at(hp, c->mean_rpm);
+        double td = c->plate_alt_mpa, fd = res_harmonic_at(hp, c->mean_rpm); /* both the plate's */
         if (!isfinite(td) || !(td > 0) || !isfinite(fd)) continue;
         pt[n++] = (cmp_pt){c->mean_rpm, td, fd, 100 * (fd - td) / td};
     }

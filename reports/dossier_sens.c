@@ -54,10 +54,10 @@ static int curve_of(const dcase *c, int n, const char *v, double pitch, double *
     for (int i = 0; i < n && k < cap; i++) {
         if (strcmp(c[i].e->spec.variation, v) || c[i].misfire || strcmp(c[i].kind, "rpm") ||
             fabs(c[i].pitch - pitch) > 1e-9 || strcmp(c[i].status, "ok") ||
-            !isfinite(c[i].a.alternating_mpa))
+            !isfinite(c[i].plate_alt_mpa))
             continue;
         xy[k] = c[i].mean_rpm;
-        xy[cap + k] = c[i].a.alternating_mpa;
+        xy[cap + k] = c[i].plate_alt_mpa; /* the torque plate's, as the allowable drawn */
         xy[2 * cap + k] = c[i].target_rpm;
         k++;
     }
@@ -88,8 +88,8 @@ static int envelope(const dos_store *s, double pitch, double *ex, double *ey, in
                 fabs(c->target_rpm - rpm) > 1e-6)
                 continue;
             repeated++;
-            if (!strcmp(c->status, "ok") && isfinite(c->a.alternating_mpa))
-                top = fmax(top, c->a.alternating_mpa);
+            if (!strcmp(c->status, "ok") && isfinite(c->plate_alt_mpa))
+                top = fmax(top, c->plate_alt_mpa);
         }
         if (repeated < s->mf->findings.nsens) continue;
         ex[n] = xy[j];

@@ -89,11 +89,14 @@ static void fill_case(dos_store *s, dcase *c)
             c->plate_allow_mpa = sa[0].allowable_mpa, c->plate_alt_mpa = sa[0].alternating_mpa;
     } else {
         c->governing = e->nsec > 0 ? e->governing : -1;
+        if (c->governing >= 0) /* the manifest's torque plate (sec[0]) */
+            c->plate_allow_mpa = e->sec_a[0].allowable_mpa, c->plate_alt_mpa = e->sec_a[0].alternating_mpa;
         /* result.json unreadable: the manifest's assessment, and say so */
         crit_assess(&s->lim, res_outcome(e->status), NAN, &c->a);
         if (e->has_assessment) {
             c->a.alternating_mpa = e->a.alternating_mpa;
             c->a.margin = e->a.margin;
+            if (e->nsec > 0) c->a.allowable_mpa = e->a.allowable_mpa; /* its governing section's */
             if (e->a.v == CRIT_V_PASS || e->a.v == CRIT_V_FAIL) {
                 c->a.v = e->a.v;
                 c->a.verdict = crit_verdict_name(e->a.v);

@@ -380,6 +380,57 @@ static void test_matrix_errors(void **state)
                  "{kf: 2", "limits.notch", "with limits.sections each section gives its own");
 }
 
+/* End to end: a small survey with the reference limits and a fillet notch sharp enough (K_t 3.5)
+ * that the fillet governs: the store names the governing section per case, and the dossier tables
+ * the sections, names the governing section on the case pages and notes it in the results table. */
+static void test_store_and_dossier(void **state)
+{
+    (void)state;
+    char *dir = tvt_tmpdir("sections-run");
+    char *abs = g_canonicalize_filename(REF, NULL);
+    char *ref = tvt_read_file(SURVEY);
+    char *cut = strstr(ref, "\naxes:\n");
+    assert_non_null(cut);
+    cut[1] = '\0';
+    GString *t = g_string_new(ref);
+    g_string_append(t, "axes:\n  pitches_in: [6]\n  speeds_rpm: [4000]\n");
+    char *m0 = tvt_write_file(dir, "m0.yaml", t->str);
+    char *eng_line = g_strdup_printf("engine: %s", abs);
+    char *m1 = tvt_variant(m0, dir, "m1.yaml", "engine: ../engines/saito450.yaml", eng_line);
+    char *m2 = tvt_variant(m1, dir, "m2.yaml", "  refine_step_rpm: 10\n", "");
+    char *m = tvt_variant(m2, dir, "m.yaml", "        kt: 1.65\n", "        kt: 3.5\n");
+    char *st = g_build_filename(dir, "store", NULL), *pdf = g_build_filename(dir, "d.pdf", NULL);
+    char *out = NULL, *err = NULL;
+    int rc = tvt_run_tvcert(&out, &err, "run", m, "--out", st, "-q", "-j", "2", NULL);
+    if (rc > 1) print_error("run: %s\n", err ? err : "");
+    assert_true(rc == 0 || rc == 1); /* 1: the survey does not show compliance */
+    free(out), free(err);
+    out = err = NULL;
+    char *mf = g_build_filename(st, "manifest.json", NULL);
+    char *mt = tvt_read_file(mf);
+    tvt_assert_contains(mt, "\"governing_section\": \"crank-journal shoulder fillet\"", __FILE__,
+                        __LINE__);
+    rc = tvt_run_tvcert(&out, &err, "report", st, "-o", pdf, NULL);
+    if (rc) print_error("report: %s\n", err ? err : "");
+    assert_int_equal(rc, 0);
+    char *text = tvt_pdf_text(pdf);
+    tvt_assert_contains(text, "The named critical sections", __FILE__, __LINE__);
+    tvt_assert_contains(text, "governing section: the crank-journal shoulder fillet", __FILE__,
+                        __LINE__);
+    tvt_assert_contains(text, "at the governing section, the crank-journal shoulder fillet",
+                        __FILE__, __LINE__);
+    free(text);
+    free(mt);
+    free(out), free(err);
+    g_free(mf), g_free(st), g_free(pdf), g_free(m), g_free(m2), g_free(m1), g_free(m0);
+    g_free(eng_line);
+    g_string_free(t, TRUE);
+    free(ref);
+    g_free(abs);
+    tvt_rmtree(dir);
+    g_free(dir);
+}
+
 /* Without sections nothing changes: a case's settings carry no "sections" key (its content hash
  * is the one it had), the smoke matrix's cases record none */
 static void test_no_sections_no_change(void **state)
@@ -408,6 +459,7 @@ int main(void)
         cmocka_unit_test(test_json_roundtrip),
         cmocka_unit_test(test_matrix_errors),
         cmocka_unit_test(test_no_sections_no_change),
+        cmocka_unit_test(test_store_and_dossier),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
