@@ -1,5 +1,6 @@
-/* results: the codec of one case's result, its settings, the limits and the bands (results.h).
- * The manifest, free-vibration, measurement and document parts are in results_store.c. */
+/* results: the codec of one case's result and its settings (results.h).  The limits and the bands
+ * are in results_limits.c; the manifest, free-vibration, measurement and document parts in
+ * results_store.c and results_manifest.c. */
 #include "results.h"
 
 #include "base.h"
@@ -205,6 +206,17 @@ json_t *res_spec_json(const case_spec *c)
             json_object_set_new(v, "gas_peak_rise_factor", json_real(c->gas_peak_factor));
         json_object_set_new(j, "variation", v);
     }
+    if (c->nsec > 0) { /* only then: the hashes of a matrix without sections keep */
+        json_t *a = json_array();
+        for (int k = 0; k < c->nsec; k++) {
+            const case_section *x = &c->sec[k];
+            json_t *o = json_pack("{s:s, s:i, s:s}", "name", x->name, "segment", x->segment + 1,
+                                  "end", x->end ? "propeller" : "engine");
+            if (x->radius_m > 0) json_object_set_new(o, "radius_mm", json_real(x->radius_m * 1e3));
+            json_array_append_new(a, o);
+        }
+        json_object_set_new(j, "sections", a);
+    }
     return j;
 }
 
@@ -306,6 +318,20 @@ int res_spec_from_json(const json_t *j, case_spec *c, const char *what, tv_err *
             *at[i] = isfinite(z) && z > 0 ? z : 0;
         }
     }
+    const json_t *sa = rd_get(j, "sections");
+    if (sa && (!json_is_array(sa) || json_array_size(sa) > SYS_MAX_SECTIONS))
+        rd_fail(&R, "sections", "not a list of at most 8 sections");
+    for (size_t q = 0; json_is_array(sa) && q < json_array_size(sa) && q < SYS_MAX_SECTIONS; q++) {
+        const json_t *o = json_array_get(sa, q);
+        case_section *x = &c->sec[c->nsec++];
+        rd_copy(x->name, sizeof x->name, rd_str(&R, o, "name", 1));
+        x->segment = (int)rd_int(&R, o, "segment", 1, 1) - 1;
+        const char *en = rd_str(&R, o, "end", 1);
+        x->end = en && !strcmp(en, "propeller");
+        if (en && !x->end && strcmp(en, "engine")) rd_fail(&R, "sections.end", "not engine or propeller");
+        z = rd_num(&R, o, "radius_mm", 0);
+        x->radius_m = isfinite(z) && z > 0 ? z * 1e-3 : 0;
+    }
     return R.rc;
 }
 
@@ -366,18 +392,66 @@ int res_case_miner(const crit_limits *l, const res_case *r, trn_miner *m, tv_err
     return trn_miner_assess(l, &r->post, r->spec.passages, m, err);
 }
 
-void res_case_assess(const crit_limits *l, const res_case *r, crit_assessment *a)
+int res_case_has_sections(const crit_limits *l, const res_case *r)
 {
+    if (l->nsec <= 0 || !r->has_post || r->post.nsec != l->nsec || r->spec.nsec != l->nsec) return 0;
+    for (int k = 0; k < l->nsec; k++)
+        if (strcmp(r->spec.sec[k].name, l->sec[k].name)) return 0;
+    return 1;
+}
+
+int res_case_section_miner(const crit_limits *l, const res_case *r, int k, trn_miner *m, tv_err *err)
+{
+    if (!res_case_has_sections(l, r) || k < 0 || k >= l->nsec)
+        return tv_err_set(err, TV_EINPUT, "the result holds no shear at section %d", k + 1);
+    if (!r->post.transient || r->spec.kind != CASE_TRANSIENT)
+        return tv_err_set(err, TV_EINPUT, "not a transient case that ran");
+    crit_limits lk;
+    crit_section_limits(l, k, &lk);
+    const post_section *x = &r->post.sec[k];
+    post_result view; /* the section's rainflow cycles where trn_miner_assess reads them */
+    memset(&view, 0, sizeof view);
+    view.transient = 1;
+    view.nrf = x->nrf, view.rf_range = x->rf_range, view.rf_mean = x->rf_mean;
+    view.rf_count = x->rf_count, view.rf_counted = x->rf_counted;
+    return trn_miner_assess(&lk, &view, r->spec.passages, m, err);
+}
+
+/* one section's (or the single section's) verdict from its alternating and mean shear */
+static void assess_one(const crit_limits *l, const res_case *r, int k, crit_assessment *a)
+{
+    double alt = k < 0 ? res_case_alternating(r) : r->post.sec[k].alt;
+    double mean = k < 0 ? (r->has_post ? r->post.shear_mean : 0) : r->post.sec[k].mean;
+    crit_limits lk;
+    if (k >= 0) crit_section_limits(l, k, &lk);
+    const crit_limits *L = k >= 0 ? &lk : l;
     /* the mean shear over the record: the Goodman line's mean stress (criterion.h) */
-    crit_assess_mean(l, res_outcome(r->status), res_case_alternating(r),
-                     r->has_post ? r->post.shear_mean : 0, a);
+    crit_assess_mean(L, res_outcome(r->status), alt, mean, a);
     /* a transient that ran: the transient criterion, Miner damage (transient.h), when the limits
      * give an S-N curve; else the worst cycle against the steady allowable, as above */
     trn_miner m;
     tv_err e = {0};
     if (a->v == CRIT_V_PASS || a->v == CRIT_V_FAIL) {
-        if (!res_case_miner(l, r, &m, &e)) trn_assess(&m, a->alternating_mpa, a->allowable_mpa, a);
+        int rc = k < 0 ? res_case_miner(l, r, &m, &e) : res_case_section_miner(l, r, k, &m, &e);
+        if (!rc) trn_assess(&m, a->alternating_mpa, a->allowable_mpa, a);
     }
+}
+
+int res_case_assess_sections(const crit_limits *l, const res_case *r, crit_assessment *sa)
+{
+    if (!res_case_has_sections(l, r)) return -1;
+    for (int k = 0; k < l->nsec; k++) assess_one(l, r, k, &sa[k]);
+    return crit_governing(sa, l->nsec);
+}
+
+void res_case_assess(const crit_limits *l, const res_case *r, crit_assessment *a)
+{
+    crit_assessment sa[CRIT_MAX_SECTIONS];
+    int g = res_case_assess_sections(l, r, sa);
+    if (g >= 0)
+        *a = sa[g]; /* the case's margin is its lowest section's */
+    else
+        assess_one(l, r, -1, a);
 }
 
 static json_t *order_list(const double *order, const double *v, int n, const char *key)
@@ -504,6 +578,29 @@ static void post_json(const post_result *p, json_t *o, unsigned flags)
     }
 }
 
+/* the shear at each stress section (post.h post_section) with its place on the shaft */
+static json_t *sections_json(const res_case *r)
+{
+    json_t *a = json_array();
+    for (int k = 0; k < r->post.nsec; k++) {
+        const post_section *x = &r->post.sec[k];
+        const case_section *c = &r->spec.sec[k];
+        json_t *o = json_pack("{s:s, s:i, s:s, s:f}", "name", c->name, "segment", c->segment + 1,
+                              "end", c->end ? "propeller" : "engine", "radius_mm", x->radius_mm);
+        json_object_set_new(o, "shear_mpa",
+                            json_pack("{s:f, s:f, s:f, s:f}", "mean", x->mean, "max", x->max, "min",
+                                      x->min, "alternating", x->alt));
+        if (r->post.transient)
+            json_object_set_new(o, "rainflow",
+                                json_pack("{s:f, s:o, s:o, s:o}", "counted", x->rf_counted,
+                                          "range_mpa", wr_arr(x->rf_range, x->nrf), "mean_mpa",
+                                          wr_arr(x->rf_mean, x->nrf), "count",
+                                          wr_arr(x->rf_count, x->nrf)));
+        json_array_append_new(a, o);
+    }
+    return a;
+}
+
 json_t *res_case_to_json(const res_case *r, unsigned flags)
 {
     json_t *j = json_object();
@@ -542,6 +639,7 @@ json_t *res_case_to_json(const res_case *r, unsigned flags)
                                       "at_mean_inertia", r->f1_mean_inertia_hz));
     if (r->has_post) {
         post_json(&r->post, j, flags);
+        if (r->post.nsec > 0) json_object_set_new(j, "sections", sections_json(r));
         if (r->has_rpm_error) json_object_set_new(j, "rpm_error_pct", json_real(r->rpm_error_pct));
         json_object_set_new(j, "recorded_cycles", json_integer(r->recorded_cycles));
         json_object_set_new(j, "recorded_s", json_real(r->recorded_s));
@@ -557,6 +655,42 @@ json_t *res_case_to_json(const res_case *r, unsigned flags)
     if (r->trace_bytes >= 0)
         json_object_set_new(j, "trace_bytes", json_integer((json_int_t)r->trace_bytes));
     return j;
+}
+
+/* an ok case's sections back (optional: results without limits.sections have none) */
+static void read_sections(rd *R, const json_t *j, res_case *r)
+{
+    const json_t *a = rd_get(j, "sections");
+    if (!a) return;
+    if (!json_is_array(a) || json_array_size(a) > SYS_MAX_SECTIONS ||
+        (int)json_array_size(a) != r->spec.nsec) {
+        rd_fail(R, "sections", "not one entry per section of the case");
+        return;
+    }
+    post_result *p = &r->post;
+    p->nsec = (int)json_array_size(a);
+    for (int k = 0; k < p->nsec; k++) {
+        const json_t *o = json_array_get(a, (size_t)k);
+        post_section *x = &p->sec[k];
+        const char *nm = rd_str(R, o, "name", 1);
+        if (nm && strcmp(nm, r->spec.sec[k].name)) rd_fail(R, "sections.name", "not the case's");
+        x->radius_mm = rd_num(R, o, "radius_mm", 1);
+        const json_t *sh = rd_get(o, "shear_mpa");
+        x->mean = rd_num(R, sh, "mean", 1);
+        x->max = rd_num(R, sh, "max", 1);
+        x->min = rd_num(R, sh, "min", 1);
+        x->alt = rd_num(R, sh, "alternating", 1);
+        const json_t *rf = rd_get(o, "rainflow");
+        if (json_is_object(rf)) {
+            int n[3];
+            x->rf_counted = rd_num(R, rf, "counted", 1);
+            x->rf_range = rd_darr(R, rf, "range_mpa", &n[0], 1);
+            x->rf_mean = rd_darr(R, rf, "mean_mpa", &n[1], 1);
+            x->rf_count = rd_darr(R, rf, "count", &n[2], 1);
+            if (n[0] != n[1] || n[0] != n[2]) rd_fail(R, "sections.rainflow", "arrays of unequal length");
+            x->nrf = n[0];
+        }
+    }
 }
 
 /* an order list [{order, key}] into order[] and v[] (at most POST_MAX_ORDERS) */
@@ -712,6 +846,7 @@ int res_case_from_json(const json_t *j, res_case *r, const char *what, tv_err *e
     }
     if ((r->has_post = rd_get(j, "shear_mpa") != NULL)) {
         read_post(&R, j, &r->post);
+        read_sections(&R, j, r);
         r->has_rpm_error = rd_get(j, "rpm_error_pct") != NULL;
         r->rpm_error_pct = rd_num(&R, j, "rpm_error_pct", r->has_rpm_error);
         r->recorded_cycles = (int)rd_int(&R, j, "recorded_cycles", 1, 0);
@@ -722,219 +857,6 @@ int res_case_from_json(const json_t *j, res_case *r, const char *what, tv_err *e
     if (r->status == RES_OK && !r->has_post) rd_fail(&R, "shear_mpa", "missing in an ok result");
     if (R.rc) res_case_clear(r);
     return R.rc;
-}
-
-/* ---- limits and bands --------------------------------------------------------------------- */
-
-json_t *res_limits_json(const crit_limits *l)
-{
-    json_t *j = json_object();
-    json_object_set_new(j, "material", json_string(l->material));
-    json_object_set_new(j, "uts_mpa", json_real(l->uts_mpa));
-    json_object_set_new(j, "endurance_unnotched_mpa", json_real(l->endurance_unnotched_mpa));
-    json_object_set_new(j, "endurance_ratio", json_real(l->endurance_ratio));
-    json_object_set_new(j, "factors",
-                        json_pack("{s:f, s:f, s:f, s:f}", "surface", l->k_surface, "size",
-                                  l->k_size, "reliability", l->k_reliability, "notch_kf",
-                                  l->kf_notch));
-    json_object_set_new(j, "safety_factor", json_real(l->safety_factor));
-    json_object_set_new(j, "allowable_given", json_boolean(l->allowable_given));
-    json_object_set_new(j, "allowable_alternating_mpa", json_real(l->allowable_mpa));
-    json_object_set_new(j, "idle_rpm", json_real(l->idle_rpm));
-    json_object_set_new(j, "max_continuous_rpm", json_real(l->max_continuous_rpm));
-    json_object_set_new(j, "takeoff_rpm", json_real(l->takeoff_rpm));
-    json_object_set_new(j, "overspeed_rpm",
-                        l->overspeed_rpm > 0 ? json_real(l->overspeed_rpm) : json_null());
-    json_object_set_new(j, "survey_rpm", json_pack("[f, f]", l->survey_lo_rpm, l->survey_hi_rpm));
-    json_object_set_new(j, "section", json_string(l->section));
-    json_object_set_new(j, "bending_endurance_ratio", base_json_num(l->bending_ratio > 0 ? l->bending_ratio : NAN));
-    json_object_set_new(j, "torsion_factor", base_json_num(l->torsion_factor > 0 ? l->torsion_factor : NAN));
-    json_object_set_new(j, "reliability",
-                        json_pack("{s:s, s:o}", "level", l->reliability_level, "z",
-                                  base_json_num(l->reliability_z)));
-    json_object_set_new(j, "notch",
-                        json_pack("{s:o, s:o}", "kt", base_json_num(l->kt > 0 ? l->kt : NAN), "q",
-                                  base_json_num(l->kt > 0 ? l->q : NAN)));
-    json_object_set_new(j, "mean_stress",
-                        json_pack("{s:s, s:o, s:s}", "method",
-                                  l->mean_stress == CRIT_MEAN_GOODMAN ? "goodman" : "none",
-                                  "ultimate_shear_mpa",
-                                  base_json_num(l->shear_ultimate_mpa > 0 ? l->shear_ultimate_mpa : NAN),
-                                  "reason", l->mean_reason));
-    json_object_set_new(
-        j, "sources",
-        json_pack("{s:s, s:s, s:s, s:s, s:s, s:s, s:s, s:s, s:s}", "material", l->material_source,
-                  "endurance", l->endurance_source, "surface", l->surface_source, "size",
-                  l->size_source, "kt", l->kt_source, "q", l->q_source, "kf", l->kf_source,
-                  "safety_factor", l->sf_source, "rated_rpm", l->rated_source));
-    json_object_set_new(j, "allowable_source", json_string(l->allowable_source));
-    json_object_set_new(j, "uncertainty",
-                        json_pack("{s:f, s:f, s:s}", "tachometer_rpm", l->tach_rpm,
-                                  "natural_frequency_pct", l->freq_pct, "source",
-                                  l->uncertainty_source));
-    json_object_set_new(j, "refine_step_rpm", json_real(l->refine_step_rpm));
-    json_object_set_new(j, "misfire_step_rpm", json_real(l->misfire_step_rpm));
-    json_object_set_new(j, "certification_propeller",
-                        json_pack("{s:f, s:s}", "pitch_in", l->cert_pitch_in, "source",
-                                  l->cert_source));
-    json_object_set_new(j, "survey_rule", json_string(CRIT_SURVEY_RULE));
-    json_object_set_new(j, "cse340_rpm", json_real(l->cse340_rpm));
-    json_object_set_new(j, "cse340_rule", json_string(CRIT_CSE340_RULE));
-    if (!l->allowable_given) {
-        /* the transient criterion's curve as assessed: the matrix's values or the defaults,
-         * each with its source */
-        fat_sn_params sp;
-        double da;
-        fat_params_of_limits(l, &sp, &da);
-        const fat_sources fs = fat_sources_of_limits(l);
-        json_object_set_new(
-            j, "sn_curve",
-            json_pack("{s:f, s:f, s:f, s:f, s:{s:s, s:s, s:s, s:s}}", "strength_1000", sp.f_1000,
-                      "knee_cycles", sp.n_knee, "second_slope", sp.k2, "damage_allowed", da,
-                      "sources", "strength_1000", fs.f_1000, "knee_cycles", fs.knee,
-                      "second_slope", fs.k2, "damage_allowed", fs.d_allow));
-    }
-    return j;
-}
-
-static double num_or(const json_t *o, const char *k, double dflt)
-{
-    const json_t *v = rd_get(o, k);
-    return json_is_number(v) ? json_number_value(v) : dflt;
-}
-
-int res_limits_from_json(const json_t *j, crit_limits *l, const char *what, tv_err *err)
-{
-    rd R = {what, err, 0};
-    memset(l, 0, sizeof *l);
-    if (!json_is_object(j)) return rd_fail(&R, "limits", "not an object");
-    rd_copy(l->material, sizeof l->material, rd_str(&R, j, "material", 0));
-    const json_t *f = rd_get(j, "factors");
-    l->uts_mpa = num_or(j, "uts_mpa", 0);
-    l->endurance_unnotched_mpa = num_or(j, "endurance_unnotched_mpa", 0);
-    l->endurance_ratio = num_or(j, "endurance_ratio", 0);
-    l->k_surface = num_or(f, "surface", 1);
-    l->k_size = num_or(f, "size", 1);
-    l->k_reliability = num_or(f, "reliability", 1);
-    l->kf_notch = num_or(f, "notch_kf", 1);
-    l->safety_factor = num_or(j, "safety_factor", 1);
-    l->allowable_given = rd_bool(j, "allowable_given");
-    l->allowable_mpa = num_or(j, "allowable_alternating_mpa", NAN);
-    l->idle_rpm = num_or(j, "idle_rpm", NAN);
-    l->max_continuous_rpm = num_or(j, "max_continuous_rpm", NAN);
-    l->takeoff_rpm = num_or(j, "takeoff_rpm", NAN);
-    l->overspeed_rpm = num_or(j, "overspeed_rpm", 0);
-    if (!(l->allowable_mpa > 0) || isnan(l->idle_rpm) || isnan(l->max_continuous_rpm) ||
-        isnan(l->takeoff_rpm))
-        return tv_err_set(err, TV_EINPUT,
-                          "%s: limits: allowable_alternating_mpa, idle_rpm, max_continuous_rpm "
-                          "and takeoff_rpm are required",
-                          what);
-    if (l->endurance_ratio > 0 && l->uts_mpa > 0)
-        l->endurance_unnotched_mpa = l->endurance_ratio * l->uts_mpa;
-    rd_copy(l->section, sizeof l->section, rd_str(&R, j, "section", 0));
-    l->bending_ratio = num_or(j, "bending_endurance_ratio", 0);
-    l->torsion_factor = num_or(j, "torsion_factor", 0);
-    const json_t *rel = rd_get(j, "reliability");
-    rd_copy(l->reliability_level, sizeof l->reliability_level, rd_str(&R, rel, "level", 0));
-    l->reliability_z = num_or(rel, "z", NAN);
-    const json_t *no = rd_get(j, "notch");
-    l->kt = num_or(no, "kt", 0);
-    l->q = num_or(no, "q", 0);
-    const json_t *ms = rd_get(j, "mean_stress");
-    const char *mm = rd_str(&R, ms, "method", 0);
-    l->mean_stress = mm && !strcmp(mm, "goodman") ? CRIT_MEAN_GOODMAN : CRIT_MEAN_NONE;
-    l->shear_ultimate_mpa = num_or(ms, "ultimate_shear_mpa", 0);
-    rd_copy(l->mean_reason, sizeof l->mean_reason, rd_str(&R, ms, "reason", 0));
-    const json_t *src = rd_get(j, "sources");
-    rd_copy(l->material_source, CRIT_SRC, rd_str(&R, src, "material", 0));
-    rd_copy(l->endurance_source, CRIT_SRC, rd_str(&R, src, "endurance", 0));
-    rd_copy(l->surface_source, CRIT_SRC, rd_str(&R, src, "surface", 0));
-    rd_copy(l->size_source, CRIT_SRC, rd_str(&R, src, "size", 0));
-    rd_copy(l->kt_source, CRIT_SRC, rd_str(&R, src, "kt", 0));
-    rd_copy(l->q_source, CRIT_SRC, rd_str(&R, src, "q", 0));
-    rd_copy(l->kf_source, CRIT_SRC, rd_str(&R, src, "kf", 0));
-    rd_copy(l->sf_source, CRIT_SRC, rd_str(&R, src, "safety_factor", 0));
-    rd_copy(l->rated_source, CRIT_SRC, rd_str(&R, src, "rated_rpm", 0));
-    rd_copy(l->allowable_source, CRIT_SRC, rd_str(&R, j, "allowable_source", 0));
-    const json_t *un = rd_get(j, "uncertainty");
-    l->tach_rpm = num_or(un, "tachometer_rpm", 0);
-    l->freq_pct = num_or(un, "natural_frequency_pct", 0);
-    rd_copy(l->uncertainty_source, CRIT_SRC, rd_str(&R, un, "source", 0));
-    l->refine_step_rpm = num_or(j, "refine_step_rpm", 0);
-    l->misfire_step_rpm = num_or(j, "misfire_step_rpm", 0);
-    const json_t *cp = rd_get(j, "certification_propeller");
-    l->cert_pitch_in = num_or(cp, "pitch_in", 0);
-    rd_copy(l->cert_source, CRIT_SRC, rd_str(&R, cp, "source", 0));
-    const json_t *sn = rd_get(j, "sn_curve"); /* optional: older stores assessed on the defaults */
-    if (json_is_object(sn)) {
-        const json_t *ss = rd_get(sn, "sources");
-        l->sn_f_1000 = num_or(sn, "strength_1000", 0);
-        l->sn_knee_cycles = num_or(sn, "knee_cycles", 0);
-        l->sn_k2 = num_or(sn, "second_slope", 0);
-        l->sn_k2_given = rd_get(sn, "second_slope") != NULL;
-        l->sn_d_allow = num_or(sn, "damage_allowed", 0);
-        rd_copy(l->sn_f_1000_source, CRIT_SRC, rd_str(&R, ss, "strength_1000", 0));
-        rd_copy(l->sn_knee_source, CRIT_SRC, rd_str(&R, ss, "knee_cycles", 0));
-        rd_copy(l->sn_k2_source, CRIT_SRC, rd_str(&R, ss, "second_slope", 0));
-        rd_copy(l->sn_d_allow_source, CRIT_SRC, rd_str(&R, ss, "damage_allowed", 0));
-    }
-    crit_limits_derive_ranges(l);
-    return R.rc;
-}
-
-json_t *res_bands_json(const crit_band *b, int n)
-{
-    json_t *a = json_array();
-    for (int i = 0; i < n; i++) {
-        json_t *e = json_pack("{s:f, s:f, s:f, s:b, s:b, s:f, s:f}", "pitch_in", b[i].pitch_in,
-                              "rpm_lo", b[i].rpm_lo, "rpm_hi", b[i].rpm_hi, "lo_open",
-                              b[i].lo_open, "hi_open", b[i].hi_open, "margin_min",
-                              b[i].margin_min, "rpm_worst", b[i].rpm_worst);
-        json_object_set_new(e, "rpm_lo_widened", json_real(b[i].rpm_lo_w));
-        json_object_set_new(e, "rpm_hi_widened", json_real(b[i].rpm_hi_w));
-        json_object_set_new(e, "merged", json_integer(b[i].merged));
-        json_object_set_new(e, "kind",
-                            json_string(b[i].kind == CRIT_BAND_RESONANCE ? "resonance" : "load"));
-        json_object_set_new(e, "order", base_json_num(b[i].order));
-        json_object_set_new(e, "mode", json_integer(b[i].mode));
-        json_object_set_new(e, "critical_rpm", base_json_num(b[i].crit_rpm));
-        json_array_append_new(a, e);
-    }
-    return a;
-}
-
-void rd_bands(rd *R, const json_t *a, crit_band **out, int *n)
-{
-    *out = NULL;
-    *n = 0;
-    if (!json_is_array(a)) {
-        rd_fail(R, "restricted", a ? "not an array" : "missing");
-        return;
-    }
-    size_t m = json_array_size(a);
-    *out = g_new0(crit_band, m > 0 ? m : 1);
-    for (size_t i = 0; i < m; i++) {
-        const json_t *e = json_array_get(a, i);
-        crit_band *b = &(*out)[i];
-        b->pitch_in = rd_num(R, e, "pitch_in", 1);
-        b->rpm_lo = rd_num(R, e, "rpm_lo", 1);
-        b->rpm_hi = rd_num(R, e, "rpm_hi", 1);
-        b->lo_open = rd_bool(e, "lo_open");
-        b->hi_open = rd_bool(e, "hi_open");
-        b->margin_min = rd_num(R, e, "margin_min", 1);
-        b->rpm_worst = rd_num(R, e, "rpm_worst", 1);
-        /* (a store from before the widening: the band as computed) */
-        b->rpm_lo_w = rd_get(e, "rpm_lo_widened") ? rd_num(R, e, "rpm_lo_widened", 1) : b->rpm_lo;
-        b->rpm_hi_w = rd_get(e, "rpm_hi_widened") ? rd_num(R, e, "rpm_hi_widened", 1) : b->rpm_hi;
-        b->merged = (int)rd_int(R, e, "merged", 0, 1);
-        const char *k = rd_str(R, e, "kind", 0);
-        b->kind = k && !strcmp(k, "resonance") ? CRIT_BAND_RESONANCE : CRIT_BAND_LOAD;
-        b->order = rd_num(R, e, "order", 0);
-        b->mode = (int)rd_int(R, e, "mode", 0, 0);
-        b->crit_rpm = rd_num(R, e, "critical_rpm", 0);
-    }
-    *n = (int)m;
 }
 
 /* ---- match keys --------------------------------------------------------------------------- */

@@ -22,6 +22,9 @@
  *     resonance* {freq_hz, amplitude_rad_s, order, centroid_order}, cycle* {crank_deg[], dw_rad_s[],
  *     shear_mpa[]}, spectrum_hz+ {freq_hz[], amplitude_rad_s[]}, phase_plane+ {dtheta_rad[],
  *     omega_rad_s[]}, poincare+ {dtheta_rad[], omega_rad_s[], twist_rad[], twist_rate_rad_s[]},
+ *     sections* [{name, segment (1-based), end (engine | propeller), radius_mm, shear_mpa {mean, max,
+ *     min, alternating}, rainflow {counted, range_mpa[], mean_mpa[], count[]} (transients)}] (only
+ *     with named sections, flexible and full models: the case's settings name them),
  *     rpm_error_pct*, recorded_cycles*, recorded_s*, status (ok | failed | unreachable), reason
  *     (string or null), rhs_evals*, steps*, mean_step_s*, cpu_s; in a store also id, hash and
  *     trace_bytes (ok cases).  * only when the run got that far; + only with RES_JSON_BULK.
@@ -32,12 +35,16 @@
  *     elements_per_segment, record_cycles, rtol, integrator, samples_per_rev}, limits {material, uts_mpa, endurance_unnotched_mpa, endurance_ratio,
  *     factors {surface, size, reliability, notch_kf}, safety_factor, allowable_given,
  *     allowable_alternating_mpa, idle_rpm, max_continuous_rpm, takeoff_rpm, overspeed_rpm,
- *     survey_rpm [lo, hi], survey_rule, cse340_rpm, cse340_rule}, cases [{id, hash, settings
+ *     survey_rpm [lo, hi], survey_rule, cse340_rpm, cse340_rule, sections [{name, segment, end,
+ *     radius_mm, radius_given, radius_source, size, size_source, notch {kt, q, kf, kt_source,
+ *     q_source, kf_source}, allowable_alternating_mpa}] (named sections only)}, cases [{id, hash, settings
  *     (res_spec_json + group), status, reason, assessment {verdict, alternating_mpa, margin,
  *     allowable_mpa, miner* {sn {tau_u_mpa, tau_u_from_uts, reduction, f_1000, n_knee, k2,
  *     tau_1000_mpa, tau_e_mpa, b, k_sn, safety_factor}, d_passage, passages, d_total, d_allow,
  *     damage_ratio, passages_allowed, worst_eq_mpa, cycles_damaging, cycles_beyond, pass}
- *     (transients)}, mean_rpm, throttle}], summary {total, ok, failed, unreachable, pending, pass,
+ *     (transients; with sections the governing section's), sections [{name, verdict,
+ *     alternating_mpa, margin, allowable_mpa}] and governing_section (named sections only)},
+ *     mean_rpm, throttle}], summary {total, ok, failed, unreachable, pending, pass,
  *     fail}, complete, restricted [{pitch_in, rpm_lo, rpm_hi, lo_open, hi_open, margin_min,
  *     rpm_worst}], measurements [{capture, sha256, copy, sidecar, sidecar_copy, case, synthetic,
  *     nominal_rpm, result, status, reason, hash, warning}].
@@ -132,8 +139,19 @@ double res_case_peak_max(const res_case *r);
 double res_case_peak_min(const res_case *r);
 /* The verdict of a case: a steady case by crit_assess_mean (its alternating and mean shear); a
  * transient by the transient criterion, res_case_miner's Miner damage (transient.h trn_assess),
- * or, when the limits give no S-N curve, its worst cycle as a steady case. */
+ * or, when the limits give no S-N curve, its worst cycle as a steady case.  With named sections
+ * (l->nsec > 0) and a result that holds their shear, each section is judged so against its own
+ * limits (crit_section_limits) and the case's verdict is its governing section's (crit_governing:
+ * the lowest margin); a result without them (the rigid model has no twist; a failed or unreachable
+ * case; a store written before sections) is judged at the single section as before. */
 void res_case_assess(const crit_limits *l, const res_case *r, crit_assessment *a);
+/* 1 when r holds the shear at every section of l, in l's order by name */
+int res_case_has_sections(const crit_limits *l, const res_case *r);
+/* Each section's verdict into sa[0..l->nsec); returns the governing section, -1 (sa untouched)
+ * when r does not hold the sections (res_case_has_sections). */
+int res_case_assess_sections(const crit_limits *l, const res_case *r, crit_assessment *sa);
+/* The Miner damage of a transient at section k (its own rainflow cycles and limits). */
+int res_case_section_miner(const crit_limits *l, const res_case *r, int k, trn_miner *m, tv_err *err);
 /* The Miner damage of a transient that ran (its rainflow cycles, its declared passages).
  * TV_EINPUT: not a transient that ran, no rainflow cycles recorded, no S-N curve in the limits. */
 int res_case_miner(const crit_limits *l, const res_case *r, trn_miner *m, tv_err *err);
@@ -356,8 +374,13 @@ typedef struct res_entry {        /* one case in the manifest */
     crit_assessment a;
     double mean_rpm, throttle;    /* NAN when not recorded */
     double dominant_order, dominant_mpa; /* the largest shear order of a steady case, NAN none */
-    int has_miner;                /* a transient assessed by Miner damage (res_case_miner) */
+    int has_miner;                /* a transient assessed by Miner damage (res_case_miner; with
+                                     sections its governing section's) */
     trn_miner miner;
+    /* named sections (limits.sections): each one's verdict and the governing one (-1: none, the
+     * single section's assessment above; nsec 0 then) */
+    int nsec, governing;
+    crit_assessment sec_a[CRIT_MAX_SECTIONS];
 } res_entry;
 
 void res_entry_clear(res_entry *e); /* frees the reason, zeroes e */
