@@ -1,0 +1,116 @@
+/* line: a lumped torsional shaft line — nodes (a lumped inertia each) joined by elements in a tree
+ * (issue 14, the general drivetrain beside the paper's finite-element crankshaft).
+ *
+ * Elements between two nodes a → b:
+ *   LINE_SHAFT     stiffness k (N·m/rad; from geometry k = G·J/L, J = π(D⁴ − d⁴)/32: line_shaft_k),
+ *                  optional viscous c (N·m·s/rad) and loss factor η
+ *   LINE_COUPLING  a flexible coupling: k, viscous c, loss factor η (the same algebra as a shaft)
+ *   LINE_GEAR      an ideal gear stage (no stiffness, no inertia of its own): ω_b = ratio · ω_a,
+ *                  ratio > 0 (a 2.5:1 reduction has ratio 0.4); a and b become one DOF
+ *   LINE_DAMPER    a viscous damper between two nodes of the same speed, c (N·m·s/rad)
+ * and at each node a viscous damper to ground c_ground (N·m·s/rad).  The shafts, couplings and
+ * gears must form a tree over all nodes (dampers may close loops: they carry no kinematics).
+ *
+ * Everything is referred to the speed of the reference node (the crankshaft): a node whose speed is
+ * r times the reference's (the product of the gear ratios on the path from the reference) has the
+ * referred angle φ = θ/r, so its inertia, and the stiffness and damping of an element on its side,
+ * enter by r²:  M = Σ I r²,  K = Σ k r² (e_a − e_b)(e_a − e_b)ᵀ,  C likewise with c (and c_ground
+ * on the diagonal),  D = Σ η k r² (…) — structural damping: the relative damping c = η k/ω at each
+ * frequency ω of a harmonic solve (models/harmonic.h takes D as is).  Torques are reported at the
+ * element's own speed: the physical torque of element e is  T = (k (1 + iη) + iω c) r (φ_a − φ_b)
+ * (a referred torque would be r·T: the power T·rω̄ is the same).
+ *
+ * Free vibration  K φ = ω² M φ  by GSL's gensymmv on the DOFs with inertia; the DOFs without
+ * inertia are condensed out statically (exact: a massless DOF is always in equilibrium), and the
+ * rigid-body mode of the free line (a tree without springs to ground has exactly one) is dropped.
+ *
+ * Validation (line_new, line_set_inertia): TV_EINPUT with the node or element named for a loop, a
+ * node no shaft, coupling or gear reaches, a gear ratio <= 0, a negative or non-finite value, a
+ * stiffness <= 0, an element joining a node to itself, a damper between nodes of different speeds,
+ * and zero inertia that makes the system singular (a group of massless DOFs with no stiffness path
+ * to a DOF with inertia: then nothing fixes its motion, e.g. a line whose every inertia is zero).
+ * Pure numerics, SI units; names are copied (at most LINE_NAME−1 bytes) and used in messages only. */
+#ifndef TV_LINE_H
+#define TV_LINE_H
+
+#include "err.h"
+
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_matrix.h>
+
+#define LINE_NAME 64
+#define LINE_MAX_NODES 256
+
+typedef enum line_kind { LINE_SHAFT, LINE_COUPLING, LINE_GEAR, LINE_DAMPER } line_kind;
+
+typedef struct line_node {
+    char name[LINE_NAME];
+    double inertia;   /* kg·m² at the node's own speed, >= 0 */
+    double c_ground;  /* N·m·s/rad, viscous damper to ground, >= 0 */
+} line_node;
+
+typedef struct line_elem {
+    char name[LINE_NAME];
+    line_kind kind;
+    int a, b;         /* node indices; for a gear, a is the driving side (nearer the reference) */
+    double k;         /* N·m/rad (shaft, coupling: > 0) */
+    double c;         /* N·m·s/rad viscous (shaft, coupling: >= 0; damper: > 0) */
+    double eta;       /* loss factor (shaft, coupling: >= 0) */
+    double ratio;     /* gear: ω_b / ω_a > 0 */
+} line_elem;
+
+typedef struct line_spec {
+    int nnode, nelem;
+    const line_node *node;
+    const line_elem *elem;
+    int ref;          /* the reference (crankshaft) node: speed ratio 1 */
+} line_spec;
+
+typedef struct line_model {
+    int nnode, nelem;
+    line_node *node;  /* copies of the spec */
+    line_elem *elem;
+    int ref;
+    double *speed;    /* [nnode] speed ratio of each node to the reference node */
+    int *dof;         /* [nnode] the DOF of each node (gear-joined nodes share one) */
+    int n;            /* DOFs */
+    double *M, *K, *C, *D; /* n×n row-major, referred (harm_system views them) */
+    /* free vibration workspace */
+    int na;           /* DOFs with inertia */
+    int *act;         /* [n] index among those, −1 for a massless DOF */
+    gsl_matrix *A, *B, *evec, *Kmm, *Kma;
+    gsl_vector *eval;
+    gsl_eigen_gensymmv_workspace *ws;
+} line_model;
+
+/* k = G π (D⁴ − d⁴) / (32 L): shear modulus Pa, length, outer and inner diameter m (0 <= d < D) */
+double line_shaft_k(double G, double length, double d_out, double d_in);
+
+/* Validate the spec, build the referred matrices.  0, TV_EINPUT (the reason naming the node or
+ * element), TV_ENOMEM.  *out is freed by the caller with line_free. */
+int line_new(line_model **out, const line_spec *spec, tv_err *err);
+void line_free(line_model *m);
+
+/* Replace the node inertias (kg·m² at the nodes' own speeds, [nnode]) and re-assemble M: a throw's
+ * inertia frozen at I(θ).  TV_EINPUT as line_new for a negative value or a singular system. */
+int line_set_inertia(line_model *m, const double *inertia, tv_err *err);
+
+/* The number of elastic modes: na − 1 (the DOFs with inertia less the rigid-body mode). */
+int line_elastic_modes(const line_model *m);
+
+/* The nmodes (1 .. line_elastic_modes) lowest elastic natural frequencies, Hz, ascending; shapes
+ * (may be NULL): [nmodes × nnode] mode-major, each node's referred angle, scaled to max |φ| = 1
+ * with the largest component positive.  TV_EINPUT for a bad nmodes, TV_ESOLVER when the
+ * eigensolver fails. */
+int line_modes(line_model *m, int nmodes, double *f_hz, double *shapes, tv_err *err);
+
+/* Torque rows of element e (shaft, coupling or damper; a gear has none: TV_EINPUT), each [n]:
+ * T = (row_k + i·row_d + iω·row_c)·x for a complex referred response x [2n], T at the element's
+ * own speed: row_k = k r (e_a − e_b), row_d = η k r (…), row_c = c r (…).  Any row may be NULL. */
+int line_torque_rows(const line_model *m, int e, double *row_k, double *row_d, double *row_c,
+                     tv_err *err);
+/* The torque of element e at frequency omega from x [2n] into T[2] (the rows above combined). */
+int line_elem_torque(const line_model *m, int e, double omega, const double *x, double *T,
+                     tv_err *err);
+
+#endif
