@@ -742,7 +742,14 @@ int engine_doc_load(engine_doc **out, const char *path, tv_err *err)
         goto done;
     }
     const char *schema = NULL, *s = NULL;
-    if (!cfg_string(d, root, "", "tvcert", &schema) && strcmp(schema, "engine/1"))
+    if (!cfg_string(d, root, "", "tvcert", &schema) && !strcmp(schema, "engine/2")) {
+        /* a valid schema of another reader (engine2_cfg.h): say so, not every engine/1 key missing */
+        cfg_errorf(d, cfg_get(d, root, "tvcert"), "tvcert",
+                   "engine/2 files are supported by modes, check and harmonic so far (this needs "
+                   "an engine/1 file; got '%s')",
+                   schema);
+        goto done;
+    } else if (schema && strcmp(schema, "engine/1"))
         cfg_errorf(d, cfg_get(d, root, "tvcert"), "tvcert",
                    "this is not an engine file of a version tvcert reads: expected 'engine/1' (got '%s')",
                    schema);

@@ -1,0 +1,742 @@
+/* engine2_cfg: the `tvcert: engine/2` schema (see engine2_cfg.h). */
+#include "engine2_cfg.h"
+
+#include "base.h"
+#include "cfg.h"
+#include "textline.h"
+
+#include <glib.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define D2R (M_PI / 180.0)
+#define MM 1e-3
+#define E2_MAX_ROWS 100000
+
+void engine2_doc_free(engine2_doc *e)
+{
+    if (!e) return;
+    g_free(e->path);
+    g_free(e->name);
+    g_free(e->revision);
+    g_free(e->description);
+    g_free(e->reference);
+    g_free(e->curve_path);
+    g_free(e->peak_path);
+    g_free(e->curve_angle);
+    g_free(e->curve_p);
+    g_free(e->peak_rpm);
+    g_free(e->peak_p);
+    json_decref(e->data);
+    json_decref(e->sources);
+    g_free(e);
+}
+
+line_spec engine2_line_spec(const engine2_doc *e)
+{
+    line_spec s = {.nnode = e->nnode, .nelem = e->nelem, .node = e->node, .elem = e->elem,
+                   .ref = e->ref};
+    return s;
+}
+
+slider_pcurve engine2_pcurve(const engine2_doc *e)
+{
+    slider_pcurve c = {.n = e->ncurve, .angle = e->curve_angle, .p = e->curve_p, .cycle = e->cycle,
+                       .fire = e->fire_curve};
+    return c;
+}
+
+int engine2_peak_at(const engine2_doc *e, double rpm, double *p, tv_err *err)
+{
+    int rc = slider_table_at(e->npeak, e->peak_rpm, e->peak_p, rpm, "speed", "rev/min", p, err);
+    if (rc) tv_err_prefix(err, "%s: ", e->peak_path);
+    return rc;
+}
+
+void engine2_frozen_inertia(const engine2_doc *e, double theta, double *inertia)
+{
+    for (int i = 0; i < e->nnode; i++) inertia[i] = e->node[i].inertia;
+    for (int j = 0; j < e->nthrow; j++) {
+        const e2_throw *t = &e->thr[j];
+        /* the node's mean is its published inertia: add the varying part's deviation */
+        double ds;
+        slider_kin(&t->geom, theta - t->fire, NULL, &ds, NULL);
+        inertia[t->node] += t->geom.m_recip * (ds * ds - t->mean_ds2);
+    }
+}
+
+int engine2_elem_index(const engine2_doc *e, const char *name)
+{
+    for (int i = 0; i < e->nelem; i++)
+        if (!strcmp(e->elem[i].name, name)) return i;
+    return -1;
+}
+
+static int node_index(const engine2_doc *e, const char *name)
+{
+    for (int i = 0; i < e->nnode; i++)
+        if (!strcmp(e->node[i].name, name)) return i;
+    return -1;
+}
+
+/* ---- the two CSV files: a header naming both columns with their units, then number pairs ---- */
+
+static int csv_fail(tv_err *err, const char *name, int line, size_t col, const char *what,
+                    const char *got)
+{
+    return tv_err_set(err, TV_EINPUT, "%s:%d:%zu: %s (got %s)", name, line, col + 1, what, got);
+}
+
+/* Read `h0,h1` then rows of two numbers ('#' comments and blank lines skipped); n rows into x, y
+ * (g_new, the caller frees) */
+static int read_csv2(const char *path, const char *h0, const char *h1, double **x, double **y,
+                     int *n, tv_err *err)
+{
+    gchar *text = NULL;
+    gsize len = 0;
+    GError *ge = NULL;
+    if (!g_file_get_contents(path, &text, &len, &ge)) {
+        int rc = tv_err_set(err, TV_EIO, "%s: cannot read: %s", path, ge->message);
+        g_error_free(ge);
+        return rc;
+    }
+    int rc = 0, lineno = 0, header = 0, cap = 64;
+    *n = 0;
+    *x = g_new(double, cap);
+    *y = g_new(double, cap);
+    size_t pos = 0;
+    while (pos < len && !rc) {
+        const char *ln = text + pos;
+        const char *nl = memchr(ln, '\n', len - pos);
+        size_t ll = nl ? (size_t)(nl - ln) : len - pos;
+        pos += ll + (nl ? 1 : 0);
+        lineno++;
+        if (ll > 0 && ln[ll - 1] == '\r') ll--;
+        size_t first = 0;
+        while (first < ll && (ln[first] == ' ' || ln[first] == '\t')) first++;
+        if (first == ll || ln[first] == '#') continue;
+        tl_field f[3];
+        size_t nf = tl_split_csv(ln, ll, f, 3);
+        char got[96];
+        snprintf(got, sizeof got, "'%.*s'", (int)(ll > 80 ? 80 : ll), ln);
+        if (!header) {
+            char want[96];
+            snprintf(want, sizeof want, "the header %s,%s", h0, h1);
+            if (nf != 2 || f[0].e - f[0].b != strlen(h0) || strncmp(ln + f[0].b, h0, strlen(h0)) ||
+                f[1].e - f[1].b != strlen(h1) || strncmp(ln + f[1].b, h1, strlen(h1)))
+                rc = csv_fail(err, path, lineno, 0, want, got);
+            header = 1;
+            continue;
+        }
+        if (nf != 2) {
+            rc = csv_fail(err, path, lineno, 0, "a row is two numbers", got);
+            break;
+        }
+        double v[2];
+        for (int k = 0; k < 2 && !rc; k++) {
+            char g2[64];
+            snprintf(g2, sizeof g2, "'%.*s'", (int)(f[k].e - f[k].b > 40 ? 40 : f[k].e - f[k].b),
+                     ln + f[k].b);
+            if (!tl_parse_num(ln, f[k], &v[k]) || !isfinite(v[k]))
+                rc = csv_fail(err, path, lineno, f[k].b, k ? "a finite number" : "a finite number",
+                              g2);
+        }
+        if (rc) break;
+        if (*n > 0 && !(v[0] > (*x)[*n - 1])) {
+            char g2[64];
+            snprintf(g2, sizeof g2, "%g after %g", v[0], (*x)[*n - 1]);
+            rc = csv_fail(err, path, lineno, f[0].b, "the first column must increase strictly", g2);
+            break;
+        }
+        if (*n >= E2_MAX_ROWS) {
+            rc = csv_fail(err, path, lineno, 0, "too many rows", "more than 100000");
+            break;
+        }
+        if (*n == cap) {
+            cap *= 2;
+            *x = g_renew(double, *x, cap);
+            *y = g_renew(double, *y, cap);
+        }
+        (*x)[*n] = v[0];
+        (*y)[*n] = v[1];
+        (*n)++;
+        /* the row's line for the range checks of the caller */
+    }
+    if (!rc && !header) rc = tv_err_set(err, TV_EINPUT, "%s:1:1: empty file (expected the header %s,%s)", path, h0, h1);
+    g_free(text);
+    return rc;
+}
+
+/* the line number of data row i (0-based) of a CSV, for range errors found after reading */
+static int csv_row_line(const char *path, int row)
+{
+    gchar *text = NULL;
+    gsize len = 0;
+    if (!g_file_get_contents(path, &text, &len, NULL)) return 0;
+    int lineno = 0, seen = -1, found = 0; /* seen: data rows so far, −1 before the header */
+    size_t pos = 0;
+    while (pos < len) {
+        const char *ln = text + pos;
+        const char *nl = memchr(ln, '\n', len - pos);
+        size_t ll = nl ? (size_t)(nl - ln) : len - pos;
+        pos += ll + (nl ? 1 : 0);
+        lineno++;
+        size_t first = 0;
+        while (first < ll && (ln[first] == ' ' || ln[first] == '\t' || ln[first] == '\r')) first++;
+        if (first == ll || ln[first] == '#') continue;
+        if (seen++ == row) {
+            found = lineno;
+            break;
+        }
+    }
+    g_free(text);
+    return found;
+}
+
+static char *resolve(const char *engine_path, const char *rel)
+{
+    if (g_path_is_absolute(rel)) return g_strdup(rel);
+    gchar *dir = g_path_get_dirname(engine_path);
+    gchar *p = g_build_filename(dir, rel, NULL);
+    g_free(dir);
+    return p;
+}
+
+static void load_pressure(cfg_doc *d, cfg_node *root, engine2_doc *e)
+{
+    const char *P = "pressure";
+    cfg_node *pr = cfg_map(d, root, "", "pressure");
+    if (!pr) return;
+    const char *cv = NULL, *pk = NULL;
+    double v;
+    if (!cfg_double(d, pr, P, "firing_tdc_deg", 0, e->cycle / D2R - 1e-9, "deg", &v))
+        e->fire_curve = v * D2R;
+    cfg_double(d, pr, P, "crankcase_pressure_pa", 0, 1e7, "Pa", &e->p_crankcase);
+    if (!cfg_string(d, pr, P, "curve", &cv)) {
+        tv_err ce = {0};
+        e->curve_path = resolve(e->path, cv);
+        if (read_csv2(e->curve_path, "crank_angle_deg", "pressure_mpa", &e->curve_angle, &e->curve_p,
+                      &e->ncurve, &ce)) {
+            cfg_errorf(d, cfg_get(d, pr, "curve"), "pressure.curve", "%s", ce.msg);
+        } else {
+            base_file_sha256(e->curve_path, e->curve_sha256);
+            double cyc = e->cycle / D2R;
+            if (e->ncurve < 2 || e->curve_angle[0] != 0 ||
+                fabs(e->curve_angle[e->ncurve - 1] - cyc) > 1e-9)
+                cfg_errorf(d, cfg_get(d, pr, "curve"), "pressure.curve",
+                           "%s: the curve must cover the %s cycle from 0 to %g deg (got %g .. %g deg)",
+                           e->curve_path, e->four_stroke ? "four-stroke" : "two-stroke", cyc,
+                           e->ncurve ? e->curve_angle[0] : NAN,
+                           e->ncurve ? e->curve_angle[e->ncurve - 1] : NAN);
+            for (int i = 0; i < e->ncurve; i++) {
+                if (!(e->curve_p[i] >= 0)) {
+                    cfg_errorf(d, cfg_get(d, pr, "curve"), "pressure.curve",
+                               "%s:%d:1: pressure must be >= 0 MPa (got %g)", e->curve_path,
+                               csv_row_line(e->curve_path, i), e->curve_p[i]);
+                    break;
+                }
+                e->curve_angle[i] *= D2R;
+                e->curve_p[i] *= 1e6;
+            }
+            if (e->ncurve >= 2 && !(slider_pcurve_peak(&(slider_pcurve){.n = e->ncurve, .p = e->curve_p}) > 0))
+                cfg_errorf(d, cfg_get(d, pr, "curve"), "pressure.curve",
+                           "%s: the curve's peak must be > 0 MPa", e->curve_path);
+        }
+    }
+    if (!cfg_string(d, pr, P, "peak_pressure", &pk)) {
+        tv_err ce = {0};
+        e->peak_path = resolve(e->path, pk);
+        if (read_csv2(e->peak_path, "speed_rpm", "peak_pressure_mpa", &e->peak_rpm, &e->peak_p,
+                      &e->npeak, &ce)) {
+            cfg_errorf(d, cfg_get(d, pr, "peak_pressure"), "pressure.peak_pressure", "%s", ce.msg);
+        } else {
+            base_file_sha256(e->peak_path, e->peak_sha256);
+            if (e->npeak < 1)
+                cfg_errorf(d, cfg_get(d, pr, "peak_pressure"), "pressure.peak_pressure",
+                           "%s: no rows (got only the header)", e->peak_path);
+            for (int i = 0; i < e->npeak; i++) {
+                if (!(e->peak_rpm[i] > 0) || !(e->peak_p[i] > 0)) {
+                    cfg_errorf(d, cfg_get(d, pr, "peak_pressure"), "pressure.peak_pressure",
+                               "%s:%d:1: speed and peak pressure must be > 0 (got %g rev/min, %g MPa)",
+                               e->peak_path, csv_row_line(e->peak_path, i), e->peak_rpm[i],
+                               e->peak_p[i]);
+                    break;
+                }
+                e->peak_p[i] *= 1e6;
+            }
+        }
+    }
+    cfg_finish_map(d, pr, P);
+}
+
+/* ---- the shaft line ---- */
+
+static void load_nodes(cfg_doc *d, cfg_node *sl, engine2_doc *e)
+{
+    cfg_node *ns = cfg_seq(d, sl, "shaft_line", "nodes", 2);
+    int n = cfg_seq_len(ns);
+    if (n > LINE_MAX_NODES) {
+        cfg_errorf(d, ns, "shaft_line.nodes", "at most %d nodes (got %d)", LINE_MAX_NODES, n);
+        n = LINE_MAX_NODES;
+    }
+    e->nnode = n;
+    for (int i = 0; i < n; i++) {
+        char sp[64];
+        cfg_index(sp, sizeof sp, "shaft_line.nodes", i);
+        cfg_node *m = cfg_seq_at(d, ns, i);
+        line_node *nd = &e->node[i];
+        snprintf(nd->name, sizeof nd->name, "node %d", i + 1);
+        if (!cfg_is_map(m)) {
+            cfg_errorf(d, m, sp, "must be a mapping {name, inertia_kg_m2}");
+            continue;
+        }
+        const char *s = NULL;
+        if (!cfg_string(d, m, sp, "name", &s)) {
+            snprintf(nd->name, sizeof nd->name, "%s", s);
+            for (int j = 0; j < i; j++)
+                if (!strcmp(e->node[j].name, s))
+                    cfg_errorf(d, cfg_get(d, m, "name"), sp, "node name '%s' is used twice (nodes %d and %d)",
+                               s, j + 1, i + 1);
+        }
+        cfg_double(d, m, sp, "inertia_kg_m2", 0, 1e6, "kg m^2", &nd->inertia);
+        cfg_finish_map(d, m, sp);
+    }
+}
+
+/* a node named by key of map, −1 (with an error) if none */
+static int named_node(cfg_doc *d, const cfg_node *map, const char *path, const char *key,
+                      const engine2_doc *e)
+{
+    const char *s = NULL;
+    if (cfg_string(d, map, path, key, &s)) return -1;
+    int i = node_index(e, s);
+    if (i < 0) {
+        char kp[96];
+        cfg_errorf(d, cfg_get(d, (cfg_node *)map, key), cfg_join(kp, sizeof kp, path, key),
+                   "no node named '%s' in shaft_line.nodes", s);
+    }
+    return i;
+}
+
+static void load_elements(cfg_doc *d, cfg_node *sl, engine2_doc *e, double G_default)
+{
+    cfg_node *es = cfg_seq(d, sl, "shaft_line", "elements", 1);
+    int n = cfg_seq_len(es);
+    if (n > E2_MAX_ELEMS) {
+        cfg_errorf(d, es, "shaft_line.elements", "at most %d elements (got %d)", E2_MAX_ELEMS, n);
+        n = E2_MAX_ELEMS;
+    }
+    e->nelem = n;
+    static const char *const kinds[] = {"shaft", "coupling", "gear", "damper", NULL};
+    static const line_kind kval[] = {LINE_SHAFT, LINE_COUPLING, LINE_GEAR, LINE_DAMPER};
+    for (int i = 0; i < n; i++) {
+        char sp[64];
+        cfg_index(sp, sizeof sp, "shaft_line.elements", i);
+        cfg_node *m = cfg_seq_at(d, es, i);
+        line_elem *x = &e->elem[i];
+        e->stress_per_nm[i] = NAN;
+        snprintf(x->name, sizeof x->name, "element %d", i + 1);
+        x->ratio = 1;
+        if (!cfg_is_map(m)) {
+            cfg_errorf(d, m, sp, "must be a mapping {name, kind, from, to, ...}");
+            continue;
+        }
+        const char *s = NULL;
+        if (!cfg_string(d, m, sp, "name", &s)) {
+            snprintf(x->name, sizeof x->name, "%s", s);
+            for (int j = 0; j < i; j++)
+                if (!strcmp(e->elem[j].name, s))
+                    cfg_errorf(d, cfg_get(d, m, "name"), sp,
+                               "element name '%s' is used twice (elements %d and %d)", s, j + 1, i + 1);
+        }
+        int k = 0;
+        cfg_enum(d, m, sp, "kind", kinds, &k);
+        x->kind = kval[k];
+        x->a = named_node(d, m, sp, "from", e);
+        x->b = named_node(d, m, sp, "to", e);
+        if (x->a < 0) x->a = 0;
+        if (x->b < 0) x->b = 0;
+        if (x->kind == LINE_GEAR) {
+            cfg_double_gt(d, m, sp, "speed_ratio", 0, 1e3, "", &x->ratio);
+        } else if (x->kind == LINE_DAMPER) {
+            cfg_double_gt(d, m, sp, "damping_nm_s_per_rad", 0, 1e9, "N m s/rad", &x->c);
+        } else {
+            cfg_double_opt(d, m, sp, "damping_nm_s_per_rad", 0, 1e9, "N m s/rad", &x->c);
+            cfg_node *geo = x->kind == LINE_SHAFT ? cfg_map_opt(d, m, sp, "geometry") : NULL;
+            cfg_node *kn = cfg_get(d, m, "stiffness_nm_per_rad");
+            if (geo && kn) {
+                cfg_errorf(d, kn, sp, "give the stiffness or the geometry, not both");
+            } else if (geo) {
+                char gp[96];
+                cfg_join(gp, sizeof gp, sp, "geometry");
+                double L = 0, D = 0, di = 0, G = G_default * 1e-9;
+                cfg_double_gt(d, geo, gp, "length_mm", 0, 1e5, "mm", &L);
+                cfg_double_gt(d, geo, gp, "outer_diameter_mm", 0, 1e4, "mm", &D);
+                cfg_double_opt(d, geo, gp, "inner_diameter_mm", 0, 1e4, "mm", &di);
+                int hasG = cfg_get(d, geo, "shear_modulus_gpa") != NULL;
+                if (hasG) cfg_double_gt(d, geo, gp, "shear_modulus_gpa", 0, 1e3, "GPa", &G);
+                if (!hasG && !(G_default > 0))
+                    cfg_errorf(d, geo, gp,
+                               "needs shear_modulus_gpa (here or in shaft_line.shear_modulus_gpa)");
+                if (D > 0 && di >= D)
+                    cfg_errorf(d, cfg_get(d, geo, "inner_diameter_mm"), gp,
+                               "the bore must be smaller than the outer diameter %g mm (got %g mm)", D, di);
+                else if (L > 0 && D > 0 && G > 0) {
+                    x->k = line_shaft_k(G * 1e9, L * MM, D * MM, di * MM);
+                    double D4 = pow(D * MM, 4) - pow(di * MM, 4);
+                    e->stress_per_nm[i] = 16.0 * D * MM / (M_PI * D4);
+                }
+                cfg_finish_map(d, geo, gp);
+            } else {
+                cfg_double_gt(d, m, sp, "stiffness_nm_per_rad", 0, 1e12, "N m/rad", &x->k);
+            }
+        }
+        cfg_finish_map(d, m, sp);
+    }
+}
+
+static void load_shaft_line(cfg_doc *d, cfg_node *root, engine2_doc *e, const char **ref_name,
+                            cfg_node **ref_node)
+{
+    cfg_node *sl = cfg_map(d, root, "", "shaft_line");
+    if (!sl) return;
+    double G = 0;
+    cfg_double_opt(d, sl, "shaft_line", "shear_modulus_gpa", 1e-3, 1e3, "GPa", &G);
+    *ref_node = cfg_get(d, sl, "reference_node");
+    if (*ref_node) cfg_string(d, sl, "shaft_line", "reference_node", ref_name);
+    load_nodes(d, sl, e);
+    load_elements(d, sl, e, G * 1e9);
+    cfg_finish_map(d, sl, "shaft_line");
+}
+
+/* ---- the throws ---- */
+
+typedef struct crank_defaults {
+    double v[5];
+    int has[5];
+} crank_defaults;
+
+static const char *const crank_key[5] = {"bore_mm", "crank_radius_mm", "rod_length_mm",
+                                         "pin_offset_mm", "reciprocating_mass_kg"};
+static const double crank_lo[5] = {1e-3, 1e-3, 1e-3, -1e4, 0}, crank_hi[5] = {1e4, 1e4, 1e5, 1e4, 1e5};
+
+static void load_throws(cfg_doc *d, cfg_node *root, engine2_doc *e)
+{
+    crank_defaults cd = {{0}, {0}};
+    cfg_node *ct = cfg_map_opt(d, root, "", "cranktrain");
+    if (ct) {
+        for (int k = 0; k < 5; k++)
+            if (cfg_get(d, ct, crank_key[k]))
+                cd.has[k] = !cfg_double(d, ct, "cranktrain", crank_key[k], crank_lo[k], crank_hi[k],
+                                        k == 4 ? "kg" : "mm", &cd.v[k]);
+        cfg_finish_map(d, ct, "cranktrain");
+    }
+    cfg_node *ts = cfg_seq(d, root, "", "throws", 1);
+    int n = cfg_seq_len(ts);
+    if (n > E2_MAX_THROWS) {
+        cfg_errorf(d, ts, "throws", "at most %d throws (got %d)", E2_MAX_THROWS, n);
+        n = E2_MAX_THROWS;
+    }
+    e->nthrow = n;
+    for (int i = 0; i < n; i++) {
+        char sp[64];
+        cfg_index(sp, sizeof sp, "throws", i);
+        cfg_node *m = cfg_seq_at(d, ts, i);
+        e2_throw *t = &e->thr[i];
+        if (!cfg_is_map(m)) {
+            cfg_errorf(d, m, sp, "must be a mapping {node, firing_angle_deg, ...}");
+            continue;
+        }
+        t->node = named_node(d, m, sp, "node", e);
+        if (t->node < 0) t->node = 0;
+        double fa = 0;
+        if (!cfg_double(d, m, sp, "firing_angle_deg", 0, e->cycle / D2R - 1e-9, "deg", &fa))
+            t->fire = fa * D2R;
+        double v[5];
+        for (int k = 0; k < 5; k++) {
+            v[k] = cd.v[k];
+            if (cfg_get(d, m, crank_key[k]))
+                cfg_double(d, m, sp, crank_key[k], crank_lo[k], crank_hi[k], k == 4 ? "kg" : "mm", &v[k]);
+            else if (!cd.has[k])
+                cfg_errorf(d, m, sp, "needs %s (here or in cranktrain)", crank_key[k]);
+        }
+        t->geom.area = M_PI * v[0] * MM * v[0] * MM / 4;
+        t->geom.r = v[1] * MM;
+        t->geom.l = v[2] * MM;
+        t->geom.e = v[3] * MM;
+        t->geom.m_recip = v[4];
+        cfg_finish_map(d, m, sp);
+    }
+    int fo_n = 0;
+    if (!cfg_int_list(d, root, "", "firing_order", n, n, 1, n, e->firing_order, &fo_n)) {
+        int seen[E2_MAX_THROWS] = {0}, dup = 0;
+        for (int k = 0; k < n; k++) dup |= seen[e->firing_order[k] - 1]++;
+        if (dup)
+            cfg_errorf(d, cfg_get(d, root, "firing_order"), "firing_order",
+                       "must name each of the %d cylinders once", n);
+        /* the throws sorted by firing angle must follow the firing order (cyclically) */
+        int idx[E2_MAX_THROWS];
+        for (int k = 0; k < n; k++) idx[k] = k;
+        for (int a = 1; a < n; a++)
+            for (int b = a; b > 0 && e->thr[idx[b]].fire < e->thr[idx[b - 1]].fire; b--) {
+                int tmp = idx[b];
+                idx[b] = idx[b - 1], idx[b - 1] = tmp;
+            }
+        int start = -1;
+        for (int k = 0; k < n; k++)
+            if (e->firing_order[k] == idx[0] + 1) start = k;
+        int ok = !dup && start >= 0;
+        for (int k = 0; k < n && ok; k++) ok = e->firing_order[(start + k) % n] == idx[k] + 1;
+        if (!dup && !ok) {
+            char got[256] = "";
+            for (int k = 0; k < n; k++) {
+                size_t L = strlen(got);
+                snprintf(got + L, sizeof got - L, "%s%d at %g deg", k ? ", " : "", idx[k] + 1,
+                         e->thr[idx[k]].fire / D2R);
+            }
+            cfg_errorf(d, cfg_get(d, root, "firing_order"), "firing_order",
+                       "does not match the throws' firing angles (by angle: %s)", got);
+        }
+    }
+}
+
+/* ---- damping and sections ---- */
+
+/* names in key (one) or keys (a list) of map: calls back with each index */
+static void each_named(cfg_doc *d, cfg_node *m, const char *sp, const char *one, const char *many,
+                       engine2_doc *e, int is_node, void (*fn)(engine2_doc *, int, double, cfg_doc *,
+                                                               cfg_node *, const char *),
+                       double value)
+{
+    cfg_node *a = cfg_get(d, m, one), *b = cfg_get(d, m, many);
+    if (!a == !b) {
+        cfg_errorf(d, m, sp, "give %s or %s (exactly one)", one, many);
+        return;
+    }
+    int cnt = a ? 1 : cfg_seq_len(b);
+    if (b && !cfg_is_seq(b)) {
+        cfg_errorf(d, b, sp, "%s must be a list of names", many);
+        return;
+    }
+    for (int k = 0; k < cnt; k++) {
+        cfg_node *nn = a ? a : cfg_seq_at(d, b, k);
+        const char *s = cfg_scalar(nn);
+        char kp[96];
+        cfg_join(kp, sizeof kp, sp, a ? one : many);
+        if (!s) {
+            cfg_errorf(d, nn, kp, "must be a name");
+            continue;
+        }
+        int i = is_node ? node_index(e, s) : engine2_elem_index(e, s);
+        if (i < 0) {
+            cfg_errorf(d, nn, kp, "no %s named '%s'", is_node ? "node" : "element", s);
+            continue;
+        }
+        fn(e, i, value, d, nn, kp);
+    }
+}
+
+static void set_ground(engine2_doc *e, int i, double c, cfg_doc *d, cfg_node *n, const char *kp)
+{
+    (void)d, (void)n, (void)kp;
+    e->node[i].c_ground += c;
+}
+
+static void set_eta(engine2_doc *e, int i, double eta, cfg_doc *d, cfg_node *n, const char *kp)
+{
+    line_elem *x = &e->elem[i];
+    if (x->kind != LINE_SHAFT && x->kind != LINE_COUPLING)
+        cfg_errorf(d, n, kp, "'%s' is a %s: a loss factor belongs to a shaft or coupling", x->name,
+                   x->kind == LINE_GEAR ? "gear" : "damper");
+    else
+        x->eta = eta;
+}
+
+static void load_damping(cfg_doc *d, cfg_node *root, engine2_doc *e)
+{
+    cfg_node *dm = cfg_map_opt(d, root, "", "damping");
+    if (!dm) return;
+    cfg_node *ab = cfg_get(d, dm, "absolute");
+    for (int i = 0; ab && i < cfg_seq_len(ab); i++) {
+        char sp[64];
+        cfg_index(sp, sizeof sp, "damping.absolute", i);
+        cfg_node *m = cfg_seq_at(d, ab, i);
+        double c = 0;
+        if (!cfg_is_map(m)) {
+            cfg_errorf(d, m, sp, "must be a mapping {node or nodes, c_nm_s_per_rad}");
+            continue;
+        }
+        if (!cfg_double(d, m, sp, "c_nm_s_per_rad", 0, 1e9, "N m s/rad", &c))
+            each_named(d, m, sp, "node", "nodes", e, 1, set_ground, c);
+        cfg_finish_map(d, m, sp);
+    }
+    cfg_node *re = cfg_get(d, dm, "relative");
+    for (int i = 0; re && i < cfg_seq_len(re); i++) {
+        char sp[64];
+        cfg_index(sp, sizeof sp, "damping.relative", i);
+        cfg_node *m = cfg_seq_at(d, re, i);
+        double eta = 0;
+        if (!cfg_is_map(m)) {
+            cfg_errorf(d, m, sp, "must be a mapping {element or elements, loss_factor}");
+            continue;
+        }
+        if (!cfg_double(d, m, sp, "loss_factor", 0, 2, "", &eta))
+            each_named(d, m, sp, "element", "elements", e, 0, set_eta, eta);
+        cfg_finish_map(d, m, sp);
+    }
+    if ((ab && !cfg_is_seq(ab)) || (re && !cfg_is_seq(re)))
+        cfg_errorf(d, dm, "damping", "absolute and relative are lists");
+    cfg_finish_map(d, dm, "damping");
+}
+
+static void load_sections(cfg_doc *d, cfg_node *root, engine2_doc *e)
+{
+    cfg_node *s = cfg_get(d, root, "sections");
+    e->nsec = 0;
+    if (!s) {
+        for (int i = 0; i < e->nelem; i++)
+            if (e->elem[i].kind == LINE_SHAFT || e->elem[i].kind == LINE_COUPLING) e->sec[e->nsec++] = i;
+        return;
+    }
+    if (!cfg_is_seq(s) || cfg_seq_len(s) < 1) {
+        cfg_errorf(d, s, "sections", "must be a list of element names");
+        return;
+    }
+    for (int k = 0; k < cfg_seq_len(s) && e->nsec < E2_MAX_ELEMS; k++) {
+        cfg_node *n = cfg_seq_at(d, s, k);
+        char kp[64];
+        cfg_index(kp, sizeof kp, "sections", k);
+        const char *nm = cfg_scalar(n);
+        int i = nm ? engine2_elem_index(e, nm) : -1;
+        if (i < 0)
+            cfg_errorf(d, n, kp, "no element named '%s'", nm ? nm : "?");
+        else if (e->elem[i].kind == LINE_GEAR)
+            cfg_errorf(d, n, kp, "'%s' is a gear: an ideal gear has no torque of its own (report the "
+                                 "shaft next to it)", nm);
+        else
+            e->sec[e->nsec++] = i;
+    }
+}
+
+/* consistency that needs the whole file: the line, the throws' kinematics and inertia split */
+static void check_physics(cfg_doc *d, cfg_node *root, engine2_doc *e, const char *ref_name,
+                          cfg_node *ref_node)
+{
+    e->ref = e->thr[0].node;
+    if (ref_name) {
+        int r = node_index(e, ref_name);
+        if (r < 0)
+            cfg_errorf(d, ref_node, "shaft_line.reference_node", "no node named '%s'", ref_name);
+        else
+            e->ref = r;
+    }
+    line_spec s = engine2_line_spec(e);
+    line_model *lm = NULL;
+    tv_err le = {0};
+    if (line_new(&lm, &s, &le)) {
+        cfg_errorf(d, cfg_get(d, root, "shaft_line"), "shaft_line", "%s", le.msg);
+        return;
+    }
+    cfg_node *ts = cfg_get(d, root, "throws");
+    /* the node's published inertia less its throws' reciprocating share */
+    double share[LINE_MAX_NODES] = {0};
+    for (int j = 0; j < e->nthrow; j++) {
+        char sp[64];
+        cfg_index(sp, sizeof sp, "throws", j);
+        tv_err ge = {0};
+        if (slider_check(&e->thr[j].geom, &ge)) {
+            cfg_errorf(d, cfg_seq_at(d, ts, j), sp, "%s", ge.msg);
+            continue;
+        }
+        if (fabs(lm->speed[e->thr[j].node] - 1) > 1e-12)
+            cfg_errorf(d, cfg_seq_at(d, ts, j), sp,
+                       "node '%s' turns at %g times the reference node's speed: a throw must be on "
+                       "the crankshaft (speed ratio 1)",
+                       e->node[e->thr[j].node].name, lm->speed[e->thr[j].node]);
+        e->thr[j].mean_ds2 = slider_mean_ds2(&e->thr[j].geom);
+        share[e->thr[j].node] += e->thr[j].geom.m_recip * e->thr[j].mean_ds2;
+    }
+    for (int j = 0; j < e->nthrow; j++) {
+        int nd = e->thr[j].node;
+        e->thr[j].geom.i_rot = e->node[nd].inertia - share[nd];
+        if (!(e->thr[j].geom.i_rot > 0)) {
+            char sp[64];
+            cfg_index(sp, sizeof sp, "throws", j);
+            cfg_errorf(d, cfg_seq_at(d, ts, j), sp,
+                       "node '%s' has %g kg m^2, not more than its throws' mean reciprocating "
+                       "inertia m<s'^2> = %g kg m^2: nothing would be left for the rotating parts",
+                       e->node[nd].name, e->node[nd].inertia, share[nd]);
+        }
+    }
+    line_free(lm);
+}
+
+int engine2_doc_load(engine2_doc **out, const char *path, tv_err *err)
+{
+    *out = NULL;
+    cfg_doc *d = NULL;
+    int rc = cfg_load(&d, path, err);
+    if (rc) return rc;
+    engine2_doc *e = g_new0(engine2_doc, 1);
+    e->path = g_strdup(path);
+    json_t *sources = NULL;
+    cfg_node *root = cfg_root(d);
+    if (!cfg_is_map(root)) {
+        cfg_errorf(d, root, "", "an engine file is a mapping of sections (shaft_line, throws, ...)");
+        goto done;
+    }
+    const char *schema = NULL, *s = NULL;
+    if (!cfg_string(d, root, "", "tvcert", &schema) && strcmp(schema, "engine/2"))
+        cfg_errorf(d, cfg_get(d, root, "tvcert"), "tvcert", "expected 'engine/2' (got '%s')", schema);
+    if (!cfg_string(d, root, "", "name", &s)) e->name = g_strdup(s);
+    if (!cfg_string(d, root, "", "revision", &s)) e->revision = g_strdup(s);
+    if (!cfg_string_opt(d, root, "", "description", &s) && s) e->description = g_strdup(s);
+    if (!cfg_string(d, root, "", "reference", &s)) e->reference = g_strdup(s);
+    static const char *const cycles[] = {"four-stroke", "two-stroke", NULL};
+    int cyc = 0;
+    cfg_enum(d, root, "", "cycle", cycles, &cyc);
+    e->four_stroke = cyc == 0;
+    e->cycle = e->four_stroke ? 4 * M_PI : 2 * M_PI;
+    const char *ref_name = NULL;
+    cfg_node *ref_node = NULL;
+    load_shaft_line(d, root, e, &ref_name, &ref_node);
+    load_throws(d, root, e);
+    load_pressure(d, root, e);
+    cfg_node *ex = cfg_map(d, root, "", "excitation");
+    e->samples = 8192;
+    if (ex) {
+        double nu = e->four_stroke ? 0.5 : 1.0;
+        if (!cfg_double_gt(d, ex, "excitation", "max_order", 0, nu * SLIDER_MAX_HARM, "", &e->max_order) &&
+            fabs(e->max_order / nu - floor(e->max_order / nu + 0.5)) > 1e-9)
+            cfg_errorf(d, cfg_get(d, ex, "max_order"), "excitation.max_order",
+                       "must be a multiple of %g for a %s engine (got %g)", nu, cycles[cyc], e->max_order);
+        cfg_int_opt(d, ex, "excitation", "samples_per_cycle", 64, 1 << 20, &e->samples);
+        if (e->max_order > 0 && e->samples <= 2 * (int)(e->max_order / nu + 0.5))
+            cfg_errorf(d, cfg_get(d, ex, "samples_per_cycle"), "excitation.samples_per_cycle",
+                       "must exceed twice the harmonics of the series (%d) (got %d)",
+                       2 * (int)(e->max_order / nu + 0.5), e->samples);
+        cfg_finish_map(d, ex, "excitation");
+    }
+    load_damping(d, root, e);
+    load_sections(d, root, e);
+    cfg_finish_map(d, root, "");
+    sources = cfg_sources(d);
+    if (cfg_error_count(d) == 0) check_physics(d, root, e, ref_name, ref_node);
+done:
+    rc = cfg_errors_to(d, err);
+    if (!rc) {
+        e->data = cfg_to_json(d);
+        e->sources = sources;
+        sources = NULL;
+        base_file_sha256(path, e->sha256);
+    }
+    json_decref(sources);
+    cfg_free(d);
+    if (rc) {
+        engine2_doc_free(e);
+        return rc;
+    }
+    *out = e;
+    return 0;
+}
