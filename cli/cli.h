@@ -60,6 +60,12 @@ int cli_source_date(time_t *t, const char *prog);
  * *tried (may be NULL) the places looked in, to g_free. */
 char *cli_template_path(const char *name, const char *def, char **tried);
 int cli_check_engine(const char *prog, const char *path);
+/* engine/2 files (cli_line.c): 1 when path's `tvcert:` is engine/2; the verbs' engine/2 paths */
+int cli_is_engine2(const char *path);
+int cli_check_engine2(const char *prog, const char *path);
+int cli_modes_engine2(const char *prog, const char *path, int npos, int nmodes, int json);
+int cli_harmonic_engine2(const char *prog, const char *path, double from, double to, double step,
+                         double max_order, int json, const char *csv);
 int cli_check_matrix(const char *prog, const char *path);
 
 int cli_check(int argc, char **argv);

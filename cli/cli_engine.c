@@ -2,6 +2,7 @@
 #include "cli.h"
 
 #include "engine_cfg.h"
+#include "line.h"
 #include "summary.h"
 
 #include <glib.h>
@@ -51,7 +52,9 @@ int cli_check(int argc, char **argv)
         } else {
             int is_matrix =
                 schema && !strncmp(schema, "matrix/", 7); /* matrix/1, or a version it rejects */
-            r = is_matrix ? cli_check_matrix(argv[0], argv[i]) : cli_check_engine(argv[0], argv[i]);
+            r = is_matrix                            ? cli_check_matrix(argv[0], argv[i])
+                : schema && !strcmp(schema, "engine/2") ? cli_check_engine2(argv[0], argv[i])
+                                                         : cli_check_engine(argv[0], argv[i]);
         }
         g_free(schema);
         fflush(stdout);
@@ -63,7 +66,7 @@ int cli_check(int argc, char **argv)
 
 int cli_modes(int argc, char **argv)
 {
-    int nel = 0, npos = 72, nmodes = 3, json = 0;
+    int nel = 0, npos = 72, nmodes = -1, json = 0; /* modes: 3 (engine/1), all (engine/2) */
     const GOptionEntry entries[] = {
         CLI_NUM("elements-per-segment", 'e',
                 "elements per crankshaft segment (default: the file's)", "N"),
@@ -81,6 +84,9 @@ int cli_modes(int argc, char **argv)
     g_option_context_set_summary(
         ctx, "Free vibration of the coupled engine-crankshaft-propeller system with the\n"
              "engine inertia frozen at each crank angle (paper Fig. 11), on stdout.\n"
+             "An engine/2 file (lumped shaft line with in-line throws): the natural frequencies\n"
+             "with the throws at their mean inertia and over one revolution with each throw\n"
+             "frozen at I(theta); --modes defaults to every elastic mode there.\n"
              "Exit status: 0 ok, 1 the eigenproblem failed, 2 bad input.");
     int rc = cli_parse(ctx, &argc, &argv, entries, nums);
     g_option_context_free(ctx);
@@ -89,6 +95,15 @@ int cli_modes(int argc, char **argv)
         fprintf(stderr, "%s: give one engine file (see --help)\n", argv[0]);
         return 2;
     }
+    if (cli_is_engine2(argv[1])) {
+        if (nel) {
+            fprintf(stderr, "%s: --elements-per-segment: an engine/2 shaft line is lumped (it has "
+                            "no finite-element segments)\n", argv[0]);
+            return 2;
+        }
+        return cli_modes_engine2(argv[0], argv[1], npos, nmodes < 0 ? LINE_MAX_NODES : nmodes, json);
+    }
+    if (nmodes < 0) nmodes = 3;
     tv_err err = {0};
     engine_doc *ed = NULL;
     if (engine_doc_load(&ed, argv[1], &err)) {

@@ -78,6 +78,8 @@ int cli_harmonic(int argc, char **argv)
         "order magnitudes and their shear stresses, and each order's amplitude and phase.\n"
         "The varying inertia's parametric effects and the nonlinear propeller are left out:\n"
         "the time domain (simulate) keeps them.  Every number is range-checked.\n"
+        "An engine/2 file (lumped shaft line, in-line throws) takes only --rpm, --orders,\n"
+        "--json and --csv: full load, the vibratory torque in every shaft element.\n"
         "Exit status: 0 ok, 1 a speed could not be solved, 2 bad input.");
     int rc = cli_parse(ctx, &argc, &argv, entries, nums);
     g_option_context_free(ctx);
@@ -90,6 +92,27 @@ int cli_harmonic(int argc, char **argv)
     rc = 2;
     if (argc != 2) {
         fprintf(stderr, "%s: give one engine file (see --help)\n", argv[0]);
+        goto done;
+    }
+    if (cli_is_engine2(argv[1])) {
+        /* a lumped shaft line at full load: no propeller, throttle or finite-element model */
+        if (!isnan(pitch) || !isnan(throttle) || balance || model || modes >= 0 || !isnan(damping) ||
+            elements || constant) {
+            fprintf(stderr, "%s: an engine/2 file takes only --rpm, --orders, --json and --csv "
+                            "(full load, no propeller; its damping is in the file)\n", argv[0]);
+            goto done;
+        }
+        if (!range) {
+            fprintf(stderr, "%s: --rpm is required\n", argv[0]);
+            goto done;
+        }
+        if (!isnan(orders) && 2 * orders != floor(2 * orders)) {
+            fprintf(stderr, "%s: --orders: must be a multiple of 0.5 (got %g)\n", argv[0], orders);
+            goto done;
+        }
+        if (parse_range(argv[0], range, &hs)) goto done;
+        rc = cli_harmonic_engine2(argv[0], argv[1], hs.rpm_from, hs.rpm_to, hs.rpm_step,
+                                  isnan(orders) ? 0 : orders, json, csv);
         goto done;
     }
     if (isnan(pitch) || !range) {

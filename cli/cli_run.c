@@ -109,8 +109,11 @@ int cli_run(int argc, char **argv)
         goto done;
     }
     if (schema && strcmp(schema, "matrix/1")) {
-        fprintf(stderr, "%s: %s is not a matrix file (its tag is 'tvcert: %s', not matrix/1)\n",
-                argv[0], argv[1], schema);
+        fprintf(stderr, "%s: %s is not a matrix file (its tag is 'tvcert: %s', not matrix/1)%s\n",
+                argv[0], argv[1], schema,
+                strcmp(schema, "engine/2") ? ""
+                                           : "; engine/2 files are supported by modes, check and "
+                                             "harmonic so far");
         g_free(schema);
         goto done;
     }

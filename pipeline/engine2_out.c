@@ -1,0 +1,252 @@
+/* engine2_out: free vibration and the terminal summaries of an engine/2 file (see engine2_out.h). */
+#include "engine2_out.h"
+
+#include <glib.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define R2D (180.0 / M_PI)
+
+void e2_modes_clear(e2_modes *m)
+{
+    if (!m) return;
+    g_free(m->theta);
+    g_free(m->f);
+    g_free(m->f_min);
+    g_free(m->f_max);
+    g_free(m->f_mean);
+    g_free(m->f_at_mean);
+    g_free(m->shape);
+    g_free(m->i_min);
+    g_free(m->i_max);
+    memset(m, 0, sizeof *m);
+}
+
+int e2_modes_compute(const engine2_doc *e, int npos, int nmodes, e2_modes *out, tv_err *err)
+{
+    memset(out, 0, sizeof *out);
+    line_spec s = engine2_line_spec(e);
+    line_model *lm = NULL;
+    int rc = line_new(&lm, &s, err);
+    if (rc) return rc;
+    if (npos < 1) {
+        rc = tv_err_set(err, TV_EINPUT, "modes: at least one crank position (got %d)", npos);
+        goto cleanup;
+    }
+    if (nmodes > line_elastic_modes(lm)) nmodes = line_elastic_modes(lm);
+    if (nmodes < 1) {
+        rc = tv_err_set(err, TV_EINPUT, "modes: the shaft line has no elastic mode");
+        goto cleanup;
+    }
+    const int nn = e->nnode;
+    out->npos = npos;
+    out->nmodes = nmodes;
+    out->nnode = nn;
+    out->dof = lm->n;
+    out->theta = g_new(double, npos);
+    out->f = g_new(double, (size_t)npos * (size_t)nmodes);
+    out->f_min = g_new(double, nmodes);
+    out->f_max = g_new(double, nmodes);
+    out->f_mean = g_new0(double, nmodes);
+    out->f_at_mean = g_new(double, nmodes);
+    out->shape = g_new(double, (size_t)nmodes * (size_t)nn);
+    out->i_min = g_new(double, nn);
+    out->i_max = g_new(double, nn);
+    if ((rc = line_modes(lm, nmodes, out->f_at_mean, out->shape, err))) goto cleanup;
+    double inertia[LINE_MAX_NODES];
+    for (int i = 0; i < nn; i++) out->i_min[i] = out->i_max[i] = e->node[i].inertia;
+    for (int q = 0; q < nmodes; q++) out->f_min[q] = INFINITY, out->f_max[q] = -INFINITY;
+    for (int p = 0; p < npos; p++) {
+        double th = 2 * M_PI * p / npos, *f = &out->f[(size_t)p * (size_t)nmodes];
+        out->theta[p] = th;
+        engine2_frozen_inertia(e, th, inertia);
+        for (int i = 0; i < nn; i++) {
+            out->i_min[i] = fmin(out->i_min[i], inertia[i]);
+            out->i_max[i] = fmax(out->i_max[i], inertia[i]);
+        }
+        if ((rc = line_set_inertia(lm, inertia, err)) || (rc = line_modes(lm, nmodes, f, NULL, err)))
+            goto cleanup;
+        for (int q = 0; q < nmodes; q++) {
+            out->f_min[q] = fmin(out->f_min[q], f[q]);
+            out->f_max[q] = fmax(out->f_max[q], f[q]);
+            out->f_mean[q] += f[q] / npos;
+        }
+    }
+cleanup:
+    line_free(lm);
+    if (rc) e2_modes_clear(out);
+    return rc;
+}
+
+static int is_throw_node(const engine2_doc *e, int i)
+{
+    for (int j = 0; j < e->nthrow; j++)
+        if (e->thr[j].node == i) return 1;
+    return 0;
+}
+
+static json_t *jarr(const double *v, int n, double k)
+{
+    json_t *a = json_array();
+    for (int i = 0; i < n; i++) json_array_append_new(a, json_real(v[i] * k));
+    return a;
+}
+
+static int print_json(FILE *f, const engine2_doc *e, const e2_modes *m, tv_err *err)
+{
+    json_t *j = json_object();
+    json_object_set_new(j, "schema", json_string("engine/2"));
+    json_object_set_new(j, "engine", json_string(e->name));
+    json_object_set_new(j, "revision", json_string(e->revision));
+    json_object_set_new(j, "engine_sha256", json_string(e->sha256));
+    json_object_set_new(j, "dof", json_integer(m->dof));
+    json_t *nodes = json_array(), *in = json_array();
+    for (int i = 0; i < e->nnode; i++) {
+        json_array_append_new(nodes, json_string(e->node[i].name));
+        if (is_throw_node(e, i))
+            json_array_append_new(in, json_pack("{s:s, s:f, s:f, s:f}", "node", e->node[i].name,
+                                                "mean_kg_m2", e->node[i].inertia, "min_kg_m2",
+                                                m->i_min[i], "max_kg_m2", m->i_max[i]));
+    }
+    json_object_set_new(j, "nodes", nodes);
+    json_object_set_new(j, "inertia", in);
+    json_t *modes = json_array();
+    for (int q = 0; q < m->nmodes; q++)
+        json_array_append_new(modes, json_pack("{s:i, s:f, s:f, s:f, s:f}", "mode", q + 1, "f_min_hz",
+                                               m->f_min[q], "f_max_hz", m->f_max[q], "f_mean_hz",
+                                               m->f_mean[q], "f_at_mean_inertia_hz", m->f_at_mean[q]));
+    json_object_set_new(j, "modes", modes);
+    json_t *th = json_array(), *fh = json_array();
+    for (int p = 0; p < m->npos; p++) {
+        json_array_append_new(th, json_real(m->theta[p] * R2D));
+        json_array_append_new(fh, jarr(&m->f[(size_t)p * (size_t)m->nmodes], m->nmodes, 1));
+    }
+    json_object_set_new(j, "sweep", json_pack("{s:o, s:o}", "theta_deg", th, "f_hz", fh));
+    json_t *sh = json_array();
+    for (int q = 0; q < m->nmodes; q++)
+        json_array_append_new(sh, jarr(&m->shape[(size_t)q * (size_t)m->nnode], m->nnode, 1));
+    json_object_set_new(j, "shapes", json_pack("{s:O, s:o}", "nodes", nodes, "theta", sh));
+    int rc = json_dumpf(j, f, JSON_INDENT(1) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12));
+    json_decref(j);
+    if (rc || fputc('\n', f) == EOF) return tv_err_set(err, TV_EIO, "modes: cannot write the JSON");
+    return 0;
+}
+
+static void print_modes_text(FILE *f, const engine2_doc *e, const e2_modes *m, int table)
+{
+    fprintf(f, "natural frequencies (lumped shaft line, %d DOF, rigid-body mode dropped):\n", m->dof);
+    fprintf(f, "  %4s %14s %12s %12s %12s\n", "mode", "mean I (Hz)", "min (Hz)", "max (Hz)",
+            "mean (Hz)");
+    for (int q = 0; q < m->nmodes; q++)
+        fprintf(f, "  %4d %14.2f %12.2f %12.2f %12.2f\n", q + 1, m->f_at_mean[q], m->f_min[q],
+                m->f_max[q], m->f_mean[q]);
+    fprintf(f, "  (mean I: the throws at their mean inertia; min/max/mean: each throw frozen at "
+               "I(theta) over one revolution, %d positions)\n", m->npos);
+    if (!table) return;
+    fprintf(f, "\ncrank angle (deg)");
+    for (int q = 0; q < m->nmodes; q++) fprintf(f, "   f%d (Hz)", q + 1);
+    fprintf(f, "\n");
+    for (int p = 0; p < m->npos; p++) {
+        fprintf(f, "%17.1f", m->theta[p] * R2D);
+        for (int q = 0; q < m->nmodes; q++) fprintf(f, " %9.2f", m->f[(size_t)p * (size_t)m->nmodes + (size_t)q]);
+        fprintf(f, "\n");
+    }
+    fprintf(f, "\nmode shapes at the mean inertia (referred angle, max |theta| = 1):\n  %-16s", "node");
+    for (int q = 0; q < m->nmodes; q++) fprintf(f, "  mode %-3d", q + 1);
+    fprintf(f, "\n");
+    for (int i = 0; i < m->nnode; i++) {
+        fprintf(f, "  %-16s", e->node[i].name);
+        for (int q = 0; q < m->nmodes; q++) fprintf(f, " %8.4f", m->shape[(size_t)q * (size_t)m->nnode + (size_t)i]);
+        fprintf(f, "\n");
+    }
+}
+
+int e2_modes_print(FILE *f, const engine2_doc *e, int npos, int nmodes, int json, tv_err *err)
+{
+    e2_modes m;
+    int rc = e2_modes_compute(e, npos, nmodes, &m, err);
+    if (rc) return rc;
+    if (json) {
+        rc = print_json(f, e, &m, err);
+    } else {
+        fprintf(f, "engine: %s (revision %s, engine/2)\n", e->name, e->revision);
+        fprintf(f, "throw inertia: mean (the file's node inertia), min .. max over a revolution:\n");
+        for (int i = 0; i < e->nnode; i++)
+            if (is_throw_node(e, i))
+                fprintf(f, "  %-16s %.5f kg m^2, %.5f .. %.5f\n", e->node[i].name, e->node[i].inertia,
+                        m.i_min[i], m.i_max[i]);
+        fprintf(f, "\n");
+        print_modes_text(f, e, &m, 1);
+    }
+    e2_modes_clear(&m);
+    return rc;
+}
+
+static const char *kind_word(line_kind k)
+{
+    static const char *const w[] = {"shaft", "coupling", "gear", "damper"};
+    return w[k];
+}
+
+int e2_check_print(FILE *f, const engine2_doc *e, tv_err *err)
+{
+    e2_modes m;
+    int rc = e2_modes_compute(e, 72, 8, &m, err);
+    if (rc) return rc;
+    fprintf(f, "%s: engine file OK (engine/2: lumped shaft line, in-line throws)\n", e->path);
+    fprintf(f, "name: %s, revision %s\n", e->name, e->revision);
+    fprintf(f, "reference (the file's !paper): %s\n", e->reference);
+    fprintf(f, "sha256: %s\n", e->sha256);
+    fprintf(f, "cycle: %s\n", e->four_stroke ? "four-stroke (720 deg)" : "two-stroke (360 deg)");
+    fprintf(f, "\nshaft line: %d nodes, %d elements, %d DOF; reference (crankshaft) node '%s'\n",
+            e->nnode, e->nelem, m.dof, e->node[e->ref].name);
+    fprintf(f, "  %-3s %-16s %14s %16s\n", "#", "node", "inertia kg m^2", "to ground N m s/rad");
+    for (int i = 0; i < e->nnode; i++)
+        fprintf(f, "  %-3d %-16s %14.5g %16.4g\n", i + 1, e->node[i].name, e->node[i].inertia,
+                e->node[i].c_ground);
+    fprintf(f, "  %-26s %-9s %-28s %12s %8s %10s\n", "element", "kind", "from -> to", "k N m/rad",
+            "loss", "c N m s/rad");
+    for (int i = 0; i < e->nelem; i++) {
+        const line_elem *x = &e->elem[i];
+        char ft[80];
+        snprintf(ft, sizeof ft, "%s -> %s", e->node[x->a].name, e->node[x->b].name);
+        if (x->kind == LINE_GEAR)
+            fprintf(f, "  %-26s %-9s %-28s speed ratio %g\n", x->name, kind_word(x->kind), ft, x->ratio);
+        else
+            fprintf(f, "  %-26s %-9s %-28s %12.5g %8.4g %10.4g\n", x->name, kind_word(x->kind), ft,
+                    x->k, x->eta, x->c);
+    }
+    fprintf(f, "\nthrows (cylinder = throw order; firing order");
+    for (int k = 0; k < e->nthrow; k++) fprintf(f, "%s%d", k ? "-" : " ", e->firing_order[k]);
+    fprintf(f, "):\n  %-4s %-14s %7s %9s %9s %9s %8s %12s %12s %12s\n", "cyl", "node", "fire deg",
+            "bore mm", "stroke mm", "rod mm", "m kg", "m<s'^2>", "I_rot", "I min..max");
+    for (int j = 0; j < e->nthrow; j++) {
+        const e2_throw *t = &e->thr[j];
+        fprintf(f, "  %-4d %-14s %7.1f %9.2f %9.3f %9.2f %8.4g %12.6f %12.6f %.5f..%.5f\n", j + 1,
+                e->node[t->node].name, t->fire * R2D, 2 * sqrt(t->geom.area / M_PI) * 1e3,
+                slider_stroke(&t->geom) * 1e3, t->geom.l * 1e3, t->geom.m_recip,
+                t->geom.m_recip * t->mean_ds2, t->geom.i_rot, m.i_min[t->node], m.i_max[t->node]);
+    }
+    fprintf(f, "  (the node's inertia is the throw's mean: I_rot = node - m<s'^2>, kg m^2)\n");
+    slider_pcurve pc = engine2_pcurve(e);
+    fprintf(f, "\npressure curve: %s, %d points, peak %.4g MPa, firing TDC at %g deg, linear "
+               "interpolation; crankcase %.6g MPa\n  sha256 %s\n",
+            e->curve_path, e->ncurve, slider_pcurve_peak(&pc) / 1e6, e->fire_curve * R2D,
+            e->p_crankcase / 1e6, e->curve_sha256);
+    double lo = e->peak_p[0], hi = e->peak_p[0];
+    for (int i = 1; i < e->npeak; i++) lo = fmin(lo, e->peak_p[i]), hi = fmax(hi, e->peak_p[i]);
+    fprintf(f, "peak pressure: %s, %d speeds %.6g .. %.6g rev/min (outside: an error), peak %.4g .. "
+               "%.4g MPa\n  sha256 %s\n",
+            e->peak_path, e->npeak, e->peak_rpm[0], e->peak_rpm[e->npeak - 1], lo / 1e6, hi / 1e6,
+            e->peak_sha256);
+    fprintf(f, "excitation: orders %g .. %g, %d samples per cycle\n", e->four_stroke ? 0.5 : 1.0,
+            e->max_order, e->samples);
+    fprintf(f, "sections (torque reported):");
+    for (int k = 0; k < e->nsec; k++) fprintf(f, "%s '%s'", k ? "," : "", e->elem[e->sec[k]].name);
+    fprintf(f, "\n\n");
+    print_modes_text(f, e, &m, 0);
+    e2_modes_clear(&m);
+    return 0;
+}

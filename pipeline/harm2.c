@@ -1,0 +1,426 @@
+/* harm2: the engine/2 speed sweep in the frequency domain and its output (see harm2.h). */
+#include "harm2.h"
+
+#include "harmonic.h"
+
+#include <errno.h>
+#include <glib.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define RPM (30.0 / M_PI)
+
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static size_t at(int j, int nrpm, int i) { return (size_t)j * (size_t)nrpm + (size_t)i; }
+
+/* everything a speed needs, allocated once */
+typedef struct ctx {
+    const engine2_doc *e;
+    line_model *lm;
+    harm_work *hw;
+    harm_system sys;
+    int nh;
+    double nu, curve_peak;
+    slider_series *ser;  /* [nthrow] */
+    double *F, *x;       /* [2n] */
+    int *m;              /* harmonics 1..nh */
+} ctx;
+
+static void ctx_free(ctx *c)
+{
+    line_free(c->lm);
+    harm_work_free(c->hw);
+    g_free(c->ser);
+    g_free(c->F);
+    g_free(c->x);
+    g_free(c->m);
+}
+
+static int ctx_init(ctx *c, const engine2_doc *e, double max_order, tv_err *err)
+{
+    memset(c, 0, sizeof *c);
+    c->e = e;
+    c->nu = e->four_stroke ? 0.5 : 1.0;
+    c->nh = (int)floor(max_order / c->nu + 0.5);
+    line_spec s = engine2_line_spec(e);
+    int rc = line_new(&c->lm, &s, err);
+    if (rc) return rc;
+    const int n = c->lm->n;
+    if ((rc = harm_work_new(&c->hw, n, c->nh, 0, err))) return rc;
+    c->sys = (harm_system){.n = n, .M = c->lm->M, .K = c->lm->K, .C = c->lm->C, .D = c->lm->D};
+    slider_pcurve pc = engine2_pcurve(e);
+    c->curve_peak = slider_pcurve_peak(&pc);
+    c->ser = g_new(slider_series, e->nthrow);
+    c->F = g_new(double, 2 * n);
+    c->x = g_new(double, 2 * n);
+    c->m = g_new(int, c->nh);
+    for (int k = 0; k < c->nh; k++) c->m[k] = k + 1;
+    for (int j = 0; j < e->nthrow && !rc; j++)
+        if ((rc = slider_throw_series(&e->thr[j].geom, &pc, e->thr[j].fire, c->nh, e->samples,
+                                      &c->ser[j], err)))
+            tv_err_prefix(err, "throw %d (cylinder %d): ", j + 1, j + 1);
+    return rc;
+}
+
+/* harmonic k (1-based) at rpm: x = the referred response */
+static int solve_harmonic(ctx *c, double rpm, int k, tv_err *err)
+{
+    const engine2_doc *e = c->e;
+    double P, w = rpm / RPM;
+    int rc = engine2_peak_at(e, rpm, &P, err);
+    if (rc) return rc;
+    const double scale = P / c->curve_peak;
+    memset(c->F, 0, 2 * (size_t)c->lm->n * sizeof(double));
+    for (int j = 0; j < e->nthrow; j++) {
+        const slider_series *S = &c->ser[j];
+        int d = c->lm->dof[e->thr[j].node];
+        double r = c->lm->speed[e->thr[j].node]; /* 1: throws are on the crankshaft */
+        for (int p = 0; p < 2; p++) {
+            int q = 2 * (k - 1) + p;
+            c->F[2 * d + p] += r * (scale * S->gas[q] - e->p_crankcase * S->cc[q] + w * w * S->in[q]);
+        }
+    }
+    return harm_solve(c->hw, &c->sys, k * c->nu * w, c->F, c->x, err);
+}
+
+/* one speed: T[s][2 nh] per section */
+static int solve_speed(ctx *c, const harm2_out *o, double rpm, double *T, tv_err *err)
+{
+    for (int k = 1; k <= c->nh; k++) {
+        int rc = solve_harmonic(c, rpm, k, err);
+        if (rc) return rc;
+        double om = k * c->nu * rpm / RPM;
+        for (int s = 0; s < o->nsec; s++)
+            if ((rc = line_elem_torque(c->lm, o->sec[s].elem, om, c->x, &T[(size_t)s * 2 * (size_t)c->nh + 2 * (size_t)(k - 1)], err)))
+                return rc;
+    }
+    return 0;
+}
+
+static int order_amp(ctx *c, int elem, int k, double rpm, double *amp, tv_err *err)
+{
+    int rc = solve_harmonic(c, rpm, k, err);
+    double T[2];
+    if (!rc) rc = line_elem_torque(c->lm, elem, k * c->nu * rpm / RPM, c->x, T, err);
+    *amp = rc ? NAN : harm_abs(T);
+    return rc;
+}
+
+static int by_amplitude(const void *a, const void *b)
+{
+    double x = ((const harm2_critical *)a)->order_torque_nm, y = ((const harm2_critical *)b)->order_torque_nm;
+    return (x < y) - (x > y);
+}
+
+/* the crossings of each section (harmcase.c's scan and golden section, per section) */
+static int find_criticals(ctx *c, harm2_out *o, double lo, double hi, double *Tbuf, tv_err *err)
+{
+    int rc = 0;
+    for (int s = 0; s < o->nsec; s++) {
+        harm2_section *sec = &o->sec[s];
+        for (int q = 0; q < o->nmodes; q++)
+            for (int k = 1; k <= c->nh; k++) {
+                double order = k * c->nu, nc = 60 * o->f_hz[q] / order;
+                if (nc < lo || nc > hi || sec->ncrit >= HARM2_MAX_CRIT) continue;
+                double a = fmax(lo, 0.95 * nc), b = fmin(hi, 1.05 * nc), best = -1, xb = nc, v;
+                for (int i = 0; i <= 40; i++) {
+                    double xx = a + (b - a) * i / 40.0;
+                    if ((rc = order_amp(c, sec->elem, k, xx, &v, err))) return rc;
+                    if (v > best) best = v, xb = xx;
+                }
+                double h = (b - a) / 40.0, x0 = fmax(a, xb - h), x3 = fmin(b, xb + h);
+                const double g = 0.5 * (sqrt(5.0) - 1);
+                double x1 = x3 - g * (x3 - x0), x2 = x0 + g * (x3 - x0), v1, v2;
+                if ((rc = order_amp(c, sec->elem, k, x1, &v1, err)) ||
+                    (rc = order_amp(c, sec->elem, k, x2, &v2, err)))
+                    return rc;
+                while (x3 - x0 > 1e-6 * nc) {
+                    if (v1 > v2) {
+                        x3 = x2, x2 = x1, v2 = v1, x1 = x3 - g * (x3 - x0);
+                        if ((rc = order_amp(c, sec->elem, k, x1, &v1, err))) return rc;
+                    } else {
+                        x0 = x1, x1 = x2, v1 = v2, x2 = x0 + g * (x3 - x0);
+                        if ((rc = order_amp(c, sec->elem, k, x2, &v2, err))) return rc;
+                    }
+                }
+                double xp = v1 > v2 ? x1 : x2, vp = fmax(v1, v2);
+                if (vp < best) xp = xb, vp = best; /* the scan's point was higher: keep it */
+                harm2_critical *cr = &sec->crit[sec->ncrit++];
+                cr->mode_hz = o->f_hz[q];
+                cr->order = order;
+                cr->rpm_crossing = nc;
+                cr->rpm_peak = xp;
+                cr->order_torque_nm = vp;
+                if ((rc = solve_speed(c, o, xp, Tbuf, err))) return rc;
+                harm_synth(c->hw, c->nh, c->m, &Tbuf[(size_t)s * 2 * (size_t)c->nh], &cr->torque_alt_nm, NULL);
+            }
+        qsort(sec->crit, (size_t)sec->ncrit, sizeof sec->crit[0], by_amplitude);
+    }
+    return 0;
+}
+
+void harm2_out_clear(harm2_out *o)
+{
+    if (!o) return;
+    g_free(o->rpm);
+    g_free(o->peak_p);
+    g_free(o->order);
+    for (int s = 0; s < o->nsec && o->sec; s++) {
+        g_free(o->sec[s].torque_alt);
+        g_free(o->sec[s].torque_sum);
+        g_free(o->sec[s].amp);
+        g_free(o->sec[s].phase);
+    }
+    g_free(o->sec);
+    memset(o, 0, sizeof *o);
+}
+
+int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err *err)
+{
+    memset(out, 0, sizeof *out);
+    const double nu = e->four_stroke ? 0.5 : 1.0;
+    double max_order = hs->max_order > 0 ? hs->max_order : e->max_order;
+    if (!(hs->rpm_step > 0) || !(hs->rpm_from <= hs->rpm_to) || !isfinite(hs->rpm_from) ||
+        !isfinite(hs->rpm_to) || !isfinite(hs->rpm_step))
+        return tv_err_set(err, TV_EINPUT, "--rpm: FROM must not exceed TO and STEP must be > 0 (got %g:%g:%g)",
+                          hs->rpm_from, hs->rpm_to, hs->rpm_step);
+    double cnt = floor((hs->rpm_to - hs->rpm_from) / hs->rpm_step + 1e-9) + 1;
+    if (cnt > HARM2_MAX_SPEEDS)
+        return tv_err_set(err, TV_EINPUT, "--rpm: %.0f speeds, more than %d", cnt, HARM2_MAX_SPEEDS);
+    if (max_order > e->max_order + 1e-9)
+        return tv_err_set(err, TV_EINPUT,
+                          "--orders: order %g is beyond the excitation series of %s (its "
+                          "excitation.max_order is %g)",
+                          max_order, e->path, e->max_order);
+    if (fabs(max_order / nu - floor(max_order / nu + 0.5)) > 1e-9)
+        return tv_err_set(err, TV_EINPUT, "--orders: must be a multiple of %g for a %s engine (got %g)", nu,
+                          e->four_stroke ? "four-stroke" : "two-stroke", max_order);
+    const int n = (int)cnt;
+    const double last = hs->rpm_from + (n - 1) * hs->rpm_step;
+    double P;
+    int rc = engine2_peak_at(e, hs->rpm_from, &P, err);
+    if (!rc) rc = engine2_peak_at(e, last, &P, err);
+    if (rc) return rc;
+    double c0 = cpu_now();
+    ctx c;
+    double *T = NULL;
+    if ((rc = ctx_init(&c, e, max_order, err))) goto done;
+    const int nh = c.nh;
+    out->nrpm = n;
+    out->norders = nh;
+    out->dof = c.lm->n;
+    out->rpm = g_new(double, n);
+    out->peak_p = g_new(double, n);
+    out->order = g_new(double, nh);
+    for (int k = 0; k < nh; k++) out->order[k] = (k + 1) * nu;
+    snprintf(out->engine, sizeof out->engine, "%s", e->name);
+    snprintf(out->revision, sizeof out->revision, "%s", e->revision);
+    snprintf(out->sha256, sizeof out->sha256, "%s", e->sha256);
+    snprintf(out->reference, sizeof out->reference, "%s", e->reference);
+    out->nmodes = line_elastic_modes(c.lm);
+    if (out->nmodes > 0 && (rc = line_modes(c.lm, out->nmodes, out->f_hz, NULL, err))) goto done;
+    out->nsec = e->nsec;
+    out->sec = g_new0(harm2_section, e->nsec);
+    for (int s = 0; s < e->nsec; s++) {
+        harm2_section *sec = &out->sec[s];
+        const line_elem *x = &e->elem[e->sec[s]];
+        sec->elem = e->sec[s];
+        snprintf(sec->name, sizeof sec->name, "%s", x->name);
+        snprintf(sec->from, sizeof sec->from, "%s", e->node[x->a].name);
+        snprintf(sec->to, sizeof sec->to, "%s", e->node[x->b].name);
+        sec->kind = x->kind;
+        sec->stress_per_nm = e->stress_per_nm[e->sec[s]];
+        sec->torque_alt = g_new(double, n);
+        sec->torque_sum = g_new(double, n);
+        sec->amp = g_new(double, (size_t)nh * (size_t)n);
+        sec->phase = g_new(double, (size_t)nh * (size_t)n);
+    }
+    T = g_new(double, (size_t)e->nsec * 2 * (size_t)nh);
+    for (int i = 0; i < n; i++) {
+        double rpm = hs->rpm_from + i * hs->rpm_step;
+        out->rpm[i] = rpm;
+        if ((rc = engine2_peak_at(e, rpm, &out->peak_p[i], err))) goto done;
+        if ((rc = solve_speed(&c, out, rpm, T, err))) goto done;
+        for (int s = 0; s < out->nsec; s++) {
+            harm2_section *sec = &out->sec[s];
+            const double *Ts = &T[(size_t)s * 2 * (size_t)nh];
+            harm_synth(c.hw, nh, c.m, Ts, &sec->torque_alt[i], &sec->torque_sum[i]);
+            for (int k = 0; k < nh; k++) {
+                sec->amp[at(k, n, i)] = harm_abs(&Ts[2 * k]);
+                sec->phase[at(k, n, i)] = harm_phase_deg(&Ts[2 * k]);
+            }
+        }
+    }
+    if ((rc = find_criticals(&c, out, hs->rpm_from, last, T, err))) goto done;
+    out->cpu_s = cpu_now() - c0;
+done:
+    g_free(T);
+    ctx_free(&c);
+    return rc;
+}
+
+void harm2_print(FILE *f, const harm2_out *o)
+{
+    fprintf(f, "method       frequency domain, orders %g .. %g, full load (pressure curve scaled to "
+               "the peak-pressure table)\n", o->order[0], o->order[o->norders - 1]);
+    fprintf(f, "model        lumped shaft line, %d DOF, throws at their mean inertia + the inertia "
+               "torque -1/2 I' w^2\n", o->dof);
+    fprintf(f, "natural Hz  ");
+    for (int q = 0; q < o->nmodes; q++) fprintf(f, " %.2f", o->f_hz[q]);
+    fprintf(f, "\nvibratory torque (half peak-to-peak of the synthesis), N m, each element at its "
+               "own speed:\n");
+    for (int s = 0; s < o->nsec; s++) fprintf(f, "  e%-2d %s (%s -> %s)\n", s + 1, o->sec[s].name, o->sec[s].from, o->sec[s].to);
+    fprintf(f, "  %8s %8s", "rev/min", "peak MPa");
+    for (int s = 0; s < o->nsec; s++) fprintf(f, "  %8s%-2d", "e", s + 1);
+    fprintf(f, "\n");
+    for (int i = 0; i < o->nrpm; i++) {
+        fprintf(f, "  %8.1f %8.3f", o->rpm[i], o->peak_p[i] / 1e6);
+        for (int s = 0; s < o->nsec; s++) fprintf(f, " %10.2f", o->sec[s].torque_alt[i]);
+        fprintf(f, "\n");
+    }
+    fprintf(f, "largest vibratory torque per element:\n");
+    for (int s = 0; s < o->nsec; s++) {
+        const harm2_section *sc = &o->sec[s];
+        int ib = 0;
+        for (int i = 1; i < o->nrpm; i++)
+            if (sc->torque_alt[i] > sc->torque_alt[ib]) ib = i;
+        fprintf(f, "  %-26s %10.2f N m at %7.1f rev/min", sc->name, sc->torque_alt[ib], o->rpm[ib]);
+        if (isfinite(sc->stress_per_nm))
+            fprintf(f, " (%.3f MPa)", sc->torque_alt[ib] * sc->stress_per_nm / 1e6);
+        if (sc->ncrit)
+            fprintf(f, "\n  %-26s largest critical: order %g x %.2f Hz, peak at %.1f rev/min: order %.2f "
+                       "N m, all orders %.2f N m",
+                    "", sc->crit[0].order, sc->crit[0].mode_hz, sc->crit[0].rpm_peak,
+                    sc->crit[0].order_torque_nm, sc->crit[0].torque_alt_nm);
+        fprintf(f, "\n");
+    }
+    fprintf(f, "cost         %d speeds x %d orders, %.4f s CPU\n", o->nrpm, o->norders, o->cpu_s);
+}
+
+static json_t *jarr(const double *v, int n, double k)
+{
+    json_t *a = json_array();
+    for (int i = 0; i < n; i++)
+        json_array_append_new(a, isfinite(v[i] * k) ? json_real(v[i] * k) : json_null());
+    return a;
+}
+
+static json_t *jfill(int n, double v)
+{
+    json_t *a = json_array();
+    for (int i = 0; i < n; i++) json_array_append_new(a, isfinite(v) ? json_real(v) : json_null());
+    return a;
+}
+
+int harm2_print_json(FILE *f, const harm2_out *o, tv_err *err)
+{
+    static const char *const kinds[] = {"shaft", "coupling", "gear", "damper"};
+    json_t *j = json_object();
+    json_object_set_new(j, "method", json_string("harmonic"));
+    json_object_set_new(j, "schema", json_string("engine/2"));
+    json_object_set_new(j, "engine", json_string(o->engine));
+    json_object_set_new(j, "revision", json_string(o->revision));
+    json_object_set_new(j, "engine_sha256", json_string(o->sha256));
+    json_object_set_new(j, "reference", json_string(o->reference));
+    json_object_set_new(j, "pitch_in", json_null());
+    json_object_set_new(j, "model", json_string("lumped"));
+    json_object_set_new(j, "dof", json_integer(o->dof));
+    json_object_set_new(j, "zeta_fundamental", json_null());
+    json_object_set_new(j, "beta_s", json_null());
+    json_object_set_new(j, "f1_hz", o->nmodes ? json_real(o->f_hz[0]) : json_null());
+    json_object_set_new(j, "natural_frequencies_hz", jarr(o->f_hz, o->nmodes, 1));
+    json_object_set_new(j, "constant_inertia", json_true());
+    json_object_set_new(j, "throttle_mode", json_string("full-load"));
+    json_object_set_new(j, "rpm", jarr(o->rpm, o->nrpm, 1));
+    json_object_set_new(j, "throttle", jfill(o->nrpm, 1.0));
+    json_object_set_new(j, "peak_pressure_mpa", jarr(o->peak_p, o->nrpm, 1e-6));
+    json_object_set_new(j, "orders", jarr(o->order, o->norders, 1));
+    json_t *secs = json_array();
+    for (int s = 0; s < o->nsec; s++) {
+        const harm2_section *sc = &o->sec[s];
+        double k = sc->stress_per_nm / 1e6; /* NaN: no geometry, the stresses are null */
+        json_t *js = json_object();
+        json_object_set_new(js, "name", json_string(sc->name));
+        json_object_set_new(js, "kind", json_string(kinds[sc->kind]));
+        json_object_set_new(js, "from", json_string(sc->from));
+        json_object_set_new(js, "to", json_string(sc->to));
+        json_object_set_new(js, "stress_per_nm_mpa", isfinite(k) ? json_real(k) : json_null());
+        json_object_set_new(js, "vibratory_torque_nm", jarr(sc->torque_alt, o->nrpm, 1));
+        json_object_set_new(js, "torque_sum_nm", jarr(sc->torque_sum, o->nrpm, 1));
+        json_object_set_new(js, "shear_mpa_alt", jarr(sc->torque_alt, o->nrpm, k));
+        json_object_set_new(js, "shear_mpa_sum", jarr(sc->torque_sum, o->nrpm, k));
+        json_t *ords = json_array();
+        for (int q = 0; q < o->norders; q++)
+            json_array_append_new(
+                ords, json_pack("{s:f, s:o, s:o}", "order", o->order[q], "torque_nm",
+                                jarr(&sc->amp[at(q, o->nrpm, 0)], o->nrpm, 1), "phase_deg",
+                                jarr(&sc->phase[at(q, o->nrpm, 0)], o->nrpm, 1)));
+        json_object_set_new(js, "orders", ords);
+        json_t *cr = json_array();
+        for (int c = 0; c < sc->ncrit; c++) {
+            const harm2_critical *x = &sc->crit[c];
+            json_array_append_new(
+                cr, json_pack("{s:f, s:f, s:f, s:f, s:f, s:f}", "mode_hz", x->mode_hz, "order",
+                              x->order, "rpm_crossing", x->rpm_crossing, "rpm_peak", x->rpm_peak,
+                              "order_torque_nm", x->order_torque_nm, "vibratory_torque_nm",
+                              x->torque_alt_nm));
+        }
+        json_object_set_new(js, "criticals", cr);
+        json_array_append_new(secs, js);
+    }
+    json_object_set_new(j, "sections", secs);
+    int rc = json_dumpf(j, f, JSON_INDENT(1) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12));
+    json_decref(j);
+    if (rc || fputc('\n', f) == EOF) return tv_err_set(err, TV_EIO, "harmonic: cannot write the JSON");
+    return 0;
+}
+
+int harm2_write_csv(const char *path, const harm2_out *o, tv_err *err)
+{
+    char *tmp = g_strdup_printf("%s.tmp", path);
+    FILE *f = fopen(tmp, "w");
+    if (!f) {
+        int rc = tv_err_set(err, TV_EIO, "%s: cannot write: %s", tmp, g_strerror(errno));
+        g_free(tmp);
+        return rc;
+    }
+    fputs("rpm,peak_pressure_mpa", f);
+    for (int s = 0; s < o->nsec; s++) {
+        char nm[LINE_NAME];
+        snprintf(nm, sizeof nm, "%s", o->sec[s].name);
+        for (char *c = nm; *c; c++)
+            if (*c == ' ' || *c == ',' || *c == '"') *c = '_';
+        fprintf(f, ",%s_vibratory_torque_nm,%s_torque_sum_nm", nm, nm);
+        for (int q = 0; q < o->norders; q++)
+            fprintf(f, ",%s_order_%g_torque_nm,%s_order_%g_phase_deg", nm, o->order[q], nm, o->order[q]);
+    }
+    fputc('\n', f);
+    for (int i = 0; i < o->nrpm; i++) {
+        fprintf(f, "%.10g,%.10g", o->rpm[i], o->peak_p[i] / 1e6);
+        for (int s = 0; s < o->nsec; s++) {
+            const harm2_section *sc = &o->sec[s];
+            fprintf(f, ",%.10g,%.10g", sc->torque_alt[i], sc->torque_sum[i]);
+            for (int q = 0; q < o->norders; q++)
+                fprintf(f, ",%.10g,%.10g", sc->amp[at(q, o->nrpm, i)], sc->phase[at(q, o->nrpm, i)]);
+        }
+        fputc('\n', f);
+    }
+    int bad = ferror(f);
+    bad |= fclose(f) != 0;
+    int rc = 0;
+    if (bad || rename(tmp, path) != 0) {
+        rc = tv_err_set(err, TV_EIO, "%s: cannot write: %s", path, g_strerror(errno));
+        remove(tmp);
+    }
+    g_free(tmp);
+    return rc;
+}

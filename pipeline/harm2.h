@@ -1,0 +1,88 @@
+/* harm2: the frequency-domain forced response of an engine/2 file (a lumped shaft line with in-line
+ * throws, engine2_cfg.h) over a speed sweep — `tvcert harmonic` for engine/2 (issue 14).
+ *
+ * The engine runs at full load: at mean speed n the measured pressure curve is scaled so that its
+ * peak equals the peak-pressure table at n (slider.h).  Per throw j (firing at φ_j) and harmonic m
+ * of the base order ν (½ four-stroke), the torque on its node is
+ *   X_j,m = scale · gas_j,m − p_cc · cc_j,m + ω̄² · in_j,m          (slider_throw_series)
+ * — gas torque (p − p_cc) A s′ and reciprocating-inertia torque −½ I′ ω̄², the throw inertia at its
+ * mean (the published node inertia) in M.  Each harmonic is one complex solve (models/harmonic.h)
+ *   (K − ω²M + iωC + iD) x = F,  ω = m ν ω̄,
+ * with the line's referred matrices (models/line.h): C the absolute (to ground) and relative
+ * viscous dampers, D = η·K per element — the loss factor's c = η k/ω at each order's frequency.
+ * Each reported element's torque T_m = (k(1 + iη) + iωc) r (x_a − x_b) at its own speed: the
+ * whole transmitted torque (elastic, material and viscous part; the elastic part alone would be
+ * the smaller by the factor 1/√(1 + η²)), synthesised over the cycle (half peak-to-peak,
+ * harm_synth) and summed in magnitude.  What the linear model leaves out: the parametric effect of
+ * the varying throw inertia (modes --json gives the band it spans) and any dependence of the gas
+ * torque on the vibration.
+ *
+ * Criticals: every crossing of an order with a natural frequency (throws at their mean inertia)
+ * inside the sweep, with the peak of that order's amplitude in the section within ±5 % of the
+ * crossing (a 41-point scan and golden-section refinement on the solution itself).
+ *
+ * JSON (`--json`; the layout of harmcase.h with one sections[] entry per reported element; speeds
+ * rev/min, torques N·m zero-to-peak per order, phases degrees: the order-k term is
+ * |T| cos(k θ + phase) with θ the crank angle from cylinder 1's firing TDC):
+ *   {"method": "harmonic", "schema": "engine/2", "engine", "revision", "engine_sha256",
+ *    "reference", "pitch_in": null, "model": "lumped", "dof", "zeta_fundamental": null,
+ *    "beta_s": null, "f1_hz", "natural_frequencies_hz": [...], "constant_inertia": true,
+ *    "throttle_mode": "full-load", "rpm": [...], "throttle": [1 ...],
+ *    "peak_pressure_mpa": [...], "orders": [...],
+ *    "sections": [{"name", "kind", "from", "to", "stress_per_nm_mpa" (null: not given by geometry),
+ *                  "vibratory_torque_nm", "torque_sum_nm", "shear_mpa_alt", "shear_mpa_sum",
+ *                  "orders": [{"order", "torque_nm", "phase_deg"}],
+ *                  "criticals": [{"mode_hz", "order", "rpm_crossing", "rpm_peak",
+ *                                 "order_torque_nm", "vibratory_torque_nm"}]}]}
+ * No CPU time in it: the same input gives the same bytes.
+ * Errors: TV_EINPUT for a bad sweep, an order beyond the engine file's series, a speed outside the
+ * peak-pressure table (naming the file); TV_ESOLVER for a singular system; TV_ENOMEM. */
+#ifndef TV_HARM2_H
+#define TV_HARM2_H
+
+#include "engine2_cfg.h"
+#include "err.h"
+
+#include <stdio.h>
+
+#define HARM2_MAX_SPEEDS 100000
+#define HARM2_MAX_CRIT 256
+
+typedef struct harm2_spec {
+    double rpm_from, rpm_to, rpm_step; /* rev/min, from <= to, step > 0 */
+    double max_order;                  /* <= 0: the engine file's excitation.max_order */
+} harm2_spec;
+
+typedef struct harm2_critical {
+    double mode_hz, order, rpm_crossing, rpm_peak, order_torque_nm, torque_alt_nm;
+} harm2_critical;
+
+typedef struct harm2_section {
+    int elem;
+    char name[LINE_NAME], from[LINE_NAME], to[LINE_NAME];
+    line_kind kind;
+    double stress_per_nm;              /* Pa per N·m, NaN when the element has no geometry */
+    double *torque_alt, *torque_sum;   /* N·m [nrpm] */
+    double *amp, *phase;               /* [norders × nrpm] order-major */
+    int ncrit;                         /* largest order amplitude first */
+    harm2_critical crit[HARM2_MAX_CRIT];
+} harm2_section;
+
+typedef struct harm2_out {
+    int nrpm, norders, nsec, dof, nmodes;
+    double *rpm, *peak_p;              /* rev/min, Pa [nrpm] */
+    double *order;                     /* [norders] */
+    harm2_section *sec;                /* [nsec] */
+    double f_hz[LINE_MAX_NODES];       /* natural frequencies, mean inertia [nmodes] */
+    char engine[128], revision[64], sha256[65], reference[512];
+    double cpu_s;                      /* the sweep (text output only) */
+} harm2_out;
+
+int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err *err);
+void harm2_out_clear(harm2_out *o);
+
+void harm2_print(FILE *f, const harm2_out *o);
+int harm2_print_json(FILE *f, const harm2_out *o, tv_err *err);
+int harm2_write_csv(const char *path, const harm2_out *o, tv_err *err);
+
+#endif
