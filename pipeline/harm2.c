@@ -168,6 +168,52 @@ static int find_criticals(ctx *c, harm2_out *o, double lo, double hi, double *Tb
     return 0;
 }
 
+/* the synthesised vibratory torque of section s at rpm */
+static int torque_at(ctx *c, const harm2_out *o, int s, double rpm, double *Tbuf, double *v, tv_err *err)
+{
+    int rc = solve_speed(c, o, rpm, Tbuf, err);
+    if (!rc) harm_synth(c->hw, c->nh, c->m, &Tbuf[(size_t)s * 2 * (size_t)c->nh], v, NULL);
+    return rc;
+}
+
+/* Each section's largest vibratory torque: the grid's largest, refined by golden section between
+ * its two grid neighbours, and the criticals' totals; the best value evaluated is kept, so it is
+ * never below the grid's (a local refinement: the grid and the criticals find the peaks). */
+static int find_max(ctx *c, harm2_out *o, double *Tbuf, tv_err *err)
+{
+    int rc = 0;
+    for (int s = 0; s < o->nsec; s++) {
+        harm2_section *sec = &o->sec[s];
+        int ib = 0;
+        for (int i = 1; i < o->nrpm; i++)
+            if (sec->torque_alt[i] > sec->torque_alt[ib]) ib = i;
+        sec->max_torque_nm = sec->torque_alt[ib];
+        sec->rpm_at_max = o->rpm[ib];
+        if (o->nrpm >= 3) {
+            const double g = 0.5 * (sqrt(5.0) - 1);
+            double x0 = o->rpm[ib > 0 ? ib - 1 : 0], x3 = o->rpm[ib < o->nrpm - 1 ? ib + 1 : ib];
+            double x1 = x3 - g * (x3 - x0), x2 = x0 + g * (x3 - x0), v1, v2;
+            if ((rc = torque_at(c, o, s, x1, Tbuf, &v1, err)) || (rc = torque_at(c, o, s, x2, Tbuf, &v2, err)))
+                return rc;
+            while (x3 - x0 > 1e-3) {
+                if (v1 > v2) {
+                    x3 = x2, x2 = x1, v2 = v1, x1 = x3 - g * (x3 - x0);
+                    if ((rc = torque_at(c, o, s, x1, Tbuf, &v1, err))) return rc;
+                } else {
+                    x0 = x1, x1 = x2, v1 = v2, x2 = x0 + g * (x3 - x0);
+                    if ((rc = torque_at(c, o, s, x2, Tbuf, &v2, err))) return rc;
+                }
+                if (v1 > sec->max_torque_nm) sec->max_torque_nm = v1, sec->rpm_at_max = x1;
+                if (v2 > sec->max_torque_nm) sec->max_torque_nm = v2, sec->rpm_at_max = x2;
+            }
+        }
+        for (int k = 0; k < sec->ncrit; k++)
+            if (sec->crit[k].torque_alt_nm > sec->max_torque_nm)
+                sec->max_torque_nm = sec->crit[k].torque_alt_nm, sec->rpm_at_max = sec->crit[k].rpm_peak;
+    }
+    return 0;
+}
+
 void harm2_out_clear(harm2_out *o)
 {
     if (!o) return;
@@ -261,6 +307,7 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
         }
     }
     if ((rc = find_criticals(&c, out, hs->rpm_from, last, T, err))) goto done;
+    if ((rc = find_max(&c, out, T, err))) goto done;
     out->cpu_s = cpu_now() - c0;
 done:
     g_free(T);
@@ -293,9 +340,10 @@ void harm2_print(FILE *f, const harm2_out *o)
         int ib = 0;
         for (int i = 1; i < o->nrpm; i++)
             if (sc->torque_alt[i] > sc->torque_alt[ib]) ib = i;
-        fprintf(f, "  %-26s %10.2f N m at %7.1f rev/min", sc->name, sc->torque_alt[ib], o->rpm[ib]);
+        fprintf(f, "  %-26s %10.2f N m at %7.1f rev/min (grid); %.2f N m at %.1f rev/min refined",
+                sc->name, sc->torque_alt[ib], o->rpm[ib], sc->max_torque_nm, sc->rpm_at_max);
         if (isfinite(sc->stress_per_nm))
-            fprintf(f, " (%.3f MPa)", sc->torque_alt[ib] * sc->stress_per_nm / 1e6);
+            fprintf(f, " (%.3f MPa)", sc->max_torque_nm * sc->stress_per_nm / 1e6);
         if (sc->ncrit)
             fprintf(f, "\n  %-26s largest critical: order %g x %.2f Hz, peak at %.1f rev/min: order %.2f "
                        "N m, all orders %.2f N m",
@@ -358,6 +406,8 @@ int harm2_print_json(FILE *f, const harm2_out *o, tv_err *err)
         json_object_set_new(js, "torque_sum_nm", jarr(sc->torque_sum, o->nrpm, 1));
         json_object_set_new(js, "shear_mpa_alt", jarr(sc->torque_alt, o->nrpm, k));
         json_object_set_new(js, "shear_mpa_sum", jarr(sc->torque_sum, o->nrpm, k));
+        json_object_set_new(js, "max_vibratory_torque_nm", json_real(sc->max_torque_nm));
+        json_object_set_new(js, "rpm_at_max", json_real(sc->rpm_at_max));
         json_t *ords = json_array();
         for (int q = 0; q < o->norders; q++)
             json_array_append_new(

@@ -31,6 +31,8 @@
  *    "peak_pressure_mpa": [...], "orders": [...],
  *    "sections": [{"name", "kind", "from", "to", "stress_per_nm_mpa" (null: not given by geometry),
  *                  "vibratory_torque_nm", "torque_sum_nm", "shear_mpa_alt", "shear_mpa_sum",
+ *                  "max_vibratory_torque_nm", "rpm_at_max" (the grid's largest refined between its
+ *                  neighbours, or a critical's total when larger: never below the grid's),
  *                  "orders": [{"order", "torque_nm", "phase_deg"}],
  *                  "criticals": [{"mode_hz", "order", "rpm_crossing", "rpm_peak",
  *                                 "order_torque_nm", "vibratory_torque_nm"}]}]}
@@ -64,6 +66,8 @@ typedef struct harm2_section {
     double stress_per_nm;              /* Pa per N·m, NaN when the element has no geometry */
     double *torque_alt, *torque_sum;   /* N·m [nrpm] */
     double *amp, *phase;               /* [norders × nrpm] order-major */
+    double max_torque_nm, rpm_at_max;  /* the largest vibratory torque: the grid's refined between
+                                          its neighbours (golden section), or a critical's total */
     int ncrit;                         /* largest order amplitude first */
     harm2_critical crit[HARM2_MAX_CRIT];
 } harm2_section;

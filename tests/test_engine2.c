@@ -384,8 +384,22 @@ static void test_harmonic_cli(void **state)
     json_t *secs = json_object_get(j, "sections");
     assert_int_equal(json_array_size(secs), 8);
     assert_int_equal(json_array_size(json_object_get(j, "rpm")), 63);
-    assert_string_equal(json_string_value(json_object_get(json_array_get(secs, 7), "name")),
-                        "cylinder 6 - flywheel");
+    json_t *s7 = json_array_get(secs, 7);
+    assert_string_equal(json_string_value(json_object_get(s7, "name")), "cylinder 6 - flywheel");
+    /* the largest vibratory torque: never below the grid's, and what a solve at its speed gives */
+    double mx = jnum(s7, "max_vibratory_torque_nm"), at_rpm = jnum(s7, "rpm_at_max");
+    json_t *grid = json_object_get(s7, "vibratory_torque_nm");
+    for (size_t i = 0; i < json_array_size(grid); i++)
+        assert_true(mx >= json_number_value(json_array_get(grid, i)));
+    engine2_doc *e = NULL;
+    tv_err err = {0};
+    assert_int_equal(engine2_doc_load(&e, REF, &err), 0);
+    harm2_spec hs = {.rpm_from = at_rpm, .rpm_to = at_rpm, .rpm_step = 1, .max_order = 12};
+    harm2_out o;
+    assert_int_equal(harm2_run(e, &hs, &o, &err), 0);
+    assert_close(o.sec[7].torque_alt[0], mx, 1e-10, 0);
+    harm2_out_clear(&o);
+    engine2_doc_free(e);
     json_decref(j);
     /* the committed result (make inline6-harmonic) is what this tvcert computes */
     char *pinned = tvt_read_file("cases/engines/inline6-diesel.harmonic.json");
