@@ -87,6 +87,8 @@ int cli_harmonic(int argc, char **argv)
         "of rpm,throttle rows (a header line rpm,throttle optional; rpm increasing, throttle\n"
         "0..1; errors as FILE:line:column) interpolated linearly at each speed; a speed of\n"
         "the sweep outside the table is refused.\n"
+        "An engine/2 file (lumped shaft line, in-line throws) takes only --rpm, --orders,\n"
+        "--json and --csv: full load, the vibratory torque in every shaft element.\n"
         "Exit status: 0 ok, 1 a speed could not be solved, 2 bad input.");
     int rc = cli_parse(ctx, &argc, &argv, entries, nums);
     g_option_context_free(ctx);
@@ -100,6 +102,27 @@ int cli_harmonic(int argc, char **argv)
     rc = 2;
     if (argc != 2) {
         fprintf(stderr, "%s: give one engine file (see --help)\n", argv[0]);
+        goto done;
+    }
+    if (cli_is_engine2(argv[1])) {
+        /* a lumped shaft line at full load: no propeller, throttle or finite-element model */
+        if (!isnan(pitch) || !isnan(throttle) || balance || model || modes >= 0 || !isnan(damping) ||
+            elements || constant) {
+            fprintf(stderr, "%s: an engine/2 file takes only --rpm, --orders, --json and --csv "
+                            "(full load, no propeller; its damping is in the file)\n", argv[0]);
+            goto done;
+        }
+        if (!range) {
+            fprintf(stderr, "%s: --rpm is required\n", argv[0]);
+            goto done;
+        }
+        if (!isnan(orders) && 2 * orders != floor(2 * orders)) {
+            fprintf(stderr, "%s: --orders: must be a multiple of 0.5 (got %g)\n", argv[0], orders);
+            goto done;
+        }
+        if (parse_range(argv[0], range, &hs)) goto done;
+        rc = cli_harmonic_engine2(argv[0], argv[1], hs.rpm_from, hs.rpm_to, hs.rpm_step,
+                                  isnan(orders) ? 0 : orders, json, csv);
         goto done;
     }
     if (isnan(pitch) || !range) {
