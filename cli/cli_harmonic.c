@@ -106,8 +106,8 @@ int cli_harmonic(int argc, char **argv)
     }
     if (cli_is_engine2(argv[1])) {
         /* a lumped shaft line at full load: no propeller, throttle or finite-element model */
-        if (!isnan(pitch) || !isnan(throttle) || balance || model || modes >= 0 || !isnan(damping) ||
-            elements || constant) {
+        if (!isnan(pitch) || !isnan(throttle) || balance || load || model || modes >= 0 ||
+            !isnan(damping) || elements || constant) {
             fprintf(stderr, "%s: an engine/2 file takes only --rpm, --orders, --json and --csv "
                             "(full load, no propeller; its damping is in the file)\n", argv[0]);
             goto done;
