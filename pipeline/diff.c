@@ -222,7 +222,7 @@ static void diff_inputs(GArray *out, const res_manifest *a, const res_manifest *
 /* ---- matching and comparing cases ---------------------------------------------------------- */
 
 static void compare_case(dif_case *d, const dif_sidecase *a, const dif_sidecase *b,
-                         const dif_opts *o)
+                         const dif_opts *o, int limits_differ)
 {
     d->va = a->as.v, d->vb = b->as.v;
     num_set(&d->mean_rpm, a->mean_rpm, b->mean_rpm);
@@ -234,7 +234,10 @@ static void compare_case(dif_case *d, const dif_sidecase *a, const dif_sidecase 
     d->mean_rpm.flagged = beyond_rel(&d->mean_rpm, o);
     d->max_mpa.flagged = beyond_stress(&d->max_mpa, o);
     d->alt_mpa.flagged = beyond_stress(&d->alt_mpa, o);
-    d->margin.flagged = d->alt_mpa.flagged; /* same allowable: the margin follows the stress */
+    /* the same allowable: the margin follows the stress; an allowable derived anew from a changed
+     * engine moves the margin by itself (beyond 0.001 of margin: flagged) */
+    d->margin.flagged = d->alt_mpa.flagged ||
+                        (limits_differ && fabs(d->margin.b - d->margin.a) > 1e-3);
     d->f1_min_hz.flagged = beyond_rel(&d->f1_min_hz, o);
     d->f1_max_hz.flagged = beyond_rel(&d->f1_max_hz, o);
     /* dominant orders: the DIF_TOP_ORDERS largest amplitudes of each side */
@@ -277,7 +280,9 @@ static void compare_case(dif_case *d, const dif_sidecase *a, const dif_sidecase 
     if (isfinite(dom[0]) && isfinite(dom[1]) && dom[0] != dom[1]) f |= DIF_F_DOMINANT;
     if (strcmp(a->id, b->id)) f |= DIF_F_ID;
     d->flags = f;
-    d->flagged = (f & (DIF_F_VERDICT | DIF_F_STRESS | DIF_F_SPEED | DIF_F_ORDERS)) != 0;
+    /* a margin the allowable alone moved (limits derived anew from a changed engine) is a change */
+    d->flagged = (f & (DIF_F_VERDICT | DIF_F_STRESS | DIF_F_SPEED | DIF_F_ORDERS)) != 0 ||
+                 (limits_differ && d->margin.flagged);
     d->tier = (f & DIF_F_PASS_TO_FAIL) ? 0
               : (f & DIF_F_VERDICT)    ? 1
               : (f & DIF_F_WORSE_FAIL) ? 2
@@ -342,7 +347,7 @@ static void match_cases(dif_result *r)
         used[pick] = 1;
         dif_case *d = &r->cases[r->ncase++];
         d->ia = i, d->ib = pick;
-        compare_case(d, a, &r->b.cases[pick], &r->opts);
+        compare_case(d, a, &r->b.cases[pick], &r->opts, r->limits_differ);
     }
     for (int j = 0; j < r->b.ncase; j++)
         if (!used[j]) r->only_b[r->nonly_b++] = j;
@@ -579,6 +584,7 @@ int dif_new(dif_result **out, const char *dir_a, const char *dir_b, const dif_op
     diff_docs(params, "engine", "", ma->engine_data, mb->engine_data, ENGINE_DOC_KEYS);
     diff_docs(params, "matrix", "", ma->matrix_data, mb->matrix_data, MATRIX_DOC_KEYS);
     diff_inputs(params, ma, mb);
+    const guint nparam_inputs = params->len;
     /* comparability: the same matrix apart from its documentary keys, the same limits and model */
     for (guint i = 0; i < params->len; i++) {
         const dif_param *p = &g_array_index(params, dif_param, i);
@@ -589,7 +595,15 @@ int dif_new(dif_result **out, const char *dir_a, const char *dir_b, const dif_op
                        .b = p->b ? g_strdup(p->b) : NULL};
         g_array_append_val(incomp, q);
     }
-    diff_docs(incomp, "manifest", "limits", ma->limits_doc, mb->limits_doc, NULL);
+    /* the limits: the matrix's values, and what tvcert derives from them and the engine file (a
+     * named section's radius, size factor and allowable follow the engine's segment). With the same
+     * matrix, a difference of the limits comes from the engine file: a changed input's consequence,
+     * reported with the parameters (source "limits"); with another matrix the sets are incomparable */
+    const int same_matrix = incomp->len == 0;
+    diff_docs(same_matrix ? params : incomp, same_matrix ? "limits" : "manifest",
+              same_matrix ? "" : "limits",
+              ma->limits_doc, mb->limits_doc, NULL);
+    r->limits_differ = same_matrix && params->len > nparam_inputs;
     diff_docs(incomp, "manifest", "model", ma->model_doc, mb->model_doc, NULL);
     r->comparable = incomp->len == 0;
     if (r->comparable) {

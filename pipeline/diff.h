@@ -120,7 +120,10 @@ typedef struct dif_side {
 /* A changed input value (or, in incomp[], a difference that makes the sets incomparable). */
 typedef struct dif_param {
     const char *source; /* "engine" (engine.data), "matrix" (matrix.data), "inputs" (polar files),
-                           "manifest" (its limits and model; incomp only) — static strings */
+                           "limits" (the manifest's limits derived anew from a changed engine file
+                           under the same matrix: a named section's radius, size factor,
+                           allowable), "manifest" (its limits and model; incomp only) — static
+                           strings */
     char *path;         /* JSON path inside it: crankshaft.segments[1].radius_stiffness_mm,
                            limits.factors.notch_kf */
     char *a, *b;        /* the values as text (numbers %.15g, strings quoted, else compact
@@ -196,7 +199,8 @@ typedef struct dif_result {
     int nincomp;
     dif_param *incomp; /* why not comparable */
     int nparam;
-    dif_param *params; /* engine.data, matrix.data and input-file differences */
+    dif_param *params; /* engine.data, matrix.data, input-file and derived-limits differences */
+    int limits_differ;  /* 1: the limits differ (derived from the engine under the same matrix) */
     int nonly_a, nonly_b;
     int *only_a, *only_b; /* indices into a.cases / b.cases */
     int ncase;

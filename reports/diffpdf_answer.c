@@ -33,11 +33,15 @@ static const struct {
              {"expansion_pressure_ratio_full", "expansion pressure ratio at full throttle"},
              {"limits", "limits"},
              {"factors", "factor"},
-             {"notch_kf", "fatigue notch factor K_f"},
+             {"notch_kf", "fatigue notch factor Kf"},
              {"zeta_fundamental", "damping ratio ζ₁"},
              {"model", "model"},
              {"masses", "masses"},
-             {"linkage", "linkage"}};
+             {"linkage", "linkage"},
+             {"sections", "named section"},
+             {"allowable_alternating", "allowable alternating shear"},
+             {"size", "size factor kb"},
+             {"radius", "stress radius"}};
 
 /* "crankshaft.segments[1].radius_stiffness_mm" → "crankshaft segment 2: stiffness radius" and
  * unit "mm" (the words of the keys this maps, the key itself otherwise) */
@@ -205,21 +209,34 @@ void dpdf_blk_answer(dbuilder *B)
         const char *h3[] = {"Parameter", "Unit", "A", "B", "Change"};
         static const double W3[] = {72, 18, 26, 26, 28};
         tbl *t3 = rpt_table_w(&B->R, 5,
-                              "What the revision changes: the physical input values that differ "
-                              "(the data paths are in the section on changed input parameters)",
+                              "What the revision changes: the physical input values that differ, "
+                              "and the limits tvcert derives from them (the data paths are in the "
+                              "section on changed input parameters)",
                               h3, "llrrr", W3);
         for (int i = 0; i < r->nparam && t3; i++) {
             const dif_param *pp = &r->params[i];
             if (pp->documentary) continue;
-            char name[200], ch[32] = "—";
+            /* a limit derived anew from the changed engine (diff.h, source "limits"): its numbers
+             * only, in four figures, marked as derived; its source texts are in the section on
+             * changed input parameters */
+            const int derived = !strcmp(pp->source, "limits");
+            char name[200], ch[32] = "—", da[48], db[48];
             const char *unit;
             eng_name(pp->path, name, sizeof name, &unit);
             char *end1 = NULL, *end2 = NULL;
             double va = pp->a ? strtod(pp->a, &end1) : NAN, vb = pp->b ? strtod(pp->b, &end2) : NAN;
-            if (pp->a && pp->b && end1 && !*end1 && end2 && !*end2 && va != 0)
+            const int numeric = pp->a && pp->b && end1 && !*end1 && end2 && !*end2;
+            if (derived && !numeric) continue;
+            if (numeric && va != 0)
                 snprintf(ch, sizeof ch, "%s %%", F(m1, "%+.2f", 100 * (vb - va) / fabs(va)));
-            const char *cells[] = {name, unit[0] ? unit : "—", pp->a ? pp->a : "(absent)",
-                                   pp->b ? pp->b : "(absent)", ch};
+            if (derived) {
+                g_strlcat(name, " (derived from the engine)", sizeof name);
+                F(da, "%.4g", va);
+                F(db, "%.4g", vb);
+            }
+            const char *cells[] = {name, unit[0] ? unit : "—",
+                                   derived ? da : pp->a ? pp->a : "(absent)",
+                                   derived ? db : pp->b ? pp->b : "(absent)", ch};
             rpt_row(&B->R, t3, cells);
         }
         rpt_table_done(&B->R, t3);

@@ -639,6 +639,33 @@ static void test_incomparable(void **state)
     assert_int_equal(rc, 2);
     assert_contains(err, "model.zeta_fundamental: 0.02 → 0.03");
     free(err);
+    /* the same matrix and limits that differ: derived anew from a changed engine file (a named
+     * section's radius, size factor and allowable follow its segment) — comparable, the limits'
+     * differences reported as changed parameters (source "limits"), and the margins that the new
+     * allowable moves by more than 0.001 flagged although the stresses are the same */
+    char *dv = copy_of_a("derived");
+    m = load(dv, "manifest.json");
+    json_t *lim = json_object_get(m, "limits");
+    const double al = json_number_value(json_object_get(lim, "allowable_alternating_mpa"));
+    json_object_set_new(lim, "allowable_alternating_mpa", json_real(0.9 * al));
+    save(dv, "manifest.json", m);
+    json_decref(m);
+    d = diff_json(store_a, dv, &rc, NULL, NULL);
+    if (rc != 1 && rc != 3) print_error("exit %d: %s\n", rc, json_dumps(d, JSON_COMPACT));
+    assert_true(rc == 1 || rc == 3);
+    assert_true(json_is_true(json_object_get(d, "comparable")));
+    int found = 0;
+    json_t *pe;
+    size_t ip;
+    json_array_foreach(json_object_get(d, "changed_parameters"), ip, pe)
+        found += !strcmp(json_string_value(json_object_get(pe, "source")), "limits") &&
+                 !strcmp(json_string_value(json_object_get(pe, "path")),
+                         "allowable_alternating_mpa");
+    assert_int_equal(found, 1);
+    assert_true(summary_int(d, "flagged") > 0);
+    json_decref(d);
+    tvt_rmtree(dv);
+    g_free(dv);
     tvt_rmtree(ax), tvt_rmtree(mo), tvt_rmtree(kf);
     g_free(ax), g_free(mo), g_free(kf), free(mpath), g_free(eng), g_free(cwd), free(yaml);
     g_string_free(v, TRUE);
