@@ -154,8 +154,8 @@ double fat_sn_strength(const fat_sn *sn, double n_cycles);
  * limits.sn_curve entry (matrix_limits.c): */
 #define FAT_SRC_F_1000                                                                            \
     "tvcert default: Juvinall & Marshek, Fundamentals of Machine Component Design, Table 8.1 "     \
-    "(0.9 S_us at 10^3 cycles in torsion)"
-#define FAT_SRC_KNEE "tvcert default: the endurance limit taken as established at 10^7 cycles"
+    "(0.9 S_us at 10³ cycles in torsion)"
+#define FAT_SRC_KNEE "tvcert default: the endurance limit taken as established at 10⁷ cycles"
 #define FAT_SRC_K2 "tvcert default: infinite life below the knee (no second slope)"
 #define FAT_SRC_D_ALLOW                                                                           \
     "tvcert default: FKM guideline (Analytical strength assessment of components, 6th ed., "      \

@@ -1003,7 +1003,7 @@ int mx_load(mx_matrix **out, const char *path, tv_err *err)
     for (int k = 0; k < m->limits.nsec && k < SYS_MAX_SECTIONS; k++) {
         const crit_section *x = &m->limits.sec[k];
         case_section *c = &m->base.sec[m->base.nsec++];
-        snprintf(c->name, sizeof c->name, "%s", x->name);
+        g_strlcpy(c->name, x->name, sizeof c->name); /* (snprintf: a false -Wrestrict under -O1 + ASan) */
         c->segment = x->segment;
         c->end = x->end;
         c->radius_m = x->radius_given ? x->radius_mm * 1e-3 : 0;

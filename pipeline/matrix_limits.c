@@ -150,7 +150,7 @@ static void parse_marin(cfg_doc *d, const cfg_node *f, const char *key, const ch
             if (!cfg_double_gt(d, n, kp, "diameter_mm", 0, 254, "mm", &dmm)) {
                 *k = crit_size_factor(dmm);
                 snprintf(src, cap,
-                         "Marin size factor in torsion for a %g mm section, 1.24·d^-0.107 "
+                         "Marin size factor in torsion for a %g mm section, 1.24·d⁻⁰·¹⁰⁷ "
                          "(Shigley, Mechanical Engineering Design, Eq. 6-20)",
                          dmm);
             }
@@ -365,7 +365,7 @@ static void parse_section(cfg_doc *d, const cfg_node *n, const char *P, const tv
             if (dmm > 0) {
                 x->k_size = crit_size_factor(dmm);
                 snprintf(x->size_source, sizeof x->size_source,
-                         "Marin size factor in torsion for a %g mm section%s, 1.24·d^-0.107 "
+                         "Marin size factor in torsion for a %g mm section%s, 1.24·d⁻⁰·¹⁰⁷ "
                          "(Shigley, Mechanical Engineering Design, Eq. 6-20)",
                          dmm, at_section ? " (twice the stress radius)" : "");
             }

@@ -61,11 +61,11 @@ limits:
       value: 0.68
       source: >-
         Marin surface factor of a machined (hobbed/shaped), not ground, spline root:
-        ka = 4.51 Sut^-0.265 = 0.683 at 1240 MPa (Shigley Table 6-2), rounded down
+        ka = 4.51 Sut⁻⁰·²⁶⁵ = 0.683 at 1240 MPa (Shigley Table 6-2), rounded down
     size:
       value: 0.95
       source: >-
-        Marin size factor in torsion for the 12 mm root diameter: kb = 1.24 d^-0.107 = 0.951
+        Marin size factor in torsion for the 12 mm root diameter: kb = 1.24 d⁻⁰·¹⁰⁷ = 0.951
         (Shigley Eq. 6-20), rounded down
   # The endurance estimate is a mean value; 99 % reliability is asked for a part whose failure is
   # not contained (ke = 1 - 0.08 z, z = 2.326: 0.8139)
@@ -100,7 +100,7 @@ limits:
   rated_rpm:
     # lowest steady speed quoted for engines of this class (Saito's practical range starts ~1800)
     idle: 1800
-    # ~95 % of take-off speed, i.e. ~86 % of take-off power on a fixed-pitch propeller (P ~ n^3),
+    # ~95 % of take-off speed, i.e. ~86 % of take-off power on a fixed-pitch propeller (P ~ n³),
     # the usual continuous rating of a direct-drive engine
     max_continuous: 5500
     # full throttle on the certification propeller (24 x 6 in) gives 5857 rev/min in this model

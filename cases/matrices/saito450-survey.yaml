@@ -76,7 +76,7 @@ limits:
       value: 0.68
       source: >-
         Marin surface factor of a machined (hobbed/shaped), not ground, spline root:
-        ka = 4.51 Sut^-0.265 = 0.683 at 1240 MPa (Shigley Table 6-2), rounded down
+        ka = 4.51 Sut⁻⁰·²⁶⁵ = 0.683 at 1240 MPa (Shigley Table 6-2), rounded down
   # The endurance estimate is a mean value; 99 % reliability is asked for a part whose failure is
   # not contained (ke = 1 - 0.08 z, z = 2.326: 0.8139)
   reliability: 99 %
@@ -91,7 +91,7 @@ limits:
       size:
         value: 0.95
         source: >-
-          Marin size factor in torsion for the 12 mm root diameter: kb = 1.24 d^-0.107 = 0.951
+          Marin size factor in torsion for the 12 mm root diameter: kb = 1.24 d⁻⁰·¹⁰⁷ = 0.951
           (Shigley Eq. 6-20), rounded down
       notch:
         # Peterson's Stress Concentration Factors (3rd ed.), splined shafts in torsion: flat-root
@@ -150,21 +150,21 @@ limits:
   #    0.8139 / (1.585 x 1.5) = 79.15 MPa (B: kb 0.9424 at 13 mm, 78.48 MPa): computed by tvcert
   #    without rounding
   # The transient criterion's S-N curve (Miner damage of the rainflow cycles): from the same
-  # material data, between the strength at 10^3 cycles and the reduced endurance limit at the knee.
+  # material data, between the strength at 10³ cycles and the reduced endurance limit at the knee.
   sn_curve:
     strength_1000:
-      # Shigley's fraction for a 1240 MPa (180 ksi) steel, f = 1.06 - 2.8e-3 Sut + 6.9e-6 Sut^2
+      # Shigley's fraction for a 1240 MPa (180 ksi) steel, f = 1.06 - 2.8e-3 Sut + 6.9e-6 Sut²
       # (Sut in kpsi) = 0.7796, rounded down; lower than the 0.9 S_us of Juvinall & Marshek for
       # torsion: the cautious choice for a high-strength steel (it shortens every life above the knee)
       value: 0.779
       source: >-
         Shigley's Mechanical Engineering Design (10th ed.), Eq. 6-10 / Fig. 6-18 (fatigue strength
-        fraction f at 10^3 cycles, Sut = 180 ksi: 0.7796), rounded down
+        fraction f at 10³ cycles, Sut = 180 ksi: 0.7796), rounded down
     knee_cycles:
       value: 1.0e7
       source: >-
-        the endurance limit estimate is taken as established at 10^7 cycles (steel, AMS 6414
-        rotating-beam data basis); a knee at 10^6 would shorten the lives between the points
+        the endurance limit estimate is taken as established at 10⁷ cycles (steel, AMS 6414
+        rotating-beam data basis); a knee at 10⁶ would shorten the lives between the points
     below_knee:
       # Haibach's fictitious second slope k2 = 2 k - 1 keeps cycles below the knee damaging once
       # the large ones of a resonance passage have started a crack (k = 1/b = 15.54 for this curve:
@@ -181,7 +181,7 @@ limits:
   rated_rpm:
     # lowest steady speed quoted for engines of this class (Saito's practical range starts ~1800)
     idle: 1800
-    # ~95 % of take-off speed, i.e. ~86 % of take-off power on a fixed-pitch propeller (P ~ n^3),
+    # ~95 % of take-off speed, i.e. ~86 % of take-off power on a fixed-pitch propeller (P ~ n³),
     # the usual continuous rating of a direct-drive engine
     max_continuous: 5500
     # full throttle on the certification propeller (24 x 6 in) gives 5857 rev/min in this model
@@ -243,7 +243,7 @@ misfires:
 # final throttle's steady speed; hold_s is only a minimum, max_hold_s the bound, default 10 s)
 # and judged by the transient criterion: rainflow cycles of its shear history, Miner damage on
 # the S-N curve of the limits above, for its declared passages (D x passages <= 0.3).
-# Passages: 10^4 each = 2000 h (a usual piston-engine time between overhauls) x 5 throttle
+# Passages: 10⁴ each = 2000 h (a usual piston-engine time between overhauls) x 5 throttle
 # movements of the kind an hour (take-off, climb power, approach, go-around, run-up) — an
 # assumed usage, to be replaced by the operator's declared one.
 # The rating throttles on the 6 in propeller are the trimmed throttles of the rated speeds
@@ -278,12 +278,12 @@ sensitivity:
       source: >-
         [calibrated] f1 is placed by the engine file's extra_inertia_kg_m2 (tuned to the paper's
         896-956 Hz) and the assumed shear modulus; limits.uncertainty declares +/-5 %.  Moved
-        through G: x 1.05^2 = 1.1025 moves every frequency by exactly +5 % (K is proportional to
+        through G: x 1.05² = 1.1025 moves every frequency by exactly +5 % (K is proportional to
         G, the inertias do not change; checked against the free-vibration solver)
     - name: f1-minus5
       natural_frequency_pct: -5
       source: >-
-        [calibrated] as f1-plus5: G x 0.95^2 = 0.9025 moves every frequency by exactly -5 %
+        [calibrated] as f1-plus5: G x 0.95² = 0.9025 moves every frequency by exactly -5 %
     - name: prop-x0.8
       propeller_load_factor: 0.8
       source: >-
