@@ -67,6 +67,10 @@ int cli_modes_engine2(const char *prog, const char *path, int npos, int nmodes, 
 int cli_harmonic_engine2(const char *prog, const char *path, double from, double to, double step,
                          double max_order, int json, const char *csv);
 int cli_check_matrix(const char *prog, const char *path);
+/* `tvcert report RESULT.harmonic.json` (cli_harm2pdf.c): the analysis document of an engine/2
+ * harmonic result; engine NULL: the result's name with .yaml; out required */
+int cli_report_harm2(const char *prog, const char *json, const char *engine, const char *out,
+                     const char *pngdir, double dpi, int quiet);
 
 int cli_check(int argc, char **argv);
 int cli_modes(int argc, char **argv);

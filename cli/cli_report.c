@@ -1,5 +1,7 @@
 /* cli_report: `tvcert report RESULTS_DIR [--template T] [-o FILE.pdf] [--png-dir DIR]` — the
- * certification dossier of a result store (reports/dossier.h, laid out by templates/NAME.yaml).
+ * certification dossier of a result store (reports/dossier.h, laid out by templates/NAME.yaml);
+ * `tvcert report RESULT.harmonic.json [--engine ENGINE.yaml] -o FILE.pdf` — a file instead of a
+ * store: the analysis document of an engine/2 harmonic result (cli_harm2pdf.c).
  *
  * Here: option parsing and SOURCE_DATE_EPOCH; the work is reports/dossier_job.h (the date of
  * issue: the matrix's document: section, else SOURCE_DATE_EPOCH, else today; the template's SHA-256, the blade-element
@@ -13,7 +15,7 @@
 
 int cli_report(int argc, char **argv)
 {
-    char *tpath = NULL, *out = NULL, *pngdir = NULL, *figdir = NULL;
+    char *tpath = NULL, *out = NULL, *pngdir = NULL, *figdir = NULL, *engine = NULL;
     double dpi = 50;
     int quiet = 0;
     GOptionEntry entries[] = {{"template", 't', 0, G_OPTION_ARG_STRING, &tpath,
@@ -31,11 +33,17 @@ int cli_report(int argc, char **argv)
                                "also write every figure alone as DIR/figure-NNN.svg and .png "
                                "(150 dpi or --png-dpi if higher) with DIR/figures.txt",
                                "DIR"},
+                              {"engine", 0, 0, G_OPTION_ARG_STRING, &engine,
+                               "with a harmonic result file: the engine/2 file it was computed "
+                               "from (default: the result's name with .harmonic.json replaced by "
+                               ".yaml); its SHA-256 must be the result's",
+                               "ENGINE.yaml"},
                               {"quiet", 'q', 0, G_OPTION_ARG_NONE, &quiet, "no summary line", NULL},
                               {NULL, 0, 0, 0, NULL, NULL, NULL}};
     const cli_num nums[] = {{LIM_PNG_DPI, &dpi, NULL}, {LIM_COUNT, NULL, NULL}};
     GOptionContext *ctx =
-        g_option_context_new("RESULTS_DIR - the certification dossier of a result store");
+        g_option_context_new("RESULTS_DIR | RESULT.harmonic.json - the certification dossier of a "
+                             "result store, or the document of an engine/2 harmonic result");
     g_option_context_set_summary(
         ctx,
         "Lays out the results of 'tvcert run' (RESULTS_DIR/manifest.json, cases/, freevib.json,\n"
@@ -53,13 +61,38 @@ int cli_report(int argc, char **argv)
         "Exit status: 0 written, 1 written but the store is incomplete (an interrupted run) or\n"
         "damaged, 2 bad input: a bad template (file:line:column), an unreadable store, a store\n"
         "being written by tvcert run, an output not writable or over an input (a file of the\n"
-        "store, the template).");
+        "store, the template).\n"
+        "\n"
+        "A file instead of a directory: the JSON of 'tvcert harmonic ENGINE.yaml --json' for an\n"
+        "engine/2 file (e.g. cases/engines/inline6-diesel.harmonic.json, 'make inline6-harmonic')\n"
+        "rendered as a DRAFT analysis document to -o FILE.pdf (required): identification with\n"
+        "SHA-256s, source, the shaft line drawn and tabulated with each value's source tag, the\n"
+        "damping, natural frequencies (mean inertia and over a revolution), critical speeds with\n"
+        "a Campbell diagram, every element's vibratory torque against speed with its maximum,\n"
+        "the per-order torque next to the flywheel, method and limits; no stress and no verdict\n"
+        "(no allowable).  The engine file is --engine, else the result's name with .yaml; a\n"
+        "result of another version of it is refused.  Date of issue: SOURCE_DATE_EPOCH, else\n"
+        "today.  Exit status 2 for a damaged or non-engine/2 result (file:line:column), a\n"
+        "missing or changed engine file, no -o, an output over an input.");
     int rc = cli_parse(ctx, &argc, &argv, entries, nums);
     g_option_context_free(ctx);
     if (rc) goto done;
     rc = 2;
     if (argc != 2) {
         fprintf(stderr, "%s: give one result directory (see --help)\n", argv[0]);
+        goto done;
+    }
+    if (g_file_test(argv[1], G_FILE_TEST_IS_REGULAR)) {
+        if (tpath || figdir) {
+            fprintf(stderr, "%s: %s: --template and --figures are for a result store, not a "
+                            "harmonic result file\n", argv[0], argv[1]);
+            goto done;
+        }
+        rc = cli_report_harm2(argv[0], argv[1], engine, out, pngdir, dpi, quiet);
+        goto done;
+    }
+    if (engine) {
+        fprintf(stderr, "%s: --engine is for a harmonic result file, not a result store\n", argv[0]);
         goto done;
     }
     char *tried = NULL, *tres = cli_template_path(tpath, "regulator", &tried);
@@ -87,6 +120,7 @@ done:
     g_free(out);
     g_free(pngdir);
     g_free(figdir);
+    g_free(engine);
     return rc;
 }
 
