@@ -6,7 +6,8 @@
 #   make dossier    run the default Saito-450 survey and write out/saito450-survey/dossier.pdf
 #   make diff-demo  run revisions A and B of the survey, write out/diff-saito450-revA-revB/diff.{pdf,json}
 #   make bench      benchmarks (bench/), printing tables and JSON lines
-#   make inline6-harmonic  write cases/engines/inline6-diesel.harmonic.json (engine/2, harmonic)
+#   make inline6-harmonic  write cases/engines/inline6-diesel.harmonic.json (engine/2, harmonic) and
+#                   render it into out/inline6-diesel/harmonic.pdf
 #   make golden     rewrite tests/golden/smoke.json from a fresh run (a reviewed step; see tests/test_golden.c)
 #   make fuzz       build the libFuzzer targets (tests/fuzz/, clang, objects in build-fuzz/) and run each
 #                   for FUZZ_SECONDS (default 60) on a copy of its corpus; fails when one crashes
@@ -229,13 +230,16 @@ diff-demo: deps
 
 # The in-line six's frequency-domain response (engine/2, issue 14): every shaft element's vibratory
 # torque over the README's speed range, committed as cases/engines/inline6-diesel.harmonic.json
-# (tests/test_engine2.c checks that it is what the current tvcert computes)
+# (tests/test_engine2.c checks that it is what the current tvcert computes), and its analysis
+# document (tvcert report of the result file, reports/harm2pdf.h; out/ is not committed)
 inline6-harmonic: deps
 	@$(MAKE) --no-print-directory $(TVCERT)
 	$(TVCERT) harmonic cases/engines/inline6-diesel.yaml --rpm 1000:2550:25 --orders 12 --json \
 	  > cases/engines/inline6-diesel.harmonic.json.tmp
 	@mv cases/engines/inline6-diesel.harmonic.json.tmp cases/engines/inline6-diesel.harmonic.json
-	@echo "inline6-harmonic: cases/engines/inline6-diesel.harmonic.json"
+	@mkdir -p out/inline6-diesel
+	$(TVCERT) report cases/engines/inline6-diesel.harmonic.json -o out/inline6-diesel/harmonic.pdf
+	@echo "inline6-harmonic: cases/engines/inline6-diesel.harmonic.json, out/inline6-diesel/harmonic.pdf"
 
 # ---- fuzzing (tests/fuzz/) ----
 # The library again, compiled by clang with ASan+UBSan and libFuzzer's coverage instrumentation

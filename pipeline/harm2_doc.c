@@ -7,6 +7,7 @@
 #include <glib.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* JSON null is YAML's plain scalar "null" (a quoted "null" is a string) */
@@ -246,6 +247,71 @@ done:
     return rc;
 }
 
+/* ---- source tags (cfg.h "Provenance"), from the engine file's YAML nodes themselves ---- */
+
+/* the tag of n ("paper" for !paper), NULL when untagged */
+static const char *tag_of(const cfg_node *n)
+{
+    const char *t = n ? (const char *)n->tag : NULL;
+    return t && t[0] == '!' ? t + 1 : NULL;
+}
+
+const char *harm2_doc_source(const harm2_doc *h, const char *path)
+{
+    cfg_doc *d = h->ecfg;
+    cfg_node *n = cfg_root(d);
+    const char *tag = tag_of(n), *p = path;
+    char key[128];
+    while (n && *p) {
+        if (*p == '.') p++;
+        if (*p == '[') {
+            int i = atoi(p + 1);
+            n = cfg_is_seq(n) && i >= 0 && i < cfg_seq_len(n) ? cfg_seq_at(d, n, i) : NULL;
+            const char *close = strchr(p, ']');
+            p = close ? close + 1 : p + strlen(p);
+        } else {
+            size_t k = strcspn(p, ".[");
+            snprintf(key, sizeof key, "%.*s", (int)k, p);
+            n = cfg_is_map(n) ? cfg_get(d, n, key) : NULL;
+            p += k;
+        }
+        if (n && tag_of(n)) tag = tag_of(n);
+    }
+    return tag ? tag : "not tagged";
+}
+
+/* does entry (a damping list's mapping) name `name` under one or many? */
+static int names(cfg_doc *d, const cfg_node *entry, const char *one, const char *many,
+                 const char *name)
+{
+    const char *a = cfg_scalar(cfg_get(d, entry, one));
+    if (a && !strcmp(a, name)) return 1;
+    cfg_node *b = cfg_get(d, entry, many);
+    for (int i = 0; cfg_is_seq(b) && i < cfg_seq_len(b); i++) {
+        const char *v = cfg_scalar(cfg_seq_at(d, b, i));
+        if (v && !strcmp(v, name)) return 1;
+    }
+    return 0;
+}
+
+void harm2_doc_damping_source(const harm2_doc *h, const char *list, const char *one,
+                              const char *many, const char *key, const char *name, char *buf,
+                              size_t cap)
+{
+    buf[0] = 0;
+    cfg_doc *d = h->ecfg;
+    cfg_node *l = cfg_get(d, cfg_get(d, cfg_root(d), "damping"), list);
+    for (int i = 0; cfg_is_seq(l) && i < cfg_seq_len(l); i++) {
+        cfg_node *v = cfg_seq_at(d, l, i);
+        if (!cfg_is_map(v) || !names(d, v, one, many, name)) continue;
+        char kp[128], one_src[160];
+        snprintf(kp, sizeof kp, "damping.%s[%d].%s", list, i, key);
+        snprintf(one_src, sizeof one_src, "%s%s (damping.%s[%d])", buf[0] ? ", " : "",
+                 harm2_doc_source(h, kp), list, i);
+        g_strlcat(buf, one_src, cap);
+    }
+}
+
 char *harm2_doc_engine_of(const char *json_path)
 {
     static const char suffix[] = ".harmonic.json";
@@ -261,6 +327,7 @@ void harm2_doc_free(harm2_doc *d)
     g_free(d->engine_path);
     harm2_out_clear(&d->h);
     engine2_doc_free(d->e);
+    cfg_free(d->ecfg);
     e2_modes_clear(&d->m);
     g_free(d);
 }
@@ -295,6 +362,8 @@ int harm2_doc_load(harm2_doc **out, const char *json_path, const char *engine_pa
                         json_path, d->engine_path, d->e->sha256, d->h.sha256);
         goto cleanup;
     }
+    /* the engine file's YAML again, for the source tags of its values (harm2_doc_source) */
+    if ((rc = cfg_load(&d->ecfg, d->engine_path, err))) goto cleanup;
     for (int s = 0; s < d->h.nsec; s++) {
         d->sec_elem[s] = engine2_elem_index(d->e, d->h.sec[s].name);
         if (d->sec_elem[s] < 0) {

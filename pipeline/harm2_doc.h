@@ -29,6 +29,7 @@
 
 #include "engine2_cfg.h"
 #include "engine2_out.h"
+#include "cfg.h"
 #include "err.h"
 #include "harm2.h"
 
@@ -41,6 +42,7 @@ typedef struct harm2_doc {
     engine2_doc *e;           /* the engine file, its SHA-256 = h.sha256 */
     e2_modes m;               /* free vibration over a revolution, h.nmodes modes */
     int sec_elem[E2_MAX_ELEMS]; /* the engine file's element of each section */
+    struct cfg_doc *ecfg;     /* the engine file parsed again, for its source tags */
 } harm2_doc;
 
 /* Read a result file of harm2_print_json into out (cleared first; harm2_out_clear frees it, also
@@ -54,5 +56,15 @@ void harm2_doc_free(harm2_doc *d);
 /* The default engine file of a result path (caller g_frees), NULL when the name does not end in
  * ".harmonic.json". */
 char *harm2_doc_engine_of(const char *json_path);
+
+/* The source tag of the engine file's value at key path (cfg.h "Provenance": a tagged mapping or
+ * list gives its tag to its keys, so the nearest tagged parent counts), "not tagged" when none. */
+const char *harm2_doc_source(const harm2_doc *h, const char *path);
+/* The sources of the damping entries of damping.<list> (absolute or relative) that name `name`
+ * under key one or many ("node"/"nodes", "element"/"elements"), each as "TAG (damping.LIST[i])"
+ * joined by ", " into buf; "" when none names it.  key: the value's key in the entry. */
+void harm2_doc_damping_source(const harm2_doc *h, const char *list, const char *one,
+                              const char *many, const char *key, const char *name, char *buf,
+                              size_t cap);
 
 #endif

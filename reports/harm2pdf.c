@@ -57,53 +57,6 @@ static int is_major(const hp *P, double order)
     return fabs(k - round(k)) < 1e-9 && k > 0.5;
 }
 
-/* ---- source tags (cfg.h "Provenance": key path → tag; a tagged map gives it to its keys) ---- */
-
-static const char *src_at(const engine2_doc *e, const char *path)
-{
-    char p[256];
-    snprintf(p, sizeof p, "%s", path);
-    for (;;) {
-        json_t *v = json_object_get(e->sources, p);
-        if (json_is_string(v)) return json_string_value(v);
-        char *dot = strrchr(p, '.'), *br = strrchr(p, '[');
-        char *cut = dot > br ? dot : br;
-        if (!cut) return "not tagged";
-        *cut = 0;
-    }
-}
-
-/* does entry (a damping list's object) name `name` under one or many? */
-static int names(const json_t *entry, const char *one, const char *many, const char *name)
-{
-    const json_t *a = json_object_get(entry, one), *b = json_object_get(entry, many);
-    if (json_is_string(a) && !strcmp(json_string_value(a), name)) return 1;
-    size_t i;
-    const json_t *v;
-    json_array_foreach(b, i, v) if (json_is_string(v) && !strcmp(json_string_value(v), name)) return 1;
-    return 0;
-}
-
-/* the sources of the damping entries of list (absolute or relative) naming name, "" none */
-static void damping_src(const engine2_doc *e, const char *list, const char *one, const char *many,
-                        const char *key, const char *name, char *buf, size_t cap)
-{
-    buf[0] = 0;
-    const json_t *l = json_object_get(json_object_get(e->data, "damping"), list);
-    size_t i;
-    const json_t *v;
-    json_array_foreach(l, i, v)
-    {
-        if (!names(v, one, many, name)) continue;
-        char kp[128];
-        snprintf(kp, sizeof kp, "damping.%s[%zu].%s", list, i, key);
-        if (buf[0]) g_strlcat(buf, ", ", cap);
-        char one_src[160];
-        snprintf(one_src, sizeof one_src, "%s (damping.%s[%zu])", src_at(e, kp), list, i);
-        g_strlcat(buf, one_src, cap);
-    }
-}
-
 /* ---- identification, source and data ---- */
 
 static void identification(hp *P, const harm2pdf_opts *op)
@@ -190,14 +143,14 @@ static void source_and_data(hp *P)
     }
     char v[5][128];
     snprintf(v[0], sizeof v[0], "%.1f mm (%s)", 2e3 * sqrt(g->area / M_PI),
-             src_at(e, "cranktrain.bore_mm"));
+             harm2_doc_source(P->H, "cranktrain.bore_mm"));
     snprintf(v[1], sizeof v[1], "%.1f mm, stroke %.1f mm (%s)", 1e3 * g->r, 2e3 * g->r,
-             src_at(e, "cranktrain.crank_radius_mm"));
+             harm2_doc_source(P->H, "cranktrain.crank_radius_mm"));
     snprintf(v[2], sizeof v[2], "%.1f mm centre to centre (%s)", 1e3 * g->l,
-             src_at(e, "cranktrain.rod_length_mm"));
-    snprintf(v[3], sizeof v[3], "%.1f mm (%s)", 1e3 * g->e, src_at(e, "cranktrain.pin_offset_mm"));
+             harm2_doc_source(P->H, "cranktrain.rod_length_mm"));
+    snprintf(v[3], sizeof v[3], "%.1f mm (%s)", 1e3 * g->e, harm2_doc_source(P->H, "cranktrain.pin_offset_mm"));
     snprintf(v[4], sizeof v[4], "%.3f kg per cylinder (%s)%s", g->m_recip,
-             src_at(e, "cranktrain.reciprocating_mass_kg"),
+             harm2_doc_source(P->H, "cranktrain.reciprocating_mass_kg"),
              same ? "" : "; some throws override these (the engine file's throws)");
     const char *k[] = {"Bore", "Crank radius", "Connecting rod", "Pin offset", "Reciprocating mass"};
     const char *vp[] = {v[0], v[1], v[2], v[3], v[4]};
@@ -333,8 +286,8 @@ static void tables(hp *P)
         rpt_num(c, sizeof c, "%g", e->node[i].c_ground);
         char kp[96];
         snprintf(kp, sizeof kp, "shaft_line.nodes[%d].inertia_kg_m2", i);
-        damping_src(e, "absolute", "node", "nodes", "c_nm_s_per_rad", e->node[i].name, ds, sizeof ds);
-        snprintf(src, sizeof src, "inertia %s%s%s%s", src_at(e, kp),
+        harm2_doc_damping_source(P->H, "absolute", "node", "nodes", "c_nm_s_per_rad", e->node[i].name, ds, sizeof ds);
+        snprintf(src, sizeof src, "inertia %s%s%s%s", harm2_doc_source(P->H, kp),
                  thr >= 0 ? "; range derived (cranktrain)" : "", ds[0] ? "; damper " : "", ds);
         const char *cells[] = {name, in, rng, c, src};
         rpt_row(&P->R, t, cells);
@@ -368,12 +321,12 @@ static void tables(hp *P)
         int geo = isfinite(e->stress_per_nm[i]);
         if (geo) {
             snprintf(kp, sizeof kp, "shaft_line.elements[%d].geometry.length_mm", i);
-            snprintf(src, sizeof src, "derived: k = G·J/L from the geometry (%s)", src_at(e, kp));
+            snprintf(src, sizeof src, "derived: k = G·J/L from the geometry (%s)", harm2_doc_source(P->H, kp));
         } else {
             snprintf(src, sizeof src, "%s %s", x->kind == LINE_GEAR ? "ratio" : x->kind == LINE_DAMPER ? "c" : "k",
-                     src_at(e, kp));
+                     harm2_doc_source(P->H, kp));
         }
-        damping_src(e, "relative", "element", "elements", "loss_factor", x->name, ds, sizeof ds);
+        harm2_doc_damping_source(P->H, "relative", "element", "elements", "loss_factor", x->name, ds, sizeof ds);
         if (ds[0]) {
             g_strlcat(src, "; η ", sizeof src);
             g_strlcat(src, ds, sizeof src);

@@ -81,6 +81,16 @@ static void test_reads_back(void **state)
     assert_close(h->m.f_at_mean[0], h->h.f_hz[0], 1e-9, 0);
     assert_close(h->m.f_min[0], 212.4, 0, 0.05);
     assert_close(h->m.f_max[0], 220.8, 0, 0.05);
+    /* the source tags as the engine file writes them: a tagged flow map gives its tag to its keys */
+    assert_string_equal(harm2_doc_source(h, "shaft_line.nodes[8].inertia_kg_m2"), "paper");
+    assert_string_equal(harm2_doc_source(h, "pressure.crankcase_pressure_pa"), "assumption");
+    assert_string_equal(harm2_doc_source(h, "excitation.samples_per_cycle"), "assumption");
+    assert_string_equal(harm2_doc_source(h, "shaft_line.reference_node"), "not tagged");
+    char ds[256];
+    harm2_doc_damping_source(h, "absolute", "node", "nodes", "c_nm_s_per_rad", "cylinder 4", ds, sizeof ds);
+    assert_string_equal(ds, "paper (damping.absolute[0])");
+    harm2_doc_damping_source(h, "absolute", "node", "nodes", "c_nm_s_per_rad", "flywheel", ds, sizeof ds);
+    assert_string_equal(ds, "");
     harm2_doc_free(h);
     json_decref(j);
 }
@@ -136,6 +146,7 @@ static void test_renders(void **state)
     /* the fundamental's band over a revolution and the order-6 critical speed */
     assert_contains(text, "212.4 – 220.8");
     assert_contains(text, "6 (major)");
+    assert_contains(text, "inertia paper; range derived");
     assert_contains(text, "2165.8");
     free(text);
     /* the same SOURCE_DATE_EPOCH: the same bytes */
