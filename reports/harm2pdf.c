@@ -684,7 +684,9 @@ static void order_figure(hp *P)
     if (!rc && top > 0) rc = plot_set_range(p, PLOT_Y, floor_t, 3 * top, err);
     plot_set_legend(p, PLOT_LEGEND_AUTO);
     static const plot_color OC[] = {PLOT_BLACK, PLOT_VERMILION, PLOT_BLUE, PLOT_GREEN, PLOT_PURPLE, PLOT_ORANGE};
-    for (int r = o->norders - 1; r >= 0 && !rc; r--) {
+    /* the grey ones first (under), then the coloured ones largest first (the legend's order) */
+    for (int q = 0; q < o->norders && !rc; q++) {
+        int r = q < o->norders - nmaj ? o->norders - 1 - q : q - (o->norders - nmaj);
         int j = pk[r].j;
         const double *y = ks->amp + (size_t)j * (size_t)o->nrpm;
         char lab[48], od[16];
