@@ -21,7 +21,8 @@ static const struct {
     {"encoder", cli_encoder, "rig encoder capture -> angular speed, order spectrum, defects"},
     {"run", cli_run, "a survey matrix in parallel into a result store (cached, resumable)"},
     {"diff", cli_diff, "two result stores (engine revisions) case by case; exit 1/3 on changes"},
-    {"report", cli_report, "the certification dossier (PDF) of a result store, by a template"},
+    {"report", cli_report, "the certification dossier (PDF) of a result store, by a template;\n"
+               "             or the analysis document of an engine/2 harmonic result (JSON)"},
     {"export", cli_export, "the traces of a result store as CSV files"},
 };
 

@@ -114,6 +114,10 @@ static void source_and_data(hp *P)
     rpt_para(&P->R, "<b>Source.</b> %s (the engine file's <tt>reference</tt>; its tag "
                     "<tt>!paper</tt> means that publication).",
              e->reference ? e->reference : "none given");
+    rpt_para(&P->R,
+             "Source tags: <i>paper</i> the reference above; <i>assumption</i> chosen by the "
+             "analyst (the engine file gives the reason beside the value); <i>derived</i> "
+             "computed from other values; <i>not tagged</i> the engine file names no source.");
     if (e->description) rpt_para(&P->R, "%s", e->description);
     int nshaft = 0;
     for (int i = 0; i < e->nelem; i++) nshaft += e->elem[i].kind != LINE_DAMPER;
@@ -134,6 +138,7 @@ static void source_and_data(hp *P)
              "%.2f – %.2f MPa over the sweep. The cranktrain of the throws:",
              e->nnode, nshaft, e->nthrow, e->four_stroke ? "four-stroke" : "two-stroke", fo,
              pmin / 1e6, pmax / 1e6);
+    if (e->nthrow < 1) return;
     const slider_geom *g = &e->thr[0].geom;
     int same = 1;
     for (int j = 1; j < e->nthrow; j++) {
@@ -155,10 +160,6 @@ static void source_and_data(hp *P)
     const char *k[] = {"Bore", "Crank radius", "Connecting rod", "Pin offset", "Reciprocating mass"};
     const char *vp[] = {v[0], v[1], v[2], v[3], v[4]};
     rpt_keyvalue(&P->R, k, vp, 5);
-    rpt_para(&P->R,
-             "Source tags: <i>paper</i> the reference above; <i>assumption</i> chosen by the "
-             "analyst (the engine file gives the reason beside the value); <i>derived</i> "
-             "computed from other values; <i>not tagged</i> the engine file names no source.");
 }
 
 /* ---- the system drawn ---- */
@@ -443,7 +444,7 @@ static void criticals(hp *P)
     snprintf(cap, sizeof cap,
              "Critical speeds: order × natural frequency crossings in the sweep, with the "
              "response of the element %s at the damped peak (zero-to-peak order amplitude; all "
-             "orders: half peak-to-peak of the synthesis; nearest 1 N·m)",
+             "orders: half peak-to-peak of the synthesis; rounded up to 1 N·m)",
              ks->name);
     char *capm = g_markup_escape_text(cap, -1);
     tbl *t = rpt_table_w(&P->R, 7, capm, h, "rrrrrrr", W);
@@ -463,8 +464,8 @@ static void criticals(hp *P)
         else
             snprintf(bd, sizeof bd, "—");
         rpt_num(pk, sizeof pk, "%.1f", c[i].rpm_peak);
-        rpt_num(ot, sizeof ot, "%.0f", c[i].order_torque_nm);
-        rpt_num(at, sizeof at, "%.0f", c[i].torque_alt_nm);
+        rpt_num(ot, sizeof ot, "%.0f", ceil(c[i].order_torque_nm - 1e-9));
+        rpt_num(at, sizeof at, "%.0f", ceil(c[i].torque_alt_nm - 1e-9));
         const char *cells[] = {od, f, x, bd, pk, ot, at};
         rpt_row(&P->R, t, cells);
         if (is_major(P, c[i].order) && !P->R.rc) P->R.rc = tbl_set_row_style(t, -1, TBL_BOLD, P->R.err);
@@ -485,11 +486,17 @@ static void criticals(hp *P)
     }
     fig_campbell_data cd = {.nmodes = nm, .f_lo = m->f_min, .f_hi = m->f_max, .f_mid = o->f_hz,
                             .max_order = o->order[o->norders - 1], .rpm_max = rpm_max,
-                            .f_max_hz = fmax, .op_lo_rpm = o->rpm[0], .op_hi_rpm = hi_rpm,
+                            .f_max_hz = fmax, .op_lo_rpm = 0, .op_hi_rpm = 0, /* drawn below */
                             .ncrit = ks->ncrit, .crit_rpm = cr, .crit_hz = cf,
                             .crit_text = (const char *const *)ct};
     plot *p = NULL;
     int rc = fig_campbell(&p, &cd, P->R.err);
+    if (!rc) {
+        /* the sweep, named as what it is (fig_campbell would call it a survey range) */
+        char lab[80];
+        snprintf(lab, sizeof lab, "sweep %g–%g rev/min", o->rpm[0], hi_rpm);
+        rc = plot_vspan(p, o->rpm[0], hi_rpm, lab, PLOT_GREEN, P->R.err);
+    }
     for (double k = P->per_rev; !rc && k <= cd.max_order + 1e-9; k += P->per_rev) {
         plot_style st = {.color = PLOT_BLACK, .width = 1.1};
         rc = plot_ray(p, k / 60, NULL, &st, P->R.err);
@@ -673,9 +680,18 @@ static void order_figure(hp *P)
     }
     qsort(pk, (size_t)o->norders, sizeof *pk, by_peak);
     double top = o->norders ? pk[0].peak : 0, floor_t = top / 300;
-    /* the orders that matter: a peak of at least 5 % of the largest, at most six in colour */
-    int nmaj = 0;
-    while (nmaj < o->norders && nmaj < 6 && pk[nmaj].peak >= 0.05 * top) nmaj++;
+    /* the orders that matter: a peak of at least 5 % of the largest; in colour the major ones
+     * first, then the others by their peak, at most seven */
+    int nq = 0;
+    while (nq < o->norders && pk[nq].peak >= 0.05 * top) nq++;
+    ordpk *tmp = g_new(ordpk, nq + 1);
+    int nt = 0;
+    for (int pass = 0; pass < 2; pass++)
+        for (int r = 0; r < nq; r++)
+            if (is_major(P, o->order[pk[r].j]) == !pass) tmp[nt++] = pk[r];
+    memcpy(pk, tmp, (size_t)nq * sizeof *pk);
+    g_free(tmp);
+    int nmaj = nq < 7 ? nq : 7;
     plot *p = NULL;
     int rc = plot_new(&p, err);
     if (!rc) rc = plot_set_axis(p, PLOT_X, "Engine speed (rev/min)", PLOT_LINEAR, err);
@@ -683,7 +699,8 @@ static void order_figure(hp *P)
     if (!rc) rc = plot_set_range(p, PLOT_X, o->rpm[0], o->rpm[o->nrpm - 1], err);
     if (!rc && top > 0) rc = plot_set_range(p, PLOT_Y, floor_t, 3 * top, err);
     plot_set_legend(p, PLOT_LEGEND_AUTO);
-    static const plot_color OC[] = {PLOT_BLACK, PLOT_VERMILION, PLOT_BLUE, PLOT_GREEN, PLOT_PURPLE, PLOT_ORANGE};
+    static const plot_color OC[] = {PLOT_BLACK, PLOT_VERMILION, PLOT_BLUE, PLOT_GREEN,
+                                    PLOT_PURPLE, PLOT_ORANGE, PLOT_SKY};
     /* the grey ones first (under), then the coloured ones largest first (the legend's order) */
     for (int q = 0; q < o->norders && !rc; q++) {
         int r = q < o->norders - nmaj ? o->norders - 1 - q : q - (o->norders - nmaj);
@@ -702,7 +719,7 @@ static void order_figure(hp *P)
         if (!(c->order_torque_nm >= 0.05 * top)) continue;
         char lab[64], od[16];
         snprintf(lab, sizeof lab, "%s: %.0f N·m", fig_order_text(c->order, od, sizeof od),
-                 c->order_torque_nm);
+                 ceil(c->order_torque_nm - 1e-9));
         rc = plot_annotate(p, c->rpm_peak, c->order_torque_nm, lab, PLOT_MARK_CIRCLE, PLOT_VERMILION, err);
         nmark++;
     }
@@ -718,11 +735,12 @@ static void order_figure(hp *P)
         return;
     }
     char *cap = g_markup_printf_escaped(
-        "Element %s: the torque amplitude of each order against engine speed (log scale; the "
-        "%d orders with a peak of at least 5 %% of the largest in colour, the others light grey); "
+        "Element %s: the torque amplitude of each order against engine speed (log scale; in "
+        "colour %d of the %d orders whose peak reaches 5 %% of the largest, the major ones first, "
+        "the others light grey); "
         "each critical speed of the table above marked at its damped peak (vermilion), labelled "
         "with its order and amplitude where it reaches 5 %% of the largest (%d)",
-        ks->name, nmaj, nmark);
+        ks->name, nmaj, nq, nmark);
     rpt_figure(&P->R, p, 105, cap);
     g_free(cap);
 }

@@ -18,7 +18,7 @@
  * no stress, no verdict).
  *
  * Numbers: a maximum torque is rounded up to 0.1 N·m (never the unsafe way), its speed to the
- * nearest 0.1 rev/min (a location, not a bound); other torques to the nearest 1 N·m, as labelled.
+ * nearest 0.1 rev/min (a location, not a bound); other torques rounded up to 1 N·m, as labelled.
  * Deterministic: the same files and created give the same bytes.  Nothing is simulated.
  *
  * Errors: 0 or a TV_E* code with the message in err (TV_EIO naming the output path). */
