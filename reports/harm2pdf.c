@@ -250,7 +250,7 @@ static void schematic(hp *P)
                "(kg·m², log scale, labelled with its name and value; blue a throw at its mean "
                "inertia, vermilion the largest), each element a line between its nodes labelled "
                "with its stiffness in MN·m/rad (10⁶ N·m/rad); a gear stage would be green with its "
-               "speed ratio, a viscous damper dashed grey");
+               "speed ratio, a viscous damper dashed grey; the dampers to ground are in Table 1");
 }
 
 /* ---- node and element tables, damping ---- */
