@@ -64,8 +64,9 @@ int cli_check_engine(const char *prog, const char *path);
 int cli_is_engine2(const char *path);
 int cli_check_engine2(const char *prog, const char *path);
 int cli_modes_engine2(const char *prog, const char *path, int npos, int nmodes, int json);
+/* misfire: NULL, or a comma-separated list of cylinder numbers ("3", "2,5") */
 int cli_harmonic_engine2(const char *prog, const char *path, double from, double to, double step,
-                         double max_order, int json, const char *csv);
+                         double max_order, int json, const char *csv, const char *misfire);
 int cli_check_matrix(const char *prog, const char *path);
 
 int cli_check(int argc, char **argv);

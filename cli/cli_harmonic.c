@@ -36,7 +36,7 @@ int cli_harmonic(int argc, char **argv)
 {
     double pitch = NAN, throttle = NAN, damping = NAN, orders = NAN;
     int modes = -1, elements = 0, json = 0, balance = 0, constant = 0;
-    char *range = NULL, *csv = NULL, *model = NULL, *load = NULL;
+    char *range = NULL, *csv = NULL, *model = NULL, *load = NULL, *misfire = NULL;
     char rr[3][64], rhelp[256];
     snprintf(rhelp, sizeof rhelp, "mean speeds FROM:TO:STEP (required): FROM, TO [%s], STEP [%s]",
              lim_range(LIM_RPM, rr[0], sizeof rr[0]), lim_range(LIM_RPM_STEP, rr[1], sizeof rr[1]));
@@ -65,6 +65,10 @@ int cli_harmonic(int argc, char **argv)
          NULL},
         {"csv", 0, 0, G_OPTION_ARG_FILENAME, &csv, "also write the table to FILE, one row a speed",
          "FILE"},
+        {"misfire", 0, 0, G_OPTION_ARG_STRING, &misfire,
+         "engine/2: these cylinders misfire (their gas torque left out, their inertia torque kept), "
+         "e.g. 3 or 2,5",
+         "CYL[,CYL...]"},
         {NULL, 0, 0, 0, NULL, NULL, NULL}};
     const cli_num nums[] = {{LIM_PITCH, &pitch, NULL},          {LIM_THROTTLE, &throttle, NULL},
                             {LIM_ORDERS, &orders, NULL},        {LIM_RETAINED_MODES, NULL, &modes},
@@ -87,8 +91,9 @@ int cli_harmonic(int argc, char **argv)
         "of rpm,throttle rows (a header line rpm,throttle optional; rpm increasing, throttle\n"
         "0..1; errors as FILE:line:column) interpolated linearly at each speed; a speed of\n"
         "the sweep outside the table is refused.\n"
-        "An engine/2 file (lumped shaft line, in-line throws) takes only --rpm, --orders,\n"
-        "--json and --csv: full load, the vibratory torque in every shaft element.\n"
+        "An engine/2 file (lumped shaft line, crank throws) takes only --rpm, --orders,\n"
+        "--json, --csv and --misfire: full load, the vibratory torque in every shaft element;\n"
+        "--misfire 2,5 leaves those cylinders' gas torque out (their inertia torque stays).\n"
         "Exit status: 0 ok, 1 a speed could not be solved, 2 bad input.");
     int rc = cli_parse(ctx, &argc, &argv, entries, nums);
     g_option_context_free(ctx);
@@ -108,8 +113,8 @@ int cli_harmonic(int argc, char **argv)
         /* a lumped shaft line at full load: no propeller, throttle or finite-element model */
         if (!isnan(pitch) || !isnan(throttle) || balance || load || model || modes >= 0 ||
             !isnan(damping) || elements || constant) {
-            fprintf(stderr, "%s: an engine/2 file takes only --rpm, --orders, --json and --csv "
-                            "(full load, no propeller; its damping is in the file)\n", argv[0]);
+            fprintf(stderr, "%s: an engine/2 file takes only --rpm, --orders, --json, --csv and "
+                            "--misfire (full load, no propeller; its damping is in the file)\n", argv[0]);
             goto done;
         }
         if (!range) {
@@ -122,7 +127,12 @@ int cli_harmonic(int argc, char **argv)
         }
         if (parse_range(argv[0], range, &hs)) goto done;
         rc = cli_harmonic_engine2(argv[0], argv[1], hs.rpm_from, hs.rpm_to, hs.rpm_step,
-                                  isnan(orders) ? 0 : orders, json, csv);
+                                  isnan(orders) ? 0 : orders, json, csv, misfire);
+        goto done;
+    }
+    if (misfire) {
+        fprintf(stderr, "%s: --misfire is for engine/2 files (an engine/1 file's misfire is a "
+                        "transient case of the survey matrix)\n", argv[0]);
         goto done;
     }
     if (isnan(pitch) || !range) {
@@ -206,6 +216,7 @@ done:
     g_free(load);
     g_free(range);
     g_free(csv);
+    g_free(misfire);
     g_free(model);
     return rc;
 }

@@ -1,4 +1,4 @@
-/* cli_line: the verbs for an engine/2 file (a lumped shaft line with in-line throws,
+/* cli_line: the verbs for an engine/2 file (a lumped shaft line with crank throws,
  * pipeline/engine2_cfg.h): check, modes and harmonic.  The verbs' own files dispatch here on the
  * file's `tvcert:` after parsing their options. */
 #include "cli.h"
@@ -10,6 +10,7 @@
 #include <glib.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 int cli_is_engine2(const char *path)
@@ -54,8 +55,35 @@ int cli_modes_engine2(const char *prog, const char *path, int npos, int nmodes, 
     return rc;
 }
 
+/* --misfire LIST: cylinder numbers separated by commas, each 1 .. the engine's cylinders, once */
+static int parse_misfire(const char *prog, const char *text, const engine2_doc *e, harm2_spec *hs)
+{
+    char **f = g_strsplit(text, ",", -1);
+    int rc = 0;
+    hs->nmisfire = 0;
+    for (int i = 0; f[i] && !rc; i++) {
+        char *end = NULL;
+        const char *s = g_strstrip(f[i]);
+        long v = strtol(s, &end, 10);
+        if (!*s || *end || v < 1 || v > e->ncyl || hs->nmisfire >= E2_MAX_CYL) {
+            fprintf(stderr, "%s: --misfire: a cylinder number 1 .. %d of %s (got '%s')\n", prog,
+                    e->ncyl, e->path, s);
+            rc = 2;
+            break;
+        }
+        for (int k = 0; k < hs->nmisfire; k++)
+            if (hs->misfire[k] == (int)v) {
+                fprintf(stderr, "%s: --misfire: cylinder %ld named twice\n", prog, v);
+                rc = 2;
+            }
+        hs->misfire[hs->nmisfire++] = (int)v;
+    }
+    g_strfreev(f);
+    return rc;
+}
+
 int cli_harmonic_engine2(const char *prog, const char *path, double from, double to, double step,
-                         double max_order, int json, const char *csv)
+                         double max_order, int json, const char *csv, const char *misfire)
 {
     engine2_doc *ed = NULL;
     int rc = load(prog, path, &ed);
@@ -63,6 +91,10 @@ int cli_harmonic_engine2(const char *prog, const char *path, double from, double
     tv_err err = {0};
     harm2_out out = {0};
     harm2_spec hs = {.rpm_from = from, .rpm_to = to, .rpm_step = step, .max_order = max_order};
+    if (misfire && parse_misfire(prog, misfire, ed, &hs)) {
+        engine2_doc_free(ed);
+        return 2;
+    }
     if (harm2_run(ed, &hs, &out, &err) || (csv && harm2_write_csv(csv, &out, &err)) ||
         (json ? harm2_print_json(stdout, &out, &err) : (harm2_print(stdout, &out), 0)))
         rc = cli_report_error(prog, &err);

@@ -1,6 +1,8 @@
 /* engine2_cfg: the `tvcert: engine/2` schema (see engine2_cfg.h). */
 #include "engine2_cfg.h"
 
+#include "engine2_int.h"
+
 #include "base.h"
 #include "cfg.h"
 #include "textline.h"
@@ -58,11 +60,11 @@ void engine2_frozen_inertia(const engine2_doc *e, double theta, double *inertia)
 {
     for (int i = 0; i < e->nnode; i++) inertia[i] = e->node[i].inertia;
     for (int j = 0; j < e->nthrow; j++) {
-        const e2_throw *t = &e->thr[j];
+        const crank_throw *t = &e->thr[j].ct;
         /* the node's mean is its published inertia: add the varying part's deviation */
-        double ds;
-        slider_kin(&t->geom, theta - t->fire, NULL, &ds, NULL);
-        inertia[t->node] += t->geom.m_recip * (ds * ds - t->mean_ds2);
+        double I;
+        crank_inertia(t, theta, &I, NULL);
+        inertia[e->thr[j].node] += I - t->i_rot - t->mean_var;
     }
 }
 
@@ -73,7 +75,7 @@ int engine2_elem_index(const engine2_doc *e, const char *name)
     return -1;
 }
 
-static int node_index(const engine2_doc *e, const char *name)
+int e2_node_index(const engine2_doc *e, const char *name)
 {
     for (int i = 0; i < e->nnode; i++)
         if (!strcmp(e->node[i].name, name)) return i;
@@ -304,13 +306,12 @@ static void load_nodes(cfg_doc *d, cfg_node *sl, engine2_doc *e)
     }
 }
 
-/* a node named by key of map, −1 (with an error) if none */
-static int named_node(cfg_doc *d, const cfg_node *map, const char *path, const char *key,
+int e2_named_node(cfg_doc *d, const cfg_node *map, const char *path, const char *key,
                       const engine2_doc *e)
 {
     const char *s = NULL;
     if (cfg_string(d, map, path, key, &s)) return -1;
-    int i = node_index(e, s);
+    int i = e2_node_index(e, s);
     if (i < 0) {
         char kp[96];
         cfg_errorf(d, cfg_get(d, (cfg_node *)map, key), cfg_join(kp, sizeof kp, path, key),
@@ -353,8 +354,8 @@ static void load_elements(cfg_doc *d, cfg_node *sl, engine2_doc *e, double G_def
         int k = 0;
         cfg_enum(d, m, sp, "kind", kinds, &k);
         x->kind = kval[k];
-        x->a = named_node(d, m, sp, "from", e);
-        x->b = named_node(d, m, sp, "to", e);
+        x->a = e2_named_node(d, m, sp, "from", e);
+        x->b = e2_named_node(d, m, sp, "to", e);
         if (x->a < 0) x->a = 0;
         if (x->b < 0) x->b = 0;
         if (x->kind == LINE_GEAR) {
@@ -410,97 +411,6 @@ static void load_shaft_line(cfg_doc *d, cfg_node *root, engine2_doc *e, const ch
     cfg_finish_map(d, sl, "shaft_line");
 }
 
-/* ---- the throws ---- */
-
-typedef struct crank_defaults {
-    double v[5];
-    int has[5];
-} crank_defaults;
-
-static const char *const crank_key[5] = {"bore_mm", "crank_radius_mm", "rod_length_mm",
-                                         "pin_offset_mm", "reciprocating_mass_kg"};
-static const double crank_lo[5] = {1e-3, 1e-3, 1e-3, -1e4, 0}, crank_hi[5] = {1e4, 1e4, 1e5, 1e4, 1e5};
-
-static void load_throws(cfg_doc *d, cfg_node *root, engine2_doc *e)
-{
-    crank_defaults cd = {{0}, {0}};
-    cfg_node *ct = cfg_map_opt(d, root, "", "cranktrain");
-    if (ct) {
-        for (int k = 0; k < 5; k++)
-            if (cfg_get(d, ct, crank_key[k]))
-                cd.has[k] = !cfg_double(d, ct, "cranktrain", crank_key[k], crank_lo[k], crank_hi[k],
-                                        k == 4 ? "kg" : "mm", &cd.v[k]);
-        cfg_finish_map(d, ct, "cranktrain");
-    }
-    cfg_node *ts = cfg_seq(d, root, "", "throws", 1);
-    int n = cfg_seq_len(ts);
-    if (n > E2_MAX_THROWS) {
-        cfg_errorf(d, ts, "throws", "at most %d throws (got %d)", E2_MAX_THROWS, n);
-        n = E2_MAX_THROWS;
-    }
-    e->nthrow = n;
-    for (int i = 0; i < n; i++) {
-        char sp[64];
-        cfg_index(sp, sizeof sp, "throws", i);
-        cfg_node *m = cfg_seq_at(d, ts, i);
-        e2_throw *t = &e->thr[i];
-        if (!cfg_is_map(m)) {
-            cfg_errorf(d, m, sp, "must be a mapping {node, firing_angle_deg, ...}");
-            continue;
-        }
-        t->node = named_node(d, m, sp, "node", e);
-        if (t->node < 0) t->node = 0;
-        double fa = 0;
-        if (!cfg_double(d, m, sp, "firing_angle_deg", 0, e->cycle / D2R - 1e-9, "deg", &fa))
-            t->fire = fa * D2R;
-        double v[5];
-        for (int k = 0; k < 5; k++) {
-            v[k] = cd.v[k];
-            if (cfg_get(d, m, crank_key[k]))
-                cfg_double(d, m, sp, crank_key[k], crank_lo[k], crank_hi[k], k == 4 ? "kg" : "mm", &v[k]);
-            else if (!cd.has[k])
-                cfg_errorf(d, m, sp, "needs %s (here or in cranktrain)", crank_key[k]);
-        }
-        t->geom.area = M_PI * v[0] * MM * v[0] * MM / 4;
-        t->geom.r = v[1] * MM;
-        t->geom.l = v[2] * MM;
-        t->geom.e = v[3] * MM;
-        t->geom.m_recip = v[4];
-        cfg_finish_map(d, m, sp);
-    }
-    int fo_n = 0;
-    if (!cfg_int_list(d, root, "", "firing_order", n, n, 1, n, e->firing_order, &fo_n)) {
-        int seen[E2_MAX_THROWS] = {0}, dup = 0;
-        for (int k = 0; k < n; k++) dup |= seen[e->firing_order[k] - 1]++;
-        if (dup)
-            cfg_errorf(d, cfg_get(d, root, "firing_order"), "firing_order",
-                       "must name each of the %d cylinders once", n);
-        /* the throws sorted by firing angle must follow the firing order (cyclically) */
-        int idx[E2_MAX_THROWS];
-        for (int k = 0; k < n; k++) idx[k] = k;
-        for (int a = 1; a < n; a++)
-            for (int b = a; b > 0 && e->thr[idx[b]].fire < e->thr[idx[b - 1]].fire; b--) {
-                int tmp = idx[b];
-                idx[b] = idx[b - 1], idx[b - 1] = tmp;
-            }
-        int start = -1;
-        for (int k = 0; k < n; k++)
-            if (e->firing_order[k] == idx[0] + 1) start = k;
-        int ok = !dup && start >= 0;
-        for (int k = 0; k < n && ok; k++) ok = e->firing_order[(start + k) % n] == idx[k] + 1;
-        if (!dup && !ok) {
-            char got[256] = "";
-            for (int k = 0; k < n; k++) {
-                size_t L = strlen(got);
-                snprintf(got + L, sizeof got - L, "%s%d at %g deg", k ? ", " : "", idx[k] + 1,
-                         e->thr[idx[k]].fire / D2R);
-            }
-            cfg_errorf(d, cfg_get(d, root, "firing_order"), "firing_order",
-                       "does not match the throws' firing angles (by angle: %s)", got);
-        }
-    }
-}
-
 /* ---- damping and sections ---- */
 
 /* names in key (one) or keys (a list) of map: calls back with each index */
@@ -528,7 +438,7 @@ static void each_named(cfg_doc *d, cfg_node *m, const char *sp, const char *one,
             cfg_errorf(d, nn, kp, "must be a name");
             continue;
         }
-        int i = is_node ? node_index(e, s) : engine2_elem_index(e, s);
+        int i = is_node ? e2_node_index(e, s) : engine2_elem_index(e, s);
         if (i < 0) {
             cfg_errorf(d, nn, kp, "no %s named '%s'", is_node ? "node" : "element", s);
             continue;
@@ -625,7 +535,7 @@ static void check_physics(cfg_doc *d, cfg_node *root, engine2_doc *e, const char
 {
     e->ref = e->thr[0].node;
     if (ref_name) {
-        int r = node_index(e, ref_name);
+        int r = e2_node_index(e, ref_name);
         if (r < 0)
             cfg_errorf(d, ref_node, "shaft_line.reference_node", "no node named '%s'", ref_name);
         else
@@ -638,37 +548,7 @@ static void check_physics(cfg_doc *d, cfg_node *root, engine2_doc *e, const char
         cfg_errorf(d, cfg_get(d, root, "shaft_line"), "shaft_line", "%s", le.msg);
         return;
     }
-    cfg_node *ts = cfg_get(d, root, "throws");
-    /* the node's published inertia less its throws' reciprocating share */
-    double share[LINE_MAX_NODES] = {0};
-    for (int j = 0; j < e->nthrow; j++) {
-        char sp[64];
-        cfg_index(sp, sizeof sp, "throws", j);
-        tv_err ge = {0};
-        if (slider_check(&e->thr[j].geom, &ge)) {
-            cfg_errorf(d, cfg_seq_at(d, ts, j), sp, "%s", ge.msg);
-            continue;
-        }
-        if (fabs(lm->speed[e->thr[j].node] - 1) > 1e-12)
-            cfg_errorf(d, cfg_seq_at(d, ts, j), sp,
-                       "node '%s' turns at %g times the reference node's speed: a throw must be on "
-                       "the crankshaft (speed ratio 1)",
-                       e->node[e->thr[j].node].name, lm->speed[e->thr[j].node]);
-        e->thr[j].mean_ds2 = slider_mean_ds2(&e->thr[j].geom);
-        share[e->thr[j].node] += e->thr[j].geom.m_recip * e->thr[j].mean_ds2;
-    }
-    for (int j = 0; j < e->nthrow; j++) {
-        int nd = e->thr[j].node;
-        e->thr[j].geom.i_rot = e->node[nd].inertia - share[nd];
-        if (!(e->thr[j].geom.i_rot > 0)) {
-            char sp[64];
-            cfg_index(sp, sizeof sp, "throws", j);
-            cfg_errorf(d, cfg_seq_at(d, ts, j), sp,
-                       "node '%s' has %g kg m^2, not more than its throws' mean reciprocating "
-                       "inertia m<s'^2> = %g kg m^2: nothing would be left for the rotating parts",
-                       e->node[nd].name, e->node[nd].inertia, share[nd]);
-        }
-    }
+    e2_check_throws(d, root, e, lm);
     line_free(lm);
 }
 
@@ -701,7 +581,7 @@ int engine2_doc_load(engine2_doc **out, const char *path, tv_err *err)
     const char *ref_name = NULL;
     cfg_node *ref_node = NULL;
     load_shaft_line(d, root, e, &ref_name, &ref_node);
-    load_throws(d, root, e);
+    e2_load_throws(d, root, e);
     load_pressure(d, root, e);
     cfg_node *ex = cfg_map(d, root, "", "excitation");
     e->samples = 8192;

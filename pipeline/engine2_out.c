@@ -87,6 +87,49 @@ static int is_throw_node(const engine2_doc *e, int i)
     return 0;
 }
 
+/* the cylinders (kinematics, firing) and the throws (inertia split) of `tvcert check` */
+static void print_throws(FILE *f, const engine2_doc *e, const e2_modes *m)
+{
+    fprintf(f, "\ncylinders (%d; firing order", e->ncyl);
+    for (int k = 0; k < e->ncyl; k++) fprintf(f, "%s%d", k ? "-" : " ", e->firing_order[k]);
+    fprintf(f, "; angles in the direction of rotation):\n  %-4s %-5s %-14s %-11s %8s %8s %8s %8s "
+               "%8s %9s %9s %8s\n",
+            "cyl", "throw", "node", "kind", "throw", "axis", "TDC", "fire", "bore mm", "stroke mm",
+            "rod mm", "m kg");
+    for (int c = 0; c < e->ncyl; c++) {
+        const e2_throw *t = &e->thr[e->cyl[c].thr];
+        const crank_throw *ct = &t->ct;
+        int k = e->cyl[c].k;
+        double axis = ct->kind == CRANK_SLIDERS ? ct->bank[k] : ct->row.alpha[k];
+        double rod = ct->kind == CRANK_SLIDERS ? ct->sl[k].l : ct->row.rod[k];
+        double mass = ct->kind == CRANK_SLIDERS ? ct->sl[k].m_recip : ct->row.m_piston[k];
+        const char *kind = ct->kind == CRANK_RADIAL ? (k ? "articulated" : "master rod")
+                                                    : ct->ncyl > 1 ? "slider" : "in-line";
+        fprintf(f, "  %-4d %-5d %-14s %-11s %8.3f %8.3f %8.3f %8.3f %8.2f %9.3f %9.2f %8.4g\n", c + 1,
+                e->cyl[c].thr + 1, e->node[t->node].name, kind, ct->angle * R2D, axis * R2D,
+                ct->tdc[k] * R2D, ct->fire[k] * R2D, 2 * sqrt(ct->area[k] / M_PI) * 1e3,
+                ct->stroke[k] * 1e3, rod * 1e3, mass);
+    }
+    fprintf(f, "  firing intervals (deg):");
+    for (int q = 0; q < e->ncyl; q++) {
+        const e2_cyl *a = &e->cyl[e->firing_order[q] - 1], *b = &e->cyl[e->firing_order[(q + 1) % e->ncyl] - 1];
+        double d = e->thr[b->thr].ct.fire[b->k] - e->thr[a->thr].ct.fire[a->k];
+        if (d <= 0) d += e->cycle;
+        fprintf(f, " %.2f", d * R2D);
+    }
+    fprintf(f, "\n  (m: the reciprocating mass of a slider-crank; a radial row's piston mass, its rods "
+               "in the row's I(theta))\n");
+    fprintf(f, "\nthrows' inertia (kg m^2; the node's inertia is its throws' mean: I_rot = node - "
+               "<I_var>):\n  %-5s %-14s %-8s %12s %12s %22s\n",
+            "throw", "node", "kind", "<I_var>", "I_rot", "node I min..max");
+    for (int j = 0; j < e->nthrow; j++) {
+        const e2_throw *t = &e->thr[j];
+        fprintf(f, "  %-5d %-14s %-8s %12.6f %12.6f %10.5f..%.5f\n", j + 1, e->node[t->node].name,
+                t->ct.kind == CRANK_RADIAL ? "radial" : "sliders", t->ct.mean_var, t->ct.i_rot,
+                m->i_min[t->node], m->i_max[t->node]);
+    }
+}
+
 static json_t *jarr(const double *v, int n, double k)
 {
     json_t *a = json_array();
@@ -195,7 +238,7 @@ int e2_check_print(FILE *f, const engine2_doc *e, tv_err *err)
     e2_modes m;
     int rc = e2_modes_compute(e, 72, 8, &m, err);
     if (rc) return rc;
-    fprintf(f, "%s: engine file OK (engine/2: lumped shaft line, in-line throws)\n", e->path);
+    fprintf(f, "%s: engine file OK (engine/2: lumped shaft line, crank throws)\n", e->path);
     fprintf(f, "name: %s, revision %s\n", e->name, e->revision);
     fprintf(f, "reference (the file's !paper): %s\n", e->reference);
     fprintf(f, "sha256: %s\n", e->sha256);
@@ -218,18 +261,7 @@ int e2_check_print(FILE *f, const engine2_doc *e, tv_err *err)
             fprintf(f, "  %-26s %-9s %-28s %12.5g %8.4g %10.4g\n", x->name, kind_word(x->kind), ft,
                     x->k, x->eta, x->c);
     }
-    fprintf(f, "\nthrows (cylinder = throw order; firing order");
-    for (int k = 0; k < e->nthrow; k++) fprintf(f, "%s%d", k ? "-" : " ", e->firing_order[k]);
-    fprintf(f, "):\n  %-4s %-14s %7s %9s %9s %9s %8s %12s %12s %12s\n", "cyl", "node", "fire deg",
-            "bore mm", "stroke mm", "rod mm", "m kg", "m<s'^2>", "I_rot", "I min..max");
-    for (int j = 0; j < e->nthrow; j++) {
-        const e2_throw *t = &e->thr[j];
-        fprintf(f, "  %-4d %-14s %7.1f %9.2f %9.3f %9.2f %8.4g %12.6f %12.6f %.5f..%.5f\n", j + 1,
-                e->node[t->node].name, t->fire * R2D, 2 * sqrt(t->geom.area / M_PI) * 1e3,
-                slider_stroke(&t->geom) * 1e3, t->geom.l * 1e3, t->geom.m_recip,
-                t->geom.m_recip * t->mean_ds2, t->geom.i_rot, m.i_min[t->node], m.i_max[t->node]);
-    }
-    fprintf(f, "  (the node's inertia is the throw's mean: I_rot = node - m<s'^2>, kg m^2)\n");
+    print_throws(f, e, &m);
     slider_pcurve pc = engine2_pcurve(e);
     fprintf(f, "\npressure curve: %s, %d points, peak %.4g MPa, firing TDC at %g deg, linear "
                "interpolation; crankcase %.6g MPa\n  sha256 %s\n",

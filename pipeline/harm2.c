@@ -30,7 +30,8 @@ typedef struct ctx {
     harm_system sys;
     int nh;
     double nu, curve_peak;
-    slider_series *ser;  /* [nthrow] */
+    crank_series *ser;   /* [nthrow] */
+    unsigned char fires[E2_MAX_CYL]; /* 0: the cylinder misfires (no gas torque) */
     double *F, *x;       /* [2n] */
     int *m;              /* harmonics 1..nh */
 } ctx;
@@ -45,10 +46,12 @@ static void ctx_free(ctx *c)
     g_free(c->m);
 }
 
-static int ctx_init(ctx *c, const engine2_doc *e, double max_order, tv_err *err)
+static int ctx_init(ctx *c, const engine2_doc *e, const harm2_spec *hs, double max_order, tv_err *err)
 {
     memset(c, 0, sizeof *c);
     c->e = e;
+    memset(c->fires, 1, sizeof c->fires);
+    for (int k = 0; k < hs->nmisfire; k++) c->fires[hs->misfire[k] - 1] = 0;
     c->nu = e->four_stroke ? 0.5 : 1.0;
     c->nh = (int)floor(max_order / c->nu + 0.5);
     line_spec s = engine2_line_spec(e);
@@ -59,15 +62,14 @@ static int ctx_init(ctx *c, const engine2_doc *e, double max_order, tv_err *err)
     c->sys = (harm_system){.n = n, .M = c->lm->M, .K = c->lm->K, .C = c->lm->C, .D = c->lm->D};
     slider_pcurve pc = engine2_pcurve(e);
     c->curve_peak = slider_pcurve_peak(&pc);
-    c->ser = g_new(slider_series, e->nthrow);
+    c->ser = g_new(crank_series, e->nthrow);
     c->F = g_new(double, 2 * n);
     c->x = g_new(double, 2 * n);
     c->m = g_new(int, c->nh);
     for (int k = 0; k < c->nh; k++) c->m[k] = k + 1;
     for (int j = 0; j < e->nthrow && !rc; j++)
-        if ((rc = slider_throw_series(&e->thr[j].geom, &pc, e->thr[j].fire, c->nh, e->samples,
-                                      &c->ser[j], err)))
-            tv_err_prefix(err, "throw %d (cylinder %d): ", j + 1, j + 1);
+        if ((rc = crank_throw_series(&e->thr[j].ct, &pc, c->nh, e->samples, &c->ser[j], err)))
+            tv_err_prefix(err, "throw %d: ", j + 1);
     return rc;
 }
 
@@ -81,12 +83,16 @@ static int solve_harmonic(ctx *c, double rpm, int k, tv_err *err)
     const double scale = P / c->curve_peak;
     memset(c->F, 0, 2 * (size_t)c->lm->n * sizeof(double));
     for (int j = 0; j < e->nthrow; j++) {
-        const slider_series *S = &c->ser[j];
-        int d = c->lm->dof[e->thr[j].node];
-        double r = c->lm->speed[e->thr[j].node]; /* 1: throws are on the crankshaft */
+        const crank_series *S = &c->ser[j];
+        const e2_throw *t = &e->thr[j];
+        int d = c->lm->dof[t->node];
+        double r = c->lm->speed[t->node]; /* 1: throws are on the crankshaft */
         for (int p = 0; p < 2; p++) {
             int q = 2 * (k - 1) + p;
-            c->F[2 * d + p] += r * (scale * S->gas[q] - e->p_crankcase * S->cc[q] + w * w * S->in[q]);
+            double X = w * w * S->in[q];
+            for (int cy = 0; cy < S->ncyl; cy++)
+                if (c->fires[t->cyl[cy] - 1]) X += scale * S->gas[cy][q] - e->p_crankcase * S->cc[cy][q];
+            c->F[2 * d + p] += r * X;
         }
     }
     return harm_solve(c->hw, &c->sys, k * c->nu * w, c->F, c->x, err);
@@ -250,6 +256,16 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
     if (fabs(max_order / nu - floor(max_order / nu + 0.5)) > 1e-9)
         return tv_err_set(err, TV_EINPUT, "--orders: must be a multiple of %g for a %s engine (got %g)", nu,
                           e->four_stroke ? "four-stroke" : "two-stroke", max_order);
+    if (hs->nmisfire < 0 || hs->nmisfire > e->ncyl)
+        return tv_err_set(err, TV_EINPUT, "--misfire: %d cylinders of %d", hs->nmisfire, e->ncyl);
+    for (int k = 0; k < hs->nmisfire; k++) {
+        if (hs->misfire[k] < 1 || hs->misfire[k] > e->ncyl)
+            return tv_err_set(err, TV_EINPUT, "--misfire: %s has cylinders 1 .. %d (got %d)", e->path,
+                              e->ncyl, hs->misfire[k]);
+        for (int q = 0; q < k; q++)
+            if (hs->misfire[q] == hs->misfire[k])
+                return tv_err_set(err, TV_EINPUT, "--misfire: cylinder %d named twice", hs->misfire[k]);
+    }
     const int n = (int)cnt;
     const double last = hs->rpm_from + (n - 1) * hs->rpm_step;
     double P;
@@ -259,7 +275,9 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
     double c0 = cpu_now();
     ctx c;
     double *T = NULL;
-    if ((rc = ctx_init(&c, e, max_order, err))) goto done;
+    if ((rc = ctx_init(&c, e, hs, max_order, err))) goto done;
+    out->nmisfire = hs->nmisfire;
+    for (int k = 0; k < hs->nmisfire; k++) out->misfire[k] = hs->misfire[k];
     const int nh = c.nh;
     out->nrpm = n;
     out->norders = nh;
@@ -321,6 +339,11 @@ void harm2_print(FILE *f, const harm2_out *o)
                "the peak-pressure table)\n", o->order[0], o->order[o->norders - 1]);
     fprintf(f, "model        lumped shaft line, %d DOF, throws at their mean inertia + the inertia "
                "torque -1/2 I' w^2\n", o->dof);
+    if (o->nmisfire) {
+        fprintf(f, "misfire      cylinder");
+        for (int k = 0; k < o->nmisfire; k++) fprintf(f, "%s%d", k ? ", " : " ", o->misfire[k]);
+        fprintf(f, ": its gas torque (p - p_cc) A s' left out, its inertia torque kept\n");
+    }
     fprintf(f, "natural Hz  ");
     for (int q = 0; q < o->nmodes; q++) fprintf(f, " %.2f", o->f_hz[q]);
     fprintf(f, "\nvibratory torque (half peak-to-peak of the synthesis), N m, each element at its "
@@ -388,6 +411,11 @@ int harm2_print_json(FILE *f, const harm2_out *o, tv_err *err)
     json_object_set_new(j, "natural_frequencies_hz", jarr(o->f_hz, o->nmodes, 1));
     json_object_set_new(j, "constant_inertia", json_true());
     json_object_set_new(j, "throttle_mode", json_string("full-load"));
+    if (o->nmisfire) { /* absent when every cylinder fires: the shipped JSON is unchanged */
+        json_t *mf = json_array();
+        for (int k = 0; k < o->nmisfire; k++) json_array_append_new(mf, json_integer(o->misfire[k]));
+        json_object_set_new(j, "misfire", mf);
+    }
     json_object_set_new(j, "rpm", jarr(o->rpm, o->nrpm, 1));
     json_object_set_new(j, "throttle", jfill(o->nrpm, 1.0));
     json_object_set_new(j, "peak_pressure_mpa", jarr(o->peak_p, o->nrpm, 1e-6));

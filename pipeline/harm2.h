@@ -1,4 +1,4 @@
-/* harm2: the frequency-domain forced response of an engine/2 file (a lumped shaft line with in-line
+/* harm2: the frequency-domain forced response of an engine/2 file (a lumped shaft line with crank
  * throws, engine2_cfg.h) over a speed sweep — `tvcert harmonic` for engine/2 (issue 14).
  *
  * The engine runs at full load: at mean speed n the measured pressure curve is scaled so that its
@@ -27,7 +27,8 @@
  *   {"method": "harmonic", "schema": "engine/2", "engine", "revision", "engine_sha256",
  *    "reference", "pitch_in": null, "model": "lumped", "dof", "zeta_fundamental": null,
  *    "beta_s": null, "f1_hz", "natural_frequencies_hz": [...], "constant_inertia": true,
- *    "throttle_mode": "full-load", "rpm": [...], "throttle": [1 ...],
+ *    "throttle_mode": "full-load", "misfire": [cylinder numbers] (only when some misfire),
+ *    "rpm": [...], "throttle": [1 ...],
  *    "peak_pressure_mpa": [...], "orders": [...],
  *    "sections": [{"name", "kind", "from", "to", "stress_per_nm_mpa" (null: not given by geometry),
  *                  "vibratory_torque_nm", "torque_sum_nm", "shear_mpa_alt", "shear_mpa_sum",
@@ -37,7 +38,7 @@
  *                  "criticals": [{"mode_hz", "order", "rpm_crossing", "rpm_peak",
  *                                 "order_torque_nm", "vibratory_torque_nm"}]}]}
  * No CPU time in it: the same input gives the same bytes.
- * Errors: TV_EINPUT for a bad sweep, an order beyond the engine file's series, a speed outside the
+ * Errors: TV_EINPUT for a bad sweep, a misfire naming a cylinder the engine lacks (or twice), an order beyond the engine file's series, a speed outside the
  * peak-pressure table (naming the file); TV_ESOLVER for a singular system; TV_ENOMEM. */
 #ifndef TV_HARM2_H
 #define TV_HARM2_H
@@ -53,6 +54,8 @@
 typedef struct harm2_spec {
     double rpm_from, rpm_to, rpm_step; /* rev/min, from <= to, step > 0 */
     double max_order;                  /* <= 0: the engine file's excitation.max_order */
+    int nmisfire;                      /* cylinders that misfire (0: none) */
+    int misfire[E2_MAX_CYL];           /* their numbers 1..ncyl, each once */
 } harm2_spec;
 
 typedef struct harm2_critical {
@@ -80,6 +83,7 @@ typedef struct harm2_out {
     double f_hz[LINE_MAX_NODES];       /* natural frequencies, mean inertia [nmodes] */
     char engine[128], revision[64], sha256[65], reference[512];
     double cpu_s;                      /* the sweep (text output only) */
+    int nmisfire, misfire[E2_MAX_CYL]; /* as the spec */
 } harm2_out;
 
 int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err *err);

@@ -75,11 +75,11 @@ static void test_loads(void **state)
     static const double fire_deg[6] = {0, 480, 240, 600, 120, 360};
     for (int j = 0; j < 6; j++) {
         assert_int_equal(e->thr[j].node, j + 2);
-        assert_close(e->thr[j].fire, fire_deg[j] * M_PI / 180, 1e-15, 0);
-        assert_close(e->thr[j].geom.r, 0.0685, 1e-15, 0);
-        assert_close(e->thr[j].geom.area, M_PI * 0.105 * 0.105 / 4, 1e-15, 0);
+        assert_close(e->thr[j].ct.fire[0], fire_deg[j] * M_PI / 180, 1e-15, 0);
+        assert_close(e->thr[j].ct.sl[0].r, 0.0685, 1e-15, 0);
+        assert_close(e->thr[j].ct.sl[0].area, M_PI * 0.105 * 0.105 / 4, 1e-15, 0);
         /* the split: the constant part plus the mean reciprocating share is the published value */
-        assert_close(e->thr[j].geom.i_rot + 2.521 * slider_mean_ds2(&e->thr[j].geom), I_tab[j + 2],
+        assert_close(e->thr[j].ct.i_rot + 2.521 * slider_mean_ds2(&e->thr[j].ct.sl[0]), I_tab[j + 2],
                      1e-14, 0);
     }
     /* ... and the frozen inertia's mean over a revolution is the published node inertia */
@@ -129,7 +129,7 @@ static void test_errors(void **state)
     /* firing order against the firing angles */
     char *w = at_line("fo.yaml", "firing_order:", "");
     expect_error("fo.yaml", "[1, 5, 3, 6, 2, 4]", "[1, 5, 3, 2, 6, 4]",
-                 (const char *[]){w, "firing_order: does not match the throws' firing angles (by angle: "
+                 (const char *[]){w, "firing_order: does not match the cylinders' firing angles (by angle: "
                                      "1 at 0 deg, 5 at 120 deg, 3 at 240 deg, 6 at 360 deg",
                                   NULL});
     g_free(w);
@@ -331,7 +331,7 @@ static void test_harmonic_two_inertias(void **state)
     assert_close(o.f_hz[0], sqrt(k * (J1 + J2) / (J1 * J2)) / (2 * M_PI), 1e-12, 0);
     slider_pcurve pc = engine2_pcurve(e);
     slider_series S;
-    assert_int_equal(slider_throw_series(&e->thr[0].geom, &pc, e->thr[0].fire, 24, 4096, &S, &err), 0);
+    assert_int_equal(slider_throw_series(&e->thr[0].ct.sl[0], &pc, e->thr[0].ct.fire[0], 24, 4096, &S, &err), 0);
     double big = 0;
     for (int i = 0; i < o.nrpm; i++) {
         double rpm = o.rpm[i], wb = rpm * M_PI / 30, P;

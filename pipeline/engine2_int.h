@@ -1,0 +1,23 @@
+/* engine2_int: what the engine/2 reader's two files share (engine2_cfg.c: the document, the shaft
+ * line, the pressure, damping; engine2_crank.c: the throws, their cylinders and the firing). */
+#ifndef TV_ENGINE2_INT_H
+#define TV_ENGINE2_INT_H
+
+#include "cfg.h"
+#include "engine2_cfg.h"
+
+#define E2_D2R (M_PI / 180.0)
+#define E2_MM 1e-3
+
+/* a node named by key of map, −1 (with an error) if none */
+int e2_named_node(cfg_doc *d, const cfg_node *map, const char *path, const char *key,
+                  const engine2_doc *e);
+/* index of node name, −1 if none */
+int e2_node_index(const engine2_doc *e, const char *name);
+
+/* cranktrain, throws and firing_order: the syntax (errors into d); after the shaft line */
+void e2_load_throws(cfg_doc *d, cfg_node *root, engine2_doc *e);
+/* the throws' kinematics, firing angles and the inertia split; lm the built line (speeds) */
+void e2_check_throws(cfg_doc *d, cfg_node *root, engine2_doc *e, const line_model *lm);
+
+#endif
