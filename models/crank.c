@@ -11,7 +11,7 @@ static double wrap2pi(double a)
 {
     double t = fmod(a, 2 * M_PI);
     if (t < 0) t += 2 * M_PI;
-    if (t >= 2 * M_PI) t = 0;
+    if (t >= 2 * M_PI - 1e-12) t = 0; /* a root found just below a whole turn is at 0 */
     return t;
 }
 

@@ -110,9 +110,10 @@ int radial_check(const radial_row *r, int *bad, tv_err *err)
             double lean = fabs(M_PI - st.phi[j]);
             if (lean > 75.0 * M_PI / 180) {
                 *bad = j;
-                return tv_err_set(err, TV_EINPUT, "impossible radial geometry: rod %d leans %.1f deg from "
-                                                  "its cylinder's axis at crank angle %.1f deg (limit 75 deg)",
-                                  j + 1, lean * 180 / M_PI, th * 180 / M_PI);
+                return tv_err_set(err, TV_EINPUT, "impossible radial geometry: the %s rod of cylinder %d "
+                                                  "leans %.1f deg from its axis at crank angle %.1f deg "
+                                                  "(limit 75 deg)",
+                                  j ? "articulated" : "master", j + 1, lean * 180 / M_PI, th * 180 / M_PI);
             }
         }
     }

@@ -104,8 +104,8 @@ static void print_throws(FILE *f, const engine2_doc *e, const e2_modes *m)
         double rod = ct->kind == CRANK_SLIDERS ? ct->sl[k].l : ct->row.rod[k];
         double mass = ct->kind == CRANK_SLIDERS ? ct->sl[k].m_recip : ct->row.m_piston[k];
         const char *kind = ct->kind == CRANK_RADIAL ? (k ? "articulated" : "master rod")
-                                                    : ct->ncyl > 1 ? "slider" : "in-line";
-        fprintf(f, "  %-4d %-5d %-14s %-11s %8.3f %8.3f %8.3f %8.3f %8.2f %9.3f %9.2f %8.4g\n", c + 1,
+                                                    : "slider-crank";
+        fprintf(f, "  %-4d %-5d %-14s %-12s %8.3f %8.3f %8.3f %8.3f %8.2f %9.3f %9.2f %8.4g\n", c + 1,
                 e->cyl[c].thr + 1, e->node[t->node].name, kind, ct->angle * R2D, axis * R2D,
                 ct->tdc[k] * R2D, ct->fire[k] * R2D, 2 * sqrt(ct->area[k] / M_PI) * 1e3,
                 ct->stroke[k] * 1e3, rod * 1e3, mass);

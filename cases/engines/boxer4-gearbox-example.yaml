@@ -1,0 +1,101 @@
+# tvcert engine definition — a flat (boxer) four-stroke four with a reduction gearbox to its
+# propeller (engine/2, slider throws with bank angles, a gear stage)
+#
+# ILLUSTRATIVE DATA.  This file shows the engine/2 syntax of cylinders on opposite banks, a firing
+# order without firing angles and a geared propeller.  Its numbers are not those of any real
+# engine, nor from a publication: they were chosen to be of the usual magnitude for a ~1.2 L
+# flat four (bore 79.5 mm, stroke 61 mm) with a 2.43:1 reduction, so that the kinematics and the
+# natural frequencies can be looked at.  Do not certify anything with it.  Tags:
+#   !assumption  an illustrative value (every value here is one); the comment says what it stands for
+# The cylinder-pressure curve's SHAPE is borrowed from the in-line six's measured diesel curve
+# (inline6-diesel/pressure-curve.csv, Mendes et al. 2008) and scaled at each speed to the
+# illustrative table boxer4-gearbox-example/peak-pressure.csv.
+# Units are in the key names; angles are crank angles in the direction of rotation.  The
+# propeller is an inertia node only (no propeller torque law in engine/2 yet).
+tvcert: engine/2
+name: Flat four with reduction gearbox (illustrative example)
+revision: example
+reference: >-
+  none: illustrative data for the engine/2 flat-four and gearbox syntax (the pressure curve's
+  shape from A. S. Mendes, P. S. Meirelles, D. E. Zampieri, Proc. IMechE Part K 222 (2008) 155-178)
+description: >-
+  ILLUSTRATIVE DATA. A flat four (two banks 180 deg apart, four throws at 0-180-180-0 deg),
+  firing order 1-4-2-3, driving a two-blade propeller through a 2.43:1 gear reduction; an
+  eight-node lumped shaft line.
+cycle: !assumption four-stroke
+
+shaft_line:
+  reference_node: throw 1
+  nodes:
+    # [illustrative] the ignition rotor and alternator at the rear
+    - !assumption {name: alternator, inertia_kg_m2: 0.0032}
+    # [illustrative] each throw's constant-equivalent inertia (crank web, pin, big end, the mean
+    # reciprocating share); the loader splits it (`tvcert check` prints the split)
+    - !assumption {name: throw 1, inertia_kg_m2: 0.0021}
+    - !assumption {name: throw 2, inertia_kg_m2: 0.0021}
+    - !assumption {name: throw 3, inertia_kg_m2: 0.0021}
+    - !assumption {name: throw 4, inertia_kg_m2: 0.0021}
+    # [illustrative] the driving gear and the dog-clutch hub on the crankshaft
+    - !assumption {name: drive gear, inertia_kg_m2: 0.0016}
+    # [illustrative] the driven gear on the propeller shaft, at propeller speed
+    - !assumption {name: driven gear, inertia_kg_m2: 0.0085}
+    # [illustrative] a two-blade ground-adjustable propeller of about 1.75 m, as an inertia at its
+    # own speed
+    - !assumption {name: propeller, inertia_kg_m2: 0.62}
+  elements:
+    - !assumption {name: alternator - throw 1, kind: shaft, from: alternator, to: throw 1, stiffness_nm_per_rad: 4.1e4}
+    - !assumption {name: throw 1 - throw 2, kind: shaft, from: throw 1, to: throw 2, stiffness_nm_per_rad: 3.3e5}
+    - !assumption {name: throw 2 - throw 3, kind: shaft, from: throw 2, to: throw 3, stiffness_nm_per_rad: 3.6e5}
+    - !assumption {name: throw 3 - throw 4, kind: shaft, from: throw 3, to: throw 4, stiffness_nm_per_rad: 3.3e5}
+    - !assumption {name: throw 4 - drive gear, kind: shaft, from: throw 4, to: drive gear, stiffness_nm_per_rad: 2.4e5}
+    # [illustrative] 2.43:1 reduction: the propeller shaft turns at 1/2.43 = 0.41152 of crank speed
+    - !assumption {name: reduction, kind: gear, from: drive gear, to: driven gear, speed_ratio: 0.41152263}
+    # [illustrative] the propeller shaft, from its geometry, at propeller speed
+    - !assumption
+      name: propeller shaft
+      kind: shaft
+      from: driven gear
+      to: propeller
+      geometry: {length_mm: 180, outer_diameter_mm: 40, inner_diameter_mm: 24, shear_modulus_gpa: 80.0}
+
+# [illustrative] bore 79.5 mm, stroke 61 mm, rod 102 mm, no pin offset, 0.48 kg reciprocating
+# mass (piston, pin, rings, the rod's small-end share) per cylinder
+cranktrain:
+  bore_mm: !assumption 79.5
+  crank_radius_mm: !assumption 30.5
+  rod_length_mm: !assumption 102.0
+  pin_offset_mm: !assumption 0.0
+  reciprocating_mass_kg: !assumption 0.48
+
+# A flat four: cylinders 1 and 3 on the bank at 0 deg, 2 and 4 on the opposite bank at 180 deg;
+# throws at 0, 180, 180, 0 deg.  Cylinder 1 is at TDC at 0 deg, cylinder 2 (throw 180 + bank 180)
+# at 360 = 0 deg: the two opposed pistons of a boxer pair reach TDC together, moving apart in
+# space; cylinders 3 and 4 at 180 deg.
+throws:
+  - !assumption {node: throw 1, throw_angle_deg: 0, cylinders: [{bank_angle_deg: 0}]}
+  - !assumption {node: throw 2, throw_angle_deg: 180, cylinders: [{bank_angle_deg: 180}]}
+  - !assumption {node: throw 3, throw_angle_deg: 180, cylinders: [{bank_angle_deg: 0}]}
+  - !assumption {node: throw 4, throw_angle_deg: 0, cylinders: [{bank_angle_deg: 180}]}
+
+# [illustrative] even firing every 180 deg: 1 at 0, 4 at 180, 2 at 360, 3 at 540 deg (derived:
+# no firing angles are given, each cylinder fires at its first TDC after the previous one)
+firing_order: !assumption [1, 4, 2, 3]
+
+pressure:
+  # the shape borrowed from the in-line six's measured curve (firing TDC at 360 deg), scaled
+  curve: !assumption inline6-diesel/pressure-curve.csv
+  firing_tdc_deg: !assumption 360.0
+  peak_pressure: !assumption boxer4-gearbox-example/peak-pressure.csv
+  crankcase_pressure_pa: !assumption 101325.0
+
+excitation:
+  max_order: !assumption 12
+  samples_per_cycle: !assumption 4096
+
+damping:
+  # [illustrative] the propeller's aerodynamic damping to ground (at propeller speed) and the
+  # shafts' material damping
+  absolute:
+    - !assumption {node: propeller, c_nm_s_per_rad: 4.0}
+  relative:
+    - !assumption {elements: [alternator - throw 1, throw 1 - throw 2, throw 2 - throw 3, throw 3 - throw 4, throw 4 - drive gear, propeller shaft], loss_factor: 0.03}
