@@ -262,6 +262,25 @@ static void order_text(const engine2_doc *e, char *buf, size_t cap)
     }
 }
 
+/* cylinder c's mapping in the document (the throw itself for the in-line form) and its key path */
+static cfg_node *cyl_map(cfg_doc *d, cfg_node *root, const engine2_doc *e, int c, char *kp, size_t cap)
+{
+    const e2_cyl *y = &e->cyl[c];
+    char tp[64];
+    cfg_index(tp, sizeof tp, "throws", y->thr);
+    cfg_node *t = cfg_seq_at(d, cfg_get(d, root, "throws"), y->thr), *cs = cfg_get(d, t, "cylinders");
+    const char *sub = "cylinders";
+    if (!cs && cfg_get(d, t, "radial")) cs = cfg_get(d, cfg_get(d, t, "radial"), "cylinders"), sub = "radial.cylinders";
+    if (!cs) {
+        snprintf(kp, cap, "%s", tp);
+        return t;
+    }
+    char sp[96];
+    cfg_join(sp, sizeof sp, tp, sub);
+    cfg_index(kp, cap, sp, y->k);
+    return cfg_seq_at(d, cs, y->k);
+}
+
 /* the firing angles: checked against the TDCs when given, else from the order */
 static void firing(cfg_doc *d, cfg_node *root, engine2_doc *e)
 {
@@ -290,8 +309,10 @@ static void firing(cfg_doc *d, cfg_node *root, engine2_doc *e)
             double g = e->cyl[c].fire_given, dev = g - t->tdc[k], turns = floor(dev / tw + 0.5);
             dev -= turns * tw;
             if (fabs(dev) > FIRE_TOL) {
-                cfg_errorf(d, fo, "firing_order",
-                           "cylinder %d: firing_angle_deg is not one of its TDCs: its piston is at "
+                char kp[160], fp[192];
+                cfg_node *cm = cyl_map(d, root, e, c, kp, sizeof kp);
+                cfg_errorf(d, cfg_get(d, cm, "firing_angle_deg"), cfg_join(fp, sizeof fp, kp, "firing_angle_deg"),
+                           "cylinder %d: not one of its TDCs: its piston is at "
                            "TDC at %.4g deg%s (throw angle + bank angle + the pin offset's shift, or "
                            "the radial row's kinematics) (got %g deg)",
                            c + 1, t->tdc[k] / E2_D2R, e->four_stroke ? " and 360 deg later" : "",

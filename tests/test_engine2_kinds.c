@@ -395,9 +395,9 @@ static void test_layout_errors(void **state)
                            "cylinders: [{bank_angle_deg: 180, firing_angle_deg: 360}]}\n  - !assumption {node: throw 3");
     char *p3 = tvt_variant(p2, tmp, "b3c.yaml", "[{bank_angle_deg: 0}]}\n  - !assumption {node: throw 4",
                            "[{bank_angle_deg: 0, firing_angle_deg: 540}]}\n  - !assumption {node: throw 4");
-    w = where(p3, "b3.yaml", FO);
+    w = where(p3, "b3.yaml", "firing_angle_deg: 90");
     expect_error(p3, "b3.yaml", T4, "{node: throw 4, throw_angle_deg: 0, cylinders: [{bank_angle_deg: 180, firing_angle_deg: 180}]}",
-                 (const char *[]){w, "cylinder 1: firing_angle_deg is not one of its TDCs: its piston is at TDC at 0 deg",
+                 (const char *[]){w, "throws[0].cylinders[0].firing_angle_deg: cylinder 1: not one of its TDCs: its piston is at TDC at 0 deg",
                                   "(got 90 deg)", NULL});
     g_free(w);
     char *p4 = tvt_variant(p3, tmp, "b4a.yaml", "bank_angle_deg: 0, firing_angle_deg: 90", "bank_angle_deg: 0, firing_angle_deg: 0");
