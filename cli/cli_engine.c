@@ -84,7 +84,7 @@ int cli_modes(int argc, char **argv)
     g_option_context_set_summary(
         ctx, "Free vibration of the coupled engine-crankshaft-propeller system with the\n"
              "engine inertia frozen at each crank angle (paper Fig. 11), on stdout.\n"
-             "An engine/2 file (lumped shaft line with in-line throws): the natural frequencies\n"
+             "An engine/2 file (lumped shaft line with crank throws): the natural frequencies\n"
              "with the throws at their mean inertia and over one revolution with each throw\n"
              "frozen at I(theta); --modes defaults to every elastic mode there.\n"
              "Exit status: 0 ok, 1 the eigenproblem failed, 2 bad input.");

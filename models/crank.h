@@ -60,6 +60,13 @@ void crank_inertia(const crank_throw *t, double theta, double *I, double *dI);
 /* The gas-torque arms a_c(θ) of all cylinders into arm[ncyl], m/rad */
 void crank_arms(const crank_throw *t, double theta, double *arm);
 
+/* The throw's torque on its node at engine angle theta and speed omega (rad/s), N·m:
+ *   Σ_c fires[c] (scale · p_curve(θ − fire_c) − p_cc) A_c a_c(θ) − ½ I′(θ) ω²
+ * (scale = peak pressure / the curve's peak; fires NULL: every cylinder fires, else fires[c] = 0
+ * for a misfiring cylinder c of this throw).  What a time-domain model asks per step. */
+double crank_torque(const crank_throw *t, const slider_pcurve *pc, double scale, double p_cc,
+                    const unsigned char *fires, double theta, double omega);
+
 /* Per-cylinder gas series and the throw's inertia series over the cycle, each
  * T₀ + Σ_{m=1..nh} Re(X_m e^{i m ν θ}) (slider.h's layout: X interleaved re, im):
  *   gas[c]  p_curve(θ − fire_c) A_c a_c(θ)   (times peak/curve peak)

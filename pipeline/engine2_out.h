@@ -1,5 +1,5 @@
 /* engine2_out: what `tvcert check` and `tvcert modes` print for an engine/2 file (the lumped shaft
- * line with in-line throws, engine2_cfg.h), and the free-vibration sweep behind it.
+ * line with crank throws of any layout, engine2_cfg.h), and the free-vibration sweep behind it.
  *
  * Free vibration (models/line.h): the natural frequencies with every throw's inertia at its mean
  * (the published node inertias), and over one revolution of crank angle θ (npos positions) with

@@ -12,6 +12,7 @@
 
 #include <complex.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define D2R (M_PI / 180)
@@ -330,6 +331,70 @@ static void test_single_is_slider(void **state)
     assert_close(S.gas0[0], ref.gas0, 0, 1e-12 * big);
 }
 
+/* crank_torque of a V pair (banks ∓31.5°, one with a pin offset, firing 540° apart) against the
+ * single-cylinder closed forms (p·scale − p_cc) A s′ − m s′ s″ ω² summed by hand with slider_kin,
+ * with and without cylinder 2 misfiring (its gas term gone, its inertia term kept), to 1e-12;
+ * and the throw's series summed at an angle equals crank_torque there to 1e-9 of the torque's
+ * range — with a constant pressure, for which the torque is smooth (s′ and s′s″ converge like λᵏ):
+ * a linearly interpolated curve's kinks are beyond any truncated series (with points every 0.5° the
+ * difference is ~p″h²/8·A·s′, 1e-6 of the range) */
+static void test_torque_at_angle(void **state)
+{
+    (void)state;
+    enum { NP = 1441 };
+    static double ang[NP], p[NP];
+    for (int i = 0; i < NP; i++) {
+        ang[i] = 4 * M_PI * i / (NP - 1);
+        p[i] = 1e5 * (1 + 20 * exp(-pow((ang[i] - 2 * M_PI) / 1.3, 2)));
+    }
+    ang[NP - 1] = 4 * M_PI;
+    slider_pcurve pc = {.n = NP, .angle = ang, .p = p, .cycle = 4 * M_PI, .fire = 2 * M_PI};
+    crank_throw t = pair(-31.5 * D2R, 31.5 * D2R, 11.0 * D2R);
+    t.sl[1].e = 0.0021;
+    tv_err err = {0};
+    assert_int_equal(crank_prepare(&t, &err), 0);
+    t.fire[0] = t.tdc[0];
+    t.fire[1] = t.tdc[1] + 2 * M_PI;
+    const double scale = 1.37, pcc = 101325, w = 314.7;
+    const unsigned char mis[2] = {1, 0};
+    for (int i = 0; i < 41; i++) {
+        double th = 0.3071 * i - 1.1, want[2] = {0, 0};
+        for (int c = 0; c < 2; c++) {
+            double ds, d2s;
+            slider_kin(&t.sl[c], th - t.tdc[c], NULL, &ds, &d2s);
+            double gas = (scale * slider_pcurve_at(&pc, th - t.fire[c]) - pcc) * t.sl[c].area * ds;
+            double inert = -t.sl[c].m_recip * ds * d2s * w * w;
+            want[0] += gas + inert;
+            want[1] += (c == 1 ? 0 : gas) + inert;
+        }
+        double big = 1e4;
+        assert_close(crank_torque(&t, &pc, scale, pcc, NULL, th, w), want[0], 0, 1e-12 * big);
+        assert_close(crank_torque(&t, &pc, scale, pcc, mis, th, w), want[1], 0, 1e-12 * big);
+    }
+    static const double fa[2] = {0, 4 * M_PI}, fp[2] = {3.7e5, 3.7e5};
+    pc = (slider_pcurve){.n = 2, .angle = fa, .p = fp, .cycle = 4 * M_PI, .fire = 2 * M_PI};
+    crank_series *S = malloc(sizeof *S);
+    assert_int_equal(crank_throw_series(&t, &pc, 64, 4096, S, &err), 0);
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < 400; i++) {
+        double v = crank_torque(&t, &pc, scale, pcc, NULL, 4 * M_PI * i / 400, w);
+        lo = fmin(lo, v), hi = fmax(hi, v);
+    }
+    for (int i = 0; i < 7; i++) {
+        double th = 1.234 * i, sum = S->in0 * w * w;
+        for (int c = 0; c < 2; c++) sum += scale * S->gas0[c] - pcc * S->cc0[c];
+        for (int m = 1; m <= 64; m++) {
+            double complex X = S->in[2 * m - 2] * w * w + I * S->in[2 * m - 1] * w * w;
+            for (int c = 0; c < 2; c++)
+                X += (scale * S->gas[c][2 * m - 2] - pcc * S->cc[c][2 * m - 2]) +
+                     I * (scale * S->gas[c][2 * m - 1] - pcc * S->cc[c][2 * m - 1]);
+            sum += creal(X * cexp(I * (0.5 * m * th)));
+        }
+        assert_close(sum, crank_torque(&t, &pc, scale, pcc, NULL, th, w), 0, 1e-9 * (hi - lo));
+    }
+    free(S);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -338,6 +403,7 @@ int main(void)
         cmocka_unit_test(test_v_pair_mean),
         cmocka_unit_test(test_opposed_and_boxer_pairs),
         cmocka_unit_test(test_single_is_slider),
+        cmocka_unit_test(test_torque_at_angle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
