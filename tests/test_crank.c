@@ -115,7 +115,7 @@ static radial_row five(void)
         r.alpha[j] = 72.0 * j * D2R;
         r.rod[j] = j ? 0.1865 : 0.2215;
         r.b[j] = j ? 0.0543 : 0;
-        r.gamma[j] = j ? 72.0 * j * D2R : 0;
+        r.gamma[j] = j ? 72.0 * j * D2R - M_PI : 0; /* the knuckle pin towards cylinder j */
         r.r_g[j] = j ? 0.123 : 0.152;
         r.m_piston[j] = 1.137;
         r.m_rod[j] = j ? 0.612 : 1.913;
