@@ -139,10 +139,21 @@ static void source_and_data(hp *P)
              e->nnode, nshaft, e->nthrow, e->four_stroke ? "four-stroke" : "two-stroke", fo,
              pmin / 1e6, pmax / 1e6);
     if (e->nthrow < 1) return;
-    const slider_geom *g = &e->thr[0].geom;
+    /* the table below describes in-line throws (one slider-crank each); another layout (V, flat,
+     * radial row: models/crank.h) is named and left to the engine file */
+    for (int j = 0; j < e->nthrow; j++)
+        if (e->thr[j].ct.kind != CRANK_SLIDERS || e->thr[j].ct.ncyl != 1) {
+            rpt_para(&P->R,
+                     "The throws are not all in-line single-cylinder slider-cranks (throw %d: %s, "
+                     "%d cylinders); their geometry is the engine file's (tvcert check lists each cylinder).",
+                     j + 1, e->thr[j].ct.kind == CRANK_RADIAL ? "a radial row" : "slider-cranks",
+                     e->thr[j].ct.ncyl);
+            return;
+        }
+    const slider_geom *g = &e->thr[0].ct.sl[0];
     int same = 1;
     for (int j = 1; j < e->nthrow; j++) {
-        const slider_geom *h = &e->thr[j].geom;
+        const slider_geom *h = &e->thr[j].ct.sl[0];
         same &= h->r == g->r && h->l == g->l && h->e == g->e && h->m_recip == g->m_recip &&
                 h->area == g->area;
     }
@@ -276,7 +287,7 @@ static void tables(hp *P)
             if (e->thr[j].node == i) thr = j;
         if (thr >= 0)
             snprintf(name, sizeof name, "%s (throw %d, fires at %.0f°)", e->node[i].name, thr + 1,
-                     e->thr[thr].fire * 180 / M_PI);
+                     e->thr[thr].ct.fire[0] * 180 / M_PI);
         else
             snprintf(name, sizeof name, "%s", e->node[i].name);
         sci(in, sizeof in, e->node[i].inertia);
