@@ -95,14 +95,32 @@ static const struct {
             "The model of this dossier (radial linkage, varying inertia, gas torque, propeller law, "
             "finite-element crankshaft, component mode synthesis)."},
     {"[2]", "Title 14 of the U.S. Code of Federal Regulations, Part 33 (Airworthiness standards: "
-            "aircraft engines), § 33.43 Vibration test."},
+            "aircraft engines), § 33.43 Vibration test. The amendment level is the applicant’s "
+            "certification basis; this analysis does not state it."},
     {"[3]", "EASA, Certification Specifications for Engines (CS-E), CS-E 340 Vibration surveys, "
-            "with AMC E 340."},
+            "with AMC E 340 (the amendment of the certification basis, not stated here)."},
     {"[4]", "R. G. Budynas, J. K. Nisbett, Shigley’s Mechanical Engineering Design, 10th ed., "
             "McGraw-Hill, 2015: Marin factors (Sec. 6-9), reliability factors (Table 6-5), "
             "ultimate shear strength S<sub>su</sub> = 0.67 S<sub>ut</sub> (Eq. 6-54)."},
     {"[5]", "W. D. Pilkey, D. F. Pilkey, Peterson’s Stress Concentration Factors, 3rd ed., Wiley, "
             "2008: fatigue notch factor K<sub>f</sub> = 1 + q (K<sub>t</sub> − 1)."},
+    {"[6]", "ASTM E1049-85 (Reapproved 2017), Standard Practices for Cycle Counting in Fatigue "
+            "Analysis: rainflow counting (§5.4.4) of the transient shear histories."},
+    {"[7]", "FKM guideline, Analytical Strength Assessment of Components, 6th ed., VDMA, 2012: "
+            "allowable Miner damage sum for steel, Haibach’s second slope below the knee."},
+    {"[8]", "C. M. Sonsino, “Fatigue testing under variable amplitude loading”, International "
+            "Journal of Fatigue 29 (2007): damage sums at failure under variable amplitude."},
+    {"[9]", "E. Haibach, Betriebsfestigkeit: Verfahren und Daten zur Bauteilberechnung, "
+            "Springer: the fictitious second slope k<sub>2</sub> = 2k − 1."},
+    {"[10]", "MMPDS, Metallic Materials Properties Development and Standardization (FAA / "
+             "Battelle), edition 17: design strengths of AISI 4340 / AMS 6414 steel."},
+    {"[11]", "P. Kuhn, H. F. Hardrath, “An engineering method for estimating notch-size effect in "
+             "fatigue tests on steel”, NACA TN 2805, 1952: notch sensitivity q."},
+    {"[12]", "G. Sines, “Behavior of metals under complex static and alternating stresses”, in G. "
+             "Sines, J. L. Waisman (eds.), Metal Fatigue, McGraw-Hill, 1959: the insensitivity of "
+             "the torsional fatigue strength to a static mean shear."},
+    {"[13]", "R. C. Juvinall, K. M. Marshek, Fundamentals of Machine Component Design, Wiley: the "
+             "torsional strength at 10³ cycles (Table 8.1), tvcert’s default for the S–N curve."},
 };
 
 void dos_blk_references(builder *B)

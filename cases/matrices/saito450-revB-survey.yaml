@@ -54,8 +54,9 @@ limits:
     bending_endurance_ratio: 0.5
     torsion_factor: 0.577
     endurance_source: >-
-      Shigley's Mechanical Engineering Design (10th ed.), Eq. 6-8 (S'e = 0.5 Sut, Sut <= 1400 MPa)
-      and Eq. 6-54 (torsion: 0.577 of the bending endurance, distortion energy)
+      Shigley's Mechanical Engineering Design (10th ed.), Eq. 6-8 (S'e = 0.5 Sut, Sut ≤ 1400 MPa)
+      and Sec. 6-9 (torsion: 0.577 of the bending endurance by the distortion-energy theory,
+      Eq. 5-21; lower than the load factor kc = 0.59 of Eq. 6-26)
   factors:
     # Marin surface factor (value rounded down from the formula: conservative); the same machined
     # finish at both sections below (the size factor is each section's own)
@@ -164,7 +165,7 @@ limits:
       value: 0.3
       source: >-
         FKM guideline (6th ed., 2012) allowable damage sum for steel under variable amplitude;
-        Sonsino, Int. J. Fatigue 29 (2007) 2246-2258
+        Sonsino, Int. J. Fatigue 29 (2007)
   rated_rpm:
     # lowest steady speed quoted for engines of this class (Saito's practical range starts ~1800)
     idle: 1800

@@ -53,8 +53,9 @@ limits:
     bending_endurance_ratio: 0.5
     torsion_factor: 0.577
     endurance_source: >-
-      Shigley's Mechanical Engineering Design (10th ed.), Eq. 6-8 (S'e = 0.5 Sut, Sut <= 1400 MPa)
-      and Eq. 6-54 (torsion: 0.577 of the bending endurance, distortion energy)
+      Shigley's Mechanical Engineering Design (10th ed.), Eq. 6-8 (S'e = 0.5 Sut, Sut ≤ 1400 MPa)
+      and Sec. 6-9 (torsion: 0.577 of the bending endurance by the distortion-energy theory,
+      Eq. 5-21; lower than the load factor kc = 0.59 of Eq. 6-26)
   factors:
     # Marin factors of the spline root (values rounded down from the formulas: conservative)
     surface:

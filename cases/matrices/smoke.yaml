@@ -21,7 +21,7 @@ limits:
     source: MMPDS-17, AISI 4340 / AMS 6414 bar, Ftu 180 ksi class (see saito450-survey.yaml)
     bending_endurance_ratio: 0.5
     torsion_factor: 0.577
-    endurance_source: Shigley Eq. 6-8 and Eq. 6-54 (see saito450-survey.yaml)
+    endurance_source: Shigley Eq. 6-8 and Eq. 5-21 (see saito450-survey.yaml)
   factors:
     surface: {value: 0.68, source: "Marin ka, machined, Shigley Table 6-2 (see saito450-survey.yaml)"}
     size: {value: 0.95, source: "Marin kb in torsion, 12 mm, Shigley Eq. 6-20 (see saito450-survey.yaml)"}
