@@ -727,6 +727,59 @@ static void check_physics(cfg_doc *d, cfg_node *root, engine_doc *ed)
         cfg_errorf(d, cfg_get(d, root, "gas"), "gas", "%s", eg.msg);
 }
 
+/* the node at a key path of the document ("engine.masses.rod_mass_kg", "crankshaft.segments[1]"),
+ * or NULL */
+static cfg_node *node_at(cfg_doc *d, cfg_node *root, const char *path)
+{
+    gchar **parts = g_strsplit(path, ".", -1);
+    cfg_node *n = root;
+    for (int i = 0; parts[i] && n; i++) {
+        char *br = strchr(parts[i], '[');
+        int idx = -1;
+        if (br) {
+            char *end = NULL;
+            idx = (int)strtol(br + 1, &end, 10);
+            if (!end || *end != ']' || end[1] || idx < 0) n = NULL;
+            *br = '\0';
+        }
+        if (n) n = cfg_is_map(n) ? cfg_get(d, n, parts[i]) : NULL;
+        if (n && idx >= 0) n = idx < cfg_seq_len(n) ? cfg_seq_at(d, n, idx) : NULL;
+    }
+    g_strfreev(parts);
+    return n;
+}
+
+/* notes: [{key: PATH, note: TEXT}] — what a reviewer must know about a value (a known anomaly of
+ * the source, a calibration's target), printed beside it in the dossier; the key must name a value
+ * of this file */
+static void load_notes(cfg_doc *d, cfg_node *root)
+{
+    cfg_node *ns = cfg_get(d, root, "notes");
+    if (!ns) return;
+    cfg_node *seq = cfg_seq(d, root, "", "notes", 1);
+    for (int i = 0; seq && i < cfg_seq_len(seq); i++) {
+        char kp[64];
+        cfg_index(kp, sizeof kp, "notes", i);
+        cfg_node *e = cfg_seq_at(d, seq, i);
+        if (!cfg_is_map(e)) {
+            cfg_errorf(d, e, kp, "must be a mapping {key: ..., note: ...}");
+            continue;
+        }
+        const char *key = NULL, *note = NULL;
+        if (!cfg_string(d, e, kp, "key", &key) && !node_at(d, root, key)) {
+            char kk[96];
+            cfg_errorf(d, cfg_get(d, e, "key"), cfg_join(kk, sizeof kk, kp, "key"),
+                       "names no value of this file (got '%s')", key);
+        }
+        if (!cfg_string(d, e, kp, "note", &note) && !*note) {
+            char kk[96];
+            cfg_errorf(d, cfg_get(d, e, "note"), cfg_join(kk, sizeof kk, kp, "note"),
+                       "must say something (got an empty text)");
+        }
+        cfg_finish_map(d, e, kp);
+    }
+}
+
 int engine_doc_load(engine_doc **out, const char *path, tv_err *err)
 {
     *out = NULL;
@@ -763,6 +816,7 @@ int engine_doc_load(engine_doc **out, const char *path, tv_err *err)
     load_propeller(d, root, ed);
     load_damping(d, root, p);
     load_simulation(d, root, p);
+    load_notes(d, root);
     cfg_finish_map(d, root, "");
     sources = cfg_sources(d); /* a bad source tag is an error like any other */
     if (cfg_error_count(d) == 0) check_physics(d, root, ed);

@@ -383,6 +383,38 @@ static void test_source_tags(void **state)
     g_free(p);
 }
 
+/* notes on single values (engine_cfg.c load_notes): each names a value of the file and says
+ * something; the shipped notes load and are kept in the document for the dossier */
+static void test_notes(void **state)
+{
+    (void)state;
+    engine_doc *ed = NULL;
+    tv_err err = {0};
+    assert_int_equal(engine_doc_load(&ed, REF, &err), 0);
+    json_t *ns = json_object_get(ed->data, "notes");
+    assert_true(json_array_size(ns) >= 4);
+    assert_string_equal(json_string_value(json_object_get(json_array_get(ns, 0), "key")),
+                        "engine.masses.rod_inertia_cg_kg_m2");
+    engine_doc_free(ed);
+    const char *K = "  - key: engine.masses.rod_inertia_cg_kg_m2\n";
+    char *p = variant("nokey.yaml", K, "  - key: engine.masses.rod_inertia_kg_m2\n");
+    char where[96];
+    snprintf(where, sizeof where, "nokey.yaml:%d:10: notes[0].key: names no value of this file",
+             line_of(p, "rod_inertia_kg_m2\n"));
+    expect_error(p, (const char *[]){where, "(got 'engine.masses.rod_inertia_kg_m2')", NULL});
+    free(p);
+    p = variant("badidx.yaml", K, "  - key: crankshaft.segments[9]\n");
+    expect_error(p, (const char *[]){"notes[0].key: names no value of this file", NULL});
+    free(p);
+    p = variant("okidx.yaml", K, "  - key: crankshaft.segments[3]\n");
+    assert_int_equal(engine_doc_load(&ed, p, &err), 0);
+    engine_doc_free(ed);
+    free(p);
+    p = variant("extra.yaml", K, "  - key: engine.masses.rod_mass_kg\n    by: me\n");
+    expect_error(p, (const char *[]){"notes[0].by: unknown key", NULL});
+    free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -401,6 +433,7 @@ int main(void)
         cmocka_unit_test(test_cli_check),
         cmocka_unit_test(test_limits_shared_with_cli),
         cmocka_unit_test(test_source_tags),
+        cmocka_unit_test(test_notes),
     };
     return cmocka_run_group_tests_name("engine_cfg", tests, setup, teardown);
 }

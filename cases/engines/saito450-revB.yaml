@@ -156,3 +156,29 @@ simulation:
   samples_per_rev: !assumption 1024
   # [paper Sec. 4.2, Fig. 16] one internal mode is "satisfactory"
   retained_modes: !paper 1
+
+# What a reviewer must know about single values, printed beside them in the dossier.
+notes:
+  - key: engine.masses.rod_inertia_cg_kg_m2
+    note: >-
+      The paper's slave-rod inertias (Table 1, 7.512e-6 kg m2 for a 1.639 g rod) imply a radius of
+      gyration of 68 mm, impossible for a rod of 41 mm; they are kept as printed because the paper's
+      results were computed with them. Disposition: with a plausible 7.5e-8 kg m2 the mean engine
+      inertia is 1.6 % lower and the fundamental at mean inertia 0.8 % higher (995.3 to 1003.2 Hz,
+      tvcert modes), inside the +/-5 % natural-frequency uncertainty that widens every restricted
+      range and inside the sensitivity study's f1 +/-5 % variations.
+  - key: engine.masses.extra_inertia_kg_m2
+    note: >-
+      Calibrated on revision A (the paper's engine): the rotating parts Table 1 does not list, set so
+      that revision A's fundamental with the engine inertia frozen over a revolution spans 898-954 Hz
+      against the paper's Fig. 11 (896-956 Hz); revision B keeps the value (969-1029 Hz with its
+      stiffer step 2).
+  - key: gas.expansion_pressure_ratio_full
+    note: >-
+      Calibrated: the expansion line's pressure ratio at full throttle, set so that the 6 in propeller
+      at throttle 0.5 runs at about 4050 rev/min, the paper's Sec. 4.1 operating point (the 13.5-14
+      order resonance of the 896-956 Hz mode).
+  - key: engine.geometry.knuckle_radius_mm
+    note: >-
+      Calibrated with the slave-rod lengths (the paper's Fig. 2 does not print them): the slave strokes
+      are the paper's 31.9 mm (Sec. 2.1) and the slave pistons reach the master's TDC height.
