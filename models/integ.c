@@ -14,7 +14,8 @@
 
 struct integ {
     enum integ_method m;
-    sys_model *s;
+    sys_model *s;       /* NULL for a generic integ_ode */
+    integ_ode ode;      /* the right-hand side actually integrated */
     SUNContext ctx;
     void *mem;
     N_Vector y, atol;
@@ -50,7 +51,7 @@ static void err_handler(int code, const char *module, const char *function, char
 static int f_full(realtype t, N_Vector y, N_Vector ydot, void *data)
 {
     integ *g = data;
-    return sys_rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), g->s);
+    return g->ode.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), g->ode.params);
 }
 
 /* IMEX split: f_I = L y (linear, constant), f_E = f − L y */
@@ -73,9 +74,9 @@ static int f_imp(realtype t, N_Vector y, N_Vector ydot, void *data)
 static int f_exp(realtype t, N_Vector y, N_Vector ydot, void *data)
 {
     integ *g = data;
-    int rc = sys_rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), g->s);
+    int rc = g->ode.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), g->ode.params);
     if (rc) return rc;
-    const int ny = g->s->ny;
+    const int ny = g->ode.ny;
     const double *yy = N_VGetArrayPointer(y);
     double *d = N_VGetArrayPointer(ydot);
     for (int i = 0; i < ny; i++) {
@@ -163,23 +164,53 @@ void integ_free(integ *g)
         }                                                                                          \
     } while (0)
 
+static int sys_ode_rhs(double t, const double *y, double *dydt, void *params)
+{
+    return sys_rhs(t, y, dydt, params);
+}
+
+static int integ_create(integ **out, sys_model *s, const integ_ode *ode, enum integ_method m,
+                        double t0, const double *y0, double rtol, const double *scale,
+                        long max_steps, tv_err *err);
+
 int integ_new(integ **out, sys_model *s, enum integ_method m, double t0, const double *y0,
               double rtol, const double *scale, long max_steps, tv_err *err)
 {
-    *out = NULL;
-    int rc = 0;
     if (m == INTEG_AUTO) m = integ_default_method(s->kind);
     if (m == INTEG_IMEX && s->kind == SYS_RIGID) m = INTEG_ERK; /* nothing stiff to split off */
+    const integ_ode ode = {.ny = s->ny, .rhs = sys_ode_rhs, .params = s,
+                           .cubic_output = s->kind != SYS_RIGID, .stopped = &s->stopped};
+    return integ_create(out, s, &ode, m, t0, y0, rtol, scale, max_steps, err);
+}
+
+int integ_new_ode(integ **out, const integ_ode *ode, enum integ_method m, double t0,
+                  const double *y0, double rtol, const double *scale, long max_steps, tv_err *err)
+{
+    *out = NULL;
+    if (m == INTEG_AUTO) m = INTEG_ERK;
+    if (m == INTEG_IMEX)
+        return tv_err_set(err, TV_EINPUT, "integrator: the IMEX split needs a sys_model (its "
+                                          "implicit part is built from the Craig-Bampton matrices)");
+    return integ_create(out, NULL, ode, m, t0, y0, rtol, scale, max_steps, err);
+}
+
+static int integ_create(integ **out, sys_model *s, const integ_ode *ode, enum integ_method m,
+                        double t0, const double *y0, double rtol, const double *scale,
+                        long max_steps, tv_err *err)
+{
+    *out = NULL;
+    int rc = 0;
     integ *g = calloc(1, sizeof *g);
     if (!g) return tv_err_set(err, TV_ENOMEM, "integrator: out of memory");
     g->m = m;
     g->s = s;
+    g->ode = *ode;
     g->t0 = g->t = t0;
     if (SUNContext_Create(NULL, &g->ctx) < 0) {
         free(g);
         return tv_err_set(err, TV_ESOLVER, "integrator: cannot create the SUNDIALS context");
     }
-    const int ny = s->ny;
+    const int ny = ode->ny;
     g->y = N_VNew_Serial(ny, g->ctx);
     g->atol = N_VNew_Serial(ny, g->ctx);
     if (!g->y || !g->atol) {
@@ -208,7 +239,7 @@ int integ_new(integ **out, sys_model *s, enum integ_method m, double t0, const d
          * the flexible model's steps are set by the stiff internal modes' stability, ~16 µs, where a
          * cubic reproduces the ~900 Hz fundamental to ~1e-7; the rigid model's long steps keep
          * ARKODE's default higher-degree interpolant */
-        if (s->kind != SYS_RIGID) CHK(ERKStepSetInterpolantDegree(g->mem, 3));
+        if (ode->cubic_output) CHK(ERKStepSetInterpolantDegree(g->mem, 3));
     } else if (m == INTEG_IMEX) {
         if (build_imex_jacobian(g)) {
             rc = tv_err_set(err, TV_ENOMEM, "integrator: out of memory");
@@ -272,9 +303,9 @@ int integ_advance(integ *g, double tout, double *y, tv_err *err)
     else
         flag = CVode(g->mem, tout, g->y, &tret, CV_NORMAL);
     g->t = tret;
-    memcpy(y, N_VGetArrayPointer(g->y), (size_t)g->s->ny * sizeof(double));
+    memcpy(y, N_VGetArrayPointer(g->y), (size_t)g->ode.ny * sizeof(double));
     if (flag < 0) {
-        if (g->s->stopped) return tv_err_set(err, TV_EINTERRUPT, "integration interrupted");
+        if (g->ode.stopped && *g->ode.stopped) return tv_err_set(err, TV_EINTERRUPT, "integration interrupted");
         return tv_err_set(err, TV_ESOLVER, "%s failed at t = %.6g s (flag %d)%s%s",
                           integ_method_name(g->m), tret, flag, g->msg[0] ? ": " : "", g->msg);
     }

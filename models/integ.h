@@ -1,4 +1,5 @@
-/* integ: SUNDIALS integrators for a sys_model.
+/* integ: SUNDIALS integrators for a sys_model, or for any right-hand side (integ_ode: the
+ * engine/2 shaft line of linesys.h; ERK and BDF only, the IMEX split is built from a sys_model).
  *
  *   INTEG_ERK   ARKODE ERKStep, Dormand–Prince 5(4) (rigid and reduced flexible models)
  *   INTEG_IMEX  ARKODE ARKStep ARK5(4) IMEX: the linear stiffness and damping of the retained internal
@@ -37,6 +38,19 @@ const char *integ_method_name(enum integ_method m);
 int integ_new(integ **out, sys_model *s, enum integ_method m, double t0, const double *y0,
               double rtol, const double *scale, long max_steps, tv_err *err);
 void integ_free(integ *g);
+
+/* A right-hand side in the SUNDIALS/GSL shape: 0, 1 (recoverable) or < 0 (fatal). */
+typedef struct integ_ode {
+    int ny;                                     /* state size */
+    int (*rhs)(double t, const double *y, double *dydt, void *params);
+    void *params;
+    int cubic_output;          /* ERK: outputs by cubic Hermite interpolation (long steps: 0) */
+    const int *stopped;        /* optional: nonzero when the RHS failed on purpose (interrupt) */
+} integ_ode;
+
+/* The same for a generic ODE: m INTEG_AUTO is ERK; INTEG_IMEX is TV_EINPUT. */
+int integ_new_ode(integ **out, const integ_ode *ode, enum integ_method m, double t0,
+                  const double *y0, double rtol, const double *scale, long max_steps, tv_err *err);
 
 /* Integrate to tout; y (ny) receives the state at tout.  TV_ESOLVER with the integrator's message on
  * failure (step size too small, too many steps, repeated non-finite right-hand sides). */
