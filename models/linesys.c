@@ -1,0 +1,471 @@
+/* linesys: the referred shaft line with varying throw inertia, gas, inertia and load torques
+ * (see linesys.h for the equations and the Woodbury update). */
+#include "linesys.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void linesys_throw_eval(const linesys_throw *t, double psi, double *I, double *dI, double *arm)
+{
+    /* the in-line slider crank; a new throw kind answers the same three questions here */
+    if (I) *I = slider_inertia(&t->geom, psi);
+    if (dI) *dI = slider_dinertia(&t->geom, psi);
+    if (arm) slider_kin(&t->geom, psi, NULL, arm, NULL);
+}
+
+void linesys_free(linesys *s)
+{
+    if (!s) return;
+    free(s->widx);
+    free(s->thr_dof);
+    free(s->thr_r);
+    free(s->udof);
+    free(s->thr_u);
+    free(s->ext);
+    free(s->C);
+    free(s->cg);
+    free(s->Minv);
+    free(s->G);
+    free(s->q);
+    free(s->qd);
+    free(s->f);
+    free(s->x);
+    free(s->dm);
+    free(s->S);
+    free(s->z);
+    free(s);
+}
+
+static double *dalloc(size_t n) { return calloc(n ? n : 1, sizeof(double)); }
+
+int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
+{
+    *out = NULL;
+    const line_model *lm = sp->line;
+    if (sp->nthrow < 0 || sp->nthrow > LINESYS_MAX_THROWS)
+        return tv_err_set(err, TV_EINPUT, "line model: %d throws (at most %d)", sp->nthrow,
+                          LINESYS_MAX_THROWS);
+    if (!(sp->load_coef >= 0) || !isfinite(sp->load_coef))
+        return tv_err_set(err, TV_EINPUT, "line model: load coefficient must be finite >= 0 (got %g)",
+                          sp->load_coef);
+    if (sp->law != LINESYS_LOAD_NONE && (sp->load_node < 0 || sp->load_node >= lm->nnode))
+        return tv_err_set(err, TV_EINPUT, "line model: load node %d out of range", sp->load_node);
+    if (sp->gas) {
+        if (slider_pcurve_check(&sp->pc, err)) return TV_EINPUT;
+        if (!(sp->p_scale >= 0) || !isfinite(sp->p_scale) || !isfinite(sp->p_cc))
+            return tv_err_set(err, TV_EINPUT, "line model: pressure scale %g / crankcase %g Pa",
+                              sp->p_scale, sp->p_cc);
+    }
+    for (int k = 0; k < sp->nthrow; k++) {
+        if (sp->thr[k].node < 0 || sp->thr[k].node >= lm->nnode)
+            return tv_err_set(err, TV_EINPUT, "line model: throw %d on node %d, out of range", k + 1,
+                              sp->thr[k].node);
+        if (slider_check(&sp->thr[k].geom, err)) {
+            tv_err_prefix(err, "throw %d: ", k + 1);
+            return TV_EINPUT;
+        }
+    }
+    const int n = lm->n;
+    for (int d = 0; d < n; d++)
+        if (!(lm->M[d * n + d] > 0)) {
+            const char *nm = "?";
+            for (int i = 0; i < lm->nnode; i++)
+                if (lm->dof[i] == d) nm = lm->node[i].name;
+            return tv_err_set(err, TV_EINPUT,
+                              "line model: node '%s' has no inertia; the time-domain model needs "
+                              "inertia at every node (got 0 kg m^2)", nm);
+        }
+    linesys *s = calloc(1, sizeof *s);
+    if (!s) return tv_err_set(err, TV_ENOMEM, "line model: out of memory");
+    int rc = 0;
+    gsl_matrix *A = NULL;
+    s->kind = sp->kind;
+    s->line = lm;
+    s->n = n;
+    s->ny = sp->kind == LINESYS_RIGID ? 2 : 2 * n;
+    s->iref = lm->dof[lm->ref];
+    s->nthrow = sp->nthrow;
+    if (sp->nthrow) memcpy(s->thr, sp->thr, (size_t)sp->nthrow * sizeof s->thr[0]);
+    s->pc = sp->pc;
+    s->p_scale = sp->p_scale, s->p_cc = sp->p_cc;
+    s->gas = sp->gas, s->const_inertia = sp->const_inertia, s->inertia_torque = sp->inertia_torque;
+    s->omega_ref = sp->omega_ref;
+    s->viscous = sp->viscous;
+    s->law = sp->law;
+    s->load_coef = sp->load_coef;
+    s->load_dof = sp->law ? lm->dof[sp->load_node] : -1;
+    s->load_r = sp->law ? lm->speed[sp->load_node] : 0;
+    const size_t nn = (size_t)n * (size_t)n;
+    s->widx = calloc((size_t)n, sizeof(int));
+    s->thr_dof = calloc((size_t)sp->nthrow + 1, sizeof(int));
+    s->thr_u = calloc((size_t)sp->nthrow + 1, sizeof(int));
+    s->udof = calloc((size_t)sp->nthrow + 1, sizeof(int));
+    s->thr_r = dalloc((size_t)sp->nthrow);
+    s->ext = dalloc((size_t)n);
+    s->C = dalloc(nn);
+    s->cg = dalloc((size_t)n);
+    s->Minv = dalloc(nn);
+    s->G = dalloc((size_t)sp->nthrow * (size_t)sp->nthrow);
+    s->q = dalloc((size_t)n), s->qd = dalloc((size_t)n), s->f = dalloc((size_t)n);
+    s->x = dalloc((size_t)n);
+    s->dm = dalloc((size_t)sp->nthrow);
+    s->S = dalloc((size_t)sp->nthrow * (size_t)sp->nthrow);
+    s->z = dalloc((size_t)sp->nthrow);
+    A = gsl_matrix_alloc((size_t)n, (size_t)n);
+    if (!s->widx || !s->thr_dof || !s->thr_u || !s->udof || !s->thr_r || !s->ext || !s->C || !s->cg ||
+        !s->Minv || !s->G || !s->q || !s->qd || !s->f || !s->x || !s->dm || !s->S || !s->z || !A) {
+        rc = tv_err_set(err, TV_ENOMEM, "line model: out of memory");
+        goto cleanup;
+    }
+    for (int j = 0, l = 0; j < n; j++)
+        if (j != s->iref) s->widx[l++] = j;
+    for (int k = 0; k < sp->nthrow; k++) {
+        int d = lm->dof[sp->thr[k].node], u;
+        s->thr_dof[k] = d;
+        s->thr_r[k] = lm->speed[sp->thr[k].node];
+        for (u = 0; u < s->nu && s->udof[u] != d; u++) {}
+        if (u == s->nu) s->udof[s->nu++] = d;
+        s->thr_u[k] = u;
+    }
+    const double cw = sp->omega_ref > 0 ? 1.0 / sp->omega_ref : 0.0;
+    for (size_t i = 0; i < nn; i++) {
+        s->C[i] = (sp->viscous ? lm->C[i] : 0.0) + cw * lm->D[i];
+        s->m_total += lm->M[i];
+        s->c_ground += s->C[i];
+        s->cg[i / (size_t)n] += s->C[i];
+    }
+    s->omega_ground = sp->omega_ground;
+    /* M₀⁻¹ once, by Cholesky (M₀ symmetric positive definite when every DOF has inertia) */
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) gsl_matrix_set(A, (size_t)i, (size_t)j, lm->M[i * n + j]);
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    int gr = gsl_linalg_cholesky_decomp1(A);
+    if (!gr) gr = gsl_linalg_cholesky_invert(A);
+    gsl_set_error_handler(old);
+    if (gr) {
+        rc = tv_err_set(err, TV_EINPUT, "line model: the mass matrix is not positive definite");
+        goto cleanup;
+    }
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) s->Minv[i * n + j] = gsl_matrix_get(A, (size_t)i, (size_t)j);
+    for (int a = 0; a < s->nu; a++)
+        for (int b = 0; b < s->nu; b++) s->G[a * s->nu + b] = s->Minv[s->udof[a] * n + s->udof[b]];
+    *out = s;
+    s = NULL;
+cleanup:
+    gsl_matrix_free(A);
+    linesys_free(s);
+    return rc;
+}
+
+int linesys_set_torque(linesys *s, int node, double torque, tv_err *err)
+{
+    if (node < 0 || node >= s->line->nnode || !isfinite(torque))
+        return tv_err_set(err, TV_EINPUT, "line model: constant torque at node %d (%g N m)", node,
+                          torque);
+    s->ext[s->line->dof[node]] = s->line->speed[node] * torque;
+    return 0;
+}
+
+/* ΔM per Woodbury column at the referred angles phi into s->dm (all zero with const_inertia) */
+static void delta_mass(linesys *s, const double *phi)
+{
+    for (int u = 0; u < s->nu; u++) s->dm[u] = 0;
+    if (s->const_inertia) return;
+    for (int k = 0; k < s->nthrow; k++) {
+        const double r = s->thr_r[k];
+        double I;
+        linesys_throw_eval(&s->thr[k], r * phi[s->thr_dof[k]] - s->thr[k].fire, &I, NULL, NULL);
+        s->dm[s->thr_u[k]] += r * r * (I - s->thr[k].i_ref);
+    }
+}
+
+/* x = (M₀ + U diag(dm) Uᵀ)⁻¹ b with s->dm already set; b and x may alias */
+static void woodbury(linesys *s, const double *b, double *x)
+{
+    const int n = s->n, nu = s->nu;
+    double *x0 = s->x;
+    for (int i = 0; i < n; i++) {
+        const double *Mi = &s->Minv[i * n];
+        double acc = 0;
+        for (int j = 0; j < n; j++) acc += Mi[j] * b[j];
+        x0[i] = acc;
+    }
+    if (nu == 0) {
+        if (x != x0) memcpy(x, x0, (size_t)n * sizeof(double));
+        return;
+    }
+    /* (I + D G) z = D Uᵀ x₀ by Gaussian elimination with partial pivoting (nu×nu, in place) */
+    double *S = s->S, *z = s->z;
+    for (int a = 0; a < nu; a++) {
+        for (int c = 0; c < nu; c++) S[a * nu + c] = (a == c) + s->dm[a] * s->G[a * nu + c];
+        z[a] = s->dm[a] * x0[s->udof[a]];
+    }
+    for (int p = 0; p < nu; p++) {
+        int piv = p;
+        for (int a = p + 1; a < nu; a++)
+            if (fabs(S[a * nu + p]) > fabs(S[piv * nu + p])) piv = a;
+        if (piv != p) {
+            for (int c = 0; c < nu; c++) {
+                double tmp = S[p * nu + c];
+                S[p * nu + c] = S[piv * nu + c];
+                S[piv * nu + c] = tmp;
+            }
+            double tmp = z[p];
+            z[p] = z[piv];
+            z[piv] = tmp;
+        }
+        for (int a = p + 1; a < nu; a++) {
+            double l = S[a * nu + p] / S[p * nu + p];
+            for (int c = p; c < nu; c++) S[a * nu + c] -= l * S[p * nu + c];
+            z[a] -= l * z[p];
+        }
+    }
+    for (int p = nu - 1; p >= 0; p--) {
+        double acc = z[p];
+        for (int c = p + 1; c < nu; c++) acc -= S[p * nu + c] * z[c];
+        z[p] = acc / S[p * nu + p];
+    }
+    /* x = x₀ − M₀⁻¹ U z: the columns of M₀⁻¹ at the throw DOFs (M₀⁻¹ symmetric: its rows) */
+    for (int i = 0; i < n; i++) {
+        double acc = x0[i];
+        for (int a = 0; a < nu; a++) acc -= s->Minv[s->udof[a] * n + i] * z[a];
+        x[i] = acc;
+    }
+}
+
+void linesys_minv_apply(linesys *s, const double *phi, const double *b, double *x)
+{
+    delta_mass(s, phi);
+    woodbury(s, b, x);
+}
+
+void linesys_mass(const linesys *s, const double *phi, double *M)
+{
+    const int n = s->n;
+    memcpy(M, s->line->M, (size_t)n * (size_t)n * sizeof(double));
+    if (s->const_inertia) return;
+    for (int k = 0; k < s->nthrow; k++) {
+        const double r = s->thr_r[k];
+        double I;
+        int d = s->thr_dof[k];
+        linesys_throw_eval(&s->thr[k], r * phi[d] - s->thr[k].fire, &I, NULL, NULL);
+        M[d * n + d] += r * r * (I - s->thr[k].i_ref);
+    }
+}
+
+void linesys_unpack(const linesys *s, const double *y, double *phi, double *phid)
+{
+    const int n = s->n;
+    if (s->kind == LINESYS_RIGID) {
+        for (int j = 0; j < n; j++) phi[j] = y[0], phid[j] = y[1];
+        return;
+    }
+    phi[s->iref] = y[0];
+    phid[s->iref] = y[n];
+    for (int l = 0; l < n - 1; l++) {
+        phi[s->widx[l]] = y[0] + y[1 + l];
+        phid[s->widx[l]] = y[n] + y[n + 1 + l];
+    }
+}
+
+void linesys_pack(const linesys *s, double phi_ref, double omega, const double *twist,
+                  const double *speed, double *y)
+{
+    const int n = s->n;
+    if (s->kind == LINESYS_RIGID) {
+        y[0] = phi_ref;
+        y[1] = omega;
+        return;
+    }
+    y[0] = phi_ref;
+    y[n] = speed ? speed[s->iref] : omega;
+    for (int l = 0; l < n - 1; l++) {
+        int j = s->widx[l];
+        y[1 + l] = twist ? twist[j] - twist[s->iref] : 0.0;
+        y[n + 1 + l] = speed ? speed[j] - speed[s->iref] : 0.0;
+    }
+}
+
+/* The applied torques f (everything but −Kφ − Cφ̇) at referred angles/speeds into s->f, and the
+ * varying masses into s->dm (one evaluation of each throw) */
+static void forces(linesys *s, const double *phi, const double *phid)
+{
+    const int n = s->n;
+    double *f = s->f;
+    memcpy(f, s->ext, (size_t)n * sizeof(double));
+    for (int u = 0; u < s->nu; u++) s->dm[u] = 0;
+    for (int k = 0; k < s->nthrow; k++) {
+        const linesys_throw *t = &s->thr[k];
+        const double r = s->thr_r[k];
+        const int d = s->thr_dof[k];
+        const double psi = r * phi[d] - t->fire;
+        double I, dI, arm, Q = 0;
+        linesys_throw_eval(t, psi, &I, &dI, &arm);
+        if (s->gas) Q = (s->p_scale * slider_pcurve_at(&s->pc, psi) - s->p_cc) * t->geom.area * arm;
+        if (s->inertia_torque) Q -= 0.5 * dI * r * r * phid[d] * phid[d];
+        f[d] += r * Q;
+        if (!s->const_inertia) s->dm[s->thr_u[k]] += r * r * (I - t->i_ref);
+    }
+    if (s->law != LINESYS_LOAD_NONE) {
+        const double w = s->load_r * phid[s->load_dof];
+        const double Q = s->law == LINESYS_LOAD_QUADRATIC ? s->load_coef * w * fabs(w)
+                                                          : s->load_coef * w;
+        f[s->load_dof] -= s->load_r * Q;
+    }
+}
+
+int linesys_rhs(double t, const double *y, double *dydt, void *params)
+{
+    (void)t;
+    linesys *s = params;
+    s->nrhs++;
+    if (s->stopped) return -1;
+    const int n = s->n;
+    double *phi = s->q, *phid = s->qd;
+    linesys_unpack(s, y, phi, phid);
+    forces(s, phi, phid);
+    if (s->kind == LINESYS_RIGID) {
+        double F = -s->c_ground * (y[1] - s->omega_ground), Itot = s->m_total;
+        for (int j = 0; j < n; j++) F += s->f[j];
+        for (int u = 0; u < s->nu; u++) Itot += s->dm[u];
+        dydt[0] = y[1];
+        dydt[1] = F / Itot;
+        return isfinite(dydt[1]) ? 0 : 1;
+    }
+    /* f − K w̃ − C φ̇  (K 1 = 0: the twist alone strains the line, without the rotation's round-off) */
+    const double *K = s->line->K;
+    double *b = s->f;
+    for (int i = 0; i < n; i++) {
+        const double *Ki = &K[i * n], *Ci = &s->C[i * n];
+        double acc = b[i] + s->omega_ground * s->cg[i];
+        for (int l = 0; l < n - 1; l++) acc -= Ki[s->widx[l]] * y[1 + l];
+        for (int j = 0; j < n; j++) acc -= Ci[j] * phid[j];
+        b[i] = acc;
+    }
+    woodbury(s, b, b);
+    dydt[0] = y[n];
+    dydt[n] = b[s->iref];
+    int ok = isfinite(b[s->iref]);
+    for (int l = 0; l < n - 1; l++) {
+        dydt[1 + l] = y[n + 1 + l];
+        dydt[n + 1 + l] = b[s->widx[l]] - b[s->iref];
+        ok &= isfinite(dydt[n + 1 + l]);
+    }
+    return ok ? 0 : 1;
+}
+
+double linesys_energy(linesys *s, const double *y)
+{
+    const int n = s->n;
+    double *phi = s->q, *phid = s->qd;
+    linesys_unpack(s, y, phi, phid);
+    delta_mass(s, phi);
+    const double *M = s->line->M, *K = s->line->K;
+    double T = 0, V = 0;
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) T += M[i * n + j] * phid[i] * phid[j];
+    for (int u = 0; u < s->nu; u++) T += s->dm[u] * phid[s->udof[u]] * phid[s->udof[u]];
+    if (s->kind == LINESYS_FULL)
+        for (int a = 0; a < n - 1; a++)
+            for (int b = 0; b < n - 1; b++)
+                V += K[s->widx[a] * n + s->widx[b]] * y[1 + a] * y[1 + b];
+    return 0.5 * (T + V);
+}
+
+double linesys_elem_torque(const linesys *s, int e, const double *y)
+{
+    const line_model *lm = s->line;
+    if (e < 0 || e >= lm->nelem || lm->elem[e].kind == LINE_GEAR) return NAN;
+    if (s->kind == LINESYS_RIGID) return 0.0; /* no twist: the rigid model has no element torque */
+    const line_elem *x = &lm->elem[e];
+    const int n = s->n;
+    const int da = lm->dof[x->a], db = lm->dof[x->b];
+    const double r = lm->speed[x->a];
+    /* twist and twist rate from the relative state (w_ref = 0) */
+    double wa = 0, wb = 0, va = 0, vb = 0;
+    for (int l = 0; l < n - 1; l++) {
+        if (s->widx[l] == da) wa = y[1 + l], va = y[n + 1 + l];
+        if (s->widx[l] == db) wb = y[1 + l], vb = y[n + 1 + l];
+    }
+    double c = 0, k = 0;
+    if (x->kind == LINE_DAMPER) c = s->viscous ? x->c : 0;
+    else {
+        k = x->k;
+        c = (s->viscous ? x->c : 0) + (s->omega_ref > 0 ? x->eta * x->k / s->omega_ref : 0);
+    }
+    return r * (k * (wa - wb) + c * (va - vb));
+}
+
+int linesys_quasi_static(linesys *s, double phi_ref, double omega, double t, double *twist,
+                         tv_err *err)
+{
+    (void)t;
+    const int n = s->n, m = n - 1;
+    if (s->kind != LINESYS_FULL)
+        return tv_err_set(err, TV_EINPUT, "quasi-static twist: the rigid model has none");
+    for (int j = 0; j < n; j++) s->q[j] = phi_ref, s->qd[j] = omega, twist[j] = 0;
+    forces(s, s->q, s->qd);
+    double *g = s->f, gsum = 0, msum = 0;
+    for (int j = 0; j < n; j++) gsum += g[j];
+    /* ground dampers at the rigid speed */
+    for (int i = 0; i < n; i++) {
+        const double d = s->cg[i] * (omega - s->omega_ground);
+        g[i] -= d;
+        gsum -= d;
+    }
+    double *Mrow = s->x; /* M(φ) 1 */
+    for (int i = 0; i < n; i++) {
+        double acc = 0;
+        for (int j = 0; j < n; j++) acc += s->line->M[i * n + j];
+        Mrow[i] = acc;
+    }
+    for (int u = 0; u < s->nu; u++) Mrow[s->udof[u]] += s->dm[u];
+    for (int i = 0; i < n; i++) msum += Mrow[i];
+    const double alpha = gsum / msum;
+    if (m == 0) return 0;
+    gsl_matrix *A = gsl_matrix_alloc((size_t)m, (size_t)m);
+    gsl_vector *rhs = gsl_vector_alloc((size_t)m);
+    int rc = 0;
+    if (!A || !rhs) {
+        rc = tv_err_set(err, TV_ENOMEM, "quasi-static twist: out of memory");
+        goto cleanup;
+    }
+    for (int a = 0; a < m; a++) {
+        for (int b = 0; b < m; b++)
+            gsl_matrix_set(A, (size_t)a, (size_t)b, s->line->K[s->widx[a] * n + s->widx[b]]);
+        gsl_vector_set(rhs, (size_t)a, g[s->widx[a]] - Mrow[s->widx[a]] * alpha);
+    }
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    int gr = gsl_linalg_cholesky_decomp1(A);
+    if (!gr) gr = gsl_linalg_cholesky_svx(A, rhs);
+    gsl_set_error_handler(old);
+    if (gr) {
+        rc = tv_err_set(err, TV_ESOLVER, "quasi-static twist: the stiffness without the reference "
+                                         "node is singular");
+        goto cleanup;
+    }
+    for (int a = 0; a < m; a++) twist[s->widx[a]] = gsl_vector_get(rhs, (size_t)a);
+cleanup:
+    gsl_matrix_free(A);
+    gsl_vector_free(rhs);
+    return rc;
+}
+
+void linesys_state_scales(const linesys *s, double omega, double *scale)
+{
+    const double w = fabs(omega) > 1 ? fabs(omega) : 1.0;
+    if (s->kind == LINESYS_RIGID) {
+        scale[0] = 4 * M_PI;
+        scale[1] = w;
+        return;
+    }
+    const int n = s->n;
+    scale[0] = 4 * M_PI;
+    scale[n] = w;
+    /* twist: 1e-4 rad and its rate at the line's frequencies are small beside the rotation */
+    for (int l = 0; l < n - 1; l++) scale[1 + l] = 1e-4, scale[n + 1 + l] = 1e-4 * w * 10;
+}

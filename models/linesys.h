@@ -1,0 +1,165 @@
+/* linesys: the equations of motion of an engine/2 shaft line in the time domain (issue 14).
+ *
+ * On the referred line (line.h: every angle referred to the reference node's speed, φ = θ/r):
+ *   M(φ) φ̈ + C φ̇ + K φ = f(φ, φ̇, t)
+ *   M(φ) = M₀ + Σ_d ΔM_d(φ_d) e_d e_dᵀ,   ΔM_d = Σ_{throws k at DOF d} r_k² (I_k(ψ_k) − I_k,ref)
+ *   f_d  = Σ_k r_k [ Q_k(ψ_k) − ½ r_k² I_k′(ψ_k) φ̇_d² ]  − (load at its node) + (constant torques)
+ * with ψ_k = r_k φ_d − φ_fire,k the throw's own angle after its firing TDC, M₀ the line's M with every
+ * throw at its reference inertia I_k,ref = I_rot + m⟨s′²⟩ (the published node inertia: its mean),
+ * Q_k = (scale · p_curve(ψ_k) − p_cc) · A · s′(ψ_k) the gas torque (slider.h; scale = the peak
+ * pressure at the case's speed over the curve's peak), and ½ r³ I′ φ̇² the throw's inertia torque
+ * (the Lagrangian of ½ Σ M_ij φ̇_i φ̇_j with M_dd depending on φ_d: conservative, energy exact).
+ * Damping: C = the line's viscous C (shaft and coupling c, dampers, c_ground) plus the loss factor's
+ * viscous equivalent  c = η k / ω_ref  per element (line.h's D / ω_ref): structural damping has no
+ * exact time-domain form, and at ω = ω_ref the two dissipate the same energy per cycle (the caller
+ * chooses ω_ref, e.g. the fundamental, and reports it).
+ * Dampers to ground act on the vibratory speed φ̇ − ω_g (ω_g the spec's omega_ground, e.g. the
+ * case's mean speed), as in a harmonic analysis: an "absolute" torsional damper models the damping
+ * of the vibration, not a mean drag c·ω̄ (the mean losses are in the measured pressure curve);
+ * ω_g = 0 makes them true dampers to a fixed ground.
+ * Load torque at one node, opposing its physical speed ω = r φ̇:  quadratic Q = a ω|ω| (a propeller),
+ * linear Q = c ω (a dynamometer / a viscous brake); the coefficient is the caller's.
+ *
+ * M(φ)⁻¹ is applied by the Woodbury identity on the precomputed M₀⁻¹: with U the columns e_d of the
+ * throw DOFs (rank = the number of DOFs that carry throws), D = diag ΔM_d, G = Uᵀ M₀⁻¹ U,
+ *   M⁻¹ b = x₀ − (M₀⁻¹ U) z,   x₀ = M₀⁻¹ b,   (I + D G) z = D Uᵀ x₀
+ * — a rank×rank Gaussian elimination per right-hand side in preallocated workspace (this form needs
+ * no D⁻¹: ΔM_d passes through zero twice a revolution).  No n×n factorisation and no allocation
+ * inside the right-hand side.
+ *
+ * The throws' kind enters only through linesys_throw_eval (I(ψ), I′(ψ) and the gas-torque arm
+ * ds/dψ): today the in-line slider crank of slider.h.
+ *
+ * State relative to the rigid rotation (as sys.h), so that the tolerances mean something:
+ *   full:  y = [φ_ref, w (n−1: φ_j − φ_ref for every DOF j ≠ ref, ascending), φ̇_ref, ẇ]
+ *   rigid: y = [φ, φ̇], one DOF carrying every referred inertia,
+ *          I_total(φ) = Σ I r² + Σ_k r_k² ΔI_k(ψ_k),  I_total φ̈ = Σ f − (1ᵀ C 1) φ̇
+ *          (all nodes at the same referred angle: the elastic and relative terms vanish).
+ * Every DOF must carry inertia (a massless DOF makes M₀ singular: TV_EINPUT naming the DOF).
+ * Pure numerics, SI units. */
+#ifndef TV_LINESYS_H
+#define TV_LINESYS_H
+
+#include "err.h"
+#include "line.h"
+#include "slider.h"
+
+enum linesys_kind { LINESYS_RIGID = 0, LINESYS_FULL = 1 };
+enum linesys_law { LINESYS_LOAD_NONE = 0, LINESYS_LOAD_QUADRATIC, LINESYS_LOAD_LINEAR };
+
+#define LINESYS_MAX_THROWS 64
+
+/* One throw on the line: its node, its geometry (slider.h; geom.i_rot the constant part), the
+ * engine crank angle of its firing TDC (rad), and its reference inertia inside M₀ (kg·m², at the
+ * node's own speed: I_rot + m⟨s′²⟩ for the published node inertia). */
+typedef struct linesys_throw {
+    int node;
+    slider_geom geom;
+    double fire;
+    double i_ref;
+} linesys_throw;
+
+typedef struct linesys_spec {
+    enum linesys_kind kind;
+    const line_model *line;       /* its M holds the throws at i_ref; viewed, must outlive the model */
+    int nthrow;                   /* 0 … LINESYS_MAX_THROWS */
+    const linesys_throw *thr;     /* copied */
+    slider_pcurve pc;             /* viewed; may have n = 0 when gas is 0 */
+    double p_scale;               /* peak pressure at the case's speed / the curve's peak */
+    double p_cc;                  /* crankcase pressure, Pa */
+    int gas;                      /* 1: the gas torque Q_k; 0: none */
+    int const_inertia;            /* 1: M = M₀ always (ΔI = 0), the inertia torque kept as a forcing
+                                     −½ r³ I′(ψ) φ̇² (the linear model harm2.h solves); 0: M(φ) */
+    int inertia_torque;           /* 1: the −½ I′ φ̇² term (0 only for studies; with const_inertia 0
+                                     and inertia_torque 0 the model is not conservative) */
+    double omega_ref;             /* rad/s for the loss factor's c = η k/ω_ref; <= 0: η ignored */
+    int viscous;                  /* 1: the line's viscous C; 0: none (undamped studies) */
+    double omega_ground;          /* rad/s: the ground dampers act on φ̇ − omega_ground */
+    int load_node;                /* node index of the load (law NONE: ignored) */
+    enum linesys_law law;
+    double load_coef;             /* a (N·m·s²/rad²) or c (N·m·s/rad) at the node's own speed */
+} linesys_spec;
+
+typedef struct linesys {
+    enum linesys_kind kind;
+    const line_model *line;
+    int n;              /* referred DOFs of the line */
+    int ny;             /* state size: 2n (full), 2 (rigid) */
+    int iref;           /* the DOF of the reference node */
+    int *widx;          /* [n−1] DOF of each w entry */
+    int nthrow;
+    linesys_throw thr[LINESYS_MAX_THROWS];
+    int *thr_dof;       /* [nthrow] */
+    double *thr_r;      /* [nthrow] speed ratio of the throw's node */
+    int nu;             /* Woodbury rank: distinct throw DOFs */
+    int *udof;          /* [nu] */
+    int *thr_u;         /* [nthrow] index into udof */
+    slider_pcurve pc;
+    double p_scale, p_cc;
+    int gas, const_inertia, inertia_torque;
+    double omega_ref;
+    int viscous;
+    int load_dof;
+    double load_r;
+    enum linesys_law law;
+    double load_coef;
+    double *ext;        /* [n] constant referred external torques (linesys_set_torque) */
+    double *C;          /* [n×n] viscous + η K/ω_ref */
+    double *cg;         /* [n] C 1: each DOF's damping to ground */
+    double omega_ground;
+    double *Minv;       /* [n×n] M₀⁻¹ */
+    double *G;          /* [nu×nu] Uᵀ M₀⁻¹ U */
+    double m_total;     /* 1ᵀ M₀ 1 (rigid: the constant part of I_total) */
+    double c_ground;    /* 1ᵀ C 1: the damping of the rigid rotation (ground dampers) */
+    /* RHS workspace */
+    double *q, *qd, *f, *x, *dm, *S, *z; /* [n], [n], [n], [n], [nu], [nu×nu], [nu] */
+    long nrhs;
+    int stopped;        /* set by a caller to make the RHS fail (interrupt) */
+} linesys;
+
+/* TV_EINPUT for a bad throw node, too many throws, a massless DOF, a non-positive-definite M₀,
+ * a negative load coefficient, a bad pressure curve when gas is on; TV_ENOMEM. */
+int linesys_new(linesys **out, const linesys_spec *spec, tv_err *err);
+void linesys_free(linesys *s);
+
+/* dy/dt in the SUNDIALS shape: 0, or 1 (recoverable: non-finite state) */
+int linesys_rhs(double t, const double *y, double *dydt, void *params);
+
+/* The throw adapter — the one place that knows a throw's kind: at its own angle ψ (rad after
+ * TDC) the inertia I(ψ), I′(ψ) (kg·m², at the throw's node's speed) and the gas-torque arm ds/dψ
+ * (m: the torque is (p − p_cc)·A·ds/dψ). */
+void linesys_throw_eval(const linesys_throw *t, double psi, double *I, double *dI, double *arm);
+
+/* A constant external torque (N·m at the node's own speed, driving positive) at a node, replacing
+ * any earlier one there — for closed-form tests and studies.  TV_EINPUT for a bad node. */
+int linesys_set_torque(linesys *s, int node, double torque, tv_err *err);
+
+/* M(φ)⁻¹ b for the referred angles phi [n] (Woodbury, the RHS's own path), x [n] (may alias b). */
+void linesys_minv_apply(linesys *s, const double *phi, const double *b, double *x);
+/* M(φ) [n×n] assembled (for tests). */
+void linesys_mass(const linesys *s, const double *phi, double *M);
+
+/* The referred angles and speeds [n] of a state (rigid: every DOF at φ) */
+void linesys_unpack(const linesys *s, const double *y, double *phi, double *phid);
+/* The state from the reference angle, every DOF's twist w̃ = φ − φ_ref·1 and speed [n] (w̃ and
+ * speeds may be NULL: zero twist, every DOF at speed omega) */
+void linesys_pack(const linesys *s, double phi_ref, double omega, const double *twist,
+                  const double *speed, double *y);
+
+/* Kinetic + strain energy, J (for conservation tests) */
+double linesys_energy(linesys *s, const double *y);
+
+/* Torque of element e (shaft, coupling, damper; a gear: NaN) at its own speed, N·m:
+ * r (k (φ_a − φ_b) + (c + η k/ω_ref) (φ̇_a − φ̇_b)), from a state. */
+double linesys_elem_torque(const linesys *s, int e, const double *y);
+
+/* The quasi-static twist at a rigid rotation (reference angle phi_ref, speed omega, time t): the
+ * line deformed by the torques f and the inertial loads of the whole line accelerating rigidly,
+ *   K w̃ = g − M(φ) 1 α,  α = 1ᵀg / 1ᵀM(φ)1,  w̃_ref = 0;  twist [n].  Full model only. */
+int linesys_quasi_static(linesys *s, double phi_ref, double omega, double t, double *twist,
+                         tv_err *err);
+
+/* Per-state absolute tolerance scales for atol = rtol × scale, at mean speed omega */
+void linesys_state_scales(const linesys *s, double omega, double *scale);
+
+#endif
