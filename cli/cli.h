@@ -64,6 +64,10 @@ int cli_check_engine(const char *prog, const char *path);
 int cli_is_engine2(const char *path);
 int cli_check_engine2(const char *prog, const char *path);
 int cli_modes_engine2(const char *prog, const char *path, int npos, int nmodes, int json);
+/* simulate for an engine/2 file (cli_linesim.c): model NULL, "rigid" or "full"; cycles, rtol 0:
+ * the defaults */
+int cli_simulate_engine2(const char *prog, const char *path, double rpm, const char *model,
+                         int cycles, double rtol, int json);
 int cli_harmonic_engine2(const char *prog, const char *path, double from, double to, double step,
                          double max_order, int json, const char *csv);
 int cli_check_matrix(const char *prog, const char *path);

@@ -141,6 +141,9 @@ int cli_simulate(int argc, char **argv)
              "On a terminal a run longer than half a second shows its progress on stderr\n"
              "(simulated time, cycle, speed); never when stderr is a file or a pipe.\n"
              "Output: the text (or --json) on stdout; --out DIR writes files into DIR.\n"
+             "An engine/2 file (lumped shaft line, in-line throws) takes --rpm N, --model\n"
+             "rigid|full (default full), --cycles, --rtol and --json: full load against the\n"
+             "file's load: entry, per element vibratory torque and each node's speed.\n"
              "Exit status: 0 ok, 1 the case failed or is unreachable, 2 bad input.");
     int rc = cli_parse(ctx, &argc, &argv, entries, nums);
     g_option_context_free(ctx);
@@ -153,6 +156,22 @@ int cli_simulate(int argc, char **argv)
     rc = 2;
     if (argc != 2) {
         fprintf(stderr, "%s: give one engine file (see --help)\n", argv[0]);
+        goto done;
+    }
+    if (cli_is_engine2(argv[1])) {
+        /* a lumped shaft line: only --rpm, --model rigid|full, --cycles, --rtol and --json apply */
+        if (!isnan(pitch) || !isnan(throttle) || transient || modes >= 0 || !isnan(damping) ||
+            misfire || duration > 0 || elements || method || out) {
+            fprintf(stderr, "%s: an engine/2 file takes only --rpm, --model rigid|full, --cycles, "
+                            "--rtol and --json (it runs at full load against its load: entry)\n",
+                    argv[0]);
+            goto done;
+        }
+        if (isnan(rpm)) {
+            fprintf(stderr, "%s: an engine/2 file needs --rpm N\n", argv[0]);
+            goto done;
+        }
+        rc = cli_simulate_engine2(argv[0], argv[1], rpm, model, cycles, rtol, json);
         goto done;
     }
     if (isnan(pitch)) {

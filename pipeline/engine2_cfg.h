@@ -33,6 +33,11 @@
  *   damping?: {absolute: [{node|nodes, c_nm_s_per_rad}], relative: [{element|elements, loss_factor}]}
  *   sections?: [element names]                    the elements whose torque is reported (default:
  *                                                 every shaft and coupling)
+ *   load?: {node, law: quadratic | linear}        the load of a time-domain case (linesim.h): a
+ *                                                 torque a·ω² (a propeller) or c·ω (a brake) at the
+ *                                                 node opposing its speed; the coefficient is set
+ *                                                 per case so that the mean load balances the mean
+ *                                                 gas torque at the case's speed (a dynamometer)
  *
  * The throws' inertia: the node's inertia is the published mean of the throw; the loader splits it
  * into a constant part I_rot = I_node − Σ m⟨s′²⟩ (the throws at that node, slider.h's exact mean)
@@ -85,7 +90,11 @@ typedef struct engine2_doc {
     double max_order;                   /* the series' last order */
     int samples;                        /* per cycle */
     int nsec, sec[E2_MAX_ELEMS];        /* reported elements */
+    int load_law;                       /* E2_LOAD_NONE (no load: entry), QUADRATIC, LINEAR */
+    int load_node;                      /* −1 without a load: entry */
 } engine2_doc;
+
+enum { E2_LOAD_NONE = 0, E2_LOAD_QUADRATIC = 1, E2_LOAD_LINEAR = 2 };
 
 int engine2_doc_load(engine2_doc **out, const char *path, tv_err *err);
 void engine2_doc_free(engine2_doc *e);

@@ -745,8 +745,8 @@ int engine_doc_load(engine_doc **out, const char *path, tv_err *err)
     if (!cfg_string(d, root, "", "tvcert", &schema) && !strcmp(schema, "engine/2")) {
         /* a valid schema of another reader (engine2_cfg.h): say so, not every engine/1 key missing */
         cfg_errorf(d, cfg_get(d, root, "tvcert"), "tvcert",
-                   "engine/2 files are supported by modes, check and harmonic so far (this needs "
-                   "an engine/1 file; got '%s')",
+                   "engine/2 files are supported by modes, check, harmonic and simulate so far; "
+                   "run and the survey need an engine/1 file (got '%s')",
                    schema);
         goto done;
     } else if (schema && strcmp(schema, "engine/1"))

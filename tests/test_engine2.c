@@ -275,11 +275,11 @@ static void test_other_verbs(void **state)
     free(out);
     free(er);
     assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", REF, "--pitch", "6", "--rpm", "2000", NULL), 2);
-    assert_contains(er, "engine/2 files are supported by modes, check and harmonic so far");
+    assert_contains(er, "an engine/2 file takes only --rpm");
     free(out);
     free(er);
     assert_int_equal(tvt_run_tvcert(&out, &er, "run", REF, NULL), 2);
-    assert_contains(er, "engine/2 files are supported by modes, check and harmonic so far");
+    assert_contains(er, "engine/2 files are supported by modes, check, harmonic and simulate so far");
     free(out);
     free(er);
     /* a matrix naming an engine/2 file */
@@ -288,7 +288,7 @@ static void test_other_verbs(void **state)
     char *mx = tvt_write_file(tmp, "m.yaml", mx2);
     g_free(cwd);
     assert_int_equal(tvt_run_tvcert(&out, &er, "check", mx, NULL), 2);
-    assert_contains(er, "engine/2 files are supported by modes, check and harmonic so far");
+    assert_contains(er, "engine/2 files are supported by modes, check, harmonic and simulate so far");
     free(out);
     free(er);
     g_free(mx2);

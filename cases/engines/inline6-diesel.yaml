@@ -105,3 +105,9 @@ damping:
   # frequency)
   relative:
     - !paper {elements: [pulley - gear train, gear train - cylinder 1, cylinder 1 - cylinder 2, cylinder 2 - cylinder 3, cylinder 3 - cylinder 4, cylinder 4 - cylinder 5, cylinder 5 - cylinder 6, cylinder 6 - flywheel], loss_factor: 0.035}
+
+# [assumption] the load of a time-domain case (`tvcert simulate --rpm N`): the paper's engine runs
+# on a test bench; a propeller-like law Q = a w^2 at the flywheel, with a set per case so that the
+# mean load balances the mean gas torque at the requested speed (as a dynamometer holds a speed).
+# The frequency-domain `harmonic` has no load (a torque steady at the mean speed does not vibrate).
+load: !assumption {node: flywheel, law: quadratic}

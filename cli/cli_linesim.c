@@ -1,0 +1,41 @@
+/* cli_linesim: `tvcert simulate` for an engine/2 file — one steady case of the lumped shaft line in
+ * the time domain (pipeline/linesim.h).  cli_sim.c dispatches here after parsing its options. */
+#include "cli.h"
+
+#include "engine2_cfg.h"
+#include "linesim.h"
+
+#include <stdio.h>
+#include <string.h>
+
+int cli_simulate_engine2(const char *prog, const char *path, double rpm, const char *model,
+                         int cycles, double rtol, int json)
+{
+    linesim_spec sp;
+    engine2_doc *ed = NULL;
+    tv_err err = {0};
+    linesim_out out;
+    memset(&out, 0, sizeof out);
+    int rc = 0;
+    if (model && strcmp(model, "rigid") && strcmp(model, "full")) {
+        fprintf(stderr, "%s: --model for an engine/2 file must be rigid or full (got '%s'; the "
+                        "lumped line has no reduced model)\n", prog, model);
+        return 2;
+    }
+    if (engine2_doc_load(&ed, path, &err)) {
+        fprintf(stderr, "%s\n%s: %s is not a valid engine file\n", err.msg, prog, path);
+        return 2;
+    }
+    linesim_spec_default(&sp, ed);
+    sp.rpm = rpm;
+    sp.kind = model && !strcmp(model, "rigid") ? LINESYS_RIGID : LINESYS_FULL;
+    if (cycles > 0) sp.run.record_cycles = cycles;
+    if (rtol > 0) sp.run.rtol = rtol;
+    int sr = linesim_run(ed, &sp, &out, &err);
+    if (sr) rc = cli_report_error(prog, &err);
+    else if (json ? linesim_print_json(stdout, &out, &err) : (linesim_print(stdout, &out), 0))
+        rc = cli_report_error(prog, &err);
+    linesim_out_clear(&out);
+    engine2_doc_free(ed);
+    return rc;
+}

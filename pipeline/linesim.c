@@ -1,0 +1,256 @@
+/* linesim: an engine/2 case in the time domain, its set-up and its output (see linesim.h). */
+#include "linesim.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define RPM (30.0 / M_PI)
+
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void linesim_spec_default(linesim_spec *sp, const engine2_doc *e)
+{
+    memset(sp, 0, sizeof *sp);
+    sp->kind = LINESYS_FULL;
+    linerun_opts_default(&sp->run);
+    sp->run.cycle = e->cycle;
+    sp->run.nu = e->four_stroke ? 0.5 : 1.0;
+    sp->run.max_harm = (int)floor(e->max_order / sp->run.nu + 0.5);
+}
+
+void linesim_model_free(linesim_model *m)
+{
+    if (!m) return;
+    if (m->rig != m->sys) linesys_free(m->rig);
+    linesys_free(m->sys);
+    line_free(m->lm);
+    memset(m, 0, sizeof *m);
+}
+
+int linesim_build(const engine2_doc *e, const linesim_spec *sp, linesim_model *m, tv_err *err)
+{
+    memset(m, 0, sizeof *m);
+    int rc = 0;
+    if (e->load_law == E2_LOAD_NONE)
+        return tv_err_set(err, TV_EINPUT,
+                          "%s: no load: entry; a time-domain case needs the load that holds its "
+                          "speed (load: {node: NAME, law: quadratic | linear})", e->path);
+    if (e->nthrow > LINESYS_MAX_THROWS)
+        return tv_err_set(err, TV_EINPUT, "%s: %d throws, the time-domain model takes %d", e->path,
+                          e->nthrow, LINESYS_MAX_THROWS);
+    if ((rc = engine2_peak_at(e, sp->rpm, &m->p_peak, err))) return rc;
+    line_spec ls = engine2_line_spec(e);
+    if ((rc = line_new(&m->lm, &ls, err))) return rc;
+    const line_model *lm = m->lm;
+    if (line_elastic_modes(lm) > 0 && (rc = line_modes(m->lm, 1, &m->f1_hz, NULL, err))) goto fail;
+    m->omega_ref = sp->omega_ref > 0 ? sp->omega_ref : 2 * M_PI * m->f1_hz;
+    slider_pcurve pc = engine2_pcurve(e);
+    m->p_scale = m->p_peak / slider_pcurve_peak(&pc);
+    const double w = sp->rpm / RPM;
+    /* the mean gas torque (the series' mean, as harm2's) and the ground dampers' at n */
+    m->nthrow = e->nthrow;
+    for (int k = 0; k < e->nthrow; k++) {
+        const e2_throw *t = &e->thr[k];
+        slider_series S;
+        if ((rc = slider_throw_series(&t->geom, &pc, t->fire, 1, e->samples, &S, err))) goto fail;
+        const double r = lm->speed[t->node];
+        m->q_gas_mean += r * (m->p_scale * S.gas0 - e->p_crankcase * S.cc0);
+        m->thr[k] = (linesys_throw){.node = t->node, .geom = t->geom, .fire = t->fire,
+                                    .i_ref = t->geom.i_rot + t->geom.m_recip * t->mean_ds2};
+    }
+    /* the ground dampers act on the vibration (φ̇ − ω̄, linesys.h): no mean drag at n */
+    m->q_ground_mean = 0;
+    m->load_node = e->load_node;
+    m->load_law = e->load_law;
+    const double rl = lm->speed[e->load_node], net = m->q_gas_mean - m->q_ground_mean;
+    if (!(net > 0)) {
+        rc = tv_err_set(err, TV_EUNREACHABLE,
+                        "at %.1f rev/min the mean gas torque %.2f N m does not exceed the ground "
+                        "dampers' %.2f N m: no load can hold the speed", sp->rpm, m->q_gas_mean,
+                        m->q_ground_mean);
+        goto fail;
+    }
+    m->load_coef = e->load_law == E2_LOAD_QUADRATIC ? net / (rl * rl * rl * w * w) : net / (rl * rl * w);
+    linesys_spec s = {.kind = sp->kind, .line = lm, .nthrow = e->nthrow, .thr = m->thr, .pc = pc,
+                      .p_scale = m->p_scale, .p_cc = e->p_crankcase, .gas = 1,
+                      .const_inertia = sp->const_inertia, .inertia_torque = 1,
+                      .omega_ref = m->omega_ref, .viscous = 1, .omega_ground = w, .load_node = e->load_node,
+                      .law = e->load_law == E2_LOAD_QUADRATIC ? LINESYS_LOAD_QUADRATIC
+                                                              : LINESYS_LOAD_LINEAR,
+                      .load_coef = m->load_coef};
+    if ((rc = linesys_new(&m->sys, &s, err))) goto fail;
+    if (sp->kind == LINESYS_RIGID) {
+        m->rig = m->sys;
+    } else {
+        s.kind = LINESYS_RIGID;
+        if ((rc = linesys_new(&m->rig, &s, err))) goto fail;
+    }
+    return 0;
+fail:
+    linesim_model_free(m);
+    return rc;
+}
+
+void linesim_out_clear(linesim_out *o)
+{
+    if (!o) return;
+    linerun_result_free(&o->res);
+    memset(o, 0, sizeof *o);
+}
+
+int linesim_run(const engine2_doc *e, const linesim_spec *sp, linesim_out *out, tv_err *err)
+{
+    memset(out, 0, sizeof *out);
+    out->spec = *sp;
+    const double c0 = cpu_now();
+    linesim_model m;
+    int rc = linesim_build(e, sp, &m, err);
+    if (rc) return rc;
+    snprintf(out->engine, sizeof out->engine, "%s", e->name);
+    snprintf(out->revision, sizeof out->revision, "%s", e->revision);
+    snprintf(out->sha256, sizeof out->sha256, "%s", e->sha256);
+    out->nnode = e->nnode;
+    for (int i = 0; i < e->nnode; i++) snprintf(out->node_name[i], LINE_NAME, "%s", e->node[i].name);
+    for (int i = 0; i < e->nelem; i++) {
+        snprintf(out->elem_name[i], LINE_NAME, "%s", e->elem[i].name);
+        out->elem_kind[i] = e->elem[i].kind;
+    }
+    out->nsec = e->nsec;
+    memcpy(out->sec, e->sec, (size_t)e->nsec * sizeof e->sec[0]);
+    out->f1_hz = m.f1_hz, out->omega_ref = m.omega_ref, out->p_peak = m.p_peak;
+    out->q_gas_mean = m.q_gas_mean, out->q_ground_mean = m.q_ground_mean;
+    out->load_coef = m.load_coef, out->load_law = m.load_law;
+    out->dof = m.lm->n;
+    snprintf(out->load_node, sizeof out->load_node, "%s", e->node[m.load_node].name);
+    rc = linerun_case(m.sys, m.rig, sp->rpm / RPM, &sp->run, &out->res, err);
+    out->cpu_s = cpu_now() - c0;
+    linesim_model_free(&m);
+    return rc;
+}
+
+static const char *law_name(int law) { return law == E2_LOAD_QUADRATIC ? "quadratic" : "linear"; }
+
+void linesim_print(FILE *f, const linesim_out *o)
+{
+    const linerun_result *r = &o->res;
+    const int full = o->spec.kind == LINESYS_FULL;
+    fprintf(f, "engine       %s (revision %s, engine/2)\n", o->engine, o->revision);
+    fprintf(f, "method       time domain, %s model (%d DOF), %s, full load (pressure curve scaled "
+               "to the peak-pressure table: %.3f MPa at %.1f rev/min)\n",
+            full ? "full lumped" : "rigid", full ? o->dof : 1,
+            o->spec.const_inertia ? "throws at their mean inertia + the inertia torque -1/2 I' w^2 "
+                                    "(the harmonic model's)"
+                                  : "throw inertia varying with each throw's angle",
+            o->p_peak / 1e6, o->spec.rpm);
+    fprintf(f, "damping      viscous dampers of the file; loss factors as viscous c = eta k / w_ref, "
+               "w_ref = %.2f rad/s (%.2f Hz%s): structural damping has no exact time-domain form\n",
+            o->omega_ref, o->omega_ref / (2 * M_PI), o->spec.omega_ref > 0 ? ", given" : ", the fundamental");
+    fprintf(f, "dampers      to ground on the vibratory speed (node speed - %.1f rev/min), as in the "
+               "harmonic analysis: no mean drag\n", o->spec.rpm);
+    fprintf(f, "load         %s at %s (the file's load:), coefficient %.6g %s set so that at %.1f "
+               "rev/min the mean load balances the mean gas torque %.2f N m (a dynamometer holding "
+               "the speed)\n",
+            law_name(o->load_law), o->load_node, o->load_coef,
+            o->load_law == E2_LOAD_QUADRATIC ? "N m s^2" : "N m s", o->spec.rpm, o->q_gas_mean);
+    fprintf(f, "steady state %s after %d cycles (mean speed change %.1e, vibratory torque change "
+               "%.1e per cycle); rigid orbit start %.3f rad/s (%d secant steps)\n",
+            r->converged ? "reached" : "NOT reached", r->settle_cycles, r->mean_change,
+            r->torque_change, r->omega0, r->orbit_iter);
+    fprintf(f, "mean speed   %.3f rev/min over %d recorded cycles (requested %.1f)\n",
+            r->omega_mean * RPM, o->spec.run.record_cycles, o->spec.rpm);
+    if (full) {
+        fprintf(f, "element torque, N m at the element's own speed (vibratory = half peak-to-peak; "
+                   "orders zero-to-peak):\n");
+        fprintf(f, "  %-26s %10s %10s %10s %10s   largest orders\n", "element", "mean", "vibratory",
+                "max", "min");
+        for (int s = 0; s < o->nsec; s++) {
+            const linerun_elem *x = &r->elem[o->sec[s]];
+            fprintf(f, "  %-26s %10.2f %10.2f %10.2f %10.2f  ", o->elem_name[o->sec[s]], x->mean,
+                    x->vib, x->max, x->min);
+            int used[3] = {-1, -1, -1};
+            for (int q = 0; q < 3; q++) {
+                int b = -1;
+                for (int m = 0; m < r->nharm; m++)
+                    if (m != used[0] && m != used[1] && (b < 0 || x->amp[m] > x->amp[b])) b = m;
+                used[q] = b;
+                if (b >= 0) fprintf(f, " %g: %.1f", (b + 1) * o->spec.run.nu, x->amp[b]);
+            }
+            fprintf(f, "\n");
+        }
+    } else {
+        fprintf(f, "element torque: none (the rigid model carries no twist)\n");
+    }
+    fprintf(f, "node speed, rev/min (fluctuation = half peak-to-peak):\n");
+    for (int i = 0; i < o->nnode; i++) {
+        const linerun_node *n = &r->node[i];
+        fprintf(f, "  %-26s mean %10.3f  fluctuation %8.4f  (%.3f .. %.3f)\n", o->node_name[i],
+                n->mean * RPM, n->fluct * RPM, n->min * RPM, n->max * RPM);
+    }
+    fprintf(f, "cost         %ld steps, %ld RHS evaluations, %.3f s CPU\n", r->stats.steps, r->rhs,
+            o->cpu_s);
+}
+
+int linesim_print_json(FILE *f, const linesim_out *o, tv_err *err)
+{
+    static const char *const kinds[] = {"shaft", "coupling", "gear", "damper"};
+    const linerun_result *r = &o->res;
+    json_t *j = json_object();
+    json_object_set_new(j, "method", json_string("time-domain"));
+    json_object_set_new(j, "schema", json_string("engine/2"));
+    json_object_set_new(j, "engine", json_string(o->engine));
+    json_object_set_new(j, "revision", json_string(o->revision));
+    json_object_set_new(j, "engine_sha256", json_string(o->sha256));
+    json_object_set_new(j, "model", json_string(o->spec.kind == LINESYS_FULL ? "full" : "rigid"));
+    json_object_set_new(j, "dof", json_integer(o->spec.kind == LINESYS_FULL ? o->dof : 1));
+    json_object_set_new(j, "constant_inertia", json_boolean(o->spec.const_inertia));
+    json_object_set_new(j, "rpm_requested", json_real(o->spec.rpm));
+    json_object_set_new(j, "rpm_mean", json_real(r->omega_mean * RPM));
+    json_object_set_new(j, "peak_pressure_mpa", json_real(o->p_peak / 1e6));
+    json_object_set_new(j, "f1_hz", json_real(o->f1_hz));
+    json_object_set_new(j, "loss_factor_omega_ref_rad_s", json_real(o->omega_ref));
+    json_object_set_new(j, "loss_factor_model", json_string("viscous c = eta k / omega_ref"));
+    json_object_set_new(j, "load", json_pack("{s:s, s:s, s:f, s:f, s:f, s:s}", "node", o->load_node,
+                                             "law", law_name(o->load_law), "coefficient", o->load_coef,
+                                             "mean_gas_torque_nm", o->q_gas_mean,
+                                             "ground_damper_torque_nm", o->q_ground_mean, "set_by",
+                                             "mean load balances the mean gas torque at rpm_requested"));
+    json_object_set_new(j, "converged", json_boolean(r->converged));
+    json_object_set_new(j, "settle_cycles", json_integer(r->settle_cycles));
+    json_object_set_new(j, "record_cycles", json_integer(o->spec.run.record_cycles));
+    json_object_set_new(j, "steps", json_integer(r->stats.steps));
+    json_object_set_new(j, "rhs", json_integer(r->rhs));
+    json_t *secs = json_array();
+    if (o->spec.kind == LINESYS_FULL)
+        for (int s = 0; s < o->nsec; s++) {
+            const linerun_elem *x = &r->elem[o->sec[s]];
+            json_t *ords = json_array();
+            for (int m = 0; m < r->nharm; m++)
+                json_array_append_new(ords, json_pack("{s:f, s:f, s:f}", "order", (m + 1) * o->spec.run.nu,
+                                                      "torque_nm", x->amp[m], "phase_deg", x->phase[m]));
+            json_array_append_new(
+                secs, json_pack("{s:s, s:s, s:f, s:f, s:f, s:f, s:o}", "name", o->elem_name[o->sec[s]],
+                                "kind", kinds[o->elem_kind[o->sec[s]]], "mean_torque_nm", x->mean,
+                                "vibratory_torque_nm", x->vib, "max_torque_nm", x->max,
+                                "min_torque_nm", x->min, "orders", ords));
+        }
+    json_object_set_new(j, "sections", secs);
+    json_t *nodes = json_array();
+    for (int i = 0; i < o->nnode; i++)
+        json_array_append_new(nodes, json_pack("{s:s, s:f, s:f, s:f, s:f}", "name", o->node_name[i],
+                                               "mean_rpm", r->node[i].mean * RPM, "fluctuation_rpm",
+                                               r->node[i].fluct * RPM, "min_rpm", r->node[i].min * RPM,
+                                               "max_rpm", r->node[i].max * RPM));
+    json_object_set_new(j, "nodes", nodes);
+    int rc = json_dumpf(j, f, JSON_INDENT(1) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12));
+    json_decref(j);
+    if (rc || fputc('\n', f) == EOF) return tv_err_set(err, TV_EIO, "simulate: cannot write the JSON");
+    return 0;
+}

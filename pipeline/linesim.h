@@ -1,0 +1,81 @@
+/* linesim: one steady time-domain case of an engine/2 file (engine2_cfg.h) — `tvcert simulate` for
+ * a lumped shaft line with in-line throws (issue 14).  Builds the line (line.h), its equations of
+ * motion (linesys.h: varying throw inertia, gas and inertia torques, the load) and integrates them
+ * to steady state (linerun.h).
+ *
+ * The case at mean speed n (rev/min), full load like harm2.h: the pressure curve scaled so that its
+ * peak equals the peak-pressure table at n.  Choices it makes, each printed with the result:
+ *   - the loss factor: c = η·k/ω_ref per element, ω_ref the fundamental (throws at their mean
+ *     inertia) unless given: structural damping has no exact time-domain form; at ω_ref the
+ *     viscous equivalent dissipates the same energy per cycle, above it more, below it less;
+ *   - the load (the file's `load:` entry): its coefficient set so that at n the mean load balances
+ *     the mean gas torque,  a·(r n)²·r = Q̄_gas (the ground dampers act on the vibratory speed
+ *     φ̇ − n, linesys.h: they take no mean torque)
+ *     (quadratic; linear: c·(r n)·r = Q̄_gas), as a dynamometer holds a speed.  The steady mean speed
+ *     differs from n by the speed fluctuation's effect on the mean load (a·ω² averages above a·ω̄²);
+ *     the result states the mean speed reached;
+ *   - the record: whole cycles of the reference (crankshaft) node's angle at steady state.
+ * constant_inertia (the comparison with harm2): M at the throws' mean inertia, the reciprocating
+ * inertia torque kept as a forcing — the linear model that `harmonic` solves.
+ * Errors: TV_EINPUT (no `load:` entry, speed outside the peak-pressure table, a massless node),
+ * TV_EUNREACHABLE, TV_ECONVERGE, TV_ESOLVER, TV_ENOMEM. */
+#ifndef TV_LINESIM_H
+#define TV_LINESIM_H
+
+#include "engine2_cfg.h"
+#include "err.h"
+#include "linerun.h"
+#include "linesys.h"
+
+#include <stdio.h>
+
+typedef struct linesim_spec {
+    double rpm;             /* requested mean speed of the reference node, rev/min */
+    enum linesys_kind kind; /* RIGID or FULL */
+    int const_inertia;      /* 1: M at the mean throw inertia (harm2's linear model) */
+    double omega_ref;       /* rad/s for the loss factor; <= 0: the fundamental */
+    linerun_opts run;       /* linerun_opts_default + the engine's cycle (linesim_spec_default) */
+} linesim_spec;
+
+void linesim_spec_default(linesim_spec *sp, const engine2_doc *e);
+
+/* Everything built for a case (the caller frees with linesim_model_free) */
+typedef struct linesim_model {
+    line_model *lm;
+    linesys *sys, *rig;     /* the requested model; the rigid one of the orbit (== sys when rigid) */
+    int nthrow;
+    linesys_throw thr[LINESYS_MAX_THROWS];
+    double f1_hz, omega_ref;
+    double p_peak, p_scale;     /* Pa; peak / the curve's peak */
+    double q_gas_mean;          /* mean gas torque at the reference speed, N·m (referred) */
+    double q_ground_mean;       /* mean torque of the ground dampers at n, N·m (referred) */
+    double load_coef;           /* the balancing coefficient (quadratic N·m·s², linear N·m·s) */
+    int load_node, load_law;
+} linesim_model;
+
+/* Build the case's models (gas on, inertia torque on, viscous on) */
+int linesim_build(const engine2_doc *e, const linesim_spec *sp, linesim_model *m, tv_err *err);
+void linesim_model_free(linesim_model *m);
+
+typedef struct linesim_out {
+    linesim_spec spec;
+    char engine[128], revision[64], sha256[65];
+    char node_name[LINE_MAX_NODES][LINE_NAME];
+    char elem_name[E2_MAX_ELEMS][LINE_NAME];
+    int elem_kind[E2_MAX_ELEMS];
+    int nsec, sec[E2_MAX_ELEMS];   /* the engine file's reported elements */
+    int nnode;
+    double f1_hz, omega_ref, p_peak, q_gas_mean, q_ground_mean, load_coef;
+    char load_node[LINE_NAME];
+    int load_law, dof;
+    linerun_result res;
+    double cpu_s;                  /* text output only */
+} linesim_out;
+
+int linesim_run(const engine2_doc *e, const linesim_spec *sp, linesim_out *out, tv_err *err);
+void linesim_out_clear(linesim_out *o);
+
+void linesim_print(FILE *f, const linesim_out *o);
+int linesim_print_json(FILE *f, const linesim_out *o, tv_err *err);
+
+#endif
