@@ -13,6 +13,7 @@
 #include "linesim.h"
 #include "linesys.h"
 
+#include <glib.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <stdlib.h>
@@ -210,7 +211,7 @@ static void test_vs_harmonic(void **state)
         linesim_spec_default(&sp, e);
         sp.rpm = cmp_rpm[i];
         sp.const_inertia = 1;
-        sp.run.rtol = 1e-7;
+        sp.run.rtol = 1e-6;
         sp.run.samples_per_cycle = 2048;
         sp.run.record_cycles = 2;
         sp.run.torque_tol = 3e-4;
@@ -268,7 +269,7 @@ static void test_resonance(void **state)
         linesim_spec_default(&sp, e);
         sp.rpm = x[i];
         sp.const_inertia = 1;
-        sp.run.rtol = 1e-7;
+        sp.run.rtol = 1e-6;
         sp.run.samples_per_cycle = 2048;
         sp.run.record_cycles = 2;
         sp.run.torque_tol = 3e-4;
@@ -314,6 +315,11 @@ static void test_cli(void **state)
     assert_contains(out, "rigid model carries no twist");
     free(out);
     free(er);
+    assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", REF, "--rpm", "1700", "--model", "rigid", "--json", NULL), 0);
+    assert_contains(out, "\"loss_factor_model\": \"viscous c = eta k / omega_ref\"");
+    assert_contains(out, "\"set_by\": \"mean load balances the mean gas torque at rpm_requested\"");
+    free(out);
+    free(er);
     assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", REF, "--rpm", "1700", "--model", "flexible", NULL), 2);
     assert_contains(er, "rigid or full");
     free(out);
@@ -324,13 +330,76 @@ static void test_cli(void **state)
     free(er);
 }
 
+/* The load: entry's errors at file:line:column with the key path, exit 2; a file without load:
+ * is refused by simulate with the key to add; the linear law's closed form (rigid, from rest):
+ * I ω̇ = T − r·c·(r ω)  →  ω(t) = T/(c r²) (1 − exp(−c r² t / I)) */
+static void test_load_entry(void **state)
+{
+    (void)state;
+    char *tmp = tvt_tmpdir("linesys");
+    char *dir = g_build_filename(tmp, "inline6-diesel", NULL);
+    g_mkdir_with_parents(dir, 0755);
+    const char *csv[2] = {"pressure-curve.csv", "peak-pressure.csv"};
+    for (int i = 0; i < 2; i++) {
+        char *src = g_build_filename("cases/engines/inline6-diesel", csv[i], NULL);
+        char *text = tvt_read_file(src);
+        free(tvt_write_file(dir, csv[i], text));
+        free(text);
+        g_free(src);
+    }
+    const int line = tvt_line_of(REF, "load: !assumption");
+    char *bad = tvt_variant(REF, tmp, "bad.yaml", "law: quadratic}", "law: cubic}");
+    char *out = NULL, *er = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", bad, "--rpm", "2000", NULL), 2);
+    char *want = g_strdup_printf("bad.yaml:%d:41: load.law: must be one of quadratic, linear (got 'cubic')", line);
+    assert_contains(er, want);
+    g_free(want);
+    free(out), free(er);
+    char *none = tvt_variant(REF, tmp, "none.yaml", "load: !assumption {node: flywheel, law: quadratic}", "");
+    assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", none, "--rpm", "2000", NULL), 2);
+    assert_contains(er, "no load: entry");
+    free(out), free(er);
+    /* harmonic does not need it */
+    assert_int_equal(tvt_run_tvcert(&out, &er, "harmonic", none, "--rpm", "2000:2000:25", NULL), 0);
+    free(out), free(er);
+    free(bad), free(none);
+    g_free(dir);
+    tvt_rmtree(tmp);
+    free(tmp);
+
+    line_node nd[2] = {{.name = "engine", .inertia = 0.1873}, {.name = "brake", .inertia = 0.6214}};
+    line_elem el[1] = {{.name = "gear", .kind = LINE_GEAR, .a = 0, .b = 1, .ratio = 2.35}};
+    line_spec ls = {.nnode = 2, .nelem = 1, .node = nd, .elem = el, .ref = 0};
+    line_model *lm = NULL;
+    tv_err err = {0};
+    assert_int_equal(line_new(&lm, &ls, &err), 0);
+    const double T = 93.7, c = 0.0421, r = 2.35, I = 0.1873 + r * r * 0.6214;
+    linesys_spec sp = {.kind = LINESYS_RIGID, .line = lm, .law = LINESYS_LOAD_LINEAR,
+                       .load_node = 1, .load_coef = c, .viscous = 1};
+    linesys *s = NULL;
+    assert_int_equal(linesys_new(&s, &sp, &err), 0);
+    assert_int_equal(linesys_set_torque(s, 0, T, &err), 0);
+    double y[2] = {0, 0}, sc[2] = {1, 100};
+    integ *g = NULL;
+    const integ_ode ode = {.ny = 2, .rhs = linesys_rhs, .params = s};
+    assert_int_equal(integ_new_ode(&g, &ode, INTEG_AUTO, 0, y, 1e-11, sc, 0, &err), 0);
+    for (int k = 1; k <= 5; k++) {
+        double t = 1.37 * k;
+        assert_int_equal(integ_advance(g, t, y, &err), 0);
+        assert_close(y[1], T / (c * r * r) * (1 - exp(-c * r * r * t / I)), 1e-8, 0);
+    }
+    integ_free(g);
+    linesys_free(s);
+    line_free(lm);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_woodbury),     cmocka_unit_test(test_energy),
         cmocka_unit_test(test_rigid_geared), cmocka_unit_test(test_vs_harmonic),
         cmocka_unit_test(test_resonance),
-        cmocka_unit_test(test_cli),
+        cmocka_unit_test(test_cli),          cmocka_unit_test(test_load_entry),
     };
     const char *only = getenv("TEST_FILTER");
     if (only) cmocka_set_test_filter(only);
