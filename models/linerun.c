@@ -99,7 +99,7 @@ stalled:
 static void sample(linesys *s, const double *y, double *te, double *wn)
 {
     const line_model *lm = s->line;
-    for (int e = 0; e < lm->nelem; e++) te[e] = linesys_elem_torque(s, e, y);
+    linesys_rigid_torques(s, y, te);
     linesys_unpack(s, y, s->q, s->qd);
     for (int i = 0; i < lm->nnode; i++) wn[i] = lm->speed[i] * s->qd[lm->dof[i]];
 }

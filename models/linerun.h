@@ -22,7 +22,7 @@
  *        samples over the record);
  *      per node: the time mean, max and min of its physical speed and the fluctuation
  *        (max − min)/2; the element means are angle-domain means (as the orders).
- * The rigid model has no element torque (its elements carry no twist): it reports speeds only.
+ * The rigid model's element torque is what the element transmits (linesys_rigid_elem_torque).
  * Pure numerics: no I/O; CPU time is the caller's to measure. */
 #ifndef TV_LINERUN_H
 #define TV_LINERUN_H

@@ -27,6 +27,7 @@ void linesys_free(linesys *s)
     free(s->ext);
     free(s->C);
     free(s->cg);
+    free(s->side);
     free(s->Minv);
     free(s->G);
     free(s->q);
@@ -40,6 +41,39 @@ void linesys_free(linesys *s)
 }
 
 static double *dalloc(size_t n) { return calloc(n ? n : 1, sizeof(double)); }
+
+/* For each shaft or coupling e (a → b): the DOFs on b's side, the nodes reached from b through the
+ * tree's shafts, couplings and gears without crossing e (dampers carry no kinematics) */
+static int build_sides(linesys *s, tv_err *err)
+{
+    const line_model *lm = s->line;
+    int *stack = malloc((size_t)lm->nnode * sizeof(int));
+    unsigned char *seen = malloc((size_t)lm->nnode);
+    if (!stack || !seen) {
+        free(stack), free(seen);
+        return tv_err_set(err, TV_ENOMEM, "line model: out of memory");
+    }
+    for (int e = 0; e < lm->nelem; e++) {
+        const line_elem *x = &lm->elem[e];
+        if (x->kind != LINE_SHAFT && x->kind != LINE_COUPLING) continue;
+        memset(seen, 0, (size_t)lm->nnode);
+        int top = 0;
+        stack[top++] = x->b;
+        seen[x->b] = 1;
+        while (top) {
+            int i = stack[--top];
+            s->side[(size_t)e * (size_t)s->n + (size_t)lm->dof[i]] = 1;
+            for (int f = 0; f < lm->nelem; f++) {
+                const line_elem *y = &lm->elem[f];
+                if (f == e || y->kind == LINE_DAMPER || (y->a != i && y->b != i)) continue;
+                int j = y->a == i ? y->b : y->a;
+                if (!seen[j]) seen[j] = 1, stack[top++] = j;
+            }
+        }
+    }
+    free(stack), free(seen);
+    return 0;
+}
 
 int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
 {
@@ -107,6 +141,7 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
     s->ext = dalloc((size_t)n);
     s->C = dalloc(nn);
     s->cg = dalloc((size_t)n);
+    s->side = calloc((size_t)lm->nelem * (size_t)n + 1, 1);
     s->Minv = dalloc(nn);
     s->G = dalloc((size_t)sp->nthrow * (size_t)sp->nthrow);
     s->q = dalloc((size_t)n), s->qd = dalloc((size_t)n), s->f = dalloc((size_t)n);
@@ -115,7 +150,7 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
     s->S = dalloc((size_t)sp->nthrow * (size_t)sp->nthrow);
     s->z = dalloc((size_t)sp->nthrow);
     A = gsl_matrix_alloc((size_t)n, (size_t)n);
-    if (!s->widx || !s->thr_dof || !s->thr_u || !s->udof || !s->thr_r || !s->ext || !s->C || !s->cg ||
+    if (!s->widx || !s->thr_dof || !s->thr_u || !s->udof || !s->thr_r || !s->ext || !s->C || !s->cg || !s->side ||
         !s->Minv || !s->G || !s->q || !s->qd || !s->f || !s->x || !s->dm || !s->S || !s->z || !A) {
         rc = tv_err_set(err, TV_ENOMEM, "line model: out of memory");
         goto cleanup;
@@ -153,6 +188,7 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
         for (int j = 0; j < n; j++) s->Minv[i * n + j] = gsl_matrix_get(A, (size_t)i, (size_t)j);
     for (int a = 0; a < s->nu; a++)
         for (int b = 0; b < s->nu; b++) s->G[a * s->nu + b] = s->Minv[s->udof[a] * n + s->udof[b]];
+    if ((rc = build_sides(s, err))) goto cleanup;
     *out = s;
     s = NULL;
 cleanup:
@@ -398,6 +434,52 @@ double linesys_elem_torque(const linesys *s, int e, const double *y)
         c = (s->viscous ? x->c : 0) + (s->omega_ref > 0 ? x->eta * x->k / s->omega_ref : 0);
     }
     return r * (k * (wa - wb) + c * (va - vb));
+}
+
+/* the b side's balance of element e with s->f, s->dm and the acceleration already evaluated */
+static double side_torque(const linesys *s, int e, const double *y, double acc)
+{
+    const line_model *lm = s->line;
+    if (lm->elem[e].kind == LINE_GEAR) return NAN;
+    if (lm->elem[e].kind == LINE_DAMPER) return 0.0; /* no relative speed in a rigid rotation */
+    const int n = s->n;
+    const unsigned char *side = &s->side[(size_t)e * (size_t)n];
+    double T = 0;
+    for (int d = 0; d < n; d++) {
+        if (!side[d]) continue;
+        double m = lm->M[d * n + d];
+        for (int u = 0; u < s->nu; u++)
+            if (s->udof[u] == d) m += s->dm[u];
+        T += m * acc - s->f[d] + s->cg[d] * (y[1] - s->omega_ground);
+    }
+    return T / lm->speed[lm->elem[e].a];
+}
+
+void linesys_rigid_torques(linesys *s, const double *y, double *T)
+{
+    const line_model *lm = s->line;
+    if (s->kind != LINESYS_RIGID) {
+        for (int e = 0; e < lm->nelem; e++) T[e] = linesys_elem_torque(s, e, y);
+        return;
+    }
+    double dy[2];
+    const long nrhs = s->nrhs; /* an output, not a step of the integration */
+    int bad = linesys_rhs(0.0, y, dy, s);
+    s->nrhs = nrhs;
+    /* s->f and s->dm now hold the applied torques and the varying masses at this state */
+    for (int e = 0; e < lm->nelem; e++) T[e] = bad ? NAN : side_torque(s, e, y, dy[1]);
+}
+
+double linesys_rigid_elem_torque(linesys *s, int e, const double *y)
+{
+    const line_model *lm = s->line;
+    if (s->kind != LINESYS_RIGID) return linesys_elem_torque(s, e, y);
+    if (e < 0 || e >= lm->nelem) return NAN;
+    double dy[2];
+    const long nrhs = s->nrhs;
+    int bad = linesys_rhs(0.0, y, dy, s);
+    s->nrhs = nrhs;
+    return bad ? NAN : side_torque(s, e, y, dy[1]);
 }
 
 int linesys_quasi_static(linesys *s, double phi_ref, double omega, double t, double *twist,

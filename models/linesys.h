@@ -33,8 +33,9 @@
  * State relative to the rigid rotation (as sys.h), so that the tolerances mean something:
  *   full:  y = [φ_ref, w (n−1: φ_j − φ_ref for every DOF j ≠ ref, ascending), φ̇_ref, ẇ]
  *   rigid: y = [φ, φ̇], one DOF carrying every referred inertia,
- *          I_total(φ) = Σ I r² + Σ_k r_k² ΔI_k(ψ_k),  I_total φ̈ = Σ f − (1ᵀ C 1) φ̇
- *          (all nodes at the same referred angle: the elastic and relative terms vanish).
+ *          I_total(φ) = Σ I r² + Σ_k r_k² ΔI_k(ψ_k),  I_total φ̈ = Σ f − (1ᵀ C 1)(φ̇ − ω_g)
+ *          (all nodes at the same referred angle: the elastic and relative terms vanish); an
+ *          element's torque is then what it transmits (linesys_rigid_elem_torque).
  * Every DOF must carry inertia (a massless DOF makes M₀ singular: TV_EINPUT naming the DOF).
  * Pure numerics, SI units. */
 #ifndef TV_LINESYS_H
@@ -107,6 +108,7 @@ typedef struct linesys {
     double *C;          /* [n×n] viscous + η K/ω_ref */
     double *cg;         /* [n] C 1: each DOF's damping to ground */
     double omega_ground;
+    unsigned char *side;   /* [nelem × n] 1: the DOF is on the b side of shaft/coupling e */
     double *Minv;       /* [n×n] M₀⁻¹ */
     double *G;          /* [nu×nu] Uᵀ M₀⁻¹ U */
     double m_total;     /* 1ᵀ M₀ 1 (rigid: the constant part of I_total) */
@@ -152,6 +154,14 @@ double linesys_energy(linesys *s, const double *y);
 /* Torque of element e (shaft, coupling, damper; a gear: NaN) at its own speed, N·m:
  * r (k (φ_a − φ_b) + (c + η k/ω_ref) (φ̇_a − φ̇_b)), from a state. */
 double linesys_elem_torque(const linesys *s, int e, const double *y);
+
+/* The rigid model's transmitted torque of element e at its own speed, N·m: the b side's inertial
+ * torque less the torques applied on that side,  T = (1/r) Σ_{DOF d beyond e} (M_d φ̈ − f_d + c_g,d
+ * (φ̇ − ω_g)) (a damper: 0, no relative speed; a gear: NaN).  For the full model the same as
+ * linesys_elem_torque.  Evaluates the RHS (not const). */
+double linesys_rigid_elem_torque(linesys *s, int e, const double *y);
+/* Every element's torque into T [nelem] with one RHS evaluation (either model) */
+void linesys_rigid_torques(linesys *s, const double *y, double *T);
 
 /* The quasi-static twist at a rigid rotation (reference angle phi_ref, speed omega, time t): the
  * line deformed by the torques f and the inertial loads of the whole line accelerating rigidly,

@@ -166,9 +166,11 @@ void linesim_print(FILE *f, const linesim_out *o)
             r->torque_change, r->omega0, r->orbit_iter);
     fprintf(f, "mean speed   %.3f rev/min over %d recorded cycles (requested %.1f)\n",
             r->omega_mean * RPM, o->spec.run.record_cycles, o->spec.rpm);
-    if (full) {
+    {
         fprintf(f, "element torque, N m at the element's own speed (vibratory = half peak-to-peak; "
-                   "orders zero-to-peak):\n");
+                   "orders zero-to-peak)%s:\n",
+                full ? "" : "; rigid model: what each element transmits to the line beyond it "
+                            "(no twist, no resonance)");
         fprintf(f, "  %-26s %10s %10s %10s %10s   largest orders\n", "element", "mean", "vibratory",
                 "max", "min");
         for (int s = 0; s < o->nsec; s++) {
@@ -185,8 +187,6 @@ void linesim_print(FILE *f, const linesim_out *o)
             }
             fprintf(f, "\n");
         }
-    } else {
-        fprintf(f, "element torque: none (the rigid model carries no twist)\n");
     }
     fprintf(f, "node speed, rev/min (fluctuation = half peak-to-peak):\n");
     for (int i = 0; i < o->nnode; i++) {
@@ -228,8 +228,7 @@ int linesim_print_json(FILE *f, const linesim_out *o, tv_err *err)
     json_object_set_new(j, "steps", json_integer(r->stats.steps));
     json_object_set_new(j, "rhs", json_integer(r->rhs));
     json_t *secs = json_array();
-    if (o->spec.kind == LINESYS_FULL)
-        for (int s = 0; s < o->nsec; s++) {
+    for (int s = 0; s < o->nsec; s++) {
             const linerun_elem *x = &r->elem[o->sec[s]];
             json_t *ords = json_array();
             for (int m = 0; m < r->nharm; m++)

@@ -173,6 +173,10 @@ static void test_rigid_geared(void **state)
         assert_int_equal(integ_advance(g, t, y, &err), 0);
         assert_close(y[1], winf * tanh(rate * t), 1e-8, 0);
         assert_close(y[0], winf / rate * log(cosh(rate * t)), 1e-8, 0);
+        /* the shaft transmits what the engine's torque does not spend on the engine's inertia */
+        const double wdot = (T - a * r * r * r * y[1] * y[1]) / I;
+        assert_close(linesys_rigid_elem_torque(s, 0, y), T - 0.0873 * wdot, 1e-12, 0);
+        assert_true(isnan(linesys_rigid_elem_torque(s, 1, y))); /* a gear has no torque of its own */
     }
     integ_free(g);
     linesys_free(s);
@@ -312,7 +316,7 @@ static void test_cli(void **state)
     assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", REF, "--rpm", "1700", "--model", "rigid", NULL), 0);
     assert_contains(out, "eta k / w_ref");
     assert_contains(out, "quadratic at flywheel");
-    assert_contains(out, "rigid model carries no twist");
+    assert_contains(out, "rigid model: what each element transmits");
     free(out);
     free(er);
     assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", REF, "--rpm", "1700", "--model", "rigid", "--json", NULL), 0);
