@@ -279,17 +279,27 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
             x->max = -INFINITY, x->min = INFINITY;
         }
         for (int i = 0; i < nn; i++) r->node[i].max = -INFINITY, r->node[i].min = INFINITY;
+        /* the extremes of the samples, each refined by the parabola through it and its two
+         * neighbours (equal time steps): never below the sample itself, so the vibratory torque
+         * is not the grid's underestimate */
         for (long j = 0; j < rn; j++) {
             const double *row = &rec[j * rw];
             if (row[1] > th0 + R * o->cycle) break;
-            for (int e = 0; e < ne; e++)
-                if (lm->elem[e].kind != LINE_GEAR) {
-                    r->elem[e].max = fmax(r->elem[e].max, row[2 + e]);
-                    r->elem[e].min = fmin(r->elem[e].min, row[2 + e]);
+            const int inner = j > 0 && j + 1 < rn;
+            for (int c2 = 2; c2 < rw; c2++) {
+                const int e = c2 - 2, isnode = e >= ne;
+                if (!isnode && lm->elem[e].kind == LINE_GEAR) continue;
+                double v = row[c2], hi = v, lo = v;
+                if (inner) {
+                    const double a = rec[(j - 1) * rw + c2], b = rec[(j + 1) * rw + c2];
+                    const double den = a - 2 * v + b;
+                    if (v >= a && v >= b && den < 0) hi = v - 0.125 * (b - a) * (b - a) / den;
+                    if (v <= a && v <= b && den > 0) lo = v - 0.125 * (b - a) * (b - a) / den;
                 }
-            for (int i = 0; i < nn; i++) {
-                r->node[i].max = fmax(r->node[i].max, row[2 + ne + i]);
-                r->node[i].min = fmin(r->node[i].min, row[2 + ne + i]);
+                double *mx = isnode ? &r->node[e - ne].max : &r->elem[e].max;
+                double *mn = isnode ? &r->node[e - ne].min : &r->elem[e].min;
+                *mx = fmax(*mx, hi);
+                *mn = fmin(*mn, lo);
             }
         }
         /* angle resampling: sums for the means and the DFT of each element torque */

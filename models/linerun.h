@@ -16,10 +16,10 @@
  *    interpolation between the time samples; the grid is fine enough that the 12th order is
  *    resolved to ~1e-4) so that every engine order falls on a bin:
  *      per element (shaft, coupling, damper):  mean, max, min and the vibratory torque
- *        (max − min)/2 of the time samples (an underestimate by at most ~(π/p)²/2 for a sample
- *        spacing 2π/p of the highest significant frequency: 0.03 % for the 12th order at 4096
- *        samples per 720°), and the zero-to-peak amplitude of each order m·ν (DFT of the angle
- *        samples over the record);
+ *        (max − min)/2 of the time samples, each extreme refined by the parabola through it and
+ *        its neighbours (never below the sample: the grid alone would underestimate by up to
+ *        ~(π/p)²/2 for p samples per period of the highest significant frequency), and the
+ *        zero-to-peak amplitude of each order m·ν (DFT of the angle samples over the record);
  *      per node: the time mean, max and min of its physical speed and the fluctuation
  *        (max − min)/2; the element means are angle-domain means (as the orders).
  * The rigid model's element torque is what the element transmits (linesys_rigid_elem_torque).
