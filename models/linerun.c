@@ -162,6 +162,9 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
         goto cleanup;
     memcpy(y, y0, (size_t)ny * sizeof(double));
     const double dt = o->cycle / r->omega_orbit / spc;
+    /* a cycle-to-cycle change below the integration's own noise cannot be asked for */
+    const double steady_tol = fmax(o->steady_tol, 30 * o->rtol);
+    const double torque_tol = fmax(o->torque_tol, 100 * o->rtol);
     double t = 0, th_prev = y[0], t_prev = 0;
     int k = 0;           /* output index */
     int boundary = 1;    /* next cycle boundary: boundary·cycle */
@@ -214,8 +217,8 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
                 if (c.have_prev) {
                     r->mean_change = fabs(mean - c.mean_prev) / mean;
                     r->torque_change = vmax > 0 ? dv / vmax : 0;
-                    if (r->settle_cycles >= o->settle_min && r->mean_change < o->steady_tol &&
-                        r->torque_change < o->torque_tol) {
+                    if (r->settle_cycles >= o->settle_min && r->mean_change < steady_tol &&
+                        r->torque_change < torque_tol) {
                         r->converged = 1;
                         recording = 1;
                         r->t_record = tc;

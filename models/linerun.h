@@ -10,7 +10,8 @@
  *    to decay.  Outputs on a uniform time grid of samples_per_cycle per cycle; each whole cycle of
  *    the reference angle (its crossings of k·cycle, interpolated) is compared with the one before:
  *    steady when the mean speed changes by less than steady_tol (relative) and every element's
- *    vibratory torque by less than torque_tol of the largest, after settle_min cycles;
+ *    vibratory torque by less than torque_tol of the largest (each at least 30 and 100 × rtol:
+ *    the integration's own noise), after settle_min cycles;
  *    TV_ECONVERGE after settle_max.
  * 3. record_cycles whole cycles are then recorded and resampled in the reference angle (linear
  *    interpolation between the time samples; the grid is fine enough that the 12th order is
