@@ -202,7 +202,16 @@ static void test_refuses(void **state)
     refused("m.json", "\"max_vibratory_torque_nm\": 8088.18301831", "\"max_vibratory_torque_nm\": \"big\"",
             "sections[7].max_vibratory_torque_nm");
     refused("t.json", NULL, NULL, "/t.json:");
-    refused("h.json", "\"engine_sha256\": \"bf161f", "\"engine_sha256\": \"0f161f",
+    /* any other hash (the first two digits swapped for 00: not the engine file's) */
+    char *rj = tvt_read_file(RES);
+    assert_non_null(rj);
+    const char *at = strstr(rj, "\"engine_sha256\": \"");
+    assert_non_null(at);
+    char from[40], to[40];
+    snprintf(from, sizeof from, "%.*s", 20, at);
+    snprintf(to, sizeof to, "%.*s%s", 18, at, from[18] == '0' && from[19] == '0' ? "11" : "00");
+    free(rj);
+    refused("h.json", from, to,
             "computed from another version of the engine file");
     /* a result store's place: a directory is the dossier's, a file without -o is refused */
     char *out = NULL, *er = NULL;
