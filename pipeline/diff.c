@@ -129,7 +129,13 @@ static int side_load(dif_side *s, const char *dir, GPtrArray *warn, tv_err *err)
         c->misfire = e->spec.misfire;
         case_label(c);
         case_values(c, store_rd_result(s->rd, i), &s->limits);
-        if (!e->spec.variation[0]) s->nverdict[c->as.v]++; /* the study's apart (sensitivity.h) */
+        if (!e->spec.variation[0]) { /* the study's apart (sensitivity.h) */
+            s->nverdict[c->as.v]++;
+            s->nsurvey++;
+        } else {
+            s->nverdict_sens[c->as.v]++;
+            s->nsens++;
+        }
     }
     for (int i = 0; i < store_rd_nwarn(s->rd); i++)
         g_ptr_array_add(warn, g_strdup(store_rd_warning(s->rd, i)));
@@ -173,6 +179,9 @@ static void add_param(const char *path, const res_doc *a, const res_doc *b, void
                    .path = g_strdup(path),
                    .a = res_doc_text(a),
                    .b = res_doc_text(b)};
+    /* the source text of a derived value (limits sections[1].size_source) documents it */
+    size_t lp = strlen(path);
+    if (lp >= 7 && !strcmp(path + lp - 7, "_source")) p.documentary = 1;
     /* a documentary key covers its whole subtree (document.revisions[0].date) */
     for (int i = 0; c->documentary && c->documentary[i]; i++) {
         size_t n = strlen(c->documentary[i]);
@@ -272,7 +281,9 @@ static void compare_case(dif_case *d, const dif_sidecase *a, const dif_sidecase 
     if (d->va != d->vb) f |= DIF_F_VERDICT;
     if (d->va == CRIT_V_PASS && d->vb == CRIT_V_FAIL) f |= DIF_F_PASS_TO_FAIL;
     if (d->va == CRIT_V_FAIL && d->vb == CRIT_V_PASS) f |= DIF_F_FAIL_TO_PASS;
-    if (d->va == CRIT_V_FAIL && d->vb == CRIT_V_FAIL && d->alt_mpa.flagged && d->margin.b < d->margin.a)
+    /* any decrease of a negative margin: a failure that deepens within the stress tolerance is
+     * still a failure that deepened */
+    if (d->va == CRIT_V_FAIL && d->vb == CRIT_V_FAIL && d->margin.b < d->margin.a)
         f |= DIF_F_WORSE_FAIL;
     if (d->alt_mpa.flagged || d->max_mpa.flagged) f |= DIF_F_STRESS;
     if (d->mean_rpm.flagged) f |= DIF_F_SPEED;
@@ -495,13 +506,18 @@ static void summarise(dif_result *r)
     s->only_a = r->nonly_a, s->only_b = r->nonly_b;
     for (int i = 0; i < r->ncase; i++) {
         const dif_case *c = &r->cases[i];
+        s->no_numbers += !c->flagged && c->va == c->vb && !isfinite(c->alt_mpa.a) &&
+                         !isfinite(c->alt_mpa.b);
+        s->matched_sens += r->a.cases[c->ia].spec.variation[0] != '\0';
+        s->worse_fail_flagged += (c->flags & DIF_F_WORSE_FAIL) && c->flagged;
         s->flagged += c->flagged;
         s->verdict_changes += (c->flags & DIF_F_VERDICT) != 0;
         s->pass_to_fail += (c->flags & DIF_F_PASS_TO_FAIL) != 0;
         s->fail_to_pass += (c->flags & DIF_F_FAIL_TO_PASS) != 0;
         s->worse_fail += (c->flags & DIF_F_WORSE_FAIL) != 0;
     }
-    s->within = s->matched - s->flagged;
+    s->compared = s->matched - s->no_numbers;
+    s->within = s->compared - s->flagged;
     s->other_verdict_changes = s->verdict_changes - s->pass_to_fail - s->fail_to_pass;
     for (int i = 0; i < r->nband; i++) {
         s->bands_appeared += r->bands[i].change == DIF_APPEARED;
@@ -550,7 +566,7 @@ static void decide_exit(dif_result *r)
     r->exit_status = 0;
     snprintf(r->exit_reason, sizeof r->exit_reason,
              "no change beyond tolerance (%d case(s) compared, %d input parameter(s) differ)",
-             s->matched, s->params_physical);
+             s->compared, s->params_physical);
 }
 
 int dif_new(dif_result **out, const char *dir_a, const char *dir_b, const dif_opts *o, tv_err *err)

@@ -24,9 +24,21 @@
  * (f1 band from result.json), but do not flag a case.  The margin follows the alternating stress
  * (same allowable on both sides) and carries its flag.
  *
+ * A failing case got worse (DIF_F_WORSE_FAIL) when it is FAIL in both and its margin is lower in B
+ * — any decrease, within the stress tolerance or beyond it (a failure that deepens by 0.003 is
+ * still a failure that deepened); sum.worse_fail counts them, sum.worse_fail_flagged those of them
+ * also changed beyond tolerance.
+ *
+ * Counting.  Cases of a sensitivity variation (case_spec.variation, sensitivity.h) are compared
+ * case by case like the survey's, but tallied apart: dif_side.nverdict[] and nsurvey are the
+ * survey's (the baseline), nverdict_sens[] and nsens the variations'; nsurvey + nsens = ncase.
+ * A matched case is "compared" when at least one side has a stress (sum.compared); a case with
+ * the same verdict and no stress on either side (UNREACHABLE or FAILED-TO-RUN in both) is
+ * counted in sum.no_numbers, neither flagged nor within: within = compared − flagged.
+ *
  * Order of cases[] (most significant first): PASS → FAIL; other verdict changes (FAIL → PASS,
- * to / from UNREACHABLE or FAILED-TO-RUN); FAIL in both with a margin that got worse beyond
- * tolerance; other flagged cases; cases within tolerance.  Within each tier by |relative change of
+ * to / from UNREACHABLE or FAILED-TO-RUN); FAIL in both with a margin that got worse; other
+ * flagged cases; cases within tolerance.  Within each tier by |relative change of
  * the alternating shear|, largest first, then A's matrix order.
  *
  * Exit status (dif_result.exit_status): 2 incomparable (or, from the CLI, bad input); 3 a case PASS
@@ -107,8 +119,9 @@ typedef struct dif_side {
     crit_limits limits;
     int ncase;
     dif_sidecase *cases; /* manifest order */
-    int nverdict[4];     /* cases per enum crit_verdict (the baseline's: a sensitivity
-                            variation's cases are compared case by case but not tallied) */
+    int nverdict[4];     /* survey (baseline) cases per enum crit_verdict */
+    int nsurvey, nsens;  /* survey cases, sensitivity-variation cases (nsurvey + nsens = ncase) */
+    int nverdict_sens[4]; /* sensitivity-variation cases per enum crit_verdict */
     int nband;
     const crit_band *bands; /* the store's restricted bands (its manifest's) */
     int nmode;
@@ -128,14 +141,15 @@ typedef struct dif_param {
                            limits.factors.notch_kf */
     char *a, *b;        /* the values as text (numbers %.15g, strings quoted, else compact
                            JSON); NULL = absent on that side */
-    int documentary;    /* name, revision, description, the matrix's engine path */
+    int documentary;    /* name, revision, description, the matrix's engine path, its document:
+                           section, and the source texts of derived limits (*_source) */
 } dif_param;
 
 enum {
     DIF_F_VERDICT = 1 << 0,      /* verdict changed */
     DIF_F_PASS_TO_FAIL = 1 << 1, /* PASS in A, FAIL in B: the margin turned negative */
     DIF_F_FAIL_TO_PASS = 1 << 2,
-    DIF_F_WORSE_FAIL = 1 << 3, /* FAIL in both, margin worse beyond tolerance */
+    DIF_F_WORSE_FAIL = 1 << 3, /* FAIL in both, margin lower in B (any decrease) */
     DIF_F_STRESS = 1 << 4,     /* alternating or max shear beyond tolerance */
     DIF_F_SPEED = 1 << 5,      /* mean speed beyond tolerance */
     DIF_F_ORDERS = 1 << 6,     /* a dominant order's amplitude beyond tolerance */
@@ -146,7 +160,7 @@ enum {
 typedef struct dif_case {
     int ia, ib;     /* index in a.cases, b.cases */
     int rank;       /* 1-based position in cases[] */
-    int tier;       /* 0 PASS→FAIL, 1 other verdict change, 2 worse FAIL, 3 flagged, 4 within */
+    int tier;       /* 0 PASS→FAIL, 1 other verdict change, 2 worse FAIL, 3 flagged, 4 other */
     int flagged;    /* changed beyond tolerance */
     unsigned flags; /* DIF_F_* */
     enum crit_verdict va, vb;
@@ -183,8 +197,10 @@ typedef struct dif_mode {
 } dif_mode;
 
 typedef struct dif_summary {
-    int matched, flagged, within;
-    int verdict_changes, pass_to_fail, fail_to_pass, other_verdict_changes, worse_fail;
+    int matched, compared, no_numbers, flagged, within; /* within = compared − flagged */
+    int matched_sens;   /* matched cases of a sensitivity variation (A's side) */
+    int verdict_changes, pass_to_fail, fail_to_pass, other_verdict_changes;
+    int worse_fail, worse_fail_flagged; /* FAIL in both, margin lower in B; of them flagged */
     int only_a, only_b;
     int bands_appeared, bands_vanished, bands_moved;
     int crit_moved, crit_appeared, crit_vanished;

@@ -30,18 +30,22 @@ static json_t *str_or_null(const char *s)
 static json_t *side_json(const dif_side *s)
 {
     const res_manifest *m = store_rd_manifest(s->rd);
-    json_t *v = json_object();
-    for (int k = 0; k < 4; k++)
+    json_t *v = json_object(), *vs = json_object();
+    for (int k = 0; k < 4; k++) {
         json_object_set_new(v, crit_verdict_name((enum crit_verdict)k), json_integer(s->nverdict[k]));
+        json_object_set_new(vs, crit_verdict_name((enum crit_verdict)k),
+                            json_integer(s->nverdict_sens[k]));
+    }
     json_t *inputs = res_inputs_json(m->inputs, m->ninput);
     return json_pack("{s:s, s:s, s:s, s:{s:s, s:s, s:s}, s:{s:s, s:s, s:s, s:s}, s:o, s:i, s:o, "
-                     "s:f}",
+                     "s:f, s:i, s:i, s:o}",
                      "dir", s->dir, "manifest_sha256", s->manifest_sha256, "tool_version",
                      s->tool_version, "matrix", "name", s->matrix_name, "path", s->matrix_path,
                      "sha256", s->matrix_sha256, "engine", "name", s->engine_name, "revision",
                      s->engine_revision, "path", s->engine_path, "sha256", s->engine_sha256,
                      "inputs", inputs, "cases", s->ncase, "verdicts", v,
-                     "allowable_mpa", s->limits.allowable_mpa);
+                     "allowable_mpa", s->limits.allowable_mpa, "survey_cases", s->nsurvey,
+                     "sensitivity_cases", s->nsens, "sensitivity_verdicts", vs);
 }
 
 static json_t *params_json(const dif_param *p, int n, int with_doc)
@@ -196,6 +200,9 @@ json_t *dif_json(const dif_result *r)
         const char *k;
         int v;
     } items[] = {{"matched", s->matched},
+                 {"matched_sensitivity", s->matched_sens},
+                 {"compared", s->compared},
+                 {"no_numbers", s->no_numbers},
                  {"flagged", s->flagged},
                  {"within_tolerance", s->within},
                  {"verdict_changes", s->verdict_changes},
@@ -203,6 +210,7 @@ json_t *dif_json(const dif_result *r)
                  {"fail_to_pass", s->fail_to_pass},
                  {"other_verdict_changes", s->other_verdict_changes},
                  {"worse_fail", s->worse_fail},
+                 {"worse_fail_flagged", s->worse_fail_flagged},
                  {"only_in_a", s->only_a},
                  {"only_in_b", s->only_b},
                  {"bands_appeared", s->bands_appeared},
@@ -373,13 +381,24 @@ void dif_print_text(const dif_result *r, FILE *f, int all_cases)
     for (int k = 0; k < 2; k++) {
         const dif_side *sd = k ? &r->b : &r->a;
         fprintf(f,
-                "%s %s: %d PASS, %d FAIL, %d UNREACHABLE, %d FAILED-TO-RUN (allowable %.2f MPa)\n",
-                k ? "         " : "\nVerdicts", k ? "B" : "A", sd->nverdict[CRIT_V_PASS],
-                sd->nverdict[CRIT_V_FAIL], sd->nverdict[CRIT_V_UNREACHABLE],
-                sd->nverdict[CRIT_V_FAILED_TO_RUN], sd->limits.allowable_mpa);
+                "%s %s: survey %d: %d PASS, %d FAIL, %d UNREACHABLE, %d FAILED-TO-RUN (allowable "
+                "%.2f MPa)\n",
+                k ? "         " : "\nVerdicts", k ? "B" : "A", sd->nsurvey,
+                sd->nverdict[CRIT_V_PASS], sd->nverdict[CRIT_V_FAIL],
+                sd->nverdict[CRIT_V_UNREACHABLE], sd->nverdict[CRIT_V_FAILED_TO_RUN],
+                sd->limits.allowable_mpa);
+        if (sd->nsens)
+            fprintf(f,
+                    "           sensitivity variations %d: %d PASS, %d FAIL, %d UNREACHABLE, %d "
+                    "FAILED-TO-RUN\n",
+                    sd->nsens, sd->nverdict_sens[CRIT_V_PASS], sd->nverdict_sens[CRIT_V_FAIL],
+                    sd->nverdict_sens[CRIT_V_UNREACHABLE], sd->nverdict_sens[CRIT_V_FAILED_TO_RUN]);
     }
-    fprintf(f, "Verdict changes: %d (%d PASS → FAIL, %d FAIL → PASS, %d other)\n",
-            s->verdict_changes, s->pass_to_fail, s->fail_to_pass, s->other_verdict_changes);
+    fprintf(f,
+            "Verdict changes: %d (%d PASS → FAIL, %d FAIL → PASS, %d other); failing cases whose "
+            "margin is lower in B: %d (%d beyond tolerance)\n",
+            s->verdict_changes, s->pass_to_fail, s->fail_to_pass, s->other_verdict_changes,
+            s->worse_fail, s->worse_fail_flagged);
     fprintf(f,
             "\nRestricted speed ranges (margin < 0; ≤ / ≥: an open end, the range may extend "
             "beyond): %d appeared, %d vanished, %d moved\n",
@@ -419,9 +438,9 @@ void dif_print_text(const dif_result *r, FILE *f, int all_cases)
         fprintf(f, "\n");
     }
     fprintf(f,
-            "\nCases: %d matched, %d changed beyond tolerance (*), %d within; %d only in A, %d "
-            "only in B\n",
-            s->matched, s->flagged, s->within, s->only_a, s->only_b);
+            "\nCases: %d matched (%d compared, %d without a stress in both), %d changed beyond "
+            "tolerance (*), %d within; %d only in A, %d only in B\n",
+            s->matched, s->compared, s->no_numbers, s->flagged, s->within, s->only_a, s->only_b);
     for (int i = 0; i < r->nonly_a; i++) {
         const dif_sidecase *c = &r->a.cases[r->only_a[i]];
         fprintf(f, "  only in A  %-18s ", c->id);

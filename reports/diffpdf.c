@@ -35,15 +35,60 @@ const char *dpdf_verdict_name(enum crit_verdict v)
     return (v >= 0 && v < 4) ? N[v] : "?";
 }
 
-/* the lowest-margin case of a side that has a margin, -1 */
+/* the lowest-margin case of a side's survey (not its sensitivity variations) that has a margin,
+ * -1 */
 int dpdf_worst_of(const dif_side *s)
 {
     int w = -1;
     for (int i = 0; i < s->ncase; i++)
-        if (isfinite(s->cases[i].as.margin) &&
+        if (isfinite(s->cases[i].as.margin) && !dpdf_is_sens(&s->cases[i]) &&
             (w < 0 || s->cases[i].as.margin < s->cases[w].as.margin))
             w = i;
     return w;
+}
+
+int dpdf_is_sens(const dif_sidecase *c)
+{
+    return c->spec.variation[0] != '\0';
+}
+
+static const char *const SUPDIG[] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
+
+char *dpdf_num4(double v, char *buf, size_t n)
+{
+    if (!isfinite(v)) {
+        snprintf(buf, n, NA);
+        return buf;
+    }
+    double a = fabs(v);
+    if (a == 0 || (a >= 1e-3 && a < 1e5)) {
+        rpt_num(buf, n, "%.4g", v);
+        return buf;
+    }
+    int e = (int)floor(log10(a));
+    double m = v / pow(10, e);
+    if (fabs(m) >= 9.9995) m /= 10, e++; /* 9.99996e-7 rounds to 10.00 */
+    char mant[32], ex[48] = "";
+    rpt_num(mant, sizeof mant, "%.4g", m);
+    char digits[16];
+    snprintf(digits, sizeof digits, "%d", abs(e));
+    if (e < 0) g_strlcat(ex, "⁻", sizeof ex);
+    for (const char *d = digits; *d; d++)
+        g_strlcat(ex, SUPDIG[*d - '0'], sizeof ex);
+    snprintf(buf, n, "%s × 10%s", mant, ex);
+    return buf;
+}
+
+char *dpdf_margin(double m, char *buf, size_t n)
+{
+    int dec = 3;
+    /* a margin that rounds to ±0.000 shows its sign's digits: the verdict rests on the sign */
+    while (isfinite(m) && m != 0 && fabs(m) < 0.5 * pow(10, -dec) && dec < 7)
+        dec++;
+    char f[16];
+    snprintf(f, sizeof f, "%%+.%df", dec);
+    rpt_num(buf, n, f, m);
+    return buf;
 }
 
 int dpdf_is_sweep(const dif_sidecase *c)
@@ -57,10 +102,21 @@ static int cmp_double(const void *x, const void *y)
     return a < b ? -1 : a > b;
 }
 
+/* the computed range, and beside it the range widened by the declared speed and natural-frequency
+ * uncertainties (crit_widen_merge) that the findings use, when it differs; the widened ends are
+ * rounded outwards (never narrower than computed) */
 void dpdf_band_text(char *buf, size_t n, const crit_band *b)
 {
-    snprintf(buf, n, "%s%.0f – %s%.0f rev/min", b->lo_open ? "≤ " : "", b->rpm_lo,
-             b->hi_open ? "≥ " : "", b->rpm_hi);
+    int w = isfinite(b->rpm_lo_w) && isfinite(b->rpm_hi_w) &&
+            (fabs(b->rpm_lo_w - b->rpm_lo) >= 0.5 || fabs(b->rpm_hi_w - b->rpm_hi) >= 0.5);
+    if (!w) {
+        snprintf(buf, n, "%s%.0f – %s%.0f rev/min", b->lo_open ? "≤ " : "", b->rpm_lo,
+                 b->hi_open ? "≥ " : "", b->rpm_hi);
+        return;
+    }
+    snprintf(buf, n, "%s%.0f – %s%.0f rev/min (widened %s%.0f – %s%.0f)", b->lo_open ? "≤ " : "",
+             b->rpm_lo, b->hi_open ? "≥ " : "", b->rpm_hi, b->lo_open ? "≤ " : "",
+             floor(b->rpm_lo_w), b->hi_open ? "≥ " : "", ceil(b->rpm_hi_w));
 }
 
 /* "6 in: 5269 – 5343 rev/min; 8 in: 5443 – ≥ 5850 rev/min" or "none" */
@@ -141,6 +197,17 @@ static const char *result_words(int exit_status)
                               : "not comparable";
 }
 
+/* a parameter value for a table or a sentence: a number in 4 figures (7.6 × 10⁻⁷), else the text
+ * as recorded (the full values are in the appendix's key table) */
+const char *dpdf_param_value(const char *v, char *buf, size_t n)
+{
+    if (!v) return "(absent)";
+    char *end = NULL;
+    double x = strtod(v, &end);
+    if (end != v && end && !*end) return dpdf_num4(x, buf, n);
+    return v;
+}
+
 /* the physical input changes in words: "engine crankshaft.segments[1].radius_stiffness_mm 6 →
  * 6.5; ..." (at most 6, then "and N more") */
 char *dpdf_params_words(const dif_result *r)
@@ -150,9 +217,12 @@ char *dpdf_params_words(const dif_result *r)
     for (int i = 0; i < r->nparam; i++) {
         const dif_param *p = &r->params[i];
         if (p->documentary) continue;
-        if (n < 6)
+        if (n < 6) {
+            char va[64], vb[64];
             g_string_append_printf(g, "%s%s %s: %s → %s", n ? "; " : "", p->source, p->path,
-                                   p->a ? p->a : "(absent)", p->b ? p->b : "(absent)");
+                                   dpdf_param_value(p->a, va, sizeof va),
+                                   dpdf_param_value(p->b, vb, sizeof vb));
+        }
         n++;
     }
     if (n > 6) g_string_append_printf(g, "; and %d more", n - 6);
@@ -309,6 +379,8 @@ static void fill_values(dbuilder *B)
     X("answer", dpdf_blk_answer, 0, NULL, "executive-summary")                                     \
     X("verdict-summary", dpdf_blk_verdict_summary, 0, NULL, NULL)                                  \
     X("changed-parameters", dpdf_blk_changed_parameters, 1, O_PARAMS, NULL)                        \
+    X("parameter-keys", dpdf_blk_parameter_keys, 0, NULL, NULL)                                    \
+    X("revision-histories", dpdf_blk_revisions, 0, NULL, NULL)                                     \
     X("verdict-transitions", dpdf_blk_verdict_transitions, 0, NULL, NULL)                          \
     X("case-changes", dpdf_blk_case_changes, 1, O_CASES, "summary-table")                          \
     X("restricted-changes", dpdf_blk_restricted, 0, NULL, "restricted-ranges")                     \
@@ -334,11 +406,13 @@ static void blk_only_in_b(dbuilder *B)
 
 #define OPT_AT(field) offsetof(dpdf_bopt, field)
 static const char *const ROWS[] = {"flagged", "all", "within", NULL};
+static const char *const SETS[] = {"all", "survey", "sensitivity", NULL};
 static const tpl_opt O_PARAMS[] = {
     {"documentary", TPL_OPT_BOOL, OPT_AT(documentary), 1, 0, 0, NULL, NULL}, {NULL}};
 static const tpl_opt O_CASES[] = {
     {"rows", TPL_OPT_ENUM, OPT_AT(rows), 0, 0, 0, ROWS, NULL},
     {"max_rows", TPL_OPT_INT, OPT_AT(max_rows), 0, 0, 100000, NULL, NULL},
+    {"cases", TPL_OPT_ENUM, OPT_AT(set), 0, 0, 0, SETS, NULL},
     {NULL}};
 static const tpl_opt O_CAMPBELL[] = {
     {"max_order", TPL_OPT_DOUBLE, OPT_AT(max_order), 20, 1, 40, NULL, NULL}, {NULL}};
@@ -439,6 +513,41 @@ const tpl_registry dpdf_registry = {
     .listed_in = "reports/diffpdf.c",
 };
 
+/* each side's document control, from its store's copy of the matrix (as the dossier reads it,
+ * reports/dossier_store.c), and the report number its dossier carries */
+static void load_docctl(dbuilder *B)
+{
+    for (int k = 0; k < 2; k++) {
+        B->dc[k] = g_new0(docctl, 1);
+        const char *mtext = NULL;
+        for (int i = 0; i < B->in[k].n && !mtext; i++)
+            if (!strcmp(B->in[k].in[i].role, "matrix")) mtext = B->in[k].in[i].text;
+        tv_err de = {0};
+        if (!mtext)
+            B->dc_error[k] = g_strdup("the store holds no readable copy of the matrix");
+        else if (docctl_load_text("the store's copy of the matrix", mtext, B->dc[k], &de))
+            B->dc_error[k] = g_strdup(de.msg);
+        if (B->dc_error[k]) {
+            memset(B->dc[k], 0, sizeof *B->dc[k]);
+            B->dc[k]->draft = 1;
+            snprintf(B->dc[k]->draft_reason, sizeof B->dc[k]->draft_reason,
+                     "the document control cannot be read (%s)", B->dc_error[k]);
+        }
+        const dif_side *s = dpdf_side_of(B->r, k);
+        const rpt_inputs *sets[1] = {&B->in[k]};
+        char *id = rpt_inputs_id(sets, 1);
+        /* the matrix's report number when it gives one; else the one the dossier's template
+         * builds, which ends in the inputs id of the store (the reference template
+         * templates/regulator.yaml: TVC-{matrix.name}-{engine.revision}-{report.inputs_id}) */
+        B->dossier_no[k] =
+            B->dc[k]->report_number[0]
+                ? g_strdup(B->dc[k]->report_number)
+                : g_strdup_printf("TVC-%s-%s-%s (the number templates/regulator.yaml gives it)",
+                                  s->matrix_name, dpdf_rev_of(s), id);
+        g_free(id);
+    }
+}
+
 int dpdf_build(doc **out, const dif_result *r, const tpl_template *t, const dpdf_opts *o,
                tv_err *err)
 {
@@ -464,12 +573,31 @@ int dpdf_build(doc **out, const dif_result *r, const tpl_template *t, const dpdf
         }
     }
     qsort(B->pitch, (size_t)B->npitch, sizeof B->pitch[0], cmp_double);
+    load_docctl(B);
     rpt_init(&B->R, t, err);
     fill_values(B);
+    /* the diff is a controlled document too: a draft unless both surveys' documents are issued */
+    const docctl *da = B->dc[0], *db = B->dc[1];
+    if (da->draft || db->draft)
+        B->status = g_strdup_printf(
+            "DRAFT — %s%s%s%s%s", da->draft ? "A: " : "", da->draft ? da->draft_reason : "",
+            da->draft && db->draft ? "; " : "", db->draft ? "B: " : "",
+            db->draft ? db->draft_reason : "");
+    else
+        B->status = g_strdup("Issued (both surveys prepared, checked and approved)");
+    B->R.status = B->status;
+    B->R.draft = da->draft || db->draft;
+    B->R.applicant = db->applicant[0] ? db->applicant : da->applicant[0] ? da->applicant
+                                                                          : "not stated";
     int rc = rpt_render(out, &B->R, o->created, "{a.engine.name}",
                         "rev {a.engine.revision} → {b.engine.revision}", B);
     rpt_clear(&B->R);
-    for (int k = 0; k < 2; k++)
+    for (int k = 0; k < 2; k++) {
         rpt_inputs_clear(&B->in[k]);
+        g_free(B->dc[k]);
+        g_free(B->dc_error[k]);
+        g_free(B->dossier_no[k]);
+    }
+    g_free(B->status);
     return rc;
 }

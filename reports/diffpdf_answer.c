@@ -45,7 +45,7 @@ static const struct {
 
 /* "crankshaft.segments[1].radius_stiffness_mm" → "crankshaft segment 2: stiffness radius" and
  * unit "mm" (the words of the keys this maps, the key itself otherwise) */
-static void eng_name(const char *path, char *name, size_t cap, const char **unit)
+void dpdf_eng_name(const char *path, char *name, size_t cap, const char **unit)
 {
     *unit = "";
     name[0] = '\0';
@@ -155,7 +155,8 @@ void dpdf_blk_answer(dbuilder *B)
                           "Per pitch: the lowest margin of safety inside the survey range (speed "
                           "sweep, normal operation) and the restricted speed ranges, A → B",
                           h2, "rllll", W2);
-    int thin = 0, hinge = 0;
+    int thin = 0, hinge = 0, gov = -1; /* gov: B's lowest in-range margin over every pitch */
+    GString *thin_pass = g_string_new(NULL);
     for (int p = 0; p < B->npitch && t2; p++) {
         double pitch = B->pitch[p];
         int wa = worst_in_range(sa, pitch), wb = worst_in_range(sb, pitch);
@@ -197,7 +198,18 @@ void dpdf_blk_answer(dbuilder *B)
             RPT_TRY(&B->R, tbl_set_cell_style(t2, -1, 2, TBL_WARN, B->R.err));
             thin++;
         }
-        if (wb >= 0 && fabs(sb->cases[wb].as.margin) < THIN) hinge++;
+        if (wb >= 0) {
+            double m = sb->cases[wb].as.margin;
+            /* a PASS that an allowable lower by THIN would turn into a FAIL */
+            if (m >= 0 && (1 + m) * (1 - THIN) - 1 < 0) {
+                char x[32];
+                g_string_append_printf(thin_pass, "%s%g in (%s at %.0f rev/min)",
+                                       hinge ? ", " : "", pitch,
+                                       dpdf_margin(m, x, sizeof x), sb->cases[wb].mean_rpm);
+                hinge++;
+            }
+            if (gov < 0 || m < sb->cases[gov].as.margin) gov = wb;
+        }
         g_string_free(ga, TRUE);
         g_string_free(gb, TRUE);
     }
@@ -222,7 +234,7 @@ void dpdf_blk_answer(dbuilder *B)
             const int derived = !strcmp(pp->source, "limits");
             char name[200], ch[32] = "—", da[48], db[48];
             const char *unit;
-            eng_name(pp->path, name, sizeof name, &unit);
+            dpdf_eng_name(pp->path, name, sizeof name, &unit);
             char *end1 = NULL, *end2 = NULL;
             double va = pp->a ? strtod(pp->a, &end1) : NAN, vb = pp->b ? strtod(pp->b, &end2) : NAN;
             const int numeric = pp->a && pp->b && end1 && !*end1 && end2 && !*end2;
@@ -301,11 +313,34 @@ void dpdf_blk_answer(dbuilder *B)
                  "<b>Warning:</b> %d pitch%s of B %s a lowest in-range margin of safety below "
                  "+%.2f: a few per cent on the stress or the allowable changes the verdict.",
                  thin, thin == 1 ? "" : "es", thin == 1 ? "has" : "have", THIN);
+    /* does the finding hinge on the allowable?  Only where a change of the allowable by THIN
+     * would change a verdict that matters: a PASS that would fail (a new or wider restricted
+     * range), or — when B fails — every in-range failure passing with an allowable higher by
+     * THIN (the governing margin, the lowest, decides) */
+    const double gm = gov >= 0 ? sb->cases[gov].as.margin : NAN;
+    char gx[32];
     if (hinge)
         rpt_para(&B->R,
-                 "<b>The result hinges on the allowable:</b> at %d pitch%s of B the lowest margin "
-                 "lies within ±%.2f, so an allowable lower by %.0f %% (e.g. another reliability "
-                 "basis or K<sub>f</sub>) would change the finding there; the allowable is %.2f MPa "
-                 "in both.",
-                 hinge, hinge == 1 ? "" : "es", THIN, 100 * THIN, sb->limits.allowable_mpa);
+                 "<b>The result hinges on the allowable:</b> at %d pitch%s of B the lowest "
+                 "in-range margin is positive but below %+.3f — %s — so an allowable lower by "
+                 "%.0f %% (e.g. another reliability basis or K<sub>f</sub>) would make it "
+                 "negative there%s; the allowable is %.2f MPa.",
+                 hinge, hinge == 1 ? "" : "es", 1 / (1 - THIN) - 1, thin_pass->str, 100 * THIN,
+                 gm >= 0 ? " and change the finding" : " (a new or wider restricted range)",
+                 sb->limits.allowable_mpa);
+    if (gov >= 0 && gm < 0 && (1 + gm) * (1 + THIN) - 1 >= 0)
+        rpt_para(&B->R,
+                 "<b>The finding hinges on the allowable:</b> B's governing in-range margin is "
+                 "only %s (%g in at %.0f rev/min): an allowable higher by %.0f %% would pass "
+                 "every in-range case of B.",
+                 dpdf_margin(gm, gx, sizeof gx), sb->cases[gov].pitch_in, sb->cases[gov].mean_rpm,
+                 100 * THIN);
+    else if (gov >= 0 && gm < 0)
+        rpt_para(&B->R,
+                 "The finding of B does not hinge on the allowable within %.0f %%: its governing "
+                 "in-range margin is %s (%g in at %.0f rev/min), which an allowable higher by "
+                 "%.0f %% would not make positive.",
+                 100 * THIN, dpdf_margin(gm, gx, sizeof gx), sb->cases[gov].pitch_in,
+                 sb->cases[gov].mean_rpm, 100 * THIN);
+    g_string_free(thin_pass, TRUE);
 }

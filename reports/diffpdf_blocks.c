@@ -17,28 +17,93 @@ static char *side_text(const dbuilder *B, int k)
                            s->matrix_path, s->ncase, s->tool_version);
 }
 
+static void date_cell(time_t t, char *buf, size_t cap)
+{
+    struct tm tm;
+    if (!t || !gmtime_r(&t, &tm)) {
+        snprintf(buf, cap, NA);
+        return;
+    }
+    strftime(buf, cap, "%Y-%m-%d", &tm);
+}
+
+/* "A. Engineer (stress), 2026-12-10" or "not signed" */
+static char *sign_text(const docctl_sign *g)
+{
+    if (!g->name[0]) return g_strdup("not signed");
+    char d[16];
+    date_cell(g->date, d, sizeof d);
+    return g_strdup_printf("%s%s%s%s, %s", g->name, g->role[0] ? " (" : "", g->role,
+                           g->role[0] ? ")" : "", g->date ? d : "not dated");
+}
+
+/* the comparability in words: the limits derived anew from a changed engine under the same
+ * matrix are changed parameters (diff.h, source "limits"), not "the same limits" */
+static char *comparable_text(const dif_result *r)
+{
+    if (!r->comparable)
+        return g_strdup_printf("NO: %d difference%s of matrix, limits or model", r->nincomp,
+                               r->nincomp == 1 ? "" : "s");
+    if (r->limits_differ)
+        return g_strdup("yes: the same matrix (apart from its name, description, engine and "
+                        "document control) and model settings; limits derived anew from the "
+                        "engine (they differ: see the changed parameters)");
+    return g_strdup("yes: the same matrix (apart from its name, description, engine and document "
+                    "control), the same limits derived from it and the same model settings");
+}
+
 void dpdf_blk_document_control(dbuilder *B)
 {
     const dif_result *r = B->r;
     rpt *R = &B->R;
+    /* the sign-off of each survey (its matrix's document: section, pipeline/docctl.h) */
+    const char *heads[] = {"", "Survey A", "Survey B"};
+    static const double W[] = {24, 73, 73};
+    tbl *st = rpt_table_w(R, 3,
+                          "Document control of the two surveys compared (each matrix's "
+                          "document: section); this diff is issued only when both are",
+                          heads, "lll", W);
+    for (int i = 0; i < 5 && st; i++) {
+        char *c[2];
+        for (int k = 0; k < 2; k++) {
+            const docctl *dc = B->dc[k];
+            const docctl_sign *g = i == 2 ? &dc->prepared : i == 3 ? &dc->checked : &dc->approved;
+            c[k] = i == 0   ? g_strdup(B->dossier_no[k])
+                   : i == 1 ? (dc->draft ? g_strdup_printf("DRAFT — %s", dc->draft_reason)
+                                         : g_strdup("issued"))
+                            : sign_text(g);
+        }
+        static const char *const WHAT[] = {"Dossier", "Status", "Prepared", "Checked", "Approved"};
+        const char *cells[] = {WHAT[i], c[0], c[1]};
+        rpt_row(R, st, cells);
+        for (int k = 0; k < 2; k++) {
+            if ((i == 1 && B->dc[k]->draft) || (i >= 2 && !strcmp(c[k], "not signed")))
+                RPT_TRY(R, tbl_set_cell_style(st, -1, k + 1, TBL_BAD, R->err));
+            g_free(c[k]);
+        }
+    }
+    rpt_table_done(R, st);
     char *sa = side_text(B, 0), *sb = side_text(B, 1);
     char *ha = g_strdup_printf("engine %s\nmatrix %s", r->a.engine_sha256, r->a.matrix_sha256);
     char *hb = g_strdup_printf("engine %s\nmatrix %s", r->b.engine_sha256, r->b.matrix_sha256);
-    char *date = g_strdup_printf("%s (%s)", rpt_get("report.date", R),
+    char *date = g_strdup_printf("%s — %s", rpt_get("report.date", R),
                                  rpt_get("report.date_source", R));
     char *tool = g_strdup_printf("diff: tvcert %s; results: A tvcert %s, B tvcert %s", TV_VERSION,
                                  r->a.tool_version, r->b.tool_version);
-    char *cmp = r->comparable
-                    ? g_strdup("yes: the same matrix (apart from its name, description and "
-                               "engine), limits and model settings")
-                    : g_strdup_printf("NO: %d difference%s of matrix, limits or model", r->nincomp,
-                                      r->nincomp == 1 ? "" : "s");
+    char *cmp = comparable_text(r);
     char *tplv = g_strdup_printf("%s (%s)", R->t->name, R->t->path);
-    const char *keys[] = {"Report number",   "Title",           "Result set A", "SHA-256 of A",
-                          "Result set B",    "SHA-256 of B",    "Date of issue", "Tool version",
-                          "Tolerances",      "Comparable",      "Template",      "Inputs id"};
+    char *status = B->R.draft ? g_strdup_printf("%s. A draft is not a certification document: "
+                                                "it must not be submitted as one.",
+                                                B->status)
+                              : g_strdup(B->status);
+    const char *keys[] = {"Report number", "Title",         "Status",       "Applicant",
+                          "Result set A",  "SHA-256 of A",  "Result set B", "SHA-256 of B",
+                          "Date of issue", "Tool version",  "Tolerances",   "Comparable",
+                          "Template",      "Inputs id"};
     const char *vals[] = {rpt_get("report.number", R),
                           rpt_get("report.title", R),
+                          status,
+                          B->R.applicant,
                           sa,
                           ha,
                           sb,
@@ -58,6 +123,34 @@ void dpdf_blk_document_control(dbuilder *B)
     g_free(tool);
     g_free(cmp);
     g_free(tplv);
+    g_free(status);
+}
+
+/* each survey's own revision history (its matrix's document: section), not a key diff of it */
+void dpdf_blk_revisions(dbuilder *B)
+{
+    for (int k = 0; k < 2; k++) {
+        const docctl *dc = B->dc[k];
+        if (!dc->nrev) {
+            rpt_para(&B->R, "The matrix of survey %s lists no revision of its dossier%s.",
+                     k ? "B" : "A", B->dc_error[k] ? " (its document control cannot be read)" : "");
+            continue;
+        }
+        const char *heads[] = {"Revision", "Date", "Description"};
+        static const double W[] = {20, 24, 126};
+        char *cap = g_markup_printf_escaped("Revision history of the dossier of survey %s (%s), "
+                                            "oldest first, as its matrix states it",
+                                            k ? "B" : "A", B->dossier_no[k]);
+        tbl *t = rpt_table_w(&B->R, 3, cap, heads, "lll", W);
+        g_free(cap);
+        for (int i = 0; i < dc->nrev && t; i++) {
+            char d[16];
+            date_cell(dc->rev[i].date, d, sizeof d);
+            const char *cells[] = {dc->rev[i].revision, d, dc->rev[i].description};
+            rpt_row(&B->R, t, cells);
+        }
+        rpt_table_done(&B->R, t);
+    }
 }
 
 void dpdf_blk_input_hashes(dbuilder *B)
@@ -95,36 +188,53 @@ void dpdf_blk_verdict_summary(dbuilder *B)
     snprintf(ha, sizeof ha, "A (rev %s)", dpdf_rev_of(&r->a));
     snprintf(hb, sizeof hb, "B (rev %s)", dpdf_rev_of(&r->b));
     char *ea = g_markup_escape_text(ha, -1), *eb = g_markup_escape_text(hb, -1);
-    const char *heads[] = {"", ea, eb, "B − A"};
-    tbl *t = rpt_table(R, 4, "Verdicts and restricted speed ranges of A and B", heads, "lrrr");
+    /* the survey's cases and the sensitivity variations' apart: each column adds up */
+    const int sens = r->a.nsens || r->b.nsens;
+    const char *heads[] = {"", ea, eb, "B − A", "Sensitivity A", "Sensitivity B", "B − A"};
+    tbl *t = rpt_table(R, sens ? 7 : 4,
+                       sens ? "Verdicts and restricted speed ranges of A and B: the survey's "
+                              "cases, and apart the cases of the sensitivity variations"
+                            : "Verdicts and restricted speed ranges of A and B",
+                       heads, sens ? "lrrrrrr" : "lrrr");
     g_free(ea);
     g_free(eb);
     static const char *const ROWS[] = {"Cases", CRIT_PASS, CRIT_FAIL, CRIT_FAILED_TO_RUN,
                                        CRIT_UNREACHABLE, "Restricted speed ranges"};
     for (int i = 0; i < 6 && t; i++) {
-        int va = i == 0   ? r->a.ncase
-                 : i == 5 ? r->a.nband
-                          : r->a.nverdict[i - 1];
-        int vb = i == 0 ? r->b.ncase : i == 5 ? r->b.nband : r->b.nverdict[i - 1];
-        char a[16], b[16], d[16];
-        snprintf(a, sizeof a, "%d", va);
-        snprintf(b, sizeof b, "%d", vb);
-        F(d, "%+.0f", (double)(vb - va));
-        if (vb == va) snprintf(d, sizeof d, "0");
-        const char *cells[] = {ROWS[i], a, b, d};
+        char c[6][16];
+        for (int g = 0; g < 2; g++) {
+            int va, vb;
+            if (g == 0) {
+                va = i == 0 ? r->a.nsurvey : i == 5 ? r->a.nband : r->a.nverdict[i - 1];
+                vb = i == 0 ? r->b.nsurvey : i == 5 ? r->b.nband : r->b.nverdict[i - 1];
+            } else {
+                va = i == 0 ? r->a.nsens : i == 5 ? -1 : r->a.nverdict_sens[i - 1];
+                vb = i == 0 ? r->b.nsens : i == 5 ? -1 : r->b.nverdict_sens[i - 1];
+            }
+            if (va < 0) { /* the bands are the survey's */
+                snprintf(c[3 * g], 16, NA), snprintf(c[3 * g + 1], 16, NA);
+                snprintf(c[3 * g + 2], 16, NA);
+                continue;
+            }
+            snprintf(c[3 * g], 16, "%d", va);
+            snprintf(c[3 * g + 1], 16, "%d", vb);
+            rpt_num(c[3 * g + 2], 16, "%+.0f", (double)(vb - va));
+            if (vb == va) snprintf(c[3 * g + 2], 16, "0");
+        }
+        const char *cells[] = {ROWS[i], c[0], c[1], c[2], c[3], c[4], c[5]};
         rpt_row(R, t, cells);
         if (i == 1 || i == 2) tbl_set_cell_style(t, -1, 0, i == 1 ? TBL_PASS : TBL_FAIL, NULL);
     }
     const int wa = dpdf_worst_of(&r->a), wb = dpdf_worst_of(&r->b);
     char ma[96] = NA, mb[96] = NA, md[32] = NA, x[32];
     if (wa >= 0)
-        snprintf(ma, sizeof ma, "%s (%s)", F(x, "%+.3f", r->a.cases[wa].as.margin),
+        snprintf(ma, sizeof ma, "%s (%s)", dpdf_margin(r->a.cases[wa].as.margin, x, sizeof x),
                  r->a.cases[wa].id);
     if (wb >= 0)
-        snprintf(mb, sizeof mb, "%s (%s)", F(x, "%+.3f", r->b.cases[wb].as.margin),
+        snprintf(mb, sizeof mb, "%s (%s)", dpdf_margin(r->b.cases[wb].as.margin, x, sizeof x),
                  r->b.cases[wb].id);
     if (wa >= 0 && wb >= 0) F(md, "%+.3f", r->b.cases[wb].as.margin - r->a.cases[wa].as.margin);
-    const char *cm[] = {"Lowest margin of safety", ma, mb, md};
+    const char *cm[] = {"Lowest margin of safety (survey)", ma, mb, md, NA, NA, NA};
     rpt_row(R, t, cm);
     if (r->a.nmode && r->b.nmode) {
         char fa[48], fb[48], fd[48];
@@ -133,23 +243,38 @@ void dpdf_blk_verdict_summary(dbuilder *B)
         char d1[16], d2[16];
         snprintf(fd, sizeof fd, "%s / %s", F(d1, "%+.0f", r->b.f_min_hz[0] - r->a.f_min_hz[0]),
                  F(d2, "%+.0f", r->b.f_max_hz[0] - r->a.f_max_hz[0]));
-        const char *cf[] = {"Fundamental over a revolution (Hz)", fa, fb, fd};
+        const char *cf[] = {"Fundamental over a revolution (Hz)", fa, fb, fd, NA, NA, NA};
         rpt_row(R, t, cf);
     }
     rpt_table_done(R, t);
     if (!r->comparable) return;
     rpt_para(R,
-             "%d case%s matched by settings: %d changed beyond tolerance, %d within; %d only in A, "
-             "%d only in B. Verdict changes: %d (%d PASS → FAIL, %d FAIL → PASS, %d to or from "
-             "UNREACHABLE / FAILED-TO-RUN); %d failing case%s got worse. Restricted speed ranges: "
-             "%d appeared, %d vanished, %d moved. Critical speeds in the survey range: %d moved, "
-             "%d appeared, %d vanished.",
-             s->matched, s->matched == 1 ? "" : "s", s->flagged, s->within, s->only_a, s->only_b,
+             "%d case%s matched by settings (%d of the survey, %d of the sensitivity variations); "
+             "%d compared (a stress on at least one side), of which %d changed beyond tolerance "
+             "and %d stayed within it; %d UNREACHABLE or failed to run in both (no stress to "
+             "compare); %d only in A, %d only in B. Verdict changes: %d (%d PASS → FAIL, %d FAIL "
+             "→ PASS, %d to or from UNREACHABLE / FAILED-TO-RUN). %d failing case%s got worse "
+             "(FAIL in both with a lower margin in B, whether or not the stress changed beyond "
+             "tolerance; %d of them beyond it). Restricted speed ranges: %d appeared, %d "
+             "vanished, %d moved. Critical speeds in the survey range: %d moved, %d appeared, %d "
+             "vanished.",
+             s->matched, s->matched == 1 ? "" : "s", s->matched - s->matched_sens, s->matched_sens,
+             s->compared, s->flagged, s->within, s->no_numbers, s->only_a, s->only_b,
              s->verdict_changes, s->pass_to_fail, s->fail_to_pass, s->other_verdict_changes,
-             s->worse_fail, s->worse_fail == 1 ? "" : "s", s->bands_appeared, s->bands_vanished,
-             s->bands_moved, s->crit_moved, s->crit_appeared, s->crit_vanished);
+             s->worse_fail, s->worse_fail == 1 ? "" : "s", s->worse_fail_flagged,
+             s->bands_appeared, s->bands_vanished, s->bands_moved, s->crit_moved,
+             s->crit_appeared, s->crit_vanished);
 }
 
+/* the document: section of a matrix is shown as each side's revision history and sign-off
+ * (dpdf_blk_revisions, document control), not key by key */
+static int is_docsection(const dif_param *p)
+{
+    return !strcmp(p->source, "matrix") && !strncmp(p->path, "document", 8) &&
+           (p->path[8] == '.' || p->path[8] == '[' || p->path[8] == '\0');
+}
+
+/* the raw key table: JSON paths and the values exactly as recorded */
 static void params_table(dbuilder *B, const dif_param *p, int np, int documentary,
                          const char *caption)
 {
@@ -168,38 +293,87 @@ static void params_table(dbuilder *B, const dif_param *p, int np, int documentar
     rpt_table_done(R, t);
 }
 
+static const char *source_words(const char *source)
+{
+    return !strcmp(source, "engine")   ? "engine file"
+           : !strcmp(source, "matrix") ? "matrix"
+           : !strcmp(source, "inputs") ? "input file"
+           : !strcmp(source, "limits") ? "limits derived from the engine"
+                                       : source;
+}
+
 void dpdf_blk_changed_parameters(dbuilder *B, const tpl_block *b)
 {
     const dpdf_bopt *op = b->opts;
     const dif_result *r = B->r;
     const dif_summary *s = &r->sum;
+    rpt *R = &B->R;
     if (r->nparam == 0) {
-        rpt_para(&B->R, "The engine data, the matrix data and the input files of A and B are "
-                        "identical key by key.");
+        rpt_para(R, "The engine data, the matrix data and the input files of A and B are "
+                    "identical key by key.");
         return;
     }
+    int ndocsec = 0;
+    for (int i = 0; i < r->nparam; i++)
+        ndocsec += is_docsection(&r->params[i]);
+    const int ndoc = s->params - s->params_physical;
     if (!op->documentary && s->params_physical == 0) {
-        rpt_para(&B->R,
+        rpt_para(R,
                  "No physical input value differs between A and B (%d documentary difference%s: "
-                 "names, revision, descriptions, file paths).",
+                 "names, revision, descriptions, file paths, document control, source texts).",
                  s->params, s->params == 1 ? "" : "s");
         return;
     }
-    rpt_para(&B->R,
-             "Key-by-key differences of the engine data and the matrix data recorded in the two "
-             "manifests (and of the SHA-256 of other input files): %d physical, %d documentary%s.",
-             s->params_physical, s->params - s->params_physical,
-             op->documentary ? " (italic: names, revision, descriptions, file paths)"
-                            : " (not listed)");
-    params_table(B, r->params, r->nparam, op->documentary,
-                 "Input parameters that differ between A and B, physical first");
+    rpt_para(R,
+             "Differences of the engine data and the matrix data recorded in the two manifests, "
+             "of the limits tvcert derives from them, and of the SHA-256 of other input files: "
+             "%d physical value%s and %d documentary (names, revision, descriptions, file paths, "
+             "the source texts of derived values%s). Numbers in four figures; the keys and the "
+             "full values are in the appendix.",
+             s->params_physical, s->params_physical == 1 ? "" : "s", ndoc,
+             ndocsec ? "; the document control, shown as each survey's revision history in the "
+                       "appendix"
+                     : "");
+    const char *heads[] = {"Parameter", "Unit", "Source", "A", "B", "Kind"};
+    static const double W[] = {62, 16, 30, 26, 26, 20};
+    tbl *t = rpt_table_w(R, 6, "Input values that differ between A and B, physical first", heads,
+                         "llllll", W);
+    for (int i = 0; i < r->nparam && t; i++) {
+        const dif_param *p = &r->params[i];
+        if ((p->documentary && !op->documentary) || is_docsection(p)) continue;
+        char name[200], va[64], vb[64];
+        const char *unit;
+        dpdf_eng_name(p->path, name, sizeof name, &unit);
+        const char *row[6] = {name,
+                              unit[0] ? unit : NA,
+                              source_words(p->source),
+                              dpdf_param_value(p->a, va, sizeof va),
+                              dpdf_param_value(p->b, vb, sizeof vb),
+                              p->documentary ? "documentary" : "physical"};
+        rpt_row(R, t, row);
+        if (p->documentary) tbl_set_row_style(t, -1, TBL_ITALIC, NULL);
+    }
+    rpt_table_done(R, t);
+}
+
+void dpdf_blk_parameter_keys(dbuilder *B)
+{
+    const dif_result *r = B->r;
+    if (r->nparam == 0) {
+        rpt_para(&B->R, "No input value differs between A and B.");
+        return;
+    }
+    params_table(B, r->params, r->nparam, 1,
+                 "The input values that differ, by their key (JSON path) in the manifests, with "
+                 "the values exactly as recorded (italic: documentary)");
 }
 
 /* a case's changes beyond tolerance, short (for a narrow column): "τ +10.4 %; max −7.2 %; order
  * 3× −1.3 %" — or "no" */
 static char *flag_text(const dif_result *r, const dif_case *c)
 {
-    if (!c->flagged) return g_strdup("no");
+    if (!c->flagged)
+        return g_strdup((c->flags & DIF_F_WORSE_FAIL) ? "no (a FAIL whose margin is lower)" : "no");
     GString *s = g_string_new(NULL);
     char x[24];
     /* the verdict and τ_alt have their own columns: named here, their numbers are there */
@@ -245,13 +419,32 @@ static int without_numbers(const dif_case *c)
     return c->va == c->vb && !isfinite(c->alt_mpa.a) && !isfinite(c->alt_mpa.b);
 }
 
-/* is case c a row of a case-changes table with these rows?  Within tolerance, the cases without
- * numbers on both sides are left to one sentence (a row of dashes tells nothing) */
-static int case_row(const dif_case *c, int rows)
+/* is case c a row of a case-changes table with these rows and this set of cases?  Within
+ * tolerance, the cases without numbers on both sides are left to one sentence (a row of dashes
+ * tells nothing) */
+static int in_set(const dif_result *r, const dif_case *c, int set)
 {
+    int sens = dpdf_is_sens(&r->a.cases[c->ia]);
+    return set == DPDF_SET_ALL || (set == DPDF_SET_SENS) == sens;
+}
+
+static int case_row(const dif_result *r, const dif_case *c, int rows, int set)
+{
+    if (!in_set(r, c, set)) return 0;
     if (rows == DPDF_ROWS_ALL) return 1;
     if (rows == DPDF_ROWS_FLAGGED) return c->flagged != 0;
     return !c->flagged && !without_numbers(c);
+}
+
+/* a case id for a narrow column: a sensitivity variation's suffix on its own line
+ * ("p6-n4950" / "--prop-x1.2") rather than split wherever the column ends */
+static void case_id_cell(const char *id, char *buf, size_t n)
+{
+    const char *v = strstr(id, "--");
+    if (v && v != id)
+        snprintf(buf, n, "%.*s\n%s", (int)(v - id), id, v);
+    else
+        snprintf(buf, n, "%s", id);
 }
 
 void dpdf_blk_case_changes(dbuilder *B, const tpl_block *b)
@@ -260,26 +453,39 @@ void dpdf_blk_case_changes(dbuilder *B, const tpl_block *b)
     const dif_result *r = B->r;
     rpt *R = &B->R;
     if (dpdf_not_comparable(B, "cases")) return;
-    int want = 0, blank = 0;
+    int want = 0, blank = 0, ntrans = 0;
     for (int i = 0; i < r->ncase; i++) {
-        want += case_row(&r->cases[i], op->rows);
-        blank += op->rows == DPDF_ROWS_WITHIN && !r->cases[i].flagged && without_numbers(&r->cases[i]);
+        const dif_case *c = &r->cases[i];
+        int row = case_row(r, c, op->rows, op->set);
+        want += row;
+        ntrans += row && !strcmp(r->a.cases[c->ia].kind, "transient");
+        blank += op->rows == DPDF_ROWS_WITHIN && in_set(r, c, op->set) && !c->flagged &&
+                 without_numbers(c);
     }
+    const char *which = op->set == DPDF_SET_SURVEY ? " of the survey"
+                        : op->set == DPDF_SET_SENS ? " of the sensitivity variations"
+                                                   : "";
     if (want == 0 && blank == 0) {
-        rpt_para(R, op->rows == DPDF_ROWS_WITHIN
-                        ? "No matched case is within tolerance: every one changed."
-                        : op->rows == DPDF_ROWS_ALL ? "No case was matched."
-                                                   : "No matched case changed beyond tolerance.");
+        rpt_para(R, "%s%s.",
+                 op->rows == DPDF_ROWS_WITHIN ? "No matched case is within tolerance"
+                 : op->rows == DPDF_ROWS_ALL  ? "No case was matched"
+                                              : "No matched case changed beyond tolerance",
+                 which);
         return;
     }
     int shown = op->max_rows > 0 && op->max_rows < want ? op->max_rows : want;
-    char cap[400];
+    char cap[700];
     snprintf(cap, sizeof cap,
-             "%s, most significant first (PASS → FAIL, other verdict changes, worse negative "
-             "margins, then the largest relative change of τ<sub>alt</sub>)",
+             "%s%s, most significant first (PASS → FAIL, other verdict changes, failing cases "
+             "whose margin is lower, then the largest relative change of τ<sub>alt</sub>)%s",
              op->rows == DPDF_ROWS_WITHIN ? "Matched cases within tolerance"
              : op->rows == DPDF_ROWS_ALL  ? "Every matched case"
-                                         : "Cases changed beyond tolerance");
+                                          : "Cases changed beyond tolerance",
+             which,
+             ntrans ? ". <sup>D</sup>: a transient, whose margin is the damage margin of the "
+                      "transient criterion (passages allowed / passages − 1, Miner damage), not "
+                      "allowable / τ<sub>alt</sub> − 1"
+                    : "");
     if (shown < want) {
         size_t n = strlen(cap);
         snprintf(cap + n, sizeof cap - n, "; the first %d of %d", shown, want);
@@ -293,23 +499,26 @@ void dpdf_blk_case_changes(dbuilder *B, const tpl_block *b)
                            "Δ %",
                            "Margin\nA → B",
                            "Beyond tolerance"};
-    /* widths for the longest entries (p6-t100-misfire1, UNREACHABLE, −12.04 in bold); the margins
-     * "−0.374 →" / "−0.498" on two lines, so that what changed keeps a third of the width */
-    const double w[] = {8, 30, 26, 12, 12, 14, 12, 21, 0};
+    /* widths for the longest entries (rank 1001, p6-t100-misfire1, UNREACHABLE, −12.04 in bold);
+     * the margins "−0.374 →" / "−0.498" on two lines, so that what changed keeps a third of the
+     * width */
+    const double w[] = {11, 30, 25, 12, 12, 13, 11, 22, 0};
     tbl *t = want ? rpt_table_w(R, 9, cap, heads, "rllrrrrrl", w) : NULL;
     int n = 0;
     for (int i = 0; i < r->ncase && t && n < shown; i++) {
         const dif_case *c = &r->cases[i];
-        if (!case_row(c, op->rows)) continue;
+        if (!case_row(r, c, op->rows, op->set)) continue;
         n++;
-        char rank[16], tr[64], x[6][32], mar[72];
+        const int trans = !strcmp(r->a.cases[c->ia].kind, "transient");
+        char rank[16], tr[64], x[6][32], mar[96], id[2 * MX_ID_MAX];
         snprintf(rank, sizeof rank, "%d", c->rank);
-        snprintf(mar, sizeof mar, "%s → %s", F(x[4], "%+.3f", c->margin.a),
-                 F(x[5], "%+.3f", c->margin.b));
+        snprintf(mar, sizeof mar, "%s → %s%s", dpdf_margin(c->margin.a, x[4], sizeof x[4]),
+                 dpdf_margin(c->margin.b, x[5], sizeof x[5]), trans ? "<sup>D</sup>" : "");
         if (!isfinite(c->margin.a) && !isfinite(c->margin.b)) snprintf(mar, sizeof mar, NA);
+        case_id_cell(r->a.cases[c->ia].id, id, sizeof id);
         char *fl = flag_text(r, c);
         const char *row[9] = {rank,
-                              r->a.cases[c->ia].id,
+                              id,
                               dif_transition(c, tr, sizeof tr),
                               F(x[0], "%.2f", c->alt_mpa.a),
                               F(x[1], "%.2f", c->alt_mpa.b),
@@ -320,13 +529,15 @@ void dpdf_blk_case_changes(dbuilder *B, const tpl_block *b)
         rpt_row(R, t, row);
         g_free(fl);
         tbl_set_cell_style(t, -1, 1, TBL_MONO, NULL);
+        if (trans) tbl_set_cell_style(t, -1, 7, TBL_MARKUP, NULL);
         tbl_set_cell_style(t, -1, 2, dpdf_verdict_style(c->vb), NULL);
         if (c->flags & DIF_F_PASS_TO_FAIL) tbl_set_row_style(t, -1, TBL_SHADE, NULL);
         if (c->alt_mpa.flagged) {
             tbl_set_cell_style(t, -1, 5, TBL_BOLD, NULL);
             tbl_set_cell_style(t, -1, 6, TBL_BOLD, NULL);
         }
-        if (isfinite(c->margin.b) && c->margin.b < 0) tbl_set_cell_style(t, -1, 7, TBL_BAD, NULL);
+        if (isfinite(c->margin.b) && c->margin.b < 0)
+            tbl_set_cell_style(t, -1, 7, TBL_BAD | (trans ? TBL_MARKUP : 0), NULL);
     }
     rpt_table_done(R, t);
     if (blank == 0) return;
@@ -336,7 +547,8 @@ void dpdf_blk_case_changes(dbuilder *B, const tpl_block *b)
         int k = 0;
         for (int i = 0; i < r->ncase; i++) {
             const dif_case *c = &r->cases[i];
-            if (c->flagged || !without_numbers(c) || (int)c->va != v) continue;
+            if (c->flagged || !without_numbers(c) || (int)c->va != v || !in_set(r, c, op->set))
+                continue;
             g_string_append_printf(g, "%s%s", k++ ? ", " : "", r->a.cases[c->ia].id);
         }
         if (k)
@@ -434,14 +646,14 @@ void dpdf_blk_frequencies(dbuilder *B)
     rpt *R = &B->R;
     if (dpdf_not_comparable(B, "natural frequencies")) return;
     if (r->nmode == 0) {
-        rpt_para(R, "Neither store holds natural frequencies (freevib.json).");
+        rpt_para(R, "Neither store holds natural frequencies (the free-vibration results).");
         return;
     }
     const char *heads[] = {"Mode", "A min – max (Hz)", "B min – max (Hz)", "Δ min %", "Δ max %",
                            "Mean A → B (Hz)", "Beyond tolerance"};
     tbl *t = rpt_table(R, 7,
                        "Natural frequencies with the engine inertia frozen at each crank angle "
-                       "over a revolution (freevib.json): band and mean",
+                       "over a revolution (each store's free-vibration results): band and mean",
                        heads, "rrrrrrl");
     for (int m = 0; m < r->nmode && t; m++) {
         const dif_mode *md = &r->modes[m];
@@ -452,7 +664,8 @@ void dpdf_blk_frequencies(dbuilder *B)
         F(c3, "%+.2f", 100 * md->f_min_hz.rel);
         F(c4, "%+.2f", 100 * md->f_max_hz.rel);
         snprintf(c5, sizeof c5, "%.1f → %.1f", md->f_mean_hz.a, md->f_mean_hz.b);
-        const char *row[7] = {c0, c1, c2, c3, c4, c5, md->flagged ? "yes" : "no"};
+        const char *row[7] = {c0, c1, c2, c3, c4, c5,
+                              md->flagged ? "changed beyond tolerance" : "within tolerance"};
         rpt_row(R, t, row);
         if (md->flagged) tbl_set_cell_style(t, -1, 6, TBL_BOLD, NULL);
     }
@@ -529,9 +742,20 @@ void dpdf_blk_incomparable(dbuilder *B)
 {
     const dif_result *r = B->r;
     if (r->comparable) {
-        rpt_para(&B->R, "A and B come from the same survey matrix (key by key, apart from its "
-                        "name, description and engine file), with the same limits and model "
-                        "settings: every case is compared with the case of the same settings.");
+        if (r->limits_differ)
+            rpt_para(&B->R,
+                     "A and B come from the same survey matrix (key by key, apart from its name, "
+                     "description, engine file and document control) with the same model "
+                     "settings; the limits are derived anew from each engine (a named section's "
+                     "radius, size factor and allowable follow the engine's segment), so they "
+                     "differ and are listed with the changed parameters. Every case is compared "
+                     "with the case of the same settings, each against its own side's limits.");
+        else
+            rpt_para(&B->R,
+                     "A and B come from the same survey matrix (key by key, apart from its name, "
+                     "description, engine file and document control), with the same limits "
+                     "derived from it and the same model settings: every case is compared with "
+                     "the case of the same settings.");
         return;
     }
     rpt_para(&B->R,
@@ -613,7 +837,7 @@ void dpdf_blk_conclusion(dbuilder *B)
         g_free(ids);
     }
     if (s->worse_fail) {
-        char *ids = id_list(r, DIF_F_WORSE_FAIL, 12);
+        char *ids = id_list(r, DIF_F_WORSE_FAIL, 40);
         /* the worst of them (the first: cases[] has them by relative change) with its cause */
         const dif_case *w = NULL;
         for (int i = 0; i < r->ncase && !w; i++)
@@ -624,9 +848,11 @@ void dpdf_blk_conclusion(dbuilder *B)
                      fig_order_text(w->dominant_a, o1, sizeof o1),
                      fig_order_text(w->dominant_b, o2, sizeof o2));
         rpt_para(R,
-                 "%d case%s fail%s with both and got worse: %s. The largest change is %s (%s): "
-                 "%s → %s MPa (%s %%)%s.",
-                 s->worse_fail, s->worse_fail == 1 ? "" : "s", s->worse_fail == 1 ? "s" : "", ids,
+                 "%d case%s fail%s with both and got worse (a lower margin in B, whether or not "
+                 "the stress changed beyond tolerance; %d beyond it): %s. The largest change is "
+                 "%s (%s): %s → %s MPa (%s %%)%s.",
+                 s->worse_fail, s->worse_fail == 1 ? "" : "s", s->worse_fail == 1 ? "s" : "",
+                 s->worse_fail_flagged, ids,
                  r->a.cases[w->ia].id, r->a.cases[w->ia].label, F(x[0], "%.2f", w->alt_mpa.a),
                  F(x[1], "%.2f", w->alt_mpa.b), F(x[2], "%+.1f", 100 * w->alt_mpa.rel), dom);
         g_free(ids);
@@ -671,10 +897,38 @@ void dpdf_blk_conclusion(dbuilder *B)
         rpt_para(R, "%d case%s of A and %d of B have no counterpart and are not compared.",
                  s->only_a, s->only_a == 1 ? "" : "s", s->only_b);
     int fb = r->b.nverdict[CRIT_V_FAIL], fr = r->b.nverdict[CRIT_V_FAILED_TO_RUN];
-    rpt_para(R, "<b>Conclusion: %s.</b>%s", rpt_get("diff.conclusion", R),
-             fr ? " Some cases of B failed to run: its survey cannot be assessed in full."
-             : fb || r->b.nband
-                 ? " B itself does not meet 14 CFR 33.43 / CS-E 340 over the whole survey range "
-                   "without restriction; its own dossier states the restrictions."
-                 : " Every case of B that runs passes, with no restricted speed range.");
+    /* B's own standing: its rated points (a rating in a restricted range cannot be restricted:
+     * it is not substantiated), else its restricted ranges; named by B's dossier */
+    const res_findings *fbx = &store_rd_manifest(r->b.rd)->findings;
+    GString *uns = g_string_new(NULL);
+    int nuns = 0;
+    for (int k = 0; k < fbx->nrated; k++) {
+        const crit_rated *q = &fbx->rated[k];
+        if (q->status == CRIT_RATED_SUBSTANTIATED) continue;
+        char m[32];
+        g_string_append_printf(uns, "%s%s (%.0f rev/min, %s%s%s)", nuns ? ", " : "",
+                               crit_rated_label(q->name), q->rpm, crit_rated_status_name(q->status),
+                               isfinite(q->margin) ? ", margin " : "",
+                               isfinite(q->margin) ? dpdf_margin(q->margin, m, sizeof m) : "");
+        nuns++;
+    }
+    char *own = NULL;
+    if (fr)
+        own = g_strdup(" Some cases of B failed to run: its survey cannot be assessed in full.");
+    else if (nuns)
+        own = g_markup_printf_escaped(
+            " B itself does not show compliance with 14 CFR 33.43 / CS-E 340: its rating%s %s "
+            "%s not substantiated (a rated speed in a restricted range cannot be restricted "
+            "away); see the dossier of B, %s.",
+            nuns == 1 ? "" : "s", uns->str, nuns == 1 ? "is" : "are", B->dossier_no[1]);
+    else if (fb || r->b.nband)
+        own = g_markup_printf_escaped(
+            " B substantiates its ratings but has restricted speed ranges (%d) that its "
+            "operation must avoid; they are stated in the dossier of B, %s.",
+            r->b.nband, B->dossier_no[1]);
+    else
+        own = g_strdup(" Every case of B that runs passes, with no restricted speed range.");
+    rpt_para(R, "<b>Conclusion: %s.</b>%s", rpt_get("diff.conclusion", R), own);
+    g_free(own);
+    g_string_free(uns, TRUE);
 }

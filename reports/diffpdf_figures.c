@@ -79,13 +79,17 @@ static void stress_figure(dbuilder *B, double pitch)
         RPT_TRY(R, fig_stress_overlay(&p, cur, 2, r->a.limits.allowable_mpa, sp, nb,
                                       r->a.limits.survey_lo_rpm, r->a.limits.survey_hi_rpm,
                                       R->err));
+        char wa[96], wb[96];
+        fig_curve_words(&cur[0], wa, sizeof wa);
+        fig_curve_words(&cur[1], wb, sizeof wb);
         char *capm = g_markup_printf_escaped(
             "Pitch %g in: alternating shear at the torque plate against mean speed, A (revision "
-            "%s, solid blue) and B (revision %s, dashed vermilion), with the allowable (%.2f MPa, "
-            "black dashed) and the survey range (dotted); shaded: restricted speed ranges of A "
-            "(blue) and B (vermilion, dashed edges) — %s. The curves end where the pitch can go "
-            "no faster",
-            pitch, dpdf_rev_of(&r->a), dpdf_rev_of(&r->b), r->a.limits.allowable_mpa, bands->str);
+            "%s, %s) and B (revision %s, %s), with the allowable (%.2f MPa, black dashed) and the "
+            "survey range (grey dotted); shaded: restricted speed ranges as computed, of A (blue) "
+            "and B (vermilion, dashed edges) — %s. The curves end where the pitch can go no "
+            "faster",
+            pitch, dpdf_rev_of(&r->a), wa, dpdf_rev_of(&r->b), wb, r->a.limits.allowable_mpa,
+            bands->str);
         rpt_figure(R, p, 80, capm);
         g_free(capm);
     }
@@ -157,7 +161,7 @@ void dpdf_blk_campbell_overlay(dbuilder *B, const tpl_block *b)
     rpt *R = &B->R;
     if (r->a.nmode == 0 || r->b.nmode == 0) {
         rpt_para(R, "The Campbell diagram needs the natural frequencies of both stores "
-                    "(freevib.json); %s has none.",
+                    "(free-vibration results); %s has none.",
                  r->a.nmode == 0 ? "A" : "B");
         return;
     }

@@ -11,6 +11,8 @@
 
 #include "diffpdf.h"
 
+#include "docctl.h"
+
 #include "figs.h"
 #include "rpt.h"
 
@@ -32,6 +34,10 @@ typedef struct dbuilder {
     char label[2][80]; /* "A (rev A)", "B (rev B)" */
     int npitch;
     double pitch[MAX_PITCH]; /* pitches of either side's speed sweep, ascending */
+    docctl *dc[2];     /* each side's document control (its matrix copy's document: section) */
+    char *dc_error[2]; /* why a side's document control cannot be read; NULL */
+    char *dossier_no[2]; /* the report number of each side's dossier (see dpdf_dossier_number) */
+    char *status;      /* the diff's status line (DRAFT — ...) */
 } dbuilder;
 
 #define F(buf, fmt, v) RPT_F(buf, fmt, v)
@@ -41,12 +47,15 @@ typedef struct dbuilder {
 typedef struct dpdf_bopt {
     int rows;         /* case-changes: DPDF_ROWS_* */
     int max_rows;     /* case-changes: at most this many rows (0: all) */
+    int set;          /* case-changes: DPDF_SET_* */
     int documentary;  /* changed-parameters: list names, revision, paths too (default 1) */
     double max_order; /* campbell-overlay: highest engine order line (default 20) */
 } dpdf_bopt;
 
 /* rows of the case-changes table: flagged (default), every matched case, within tolerance only */
 enum { DPDF_ROWS_FLAGGED = 0, DPDF_ROWS_ALL = 1, DPDF_ROWS_WITHIN = 2 };
+/* which cases of case-changes: every one (default), the survey's, the sensitivity variations' */
+enum { DPDF_SET_ALL = 0, DPDF_SET_SURVEY = 1, DPDF_SET_SENS = 2 };
 
 /* ---- diffpdf.c ---- */
 const dif_side *dpdf_side_of(const dif_result *r, int k);
@@ -60,15 +69,27 @@ char *dpdf_bands_words(const dif_side *s);
 int dpdf_not_comparable(dbuilder *B, const char *what);
 char *dpdf_params_words(const dif_result *r);
 const char *dpdf_side_name(const dif_result *r, int k, char *buf, size_t n);
+/* a number in 4 significant figures with a typeset exponent: 7.6 × 10⁻⁷, 79.15, 0.9505 */
+char *dpdf_num4(double v, char *buf, size_t n);
+/* a margin of safety to 3 decimals; one that would print ±0.000 gets the decimals that show its
+ * sign (−0.0004), since the verdict rests on the sign */
+char *dpdf_margin(double m, char *buf, size_t n);
+int dpdf_is_sens(const dif_sidecase *c);
+/* a recorded parameter value: a number in 4 figures (dpdf_num4) into buf, else v itself */
+const char *dpdf_param_value(const char *v, char *buf, size_t n);
 
 /* ---- diffpdf_answer.c ---- */
 void dpdf_blk_answer(dbuilder *B);
+/* "crankshaft.segments[1].radius_stiffness_mm" → "Crankshaft segment 2: stiffness radius", unit
+ * "mm" ("" when the key names none) */
+void dpdf_eng_name(const char *path, char *name, size_t cap, const char **unit);
 
 /* ---- diffpdf_blocks.c ---- */
 void dpdf_blk_document_control(dbuilder *B);
 void dpdf_blk_input_hashes(dbuilder *B);
 void dpdf_blk_verdict_summary(dbuilder *B);
 void dpdf_blk_changed_parameters(dbuilder *B, const tpl_block *b);
+void dpdf_blk_parameter_keys(dbuilder *B);
 void dpdf_blk_case_changes(dbuilder *B, const tpl_block *b);
 void dpdf_blk_verdict_transitions(dbuilder *B);
 void dpdf_blk_restricted(dbuilder *B);
@@ -78,6 +99,7 @@ void dpdf_only_table(dbuilder *B, int k);
 void dpdf_blk_incomparable(dbuilder *B);
 void dpdf_blk_warnings(dbuilder *B);
 void dpdf_blk_conclusion(dbuilder *B);
+void dpdf_blk_revisions(dbuilder *B);
 
 /* ---- diffpdf_figures.c ---- */
 void dpdf_blk_stress_overlay(dbuilder *B);

@@ -57,6 +57,25 @@ static plot_style curve_style(const fig_xy *c)
     return st;
 }
 
+const char *fig_curve_words(const fig_xy *c, char *buf, size_t n)
+{
+    static const char *const DASH[] = {"solid", "dashed", "dotted", "dash-dot"};
+    static const char *const MARK[] = {"", "circles", "squares", "triangles", "crosses"};
+    static const char *const COL[PLOT_NCOLORS] = {
+        [PLOT_AUTO] = "coloured", [PLOT_BLUE] = "blue",     [PLOT_VERMILION] = "vermilion",
+        [PLOT_GREEN] = "green",   [PLOT_PURPLE] = "purple", [PLOT_ORANGE] = "orange",
+        [PLOT_SKY] = "sky blue",  [PLOT_BLACK] = "black",   [PLOT_GREY] = "grey",
+        [PLOT_LIGHTGREY] = "light grey"};
+    plot_style st = curve_style(c);
+    const char *col = (unsigned)st.color < sizeof COL / sizeof COL[0] ? COL[st.color] : "coloured";
+    const char *dash = (unsigned)st.dash < 4 ? DASH[st.dash] : "drawn";
+    if (st.marker > PLOT_MARK_NONE && st.marker <= PLOT_MARK_CROSS)
+        snprintf(buf, n, "%s %s line, %s at the computed points", col, dash, MARK[st.marker]);
+    else
+        snprintf(buf, n, "%s %s line", col, dash);
+    return buf;
+}
+
 static int add_curves(plot *p, const fig_xy *c, int n, tv_err *err)
 {
     for (int i = 0; i < n; i++) {
@@ -184,8 +203,12 @@ int fig_stress_overlay(plot **out, const fig_xy *curves, int ncurves, double all
                        const fig_span *bands, int nbands, double survey_lo_rpm,
                        double survey_hi_rpm, tv_err *err)
 {
-    return stress_plot(out, curves, ncurves, allowable_mpa, bands, nbands, survey_lo_rpm,
-                       survey_hi_rpm, NULL, 0, PLOT_BLACK, err);
+    int rc = stress_plot(out, curves, ncurves, allowable_mpa, bands, nbands, survey_lo_rpm,
+                         survey_hi_rpm, NULL, 0, PLOT_BLACK, err);
+    /* the stress rises with speed towards the allowable: the lower right is free of the curves
+     * and of the allowable line (the automatic corner counts points only, not the line) */
+    if (!rc) plot_set_legend(*out, PLOT_LEGEND_BOTTOM_RIGHT);
+    return rc;
 }
 
 int fig_order_stress_vs_speed(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,

@@ -50,7 +50,7 @@ sections:
       last column says what changed beyond tolerance: the verdict, τ (the alternating shear), max
       (the maximum shear), speed (the mean speed), k× (the amplitude of a dominant shear order k).
     blocks:
-      - case-changes: {rows: flagged}
+      - case-changes: {rows: flagged, cases: survey}
 
   - title: Restricted speed ranges
     page_break: true
@@ -95,9 +95,25 @@ sections:
       (result set B, {b.dir}), case by case. Every number in it is read from the two result
       stores; nothing is recomputed. Both stores' input files are listed with their SHA-256, so
       that each side can be traced to, and recomputed from, exactly these inputs.
-    blocks: [document-control, input-hashes]
+    blocks: [document-control, revision-histories, input-hashes]
+
+  - title: "Appendix: changed input values by key"
+    text: |
+      The input values that differ between A and B, by their key in the manifests, with the full
+      values exactly as recorded.
+    blocks: [parameter-keys]
+
+  - title: "Appendix: sensitivity variations that changed"
+    page_break: true
+    text: |
+      The cases of the sensitivity variations (the same speed sweep with one input varied) compared
+      like the survey's, most significant first; their verdicts are tallied apart from the
+      survey's.
+    blocks:
+      - case-changes: {rows: flagged, cases: sensitivity}
 
   - title: "Appendix: cases within tolerance"
     page_break: true
     blocks:
-      - case-changes: {rows: within}
+      - case-changes: {rows: within, cases: survey}
+      - case-changes: {rows: within, cases: sensitivity}

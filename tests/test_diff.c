@@ -200,6 +200,26 @@ static void test_self(void **state)
     assert_int_equal(json_array_size(json_object_get(d, "only_in_b")), 0);
     assert_int_equal(json_array_size(json_object_get(d, "cases")), 6);
     assert_int_equal(summary_int(d, "matched"), 6);
+    /* the smoke survey's one UNREACHABLE case has no stress on either side: matched, but neither
+     * compared nor within; the survey's tally adds up to its cases */
+    long long unreach = json_integer_value(json_object_get(
+        json_object_get(json_object_get(d, "a"), "verdicts"), "UNREACHABLE"));
+    assert_int_equal(unreach, 1);
+    assert_int_equal(summary_int(d, "no_numbers"), unreach);
+    assert_int_equal(summary_int(d, "compared"), 6 - unreach);
+    assert_int_equal(summary_int(d, "within_tolerance"), 6 - unreach);
+    assert_int_equal(summary_int(d, "matched_sensitivity"), 0);
+    for (int k = 0; k < 2; k++) {
+        json_t *sd = json_object_get(d, k ? "b" : "a");
+        long long sum = 0;
+        const char *key;
+        json_t *v;
+        json_object_foreach(json_object_get(sd, "verdicts"), key, v) sum += json_integer_value(v);
+        assert_int_equal(sum, json_integer_value(json_object_get(sd, "survey_cases")));
+        assert_int_equal(json_integer_value(json_object_get(sd, "survey_cases")) +
+                             json_integer_value(json_object_get(sd, "sensitivity_cases")),
+                         json_integer_value(json_object_get(sd, "cases")));
+    }
     assert_int_equal(summary_int(d, "flagged"), 0);
     assert_int_equal(summary_int(d, "verdict_changes"), 0);
     assert_int_equal(summary_int(d, "critical_speeds_moved"), 0);
@@ -567,6 +587,29 @@ static void test_verdicts_and_bands(void **state)
     assert_true(json_number_value(json_object_get(json_object_get(json_array_get(mv, 0), "rpm_lo"),
                                                   "delta")) < 0);
     json_decref(d);
+    /* a failure that deepens within the stress tolerance (+0.5 % < 1 %) still got worse: counted
+     * (worse_fail), not flagged; margins 1/1.10 − 1 = −0.090909 → 1/1.1055 − 1 = −0.095432 */
+    char *f3 = copy_of_a("fail3");
+    scale_alternating(f3, "p6-n5000", 1.10 * 1.005 * allow / alt);
+    rewrite_manifest(f3);
+    d = diff_json(f1, f3, &rc, NULL, NULL);
+    c = diff_case(d, "p6-n5000");
+    assert_false(json_is_true(json_object_get(c, "flagged")));
+    assert_int_equal(json_integer_value(json_object_get(c, "tier")), 2);
+    json_t *mg = json_object_get(c, "margin");
+    assert_close(json_number_value(json_object_get(mg, "a")), 1 / 1.10 - 1, 0, 1e-5);
+    assert_close(json_number_value(json_object_get(mg, "b")), 1 / 1.1055 - 1, 0, 1e-5);
+    assert_int_equal(summary_int(d, "worse_fail"), 1);
+    assert_int_equal(summary_int(d, "worse_fail_flagged"), 0);
+    assert_int_equal(summary_int(d, "within_tolerance"),
+                     summary_int(d, "compared") - summary_int(d, "flagged"));
+    json_decref(d);
+    /* the same margin the other way (better): not worse */
+    d = diff_json(f3, f1, &rc, NULL, NULL);
+    assert_int_equal(summary_int(d, "worse_fail"), 0);
+    json_decref(d);
+    tvt_rmtree(f3);
+    g_free(f3);
     char *out = NULL;
     rc = tvt_run_tvcert(&out, NULL, "diff", store_a, f1, NULL);
     assert_int_equal(rc, 3);

@@ -15,6 +15,7 @@
 
 #include "diff.h"
 #include "diffpdf.h"
+#include "diffpdf_int.h"
 #include "doc.h"
 #include "template.h"
 
@@ -258,6 +259,18 @@ static void test_diff_pdf(void **state)
     assert_contains(text, "Pitch 6 in: alternating shear");
     assert_contains(text, "Campbell diagram of revisions A and B");
     assert_contains(text, "Natural frequencies");
+    /* document control: neither smoke matrix has a document: section, so the diff is a DRAFT
+     * and says why; each side's revision history is its own, not a key diff */
+    assert_contains(text, "DRAFT");
+    assert_contains(text, "the matrix has no document: section");
+    assert_contains(text, "The matrix of survey A lists no revision of its dossier");
+    /* the comparability says whether the limits derived from each engine are the same (the
+     * smoke matrix's sections do not follow the changed segment: they are) */
+    assert_false(r->limits_differ);
+    assert_contains(text, "the same limits derived from it");
+    assert_null(strstr(text, "limits derived anew from the engine"));
+    /* engineering names in the changed-parameters table, the full key in the appendix */
+    assert_contains(text, "changed input values by key");
     assert_contains(text, "Critical speeds in the survey range");
     assert_contains(text, "No case changed its verdict");
     assert_contains(text, "Conclusion: Revision B changes 2 cases beyond tolerance");
@@ -304,6 +317,26 @@ static void test_verdict_transitions(void **state)
     g_free(pdf);
 }
 
+/* the diff's number formats: four figures with a typeset exponent, margins that keep their sign */
+static void test_number_formats(void **state)
+{
+    (void)state;
+    char b[64];
+    assert_string_equal(dpdf_num4(7.6e-07, b, sizeof b), "7.6 × 10⁻⁷");
+    assert_string_equal(dpdf_num4(8.27e-07, b, sizeof b), "8.27 × 10⁻⁷");
+    assert_string_equal(dpdf_num4(79.1538515430522, b, sizeof b), "79.15");
+    assert_string_equal(dpdf_num4(0.950493807648861, b, sizeof b), "0.9505");
+    assert_string_equal(dpdf_num4(-2.385e6, b, sizeof b), "−2.385 × 10⁶");
+    assert_string_equal(dpdf_num4(9.99996e-7, b, sizeof b), "1 × 10⁻⁶");
+    assert_string_equal(dpdf_margin(-0.0954, b, sizeof b), "−0.095");
+    assert_string_equal(dpdf_margin(-0.00041, b, sizeof b), "−0.0004");
+    assert_string_equal(dpdf_margin(0.000049, b, sizeof b), "+0.00005");
+    assert_string_equal(dpdf_margin(0.2386, b, sizeof b), "+0.239");
+    char buf[64];
+    assert_string_equal(dpdf_param_value("6.5", buf, sizeof buf), "6.5");
+    assert_string_equal(dpdf_param_value("\"B\"", buf, sizeof buf), "\"B\"");
+}
+
 /* the same stores twice: the same bytes; the date from SOURCE_DATE_EPOCH, else the inputs' */
 static void test_reproducible(void **state)
 {
@@ -320,10 +353,10 @@ static void test_reproducible(void **state)
     struct tm tm;
     time_t now = time(NULL);
     gmtime_r(&now, &tm);
-    strftime(d0, sizeof d0, "%Y-%m-%d (the day this document was rendered", &tm);
+    strftime(d0, sizeof d0, "%Y-%m-%d — the day this document was rendered", &tm);
     now -= 120;
     gmtime_r(&now, &tm);
-    strftime(d1, sizeof d1, "%Y-%m-%d (the day this document was rendered", &tm);
+    strftime(d1, sizeof d1, "%Y-%m-%d — the day this document was rendered", &tm);
     char *text = tvt_pdf_text(x);
     if (!strstr(text, d0)) assert_contains(text, d1);
     free(text);
@@ -335,7 +368,7 @@ static void test_reproducible(void **state)
     g_unsetenv("SOURCE_DATE_EPOCH");
     assert_same_bytes(x, y);
     text = tvt_pdf_text(x);
-    assert_contains(text, "2023-11-14 (SOURCE_DATE_EPOCH)");
+    assert_contains(text, "2023-11-14 — SOURCE_DATE_EPOCH");
     free(text);
     g_free(x);
     g_free(y);
@@ -530,7 +563,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_diff_pdf),           cmocka_unit_test(test_verdict_transitions),
-        cmocka_unit_test(test_reproducible),       cmocka_unit_test(test_every_key_resolves),
+        cmocka_unit_test(test_reproducible),
+        cmocka_unit_test(test_number_formats),       cmocka_unit_test(test_every_key_resolves),
         cmocka_unit_test(test_block_options),      cmocka_unit_test(test_incomparable),
         cmocka_unit_test(test_bad_templates),
     };
