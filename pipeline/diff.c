@@ -509,7 +509,7 @@ static void summarise(dif_result *r)
         s->no_numbers += !c->flagged && c->va == c->vb && !isfinite(c->alt_mpa.a) &&
                          !isfinite(c->alt_mpa.b);
         s->matched_sens += r->a.cases[c->ia].spec.variation[0] != '\0';
-        s->worse_fail_flagged += (c->flags & DIF_F_WORSE_FAIL) && c->flagged;
+        s->worse_fail_stress += (c->flags & DIF_F_WORSE_FAIL) && c->alt_mpa.flagged;
         s->flagged += c->flagged;
         s->verdict_changes += (c->flags & DIF_F_VERDICT) != 0;
         s->pass_to_fail += (c->flags & DIF_F_PASS_TO_FAIL) != 0;

@@ -26,8 +26,8 @@
  *
  * A failing case got worse (DIF_F_WORSE_FAIL) when it is FAIL in both and its margin is lower in B
  * — any decrease, within the stress tolerance or beyond it (a failure that deepens by 0.003 is
- * still a failure that deepened); sum.worse_fail counts them, sum.worse_fail_flagged those of them
- * also changed beyond tolerance.
+ * still a failure that deepened); sum.worse_fail counts them, sum.worse_fail_stress those of them
+ * whose alternating shear also changed beyond tolerance.
  *
  * Counting.  Cases of a sensitivity variation (case_spec.variation, sensitivity.h) are compared
  * case by case like the survey's, but tallied apart: dif_side.nverdict[] and nsurvey are the
@@ -200,7 +200,8 @@ typedef struct dif_summary {
     int matched, compared, no_numbers, flagged, within; /* within = compared − flagged */
     int matched_sens;   /* matched cases of a sensitivity variation (A's side) */
     int verdict_changes, pass_to_fail, fail_to_pass, other_verdict_changes;
-    int worse_fail, worse_fail_flagged; /* FAIL in both, margin lower in B; of them flagged */
+    int worse_fail, worse_fail_stress; /* FAIL in both, margin lower in B; of them with the
+                                          alternating shear beyond tolerance */
     int only_a, only_b;
     int bands_appeared, bands_vanished, bands_moved;
     int crit_moved, crit_appeared, crit_vanished;

@@ -210,7 +210,7 @@ json_t *dif_json(const dif_result *r)
                  {"fail_to_pass", s->fail_to_pass},
                  {"other_verdict_changes", s->other_verdict_changes},
                  {"worse_fail", s->worse_fail},
-                 {"worse_fail_flagged", s->worse_fail_flagged},
+                 {"worse_fail_stress", s->worse_fail_stress},
                  {"only_in_a", s->only_a},
                  {"only_in_b", s->only_b},
                  {"bands_appeared", s->bands_appeared},
@@ -398,7 +398,7 @@ void dif_print_text(const dif_result *r, FILE *f, int all_cases)
             "Verdict changes: %d (%d PASS → FAIL, %d FAIL → PASS, %d other); failing cases whose "
             "margin is lower in B: %d (%d beyond tolerance)\n",
             s->verdict_changes, s->pass_to_fail, s->fail_to_pass, s->other_verdict_changes,
-            s->worse_fail, s->worse_fail_flagged);
+            s->worse_fail, s->worse_fail_stress);
     fprintf(f,
             "\nRestricted speed ranges (margin < 0; ≤ / ≥: an open end, the range may extend "
             "beyond): %d appeared, %d vanished, %d moved\n",

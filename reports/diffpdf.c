@@ -208,8 +208,8 @@ const char *dpdf_param_value(const char *v, char *buf, size_t n)
     return v;
 }
 
-/* the physical input changes in words: "engine crankshaft.segments[1].radius_stiffness_mm 6 →
- * 6.5; ..." (at most 6, then "and N more") */
+/* the physical input changes in words: "Crankshaft segment 2: stiffness radius 6 → 6.5 mm; ..."
+ * (engineering names, numbers in four figures; at most 6, then "and N more") */
 char *dpdf_params_words(const dif_result *r)
 {
     GString *g = g_string_new(NULL);
@@ -218,10 +218,15 @@ char *dpdf_params_words(const dif_result *r)
         const dif_param *p = &r->params[i];
         if (p->documentary) continue;
         if (n < 6) {
-            char va[64], vb[64];
-            g_string_append_printf(g, "%s%s %s: %s → %s", n ? "; " : "", p->source, p->path,
+            char va[64], vb[64], name[200];
+            const char *unit;
+            dpdf_eng_name(p->path, name, sizeof name, &unit);
+            if (n) name[0] = (char)g_ascii_tolower(name[0]);
+            g_string_append_printf(g, "%s%s%s %s → %s%s%s", n ? "; " : "", name,
+                                   strcmp(p->source, "limits") ? "" : " (derived from the engine)",
                                    dpdf_param_value(p->a, va, sizeof va),
-                                   dpdf_param_value(p->b, vb, sizeof vb));
+                                   dpdf_param_value(p->b, vb, sizeof vb), unit[0] ? " " : "",
+                                   unit);
         }
         n++;
     }
@@ -539,11 +544,12 @@ static void load_docctl(dbuilder *B)
         /* the matrix's report number when it gives one; else the one the dossier's template
          * builds, which ends in the inputs id of the store (the reference template
          * templates/regulator.yaml: TVC-{matrix.name}-{engine.revision}-{report.inputs_id}) */
-        B->dossier_no[k] =
-            B->dc[k]->report_number[0]
-                ? g_strdup(B->dc[k]->report_number)
-                : g_strdup_printf("TVC-%s-%s-%s (the number templates/regulator.yaml gives it)",
-                                  s->matrix_name, dpdf_rev_of(s), id);
+        B->dossier_no[k] = B->dc[k]->report_number[0]
+                               ? g_strdup(B->dc[k]->report_number)
+                               : g_strdup_printf("TVC-%s-%s-%s", s->matrix_name, dpdf_rev_of(s), id);
+        B->dossier_src[k] = B->dc[k]->report_number[0] ? "the report number its matrix gives"
+                                                       : "the number templates/regulator.yaml "
+                                                         "gives it";
         g_free(id);
     }
 }

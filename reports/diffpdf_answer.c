@@ -246,9 +246,10 @@ void dpdf_blk_answer(dbuilder *B)
                 F(da, "%.4g", va);
                 F(db, "%.4g", vb);
             }
+            /* numbers in four figures with a typeset exponent (7.6 × 10⁻⁷) */
             const char *cells[] = {name, unit[0] ? unit : "—",
-                                   derived ? da : pp->a ? pp->a : "(absent)",
-                                   derived ? db : pp->b ? pp->b : "(absent)", ch};
+                                   derived ? da : dpdf_param_value(pp->a, da, sizeof da),
+                                   derived ? db : dpdf_param_value(pp->b, db, sizeof db), ch};
             rpt_row(&B->R, t3, cells);
         }
         rpt_table_done(&B->R, t3);

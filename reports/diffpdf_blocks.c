@@ -11,10 +11,10 @@
 static char *side_text(const dbuilder *B, int k)
 {
     const dif_side *s = dpdf_side_of(B->r, k);
-    return g_strdup_printf("%s — %s, revision %s (engine file %s); matrix %s (%s); %d cases; "
-                           "results of tvcert %s",
+    return g_strdup_printf("%s — %s, revision %s (engine file %s); matrix %s (%s); %d cases (%d "
+                           "of the survey, %d of sensitivity variations); results of tvcert %s",
                            s->dir, s->engine_name, dpdf_rev_of(s), s->engine_path, s->matrix_name,
-                           s->matrix_path, s->ncase, s->tool_version);
+                           s->matrix_path, s->ncase, s->nsurvey, s->nsens, s->tool_version);
 }
 
 static void date_cell(time_t t, char *buf, size_t cap)
@@ -68,7 +68,7 @@ void dpdf_blk_document_control(dbuilder *B)
         for (int k = 0; k < 2; k++) {
             const docctl *dc = B->dc[k];
             const docctl_sign *g = i == 2 ? &dc->prepared : i == 3 ? &dc->checked : &dc->approved;
-            c[k] = i == 0   ? g_strdup(B->dossier_no[k])
+            c[k] = i == 0   ? g_strdup_printf("%s (%s)", B->dossier_no[k], B->dossier_src[k])
                    : i == 1 ? (dc->draft ? g_strdup_printf("DRAFT — %s", dc->draft_reason)
                                          : g_strdup("issued"))
                             : sign_text(g);
@@ -190,12 +190,21 @@ void dpdf_blk_verdict_summary(dbuilder *B)
     char *ea = g_markup_escape_text(ha, -1), *eb = g_markup_escape_text(hb, -1);
     /* the survey's cases and the sensitivity variations' apart: each column adds up */
     const int sens = r->a.nsens || r->b.nsens;
-    const char *heads[] = {"", ea, eb, "B − A", "Sensitivity A", "Sensitivity B", "B − A"};
-    tbl *t = rpt_table(R, sens ? 7 : 4,
-                       sens ? "Verdicts and restricted speed ranges of A and B: the survey's "
-                              "cases, and apart the cases of the sensitivity variations"
-                            : "Verdicts and restricted speed ranges of A and B",
-                       heads, sens ? "lrrrrrr" : "lrrr");
+    const char *heads[] = {"", ea, eb, "B − A", "Sensitivity\nA", "Sensitivity\nB", "B − A"};
+    const int wa = dpdf_worst_of(&r->a), wb = dpdf_worst_of(&r->b);
+    const int dmg = (wa >= 0 && !strcmp(r->a.cases[wa].kind, "transient")) ||
+                    (wb >= 0 && !strcmp(r->b.cases[wb].kind, "transient"));
+    char tcap[400];
+    snprintf(tcap, sizeof tcap, "%s%s",
+             sens ? "Verdicts and restricted speed ranges of A and B: the survey's cases, and "
+                    "apart the cases of the sensitivity variations"
+                  : "Verdicts and restricted speed ranges of A and B",
+             dmg ? ". <sup>D</sup>: a transient, whose margin is the damage margin of the "
+                   "transient criterion (passages allowed / passages − 1)"
+                 : "");
+    static const double W7[] = {36, 35, 35, 18, 17, 17, 12}, W4[] = {60, 40, 40, 30};
+    tbl *t = rpt_table_w(R, sens ? 7 : 4, tcap, heads, sens ? "lrrrrrr" : "lrrr",
+                         sens ? W7 : W4);
     g_free(ea);
     g_free(eb);
     static const char *const ROWS[] = {"Cases", CRIT_PASS, CRIT_FAIL, CRIT_FAILED_TO_RUN,
@@ -225,17 +234,30 @@ void dpdf_blk_verdict_summary(dbuilder *B)
         rpt_row(R, t, cells);
         if (i == 1 || i == 2) tbl_set_cell_style(t, -1, 0, i == 1 ? TBL_PASS : TBL_FAIL, NULL);
     }
-    const int wa = dpdf_worst_of(&r->a), wb = dpdf_worst_of(&r->b);
-    char ma[96] = NA, mb[96] = NA, md[32] = NA, x[32];
+    char ma[128] = NA, mb[128] = NA, md[32] = NA, x[32];
     if (wa >= 0)
-        snprintf(ma, sizeof ma, "%s (%s)", dpdf_margin(r->a.cases[wa].as.margin, x, sizeof x),
-                 r->a.cases[wa].id);
+    {
+        char *e = g_markup_printf_escaped(
+            "%s<sup>%s</sup> (%s)", dpdf_margin(r->a.cases[wa].as.margin, x, sizeof x),
+            strcmp(r->a.cases[wa].kind, "transient") ? "" : "D", r->a.cases[wa].id);
+        snprintf(ma, sizeof ma, "%s", e);
+        g_free(e);
+    }
     if (wb >= 0)
-        snprintf(mb, sizeof mb, "%s (%s)", dpdf_margin(r->b.cases[wb].as.margin, x, sizeof x),
-                 r->b.cases[wb].id);
+    {
+        char *e = g_markup_printf_escaped(
+            "%s<sup>%s</sup> (%s)", dpdf_margin(r->b.cases[wb].as.margin, x, sizeof x),
+            strcmp(r->b.cases[wb].kind, "transient") ? "" : "D", r->b.cases[wb].id);
+        snprintf(mb, sizeof mb, "%s", e);
+        g_free(e);
+    }
     if (wa >= 0 && wb >= 0) F(md, "%+.3f", r->b.cases[wb].as.margin - r->a.cases[wa].as.margin);
     const char *cm[] = {"Lowest margin of safety (survey)", ma, mb, md, NA, NA, NA};
     rpt_row(R, t, cm);
+    if (t) {
+        tbl_set_cell_style(t, -1, 1, TBL_MARKUP, NULL);
+        tbl_set_cell_style(t, -1, 2, TBL_MARKUP, NULL);
+    }
     if (r->a.nmode && r->b.nmode) {
         char fa[48], fb[48], fd[48];
         snprintf(fa, sizeof fa, "%.0f – %.0f", r->a.f_min_hz[0], r->a.f_max_hz[0]);
@@ -254,14 +276,14 @@ void dpdf_blk_verdict_summary(dbuilder *B)
              "and %d stayed within it; %d UNREACHABLE or failed to run in both (no stress to "
              "compare); %d only in A, %d only in B. Verdict changes: %d (%d PASS → FAIL, %d FAIL "
              "→ PASS, %d to or from UNREACHABLE / FAILED-TO-RUN). %d failing case%s got worse "
-             "(FAIL in both with a lower margin in B, whether or not the stress changed beyond "
-             "tolerance; %d of them beyond it). Restricted speed ranges: %d appeared, %d "
+             "(FAIL in both with a lower margin in B, whatever the size of the change; in %d of "
+             "them the alternating shear changed beyond tolerance). Restricted speed ranges: %d appeared, %d "
              "vanished, %d moved. Critical speeds in the survey range: %d moved, %d appeared, %d "
              "vanished.",
              s->matched, s->matched == 1 ? "" : "s", s->matched - s->matched_sens, s->matched_sens,
              s->compared, s->flagged, s->within, s->no_numbers, s->only_a, s->only_b,
              s->verdict_changes, s->pass_to_fail, s->fail_to_pass, s->other_verdict_changes,
-             s->worse_fail, s->worse_fail == 1 ? "" : "s", s->worse_fail_flagged,
+             s->worse_fail, s->worse_fail == 1 ? "" : "s", s->worse_fail_stress,
              s->bands_appeared, s->bands_vanished, s->bands_moved, s->crit_moved,
              s->crit_appeared, s->crit_vanished);
 }
@@ -298,7 +320,7 @@ static const char *source_words(const char *source)
     return !strcmp(source, "engine")   ? "engine file"
            : !strcmp(source, "matrix") ? "matrix"
            : !strcmp(source, "inputs") ? "input file"
-           : !strcmp(source, "limits") ? "limits derived from the engine"
+           : !strcmp(source, "limits") ? "derived from the engine"
                                        : source;
 }
 
@@ -334,26 +356,36 @@ void dpdf_blk_changed_parameters(dbuilder *B, const tpl_block *b)
              ndocsec ? "; the document control, shown as each survey's revision history in the "
                        "appendix"
                      : "");
-    const char *heads[] = {"Parameter", "Unit", "Source", "A", "B", "Kind"};
-    static const double W[] = {62, 16, 30, 26, 26, 20};
-    tbl *t = rpt_table_w(R, 6, "Input values that differ between A and B, physical first", heads,
-                         "llllll", W);
-    for (int i = 0; i < r->nparam && t; i++) {
+    const char *heads[] = {"Parameter", "Unit", "Source", "A", "B"};
+    static const double W[] = {70, 18, 40, 21, 21};
+    tbl *t = s->params_physical ? rpt_table_w(R, 5, "Physical input values that differ between A "
+                                                    "and B",
+                                              heads, "lllrr", W)
+                                : NULL;
+    GString *docs = g_string_new(NULL);
+    for (int i = 0; i < r->nparam; i++) {
         const dif_param *p = &r->params[i];
-        if ((p->documentary && !op->documentary) || is_docsection(p)) continue;
+        if (is_docsection(p)) continue;
         char name[200], va[64], vb[64];
         const char *unit;
         dpdf_eng_name(p->path, name, sizeof name, &unit);
-        const char *row[6] = {name,
-                              unit[0] ? unit : NA,
-                              source_words(p->source),
+        if (p->documentary) { /* a text: named here, its values in the appendix */
+            name[0] = (char)g_ascii_tolower(name[0]);
+            g_string_append_printf(docs, "%s%s (%s)", docs->len ? "; " : "", name,
+                                   source_words(p->source));
+            continue;
+        }
+        if (!t) continue;
+        const char *row[5] = {name, unit[0] ? unit : NA, source_words(p->source),
                               dpdf_param_value(p->a, va, sizeof va),
-                              dpdf_param_value(p->b, vb, sizeof vb),
-                              p->documentary ? "documentary" : "physical"};
+                              dpdf_param_value(p->b, vb, sizeof vb)};
         rpt_row(R, t, row);
-        if (p->documentary) tbl_set_row_style(t, -1, TBL_ITALIC, NULL);
     }
     rpt_table_done(R, t);
+    if (op->documentary && docs->len)
+        rpt_para_left(R, "Documentary differences (texts; their values are in the appendix): %s.",
+                      docs->str);
+    g_string_free(docs, TRUE);
 }
 
 void dpdf_blk_parameter_keys(dbuilder *B)
@@ -502,7 +534,7 @@ void dpdf_blk_case_changes(dbuilder *B, const tpl_block *b)
     /* widths for the longest entries (rank 1001, p6-t100-misfire1, UNREACHABLE, −12.04 in bold);
      * the margins "−0.374 →" / "−0.498" on two lines, so that what changed keeps a third of the
      * width */
-    const double w[] = {11, 30, 25, 12, 12, 13, 11, 22, 0};
+    const double w[] = {10, 30, 24, 12, 12, 14, 12, 21, 0};
     tbl *t = want ? rpt_table_w(R, 9, cap, heads, "rllrrrrrl", w) : NULL;
     int n = 0;
     for (int i = 0; i < r->ncase && t && n < shown; i++) {
@@ -819,9 +851,11 @@ void dpdf_blk_conclusion(dbuilder *B)
         rpt_para(R, "%s and %s do not differ in any physical input value.", Rb, ra);
     g_free(pw);
     rpt_para(R,
-             "Of the %d cases matched by their settings, %d changed beyond tolerance (%s) and %d "
-             "stayed within it.",
-             s->matched, s->flagged, rpt_get("diff.tolerance.rule", R), s->within);
+             "Of the %d cases matched by their settings, %d are compared (a stress on at least "
+             "one side; %d are UNREACHABLE or failed to run in both): %d changed beyond tolerance "
+             "(%s) and %d stayed within it.",
+             s->matched, s->compared, s->no_numbers, s->flagged, rpt_get("diff.tolerance.rule", R),
+             s->within);
     if (s->pass_to_fail) {
         char *ids = id_list(r, DIF_F_PASS_TO_FAIL, 12);
         rpt_para(R, "<b>%d case%s that pass%s with %s fail%s with %s</b>: %s.",
@@ -848,11 +882,11 @@ void dpdf_blk_conclusion(dbuilder *B)
                      fig_order_text(w->dominant_a, o1, sizeof o1),
                      fig_order_text(w->dominant_b, o2, sizeof o2));
         rpt_para(R,
-                 "%d case%s fail%s with both and got worse (a lower margin in B, whether or not "
-                 "the stress changed beyond tolerance; %d beyond it): %s. The largest change is "
-                 "%s (%s): %s → %s MPa (%s %%)%s.",
+                 "%d case%s fail%s with both and got worse (a lower margin in B, whatever the "
+                 "size of the change; in %d the alternating shear changed beyond tolerance): %s. "
+                 "The largest change is %s (%s): %s → %s MPa (%s %%)%s.",
                  s->worse_fail, s->worse_fail == 1 ? "" : "s", s->worse_fail == 1 ? "s" : "",
-                 s->worse_fail_flagged, ids,
+                 s->worse_fail_stress, ids,
                  r->a.cases[w->ia].id, r->a.cases[w->ia].label, F(x[0], "%.2f", w->alt_mpa.a),
                  F(x[1], "%.2f", w->alt_mpa.b), F(x[2], "%+.1f", 100 * w->alt_mpa.rel), dom);
         g_free(ids);
@@ -904,10 +938,11 @@ void dpdf_blk_conclusion(dbuilder *B)
     int nuns = 0;
     for (int k = 0; k < fbx->nrated; k++) {
         const crit_rated *q = &fbx->rated[k];
-        if (q->status == CRIT_RATED_SUBSTANTIATED) continue;
+        /* a point the propeller cannot reach is no rating that fails (the dossier says so) */
+        if (q->status != CRIT_RATED_NOT_SUBSTANTIATED) continue;
         char m[32];
-        g_string_append_printf(uns, "%s%s (%.0f rev/min, %s%s%s)", nuns ? ", " : "",
-                               crit_rated_label(q->name), q->rpm, crit_rated_status_name(q->status),
+        g_string_append_printf(uns, "%s%s (%.0f rev/min%s%s)", nuns ? " and " : "",
+                               crit_rated_label(q->name), q->rpm,
                                isfinite(q->margin) ? ", margin " : "",
                                isfinite(q->margin) ? dpdf_margin(q->margin, m, sizeof m) : "");
         nuns++;
@@ -919,13 +954,14 @@ void dpdf_blk_conclusion(dbuilder *B)
         own = g_markup_printf_escaped(
             " B itself does not show compliance with 14 CFR 33.43 / CS-E 340: its rating%s %s "
             "%s not substantiated (a rated speed in a restricted range cannot be restricted "
-            "away); see the dossier of B, %s.",
-            nuns == 1 ? "" : "s", uns->str, nuns == 1 ? "is" : "are", B->dossier_no[1]);
+            "away); see the dossier of B, %s (%s).",
+            nuns == 1 ? "" : "s", uns->str, nuns == 1 ? "is" : "are", B->dossier_no[1],
+            B->dossier_src[1]);
     else if (fb || r->b.nband)
         own = g_markup_printf_escaped(
             " B substantiates its ratings but has restricted speed ranges (%d) that its "
-            "operation must avoid; they are stated in the dossier of B, %s.",
-            r->b.nband, B->dossier_no[1]);
+            "operation must avoid; they are stated in the dossier of B, %s (%s).",
+            r->b.nband, B->dossier_no[1], B->dossier_src[1]);
     else
         own = g_strdup(" Every case of B that runs passes, with no restricted speed range.");
     rpt_para(R, "<b>Conclusion: %s.</b>%s", rpt_get("diff.conclusion", R), own);

@@ -36,7 +36,8 @@ typedef struct dbuilder {
     double pitch[MAX_PITCH]; /* pitches of either side's speed sweep, ascending */
     docctl *dc[2];     /* each side's document control (its matrix copy's document: section) */
     char *dc_error[2]; /* why a side's document control cannot be read; NULL */
-    char *dossier_no[2]; /* the report number of each side's dossier (see dpdf_dossier_number) */
+    char *dossier_no[2]; /* the report number of each side's dossier (diffpdf.c load_docctl) */
+    const char *dossier_src[2]; /* where that number comes from, in words (static) */
     char *status;      /* the diff's status line (DRAFT — ...) */
 } dbuilder;
 

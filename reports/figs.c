@@ -205,9 +205,10 @@ int fig_stress_overlay(plot **out, const fig_xy *curves, int ncurves, double all
 {
     int rc = stress_plot(out, curves, ncurves, allowable_mpa, bands, nbands, survey_lo_rpm,
                          survey_hi_rpm, NULL, 0, PLOT_BLACK, err);
-    /* the stress rises with speed towards the allowable: the lower right is free of the curves
-     * and of the allowable line (the automatic corner counts points only, not the line) */
-    if (!rc) plot_set_legend(*out, PLOT_LEGEND_BOTTOM_RIGHT);
+    /* no legend: every corner holds the allowable line (top; the automatic corner counts points
+     * only, not the line) or a survey-range label (bottom); the caption names each curve by the
+     * style it is drawn with (fig_curve_words) */
+    if (!rc) plot_set_legend(*out, PLOT_LEGEND_NONE);
     return rc;
 }
 

@@ -62,7 +62,8 @@ int fig_rated_lines(plot *p, double max_continuous_rpm, double takeoff_rpm, doub
 
 /* The same for two result sets (revision A vs B): the curves carry their variants and colours,
  * the bands theirs (both sides' restricted ranges); the allowable is drawn black, so that it
- * cannot be taken for a curve of B in vermilion. */
+ * cannot be taken for a curve of B in vermilion.  No legend: the caption names the curves
+ * (fig_curve_words). */
 /* How curve c is drawn, in words for a caption, from the style it is drawn with: "blue solid
  * line, circles at the computed points". */
 const char *fig_curve_words(const fig_xy *c, char *buf, size_t n);

@@ -600,7 +600,7 @@ static void test_verdicts_and_bands(void **state)
     assert_close(json_number_value(json_object_get(mg, "a")), 1 / 1.10 - 1, 0, 1e-5);
     assert_close(json_number_value(json_object_get(mg, "b")), 1 / 1.1055 - 1, 0, 1e-5);
     assert_int_equal(summary_int(d, "worse_fail"), 1);
-    assert_int_equal(summary_int(d, "worse_fail_flagged"), 0);
+    assert_int_equal(summary_int(d, "worse_fail_stress"), 0);
     assert_int_equal(summary_int(d, "within_tolerance"),
                      summary_int(d, "compared") - summary_int(d, "flagged"));
     json_decref(d);

@@ -438,7 +438,9 @@ static void test_block_options(void **state)
     char *text = tvt_pdf_text(pdf);
     assert_contains(text, "Every matched case, most significant first");
     assert_contains(text, "the first 3 of 6");
-    assert_contains(text, "crankshaft.segments[1].radius_stiffness_mm");
+    /* the changed parameter by its engineering name and unit; its key only in parameter-keys */
+    assert_contains(text, "Crankshaft segment 2: stiffness radius");
+    assert_null(strstr(text, "crankshaft.segments[1].radius_stiffness_mm"));
     assert_null(strstr(text, "\"smoke-revB\"")); /* the matrix name is documentary */
     assert_contains(text, "engine-order lines ½ to 12");
     free(text);
