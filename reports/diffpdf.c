@@ -183,7 +183,7 @@ static void put_side(dbuilder *B, int k)
     g_free(bw);
     int w = dpdf_worst_of(s);
     PUT("worst.id", "%s", w >= 0 ? s->cases[w].id : "none");
-    PUT("worst.margin", "%s", w >= 0 ? F(b1, "%+.3f", s->cases[w].as.margin) : NA);
+    PUT("worst.margin", "%s", w >= 0 ? dpdf_margin(s->cases[w].as.margin, b1, sizeof b1) : NA);
     PUT("freevib.f1_min_hz", "%s", F(b1, "%.0f", s->nmode ? s->f_min_hz[0] : NAN));
     PUT("freevib.f1_max_hz", "%s", F(b1, "%.0f", s->nmode ? s->f_max_hz[0] : NAN));
 #undef PUT

@@ -405,7 +405,8 @@ void dpdf_blk_parameter_keys(dbuilder *B)
 static char *flag_text(const dif_result *r, const dif_case *c)
 {
     if (!c->flagged)
-        return g_strdup((c->flags & DIF_F_WORSE_FAIL) ? "no (a FAIL whose margin is lower)" : "no");
+        return g_strdup((c->flags & DIF_F_WORSE_FAIL) ? "within (a FAIL whose margin is lower)"
+                                                      : "within");
     GString *s = g_string_new(NULL);
     char x[24];
     /* the verdict and τ_alt have their own columns: named here, their numbers are there */
@@ -623,8 +624,8 @@ void dpdf_blk_verdict_transitions(dbuilder *B)
                               a->label,
                               dpdf_verdict_name(c->va),
                               dpdf_verdict_name(c->vb),
-                              F(x[0], "%+.3f", c->margin.a),
-                              F(x[1], "%+.3f", c->margin.b)};
+                              dpdf_margin(c->margin.a, x[0], sizeof x[0]),
+                              dpdf_margin(c->margin.b, x[1], sizeof x[1])};
         rpt_row(R, t, row);
         tbl_set_cell_style(t, -1, 1, TBL_MONO, NULL);
         tbl_set_cell_style(t, -1, 3, dpdf_verdict_style(c->va), NULL);
@@ -654,11 +655,11 @@ void dpdf_blk_restricted(dbuilder *B)
         snprintf(p, sizeof p, "%g", b->pitch_in);
         if (b->change != DIF_APPEARED) {
             dpdf_band_text(ta, sizeof ta, &b->a);
-            snprintf(ma, sizeof ma, "%s at %.0f", F(x, "%+.3f", b->a.margin_min), b->a.rpm_worst);
+            snprintf(ma, sizeof ma, "%s at %.0f", dpdf_margin(b->a.margin_min, x, sizeof x), b->a.rpm_worst);
         }
         if (b->change != DIF_VANISHED) {
             dpdf_band_text(tb, sizeof tb, &b->b);
-            snprintf(mb, sizeof mb, "%s at %.0f", F(x, "%+.3f", b->b.margin_min), b->b.rpm_worst);
+            snprintf(mb, sizeof mb, "%s at %.0f", dpdf_margin(b->b.margin_min, x, sizeof x), b->b.rpm_worst);
         }
         const char *row[6] = {p, dif_change_name(b->change), ta, tb, ma, mb};
         rpt_row(R, t, row);
@@ -762,7 +763,7 @@ void dpdf_only_table(dbuilder *B, int k)
         const dif_sidecase *c = &s->cases[idx[i]];
         char x[2][24];
         const char *row[5] = {c->id, c->label, c->as.verdict, F(x[0], "%.2f", c->alt_mpa),
-                              F(x[1], "%+.3f", c->as.margin)};
+                              dpdf_margin(c->as.margin, x[1], sizeof x[1])};
         rpt_row(R, t, row);
         tbl_set_cell_style(t, -1, 0, TBL_MONO, NULL);
         tbl_set_cell_style(t, -1, 2, dpdf_verdict_style(c->as.v), NULL);
@@ -908,7 +909,8 @@ void dpdf_blk_conclusion(dbuilder *B)
                  "both is %s (%s): %s → %s MPa (%s %%), margin %s → %s.",
                  r->a.cases[c->ia].id, r->a.cases[c->ia].label, F(x[0], "%.2f", c->alt_mpa.a),
                  F(x[1], "%.2f", c->alt_mpa.b), F(x[2], "%+.1f", 100 * c->alt_mpa.rel),
-                 F(x[3], "%+.3f", c->margin.a), F(x[4], "%+.3f", c->margin.b));
+                 dpdf_margin(c->margin.a, x[3], sizeof x[3]),
+                 dpdf_margin(c->margin.b, x[4], sizeof x[4]));
     }
     char *wa = dpdf_bands_words(&r->a), *wb = dpdf_bands_words(&r->b);
     if (r->a.nband || r->b.nband)
