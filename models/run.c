@@ -575,6 +575,7 @@ int run_case(sys_model *s, const run_opts *o, run_result *r, tv_err *err)
                 settled = recording = 1;
                 r->converged = 1;
                 r->settle_cycles = cycles;
+                r->omega_settled = mean;
                 r->t_record = t;
                 rec_th10 = y[0];
                 rec_thp0 = out.thetap;

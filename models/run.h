@@ -82,6 +82,8 @@ typedef struct run_result {
     double omega_balance;   /* mean-torque balance speed, rad/s */
     double omega_orbit;     /* mean speed of the rigid periodic orbit, rad/s */
     double omega_start;     /* ω1 at t = 0 */
+    double omega_settled;   /* mean speed of the last cycle of the settling, the one that passed
+                               the steady test (a transient's ramp starts at its end), rad/s */
     int settle_cycles;      /* cycles integrated before the record */
     int converged;          /* steady-state criterion met */
     int quasi_periodic;     /* undamped flexible model: the fluctuation is not required to settle */

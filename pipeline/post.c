@@ -59,27 +59,6 @@ static double rms_dev(const double *v, int n, double mean)
     return sqrt(s / n);
 }
 
-/* worst alternating stress (Pa) of the history tau over a sliding window of one 4π cycle of θ1 */
-static double worst_window(const run_trace *tr, const double *tau)
-{
-    const int n = tr->n;
-    double worst = 0;
-    int j0 = 0;
-    while (j0 < n) {
-        int j1 = j0;
-        double lo = HUGE_VAL, hi = -HUGE_VAL;
-        while (j1 < n && tr->th1[j1] - tr->th1[j0] < CYCLE) {
-            lo = fmin(lo, tau[j1]);
-            hi = fmax(hi, tau[j1]);
-            j1++;
-        }
-        if (j1 >= n) break;
-        worst = fmax(worst, 0.5 * (hi - lo));
-        j0 += (j1 - j0) / 8 + 1;
-    }
-    return worst;
-}
-
 /* the stress sections over samples 0 .. nn−1 (steady) or the whole transient record */
 static int post_sections(const run_trace *tr, int nn, int transient, post_result *p, tv_err *err)
 {
@@ -93,8 +72,11 @@ static int post_sections(const run_trace *tr, int nn, int transient, post_result
         x->min = lo / 1e6;
         x->max = hi / 1e6;
         x->mean = sum / nn / 1e6;
-        x->alt = (transient ? worst_window(tr, tau) : 0.5 * (hi - lo)) / 1e6;
+        x->alt = 0.5 * (hi - lo) / 1e6;
         if (!transient) continue;
+        /* a transient's alternating: its worst 4π cycle, as the case's own (transient.h) */
+        int rw = trn_worst_cycle_alt(tr, tau, &x->alt, err);
+        if (rw) return rw;
         /* the rainflow cycles of this section's history: trn_rainflow on a view whose shear is it */
         run_trace view = *tr;
         view.tau = (double *)tau;
@@ -121,12 +103,8 @@ static int post_transient(const run_result *r, post_result *p, tv_err *err)
     minmax(tr->wp, n, &wlo, &whi);
     p->tr_rpm_min = wlo * RPM;
     p->tr_rpm_max = whi * RPM;
-    p->tr_rpm_start = tr->wp[0] * RPM;
-    p->tr_rpm_end = tr->wp[n - 1] * RPM;
-    p->tr_alt_max = worst_window(tr, tr->tau) / 1e6;
     p->shear_max = p->tr_peak_max;
     p->shear_min = p->tr_peak_min;
-    p->shear_alt = p->tr_alt_max;
     double s = 0;
     for (int i = 0; i < n; i++) s += tr->tau[i];
     p->shear_mean = s / n / 1e6;
@@ -155,7 +133,14 @@ static int post_transient(const run_result *r, post_result *p, tv_err *err)
     p->tr_ramp_end_s = r->t_ramp_end;
     p->tr_hold_s = r->hold_s;
     int rc = trn_cycles(tr, p, err);
-    if (!rc) rc = trn_rainflow(tr, p, err);
+    if (rc) return rc;
+    /* whole-cycle mean speeds at the start (the last settled cycle before the ramp) and the end
+     * (the last whole cycle), and the worst 4π-cycle alternating shear (transient.h) */
+    p->tr_rpm_start = (r->omega_settled > 0 ? r->omega_settled : tr->w1[0]) * RPM;
+    p->tr_rpm_end = p->ncycle > 0 ? p->cyc_rpm[p->ncycle - 1] : tr->w1[n - 1] * RPM;
+    p->tr_alt_max = p->cyc_worst >= 0 ? p->cyc_alt[p->cyc_worst] : 0;
+    p->shear_alt = p->tr_alt_max;
+    rc = trn_rainflow(tr, p, err);
     return rc ? rc : post_sections(tr, n, 1, p, err);
 }
 

@@ -52,6 +52,19 @@ int trn_cycles(const run_trace *tr, post_result *p, tv_err *err)
     return 0;
 }
 
+int trn_worst_cycle_alt(const run_trace *tr, const double *tau, double *alt_mpa, tv_err *err)
+{
+    run_trace view = *tr; /* trn_cycles on a view whose shear is tau */
+    view.tau = (double *)tau;
+    post_result c;
+    memset(&c, 0, sizeof c);
+    int rc = trn_cycles(&view, &c, err);
+    *alt_mpa = !rc && c.cyc_worst >= 0 ? c.cyc_alt[c.cyc_worst] : 0;
+    free(c.cyc_t0), free(c.cyc_t1), free(c.cyc_rpm);
+    free(c.cyc_max), free(c.cyc_min), free(c.cyc_alt);
+    return rc;
+}
+
 typedef struct rf_key {
     long long r, m; /* range and mean in steps, rounded away from zero */
     double count;

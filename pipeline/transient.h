@@ -7,7 +7,14 @@
  * each boundary's time interpolated linearly between the samples around it.  Per cycle: start
  * and end time, mean engine speed 4π / (t_end − t_start), and over its samples the largest and
  * smallest shear and the alternating shear (max − min)/2.  The worst cycle is the one of largest
- * alternating shear (the first of equals).
+ * alternating shear (the first of equals).  That alternating shear, "the worst 4π-cycle
+ * alternating shear", is the one alternating figure of a transient: its table, figures, captions,
+ * result (alternating_max_mpa) and every section's alternating (trn_worst_cycle_alt) are it.  The
+ * rainflow cycles below (and the largest of their mean-corrected amplitudes) are another quantity
+ * and are named so.  The speed at the start is the mean speed of the last settled 4π cycle before
+ * the ramp (run_result.omega_settled), at the end the mean speed of the last whole cycle of the
+ * record (the one the new steady state's test passed on): whole-cycle means comparable with a
+ * steady case's mean speed, not the instantaneous speed of one sample.
  *
  * Rainflow (trn_rainflow): ASTM E1049 rainflow counting of the whole recorded shear history (the
  * torque-plate shear τ = G·R·θ′: the critical section of the limits) from the steady state before
@@ -39,6 +46,11 @@
 /* The per-cycle records of the record tr into p (cyc_* arrays, ncycle, cyc_worst; malloc'd, freed
  * by post_free).  TV_ENOMEM. */
 int trn_cycles(const run_trace *tr, post_result *p, tv_err *err);
+
+/* The worst 4π-cycle alternating shear (MPa) of the history tau (Pa; tr->n samples on tr's θ1
+ * and time) over the same whole cycles as trn_cycles; 0 when the record holds no whole cycle.
+ * TV_ENOMEM. */
+int trn_worst_cycle_alt(const run_trace *tr, const double *tau, double *alt_mpa, tv_err *err);
 
 /* The compacted rainflow cycles of the shear history of tr (Pa) in MPa into p (rf_* arrays, nrf,
  * rf_counted: the summed counts before compaction).  TV_ENOMEM, TV_EINPUT (a non-finite sample). */

@@ -93,6 +93,25 @@ static void test_reaches_new_steady_state(void **state)
                   fabs(last - p->cyc_rpm[p->ncycle - 2]) / last);
     assert_close(last, w_new, 2.5e-3, 0);
     assert_true(fabs(last - p->cyc_rpm[p->ncycle - 2]) / last < 2e-4);
+    /* the speeds the dossier prints at the start and the end are whole-cycle means that match the
+     * steady cases of the two throttles: the end is the last cycle, within 0.25 % of the steady
+     * case at 0.55 (as above); the start the settled cycle before the ramp, within the steady
+     * test's 1e-4 per cycle of the steady case at 0.35 (measured: 2e-5) — not one sample's
+     * instantaneous speed, which swings by the fluctuation (here ±1 %) */
+    st.throttle = 0.35;
+    simcase_out s0;
+    assert_int_equal(simcase_run(ed, &st, NULL, &s0, &err), 0);
+    const double w_old = s0.res.post.mean_rpm;
+    print_message("# start %.2f rev/min (steady case %.2f), end %.2f rev/min (steady case %.2f)\n",
+                  p->tr_rpm_start, w_old, p->tr_rpm_end, w_new);
+    assert_close(p->tr_rpm_start, w_old, 5e-4, 0);
+    assert_close(p->tr_rpm_end, last, 0, 0);
+    assert_close(p->tr_rpm_end, w_new, 2.5e-3, 0);
+    /* one alternating figure: the worst 4π cycle's, for the case and its section (transient.h) */
+    assert_true(p->cyc_worst >= 0);
+    assert_close(p->tr_alt_max, p->cyc_alt[p->cyc_worst], 0, 0);
+    assert_close(res_case_alternating(&so.res), p->cyc_alt[p->cyc_worst], 0, 0);
+    simcase_out_free(&s0);
     assert_close(p->tr_ramp_end_s - p->tr_ramp_start_s, 0.05, 1e-12, 0);
     /* the cycle where the ramp ends is far from the new steady state */
     int k = 0;
