@@ -68,9 +68,10 @@ int trn_miner_assess(const crit_limits *l, const post_result *p, double passages
                      tv_err *err);
 
 /* The transient criterion's verdict into a (crit_assessment): outcome as crit_assess; a case that
- * ran PASSES when fat_miner passes.  alternating_mpa is the worst cycle's alternating shear,
- * allowable_mpa the steady allowable at the record's mean shear (the knee of the curve: a
- * transient whose every cycle stays below it does no damage), and the margin is the damage margin
+ * ran PASSES when fat_miner passes.  alternating_mpa is the worst 4π-cycle alternating shear,
+ * allowable_mpa the steady allowable at the record's mean shear (for reference: the curve's knee
+ * ÷ SF at zero mean; below the knee a cycle does damage when the curve has a second slope k2,
+ * none without one), and the margin is the damage margin
  * D_allow / (D × passages) − 1 = passages allowed / passages − 1 (INFINITY when no cycle does
  * damage, −1 when a cycle lies beyond the curve). */
 void trn_assess(const trn_miner *m, double worst_alt_mpa, double allowable_mpa, crit_assessment *a);

@@ -158,8 +158,9 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
         "table of the transient criterion in the criterion section), slope "
         "k<sub>SN</sub> = %.2f (N ∝ τ<sup>−k</sup>), %s below the knee; each cycle's amplitude "
         "× SF %.2f%s. Damage per passage D = %.3g; %.0f declared passages (the matrix's "
-        "<i>passages</i>) give D × n = %.3g against D<sub>allow</sub> = %.3g: damage ratio %.3g, %s passages allowed, damage margin %s; worst "
-        "equivalent amplitude (× SF) %.2f MPa against the knee %.2f MPa%s: <b>%s</b>.",
+        "<i>passages</i>) give D × n = %.3g against D<sub>allow</sub> = %.3g: damage ratio %.3g, %s passages allowed, damage margin %s; largest "
+        "rainflow amplitude, mean-corrected and × SF, %.2f MPa against the knee %.2f MPa (a "
+        "rainflow cycle, not the worst 4π cycle of the envelope)%s: <b>%s</b>.",
         c->id, l->section[0] ? l->section : "the torque plate", r->post.rf_counted, sn->reduction,
         sn->f_1000, sn->tau_u_mpa, sn->tau_u_from_uts ? " (0.67 × UTS, Shigley Eq. 6-54)" : "",
         sn->tau_1000_mpa, sn->tau_e_mpa, log10(sn->n_knee), sn->k_sn,
@@ -170,6 +171,38 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
         d->d_passage, d->passages, d->d_total, d->d_allow, d->damage_ratio, pa,
         margin_text(ms, sizeof ms, c->a.margin), d->worst_eq_mpa, sn->tau_e_mpa,
         d->cycles_beyond > 0 ? "; cycles beyond the 10³-cycle strength" : "", c->verdict);
+}
+
+/* What the steady allowable drawn on a transient's envelope means on the S–N curve in use (the
+ * transient criterion's, fatigue.h): its knee is met by a cycle's amplitude × SF (mean-corrected
+ * as the limits say), so at zero mean the steady allowable is the knee ÷ SF; below the knee a
+ * cycle does damage when the curve has a second slope k2, none without one.  g_free the result. */
+static char *curve_words(builder *B, const res_case *r, double allowable)
+{
+    trn_miner m;
+    tv_err e = {0};
+    if (res_case_miner(&B->s->lim, r, &m, &e))
+        return g_markup_printf_escaped("no S–N curve: the transient is judged by its worst 4π "
+                                       "cycle against it (%s)", e.msg);
+    const fat_sn *sn = &m.sn;
+    GString *g = g_string_new(NULL);
+    g_string_append_printf(g,
+                           "for reference only: the transient is judged by its Miner damage. The "
+                           "S–N curve's knee τ<sub>e</sub> = %.2f MPa at 10<sup>%.3g</sup> cycles "
+                           "applies to a cycle's amplitude × SF %.2f",
+                           sn->tau_e_mpa, log10(sn->n_knee), sn->safety_factor);
+    if (fabs(sn->tau_e_mpa / sn->safety_factor - allowable) > 0.005)
+        g_string_append_printf(g, " (÷ SF: %.2f MPa at zero mean)",
+                               sn->tau_e_mpa / sn->safety_factor);
+    else
+        g_string_append(g, " (÷ SF: the steady allowable at zero mean)");
+    if (sn->k2 > 0)
+        g_string_append_printf(g,
+                               "; below the knee cycles still do damage, on the second slope "
+                               "k<sub>2</sub> = %.3g (limits.sn_curve)", sn->k2);
+    else
+        g_string_append(g, "; below the knee cycles do no damage (no second slope declared)");
+    return g_string_free(g, FALSE);
 }
 
 /* the per-cycle envelope of a transient against x (cycle mid time or mean speed): alternating
@@ -186,10 +219,10 @@ static int envelope_plot(plot **out, const char *xlabel, const double *x, const 
     if (!rc) rc = plot_line(p, x, alt, (size_t)n, &sa, err);
     if (!rc) rc = plot_line(p, x, pk, (size_t)n, &sp, err);
     char al[64], wt[64];
-    snprintf(al, sizeof al, "allowable %.2f MPa", allowable);
+    snprintf(al, sizeof al, "steady allowable %.2f MPa", allowable);
     plot_style sh = {.color = PLOT_VERMILION, .width = 1.0, .dash = PLOT_DASHED};
     if (!rc && isfinite(allowable)) rc = plot_hline(p, allowable, al, &sh, err);
-    snprintf(wt, sizeof wt, "worst cycle %.2f MPa", alt[worst]);
+    snprintf(wt, sizeof wt, "worst 4π cycle %.2f MPa", alt[worst]);
     if (!rc) rc = plot_annotate(p, x[worst], alt[worst], wt, PLOT_MARK_CIRCLE, PLOT_VERMILION, err);
     if (!rc) plot_set_legend(p, PLOT_LEGEND_BOTTOM_RIGHT);
     if (rc) {
@@ -235,8 +268,8 @@ static void transient_figures(builder *B, const dcase *c, const res_case *r)
     char *cap = g_markup_printf_escaped(
         "%s: (a) propeller speed and (b) shear stress at the torque plate through the throttle "
         "transient %.2f → %.2f, from the steady state before the ramp (%.3f–%.3f s) to the new "
-        "steady state %.3f s after it; peak shear %s / %s MPa, worst 4π window alternating %s MPa "
-        "(dotted: the worst cycle)",
+        "steady state %.3f s after it; peak shear %s / %s MPa, worst 4π-cycle alternating shear %s "
+        "MPa (dotted: that cycle)",
         c->id, c->thr_from, c->thr_to, tr->tr_ramp_start_s, tr->tr_ramp_end_s, tr->tr_hold_s,
         F(pk1, "%.2f", tr->tr_peak_max), F(pk2, "%.2f", tr->tr_peak_min),
         F(alt, "%.2f", tr->tr_alt_max));
@@ -266,14 +299,22 @@ static void transient_figures(builder *B, const dcase *c, const res_case *r)
         plot_free(q[0]);
         plot_free(q[1]);
     } else {
-        char *cap2 = g_markup_printf_escaped(
+        /* the curve's words are markup (subscripts): joined to the escaped parts, not escaped */
+        char *knee = curve_words(B, r, c->plate_allow_mpa);
+        char *c2a = g_markup_printf_escaped(
             "%s: the envelope per 4π engine cycle (%d cycles): alternating shear (max − min)/2 and "
             "peak |shear| of each cycle (c) against the cycle's mid time and (d) against its mean "
-            "engine speed, with the allowable %.2f MPa (the S–N curve's knee: cycles below it do "
-            "no damage). Worst cycle: %.3f–%.3f s at %.0f rev/min, alternating %.2f MPa, peak "
+            "engine speed, with the steady allowable %.2f MPa at the record's mean shear (dashed; ",
+            c->id, nc, c->plate_allow_mpa);
+        char *c2b = g_markup_printf_escaped(
+            "). Worst 4π cycle: %.3f–%.3f s at %.0f rev/min, alternating %.2f MPa, peak "
             "%.2f / %.2f MPa",
-            c->id, nc, c->plate_allow_mpa, tr->cyc_t0[w], tr->cyc_t1[w], tr->cyc_rpm[w],
-            tr->cyc_alt[w], tr->cyc_max[w], tr->cyc_min[w]);
+            tr->cyc_t0[w], tr->cyc_t1[w], tr->cyc_rpm[w], tr->cyc_alt[w], tr->cyc_max[w],
+            tr->cyc_min[w]);
+        char *cap2 = g_strconcat(c2a, knee, c2b, NULL);
+        g_free(c2a);
+        g_free(c2b);
+        g_free(knee);
         rpt_figure_row(&B->R, q, 2, 62, cap2);
         g_free(cap2);
     }
