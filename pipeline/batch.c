@@ -674,18 +674,31 @@ int batch_survey(mx_matrix *m, const char *dir, const batch_opts *o, batch_stats
         c.target_rpm = rr[k];
         added += mx_add_case(m, &c, MX_REFINE) >= 0;
     }
-    /* 14 CFR 33.43(d): the most adverse cylinder (the manifest's findings, from the matrix's
-     * misfire cases) swept over the whole survey range at the survey step */
+    /* 14 CFR 33.43(d): every cylinder the matrix misfires on the certification propeller swept
+     * over the whole survey range at the misfire step, so that the most adverse one (the lowest
+     * margin over all its cases, crit_worst_cylinder) is chosen among equally fine sweeps: the
+     * matrix's own coarse steps (500 rev/min) step over critical speeds 80-200 rev/min apart, and
+     * refining only the one found worst on them would confirm that choice by its finer grid */
     const res_findings *fd = &mf->findings;
+    int cyl_run[65] = {0}, ncyl = 0;
     if (l->misfire_step_rpm > 0 && fd->misfire_cylinder > 0) {
-        for (double r = l->survey_lo_rpm; r <= l->survey_hi_rpm + 1e-6; r += l->misfire_step_rpm) {
-            case_spec c = m->base;
-            c.pitch_in = fd->misfire_pitch_in;
-            c.kind = CASE_RPM;
-            c.throttle = 0;
-            c.target_rpm = r;
-            c.misfire = fd->misfire_cylinder;
-            added_mf += mx_add_case(m, &c, MX_MISFIRE) >= 0;
+        for (int i = 0; i < mf->ncase; i++) {
+            const res_entry *e = &mf->cases[i];
+            if (e->spec.misfire > 0 && e->spec.misfire <= 64 && !e->spec.variation[0] &&
+                fabs(e->spec.pitch_in - fd->misfire_pitch_in) <= 1e-9 && !cyl_run[e->spec.misfire])
+                cyl_run[e->spec.misfire] = 1, ncyl++;
+        }
+        for (int cy = 1; cy <= 64; cy++) {
+            if (!cyl_run[cy]) continue;
+            for (double r = l->survey_lo_rpm; r <= l->survey_hi_rpm + 1e-6; r += l->misfire_step_rpm) {
+                case_spec c = m->base;
+                c.pitch_in = fd->misfire_pitch_in;
+                c.kind = CASE_RPM;
+                c.throttle = 0;
+                c.target_rpm = r;
+                c.misfire = cy;
+                added_mf += mx_add_case(m, &c, MX_MISFIRE) >= 0;
+            }
         }
     }
     g_free(pts);
@@ -693,7 +706,6 @@ int batch_survey(mx_matrix *m, const char *dir, const batch_opts *o, batch_stats
     g_free(rr);
     int added_sens = sens_refine(m, mf); /* each variation's sweep, as the baseline's */
     added += added_sens;
-    int cyl = fd->misfire_cylinder;
     store_rd_free(rd);
     if (added + added_mf == 0) return rc;
     if (!o->quiet && added)
@@ -701,9 +713,10 @@ int batch_survey(mx_matrix *m, const char *dir, const batch_opts *o, batch_stats
                         "%g rev/min; %d of the sensitivity variations)\n",
                 o->prog, added, added == 1 ? "" : "s", l->refine_step_rpm, added_sens);
     if (!o->quiet && added_mf)
-        fprintf(o->log, "%s: cylinder %d is the most adverse to misfire: %d more case%s over the "
-                        "survey range (every %g rev/min)\n",
-                o->prog, cyl, added_mf, added_mf == 1 ? "" : "s", l->misfire_step_rpm);
+        fprintf(o->log, "%s: misfire: %d more case%s over the survey range for each of the %d "
+                        "misfiring cylinder%s (every %g rev/min)\n",
+                o->prog, added_mf, added_mf == 1 ? "" : "s", ncyl, ncyl == 1 ? "" : "s",
+                l->misfire_step_rpm);
     batch_stats s2;
     rc = batch_run(m, dir, o, &s2, err);
     s2.ran += st->ran;

@@ -893,6 +893,26 @@ static void add_reason(res_findings *f, const char *fmt, ...)
     va_end(ap);
 }
 
+int store_misfire_points(const res_manifest *mf, double *pitch_in, crit_mpoint *mp)
+{
+    int nmp = 0;
+    double pitch = *pitch_in;
+    for (int i = 0; i < mf->ncase; i++) {
+        const res_entry *e = &mf->cases[i];
+        if (!e->spec.misfire || e->spec.variation[0] || !e->has_assessment) continue;
+        if (e->spec.kind != CASE_RPM && e->spec.kind != CASE_THROTTLE) continue;
+        if (pitch > 0 && fabs(e->spec.pitch_in - pitch) > 1e-9) continue;
+        /* a target-speed case at its target; a throttle case (full throttle) at the mean speed
+         * it ran at (none when it did not run: its assessment then has no finite margin) */
+        double rpm = e->spec.kind == CASE_RPM ? e->spec.target_rpm : e->mean_rpm;
+        if (!isfinite(rpm)) continue;
+        if (!(pitch > 0)) pitch = e->spec.pitch_in;
+        mp[nmp++] = (crit_mpoint){e->spec.misfire, rpm, e->a};
+    }
+    *pitch_in = pitch;
+    return nmp;
+}
+
 /* the findings of a run (results.h states the rule) */
 static void findings_of(const mx_matrix *m, const res_manifest *mf, res_findings *f)
 {
@@ -907,15 +927,8 @@ static void findings_of(const mx_matrix *m, const res_manifest *mf, res_findings
     }
     /* misfire: the most adverse cylinder on the certification propeller, where it is unsafe */
     crit_mpoint *mp = g_new0(crit_mpoint, mf->ncase + 1);
-    int nmp = 0;
     double pitch = m->limits.cert_pitch_in;
-    for (int i = 0; i < mf->ncase; i++) {
-        const res_entry *e = &mf->cases[i];
-        if (!e->spec.misfire || e->spec.kind != CASE_RPM || !e->has_assessment) continue;
-        if (pitch > 0 && fabs(e->spec.pitch_in - pitch) > 1e-9) continue;
-        if (!(pitch > 0)) pitch = e->spec.pitch_in;
-        mp[nmp++] = (crit_mpoint){e->spec.misfire, e->spec.target_rpm, e->a};
-    }
+    int nmp = store_misfire_points(mf, &pitch, mp);
     f->misfire_cylinder = crit_worst_cylinder(mp, nmp);
     f->misfire_pitch_in = pitch;
     f->misfire_lo_rpm = f->misfire_hi_rpm = NAN;

@@ -257,4 +257,11 @@ typedef struct store_copy {
 int store_rd_copy(const store_rd *r, int i, store_copy *out);
 void store_copy_clear(store_copy *c);
 
+/* The misfire cases of the certification propeller as crit_worst_cylinder's points: every case
+ * with a cylinder not firing that was assessed — target-speed cases at their target speed, throttle
+ * cases (full throttle) at the mean speed they ran at — on *pitch_in (0: the first such case's
+ * pitch, written back).  The sensitivity study's cases are not the survey's.  mp holds mf->ncase
+ * points; returns how many were written. */
+int store_misfire_points(const res_manifest *mf, double *pitch_in, crit_mpoint *mp);
+
 #endif

@@ -7,6 +7,7 @@
 
 #include "criterion.h"
 #include "matrix.h"
+#include "store.h"
 
 #include <glib.h>
 #include <jansson.h>
@@ -273,6 +274,70 @@ static void test_worst_cylinder(void **state)
     assert_int_equal(crit_worst_cylinder(t, 0), 0);
 }
 
+/* The most adverse cylinder over every misfire case of the certification propeller, the
+ * full-throttle ones included (store_misfire_points): the reference survey's shape, allowable
+ * 49.56 MPa.  Cylinder 3's target-speed cases reach 52.78 MPa (margin 49.56/52.78 − 1 = −0.0610),
+ * cylinder 1's only 48.10 (+0.0304), but cylinder 1 at full throttle runs at 4718.1 rev/min with
+ * 53.86 MPa (−0.0798): it decides.  Without its throttle case cylinder 3 would be chosen (the
+ * old rule's answer); a case on another pitch and a sensitivity variation are not points, an
+ * unreachable target-speed case is one (for the bands) without a finite margin, which
+ * crit_worst_cylinder passes over. */
+static void test_worst_cylinder_full_throttle(void **state)
+{
+    (void)state;
+    crit_limits l;
+    memset(&l, 0, sizeof l);
+    l.allowable_mpa = 49.56;
+    static const struct {
+        int cyl, kind;
+        double pitch, rpm, mean, alt;
+    } P[] = {{1, CASE_RPM, 6, 4300, 4300, 48.10},       {1, CASE_THROTTLE, 6, 0, 4718.1, 53.86},
+             {2, CASE_RPM, 6, 4800, 4800, 47.56},       {2, CASE_THROTTLE, 6, 0, 4841.8, 48.77},
+             {3, CASE_RPM, 6, 4550, 4550, 52.78},       {3, CASE_THROTTLE, 6, 0, 4610.0, 53.02},
+             {2, CASE_RPM, 8, 4000, 4000, 70.0},        {2, CASE_RPM, 6, 4300, 4300, 70.0},
+             {1, CASE_RPM, 6, 5300, NAN, 0}};
+    const int n = (int)(sizeof P / sizeof P[0]);
+    res_manifest mf;
+    memset(&mf, 0, sizeof mf);
+    res_entry e[9];
+    memset(e, 0, sizeof e);
+    for (int i = 0; i < n; i++) {
+        e[i].spec.misfire = P[i].cyl;
+        e[i].spec.kind = P[i].kind;
+        e[i].spec.pitch_in = P[i].pitch;
+        e[i].spec.target_rpm = P[i].rpm;
+        e[i].mean_rpm = P[i].mean;
+        e[i].has_assessment = 1;
+        crit_assess(&l, P[i].alt > 0 ? CRIT_RAN : CRIT_NOT_REACHED, P[i].alt, &e[i].a);
+    }
+    snprintf(e[7].spec.variation, sizeof e[7].spec.variation, "zeta-0.01");
+    mf.cases = e;
+    mf.ncase = n;
+    crit_mpoint mp[9];
+    double pitch = 6;
+    int nmp = store_misfire_points(&mf, &pitch, mp);
+    assert_int_equal(nmp, 7);
+    assert_close(pitch, 6, 0, 0);
+    assert_true(!isfinite(mp[6].a.margin));
+    assert_close(mp[1].rpm, 4718.1, 0, 0);             /* a throttle case at its mean speed */
+    assert_close(mp[1].a.margin, 49.56 / 53.86 - 1, 1e-12, 0);
+    assert_int_equal(crit_worst_cylinder(mp, nmp), 1);
+    /* the same without the full-throttle cases: cylinder 3, the target-speed cases' worst */
+    for (int i = 0; i < n; i++)
+        if (P[i].kind == CASE_THROTTLE) e[i].has_assessment = 0;
+    nmp = store_misfire_points(&mf, &pitch, mp);
+    assert_int_equal(nmp, 4);
+    assert_int_equal(crit_worst_cylinder(mp, nmp), 3);
+    /* no certification pitch given: the first case's */
+    pitch = 0;
+    e[6].has_assessment = 1;
+    e[0].spec.pitch_in = 8; /* now cylinder 1 at 4300 and the 8 in case stand on 8 in */
+    nmp = store_misfire_points(&mf, &pitch, mp);
+    assert_close(pitch, 8, 0, 0);
+    assert_int_equal(nmp, 2);
+    assert_int_equal(crit_worst_cylinder(mp, nmp), 2);
+}
+
 /* the shipped survey's sources fit the criterion's text fields (CRIT_SRC): none is cut */
 static void test_sources_fit(void **state)
 {
@@ -304,6 +369,7 @@ int main(void)
         cmocka_unit_test(test_refinement),
         cmocka_unit_test(test_widen_merge),
         cmocka_unit_test(test_worst_cylinder),
+        cmocka_unit_test(test_worst_cylinder_full_throttle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
