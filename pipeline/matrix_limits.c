@@ -25,9 +25,9 @@
  *                                                     crit_widen_merge)
  *     refine_step_rpm: 10                             refine the sweep around every crossing of
  *                                                     the allowable (extra cases, cached)
- *     misfire_step_rpm: 50                            the most adverse misfiring cylinder (found
- *                                                     from the matrix's misfires: cases) swept
- *                                                     idle .. survey top at this step
+ *     misfire_step_rpm: 50                            every misfiring cylinder of the matrix's
+ *                                                     misfires: swept idle .. survey top at this
+ *                                                     step before the most adverse is chosen
  *     sn_curve:                                       the transient criterion's S–N curve
  *       strength_1000: {value: 0.9, source: ...}      τ_1000 / τ_u at 10³ cycles (fatigue.h)
  *       knee_cycles: {value: 1.0e7, source: ...}      where the curve meets the endurance limit

@@ -374,6 +374,7 @@ static const tpl_opt O_CASE_PAGES[] = {
     {"ids", TPL_OPT_TEXTS, OPT_AT(ids), 0, 0, 0, NULL, "case id"},
     {"worst_per_pitch", TPL_OPT_BOOL, OPT_AT(sel_worst), 0, 0, 0, NULL, NULL},
     {"restricted", TPL_OPT_BOOL, OPT_AT(sel_restricted), 0, 0, 0, NULL, NULL},
+    {"worst_per_cylinder", TPL_OPT_BOOL, OPT_AT(sel_worst_cyl), 0, 0, 0, NULL, NULL},
     {"not_pass", TPL_OPT_BOOL, OPT_AT(sel_not_pass), 0, 0, 0, NULL, NULL},
     {NULL}};
 static const tpl_opt O_HISTORIES[] = {

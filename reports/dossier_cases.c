@@ -159,8 +159,8 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
         "k<sub>SN</sub> = %.2f (N ∝ τ<sup>−k</sup>), %s below the knee; each cycle's amplitude "
         "× SF %.2f%s. Damage per passage D = %.3g; %.0f declared passages (the matrix's "
         "<i>passages</i>) give D × n = %.3g against D<sub>allow</sub> = %.3g: damage ratio %.3g, %s passages allowed, damage margin %s; largest "
-        "rainflow amplitude, mean-corrected and × SF, %.2f MPa against the knee %.2f MPa (a "
-        "rainflow cycle, not the worst 4π cycle of the envelope)%s: <b>%s</b>.",
+        "rainflow amplitude%s × SF %.2f MPa against the knee %.2f MPa (a rainflow cycle, "
+        "not the worst 4π cycle of the envelope)%s: <b>%s</b>.",
         c->id, l->section[0] ? l->section : "the torque plate", r->post.rf_counted, sn->reduction,
         sn->f_1000, sn->tau_u_mpa, sn->tau_u_from_uts ? " (0.67 × UTS, Shigley Eq. 6-54)" : "",
         sn->tau_1000_mpa, sn->tau_e_mpa, log10(sn->n_knee), sn->k_sn,
@@ -169,7 +169,9 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
             ? " on the Goodman line with its mean"
             : " (no mean-stress correction, as the steady criterion)",
         d->d_passage, d->passages, d->d_total, d->d_allow, d->damage_ratio, pa,
-        margin_text(ms, sizeof ms, c->a.margin), d->worst_eq_mpa, sn->tau_e_mpa,
+        margin_text(ms, sizeof ms, c->a.margin),
+        l->mean_stress == CRIT_MEAN_GOODMAN ? " (mean-corrected)" : "", d->worst_eq_mpa,
+        sn->tau_e_mpa,
         d->cycles_beyond > 0 ? "; cycles beyond the 10³-cycle strength" : "", c->verdict);
 }
 
@@ -185,6 +187,7 @@ static char *curve_words(builder *B, const res_case *r, double allowable)
         return g_markup_printf_escaped("no S–N curve: the transient is judged by its worst 4π "
                                        "cycle against it (%s)", e.msg);
     const fat_sn *sn = &m.sn;
+    const int goodman = B->s->lim.mean_stress == CRIT_MEAN_GOODMAN;
     GString *g = g_string_new(NULL);
     g_string_append_printf(g,
                            "for reference only: the transient is judged by its Miner damage. The "
@@ -192,10 +195,11 @@ static char *curve_words(builder *B, const res_case *r, double allowable)
                            "applies to a cycle's amplitude × SF %.2f",
                            sn->tau_e_mpa, log10(sn->n_knee), sn->safety_factor);
     if (fabs(sn->tau_e_mpa / sn->safety_factor - allowable) > 0.005)
-        g_string_append_printf(g, " (÷ SF: %.2f MPa at zero mean)",
-                               sn->tau_e_mpa / sn->safety_factor);
+        g_string_append_printf(g, " (÷ SF: %.2f MPa%s)", sn->tau_e_mpa / sn->safety_factor,
+                               goodman ? " at zero mean" : "");
     else
-        g_string_append(g, " (÷ SF: the steady allowable at zero mean)");
+        g_string_append_printf(g, " (÷ SF: the steady allowable%s)",
+                               goodman ? " at zero mean" : "");
     if (sn->k2 > 0)
         g_string_append_printf(g,
                                "; below the knee cycles still do damage, on the second slope "
@@ -254,7 +258,7 @@ static void transient_figures(builder *B, const dcase *c, const res_case *r)
     char wl[64] = "";
     if (nc > 0 && w >= 0) {
         double tm = 0.5 * (tr->cyc_t0[w] + tr->cyc_t1[w]);
-        snprintf(wl, sizeof wl, "worst cycle %.3f s", tm);
+        snprintf(wl, sizeof wl, "worst 4π cycle %.3f s", tm);
         plot_style st = {.color = PLOT_VERMILION, .width = 0.8, .dash = PLOT_DOTTED};
         for (int k = 0; k < 2 && !B->R.rc; k++)
             B->R.rc = plot_vline(p[k], tm, k ? NULL : wl, &st, B->R.err);
@@ -304,8 +308,9 @@ static void transient_figures(builder *B, const dcase *c, const res_case *r)
         char *c2a = g_markup_printf_escaped(
             "%s: the envelope per 4π engine cycle (%d cycles): alternating shear (max − min)/2 and "
             "peak |shear| of each cycle (c) against the cycle's mid time and (d) against its mean "
-            "engine speed, with the steady allowable %.2f MPa at the record's mean shear (dashed; ",
-            c->id, nc, c->plate_allow_mpa);
+            "engine speed, with the steady allowable %.2f MPa%s (dashed; ",
+            c->id, nc, c->plate_allow_mpa,
+            B->s->lim.mean_stress == CRIT_MEAN_GOODMAN ? " at the record's mean shear" : "");
         char *c2b = g_markup_printf_escaped(
             "). Worst 4π cycle: %.3f–%.3f s at %.0f rev/min, alternating %.2f MPa, peak "
             "%.2f / %.2f MPa",
@@ -468,6 +473,19 @@ void dos_blk_case_pages(builder *B, const tpl_block *b)
                 if (s->c[i].band == k + 1 && (w < 0 || s->c[i].a.margin < s->c[w].a.margin)) w = i;
             if (w >= 0) sel[w] = 1;
         }
+    if (op->sel_worst_cyl) /* each misfiring cylinder's lowest-margin case, on each pitch */
+        for (int i = 0; i < s->ncase; i++) {
+            const dcase *c = &s->c[i];
+            if (!c->misfire || !isfinite(c->a.margin)) continue;
+            int w = i;
+            for (int j = 0; j < s->ncase; j++) {
+                const dcase *o = &s->c[j];
+                if (o->misfire == c->misfire && fabs(o->pitch - c->pitch) <= 1e-9 &&
+                    isfinite(o->a.margin) && o->a.margin < s->c[w].a.margin)
+                    w = j;
+            }
+            sel[w] = 1;
+        }
     /* explicit ids that are not in the store are said so, not dropped silently */
     for (int k = 0; op->ids && op->ids[k]; k++) {
         int found = 0;
@@ -607,6 +625,70 @@ static int normal_twin(const dos_store *s, const dcase *c)
     return -1;
 }
 
+/* a misfire case's speed: a target-speed case's target, a throttle case's mean speed */
+static double misfire_rpm(const dcase *c)
+{
+    return !strcmp(c->kind, "rpm") ? c->target_rpm : c->mean_rpm;
+}
+
+/* The selection rule in words and, per cylinder run, its lowest margin and where, and whether
+ * each of its exceedances lies inside the avoid range (the most adverse cylinder's widened bands):
+ * the range that range avoids must cover every cylinder's, not only the chosen one's. */
+static void misfire_rule_text(builder *B, const res_findings *fd)
+{
+    const dos_store *s = B->s;
+    GString *g = g_string_new(NULL);
+    for (int cy = 1; cy <= 64; cy++) {
+        int worst = -1, nex = 0, nout = 0, nrun = 0;
+        double out_lo = INFINITY, out_hi = -INFINITY;
+        for (int i = 0; i < s->ncase; i++) {
+            const dcase *c = &s->c[i];
+            if (c->misfire != cy || fabs(c->pitch - fd->misfire_pitch_in) > 1e-9 ||
+                !isfinite(c->a.margin))
+                continue;
+            nrun++;
+            if (worst < 0 || c->a.margin < s->c[worst].a.margin) worst = i;
+            if (c->a.margin >= 0) continue;
+            nex++;
+            double r = misfire_rpm(c);
+            int inside = 0;
+            for (int k = 0; k < fd->nmisfire_band; k++)
+                inside |= r >= fd->misfire_band[k].rpm_lo_w - 1e-6 &&
+                          (fd->misfire_band[k].hi_open || r <= fd->misfire_band[k].rpm_hi_w + 1e-6);
+            if (!inside) nout++, out_lo = fmin(out_lo, r), out_hi = fmax(out_hi, r);
+        }
+        if (worst < 0) continue;
+        const dcase *w = &s->c[worst];
+        char ms[32], how[32];
+        if (!strcmp(w->kind, "rpm"))
+            snprintf(how, sizeof how, "target speed");
+        else if (w->throttle_set >= 1)
+            snprintf(how, sizeof how, "full throttle");
+        else
+            snprintf(how, sizeof how, "throttle %.2f", w->throttle_set);
+        g_string_append_printf(g, "%scylinder %d: %d cases, lowest margin %s at %.0f rev/min (%s)",
+                               g->len ? "; " : "", cy, nrun, margin_text(ms, sizeof ms, w->a.margin),
+                               misfire_rpm(w), how);
+        if (nex && !nout)
+            g_string_append_printf(g, ", its %d exceedance%s inside the avoid range", nex,
+                                   nex == 1 ? "" : "s");
+        else if (nout)
+            g_string_append_printf(g, ", %d of its %d exceedances (%.0f–%.0f rev/min) OUTSIDE the "
+                                      "avoid range",
+                                   nout, nex, out_lo, out_hi);
+        else
+            g_string_append(g, ", no exceedance");
+    }
+    rpt_para(&B->R,
+             "Selection rule: the most adverse cylinder is the one whose misfire cases — every "
+             "target-speed case (the matrix's, then each cylinder swept over the survey range at "
+             "%g rev/min) and each throttle case (full throttle, at the speed it runs at) — reach "
+             "the lowest margin of safety (a tie goes to the lower mean margin). The avoid range "
+             "is the most adverse cylinder's widened range above; per cylinder: %s.",
+             s->lim.misfire_step_rpm, g->str);
+    g_string_free(g, TRUE);
+}
+
 void dos_blk_misfires(builder *B, const tpl_block *b)
 {
     const dos_bopt *op = b->opts;
@@ -648,6 +730,7 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
                  g->str, fd->nmisfire_band ? ": steady operation with a misfiring cylinder must "
                                              "avoid that range." : "");
         g_string_free(g, TRUE);
+        misfire_rule_text(B, fd);
     }
     const char *heads[] = {"Case",
                            "Cylinder misfiring",

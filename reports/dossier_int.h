@@ -110,6 +110,7 @@ typedef struct dos_bopt {
                             throttle 1, misfire 2, transient 3, extra 4) */
     int sel_worst;       /* the lowest-margin speed-sweep case of each pitch */
     int sel_restricted;  /* the lowest-margin case of each restricted band */
+    int sel_worst_cyl;   /* the lowest-margin misfire case of each misfiring cylinder and pitch */
     int sel_not_pass;    /* every case whose verdict is not PASS */
     char **ids;          /* explicit ids (NULL-terminated; NULL = none) */
     int rows;            /* summary-table: DOS_ROWS_* */

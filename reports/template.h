@@ -32,7 +32,8 @@
  *       blocks:                              optional: names, or one-key maps with options
  *         - survey-range
  *         - case-pages: {kinds: [throttle, misfire, transient, extra], worst_per_pitch: true,
- *                        restricted: true, ids: [p6-n4000]}
+ *                        restricted: true, worst_per_cylinder: true,
+ *                        ids: [p6-n4000]}
  *
  * A block's options are checked against its spec (tpl_opt: name, type, allowed values or range,
  * default); a block may also accept one word instead of a mapping (TPL_OPT_WORD: case-pages: all).

@@ -214,10 +214,11 @@ sections:
   - title: "Appendix: misfire case pages"
     page_break: true
     text: |
-      One page per misfire case run: the speed fluctuation and the shear stress over one 4π cycle
-      with the cylinder not firing, and their order spectra.
+      One page per misfiring cylinder, its case of lowest margin (every misfire case is in the
+      misfire table): the speed fluctuation and the shear stress over one 4π cycle with the
+      cylinder not firing, and their order spectra.
     blocks:
-      - case-pages: {kinds: [misfire]}
+      - case-pages: {worst_per_cylinder: true}
 
   - title: "Appendix: input files"
     page_break: true

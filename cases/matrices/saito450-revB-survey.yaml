@@ -191,8 +191,9 @@ limits:
       confirmed by the rig's frequency survey)
   refine_step_rpm: 10
   # 14 CFR 33.43(d): the survey repeated with the most adverse cylinder not firing, to establish
-  # the conditions of safe operation: every cylinder is run at 500 rev/min steps (misfires: below),
-  # the most adverse one then over the whole survey range at the survey's 50 rev/min (CS-E 340)
+  # the conditions of safe operation: every cylinder is run at 500 rev/min steps and at full
+  # throttle (misfires: below), then every one over the whole survey range at the survey's 50
+  # rev/min (CS-E 340); the most adverse is the one of lowest margin over all its cases
   misfire_step_rpm: 50
   # The certification propeller: the 24 x 6 in propeller of the endurance test; every rated point is
   # run on it and judged (substantiated / not substantiated / not reachable).  The 4 in and 8 in
