@@ -1,6 +1,7 @@
 /* dossier_cases: the case pages of the dossier (one page per selected case, its full result read
  * again from the store), the transients and the misfires. */
 #include "dossier_int.h"
+#include "run.h"
 
 /* ------------------------------------------------------------------ case pages */
 
@@ -524,6 +525,70 @@ void dos_blk_case_pages(builder *B, const tpl_block *b)
     g_free(sel);
 }
 
+/* the steady throttle case (no misfire) of the transient's pitch and model at throttle thr, -1 none */
+static int steady_at(const dos_store *s, const dcase *tc, double thr)
+{
+    for (int i = 0; i < s->ncase; i++) {
+        const dcase *o = &s->c[i];
+        if (!strcmp(o->kind, "throttle") && !o->misfire && fabs(o->pitch - tc->pitch) <= 1e-9 &&
+            !strcmp(o->model, tc->model) && fabs(o->throttle_set - thr) <= 1e-9 &&
+            !strcmp(o->status, "ok"))
+            return i;
+    }
+    return -1;
+}
+
+/* Each transient's start and end speed against the steady case of the same throttle, where the
+ * survey has one: the end rule (within 0.2 % of the new setting's steady speed, by the rigid orbit)
+ * checked against the flexible steady case the survey ran. */
+static void transient_vs_steady(builder *B)
+{
+    const dos_store *s = B->s;
+    run_opts ro; /* the end rule's tolerance: the run's (models/run.h) */
+    run_opts_default(&ro);
+    const double tol = ro.transient_speed_tol;
+    GString *g = g_string_new(NULL), *beyond = g_string_new(NULL);
+    int none = 0;
+    for (int i = 0; i < s->ncase; i++) {
+        const dcase *c = &s->c[i];
+        if (strcmp(c->kind, "transient") || !c->r || strcmp(c->status, "ok") || !c->r->has_post)
+            continue;
+        const post_result *p = &c->r->post;
+        const double thr[2] = {c->thr_from, c->thr_to}, v[2] = {p->tr_rpm_start, p->tr_rpm_end};
+        for (int k = 0; k < 2; k++) {
+            int j = steady_at(s, c, thr[k]);
+            if (j < 0) {
+                none++;
+                continue;
+            }
+            double w = s->c[j].mean_rpm;
+            if (k && fabs(v[k] - w) > tol * w)
+                g_string_append_printf(beyond, "%s%s", beyond->len ? ", " : "", c->id);
+            g_string_append_printf(g, "%s%s %s at %.0f rev/min, %+.2f %% from %s (%.0f rev/min, "
+                                      "throttle %.3g)",
+                                   g->len ? "; " : "", c->id, k ? "ends" : "starts", v[k],
+                                   100 * (v[k] - w) / w, s->c[j].id, w, thr[k]);
+        }
+    }
+    char rule[200] = "";
+    if (g->len && beyond->len)
+        snprintf(rule, sizeof rule, ". Beyond the end rule's %.2g %% of the steady case: %s",
+                 100 * tol, beyond->str);
+    else if (g->len)
+        snprintf(rule, sizeof rule, ". Every end compared lies within the end rule's %.2g %%",
+                 100 * tol);
+    if (g->len || none)
+        rpt_para(&B->R,
+                 "Start and end against the steady cases of the same throttle: %s%s%s.",
+                 g->len ? g->str : "none of the transients' throttles has a steady case",
+                 g->len && none ? "; the other settings have no steady throttle case in the "
+                                  "survey (a target-speed case runs at a trimmed throttle)"
+                                : "",
+                 rule);
+    g_string_free(g, TRUE);
+    g_string_free(beyond, TRUE);
+}
+
 void dos_blk_transients(builder *B, const tpl_block *b)
 {
     const dos_bopt *op = b->opts;
@@ -542,8 +607,8 @@ void dos_blk_transients(builder *B, const tpl_block *b)
                            "Throttle",
                            "Ramp / hold (s)",
                            "Speed start → end (rev/min)",
-                           "Worst cycle: t (s), speed (rev/min)",
-                           "τ<sub>alt</sub> worst cycle / peak |τ| (MPa)",
+                           "Worst 4π cycle: t (s), speed (rev/min)",
+                           "τ<sub>alt</sub> worst 4π cycle / peak |τ| (MPa)",
                            "D per passage",
                            "Passages: declared / allowed",
                            "D·n / D<sub>allow</sub>",
@@ -551,8 +616,10 @@ void dos_blk_transients(builder *B, const tpl_block *b)
     static const double W[10] = {24, 17, 12, 18, 20, 17, 17, 20, 12, 13};
     tbl *t = rpt_table_w(
         &B->R, 10,
-        "Throttle transients, each from steady state to the new steady state: the worst 4π cycle "
-        "(largest alternating shear) with its time and mean engine speed, and the transient "
+        "Throttle transients, each from steady state to the new steady state (speeds: whole-cycle "
+        "means, at the start the settled cycle before the ramp, at the end the last cycle): the "
+        "worst 4π cycle (largest alternating shear) with its time and mean engine speed, and the "
+        "transient "
         "criterion — Miner damage D of the rainflow cycles of the shear history per passage, for "
         "the declared passages n, against D<sub>allow</sub> = 0.3 (PASS at D·n/D<sub>allow</sub> "
         "≤ 1 with no cycle beyond the S–N curve)",
@@ -598,6 +665,7 @@ void dos_blk_transients(builder *B, const tpl_block *b)
         dos_case_row(B, t, c, cells, 9);
     }
     rpt_table_done(&B->R, t);
+    transient_vs_steady(B);
     if (!op->histories) return;
     for (int i = 0; i < s->ncase && !B->R.rc; i++) {
         const dcase *c = &s->c[i];
