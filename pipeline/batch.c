@@ -713,8 +713,8 @@ int batch_survey(mx_matrix *m, const char *dir, const batch_opts *o, batch_stats
                         "%g rev/min; %d of the sensitivity variations)\n",
                 o->prog, added, added == 1 ? "" : "s", l->refine_step_rpm, added_sens);
     if (!o->quiet && added_mf)
-        fprintf(o->log, "%s: misfire: %d more case%s over the survey range for each of the %d "
-                        "misfiring cylinder%s (every %g rev/min)\n",
+        fprintf(o->log, "%s: misfire: %d more case%s, the %d misfiring cylinder%s each over the "
+                        "survey range (every %g rev/min)\n",
                 o->prog, added_mf, added_mf == 1 ? "" : "s", ncyl, ncyl == 1 ? "" : "s",
                 l->misfire_step_rpm);
     batch_stats s2;

@@ -41,6 +41,12 @@ void mx_case_hash(const json_t *engine_data, const char (*polar_sha256)[65], int
         json_object_set_new(h, "polar_sha256", a);
     }
     json_object_set(h, "case", (json_t *)case_json);
+    /* a transient's recorded numbers are its post-processing's too (transient.h): revision 2 has
+     * whole-cycle start and end speeds and the worst 4π cycle's alternating shear, so a transient
+     * cached before reruns (about 1 s each) instead of showing the old figures */
+    const char *kind = json_string_value(json_object_get(case_json, "kind"));
+    if (kind && !strcmp(kind, "transient"))
+        json_object_set_new(h, "transient_post_rev", json_integer(2));
     base_json_sha256(h, out);
     json_decref(h);
 }
