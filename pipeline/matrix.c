@@ -41,14 +41,22 @@ void mx_case_hash(const json_t *engine_data, const char (*polar_sha256)[65], int
         json_object_set_new(h, "polar_sha256", a);
     }
     json_object_set(h, "case", (json_t *)case_json);
-    /* a transient's recorded numbers are its post-processing's too (transient.h): revision 2 has
-     * whole-cycle start and end speeds and the worst 4π cycle's alternating shear, so a transient
-     * cached before reruns (about 1 s each) instead of showing the old figures */
-    const char *kind = json_string_value(json_object_get(case_json, "kind"));
-    if (kind && !strcmp(kind, "transient"))
-        json_object_set_new(h, "transient_post_rev", json_integer(2));
     base_json_sha256(h, out);
     json_decref(h);
+}
+
+/* A case's content hash (mx_case_hash of its spec).  A transient's recorded numbers are its
+ * post-processing's too (transient.h): revision 2 has whole-cycle start and end speeds and the
+ * worst 4π cycle's alternating shear, so a transient cached before reruns (1-4 s each) instead
+ * of showing the old figures. */
+static void case_hash(const mx_matrix *m, mx_case *c)
+{
+    const engine_bem *b = m->engine->bem;
+    json_t *cj = res_spec_json(&c->spec);
+    if (c->spec.kind == CASE_TRANSIENT) json_object_set_new(cj, "transient_post_rev", json_integer(2));
+    mx_case_hash(m->engine->data, b ? b->polar_sha256 : NULL, b ? b->npolar : 0, cj, TV_VERSION,
+                 c->hash);
+    json_decref(cj);
 }
 
 int mx_find(const mx_matrix *m, const char *id)
@@ -501,11 +509,7 @@ int mx_add_case(mx_matrix *m, const case_spec *cs, mx_group g)
     c.spec = *cs;
     gen_id(c.id, sizeof c.id, cs, m->base.model);
     if (mx_find(m, c.id) >= 0 || m->ncase >= MX_MAX_CASES) return -1;
-    const engine_bem *b = m->engine->bem;
-    json_t *cj = res_spec_json(&c.spec);
-    mx_case_hash(m->engine->data, b ? b->polar_sha256 : NULL, b ? b->npolar : 0, cj, TV_VERSION,
-                 c.hash);
-    json_decref(cj);
+    case_hash(m, &c);
     m->cases = g_renew(mx_case, m->cases, (gsize)m->ncase + 1);
     m->cases[m->ncase] = c;
     m->count[g]++;
@@ -1062,13 +1066,9 @@ done:
         m->nmeas = (int)L.meas->len;
         m->meas = (mx_measurement *)g_array_free(L.meas, FALSE);
         L.meas = NULL;
-        const engine_bem *b = m->engine->bem;
         for (int i = 0; i < m->ncase; i++) {
             mx_case *c = &m->cases[i];
-            json_t *cj = res_spec_json(&c->spec);
-            mx_case_hash(m->engine->data, b ? b->polar_sha256 : NULL, b ? b->npolar : 0, cj,
-                         TV_VERSION, c->hash);
-            json_decref(cj);
+            case_hash(m, c);
             m->count[c->group]++;
         }
         sens_expand(m); /* the variations' copies of the certification propeller's sweep */

@@ -160,7 +160,8 @@ int mx_find(const mx_matrix *m, const char *id);
 void mx_keep_cases(mx_matrix *m, const int *keep, int n);
 
 /* SHA-256 of the canonical JSON (base.h) of {tool_version, engine, polar_sha256 (npolar > 0),
- * case}.  out: 65 bytes. */
+ * case}.  out: 65 bytes.  A matrix case's case JSON is res_spec_json of its spec, a transient's
+ * with "transient_post_rev" added (the revision of its post-processing, transient.h). */
 void mx_case_hash(const json_t *engine_data, const char (*polar_sha256)[65], int npolar,
                   const json_t *case_json, const char *tool_version, char out[65]);
 
