@@ -1,6 +1,7 @@
 /* dossier_cases: the case pages of the dossier (one page per selected case, its full result read
  * again from the store), the transients and the misfires. */
 #include "dossier_int.h"
+#include "run.h"
 
 /* ------------------------------------------------------------------ case pages */
 
@@ -158,8 +159,9 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
         "table of the transient criterion in the criterion section), slope "
         "k<sub>SN</sub> = %.2f (N ∝ τ<sup>−k</sup>), %s below the knee; each cycle's amplitude "
         "× SF %.2f%s. Damage per passage D = %.3g; %.0f declared passages (the matrix's "
-        "<i>passages</i>) give D × n = %.3g against D<sub>allow</sub> = %.3g: damage ratio %.3g, %s passages allowed, damage margin %s; worst "
-        "equivalent amplitude (× SF) %.2f MPa against the knee %.2f MPa%s: <b>%s</b>.",
+        "<i>passages</i>) give D × n = %.3g against D<sub>allow</sub> = %.3g: damage ratio %.3g, %s passages allowed, damage margin %s; largest "
+        "rainflow amplitude%s × SF %.2f MPa against the knee %.2f MPa (a rainflow cycle, "
+        "not the worst 4π cycle of the envelope)%s: <b>%s</b>.",
         c->id, l->section[0] ? l->section : "the torque plate", r->post.rf_counted, sn->reduction,
         sn->f_1000, sn->tau_u_mpa, sn->tau_u_from_uts ? " (0.67 × UTS, Shigley Eq. 6-54)" : "",
         sn->tau_1000_mpa, sn->tau_e_mpa, log10(sn->n_knee), sn->k_sn,
@@ -168,8 +170,44 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
             ? " on the Goodman line with its mean"
             : " (no mean-stress correction, as the steady criterion)",
         d->d_passage, d->passages, d->d_total, d->d_allow, d->damage_ratio, pa,
-        margin_text(ms, sizeof ms, c->a.margin), d->worst_eq_mpa, sn->tau_e_mpa,
+        margin_text(ms, sizeof ms, c->a.margin),
+        l->mean_stress == CRIT_MEAN_GOODMAN ? " (mean-corrected)" : "", d->worst_eq_mpa,
+        sn->tau_e_mpa,
         d->cycles_beyond > 0 ? "; cycles beyond the 10³-cycle strength" : "", c->verdict);
+}
+
+/* What the steady allowable drawn on a transient's envelope means on the S–N curve in use (the
+ * transient criterion's, fatigue.h): its knee is met by a cycle's amplitude × SF (mean-corrected
+ * as the limits say), so at zero mean the steady allowable is the knee ÷ SF; below the knee a
+ * cycle does damage when the curve has a second slope k2, none without one.  g_free the result. */
+static char *curve_words(builder *B, const res_case *r, double allowable)
+{
+    trn_miner m;
+    tv_err e = {0};
+    if (res_case_miner(&B->s->lim, r, &m, &e))
+        return g_markup_printf_escaped("no S–N curve: the transient is judged by its worst 4π "
+                                       "cycle against it (%s)", e.msg);
+    const fat_sn *sn = &m.sn;
+    const int goodman = B->s->lim.mean_stress == CRIT_MEAN_GOODMAN;
+    GString *g = g_string_new(NULL);
+    g_string_append_printf(g,
+                           "for reference only: the transient is judged by its Miner damage. The "
+                           "S–N curve's knee τ<sub>e</sub> = %.2f MPa at 10<sup>%.3g</sup> cycles "
+                           "applies to a cycle's amplitude × SF %.2f",
+                           sn->tau_e_mpa, log10(sn->n_knee), sn->safety_factor);
+    if (fabs(sn->tau_e_mpa / sn->safety_factor - allowable) > 0.005)
+        g_string_append_printf(g, " (÷ SF: %.2f MPa%s)", sn->tau_e_mpa / sn->safety_factor,
+                               goodman ? " at zero mean" : "");
+    else
+        g_string_append_printf(g, " (÷ SF: the steady allowable%s)",
+                               goodman ? " at zero mean" : "");
+    if (sn->k2 > 0)
+        g_string_append_printf(g,
+                               "; below the knee cycles still do damage, on the second slope "
+                               "k<sub>2</sub> = %.3g (limits.sn_curve)", sn->k2);
+    else
+        g_string_append(g, "; below the knee cycles do no damage (no second slope declared)");
+    return g_string_free(g, FALSE);
 }
 
 /* the per-cycle envelope of a transient against x (cycle mid time or mean speed): alternating
@@ -186,10 +224,10 @@ static int envelope_plot(plot **out, const char *xlabel, const double *x, const 
     if (!rc) rc = plot_line(p, x, alt, (size_t)n, &sa, err);
     if (!rc) rc = plot_line(p, x, pk, (size_t)n, &sp, err);
     char al[64], wt[64];
-    snprintf(al, sizeof al, "allowable %.2f MPa", allowable);
+    snprintf(al, sizeof al, "steady allowable %.2f MPa", allowable);
     plot_style sh = {.color = PLOT_VERMILION, .width = 1.0, .dash = PLOT_DASHED};
     if (!rc && isfinite(allowable)) rc = plot_hline(p, allowable, al, &sh, err);
-    snprintf(wt, sizeof wt, "worst cycle %.2f MPa", alt[worst]);
+    snprintf(wt, sizeof wt, "worst 4π cycle %.2f MPa", alt[worst]);
     if (!rc) rc = plot_annotate(p, x[worst], alt[worst], wt, PLOT_MARK_CIRCLE, PLOT_VERMILION, err);
     if (!rc) plot_set_legend(p, PLOT_LEGEND_BOTTOM_RIGHT);
     if (rc) {
@@ -221,7 +259,7 @@ static void transient_figures(builder *B, const dcase *c, const res_case *r)
     char wl[64] = "";
     if (nc > 0 && w >= 0) {
         double tm = 0.5 * (tr->cyc_t0[w] + tr->cyc_t1[w]);
-        snprintf(wl, sizeof wl, "worst cycle %.3f s", tm);
+        snprintf(wl, sizeof wl, "worst 4π cycle %.3f s", tm);
         plot_style st = {.color = PLOT_VERMILION, .width = 0.8, .dash = PLOT_DOTTED};
         for (int k = 0; k < 2 && !B->R.rc; k++)
             B->R.rc = plot_vline(p[k], tm, k ? NULL : wl, &st, B->R.err);
@@ -235,8 +273,8 @@ static void transient_figures(builder *B, const dcase *c, const res_case *r)
     char *cap = g_markup_printf_escaped(
         "%s: (a) propeller speed and (b) shear stress at the torque plate through the throttle "
         "transient %.2f → %.2f, from the steady state before the ramp (%.3f–%.3f s) to the new "
-        "steady state %.3f s after it; peak shear %s / %s MPa, worst 4π window alternating %s MPa "
-        "(dotted: the worst cycle)",
+        "steady state %.3f s after it; peak shear %s / %s MPa, worst 4π-cycle alternating shear %s "
+        "MPa (dotted: that cycle)",
         c->id, c->thr_from, c->thr_to, tr->tr_ramp_start_s, tr->tr_ramp_end_s, tr->tr_hold_s,
         F(pk1, "%.2f", tr->tr_peak_max), F(pk2, "%.2f", tr->tr_peak_min),
         F(alt, "%.2f", tr->tr_alt_max));
@@ -266,14 +304,23 @@ static void transient_figures(builder *B, const dcase *c, const res_case *r)
         plot_free(q[0]);
         plot_free(q[1]);
     } else {
-        char *cap2 = g_markup_printf_escaped(
+        /* the curve's words are markup (subscripts): joined to the escaped parts, not escaped */
+        char *knee = curve_words(B, r, c->plate_allow_mpa);
+        char *c2a = g_markup_printf_escaped(
             "%s: the envelope per 4π engine cycle (%d cycles): alternating shear (max − min)/2 and "
             "peak |shear| of each cycle (c) against the cycle's mid time and (d) against its mean "
-            "engine speed, with the allowable %.2f MPa (the S–N curve's knee: cycles below it do "
-            "no damage). Worst cycle: %.3f–%.3f s at %.0f rev/min, alternating %.2f MPa, peak "
+            "engine speed, with the steady allowable %.2f MPa%s (dashed; ",
+            c->id, nc, c->plate_allow_mpa,
+            B->s->lim.mean_stress == CRIT_MEAN_GOODMAN ? " at the record's mean shear" : "");
+        char *c2b = g_markup_printf_escaped(
+            "). Worst 4π cycle: %.3f–%.3f s at %.0f rev/min, alternating %.2f MPa, peak "
             "%.2f / %.2f MPa",
-            c->id, nc, c->plate_allow_mpa, tr->cyc_t0[w], tr->cyc_t1[w], tr->cyc_rpm[w],
-            tr->cyc_alt[w], tr->cyc_max[w], tr->cyc_min[w]);
+            tr->cyc_t0[w], tr->cyc_t1[w], tr->cyc_rpm[w], tr->cyc_alt[w], tr->cyc_max[w],
+            tr->cyc_min[w]);
+        char *cap2 = g_strconcat(c2a, knee, c2b, NULL);
+        g_free(c2a);
+        g_free(c2b);
+        g_free(knee);
         rpt_figure_row(&B->R, q, 2, 62, cap2);
         g_free(cap2);
     }
@@ -427,6 +474,19 @@ void dos_blk_case_pages(builder *B, const tpl_block *b)
                 if (s->c[i].band == k + 1 && (w < 0 || s->c[i].a.margin < s->c[w].a.margin)) w = i;
             if (w >= 0) sel[w] = 1;
         }
+    if (op->sel_worst_cyl) /* each misfiring cylinder's lowest-margin case, on each pitch */
+        for (int i = 0; i < s->ncase; i++) {
+            const dcase *c = &s->c[i];
+            if (!c->misfire || !isfinite(c->a.margin)) continue;
+            int w = i;
+            for (int j = 0; j < s->ncase; j++) {
+                const dcase *o = &s->c[j];
+                if (o->misfire == c->misfire && fabs(o->pitch - c->pitch) <= 1e-9 &&
+                    isfinite(o->a.margin) && o->a.margin < s->c[w].a.margin)
+                    w = j;
+            }
+            sel[w] = 1;
+        }
     /* explicit ids that are not in the store are said so, not dropped silently */
     for (int k = 0; op->ids && op->ids[k]; k++) {
         int found = 0;
@@ -465,6 +525,70 @@ void dos_blk_case_pages(builder *B, const tpl_block *b)
     g_free(sel);
 }
 
+/* the steady throttle case (no misfire) of the transient's pitch and model at throttle thr, -1 none */
+static int steady_at(const dos_store *s, const dcase *tc, double thr)
+{
+    for (int i = 0; i < s->ncase; i++) {
+        const dcase *o = &s->c[i];
+        if (!strcmp(o->kind, "throttle") && !o->misfire && fabs(o->pitch - tc->pitch) <= 1e-9 &&
+            !strcmp(o->model, tc->model) && fabs(o->throttle_set - thr) <= 1e-9 &&
+            !strcmp(o->status, "ok"))
+            return i;
+    }
+    return -1;
+}
+
+/* Each transient's start and end speed against the steady case of the same throttle, where the
+ * survey has one: the end rule (within 0.2 % of the new setting's steady speed, by the rigid orbit)
+ * checked against the flexible steady case the survey ran. */
+static void transient_vs_steady(builder *B)
+{
+    const dos_store *s = B->s;
+    run_opts ro; /* the end rule's tolerance: the run's (models/run.h) */
+    run_opts_default(&ro);
+    const double tol = ro.transient_speed_tol;
+    GString *g = g_string_new(NULL), *beyond = g_string_new(NULL);
+    int none = 0;
+    for (int i = 0; i < s->ncase; i++) {
+        const dcase *c = &s->c[i];
+        if (strcmp(c->kind, "transient") || !c->r || strcmp(c->status, "ok") || !c->r->has_post)
+            continue;
+        const post_result *p = &c->r->post;
+        const double thr[2] = {c->thr_from, c->thr_to}, v[2] = {p->tr_rpm_start, p->tr_rpm_end};
+        for (int k = 0; k < 2; k++) {
+            int j = steady_at(s, c, thr[k]);
+            if (j < 0) {
+                none++;
+                continue;
+            }
+            double w = s->c[j].mean_rpm;
+            if (k && fabs(v[k] - w) > tol * w)
+                g_string_append_printf(beyond, "%s%s", beyond->len ? ", " : "", c->id);
+            g_string_append_printf(g, "%s%s %s at %.0f rev/min, %+.2f %% from %s (%.0f rev/min, "
+                                      "throttle %.3g)",
+                                   g->len ? "; " : "", c->id, k ? "ends" : "starts", v[k],
+                                   100 * (v[k] - w) / w, s->c[j].id, w, thr[k]);
+        }
+    }
+    char rule[200] = "";
+    if (g->len && beyond->len)
+        snprintf(rule, sizeof rule, ". Beyond the end rule's %.2g %% of the steady case: %s",
+                 100 * tol, beyond->str);
+    else if (g->len)
+        snprintf(rule, sizeof rule, ". Every end compared lies within the end rule's %.2g %%",
+                 100 * tol);
+    if (g->len || none)
+        rpt_para(&B->R,
+                 "Start and end against the steady cases of the same throttle: %s%s%s.",
+                 g->len ? g->str : "none of the transients' throttles has a steady case",
+                 g->len && none ? "; the other settings have no steady throttle case in the "
+                                  "survey (a target-speed case runs at a trimmed throttle)"
+                                : "",
+                 rule);
+    g_string_free(g, TRUE);
+    g_string_free(beyond, TRUE);
+}
+
 void dos_blk_transients(builder *B, const tpl_block *b)
 {
     const dos_bopt *op = b->opts;
@@ -483,8 +607,8 @@ void dos_blk_transients(builder *B, const tpl_block *b)
                            "Throttle",
                            "Ramp / hold (s)",
                            "Speed start → end (rev/min)",
-                           "Worst cycle: t (s), speed (rev/min)",
-                           "τ<sub>alt</sub> worst cycle / peak |τ| (MPa)",
+                           "Worst 4π cycle: t (s), speed (rev/min)",
+                           "τ<sub>alt</sub> worst 4π cycle / peak |τ| (MPa)",
                            "D per passage",
                            "Passages: declared / allowed",
                            "D·n / D<sub>allow</sub>",
@@ -492,8 +616,10 @@ void dos_blk_transients(builder *B, const tpl_block *b)
     static const double W[10] = {24, 17, 12, 18, 20, 17, 17, 20, 12, 13};
     tbl *t = rpt_table_w(
         &B->R, 10,
-        "Throttle transients, each from steady state to the new steady state: the worst 4π cycle "
-        "(largest alternating shear) with its time and mean engine speed, and the transient "
+        "Throttle transients, each from steady state to the new steady state (speeds: whole-cycle "
+        "means, at the start the settled cycle before the ramp, at the end the last cycle): the "
+        "worst 4π cycle (largest alternating shear) with its time and mean engine speed, and the "
+        "transient "
         "criterion — Miner damage D of the rainflow cycles of the shear history per passage, for "
         "the declared passages n, against D<sub>allow</sub> = 0.3 (PASS at D·n/D<sub>allow</sub> "
         "≤ 1 with no cycle beyond the S–N curve)",
@@ -539,6 +665,7 @@ void dos_blk_transients(builder *B, const tpl_block *b)
         dos_case_row(B, t, c, cells, 9);
     }
     rpt_table_done(&B->R, t);
+    transient_vs_steady(B);
     if (!op->histories) return;
     for (int i = 0; i < s->ncase && !B->R.rc; i++) {
         const dcase *c = &s->c[i];
@@ -564,6 +691,70 @@ static int normal_twin(const dos_store *s, const dcase *c)
             return i;
     }
     return -1;
+}
+
+/* a misfire case's speed: a target-speed case's target, a throttle case's mean speed */
+static double misfire_rpm(const dcase *c)
+{
+    return !strcmp(c->kind, "rpm") ? c->target_rpm : c->mean_rpm;
+}
+
+/* The selection rule in words and, per cylinder run, its lowest margin and where, and whether
+ * each of its exceedances lies inside the avoid range (the most adverse cylinder's widened bands):
+ * the range that range avoids must cover every cylinder's, not only the chosen one's. */
+static void misfire_rule_text(builder *B, const res_findings *fd)
+{
+    const dos_store *s = B->s;
+    GString *g = g_string_new(NULL);
+    for (int cy = 1; cy <= 64; cy++) {
+        int worst = -1, nex = 0, nout = 0, nrun = 0;
+        double out_lo = INFINITY, out_hi = -INFINITY;
+        for (int i = 0; i < s->ncase; i++) {
+            const dcase *c = &s->c[i];
+            if (c->misfire != cy || fabs(c->pitch - fd->misfire_pitch_in) > 1e-9 ||
+                !isfinite(c->a.margin))
+                continue;
+            nrun++;
+            if (worst < 0 || c->a.margin < s->c[worst].a.margin) worst = i;
+            if (c->a.margin >= 0) continue;
+            nex++;
+            double r = misfire_rpm(c);
+            int inside = 0;
+            for (int k = 0; k < fd->nmisfire_band; k++)
+                inside |= r >= fd->misfire_band[k].rpm_lo_w - 1e-6 &&
+                          (fd->misfire_band[k].hi_open || r <= fd->misfire_band[k].rpm_hi_w + 1e-6);
+            if (!inside) nout++, out_lo = fmin(out_lo, r), out_hi = fmax(out_hi, r);
+        }
+        if (worst < 0) continue;
+        const dcase *w = &s->c[worst];
+        char ms[32], how[32];
+        if (!strcmp(w->kind, "rpm"))
+            snprintf(how, sizeof how, "target speed");
+        else if (w->throttle_set >= 1)
+            snprintf(how, sizeof how, "full throttle");
+        else
+            snprintf(how, sizeof how, "throttle %.2f", w->throttle_set);
+        g_string_append_printf(g, "%scylinder %d: %d cases, lowest margin %s at %.0f rev/min (%s)",
+                               g->len ? "; " : "", cy, nrun, margin_text(ms, sizeof ms, w->a.margin),
+                               misfire_rpm(w), how);
+        if (nex && !nout)
+            g_string_append_printf(g, ", its %d exceedance%s inside the avoid range", nex,
+                                   nex == 1 ? "" : "s");
+        else if (nout)
+            g_string_append_printf(g, ", %d of its %d exceedances (%.0f–%.0f rev/min) OUTSIDE the "
+                                      "avoid range",
+                                   nout, nex, out_lo, out_hi);
+        else
+            g_string_append(g, ", no exceedance");
+    }
+    rpt_para(&B->R,
+             "Selection rule: the most adverse cylinder is the one whose misfire cases — every "
+             "target-speed case (the matrix's, then each cylinder swept over the survey range at "
+             "%g rev/min) and each throttle case (full throttle, at the speed it runs at) — reach "
+             "the lowest margin of safety (a tie goes to the lower mean margin). The avoid range "
+             "is the most adverse cylinder's widened range above; per cylinder: %s.",
+             s->lim.misfire_step_rpm, g->str);
+    g_string_free(g, TRUE);
 }
 
 void dos_blk_misfires(builder *B, const tpl_block *b)
@@ -607,6 +798,7 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
                  g->str, fd->nmisfire_band ? ": steady operation with a misfiring cylinder must "
                                              "avoid that range." : "");
         g_string_free(g, TRUE);
+        misfire_rule_text(B, fd);
     }
     const char *heads[] = {"Case",
                            "Cylinder misfiring",
