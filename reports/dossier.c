@@ -14,7 +14,7 @@
 
 unsigned dos_verdict_style(const dcase *c)
 {
-    if (!strcmp(c->verdict, CRIT_PASS)) return TBL_PASS;
+    if (!strcmp(c->verdict, CRIT_PASS) || !strcmp(c->verdict, DOS_MISFIRE_WITHIN)) return TBL_PASS;
     if (!strcmp(c->verdict, CRIT_UNREACHABLE)) return TBL_WARN | TBL_BOLD;
     return TBL_FAIL;
 }
@@ -252,7 +252,11 @@ static void fill_values(builder *B, const char *finding)
     int pass, fail, failed, unr, pend;
     dos_store_counts(s, &pass, &fail, &failed, &unr, &pend);
     rpt_put(&B->R, "summary.total", "%d", s->ncase);
-    rpt_put(&B->R, "summary.ok", "%d", pass + fail);
+    int mwithin, mexceeds;
+    dos_store_misfire_counts(s, &mwithin, &mexceeds);
+    rpt_put(&B->R, "summary.ok", "%d", pass + fail + mwithin + mexceeds);
+    rpt_put(&B->R, "summary.misfire_within", "%d", mwithin);
+    rpt_put(&B->R, "summary.misfire_exceeds", "%d", mexceeds);
     rpt_put(&B->R, "summary.failed", "%d", failed);
     rpt_put(&B->R, "summary.unreachable", "%d", unr);
     rpt_put(&B->R, "summary.pending", "%d", pend);
@@ -438,8 +442,10 @@ static const tpl_key KEYS[] = {
     {"summary.failed", "cases that failed to run"},
     {"summary.unreachable", "cases outside what the engine can reach"},
     {"summary.pending", "cases not run yet (an incomplete store)"},
-    {"summary.pass", "cases with a PASS verdict"},
-    {"summary.fail", "cases with a FAIL verdict"},
+    {"summary.pass", "cases with a PASS verdict (every cylinder firing)"},
+    {"summary.fail", "cases with a FAIL verdict (every cylinder firing)"},
+    {"summary.misfire_within", "misfire cases within the allowable (14 CFR 33.43(d): no PASS)"},
+    {"summary.misfire_exceeds", "misfire cases exceeding the allowable (no FAIL)"},
     {"survey.title", "Torsional vibration survey, or Frequency-domain screening survey (matrix kind harmonic)"},
     {"survey.method", "how the cases are computed, in words (a nonlinear time-domain model, or the screening method)"},
     {"survey.cases", "what kinds of cases the survey holds, in words"},

@@ -47,12 +47,18 @@ const char *dos_store_dir(const dos_store *s);
 /* The store's reader (pipeline/store.h), e.g. for its damaged files (store_rd_damage). */
 typedef struct store_rd store_rd;
 const store_rd *dos_store_reader(const dos_store *s);
-/* Verdict counts over every case: pass, fail, failed (to run), unreachable, pending. */
+/* Verdict counts: pass and fail over the cases run with every cylinder firing (the 33.43(b)
+ * finding); failed (to run), unreachable and pending over every case.  A misfire case that ran is
+ * no PASS or FAIL (14 CFR 33.43(d): (b) need not be met with a cylinder not firing; the case
+ * establishes the conditions of safe operation): dos_store_misfire_counts counts it, its verdict
+ * reads DOS_MISFIRE_WITHIN or DOS_MISFIRE_EXCEEDS.  pass + fail + failed + unreachable + pending
+ * + within + exceeds = the number of cases. */
 void dos_store_counts(const dos_store *s, int *pass, int *fail, int *failed, int *unreachable,
                       int *pending);
-/* the PASS and FAIL cases among those run with a cylinder misfiring (a failure condition assessed
- * on its own, 14 CFR 33.43(d)); the tallies of dos_store_counts include them */
-void dos_store_misfire_counts(const dos_store *s, int *pass, int *fail);
+#define DOS_MISFIRE_WITHIN "within allowable"
+#define DOS_MISFIRE_EXCEEDS "exceeds allowable"
+/* the misfire cases that ran: within the allowable, exceeding it */
+void dos_store_misfire_counts(const dos_store *s, int *within, int *exceeds);
 
 /* Blade-element propeller data (one per pitch), computed by the caller from the engine file. */
 typedef struct dos_prop_pitch {

@@ -566,6 +566,22 @@ static int normal_twin(const dos_store *s, const dcase *c)
     return -1;
 }
 
+/* like with like for a throttle case: the steady target-speed case of the same pitch and model
+ * firing normally whose mean speed is nearest the misfire case's, -1 */
+static int normal_at_speed(const dos_store *s, const dcase *c)
+{
+    int best = -1;
+    for (int i = 0; i < s->ncase && isfinite(c->mean_rpm); i++) {
+        const dcase *o = &s->c[i];
+        if (o->misfire || fabs(o->pitch - c->pitch) > 1e-9 || strcmp(o->kind, "rpm") ||
+            strcmp(o->model, c->model) || strcmp(o->status, "ok") || !isfinite(o->mean_rpm))
+            continue;
+        if (best < 0 || fabs(o->mean_rpm - c->mean_rpm) < fabs(s->c[best].mean_rpm - c->mean_rpm))
+            best = i;
+    }
+    return best;
+}
+
 void dos_blk_misfires(builder *B, const tpl_block *b)
 {
     const dos_bopt *op = b->opts;
@@ -617,10 +633,12 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
                            "Firing normally τ<sub>alt</sub> (MPa)",
                            "MS",
                            "Verdict"};
-    static const double W[9] = {32.5, 18, 11, 21, 14.5, 13, 20, 13, 27};
+    static const double W[9] = {29.5, 17.5, 10.5, 21, 13.5, 12.5, 20, 14, 31.5}; /* "exceeds allowable" */
     tbl *t = rpt_table_w(&B->R, 9,
-                     "Single-cylinder misfire: the cylinder does not fire; beside it the same "
-                     "operating point with every cylinder firing",
+                     "Single-cylinder misfire: the cylinder does not fire; beside it every "
+                     "cylinder firing at the same speed — the case of the same target speed, or, "
+                     "for a throttle case (whose speed the misfire lowers), the steady case nearest "
+                     "its mean speed, with that case's speed",
                      heads, "lrrrrrrrl", W);
     for (int i = 0; i < s->ncase && t; i++) {
         const dcase *c = &s->c[i];
@@ -639,8 +657,12 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
         else
             snprintf(c4, sizeof c4, "—");
         F(c5, "%.2f", c->a.alternating_mpa);
-        int tw = normal_twin(s, c);
+        int tw = strcmp(c->kind, "rpm") ? normal_at_speed(s, c) : normal_twin(s, c);
         F(c6, "%.2f", tw >= 0 ? s->c[tw].a.alternating_mpa : NAN);
+        if (tw >= 0 && strcmp(c->kind, "rpm")) {
+            size_t len = strlen(c6);
+            snprintf(c6 + len, sizeof c6 - len, " at %.0f", s->c[tw].mean_rpm);
+        }
         F(c7, "%+.3f", c->a.margin);
         const char *cells[] = {c->id, c1, c2, c3, c4, c5, c6, c7, c->verdict};
         dos_case_row(B, t, c, cells, 8);

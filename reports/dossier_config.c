@@ -337,7 +337,7 @@ const res_doc *dos_engine_data(const builder *B)
 void dos_blk_conf_engine(builder *B)
 {
     const res_doc *e = dos_engine_data(B);
-    const char *keys[] = {"Engine", "Revision", "File", "SHA-256", "Description"};
+    const char *keys[] = {"Engine and propeller", "Revision", "File", "SHA-256", "Description"};
     const char *vals[] = {rpt_get("engine.name", &B->R), rpt_get("engine.revision", &B->R),
                           rpt_get("engine.path", &B->R), rpt_get("engine.sha256", &B->R),
                           rpt_get("engine.description", &B->R)};

@@ -73,13 +73,11 @@ void dos_blk_document_control(builder *B)
     char *tool = g_strdup_printf(
         "results: tvcert %s; dossier: tvcert %s",
         s->mf->tool_version, TV_VERSION);
-    int mpass, mfail;
-    dos_store_misfire_counts(s, &mpass, &mfail);
-    char *mis = mpass + mfail ? g_strdup_printf("; of these with a cylinder misfiring: %d PASS, "
-                                                "%d FAIL", mpass, mfail)
-                              : g_strdup("");
-    char *cases = g_strdup_printf("%d: %d PASS, %d FAIL, %d FAILED-TO-RUN, %d UNREACHABLE%s%s%s",
-                                  s->ncase, pass, fail, failed, unr, mis, pend ? ", pending " : "",
+    char *mis = dos_misfire_tally(s);
+    char *cases = g_strdup_printf("%d: %d PASS, %d FAIL with every cylinder firing, %d "
+                                  "FAILED-TO-RUN, %d UNREACHABLE%s%s%s%s",
+                                  s->ncase, pass, fail, failed, unr, mis ? "; " : "",
+                                  mis ? mis : "", pend ? ", pending " : "",
                                   pend ? "(the run is incomplete)" : "");
     g_free(mis);
     const char *nmodes = rpt_get("model.modes", &B->R);
@@ -88,7 +86,7 @@ void dos_blk_document_control(builder *B)
                                   nmodes && !strcmp(nmodes, "1") ? "" : "s",
                                   (char *)rpt_get("model.zeta_fundamental", &B->R));
     char *tplv = g_strdup_printf("%s (%s)", B->R.t->name, B->R.t->path);
-    const char *keys[] = {"Report number", "Title",         "Engine",       "Engine file",
+    const char *keys[] = {"Report number", "Title",         "Engine and propeller", "Engine file",
                           "Survey matrix", "Date of issue", "Tool version", "Model",
                           "Cases",         "Store",         "Template",     "Inputs id"};
     const char *vals[] = {rpt_get("report.number", &B->R),
@@ -146,15 +144,19 @@ void dos_blk_survey_range(builder *B)
     F(a, "%.0f", l->idle_rpm);
     F(b, "%.0f", l->max_continuous_rpm);
     F(c, "%.0f", l->takeoff_rpm);
-    const char *r1[] = {"Idle", a, "survey matrix (rated speeds)"};
-    const char *r2[] = {"Maximum continuous", b, "survey matrix"};
-    const char *r3[] = {"Take-off", c, "survey matrix"};
+    /* the ratings are the matrix's declaration; say when its source calls them assumed */
+    const char *src = strstr(l->rated_source, "assum") ? "assumed ratings (declared in the survey "
+                                                         "matrix)"
+                                                       : "declared in the survey matrix";
+    const char *r1[] = {"Idle", a, src};
+    const char *r2[] = {"Maximum continuous", b, src};
+    const char *r3[] = {"Take-off", c, src};
     rpt_row(&B->R, t, r1);
     rpt_row(&B->R, t, r2);
     rpt_row(&B->R, t, r3);
     if (l->overspeed_rpm > 0) {
         F(d, "%.0f", l->overspeed_rpm);
-        const char *r4[] = {"Maximum overspeed", d, "survey matrix"};
+        const char *r4[] = {"Maximum overspeed", d, src};
         rpt_row(&B->R, t, r4);
     } else {
         const char *r4[] = {"Maximum overspeed", "—", "survey matrix: none declared"};
@@ -216,8 +218,14 @@ void dos_blk_survey_range(builder *B)
             smin, smax, pl, nsweep, nthr, nthr == 1 ? "" : "s", nmis, nmis == 1 ? "" : "s", ntr,
             ntr == 1 ? "" : "s", nex, nex == 1 ? "" : "s", s->ncase,
             (smin > l->survey_lo_rpm + 0.5 || smax < l->survey_hi_rpm - 0.5)
-                ? "The sweep does NOT cover the whole 33.43 survey range."
-                : "The sweep covers the whole 33.43 survey range.");
+                ? "The sweep's target speeds do NOT span the whole 33.43 survey range."
+                : "The sweep's target speeds span the whole 33.43 survey range; a speed counts as "
+                  "covered where a propeller's steady cases reach it.");
+    char cov[400];
+    if (nsweep) {
+        dos_range_coverage(s, cov, sizeof cov);
+        rpt_para(&B->R, "%s", cov);
+    }
     else
         rpt_para(&B->R,
              "The matrix has no speed sweep: %d throttle, %d misfire, %d transient and %d further "
@@ -517,14 +525,16 @@ void dos_blk_compliance(builder *B)
     int pass, fail, failed, unr, pend;
     dos_store_counts(s, &pass, &fail, &failed, &unr, &pend);
     char m[32], m2[160];
+    char *mis = dos_misfire_tally(s);
     rpt_para(&B->R,
          "The survey of the %s, revision %s, with the matrix %s comprises %d case%s for the survey "
-         "range %.0f–%.0f rev/min at %s pitch: %d PASS, %d FAIL, %d FAILED-TO-RUN, %d "
-         "UNREACHABLE%s.",
+         "range %.0f–%.0f rev/min at %s pitch: %d PASS, %d FAIL with every cylinder firing, %d "
+         "FAILED-TO-RUN, %d UNREACHABLE%s%s%s.",
          (char *)rpt_get("engine.name", &B->R), (char *)rpt_get("engine.revision", &B->R),
          (char *)rpt_get("matrix.name", &B->R), s->ncase, s->ncase == 1 ? "" : "s", l->survey_lo_rpm,
          l->survey_hi_rpm, (char *)rpt_get("pitches.list", &B->R), pass, fail, failed, unr,
-         pend ? " and some PENDING" : "");
+         pend ? " and some PENDING" : "", mis ? "; " : "", mis ? mis : "");
+    g_free(mis);
     if (failed || pend) {
         GString *g = g_string_new(NULL);
         int k = 0;
@@ -586,11 +596,20 @@ void dos_blk_compliance(builder *B)
         const dcase *c = &s->c[i];
         if (c->a.v != CRIT_V_FAIL || dos_in_survey(s, c->mean_rpm) || c->mean_rpm < l->survey_lo_rpm)
             continue;
-        rpt_para(&B->R,
-             "%s runs at %.0f rev/min, above the survey range and the rated take-off speed of %.0f "
-             "rev/min, and fails there: with %g in pitch the throttle must be limited so that the "
-             "rated speeds are not exceeded.",
-             c->id, c->mean_rpm, l->takeoff_rpm, c->pitch);
+        if (fabs(c->pitch - l->cert_pitch_in) < 1e-9 || !(l->cert_pitch_in > 0))
+            rpt_para(&B->R,
+                 "%s runs at %.0f rev/min, above the survey range and the rated take-off speed of "
+                 "%.0f rev/min, and fails there: with the %g in propeller the throttle must be "
+                 "limited so that the rated speeds are not exceeded.",
+                 c->id, c->mean_rpm, l->takeoff_rpm, c->pitch);
+        else /* a load bracket is no propeller the engine operates with: nothing to limit */
+            rpt_para(&B->R,
+                 "%s runs at %.0f rev/min, above the survey range and the rated take-off speed of "
+                 "%.0f rev/min, and fails there. The %g in pitch is a load bracket of the survey, "
+                 "not an operating propeller: this shows that a propeller as light would overspeed "
+                 "the engine at full throttle into stresses above the allowable, which the "
+                 "certification propeller (%g in) does not reach.",
+                 c->id, c->mean_rpm, l->takeoff_rpm, c->pitch, l->cert_pitch_in);
     }
     if (unr)
         rpt_para(&B->R,

@@ -205,7 +205,20 @@ void dos_blk_freq_vs_angle(builder *B);
 void dos_blk_mode_shapes(builder *B, const tpl_block *b);
 void dos_blk_campbell(builder *B, const tpl_block *b);
 void dos_blk_critical_speeds(builder *B);
+/* dossier_summary.c: whether the survey range is covered, by one rule: a speed of it is covered
+ * when a surveyed propeller's steady normal-operation cases reach it (the certification propeller
+ * to its full-throttle speed, a lighter load bracket above); the statement in buf (e.g. "The
+ * survey range 1800–6050 rev/min is covered to 5857 rev/min (its full-throttle speed) by the
+ * certification propeller (6 in); above, by the 4 in load bracket, …: MS −0.047 at 6050
+ * rev/min (p4-n6050)."). 1 covered, 0 not. */
+int dos_range_coverage(const dos_store *s, char *buf, size_t cap);
 /* dossier_results.c */
+/* The misfire cases' result apart from the PASS/FAIL tally (14 CFR 33.43(d)), e.g. "73 cases with
+ * a cylinder misfiring (14 CFR 33.43(d), not in the PASS/FAIL tally): 68 within the allowable, 5
+ * exceed it; avoid 4220 rev/min and above with a cylinder misfiring" (the widened ranges of the
+ * run's misfire finding; "and above" when a range is open at the highest speed run); NULL when no
+ * misfire case ran.  Caller g_free()s. */
+char *dos_misfire_tally(const dos_store *s);
 void dos_blk_summary_table(builder *B, const tpl_block *b);
 void dos_blk_stress_vs_speed(builder *B, const tpl_block *b);
 void dos_blk_order_stress_vs_speed(builder *B, const tpl_block *b);

@@ -110,11 +110,13 @@ int dos_job_run(const dos_job *j)
     int pages = 0, pass, fail, failed, unr, pend;
     doc_page_count(d, &pages, &err);
     dos_store_counts(s, &pass, &fail, &failed, &unr, &pend);
+    int mwithin, mexceeds;
+    dos_store_misfire_counts(s, &mwithin, &mexceeds);
     if (!quiet)
-        printf("%s: %d pages, %d cases (%d PASS, %d FAIL, %d FAILED-TO-RUN, %d UNREACHABLE%s), "
-               "template %s, %.1f s\n",
+        printf("%s: %d pages, %d cases (%d PASS, %d FAIL, %d FAILED-TO-RUN, %d UNREACHABLE%s; "
+               "misfiring %d within, %d exceeding the allowable), template %s, %.1f s\n",
                pdf, pages, dos_store_ncases(s), pass, fail, failed, unr,
-               pend ? ", some PENDING" : "", t->name, (double)(g_get_monotonic_time() - t0) / 1e6);
+               pend ? ", some PENDING" : "", mwithin, mexceeds, t->name, (double)(g_get_monotonic_time() - t0) / 1e6);
     rc = dos_store_complete(s) && !ndamage ? 0 : 1;
     if (!dos_store_complete(s))
         fprintf(stderr,

@@ -28,20 +28,75 @@ static void throttle_text(const dcase *c, char *buf, size_t cap)
         snprintf(buf, cap, "—");
 }
 
+char *dos_misfire_tally(const dos_store *s)
+{
+    int within, exceeds;
+    dos_store_misfire_counts(s, &within, &exceeds);
+    if (within + exceeds == 0) return NULL;
+    const res_findings *fd = &s->mf->findings;
+    GString *g = g_string_new(NULL);
+    g_string_append_printf(g,
+                           "%d case%s with a cylinder misfiring (14 CFR 33.43(d): not in the "
+                           "PASS/FAIL tally): %d within the allowable, %d exceed%s it",
+                           within + exceeds, within + exceeds == 1 ? "" : "s", within, exceeds,
+                           exceeds == 1 ? "s" : "");
+    for (int k = 0; k < fd->nmisfire_band; k++) { /* widened: tachometer, frequency margins */
+        const crit_band *x = &fd->misfire_band[k];
+        if (x->hi_open) /* it exceeds up to the highest speed run: no upper end is known */
+            g_string_append_printf(g, "%s%.0f rev/min and above", k ? ", " : "; avoid ",
+                                   x->rpm_lo_w);
+        else
+            g_string_append_printf(g, "%s%.0f–%.0f rev/min", k ? ", " : "; avoid ", x->rpm_lo_w,
+                                   x->rpm_hi_w);
+    }
+    if (fd->nmisfire_band) g_string_append(g, " with a cylinder misfiring");
+    return g_string_free(g, FALSE);
+}
+
+/* "§N Title", the level-1 section of the template holding the summary table of every case
+ * (counted as the document numbers its level-1 headings); "" when the template has none */
+static void full_table_ref(const builder *B, char *buf, size_t cap)
+{
+    const tpl_template *t = B->R.t;
+    buf[0] = '\0';
+    int n1 = 0, top = -1;
+    for (int i = 0; i < t->nsec; i++) {
+        if (t->sec[i].level == 1) n1++, top = i;
+        for (int k = 0; k < t->sec[i].nblocks; k++) {
+            const tpl_block *x = &t->sec[i].blocks[k];
+            if (top < 0 || !x->spec || strcmp(x->spec->name, "summary-table") ||
+                ((const dos_bopt *)x->opts)->rows != DOS_ROWS_ALL)
+                continue;
+            char *title = rpt_expand((rpt *)&B->R, t->sec[top].title, "see");
+            snprintf(buf, cap, "§%d %s", n1, title ? title : "");
+            g_free(title);
+            return;
+        }
+    }
+}
+
 void dos_blk_summary_table(builder *B, const tpl_block *b)
 {
     const dos_bopt *op = b->opts;
     const dos_store *s = B->s;
     int pass, fail, failed, unr, pend;
     dos_store_counts(s, &pass, &fail, &failed, &unr, &pend);
-    int mpass, mfail;
-    dos_store_misfire_counts(s, &mpass, &mfail);
-    char mis[160] = "";
-    if (mpass + mfail)
-        snprintf(mis, sizeof mis,
-                 " Of these, %d PASS and %d FAIL with a cylinder misfiring, a failure condition "
-                 "assessed on its own (14 CFR 33.43(d)).",
-                 mpass, mfail);
+    char ref[128];
+    full_table_ref(B, ref, sizeof ref);
+    GString *every = g_string_new(NULL);
+    if (op->rows == DOS_ROWS_ALL)
+        g_string_append(every, "Every case of the matrix is listed");
+    else
+        g_string_append_printf(
+            every, "This table lists only the cases that %s%s; every case of the matrix is listed "
+                   "%s%s%s",
+            op->rows == DOS_ROWS_FAIL ? "FAIL or FAILED-TO-RUN" : "do not PASS",
+            op->rows == DOS_ROWS_FAIL ? " (a misfire case exceeding the allowable is no FAIL)" : "",
+            ref[0] ? "with its verdict in " : "in the table of every case",
+            ref[0] ? ref : "", ref[0] ? "" : " (this template has none)");
+    char *mt = dos_misfire_tally(s);
+    char *mis = mt ? g_strdup_printf(" %c%s.", g_ascii_toupper(mt[0]), mt + 1) : g_strdup("");
+    g_free(mt);
     GString *secs = g_string_new(NULL); /* the allowable, or each named section's */
     if (s->lim.nsec == 0) g_string_append_printf(secs, "%.2f MPa", s->lim.allowable_mpa);
     for (int k = 0; k < s->lim.nsec; k++)
@@ -49,17 +104,13 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                                s->lim.sec[k].allowable_mpa, s->lim.sec[k].name);
     if (s->lim.nsec > 0) g_string_append(secs, " (at zero mean stress)");
     rpt_para(&B->R,
-         "<b>%d cases: %d PASS, %d FAIL, %d FAILED-TO-RUN, %d UNREACHABLE%s.</b>%s Allowable "
-         "alternating shear %s. Every case of the matrix is listed%s; the notes after the "
-         "table "
-         "give the reason of every case that did not run and flag the cases outside the survey "
-         "range.",
+         "<b>%d cases: %d PASS, %d FAIL with every cylinder firing, %d FAILED-TO-RUN, %d "
+         "UNREACHABLE%s.</b>%s Allowable alternating shear %s. %s; the notes after the table give "
+         "the reason of every case that did not run and flag the cases outside the survey range.",
          s->ncase, pass, fail, failed, unr, pend ? ", some PENDING" : "", mis, secs->str,
-         op->rows == DOS_ROWS_NOT_PASS ? " in the full dossier; this table lists only the cases "
-                                        "that do not PASS"
-         : op->rows == DOS_ROWS_FAIL ? " in the full dossier; this table lists only the cases that "
-                                      "FAIL or FAILED-TO-RUN"
-                                    : "");
+         every->str);
+    g_free(mis);
+    g_string_free(every, TRUE);
     g_string_free(secs, TRUE);
     const char *heads[] = {"Case",
                            "Kind",
@@ -86,8 +137,8 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                                "note names another)"
                              : "peak and alternating shear at the torque plate",
              dos_method_note(B->s));
-    /* widths measured for the longest entries: a misfire id, "FAILED-TO-RUN ¹²" */
-    static const double W[10] = {32.5, 18.5, 11, 15, 13, 12.5, 12, 12.5, 13, 30};
+    /* widths measured for the longest entries: a misfire id, "exceeds allowable" (bold) */
+    static const double W[10] = {29.5, 18.5, 11, 14.5, 13, 12.5, 12, 12.5, 13, 33.5};
     tbl *t = rpt_table_w(&B->R, 10, cap, heads, "llrrrrrrrl", W);
     if (!t) return;
     /* notes: reasons of non-ok cases and out-of-range speeds */
@@ -98,7 +149,9 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
         dcase *c = &s->c[i];
         if (op->rows == DOS_ROWS_NOT_PASS && c->a.v == CRIT_V_PASS && strcmp(c->verdict, "PENDING"))
             continue;
-        if (op->rows == DOS_ROWS_FAIL && c->a.v != CRIT_V_FAIL && c->a.v != CRIT_V_FAILED_TO_RUN &&
+        if (op->rows == DOS_ROWS_FAIL &&
+            ((c->a.v != CRIT_V_FAIL && c->a.v != CRIT_V_FAILED_TO_RUN) ||
+             (c->misfire && c->a.v == CRIT_V_FAIL)) && /* exceeds, no FAIL: dos_store_counts */
             strcmp(c->verdict, "PENDING"))
             continue;
         char kind[48], pit[16], thr[32], rpm[32], tmax[32], talt[32], tall[32], ms[32], verdict[48];

@@ -104,6 +104,10 @@ static void fill_case(dos_store *s, dcase *c)
         }
     }
     c->verdict = c->a.verdict;
+    /* a misfire case is no PASS or FAIL of 33.43(b): 33.43(d) waives (b) with a cylinder not
+     * firing, the case establishes a condition of safe operation (dossier.h) */
+    if (c->misfire && c->a.v == CRIT_V_PASS) c->verdict = DOS_MISFIRE_WITHIN;
+    if (c->misfire && c->a.v == CRIT_V_FAIL) c->verdict = DOS_MISFIRE_EXCEEDS;
     if (c->governing < 0) c->plate_allow_mpa = c->a.allowable_mpa, c->plate_alt_mpa = c->a.alternating_mpa;
 }
 
@@ -266,8 +270,8 @@ void dos_store_counts(const dos_store *s, int *pass, int *fail, int *failed, int
         const dcase *c = &s->c[i];
         if (!strcmp(c->verdict, "PENDING"))
             n[4]++;
-        else
-            n[c->a.v]++;
+        else if (!(c->misfire && (c->a.v == CRIT_V_PASS || c->a.v == CRIT_V_FAIL)))
+            n[c->a.v]++; /* a misfire case's result: dos_store_misfire_counts */
     }
     *pass = n[CRIT_V_PASS];
     *fail = n[CRIT_V_FAIL];
@@ -276,13 +280,13 @@ void dos_store_counts(const dos_store *s, int *pass, int *fail, int *failed, int
     *pending = n[4];
 }
 
-void dos_store_misfire_counts(const dos_store *s, int *pass, int *fail)
+void dos_store_misfire_counts(const dos_store *s, int *within, int *exceeds)
 {
-    *pass = *fail = 0;
+    *within = *exceeds = 0;
     for (int i = 0; i < s->ncase; i++) {
         const dcase *c = &s->c[i];
         if (!c->misfire || !strcmp(c->verdict, "PENDING")) continue;
-        *pass += c->a.v == CRIT_V_PASS;
-        *fail += c->a.v == CRIT_V_FAIL;
+        *within += c->a.v == CRIT_V_PASS;
+        *exceeds += c->a.v == CRIT_V_FAIL;
     }
 }

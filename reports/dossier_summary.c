@@ -32,6 +32,65 @@ static void pitch_rows(const dos_store *s, pitch_row *pr)
     }
 }
 
+/* The one rule of coverage (dossier_int.h dos_range_coverage): a speed of the survey range is
+ * covered when a surveyed propeller's steady normal-operation cases reach it — the certification
+ * propeller up to its full-throttle speed, a lighter load bracket above that. */
+int dos_range_coverage(const dos_store *s, char *buf, size_t cap)
+{
+    const crit_limits *l = &s->lim;
+    pitch_row pr[64];
+    pitch_rows(s, pr);
+    int cert = -1, br = -1;
+    for (int p = 0; p < s->npitch; p++) {
+        if (fabs(pr[p].pitch - l->cert_pitch_in) < 1e-9)
+            cert = p;
+        else if (isfinite(pr[p].reached) && (br < 0 || pr[p].reached > pr[br].reached))
+            br = p;
+    }
+    double hi = l->survey_hi_rpm;
+    char top[32];
+    F(top, "%.0f", hi);
+    if (cert >= 0 && pr[cert].reached >= hi - 0.5) {
+        snprintf(buf, cap,
+                 "The survey range %.0f–%s rev/min is covered by the certification propeller "
+                 "(%g in), whose steady cases reach %.0f rev/min.",
+                 l->survey_lo_rpm, top, pr[cert].pitch, pr[cert].reached);
+        return 1;
+    }
+    char rc[48];
+    if (cert >= 0 && isfinite(pr[cert].reached))
+        snprintf(rc, sizeof rc, "%.0f rev/min (its full-throttle speed)", pr[cert].reached);
+    else
+        snprintf(rc, sizeof rc, "no speed");
+    if (br < 0 || !(pr[br].reached >= hi - 0.5)) {
+        snprintf(buf, cap,
+                 "The survey range %.0f–%s rev/min is covered to %s by the certification "
+                 "propeller%s; no surveyed propeller reaches %s rev/min: the range above is not "
+                 "covered.",
+                 l->survey_lo_rpm, top, rc, cert >= 0 ? "" : " (none declared)", top);
+        return 0;
+    }
+    /* the bracket's steady case nearest the top inside the range: its margin there */
+    const dcase *w = NULL;
+    for (int i = 0; i < s->ncase; i++) {
+        const dcase *c = &s->c[i];
+        if (fabs(c->pitch - pr[br].pitch) > 1e-9 || c->misfire || c->group == MX_TRANSIENT ||
+            strcmp(c->status, "ok") || !isfinite(c->mean_rpm) || !dos_in_survey(s, c->mean_rpm) ||
+            !isfinite(c->a.margin))
+            continue;
+        if (!w || c->mean_rpm > w->mean_rpm) w = c;
+    }
+    char ms[128] = "", m[32];
+    if (w)
+        snprintf(ms, sizeof ms, ": MS %s at %.0f rev/min (%s)", F(m, "%+.3f", w->a.margin),
+                 w->mean_rpm, w->id);
+    snprintf(buf, cap,
+             "The survey range %.0f–%s rev/min is covered to %s by the certification propeller "
+             "(%g in); above, by the %g in load bracket, whose steady cases reach %.0f rev/min%s.",
+             l->survey_lo_rpm, top, rc, l->cert_pitch_in, pr[br].pitch, pr[br].reached, ms);
+    return 1;
+}
+
 /* "§N Title" of the level-1 section of the template that holds the first of the named blocks
  * (headings that blocks draw are all below level 1, so the number is the one the document gives
  * it); "—" when the template has none of them */
@@ -290,25 +349,16 @@ void dos_blk_compliance_matrix(builder *B)
             ntr++;
             ntr_fail += s->c[i].a.v == CRIT_V_FAIL;
         }
-    char a_txt[400], b_txt[600], d_txt[300], cse[400];
+    char a_txt[720], b_txt[600], d_txt[300], cse[400];
     const char *a_st, *b_st, *d_st, *cse_st;
-    /* (a) the survey range, steady and transient, on the endurance-test propeller */
-    if (cert >= 0 && isfinite(pr[cert].reached) && pr[cert].reached >= l->survey_hi_rpm - 0.5) {
-        a_st = "by test";
-        snprintf(a_txt, sizeof a_txt,
-                 "Analysis of the survey range %.0f–%.0f rev/min on the certification propeller "
-                 "(%g in), steady (every 50 rev/min, refined at crossings) and %d throttle "
-                 "transient%s; the survey itself is an engine test (Amdt. 33-33).",
-                 l->survey_lo_rpm, l->survey_hi_rpm, l->cert_pitch_in, ntr, ntr == 1 ? "" : "s");
-    } else {
-        a_st = "not met";
-        char r[32];
-        F(r, "%.0f", cert >= 0 ? pr[cert].reached : NAN);
-        snprintf(a_txt, sizeof a_txt,
-                 "The certification propeller%s reaches %s rev/min only: the survey range "
-                 "%.0f–%.0f rev/min is not covered. The survey itself is an engine test (Amdt. 33-33).",
-                 cert >= 0 ? "" : " (none declared)", r, l->survey_lo_rpm, l->survey_hi_rpm);
-    }
+    /* (a) the survey range, steady and transient: covered by the rule of dos_range_coverage */
+    char cov[400];
+    int covered = dos_range_coverage(s, cov, sizeof cov);
+    a_st = covered ? "analysed" : "not met";
+    snprintf(a_txt, sizeof a_txt,
+             "%s Steady every 50 rev/min, refined at crossings, and %d throttle transient%s on the "
+             "certification propeller; the survey itself is an engine test (Amdt. 33-33).",
+             cov, ntr, ntr == 1 ? "" : "s");
     /* (b) torsional stresses within the endurance limit */
     int rated_bad = 0;
     for (int k = 0; k < fd->nrated; k++) rated_bad += fd->rated[k].status != CRIT_RATED_SUBSTANTIATED;

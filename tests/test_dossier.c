@@ -186,6 +186,12 @@ static void test_regulator_dossier(void **state)
     int o0 = 0;
     assert_int_equal(doc_page_fill(d, laid + 1, &f0, &o0, &err), TV_EINPUT);
     assert_int_equal(dos_store_ncases(s), 6);
+    /* the tally: PASS/FAIL with every cylinder firing, the misfire case apart, every case once */
+    int np, nf, nfr, nu, npend, mw, mx;
+    dos_store_counts(s, &np, &nf, &nfr, &nu, &npend);
+    dos_store_misfire_counts(s, &mw, &mx);
+    assert_int_equal(mw + mx, 1);
+    assert_int_equal(np + nf + nfr + nu + npend + mw + mx, 6);
     doc_free(d);
     tpl_free(t);
     dos_store_free(s);
@@ -213,6 +219,7 @@ static void test_regulator_dossier(void **state)
     char *text = tvt_pdf_text(pdf);
     json_t *m = load(store, "manifest.json"), *e;
     size_t i;
+    int nmis = 0;
     json_array_foreach(json_object_get(m, "cases"), i, e)
     {
         const char *id = json_string_value(json_object_get(e, "id"));
@@ -222,10 +229,21 @@ static void test_regulator_dossier(void **state)
         char *ln = line_at(r);
         const char *v =
             json_string_value(json_object_get(json_object_get(e, "assessment"), "verdict"));
+        /* a misfire case is no PASS or FAIL (14 CFR 33.43(d)): within / exceeds the allowable */
+        if (json_integer_value(json_object_get(json_object_get(e, "settings"), "misfire")) > 0) {
+            assert_true(!strcmp(v, "PASS") || !strcmp(v, "FAIL"));
+            v = !strcmp(v, "PASS") ? "within allowable" : "exceeds allowable";
+            nmis++;
+        }
         if (!strstr(ln, v)) print_error("row of %s lacks its verdict %s: %s\n", id, v, ln);
         assert_non_null(strstr(ln, v));
         g_free(ln);
     }
+    /* the smoke matrix's one misfire case (6 in, 3000 rev/min) is out of the PASS/FAIL tally */
+    assert_int_equal(nmis, 1);
+    assert_contains(text, "6 cases: 4 PASS, 0 FAIL with every cylinder firing, 0 FAILED-TO-RUN, 1 "
+                          "UNREACHABLE.");
+    assert_contains(text, "not in the PASS/FAIL tally): 1 within the allowable");
     json_array_foreach(json_object_get(m, "inputs"), i, e)
         assert_contains(text, json_string_value(json_object_get(e, "sha256")));
     assert_contains(text, "Campbell");
