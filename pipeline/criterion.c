@@ -341,12 +341,11 @@ int crit_rated_points(const crit_limits *l, crit_rated *out)
     } R[] = {{"idle", l->idle_rpm},
              {"max_continuous", l->max_continuous_rpm},
              {"takeoff", l->takeoff_rpm},
-             {"survey_top", l->survey_hi_rpm},
              {"overspeed", l->overspeed_rpm}};
     int n = 0;
     for (size_t i = 0; i < sizeof R / sizeof R[0]; i++) {
         if (!(R[i].rpm > 0)) continue;
-        int dup = 0; /* the survey top may coincide with a rating */
+        int dup = 0; /* two ratings at one speed: one point */
         for (int k = 0; k < n; k++)
             dup |= fabs(out[k].rpm - R[i].rpm) < 1e-6;
         if (dup) continue;

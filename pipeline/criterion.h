@@ -248,7 +248,8 @@ const char *crit_rated_label(const char *name);
 
 #define CRIT_MAX_RATED 5
 typedef struct crit_rated {
-    char name[32];                /* idle, max_continuous, takeoff, survey_top, overspeed */
+    char name[32];                /* idle, max_continuous, takeoff, overspeed (survey_top: the
+                                     label of an older store's survey-range top) */
     double rpm, pitch_in;
     enum crit_rated_status status;
     double margin;                /* its case's, NAN when none */
@@ -256,8 +257,10 @@ typedef struct crit_rated {
 } crit_rated;
 
 /* The rated points of the limits on the certification propeller (none when no certification
- * propeller is declared): idle, maximum continuous, take-off, the survey-range top and the
- * overspeed when declared.  Returns the count (<= CRIT_MAX_RATED); only name, rpm, pitch_in set. */
+ * propeller is declared): idle, maximum continuous, take-off and the overspeed when declared.
+ * The top of the survey range is no rating (it is the 33.43(a) survey limit, 110 % MCS or 103 %
+ * take-off): its coverage is the survey's, not a rating's finding.  Returns the count
+ * (<= CRIT_MAX_RATED); only name, rpm, pitch_in set. */
 int crit_rated_points(const crit_limits *l, crit_rated *out);
 /* Judge one: a (NULL: no case result) the assessment of its case; bands[0..nb) the restricted
  * bands of all pitches (those of r->pitch_in count). */

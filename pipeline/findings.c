@@ -175,9 +175,10 @@ void fnd_print_run(FILE *f, const char *dir)
         *p += e->a.v == CRIT_V_PASS;
         *q += e->a.v == CRIT_V_FAIL;
     }
-    fprintf(f, "  verdicts   %d PASS, %d FAIL in normal operation (allowable %.2f MPa)", np, nf,
-            m->limits.allowable_mpa);
-    if (mp + mf) fprintf(f, "; with a cylinder misfiring %d PASS, %d FAIL", mp, mf);
+    fprintf(f, "  verdicts   %d PASS, %d FAIL with every cylinder firing (allowable %.2f MPa)", np,
+            nf, m->limits.allowable_mpa);
+    if (mp + mf) /* no PASS/FAIL: 33.43(d) waives (b) with a cylinder not firing */
+        fprintf(f, "; with a cylinder misfiring %d within the allowable, %d exceeding it", mp, mf);
     fprintf(f, "\n");
     const res_findings *fd = &m->findings;
     for (int k = 0; k < fd->nrated; k++) {

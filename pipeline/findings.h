@@ -21,7 +21,8 @@ void fnd_print_matrix(FILE *f, const mx_matrix *m);
 /* The findings of the store in store_dir, from the manifest just written: failed cases (the first
  * 20, with their reasons), restricted speed bands per pitch (or "restricted none"), each capture's
  * comparison with its case (order 1.5 ratio, cycle RMS difference, mean speeds) or why it failed,
- * and the PASS/FAIL counts against the allowable.  Prints nothing when the manifest cannot be
+ * the PASS/FAIL counts against the allowable with every cylinder firing, and the misfire cases'
+ * apart (within / exceeding the allowable: 14 CFR 33.43(d) waives (b) with a cylinder not firing).  Prints nothing when the manifest cannot be
  * read. */
 void fnd_print_run(FILE *f, const char *store_dir);
 

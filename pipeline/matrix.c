@@ -450,14 +450,18 @@ static void parse_model(ld *L, const cfg_node *root)
     b->record_cycles = L->m->record_cycles;
 }
 
-/* The rated points on the certification propeller (criterion.h crit_rated_points), each a
- * steady target-speed case: the sweep's own when it has that speed, else one more case. */
+/* The rated points on the certification propeller (criterion.h crit_rated_points) and the top of
+ * the survey range, each a steady target-speed case: the sweep's own when it has that speed, else
+ * one more case. */
 static void add_rated_cases(ld *L, const cfg_node *root)
 {
     const crit_limits *l = &L->m->limits;
-    crit_rated r[CRIT_MAX_RATED];
+    crit_rated r[CRIT_MAX_RATED + 1];
     int n = crit_rated_points(l, r);
     if (n == 0) return;
+    /* and the survey-range top on it (no rating: the survey's coverage, dossier) */
+    r[n] = r[0];
+    r[n++].rpm = l->survey_hi_rpm;
     const cfg_node *node = cfg_get(L->d, cfg_get(L->d, root, "limits"), "certification_propeller");
     int on_axes = 0;
     for (int k = 0; k < L->m->npitch; k++)

@@ -85,11 +85,15 @@ static void test_rated_points(void **state)
     assert_int_equal(crit_rated_points(&l, r), 0); /* no certification propeller: none */
     l.cert_pitch_in = 6;
     int n = crit_rated_points(&l, r);
-    assert_int_equal(n, 4); /* idle, MCS, take-off, survey top 6050; no overspeed */
-    assert_string_equal(r[3].name, "survey_top");
-    assert_close(r[3].rpm, 6050, 0, 0);
+    /* idle, MCS, take-off; no overspeed; the survey top 6050 (the 33.43(a) limit) is no rating */
+    assert_int_equal(n, 3);
+    assert_string_equal(r[2].name, "takeoff");
+    for (int k = 0; k < n; k++)
+        assert_true(fabs(r[k].rpm - l.survey_hi_rpm) > 1);
     l.overspeed_rpm = 6200;
-    assert_int_equal(crit_rated_points(&l, r), 5);
+    assert_int_equal(crit_rated_points(&l, r), 4);
+    assert_string_equal(r[3].name, "overspeed");
+    assert_close(r[3].rpm, 6200, 0, 0);
     /* a band of the 6 in propeller 5195 .. 5850 and one of 8 in over idle */
     crit_band b[2] = {{.pitch_in = 6, .rpm_lo = 5195, .rpm_hi = 5850, .hi_open = 1},
                       {.pitch_in = 8, .rpm_lo = 1700, .rpm_hi = 1900}};
@@ -107,7 +111,7 @@ static void test_rated_points(void **state)
     crit_rated_judge(&r[2], &fail, NULL, 0); /* take-off fails */
     assert_int_equal(r[2].status, CRIT_RATED_NOT_SUBSTANTIATED);
     assert_contains(r[2].reason, "fails");
-    crit_rated_judge(&r[3], &unr, b, 2); /* survey top out of reach */
+    crit_rated_judge(&r[3], &unr, b, 2); /* overspeed out of reach */
     assert_int_equal(r[3].status, CRIT_RATED_NOT_REACHABLE);
     crit_rated_judge(&r[4], &nrun, NULL, 0); /* no result is no evidence */
     assert_int_equal(r[4].status, CRIT_RATED_NOT_SUBSTANTIATED);
@@ -117,7 +121,7 @@ static void test_rated_points(void **state)
 }
 
 /* End to end: the smoke matrix with the 8 in propeller as the certification propeller — it
- * cannot reach 5000 rev/min, so maximum continuous, take-off and the survey top are not
+ * cannot reach 5000 rev/min, so maximum continuous and take-off are not
  * reachable: findings in the manifest, exit 1 (the survey does not show compliance). */
 static void test_unreachable_ratings(void **state)
 {
@@ -141,8 +145,8 @@ static void test_unreachable_ratings(void **state)
      * normal-operation tally (the smoke matrix has one misfire case, on 6 in at 3000 rev/min) */
     rc = tvt_run_tvcert(&out, &err, "run", m2, "--out", dir, "-j", "2", NULL);
     assert_int_equal(rc, 1);
-    assert_contains(out, " FAIL in normal operation (allowable ");
-    assert_contains(out, "; with a cylinder misfiring 1 PASS, 0 FAIL\n");
+    assert_contains(out, " FAIL with every cylinder firing (allowable ");
+    assert_contains(out, "; with a cylinder misfiring 1 within the allowable, 0 exceeding it\n");
     free(out), free(err);
     char *mp = g_build_filename(dir, "manifest.json", NULL);
     json_t *m = json_load_file(mp, 0, NULL);
@@ -151,7 +155,7 @@ static void test_unreachable_ratings(void **state)
     assert_string_equal(json_string_value(json_object_get(f, "compliance")),
                         "does not show compliance");
     json_t *rp = json_object_get(f, "rated_points");
-    assert_int_equal(json_array_size(rp), 4);
+    assert_int_equal(json_array_size(rp), 3); /* idle, MCS, take-off: the survey top is none */
     int unreach = 0;
     for (size_t i = 0; i < json_array_size(rp); i++) {
         json_t *e = json_array_get(rp, i);
@@ -163,8 +167,9 @@ static void test_unreachable_ratings(void **state)
             unreach++;
         }
     }
-    assert_int_equal(unreach, 3);
-    /* the rated cases were added to the matrix's cases (the sweep had only 3000 and 5000) */
+    assert_int_equal(unreach, 2);
+    /* the rated cases and the survey top's were added to the matrix's cases (the sweep had only
+     * 3000 and 5000) */
     int found = 0;
     json_t *cs = json_object_get(m, "cases");
     for (size_t i = 0; i < json_array_size(cs); i++)
