@@ -167,7 +167,11 @@ sections:
       rainflow-counted (ASTM E1049) and its Miner damage summed on the S–N curve built from the
       same material data, per passage and for the declared number of passages. The cycles of
       the hold at the new speed count too: where that steady state itself exceeds the allowable,
-      the transient's damage grows with them.
+      the transient's damage grows with them. The declared number of passages is the survey
+      matrix's (each transient's passages); the reference matrices declare 10 000 each, from 2000 h
+      (a usual piston-engine time between overhauls) × 5 throttle movements of the kind per hour
+      (take-off, climb power, approach, go-around, run-up): an assumed usage, to be replaced by
+      the operator's declared one.
     blocks: [transients]
 
   - title: Misfire

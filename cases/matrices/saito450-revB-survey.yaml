@@ -8,6 +8,9 @@
 # the stress point (torque plate, radius 6.0 mm) and its material are unchanged in revision B.
 #
 # Run:   build/tvcert run cases/matrices/saito450-revB-survey.yaml     (→ out/saito450-revB-survey)
+#        the same cases as revision A's: 304 and 4 captures, then refinement and misfire cases
+#        (392 with revision A; the refinements follow each revision's own crossings), and the
+#        sensitivity study's 8 x 90 + its refinements (1144 in all with revision A).
 tvcert: matrix/1
 name: saito450-revB-survey
 description: >-
@@ -122,9 +125,10 @@ limits:
   safety_factor:
     value: 1.5
     source: >-
-      the stresses are computed, not measured (14 CFR 33.43(b) lets measured stresses be compared
-      with the endurance limit itself), with an assumed damping ratio: 1.5 on the reduced
-      endurance limit covers the model's uncertainty
+      the applicant's choice: neither 14 CFR 33.43 nor CS-E 340 prescribes a factor. The stresses
+      are computed, not measured (14 CFR 33.43(b) lets measured stresses be compared with the
+      endurance limit itself), with an assumed damping ratio: 1.5 on the reduced endurance limit is
+      taken to cover the model's uncertainty, and the sensitivity study brackets that uncertainty
   mean_stress:
     method: none
     reason: >-

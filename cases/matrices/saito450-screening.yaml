@@ -85,9 +85,10 @@ limits:
   safety_factor:
     value: 1.5
     source: >-
-      the stresses are computed, not measured (14 CFR 33.43(b) lets measured stresses be compared
-      with the endurance limit itself), with an assumed damping ratio: 1.5 on the reduced
-      endurance limit covers the model's uncertainty
+      the applicant's choice: neither 14 CFR 33.43 nor CS-E 340 prescribes a factor. The stresses
+      are computed, not measured (14 CFR 33.43(b) lets measured stresses be compared with the
+      endurance limit itself), with an assumed damping ratio: 1.5 on the reduced endurance limit is
+      taken to cover the model's uncertainty
   mean_stress:
     method: none
     reason: >-

@@ -8,10 +8,12 @@
 # four test speeds with their encoder captures attached.
 #
 # Run:   build/tvcert run cases/matrices/saito450-survey.yaml          (→ out/saito450-survey)
-#        302 cases and 4 captures, then 12 refinement and 76 misfire cases: 390, ~20 s (35 s of
-#        CPU) with -j 2 on two cores; the sensitivity study below adds 8 x 90 + 32 refinement
-#        cases, ~0.1 s of CPU each like the baseline's (measured 2026-12-16: 1142 cases in 142 s
-#        of CPU, 5 min 43 s wall with the two cores shared with other jobs, load 6 to 9).
+#        304 cases (258 sweep, 3 throttle, 33 misfire, 4 transient, 6 extra) and 4 captures,
+#        then 12 refinement and 76 misfire cases: 392 (tvcert check counts the first 304 and the
+#        720 below); the sensitivity study below adds 8 x 90 + 32 refinement cases: 1144 in all,
+#        ~0.1 s of CPU each like the baseline's (measured 2026-12-16, when the run had 1142
+#        cases: 142 s of CPU, 5 min 43 s wall with the two cores shared with other jobs, load 6
+#        to 9).
 #        Rerunning reuses every case whose content hash is unchanged (the captures are reprocessed
 #        every run, ~0.1 s each).  Elsewhere: mpirun -np N build/tvcert run ... --mpi, or --shard I/N for
 #        I = 1..N on any scheduler followed by one run without --shard (the merge).
@@ -135,9 +137,10 @@ limits:
   safety_factor:
     value: 1.5
     source: >-
-      the stresses are computed, not measured (14 CFR 33.43(b) lets measured stresses be compared
-      with the endurance limit itself), with an assumed damping ratio: 1.5 on the reduced
-      endurance limit covers the model's uncertainty
+      the applicant's choice: neither 14 CFR 33.43 nor CS-E 340 prescribes a factor. The stresses
+      are computed, not measured (14 CFR 33.43(b) lets measured stresses be compared with the
+      endurance limit itself), with an assumed damping ratio: 1.5 on the reduced endurance limit is
+      taken to cover the model's uncertainty, and the sensitivity study brackets that uncertainty
   mean_stress:
     method: none
     reason: >-
