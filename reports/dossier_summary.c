@@ -279,22 +279,18 @@ void dos_blk_executive_summary(builder *B)
                         "finding rests on the nominal damping, stiffness, propeller load and gas "
                         "pressure alone.");
     }
-    /* misfire: conditions of safe operation */
-    if (fd->misfire_cylinder) {
-        GString *g = g_string_new(NULL);
-        for (int k = 0; k < fd->nmisfire_band; k++)
-            g_string_append_printf(g, "%s%.0f–%.0f%s rev/min", k ? ", " : "",
-                                   fd->misfire_band[k].rpm_lo_w, fd->misfire_band[k].rpm_hi_w,
-                                   fd->misfire_band[k].hi_open ? " or beyond" : "");
+    /* the survey range: how it is covered (one rule, dos_range_coverage) */
+    char cov[400];
+    dos_range_coverage(s, cov, sizeof cov);
+    rpt_para(&B->R, "<b>Survey range (14 CFR 33.43(a)):</b> %s", cov);
+    /* misfire: conditions of safe operation, apart from the PASS/FAIL tally */
+    char *mt = dos_misfire_tally(s);
+    if (fd->misfire_cylinder && mt)
         rpt_para(&B->R,
-                 "<b>Misfire (14 CFR 33.43(d)):</b> cylinder %d is the most adverse; with it not "
-                 "firing the engine on the %g in propeller %s%s%s.",
-                 fd->misfire_cylinder, fd->misfire_pitch_in,
-                 fd->nmisfire_band ? "must not be operated steadily in " : "stays within the allowable "
-                                                                           "over the speeds it reaches",
-                 g->str, fd->nmisfire_band ? " (widened ranges)" : "");
-        g_string_free(g, TRUE);
-    }
+                 "<b>Misfire (14 CFR 33.43(d)):</b> cylinder %d is the most adverse (on the %g in "
+                 "propeller); %s (widened ranges).",
+                 fd->misfire_cylinder, fd->misfire_pitch_in, mt);
+    g_free(mt);
     /* open items */
     GString *open = g_string_new(NULL);
     int n = 0;

@@ -226,7 +226,8 @@ static void test_diff_pdf(void **state)
     assert_contains(text, "revision A → B");
     assert_contains(text, "A (rev A)");
     assert_contains(text, "B (rev B)");
-    assert_contains(text, "Result: exit status 1");
+    assert_contains(text, "Result: "); /* the exit status 1 is the program's, not the document's */
+    assert_null(strstr(text, "exit status"));
     /* the engineering answer first: the findings of both, the changed parameter in engineering
      * terms with its unit and change (6.0 → 6.5 mm: +8.33 %), Δτ against speed; the cover names
      * no exit status */
@@ -289,7 +290,8 @@ static void test_verdict_transitions(void **state)
     assert_contains(ln, "PASS");
     assert_contains(ln, "FAIL");
     g_free(ln);
-    assert_contains(text, "Result: exit status 3");
+    assert_contains(text, "Result: "); /* the exit status 3 is the program's, not the document's */
+    assert_null(strstr(text, "exit status"));
     assert_contains(text, "1 case that passes with result set A fails with result set B");
     assert_contains(text, "appeared"); /* its restricted range */
     free(text);
@@ -432,7 +434,8 @@ static void test_incomparable(void **state)
     char *text = tvt_pdf_text(pdf);
     assert_contains(text, "A and B are not comparable");
     assert_contains(text, "model.zeta_fundamental");
-    assert_contains(text, "Result: exit status 2");
+    assert_contains(text, "Result: "); /* the exit status 2 is the program's, not the document's */
+    assert_null(strstr(text, "exit status"));
     free(text);
     tvt_rmtree(mo);
     g_free(mo);
