@@ -197,6 +197,8 @@ static char *conclusion_sentence(const dif_result *r)
         return g_strdup_printf("%s cannot be compared with %s: the two result sets come from "
                                "different matrices, limits or model settings",
                                nb, na);
+    char *hl = r->exit_status ? dpdf_headline(r) : NULL; /* the certification finding first */
+    if (hl) return hl;
     if (s->pass_to_fail)
         return g_strdup_printf("%s turns %d case%s that pass%s with %s into failures: it is not "
                                "acceptable without a new assessment of those cases",

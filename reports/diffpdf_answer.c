@@ -102,6 +102,78 @@ static int worst_in_range(const dif_side *s, double pitch)
     return w;
 }
 
+/* ---- the headline ---------------------------------------------------------------------------- */
+
+/* what each rating's finding did, then the verdict changes with where the PASS → FAIL cases lie
+ * (contract in diffpdf_int.h) */
+char *dpdf_headline(const dif_result *r)
+{
+    if (!r->comparable) return NULL;
+    const dif_side *sa = &r->a, *sb = &r->b;
+    const res_findings *fa = &store_rd_manifest(sa->rd)->findings,
+                       *fb = &store_rd_manifest(sb->rd)->findings;
+    if (!fa->nrated || !fb->nrated) return NULL;
+    char na[64], nb[64], m1[32], m2[32];
+    dpdf_side_name(r, 0, na, sizeof na);
+    dpdf_side_name(r, 1, nb, sizeof nb);
+    nb[0] = (char)g_ascii_toupper(nb[0]);
+    GString *g = g_string_new(NULL);
+    g_string_append_printf(g, "%s, per rating on the %g in certification propeller against %s: ",
+                           nb, sb->limits.cert_pitch_in, na);
+    int n = 0;
+    for (int k = 0; k < fb->nrated; k++) {
+        const crit_rated *b = &fb->rated[k], *a = NULL;
+        if (!strcmp(b->name, "survey_top")) continue; /* the 33.43(a) survey limit, no rating */
+        for (int q = 0; q < fa->nrated; q++)
+            if (!strcmp(fa->rated[q].name, b->name)) a = &fa->rated[q];
+        const char *lab = crit_rated_label(b->name);
+        g_string_append_printf(g, "%s%c%s MS %s → %s, ", n++ ? "; " : "",
+                               g_ascii_tolower(lab[0]), lab + 1,
+                               F(m1, "%+.3f", a ? a->margin : NAN), F(m2, "%+.3f", b->margin));
+        if (a && a->status == b->status)
+            g_string_append_printf(g, "%s%s", b->status == CRIT_RATED_SUBSTANTIATED ? "" : "still ",
+                                   crit_rated_status_name(b->status));
+        else
+            g_string_append_printf(g, "%s → %s", a ? crit_rated_status_name(a->status) : "—",
+                                   crit_rated_status_name(b->status));
+    }
+    g_string_append_printf(g, " (finding: %s). ", res_compliance_name(fb->compliance));
+    const dif_summary *su = &r->sum;
+    g_string_append_printf(g, "%d case%s failing with %s pass%s with %s", su->fail_to_pass,
+                           su->fail_to_pass == 1 ? "" : "s", na, su->fail_to_pass == 1 ? "es" : "",
+                           dpdf_side_name(r, 1, m1, sizeof m1));
+    if (su->pass_to_fail) {
+        /* where the PASS → FAIL cases are: the sensitivity variants, and per pitch */
+        int nsens = 0, np = 0, cnt[16] = {0};
+        double pit[16];
+        for (int i = 0; i < r->ncase; i++) {
+            const dif_case *c = &r->cases[i];
+            if (c->tier != 0) continue;
+            const dif_sidecase *x = &sa->cases[c->ia];
+            if (x->spec.variation[0]) {
+                nsens++;
+                continue;
+            }
+            int q = 0;
+            while (q < np && fabs(pit[q] - x->pitch_in) > 1e-9) q++;
+            if (q == np && np < 16) pit[np++] = x->pitch_in;
+            if (q < 16) cnt[q]++;
+        }
+        g_string_append_printf(g, "; %d passing case%s fail%s (", su->pass_to_fail,
+                               su->pass_to_fail == 1 ? "" : "s", su->pass_to_fail == 1 ? "s" : "");
+        int k = 0;
+        if (nsens)
+            g_string_append_printf(g, "%d sensitivity variant%s", nsens, nsens == 1 ? "" : "s"), k++;
+        for (int q = 0; q < np; q++)
+            g_string_append_printf(g, "%s%d on the %g in %s", k++ ? ", " : "", cnt[q], pit[q],
+                                   fabs(pit[q] - sb->limits.cert_pitch_in) < 1e-9
+                                       ? "certification propeller"
+                                       : "load bracket");
+        g_string_append(g, "): those need a new assessment");
+    }
+    return g_string_free(g, FALSE);
+}
+
 #define THIN 0.05
 
 void dpdf_blk_answer(dbuilder *B)

@@ -90,7 +90,7 @@ void dpdf_blk_verdict_summary(dbuilder *B)
     const dif_result *r = B->r;
     const dif_summary *s = &r->sum;
     rpt *R = &B->R;
-    rpt_para(R, "<b>Result: exit status %d</b> — %s.", r->exit_status, r->exit_reason);
+    rpt_para(R, "<b>Result:</b> %s.", r->exit_reason); /* the exit status is the program's */
     char ha[96], hb[96];
     snprintf(ha, sizeof ha, "A (rev %s)", dpdf_rev_of(&r->a));
     snprintf(hb, sizeof hb, "B (rev %s)", dpdf_rev_of(&r->b));

@@ -63,6 +63,12 @@ const char *dpdf_side_name(const dif_result *r, int k, char *buf, size_t n);
 
 /* ---- diffpdf_answer.c ---- */
 void dpdf_blk_answer(dbuilder *B);
+/* The diff's headline, subject B, for comparable sets whose manifests both judge ratings: each
+ * rating's margin and finding A → B (the survey-range top is the 33.43(a) survey limit, not a
+ * rating: left out), B's finding, the FAIL → PASS count and the PASS → FAIL cases by where they
+ * lie (sensitivity variants, per pitch: certification propeller or load bracket).  NULL when it
+ * does not apply.  Caller g_free()s. */
+char *dpdf_headline(const dif_result *r);
 
 /* ---- diffpdf_blocks.c ---- */
 void dpdf_blk_document_control(dbuilder *B);
