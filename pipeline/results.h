@@ -459,6 +459,11 @@ typedef struct res_findings {
     res_sens sens[RES_MAX_SENS];
 } res_findings;
 
+/* The manifest's `summary`: total, ok, failed, unreachable, pending over every case (the
+ * sensitivity study's included); pass and fail over the baseline's cases by their assessment's
+ * verdict, the misfire cases' included — a raw count for programs.  The dossier's tally is not
+ * this one: it counts PASS/FAIL with every cylinder firing and the misfire cases apart (within /
+ * exceeding the allowable, 14 CFR 33.43(d); reports/dossier.h dos_store_counts). */
 typedef struct res_summary {
     int total, ok, failed, unreachable, pending, pass, fail;
 } res_summary;

@@ -137,7 +137,7 @@ char *dpdf_headline(const dif_result *r)
             g_string_append_printf(g, "%s → %s", a ? crit_rated_status_name(a->status) : "—",
                                    crit_rated_status_name(b->status));
     }
-    g_string_append_printf(g, " (finding: %s). ", res_compliance_name(fb->compliance));
+    g_string_append_printf(g, ". %s %s. ", nb, res_compliance_name(fb->compliance));
     const dif_summary *su = &r->sum;
     g_string_append_printf(g, "%d case%s failing with %s pass%s with %s", su->fail_to_pass,
                            su->fail_to_pass == 1 ? "" : "s", na, su->fail_to_pass == 1 ? "es" : "",

@@ -30,7 +30,7 @@ sections:
   - title: Result
     page_break: true
     text: |
-      In one sentence: {diff.conclusion}.
+      Finding: {diff.conclusion}.
     blocks: [verdict-summary]
 
   - title: Changed input parameters

@@ -80,7 +80,7 @@ static void test_parse(void **state)
     assert_string_equal(p->source, "the assumed table +20 %");
     assert_contains(z->change, "0.02 -> 0.01");
     /* the copies: the certification propeller's steady target-speed cases — the sweep's 3000 and
-     * 5000 and the four rated points — for each variation, and nothing else changed */
+     * 5000, the three rated points and the survey top — for each variation, nothing else changed */
     assert_int_equal(m->count[MX_SENS], 2 * 6);
     assert_int_equal(m->ncase, b->ncase + 12);
     for (int i = 0; i < b->ncase; i++) {
@@ -340,8 +340,8 @@ static void test_batch(void **state)
                              json_integer_value(json_object_get(c, "not_run")),
                          total);
         json_t *rp = json_object_get(v, "rated_points");
-        assert_int_equal(json_array_size(rp), 4);
-        for (size_t r = 0; r < 4; r++) {
+        assert_int_equal(json_array_size(rp), 3); /* idle, MCS, take-off: the survey top is none */
+        for (size_t r = 0; r < 3; r++) {
             const char *cid = json_string_value(json_object_get(json_array_get(rp, r), "case"));
             assert_non_null(cid);
             assert_non_null(strstr(cid, name)); /* judged on the variation's own case */
