@@ -50,6 +50,20 @@ int dos_range_coverage(const dos_store *s, char *buf, size_t cap)
     double hi = l->survey_hi_rpm;
     char top[32];
     F(top, "%.0f", hi);
+    if (cert < 0) { /* no certification propeller: what the surveyed propellers reach */
+        if (br < 0) {
+            snprintf(buf, cap, "No steady case ran: the survey range %.0f–%s rev/min is not "
+                               "covered.", l->survey_lo_rpm, top);
+            return 0;
+        }
+        int all = pr[br].reached >= hi - 0.5;
+        snprintf(buf, cap,
+                 "No certification propeller is declared; the steady cases reach %.0f rev/min at "
+                 "most (%g in): the survey range %.0f–%s rev/min is %s.",
+                 pr[br].reached, pr[br].pitch, l->survey_lo_rpm, top,
+                 all ? "covered by that propeller" : "not covered above that speed");
+        return all;
+    }
     if (cert >= 0 && pr[cert].reached >= hi - 0.5) {
         snprintf(buf, cap,
                  "The survey range %.0f–%s rev/min is covered by the certification propeller "
@@ -58,16 +72,16 @@ int dos_range_coverage(const dos_store *s, char *buf, size_t cap)
         return 1;
     }
     char rc[48];
-    if (cert >= 0 && isfinite(pr[cert].reached))
+    if (isfinite(pr[cert].reached))
         snprintf(rc, sizeof rc, "%.0f rev/min (its full-throttle speed)", pr[cert].reached);
     else
         snprintf(rc, sizeof rc, "no speed");
     if (br < 0 || !(pr[br].reached >= hi - 0.5)) {
         snprintf(buf, cap,
                  "The survey range %.0f–%s rev/min is covered to %s by the certification "
-                 "propeller%s; no surveyed propeller reaches %s rev/min: the range above is not "
-                 "covered.",
-                 l->survey_lo_rpm, top, rc, cert >= 0 ? "" : " (none declared)", top);
+                 "propeller (%g in); no surveyed propeller reaches %s rev/min: the range above is "
+                 "not covered.",
+                 l->survey_lo_rpm, top, rc, l->cert_pitch_in, top);
         return 0;
     }
     /* the bracket's steady case nearest the top inside the range: its margin there */

@@ -244,6 +244,9 @@ static void test_regulator_dossier(void **state)
     assert_contains(text, "6 cases: 4 PASS, 0 FAIL with every cylinder firing, 0 FAILED-TO-RUN, 1 "
                           "UNREACHABLE.");
     assert_contains(text, "not in the PASS/FAIL tally): 1 within the allowable");
+    /* the coverage rule: no certification propeller, the 6 in cases reach 5000 < 6050 rev/min */
+    assert_contains(text, "No certification propeller is declared; the steady cases reach");
+    assert_contains(text, "rev/min is not covered above that speed.");
     json_array_foreach(json_object_get(m, "inputs"), i, e)
         assert_contains(text, json_string_value(json_object_get(e, "sha256")));
     assert_contains(text, "Campbell");
