@@ -238,7 +238,10 @@ static void test_screening_run(void **state)
     for (char *q = text; *q; q++)
         if (*q == '\n') *q = ' ';
     assert_contains(text, "Frequency-domain screening survey: Saito FA-450R3D");
-    assert_contains(text, "computed by the frequency-domain screening method");
+    /* in two parts: the DRAFT watermark's letters may fall between them in the text layer,
+     * wherever the page breaks put the paragraph */
+    assert_contains(text, "crankshaft–propeller line computed by the");
+    assert_contains(text, "frequency-domain screening method: the model linearised");
     assert_contains(text, "This is a frequency-domain screening survey");
     assert_contains(text, "steady cases only, each at the throttle that balances the propeller");
     assert_contains(text, "no time-domain comparison is made here");
