@@ -603,13 +603,19 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
     const res_findings *fd = &s->mf->findings;
     if (fd->misfire_cylinder) {
         GString *g = g_string_new(NULL);
-        for (int k = 0; k < fd->nmisfire_band; k++)
-            g_string_append_printf(g, "%s%.0f–%.0f%s rev/min (widened by the declared "
-                                      "uncertainties: %.0f–%.0f)",
-                                   k ? "; " : "", fd->misfire_band[k].rpm_lo,
-                                   fd->misfire_band[k].rpm_hi,
-                                   fd->misfire_band[k].hi_open ? " or beyond" : "",
-                                   fd->misfire_band[k].rpm_lo_w, fd->misfire_band[k].rpm_hi_w);
+        for (int k = 0; k < fd->nmisfire_band; k++) {
+            const crit_band *x = &fd->misfire_band[k];
+            if (x->hi_open) /* exceeded up to the highest speed run: no upper end known */
+                g_string_append_printf(g, "%s%.0f rev/min and above, to the highest speed run "
+                                          "(%.0f; widened by the declared uncertainties: from "
+                                          "%.0f)",
+                                       k ? "; " : "", x->rpm_lo, x->rpm_hi, x->rpm_lo_w);
+            else
+                g_string_append_printf(g, "%s%.0f–%.0f rev/min (widened by the declared "
+                                          "uncertainties: %.0f–%.0f)",
+                                       k ? "; " : "", x->rpm_lo, x->rpm_hi, x->rpm_lo_w,
+                                       x->rpm_hi_w);
+        }
         rpt_para(&B->R,
                  "<b>14 CFR 33.43(d): with cylinder %d not firing — the most adverse of the "
                  "cylinders run — the engine on the %g in propeller ran %d steady cases from %.0f to "
