@@ -757,6 +757,22 @@ static void misfire_rule_text(builder *B, const res_findings *fd)
     g_string_free(g, TRUE);
 }
 
+/* like with like for a throttle case: the steady target-speed case of the same pitch and model
+ * firing normally whose mean speed is nearest the misfire case's, -1 */
+static int normal_at_speed(const dos_store *s, const dcase *c)
+{
+    int best = -1;
+    for (int i = 0; i < s->ncase && isfinite(c->mean_rpm); i++) {
+        const dcase *o = &s->c[i];
+        if (o->misfire || fabs(o->pitch - c->pitch) > 1e-9 || strcmp(o->kind, "rpm") ||
+            strcmp(o->model, c->model) || strcmp(o->status, "ok") || !isfinite(o->mean_rpm))
+            continue;
+        if (best < 0 || fabs(o->mean_rpm - c->mean_rpm) < fabs(s->c[best].mean_rpm - c->mean_rpm))
+            best = i;
+    }
+    return best;
+}
+
 void dos_blk_misfires(builder *B, const tpl_block *b)
 {
     const dos_bopt *op = b->opts;
@@ -778,13 +794,19 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
     const res_findings *fd = &s->mf->findings;
     if (fd->misfire_cylinder) {
         GString *g = g_string_new(NULL);
-        for (int k = 0; k < fd->nmisfire_band; k++)
-            g_string_append_printf(g, "%s%.0f–%.0f%s rev/min (widened by the declared "
-                                      "uncertainties: %.0f–%.0f)",
-                                   k ? "; " : "", fd->misfire_band[k].rpm_lo,
-                                   fd->misfire_band[k].rpm_hi,
-                                   fd->misfire_band[k].hi_open ? " or beyond" : "",
-                                   fd->misfire_band[k].rpm_lo_w, fd->misfire_band[k].rpm_hi_w);
+        for (int k = 0; k < fd->nmisfire_band; k++) {
+            const crit_band *x = &fd->misfire_band[k];
+            if (x->hi_open) /* exceeded up to the highest speed run: no upper end known */
+                g_string_append_printf(g, "%s%.0f rev/min and above, to the highest speed run "
+                                          "(%.0f; widened by the declared uncertainties: from "
+                                          "%.0f)",
+                                       k ? "; " : "", x->rpm_lo, x->rpm_hi, x->rpm_lo_w);
+            else
+                g_string_append_printf(g, "%s%.0f–%.0f rev/min (widened by the declared "
+                                          "uncertainties: %.0f–%.0f)",
+                                       k ? "; " : "", x->rpm_lo, x->rpm_hi, x->rpm_lo_w,
+                                       x->rpm_hi_w);
+        }
         rpt_para(&B->R,
                  "<b>14 CFR 33.43(d): with cylinder %d not firing — the most adverse of the "
                  "cylinders run — the engine on the %g in propeller ran %d steady cases from %.0f to "
@@ -809,10 +831,12 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
                            "Firing normally τ<sub>alt</sub> (MPa)",
                            "MS",
                            "Verdict"};
-    static const double W[9] = {32.5, 18, 11, 21, 14.5, 13, 20, 13, 27};
+    static const double W[9] = {29.5, 17.5, 10.5, 21, 13.5, 12.5, 20, 14, 31.5}; /* "exceeds allowable" */
     tbl *t = rpt_table_w(&B->R, 9,
-                     "Single-cylinder misfire: the cylinder does not fire; beside it the same "
-                     "operating point with every cylinder firing",
+                     "Single-cylinder misfire: the cylinder does not fire; beside it every "
+                     "cylinder firing at the same speed — the case of the same target speed, or, "
+                     "for a throttle case (whose speed the misfire lowers), the steady case nearest "
+                     "its mean speed, with that case's speed",
                      heads, "lrrrrrrrl", W);
     for (int i = 0; i < s->ncase && t; i++) {
         const dcase *c = &s->c[i];
@@ -831,8 +855,12 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
         else
             snprintf(c4, sizeof c4, "—");
         F(c5, "%.2f", c->a.alternating_mpa);
-        int tw = normal_twin(s, c);
+        int tw = strcmp(c->kind, "rpm") ? normal_at_speed(s, c) : normal_twin(s, c);
         F(c6, "%.2f", tw >= 0 ? s->c[tw].a.alternating_mpa : NAN);
+        if (tw >= 0 && strcmp(c->kind, "rpm")) {
+            size_t len = strlen(c6);
+            snprintf(c6 + len, sizeof c6 - len, " at %.0f", s->c[tw].mean_rpm);
+        }
         F(c7, "%+.3f", c->a.margin);
         const char *cells[] = {c->id, c1, c2, c3, c4, c5, c6, c7, c->verdict};
         dos_case_row(B, t, c, cells, 8);
