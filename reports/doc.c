@@ -417,17 +417,26 @@ static void number_blocks(doc *d)
 }
 
 /* a caption's plain text up to the end of its first sentence (after at least 24 characters, so
- * that "e.g. " or "No. " early on does not cut it) */
+ * that "e.g. " or "No. " early on does not cut it): a full stop, semicolon or colon followed by a
+ * space, outside parentheses and brackets (a list entry must not end in "(paper Eq" or "(solid
+ * blue"), and a full stop only before a capital letter or the end ("Eq. 5" is no end) */
 static char *first_sentence(const char *markup)
 {
     char *plain = NULL;
     if (!pango_parse_markup(markup, -1, 0, NULL, &plain, NULL, NULL)) plain = g_strdup(markup);
     size_t n = strlen(plain);
-    for (size_t i = 24; i + 1 < n; i++)
-        if ((plain[i] == '.' || plain[i] == ';' || plain[i] == ':') && plain[i + 1] == ' ') {
+    int depth = 0;
+    for (size_t i = 0; i + 1 < n; i++) {
+        char ch = plain[i];
+        if (ch == '(' || ch == '[') depth++;
+        else if ((ch == ')' || ch == ']') && depth > 0) depth--;
+        if (i < 24 || depth > 0 || plain[i + 1] != ' ') continue;
+        if (ch == ';' || ch == ':' ||
+            (ch == '.' && (i + 2 >= n || g_ascii_isupper(plain[i + 2])))) {
             plain[i] = '\0';
             break;
         }
+    }
     return plain;
 }
 
@@ -535,7 +544,11 @@ static int layout_block(doc *d, int bi, int *hnum, int *nfig, int *ntab, tv_err 
             pango_layout_set_wrap(b->kl[i], PANGO_WRAP_WORD_CHAR);
             b->vl[i] = doc_mk(d, SANS " 9", b->b[i], 0, TW - b->keyw - 10);
             double h = fmax(doc_lh(b->kl[i]), doc_lh(b->vl[i])) + 2.5;
-            oom = add_item(d, I_KV, bi, i, h, i == 0 ? 5 : 0, i == 0 && b->n > 1);
+            /* a key–value block right after a heading (a case's metadata) keeps with the block
+             * that follows it too: the heading, its rows and the first figure travel together */
+            int after_heading = bi > 0 && d->blk[bi - 1].kind == B_HEADING;
+            oom = add_item(d, I_KV, bi, i, h, i == 0 ? 5 : 0,
+                           after_heading ? bi + 1 < d->nblk : (i == 0 && b->n > 1));
         }
         break;
     }

@@ -290,7 +290,7 @@ static void fill_values(builder *B, const char *finding)
     for (size_t i = 0; i < NROWS(FREEVIB_HZ); i++)
         rpt_put(&B->R, FREEVIB_HZ[i].key, "%s",
                 F(b1, "%.0f", fv_hz(s->freevib, FREEVIB_HZ[i].mode, FREEVIB_HZ[i].which)));
-    rpt_put(&B->R, "freevib.critical_count", "%d", s->freevib ? s->freevib->ncrit : 0);
+    rpt_put(&B->R, "freevib.critical_count", "%d", dos_crit_inside_count(s));
     rpt_put(&B->R, "measurements.count", "%d", s->nmeas);
     rpt_put(&B->R, "compliance.finding", "%s", finding);
     const rpt_inputs *sets[1] = {&s->inputs};

@@ -96,8 +96,11 @@ static void case_facts(builder *B, const dcase *c)
     if (c->partner >= 0) {
         const dcase *pc = &s->c[c->partner];
         char m[32];
-        partner = g_strdup_printf("%s (%s model): alternating %s MPa, %s — drawn dashed", pc->id,
-                                  pc->model, F(m, "%.2f", pc->a.alternating_mpa), pc->verdict);
+        /* as case_figures draws them: the flexible (or full) model solid blue, the rigid dashed grey */
+        int prigid = !strcmp(c->model, "rigid");
+        partner = g_strdup_printf("%s (%s model): alternating %s MPa, %s — drawn %s on the figures",
+                                  pc->id, pc->model, F(m, "%.2f", pc->a.alternating_mpa),
+                                  pc->verdict, prigid ? "solid blue" : "dashed grey");
     }
     const char *keys[] = {"Settings", "Result", "Assessment", "Model", "Other model"};
     const char *vals[] = {set, res, ass, model, partner};

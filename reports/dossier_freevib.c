@@ -4,6 +4,30 @@
 
 /* ------------------------------------------------------------------ blocks: free vibration */
 
+int dos_crit_inside_count(const dos_store *s)
+{
+    int n = 0;
+    for (int i = 0; s->freevib && i < s->freevib->ncrit; i++)
+        n += dos_in_survey(s, s->freevib->crit[i].rpm);
+    return n;
+}
+
+int dos_crit_in_band(const fv_critical *e, const crit_band *b)
+{
+    return e->rpm_hi >= b->rpm_lo_w && (b->hi_open || e->rpm_lo <= b->rpm_hi_w);
+}
+
+/* " and 1 just outside it whose band over a revolution reaches into it" or "" */
+static void outside_words(const dos_store *s, char *buf, size_t len)
+{
+    int nout = (s->freevib ? s->freevib->ncrit : 0) - dos_crit_inside_count(s);
+    if (nout > 0)
+        snprintf(buf, len, " and %d just outside it whose band over a revolution reaches into it",
+                 nout);
+    else
+        buf[0] = 0;
+}
+
 static void no_freevib(builder *B)
 {
     rpt_para(&B->R, "The store holds no free-vibration results (freevib.json is missing).");
@@ -123,7 +147,7 @@ void dos_blk_campbell(builder *B, const tpl_block *b)
         char o[16];
         int inband = 0;
         for (int k = 0; k < s->nband; k++)
-            inband |= e->rpm_hi >= s->band[k].rpm_lo && e->rpm_lo <= s->band[k].rpm_hi;
+            inband |= dos_crit_in_band(e, &s->band[k]);
         /* only those inside a restricted range carry their order: the rest are in the table */
         ct[i] = inband ? g_strdup(fig_order_text(e->order, o, sizeof o)) : NULL;
     }
@@ -147,23 +171,22 @@ void dos_blk_campbell(builder *B, const tpl_block *b)
     if (!B->R.rc)
         B->R.rc = fig_rated_lines(p, B->s->lim.max_continuous_rpm, B->s->lim.takeoff_rpm,
                                   B->s->lim.overspeed_rpm, B->R.err);
-    char *cap;
-    if (nm > 1 && lo[1] > fmax_hz)
-        cap = g_strdup_printf(
-            "Campbell diagram: natural frequencies against engine speed with the "
-            "engine-order lines ½ to %g (grey, labelled at the frame), the survey "
-            "range shaded, the rated speeds dash-dot and the %d critical speeds inside it "
-            "(circles; those inside a restricted speed range labelled with their order). The "
-            "second mode "
-            "(%.0f Hz) lies far above order %g in the whole range",
-            op->max_order, nc, mid[1], op->max_order);
-    else
-        cap = g_strdup_printf("Campbell diagram: natural frequencies against engine speed with the "
-                              "engine-order lines ½ to %g, the survey range shaded, the rated "
-                              "speeds dash-dot and the %d "
-                              "critical speeds inside it (circles; those inside a restricted speed "
-                              "range labelled with their order)",
-                              op->max_order, nc);
+    char outw[96];
+    outside_words(s, outw, sizeof outw);
+    /* the figure draws the maximum-continuous, take-off and overspeed lines (fig_rated_lines) */
+    char *cap = g_strdup_printf(
+        "Campbell diagram: natural frequencies against engine speed with the engine-order lines "
+        "½ to %g (grey, labelled at the frame), the survey range shaded, the maximum-continuous, "
+        "take-off and overspeed speeds dash-dot, and the %d critical speeds inside the survey "
+        "range%s (circles; those whose band overlaps a widened restricted speed range labelled with their "
+        "order)",
+        op->max_order, dos_crit_inside_count(s), outw);
+    if (nm > 1 && lo[1] > fmax_hz) {
+        char *c2 = g_strdup_printf("%s. The second mode (%.0f Hz) lies far above order %g in the "
+                                   "whole range", cap, mid[1], op->max_order);
+        g_free(cap);
+        cap = c2;
+    }
     rpt_figure(&B->R, p, 115, cap);
     g_free(cap);
     for (int i = 0; i < nc; i++)
@@ -189,16 +212,18 @@ void dos_blk_critical_speeds(builder *B)
         return;
     }
     const char *heads[] = {"Order", "Mode", "Critical speed (rev/min)",
-                           "Band over a revolution (rev/min)", "Restricted band"};
-    int nmajor = 0;
+                           "Band over a revolution (rev/min)",
+                           "Widened restricted range overlapping the band"};
+    int nmajor = 0, ninside = dos_crit_inside_count(s);
     for (int i = 0; i < s->freevib->ncrit; i++)
-        nmajor += s->freevib->crit[i].major;
-    char cap[200];
+        nmajor += s->freevib->crit[i].major && dos_in_survey(s, s->freevib->crit[i].rpm);
+    char cap[400], outw[96];
+    outside_words(s, outw, sizeof outw);
     snprintf(
         cap, sizeof cap,
-        "Critical speeds inside the survey range %.0f–%.0f rev/min: engine order × speed = "
-        "natural frequency (mean over a revolution); the band follows the frequency's variation",
-        s->lim.survey_lo_rpm, s->lim.survey_hi_rpm);
+        "Critical speeds inside the survey range %.0f – %.0f rev/min%s%s: engine order × speed = natural frequency (mean over a revolution); the band "
+        "follows the frequency's variation",
+        s->lim.survey_lo_rpm, s->lim.survey_hi_rpm, outw, outw[0] ? " (marked “outside”)" : "");
     tbl *t = rpt_table(&B->R, 5, cap, heads, "rrrrl");
     for (int i = 0; i < s->freevib->ncrit; i++) {
         if (!t) break;
@@ -208,11 +233,12 @@ void dos_blk_critical_speeds(builder *B)
         if (e->major) g_strlcat(o, " (major)", sizeof o);
         F(m, "%.0f", (double)e->mode);
         F(r, "%.0f", e->rpm);
+        if (!dos_in_survey(s, e->rpm)) g_strlcat(r, " (outside)", sizeof r);
         snprintf(bnd, sizeof bnd, "%.0f – %.0f", e->rpm_lo, e->rpm_hi);
         GString *g = g_string_new(NULL);
         for (int k = 0; k < s->nband; k++) {
             const crit_band *b = &s->band[k];
-            if (e->rpm_hi >= b->rpm_lo && e->rpm_lo <= b->rpm_hi)
+            if (dos_crit_in_band(e, b))
                 g_string_append_printf(g, "%sR%d (%g in)", g->len ? ", " : "", k + 1, b->pitch_in);
         }
         const char *cells[] = {o, m, r, bnd, g->str};
@@ -223,7 +249,7 @@ void dos_blk_critical_speeds(builder *B)
     rpt_table_done(&B->R, t);
     double mo = isfinite(s->freevib->max_order) ? s->freevib->max_order : 20;
     rpt_para(&B->R,
-             "%d of the %d critical speeds are of major orders (multiples of 1½ for three "
+             "%d of the %d critical speeds inside the survey range are of major orders (multiples of 1½ for three "
              "evenly firing cylinders of a four-stroke engine: every cylinder's gas torque adds in "
              "phase). The list stops at order %g, where the gas-torque series of the model (its "
              "harmonics of the 4π cycle, the engine file's <tt>gas.fourier_terms</tt>) and the "
@@ -231,5 +257,5 @@ void dos_blk_critical_speeds(builder *B)
              "inertia (a series to order 40); those orders are not assessed by the survey's "
              "cases. The excitation section states with numbers how large the gas-torque "
              "harmonics above order %g are and what they could add at their critical speeds.",
-             nmajor, s->freevib->ncrit, mo, mo);
+             nmajor, ninside, mo, mo);
 }

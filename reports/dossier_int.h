@@ -154,6 +154,12 @@ unsigned dos_verdict_style(const dcase *c);
 /* a row of a case table: the id (column 0) in monospace, the verdict's cell in its colour */
 void dos_case_row(builder *B, tbl *t, const dcase *c, const char *const *cells, int verdict_col);
 int dos_in_survey(const dos_store *s, double rpm);
+/* the stored critical speeds are those whose band over a revolution overlaps the survey range;
+ * "inside the survey range" counts only those whose critical speed (mean frequency) lies in it */
+int dos_crit_inside_count(const dos_store *s);
+/* does a critical speed's band over a revolution overlap restricted range b as widened by the
+ * declared uncertainties (the range the findings use; an open upper end extends beyond it)? */
+int dos_crit_in_band(const fv_critical *e, const crit_band *b);
 char *dos_pitch_list(const dos_store *s);
 char *dos_band_words(const dos_store *s, const crit_band *b);
 char *dos_restricted_text(const dos_store *s);

@@ -76,7 +76,8 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
              "%s: %s, margin of safety MS = "
              "τ<sub>allow</sub>/τ<sub>alt</sub> − 1 (a transient: its worst cycle's speed and "
              "stress, and its damage margin D<sub>allow</sub>/(D·n) − 1 of the transient "
-             "criterion; shaded: inside a restricted speed range; a raised number: the note of "
+             "criterion; shaded: inside a restricted speed range as widened by the uncertainties, "
+             "the range the findings use; a raised number: the note of "
              "that number after the table)%s",
              op->rows == DOS_ROWS_NOT_PASS ? "Cases that do not PASS"
              : op->rows == DOS_ROWS_FAIL   ? "Cases that FAIL or FAILED-TO-RUN"
@@ -371,12 +372,16 @@ void dos_blk_stress_vs_speed(builder *B, const tpl_block *b)
         else
             g_string_append(cap, "; no restricted speed range");
         g_string_free(bands, TRUE);
-        int nsq = 0;
-        for (int i = 0; i < npts; i++)
+        int nsq = 0, ntri = 0, ncross = 0;
+        for (int i = 0; i < npts; i++) {
             nsq += pts[i].marker == PLOT_MARK_SQUARE;
+            ntri += pts[i].marker == PLOT_MARK_TRIANGLE;
+            ncross += pts[i].marker == PLOT_MARK_CROSS;
+        }
         if (nharm) g_string_append(cap, dos_harm_caption(s));
         if (nsq) g_string_append(cap, "; squares: free-speed throttle cases");
-        if (npts > nsq)
+        if (ntri) g_string_append(cap, "; triangles: the same throttle cases run with another model");
+        if (ncross)
             g_string_append(cap,
                             ". Red crosses on the speed axis and gaps in the curve: cases that "
                             "failed to run");
@@ -529,13 +534,13 @@ void dos_blk_order_stress_vs_speed(builder *B, const tpl_block *b)
     g_free(idx);
 }
 
-/* the critical speeds (order text) inside a band, "" if none */
-static char *criticals_in(const dos_store *s, double lo, double hi)
+/* the critical speeds (order text) whose band over a revolution overlaps the widened range, "" if none */
+static char *criticals_in(const dos_store *s, const crit_band *b)
 {
     GString *g = g_string_new(NULL);
     for (int i = 0; s->freevib && i < s->freevib->ncrit; i++) {
         const fv_critical *e = &s->freevib->crit[i];
-        if (e->rpm_hi < lo || e->rpm_lo > hi) continue;
+        if (!dos_crit_in_band(e, b)) continue;
         char o[16];
         g_string_append_printf(g, "%s%s (%.0f)", g->len ? ", " : "",
                                fig_order_text(e->order, o, sizeof o), e->rpm);
@@ -576,7 +581,7 @@ void dos_blk_restricted(builder *B)
         }
         const char *heads[] = {"Range",        "Pitch (in)", "Computed (rev/min)",
                                "Widened (rev/min)", "Worst MS", "At (rev/min)",
-                               "Class",        "Critical speeds inside (order, rev/min)"};
+                               "Class",        "Critical speeds whose band overlaps the widened range (order, rev/min)"};
         char *rcap = g_strdup_printf("Restricted speed ranges (negative margin of the steady "
                                      "speed sweep), as marked R1, R2, … on the figures%s",
                                      dos_method_note(s));
@@ -601,7 +606,7 @@ void dos_blk_restricted(builder *B)
                          fig_order_text(b->order, o, sizeof o));
             else
                 snprintf(c[5], sizeof c[5], "load");
-            char *cr = criticals_in(s, b->rpm_lo_w, b->rpm_hi_w);
+            char *cr = criticals_in(s, b);
             char rn[16];
             snprintf(rn, sizeof rn, "R%d", k + 1);
             const char *cells[] = {rn, c[0], c[1], c[2], c[3], c[4], c[5], cr};
