@@ -82,15 +82,34 @@ static void case_facts(builder *B, const dcase *c)
         const res_case *r = c->r;
         /* a resonance peak is recorded for steady cases that found one (transients have none) */
         int rz = r->has_post && !r->post.transient && r->post.res_hz > 0;
-        char h[32], o[32], ce[32];
+        /* post.c: the largest amplitude of the propeller speed's Hz spectrum between 0.85 × the
+         * fundamental's lowest and 1.15 × its highest frequency over a revolution; the centroid
+         * is the power-weighted mean of the recorded orders (5 … the gas series' last) whose
+         * frequency lies within ±20 % of that band, 0 when none does (then not printed) */
+        GString *pk = g_string_new(NULL);
+        if (rz) {
+            /* the band is this case's own shaft's (a sensitivity variation has its own): said
+             * in words, not with the reference engine's numbers */
+            double mo = s->freevib && isfinite(s->freevib->max_order) ? s->freevib->max_order : 20;
+            g_string_append_printf(pk, "; largest spectral peak of the propeller speed between "
+                                       "0.85 × the lowest and 1.15 × the highest fundamental "
+                                       "frequency over a revolution");
+            g_string_append_printf(pk, ": %.0f Hz, %.2f × the mean speed", r->post.res_hz,
+                                   r->post.res_order);
+            if (r->post.res_order > mo + 0.25)
+                g_string_append_printf(pk, " (above order %g, the model's gas-torque series: "
+                                           "excited by the varying inertia, not assessed)", mo);
+            if (r->post.res_centroid > 0)
+                g_string_append_printf(pk, "; power-weighted mean of the recorded orders whose "
+                                           "frequency lies in that band: order %.1f",
+                                       r->post.res_centroid);
+        }
         model = g_strdup_printf(
-            "%s, %s DOF, %s; steady after %s cycles%s%s%s%s%s", c->model,
+            "%s, %s DOF, %s; steady after %s cycles%s", c->model,
             F(a, "%.0f", r->has_dof ? (double)r->dof : NAN),
             r->has_run ? r->integrator : "?",
-            F(b, "%.0f", r->has_run ? (double)r->settle_cycles : NAN),
-            rz ? "; resonance peak " : "", rz ? F(h, "%.0f Hz", r->post.res_hz) : "",
-            rz ? " = order " : "", rz ? F(o, "%.2f", r->post.res_order) : "",
-            rz ? (snprintf(ce, sizeof ce, " (band centroid %.1f)", r->post.res_centroid), ce) : "");
+            F(b, "%.0f", r->has_run ? (double)r->settle_cycles : NAN), pk->str);
+        g_string_free(pk, TRUE);
     }
     char *partner = NULL;
     if (c->partner >= 0) {
@@ -129,6 +148,18 @@ static const char *margin_text(char *buf, size_t cap, double m)
 }
 
 /* the transient criterion of one transient in words: the S–N curve with its sources and Miner */
+/* passages allowed, rounded down (the safe side): whole passages below 10⁹, beyond that three
+ * figures truncated, typeset "1.23 × 10¹⁰" */
+static void passages_text(char *buf, size_t cap, double n)
+{
+    if (n < 1e9) {
+        snprintf(buf, cap, "%.0f", floor(n));
+        return;
+    }
+    double q = pow(10, floor(log10(n)) - 2);
+    rpt_sci(buf, cap, 3, floor(n / q) * q);
+}
+
 static void miner_text(builder *B, const dcase *c, const res_case *r)
 {
     const crit_limits *l = &B->s->lim;
@@ -143,13 +174,11 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
     }
     const fat_sn *sn = &m.sn;
     const fat_damage *d = &m.d;
-    char pa[32], ms[32];
+    char pa[32], ms[32], sd[4][40];
     if (isinf(d->passages_allowed))
         snprintf(pa, sizeof pa, "unlimited");
     else
-        /* whole passages, rounded down (the safe side); beyond 10⁹ in three figures */
-        snprintf(pa, sizeof pa, d->passages_allowed < 1e9 ? "%.0f" : "%.3g",
-                 d->passages_allowed < 1e9 ? floor(d->passages_allowed) : d->passages_allowed);
+        passages_text(pa, sizeof pa, d->passages_allowed);
     rpt_para(
         &B->R,
         "<b>Transient criterion for %s</b> (Miner damage, ASTM E1049 rainflow counting of "
@@ -160,8 +189,8 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
         "τ<sub>e</sub>′ × k = %.2f MPa at the knee N<sub>e</sub> = 10<sup>%.3g</sup> (sources: "
         "table of the transient criterion in the criterion section), slope "
         "k<sub>SN</sub> = %.2f (N ∝ τ<sup>−k</sup>), %s below the knee; each cycle's amplitude "
-        "× SF %.2f%s. Damage per passage D = %.3g; %.0f declared passages (the matrix's "
-        "<i>passages</i>) give D × n = %.3g against D<sub>allow</sub> = %.3g: damage ratio %.3g, %s passages allowed, damage margin %s; worst "
+        "× SF %.2f%s. Damage per passage D = %s; %.0f declared passages (the matrix's "
+        "<i>passages</i>) give D × n = %s against D<sub>allow</sub> = %s: damage ratio %s, %s passages allowed, damage margin %s; worst "
         "equivalent amplitude (× SF) %.2f MPa against the knee %.2f MPa%s: <b>%s</b>.",
         c->id, l->section[0] ? l->section : "the torque plate", r->post.rf_counted, sn->reduction,
         sn->f_1000, sn->tau_u_mpa, sn->tau_u_from_uts ? " (0.67 × UTS, Shigley Eq. 6-54)" : "",
@@ -170,7 +199,8 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
         l->mean_stress == CRIT_MEAN_GOODMAN
             ? " on the Goodman line with its mean"
             : " (no mean-stress correction, as the steady criterion)",
-        d->d_passage, d->passages, d->d_total, d->d_allow, d->damage_ratio, pa,
+        RPT_SCI(sd[0], 3, d->d_passage), d->passages, RPT_SCI(sd[1], 3, d->d_total),
+        RPT_SCI(sd[2], 3, d->d_allow), RPT_SCI(sd[3], 3, d->damage_ratio), pa,
         margin_text(ms, sizeof ms, c->a.margin), d->worst_eq_mpa, sn->tau_e_mpa,
         d->cycles_beyond > 0 ? "; cycles beyond the 10³-cycle strength" : "", c->verdict);
 }
@@ -269,14 +299,15 @@ static void transient_figures(builder *B, const dcase *c, const res_case *r)
         plot_free(q[0]);
         plot_free(q[1]);
     } else {
+        char pkmax[32], pkmin[32];
         char *cap2 = g_markup_printf_escaped(
             "%s: the envelope per 4π engine cycle (%d cycles): alternating shear (max − min)/2 and "
             "peak |shear| of each cycle (c) against the cycle's mid time and (d) against its mean "
             "engine speed, with the allowable %.2f MPa (the S–N curve's knee: cycles below it do "
             "no damage). Worst cycle: %.3f–%.3f s at %.0f rev/min, alternating %.2f MPa, peak "
-            "%.2f / %.2f MPa",
+            "%s / %s MPa",
             c->id, nc, c->plate_allow_mpa, tr->cyc_t0[w], tr->cyc_t1[w], tr->cyc_rpm[w],
-            tr->cyc_alt[w], tr->cyc_max[w], tr->cyc_min[w]);
+            tr->cyc_alt[w], F(pkmax, "%.2f", tr->cyc_max[w]), F(pkmin, "%.2f", tr->cyc_min[w]));
         rpt_figure_row(&B->R, q, 2, 62, cap2);
         g_free(cap2);
     }
@@ -527,14 +558,17 @@ void dos_blk_transients(builder *B, const tpl_block *b)
             trn_miner m;
             tv_err e = {0};
             if (!res_case_miner(&s->lim, r, &m, &e)) {
-                snprintf(c7, sizeof c7, "%.2e", m.d.d_passage);
+                RPT_SCI(c7, 3, m.d.d_passage);
                 if (isinf(m.d.passages_allowed))
                     snprintf(c8, sizeof c8, "%.0f / unlimited", m.d.passages);
                 else
-                    snprintf(c8, sizeof c8, m.d.passages_allowed < 1e9 ? "%.0f / %.0f" : "%.0f / %.3g",
-                             m.d.passages, m.d.passages_allowed < 1e9 ? floor(m.d.passages_allowed)
-                                                                      : m.d.passages_allowed);
-                snprintf(c9, sizeof c9, "%.3g%s", m.d.damage_ratio,
+                {
+                    char pal[40];
+                    passages_text(pal, sizeof pal, m.d.passages_allowed);
+                    snprintf(c8, sizeof c8, "%.0f / %s", m.d.passages, pal);
+                }
+                char dr[40];
+                snprintf(c9, sizeof c9, "%s%s", RPT_SCI(dr, 3, m.d.damage_ratio),
                          m.d.cycles_beyond > 0 ? " (beyond)" : "");
             }
         }

@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -169,6 +170,32 @@ const char *rpt_count(char *buf, size_t cap, double v)
     snprintf(e, sizeof e, "%d", (int)round(lg));
     snprintf(buf, cap, "10");
     for (const char *d = e; *d; d++) g_strlcat(buf, SUP[*d - '0'], cap);
+    return buf;
+}
+
+const char *rpt_sci(char *buf, size_t cap, int sig, double v)
+{
+    static const char *const SUP[10] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
+    if (sig < 1) sig = 1;
+    if (sig > 12) sig = 12;
+    double a = fabs(v);
+    if (!isfinite(v) || v == 0 || (a >= 1e-3 && a < 1e6)) {
+        char f[16];
+        snprintf(f, sizeof f, "%%.%dg", sig);
+        return rpt_num(buf, cap, f, v);
+    }
+    /* the exponent of the mantissa as printed (9.996e-05 to 3 figures is 1.00 × 10⁻⁴) */
+    char t[40];
+    snprintf(t, sizeof t, "%.*e", sig - 1, v);
+    char *ep = strchr(t, 'e');
+    int e = ep ? atoi(ep + 1) : 0;
+    if (ep) *ep = '\0';
+    char m[48];
+    snprintf(m, sizeof m, "%s%s", t[0] == '-' ? "−" : "", t[0] == '-' ? t + 1 : t);
+    char ex[16];
+    snprintf(ex, sizeof ex, "%d", e < 0 ? -e : e);
+    snprintf(buf, cap, "%s × 10%s", m, e < 0 ? "⁻" : "");
+    for (const char *d = ex; *d; d++) g_strlcat(buf, SUP[*d - '0'], cap);
     return buf;
 }
 

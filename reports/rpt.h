@@ -80,6 +80,11 @@ const char *rpt_num(char *buf, size_t cap, const char *fmt, double v);
 /* A count of cycles or passages: an exact power of ten as 10 with a superscript exponent (10⁷),
  * else three figures ("%.3g", as rpt_num). */
 const char *rpt_count(char *buf, size_t cap, double v);
+/* A number in `sig` significant figures, typeset: plain (with a real minus) for 10⁻³ ≤ |v| < 10⁶
+ * or 0, else mantissa × 10 with a superscript exponent ("1.88 × 10⁻⁴", never "1.88e-04");
+ * NaN → "—".  RPT_SCI for a char array buffer. */
+const char *rpt_sci(char *buf, size_t cap, int sig, double v);
+#define RPT_SCI(buf, sig, v) rpt_sci(buf, sizeof buf, sig, v)
 
 /* report.date (YYYY-MM-DD, UTC) and report.date_source (NULL: "given by the caller"). */
 void rpt_put_date(rpt *R, time_t created, const char *date_source);

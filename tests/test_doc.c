@@ -5,6 +5,7 @@
 
 #include "doc.h"
 #include "plot.h"
+#include "rpt.h"
 #include "tbl.h"
 
 #include <cairo.h>
@@ -463,6 +464,116 @@ static void test_keep_with_next(void **state)
     free(dir);
 }
 
+/* A case page: a heading, its key–value metadata and the first figure stay on one page wherever
+ * the filler before them ends (the reviewer found heading 15.2 and its metadata at a page foot,
+ * the figure on the next page). */
+static void test_heading_metadata_figure(void **state)
+{
+    (void)state;
+    char *dir = tvt_tmpdir("keepkv");
+    char *pdf = g_build_filename(dir, "keepkv.pdf", NULL);
+    doc *d = NULL;
+    tv_err err = {0};
+    assert_int_equal(doc_new(&d, &(doc_meta){.title = "Keep metadata", .created = 0}, &err), 0);
+    enum { NCASE = 9 };
+    for (int k = 1; k <= NCASE; k++) {
+        GString *s = g_string_new(NULL);
+        for (int i = 0; i < (k * 5) % 13 + 2; i++)
+            g_string_append(s, "Filler words to make the paragraph a few lines long. ");
+        assert_int_equal(doc_paragraph(d, s->str, DOC_LEFT, &err), 0);
+        g_string_free(s, TRUE);
+        char h[32], v[32], cap[32];
+        snprintf(h, sizeof h, "Case %d heading", k);
+        snprintf(v, sizeof v, "Meta%dvalue", k);
+        snprintf(cap, sizeof cap, "Caption%dof the case", k);
+        assert_int_equal(doc_heading(d, 2, h, &err), 0);
+        const char *keys[] = {"Settings", "Result", "Model"};
+        const char *vals[] = {"pitch 6 in", "alternating 41.3 MPa", v};
+        assert_int_equal(doc_keyvalue(d, keys, vals, 3, &err), 0);
+        assert_int_equal(doc_figure(d, figure(0), 80, cap, &err), 0);
+    }
+    assert_int_equal(doc_write(d, pdf, &err), 0);
+    int pages = 0;
+    assert_int_equal(doc_page_count(d, &pages, &err), 0);
+    assert_true(pages >= 4);
+    int hp[NCASE + 1] = {0}, vp[NCASE + 1] = {0}, fp[NCASE + 1] = {0};
+    for (int p = 1; p <= pages; p++) {
+        char *tx = text_of_page(pdf, p);
+        for (int k = 1; k <= NCASE; k++) {
+            char h[32], v[32], cap[32];
+            snprintf(h, sizeof h, "Case %d heading", k);
+            snprintf(v, sizeof v, "Meta%dvalue", k);
+            snprintf(cap, sizeof cap, "Caption%dof", k);
+            if (strstr(tx, h)) hp[k] = p;
+            if (strstr(tx, v)) vp[k] = p;
+            if (strstr(tx, cap)) fp[k] = p;
+        }
+        free(tx);
+    }
+    for (int k = 1; k <= NCASE; k++) {
+        if (hp[k] != fp[k] || vp[k] != fp[k])
+            print_error("case %d: heading p. %d, metadata p. %d, figure p. %d\n", k, hp[k], vp[k],
+                        fp[k]);
+        assert_true(hp[k] > 0);
+        assert_int_equal(hp[k], vp[k]);
+        assert_int_equal(hp[k], fp[k]);
+    }
+    doc_free(d);
+    g_free(pdf);
+    tvt_rmtree(dir);
+    free(dir);
+}
+
+/* The list of figures shows a caption up to its first sentence's end: not at a full stop, colon
+ * or semicolon inside parentheses, nor at an abbreviation's full stop before a lower-case word. */
+static void test_list_first_sentence(void **state)
+{
+    (void)state;
+    char *dir = tvt_tmpdir("lof");
+    char *pdf = g_build_filename(dir, "lof.pdf", NULL);
+    doc *d = NULL;
+    tv_err err = {0};
+    assert_int_equal(doc_new(&d, &(doc_meta){.title = "List test", .created = 0}, &err), 0);
+    assert_int_equal(doc_list(d, DOC_LIST_FIGURES, 1, &err), 0);
+    assert_int_equal(doc_page_break(d, &err), 0); /* page 1: the list alone */
+    assert_int_equal(doc_figure(d, figure(0), 60,
+                                "Natural frequency against angle (paper Eq. 11; solid blue: mode "
+                                "1) as in fig. seven of it. Second sentence here",
+                                &err),
+                     0);
+    assert_int_equal(doc_write(d, pdf, &err), 0);
+    char *tx = text_of_page(pdf, 1);
+    char *flat = g_strdup(tx);
+    for (char *q = flat; *q; q++)
+        if (*q == '\n') *q = ' ';
+    if (!strstr(flat, "mode 1) as in fig. seven of it")) print_error("list page: %s\n", flat);
+    assert_non_null(strstr(flat, "(paper Eq. 11; solid blue: mode 1) as in fig. seven of it"));
+    assert_null(strstr(flat, "Second sentence"));
+    g_free(flat);
+    free(tx);
+    doc_free(d);
+    g_free(pdf);
+    tvt_rmtree(dir);
+    free(dir);
+}
+
+/* Numbers typeset for a reader: a real minus, powers of ten with superscripts, never "e-04". */
+static void test_sci_numbers(void **state)
+{
+    (void)state;
+    char b[64];
+    assert_string_equal(RPT_SCI(b, 3, 1.8789e-4), "1.88 × 10⁻⁴");
+    assert_string_equal(RPT_SCI(b, 3, -1.0412e-5), "−1.04 × 10⁻⁵");
+    /* the mantissa as printed: 9.996e-5 to three figures is 1.00 × 10⁻⁴, not 10.0 × 10⁻⁵ */
+    assert_string_equal(RPT_SCI(b, 3, 9.996e-5), "1.00 × 10⁻⁴");
+    assert_string_equal(RPT_SCI(b, 3, 2.385e10), "2.38 × 10¹⁰");
+    assert_string_equal(RPT_SCI(b, 3, 0.0638), "0.0638");
+    assert_string_equal(RPT_SCI(b, 3, -49.19), "−49.2");
+    assert_string_equal(RPT_SCI(b, 3, 0), "0");
+    assert_string_equal(RPT_SCI(b, 3, NAN), "—");
+    assert_string_equal(RPT_F(b, "%.2f", -49.19), "−49.19");
+}
+
 static void test_bad_blocks(void **state)
 {
     (void)state;
@@ -512,6 +623,9 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_dossier),
         cmocka_unit_test(test_write_errors),
         cmocka_unit_test(test_keep_with_next),
+        cmocka_unit_test(test_heading_metadata_figure),
+        cmocka_unit_test(test_list_first_sentence),
+        cmocka_unit_test(test_sci_numbers),
         cmocka_unit_test(test_bad_blocks),
     };
     return cmocka_run_group_tests_name("doc", tests, NULL, NULL);
