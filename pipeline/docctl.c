@@ -104,7 +104,7 @@ int docctl_parse(cfg_doc *d, const cfg_node *root, docctl *dc)
     const char *P = "document";
     cfg_node *doc = cfg_map_opt(d, root, "", P);
     if (!doc) {
-        draft_because(dc, "the matrix has no document: section (no applicant, no signatures)");
+        draft_because(dc, "the survey matrix has no document data (no applicant, no signatures)");
         return cfg_error_count(d) - e0;
     }
     dc->present = 1;
@@ -238,7 +238,7 @@ time_t docctl_issue_date(const docctl *dc, long long source_date_epoch, time_t n
     time_t t;
     if (dc && dc->date) {
         t = dc->date;
-        src = "the date of issue in the matrix's document: section";
+        src = "the date of issue in the survey matrix's document data";
     } else if (source_date_epoch >= 0) {
         t = (time_t)source_date_epoch;
         src = "SOURCE_DATE_EPOCH";

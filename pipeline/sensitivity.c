@@ -80,23 +80,24 @@ static void describe(sens_variation *v, const engine_doc *ed, const case_spec *b
     GString *g = g_string_new(NULL);
     if (v->zeta1 >= 0) {
         double z0 = base->zeta1 >= 0 ? base->zeta1 : ed ? ed->eng.zeta_fundamental : NAN;
-        g_string_append_printf(g, "damping ratio of the fundamental %.4g -> %.4g", z0, v->zeta1);
+        g_string_append_printf(g, "damping ratio of the fundamental %.4g → %.4g", z0, v->zeta1);
     }
     if (v->shear_modulus_factor > 0) {
         double g0 = ed ? ed->eng.shear_modulus / 1e9 : NAN;
         g_string_append_printf(g,
-                               "%snatural frequencies %+.4g %%: crankshaft shear modulus %.4g -> "
-                               "%.6g GPa (x (1 %c %.4g)^2 = x %.6g; f is proportional to sqrt(G))",
-                               g->len ? "; " : "", v->freq_pct, g0, g0 * v->shear_modulus_factor,
-                               v->freq_pct < 0 ? '-' : '+', fabs(v->freq_pct) / 100,
+                               "%snatural frequencies %s%.4g %%: crankshaft shear modulus %.4g → "
+                               "%.6g GPa (× (1 %s %.4g)² = × %.6g; f is proportional to √G)",
+                               g->len ? "; " : "", v->freq_pct < 0 ? "−" : "+", fabs(v->freq_pct),
+                               g0, g0 * v->shear_modulus_factor, v->freq_pct < 0 ? "−" : "+",
+                               fabs(v->freq_pct) / 100,
                                v->shear_modulus_factor);
     }
     if (v->prop_load_factor > 0)
-        g_string_append_printf(g, "%spropeller torque x %.4g (alpha1 and alpha2 of every pitch)",
+        g_string_append_printf(g, "%spropeller torque × %.4g (α₁ and α₂ of every pitch)",
                                g->len ? "; " : "", v->prop_load_factor);
     if (v->gas_peak_factor > 0) {
         double p0 = ed ? ed->eng.gas.peak_rise_full / 1e6 : NAN;
-        g_string_append_printf(g, "%scombustion peak rise %.4g -> %.6g MPa (x %.4g)",
+        g_string_append_printf(g, "%scombustion peak rise %.4g → %.6g MPa (× %.4g)",
                                g->len ? "; " : "", p0, p0 * v->gas_peak_factor, v->gas_peak_factor);
     }
     g_strlcpy(v->change, g->str, sizeof v->change);

@@ -520,10 +520,11 @@ void dos_blk_transients(builder *B, const tpl_block *b)
                            "Worst cycle: t (s), speed (rev/min)",
                            "τ<sub>alt</sub> worst cycle / peak |τ| (MPa)",
                            "D per passage",
-                           "Passages: declared / allowed",
+                           "Passages declared / allowed",
                            "D·n / D<sub>allow</sub>",
                            "Verdict"};
-    static const double W[10] = {24, 17, 12, 18, 20, 17, 17, 20, 12, 13};
+    /* measured: "p6-idle-takeoff", "0.116 → 0.982", "1.88 × 10⁻⁴" and "Verdict" on one line */
+    static const double W[10] = {27, 16, 12, 16, 20, 16, 19, 17, 12, 15};
     tbl *t = rpt_table_w(
         &B->R, 10,
         "Throttle transients, each from steady state to the new steady state: the worst 4π cycle "

@@ -252,7 +252,7 @@ void dos_blk_critical_speeds(builder *B)
              "%d of the %d critical speeds inside the survey range are of major orders (multiples of 1½ for three "
              "evenly firing cylinders of a four-stroke engine: every cylinder's gas torque adds in "
              "phase). The list stops at order %g, where the gas-torque series of the model (its "
-             "harmonics of the 4π cycle, the engine file's <tt>gas.fourier_terms</tt>) and the "
+             "harmonics of the 4π cycle, the number of gas-torque Fourier terms in the engine file) and the "
              "recorded order spectra end. Above it the model is excited only by its varying "
              "inertia (a series to order 40); those orders are not assessed by the survey's "
              "cases. The excitation section states with numbers how large the gas-torque "

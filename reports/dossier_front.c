@@ -59,7 +59,7 @@ void dos_blk_revisions(builder *B)
 {
     const docctl *dc = &B->s->doc;
     if (!dc->nrev) {
-        rpt_para(&B->R, "The matrix's document: section lists no revision of this dossier: it "
+        rpt_para(&B->R, "The survey matrix's document data list no revision of this dossier: it "
                         "has not been issued before.");
         return;
     }

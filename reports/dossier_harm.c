@@ -40,9 +40,9 @@ const char *dos_harm_caption(const dos_store *s)
 {
     if (dos_screening(s))
         return "; thin line: the same frequency-domain solution every 5 rev/min between the "
-               "computed cases (harmonic.json)";
+               "computed cases (the store's frequency-domain results)";
     return "; thin line: the frequency domain (the linear harmonic solution about each mean speed "
-           "at the throttle that balances the propeller, harmonic.json)";
+           "at the throttle that balances the propeller)";
 }
 
 void dos_harm_note(builder *B)
@@ -134,7 +134,7 @@ void dos_harm_compare(builder *B, double pitch)
     if (!h || *h->reason) return; /* dos_harm_note says why */
     const res_harm_pitch *hp = res_harmonic_pitch(h, pitch);
     if (!hp) {
-        rpt_para(&B->R, "Pitch %g in: harmonic.json holds no frequency-domain sweep of this pitch.",
+        rpt_para(&B->R, "Pitch %g in: the store holds no frequency-domain sweep of this pitch.",
                  pitch);
         return;
     }
@@ -245,7 +245,7 @@ void dos_blk_critical_severity(builder *B)
         snprintf(cap, sizeof cap,
                  "Critical speeds in the survey range on the %g in propeller, ranked by severity: the "
                  "frequency-domain shear amplitude of the order at its damped peak (ζ₁ = %g; the "
-                 "linear model about each mean speed, harmonic.json)",
+                 "linear model about each mean speed)",
                  hp->pitch_in, h->zeta1);
         tbl *t = rpt_table_w(&B->R, 7, cap, heads, "lrrrrrr", W);
         int shown = 0, rest = 0;
@@ -377,7 +377,7 @@ void dos_blk_harm_orders(builder *B)
         g_string_append_printf(
             cap,
             "Pitch %g in%s: shear amplitude at the torque plate of each engine order against "
-            "mean speed, from the frequency-domain sweep every %g rev/min (harmonic.json: the "
+            "mean speed, from the frequency-domain sweep every %g rev/min (the "
             "linear model about each mean speed at the throttle that balances the propeller, "
             "ζ₁ = %s; log scale). Coloured: the %d orders with the largest peak in the survey "
             "range (%s); light grey: the other %d orders stored — every order whose peak over the "
@@ -412,7 +412,7 @@ void dos_blk_harm_orders(builder *B)
         drawn++;
     }
     if (!drawn && !B->R.rc)
-        rpt_para(&B->R, "harmonic.json holds no order stresses per speed (a store written before "
+        rpt_para(&B->R, "The store's frequency-domain results hold no order stresses per speed (a store written before "
                         "they were kept): running the matrix again adds them without rerunning a "
                         "case.");
 }

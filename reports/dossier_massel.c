@@ -66,14 +66,14 @@ void dos_blk_mass_elastic(builder *B)
         snprintf(L, sizeof L, "%.2f", g->length_mm);
         snprintf(R, sizeof R, "%.3f", g->radius_mm);
         snprintf(src, sizeof src,
-                 "engine file crankshaft.segments[%d]: length, radius, inertia; k derived", i);
+                 "engine file, crankshaft segment %d: length, radius, inertia; k derived", i + 1);
         const char *cells[] = {item, in, k, L, R, src};
         rpt_row(&B->R, t, cells);
         ksum_inv += 1.0 / g->k_nm_rad;
         iseg += g->inertia_kg_m2;
     }
     sci(in, sizeof in, f->prop_inertia_kg_m2);
-    const char *cp[] = {"Propeller", in, "—", "—", "—", "engine file propeller.inertia_kg_m2"};
+    const char *cp[] = {"Propeller", in, "—", "—", "—", "engine file, propeller inertia"};
     if (t) rpt_row(&B->R, t, cp);
     rpt_table_done(&B->R, t);
     /* the two-inertia check a reader can redo by hand */
@@ -250,7 +250,7 @@ void dos_blk_excitation(builder *B)
     fig_order_text(worst_order, ow, sizeof ow);
     rpt_para(&B->R,
              "<b>Orders above %g.</b> The model's gas-torque series ends at order %g (%d terms in "
-             "θ/2, the engine file's <tt>gas.fourier_terms</tt>); at full throttle it leaves out %s %% of "
+             "θ/2, the number of gas-torque Fourier terms in the engine file); at full throttle it leaves out %s %% of "
              "the RMS of the torque's variation. The largest harmonic above order %g is order %s "
              "with %s N·m, %s %% of the largest (order %s, %.3f N·m). %d critical speed%s of "
              "orders above %g with the fundamental (%.0f Hz) lie in the survey range. Were each "

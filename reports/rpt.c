@@ -194,7 +194,8 @@ const char *rpt_sci(char *buf, size_t cap, int sig, double v)
     snprintf(m, sizeof m, "%s%s", t[0] == '-' ? "−" : "", t[0] == '-' ? t + 1 : t);
     char ex[16];
     snprintf(ex, sizeof ex, "%d", e < 0 ? -e : e);
-    snprintf(buf, cap, "%s × 10%s", m, e < 0 ? "⁻" : "");
+    /* narrow no-break spaces: a table cell never wraps inside the number */
+    snprintf(buf, cap, "%s\u202f×\u202f10%s", m, e < 0 ? "⁻" : "");
     for (const char *d = ex; *d; d++) g_strlcat(buf, SUP[*d - '0'], cap);
     return buf;
 }

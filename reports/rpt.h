@@ -81,7 +81,8 @@ const char *rpt_num(char *buf, size_t cap, const char *fmt, double v);
  * else three figures ("%.3g", as rpt_num). */
 const char *rpt_count(char *buf, size_t cap, double v);
 /* A number in `sig` significant figures, typeset: plain (with a real minus) for 10⁻³ ≤ |v| < 10⁶
- * or 0, else mantissa × 10 with a superscript exponent ("1.88 × 10⁻⁴", never "1.88e-04");
+ * or 0, else mantissa × 10 with a superscript exponent ("1.88 × 10⁻⁴", never "1.88e-04"; narrow
+ * no-break spaces U+202F around the ×, so that it never wraps);
  * NaN → "—".  RPT_SCI for a char array buffer. */
 const char *rpt_sci(char *buf, size_t cap, int sig, double v);
 #define RPT_SCI(buf, sig, v) rpt_sci(buf, sizeof buf, sig, v)

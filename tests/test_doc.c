@@ -562,11 +562,11 @@ static void test_sci_numbers(void **state)
 {
     (void)state;
     char b[64];
-    assert_string_equal(RPT_SCI(b, 3, 1.8789e-4), "1.88 × 10⁻⁴");
-    assert_string_equal(RPT_SCI(b, 3, -1.0412e-5), "−1.04 × 10⁻⁵");
+    assert_string_equal(RPT_SCI(b, 3, 1.8789e-4), "1.88\u202f×\u202f10⁻⁴");
+    assert_string_equal(RPT_SCI(b, 3, -1.0412e-5), "−1.04\u202f×\u202f10⁻⁵");
     /* the mantissa as printed: 9.996e-5 to three figures is 1.00 × 10⁻⁴, not 10.0 × 10⁻⁵ */
-    assert_string_equal(RPT_SCI(b, 3, 9.996e-5), "1.00 × 10⁻⁴");
-    assert_string_equal(RPT_SCI(b, 3, 2.385e10), "2.38 × 10¹⁰");
+    assert_string_equal(RPT_SCI(b, 3, 9.996e-5), "1.00\u202f×\u202f10⁻⁴");
+    assert_string_equal(RPT_SCI(b, 3, 2.385e10), "2.38\u202f×\u202f10¹⁰");
     assert_string_equal(RPT_SCI(b, 3, 0.0638), "0.0638");
     assert_string_equal(RPT_SCI(b, 3, -49.19), "−49.2");
     assert_string_equal(RPT_SCI(b, 3, 0), "0");

@@ -89,7 +89,7 @@ static void test_drafts(void **state)
     assert_int_equal(parse("tvcert: matrix/1\nname: x\n", &dc, &err), 0);
     assert_int_equal(dc.present, 0);
     assert_int_equal(dc.draft, 1);
-    assert_non_null(strstr(dc.draft_reason, "no document: section"));
+    assert_non_null(strstr(dc.draft_reason, "no document data"));
     /* a draft with one signature: the missing ones are named */
     assert_int_equal(parse("document:\n  applicant: X\n"
                            "  prepared: {name: A, date: 2026-01-02}\n",

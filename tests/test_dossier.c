@@ -362,7 +362,7 @@ static void test_front_matter(void **state)
     assert_contains(text, "Example Engines Ltd");
     assert_contains(text, "C. Approver");
     assert_contains(text, "Chief engineer");
-    assert_contains(text, "2026-12-18 (the date of issue in the matrix's document: section)");
+    assert_contains(text, "2026-12-18 (the date of issue in the survey matrix's document data)");
     assert_contains(text, "First issue");
     assert_null(strstr(text, "not signed"));
     free(text);

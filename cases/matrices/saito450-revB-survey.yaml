@@ -54,7 +54,7 @@ limits:
     bending_endurance_ratio: 0.5
     torsion_factor: 0.577
     endurance_source: >-
-      Shigley's Mechanical Engineering Design (10th ed.), Eq. 6-8 (S'e = 0.5 Sut, Sut <= 1400 MPa)
+      Shigley's Mechanical Engineering Design (10th ed.), Eq. 6-8 (S′e = 0.5 Sut, Sut ≤ 1400 MPa)
       and Eq. 6-54 (torsion: 0.577 of the bending endurance, distortion energy)
   factors:
     # Marin surface factor (value rounded down from the formula: conservative); the same machined
@@ -186,8 +186,8 @@ limits:
     tachometer_rpm: 25
     natural_frequency_pct: 5
     source: >-
-      tachometer: a +/-0.5 % class indication at 5000 rev/min (assumed); natural frequencies: the
-      calibrated extra inertia and the shear modulus place f1 within +/-5 % (assumed, to be
+      tachometer: a ±0.5 % class indication at 5000 rev/min (assumed); natural frequencies: the
+      calibrated extra inertia and the shear modulus place f1 within ±5 % (assumed, to be
       confirmed by the rig's frequency survey)
   refine_step_rpm: 10
   # 14 CFR 33.43(d): the survey repeated with the most adverse cylinder not firing, to establish
@@ -256,7 +256,7 @@ sensitivity:
       zeta_fundamental: 0.01
       source: >-
         [assumption] the baseline 0.02 of the fundamental is assumed (no rig decay measurement);
-        crankshaft-propeller systems damp at 0.01 .. 0.05 of critical (input_limits.c): half of it
+        crankshaft–propeller systems damp at 0.01 – 0.05 of critical (the input range of the damping ratio): half of it
     - name: zeta-0.03
       zeta_fundamental: 0.03
       source: >-
@@ -264,20 +264,20 @@ sensitivity:
     - name: f1-plus5
       natural_frequency_pct: 5
       source: >-
-        [calibrated] f1 is placed by the engine file's extra_inertia_kg_m2 (tuned to the paper's
-        896-956 Hz) and the assumed shear modulus; limits.uncertainty declares +/-5 %.  Moved
-        through G: x 1.05² = 1.1025 moves every frequency by exactly +5 % (K is proportional to
+        [calibrated] f1 is placed by the engine file's calibrated extra inertia (tuned to the paper's
+        896–956 Hz) and the assumed shear modulus; the declared uncertainty is ±5 %.  Moved
+        through G: × 1.05² = × 1.1025 moves every frequency by exactly +5 % (K is proportional to
         G, the inertias do not change; checked against the free-vibration solver)
     - name: f1-minus5
       natural_frequency_pct: -5
       source: >-
-        [calibrated] as f1-plus5: G x 0.95² = 0.9025 moves every frequency by exactly -5 %
+        [calibrated] as f1-plus5: G × 0.95² = × 0.9025 moves every frequency by exactly −5 %
     - name: prop-x0.8
       propeller_load_factor: 0.8
       source: >-
         [assumption] the propeller table (Cq about 0.0033 at 6 in, 4000 rev/min) is assumed, not
-        measured; the blade-element model of the same geometry gives about half of it (README):
-        -20 %
+        measured; the blade-element model of the same geometry gives about half of it (the blade-element
+        section of the user guide): −20 %
     - name: prop-x1.2
       propeller_load_factor: 1.2
       source: >-
@@ -285,9 +285,9 @@ sensitivity:
     - name: gas-x0.9
       gas_peak_rise_factor: 0.9
       source: >-
-        [assumption] the combustion peak rise (engine file gas.peak_rise_full_pa, 2.5 MPa at full
-        throttle) is assumed: -10 % (the whole excess above motoring is not scaled: the speed
-        trim would cancel it exactly, sensitivity.h)
+        [assumption] the combustion peak rise (the engine file's full-throttle peak pressure rise, 2.5 MPa)
+        is assumed: −10 % (only the combustion rise is scaled, not the whole excess above motoring:
+        the speed trim would cancel that exactly)
     - name: gas-x1.1
       gas_peak_rise_factor: 1.1
       source: >-
