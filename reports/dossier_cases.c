@@ -12,11 +12,30 @@ static size_t order_arrays(const res_case *r, int shear, const double **o, const
     return r->has_post && !r->post.transient ? (size_t)r->post.norders : 0;
 }
 
+/* where the case came from, in words for the case page (the tables use dos_group_label's short
+ * labels); a model other than the survey's flexible one is named */
+static void case_origin_words(const dcase *c, char *buf, size_t cap)
+{
+    const char *w = c->group == MX_SPEED       ? "speed-sweep case"
+                    : c->group == MX_THROTTLE  ? "case of the throttle axis"
+                    : c->group == MX_MISFIRE   ? "misfire case"
+                    : c->group == MX_TRANSIENT ? "throttle transient"
+                    : c->group == MX_EXTRA     ? "case listed individually in the matrix"
+                    : c->group == MX_REFINE    ? "refinement of the speed sweep"
+                    : c->group == MX_SENS      ? "case of a sensitivity variation"
+                                               : dos_group_label(c->group);
+    snprintf(buf, cap, "%s", w);
+    if (strcmp(c->model, "flexible")) {
+        size_t n = strlen(buf);
+        snprintf(buf + n, cap - n, ", %s model", c->model);
+    }
+}
+
 static void case_facts(builder *B, const dcase *c)
 {
     const dos_store *s = B->s;
-    char kind[48], a[32], b[32], d[32], e[32], f[32];
-    dos_case_kind_text(c, kind, sizeof kind);
+    char kind[96], a[32], b[32], d[32], e[32], f[32];
+    case_origin_words(c, kind, sizeof kind);
     char *set;
     const int scr = c->r && c->r->spec.harmonic; /* a screening case: nothing integrated */
     if (!strcmp(c->kind, "rpm"))

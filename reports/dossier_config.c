@@ -510,8 +510,29 @@ void dos_blk_conf_limits(builder *B)
                 B->s->mf->limits_doc, NULL);
 }
 
-/* The survey's model settings as the run used them, with where each comes from: the matrix
- * (its source tag, matrix key model.K or K), else the engine file or tvcert's default. */
+/* the engine file's key for a matrix model setting (the value in force when the matrix has none) */
+static const char *engine_key_of(const char *model_key)
+{
+    static const char *const K[][2] = {{"record_cycles", "simulation.record_cycles"},
+                                       {"samples_per_rev", "simulation.samples_per_rev"},
+                                       {"rtol", "simulation.rtol"},
+                                       {"modes", "simulation.retained_modes"},
+                                       {"elements_per_segment", "crankshaft.elements_per_segment"},
+                                       {"zeta_internal_modes", "damping.zeta_internal_modes"},
+                                       {"zeta_fundamental", "damping.zeta_fundamental"}};
+    for (size_t i = 0; i < sizeof K / sizeof K[0]; i++)
+        if (!strcmp(K[i][0], model_key)) return K[i][1];
+    return NULL;
+}
+
+static int doc_has_value(const res_doc *v)
+{
+    return v && v->type != RES_DOC_NULL && !(v->type == RES_DOC_NUM && !isfinite(v->num));
+}
+
+/* The survey's model settings as the run used them, one value per row, the one in force, with
+ * where it comes from: the matrix (its source tag; matrix key model.K or K), which overrides the
+ * engine file (its value named when it differs), else the engine file, else tvcert's default. */
 static void model_table(builder *B)
 {
     const res_manifest *mf = B->s->mf;
@@ -520,11 +541,19 @@ static void model_table(builder *B)
         rpt_para(&B->R, "Model settings of the survey (matrix): not recorded in the store.");
         return;
     }
-    const char *heads[] = {"Parameter", "Value", "Unit", "Source"};
-    tbl *t = rpt_table(&B->R, 4, "Model settings of the survey (the matrix's, else the engine "
-                                 "file's or tvcert's default)",
+    /* the integrator the cases ran with, for an automatic choice */
+    const char *ran = NULL;
+    for (int i = 0; i < B->s->ncase && !ran; i++)
+        if (!strcmp(B->s->c[i].status, "ok") && B->s->c[i].r && B->s->c[i].r->has_run &&
+            !B->s->c[i].r->spec.harmonic)
+            ran = B->s->c[i].r->integrator;
+    const char *heads[] = {"Parameter", "Value in force", "Unit", "Source"};
+    tbl *t = rpt_table(&B->R, 4, "Model settings of the survey: the value in force; a value the "
+                                 "matrix sets overrides the engine file's (Simulation settings in "
+                                 "the engine file, next table), which overrides tvcert's default",
                        heads, "llll");
     if (!t) return;
+    const res_doc *eng = dos_engine_data(B);
     for (int m = 0; m < o->n; m++) {
         const res_doc *v = &o->kid[m];
         if (v->type == RES_DOC_MAP || v->type == RES_DOC_LIST) continue;
@@ -533,17 +562,40 @@ static void model_table(builder *B)
         split_key(v->key, label, sizeof label, &unit);
         snprintf(kp, sizeof kp, "model.%s", v->key);
         if (!res_doc_get(mf->matrix_data, kp)) snprintf(kp, sizeof kp, "%s", v->key);
-        const char *src = "engine file or default";
-        if (res_doc_get(mf->matrix_data, kp)) {
+        const char *ek = engine_key_of(v->key);
+        const res_doc *ev = ek && eng ? res_doc_get(eng, ek) : NULL;
+        GString *val = g_string_new(NULL), *src = g_string_new(NULL);
+        if (res_doc_get(mf->matrix_data, kp) && doc_has_value(v)) {
             const char *tag = src_in(mf->matrix_sources, kp);
-            src = tag ? tag : "matrix";
-            if (tag && !strcmp(tag, "not stated")) src = "matrix (not stated)";
+            g_string_append_printf(src, "matrix (%s)",
+                                   tag && strcmp(tag, "not stated") ? tag : "source not stated");
+            value_text(v, val);
+            if (doc_has_value(ev)) {
+                GString *e = g_string_new(NULL);
+                value_text(ev, e);
+                if (strcmp(e->str, val->str))
+                    g_string_append_printf(src, "; overrides the engine file's %s", e->str);
+                g_string_free(e, TRUE);
+            }
+        } else if (doc_has_value(ev)) {
+            value_text(ev, val);
+            const char *tag = src_in(mf->engine_sources, ek);
+            g_string_append_printf(src, "engine file (%s)", tag ? tag : "source not stated");
+        } else if (doc_has_value(v)) {
+            value_text(v, val);
+            g_string_append(src, ek ? "engine file or tvcert's default" : "tvcert's default");
+        } else {
+            g_string_append(val, "—");
+            g_string_append(src, "not recorded");
         }
-        GString *g = g_string_new(NULL);
-        value_text(v, g);
-        const char *cells[] = {label, g->str, unit, src};
+        if (!strcmp(v->key, "integrator") && !strcmp(val->str, "auto")) {
+            g_string_assign(val, "automatic");
+            if (ran) g_string_append_printf(val, " (ran: %s)", ran);
+        }
+        const char *cells[] = {label, val->str, unit, src->str};
         rpt_row(&B->R, t, cells);
-        g_string_free(g, TRUE);
+        g_string_free(val, TRUE);
+        g_string_free(src, TRUE);
     }
     rpt_table_done(&B->R, t);
 }

@@ -186,6 +186,31 @@ static void test_regulator_dossier(void **state)
     int o0 = 0;
     assert_int_equal(doc_page_fill(d, laid + 1, &f0, &o0, &err), TV_EINPUT);
     assert_int_equal(dos_store_ncases(s), 6);
+    {
+        /* the count of critical speeds "inside the survey range" is of those whose speed lies in
+         * it, not of those whose band over a revolution merely reaches into it (freevib.json) */
+        char *fvp = path_in(store, "freevib.json");
+        json_error_t je;
+        json_t *fv = json_load_file(fvp, 0, &je);
+        assert_non_null(fv);
+        json_t *cs = json_object_get(fv, "critical_speeds"), *sr = json_object_get(fv, "survey_rpm");
+        double lo = json_number_value(json_array_get(sr, 0)), hi = json_number_value(json_array_get(sr, 1));
+        int inside = 0;
+        for (size_t i = 0; i < json_array_size(cs); i++) {
+            double rpm = json_number_value(json_object_get(json_array_get(cs, i), "rpm"));
+            inside += rpm >= lo - 0.5 && rpm <= hi + 0.5;
+        }
+        char *all = tvt_pdf_text(pdf);
+        for (char *q = all; *q; q++)
+            if (*q == '\n' || *q == '\f') *q = ' ';
+        char w[96];
+        snprintf(w, sizeof w, "the %d critical speeds inside the survey range", inside);
+        if (json_array_size(cs) > 0) assert_contains(all, w);
+        if ((int)json_array_size(cs) > inside) assert_contains(all, "just outside it whose band");
+        free(all);
+        json_decref(fv);
+        g_free(fvp);
+    }
     doc_free(d);
     tpl_free(t);
     dos_store_free(s);
@@ -283,9 +308,9 @@ static void test_front_matter(void **state)
     char *text = tvt_pdf_text(pdf);
     char **pages = g_strsplit(text, "\f", -1);
     int np = tvt_pdf_pages(pdf), ci = -1;
-    /* the smoke matrix has no document: section: a draft, on the title page and every page */
+    /* the smoke matrix has no document data: a draft, on the title page and every page */
     assert_contains(pages[0], "DRAFT");
-    assert_contains(pages[0], "DRAFT — the matrix has no");
+    assert_contains(pages[0], "DRAFT — the survey matrix");
     for (int i = 1; i < np; i++) assert_contains(pages[i], "DRAFT");
     assert_contains(text, "Approval of this dossier");
     assert_contains(text, "not signed");
@@ -988,6 +1013,20 @@ static void test_overlay_and_measurements(void **state)
     char *text = tvt_pdf_text(pdf);
     assert_contains(text, "p6-n3000-rigid (rigid model)"); /* named on the flexible case's page */
     assert_contains(text, "dashed grey: rigid model of the same operating");
+    /* the flexible case's page names its rigid twin as drawn: dashed grey (the rigid case has no
+     * page of its own in this dossier) */
+    {
+        char *flat = g_strdup(text); /* phrases may wrap: lines joined by single spaces */
+        char *w = flat;
+        for (const char *q = flat; *q; q++) {
+            char ch = *q == '\n' || *q == '\f' ? ' ' : *q;
+            if (ch == ' ' && w > flat && w[-1] == ' ') continue;
+            *w++ = ch;
+        }
+        *w = '\0';
+        assert_contains(flat, "drawn dashed grey on the figures");
+        g_free(flat);
+    }
     assert_contains(text, "nonexistent-case, which is not in this store");
     assert_contains(text, "SYNTHETIC");
     assert_contains(text, "Ratio measured / simulated");
