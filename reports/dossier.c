@@ -73,19 +73,20 @@ static const char *open_reason(const dos_store *s, const crit_band *b, int dir)
     return "the end of the data";
 }
 
-/* the band in words: "5269 to 5343 rev/min" / "5443 rev/min up to at least 5850 rev/min, ..." */
+/* the band in the dossier's range notation (rpt_range) with the reason of an open end:
+ * "5269 – 5343 rev/min" / "5443 – ≥ 5850 rev/min (open: ...)" */
 char *dos_band_words(const dos_store *s, const crit_band *b)
 {
+    char r[64];
+    RPT_RANGE(r, b->rpm_lo, b->lo_open, b->rpm_hi, b->hi_open);
     if (b->hi_open && b->lo_open)
-        return g_strdup_printf("%.0f rev/min or below (%s) up to at least %.0f rev/min (%s)",
-                               b->rpm_lo, open_reason(s, b, -1), b->rpm_hi, open_reason(s, b, 1));
+        return g_strdup_printf("%s rev/min (open at both ends: %s; %s)", r, open_reason(s, b, -1),
+                               open_reason(s, b, 1));
     if (b->hi_open)
-        return g_strdup_printf("%.0f rev/min up to at least %.0f rev/min (%s)", b->rpm_lo,
-                               b->rpm_hi, open_reason(s, b, 1));
+        return g_strdup_printf("%s rev/min (open: %s)", r, open_reason(s, b, 1));
     if (b->lo_open)
-        return g_strdup_printf("%.0f rev/min or below (%s) up to %.0f rev/min", b->rpm_lo,
-                               open_reason(s, b, -1), b->rpm_hi);
-    return g_strdup_printf("%.0f to %.0f rev/min", b->rpm_lo, b->rpm_hi);
+        return g_strdup_printf("%s rev/min (open: %s)", r, open_reason(s, b, -1));
+    return g_strdup_printf("%s rev/min", r);
 }
 
 char *dos_restricted_text(const dos_store *s)

@@ -645,12 +645,17 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
     if (fd->misfire_cylinder) {
         GString *g = g_string_new(NULL);
         for (int k = 0; k < fd->nmisfire_band; k++)
-            g_string_append_printf(g, "%s%.0f–%.0f%s rev/min (widened by the declared "
-                                      "uncertainties: %.0f–%.0f)",
-                                   k ? "; " : "", fd->misfire_band[k].rpm_lo,
-                                   fd->misfire_band[k].rpm_hi,
-                                   fd->misfire_band[k].hi_open ? " or beyond" : "",
-                                   fd->misfire_band[k].rpm_lo_w, fd->misfire_band[k].rpm_hi_w);
+        {
+            const crit_band *mb = &fd->misfire_band[k];
+            char r1[48], r2[48];
+            g_string_append_printf(g, "%s%s rev/min (widened by the declared uncertainties: %s%s)",
+                                   k ? "; " : "",
+                                   RPT_RANGE(r1, mb->rpm_lo, mb->lo_open, mb->rpm_hi, mb->hi_open),
+                                   RPT_RANGE(r2, mb->rpm_lo_w, mb->lo_open, mb->rpm_hi_w, mb->hi_open),
+                                   mb->hi_open ? "; open: the range may extend beyond the last "
+                                                 "speed reached"
+                                               : "");
+        }
         rpt_para(&B->R,
                  "<b>14 CFR 33.43(d): with cylinder %d not firing — the most adverse of the "
                  "cylinders run — the engine on the %g in propeller ran %d steady cases from %.0f to "

@@ -583,7 +583,9 @@ void dos_blk_restricted(builder *B)
                                "Widened (rev/min)", "Worst MS", "At (rev/min)",
                                "Class",        "Critical speeds whose band overlaps the widened range (order, rev/min)"};
         char *rcap = g_strdup_printf("Restricted speed ranges (negative margin of the steady "
-                                     "speed sweep), as marked R1, R2, … on the figures%s",
+                                     "speed sweep), as marked R1, R2, … on the figures; "
+                                     "“≥ n”: an open end, the range may extend beyond the last "
+                                     "speed the pitch reached%s",
                                      dos_method_note(s));
         tbl *t = rpt_table(&B->R, 8, rcap, heads, "lrrrrrll");
         g_free(rcap);
@@ -591,9 +593,10 @@ void dos_blk_restricted(builder *B)
             const crit_band *b = &s->band[k];
             char c[6][64];
             F(c[0], "%g", b->pitch_in);
-            snprintf(c[1], sizeof c[1], "%s%.0f – %s%.0f", b->lo_open ? "≤ " : "", b->rpm_lo,
-                     b->hi_open ? "≥ " : "", b->rpm_hi);
-            snprintf(c[2], sizeof c[2], "%.0f – %.0f%s", b->rpm_lo_w, b->rpm_hi_w,
+            RPT_RANGE(c[1], b->rpm_lo, b->lo_open, b->rpm_hi, b->hi_open);
+            char wr[48];
+            snprintf(c[2], sizeof c[2], "%s%s",
+                     RPT_RANGE(wr, b->rpm_lo_w, b->lo_open, b->rpm_hi_w, b->hi_open),
                      b->merged > 1 ? " (merged)" : "");
             F(c[3], "%+.3f", b->margin_min);
             F(c[4], "%.0f", b->rpm_worst);

@@ -154,6 +154,13 @@ const char *rpt_num(char *buf, size_t cap, const char *fmt, double v)
     }
     char t[40];
     snprintf(t, sizeof t, fmt, v);
+    /* a nonzero value that the format rounds to zero ("-0.000", "+0.000") keeps its sign's
+     * meaning: as many decimals as show two significant figures ("−0.00031") */
+    if (v != 0 && strchr(fmt, 'f') && !strpbrk(t, "123456789")) {
+        int dec = (int)ceil(-log10(fabs(v))) + 1;
+        if (dec > 15) dec = 15;
+        snprintf(t, sizeof t, strchr(fmt, '+') ? "%+.*f" : "%.*f", dec, v);
+    }
     if (t[0] == '-')
         snprintf(buf, cap, "−%s", t + 1);
     else
@@ -197,6 +204,12 @@ const char *rpt_sci(char *buf, size_t cap, int sig, double v)
     /* narrow no-break spaces: a table cell never wraps inside the number */
     snprintf(buf, cap, "%s\u202f×\u202f10%s", m, e < 0 ? "⁻" : "");
     for (const char *d = ex; *d; d++) g_strlcat(buf, SUP[*d - '0'], cap);
+    return buf;
+}
+
+const char *rpt_range(char *buf, size_t cap, double lo, int lo_open, double hi, int hi_open)
+{
+    snprintf(buf, cap, "%s%.0f – %s%.0f", lo_open ? "≤ " : "", lo, hi_open ? "≥ " : "", hi);
     return buf;
 }
 

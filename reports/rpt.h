@@ -74,7 +74,9 @@ void rpt_row(rpt *R, tbl *t, const char *const *cells);
 /* Hand the table to the document (or free it after an error); t may be NULL. */
 void rpt_table_done(rpt *R, tbl *t);
 
-/* printf of one number with a real minus sign; NaN → "—".  RPT_F for a char array buffer. */
+/* printf of one number with a real minus sign; NaN → "—"; a nonzero value that an "%f" format
+ * would print as zero gets the decimals of two significant figures ("−0.00031", never "−0.000").
+ * RPT_F for a char array buffer. */
 const char *rpt_num(char *buf, size_t cap, const char *fmt, double v);
 #define RPT_F(buf, fmt, v) rpt_num(buf, sizeof buf, fmt, v)
 /* A count of cycles or passages: an exact power of ten as 10 with a superscript exponent (10⁷),
@@ -86,6 +88,12 @@ const char *rpt_count(char *buf, size_t cap, double v);
  * NaN → "—".  RPT_SCI for a char array buffer. */
 const char *rpt_sci(char *buf, size_t cap, int sig, double v);
 #define RPT_SCI(buf, sig, v) rpt_sci(buf, sizeof buf, sig, v)
+
+/* A speed range in the dossier's one notation for ranges: "4905 – 5150", an open end marked
+ * "≤ lo" / "≥ hi" ("4905 – ≥ 6168": the range may extend beyond the last speed computed); the
+ * unit and the reason for an open end are the caller's. */
+const char *rpt_range(char *buf, size_t cap, double lo, int lo_open, double hi, int hi_open);
+#define RPT_RANGE(buf, lo, lo_open, hi, hi_open) rpt_range(buf, sizeof buf, lo, lo_open, hi, hi_open)
 
 /* report.date (YYYY-MM-DD, UTC) and report.date_source (NULL: "given by the caller"). */
 void rpt_put_date(rpt *R, time_t created, const char *date_source);
