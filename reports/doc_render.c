@@ -279,6 +279,25 @@ static int render_page(const doc *d, cairo_t *cr, int pgi, cairo_surface_t *pdf,
                 return rc;
             }
             cairo_set_source_rgb(cr, 0, 0, 0);
+            /* a row whose caption cites its panels by letter gets the letters drawn beside the
+             * panels' top-left corners, from the first one cited ("(c) … (d)" continues a
+             * previous row's "(a) … (b)") */
+            char first = 0;
+            for (char L = 'h'; np > 1 && L >= 'a'; L--) {
+                char tag[4] = {'(', L, ')', 0};
+                if (strstr(b->caption, tag)) first = L;
+            }
+            for (int k2 = 0; first && k2 < np; k2++) {
+                char *tx = g_strdup_printf("<b>(%c)</b>", first + k2);
+                PangoLayout *letter = doc_mk(d, SANS " 9", tx, 1, 0);
+                /* left of the panel, in the margin or the gap between panels (clear of the
+                 * panel's axes and of the page's clip at its top) */
+                int lw = 0;
+                pango_layout_get_size(letter, &lw, NULL);
+                show(cr, letter, ML + k2 * (pw + PANEL_GAP) - (double)lw / PANGO_SCALE - 1, y);
+                g_object_unref(letter);
+                g_free(tx);
+            }
             show(cr, b->lay, ML, y + b->height_pt + 4);
             break;
         }

@@ -42,7 +42,33 @@ static const struct {
               {"zeta_internal_modes", "Modal damping ratio, internal modes", ""},
               {"r_over_R", "r/R", ""},
               {"naca", "NACA section", ""},
+              {"constant", "Inertia held constant", ""},
+              {"peak_rise_full_pa", "Combustion peak pressure rise, full throttle", "Pa"},
+              {"expansion_pressure_ratio_full", "Expansion pressure ratio, full throttle", ""},
+              {"radius_stiffness_mm", "Stiffness radius (J = πR⁴/2)", "mm"},
+              {"radius_major_mm", "Spline major radius", "mm"},
+              {"kt", "stress concentration factor Kt", ""},
+              {"q", "notch sensitivity q", ""},
+              {"kf", "fatigue notch factor Kf", ""},
+              {"z", "standard normal variate z", ""},
+              {"natural_frequency_pct", "natural frequency", "%"},
+              {"tachometer_rpm", "tachometer", "rev/min"},
+              {"allowable_source", "Source of the allowable", ""},
+              {"refine_step_rpm", "Sweep refinement step at a crossing of the allowable", "rev/min"},
+              {"misfire_step_rpm", "Misfire sweep step", "rev/min"},
+              {"strength_1000", "strength at 10³ cycles / τu", ""},
               {NULL, NULL, NULL}};
+
+/* values of enumerated keys in words */
+static const char *value_words(const char *v)
+{
+    static const char *const W[][2] = {{"fd4", "fourth-order central difference"},
+                                       {"fd2", "second-order central difference"},
+                                       {"auto", "automatic"}};
+    for (size_t i = 0; i < sizeof W / sizeof W[0]; i++)
+        if (!strcmp(W[i][0], v)) return W[i][1];
+    return v;
+}
 
 /* "crank_radius_mm" → label "crank radius", unit "mm" */
 static void split_key(const char *key, char *label, size_t cap, const char **unit)
@@ -104,7 +130,7 @@ static void value_text(const res_doc *v, GString *g)
         dos_sci_text(v->num, g);
         break;
     case RES_DOC_STR:
-        g_string_append(g, v->str);
+        g_string_append(g, value_words(v->str));
         break;
     case RES_DOC_BOOL:
         g_string_append(g, v->boolean ? "yes" : "no");
@@ -195,6 +221,8 @@ static void param_rows(builder *B, tbl *t, const res_doc *o, const char *prefix,
         }
         if (v->type == RES_DOC_LIST && v->n > 0 && v->kid[0].type == RES_DOC_MAP)
             continue; /* a sub-table */
+        if ((v->type == RES_DOC_STR && !v->str[0]) || v->type == RES_DOC_NULL)
+            continue; /* nothing recorded: no empty row */
         GString *g = g_string_new(NULL);
         /* a pair of numbers under a "range" label is a range, not a list */
         if (v->type == RES_DOC_LIST && v->n == 2 && v->kid[0].type == RES_DOC_NUM &&
@@ -343,11 +371,13 @@ void dos_blk_conf_engine(builder *B)
                           rpt_get("engine.description", &B->R)};
     TRY(doc_keyvalue(B->R.d, keys, vals, 5, B->R.err));
     eng_table(B, "Engine: masses and inertias of the linkage", "engine.masses", NULL);
-    eng_table(B, "Engine: effective inertia sampling and derivative", "engine.inertia", NULL);
+    eng_table(B, "Engine: sampling of the effective inertia over a revolution and its Fourier "
+                 "series", "engine.inertia", NULL);
     const char *skip[] = {"derivative_method", "fd_step_deg", "geometry", "masses",
                           "inertia",           NULL};
     const res_doc *rest = res_doc_get(e, "engine.derivative_method");
-    if (rest) eng_table(B, "Engine: inertia derivative", "engine", skip + 2);
+    if (rest) eng_table(B, "Engine: derivative of the effective inertia with respect to crank angle",
+                        "engine", skip + 2);
     eng_table(B, "Gas torque model (pressure law, per cylinder)", "gas", NULL);
 }
 
@@ -588,7 +618,7 @@ static void model_table(builder *B)
             g_string_append(val, "—");
             g_string_append(src, "not recorded");
         }
-        if (!strcmp(v->key, "integrator") && !strcmp(val->str, "auto")) {
+        if (!strcmp(v->key, "integrator") && !strcmp(val->str, "automatic")) {
             g_string_assign(val, "automatic");
             if (ran) g_string_append_printf(val, " (ran: %s)", ran);
         }

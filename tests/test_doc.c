@@ -579,6 +579,41 @@ static void test_sci_numbers(void **state)
     assert_string_equal(RPT_F(b, "%+.3f", -0.0123), "−0.012");
 }
 
+/* A figure row whose caption cites (c) and (d) gets those letters drawn beside its panels; a row
+ * whose caption cites none gets none. */
+static void test_panel_letters(void **state)
+{
+    (void)state;
+    char *dir = tvt_tmpdir("panels");
+    char *pdf = g_build_filename(dir, "panels.pdf", NULL);
+    doc *d = NULL;
+    tv_err err = {0};
+    assert_int_equal(doc_new(&d, &(doc_meta){.title = "Panels", .created = 0}, &err), 0);
+    plot *row[2] = {figure(0), figure(0)};
+    assert_int_equal(doc_figure_row(d, row, 2, 60, "Envelope (c) against time and (d) against speed",
+                                    &err),
+                     0);
+    assert_int_equal(doc_page_break(d, &err), 0);
+    plot *row2[2] = {figure(0), figure(0)};
+    assert_int_equal(doc_figure_row(d, row2, 2, 60, "Two panels cited by no letter", &err), 0);
+    assert_int_equal(doc_write(d, pdf, &err), 0);
+    char *p1 = text_of_page(pdf, 1), *p2 = text_of_page(pdf, 2);
+    int nc = 0, nd = 0;
+    for (const char *q = p1; (q = strstr(q, "(c)")); q++) nc++;
+    for (const char *q = p1; (q = strstr(q, "(d)")); q++) nd++;
+    assert_int_equal(nc, 2); /* the caption's and the panel's */
+    assert_int_equal(nd, 2);
+    assert_null(strstr(p1, "(a)"));
+    assert_null(strstr(p2, "(a)"));
+    assert_null(strstr(p2, "(b)"));
+    free(p1);
+    free(p2);
+    doc_free(d);
+    g_free(pdf);
+    tvt_rmtree(dir);
+    free(dir);
+}
+
 static void test_bad_blocks(void **state)
 {
     (void)state;
@@ -631,6 +666,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_heading_metadata_figure),
         cmocka_unit_test(test_list_first_sentence),
         cmocka_unit_test(test_sci_numbers),
+        cmocka_unit_test(test_panel_letters),
         cmocka_unit_test(test_bad_blocks),
     };
     return cmocka_run_group_tests_name("doc", tests, NULL, NULL);
