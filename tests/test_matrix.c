@@ -720,8 +720,8 @@ static void test_cli_check(void **state)
     assert_contains(out, "matrix file OK");
     assert_contains(out, "1024: 258 speed sweep, 3 throttle, 33 misfire, 4 transient, 6 extra, "
                          "720 sensitivity\n");
-    assert_contains(out, "f1-plus5     natural frequencies +5 %: crankshaft shear modulus 80 -> "
-                         "88.2 GPa (x (1 + 0.05)^2 = x 1.1025");
+    assert_contains(out, "f1-plus5     natural frequencies +5 %: crankshaft shear modulus 80 → "
+                         "88.2 GPa (× (1 + 0.05)² = × 1.1025; f is proportional to √G)");
     assert_contains(out,
                     "cases/measurements/saito450-p6-3640rpm-synthetic.bin -> p6-n3640 (synthetic, "
                     "nominal 3640 rev/min)");

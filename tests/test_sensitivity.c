@@ -78,7 +78,7 @@ static void test_parse(void **state)
     assert_close(p->prop_load_factor, 1.2, 0, 0);
     assert_true(p->zeta1 < 0);
     assert_string_equal(p->source, "the assumed table +20 %");
-    assert_contains(z->change, "0.02 -> 0.01");
+    assert_contains(z->change, "0.02 → 0.01");
     /* the copies: the certification propeller's steady target-speed cases — the sweep's 3000 and
      * 5000 and the four rated points — for each variation, and nothing else changed */
     assert_int_equal(m->count[MX_SENS], 2 * 6);
