@@ -293,11 +293,17 @@ void dos_blk_schematic(builder *B)
     if (!rc) rc = plot_band(p, px, bl, bh, 2, &disc, B->R.err);
     double x0 = 0;
     char lab[160], m1[48];
+    const int nsec = B->s->lim.nsec;
     for (int i = 0; i < f->nseg && !rc; i++) {
         const res_me_seg *g = &f->seg[i];
         double xs[2] = {x0, x0 + g->length_mm}, lo[2] = {-g->radius_mm, -g->radius_mm},
                hi[2] = {g->radius_mm, g->radius_mm};
-        plot_style st = {.color = i == f->nseg - 1 ? PLOT_VERMILION : PLOT_BLUE};
+        /* a segment holding a named critical section (or, with none named, the last: the torque
+         * plate's) in vermilion */
+        int crit = nsec == 0 && i == f->nseg - 1;
+        for (int k = 0; k < nsec; k++)
+            crit |= B->s->lim.sec[k].segment == i;
+        plot_style st = {.color = crit ? PLOT_VERMILION : PLOT_BLUE};
         rc = plot_band(p, xs, lo, hi, 2, &st, B->R.err);
         if (!rc && i) {
             plot_style v = {.color = PLOT_GREY, .width = 0.5, .dash = PLOT_DOTTED};
@@ -315,21 +321,41 @@ void dos_blk_schematic(builder *B)
     sci(m1, sizeof m1, f->prop_inertia_kg_m2);
     snprintf(lab, sizeof lab, "propeller %s kg·m²", m1);
     if (!rc) rc = plot_annotate(p, 0.5 * (px[0] + px[1]), -1.15 * big, lab, PLOT_MARK_NONE, PLOT_BLACK, B->R.err);
-    if (!rc) {
-        plot_style v = {.color = PLOT_VERMILION, .width = 0.9, .dash = PLOT_DASHED};
-        rc = plot_vline(p, L, "critical section", &v, B->R.err);
+    /* every named critical section at its place: the end of its segment it lies at */
+    plot_style v = {.color = PLOT_VERMILION, .width = 0.9, .dash = PLOT_DASHED};
+    if (!rc && nsec == 0) rc = plot_vline(p, L, "critical section", &v, B->R.err);
+    GString *names = g_string_new(NULL);
+    for (int k = 0; k < nsec && !rc; k++) {
+        const crit_section *cs = &B->s->lim.sec[k];
+        double xs = 0;
+        for (int i = 0; i < cs->segment && i < f->nseg; i++) xs += f->seg[i].length_mm;
+        if (cs->end && cs->segment < f->nseg) xs += f->seg[cs->segment].length_mm;
+        rc = plot_vline(p, xs, cs->name, &v, B->R.err);
+        g_string_append_printf(names, "%s%s", k == 0 ? "" : k == nsec - 1 ? " and " : ", ", cs->name);
     }
     if (rc) {
         B->R.rc = rc;
         plot_free(p);
+        g_string_free(names, TRUE);
         return;
     }
-    char *cap = g_markup_printf_escaped(
-        "The equivalent system in side view: the engine's effective inertia at node 1 (grey, left), "
-        "the crankshaft's %d segments drawn at their stiffness radius with their torsional "
-        "stiffness, the propeller at the last node (grey, right); vermilion: the segment ending at "
-        "the critical section (%s), where the stress is assessed",
-        f->nseg, B->s->lim.section[0] ? B->s->lim.section : "the torque plate");
+    char *cap =
+        nsec > 0
+            ? g_markup_printf_escaped(
+                  "The equivalent system in side view: the engine's effective inertia at node 1 "
+                  "(grey, left), the crankshaft's %d segments drawn at their stiffness radius with "
+                  "their torsional stiffness, the propeller at the last node (grey, right); "
+                  "vermilion: the segments holding the %d named critical sections (%s), each "
+                  "marked by a dashed line at its place, where the stress is assessed",
+                  f->nseg, nsec, names->str)
+            : g_markup_printf_escaped(
+                  "The equivalent system in side view: the engine's effective inertia at node 1 "
+                  "(grey, left), the crankshaft's %d segments drawn at their stiffness radius with "
+                  "their torsional stiffness, the propeller at the last node (grey, right); "
+                  "vermilion: the segment ending at the critical section (%s), where the stress is "
+                  "assessed",
+                  f->nseg, B->s->lim.section[0] ? B->s->lim.section : "the torque plate");
+    g_string_free(names, TRUE);
     rpt_figure(&B->R, p, 70, cap);
     g_free(cap);
 }

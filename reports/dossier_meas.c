@@ -131,11 +131,15 @@ void dos_blk_measurements(builder *B)
         if (corr->norders) {
             const char *heads[] = {"Order", "Measured RMS (rad/s)", "Simulated RMS (rad/s)",
                                    "Ratio measured / simulated"};
-            char cap[160];
+            char cap[400];
+            char *cb = g_path_get_basename(cap_name);
+            char *cbe = g_markup_escape_text(cb, -1);
             snprintf(cap, sizeof cap,
-                     "%s against simulation at the main orders 1, 1½, 2 and 3 (all orders 0.5 … 16 "
-                     "are in the figure)",
-                     syn ? "Synthetic capture" : "Measurement");
+                     "%s %s against simulated case %s at the main orders 1, 1½, 2 and 3 (all "
+                     "orders 0.5 … 16 are in the figure)",
+                     syn ? "Synthetic capture" : "Capture", cbe, cid ? cid : "(none)");
+            g_free(cbe);
+            g_free(cb);
             tbl *t = rpt_table(&B->R, 4, cap, heads, "rrrr");
             for (int k = 0; k < corr->norders && t; k++) {
                 /* the key orders (correlate.h marks them; results.h: older results without the

@@ -19,7 +19,7 @@ void dos_case_kind_text(const dcase *c, char *buf, size_t cap)
 static void throttle_text(const dcase *c, char *buf, size_t cap)
 {
     if (!strcmp(c->kind, "transient"))
-        snprintf(buf, cap, "%g→%g", c->thr_from, c->thr_to);
+        snprintf(buf, cap, "%g → %g", c->thr_from, c->thr_to); /* wraps at a space, not in a number */
     else if (isfinite(c->throttle))
         snprintf(buf, cap, "%.3f", c->throttle);
     else if (isfinite(c->throttle_set))
