@@ -425,7 +425,8 @@ void dos_blk_criterion(builder *B)
                  l->safety_factor);
         F(v, "%.2f MPa", l->allowable_mpa);
         const char *r[] = {"Allowable alternating shear τallow", v, eq,
-                           "computed by tvcert, unrounded"};
+                           "computed by tvcert; shown to 0.01 MPa, the verdicts use the "
+                           "unrounded value"};
         rpt_row(&B->R, t, r);
         tbl_set_row_style(t, -1, TBL_BOLD, NULL);
     }

@@ -388,9 +388,12 @@ void dos_blk_harm_orders(builder *B)
         if (npt)
             g_string_append_printf(cap,
                                    "Dots: the damped peak of the %d most severe critical speed%s "
-                                   "in the survey range above that level, labelled with the order "
-                                   "(the ranked table). ",
-                                   npt, npt == 1 ? "" : "s");
+                                   "in the survey range above that level, labelled with the "
+                                   "order%s. ",
+                                   npt, npt == 1 ? "" : "s",
+                                   /* the ranked table is of the certification propeller only
+                                    * (of every pitch when none is declared) */
+                                   cert || !(l->cert_pitch_in > 0) ? " (the ranked table)" : "");
         else
             g_string_append(cap, "No critical speed in the survey range reaches that level. ");
         g_string_append_printf(cap,
