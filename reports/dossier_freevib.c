@@ -14,7 +14,9 @@ int dos_crit_inside_count(const dos_store *s)
 
 int dos_crit_in_band(const fv_critical *e, const crit_band *b)
 {
-    return e->rpm_hi >= b->rpm_lo_w && (b->hi_open || e->rpm_lo <= b->rpm_hi_w);
+    /* an open end may extend beyond its widened value, but nothing computed shows how far (a
+     * pitch that reaches no higher never gets there): membership stays with the numbers */
+    return e->rpm_hi >= b->rpm_lo_w && e->rpm_lo <= b->rpm_hi_w;
 }
 
 /* " and 1 just outside it whose band over a revolution reaches into it" or "" */

@@ -158,7 +158,7 @@ int dos_in_survey(const dos_store *s, double rpm);
  * "inside the survey range" counts only those whose critical speed (mean frequency) lies in it */
 int dos_crit_inside_count(const dos_store *s);
 /* does a critical speed's band over a revolution overlap restricted range b as widened by the
- * declared uncertainties (the range the findings use; an open upper end extends beyond it)? */
+ * declared uncertainties (the range the findings use; an open end counts at its widened value)? */
 int dos_crit_in_band(const fv_critical *e, const crit_band *b);
 char *dos_pitch_list(const dos_store *s);
 char *dos_band_words(const dos_store *s, const crit_band *b);

@@ -587,7 +587,9 @@ void dos_blk_restricted(builder *B)
                                      "“≥ n”: an open end, the range may extend beyond the last "
                                      "speed the pitch reached%s",
                                      dos_method_note(s));
-        tbl *t = rpt_table(&B->R, 8, rcap, heads, "lrrrrrll");
+        /* widths so that a range ("5675 – ≥ 6378") stays on one line */
+        static const double RW[8] = {14, 11, 25, 25, 14, 14, 28, 39};
+        tbl *t = rpt_table_w(&B->R, 8, rcap, heads, "lrrrrrll", RW);
         g_free(rcap);
         for (int k = 0; k < s->nband && t; k++) {
             const crit_band *b = &s->band[k];

@@ -184,7 +184,8 @@ int dos_store_load(dos_store **out, const char *dir, tv_err *err)
     for (int k = 0; k < s->mf->nband && s->nband < MAX_BANDS; k++)
         s->band[s->nband++] = s->mf->bands[k];
     /* a case of the band's pitch whose speed lies in the widened range (the one the findings use;
-     * an open upper end extends beyond the sweep's last speed) is inside that restricted range */
+     * an open end at its widened value: nothing computed shows how far beyond it extends) is
+     * inside that restricted range */
     for (int i = 0; i < s->ncase; i++) {
         dcase *c = &s->c[i];
         double rpm = isfinite(c->mean_rpm) ? c->mean_rpm : c->target_rpm;
@@ -192,7 +193,7 @@ int dos_store_load(dos_store **out, const char *dir, tv_err *err)
         for (int k = 0; k < s->nband; k++)
             if (fabs(s->band[k].pitch_in - c->pitch) < 1e-9 &&
                 rpm >= s->band[k].rpm_lo_w - 1e-6 &&
-                (s->band[k].hi_open || rpm <= s->band[k].rpm_hi_w + 1e-6))
+                rpm <= s->band[k].rpm_hi_w + 1e-6)
                 c->band = k + 1;
     }
     /* measurements (added to the store by the correlation step) */
