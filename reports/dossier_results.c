@@ -88,7 +88,7 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                              : "peak and alternating shear at the torque plate",
              dos_method_note(B->s));
     /* widths measured for the longest entries: a misfire id, "FAILED-TO-RUN ¹²" */
-    static const double W[10] = {32.5, 18.5, 11, 15, 13, 12.5, 12, 12.5, 13, 30};
+    static const double W[10] = {31.5, 18.5, 11, 15, 13, 12.5, 12, 12.5, 14.5, 29.5}; /* MS: "−0.0005" */
     tbl *t = rpt_table_w(&B->R, 10, cap, heads, "llrrrrrrrl", W);
     if (!t) return;
     /* notes: reasons of non-ok cases and out-of-range speeds */

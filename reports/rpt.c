@@ -155,9 +155,9 @@ const char *rpt_num(char *buf, size_t cap, const char *fmt, double v)
     char t[40];
     snprintf(t, sizeof t, fmt, v);
     /* a nonzero value that the format rounds to zero ("-0.000", "+0.000") keeps its sign's
-     * meaning: as many decimals as show two significant figures ("−0.00031") */
+     * meaning: as many decimals as show its first significant figure ("−0.0003") */
     if (v != 0 && strchr(fmt, 'f') && !strpbrk(t, "123456789")) {
-        int dec = (int)ceil(-log10(fabs(v))) + 1;
+        int dec = (int)ceil(-log10(fabs(v)));
         if (dec > 15) dec = 15;
         snprintf(t, sizeof t, strchr(fmt, '+') ? "%+.*f" : "%.*f", dec, v);
     }

@@ -75,7 +75,8 @@ void rpt_row(rpt *R, tbl *t, const char *const *cells);
 void rpt_table_done(rpt *R, tbl *t);
 
 /* printf of one number with a real minus sign; NaN → "—"; a nonzero value that an "%f" format
- * would print as zero gets the decimals of two significant figures ("−0.00031", never "−0.000").
+ * would print as zero gets the decimals of its first significant figure ("−0.0003", never
+ * "−0.000").
  * RPT_F for a char array buffer. */
 const char *rpt_num(char *buf, size_t cap, const char *fmt, double v);
 #define RPT_F(buf, fmt, v) rpt_num(buf, sizeof buf, fmt, v)

@@ -573,8 +573,9 @@ static void test_sci_numbers(void **state)
     assert_string_equal(RPT_SCI(b, 3, NAN), "—");
     assert_string_equal(RPT_F(b, "%.2f", -49.19), "−49.19");
     /* a margin of −0.00031 is not "−0.000", +0.00042 not "+0.000"; an exact zero stays 0.000 */
-    assert_string_equal(RPT_F(b, "%+.3f", -3.1e-4), "−0.00031");
-    assert_string_equal(RPT_F(b, "%+.3f", 4.2e-4), "+0.00042");
+    assert_string_equal(RPT_F(b, "%+.3f", -3.1e-4), "−0.0003");
+    assert_string_equal(RPT_F(b, "%+.3f", 4.2e-4), "+0.0004");
+    assert_string_equal(RPT_F(b, "%+.3f", -4.8e-5), "−0.00005");
     assert_string_equal(RPT_F(b, "%+.3f", 0.0), "+0.000");
     assert_string_equal(RPT_F(b, "%+.3f", -0.0123), "−0.012");
 }
