@@ -362,7 +362,11 @@ static long covered(const plot *p, const frame *f, rect r, const placed *pl)
             double gw = bar_group_px(p, f, s);
             for (size_t j = 0; j < s->n; j++) {
                 rect b;
-                if (bar_rect(p, f, s, j, gw, &b) && rect_overlap(b, r)) c += 4;
+                int in = bar_rect(p, f, s, j, gw, &b);
+                /* a stem's dot reaches past its value, and a box just above it reads as hiding it */
+                if (in && s->st.stem) b.y0 -= 10, b.x0 -= 3, b.x1 += 3;
+                if (in && rect_overlap(b, r))
+                    c += 20; /* a bar or stem hidden is a datum hidden, like a stretch of line */
             }
             continue;
         }

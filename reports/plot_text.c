@@ -192,14 +192,19 @@ void plt_draw_legend(cairo_t *cr, const plot *p, const txt *t, const frame *f, c
     int ncol = (ne + rows_fit - 1) / rows_fit;
     int nrow = (ne + ncol - 1) / ncol;
     double bw = 2 * pad + ncol * colw + (ncol - 1) * 8, bh = 2 * pad + nrow * lh;
-    rect cand[4] = {
+    /* the four inside corners, then the middles of the top and bottom edges (a spectrum's
+     * tall low-order stems and a limit label can fill every corner while the top middle is free) */
+    double xm = 0.5 * (f->area.x0 + f->area.x1) - 0.5 * bw;
+    rect cand[6] = {
         {f->area.x1 - inset - bw, f->area.y0 + inset, f->area.x1 - inset, f->area.y0 + inset + bh},
         {f->area.x0 + inset, f->area.y0 + inset, f->area.x0 + inset + bw, f->area.y0 + inset + bh},
         {f->area.x1 - inset - bw, f->area.y1 - inset - bh, f->area.x1 - inset, f->area.y1 - inset},
-        {f->area.x0 + inset, f->area.y1 - inset - bh, f->area.x0 + inset + bw, f->area.y1 - inset}};
+        {f->area.x0 + inset, f->area.y1 - inset - bh, f->area.x0 + inset + bw, f->area.y1 - inset},
+        {xm, f->area.y0 + inset, xm + bw, f->area.y0 + inset + bh},
+        {xm, f->area.y1 - inset - bh, xm + bw, f->area.y1 - inset}};
     int pick = 0;
     if (p->legend == PLOT_LEGEND_AUTO) {
-        pick = plt_best_spot(p, f, cand, 4, pl);
+        pick = plt_best_spot(p, f, cand, 6, pl);
     } else {
         pick = (int)p->legend - (int)PLOT_LEGEND_TOP_RIGHT;
     }
