@@ -141,7 +141,8 @@ void dos_blk_survey_range(builder *B)
     const crit_limits *l = &s->lim;
     char a[64], b[64], c[64], d[64], e[64];
     const char *heads[] = {"Speed", "rev/min", "Source"};
-    tbl *t = rpt_table(&B->R, 3, "Rated speeds and the survey range", heads, "lrl");
+    static const double W[3] = {40, 28, 102}; /* "1800 – 6050" in bold on one line */
+    tbl *t = rpt_table_w(&B->R, 3, "Rated speeds and the survey range", heads, "lrl", W);
     if (!t) return;
     F(a, "%.0f", l->idle_rpm);
     F(b, "%.0f", l->max_continuous_rpm);
