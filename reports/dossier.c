@@ -73,19 +73,20 @@ static const char *open_reason(const dos_store *s, const crit_band *b, int dir)
     return "the end of the data";
 }
 
-/* the band in words: "5269 to 5343 rev/min" / "5443 rev/min up to at least 5850 rev/min, ..." */
+/* the band in the dossier's range notation (rpt_range) with the reason of an open end:
+ * "5269 – 5343 rev/min" / "5443 – ≥ 5850 rev/min (open: ...)" */
 char *dos_band_words(const dos_store *s, const crit_band *b)
 {
+    char r[64];
+    RPT_RANGE(r, b->rpm_lo, b->lo_open, b->rpm_hi, b->hi_open);
     if (b->hi_open && b->lo_open)
-        return g_strdup_printf("%.0f rev/min or below (%s) up to at least %.0f rev/min (%s)",
-                               b->rpm_lo, open_reason(s, b, -1), b->rpm_hi, open_reason(s, b, 1));
+        return g_strdup_printf("%s rev/min (open at both ends: %s; %s)", r, open_reason(s, b, -1),
+                               open_reason(s, b, 1));
     if (b->hi_open)
-        return g_strdup_printf("%.0f rev/min up to at least %.0f rev/min (%s)", b->rpm_lo,
-                               b->rpm_hi, open_reason(s, b, 1));
+        return g_strdup_printf("%s rev/min (open: %s)", r, open_reason(s, b, 1));
     if (b->lo_open)
-        return g_strdup_printf("%.0f rev/min or below (%s) up to %.0f rev/min", b->rpm_lo,
-                               open_reason(s, b, -1), b->rpm_hi);
-    return g_strdup_printf("%.0f to %.0f rev/min", b->rpm_lo, b->rpm_hi);
+        return g_strdup_printf("%s rev/min (open: %s)", r, open_reason(s, b, -1));
+    return g_strdup_printf("%s rev/min", r);
 }
 
 char *dos_restricted_text(const dos_store *s)
@@ -294,7 +295,7 @@ static void fill_values(builder *B, const char *finding)
     for (size_t i = 0; i < NROWS(FREEVIB_HZ); i++)
         rpt_put(&B->R, FREEVIB_HZ[i].key, "%s",
                 F(b1, "%.0f", fv_hz(s->freevib, FREEVIB_HZ[i].mode, FREEVIB_HZ[i].which)));
-    rpt_put(&B->R, "freevib.critical_count", "%d", s->freevib ? s->freevib->ncrit : 0);
+    rpt_put(&B->R, "freevib.critical_count", "%d", dos_crit_inside_count(s));
     rpt_put(&B->R, "measurements.count", "%d", s->nmeas);
     rpt_put(&B->R, "compliance.finding", "%s", finding);
     const rpt_inputs *sets[1] = {&s->inputs};

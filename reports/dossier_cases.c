@@ -13,11 +13,30 @@ static size_t order_arrays(const res_case *r, int shear, const double **o, const
     return r->has_post && !r->post.transient ? (size_t)r->post.norders : 0;
 }
 
+/* where the case came from, in words for the case page (the tables use dos_group_label's short
+ * labels); a model other than the survey's flexible one is named */
+static void case_origin_words(const dcase *c, char *buf, size_t cap)
+{
+    const char *w = c->group == MX_SPEED       ? "speed-sweep case"
+                    : c->group == MX_THROTTLE  ? "case of the throttle axis"
+                    : c->group == MX_MISFIRE   ? "misfire case"
+                    : c->group == MX_TRANSIENT ? "throttle transient"
+                    : c->group == MX_EXTRA     ? "case listed individually in the matrix"
+                    : c->group == MX_REFINE    ? "refinement of the speed sweep"
+                    : c->group == MX_SENS      ? "case of a sensitivity variation"
+                                               : dos_group_label(c->group);
+    snprintf(buf, cap, "%s", w);
+    if (strcmp(c->model, "flexible")) {
+        size_t n = strlen(buf);
+        snprintf(buf + n, cap - n, ", %s model", c->model);
+    }
+}
+
 static void case_facts(builder *B, const dcase *c)
 {
     const dos_store *s = B->s;
-    char kind[48], a[32], b[32], d[32], e[32], f[32];
-    dos_case_kind_text(c, kind, sizeof kind);
+    char kind[96], a[32], b[32], d[32], e[32], f[32];
+    case_origin_words(c, kind, sizeof kind);
     char *set;
     const int scr = c->r && c->r->spec.harmonic; /* a screening case: nothing integrated */
     if (!strcmp(c->kind, "rpm"))
@@ -83,22 +102,44 @@ static void case_facts(builder *B, const dcase *c)
         const res_case *r = c->r;
         /* a resonance peak is recorded for steady cases that found one (transients have none) */
         int rz = r->has_post && !r->post.transient && r->post.res_hz > 0;
-        char h[32], o[32], ce[32];
+        /* post.c: the largest amplitude of the propeller speed's Hz spectrum between 0.85 × the
+         * fundamental's lowest and 1.15 × its highest frequency over a revolution; the centroid
+         * is the power-weighted mean of the recorded orders (5 … the gas series' last) whose
+         * frequency lies within ±20 % of that band, 0 when none does (then not printed) */
+        GString *pk = g_string_new(NULL);
+        if (rz) {
+            /* the band is this case's own shaft's (a sensitivity variation has its own): said
+             * in words, not with the reference engine's numbers */
+            double mo = s->freevib && isfinite(s->freevib->max_order) ? s->freevib->max_order : 20;
+            g_string_append_printf(pk, "; largest spectral peak of the propeller speed between "
+                                       "0.85 × the lowest and 1.15 × the highest fundamental "
+                                       "frequency over a revolution");
+            g_string_append_printf(pk, ": %.0f Hz, %.2f × the mean speed", r->post.res_hz,
+                                   r->post.res_order);
+            if (r->post.res_order > mo + 0.25)
+                g_string_append_printf(pk, " (above order %g, the model's gas-torque series: "
+                                           "excited by the varying inertia, not assessed)", mo);
+            if (r->post.res_centroid > 0)
+                g_string_append_printf(pk, "; power-weighted mean of the recorded orders whose "
+                                           "frequency lies in that band: order %.1f",
+                                       r->post.res_centroid);
+        }
         model = g_strdup_printf(
-            "%s, %s DOF, %s; steady after %s cycles%s%s%s%s%s", c->model,
+            "%s, %s DOF, %s; steady after %s cycles%s", c->model,
             F(a, "%.0f", r->has_dof ? (double)r->dof : NAN),
             r->has_run ? r->integrator : "?",
-            F(b, "%.0f", r->has_run ? (double)r->settle_cycles : NAN),
-            rz ? "; resonance peak " : "", rz ? F(h, "%.0f Hz", r->post.res_hz) : "",
-            rz ? " = order " : "", rz ? F(o, "%.2f", r->post.res_order) : "",
-            rz ? (snprintf(ce, sizeof ce, " (band centroid %.1f)", r->post.res_centroid), ce) : "");
+            F(b, "%.0f", r->has_run ? (double)r->settle_cycles : NAN), pk->str);
+        g_string_free(pk, TRUE);
     }
     char *partner = NULL;
     if (c->partner >= 0) {
         const dcase *pc = &s->c[c->partner];
         char m[32];
-        partner = g_strdup_printf("%s (%s model): alternating %s MPa, %s — drawn dashed", pc->id,
-                                  pc->model, F(m, "%.2f", pc->a.alternating_mpa), pc->verdict);
+        /* as case_figures draws them: the flexible (or full) model solid blue, the rigid dashed grey */
+        int prigid = !strcmp(c->model, "rigid");
+        partner = g_strdup_printf("%s (%s model): alternating %s MPa, %s — drawn %s on the figures",
+                                  pc->id, pc->model, F(m, "%.2f", pc->a.alternating_mpa),
+                                  pc->verdict, prigid ? "solid blue" : "dashed grey");
     }
     const char *keys[] = {"Settings", "Result", "Assessment", "Model", "Other model"};
     const char *vals[] = {set, res, ass, model, partner};
@@ -127,6 +168,18 @@ static const char *margin_text(char *buf, size_t cap, double m)
 }
 
 /* the transient criterion of one transient in words: the S–N curve with its sources and Miner */
+/* passages allowed, rounded down (the safe side): whole passages below 10⁹, beyond that three
+ * figures truncated, typeset "1.23 × 10¹⁰" */
+static void passages_text(char *buf, size_t cap, double n)
+{
+    if (n < 1e9) {
+        snprintf(buf, cap, "%.0f", floor(n));
+        return;
+    }
+    double q = pow(10, floor(log10(n)) - 2);
+    rpt_sci(buf, cap, 3, floor(n / q) * q);
+}
+
 static void miner_text(builder *B, const dcase *c, const res_case *r)
 {
     const crit_limits *l = &B->s->lim;
@@ -141,13 +194,11 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
     }
     const fat_sn *sn = &m.sn;
     const fat_damage *d = &m.d;
-    char pa[32], ms[32];
+    char pa[32], ms[32], sd[4][40];
     if (isinf(d->passages_allowed))
         snprintf(pa, sizeof pa, "unlimited");
     else
-        /* whole passages, rounded down (the safe side); beyond 10⁹ in three figures */
-        snprintf(pa, sizeof pa, d->passages_allowed < 1e9 ? "%.0f" : "%.3g",
-                 d->passages_allowed < 1e9 ? floor(d->passages_allowed) : d->passages_allowed);
+        passages_text(pa, sizeof pa, d->passages_allowed);
     rpt_para(
         &B->R,
         "<b>Transient criterion for %s</b> (Miner damage, ASTM E1049 rainflow counting of "
@@ -158,8 +209,8 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
         "τ<sub>e</sub>′ × k = %.2f MPa at the knee N<sub>e</sub> = 10<sup>%.3g</sup> (sources: "
         "table of the transient criterion in the criterion section), slope "
         "k<sub>SN</sub> = %.2f (N ∝ τ<sup>−k</sup>), %s below the knee; each cycle's amplitude "
-        "× SF %.2f%s. Damage per passage D = %.3g; %.0f declared passages (the matrix's "
-        "<i>passages</i>) give D × n = %.3g against D<sub>allow</sub> = %.3g: damage ratio %.3g, %s passages allowed, damage margin %s; largest "
+        "× SF %.2f%s. Damage per passage D = %s; %.0f declared passages (the matrix's "
+        "<i>passages</i>) give D × n = %s against D<sub>allow</sub> = %s: damage ratio %s, %s passages allowed, damage margin %s; largest "
         "rainflow amplitude%s × SF %.2f MPa against the knee %.2f MPa (a rainflow cycle, "
         "not the worst 4π cycle of the envelope)%s: <b>%s</b>.",
         c->id, l->section[0] ? l->section : "the torque plate", r->post.rf_counted, sn->reduction,
@@ -169,7 +220,8 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
         l->mean_stress == CRIT_MEAN_GOODMAN
             ? " on the Goodman line with its mean"
             : " (no mean-stress correction, as the steady criterion)",
-        d->d_passage, d->passages, d->d_total, d->d_allow, d->damage_ratio, pa,
+        RPT_SCI(sd[0], 3, d->d_passage), d->passages, RPT_SCI(sd[1], 3, d->d_total),
+        RPT_SCI(sd[2], 3, d->d_allow), RPT_SCI(sd[3], 3, d->damage_ratio), pa,
         margin_text(ms, sizeof ms, c->a.margin),
         l->mean_stress == CRIT_MEAN_GOODMAN ? " (mean-corrected)" : "", d->worst_eq_mpa,
         sn->tau_e_mpa,
@@ -304,6 +356,7 @@ static void transient_figures(builder *B, const dcase *c, const res_case *r)
         plot_free(q[0]);
         plot_free(q[1]);
     } else {
+        char pkmax[32], pkmin[32];
         /* the curve's words are markup (subscripts): joined to the escaped parts, not escaped */
         char *knee = curve_words(B, r, c->plate_allow_mpa);
         char *c2a = g_markup_printf_escaped(
@@ -314,9 +367,9 @@ static void transient_figures(builder *B, const dcase *c, const res_case *r)
             B->s->lim.mean_stress == CRIT_MEAN_GOODMAN ? " at the record's mean shear" : "");
         char *c2b = g_markup_printf_escaped(
             "). Worst 4π cycle: %.3f–%.3f s at %.0f rev/min, alternating %.2f MPa, peak "
-            "%.2f / %.2f MPa",
-            tr->cyc_t0[w], tr->cyc_t1[w], tr->cyc_rpm[w], tr->cyc_alt[w], tr->cyc_max[w],
-            tr->cyc_min[w]);
+            "%s / %s MPa",
+            tr->cyc_t0[w], tr->cyc_t1[w], tr->cyc_rpm[w], tr->cyc_alt[w],
+            F(pkmax, "%.2f", tr->cyc_max[w]), F(pkmin, "%.2f", tr->cyc_min[w]));
         char *cap2 = g_strconcat(c2a, knee, c2b, NULL);
         g_free(c2a);
         g_free(c2b);
@@ -610,10 +663,11 @@ void dos_blk_transients(builder *B, const tpl_block *b)
                            "Worst 4π cycle: t (s), speed (rev/min)",
                            "τ<sub>alt</sub> worst 4π cycle / peak |τ| (MPa)",
                            "D per passage",
-                           "Passages: declared / allowed",
+                           "Passages declared / allowed",
                            "D·n / D<sub>allow</sub>",
                            "Verdict"};
-    static const double W[10] = {24, 17, 12, 18, 20, 17, 17, 20, 12, 13};
+    /* measured: "p6-idle-takeoff", "0.116 → 0.982", "1.88 × 10⁻⁴" and "Verdict" on one line */
+    static const double W[10] = {27, 16, 12, 16, 20, 16, 19, 17, 12, 15};
     tbl *t = rpt_table_w(
         &B->R, 10,
         "Throttle transients, each from steady state to the new steady state (speeds: whole-cycle "
@@ -650,14 +704,17 @@ void dos_blk_transients(builder *B, const tpl_block *b)
             trn_miner m;
             tv_err e = {0};
             if (!res_case_miner(&s->lim, r, &m, &e)) {
-                snprintf(c7, sizeof c7, "%.2e", m.d.d_passage);
+                RPT_SCI(c7, 3, m.d.d_passage);
                 if (isinf(m.d.passages_allowed))
                     snprintf(c8, sizeof c8, "%.0f / unlimited", m.d.passages);
                 else
-                    snprintf(c8, sizeof c8, m.d.passages_allowed < 1e9 ? "%.0f / %.0f" : "%.0f / %.3g",
-                             m.d.passages, m.d.passages_allowed < 1e9 ? floor(m.d.passages_allowed)
-                                                                      : m.d.passages_allowed);
-                snprintf(c9, sizeof c9, "%.3g%s", m.d.damage_ratio,
+                {
+                    char pal[40];
+                    passages_text(pal, sizeof pal, m.d.passages_allowed);
+                    snprintf(c8, sizeof c8, "%.0f / %s", m.d.passages, pal);
+                }
+                char dr[40];
+                snprintf(c9, sizeof c9, "%s%s", RPT_SCI(dr, 3, m.d.damage_ratio),
                          m.d.cycles_beyond > 0 ? " (beyond)" : "");
             }
         }
@@ -794,18 +851,17 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
     const res_findings *fd = &s->mf->findings;
     if (fd->misfire_cylinder) {
         GString *g = g_string_new(NULL);
-        for (int k = 0; k < fd->nmisfire_band; k++) {
-            const crit_band *x = &fd->misfire_band[k];
-            if (x->hi_open) /* exceeded up to the highest speed run: no upper end known */
-                g_string_append_printf(g, "%s%.0f rev/min and above, to the highest speed run "
-                                          "(%.0f; widened by the declared uncertainties: from "
-                                          "%.0f)",
-                                       k ? "; " : "", x->rpm_lo, x->rpm_hi, x->rpm_lo_w);
-            else
-                g_string_append_printf(g, "%s%.0f–%.0f rev/min (widened by the declared "
-                                          "uncertainties: %.0f–%.0f)",
-                                       k ? "; " : "", x->rpm_lo, x->rpm_hi, x->rpm_lo_w,
-                                       x->rpm_hi_w);
+        for (int k = 0; k < fd->nmisfire_band; k++)
+        {
+            const crit_band *mb = &fd->misfire_band[k];
+            char r1[48], r2[48];
+            g_string_append_printf(g, "%s%s rev/min (widened by the declared uncertainties: %s%s)",
+                                   k ? "; " : "",
+                                   RPT_RANGE(r1, mb->rpm_lo, mb->lo_open, mb->rpm_hi, mb->hi_open),
+                                   RPT_RANGE(r2, mb->rpm_lo_w, mb->lo_open, mb->rpm_hi_w, mb->hi_open),
+                                   mb->hi_open ? "; open: the range may extend beyond the last "
+                                                 "speed reached"
+                                               : "");
         }
         rpt_para(&B->R,
                  "<b>14 CFR 33.43(d): with cylinder %d not firing — the most adverse of the "

@@ -19,7 +19,7 @@ void dos_case_kind_text(const dcase *c, char *buf, size_t cap)
 static void throttle_text(const dcase *c, char *buf, size_t cap)
 {
     if (!strcmp(c->kind, "transient"))
-        snprintf(buf, cap, "%g→%g", c->thr_from, c->thr_to);
+        snprintf(buf, cap, "%g → %g", c->thr_from, c->thr_to); /* wraps at a space, not in a number */
     else if (isfinite(c->throttle))
         snprintf(buf, cap, "%.3f", c->throttle);
     else if (isfinite(c->throttle_set))
@@ -127,7 +127,8 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
              "%s: %s, margin of safety MS = "
              "τ<sub>allow</sub>/τ<sub>alt</sub> − 1 (a transient: its worst cycle's speed and "
              "stress, and its damage margin D<sub>allow</sub>/(D·n) − 1 of the transient "
-             "criterion; shaded: inside a restricted speed range; a raised number: the note of "
+             "criterion; shaded: inside a restricted speed range as widened by the uncertainties, "
+             "the range the findings use; a raised number: the note of "
              "that number after the table)%s",
              op->rows == DOS_ROWS_NOT_PASS ? "Cases that do not PASS"
              : op->rows == DOS_ROWS_FAIL   ? "Cases that FAIL or FAILED-TO-RUN"
@@ -137,8 +138,9 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                                "note names another)"
                              : "peak and alternating shear at the torque plate",
              dos_method_note(B->s));
-    /* widths measured for the longest entries: a misfire id, "exceeds allowable" (bold) */
-    static const double W[10] = {29.5, 18.5, 11, 14.5, 13, 12.5, 12, 12.5, 13, 33.5};
+    /* widths measured for the longest entries: a misfire id, "exceeds allowable" (bold), an MS of
+     * "−0.0005" */
+    static const double W[10] = {29.5, 18, 11, 13.5, 13, 12.5, 12, 12.5, 14.5, 33.5};
     tbl *t = rpt_table_w(&B->R, 10, cap, heads, "llrrrrrrrl", W);
     if (!t) return;
     /* notes: reasons of non-ok cases and out-of-range speeds */
@@ -424,12 +426,16 @@ void dos_blk_stress_vs_speed(builder *B, const tpl_block *b)
         else
             g_string_append(cap, "; no restricted speed range");
         g_string_free(bands, TRUE);
-        int nsq = 0;
-        for (int i = 0; i < npts; i++)
+        int nsq = 0, ntri = 0, ncross = 0;
+        for (int i = 0; i < npts; i++) {
             nsq += pts[i].marker == PLOT_MARK_SQUARE;
+            ntri += pts[i].marker == PLOT_MARK_TRIANGLE;
+            ncross += pts[i].marker == PLOT_MARK_CROSS;
+        }
         if (nharm) g_string_append(cap, dos_harm_caption(s));
         if (nsq) g_string_append(cap, "; squares: free-speed throttle cases");
-        if (npts > nsq)
+        if (ntri) g_string_append(cap, "; triangles: the same throttle cases run with another model");
+        if (ncross)
             g_string_append(cap,
                             ". Red crosses on the speed axis and gaps in the curve: cases that "
                             "failed to run");
@@ -582,13 +588,13 @@ void dos_blk_order_stress_vs_speed(builder *B, const tpl_block *b)
     g_free(idx);
 }
 
-/* the critical speeds (order text) inside a band, "" if none */
-static char *criticals_in(const dos_store *s, double lo, double hi)
+/* the critical speeds (order text) whose band over a revolution overlaps the widened range, "" if none */
+static char *criticals_in(const dos_store *s, const crit_band *b)
 {
     GString *g = g_string_new(NULL);
     for (int i = 0; s->freevib && i < s->freevib->ncrit; i++) {
         const fv_critical *e = &s->freevib->crit[i];
-        if (e->rpm_hi < lo || e->rpm_lo > hi) continue;
+        if (!dos_crit_in_band(e, b)) continue;
         char o[16];
         g_string_append_printf(g, "%s%s (%.0f)", g->len ? ", " : "",
                                fig_order_text(e->order, o, sizeof o), e->rpm);
@@ -629,19 +635,24 @@ void dos_blk_restricted(builder *B)
         }
         const char *heads[] = {"Range",        "Pitch (in)", "Computed (rev/min)",
                                "Widened (rev/min)", "Worst MS", "At (rev/min)",
-                               "Class",        "Critical speeds inside (order, rev/min)"};
+                               "Class",        "Critical speeds whose band overlaps the widened range (order, rev/min)"};
         char *rcap = g_strdup_printf("Restricted speed ranges (negative margin of the steady "
-                                     "speed sweep), as marked R1, R2, … on the figures%s",
+                                     "speed sweep), as marked R1, R2, … on the figures; "
+                                     "“≥ n”: an open end, the range may extend beyond the last "
+                                     "speed the pitch reached%s",
                                      dos_method_note(s));
-        tbl *t = rpt_table(&B->R, 8, rcap, heads, "lrrrrrll");
+        /* widths so that a range ("5675 – ≥ 6378") stays on one line */
+        static const double RW[8] = {14, 11, 25, 25, 14, 14, 28, 39};
+        tbl *t = rpt_table_w(&B->R, 8, rcap, heads, "lrrrrrll", RW);
         g_free(rcap);
         for (int k = 0; k < s->nband && t; k++) {
             const crit_band *b = &s->band[k];
             char c[6][64];
             F(c[0], "%g", b->pitch_in);
-            snprintf(c[1], sizeof c[1], "%s%.0f – %s%.0f", b->lo_open ? "≤ " : "", b->rpm_lo,
-                     b->hi_open ? "≥ " : "", b->rpm_hi);
-            snprintf(c[2], sizeof c[2], "%.0f – %.0f%s", b->rpm_lo_w, b->rpm_hi_w,
+            RPT_RANGE(c[1], b->rpm_lo, b->lo_open, b->rpm_hi, b->hi_open);
+            char wr[48];
+            snprintf(c[2], sizeof c[2], "%s%s",
+                     RPT_RANGE(wr, b->rpm_lo_w, b->lo_open, b->rpm_hi_w, b->hi_open),
                      b->merged > 1 ? " (merged)" : "");
             F(c[3], "%+.3f", b->margin_min);
             F(c[4], "%.0f", b->rpm_worst);
@@ -654,7 +665,7 @@ void dos_blk_restricted(builder *B)
                          fig_order_text(b->order, o, sizeof o));
             else
                 snprintf(c[5], sizeof c[5], "load");
-            char *cr = criticals_in(s, b->rpm_lo_w, b->rpm_hi_w);
+            char *cr = criticals_in(s, b);
             char rn[16];
             snprintf(rn, sizeof rn, "R%d", k + 1);
             const char *cells[] = {rn, c[0], c[1], c[2], c[3], c[4], c[5], cr};

@@ -263,7 +263,7 @@ static void test_diff_pdf(void **state)
     /* document control: neither smoke matrix has a document: section, so the diff is a DRAFT
      * and says why; each side's revision history is its own, not a key diff */
     assert_contains(text, "DRAFT");
-    assert_contains(text, "the matrix has no document: section");
+    assert_contains(text, "the survey matrix has no document data");
     assert_contains(text, "The matrix of survey A lists no revision of its dossier");
     /* the comparability says whether the limits derived from each engine are the same (the
      * smoke matrix's sections do not follow the changed segment: they are) */
