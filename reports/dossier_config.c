@@ -266,9 +266,29 @@ static void param_table(builder *B, const char *caption, const res_doc *o,
 }
 
 /* a table of the engine file's map at path */
+/* The engine file's notes (engine_cfg.c load_notes: a known anomaly of a source and its
+ * disposition, a calibration's target) on the values under path, each after the table that shows
+ * them */
+static void eng_notes(builder *B, const char *path)
+{
+    const res_doc *ns = res_doc_get(dos_engine_data(B), "notes");
+    const size_t lp = strlen(path);
+    for (int i = 0; ns && ns->type == RES_DOC_LIST && i < ns->n; i++) {
+        const char *key = res_doc_str(&ns->kid[i], "key"), *note = res_doc_str(&ns->kid[i], "note");
+        if (!key || !note || strncmp(key, path, lp) || (key[lp] && key[lp] != '.' && key[lp] != '['))
+            continue;
+        const char *leaf = strrchr(key, '.');
+        char label[160];
+        const char *unit;
+        split_key(leaf ? leaf + 1 : key, label, sizeof label, &unit);
+        rpt_para(&B->R, "<b>Note on %s</b> (the engine file's notes): %s", label, note);
+    }
+}
+
 static void eng_table(builder *B, const char *caption, const char *path, const char *const *skip)
 {
     param_table_at(B, caption, res_doc_get(dos_engine_data(B), path), skip, path);
+    eng_notes(B, path);
 }
 
 /* a list of maps (rows[0..n)) as a table: columns from the keys of them all, in first-seen order */

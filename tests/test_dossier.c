@@ -275,6 +275,16 @@ static void test_regulator_dossier(void **state)
     json_array_foreach(json_object_get(m, "inputs"), i, e)
         assert_contains(text, json_string_value(json_object_get(e, "sha256")));
     assert_contains(text, "Campbell");
+    /* the engine file's notes on single values, after the table that shows them (the text
+     * flattened: a paragraph's lines joined) */
+    {
+        char *flat = g_strdup(text);
+        for (char *q = flat; *q; q++)
+            if (*q == '\n' || *q == '\f') *q = ' ';
+        assert_contains(flat, "(the engine file's notes): The paper's slave-rod inertias");
+        assert_contains(flat, "(the engine file's notes): Calibrated: the rotating parts");
+        g_free(flat);
+    }
     assert_contains(text, "UNREACHABLE");
     assert_contains(text, "Restricted speed ranges: none.");
     /* smoke.yaml attaches one synthetic capture: its section names it and says it is synthetic */
