@@ -383,9 +383,9 @@ void crit_rated_judge(crit_rated *r, const crit_assessment *a, const crit_band *
         if (r->rpm >= lo - 1e-6 && r->rpm <= hi + 1e-6) {
             r->status = CRIT_RATED_NOT_SUBSTANTIATED;
             snprintf(r->reason, sizeof r->reason,
-                     "inside the restricted range %.0f–%.0f%s rev/min: a rating cannot be "
+                     "inside the restricted range %.0f – %s%.0f rev/min: a rating cannot be "
                      "restricted",
-                     lo, hi, x->hi_open ? " or beyond" : "");
+                     lo, x->hi_open ? "≥ " : "", hi);
             return;
         }
     }

@@ -140,10 +140,10 @@ void fnd_print_run(FILE *f, const char *dir)
     for (int i = 0; i < m->nband; i++) {
         const crit_band *b = &m->bands[i];
         fprintf(f,
-                "  restricted pitch %g in: %s%.0f .. %.0f%s rev/min (margin down to %.3f at %.0f "
+                "  restricted pitch %g in: %s%.0f .. %s%.0f rev/min (margin down to %.3f at %.0f "
                 "rev/min); widened %.0f .. %.0f, %s\n",
-                b->pitch_in, b->lo_open ? "<= " : "", b->rpm_lo, b->rpm_hi,
-                b->hi_open ? " or beyond" : "", b->margin_min, b->rpm_worst, b->rpm_lo_w,
+                b->pitch_in, b->lo_open ? "<= " : "", b->rpm_lo, b->hi_open ? ">= " : "",
+                b->rpm_hi, b->margin_min, b->rpm_worst, b->rpm_lo_w,
                 b->rpm_hi_w, b->kind == CRIT_BAND_RESONANCE ? "resonance" : "load-driven");
     }
     for (int k = 0; k < m->nmeas; k++) {

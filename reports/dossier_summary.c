@@ -257,8 +257,8 @@ void dos_blk_executive_summary(builder *B)
             char id[16], pit[16], cr[48], wr[48], cl[120], rt[120];
             snprintf(id, sizeof id, "R%d", k + 1);
             F(pit, "%g", b->pitch_in);
-            snprintf(cr, sizeof cr, "%.0f–%.0f%s", b->rpm_lo, b->rpm_hi, b->hi_open ? " or beyond" : "");
-            snprintf(wr, sizeof wr, "%.0f–%.0f", b->rpm_lo_w, b->rpm_hi_w);
+            RPT_RANGE(cr, b->rpm_lo, b->lo_open, b->rpm_hi, b->hi_open);
+            RPT_RANGE(wr, b->rpm_lo_w, b->lo_open, b->rpm_hi_w, b->hi_open);
             band_class(b, cl, sizeof cl);
             band_ratings(s, b, rt, sizeof rt);
             const char *cells[] = {id, pit, cr, wr, cl, rt[0] ? rt : "none"};
