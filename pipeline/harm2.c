@@ -3,6 +3,8 @@
 
 #include "harmonic.h"
 
+#include "base.h"
+
 #include <errno.h>
 #include <glib.h>
 #include <jansson.h>
@@ -464,13 +466,11 @@ int harm2_print_json(FILE *f, const harm2_out *o, tv_err *err)
 
 int harm2_write_csv(const char *path, const harm2_out *o, tv_err *err)
 {
-    char *tmp = g_strdup_printf("%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        int rc = tv_err_set(err, TV_EIO, "%s: cannot write: %s", tmp, g_strerror(errno));
-        g_free(tmp);
-        return rc;
-    }
+    /* the table in memory, then the one atomic writer (base.h) */
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) return tv_err_set(err, TV_ENOMEM, "%s: out of memory", path);
     fputs("rpm,peak_pressure_mpa", f);
     for (int s = 0; s < o->nsec; s++) {
         char nm[LINE_NAME];
@@ -494,11 +494,8 @@ int harm2_write_csv(const char *path, const harm2_out *o, tv_err *err)
     }
     int bad = ferror(f);
     bad |= fclose(f) != 0;
-    int rc = 0;
-    if (bad || rename(tmp, path) != 0) {
-        rc = tv_err_set(err, TV_EIO, "%s: cannot write: %s", path, g_strerror(errno));
-        remove(tmp);
-    }
-    g_free(tmp);
+    int rc = bad ? tv_err_set(err, TV_ENOMEM, "%s: out of memory", path)
+                 : base_write_atomic(path, buf, len, 0, err);
+    free(buf);
     return rc;
 }

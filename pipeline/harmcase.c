@@ -4,6 +4,8 @@
 #include "casespec.h"
 #include "harmeng.h"
 
+#include "base.h"
+
 #include <errno.h>
 #include <glib.h>
 #include <jansson.h>
@@ -397,13 +399,11 @@ static void csv_num(FILE *f, double v)
 
 int harmcase_write_csv(const char *path, const harmcase_out *o, tv_err *err)
 {
-    char *tmp = g_strdup_printf("%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        int rc = tv_err_set(err, TV_EIO, "%s: cannot write: %s", tmp, g_strerror(errno));
-        g_free(tmp);
-        return rc;
-    }
+    /* the table in memory, then the one atomic writer (base.h) */
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) return tv_err_set(err, TV_ENOMEM, "%s: out of memory", path);
     fputs("rpm,throttle", f);
     for (int s = 0; s < o->nsec; s++) {
         /* a section name as a column prefix: blanks to underscores */
@@ -436,11 +436,8 @@ int harmcase_write_csv(const char *path, const harmcase_out *o, tv_err *err)
     }
     int bad = ferror(f);
     bad |= fclose(f) != 0;
-    int rc = 0;
-    if (bad || rename(tmp, path) != 0) {
-        rc = tv_err_set(err, TV_EIO, "%s: cannot write: %s", path, g_strerror(errno));
-        remove(tmp);
-    }
-    g_free(tmp);
+    int rc = bad ? tv_err_set(err, TV_ENOMEM, "%s: out of memory", path)
+                 : base_write_atomic(path, buf, len, 0, err);
+    free(buf);
     return rc;
 }
