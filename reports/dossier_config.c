@@ -554,10 +554,54 @@ void dos_blk_conf_damping(builder *B)
          F(z, "%g", zm), isfinite(zm) ? ", which overrides the engine file" : "");
 }
 
+/* The limits the run assessed against (the store's record), in engineering order with units and
+ * one precision per quantity as the criterion's tables print them (their sources are there) */
 void dos_blk_conf_limits(builder *B)
 {
-    param_table(B, "Material and limits as recorded in the result store",
-                B->s->mf->limits_doc, NULL);
+    const crit_limits *l = &B->s->lim;
+    const char *heads[] = {"Quantity", "Value", "Unit"};
+    static const double W[] = {80, 60, 0};
+    tbl *t = rpt_table_w(&B->R, 3,
+                         "Material and limits as recorded in the result store (their sources: the "
+                         "criterion's tables)",
+                         heads, "lrl", W);
+    if (!t) return;
+    char v[400];
+#define ROW(label, unit, ...)                                                                      \
+    do {                                                                                           \
+        snprintf(v, sizeof v, __VA_ARGS__);                                                        \
+        const char *r_[] = {label, v, unit};                                                       \
+        rpt_row(&B->R, t, r_);                                                                     \
+    } while (0)
+    if (!l->allowable_given) {
+        ROW("Material", "", "%s", l->material);
+        ROW("Ultimate tensile strength Su", "MPa", "%.0f", l->uts_mpa);
+        ROW("Unnotched shear endurance limit τe′", "MPa", "%.2f", l->endurance_unnotched_mpa);
+        ROW("Surface factor ka", "", "%.4g", l->k_surface);
+        ROW("Size factor kb (torque plate)", "", "%.4g", l->k_size);
+        ROW("Reliability factor ke", "", "%.4f (%s, z = %.4f)", l->k_reliability,
+            l->reliability_level, l->reliability_z);
+        ROW("Fatigue notch factor Kf (torque plate)", "", "%.4g", l->kf_notch);
+        ROW("Safety factor SF", "", "%.4g", l->safety_factor);
+    }
+    ROW("Allowable alternating shear τallow (torque plate)", "MPa", "%.2f", l->allowable_mpa);
+    for (int k = 1; k < l->nsec; k++)
+        ROW("Allowable at a named section", "MPa", "%.2f (%s)", l->sec[k].allowable_mpa,
+            l->sec[k].name);
+    ROW("Idle, maximum continuous, take-off", "rev/min", "%.0f, %.0f, %.0f", l->idle_rpm,
+        l->max_continuous_rpm, l->takeoff_rpm);
+    if (l->overspeed_rpm > 0) ROW("Maximum overspeed", "rev/min", "%.0f", l->overspeed_rpm);
+    ROW("Survey range (14 CFR 33.43(a))", "rev/min", "%.0f – %.0f", l->survey_lo_rpm,
+        l->survey_hi_rpm);
+    ROW("Upper speed of CS-E 340(a)", "rev/min", "%.0f", l->cse340_rpm);
+    ROW("Uncertainty: tachometer, natural frequency", "rev/min, %", "± %.0f, ± %.3g", l->tach_rpm,
+        l->freq_pct);
+    if (l->refine_step_rpm > 0)
+        ROW("Refinement step around a crossing", "rev/min", "%.0f", l->refine_step_rpm);
+    if (l->misfire_step_rpm > 0) ROW("Misfire sweep step", "rev/min", "%.0f", l->misfire_step_rpm);
+    if (l->cert_pitch_in > 0) ROW("Certification propeller pitch", "in", "%g", l->cert_pitch_in);
+#undef ROW
+    rpt_table_done(&B->R, t);
 }
 
 /* the engine file's key for a matrix model setting (the value in force when the matrix has none) */
