@@ -137,6 +137,14 @@ static void figure(builder *B, const res_findings *fd, double pitch)
                          .color = PLOT_GREY,
                          .markers = 0};
     ncur++;
+    /* the envelope drawn first, under the curves: where it is a variation's curve, that curve shows
+     * (drawn last it hid the largest one) */
+    {
+        fig_xy env = cur[ncur - 1];
+        double *eb = buf[ncur - 1];
+        for (int k = ncur - 1; k > 0; k--) cur[k] = cur[k - 1], buf[k] = buf[k - 1];
+        cur[0] = env, buf[0] = eb;
+    }
     plot *p = NULL;
     B->R.rc = fig_stress_vs_speed(&p, cur, ncur, s->lim.allowable_mpa, NULL, 0,
                                   s->lim.survey_lo_rpm, s->lim.survey_hi_rpm, NULL, 0, B->R.err);
