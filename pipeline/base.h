@@ -56,4 +56,7 @@ void base_json_sha256(const json_t *j, char out[65]);
 json_t *base_json_num(double v);
 json_t *base_json_str(const char *s);
 
+/* The process's CPU time, s (CLOCK_PROCESS_CPUTIME_ID): what a run or sweep reports as its cost */
+double base_cpu_s(void);
+
 #endif

@@ -15,13 +15,6 @@
 
 #define RPM (30.0 / M_PI)
 
-static double cpu_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static size_t at(int j, int nrpm, int i) { return (size_t)j * (size_t)nrpm + (size_t)i; }
 
 /* everything a speed needs, allocated once */
@@ -274,7 +267,7 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
     int rc = engine2_peak_at(e, hs->rpm_from, &P, err);
     if (!rc) rc = engine2_peak_at(e, last, &P, err);
     if (rc) return rc;
-    double c0 = cpu_now();
+    double c0 = base_cpu_s();
     ctx c;
     double *T = NULL;
     if ((rc = ctx_init(&c, e, hs, max_order, err))) goto done;
@@ -328,7 +321,7 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
     }
     if ((rc = find_criticals(&c, out, hs->rpm_from, last, T, err))) goto done;
     if ((rc = find_max(&c, out, T, err))) goto done;
-    out->cpu_s = cpu_now() - c0;
+    out->cpu_s = base_cpu_s() - c0;
 done:
     g_free(T);
     ctx_free(&c);

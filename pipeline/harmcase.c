@@ -16,13 +16,6 @@
 
 #define RPM (30.0 / M_PI)
 
-static double cpu_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* element (order j, speed i) of an order-major [norders × nrpm] array */
 static size_t at(int j, int nrpm, int i) { return (size_t)j * (size_t)nrpm + (size_t)i; }
 
@@ -153,7 +146,7 @@ static int find_criticals(harmeng *H, const harmcase_spec *hs, harmcase_out *out
 int harmcase_run(const engine_doc *ed, const harmcase_spec *hs, harmcase_out *out, tv_err *err)
 {
     memset(out, 0, sizeof *out);
-    double c0 = cpu_now();
+    double c0 = base_cpu_s();
     int rc = 0, n = 0;
     eng_model *E = NULL;
     sys_model *S = NULL;
@@ -222,7 +215,7 @@ int harmcase_run(const engine_doc *ed, const harmcase_spec *hs, harmcase_out *ou
     out->balance = hs->balance;
     if (hs->load && !hs->balance) snprintf(out->load_path, sizeof out->load_path, "%s", hs->load->path);
     out->constant_inertia = par.constant_inertia;
-    double c1 = cpu_now();
+    double c1 = base_cpu_s();
     out->setup_cpu_s = c1 - c0;
     double T[2 * FOURIER_MAX_TERMS];
     for (int i = 0; i < n; i++) {
@@ -242,7 +235,7 @@ int harmcase_run(const engine_doc *ed, const harmcase_spec *hs, harmcase_out *ou
         }
     }
     if ((rc = find_criticals(H, hs, out, err))) goto done;
-    out->cpu_s = cpu_now() - c1;
+    out->cpu_s = base_cpu_s() - c1;
 done:
     harmeng_free(H);
     sys_free(S);

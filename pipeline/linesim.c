@@ -1,6 +1,8 @@
 /* linesim: an engine/2 case in the time domain, its set-up and its output (see linesim.h). */
 #include "linesim.h"
 
+#include "base.h"
+
 #include <glib.h>
 #include <jansson.h>
 #include <math.h>
@@ -9,13 +11,6 @@
 #include <time.h>
 
 #define RPM (30.0 / M_PI)
-
-static double cpu_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void linesim_spec_default(linesim_spec *sp, const engine2_doc *e)
 {
@@ -113,7 +108,7 @@ int linesim_run(const engine2_doc *e, const linesim_spec *sp, linesim_out *out, 
 {
     memset(out, 0, sizeof *out);
     out->spec = *sp;
-    const double c0 = cpu_now();
+    const double c0 = base_cpu_s();
     linesim_model m;
     int rc = linesim_build(e, sp, &m, err);
     if (rc) return rc;
@@ -134,7 +129,7 @@ int linesim_run(const engine2_doc *e, const linesim_spec *sp, linesim_out *out, 
     out->dof = m.lm->n;
     snprintf(out->load_node, sizeof out->load_node, "%s", e->node[m.load_node].name);
     rc = linerun_case(m.sys, m.rig, sp->rpm / RPM, &sp->run, &out->res, err);
-    out->cpu_s = cpu_now() - c0;
+    out->cpu_s = base_cpu_s() - c0;
     linesim_model_free(&m);
     return rc;
 }

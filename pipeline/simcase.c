@@ -7,6 +7,8 @@
 #include "sensitivity.h"
 #include "version.h"
 
+#include "base.h"
+
 #include <glib.h>
 #include <glib/gstdio.h>
 #include <math.h>
@@ -26,13 +28,6 @@ void simcase_out_free(simcase_out *o)
     sys_free(o->sys);
     eng_free(o->eng);
     memset(o, 0, sizeof *o);
-}
-
-static double cpu_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 static enum res_status status_of(int code)
@@ -107,7 +102,7 @@ int simcase_run_hooks(const engine_doc *ed, const simcase_prep *prep, const case
                       const simcase_hooks *hooks, simcase_out *out, tv_err *err)
 {
     memset(out, 0, sizeof *out);
-    double c0 = cpu_now();
+    double c0 = base_cpu_s();
     const tv_sim_settings *ss = &ed->eng.sim;
     res_case *r = &out->res;
     simcase_result_base(r, ed, cs);
@@ -115,7 +110,7 @@ int simcase_run_hooks(const engine_doc *ed, const simcase_prep *prep, const case
     if (cs->harmonic) { /* a screening case: solved in the frequency domain, nothing integrated */
         int same = prep && !cs->variation[0] && prep->elements == (cs->elements > 0 ? cs->elements : 0);
         rc = harmscreen_case(ed, same ? prep->eng : NULL, cs, r, err);
-        r->cpu_s = cpu_now() - c0;
+        r->cpu_s = base_cpu_s() - c0;
         return rc;
     }
     double throttle = cs->kind == CASE_TRANSIENT ? cs->thr_from : cs->throttle;
@@ -238,7 +233,7 @@ finish:
         r->steps = out->run.stats.steps;
         r->mean_step_s = out->run.stats.mean_step;
     }
-    r->cpu_s = cpu_now() - c0;
+    r->cpu_s = base_cpu_s() - c0;
     return rc;
 }
 

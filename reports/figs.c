@@ -155,6 +155,19 @@ static int finish(plot **out, plot *p, int rc)
     return 0;
 }
 
+/* the survey range's ends as dotted grey vertical lines, labelled (none for an empty range) */
+static int survey_lines(plot *p, double lo, double hi, tv_err *err)
+{
+    if (!(hi > lo)) return 0;
+    plot_style st = {.color = PLOT_GREY, .width = 0.7, .dash = PLOT_DOTTED};
+    char lab[64];
+    snprintf(lab, sizeof lab, "survey %.0f", lo);
+    int rc = plot_vline(p, lo, lab, &st, err);
+    snprintf(lab, sizeof lab, "survey %.0f", hi);
+    if (!rc) rc = plot_vline(p, hi, lab, &st, err);
+    return rc;
+}
+
 static int stress_plot(plot **out, const fig_xy *curves, int ncurves, double allowable_mpa,
                        const fig_span *bands, int nbands, double survey_lo_rpm,
                        double survey_hi_rpm, const fig_point *points, int npoints,
@@ -169,14 +182,7 @@ static int stress_plot(plot **out, const fig_xy *curves, int ncurves, double all
         if (isfinite(points[i].y)) top = fmax(top, points[i].y);
     if (!(rc = add_bands(p, bands, nbands, err)))
         rc = plot_set_range(p, PLOT_Y, 0, top > 0 ? 1.12 * top : 1, err);
-    if (!rc && survey_hi_rpm > survey_lo_rpm) {
-        plot_style st = {.color = PLOT_GREY, .width = 0.7, .dash = PLOT_DOTTED};
-        char lab[64];
-        snprintf(lab, sizeof lab, "survey %.0f", survey_lo_rpm);
-        rc = plot_vline(p, survey_lo_rpm, lab, &st, err);
-        snprintf(lab, sizeof lab, "survey %.0f", survey_hi_rpm);
-        if (!rc) rc = plot_vline(p, survey_hi_rpm, lab, &st, err);
-    }
+    if (!rc) rc = survey_lines(p, survey_lo_rpm, survey_hi_rpm, err);
     if (!rc) rc = add_curves(p, curves, ncurves, err);
     for (int i = 0; i < npoints && !rc; i++)
         rc = plot_annotate(p, points[i].x, points[i].y, points[i].text,
@@ -248,14 +254,7 @@ int fig_order_sweep(plot **out, const fig_xy *major, int nmajor, const fig_xy *m
     if (isfinite(allowable_mpa) && allowable_mpa > 0) top = fmax(top, allowable_mpa);
     if (!(y_floor > 0) || !(top > y_floor)) y_floor = top > 0 ? top / 100 : 0.01;
     rc = plot_set_range(p, PLOT_Y, y_floor, top > 0 ? 1.6 * top : 1, err);
-    if (!rc && survey_hi_rpm > survey_lo_rpm) {
-        plot_style st = {.color = PLOT_GREY, .width = 0.7, .dash = PLOT_DOTTED};
-        char lab[64];
-        snprintf(lab, sizeof lab, "survey %.0f", survey_lo_rpm);
-        rc = plot_vline(p, survey_lo_rpm, lab, &st, err);
-        snprintf(lab, sizeof lab, "survey %.0f", survey_hi_rpm);
-        if (!rc) rc = plot_vline(p, survey_hi_rpm, lab, &st, err);
-    }
+    if (!rc) rc = survey_lines(p, survey_lo_rpm, survey_hi_rpm, err);
     for (int i = 0; i < nminor && !rc; i++) {
         plot_style st = {.color = PLOT_LIGHTGREY, .width = 0.5};
         rc = plot_line(p, minor[i].x, minor[i].y, minor[i].n, &st, err);
