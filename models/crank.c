@@ -86,16 +86,23 @@ void crank_arms(const crank_throw *t, double theta, double *arm)
     for (int c = 0; c < t->ncyl; c++) arm[c] = bad ? NAN : -st.ds[c];
 }
 
-double crank_torque(const crank_throw *t, const slider_pcurve *pc, double scale, double p_cc,
-                    const unsigned char *fires, double theta, double omega)
+double crank_gas_torque(const crank_throw *t, const slider_pcurve *pc, double scale, double p_cc,
+                        const unsigned char *fires, double theta)
 {
-    double arm[CRANK_MAX_CYL], dI, T = 0;
+    double arm[CRANK_MAX_CYL], T = 0;
     crank_arms(t, theta, arm);
-    crank_inertia(t, theta, NULL, &dI);
     for (int c = 0; c < t->ncyl; c++)
         if (!fires || fires[c])
             T += (scale * slider_pcurve_at(pc, theta - t->fire[c]) - p_cc) * t->area[c] * arm[c];
-    return T - 0.5 * dI * omega * omega;
+    return T;
+}
+
+double crank_torque(const crank_throw *t, const slider_pcurve *pc, double scale, double p_cc,
+                    const unsigned char *fires, double theta, double omega)
+{
+    double dI;
+    crank_inertia(t, theta, NULL, &dI);
+    return crank_gas_torque(t, pc, scale, p_cc, fires, theta) - 0.5 * dI * omega * omega;
 }
 
 /* a fitted series into the mean and X_m = a_m − i b_m */

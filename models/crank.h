@@ -66,6 +66,9 @@ void crank_arms(const crank_throw *t, double theta, double *arm);
  * for a misfiring cylinder c of this throw).  What a time-domain model asks per step. */
 double crank_torque(const crank_throw *t, const slider_pcurve *pc, double scale, double p_cc,
                     const unsigned char *fires, double theta, double omega);
+/* its gas part alone (no kinematics of the inertia: for a caller that has I′ already) */
+double crank_gas_torque(const crank_throw *t, const slider_pcurve *pc, double scale, double p_cc,
+                        const unsigned char *fires, double theta);
 
 /* Per-cylinder gas series and the throw's inertia series over the cycle, each
  * T₀ + Σ_{m=1..nh} Re(X_m e^{i m ν θ}) (slider.h's layout: X interleaved re, im):
