@@ -256,7 +256,7 @@ static char *curve_words(builder *B, const res_case *r, double allowable)
     if (sn->k2 > 0)
         g_string_append_printf(g,
                                "; below the knee cycles still do damage, on the second slope "
-                               "k<sub>2</sub> = %.3g (limits.sn_curve)", sn->k2);
+                               "k<sub>2</sub> = %.3g (the matrix's S–N curve)", sn->k2);
     else
         g_string_append(g, "; below the knee cycles do no damage (no second slope declared)");
     return g_string_free(g, FALSE);
