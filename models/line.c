@@ -21,7 +21,19 @@ static const char *kind_name(line_kind k)
 
 /* shafts, couplings and gears carry the kinematics (the tree); dampers do not */
 static int is_spine(line_kind k) { return k != LINE_DAMPER; }
-static int is_elastic(line_kind k) { return k == LINE_SHAFT || k == LINE_COUPLING; }
+
+int line_elem_elastic(const line_elem *x)
+{
+    return x->kind == LINE_SHAFT || x->kind == LINE_COUPLING || (x->kind == LINE_GEAR && x->k > 0);
+}
+
+int line_elem_has_torque(const line_elem *x) { return x->kind != LINE_GEAR || x->k > 0; }
+
+double line_elem_c(const line_model *m, int e)
+{
+    const line_elem *x = &m->elem[e];
+    return x->c + (line_elem_elastic(x) ? m->beta * x->k : 0.0);
+}
 
 double line_shaft_k(double G, double length, double d_out, double d_in)
 {
@@ -92,7 +104,18 @@ static int check_values(const line_spec *s, tv_err *err)
                 return tv_err_set(err, TV_EINPUT,
                                   "gear '%s': the speed ratio must be finite and > 0 (got %g)",
                                   x->name, x->ratio);
-        } else if (is_elastic(x->kind)) {
+            if (!(x->k >= 0) || !isfinite(x->k))
+                return tv_err_set(err, TV_EINPUT,
+                                  "gear '%s': the mesh stiffness must be finite and >= 0 (0: ideal) "
+                                  "(got %g N m/rad)",
+                                  x->name, x->k);
+            if (!(x->c >= 0) || !isfinite(x->c) || !(x->eta >= 0) || !isfinite(x->eta) ||
+                (x->k == 0 && (x->c > 0 || x->eta > 0)))
+                return tv_err_set(err, TV_EINPUT,
+                                  "gear '%s': damping must be finite, >= 0 and only on a compliant "
+                                  "mesh (got c %g N m s/rad, loss factor %g, mesh stiffness %g N m/rad)",
+                                  x->name, x->c, x->eta, x->k);
+        } else if (line_elem_elastic(x)) {
             if (!(x->k > 0) || !isfinite(x->k))
                 return tv_err_set(err, TV_EINPUT, "%s '%s': stiffness must be finite and > 0 (got %g N m/rad)",
                                   kn, x->name, x->k);
@@ -137,7 +160,7 @@ static int build_tree(line_model *m, tv_err *err)
             goto cleanup;
         }
         p[ra] = rb;
-        if (x->kind == LINE_GEAR) q[uf_find(q, x->a)] = uf_find(q, x->b);
+        if (x->kind == LINE_GEAR && x->k == 0) q[uf_find(q, x->a)] = uf_find(q, x->b);
     }
     /* speeds by a depth-first walk from the reference (the tree makes each node's speed unique) */
     for (int i = 0; i < nn; i++) m->speed[i] = NAN;
@@ -207,12 +230,14 @@ static void assemble_kcd(line_model *m)
         double r = m->speed[i];
         m->C[m->dof[i] * n + m->dof[i]] += m->node[i].c_ground * r * r;
     }
+    /* referred by the b side's speed: that of a too, except across a compliant gear, whose mesh
+     * stiffness is given at the driven side b */
     for (int e = 0; e < m->nelem; e++) {
         const line_elem *x = &m->elem[e];
-        if (x->kind == LINE_GEAR) continue;
-        double r2 = m->speed[x->a] * m->speed[x->a];
+        if (!line_elem_has_torque(x)) continue;
+        double r2 = m->speed[x->b] * m->speed[x->b];
         int p = m->dof[x->a], q = m->dof[x->b];
-        if (is_elastic(x->kind)) {
+        if (line_elem_elastic(x)) {
             stencil(m->K, n, p, q, x->k * r2);
             stencil(m->D, n, p, q, x->eta * x->k * r2);
         }
@@ -241,7 +266,7 @@ static int assemble_m(line_model *m, tv_err *err)
         changed = 0;
         for (int e = 0; e < m->nelem; e++) {
             const line_elem *x = &m->elem[e];
-            if (!is_elastic(x->kind)) continue;
+            if (!line_elem_elastic(x)) continue;
             int p = m->dof[x->a], q = m->dof[x->b];
             if (reach[p] != reach[q]) reach[p] = reach[q] = 1, changed = 1;
         }
@@ -283,6 +308,8 @@ static int assemble_m(line_model *m, tv_err *err)
     return 0;
 }
 
+static int set_damping(line_model *m, const line_damping *d, tv_err *err);
+
 int line_new(line_model **out, const line_spec *spec, tv_err *err)
 {
     *out = NULL;
@@ -318,6 +345,7 @@ int line_new(line_model **out, const line_spec *spec, tv_err *err)
     }
     assemble_kcd(m);
     if ((rc = assemble_m(m, err))) goto fail;
+    if (spec->damping && (rc = set_damping(m, spec->damping, err))) goto fail;
     *out = m;
     return 0;
 fail:
@@ -427,15 +455,15 @@ int line_torque_rows(const line_model *m, int e, double *row_k, double *row_d, d
     if (e < 0 || e >= m->nelem)
         return tv_err_set(err, TV_EINPUT, "shaft line: no element %d (the line has %d)", e + 1, m->nelem);
     const line_elem *x = &m->elem[e];
-    if (x->kind == LINE_GEAR)
+    if (!line_elem_has_torque(x))
         return tv_err_set(err, TV_EINPUT,
                           "gear '%s' has no torque row of its own (an ideal constraint: take the "
                           "torque of the shaft next to it)",
                           x->name);
     const int n = m->n, p = m->dof[x->a], q = m->dof[x->b];
-    const double r = m->speed[x->a];
-    double v[3] = {is_elastic(x->kind) ? x->k * r : 0, is_elastic(x->kind) ? x->eta * x->k * r : 0,
-                   x->c * r};
+    const double r = m->speed[x->b];
+    const int el = line_elem_elastic(x);
+    double v[3] = {el ? x->k * r : 0, el ? x->eta * x->k * r : 0, line_elem_c(m, e) * r};
     double *rows[3] = {row_k, row_d, row_c};
     for (int t = 0; t < 3; t++) {
         if (!rows[t]) continue;
@@ -452,13 +480,111 @@ int line_elem_torque(const line_model *m, int e, double omega, const double *x, 
     if (e < 0 || e >= m->nelem)
         return tv_err_set(err, TV_EINPUT, "shaft line: no element %d (the line has %d)", e + 1, m->nelem);
     const line_elem *el = &m->elem[e];
-    if (el->kind == LINE_GEAR) return line_torque_rows(m, e, NULL, NULL, NULL, err);
+    if (!line_elem_has_torque(el)) return line_torque_rows(m, e, NULL, NULL, NULL, err);
     const int p = m->dof[el->a], q = m->dof[el->b];
-    const double r = m->speed[el->a];
-    double kr = is_elastic(el->kind) ? el->k * r : 0, dr = is_elastic(el->kind) ? el->eta * el->k * r : 0;
-    double ir = dr + omega * el->c * r; /* the imaginary part of the element's dynamic stiffness */
+    const double r = m->speed[el->b];
+    const int ela = line_elem_elastic(el);
+    double kr = ela ? el->k * r : 0, dr = ela ? el->eta * el->k * r : 0;
+    double ir = dr + omega * line_elem_c(m, e) * r; /* the imaginary part of the dynamic stiffness */
     double dre = x[2 * p] - x[2 * q], dim = x[2 * p + 1] - x[2 * q + 1];
     T[0] = kr * dre - ir * dim;
     T[1] = kr * dim + ir * dre;
     return 0;
+}
+
+static const char *damp_name(line_damp_model k)
+{
+    switch (k) {
+    case LINE_DAMP_NONE: return "none";
+    case LINE_DAMP_MODAL: return "modal";
+    case LINE_DAMP_STIFFNESS: return "stiffness-proportional";
+    case LINE_DAMP_RAYLEIGH: return "Rayleigh";
+    }
+    return "unknown";
+}
+
+/* The damping model's C at the current (the spec's) inertias, added to m->C (see line.h) */
+static int set_damping(line_model *m, const line_damping *d, tv_err *err)
+{
+    const int n = m->n, nel = line_elastic_modes(m);
+    m->damp = *d;
+    m->alpha = m->beta = 0;
+    m->damp_f1_hz = NAN;
+    if (d->model == LINE_DAMP_NONE) return 0;
+    const char *dn = damp_name(d->model);
+    if (d->model != LINE_DAMP_MODAL && d->model != LINE_DAMP_STIFFNESS && d->model != LINE_DAMP_RAYLEIGH)
+        return tv_err_set(err, TV_EINPUT, "damping model: unknown kind %d", (int)d->model);
+    if (nel < 1)
+        return tv_err_set(err, TV_EINPUT, "%s damping: the line has no elastic mode to set it at", dn);
+    int want = d->model == LINE_DAMP_STIFFNESS ? 1 : d->model == LINE_DAMP_RAYLEIGH ? 2 : -1;
+    if (want > 0 && d->nzeta != want)
+        return tv_err_set(err, TV_EINPUT, "%s damping: needs %d damping ratio%s (got %d)", dn, want,
+                          want == 1 ? "" : "s", d->nzeta);
+    if (want < 0 && d->nzeta != 1 && d->nzeta != nel)
+        return tv_err_set(err, TV_EINPUT,
+                          "modal damping: one ratio for every mode or one per elastic mode (the line "
+                          "has %d) (got %d)",
+                          nel, d->nzeta);
+    for (int q = 0; q < d->nzeta; q++)
+        if (!(d->zeta[q] >= 0 && d->zeta[q] < 1))
+            return tv_err_set(err, TV_EINPUT, "%s damping: ratio %d must be in [0, 1) (got %g)", dn,
+                              q + 1, d->zeta[q]);
+    double *f = malloc((size_t)nel * sizeof *f);
+    if (!f) return tv_err_set(err, TV_ENOMEM, "shaft line: out of memory");
+    int rc = line_modes(m, nel, f, NULL, err);
+    if (rc) goto cleanup;
+    m->damp_f1_hz = f[0];
+    const double w1 = 2 * M_PI * f[0];
+    if (d->model == LINE_DAMP_STIFFNESS) {
+        m->beta = 2 * d->zeta[0] / w1;
+    } else if (d->model == LINE_DAMP_RAYLEIGH) {
+        if (!(d->f_hz[0] > 0 && d->f_hz[1] > d->f_hz[0]) || !isfinite(d->f_hz[1])) {
+            rc = tv_err_set(err, TV_EINPUT,
+                            "Rayleigh damping: the frequencies must be 0 < f1 < f2 (got %g, %g Hz)",
+                            d->f_hz[0], d->f_hz[1]);
+            goto cleanup;
+        }
+        /* ζ_i = α/(2ω_i) + β ω_i/2, i = 1, 2, solved exactly */
+        const double a = 2 * M_PI * d->f_hz[0], b = 2 * M_PI * d->f_hz[1];
+        const double z1 = d->zeta[0], z2 = d->zeta[1], den = b * b - a * a;
+        m->alpha = 2 * a * b * (z1 * b - z2 * a) / den;
+        m->beta = 2 * (z2 * b - z1 * a) / den;
+        if (m->alpha < 0 || m->beta < 0) {
+            rc = tv_err_set(err, TV_EINPUT,
+                            "Rayleigh damping: zeta %g at %g Hz and %g at %g Hz give alpha %.4g 1/s, "
+                            "beta %.4g s: a negative coefficient would feed energy into some modes",
+                            z1, d->f_hz[0], z2, d->f_hz[1], m->alpha, m->beta);
+            m->alpha = m->beta = 0;
+            goto cleanup;
+        }
+    }
+    const size_t nn = (size_t)n * (size_t)n;
+    for (size_t i = 0; i < nn; i++) m->C[i] += m->alpha * m->M[i] + m->beta * m->K[i];
+    if (d->model == LINE_DAMP_MODAL) {
+        /* C_m = Σ_q 2 ζ_q ω_q (M v_q)(M v_q)ᵀ, v_q mass-normalised (M is zero on massless DOFs) */
+        double *g = malloc((size_t)n * sizeof *g);
+        if (!g) {
+            rc = tv_err_set(err, TV_ENOMEM, "shaft line: out of memory");
+            goto cleanup;
+        }
+        for (int q = 0; q < nel; q++) {
+            double mm = 0;
+            for (int i = 0; i < n; i++) {
+                double acc = 0;
+                for (int j = 0; j < n; j++)
+                    if (m->act[j] >= 0)
+                        acc += m->M[i * n + j] * gsl_matrix_get(m->evec, (size_t)m->act[j], (size_t)q + 1);
+                g[i] = acc;
+                if (m->act[i] >= 0) mm += acc * gsl_matrix_get(m->evec, (size_t)m->act[i], (size_t)q + 1);
+            }
+            const double zq = d->nzeta == 1 ? d->zeta[0] : d->zeta[q];
+            const double cq = 2 * zq * 2 * M_PI * f[q] / mm;
+            for (int i = 0; i < n; i++)
+                for (int j = 0; j < n; j++) m->C[i * n + j] += cq * g[i] * g[j];
+        }
+        free(g);
+    }
+cleanup:
+    free(f);
+    return rc;
 }

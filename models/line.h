@@ -5,11 +5,22 @@
  *   LINE_SHAFT     stiffness k (N·m/rad; from geometry k = G·J/L, J = π(D⁴ − d⁴)/32: line_shaft_k),
  *                  optional viscous c (N·m·s/rad) and loss factor η
  *   LINE_COUPLING  a flexible coupling: k, viscous c, loss factor η (the same algebra as a shaft)
- *   LINE_GEAR      an ideal gear stage (no stiffness, no inertia of its own): ω_b = ratio · ω_a,
- *                  ratio > 0 (a 2.5:1 reduction has ratio 0.4); a and b become one DOF
+ *   LINE_GEAR      a gear stage (no inertia of its own): ω_b = ratio · ω_a, ratio > 0 (a 2.5:1
+ *                  reduction has ratio 0.4).  k = 0: the ideal constraint, a and b become one DOF.
+ *                  k > 0: the mesh stiffness, N·m/rad, torsional AT THE DRIVEN SIDE b (the torque
+ *                  on the driven gear per radian of its angle behind the ideal θ_b = ratio·θ_a);
+ *                  a and b stay separate DOFs joined by the referred spring k r_b² (r_b = b's
+ *                  speed ratio to the reference), its torque reported at b's speed.  A compliant
+ *                  gear may also have c, η (at b, the same algebra).
  *   LINE_DAMPER    a viscous damper between two nodes of the same speed, c (N·m·s/rad)
  * and at each node a viscous damper to ground c_ground (N·m·s/rad).  The shafts, couplings and
  * gears must form a tree over all nodes (dampers may close loops: they carry no kinematics).
+ *
+ * A tuned torsional absorber (a tuned damper) is no element kind of its own: it is a node with the
+ * absorber's inertia I_a joined to its host node by a coupling with the spring's k_a and damping
+ * c_a (and/or η).  Tuned to ω_a = √(k_a/I_a) and undamped it holds its host still at ω_a (Den
+ * Hartog's absorber: the coupling's dynamic stiffness seen from the host is infinite there) and
+ * splits the host's resonance in two; its coupling's torque is the absorber's reaction.
  *
  * Everything is referred to the speed of the reference node (the crankshaft): a node whose speed is
  * r times the reference's (the product of the gear ratios on the path from the reference) has the
@@ -18,7 +29,22 @@
  * on the diagonal),  D = Σ η k r² (…) — structural damping: the relative damping c = η k/ω at each
  * frequency ω of a harmonic solve (models/harmonic.h takes D as is).  Torques are reported at the
  * element's own speed: the physical torque of element e is  T = (k (1 + iη) + iω c) r (φ_a − φ_b)
- * (a referred torque would be r·T: the power T·rω̄ is the same).
+ * (a referred torque would be r·T: the power T·rω̄ is the same), r the speed ratio of its b node
+ * (that of a, too, except across a compliant gear).
+ *
+ * Damping models of the whole line (line_damping, optional, added to C once at line_new with the
+ * inertias of the spec — the published means — and kept when line_set_inertia freezes others):
+ *   LINE_DAMP_MODAL       ratios ζ_q per elastic mode (one for all, or one per mode):
+ *                         C_m = M Φ diag(2 ζ_q ω_q) Φᵀ M over the elastic modes, Φ mass-normalised
+ *                         (ΦᵀMΦ = 1); then Φᵀ C_m Φ = diag(2ζω): each mode has exactly ζ_q when C
+ *                         has nothing else.  It acts on no element: an element's torque excludes it
+ *                         (it is a global model of the line's dissipation, not a damper).
+ *   LINE_DAMP_STIFFNESS   C = β K with β = 2 ζ₁/ω₁ (ζ₁ at the fundamental ω₁: engine/1's rule); β k is
+ *                         each elastic element's own viscous damping and is in its torque.
+ *   LINE_DAMP_RAYLEIGH    C = α M + β K with α, β from ζ at two frequencies f₁ < f₂:
+ *                         ζ(ω) = α/(2ω) + βω/2  (both α, β >= 0, else TV_EINPUT); α M is a damper
+ *                         α I to ground at every node (in c_ground's sense), β K as above.
+ * The relative (loss factor η per element, D) and absolute (c_ground) dampers add to any of them.
  *
  * Free vibration  K φ = ω² M φ  by GSL's gensymmv on the DOFs with inertia; the DOFs without
  * inertia are condensed out statically (exact: a massless DOF is always in equilibrium), and the
@@ -59,11 +85,29 @@ typedef struct line_elem {
     double ratio;     /* gear: ω_b / ω_a > 0 */
 } line_elem;
 
+typedef enum line_damp_model {
+    LINE_DAMP_NONE = 0,
+    LINE_DAMP_MODAL,
+    LINE_DAMP_STIFFNESS,
+    LINE_DAMP_RAYLEIGH
+} line_damp_model;
+
+#define LINE_MAX_ZETA LINE_MAX_NODES
+
+typedef struct line_damping {
+    line_damp_model model;
+    int nzeta;                  /* modal: 1 (every elastic mode) or the number of elastic modes;
+                                   stiffness: 1; Rayleigh: 2 */
+    double zeta[LINE_MAX_ZETA]; /* damping ratios, 0 <= ζ < 1 */
+    double f_hz[2];             /* Rayleigh: the two frequencies of zeta[0], zeta[1], 0 < f₁ < f₂ */
+} line_damping;
+
 typedef struct line_spec {
     int nnode, nelem;
     const line_node *node;
     const line_elem *elem;
     int ref;          /* the reference (crankshaft) node: speed ratio 1 */
+    const line_damping *damping; /* NULL: none beyond the elements' and nodes' own */
 } line_spec;
 
 typedef struct line_model {
@@ -74,7 +118,11 @@ typedef struct line_model {
     double *speed;    /* [nnode] speed ratio of each node to the reference node */
     int *dof;         /* [nnode] the DOF of each node (gear-joined nodes share one) */
     int n;            /* DOFs */
-    double *M, *K, *C, *D; /* n×n row-major, referred (harm_system views them) */
+    double *M, *K, *C, *D; /* n×n row-major, referred (harm_system views them); C includes the
+                              damping model's α M + β K + C_m */
+    line_damping damp;     /* the model (LINE_DAMP_NONE without one) */
+    double alpha, beta;    /* 1/s, s: the Rayleigh / stiffness-proportional coefficients (0 if none) */
+    double damp_f1_hz;     /* the fundamental the model was set at (mean inertia), Hz */
     /* free vibration workspace */
     int na;           /* DOFs with inertia */
     int *act;         /* [n] index among those, −1 for a massless DOF */
@@ -86,8 +134,10 @@ typedef struct line_model {
 /* k = G π (D⁴ − d⁴) / (32 L): shear modulus Pa, length, outer and inner diameter m (0 <= d < D) */
 double line_shaft_k(double G, double length, double d_out, double d_in);
 
-/* Validate the spec, build the referred matrices.  0, TV_EINPUT (the reason naming the node or
- * element), TV_ENOMEM.  *out is freed by the caller with line_free. */
+/* Validate the spec, build the referred matrices (and the damping model's C at the spec's
+ * inertias: TV_EINPUT for a ratio outside [0, 1), a modal list whose length is neither 1 nor the
+ * elastic modes', Rayleigh frequencies not 0 < f₁ < f₂ or giving α or β < 0, a model on a line
+ * without elastic modes).  0, TV_EINPUT (the reason naming the node or element), TV_ENOMEM.  *out is freed by the caller with line_free. */
 int line_new(line_model **out, const line_spec *spec, tv_err *err);
 void line_free(line_model *m);
 
@@ -104,9 +154,18 @@ int line_elastic_modes(const line_model *m);
  * eigensolver fails. */
 int line_modes(line_model *m, int nmodes, double *f_hz, double *shapes, tv_err *err);
 
-/* Torque rows of element e (shaft, coupling or damper; a gear has none: TV_EINPUT), each [n]:
- * T = (row_k + i·row_d + iω·row_c)·x for a complex referred response x [2n], T at the element's
- * own speed: row_k = k r (e_a − e_b), row_d = η k r (…), row_c = c r (…).  Any row may be NULL. */
+/* 1 when element x has a stiffness (a shaft, a coupling, a compliant gear) */
+int line_elem_elastic(const line_elem *x);
+/* 1 when element x has a torque of its own (everything but an ideal gear) */
+int line_elem_has_torque(const line_elem *x);
+/* The element's viscous coefficient with the damping model's share, N·m·s/rad at its own speed:
+ * c + β k (elastic elements), c (dampers) */
+double line_elem_c(const line_model *m, int e);
+
+/* Torque rows of element e (shaft, coupling, compliant gear or damper; an ideal gear has none:
+ * TV_EINPUT), each [n]: T = (row_k + i·row_d + iω·row_c)·x for a complex referred response x [2n],
+ * T at the element's own speed: row_k = k r (e_a − e_b), row_d = η k r (…), row_c = (c + β k) r (…)
+ * (line_elem_c).  Any row may be NULL. */
 int line_torque_rows(const line_model *m, int e, double *row_k, double *row_d, double *row_c,
                      tv_err *err);
 /* The torque of element e at frequency omega from x [2n] into T[2] (the rows above combined). */

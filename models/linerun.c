@@ -101,7 +101,7 @@ static void sample(linesys *s, const double *y, double *te, double *wn)
     const line_model *lm = s->line;
     linesys_rigid_torques(s, y, te);
     linesys_unpack(s, y, s->q, s->qd);
-    for (int i = 0; i < lm->nnode; i++) wn[i] = lm->speed[i] * s->qd[lm->dof[i]];
+    for (int i = 0; i < lm->nnode; i++) wn[i] = lm->speed[i] * linesys_node_value(s, s->qd, i);
 }
 
 /* cycle statistics: the running extremes of each element torque between two boundaries */
@@ -274,7 +274,7 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
         const double th0 = (boundary - 1 - R) * o->cycle;
         for (int e = 0; e < ne; e++) {
             linerun_elem *x = &r->elem[e];
-            if (lm->elem[e].kind == LINE_GEAR) {
+            if (!line_elem_has_torque(&lm->elem[e])) {
                 x->mean = x->max = x->min = x->vib = NAN;
                 for (int m = 0; m < nh; m++) x->amp[m] = x->phase[m] = NAN;
                 continue;
@@ -291,7 +291,7 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
             const int inner = j > 0 && j + 1 < rn;
             for (int c2 = 2; c2 < rw; c2++) {
                 const int e = c2 - 2, isnode = e >= ne;
-                if (!isnode && lm->elem[e].kind == LINE_GEAR) continue;
+                if (!isnode && !line_elem_has_torque(&lm->elem[e])) continue;
                 double v = row[c2], hi = v, lo = v;
                 if (inner) {
                     const double a = rec[(j - 1) * rw + c2], b = rec[(j + 1) * rw + c2];
@@ -323,7 +323,7 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
             const double u = (thq - a[1]) / (b[1] - a[1]);
             const double ang = 2 * M_PI * q / spc; /* one cycle = one period of the base order */
             for (int e = 0; e < ne; e++) {
-                if (lm->elem[e].kind == LINE_GEAR) continue;
+                if (!line_elem_has_torque(&lm->elem[e])) continue;
                 const double v = a[2 + e] + u * (b[2 + e] - a[2 + e]);
                 ms[e] += v;
                 for (int m = 0; m < nh; m++) {
@@ -339,7 +339,7 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
         }
         for (int e = 0; e < ne; e++) {
             linerun_elem *x = &r->elem[e];
-            if (lm->elem[e].kind == LINE_GEAR) continue;
+            if (!line_elem_has_torque(&lm->elem[e])) continue;
             x->mean = ms[e] / N;
             x->vib = 0.5 * (x->max - x->min);
             for (int m = 0; m < nh; m++) {

@@ -40,10 +40,151 @@ void linesys_free(linesys *s)
     free(s->dm);
     free(s->S);
     free(s->z);
+    free(s->cdof);
+    free(s->T);
+    free(s->K);
+    free(s->M0);
     free(s);
 }
 
 static double *dalloc(size_t n) { return calloc(n ? n : 1, sizeof(double)); }
+
+static const char *dof_name(const line_model *lm, int d)
+{
+    for (int i = 0; i < lm->nnode; i++)
+        if (lm->dof[i] == d) return lm->node[i].name;
+    return "?";
+}
+
+/* The static condensation of the massless DOFs (see linesys.h): s->cdof, s->T, s->K, s->M0 and the
+ * condensed s->C from the line's full damping Cf [nl×nl]; s->n the DOFs with inertia. */
+static int condense(linesys *s, const double *Cf, tv_err *err)
+{
+    const line_model *lm = s->line;
+    const int nl = lm->n;
+    int na = 0, nz = 0, rc = 0;
+    s->cdof = malloc((size_t)nl * sizeof(int));
+    if (!s->cdof) return tv_err_set(err, TV_ENOMEM, "line model: out of memory");
+    for (int d = 0; d < nl; d++) s->cdof[d] = lm->M[d * nl + d] > 0 ? na++ : -1;
+    nz = nl - na;
+    s->n = na;
+    if (na < 1)
+        return tv_err_set(err, TV_EINPUT, "line model: no node has inertia (got 0 kg m^2 at every node)");
+    s->T = dalloc((size_t)nl * (size_t)na);
+    s->K = dalloc((size_t)na * (size_t)na);
+    s->M0 = dalloc((size_t)na * (size_t)na);
+    s->C = dalloc((size_t)na * (size_t)na);
+    double *KT = dalloc((size_t)nl * (size_t)na), *CT = dalloc((size_t)nl * (size_t)na);
+    int *zi = calloc((size_t)nz + 1, sizeof(int));
+    gsl_matrix *Kzz = nz ? gsl_matrix_alloc((size_t)nz, (size_t)nz) : NULL;
+    gsl_vector *col = nz ? gsl_vector_alloc((size_t)nz) : NULL;
+    if (!s->T || !s->K || !s->M0 || !s->C || !KT || !CT || !zi || (nz && (!Kzz || !col))) {
+        rc = tv_err_set(err, TV_ENOMEM, "line model: out of memory");
+        goto cleanup;
+    }
+    for (int d = 0, k = 0; d < nl; d++) {
+        if (s->cdof[d] >= 0) s->T[(size_t)d * (size_t)na + (size_t)s->cdof[d]] = 1.0;
+        else zi[k++] = d;
+    }
+    if (nz) {
+        /* the damping of the massless DOFs must be one multiple γ of their stiffness: then
+         * (K_zz + s C_zz) φ_z = −(K_za + s C_za) φ_a has the undamped solution φ_z = T_z φ_a at
+         * every s, and the condensation is exact for the damping too */
+        double gam = NAN, kbig = 0, cbig = 0;
+        int zb = -1, jb = -1;
+        for (int a = 0; a < nz; a++)
+            for (int j = 0; j < nl; j++) {
+                const double kv = fabs(lm->K[zi[a] * nl + j]), cv = fabs(Cf[zi[a] * nl + j]);
+                if (kv > kbig) kbig = kv, zb = zi[a], jb = j;
+                cbig = fmax(cbig, cv);
+            }
+        gam = zb >= 0 ? Cf[zb * nl + jb] / lm->K[zb * nl + jb] : 0.0;
+        for (int a = 0; a < nz; a++)
+            for (int j = 0; j < nl; j++) {
+                const double dev = Cf[zi[a] * nl + j] - gam * lm->K[zi[a] * nl + j];
+                if (!(fabs(dev) <= 1e-12 * (cbig + fabs(gam) * kbig))) {
+                    rc = tv_err_set(err, TV_EINPUT,
+                                    "line model: node '%s' has no inertia and damping that is not "
+                                    "one multiple of its stiffness (%g N m s/rad where %g x the "
+                                    "stiffness gives %g): the time-domain model condenses a massless "
+                                    "node statically, exact only when the damping at massless nodes is "
+                                    "stiffness-proportional (give it inertia, or the same c/k, e.g. one "
+                                    "loss factor, on its elements and no damper at it)",
+                                    dof_name(lm, zi[a]), Cf[zi[a] * nl + j], gam,
+                                    gam * lm->K[zi[a] * nl + j]);
+                    goto cleanup;
+                }
+            }
+        /* T_z = −K_zz⁻¹ K_za, by Cholesky (K_zz is positive definite: line_new checked that every
+         * massless group has a stiffness path to a DOF with inertia) */
+        for (int a = 0; a < nz; a++)
+            for (int b = 0; b < nz; b++)
+                gsl_matrix_set(Kzz, (size_t)a, (size_t)b, lm->K[zi[a] * nl + zi[b]]);
+        gsl_error_handler_t *old = gsl_set_error_handler_off();
+        int gr = gsl_linalg_cholesky_decomp1(Kzz);
+        for (int j = 0; j < nl && !gr; j++) {
+            if (s->cdof[j] < 0) continue;
+            for (int a = 0; a < nz; a++) gsl_vector_set(col, (size_t)a, -lm->K[zi[a] * nl + j]);
+            gr = gsl_linalg_cholesky_svx(Kzz, col);
+            for (int a = 0; a < nz; a++)
+                s->T[(size_t)zi[a] * (size_t)na + (size_t)s->cdof[j]] = gsl_vector_get(col, (size_t)a);
+        }
+        gsl_set_error_handler(old);
+        if (gr) {
+            rc = tv_err_set(err, TV_EINPUT, "line model: the massless nodes' stiffness is singular");
+            goto cleanup;
+        }
+    }
+    /* K_c = Tᵀ K T, C_c = Tᵀ C T, M_c = M_aa (= Tᵀ M T: M is zero on the massless DOFs); without
+     * massless DOFs T = 1 and these are copies */
+    for (int i = 0; i < nl; i++)
+        for (int b = 0; b < na; b++) {
+            double k = 0, c = 0;
+            for (int j = 0; j < nl; j++) {
+                const double t = s->T[(size_t)j * (size_t)na + (size_t)b];
+                if (t == 0.0) continue;
+                k += lm->K[i * nl + j] * t;
+                c += Cf[i * nl + j] * t;
+            }
+            KT[(size_t)i * (size_t)na + (size_t)b] = k;
+            CT[(size_t)i * (size_t)na + (size_t)b] = c;
+        }
+    for (int a = 0; a < na; a++)
+        for (int b = 0; b < na; b++) {
+            double k = 0, c = 0;
+            for (int i = 0; i < nl; i++) {
+                const double t = s->T[(size_t)i * (size_t)na + (size_t)a];
+                if (t == 0.0) continue;
+                k += t * KT[(size_t)i * (size_t)na + (size_t)b];
+                c += t * CT[(size_t)i * (size_t)na + (size_t)b];
+            }
+            s->K[a * na + b] = k;
+            s->C[a * na + b] = c;
+        }
+    for (int i = 0; i < nl; i++)
+        for (int j = 0; j < nl; j++)
+            if (s->cdof[i] >= 0 && s->cdof[j] >= 0)
+                s->M0[s->cdof[i] * na + s->cdof[j]] = lm->M[i * nl + j];
+cleanup:
+    free(KT);
+    free(CT);
+    free(zi);
+    gsl_matrix_free(Kzz);
+    gsl_vector_free(col);
+    return rc;
+}
+
+/* the condensed DOF of a node, or −1 (massless) */
+static int node_cdof(const linesys *s, int node) { return s->cdof[s->line->dof[node]]; }
+
+double linesys_node_value(const linesys *s, const double *v, int node)
+{
+    const int na = s->n, d = s->line->dof[node];
+    if (s->cdof[d] >= 0) return v[s->cdof[d]];
+    double acc = 0;
+    for (int b = 0; b < na; b++) acc += s->T[(size_t)d * (size_t)na + (size_t)b] * v[b];
+    return acc;
+}
 
 /* For each shaft or coupling e (a → b): the DOFs on b's side, the nodes reached from b through the
  * tree's shafts, couplings and gears without crossing e (dampers carry no kinematics) */
@@ -58,14 +199,15 @@ static int build_sides(linesys *s, tv_err *err)
     }
     for (int e = 0; e < lm->nelem; e++) {
         const line_elem *x = &lm->elem[e];
-        if (x->kind != LINE_SHAFT && x->kind != LINE_COUPLING) continue;
+        if (!line_elem_elastic(x)) continue;
         memset(seen, 0, (size_t)lm->nnode);
         int top = 0;
         stack[top++] = x->b;
         seen[x->b] = 1;
         while (top) {
             int i = stack[--top];
-            s->side[(size_t)e * (size_t)s->n + (size_t)lm->dof[i]] = 1;
+            const int c = s->cdof[lm->dof[i]];
+            if (c >= 0) s->side[(size_t)e * (size_t)s->n + (size_t)c] = 1;
             for (int f = 0; f < lm->nelem; f++) {
                 const line_elem *y = &lm->elem[f];
                 if (f == e || y->kind == LINE_DAMPER || (y->a != i && y->b != i)) continue;
@@ -106,25 +248,43 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
             return TV_EINPUT;
         }
     }
-    const int n = lm->n;
-    for (int d = 0; d < n; d++)
-        if (!(lm->M[d * n + d] > 0)) {
-            const char *nm = "?";
-            for (int i = 0; i < lm->nnode; i++)
-                if (lm->dof[i] == d) nm = lm->node[i].name;
-            return tv_err_set(err, TV_EINPUT,
-                              "line model: node '%s' has no inertia; the time-domain model needs "
-                              "inertia at every node (got 0 kg m^2)", nm);
-        }
     linesys *s = calloc(1, sizeof *s);
     if (!s) return tv_err_set(err, TV_ENOMEM, "line model: out of memory");
     int rc = 0;
     gsl_matrix *A = NULL;
+    double *Cf = NULL;
     s->kind = sp->kind;
     s->line = lm;
-    s->n = n;
+    /* the line's full damping: viscous + the loss factor's viscous equivalent η K/ω_ref */
+    const size_t nl2 = (size_t)lm->n * (size_t)lm->n;
+    const double cw = sp->omega_ref > 0 ? 1.0 / sp->omega_ref : 0.0;
+    if (!(Cf = dalloc(nl2))) {
+        rc = tv_err_set(err, TV_ENOMEM, "line model: out of memory");
+        goto cleanup;
+    }
+    for (size_t i = 0; i < nl2; i++) Cf[i] = (sp->viscous ? lm->C[i] : 0.0) + cw * lm->D[i];
+    if ((rc = condense(s, Cf, err))) goto cleanup;
+    const int n = s->n;
+    s->iref = s->cdof[lm->dof[lm->ref]];
+    if (s->iref < 0) {
+        rc = tv_err_set(err, TV_EINPUT, "line model: the reference node '%s' has no inertia (got 0 kg m^2)",
+                        lm->node[lm->ref].name);
+        goto cleanup;
+    }
+    for (int k = 0; k < sp->nthrow; k++)
+        if (node_cdof(s, sp->thr[k].node) < 0) {
+            rc = tv_err_set(err, TV_EINPUT, "line model: throw %d is on node '%s', which has no inertia",
+                            k + 1, lm->node[sp->thr[k].node].name);
+            goto cleanup;
+        }
+    if (sp->law != LINESYS_LOAD_NONE && node_cdof(s, sp->load_node) < 0) {
+        rc = tv_err_set(err, TV_EINPUT,
+                        "line model: the load is on node '%s', which has no inertia (a torque at a "
+                        "massless node: give the node inertia)",
+                        lm->node[sp->load_node].name);
+        goto cleanup;
+    }
     s->ny = sp->kind == LINESYS_RIGID ? 2 : 2 * n;
-    s->iref = lm->dof[lm->ref];
     s->nthrow = sp->nthrow;
     if (sp->nthrow) memcpy(s->thr, sp->thr, (size_t)sp->nthrow * sizeof s->thr[0]);
     s->pc = sp->pc;
@@ -134,7 +294,7 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
     s->viscous = sp->viscous;
     s->law = sp->law;
     s->load_coef = sp->load_coef;
-    s->load_dof = sp->law ? lm->dof[sp->load_node] : -1;
+    s->load_dof = sp->law ? node_cdof(s, sp->load_node) : -1;
     s->load_r = sp->law ? lm->speed[sp->load_node] : 0;
     const size_t nn = (size_t)n * (size_t)n;
     s->widx = calloc((size_t)n, sizeof(int));
@@ -143,7 +303,6 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
     s->udof = calloc((size_t)sp->nthrow + 1, sizeof(int));
     s->thr_r = dalloc((size_t)sp->nthrow);
     s->ext = dalloc((size_t)n);
-    s->C = dalloc(nn);
     s->cg = dalloc((size_t)n);
     s->side = calloc((size_t)lm->nelem * (size_t)n + 1, 1);
     s->Minv = dalloc(nn);
@@ -154,7 +313,7 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
     s->S = dalloc((size_t)sp->nthrow * (size_t)sp->nthrow);
     s->z = dalloc((size_t)sp->nthrow);
     A = gsl_matrix_alloc((size_t)n, (size_t)n);
-    if (!s->widx || !s->thr_dof || !s->thr_u || !s->udof || !s->thr_r || !s->ext || !s->C || !s->cg || !s->side ||
+    if (!s->widx || !s->thr_dof || !s->thr_u || !s->udof || !s->thr_r || !s->ext || !s->cg || !s->side ||
         !s->Minv || !s->G || !s->q || !s->qd || !s->f || !s->x || !s->dm || !s->S || !s->z || !A) {
         rc = tv_err_set(err, TV_ENOMEM, "line model: out of memory");
         goto cleanup;
@@ -162,24 +321,22 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
     for (int j = 0, l = 0; j < n; j++)
         if (j != s->iref) s->widx[l++] = j;
     for (int k = 0; k < sp->nthrow; k++) {
-        int d = lm->dof[sp->thr[k].node], u;
+        int d = node_cdof(s, sp->thr[k].node), u;
         s->thr_dof[k] = d;
         s->thr_r[k] = lm->speed[sp->thr[k].node];
         for (u = 0; u < s->nu && s->udof[u] != d; u++) {}
         if (u == s->nu) s->udof[s->nu++] = d;
         s->thr_u[k] = u;
     }
-    const double cw = sp->omega_ref > 0 ? 1.0 / sp->omega_ref : 0.0;
     for (size_t i = 0; i < nn; i++) {
-        s->C[i] = (sp->viscous ? lm->C[i] : 0.0) + cw * lm->D[i];
-        s->m_total += lm->M[i];
+        s->m_total += s->M0[i];
         s->c_ground += s->C[i];
         s->cg[i / (size_t)n] += s->C[i];
     }
     s->omega_ground = sp->omega_ground;
     /* M₀⁻¹ once, by Cholesky (M₀ symmetric positive definite when every DOF has inertia) */
     for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) gsl_matrix_set(A, (size_t)i, (size_t)j, lm->M[i * n + j]);
+        for (int j = 0; j < n; j++) gsl_matrix_set(A, (size_t)i, (size_t)j, s->M0[i * n + j]);
     gsl_error_handler_t *old = gsl_set_error_handler_off();
     int gr = gsl_linalg_cholesky_decomp1(A);
     if (!gr) gr = gsl_linalg_cholesky_invert(A);
@@ -197,6 +354,7 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
     s = NULL;
 cleanup:
     gsl_matrix_free(A);
+    free(Cf);
     linesys_free(s);
     return rc;
 }
@@ -206,7 +364,10 @@ int linesys_set_torque(linesys *s, int node, double torque, tv_err *err)
     if (node < 0 || node >= s->line->nnode || !isfinite(torque))
         return tv_err_set(err, TV_EINPUT, "line model: constant torque at node %d (%g N m)", node,
                           torque);
-    s->ext[s->line->dof[node]] = s->line->speed[node] * torque;
+    if (node_cdof(s, node) < 0)
+        return tv_err_set(err, TV_EINPUT, "line model: a torque at node '%s', which has no inertia",
+                          s->line->node[node].name);
+    s->ext[node_cdof(s, node)] = s->line->speed[node] * torque;
     return 0;
 }
 
@@ -286,7 +447,7 @@ void linesys_minv_apply(linesys *s, const double *phi, const double *b, double *
 void linesys_mass(const linesys *s, const double *phi, double *M)
 {
     const int n = s->n;
-    memcpy(M, s->line->M, (size_t)n * (size_t)n * sizeof(double));
+    memcpy(M, s->M0, (size_t)n * (size_t)n * sizeof(double));
     if (s->const_inertia) return;
     for (int k = 0; k < s->nthrow; k++) {
         const double r = s->thr_r[k];
@@ -377,7 +538,7 @@ int linesys_rhs(double t, const double *y, double *dydt, void *params)
         return isfinite(dydt[1]) ? 0 : 1;
     }
     /* f − K w̃ − C φ̇  (K 1 = 0: the twist alone strains the line, without the rotation's round-off) */
-    const double *K = s->line->K;
+    const double *K = s->K;
     double *b = s->f;
     for (int i = 0; i < n; i++) {
         const double *Ki = &K[i * n], *Ci = &s->C[i * n];
@@ -404,7 +565,7 @@ double linesys_energy(linesys *s, const double *y)
     double *phi = s->q, *phid = s->qd;
     linesys_unpack(s, y, phi, phid);
     delta_mass(s, phi);
-    const double *M = s->line->M, *K = s->line->K;
+    const double *M = s->M0, *K = s->K;
     double T = 0, V = 0;
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) T += M[i * n + j] * phid[i] * phid[j];
@@ -419,23 +580,25 @@ double linesys_energy(linesys *s, const double *y)
 double linesys_elem_torque(const linesys *s, int e, const double *y)
 {
     const line_model *lm = s->line;
-    if (e < 0 || e >= lm->nelem || lm->elem[e].kind == LINE_GEAR) return NAN;
+    if (e < 0 || e >= lm->nelem || !line_elem_has_torque(&lm->elem[e])) return NAN;
     if (s->kind == LINESYS_RIGID) return 0.0; /* no twist: the rigid model has no element torque */
     const line_elem *x = &lm->elem[e];
-    const int n = s->n;
-    const int da = lm->dof[x->a], db = lm->dof[x->b];
-    const double r = lm->speed[x->a];
-    /* twist and twist rate from the relative state (w_ref = 0) */
+    const int n = s->n, na = n, da = lm->dof[x->a], db = lm->dof[x->b];
+    const double r = lm->speed[x->b];
+    /* twist and twist rate of the line DOFs from the relative state (w_ref = 0; T 1 = 1, so the
+     * massless DOFs' twist is T times the condensed twist) */
     double wa = 0, wb = 0, va = 0, vb = 0;
     for (int l = 0; l < n - 1; l++) {
-        if (s->widx[l] == da) wa = y[1 + l], va = y[n + 1 + l];
-        if (s->widx[l] == db) wb = y[1 + l], vb = y[n + 1 + l];
+        const int c = s->widx[l];
+        const double ta = s->T[(size_t)da * (size_t)na + (size_t)c], tb = s->T[(size_t)db * (size_t)na + (size_t)c];
+        wa += ta * y[1 + l], va += ta * y[n + 1 + l];
+        wb += tb * y[1 + l], vb += tb * y[n + 1 + l];
     }
     double c = 0, k = 0;
     if (x->kind == LINE_DAMPER) c = s->viscous ? x->c : 0;
     else {
         k = x->k;
-        c = (s->viscous ? x->c : 0) + (s->omega_ref > 0 ? x->eta * x->k / s->omega_ref : 0);
+        c = (s->viscous ? line_elem_c(lm, e) : 0) + (s->omega_ref > 0 ? x->eta * x->k / s->omega_ref : 0);
     }
     return r * (k * (wa - wb) + c * (va - vb));
 }
@@ -444,19 +607,19 @@ double linesys_elem_torque(const linesys *s, int e, const double *y)
 static double side_torque(const linesys *s, int e, const double *y, double acc)
 {
     const line_model *lm = s->line;
-    if (lm->elem[e].kind == LINE_GEAR) return NAN;
+    if (!line_elem_has_torque(&lm->elem[e])) return NAN;
     if (lm->elem[e].kind == LINE_DAMPER) return 0.0; /* no relative speed in a rigid rotation */
     const int n = s->n;
     const unsigned char *side = &s->side[(size_t)e * (size_t)n];
     double T = 0;
     for (int d = 0; d < n; d++) {
         if (!side[d]) continue;
-        double m = lm->M[d * n + d];
+        double m = s->M0[d * n + d];
         for (int u = 0; u < s->nu; u++)
             if (s->udof[u] == d) m += s->dm[u];
         T += m * acc - s->f[d] + s->cg[d] * (y[1] - s->omega_ground);
     }
-    return T / lm->speed[lm->elem[e].a];
+    return T / lm->speed[lm->elem[e].b];
 }
 
 void linesys_rigid_torques(linesys *s, const double *y, double *T)
@@ -506,7 +669,7 @@ int linesys_quasi_static(linesys *s, double phi_ref, double omega, double t, dou
     double *Mrow = s->x; /* M(φ) 1 */
     for (int i = 0; i < n; i++) {
         double acc = 0;
-        for (int j = 0; j < n; j++) acc += s->line->M[i * n + j];
+        for (int j = 0; j < n; j++) acc += s->M0[i * n + j];
         Mrow[i] = acc;
     }
     for (int u = 0; u < s->nu; u++) Mrow[s->udof[u]] += s->dm[u];
@@ -522,7 +685,7 @@ int linesys_quasi_static(linesys *s, double phi_ref, double omega, double t, dou
     }
     for (int a = 0; a < m; a++) {
         for (int b = 0; b < m; b++)
-            gsl_matrix_set(A, (size_t)a, (size_t)b, s->line->K[s->widx[a] * n + s->widx[b]]);
+            gsl_matrix_set(A, (size_t)a, (size_t)b, s->K[s->widx[a] * n + s->widx[b]]);
         gsl_vector_set(rhs, (size_t)a, g[s->widx[a]] - Mrow[s->widx[a]] * alpha);
     }
     gsl_error_handler_t *old = gsl_set_error_handler_off();

@@ -37,7 +37,21 @@
  *          I_total(φ) = Σ I r² + Σ_k r_k² ΔI_k(ψ_k),  I_total φ̈ = Σ f − (1ᵀ C 1)(φ̇ − ω_g)
  *          (all nodes at the same referred angle: the elastic and relative terms vanish); an
  *          element's torque is then what it transmits (linesys_rigid_elem_torque).
- * Every DOF must carry inertia (a massless DOF makes M₀ singular: TV_EINPUT naming the DOF).
+ * Massless DOFs (a junction node of zero inertia) are condensed out statically, as line.c does for
+ * free vibration: with z the massless and a the other DOFs, φ_z = T_z φ_a, T_z = −K_zz⁻¹ K_za, and
+ * the model is written on the DOFs with inertia alone, K_c = Tᵀ K T (exact for springs: a massless
+ * DOF is always in equilibrium), M_c = M_aa, C_c = Tᵀ C T.  A damper at a massless DOF would make
+ * its equation first order (not static): the damping on the massless DOFs' rows must be one
+ * multiple γ of their stiffness rows (C_z· = γ K_z·: one loss factor or c/k ratio on the elements
+ * at massless nodes, the stiffness-proportional or Rayleigh model, no damper at them) — then the
+ * massless equation (K_zz + s C_zz) φ_z = −(K_za + s C_za) φ_a has the same solution φ_z = T_z φ_a
+ * for every s and C_c is exact; otherwise TV_EINPUT naming the node.  A throw, the load or a
+ * constant torque at a massless node, a massless reference node, or a line without inertia:
+ * TV_EINPUT.  n below is the number of DOFs with inertia (the line's n without the massless ones);
+ * linesys_node_value recovers any node's referred angle or speed.
+ * Damping of the line's damping model (line.h: modal, stiffness-proportional, Rayleigh) is in
+ * the line's C and so in this C: the modal C_m frozen at the mean inertia (the equivalent constant
+ * C of the frozen mean-inertia line).
  * Pure numerics, SI units. */
 #ifndef TV_LINESYS_H
 #define TV_LINESYS_H
@@ -85,7 +99,10 @@ typedef struct linesys_spec {
 typedef struct linesys {
     enum linesys_kind kind;
     const line_model *line;
-    int n;              /* referred DOFs of the line */
+    int n;              /* referred DOFs with inertia (the condensed model's) */
+    int *cdof;          /* [line n] each line DOF's condensed DOF, −1 for a massless one */
+    double *T;          /* [line n × n] line DOFs = T · condensed DOFs (identity rows for those kept) */
+    double *K, *M0;     /* [n×n] condensed K, M₀ */
     int ny;             /* state size: 2n (full), 2 (rigid) */
     int iref;           /* the DOF of the reference node */
     int *widx;          /* [n−1] DOF of each w entry */
@@ -106,7 +123,7 @@ typedef struct linesys {
     enum linesys_law law;
     double load_coef;
     double *ext;        /* [n] constant referred external torques (linesys_set_torque) */
-    double *C;          /* [n×n] viscous + η K/ω_ref */
+    double *C;          /* [n×n] condensed viscous + η K/ω_ref */
     double *cg;         /* [n] C 1: each DOF's damping to ground */
     double omega_ground;
     unsigned char *side;   /* [nelem × n] 1: the DOF is on the b side of shaft/coupling e */
@@ -144,6 +161,9 @@ void linesys_minv_apply(linesys *s, const double *phi, const double *b, double *
 /* M(φ) [n×n] assembled (for tests). */
 void linesys_mass(const linesys *s, const double *phi, double *M);
 
+/* A node's referred value (angle, speed, twist) from a vector v [n] of condensed DOFs */
+double linesys_node_value(const linesys *s, const double *v, int node);
+
 /* The referred angles and speeds [n] of a state (rigid: every DOF at φ) */
 void linesys_unpack(const linesys *s, const double *y, double *phi, double *phid);
 /* The state from the reference angle, every DOF's twist w̃ = φ − φ_ref·1 and speed [n] (w̃ and
@@ -154,8 +174,8 @@ void linesys_pack(const linesys *s, double phi_ref, double omega, const double *
 /* Kinetic + strain energy, J (for conservation tests) */
 double linesys_energy(linesys *s, const double *y);
 
-/* Torque of element e (shaft, coupling, damper; a gear: NaN) at its own speed, N·m:
- * r (k (φ_a − φ_b) + (c + η k/ω_ref) (φ̇_a − φ̇_b)), from a state. */
+/* Torque of element e (shaft, coupling, compliant gear, damper; an ideal gear: NaN) at its own
+ * speed, N·m: r (k (φ_a − φ_b) + (c + β k + η k/ω_ref) (φ̇_a − φ̇_b)), from a state (r, β: line.h). */
 double linesys_elem_torque(const linesys *s, int e, const double *y);
 
 /* The rigid model's transmitted torque of element e at its own speed, N·m: the b side's inertial
