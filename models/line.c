@@ -510,6 +510,7 @@ static int set_damping(line_model *m, const line_damping *d, tv_err *err)
     m->damp = *d;
     m->alpha = m->beta = 0;
     m->damp_f1_hz = NAN;
+    m->damp_nf = 0;
     if (d->model == LINE_DAMP_NONE) return 0;
     const char *dn = damp_name(d->model);
     if (d->model != LINE_DAMP_MODAL && d->model != LINE_DAMP_STIFFNESS && d->model != LINE_DAMP_RAYLEIGH)
@@ -534,6 +535,8 @@ static int set_damping(line_model *m, const line_damping *d, tv_err *err)
     int rc = line_modes(m, nel, f, NULL, err);
     if (rc) goto cleanup;
     m->damp_f1_hz = f[0];
+    m->damp_nf = nel;
+    memcpy(m->damp_f_hz, f, (size_t)nel * sizeof *f);
     const double w1 = 2 * M_PI * f[0];
     if (d->model == LINE_DAMP_STIFFNESS) {
         m->beta = 2 * d->zeta[0] / w1;

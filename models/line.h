@@ -123,6 +123,8 @@ typedef struct line_model {
     line_damping damp;     /* the model (LINE_DAMP_NONE without one) */
     double alpha, beta;    /* 1/s, s: the Rayleigh / stiffness-proportional coefficients (0 if none) */
     double damp_f1_hz;     /* the fundamental the model was set at (mean inertia), Hz */
+    int damp_nf;           /* the elastic modes' frequencies it was set at (modal: each ζ_q's) */
+    double damp_f_hz[LINE_MAX_NODES];
     /* free vibration workspace */
     int na;           /* DOFs with inertia */
     int *act;         /* [n] index among those, −1 for a massless DOF */

@@ -38,7 +38,7 @@ void engine2_doc_free(engine2_doc *e)
 line_spec engine2_line_spec(const engine2_doc *e)
 {
     line_spec s = {.nnode = e->nnode, .nelem = e->nelem, .node = e->node, .elem = e->elem,
-                   .ref = e->ref};
+                   .ref = e->ref, .damping = e->damp.model != LINE_DAMP_NONE ? &e->damp : NULL};
     return s;
 }
 
@@ -360,6 +360,9 @@ static void load_elements(cfg_doc *d, cfg_node *sl, engine2_doc *e, double G_def
         if (x->b < 0) x->b = 0;
         if (x->kind == LINE_GEAR) {
             cfg_double_gt(d, m, sp, "speed_ratio", 0, 1e3, "", &x->ratio);
+            /* absent: the ideal constraint (k = 0); given: the mesh spring at the driven side */
+            if (cfg_get(d, m, "mesh_stiffness_nm_per_rad"))
+                cfg_double_gt(d, m, sp, "mesh_stiffness_nm_per_rad", 0, 1e12, "N m/rad", &x->k);
         } else if (x->kind == LINE_DAMPER) {
             cfg_double_gt(d, m, sp, "damping_nm_s_per_rad", 0, 1e9, "N m s/rad", &x->c);
         } else {
@@ -456,17 +459,67 @@ static void set_ground(engine2_doc *e, int i, double c, cfg_doc *d, cfg_node *n,
 static void set_eta(engine2_doc *e, int i, double eta, cfg_doc *d, cfg_node *n, const char *kp)
 {
     line_elem *x = &e->elem[i];
-    if (x->kind != LINE_SHAFT && x->kind != LINE_COUPLING)
-        cfg_errorf(d, n, kp, "'%s' is a %s: a loss factor belongs to a shaft or coupling", x->name,
-                   x->kind == LINE_GEAR ? "gear" : "damper");
+    if (!line_elem_elastic(x))
+        cfg_errorf(d, n, kp, "'%s' is a%s %s: a loss factor belongs to a shaft, a coupling or a "
+                   "compliant gear (one with mesh_stiffness_nm_per_rad)", x->name,
+                   x->kind == LINE_GEAR ? "n ideal" : "", x->kind == LINE_GEAR ? "gear" : "damper");
     else
         x->eta = eta;
+}
+
+/* damping.modal | stiffness_proportional | rayleigh: at most one model of the whole line */
+static void load_damp_model(cfg_doc *d, cfg_node *dm, engine2_doc *e)
+{
+    static const char *const keys[] = {"modal", "stiffness_proportional", "rayleigh"};
+    line_damping *ld = &e->damp;
+    memset(ld, 0, sizeof *ld);
+    cfg_node *mk[3];
+    int nset = 0;
+    for (int k = 0; k < 3; k++) nset += (mk[k] = cfg_get(d, dm, keys[k])) != NULL;
+    if (nset > 1) {
+        cfg_errorf(d, dm, "damping", "one damping model of the line: modal, stiffness_proportional or "
+                                     "rayleigh (got %d)", nset);
+        return;
+    }
+    for (int k = 0; k < 3; k++) {
+        if (!mk[k]) continue;
+        char sp[64];
+        cfg_join(sp, sizeof sp, "damping", keys[k]);
+        cfg_node *m = cfg_map_opt(d, dm, "damping", keys[k]);
+        if (!m) return;
+        if (k == 0) {
+            ld->model = LINE_DAMP_MODAL;
+            cfg_node *one = cfg_get(d, m, "zeta"), *per = cfg_get(d, m, "zeta_per_mode");
+            if (!one == !per)
+                cfg_errorf(d, m, sp, "give zeta (every elastic mode) or zeta_per_mode (one per elastic "
+                                     "mode, lowest first), exactly one");
+            else if (one && !cfg_double(d, m, sp, "zeta", 0, 0.999, "", &ld->zeta[0]))
+                ld->nzeta = 1;
+            else if (per)
+                cfg_double_list(d, m, sp, "zeta_per_mode", 0, LINE_MAX_ZETA, 0, 0.999, "", ld->zeta,
+                                &ld->nzeta);
+        } else if (k == 1) {
+            ld->model = LINE_DAMP_STIFFNESS;
+            if (!cfg_double(d, m, sp, "zeta_fundamental", 0, 0.999, "", &ld->zeta[0])) ld->nzeta = 1;
+        } else {
+            ld->model = LINE_DAMP_RAYLEIGH;
+            int nz = 0, nf = 0;
+            cfg_double_list(d, m, sp, "zeta", 2, 2, 0, 0.999, "", ld->zeta, &nz);
+            if (!cfg_double_list(d, m, sp, "frequencies_hz", 2, 2, 1e-6, 1e7, "Hz", ld->f_hz, &nf) &&
+                !(ld->f_hz[1] > ld->f_hz[0]))
+                cfg_errorf(d, cfg_get(d, m, "frequencies_hz"), sp,
+                           "frequencies_hz must be increasing (got %g, %g Hz)", ld->f_hz[0], ld->f_hz[1]);
+            ld->nzeta = 2;
+        }
+        cfg_finish_map(d, m, sp);
+    }
 }
 
 static void load_damping(cfg_doc *d, cfg_node *root, engine2_doc *e)
 {
     cfg_node *dm = cfg_map_opt(d, root, "", "damping");
     if (!dm) return;
+    load_damp_model(d, dm, e);
     cfg_node *ab = cfg_get(d, dm, "absolute");
     for (int i = 0; ab && i < cfg_seq_len(ab); i++) {
         char sp[64];
@@ -506,7 +559,7 @@ static void load_sections(cfg_doc *d, cfg_node *root, engine2_doc *e)
     e->nsec = 0;
     if (!s) {
         for (int i = 0; i < e->nelem; i++)
-            if (e->elem[i].kind == LINE_SHAFT || e->elem[i].kind == LINE_COUPLING) e->sec[e->nsec++] = i;
+            if (line_elem_elastic(&e->elem[i])) e->sec[e->nsec++] = i;
         return;
     }
     if (!cfg_is_seq(s) || cfg_seq_len(s) < 1) {
@@ -521,9 +574,9 @@ static void load_sections(cfg_doc *d, cfg_node *root, engine2_doc *e)
         int i = nm ? engine2_elem_index(e, nm) : -1;
         if (i < 0)
             cfg_errorf(d, n, kp, "no element named '%s'", nm ? nm : "?");
-        else if (e->elem[i].kind == LINE_GEAR)
-            cfg_errorf(d, n, kp, "'%s' is a gear: an ideal gear has no torque of its own (report the "
-                                 "shaft next to it)", nm);
+        else if (!line_elem_has_torque(&e->elem[i]))
+            cfg_errorf(d, n, kp, "'%s' is an ideal gear: it has no torque of its own (report the "
+                                 "shaft next to it, or give the gear mesh_stiffness_nm_per_rad)", nm);
         else
             e->sec[e->nsec++] = i;
     }
@@ -558,6 +611,7 @@ static void check_physics(cfg_doc *d, cfg_node *root, engine2_doc *e, const char
             e->ref = r;
     }
     line_spec s = engine2_line_spec(e);
+    s.damping = NULL;
     line_model *lm = NULL;
     tv_err le = {0};
     if (line_new(&lm, &s, &le)) {
@@ -566,6 +620,19 @@ static void check_physics(cfg_doc *d, cfg_node *root, engine2_doc *e, const char
     }
     e2_check_throws(d, root, e, lm);
     line_free(lm);
+    lm = NULL;
+    /* the damping model on the line it is set at (its modes at the published inertias) */
+    if (e->damp.model != LINE_DAMP_NONE) {
+        static const char *const keys[] = {"", "modal", "stiffness_proportional", "rayleigh"};
+        s.damping = &e->damp;
+        if (line_new(&lm, &s, &le)) {
+            char kp[64];
+            cfg_node *dm = cfg_get(d, root, "damping");
+            cfg_node *mk = dm ? cfg_get(d, dm, keys[e->damp.model]) : NULL;
+            cfg_errorf(d, mk ? mk : dm, cfg_join(kp, sizeof kp, "damping", keys[e->damp.model]), "%s", le.msg);
+        }
+        line_free(lm);
+    }
 }
 
 int engine2_doc_load(engine2_doc **out, const char *path, tv_err *err)

@@ -16,7 +16,11 @@
  *        shaft     stiffness_nm_per_rad, or geometry {length_mm, outer_diameter_mm,
  *                  inner_diameter_mm?, shear_modulus_gpa?} (k = G·J/L); damping_nm_s_per_rad?
  *        coupling  stiffness_nm_per_rad, damping_nm_s_per_rad?
- *        gear      speed_ratio (ω_to / ω_from, > 0; a 2.5:1 reduction is 0.4)
+ *        gear      speed_ratio (ω_to / ω_from, > 0; a 2.5:1 reduction is 0.4);
+ *                  mesh_stiffness_nm_per_rad? — the mesh's torsional stiffness AT THE DRIVEN SIDE
+ *                  (`to`: the torque on the driven gear per radian of its angle behind the ideal
+ *                  ratio·θ_from; models/line.h): the two nodes stay separate DOFs joined by the
+ *                  referred spring k·r_to²; absent: the ideal constraint (one DOF)
  *        damper    damping_nm_s_per_rad (between two nodes of the same speed)
  *   cranktrain: {bore_mm, crank_radius_mm, rod_length_mm, pin_offset_mm, reciprocating_mass_kg}
  *                                                 shared by the slider-crank cylinders; a throw or a
@@ -55,7 +59,24 @@
  *                      outside the table an error: measured data are not extrapolated)
  *     both relative to the engine file; errors at file:line:column of the CSV.
  *   excitation: {max_order, samples_per_cycle?}   the series' last order, FFT samples per cycle
- *   damping?: {absolute: [{node|nodes, c_nm_s_per_rad}], relative: [{element|elements, loss_factor}]}
+ *   damping?: {absolute: [{node|nodes, c_nm_s_per_rad}],            dampers to ground at nodes
+ *              relative: [{element|elements, loss_factor}],         loss factor η per element
+ *              and at most one model of the whole line (models/line.h, set at the published
+ *              mean inertias):
+ *              modal: {zeta} | {zeta_per_mode: [one per elastic mode, lowest first]}
+ *                                 C = M Φ diag(2ζω) Φᵀ M on the elastic modes (in no element's
+ *                                 torque: a global model)
+ *              stiffness_proportional: {zeta_fundamental}   C = β K, β = 2ζ₁/ω₁ (engine/1's rule)
+ *              rayleigh: {zeta: [ζ₁, ζ₂], frequencies_hz: [f₁, f₂]}   C = α M + β K, ζ(f_i) = ζ_i
+ *             The time domain uses the same C (the modal C of the frozen mean-inertia line) and the
+ *             loss factor's viscous equivalent (linesys.h); the outputs state the model
+ *             (engine2_damp.h).
+ *   A tuned torsional absorber (tuned damper): a node with the absorber's inertia_kg_m2 and a
+ *   coupling from its host node with the absorber spring's stiffness_nm_per_rad and its
+ *   damping_nm_s_per_rad (or a loss factor); an undamped absorber tuned to √(k/I) = ω holds its
+ *   host still at ω and splits the host's resonance in two (tests/test_damping.c).  The absorber's
+ *   node and coupling are ordinary ones: nothing else is needed (cases/engines/
+ *   boxer4-gearbox-example.yaml has one, with illustrative data).
  *   sections?: [element names]                    the elements whose torque is reported (default:
  *                                                 every shaft and coupling)
  *   load?: {node, law: quadratic | linear}        the load of a time-domain case (linesim.h): a
@@ -130,6 +151,7 @@ typedef struct engine2_doc {
     int nsec, sec[E2_MAX_ELEMS];        /* reported elements */
     int load_law;                       /* E2_LOAD_NONE (no load: entry), QUADRATIC, LINEAR */
     int load_node;                      /* −1 without a load: entry */
+    line_damping damp;                  /* the damping model of the line (LINE_DAMP_NONE: none) */
 } engine2_doc;
 
 enum { E2_LOAD_NONE = 0, E2_LOAD_QUADRATIC = 1, E2_LOAD_LINEAR = 2 };
@@ -137,7 +159,7 @@ enum { E2_LOAD_NONE = 0, E2_LOAD_QUADRATIC = 1, E2_LOAD_LINEAR = 2 };
 int engine2_doc_load(engine2_doc **out, const char *path, tv_err *err);
 void engine2_doc_free(engine2_doc *e);
 
-/* The line spec that views the document's nodes and elements */
+/* The line spec that views the document's nodes, elements and damping model */
 line_spec engine2_line_spec(const engine2_doc *e);
 /* The pressure curve view */
 slider_pcurve engine2_pcurve(const engine2_doc *e);

@@ -1,6 +1,8 @@
 /* engine2_out: free vibration and the terminal summaries of an engine/2 file (see engine2_out.h). */
 #include "engine2_out.h"
 
+#include "engine2_damp.h"
+
 #include <glib.h>
 #include <jansson.h>
 #include <math.h>
@@ -21,6 +23,7 @@ void e2_modes_clear(e2_modes *m)
     g_free(m->shape);
     g_free(m->i_min);
     g_free(m->i_max);
+    json_decref(m->damping_json);
     memset(m, 0, sizeof *m);
 }
 
@@ -31,6 +34,8 @@ int e2_modes_compute(const engine2_doc *e, int npos, int nmodes, e2_modes *out, 
     line_model *lm = NULL;
     int rc = line_new(&lm, &s, err);
     if (rc) return rc;
+    engine2_damping_text(e, lm, out->damping, sizeof out->damping);
+    out->damping_json = engine2_damping_json(e, lm);
     if (npos < 1) {
         rc = tv_err_set(err, TV_EINPUT, "modes: at least one crank position (got %d)", npos);
         goto cleanup;
@@ -145,6 +150,7 @@ static int print_json(FILE *f, const engine2_doc *e, const e2_modes *m, tv_err *
     json_object_set_new(j, "revision", json_string(e->revision));
     json_object_set_new(j, "engine_sha256", json_string(e->sha256));
     json_object_set_new(j, "dof", json_integer(m->dof));
+    json_object_set_new(j, "damping", m->damping_json ? json_incref(m->damping_json) : json_null());
     json_t *nodes = json_array(), *in = json_array();
     for (int i = 0; i < e->nnode; i++) {
         json_array_append_new(nodes, json_string(e->node[i].name));
@@ -187,6 +193,7 @@ static void print_modes_text(FILE *f, const engine2_doc *e, const e2_modes *m, i
                 m->f_max[q], m->f_mean[q]);
     fprintf(f, "  (mean I: the throws at their mean inertia; min/max/mean: each throw frozen at "
                "I(theta) over one revolution, %d positions)\n", m->npos);
+    fprintf(f, "damping (undamped frequencies above): %s\n", m->damping);
     if (!table) return;
     fprintf(f, "\ncrank angle (deg)");
     for (int q = 0; q < m->nmodes; q++) fprintf(f, "   f%d (Hz)", q + 1);

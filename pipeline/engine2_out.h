@@ -8,7 +8,9 @@
  * not depend on which stroke of the cycle it is), so one revolution is the whole variation.
  *
  * JSON (`modes --json`, one object; the mode keys are those of engine/1's `modes --json`):
- *   {"schema": "engine/2", "engine", "revision", "engine_sha256", "dof", "nodes": [names],
+ *   {"schema": "engine/2", "engine", "revision", "engine_sha256", "dof",
+ *    "damping": {engine2_damp.h's object: the model and the file's dampers; the frequencies are
+ *                the undamped ones}, "nodes": [names],
  *    "inertia": [{"node", "mean_kg_m2", "min_kg_m2", "max_kg_m2"}],   (the throw nodes)
  *    "modes": [{"mode", "f_min_hz", "f_max_hz", "f_mean_hz", "f_at_mean_inertia_hz"}],
  *    "sweep": {"theta_deg": [...], "f_hz": [[per mode] per position]},
@@ -20,6 +22,7 @@
 #include "engine2_cfg.h"
 #include "err.h"
 
+#include <jansson.h>
 #include <stdio.h>
 
 typedef struct e2_modes {
@@ -29,6 +32,8 @@ typedef struct e2_modes {
     double *f_min, *f_max, *f_mean, *f_at_mean; /* [nmodes] */
     double *shape;            /* [nmodes × nnode], at the mean inertia */
     double *i_min, *i_max;    /* per node over the positions [nnode] */
+    char damping[1024];       /* the damping statement (engine2_damp.h) */
+    json_t *damping_json;     /* its JSON object ("damping" of modes --json; owned) */
 } e2_modes;
 
 /* nmodes: at most the line's elastic modes (fewer are kept when it has fewer); npos >= 1 */

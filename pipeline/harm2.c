@@ -1,6 +1,7 @@
 /* harm2: the engine/2 speed sweep in the frequency domain and its output (see harm2.h). */
 #include "harm2.h"
 
+#include "engine2_damp.h"
 #include "harmonic.h"
 
 #include "base.h"
@@ -228,6 +229,7 @@ void harm2_out_clear(harm2_out *o)
         g_free(o->sec[s].phase);
     }
     g_free(o->sec);
+    json_decref(o->damping_json);
     memset(o, 0, sizeof *o);
 }
 
@@ -277,6 +279,12 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
     out->nrpm = n;
     out->norders = nh;
     out->dof = c.lm->n;
+    engine2_damping_text(e, c.lm, out->damping, sizeof out->damping);
+    out->damping_json = engine2_damping_json(e, c.lm);
+    out->zeta1 = c.lm->damp.model == LINE_DAMP_STIFFNESS ? c.lm->damp.zeta[0] : NAN;
+    out->beta_s = c.lm->damp.model == LINE_DAMP_STIFFNESS || c.lm->damp.model == LINE_DAMP_RAYLEIGH
+                      ? c.lm->beta
+                      : NAN;
     out->rpm = g_new(double, n);
     out->peak_p = g_new(double, n);
     out->order = g_new(double, nh);
@@ -334,6 +342,7 @@ void harm2_print(FILE *f, const harm2_out *o)
                "the peak-pressure table)\n", o->order[0], o->order[o->norders - 1]);
     fprintf(f, "model        lumped shaft line, %d DOF, throws at their mean inertia + the inertia "
                "torque -1/2 I' w^2\n", o->dof);
+    fprintf(f, "damping      %s\n", o->damping);
     if (o->nmisfire) {
         fprintf(f, "misfire      cylinder");
         for (int k = 0; k < o->nmisfire; k++) fprintf(f, "%s%d", k ? ", " : " ", o->misfire[k]);
@@ -400,8 +409,9 @@ int harm2_print_json(FILE *f, const harm2_out *o, tv_err *err)
     json_object_set_new(j, "pitch_in", json_null());
     json_object_set_new(j, "model", json_string("lumped"));
     json_object_set_new(j, "dof", json_integer(o->dof));
-    json_object_set_new(j, "zeta_fundamental", json_null());
-    json_object_set_new(j, "beta_s", json_null());
+    json_object_set_new(j, "zeta_fundamental", isfinite(o->zeta1) ? json_real(o->zeta1) : json_null());
+    json_object_set_new(j, "beta_s", isfinite(o->beta_s) ? json_real(o->beta_s) : json_null());
+    json_object_set_new(j, "damping", o->damping_json ? json_incref(o->damping_json) : json_null());
     json_object_set_new(j, "f1_hz", o->nmodes ? json_real(o->f_hz[0]) : json_null());
     json_object_set_new(j, "natural_frequencies_hz", jarr(o->f_hz, o->nmodes, 1));
     json_object_set_new(j, "constant_inertia", json_true());

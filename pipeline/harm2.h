@@ -9,8 +9,11 @@
  * mean (the published node inertia) in M.  Each harmonic is one complex solve (models/harmonic.h)
  *   (K − ω²M + iωC + iD) x = F,  ω = m ν ω̄,
  * with the line's referred matrices (models/line.h): C the absolute (to ground) and relative
- * viscous dampers, D = η·K per element — the loss factor's c = η k/ω at each order's frequency.
- * Each reported element's torque T_m = (k(1 + iη) + iωc) r (x_a − x_b) at its own speed: the
+ * viscous dampers and the file's damping model (modal M Φ diag(2ζω) Φᵀ M, stiffness-proportional
+ * β K or Rayleigh α M + β K, at the mean inertia), D = η·K per element — the loss factor's
+ * c = η k/ω at each order's frequency.
+ * Each reported element's torque T_m = (k(1 + iη) + iω(c + βk)) r (x_a − x_b) at its own speed (a
+ * modal damping model acts on no element and is not in it): the
  * whole transmitted torque (elastic, material and viscous part; the elastic part alone would be
  * the smaller by the factor 1/√(1 + η²)), synthesised over the cycle (half peak-to-peak,
  * harm_synth) and summed in magnitude.  What the linear model leaves out: the parametric effect of
@@ -25,8 +28,10 @@
  * rev/min, torques N·m zero-to-peak per order, phases degrees: the order-k term is
  * |T| cos(k θ + phase) with θ the crank angle from cylinder 1's firing TDC):
  *   {"method": "harmonic", "schema": "engine/2", "engine", "revision", "engine_sha256",
- *    "reference", "pitch_in": null, "model": "lumped", "dof", "zeta_fundamental": null,
- *    "beta_s": null, "f1_hz", "natural_frequencies_hz": [...], "constant_inertia": true,
+ *    "reference", "pitch_in": null, "model": "lumped", "dof", "zeta_fundamental" (ζ₁ of the
+ *    stiffness-proportional model, else null), "beta_s" (its β, or Rayleigh's; else null),
+ *    "damping": {engine2_damp.h's object: the model and the file's dampers},
+ *    "f1_hz", "natural_frequencies_hz": [...], "constant_inertia": true,
  *    "throttle_mode": "full-load", "misfire": [cylinder numbers] (only when some misfire),
  *    "rpm": [...], "throttle": [1 ...],
  *    "peak_pressure_mpa": [...], "orders": [...],
@@ -46,6 +51,7 @@
 #include "engine2_cfg.h"
 #include "err.h"
 
+#include <jansson.h>
 #include <stdio.h>
 
 #define HARM2_MAX_SPEEDS 100000
@@ -84,6 +90,10 @@ typedef struct harm2_out {
     char engine[128], revision[64], sha256[65], reference[512];
     double cpu_s;                      /* the sweep (text output only) */
     int nmisfire, misfire[E2_MAX_CYL]; /* as the spec */
+    char damping[1024];                /* the damping statement (engine2_damp.h) */
+    json_t *damping_json;              /* its JSON object (owned; harm2_out_clear releases it) */
+    double zeta1, beta_s;              /* the stiffness-proportional ζ₁ and β of the model, NaN
+                                          when the model is not that one (β also for Rayleigh) */
 } harm2_out;
 
 int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err *err);

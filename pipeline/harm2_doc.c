@@ -212,6 +212,12 @@ int harm2_read(const char *path, harm2_out *o, tv_err *err)
             snprintf(o->sha256, sizeof o->sha256, "%s", sha);
     }
     cfg_int(d, r, "", "dof", 1, LINE_MAX_NODES, &o->dof);
+    cfg_node *dj = cfg_get(d, r, "damping"); /* optional: results made before it was stated */
+    if (cfg_is_map(dj)) {
+        const char *st = NULL;
+        if (!cfg_string_opt(d, dj, "damping", "statement", &st) && st)
+            snprintf(o->damping, sizeof o->damping, "%s", st);
+    }
     double *f = NULL;
     if (!num_array(d, r, "", "natural_frequencies_hz", -1, LINE_MAX_NODES, 0, &f, &o->nmodes))
         memcpy(o->f_hz, f, (size_t)o->nmodes * sizeof *f);

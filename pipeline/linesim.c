@@ -2,6 +2,7 @@
 #include "linesim.h"
 
 #include "base.h"
+#include "engine2_damp.h"
 
 #include <glib.h>
 #include <jansson.h>
@@ -101,6 +102,7 @@ void linesim_out_clear(linesim_out *o)
 {
     if (!o) return;
     linerun_result_free(&o->res);
+    json_decref(o->damping_json);
     memset(o, 0, sizeof *o);
 }
 
@@ -126,7 +128,9 @@ int linesim_run(const engine2_doc *e, const linesim_spec *sp, linesim_out *out, 
     out->f1_hz = m.f1_hz, out->omega_ref = m.omega_ref, out->p_peak = m.p_peak;
     out->q_gas_mean = m.q_gas_mean, out->q_ground_mean = m.q_ground_mean;
     out->load_coef = m.load_coef, out->load_law = m.load_law;
-    out->dof = m.lm->n;
+    out->dof = m.sys->n; /* the DOFs with inertia (massless ones condensed) */
+    engine2_damping_text(e, m.lm, out->damping, sizeof out->damping);
+    out->damping_json = engine2_damping_json(e, m.lm);
     snprintf(out->load_node, sizeof out->load_node, "%s", e->node[m.load_node].name);
     rc = linerun_case(m.sys, m.rig, sp->rpm / RPM, &sp->run, &out->res, err);
     out->cpu_s = base_cpu_s() - c0;
@@ -148,7 +152,8 @@ void linesim_print(FILE *f, const linesim_out *o)
                                     "(the harmonic model's)"
                                   : "throw inertia varying with each throw's angle",
             o->p_peak / 1e6, o->spec.rpm);
-    fprintf(f, "damping      viscous dampers of the file; loss factors as viscous c = eta k / w_ref, "
+    fprintf(f, "damping      %s\n", o->damping);
+    fprintf(f, "             viscous dampers of the file; loss factors as viscous c = eta k / w_ref, "
                "w_ref = %.2f rad/s (%.2f Hz%s): structural damping has no exact time-domain form\n",
             o->omega_ref, o->omega_ref / (2 * M_PI), o->spec.omega_ref > 0 ? ", given" : ", the fundamental");
     fprintf(f, "dampers      to ground on the vibratory speed (node speed - %.1f rev/min), as in the "
@@ -215,6 +220,7 @@ int linesim_print_json(FILE *f, const linesim_out *o, tv_err *err)
     json_object_set_new(j, "f1_hz", json_real(o->f1_hz));
     json_object_set_new(j, "loss_factor_omega_ref_rad_s", json_real(o->omega_ref));
     json_object_set_new(j, "loss_factor_model", json_string("viscous c = eta k / omega_ref"));
+    json_object_set_new(j, "damping", o->damping_json ? json_incref(o->damping_json) : json_null());
     json_object_set_new(j, "load", json_pack("{s:s, s:s, s:f, s:f, s:f, s:s}", "node", o->load_node,
                                              "law", law_name(o->load_law), "coefficient", o->load_coef,
                                              "mean_gas_torque_nm", o->q_gas_mean,

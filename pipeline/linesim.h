@@ -8,6 +8,9 @@
  *   - the loss factor: c = η·k/ω_ref per element, ω_ref the fundamental (throws at their mean
  *     inertia) unless given: structural damping has no exact time-domain form; at ω_ref the
  *     viscous equivalent dissipates the same energy per cycle, above it more, below it less;
+ *     the file's damping model (line.h) as its constant C at the mean inertia (stated, with the
+ *     file's dampers, in the output: engine2_damp.h);
+ *   - massless nodes condensed statically (linesys.h);
  *   - the load (the file's `load:` entry): its coefficient set so that at n the mean load balances
  *     the mean gas torque,  a·(r n)²·r = Q̄_gas (the ground dampers act on the vibratory speed
  *     φ̇ − n, linesys.h: they take no mean torque)
@@ -17,7 +20,8 @@
  *   - the record: whole cycles of the reference (crankshaft) node's angle at steady state.
  * constant_inertia (the comparison with harm2): M at the throws' mean inertia, the reciprocating
  * inertia torque kept as a forcing — the linear model that `harmonic` solves.
- * Errors: TV_EINPUT (no `load:` entry, speed outside the peak-pressure table, a massless node),
+ * Errors: TV_EINPUT (no `load:` entry, speed outside the peak-pressure table, a damper or the load
+ * at a massless node),
  * TV_EUNREACHABLE, TV_ECONVERGE, TV_ESOLVER, TV_ENOMEM. */
 #ifndef TV_LINESIM_H
 #define TV_LINESIM_H
@@ -27,6 +31,7 @@
 #include "linerun.h"
 #include "linesys.h"
 
+#include <jansson.h>
 #include <stdio.h>
 
 typedef struct linesim_spec {
@@ -70,6 +75,8 @@ typedef struct linesim_out {
     int load_law, dof;
     linerun_result res;
     double cpu_s;                  /* text output only */
+    char damping[1024];            /* the damping statement (engine2_damp.h) */
+    json_t *damping_json;          /* its object, "damping" of the JSON (owned: linesim_out_clear) */
 } linesim_out;
 
 int linesim_run(const engine2_doc *e, const linesim_spec *sp, linesim_out *out, tv_err *err);

@@ -234,7 +234,9 @@ static void schematic(hp *P)
         if (adjacent) rc = plot_line(p, lx + 1, ly + 1, 2, &st, err);
         else rc = plot_line(p, lx, ly, 4, &st, err);
         char lab[64], s[48];
-        if (el->kind == LINE_GEAR) snprintf(lab, sizeof lab, "ratio %g", el->ratio);
+        if (el->kind == LINE_GEAR && el->k > 0)
+            snprintf(lab, sizeof lab, "ratio %g, mesh %s", el->ratio, rpt_num(s, sizeof s, "%.4g", el->k / 1e6));
+        else if (el->kind == LINE_GEAR) snprintf(lab, sizeof lab, "ratio %g", el->ratio);
         else if (el->kind == LINE_DAMPER) snprintf(lab, sizeof lab, "c %g", el->c);
         else snprintf(lab, sizeof lab, "%s", rpt_num(s, sizeof s, "%.4g", el->k / 1e6));
         if (!rc) rc = plot_annotate(p, 0.5 * (xa + xb), y, lab, PLOT_MARK_NONE, PLOT_BLACK, err);
@@ -317,12 +319,16 @@ static void tables(hp *P)
     static const char *const kind[] = {"shaft", "coupling", "gear", "damper"};
     for (int i = 0; i < e->nelem && t; i++) {
         const line_elem *x = &e->elem[i];
-        char kd[200], k[48], eta[32], c[32], src[400], kp[128], ds[300];
+        char kd[200], k[96], eta[32], c[32], src[400], kp[128], ds[300];
         snprintf(kd, sizeof kd, "%s, %s → %s", kind[x->kind], e->node[x->a].name, e->node[x->b].name);
-        if (x->kind == LINE_GEAR) snprintf(k, sizeof k, "ratio %g", x->ratio);
+        if (x->kind == LINE_GEAR && x->k > 0) {
+            char ks[32];
+            sci(ks, sizeof ks, x->k);
+            snprintf(k, sizeof k, "ratio %g, mesh %s at the driven side", x->ratio, ks);
+        } else if (x->kind == LINE_GEAR) snprintf(k, sizeof k, "ratio %g", x->ratio);
         else if (x->kind == LINE_DAMPER) snprintf(k, sizeof k, "—");
         else sci(k, sizeof k, x->k);
-        if (x->kind == LINE_SHAFT || x->kind == LINE_COUPLING) rpt_num(eta, sizeof eta, "%g", x->eta);
+        if (line_elem_elastic(x)) rpt_num(eta, sizeof eta, "%g", x->eta);
         else snprintf(eta, sizeof eta, "—");
         if (x->kind == LINE_GEAR) snprintf(c, sizeof c, "—");
         else rpt_num(c, sizeof c, "%g", x->c);
@@ -360,22 +366,38 @@ static void damping(hp *P)
     int neta = 0;
     double eta = NAN;
     for (int i = 0; i < e->nelem; i++)
-        if ((e->elem[i].kind == LINE_SHAFT || e->elem[i].kind == LINE_COUPLING) && e->elem[i].eta > 0)
+        if (line_elem_elastic(&e->elem[i]) && e->elem[i].eta > 0)
             eta = neta++ ? eta : e->elem[i].eta;
     const line_elem *kx = &e->elem[P->H->sec_elem[P->key]];
     double w1 = 2 * M_PI * P->o->f_hz[0];
     char c1[32], e1[32], cc[32];
     rpt_num(e1, sizeof e1, "%g", eta);
     rpt_num(cc, sizeof cc, "%.2f", kx->eta * kx->k / w1);
+    if (e->damp.model == LINE_DAMP_NONE)
+        rpt_para(&P->R, "Damping model of the whole line: none (no modal, stiffness-proportional or "
+                        "Rayleigh damping in the engine file).");
+    else
+        rpt_para(&P->R,
+                 "Damping model of the whole line, as the engine file states it (damping.%s) and "
+                 "as the solve used it: %s.",
+                 e->damp.model == LINE_DAMP_MODAL       ? "modal"
+                 : e->damp.model == LINE_DAMP_STIFFNESS ? "stiffness_proportional"
+                                                        : "rayleigh",
+                 P->o->damping[0] ? P->o->damping : "(not recorded in the result)");
     rpt_para(&P->R,
-             "As the engine file gives it (tables above), nothing else: viscous dampers to ground "
+             "%s viscous dampers to ground "
              "(absolute) at %d node%s, %s N·m·s/rad in all; material damping of %d element%s as a "
              "loss factor (first: η = %s), structural damping D = η·K in each order's solve, "
              "which is a viscous c = η·k/ω at that order's frequency ω — for the element %s "
              "(k = %.4g N·m/rad, η = %g) at the fundamental %.1f Hz, c = %s N·m·s/rad. The "
-             "element torques include the material and viscous parts with the elastic one.",
+             "element torques include the material and viscous parts with the elastic one%s.",
+             e->damp.model == LINE_DAMP_NONE ? "As the engine file gives it (tables above), nothing else:"
+                                             : "Beside it, as the engine file gives them (tables above):",
              ng, ng == 1 ? "" : "s", rpt_num(c1, sizeof c1, "%g", cg), neta, neta == 1 ? "" : "s",
-             e1, kx->name, kx->k, kx->eta, P->o->f_hz[0], cc);
+             e1, kx->name, kx->k, kx->eta, P->o->f_hz[0], cc,
+             e->damp.model == LINE_DAMP_MODAL ? " (the modal damping acts on no element and is not in them)"
+             : e->damp.model != LINE_DAMP_NONE ? " (with the model's β·k of each element)"
+                                               : "");
 }
 
 /* ---- natural frequencies and critical speeds ---- */

@@ -9,7 +9,10 @@
  *   - a tuned absorber (Den Hartog): the host held still at the tuning frequency and the resonance
  *     split into the two roots of the chain's characteristic polynomial;
  *   - the time domain with a massless junction between two springs against the line with the
- *     series spring. */
+ *     series spring;
+ *   - an engine/2 file with a damping model, a compliant gear and a massless junction through
+ *     `tvcert modes`, `harmonic` and `simulate` (each states the model), and its bad inputs at
+ *     file:line:column, exit 2. */
 #include "tv_test.h"
 
 #include "harmonic.h"
@@ -17,8 +20,11 @@
 #include "line.h"
 #include "linesys.h"
 
+#include <glib.h>
+#include <jansson.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static line_node node(const char *name, double inertia)
@@ -381,12 +387,124 @@ static void test_massless_time_domain(void **state)
     line_free(m);
 }
 
+/* ---- the engine/2 file ---- */
+
+/* a single-cylinder two-stroke: crank —shaft— junction (massless) —shaft— pinion —mesh— wheel
+ * (ratio 0.5, compliant) —coupling— propeller; loss factor 0.02 on both junction shafts */
+static const char *const YAML =
+    "tvcert: engine/2\nname: damp\nrevision: t\nreference: test\ncycle: two-stroke\n"
+    "shaft_line:\n  nodes:\n    - {name: crank, inertia_kg_m2: 0.0213}\n"
+    "    - {name: junction, inertia_kg_m2: 0}\n    - {name: pinion, inertia_kg_m2: 0.0041}\n"
+    "    - {name: wheel, inertia_kg_m2: 0.0173}\n    - {name: propeller, inertia_kg_m2: 0.391}\n"
+    "  elements:\n"
+    "    - {name: s1, kind: shaft, from: crank, to: junction, stiffness_nm_per_rad: 3.71e4}\n"
+    "    - {name: s2, kind: shaft, from: junction, to: pinion, stiffness_nm_per_rad: 5.13e4}\n"
+    "    - {name: mesh, kind: gear, from: pinion, to: wheel, speed_ratio: 0.5, mesh_stiffness_nm_per_rad: 2.9e5}\n"
+    "    - {name: hub, kind: coupling, from: wheel, to: propeller, stiffness_nm_per_rad: 1.9e4}\n"
+    "cranktrain: {bore_mm: 66, crank_radius_mm: 29, rod_length_mm: 110, pin_offset_mm: 0, "
+    "reciprocating_mass_kg: 0.37}\n"
+    "throws:\n  - {node: crank, firing_angle_deg: 0}\n"
+    "firing_order: [1]\n"
+    "pressure: {curve: c.csv, peak_pressure: p.csv, firing_tdc_deg: 180, crankcase_pressure_pa: 101325}\n"
+    "excitation: {max_order: 8, samples_per_cycle: 2048}\n"
+    "load: {node: propeller, law: quadratic}\n"
+    "damping:\n"
+    "  stiffness_proportional: {zeta_fundamental: 0.031}\n"
+    "  relative: [{elements: [s1, s2], loss_factor: 0.02}]\n";
+
+static json_t *run_json(const char *verb, const char *path, const char *a1, const char *a2)
+{
+    char *out = NULL, *er = NULL;
+    int rc = tvt_run_tvcert(&out, &er, verb, path, "--json", a1, a2, NULL);
+    if (rc) fprintf(stderr, "%s\n", er ? er : "");
+    assert_int_equal(rc, 0);
+    json_error_t je;
+    json_t *j = json_loads(out, 0, &je);
+    assert_non_null(j);
+    free(out);
+    free(er);
+    return j;
+}
+
+static double jnum(json_t *o, const char *key) { return json_number_value(json_object_get(o, key)); }
+
+static void test_engine2_file(void **state)
+{
+    (void)state;
+    char *dir = tvt_tmpdir("e2damp");
+    free(tvt_write_file(dir, "c.csv", "crank_angle_deg,pressure_mpa\n0,0.1\n90,0.25\n150,1.1\n175,3.9\n"
+                                      "185,4.6\n200,3.2\n240,1.2\n300,0.3\n360,0.1\n"));
+    free(tvt_write_file(dir, "p.csv", "speed_rpm,peak_pressure_mpa\n2000,4.1\n6000,5.3\n"));
+    char *path = tvt_write_file(dir, "d.yaml", YAML);
+    /* modes: β = 2ζ₁/ω₁ at the fundamental it reports (mean inertia) */
+    json_t *m = run_json("modes", path, "--positions", "8");
+    json_t *d = json_object_get(m, "damping");
+    assert_string_equal(json_string_value(json_object_get(d, "model")), "stiffness-proportional");
+    const double f1 = jnum(json_array_get(json_object_get(m, "modes"), 0), "f_at_mean_inertia_hz");
+    assert_close(jnum(d, "beta_s"), 2 * 0.031 / (2 * M_PI * f1), 1e-10, 0); /* JSON: 12 digits */
+    assert_close(json_number_value(json_array_get(json_object_get(d, "frequencies_hz"), 0)), f1, 1e-10, 0);
+    assert_int_equal(json_integer_value(json_object_get(d, "relative_elements")), 2);
+    assert_contains(json_string_value(json_object_get(d, "statement")), "C = beta K");
+    assert_int_equal(json_integer_value(json_object_get(m, "dof")), 5); /* the compliant mesh: 2 DOFs */
+    json_decref(m);
+    /* harmonic: the same model in its keys and its damping object */
+    json_t *h = run_json("harmonic", path, "--rpm", "3000:3000:1");
+    assert_close(jnum(h, "zeta_fundamental"), 0.031, 0, 0);
+    assert_close(jnum(h, "beta_s"), 2 * 0.031 / (2 * M_PI * f1), 1e-10, 0);
+    assert_string_equal(json_string_value(json_object_get(json_object_get(h, "damping"), "model")),
+                        "stiffness-proportional");
+    json_t *secs = json_object_get(h, "sections");
+    assert_int_equal(json_array_size(secs), 4); /* s1, s2, the compliant mesh, hub */
+    assert_string_equal(json_string_value(json_object_get(json_array_get(secs, 2), "name")), "mesh");
+    json_decref(h);
+    /* simulate: the time domain takes the massless junction (condensed: 4 DOFs with inertia) */
+    json_t *sj = run_json("simulate", path, "--rpm", "3000");
+    assert_int_equal(json_integer_value(json_object_get(sj, "dof")), 4);
+    assert_true(json_is_true(json_object_get(sj, "converged")));
+    assert_string_equal(json_string_value(json_object_get(json_object_get(sj, "damping"), "model")),
+                        "stiffness-proportional");
+    json_decref(sj);
+    /* bad input: file:line:column: key path: what, exit 2 */
+    static const struct {
+        const char *from, *to, *key, *msg;
+    } bad[] = {
+        {"  stiffness_proportional: {zeta_fundamental: 0.031}\n",
+         "  stiffness_proportional: {zeta_fundamental: 0.031}\n  modal: {zeta: 0.02}\n", "stiffness_proportional:",
+         "one damping model of the line"},
+        {"  stiffness_proportional: {zeta_fundamental: 0.031}\n",
+         "  modal: {zeta_per_mode: [0.02, 0.03]}\n", "modal:", "the line has 3"},
+        {"  stiffness_proportional: {zeta_fundamental: 0.031}\n",
+         "  rayleigh: {zeta: [0.001, 0.3], frequencies_hz: [10, 20]}\n", "rayleigh:", "negative coefficient"},
+        {"  stiffness_proportional: {zeta_fundamental: 0.031}\n",
+         "  rayleigh: {zeta: [0.02, 0.03], frequencies_hz: [300, 200]}\n", "rayleigh:", "must be increasing"},
+        {"speed_ratio: 0.5, mesh_stiffness_nm_per_rad: 2.9e5", "speed_ratio: 0.5, mesh_stiffness_nm_per_rad: -3",
+         "mesh_stiffness", "mesh_stiffness_nm_per_rad"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char *src = tvt_write_file(dir, "src.yaml", YAML);
+        char nm[32];
+        snprintf(nm, sizeof nm, "bad%zu.yaml", i);
+        char *v = tvt_variant(src, dir, nm, bad[i].from, bad[i].to);
+        char *out = NULL, *er = NULL;
+        assert_int_equal(tvt_run_tvcert(&out, &er, "check", v, NULL), 2);
+        char where[600];
+        snprintf(where, sizeof where, "%s:%d:", v, tvt_line_of(v, bad[i].key));
+        assert_contains(er, where);
+        assert_contains(er, bad[i].msg);
+        free(out), free(er), free(v), free(src);
+    }
+    free(path);
+    tvt_rmtree(dir);
+    free(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_modal_two_inertias), cmocka_unit_test(test_modal_per_mode),
         cmocka_unit_test(test_rayleigh),           cmocka_unit_test(test_gear_mesh),
         cmocka_unit_test(test_tuned_absorber),     cmocka_unit_test(test_massless_time_domain),
+        cmocka_unit_test(test_engine2_file),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

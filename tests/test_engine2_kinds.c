@@ -127,8 +127,9 @@ static void modes_cli(const char *path, int nf, const double *want)
 /* The radial: the row the test builds from the file's numbers gives the loader's strokes, TDCs and
  * mean inertia to 1e-12; the master's stroke is 2 r0; the node's mean over a revolution is the
  * file's 0.42 kg m²; the firing angles follow from 1-3-5-2-4 (each the first TDC after the
- * previous firing); the four natural frequencies of the chain (propeller shaft k = G π (D⁴ − d⁴) /
- * 32 L from the file's geometry) agree with `tvcert modes` and harm2 to 1e-9 */
+ * previous firing); the four natural frequencies of the chain with the tuned absorber on the crank
+ * row (propeller shaft k = G π (D⁴ − d⁴) / 32 L from the file's geometry) agree with `tvcert modes`
+ * and harm2 to 1e-9 */
 static void test_radial_example(void **state)
 {
     (void)state;
@@ -187,22 +188,23 @@ static void test_radial_example(void **state)
         double want = fmod(tdc[c] + 1e-9, 2 * M_PI) - 1e-9 + 2 * M_PI * turn[c];
         assert_close(t->fire[c], fmax(want, 0), 0, 1e-9);
     }
-    /* the chain accessory – crank row – hub – propeller */
+    /* the chain accessory – crank row – hub – propeller, and the tuned absorber on the crank row */
     const double G = 80e9, D = 0.070, d = 0.038, L = 0.210;
     const double k_shaft = G * M_PI * (pow(D, 4) - pow(d, 4)) / (32 * L);
-    double M[16] = {0}, K[16] = {0}, f[3];
-    M[0] = 0.021, M[5] = 0.42, M[10] = 0.060, M[15] = 3.40;
-    spring(K, 4, 0, 1, 6.5e4);
-    spring(K, 4, 1, 2, k_shaft);
-    spring(K, 4, 2, 3, 2.2e6);
-    assert_int_equal(eigen_hz(4, M, K, f), 3);
-    print_message("radial5 example: %.4f %.4f %.4f Hz\n", f[0], f[1], f[2]);
-    modes_cli(RADIAL, 3, f);
+    double M[25] = {0}, K[25] = {0}, f[4];
+    M[0] = 0.021, M[6] = 0.42, M[12] = 0.060, M[18] = 3.40, M[24] = 0.021;
+    spring(K, 5, 0, 1, 6.5e4);
+    spring(K, 5, 1, 2, k_shaft);
+    spring(K, 5, 2, 3, 2.2e6);
+    spring(K, 5, 1, 4, 3.085e4);
+    assert_int_equal(eigen_hz(5, M, K, f), 4);
+    print_message("radial5 example: %.4f %.4f %.4f %.4f Hz\n", f[0], f[1], f[2], f[3]);
+    modes_cli(RADIAL, 4, f);
     harm2_spec hs = {.rpm_from = 2000, .rpm_to = 2000, .rpm_step = 1, .max_order = 0};
     harm2_out o;
     assert_int_equal(harm2_run(e, &hs, &o, &err), 0);
-    assert_int_equal(o.nmodes, 3);
-    for (int q = 0; q < 3; q++) assert_close(o.f_hz[q], f[q], 1e-9, 0);
+    assert_int_equal(o.nmodes, 4);
+    for (int q = 0; q < 4; q++) assert_close(o.f_hz[q], f[q], 1e-9, 0);
     harm2_out_clear(&o);
     engine2_doc_free(e);
 }

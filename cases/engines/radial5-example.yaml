@@ -21,7 +21,8 @@ reference: >-
   Mendes, P. S. Meirelles, D. E. Zampieri, Proc. IMechE Part K 222 (2008) 155-178)
 description: >-
   ILLUSTRATIVE DATA. A five-cylinder single-row radial (master rod in cylinder 1, four articulated
-  rods), direct drive to a two-blade propeller; a four-node lumped shaft line.
+  rods), direct drive to a two-blade propeller, a tuned torsional absorber on the crank row; a
+  five-node lumped shaft line.
 cycle: !assumption four-stroke
 
 shaft_line:
@@ -37,6 +38,10 @@ shaft_line:
     - !assumption {name: propeller hub, inertia_kg_m2: 0.060}
     # [illustrative] a two-blade fixed-pitch wooden propeller of about 2.4 m, as an inertia
     - !assumption {name: propeller, inertia_kg_m2: 3.40}
+    # [illustrative] a tuned torsional absorber (tuned damper) on the crank row: its inertia ring,
+    # 5 % of the crank row's inertia (mass ratio 0.05), modelled as an inertia node on a coupling
+    # (its spring and damping) to the host node (engine2_cfg.h "tuned torsional absorber")
+    - !assumption {name: tuned absorber, inertia_kg_m2: 0.021}
   elements:
     # [illustrative] the quill shaft to the accessory case
     - !assumption {name: accessory quill, kind: shaft, from: accessory drive, to: crank row, stiffness_nm_per_rad: 6.5e4}
@@ -49,6 +54,12 @@ shaft_line:
       geometry: {length_mm: 210, outer_diameter_mm: 70, inner_diameter_mm: 38, shear_modulus_gpa: 80.0}
     # [illustrative] the hub and the blade roots
     - !assumption {name: hub - propeller, kind: coupling, from: propeller hub, to: propeller, stiffness_nm_per_rad: 2.2e6}
+    # [illustrative] the absorber's spring, tuned to the undamped line's fundamental without it,
+    # 192.9 Hz: k = I_a (2 pi 192.9 Hz)^2 = 0.021 x 1212.0^2 = 3.085e4 N m/rad; its damping at Den
+    # Hartog's optimum ratio for mass ratio mu = 0.05, zeta = sqrt(3 mu / (8 (1 + mu)^3)) = 0.127:
+    # c = 2 zeta I_a w = 6.5 N m s/rad.  (Den Hartog's optimum tuning for a damped absorber is a
+    # little below the host's frequency, 1/(1 + mu); tuned at it here to keep the numbers plain.)
+    - !assumption {name: absorber spring, kind: coupling, from: crank row, to: tuned absorber, stiffness_nm_per_rad: 3.085e4, damping_nm_s_per_rad: 6.5}
 
 # The row: cylinder 1 carries the master rod; cylinders 2..5 at 72 deg steps carry articulated
 # rods on knuckle pins of the master rod at the cylinder angles (the usual layout).  The knuckle
