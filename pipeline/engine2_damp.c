@@ -33,42 +33,48 @@ static own own_dampers(const engine2_doc *e)
     return o;
 }
 
-void engine2_damping_text(const engine2_doc *e, const line_model *lm, char *buf, size_t cap)
+void engine2_damping_model_text(const line_model *lm, int uni, char *m, size_t cap)
 {
     const line_damping *d = &lm->damp;
-    char m[400];
+    const char *z = uni ? "ζ" : "zeta", *C = uni ? "C = M·Φ·diag(2ζω)·Φᵀ·M" : "C = M Phi diag(2 zeta omega) Phi^T M";
     switch (d->model) {
-    case LINE_DAMP_MODAL:
-        if (d->nzeta == 1)
-            snprintf(m, sizeof m,
-                     "modal damping zeta %g on every elastic mode (C = M Phi diag(2 zeta omega) Phi^T M, "
-                     "modes at the mean inertia; a global model, in no element's torque)",
-                     d->zeta[0]);
-        else {
-            int p = snprintf(m, sizeof m, "modal damping zeta per mode");
-            for (int q = 0; q < d->nzeta && p > 0 && (size_t)p < sizeof m - 64; q++)
-                p += snprintf(m + p, sizeof m - (size_t)p, "%s %g", q ? "," : "", d->zeta[q]);
-            snprintf(m + p, sizeof m - (size_t)p,
-                     " (C = M Phi diag(2 zeta omega) Phi^T M, modes at the mean inertia; a global "
-                     "model, in no element's torque)");
-        }
+    case LINE_DAMP_MODAL: {
+        int p = snprintf(m, cap, "modal damping %s", z);
+        if (d->nzeta == 1) p += snprintf(m + p, cap - (size_t)p, " %g on every elastic mode", d->zeta[0]);
+        else
+            for (int q = 0; q < d->nzeta && p > 0 && (size_t)p + 200 < cap; q++)
+                p += snprintf(m + p, cap - (size_t)p, "%s %g", q ? "," : " per mode", d->zeta[q]);
+        snprintf(m + p, cap - (size_t)p,
+                 " (%s, modes at the mean inertia; a global model, in no element's torque)", C);
         break;
+    }
     case LINE_DAMP_STIFFNESS:
-        snprintf(m, sizeof m,
-                 "stiffness-proportional damping C = beta K, beta = 2 zeta1/omega1 = %.6g s (zeta1 %g at "
-                 "the fundamental %.4g Hz, mean inertia; each element's beta k in its torque)",
+        snprintf(m, cap,
+                 uni ? "stiffness-proportional damping C = β·K, β = 2ζ₁/ω₁ = %.6g s (ζ₁ %g at the "
+                       "fundamental %.4g Hz, mean inertia; each element's β·k in its torque)"
+                     : "stiffness-proportional damping C = beta K, beta = 2 zeta1/omega1 = %.6g s "
+                       "(zeta1 %g at the fundamental %.4g Hz, mean inertia; each element's beta k in "
+                       "its torque)",
                  lm->beta, d->zeta[0], lm->damp_f1_hz);
         break;
     case LINE_DAMP_RAYLEIGH:
-        snprintf(m, sizeof m,
-                 "Rayleigh damping C = alpha M + beta K, alpha = %.6g 1/s, beta = %.6g s (zeta %g at %g "
-                 "Hz and %g at %g Hz; alpha M as dampers alpha I to ground, beta k in each element's "
-                 "torque)",
+        snprintf(m, cap,
+                 uni ? "Rayleigh damping C = α·M + β·K, α = %.6g 1/s, β = %.6g s (ζ %g at %g Hz and "
+                       "%g at %g Hz; α·M as dampers α·I to ground, β·k in each element's torque)"
+                     : "Rayleigh damping C = alpha M + beta K, alpha = %.6g 1/s, beta = %.6g s (zeta "
+                       "%g at %g Hz and %g at %g Hz; alpha M as dampers alpha I to ground, beta k in "
+                       "each element's torque)",
                  lm->alpha, lm->beta, d->zeta[0], d->f_hz[0], d->zeta[1], d->f_hz[1]);
         break;
     default:
-        snprintf(m, sizeof m, "no damping model of the line");
+        snprintf(m, cap, "no damping model of the line");
     }
+}
+
+void engine2_damping_text(const engine2_doc *e, const line_model *lm, char *buf, size_t cap)
+{
+    char m[600];
+    engine2_damping_model_text(lm, 0, m, sizeof m);
     own o = own_dampers(e);
     snprintf(buf, cap,
              "%s; absolute: dampers to ground at %d node%s (%g N m s/rad in all); relative: loss "

@@ -29,6 +29,9 @@
 /* "none" | "modal" | "stiffness-proportional" | "rayleigh" */
 const char *engine2_damping_model_name(line_damp_model m);
 
+/* The model alone (ASCII, or with uni the document's symbols ζ, α, β, Φ), into buf */
+void engine2_damping_model_text(const line_model *lm, int uni, char *buf, size_t cap);
+
 /* One sentence (ASCII) stating the model with its numbers and the file's dampers, into buf.
  * lm: the line built from the file (engine2_line_spec: the model set). */
 void engine2_damping_text(const engine2_doc *e, const line_model *lm, char *buf, size_t cap);

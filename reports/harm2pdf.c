@@ -6,6 +6,8 @@
  * without a template: the document is one fixed sequence, not a template's sections. */
 #include "harm2pdf.h"
 
+#include "engine2_damp.h"
+
 #include "figs.h"
 #include "rpt.h"
 #include "version.h"
@@ -373,17 +375,25 @@ static void damping(hp *P)
     char c1[32], e1[32], cc[32];
     rpt_num(e1, sizeof e1, "%g", eta);
     rpt_num(cc, sizeof cc, "%.2f", kx->eta * kx->k / w1);
-    if (e->damp.model == LINE_DAMP_NONE)
+    if (e->damp.model == LINE_DAMP_NONE) {
         rpt_para(&P->R, "Damping model of the whole line: none (no modal, stiffness-proportional or "
                         "Rayleigh damping in the engine file).");
-    else
-        rpt_para(&P->R,
-                 "Damping model of the whole line, as the engine file states it (damping.%s) and "
-                 "as the solve used it: %s.",
+    } else {
+        /* the model's numbers from the engine file the result was made of (its SHA-256 checked) */
+        line_spec ls = engine2_line_spec(e);
+        line_model *lm = NULL;
+        tv_err le = {0};
+        char mt[700];
+        if (line_new(&lm, &ls, &le)) snprintf(mt, sizeof mt, "not shown (%.600s)", le.msg);
+        else engine2_damping_model_text(lm, 1, mt, sizeof mt);
+        line_free(lm);
+        rpt_para(&P->R, "Damping model of the whole line, as the engine file states it (damping.%s) "
+                        "and as the solve used it: %s.",
                  e->damp.model == LINE_DAMP_MODAL       ? "modal"
                  : e->damp.model == LINE_DAMP_STIFFNESS ? "stiffness_proportional"
                                                         : "rayleigh",
-                 P->o->damping[0] ? P->o->damping : "(not recorded in the result)");
+                 mt);
+    }
     rpt_para(&P->R,
              "%s viscous dampers to ground "
              "(absolute) at %d node%s, %s N·m·s/rad in all; material damping of %d element%s as a "
