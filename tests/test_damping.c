@@ -133,6 +133,44 @@ static void test_modal_two_inertias(void **state)
     line_free(ms);
 }
 
+/* The time domain takes the same modal C: the free decay of the two-inertia line's shaft torque from
+ * a twist u₀ at rest is the damped oscillator's  T = k u₀ e^{−ζωₙt} (cos ω_d t + ζ/√(1−ζ²) sin ω_d t),
+ * ω_d = ωₙ√(1−ζ²) (the rigid rotation stays at rest: C 1 = 0, momentum zero) */
+static void test_modal_time_domain(void **state)
+{
+    (void)state;
+    const double i1 = 0.3817, i2 = 1.2385, k = 2.3716e5, zeta = 0.0213, u0 = 1.37e-3;
+    line_node n[2] = {node("engine", i1), node("propeller", i2)};
+    line_elem e[1] = {elem("shaft", LINE_SHAFT, 0, 1, k)};
+    line_damping d = {.model = LINE_DAMP_MODAL, .nzeta = 1, .zeta = {zeta}};
+    line_model *m = build(2, n, 1, e, &d);
+    linesys_spec sp = {.kind = LINESYS_FULL, .line = m, .viscous = 1};
+    linesys *s = NULL;
+    tv_err err = {0};
+    assert_int_equal(linesys_new(&s, &sp, &err), 0);
+    /* twist: φ₂ − φ₁ = −u₀, the centre of inertia at rest at 0 (i1 φ₁ + i2 φ₂ = 0) */
+    const double tw[2] = {0, -u0};
+    double y[4], sc[4];
+    linesys_pack(s, i2 * u0 / (i1 + i2), 0, tw, NULL, y);
+    linesys_state_scales(s, 1.0, sc);
+    integ *g = NULL;
+    const integ_ode ode = {.ny = 4, .rhs = linesys_rhs, .params = s};
+    assert_int_equal(integ_new_ode(&g, &ode, INTEG_AUTO, 0, y, 1e-12, sc, 0, &err), 0);
+    const double wn = sqrt(k * (i1 + i2) / (i1 * i2)), wd = wn * sqrt(1 - zeta * zeta);
+    double worst = 0;
+    for (int q = 1; q <= 200; q++) {
+        const double t = q * (8 * 2 * M_PI / wn) / 200;
+        assert_int_equal(integ_advance(g, t, y, &err), 0);
+        const double want = k * u0 * exp(-zeta * wn * t) * (cos(wd * t) + zeta / sqrt(1 - zeta * zeta) * sin(wd * t));
+        worst = fmax(worst, fabs(linesys_elem_torque(s, 0, y) - want));
+    }
+    printf("  modal zeta in the time domain: worst torque error %.3g of k u0 over 8 periods\n", worst / (k * u0));
+    assert_true(worst <= 1e-7 * k * u0);
+    integ_free(g);
+    linesys_free(s);
+    line_free(m);
+}
+
 /* Three inertias with one ratio per mode: Φᵀ C Φ = diag(2ζ_q ω_q) with Φ mass-normalised */
 static void test_modal_per_mode(void **state)
 {
@@ -501,7 +539,8 @@ static void test_engine2_file(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_modal_two_inertias), cmocka_unit_test(test_modal_per_mode),
+        cmocka_unit_test(test_modal_two_inertias), cmocka_unit_test(test_modal_time_domain),
+        cmocka_unit_test(test_modal_per_mode),
         cmocka_unit_test(test_rayleigh),           cmocka_unit_test(test_gear_mesh),
         cmocka_unit_test(test_tuned_absorber),     cmocka_unit_test(test_massless_time_domain),
         cmocka_unit_test(test_engine2_file),
