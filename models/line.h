@@ -52,7 +52,7 @@
  *
  * Validation (line_new, line_set_inertia): TV_EINPUT with the node or element named for a loop, a
  * node no shaft, coupling or gear reaches, a gear ratio <= 0, a negative or non-finite value, a
- * stiffness <= 0, an element joining a node to itself, a damper between nodes of different speeds,
+ * stiffness <= 0 (a gear's mesh stiffness < 0; damping on an ideal gear), an element joining a node to itself, a damper between nodes of different speeds,
  * and zero inertia that makes the system singular (a group of massless DOFs with no stiffness path
  * to a DOF with inertia: then nothing fixes its motion, e.g. a line whose every inertia is zero).
  * Pure numerics, SI units; names are copied (at most LINE_NAME−1 bytes) and used in messages only. */
