@@ -291,6 +291,15 @@ static void test_gear_mesh(void **state)
     assert_close(fc[1], fi[1], 1e-6, 0);
     line_free(mi);
     line_free(mc);
+    /* damping on an ideal gear (no mesh to act on) and a negative mesh stiffness are refused */
+    e4[1].k = 0, e4[1].eta = 0.02;
+    line_spec s = {.nnode = 4, .nelem = 3, .node = n4, .elem = e4, .ref = 0};
+    line_model *x = NULL;
+    assert_int_equal(line_new(&x, &s, &err), TV_EINPUT);
+    assert_contains(err.msg, "only on a compliant mesh");
+    e4[1].k = -1, e4[1].eta = 0;
+    assert_int_equal(line_new(&x, &s, &err), TV_EINPUT);
+    assert_contains(err.msg, "mesh stiffness must be finite and >= 0");
 }
 
 /* A tuned absorber I_a on a coupling k_a at node 2 of a host two-inertia line I₁ —k₁— I₂, tuned to
