@@ -294,11 +294,11 @@ static void test_gear_mesh(void **state)
     /* damping on an ideal gear (no mesh to act on) and a negative mesh stiffness are refused */
     e4[1].k = 0, e4[1].eta = 0.02;
     line_spec s = {.nnode = 4, .nelem = 3, .node = n4, .elem = e4, .ref = 0};
-    line_model *x = NULL;
-    assert_int_equal(line_new(&x, &s, &err), TV_EINPUT);
+    line_model *bad = NULL;
+    assert_int_equal(line_new(&bad, &s, &err), TV_EINPUT);
     assert_contains(err.msg, "only on a compliant mesh");
     e4[1].k = -1, e4[1].eta = 0;
-    assert_int_equal(line_new(&x, &s, &err), TV_EINPUT);
+    assert_int_equal(line_new(&bad, &s, &err), TV_EINPUT);
     assert_contains(err.msg, "mesh stiffness must be finite and >= 0");
 }
 
