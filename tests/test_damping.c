@@ -298,8 +298,9 @@ static void test_gear_mesh(void **state)
     assert_int_equal(line_new(&bad, &s, &err), TV_EINPUT);
     assert_contains(err.msg, "only on a compliant mesh");
     e4[1].k = -1, e4[1].eta = 0;
-    assert_int_equal(line_new(&bad, &s, &err), TV_EINPUT);
-    assert_contains(err.msg, "mesh stiffness must be finite and >= 0");
+    tv_err err2 = {0}; /* a set error is not overwritten */
+    assert_int_equal(line_new(&bad, &s, &err2), TV_EINPUT);
+    assert_contains(err2.msg, "mesh stiffness must be finite and >= 0");
 }
 
 /* A tuned absorber I_a on a coupling k_a at node 2 of a host two-inertia line I₁ —k₁— I₂, tuned to
