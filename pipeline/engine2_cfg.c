@@ -5,7 +5,6 @@
 
 #include "base.h"
 #include "cfg.h"
-#include "textline.h"
 
 #include <glib.h>
 #include <math.h>
@@ -14,7 +13,6 @@
 
 #define D2R (M_PI / 180.0)
 #define MM 1e-3
-#define E2_MAX_ROWS 100000
 
 void engine2_doc_free(engine2_doc *e)
 {
@@ -24,12 +22,7 @@ void engine2_doc_free(engine2_doc *e)
     g_free(e->revision);
     g_free(e->description);
     g_free(e->reference);
-    g_free(e->curve_path);
-    g_free(e->peak_path);
-    g_free(e->curve_angle);
-    g_free(e->curve_p);
-    g_free(e->peak_rpm);
-    g_free(e->peak_p);
+    e2_pressure_free(e);
     json_decref(e->data);
     json_decref(e->sources);
     g_free(e);
@@ -40,20 +33,6 @@ line_spec engine2_line_spec(const engine2_doc *e)
     line_spec s = {.nnode = e->nnode, .nelem = e->nelem, .node = e->node, .elem = e->elem,
                    .ref = e->ref};
     return s;
-}
-
-slider_pcurve engine2_pcurve(const engine2_doc *e)
-{
-    slider_pcurve c = {.n = e->ncurve, .angle = e->curve_angle, .p = e->curve_p, .cycle = e->cycle,
-                       .fire = e->fire_curve};
-    return c;
-}
-
-int engine2_peak_at(const engine2_doc *e, double rpm, double *p, tv_err *err)
-{
-    int rc = slider_table_at(e->npeak, e->peak_rpm, e->peak_p, rpm, "speed", "rev/min", p, err);
-    if (rc) tv_err_prefix(err, "%s: ", e->peak_path);
-    return rc;
 }
 
 void engine2_frozen_inertia(const engine2_doc *e, double theta, double *inertia)
@@ -80,196 +59,6 @@ int e2_node_index(const engine2_doc *e, const char *name)
     for (int i = 0; i < e->nnode; i++)
         if (!strcmp(e->node[i].name, name)) return i;
     return -1;
-}
-
-/* ---- the two CSV files: a header naming both columns with their units, then number pairs ---- */
-
-static int csv_fail(tv_err *err, const char *name, int line, size_t col, const char *what,
-                    const char *got)
-{
-    return tv_err_set(err, TV_EINPUT, "%s:%d:%zu: %s (got %s)", name, line, col + 1, what, got);
-}
-
-/* Read `h0,h1` then rows of two numbers ('#' comments and blank lines skipped); n rows into x, y
- * (g_new, the caller frees) */
-static int read_csv2(const char *path, const char *h0, const char *h1, double **x, double **y,
-                     int *n, tv_err *err)
-{
-    gchar *text = NULL;
-    gsize len = 0;
-    GError *ge = NULL;
-    if (!g_file_get_contents(path, &text, &len, &ge)) {
-        int rc = tv_err_set(err, TV_EIO, "%s: cannot read: %s", path, ge->message);
-        g_error_free(ge);
-        return rc;
-    }
-    int rc = 0, lineno = 0, header = 0, cap = 64;
-    *n = 0;
-    *x = g_new(double, cap);
-    *y = g_new(double, cap);
-    size_t pos = 0;
-    while (pos < len && !rc) {
-        const char *ln = text + pos;
-        const char *nl = memchr(ln, '\n', len - pos);
-        size_t ll = nl ? (size_t)(nl - ln) : len - pos;
-        pos += ll + (nl ? 1 : 0);
-        lineno++;
-        if (ll > 0 && ln[ll - 1] == '\r') ll--;
-        size_t first = 0;
-        while (first < ll && (ln[first] == ' ' || ln[first] == '\t')) first++;
-        if (first == ll || ln[first] == '#') continue;
-        tl_field f[3];
-        size_t nf = tl_split_csv(ln, ll, f, 3);
-        char got[96];
-        snprintf(got, sizeof got, "'%.*s'", (int)(ll > 80 ? 80 : ll), ln);
-        if (!header) {
-            char want[96];
-            snprintf(want, sizeof want, "the header %s,%s", h0, h1);
-            if (nf != 2 || f[0].e - f[0].b != strlen(h0) || strncmp(ln + f[0].b, h0, strlen(h0)) ||
-                f[1].e - f[1].b != strlen(h1) || strncmp(ln + f[1].b, h1, strlen(h1)))
-                rc = csv_fail(err, path, lineno, 0, want, got);
-            header = 1;
-            continue;
-        }
-        if (nf != 2) {
-            rc = csv_fail(err, path, lineno, 0, "a row is two numbers", got);
-            break;
-        }
-        double v[2];
-        for (int k = 0; k < 2 && !rc; k++) {
-            char g2[64];
-            snprintf(g2, sizeof g2, "'%.*s'", (int)(f[k].e - f[k].b > 40 ? 40 : f[k].e - f[k].b),
-                     ln + f[k].b);
-            if (!tl_parse_num(ln, f[k], &v[k]) || !isfinite(v[k]))
-                rc = csv_fail(err, path, lineno, f[k].b, k ? "a finite number" : "a finite number",
-                              g2);
-        }
-        if (rc) break;
-        if (*n > 0 && !(v[0] > (*x)[*n - 1])) {
-            char g2[64];
-            snprintf(g2, sizeof g2, "%g after %g", v[0], (*x)[*n - 1]);
-            rc = csv_fail(err, path, lineno, f[0].b, "the first column must increase strictly", g2);
-            break;
-        }
-        if (*n >= E2_MAX_ROWS) {
-            rc = csv_fail(err, path, lineno, 0, "too many rows", "more than 100000");
-            break;
-        }
-        if (*n == cap) {
-            cap *= 2;
-            *x = g_renew(double, *x, cap);
-            *y = g_renew(double, *y, cap);
-        }
-        (*x)[*n] = v[0];
-        (*y)[*n] = v[1];
-        (*n)++;
-        /* the row's line for the range checks of the caller */
-    }
-    if (!rc && !header) rc = tv_err_set(err, TV_EINPUT, "%s:1:1: empty file (expected the header %s,%s)", path, h0, h1);
-    g_free(text);
-    return rc;
-}
-
-/* the line number of data row i (0-based) of a CSV, for range errors found after reading */
-static int csv_row_line(const char *path, int row)
-{
-    gchar *text = NULL;
-    gsize len = 0;
-    if (!g_file_get_contents(path, &text, &len, NULL)) return 0;
-    int lineno = 0, seen = -1, found = 0; /* seen: data rows so far, −1 before the header */
-    size_t pos = 0;
-    while (pos < len) {
-        const char *ln = text + pos;
-        const char *nl = memchr(ln, '\n', len - pos);
-        size_t ll = nl ? (size_t)(nl - ln) : len - pos;
-        pos += ll + (nl ? 1 : 0);
-        lineno++;
-        size_t first = 0;
-        while (first < ll && (ln[first] == ' ' || ln[first] == '\t' || ln[first] == '\r')) first++;
-        if (first == ll || ln[first] == '#') continue;
-        if (seen++ == row) {
-            found = lineno;
-            break;
-        }
-    }
-    g_free(text);
-    return found;
-}
-
-static char *resolve(const char *engine_path, const char *rel)
-{
-    if (g_path_is_absolute(rel)) return g_strdup(rel);
-    gchar *dir = g_path_get_dirname(engine_path);
-    gchar *p = g_build_filename(dir, rel, NULL);
-    g_free(dir);
-    return p;
-}
-
-static void load_pressure(cfg_doc *d, cfg_node *root, engine2_doc *e)
-{
-    const char *P = "pressure";
-    cfg_node *pr = cfg_map(d, root, "", "pressure");
-    if (!pr) return;
-    const char *cv = NULL, *pk = NULL;
-    double v;
-    if (!cfg_double(d, pr, P, "firing_tdc_deg", 0, e->cycle / D2R - 1e-9, "deg", &v))
-        e->fire_curve = v * D2R;
-    cfg_double(d, pr, P, "crankcase_pressure_pa", 0, 1e7, "Pa", &e->p_crankcase);
-    if (!cfg_string(d, pr, P, "curve", &cv)) {
-        tv_err ce = {0};
-        e->curve_path = resolve(e->path, cv);
-        if (read_csv2(e->curve_path, "crank_angle_deg", "pressure_mpa", &e->curve_angle, &e->curve_p,
-                      &e->ncurve, &ce)) {
-            cfg_errorf(d, cfg_get(d, pr, "curve"), "pressure.curve", "%s", ce.msg);
-        } else {
-            base_file_sha256(e->curve_path, e->curve_sha256);
-            double cyc = e->cycle / D2R;
-            if (e->ncurve < 2 || e->curve_angle[0] != 0 ||
-                fabs(e->curve_angle[e->ncurve - 1] - cyc) > 1e-9)
-                cfg_errorf(d, cfg_get(d, pr, "curve"), "pressure.curve",
-                           "%s: the curve must cover the %s cycle from 0 to %g deg (got %g .. %g deg)",
-                           e->curve_path, e->four_stroke ? "four-stroke" : "two-stroke", cyc,
-                           e->ncurve ? e->curve_angle[0] : NAN,
-                           e->ncurve ? e->curve_angle[e->ncurve - 1] : NAN);
-            for (int i = 0; i < e->ncurve; i++) {
-                if (!(e->curve_p[i] >= 0)) {
-                    cfg_errorf(d, cfg_get(d, pr, "curve"), "pressure.curve",
-                               "%s:%d:1: pressure must be >= 0 MPa (got %g)", e->curve_path,
-                               csv_row_line(e->curve_path, i), e->curve_p[i]);
-                    break;
-                }
-                e->curve_angle[i] *= D2R;
-                e->curve_p[i] *= 1e6;
-            }
-            if (e->ncurve >= 2 && !(slider_pcurve_peak(&(slider_pcurve){.n = e->ncurve, .p = e->curve_p}) > 0))
-                cfg_errorf(d, cfg_get(d, pr, "curve"), "pressure.curve",
-                           "%s: the curve's peak must be > 0 MPa", e->curve_path);
-        }
-    }
-    if (!cfg_string(d, pr, P, "peak_pressure", &pk)) {
-        tv_err ce = {0};
-        e->peak_path = resolve(e->path, pk);
-        if (read_csv2(e->peak_path, "speed_rpm", "peak_pressure_mpa", &e->peak_rpm, &e->peak_p,
-                      &e->npeak, &ce)) {
-            cfg_errorf(d, cfg_get(d, pr, "peak_pressure"), "pressure.peak_pressure", "%s", ce.msg);
-        } else {
-            base_file_sha256(e->peak_path, e->peak_sha256);
-            if (e->npeak < 1)
-                cfg_errorf(d, cfg_get(d, pr, "peak_pressure"), "pressure.peak_pressure",
-                           "%s: no rows (got only the header)", e->peak_path);
-            for (int i = 0; i < e->npeak; i++) {
-                if (!(e->peak_rpm[i] > 0) || !(e->peak_p[i] > 0)) {
-                    cfg_errorf(d, cfg_get(d, pr, "peak_pressure"), "pressure.peak_pressure",
-                               "%s:%d:1: speed and peak pressure must be > 0 (got %g rev/min, %g MPa)",
-                               e->peak_path, csv_row_line(e->peak_path, i), e->peak_rpm[i],
-                               e->peak_p[i]);
-                    break;
-                }
-                e->peak_p[i] *= 1e6;
-            }
-        }
-    }
-    cfg_finish_map(d, pr, P);
 }
 
 /* ---- the shaft line ---- */
@@ -598,7 +387,7 @@ int engine2_doc_load(engine2_doc **out, const char *path, tv_err *err)
     cfg_node *ref_node = NULL;
     load_shaft_line(d, root, e, &ref_name, &ref_node);
     e2_load_throws(d, root, e);
-    load_pressure(d, root, e);
+    e2_load_pressure(d, root, e);
     cfg_node *ex = cfg_map(d, root, "", "excitation");
     e->samples = 8192;
     if (ex) {

@@ -47,13 +47,32 @@
  *                 after the previous one's firing, all within one cycle (even or uneven intervals
  *                 alike; a two-stroke's are its TDCs).  The firing angle used is the exact
  *                 kinematic TDC, the given number only chooses which (a four-stroke has two).
- *   pressure: {curve: CSV, peak_pressure: CSV, firing_tdc_deg, crankcase_pressure_pa}
+ *   pressure: one of two forms (pipeline/engine2_press.c), and crankcase_pressure_pa
+ *     {curve: CSV, peak_pressure: CSV, firing_tdc_deg, crankcase_pressure_pa}   one curve, scaled
  *       curve          `crank_angle_deg,pressure_mpa`: absolute pressure over the cycle, angles
  *                      strictly increasing from 0 to 720 (360), firing TDC at firing_tdc_deg
  *       peak_pressure  `speed_rpm,peak_pressure_mpa`: speeds strictly increasing; at speed n the
  *                      curve is scaled so that its peak equals the table at n (linear in speed;
  *                      outside the table an error: measured data are not extrapolated)
- *     both relative to the engine file; errors at file:line:column of the CSV.
+ *       The curve is the full-load curve: load fraction 1 (a case may give no other).
+ *     {grid: [{speed_rpm, load_fraction, curve: CSV, firing_tdc_deg?}, ...], firing_tdc_deg?,
+ *      crankcase_pressure_pa}   a measured curve per operating point, used as measured (no scaling)
+ *       load_fraction  the operating point's fraction of full load at its speed as the test bed
+ *                      states it (brake mean effective pressure over the full-load one at that
+ *                      speed: 1 full load, 0.5 half load); a coordinate of the grid, nothing is
+ *                      computed from it
+ *       The points must form a rectangular grid (every speed at every load, each once: a missing
+ *       or duplicate point is an error naming it), all curves with the same firing TDC (an
+ *       entry's firing_tdc_deg, else pressure.firing_tdc_deg).  At a case's (n, L) the pressure
+ *       at each crank angle is bilinear between the four neighbouring curves,
+ *         p(θ) = (1−t)(1−u) p₀₀(θ) + t(1−u) p₁₀(θ) + (1−t)u p₀₁(θ) + t u p₁₁(θ),
+ *       t = (n − n₀)/(n₁ − n₀), u = (L − L₀)/(L₁ − L₀), each curve linear between its points; the
+ *       combined curve is resampled on the union of the four curves' angles, which is exact (a
+ *       sum of piecewise-linear curves is linear between the union's points).  A case outside the
+ *       grid's speeds or loads is an error naming the grid: measured curves are not extrapolated.
+ *     All CSV paths relative to the engine file; every CSV error at file:line:column of the CSV:
+ *     a bad header or row, a non-finite number, angles not strictly increasing, a curve not from 0
+ *     to the cycle's end (at its first or last row), a negative pressure, no positive peak.
  *   excitation: {max_order, samples_per_cycle?}   the series' last order, FFT samples per cycle
  *   damping?: {absolute: [{node|nodes, c_nm_s_per_rad}], relative: [{element|elements, loss_factor}]}
  *   sections?: [element names]                    the elements whose torque is reported (default:
@@ -87,6 +106,16 @@
 #define E2_MAX_ELEMS (2 * LINE_MAX_NODES)
 
 #define E2_MAX_CYL 64
+#define E2_MAX_GRID 16     /* speeds, and loads, of a pressure grid */
+
+/* One pressure curve read from its CSV (a grid point's, or the single curve's copy in curve_*) */
+typedef struct e2_curve {
+    char *path;          /* as resolved */
+    char sha256[65];     /* of the file's bytes */
+    int n;
+    double *angle, *p;   /* rad from 0 to the cycle, Pa */
+    double rpm, load;    /* the grid point: rev/min, load fraction */
+} e2_curve;
 
 typedef struct e2_throw {
     int node;           /* shaft-line node index */
@@ -123,7 +152,11 @@ typedef struct engine2_doc {
     int ncurve, npeak;
     double *curve_angle, *curve_p;      /* rad, Pa */
     double *peak_rpm, *peak_p;          /* rev/min, Pa */
-    double fire_curve;                  /* rad: the curve's firing TDC */
+    double fire_curve;                  /* rad: the curve's (the grid's curves') firing TDC */
+    int pgrid;                          /* 1: pressure.grid (curve_*, peak_* unused, NULL) */
+    int ngs, ngl;                       /* the grid's speeds and loads (each >= 1) */
+    double grid_rpm[E2_MAX_GRID], grid_load[E2_MAX_GRID]; /* strictly increasing */
+    e2_curve *grid;                     /* [ngs × ngl], speed-major: grid[is·ngl + il] */
     double p_crankcase;                 /* Pa */
     double max_order;                   /* the series' last order */
     int samples;                        /* per cycle */
@@ -139,10 +172,42 @@ void engine2_doc_free(engine2_doc *e);
 
 /* The line spec that views the document's nodes and elements */
 line_spec engine2_line_spec(const engine2_doc *e);
-/* The pressure curve view */
+/* The single curve's view (pressure.curve; the grid form: grid[0]'s) */
 slider_pcurve engine2_pcurve(const engine2_doc *e);
-/* The peak pressure at rpm (Pa): TV_EINPUT outside the table, naming the file */
+/* The peak pressure of the single form's table at rpm (Pa): TV_EINPUT outside the table, naming
+ * the file (the grid form: TV_EINPUT) */
 int engine2_peak_at(const engine2_doc *e, double rpm, double *p, tv_err *err);
+
+/* The file's curves: 1 (the single form) or ngs × ngl; curve i's view */
+int engine2_ncurves(const engine2_doc *e);
+slider_pcurve engine2_curve_view(const engine2_doc *e, int i);
+
+/* An operating point's pressure as a combination of the file's curves, p(θ) = Σ w_k p_idx[k](θ):
+ * the single form one term, w = peak(n)/curve's peak; the grid form the bilinear weights (terms of
+ * weight 0 left out). */
+typedef struct e2_pmix {
+    int n;
+    int idx[4];
+    double w[4];
+} e2_pmix;
+/* load: the load fraction, NaN when the case gives none.  TV_EINPUT: the single form with a load
+ * other than 1 (it is one full-load curve), the grid form without a load, a point outside the
+ * peak table or the grid (naming the file) */
+int engine2_pressure_mix(const engine2_doc *e, double rpm, double load, e2_pmix *mix, tv_err *err);
+
+/* The case's pressure curve: pc·scale is the pressure.  The single form: the file's curve,
+ * scale = peak(n)/curve's peak; the grid form: the combined curve resampled on the union of its
+ * curves' angles (own arrays), scale 1.  p_peak = scale × pc's largest sample (exact: linear). */
+typedef struct e2_case_pressure {
+    slider_pcurve pc;
+    double scale, p_peak;   /* −, Pa */
+    e2_pmix mix;
+    double *own;            /* the grid form's angles and pressures (2 × pc.n), else NULL */
+} e2_case_pressure;
+int engine2_case_pressure(const engine2_doc *e, double rpm, double load, e2_case_pressure *cp,
+                          tv_err *err);
+void engine2_case_pressure_clear(e2_case_pressure *cp);
+
 /* Node inertias with every throw frozen at engine crank angle theta (rad) into inertia[nnode]:
  * the node's published mean plus each of its throws' deviation I(θ) − ⟨I⟩ */
 void engine2_frozen_inertia(const engine2_doc *e, double theta, double *inertia);

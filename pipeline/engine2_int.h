@@ -1,5 +1,6 @@
 /* engine2_int: what the engine/2 reader's two files share (engine2_cfg.c: the document, the shaft
- * line, the pressure, damping; engine2_crank.c: the throws, their cylinders and the firing). */
+ * line, damping; engine2_crank.c: the throws, their cylinders and the firing; engine2_press.c: the
+ * pressure curves, their CSV files and the operating point's pressure). */
 #ifndef TV_ENGINE2_INT_H
 #define TV_ENGINE2_INT_H
 
@@ -19,5 +20,10 @@ int e2_node_index(const engine2_doc *e, const char *name);
 void e2_load_throws(cfg_doc *d, cfg_node *root, engine2_doc *e);
 /* the throws' kinematics, firing angles and the inertia split; lm the built line (speeds) */
 void e2_check_throws(cfg_doc *d, cfg_node *root, engine2_doc *e, const line_model *lm);
+
+/* pressure: the single curve or the grid, their CSV files (engine2_press.c); errors into d */
+void e2_load_pressure(cfg_doc *d, cfg_node *root, engine2_doc *e);
+/* the pressure section's allocations (engine2_doc_free) */
+void e2_pressure_free(engine2_doc *e);
 
 #endif
