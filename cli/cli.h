@@ -64,13 +64,22 @@ int cli_check_engine(const char *prog, const char *path);
 int cli_is_engine2(const char *path);
 int cli_check_engine2(const char *prog, const char *path);
 int cli_modes_engine2(const char *prog, const char *path, int npos, int nmodes, int json);
+/* --misfire LIST of an engine/2 file: cylinder numbers separated by commas ("3", "2,5"), each
+ * 1 .. e's cylinders, once, into cyl[*n] (E2_MAX_CYL): 0, or 2 with the message on stderr */
+struct engine2_doc;
+int cli_parse_misfire(const char *prog, const char *text, const struct engine2_doc *e, int *n,
+                      int *cyl);
+/* --load-fraction X (text NULL: not given, *v = NaN): a finite 0 .. 2 — 0, or 2 with the message */
+int cli_parse_load_fraction(const char *prog, const char *text, double *v);
 /* simulate for an engine/2 file (cli_linesim.c): model NULL, "rigid" or "full"; cycles, rtol 0:
- * the defaults */
+ * the defaults; load NaN: not given; misfire NULL or a list; out NULL or the --out DIR */
 int cli_simulate_engine2(const char *prog, const char *path, double rpm, const char *model,
-                         int cycles, double rtol, int json);
-/* misfire: NULL, or a comma-separated list of cylinder numbers ("3", "2,5") */
+                         int cycles, double rtol, int json, double load, const char *misfire,
+                         const char *out);
+/* misfire: NULL, or a comma-separated list of cylinder numbers ("3", "2,5"); load NaN: not given */
 int cli_harmonic_engine2(const char *prog, const char *path, double from, double to, double step,
-                         double max_order, int json, const char *csv, const char *misfire);
+                         double max_order, int json, const char *csv, const char *misfire,
+                         double load);
 int cli_check_matrix(const char *prog, const char *path);
 /* `tvcert report RESULT.harmonic.json` (cli_harm2pdf.c): the analysis document of an engine/2
  * harmonic result; engine NULL: the result's name with .yaml; out required */

@@ -36,7 +36,7 @@ int cli_harmonic(int argc, char **argv)
 {
     double pitch = NAN, throttle = NAN, damping = NAN, orders = NAN;
     int modes = -1, elements = 0, json = 0, balance = 0, constant = 0;
-    char *range = NULL, *csv = NULL, *model = NULL, *load = NULL, *misfire = NULL;
+    char *range = NULL, *csv = NULL, *model = NULL, *load = NULL, *misfire = NULL, *load_s = NULL;
     char rr[3][64], rhelp[256];
     snprintf(rhelp, sizeof rhelp, "mean speeds FROM:TO:STEP (required): FROM, TO [%s], STEP [%s]",
              lim_range(LIM_RPM, rr[0], sizeof rr[0]), lim_range(LIM_RPM_STEP, rr[1], sizeof rr[1]));
@@ -69,6 +69,10 @@ int cli_harmonic(int argc, char **argv)
          "engine/2: these cylinders misfire (their gas torque left out, their inertia torque kept), "
          "e.g. 3 or 2,5",
          "CYL[,CYL...]"},
+        {"load-fraction", 0, 0, G_OPTION_ARG_STRING, &load_s,
+         "engine/2: the fraction of full load at every speed (1 full load); required with a "
+         "pressure grid",
+         "L"},
         {NULL, 0, 0, 0, NULL, NULL, NULL}};
     const cli_num nums[] = {{LIM_PITCH, &pitch, NULL},          {LIM_THROTTLE, &throttle, NULL},
                             {LIM_ORDERS, &orders, NULL},        {LIM_RETAINED_MODES, NULL, &modes},
@@ -92,8 +96,10 @@ int cli_harmonic(int argc, char **argv)
         "0..1; errors as FILE:line:column) interpolated linearly at each speed; a speed of\n"
         "the sweep outside the table is refused.\n"
         "An engine/2 file (lumped shaft line, crank throws) takes only --rpm, --orders,\n"
-        "--json, --csv and --misfire: full load, the vibratory torque in every shaft element;\n"
-        "--misfire 2,5 leaves those cylinders' gas torque out (their inertia torque stays).\n"
+        "--json, --csv, --misfire and --load-fraction: the vibratory torque in every shaft\n"
+        "element; --misfire 2,5 leaves those cylinders' gas torque out (their inertia torque\n"
+        "stays); --load-fraction L (required when its pressure is a grid of measured curves,\n"
+        "1 or none for a single full-load curve) at every speed of the sweep.\n"
         "Exit status: 0 ok, 1 a speed could not be solved, 2 bad input.");
     int rc = cli_parse(ctx, &argc, &argv, entries, nums);
     g_option_context_free(ctx);
@@ -113,8 +119,9 @@ int cli_harmonic(int argc, char **argv)
         /* a lumped shaft line at full load: no propeller, throttle or finite-element model */
         if (!isnan(pitch) || !isnan(throttle) || balance || load || model || modes >= 0 ||
             !isnan(damping) || elements || constant) {
-            fprintf(stderr, "%s: an engine/2 file takes only --rpm, --orders, --json, --csv and "
-                            "--misfire (full load, no propeller; its damping is in the file)\n", argv[0]);
+            fprintf(stderr, "%s: an engine/2 file takes only --rpm, --orders, --json, --csv, "
+                            "--misfire and --load-fraction (no propeller; its damping is in the "
+                            "file)\n", argv[0]);
             goto done;
         }
         if (!range) {
@@ -126,8 +133,15 @@ int cli_harmonic(int argc, char **argv)
             goto done;
         }
         if (parse_range(argv[0], range, &hs)) goto done;
+        double lf;
+        if (cli_parse_load_fraction(argv[0], load_s, &lf)) goto done;
         rc = cli_harmonic_engine2(argv[0], argv[1], hs.rpm_from, hs.rpm_to, hs.rpm_step,
-                                  isnan(orders) ? 0 : orders, json, csv, misfire);
+                                  isnan(orders) ? 0 : orders, json, csv, misfire, lf);
+        goto done;
+    }
+    if (load_s) {
+        fprintf(stderr, "%s: --load-fraction is for engine/2 files (an engine/1 sweep's load is "
+                        "--throttle, --balance or --load)\n", argv[0]);
         goto done;
     }
     if (misfire) {
@@ -217,6 +231,7 @@ done:
     g_free(range);
     g_free(csv);
     g_free(misfire);
+    g_free(load_s);
     g_free(model);
     return rc;
 }

@@ -55,43 +55,59 @@ int cli_modes_engine2(const char *prog, const char *path, int npos, int nmodes, 
     return rc;
 }
 
-/* --misfire LIST: cylinder numbers separated by commas, each 1 .. the engine's cylinders, once */
-static int parse_misfire(const char *prog, const char *text, const engine2_doc *e, harm2_spec *hs)
+int cli_parse_misfire(const char *prog, const char *text, const engine2_doc *e, int *n, int *cyl)
 {
     char **f = g_strsplit(text, ",", -1);
     int rc = 0;
-    hs->nmisfire = 0;
+    *n = 0;
     for (int i = 0; f[i] && !rc; i++) {
         char *end = NULL;
         const char *s = g_strstrip(f[i]);
         long v = strtol(s, &end, 10);
-        if (!*s || *end || v < 1 || v > e->ncyl || hs->nmisfire >= E2_MAX_CYL) {
+        if (!*s || *end || v < 1 || v > e->ncyl || *n >= E2_MAX_CYL) {
             fprintf(stderr, "%s: --misfire: a cylinder number 1 .. %d of %s (got '%s')\n", prog,
                     e->ncyl, e->path, s);
             rc = 2;
             break;
         }
-        for (int k = 0; k < hs->nmisfire; k++)
-            if (hs->misfire[k] == (int)v) {
+        for (int k = 0; k < *n; k++)
+            if (cyl[k] == (int)v) {
                 fprintf(stderr, "%s: --misfire: cylinder %ld named twice\n", prog, v);
                 rc = 2;
             }
-        hs->misfire[hs->nmisfire++] = (int)v;
+        cyl[(*n)++] = (int)v;
     }
     g_strfreev(f);
     return rc;
 }
 
+int cli_parse_load_fraction(const char *prog, const char *text, double *v)
+{
+    *v = NAN;
+    if (!text) return 0;
+    char *end = NULL;
+    double x = g_ascii_strtod(text, &end);
+    if (!*text || *end || !isfinite(x) || x < 0 || x > 2) {
+        fprintf(stderr, "%s: --load-fraction: a fraction of full load, 0 .. 2 (1: full load) (got '%s')\n",
+                prog, text);
+        return 2;
+    }
+    *v = x;
+    return 0;
+}
+
 int cli_harmonic_engine2(const char *prog, const char *path, double from, double to, double step,
-                         double max_order, int json, const char *csv, const char *misfire)
+                         double max_order, int json, const char *csv, const char *misfire,
+                         double load_fraction)
 {
     engine2_doc *ed = NULL;
     int rc = load(prog, path, &ed);
     if (rc) return rc;
     tv_err err = {0};
     harm2_out out = {0};
-    harm2_spec hs = {.rpm_from = from, .rpm_to = to, .rpm_step = step, .max_order = max_order};
-    if (misfire && parse_misfire(prog, misfire, ed, &hs)) {
+    harm2_spec hs = {.rpm_from = from, .rpm_to = to, .rpm_step = step, .max_order = max_order,
+                     .load_given = !isnan(load_fraction), .load = load_fraction};
+    if (misfire && cli_parse_misfire(prog, misfire, ed, &hs.nmisfire, hs.misfire)) {
         engine2_doc_free(ed);
         return 2;
     }

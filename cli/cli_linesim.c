@@ -9,7 +9,8 @@
 #include <string.h>
 
 int cli_simulate_engine2(const char *prog, const char *path, double rpm, const char *model,
-                         int cycles, double rtol, int json)
+                         int cycles, double rtol, int json, double load, const char *misfire,
+                         const char *outdir)
 {
     linesim_spec sp;
     engine2_doc *ed = NULL;
@@ -28,13 +29,27 @@ int cli_simulate_engine2(const char *prog, const char *path, double rpm, const c
     }
     linesim_spec_default(&sp, ed);
     sp.rpm = rpm;
+    sp.load = load;
     sp.kind = model && !strcmp(model, "rigid") ? LINESYS_RIGID : LINESYS_FULL;
     if (cycles > 0) sp.run.record_cycles = cycles;
     if (rtol > 0) sp.run.rtol = rtol;
+    if (misfire && cli_parse_misfire(prog, misfire, ed, &sp.nmisfire, sp.misfire)) {
+        engine2_doc_free(ed);
+        return 2;
+    }
     int sr = linesim_run(ed, &sp, &out, &err);
+    if (outdir && (sr == 0 || sr != TV_EINPUT)) {
+        /* a case that ran, or one that failed in the solver, is recorded; bad input is not a case */
+        tv_err werr = {0};
+        if (linesim_write_out(outdir, &out, sr == 0, sr ? err.msg : NULL, &werr)) {
+            rc = cli_report_error(prog, &werr);
+            goto done;
+        }
+    }
     if (sr) rc = cli_report_error(prog, &err);
     else if (json ? linesim_print_json(stdout, &out, &err) : (linesim_print(stdout, &out), 0))
         rc = cli_report_error(prog, &err);
+done:
     linesim_out_clear(&out);
     engine2_doc_free(ed);
     return rc;

@@ -96,7 +96,8 @@ int cli_simulate(int argc, char **argv)
     /* NaN or out-of-range defaults: "not given" (a given value is always finite and in range) */
     double pitch = NAN, throttle = NAN, rpm = NAN, damping = NAN, duration = 0, rtol = 0;
     int modes = -1, misfire = 0, json = 0, elements = 0, cycles = 0;
-    char *model = NULL, *out = NULL, *method = NULL, *transient = NULL;
+    char *model = NULL, *out = NULL, *method = NULL, *transient = NULL, *misfire_s = NULL;
+    char *load_s = NULL;
     char thelp[256], r[3][64];
     snprintf(thelp, sizeof thelp,
              "throttle ramp FROM:TO:RAMP_S[:HOLD_S]: throttles [%s], RAMP_S [%s], HOLD_S [%s] "
@@ -111,7 +112,10 @@ int cli_simulate(int argc, char **argv)
          "rigid | flexible (Craig-Bampton, default) | full", "M"},
         CLI_NUM("modes", 'k', "retained internal modes (flexible; default: engine file)", "K"),
         CLI_NUM("damping", 'z', "damping ratio of the fundamental (default: engine file)", "Z"),
-        CLI_NUM("misfire", 0, "cylinder J does not fire", "J"),
+        {"misfire", 0, 0, G_OPTION_ARG_STRING, &misfire_s,
+         "cylinder J does not fire (engine/2: a list, e.g. 1,3: their gas torque left out)", "J"},
+        {"load-fraction", 0, 0, G_OPTION_ARG_STRING, &load_s,
+         "engine/2: the fraction of full load (1 full load); required with a pressure grid", "L"},
         {"transient", 0, 0, G_OPTION_ARG_STRING, &transient, thelp, "SPEC"},
         CLI_NUM("duration", 'd', "simulate exactly S seconds from the start, no steady-state logic",
                 "S"),
@@ -127,7 +131,7 @@ int cli_simulate(int argc, char **argv)
         {NULL, 0, 0, 0, NULL, NULL, NULL}};
     const cli_num nums[] = {{LIM_PITCH, &pitch, NULL},       {LIM_THROTTLE, &throttle, NULL},
                             {LIM_RPM, &rpm, NULL},           {LIM_RETAINED_MODES, NULL, &modes},
-                            {LIM_ZETA1, &damping, NULL},     {LIM_MISFIRE, NULL, &misfire},
+                            {LIM_ZETA1, &damping, NULL},
                             {LIM_DURATION, &duration, NULL}, {LIM_RECORD_CYCLES, NULL, &cycles},
                             {LIM_ELEMENTS, NULL, &elements}, {LIM_RTOL, &rtol, NULL},
                             {LIM_COUNT, NULL, NULL}};
@@ -141,9 +145,12 @@ int cli_simulate(int argc, char **argv)
              "On a terminal a run longer than half a second shows its progress on stderr\n"
              "(simulated time, cycle, speed); never when stderr is a file or a pipe.\n"
              "Output: the text (or --json) on stdout; --out DIR writes files into DIR.\n"
-             "An engine/2 file (lumped shaft line, in-line throws) takes --rpm N, --model\n"
-             "rigid|full (default full), --cycles, --rtol and --json: full load against the\n"
-             "file's load: entry, per element vibratory torque and each node's speed.\n"
+             "An engine/2 file (lumped shaft line, crank throws) takes --rpm N, --model\n"
+             "rigid|full (default full), --cycles, --rtol, --json, --out DIR, --misfire LIST\n"
+             "and --load-fraction L (required when its pressure is a grid of measured curves;\n"
+             "a single full-load curve takes none or 1): against the file's load: entry, per\n"
+             "element vibratory torque and each node's speed; --out writes DIR/result.json and\n"
+             "DIR/trace.bin (each node's speed and each element's torque over the record).\n"
              "Exit status: 0 ok, 1 the case failed or is unreachable, 2 bad input.");
     int rc = cli_parse(ctx, &argc, &argv, entries, nums);
     g_option_context_free(ctx);
@@ -159,11 +166,13 @@ int cli_simulate(int argc, char **argv)
         goto done;
     }
     if (cli_is_engine2(argv[1])) {
-        /* a lumped shaft line: only --rpm, --model rigid|full, --cycles, --rtol and --json apply */
+        /* a lumped shaft line: only --rpm, --model rigid|full, --cycles, --rtol, --json, --out,
+         * --misfire and --load-fraction apply */
         if (!isnan(pitch) || !isnan(throttle) || transient || modes >= 0 || !isnan(damping) ||
-            misfire || duration > 0 || elements || method || out) {
+            duration > 0 || elements || method) {
             fprintf(stderr, "%s: an engine/2 file takes only --rpm, --model rigid|full, --cycles, "
-                            "--rtol and --json (it runs at full load against its load: entry)\n",
+                            "--rtol, --json, --out, --misfire and --load-fraction (it runs against "
+                            "its load: entry)\n",
                     argv[0]);
             goto done;
         }
@@ -171,8 +180,20 @@ int cli_simulate(int argc, char **argv)
             fprintf(stderr, "%s: an engine/2 file needs --rpm N\n", argv[0]);
             goto done;
         }
-        rc = cli_simulate_engine2(argv[0], argv[1], rpm, model, cycles, rtol, json);
+        double lf;
+        if (cli_parse_load_fraction(argv[0], load_s, &lf)) goto done;
+        rc = cli_simulate_engine2(argv[0], argv[1], rpm, model, cycles, rtol, json, lf, misfire_s, out);
         goto done;
+    }
+    if (load_s) {
+        fprintf(stderr, "%s: --load-fraction is for engine/2 files (an engine/1 case's load is its "
+                        "throttle)\n", argv[0]);
+        goto done;
+    }
+    if (misfire_s) {
+        double v;
+        if (cli_check_value(argv[0], "--misfire", LIM_MISFIRE, misfire_s, &v)) goto done;
+        misfire = (int)v;
     }
     if (isnan(pitch)) {
         fprintf(stderr, "%s: --pitch is required\n", argv[0]);
@@ -250,5 +271,7 @@ done:
     g_free(out);
     g_free(method);
     g_free(transient);
+    g_free(misfire_s);
+    g_free(load_s);
     return rc;
 }

@@ -26,8 +26,11 @@ void linerun_result_free(linerun_result *r)
     if (!r) return;
     free(r->elem);
     free(r->node);
+    free(r->rec);
     r->elem = NULL;
     r->node = NULL;
+    r->rec = NULL;
+    r->nrec = 0;
 }
 
 /* ---- the rigid orbit in the θ domain: y = (ω, t) ---- */
@@ -357,6 +360,11 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
     }
 cleanup:
     integ_free(g);
+    if (!rc && rec) {
+        /* the record's samples stay with the result (a trace file; linerun_result_free) */
+        r->rec = rec, r->nrec = rn, r->rec_width = rw;
+        rec = NULL;
+    }
     free(y), free(y0), free(scale), free(tw), free(te), free(wn), free(rec), free(last);
     free(c.tmax), free(c.tmin), free(c.vib_prev);
     return rc;

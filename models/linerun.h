@@ -70,6 +70,14 @@ typedef struct linerun_result {
     int nelem, nnode, nharm;
     linerun_elem *elem;                   /* [nelem] (line order; gears: NaN) */
     linerun_node *node;                   /* [nnode] */
+    /* the recorded samples, on the output grid of samples_per_cycle per cycle, from the sample
+     * before the record's first cycle boundary to the first one at or after its end: nrec rows
+     * of rec_width = 2 + nelem + nnode values, [t s, φ_ref rad (the reference node's referred
+     * angle), each element's torque N·m at its own speed (line order; gears NaN), each node's
+     * physical speed rad/s]; NULL after a failure */
+    long nrec;
+    int rec_width;
+    double *rec;
     integ_stats stats;                    /* of the main integration */
     long rhs;                             /* every RHS evaluation, orbit search included */
 } linerun_result;

@@ -16,7 +16,7 @@ void linesys_throw_eval(const linesys_throw *t, double theta, double *I, double 
 double linesys_throw_gas(const linesys_throw *t, const slider_pcurve *pc, double scale,
                          double p_cc, double theta)
 {
-    return crank_gas_torque(&t->ct, pc, scale, p_cc, NULL, theta);
+    return crank_gas_torque(&t->ct, pc, scale, p_cc, t->misfire ? t->fires : NULL, theta);
 }
 
 void linesys_free(linesys *s)

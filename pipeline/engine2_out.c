@@ -262,17 +262,30 @@ int e2_check_print(FILE *f, const engine2_doc *e, tv_err *err)
                     x->k, x->eta, x->c);
     }
     print_throws(f, e, &m);
-    slider_pcurve pc = engine2_pcurve(e);
-    fprintf(f, "\npressure curve: %s, %d points, peak %.4g MPa, firing TDC at %g deg, linear "
-               "interpolation; crankcase %.6g MPa\n  sha256 %s\n",
-            e->curve_path, e->ncurve, slider_pcurve_peak(&pc) / 1e6, e->fire_curve * R2D,
-            e->p_crankcase / 1e6, e->curve_sha256);
-    double lo = e->peak_p[0], hi = e->peak_p[0];
-    for (int i = 1; i < e->npeak; i++) lo = fmin(lo, e->peak_p[i]), hi = fmax(hi, e->peak_p[i]);
-    fprintf(f, "peak pressure: %s, %d speeds %.6g .. %.6g rev/min (outside: an error), peak %.4g .. "
-               "%.4g MPa\n  sha256 %s\n",
-            e->peak_path, e->npeak, e->peak_rpm[0], e->peak_rpm[e->npeak - 1], lo / 1e6, hi / 1e6,
-            e->peak_sha256);
+    if (e->pgrid) {
+        fprintf(f, "\npressure grid: %d speeds x %d load fractions, a measured curve at each point used "
+                   "as measured (bilinear in speed and load at each crank angle, linear in angle; "
+                   "outside the grid: an error); firing TDC at %g deg; crankcase %.6g MPa\n",
+                e->ngs, e->ngl, e->fire_curve * R2D, e->p_crankcase / 1e6);
+        for (int i = 0; i < e->ngs * e->ngl; i++) {
+            slider_pcurve pc = engine2_curve_view(e, i);
+            fprintf(f, "  %8.1f rev/min  load %-6g %s, %d points, peak %.4g MPa\n    sha256 %s\n",
+                    e->grid[i].rpm, e->grid[i].load, e->grid[i].path, pc.n, slider_pcurve_peak(&pc) / 1e6,
+                    e->grid[i].sha256);
+        }
+    } else {
+        slider_pcurve pc = engine2_pcurve(e);
+        fprintf(f, "\npressure curve: %s, %d points, peak %.4g MPa, firing TDC at %g deg, linear "
+                   "interpolation; crankcase %.6g MPa\n  sha256 %s\n",
+                e->curve_path, e->ncurve, slider_pcurve_peak(&pc) / 1e6, e->fire_curve * R2D,
+                e->p_crankcase / 1e6, e->curve_sha256);
+        double lo = e->peak_p[0], hi = e->peak_p[0];
+        for (int i = 1; i < e->npeak; i++) lo = fmin(lo, e->peak_p[i]), hi = fmax(hi, e->peak_p[i]);
+        fprintf(f, "peak pressure: %s, %d speeds %.6g .. %.6g rev/min (outside: an error), peak %.4g .. "
+                   "%.4g MPa\n  sha256 %s\n",
+                e->peak_path, e->npeak, e->peak_rpm[0], e->peak_rpm[e->npeak - 1], lo / 1e6, hi / 1e6,
+                e->peak_sha256);
+    }
     fprintf(f, "excitation: orders %g .. %g, %d samples per cycle\n", e->four_stroke ? 0.5 : 1.0,
             e->max_order, e->samples);
     fprintf(f, "sections (torque reported):");

@@ -181,13 +181,14 @@ static int read_curve(cfg_doc *d, const cfg_node *map, const char *kp, const cha
                                 "(got %d)", cv->path, c.n ? c.line[0] : 1, cname, cyc, c.n);
         bad = 1;
     } else if (c.x[0] != 0) {
-        cfg_errorf(d, at, path, "%s:%d:%d: the curve must cover the %s cycle: its first angle must be "
-                                "0 deg (got %g deg)", cv->path, c.line[0], c.col0[0], cname, c.x[0]);
+        cfg_errorf(d, at, path, "%s:%d:%d: the curve must cover the %s cycle from 0 to %g deg: its "
+                                "first angle is not 0 (got %g .. %g deg)", cv->path, c.line[0],
+                   c.col0[0], cname, cyc, c.x[0], c.x[c.n - 1]);
         bad = 1;
     } else if (fabs(c.x[c.n - 1] - cyc) > 1e-9) {
-        cfg_errorf(d, at, path, "%s:%d:%d: the curve must cover the %s cycle: its last angle must be "
-                                "%g deg (got %g deg)", cv->path, c.line[c.n - 1], c.col0[c.n - 1], cname,
-                   cyc, c.x[c.n - 1]);
+        cfg_errorf(d, at, path, "%s:%d:%d: the curve must cover the %s cycle from 0 to %g deg (got "
+                                "%g .. %g deg)", cv->path, c.line[c.n - 1], c.col0[c.n - 1], cname, cyc,
+                   c.x[0], c.x[c.n - 1]);
         bad = 1;
     }
     for (int i = 0; i < c.n && !bad; i++)

@@ -24,8 +24,10 @@ typedef struct ctx {
     harm_work *hw;
     harm_system sys;
     int nh;
-    double nu, curve_peak;
-    crank_series *ser;   /* [nthrow] */
+    double nu;
+    double load;         /* the load fraction, NaN: not given */
+    int ncurve;          /* the file's pressure curves (engine2_ncurves) */
+    crank_series *ser;   /* [ncurve × nthrow]: curve i, throw j at i·nthrow + j */
     unsigned char fires[E2_MAX_CYL]; /* 0: the cylinder misfires (no gas torque) */
     double *F, *x;       /* [2n] */
     int *m;              /* harmonics 1..nh */
@@ -45,6 +47,7 @@ static int ctx_init(ctx *c, const engine2_doc *e, const harm2_spec *hs, double m
 {
     memset(c, 0, sizeof *c);
     c->e = e;
+    c->load = hs->load_given ? hs->load : NAN;
     memset(c->fires, 1, sizeof c->fires);
     for (int k = 0; k < hs->nmisfire; k++) c->fires[hs->misfire[k] - 1] = 0;
     c->nu = e->four_stroke ? 0.5 : 1.0;
@@ -55,16 +58,21 @@ static int ctx_init(ctx *c, const engine2_doc *e, const harm2_spec *hs, double m
     const int n = c->lm->n;
     if ((rc = harm_work_new(&c->hw, n, c->nh, 0, err))) return rc;
     c->sys = (harm_system){.n = n, .M = c->lm->M, .K = c->lm->K, .C = c->lm->C, .D = c->lm->D};
-    slider_pcurve pc = engine2_pcurve(e);
-    c->curve_peak = slider_pcurve_peak(&pc);
-    c->ser = g_new(crank_series, e->nthrow);
+    c->ncurve = engine2_ncurves(e);
+    c->ser = g_new(crank_series, (size_t)c->ncurve * (size_t)e->nthrow);
     c->F = g_new(double, 2 * n);
     c->x = g_new(double, 2 * n);
     c->m = g_new(int, c->nh);
     for (int k = 0; k < c->nh; k++) c->m[k] = k + 1;
-    for (int j = 0; j < e->nthrow && !rc; j++)
-        if ((rc = crank_throw_series(&e->thr[j].ct, &pc, c->nh, e->samples, &c->ser[j], err)))
-            tv_err_prefix(err, "throw %d: ", j + 1);
+    /* the gas series is linear in the pressure: a case's is the mix of its curves' (the bilinear
+     * weights of engine2_pressure_mix, or the single curve's scale) */
+    for (int i = 0; i < c->ncurve && !rc; i++) {
+        slider_pcurve pc = engine2_curve_view(e, i);
+        for (int j = 0; j < e->nthrow && !rc; j++)
+            if ((rc = crank_throw_series(&e->thr[j].ct, &pc, c->nh, e->samples,
+                                         &c->ser[(size_t)i * (size_t)e->nthrow + (size_t)j], err)))
+                tv_err_prefix(err, "throw %d: ", j + 1);
+    }
     return rc;
 }
 
@@ -72,13 +80,13 @@ static int ctx_init(ctx *c, const engine2_doc *e, const harm2_spec *hs, double m
 static int solve_harmonic(ctx *c, double rpm, int k, tv_err *err)
 {
     const engine2_doc *e = c->e;
-    double P, w = rpm / RPM;
-    int rc = engine2_peak_at(e, rpm, &P, err);
+    double w = rpm / RPM;
+    e2_pmix mix;
+    int rc = engine2_pressure_mix(e, rpm, c->load, &mix, err);
     if (rc) return rc;
-    const double scale = P / c->curve_peak;
     memset(c->F, 0, 2 * (size_t)c->lm->n * sizeof(double));
     for (int j = 0; j < e->nthrow; j++) {
-        const crank_series *S = &c->ser[j];
+        const crank_series *S = &c->ser[(size_t)mix.idx[0] * (size_t)e->nthrow + (size_t)j];
         const e2_throw *t = &e->thr[j];
         int d = c->lm->dof[t->node];
         double r = c->lm->speed[t->node]; /* 1: throws are on the crankshaft */
@@ -86,7 +94,12 @@ static int solve_harmonic(ctx *c, double rpm, int k, tv_err *err)
             int q = 2 * (k - 1) + p;
             double X = w * w * S->in[q];
             for (int cy = 0; cy < S->ncyl; cy++)
-                if (c->fires[t->cyl[cy] - 1]) X += scale * S->gas[cy][q] - e->p_crankcase * S->cc[cy][q];
+                if (c->fires[t->cyl[cy] - 1]) {
+                    double g = mix.w[0] * S->gas[cy][q];
+                    for (int m = 1; m < mix.n; m++)
+                        g += mix.w[m] * c->ser[(size_t)mix.idx[m] * (size_t)e->nthrow + (size_t)j].gas[cy][q];
+                    X += g - e->p_crankcase * S->cc[cy][q];
+                }
             c->F[2 * d + p] += r * X;
         }
     }
@@ -263,15 +276,19 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
     }
     const int n = (int)cnt;
     const double last = hs->rpm_from + (n - 1) * hs->rpm_step;
-    double P;
-    int rc = engine2_peak_at(e, hs->rpm_from, &P, err);
-    if (!rc) rc = engine2_peak_at(e, last, &P, err);
+    const double load = hs->load_given ? hs->load : NAN;
+    e2_pmix mix;
+    int rc = engine2_pressure_mix(e, hs->rpm_from, load, &mix, err);
+    if (!rc) rc = engine2_pressure_mix(e, last, load, &mix, err);
     if (rc) return rc;
     double c0 = base_cpu_s();
     ctx c;
     double *T = NULL;
     if ((rc = ctx_init(&c, e, hs, max_order, err))) goto done;
     out->nmisfire = hs->nmisfire;
+    out->pgrid = e->pgrid;
+    out->load_given = hs->load_given;
+    out->load = hs->load;
     for (int k = 0; k < hs->nmisfire; k++) out->misfire[k] = hs->misfire[k];
     const int nh = c.nh;
     out->nrpm = n;
@@ -307,7 +324,10 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
     for (int i = 0; i < n; i++) {
         double rpm = hs->rpm_from + i * hs->rpm_step;
         out->rpm[i] = rpm;
-        if ((rc = engine2_peak_at(e, rpm, &out->peak_p[i], err))) goto done;
+        e2_case_pressure cp;
+        if ((rc = engine2_case_pressure(e, rpm, load, &cp, err))) goto done;
+        out->peak_p[i] = cp.p_peak;
+        engine2_case_pressure_clear(&cp);
         if ((rc = solve_speed(&c, out, rpm, T, err))) goto done;
         for (int s = 0; s < out->nsec; s++) {
             harm2_section *sec = &out->sec[s];
@@ -330,8 +350,13 @@ done:
 
 void harm2_print(FILE *f, const harm2_out *o)
 {
-    fprintf(f, "method       frequency domain, orders %g .. %g, full load (pressure curve scaled to "
-               "the peak-pressure table)\n", o->order[0], o->order[o->norders - 1]);
+    char lf[64];
+    if (o->load_given) snprintf(lf, sizeof lf, "load fraction %g", o->load);
+    else snprintf(lf, sizeof lf, "full load");
+    fprintf(f, "method       frequency domain, orders %g .. %g, %s (%s)\n", o->order[0],
+            o->order[o->norders - 1], lf,
+            o->pgrid ? "bilinear between the pressure grid's measured curves at each speed"
+                     : "pressure curve scaled to the peak-pressure table");
     fprintf(f, "model        lumped shaft line, %d DOF, throws at their mean inertia + the inertia "
                "torque -1/2 I' w^2\n", o->dof);
     if (o->nmisfire) {
@@ -405,14 +430,16 @@ int harm2_print_json(FILE *f, const harm2_out *o, tv_err *err)
     json_object_set_new(j, "f1_hz", o->nmodes ? json_real(o->f_hz[0]) : json_null());
     json_object_set_new(j, "natural_frequencies_hz", jarr(o->f_hz, o->nmodes, 1));
     json_object_set_new(j, "constant_inertia", json_true());
-    json_object_set_new(j, "throttle_mode", json_string("full-load"));
+    json_object_set_new(j, "throttle_mode", json_string(o->load_given ? "load-fraction" : "full-load"));
+    if (o->pgrid) json_object_set_new(j, "pressure", json_string("grid")); /* absent: the curve */
+    if (o->load_given) json_object_set_new(j, "load_fraction", json_real(o->load));
     if (o->nmisfire) { /* absent when every cylinder fires: the shipped JSON is unchanged */
         json_t *mf = json_array();
         for (int k = 0; k < o->nmisfire; k++) json_array_append_new(mf, json_integer(o->misfire[k]));
         json_object_set_new(j, "misfire", mf);
     }
     json_object_set_new(j, "rpm", jarr(o->rpm, o->nrpm, 1));
-    json_object_set_new(j, "throttle", jfill(o->nrpm, 1.0));
+    json_object_set_new(j, "throttle", jfill(o->nrpm, o->load_given ? o->load : 1.0));
     json_object_set_new(j, "peak_pressure_mpa", jarr(o->peak_p, o->nrpm, 1e-6));
     json_object_set_new(j, "orders", jarr(o->order, o->norders, 1));
     json_t *secs = json_array();

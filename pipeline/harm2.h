@@ -1,10 +1,13 @@
 /* harm2: the frequency-domain forced response of an engine/2 file (a lumped shaft line with crank
  * throws, engine2_cfg.h) over a speed sweep — `tvcert harmonic` for engine/2 (issue 14).
  *
- * The engine runs at full load: at mean speed n the measured pressure curve is scaled so that its
- * peak equals the peak-pressure table at n (slider.h).  Per throw j (firing at φ_j) and harmonic m
- * of the base order ν (½ four-stroke), the torque on its node is
- *   X_j,m = scale · gas_j,m − p_cc · cc_j,m + ω̄² · in_j,m          (slider_throw_series)
+ * The pressure at mean speed n (engine2_cfg.h "pressure"): the single measured curve scaled so that
+ * its peak equals the peak-pressure table at n (full load), or the pressure grid's curves bilinear
+ * at (n, L) for the spec's load fraction L (required by a grid).  The gas series is linear in the
+ * pressure, so each file curve's series is computed once and a speed's is their mix
+ * Σ_k w_k gas_k (engine2_pressure_mix: the single curve's w = peak/curve peak).  Per throw j
+ * (firing at φ_j) and harmonic m of the base order ν (½ four-stroke), the torque on its node is
+ *   X_j,m = Σ_k w_k gas_k,j,m − p_cc · cc_j,m + ω̄² · in_j,m          (crank_throw_series)
  * — gas torque (p − p_cc) A s′ and reciprocating-inertia torque −½ I′ ω̄², the throw inertia at its
  * mean (the published node inertia) in M.  Each harmonic is one complex solve (models/harmonic.h)
  *   (K − ω²M + iωC + iD) x = F,  ω = m ν ω̄,
@@ -27,8 +30,9 @@
  *   {"method": "harmonic", "schema": "engine/2", "engine", "revision", "engine_sha256",
  *    "reference", "pitch_in": null, "model": "lumped", "dof", "zeta_fundamental": null,
  *    "beta_s": null, "f1_hz", "natural_frequencies_hz": [...], "constant_inertia": true,
- *    "throttle_mode": "full-load", "misfire": [cylinder numbers] (only when some misfire),
- *    "rpm": [...], "throttle": [1 ...],
+ *    "throttle_mode": "full-load" ("load-fraction" when one is given), "pressure": "grid" (only
+ *    for a grid), "load_fraction" (only when given), "misfire": [cylinder numbers] (only when some
+ *    misfire), "rpm": [...], "throttle": [1 ... (the load fraction when given)],
  *    "peak_pressure_mpa": [...], "orders": [...],
  *    "sections": [{"name", "kind", "from", "to", "stress_per_nm_mpa" (null: not given by geometry),
  *                  "vibratory_torque_nm", "torque_sum_nm", "shear_mpa_alt", "shear_mpa_sum",
@@ -39,7 +43,8 @@
  *                                 "order_torque_nm", "vibratory_torque_nm"}]}]}
  * No CPU time in it: the same input gives the same bytes.
  * Errors: TV_EINPUT for a bad sweep, a misfire naming a cylinder the engine lacks (or twice), an order beyond the engine file's series, a speed outside the
- * peak-pressure table (naming the file); TV_ESOLVER for a singular system; TV_ENOMEM. */
+ * peak-pressure table or the pressure grid (naming the file), a grid without a load fraction or a
+ * single curve with one other than 1; TV_ESOLVER for a singular system; TV_ENOMEM. */
 #ifndef TV_HARM2_H
 #define TV_HARM2_H
 
@@ -56,6 +61,9 @@ typedef struct harm2_spec {
     double max_order;                  /* <= 0: the engine file's excitation.max_order */
     int nmisfire;                      /* cylinders that misfire (0: none) */
     int misfire[E2_MAX_CYL];           /* their numbers 1..ncyl, each once */
+    int load_given;                    /* 1: load is the load fraction at every speed; 0 (a zeroed
+                                          spec): none given (full load; a grid refuses it) */
+    double load;
 } harm2_spec;
 
 typedef struct harm2_critical {
@@ -84,6 +92,8 @@ typedef struct harm2_out {
     char engine[128], revision[64], sha256[65], reference[512];
     double cpu_s;                      /* the sweep (text output only) */
     int nmisfire, misfire[E2_MAX_CYL]; /* as the spec */
+    int pgrid, load_given;             /* the pressure grid; the spec's */
+    double load;
 } harm2_out;
 
 int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err *err);

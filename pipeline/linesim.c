@@ -2,7 +2,9 @@
 #include "linesim.h"
 
 #include "base.h"
+#include "trace.h"
 
+#include <errno.h>
 #include <glib.h>
 #include <jansson.h>
 #include <math.h>
@@ -20,6 +22,22 @@ void linesim_spec_default(linesim_spec *sp, const engine2_doc *e)
     sp->run.cycle = e->cycle;
     sp->run.nu = e->four_stroke ? 0.5 : 1.0;
     sp->run.max_harm = (int)floor(e->max_order / sp->run.nu + 0.5);
+    sp->load = NAN;
+}
+
+int linesim_check_misfire(const engine2_doc *e, int n, const int *cyl, tv_err *err)
+{
+    if (n < 0 || n > e->ncyl)
+        return tv_err_set(err, TV_EINPUT, "--misfire: %d cylinders of %d", n, e->ncyl);
+    for (int k = 0; k < n; k++) {
+        if (cyl[k] < 1 || cyl[k] > e->ncyl)
+            return tv_err_set(err, TV_EINPUT, "--misfire: %s has cylinders 1 .. %d (got %d)", e->path,
+                              e->ncyl, cyl[k]);
+        for (int q = 0; q < k; q++)
+            if (cyl[q] == cyl[k])
+                return tv_err_set(err, TV_EINPUT, "--misfire: cylinder %d named twice", cyl[k]);
+    }
+    return 0;
 }
 
 void linesim_model_free(linesim_model *m)
@@ -28,6 +46,7 @@ void linesim_model_free(linesim_model *m)
     if (m->rig != m->sys) linesys_free(m->rig);
     linesys_free(m->sys);
     line_free(m->lm);
+    engine2_case_pressure_clear(&m->cp);
     memset(m, 0, sizeof *m);
 }
 
@@ -42,16 +61,21 @@ int linesim_build(const engine2_doc *e, const linesim_spec *sp, linesim_model *m
     if (e->nthrow > LINESYS_MAX_THROWS)
         return tv_err_set(err, TV_EINPUT, "%s: %d throws, the time-domain model takes %d", e->path,
                           e->nthrow, LINESYS_MAX_THROWS);
-    if ((rc = engine2_peak_at(e, sp->rpm, &m->p_peak, err))) return rc;
+    if ((rc = linesim_check_misfire(e, sp->nmisfire, sp->misfire, err))) return rc;
+    if ((rc = engine2_case_pressure(e, sp->rpm, sp->load, &m->cp, err))) return rc;
+    m->p_peak = m->cp.p_peak;
+    m->p_scale = m->cp.scale;
+    unsigned char fires[E2_MAX_CYL];
+    memset(fires, 1, sizeof fires);
+    for (int k = 0; k < sp->nmisfire; k++) fires[sp->misfire[k] - 1] = 0;
     line_spec ls = engine2_line_spec(e);
-    if ((rc = line_new(&m->lm, &ls, err))) return rc;
+    if ((rc = line_new(&m->lm, &ls, err))) goto fail;
     const line_model *lm = m->lm;
     if (line_elastic_modes(lm) > 0 && (rc = line_modes(m->lm, 1, &m->f1_hz, NULL, err))) goto fail;
     m->omega_ref = sp->omega_ref > 0 ? sp->omega_ref : 2 * M_PI * m->f1_hz;
-    slider_pcurve pc = engine2_pcurve(e);
-    m->p_scale = m->p_peak / slider_pcurve_peak(&pc);
+    const slider_pcurve pc = m->cp.pc;
     const double w = sp->rpm / RPM;
-    /* the mean gas torque (the series' mean, as harm2's) and the ground dampers' at n */
+    /* the mean gas torque of the cylinders that fire (the series' mean, as harm2's) */
     m->nthrow = e->nthrow;
     for (int k = 0; k < e->nthrow; k++) {
         const e2_throw *t = &e->thr[k];
@@ -59,10 +83,14 @@ int linesim_build(const engine2_doc *e, const linesim_spec *sp, linesim_model *m
         rc = crank_throw_series(&t->ct, &pc, 1, e->samples, S, err);
         const double r = lm->speed[t->node];
         for (int c = 0; !rc && c < S->ncyl; c++)
-            m->q_gas_mean += r * (m->p_scale * S->gas0[c] - e->p_crankcase * S->cc0[c]);
+            if (fires[t->cyl[c] - 1]) m->q_gas_mean += r * (m->p_scale * S->gas0[c] - e->p_crankcase * S->cc0[c]);
         g_free(S);
         if (rc) goto fail;
         m->thr[k] = (linesys_throw){.node = t->node, .ct = t->ct, .i_ref = t->ct.i_rot + t->ct.mean_var};
+        for (int c = 0; c < t->ct.ncyl; c++) {
+            m->thr[k].fires[c] = fires[t->cyl[c] - 1];
+            if (!m->thr[k].fires[c]) m->thr[k].misfire = 1;
+        }
     }
     /* the ground dampers act on the vibration (φ̇ − ω̄, linesys.h): no mean drag at n */
     m->q_ground_mean = 0;
@@ -109,12 +137,12 @@ int linesim_run(const engine2_doc *e, const linesim_spec *sp, linesim_out *out, 
     memset(out, 0, sizeof *out);
     out->spec = *sp;
     const double c0 = base_cpu_s();
-    linesim_model m;
-    int rc = linesim_build(e, sp, &m, err);
-    if (rc) return rc;
     snprintf(out->engine, sizeof out->engine, "%s", e->name);
     snprintf(out->revision, sizeof out->revision, "%s", e->revision);
     snprintf(out->sha256, sizeof out->sha256, "%s", e->sha256);
+    linesim_model m;
+    int rc = linesim_build(e, sp, &m, err);
+    if (rc) return rc;
     out->nnode = e->nnode;
     for (int i = 0; i < e->nnode; i++) snprintf(out->node_name[i], LINE_NAME, "%s", e->node[i].name);
     for (int i = 0; i < e->nelem; i++) {
@@ -127,6 +155,7 @@ int linesim_run(const engine2_doc *e, const linesim_spec *sp, linesim_out *out, 
     out->q_gas_mean = m.q_gas_mean, out->q_ground_mean = m.q_ground_mean;
     out->load_coef = m.load_coef, out->load_law = m.load_law;
     out->dof = m.lm->n;
+    out->pgrid = e->pgrid;
     snprintf(out->load_node, sizeof out->load_node, "%s", e->node[m.load_node].name);
     rc = linerun_case(m.sys, m.rig, sp->rpm / RPM, &sp->run, &out->res, err);
     out->cpu_s = base_cpu_s() - c0;
@@ -141,13 +170,26 @@ void linesim_print(FILE *f, const linesim_out *o)
     const linerun_result *r = &o->res;
     const int full = o->spec.kind == LINESYS_FULL;
     fprintf(f, "engine       %s (revision %s, engine/2)\n", o->engine, o->revision);
-    fprintf(f, "method       time domain, %s model (%d DOF), %s, full load (pressure curve scaled "
-               "to the peak-pressure table: %.3f MPa at %.1f rev/min)\n",
-            full ? "full lumped" : "rigid", full ? o->dof : 1,
+    char lf[64];
+    if (isnan(o->spec.load)) snprintf(lf, sizeof lf, "full load");
+    else snprintf(lf, sizeof lf, "load fraction %g", o->spec.load);
+    fprintf(f, "method       time domain, %s model (%d DOF), %s\n", full ? "full lumped" : "rigid",
+            full ? o->dof : 1,
             o->spec.const_inertia ? "throws at their mean inertia + the inertia torque -1/2 I' w^2 "
                                     "(the harmonic model's)"
-                                  : "throw inertia varying with each throw's angle",
-            o->p_peak / 1e6, o->spec.rpm);
+                                  : "throw inertia varying with each throw's angle");
+    if (o->pgrid)
+        fprintf(f, "pressure     %s at %.1f rev/min: bilinear between the pressure grid's measured "
+                   "curves (peak %.3f MPa)\n", lf, o->spec.rpm, o->p_peak / 1e6);
+    else
+        fprintf(f, "pressure     %s: the pressure curve scaled to the peak-pressure table: %.3f MPa at "
+                   "%.1f rev/min\n", lf, o->p_peak / 1e6, o->spec.rpm);
+    if (o->spec.nmisfire) {
+        fprintf(f, "misfire      cylinder");
+        for (int k = 0; k < o->spec.nmisfire; k++) fprintf(f, "%s%d", k ? ", " : " ", o->spec.misfire[k]);
+        fprintf(f, ": gas torque (p - p_crankcase) A s' left out, inertia torque kept (the bounding "
+                   "case, as harmonic --misfire)\n");
+    }
     fprintf(f, "damping      viscous dampers of the file; loss factors as viscous c = eta k / w_ref, "
                "w_ref = %.2f rad/s (%.2f Hz%s): structural damping has no exact time-domain form\n",
             o->omega_ref, o->omega_ref / (2 * M_PI), o->spec.omega_ref > 0 ? ", given" : ", the fundamental");
@@ -196,11 +238,12 @@ void linesim_print(FILE *f, const linesim_out *o)
             o->cpu_s);
 }
 
-int linesim_print_json(FILE *f, const linesim_out *o, tv_err *err)
+static json_t *to_json(const linesim_out *o)
 {
     static const char *const kinds[] = {"shaft", "coupling", "gear", "damper"};
     const linerun_result *r = &o->res;
     json_t *j = json_object();
+    json_object_set_new(j, "status", json_string("ok"));
     json_object_set_new(j, "method", json_string("time-domain"));
     json_object_set_new(j, "schema", json_string("engine/2"));
     json_object_set_new(j, "engine", json_string(o->engine));
@@ -211,7 +254,14 @@ int linesim_print_json(FILE *f, const linesim_out *o, tv_err *err)
     json_object_set_new(j, "constant_inertia", json_boolean(o->spec.const_inertia));
     json_object_set_new(j, "rpm_requested", json_real(o->spec.rpm));
     json_object_set_new(j, "rpm_mean", json_real(r->omega_mean * RPM));
+    json_object_set_new(j, "pressure", json_string(o->pgrid ? "grid" : "curve"));
+    json_object_set_new(j, "load_fraction", isnan(o->spec.load) ? json_null() : json_real(o->spec.load));
     json_object_set_new(j, "peak_pressure_mpa", json_real(o->p_peak / 1e6));
+    if (o->spec.nmisfire) { /* absent when every cylinder fires */
+        json_t *mf = json_array();
+        for (int k = 0; k < o->spec.nmisfire; k++) json_array_append_new(mf, json_integer(o->spec.misfire[k]));
+        json_object_set_new(j, "misfire", mf);
+    }
     json_object_set_new(j, "f1_hz", json_real(o->f1_hz));
     json_object_set_new(j, "loss_factor_omega_ref_rad_s", json_real(o->omega_ref));
     json_object_set_new(j, "loss_factor_model", json_string("viscous c = eta k / omega_ref"));
@@ -246,8 +296,90 @@ int linesim_print_json(FILE *f, const linesim_out *o, tv_err *err)
                                                r->node[i].fluct * RPM, "min_rpm", r->node[i].min * RPM,
                                                "max_rpm", r->node[i].max * RPM));
     json_object_set_new(j, "nodes", nodes);
-    int rc = json_dumpf(j, f, JSON_INDENT(1) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12));
+    return j;
+}
+
+#define LINESIM_JSON_FLAGS (JSON_INDENT(1) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12))
+
+int linesim_print_json(FILE *f, const linesim_out *o, tv_err *err)
+{
+    json_t *j = to_json(o);
+    int rc = json_dumpf(j, f, LINESIM_JSON_FLAGS);
     json_decref(j);
     if (rc || fputc('\n', f) == EOF) return tv_err_set(err, TV_EIO, "simulate: cannot write the JSON");
     return 0;
+}
+
+/* the trace's columns (linesim.h): views into o->res.rec, copied per column */
+static int write_trace(const char *path, const linesim_out *o, tv_err *err)
+{
+    const linerun_result *r = &o->res;
+    const long n = r->nrec;
+    const int ne = r->nelem, nn = r->nnode, rw = r->rec_width;
+    if (!r->rec || n < 1 || rw != 2 + ne + nn)
+        return tv_err_set(err, TV_EINTERNAL, "%s: the case has no recorded samples", path);
+    if (n > TRACE_MAX_LENGTH) return tv_err_set(err, TV_EINTERNAL, "%s: %ld samples", path, n);
+    const int ncol = 2 + nn + ne;
+    double *v = g_new(double, (size_t)ncol * (size_t)n);
+    trace_column *col = g_new0(trace_column, ncol);
+    char **names = g_new0(char *, ncol + 1);
+    int c = 0;
+    for (int k = 0; k < rw; k++) {
+        /* the record's order is t, φ, elements, nodes; the trace's t, φ, nodes, elements */
+        int src = k < 2 ? k : k < 2 + nn ? 2 + ne + (k - 2) : 2 + (k - 2 - nn);
+        if (k >= 2 + nn && o->elem_kind[k - 2 - nn] == LINE_GEAR) continue;
+        double *dst = &v[(size_t)c * (size_t)n];
+        for (long i = 0; i < n; i++) dst[i] = r->rec[i * rw + src];
+        if (k == 0) names[c] = g_strdup("t_s");
+        else if (k == 1) names[c] = g_strdup("phi_ref_rad");
+        else if (k < 2 + nn) names[c] = g_strdup_printf("speed_rad_s:%s", o->node_name[k - 2]);
+        else names[c] = g_strdup_printf("torque_nm:%s", o->elem_name[k - 2 - nn]);
+        col[c] = (trace_column){.name = names[c],
+                                .unit = k == 0 ? "s" : k == 1 ? "rad" : k < 2 + nn ? "rad/s" : "N m",
+                                .type = k == 0 ? TRACE_F64 : TRACE_F32, .v = dst};
+        c++;
+    }
+    const trace_series ser = {.name = "samples", .n = (int)n, .ncol = c, .col = col};
+    int rc = trace_write(path, &ser, 1, err);
+    g_strfreev(names);
+    g_free(col);
+    g_free(v);
+    return rc;
+}
+
+int linesim_write_out(const char *dir, const linesim_out *o, int ran, const char *reason,
+                      tv_err *err)
+{
+    if (g_mkdir_with_parents(dir, 0755))
+        return tv_err_set(err, TV_EIO, "cannot create %s: %s", dir, g_strerror(errno));
+    char *rp = g_build_filename(dir, "result.json", NULL), *tp = g_build_filename(dir, "trace.bin", NULL);
+    json_t *j;
+    if (ran) {
+        j = to_json(o);
+    } else {
+        j = json_object();
+        json_object_set_new(j, "status", json_string("failed"));
+        json_object_set_new(j, "reason", json_string(reason ? reason : ""));
+        json_object_set_new(j, "method", json_string("time-domain"));
+        json_object_set_new(j, "schema", json_string("engine/2"));
+        json_object_set_new(j, "engine", json_string(o->engine));
+        json_object_set_new(j, "revision", json_string(o->revision));
+        json_object_set_new(j, "engine_sha256", json_string(o->sha256));
+        json_object_set_new(j, "rpm_requested", json_real(o->spec.rpm));
+        json_object_set_new(j, "load_fraction", isnan(o->spec.load) ? json_null() : json_real(o->spec.load));
+    }
+    char *txt = json_dumps(j, LINESIM_JSON_FLAGS);
+    json_decref(j);
+    int rc = txt ? 0 : tv_err_set(err, TV_ENOMEM, "cannot format %s", rp);
+    if (!rc) {
+        size_t len = strlen(txt);
+        char *t2 = g_strdup_printf("%s\n", txt);
+        rc = base_write_atomic(rp, t2, len + 1, 0, err);
+        g_free(t2);
+    }
+    if (!rc && ran) rc = write_trace(tp, o, err);
+    free(txt);
+    g_free(rp);
+    g_free(tp);
+    return rc;
 }

@@ -3,8 +3,12 @@
  * motion (linesys.h: varying throw inertia, gas and inertia torques, the load) and integrates them
  * to steady state (linerun.h).
  *
- * The case at mean speed n (rev/min), full load like harm2.h: the pressure curve scaled so that its
- * peak equals the peak-pressure table at n.  Choices it makes, each printed with the result:
+ * The case at mean speed n (rev/min) and load fraction L (engine2_cfg.h "pressure"): the single
+ * curve scaled so that its peak equals the peak-pressure table at n (full load, L = 1 or not
+ * given), or the grid's curves bilinear at (n, L) (L required); engine2_case_pressure.  Cylinders
+ * may misfire (a set: their gas torque (p − p_cc)·A·a left out, their inertia torque kept — the
+ * harmonic model's misfire, crank.h; the load then balances the mean gas torque of the cylinders
+ * that fire).  Choices it makes, each printed with the result:
  *   - the loss factor: c = η·k/ω_ref per element, ω_ref the fundamental (throws at their mean
  *     inertia) unless given: structural damping has no exact time-domain form; at ω_ref the
  *     viscous equivalent dissipates the same energy per cycle, above it more, below it less;
@@ -35,6 +39,9 @@ typedef struct linesim_spec {
     int const_inertia;      /* 1: M at the mean throw inertia (harm2's linear model) */
     double omega_ref;       /* rad/s for the loss factor; <= 0: the fundamental */
     linerun_opts run;       /* linerun_opts_default + the engine's cycle (linesim_spec_default) */
+    double load;            /* load fraction; NaN (the default): not given */
+    int nmisfire;           /* cylinders that misfire (0: none) */
+    int misfire[E2_MAX_CYL];/* their numbers 1..ncyl, each once */
 } linesim_spec;
 
 void linesim_spec_default(linesim_spec *sp, const engine2_doc *e);
@@ -46,7 +53,8 @@ typedef struct linesim_model {
     int nthrow;
     linesys_throw thr[LINESYS_MAX_THROWS];
     double f1_hz, omega_ref;
-    double p_peak, p_scale;     /* Pa; peak / the curve's peak */
+    e2_case_pressure cp;        /* the case's pressure curve (linesys views cp.pc) */
+    double p_peak, p_scale;     /* Pa; the factor on cp.pc */
     double q_gas_mean;          /* mean gas torque at the reference speed, N·m (referred) */
     double q_ground_mean;       /* mean torque of the ground dampers at n, N·m (referred) */
     double load_coef;           /* the balancing coefficient (quadratic N·m·s², linear N·m·s) */
@@ -55,6 +63,8 @@ typedef struct linesim_model {
 
 /* Build the case's models (gas on, inertia torque on, viscous on) */
 int linesim_build(const engine2_doc *e, const linesim_spec *sp, linesim_model *m, tv_err *err);
+/* TV_EINPUT unless each misfire is a cylinder 1..ncyl of e, named once */
+int linesim_check_misfire(const engine2_doc *e, int n, const int *cyl, tv_err *err);
 void linesim_model_free(linesim_model *m);
 
 typedef struct linesim_out {
@@ -68,6 +78,7 @@ typedef struct linesim_out {
     double f1_hz, omega_ref, p_peak, q_gas_mean, q_ground_mean, load_coef;
     char load_node[LINE_NAME];
     int load_law, dof;
+    int pgrid;                     /* the pressure: 0 the single curve scaled, 1 the grid */
     linerun_result res;
     double cpu_s;                  /* text output only */
 } linesim_out;
@@ -77,5 +88,18 @@ void linesim_out_clear(linesim_out *o);
 
 void linesim_print(FILE *f, const linesim_out *o);
 int linesim_print_json(FILE *f, const linesim_out *o, tv_err *err);
+
+/* `simulate --out DIR` of an engine/2 case: DIR/result.json (linesim_print_json's JSON; a case
+ * that did not run (ran 0): {"status": "failed", "reason": why, "engine", ...}) and, when it ran,
+ * DIR/trace.bin (trace.h), DIR created with its parents, each file atomically (base.h).  The
+ * trace's one series "samples" holds the recorded samples of linerun_result.rec:
+ *   t_s (s, f64), phi_ref_rad (the reference node's angle, rad, f32),
+ *   speed_rad_s:NODE  (each node's physical speed, rad/s, f32, in the file's node order),
+ *   torque_nm:ELEMENT (each shaft, coupling and damper's torque at its own speed, N·m, f32, in
+ *                      the file's element order; gears carry no torque of their own: absent)
+ * — float32 within 6e-8 relative of the simulated doubles (simcase.h says why that is enough);
+ * the result's numbers stay in result.json at full precision.  TV_EIO naming the file. */
+int linesim_write_out(const char *dir, const linesim_out *o, int ran, const char *reason,
+                      tv_err *err);
 
 #endif

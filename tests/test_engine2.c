@@ -417,13 +417,13 @@ static void test_harmonic_cli(void **state)
     free(out);
     free(er);
     assert_int_equal(tvt_run_tvcert(&out, &er, "harmonic", REF, "--rpm", "1000:2000:25", "--pitch", "6", NULL), 2);
-    assert_contains(er, "an engine/2 file takes only --rpm, --orders, --json, --csv and --misfire");
+    assert_contains(er, "an engine/2 file takes only --rpm, --orders, --json, --csv, --misfire and --load-fraction");
     free(out);
     free(er);    /* a load table means a throttle: the in-line six runs at full load only */
     assert_int_equal(tvt_run_tvcert(&out, &er, "harmonic", REF, "--rpm", "1000:2000:25", "--load",
                                     "cases/engines/inline6-diesel/peak-pressure.csv", NULL),
                      2);
-    assert_contains(er, "an engine/2 file takes only --rpm, --orders, --json, --csv and --misfire");
+    assert_contains(er, "an engine/2 file takes only --rpm, --orders, --json, --csv, --misfire and --load-fraction");
     free(out);
     free(er);
 }
