@@ -189,6 +189,10 @@ typedef struct e2_pmix {
     int n;
     int idx[4];
     double w[4];
+    /* the grid form's cell: corners (n₀,L₀), (n₁,L₀), (n₀,L₁), (n₁,L₁) and t, u (a grid with one
+     * speed or one load: the corners repeat, t or u 0) */
+    int corner[4];
+    double t, u;
 } e2_pmix;
 /* load: the load fraction, NaN when the case gives none.  TV_EINPUT: the single form with a load
  * other than 1 (it is one full-load curve), the grid form without a load, a point outside the
@@ -197,7 +201,10 @@ int engine2_pressure_mix(const engine2_doc *e, double rpm, double load, e2_pmix 
 
 /* The case's pressure curve: pc·scale is the pressure.  The single form: the file's curve,
  * scale = peak(n)/curve's peak; the grid form: the combined curve resampled on the union of its
- * curves' angles (own arrays), scale 1.  p_peak = scale × pc's largest sample (exact: linear). */
+ * curves' angles (own arrays), scale 1, each value in the difference form
+ *   p₀₀ + t (p₁₀ − p₀₀) + u (p₀₁ − p₀₀) + t u (p₁₁ − p₁₀ − p₀₁ + p₀₀)
+ * (the same bilinear rule; exact where the corners agree: a constant grid is its curve to the
+ * bit).  p_peak = scale × pc's largest sample (exact: linear). */
 typedef struct e2_case_pressure {
     slider_pcurve pc;
     double scale, p_peak;   /* −, Pa */

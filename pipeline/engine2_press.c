@@ -485,8 +485,11 @@ int engine2_pressure_mix(const engine2_doc *e, double rpm, double load, e2_pmix 
     const int js = e->ngs > 1 ? is + 1 : is, jl = e->ngl > 1 ? il + 1 : il;
     const int idx[4] = {is * e->ngl + il, js * e->ngl + il, is * e->ngl + jl, js * e->ngl + jl};
     const double w[4] = {(1 - t) * (1 - u), t * (1 - u), (1 - t) * u, t * u};
-    for (int k = 0; k < 4; k++)
+    for (int k = 0; k < 4; k++) {
+        mix->corner[k] = idx[k];
         if (w[k] != 0) mix->idx[mix->n] = idx[k], mix->w[mix->n++] = w[k];
+    }
+    mix->t = t, mix->u = u;
     return 0;
 }
 
@@ -546,10 +549,15 @@ int engine2_case_pressure(const engine2_doc *e, double rpm, double load, e2_case
     for (int i = 0; i < m; i++)
         if (u == 0 || a[i] != a[u - 1]) a[u++] = a[i];
     double *p = a + u; /* the pressures after the u angles (2 tot >= 2 u) */
+    const double t = cp->mix.t, w = cp->mix.u;
+    const e2_curve *c00 = &e->grid[cp->mix.corner[0]], *c10 = &e->grid[cp->mix.corner[1]],
+                   *c01 = &e->grid[cp->mix.corner[2]], *c11 = &e->grid[cp->mix.corner[3]];
     for (int i = 0; i < u; i++) {
-        double s = 0;
-        for (int k = 0; k < cp->mix.n; k++) s += cp->mix.w[k] * curve_at(&e->grid[cp->mix.idx[k]], a[i]);
-        p[i] = s;
+        const double p00 = curve_at(c00, a[i]);
+        /* a zero weight's corner is not read: at a grid point the value is that curve's sample */
+        const double p10 = t != 0 ? curve_at(c10, a[i]) : p00, p01 = w != 0 ? curve_at(c01, a[i]) : p00;
+        const double p11 = t != 0 && w != 0 ? curve_at(c11, a[i]) : p10 + p01 - p00;
+        p[i] = p00 + t * (p10 - p00) + w * (p01 - p00) + t * w * (p11 - p10 - p01 + p00);
     }
     cp->own = a;
     cp->pc = (slider_pcurve){.n = u, .angle = a, .p = p, .cycle = e->cycle, .fire = e->fire_curve};
