@@ -16,7 +16,14 @@ void linesys_throw_eval(const linesys_throw *t, double theta, double *I, double 
 double linesys_throw_gas(const linesys_throw *t, const slider_pcurve *pc, double scale,
                          double p_cc, double theta)
 {
-    return crank_gas_torque(&t->ct, pc, scale, p_cc, t->misfire ? t->fires : NULL, theta);
+    if (!t->misfire) return crank_gas_torque(&t->ct, pc, scale, p_cc, NULL, theta);
+    double q = crank_gas_torque(&t->ct, pc, scale, p_cc, t->fires, theta);
+    if (t->motoring) {
+        unsigned char mis[CRANK_MAX_CYL];
+        for (int c = 0; c < t->ct.ncyl; c++) mis[c] = !t->fires[c];
+        q += crank_gas_torque(&t->ct, t->motoring, 1.0, p_cc, mis, theta);
+    }
+    return q;
 }
 
 void linesys_free(linesys *s)
@@ -100,6 +107,10 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
         if (sp->thr[k].node < 0 || sp->thr[k].node >= lm->nnode)
             return tv_err_set(err, TV_EINPUT, "line model: throw %d on node %d, out of range", k + 1,
                               sp->thr[k].node);
+        if (sp->thr[k].misfire && sp->thr[k].motoring && slider_pcurve_check(sp->thr[k].motoring, err)) {
+            tv_err_prefix(err, "throw %d: motoring ", k + 1);
+            return TV_EINPUT;
+        }
         crank_throw ct = sp->thr[k].ct; /* a prepared throw stays as it is: this only checks it */
         if (crank_prepare(&ct, err)) {
             tv_err_prefix(err, "throw %d: ", k + 1);

@@ -55,14 +55,17 @@ enum linesys_law { LINESYS_LOAD_NONE = 0, LINESYS_LOAD_QUADRATIC, LINESYS_LOAD_L
 /* One throw on the line: its node, its cylinders (crank.h, prepared: their geometry, bank and
  * firing angles; ct.i_rot the constant part), and its reference inertia inside M₀ (kg·m², at the
  * node's own speed: I_rot + ⟨I − I_rot⟩ for the published node inertia).  misfire 1: fires[c] = 0
- * for each misfiring cylinder c of the throw, whose gas torque (p − p_cc)·A·a is left out (crank.h,
- * as the harmonic model); misfire 0 (a zeroed struct): every cylinder fires, fires unused. */
+ * for each misfiring cylinder c of the throw, whose pressure is the motoring curve (unscaled:
+ * (p_m(θ − fire_c) − p_cc)·A·a) when one is given, else none at all (its gas torque left out,
+ * crank.h's bounding case, as the harmonic model); misfire 0 (a zeroed struct): every cylinder
+ * fires, fires and motoring unused. */
 typedef struct linesys_throw {
     int node;
     crank_throw ct;
     double i_ref;
     int misfire;
     unsigned char fires[CRANK_MAX_CYL];
+    const slider_pcurve *motoring;   /* viewed (must outlive the model), NULL: none */
 } linesys_throw;
 
 typedef struct linesys_spec {
@@ -134,7 +137,8 @@ int linesys_rhs(double t, const double *y, double *dydt, void *params);
 
 /* The throw adapter — the one place that asks a throw of any kind: at the engine angle θ of its
  * node the inertia I(θ), I′(θ) (kg·m², at the node's speed; either pointer may be NULL), and the
- * gas torque of its firing cylinders Σ_c (scale·p(θ − fire_c) − p_cc)·A_c·a_c(θ) (N·m). */
+ * gas torque of its cylinders Σ_c (scale·p(θ − fire_c) − p_cc)·A_c·a_c(θ) (N·m), a misfiring
+ * cylinder's with its motoring curve p_m and scale 1, or 0 without one (linesys_throw). */
 void linesys_throw_eval(const linesys_throw *t, double theta, double *I, double *dI);
 double linesys_throw_gas(const linesys_throw *t, const slider_pcurve *pc, double scale,
                          double p_cc, double theta);

@@ -70,6 +70,12 @@
  *       combined curve is resampled on the union of the four curves' angles, which is exact (a
  *       sum of piecewise-linear curves is linear between the union's points).  A case outside the
  *       grid's speeds or loads is an error naming the grid: measured curves are not extrapolated.
+ *     motoring?      (either form) `crank_angle_deg,pressure_mpa`: the cylinder pressure of a motored
+ *                    cycle (compression and expansion of the charge, no combustion), absolute, the
+ *                    same firing TDC: the pressure of a misfiring cylinder (`--misfire`), used as
+ *                    given at every speed and load (a motored cylinder's pressure depends little on
+ *                    them; the file's curve is the source to name).  Without it a misfiring
+ *                    cylinder has no gas torque at all, p = p_crankcase (the bounding case, crank.h).
  *     All CSV paths relative to the engine file; every CSV error at file:line:column of the CSV:
  *     a bad header or row, a non-finite number, angles not strictly increasing, a curve not from 0
  *     to the cycle's end (at its first or last row), a negative pressure, no positive peak.
@@ -157,6 +163,7 @@ typedef struct engine2_doc {
     int ngs, ngl;                       /* the grid's speeds and loads (each >= 1) */
     double grid_rpm[E2_MAX_GRID], grid_load[E2_MAX_GRID]; /* strictly increasing */
     e2_curve *grid;                     /* [ngs × ngl], speed-major: grid[is·ngl + il] */
+    e2_curve motoring;                  /* pressure.motoring; n = 0 when not given */
     double p_crankcase;                 /* Pa */
     double max_order;                   /* the series' last order */
     int samples;                        /* per cycle */
@@ -177,6 +184,9 @@ slider_pcurve engine2_pcurve(const engine2_doc *e);
 /* The peak pressure of the single form's table at rpm (Pa): TV_EINPUT outside the table, naming
  * the file (the grid form: TV_EINPUT) */
 int engine2_peak_at(const engine2_doc *e, double rpm, double *p, tv_err *err);
+
+/* The motoring curve's view: 1 when the file gives one (pc set), else 0 */
+int engine2_motoring(const engine2_doc *e, slider_pcurve *pc);
 
 /* The file's curves: 1 (the single form) or ngs × ngl; curve i's view */
 int engine2_ncurves(const engine2_doc *e);

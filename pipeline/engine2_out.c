@@ -286,6 +286,12 @@ int e2_check_print(FILE *f, const engine2_doc *e, tv_err *err)
                 e->peak_path, e->npeak, e->peak_rpm[0], e->peak_rpm[e->npeak - 1], lo / 1e6, hi / 1e6,
                 e->peak_sha256);
     }
+    slider_pcurve mc;
+    if (engine2_motoring(e, &mc))
+        fprintf(f, "motoring curve (a misfiring cylinder's pressure): %s, %d points, peak %.4g MPa\n  "
+                   "sha256 %s\n", e->motoring.path, mc.n, slider_pcurve_peak(&mc) / 1e6, e->motoring.sha256);
+    else
+        fprintf(f, "motoring curve: none (a misfiring cylinder has no gas torque: the bounding case)\n");
     fprintf(f, "excitation: orders %g .. %g, %d samples per cycle\n", e->four_stroke ? 0.5 : 1.0,
             e->max_order, e->samples);
     fprintf(f, "sections (torque reported):");

@@ -31,6 +31,9 @@ void e2_pressure_free(engine2_doc *e)
         g_free(e->grid[i].p);
     }
     g_free(e->grid);
+    g_free(e->motoring.path);
+    g_free(e->motoring.angle);
+    g_free(e->motoring.p);
 }
 
 /* ---- the CSV files: a header naming both columns with their units, then number pairs ---- */
@@ -409,10 +412,24 @@ void e2_load_pressure(cfg_doc *d, cfg_node *root, engine2_doc *e)
         if (!fn) cfg_errorf(d, pr, P, "needs firing_tdc_deg, the curve's angle of firing TDC");
         load_single(d, pr, e);
     }
+    if (cfg_get(d, pr, "motoring") && read_curve(d, pr, P, "motoring", e, &e->motoring)) {
+        g_free(e->motoring.angle);
+        g_free(e->motoring.p);
+        e->motoring.angle = e->motoring.p = NULL;
+        e->motoring.n = 0;
+    }
     cfg_finish_map(d, pr, P);
 }
 
 /* ---- the pressure of an operating point ---- */
+
+int engine2_motoring(const engine2_doc *e, slider_pcurve *pc)
+{
+    if (e->motoring.n < 2) return 0;
+    *pc = (slider_pcurve){.n = e->motoring.n, .angle = e->motoring.angle, .p = e->motoring.p,
+                          .cycle = e->cycle, .fire = e->fire_curve};
+    return 1;
+}
 
 slider_pcurve engine2_curve_view(const engine2_doc *e, int i)
 {

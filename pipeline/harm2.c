@@ -28,6 +28,7 @@ typedef struct ctx {
     double load;         /* the load fraction, NaN: not given */
     int ncurve;          /* the file's pressure curves (engine2_ncurves) */
     crank_series *ser;   /* [ncurve × nthrow]: curve i, throw j at i·nthrow + j */
+    crank_series *mser;  /* [nthrow] of the motoring curve (a misfiring cylinder's), or NULL */
     unsigned char fires[E2_MAX_CYL]; /* 0: the cylinder misfires (no gas torque) */
     double *F, *x;       /* [2n] */
     int *m;              /* harmonics 1..nh */
@@ -38,6 +39,7 @@ static void ctx_free(ctx *c)
     line_free(c->lm);
     harm_work_free(c->hw);
     g_free(c->ser);
+    g_free(c->mser);
     g_free(c->F);
     g_free(c->x);
     g_free(c->m);
@@ -73,6 +75,13 @@ static int ctx_init(ctx *c, const engine2_doc *e, const harm2_spec *hs, double m
                                          &c->ser[(size_t)i * (size_t)e->nthrow + (size_t)j], err)))
                 tv_err_prefix(err, "throw %d: ", j + 1);
     }
+    slider_pcurve mc;
+    if (!rc && hs->nmisfire && engine2_motoring(e, &mc)) {
+        c->mser = g_new(crank_series, e->nthrow);
+        for (int j = 0; j < e->nthrow && !rc; j++)
+            if ((rc = crank_throw_series(&e->thr[j].ct, &mc, c->nh, e->samples, &c->mser[j], err)))
+                tv_err_prefix(err, "throw %d: motoring curve: ", j + 1);
+    }
     return rc;
 }
 
@@ -99,6 +108,8 @@ static int solve_harmonic(ctx *c, double rpm, int k, tv_err *err)
                     for (int m = 1; m < mix.n; m++)
                         g += mix.w[m] * c->ser[(size_t)mix.idx[m] * (size_t)e->nthrow + (size_t)j].gas[cy][q];
                     X += g - e->p_crankcase * S->cc[cy][q];
+                } else if (c->mser) {
+                    X += c->mser[j].gas[cy][q] - e->p_crankcase * S->cc[cy][q];
                 }
             c->F[2 * d + p] += r * X;
         }
@@ -287,6 +298,7 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
     if ((rc = ctx_init(&c, e, hs, max_order, err))) goto done;
     out->nmisfire = hs->nmisfire;
     out->pgrid = e->pgrid;
+    out->motoring = c.mser != NULL;
     out->load_given = hs->load_given;
     out->load = hs->load;
     for (int k = 0; k < hs->nmisfire; k++) out->misfire[k] = hs->misfire[k];
@@ -362,7 +374,9 @@ void harm2_print(FILE *f, const harm2_out *o)
     if (o->nmisfire) {
         fprintf(f, "misfire      cylinder");
         for (int k = 0; k < o->nmisfire; k++) fprintf(f, "%s%d", k ? ", " : " ", o->misfire[k]);
-        fprintf(f, ": its gas torque (p - p_cc) A s' left out, its inertia torque kept\n");
+        fprintf(f, o->motoring ? ": its pressure the file's motoring curve (no combustion), its "
+                                 "inertia torque kept\n"
+                               : ": its gas torque (p - p_cc) A s' left out, its inertia torque kept\n");
     }
     fprintf(f, "natural Hz  ");
     for (int q = 0; q < o->nmodes; q++) fprintf(f, " %.2f", o->f_hz[q]);
@@ -437,6 +451,7 @@ int harm2_print_json(FILE *f, const harm2_out *o, tv_err *err)
         json_t *mf = json_array();
         for (int k = 0; k < o->nmisfire; k++) json_array_append_new(mf, json_integer(o->misfire[k]));
         json_object_set_new(j, "misfire", mf);
+        json_object_set_new(j, "misfire_pressure", json_string(o->motoring ? "motoring curve" : "none"));
     }
     json_object_set_new(j, "rpm", jarr(o->rpm, o->nrpm, 1));
     json_object_set_new(j, "throttle", jfill(o->nrpm, o->load_given ? o->load : 1.0));

@@ -8,6 +8,8 @@
  * Σ_k w_k gas_k (engine2_pressure_mix: the single curve's w = peak/curve peak).  Per throw j
  * (firing at φ_j) and harmonic m of the base order ν (½ four-stroke), the torque on its node is
  *   X_j,m = Σ_k w_k gas_k,j,m − p_cc · cc_j,m + ω̄² · in_j,m          (crank_throw_series)
+ * summed over the cylinders that fire; a misfiring cylinder's gas part is the motoring curve's
+ * series (weight 1) when the file gives one (engine2_cfg.h), else none (its inertia stays).
  * — gas torque (p − p_cc) A s′ and reciprocating-inertia torque −½ I′ ω̄², the throw inertia at its
  * mean (the published node inertia) in M.  Each harmonic is one complex solve (models/harmonic.h)
  *   (K − ω²M + iωC + iD) x = F,  ω = m ν ω̄,
@@ -32,7 +34,7 @@
  *    "beta_s": null, "f1_hz", "natural_frequencies_hz": [...], "constant_inertia": true,
  *    "throttle_mode": "full-load" ("load-fraction" when one is given), "pressure": "grid" (only
  *    for a grid), "load_fraction" (only when given), "misfire": [cylinder numbers] (only when some
- *    misfire), "rpm": [...], "throttle": [1 ... (the load fraction when given)],
+ *    misfire), "misfire_pressure": "motoring curve" | "none" (with "misfire"), "rpm": [...], "throttle": [1 ... (the load fraction when given)],
  *    "peak_pressure_mpa": [...], "orders": [...],
  *    "sections": [{"name", "kind", "from", "to", "stress_per_nm_mpa" (null: not given by geometry),
  *                  "vibratory_torque_nm", "torque_sum_nm", "shear_mpa_alt", "shear_mpa_sum",
@@ -93,6 +95,7 @@ typedef struct harm2_out {
     double cpu_s;                      /* the sweep (text output only) */
     int nmisfire, misfire[E2_MAX_CYL]; /* as the spec */
     int pgrid, load_given;             /* the pressure grid; the spec's */
+    int motoring;                      /* a misfiring cylinder's pressure: the motoring curve */
     double load;
 } harm2_out;
 

@@ -77,16 +77,23 @@ int linesim_build(const engine2_doc *e, const linesim_spec *sp, linesim_model *m
     const double w = sp->rpm / RPM;
     /* the mean gas torque of the cylinders that fire (the series' mean, as harm2's) */
     m->nthrow = e->nthrow;
+    m->has_motoring = engine2_motoring(e, &m->motoring);
     for (int k = 0; k < e->nthrow; k++) {
         const e2_throw *t = &e->thr[k];
-        crank_series *S = g_new(crank_series, 1);
+        crank_series *S = g_new(crank_series, 2);
         rc = crank_throw_series(&t->ct, &pc, 1, e->samples, S, err);
+        if (!rc && m->has_motoring && sp->nmisfire)
+            rc = crank_throw_series(&t->ct, &m->motoring, 1, e->samples, S + 1, err);
         const double r = lm->speed[t->node];
         for (int c = 0; !rc && c < S->ncyl; c++)
-            if (fires[t->cyl[c] - 1]) m->q_gas_mean += r * (m->p_scale * S->gas0[c] - e->p_crankcase * S->cc0[c]);
+            if (fires[t->cyl[c] - 1])
+                m->q_gas_mean += r * (m->p_scale * S->gas0[c] - e->p_crankcase * S->cc0[c]);
+            else if (m->has_motoring)
+                m->q_gas_mean += r * (S[1].gas0[c] - e->p_crankcase * S[1].cc0[c]);
         g_free(S);
         if (rc) goto fail;
-        m->thr[k] = (linesys_throw){.node = t->node, .ct = t->ct, .i_ref = t->ct.i_rot + t->ct.mean_var};
+        m->thr[k] = (linesys_throw){.node = t->node, .ct = t->ct, .i_ref = t->ct.i_rot + t->ct.mean_var,
+                                    .motoring = m->has_motoring ? &m->motoring : NULL};
         for (int c = 0; c < t->ct.ncyl; c++) {
             m->thr[k].fires[c] = fires[t->cyl[c] - 1];
             if (!m->thr[k].fires[c]) m->thr[k].misfire = 1;
@@ -156,6 +163,7 @@ int linesim_run(const engine2_doc *e, const linesim_spec *sp, linesim_out *out, 
     out->load_coef = m.load_coef, out->load_law = m.load_law;
     out->dof = m.lm->n;
     out->pgrid = e->pgrid;
+    out->motoring = m.has_motoring;
     snprintf(out->load_node, sizeof out->load_node, "%s", e->node[m.load_node].name);
     rc = linerun_case(m.sys, m.rig, sp->rpm / RPM, &sp->run, &out->res, err);
     out->cpu_s = base_cpu_s() - c0;
@@ -187,8 +195,12 @@ void linesim_print(FILE *f, const linesim_out *o)
     if (o->spec.nmisfire) {
         fprintf(f, "misfire      cylinder");
         for (int k = 0; k < o->spec.nmisfire; k++) fprintf(f, "%s%d", k ? ", " : " ", o->spec.misfire[k]);
-        fprintf(f, ": gas torque (p - p_crankcase) A s' left out, inertia torque kept (the bounding "
-                   "case, as harmonic --misfire)\n");
+        if (o->motoring)
+            fprintf(f, ": its pressure the file's motoring curve (compression and expansion, no "
+                       "combustion), inertia torque kept (as harmonic --misfire)\n");
+        else
+            fprintf(f, ": gas torque (p - p_crankcase) A s' left out, inertia torque kept (the "
+                       "bounding case without a motoring curve, as harmonic --misfire)\n");
     }
     fprintf(f, "damping      viscous dampers of the file; loss factors as viscous c = eta k / w_ref, "
                "w_ref = %.2f rad/s (%.2f Hz%s): structural damping has no exact time-domain form\n",
@@ -261,6 +273,7 @@ static json_t *to_json(const linesim_out *o)
         json_t *mf = json_array();
         for (int k = 0; k < o->spec.nmisfire; k++) json_array_append_new(mf, json_integer(o->spec.misfire[k]));
         json_object_set_new(j, "misfire", mf);
+        json_object_set_new(j, "misfire_pressure", json_string(o->motoring ? "motoring curve" : "none"));
     }
     json_object_set_new(j, "f1_hz", json_real(o->f1_hz));
     json_object_set_new(j, "loss_factor_omega_ref_rad_s", json_real(o->omega_ref));

@@ -6,9 +6,9 @@
  * The case at mean speed n (rev/min) and load fraction L (engine2_cfg.h "pressure"): the single
  * curve scaled so that its peak equals the peak-pressure table at n (full load, L = 1 or not
  * given), or the grid's curves bilinear at (n, L) (L required); engine2_case_pressure.  Cylinders
- * may misfire (a set: their gas torque (p − p_cc)·A·a left out, their inertia torque kept — the
- * harmonic model's misfire, crank.h; the load then balances the mean gas torque of the cylinders
- * that fire).  Choices it makes, each printed with the result:
+ * may misfire (a set: their pressure the file's motoring curve, or without one their gas torque
+ * (p − p_cc)·A·a left out; their inertia torque kept — the harmonic model's misfire; the load then
+ * balances the mean gas torque of the engine as it runs).  Choices it makes, each printed with the result:
  *   - the loss factor: c = η·k/ω_ref per element, ω_ref the fundamental (throws at their mean
  *     inertia) unless given: structural damping has no exact time-domain form; at ω_ref the
  *     viscous equivalent dissipates the same energy per cycle, above it more, below it less;
@@ -54,6 +54,8 @@ typedef struct linesim_model {
     linesys_throw thr[LINESYS_MAX_THROWS];
     double f1_hz, omega_ref;
     e2_case_pressure cp;        /* the case's pressure curve (linesys views cp.pc) */
+    int has_motoring;           /* the file's motoring curve (a misfiring cylinder's pressure) */
+    slider_pcurve motoring;     /* its view (the throws point here) */
     double p_peak, p_scale;     /* Pa; the factor on cp.pc */
     double q_gas_mean;          /* mean gas torque at the reference speed, N·m (referred) */
     double q_ground_mean;       /* mean torque of the ground dampers at n, N·m (referred) */
@@ -61,7 +63,8 @@ typedef struct linesim_model {
     int load_node, load_law;
 } linesim_model;
 
-/* Build the case's models (gas on, inertia torque on, viscous on) */
+/* Build the case's models (gas on, inertia torque on, viscous on); m must stay where it is (its
+ * throws point to m->motoring) */
 int linesim_build(const engine2_doc *e, const linesim_spec *sp, linesim_model *m, tv_err *err);
 /* TV_EINPUT unless each misfire is a cylinder 1..ncyl of e, named once */
 int linesim_check_misfire(const engine2_doc *e, int n, const int *cyl, tv_err *err);
@@ -79,6 +82,7 @@ typedef struct linesim_out {
     char load_node[LINE_NAME];
     int load_law, dof;
     int pgrid;                     /* the pressure: 0 the single curve scaled, 1 the grid */
+    int motoring;                  /* 1: a misfiring cylinder's pressure is the motoring curve */
     linerun_result res;
     double cpu_s;                  /* text output only */
 } linesim_out;

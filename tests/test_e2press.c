@@ -6,6 +6,7 @@
  * cylinders against the harmonic model's. */
 #include "tv_test.h"
 
+#include "crank.h"
 #include "engine2_cfg.h"
 #include "linesys.h"
 #include "slider.h"
@@ -214,12 +215,19 @@ static void constant_grid_files(char **grid, char **flat)
     engine2_doc_free(s);
 }
 
+/* `tvcert VERB PATH a1 a2 [a3 a4] --json` (simulate: with --rtol 1e-6 --cycles 2, a quarter of the
+ * default's cost: the identities tested hold at any tolerance, the comparisons are looser than it) */
 static json_t *run_json(const char *verb, const char *path, const char *a1, const char *a2, const char *a3,
                         const char *a4)
 {
+    const char *argv[16] = {tvt_tvcert(), verb, path, a1, a2};
+    int n = 5;
+    if (a3) argv[n++] = a3, argv[n++] = a4;
+    argv[n++] = "--json";
+    if (!strcmp(verb, "simulate")) argv[n++] = "--rtol", argv[n++] = "1e-6", argv[n++] = "--cycles", argv[n++] = "2";
+    argv[n] = NULL;
     char *out = NULL, *er = NULL;
-    int rc = a3 ? tvt_run_tvcert(&out, &er, verb, path, a1, a2, a3, a4, "--json", NULL)
-                : tvt_run_tvcert(&out, &er, verb, path, a1, a2, "--json", NULL);
+    int rc = tvt_run_argv(&out, &er, (char *const *)argv);
     if (rc) print_error("%s %s: %s\n", verb, path, er);
     assert_int_equal(rc, 0);
     json_error_t je;
@@ -273,10 +281,18 @@ static void test_constant_grid(void **state)
     json_t *px = json_object_get(a, "peak_pressure_mpa"), *py = json_object_get(b, "peak_pressure_mpa");
     for (size_t k = 0; k < json_array_size(px); k++)
         assert_close(json_number_value(json_array_get(px, k)), json_number_value(json_array_get(py, k)), 1e-12, 0);
+    /* its analysis document is not drawn yet (it describes the single full-load curve): refused */
+    char *hj = g_build_filename(tmp, "grid.harmonic.json", NULL), *pdf = g_build_filename(tmp, "grid.pdf", NULL);
+    assert_int_equal(json_dump_file(a, hj, JSON_INDENT(1)), 0);
+    char *out = NULL, *er = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, &er, "report", hj, "--engine", grid, "-o", pdf, NULL), 2);
+    assert_contains(er, "the harmonic analysis document shows only the single-curve form yet");
+    assert_false(g_file_test(pdf, G_FILE_TEST_EXISTS));
+    free(out), free(er);
+    g_free(hj), g_free(pdf);
     json_decref(a);
     json_decref(b);
     /* the grid refuses a case without a load; the single curve one with a load other than 1 */
-    char *out = NULL, *er = NULL;
     assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", grid, "--rpm", "1500", NULL), 2);
     assert_contains(er, "give the load fraction (--load-fraction, 0.5 .. 1)");
     free(out), free(er);
@@ -425,7 +441,8 @@ static void test_simulate_out(void **state)
     (void)state;
     char *dir = g_build_filename(tmp, "out", "case", NULL);
     char *out = NULL, *er = NULL;
-    assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", REF, "--rpm", "1500", "--json", "--out", dir, NULL), 0);
+    assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", REF, "--rpm", "1500", "--json", "--rtol", "1e-6",
+                                    "--cycles", "2", "--out", dir, NULL), 0);
     json_error_t je;
     json_t *so = json_loads(out, 0, &je);
     char *rp = g_build_filename(dir, "result.json", NULL), *tp = g_build_filename(dir, "trace.bin", NULL);
@@ -441,11 +458,11 @@ static void test_simulate_out(void **state)
     const trace_series *s = &t->series[0];
     assert_string_equal(s->name, "samples");
     assert_int_equal(s->ncol, 2 + 9 + 8); /* t, φ, nine nodes, eight shafts (no gear) */
-    assert_true(s->n > 4 * 100);
+    assert_true(s->n > 2 * 100);
     const trace_column *tt = tcol(s, "t_s"), *ph = tcol(s, "phi_ref_rad");
     assert_string_equal(tt->unit, "s");
-    /* whole cycles: the record spans 4 cycles of 4π from its first sample to its last */
-    assert_between(ph->v[s->n - 1] - ph->v[0], 4 * 4 * M_PI, 4 * 4 * M_PI * 1.01);
+    /* whole cycles: the record spans its 2 cycles of 4π from its first sample to its last */
+    assert_between(ph->v[s->n - 1] - ph->v[0], 2 * 4 * M_PI, 2 * 4 * M_PI * 1.01);
     json_t *nodes = json_object_get(j, "nodes"), *secs = json_object_get(j, "sections");
     for (size_t i = 0; i < json_array_size(nodes); i++) {
         json_t *nd = json_array_get(nodes, i);
@@ -596,12 +613,82 @@ static void test_misfire_time(void **state)
     engine2_doc_free(e);
 }
 
+/* A misfiring cylinder's pressure is the file's motoring curve: with every cylinder misfiring the
+ * engine is that of the motoring curve firing unscaled.  The test uses the paper's curve as the
+ * "motoring" curve (any curve shows the identity) against the single-curve form whose constant peak
+ * table is that curve's peak (scale 1). */
+static void test_motoring(void **state)
+{
+    (void)state;
+    char *grid = NULL, *flat = NULL;
+    constant_grid_files(&grid, &flat);
+    char *mot = tvt_variant(REF, tmp, "mot.yaml", "  firing_tdc_deg: !paper 360.0\n",
+                            "  firing_tdc_deg: !paper 360.0\n  motoring: !assumption inline6-diesel/pressure-curve.csv\n");
+    engine2_doc *e = load_ok(mot), *f = load_ok(flat);
+    slider_pcurve mc, pc = engine2_pcurve(f);
+    assert_int_equal(engine2_motoring(e, &mc), 1);
+    assert_int_equal(engine2_motoring(f, &pc), 0);
+    pc = engine2_pcurve(f);
+    /* the throw's gas torque, every cylinder misfiring, is the motoring curve's own */
+    for (int k = 0; k < e->nthrow; k++) {
+        linesys_throw m = {.node = e->thr[k].node, .ct = e->thr[k].ct, .misfire = 1, .motoring = &mc};
+        for (int q = 0; q < 97; q++) {
+            double th = 4 * M_PI * q / 97.0 + 0.02;
+            assert_close(linesys_throw_gas(&m, &pc, 0.813, e->p_crankcase, th),
+                         crank_gas_torque(&e->thr[k].ct, &mc, 1.0, e->p_crankcase, NULL, th), 1e-14, 1e-12);
+        }
+    }
+    /* through simulate and harmonic */
+    json_t *a = run_json("simulate", mot, "--rpm", "1500", "--misfire", "1,2,3,4,5,6");
+    json_t *b = run_json("simulate", flat, "--rpm", "1500", NULL, NULL);
+    assert_string_equal(json_string_value(json_object_get(a, "misfire_pressure")), "motoring curve");
+    assert_close(jnum(json_object_get(a, "load"), "mean_gas_torque_nm"),
+                 jnum(json_object_get(b, "load"), "mean_gas_torque_nm"), 1e-12, 0);
+    assert_close(jnum(a, "rpm_mean"), jnum(b, "rpm_mean"), 1e-12, 0);
+    json_t *sa = json_object_get(a, "sections"), *sb = json_object_get(b, "sections");
+    for (size_t i = 0; i < json_array_size(sa); i++)
+        assert_close(jnum(json_array_get(sa, i), "vibratory_torque_nm"),
+                     jnum(json_array_get(sb, i), "vibratory_torque_nm"), 1e-12, 1e-9);
+    json_decref(a);
+    json_decref(b);
+    a = run_json("harmonic", mot, "--rpm", "1100:2400:100", "--misfire", "1,2,3,4,5,6");
+    b = run_json("harmonic", flat, "--rpm", "1100:2400:100", NULL, NULL);
+    sa = json_object_get(a, "sections"), sb = json_object_get(b, "sections");
+    for (size_t i = 0; i < json_array_size(sa); i++) {
+        json_t *vx = json_object_get(json_array_get(sa, i), "vibratory_torque_nm"),
+               *vy = json_object_get(json_array_get(sb, i), "vibratory_torque_nm");
+        for (size_t k = 0; k < json_array_size(vx); k++)
+            assert_close(json_number_value(json_array_get(vx, k)), json_number_value(json_array_get(vy, k)),
+                         1e-12, 0);
+    }
+    json_decref(a);
+    json_decref(b);
+    /* without a motoring curve the misfire is the bounding case, and says so */
+    a = run_json("harmonic", REF, "--rpm", "1500:1500:25", "--misfire", "2");
+    assert_string_equal(json_string_value(json_object_get(a, "misfire_pressure")), "none");
+    json_decref(a);
+    /* a bad motoring curve is a CSV error like the others */
+    char *dir = g_build_filename(tmp, "inline6-diesel", NULL);
+    char *bad = tvt_variant("cases/engines/inline6-diesel/pressure-curve.csv", dir, "mneg.csv",
+                            "94.51219512195124,", "94.51219512195124,-");
+    char *w1 = where(bad, "94.51219512195124,-", 19, "pressure must be >= 0 MPa (absolute)");
+    check_fails(mot, "mneg.yaml", "motoring: !assumption inline6-diesel/pressure-curve.csv",
+                "motoring: !assumption inline6-diesel/mneg.csv", (const char *[]){"pressure.motoring: ", w1, NULL});
+    g_free(w1);
+    free(bad);
+    g_free(dir);
+    engine2_doc_free(e);
+    engine2_doc_free(f);
+    free(mot), free(grid), free(flat);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_grid_rule),    cmocka_unit_test(test_constant_grid),
         cmocka_unit_test(test_grid_errors),  cmocka_unit_test(test_csv_errors),
         cmocka_unit_test(test_simulate_out), cmocka_unit_test(test_misfire_time),
+        cmocka_unit_test(test_motoring),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
