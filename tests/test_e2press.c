@@ -336,6 +336,13 @@ static void test_grid_errors(void **state)
     (void)state;
     const char *e0 = "    - !assumption {speed_rpm: 1000, load_fraction: 0.5, curve: inline6-diesel-loadgrid/p-1000rpm-load50.csv}\n";
     const char *e3 = "{speed_rpm: 1800, load_fraction: 1.0, curve: inline6-diesel-loadgrid/p-1800rpm-load100.csv}";
+    /* the shipped grid checks, and check shows every point with its file and SHA-256 */
+    char *out = NULL, *er = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, &er, "check", GRID, NULL), 0);
+    assert_contains(out, "pressure grid: 3 speeds x 2 load fractions");
+    assert_contains(out, "2500.0 rev/min  load 0.5    cases/engines/inline6-diesel-loadgrid/p-2500rpm-load50.csv, 72 points");
+    assert_contains(out, "motoring curve: none");
+    free(out), free(er);
     /* a point missing: not rectangular, naming the hole */
     char *p = g_build_filename(tmp, "hole.yaml", NULL);
     char *w = g_strdup_printf("%s:%d:5: pressure.grid: not a rectangular grid: 3 speeds x 2 loads need 6 curves, "
