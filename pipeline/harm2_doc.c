@@ -198,6 +198,15 @@ int harm2_read(const char *path, harm2_out *o, tv_err *err)
                    cfg_is_scalar(sn) ? cfg_scalar(sn) : "no string");
         goto done;
     }
+    cfg_node *mf = cfg_get(d, r, "misfire");
+    if (mf) {
+        /* the document describes the engine with every cylinder firing: a misfire result would be
+         * shown as what it is not */
+        cfg_errorf(d, mf, "misfire",
+                   "a result with misfiring cylinders: the analysis document shows only the engine "
+                   "with every cylinder firing yet (the JSON holds the result) (got a misfire list)");
+        goto done;
+    }
     str_key(d, r, "", "engine", o->engine, sizeof o->engine);
     str_key(d, r, "", "revision", o->revision, sizeof o->revision);
     str_key(d, r, "", "reference", o->reference, sizeof o->reference);

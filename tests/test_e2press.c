@@ -671,8 +671,18 @@ static void test_motoring(void **state)
     json_decref(a);
     json_decref(b);
     /* without a motoring curve the misfire is the bounding case, and says so */
-    a = run_json("harmonic", REF, "--rpm", "1500:1500:25", "--misfire", "2");
+    a = run_json("harmonic", REF, "--rpm", "1500:1600:25", "--misfire", "2");
     assert_string_equal(json_string_value(json_object_get(a, "misfire_pressure")), "none");
+    /* the analysis document shows the engine with every cylinder firing: a misfire result refused */
+    char *hj = g_build_filename(tmp, "inline6-diesel.harmonic.json", NULL), *pdf = g_build_filename(tmp, "mis.pdf", NULL);
+    assert_int_equal(json_dump_file(a, hj, JSON_INDENT(1)), 0);
+    char *out = NULL, *er = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, &er, "report", hj, "--engine", REF, "-o", pdf, NULL), 2);
+    assert_contains(er, "misfire: a result with misfiring cylinders: the analysis document shows only the "
+                        "engine with every cylinder firing yet");
+    assert_false(g_file_test(pdf, G_FILE_TEST_EXISTS));
+    free(out), free(er);
+    g_free(hj), g_free(pdf);
     json_decref(a);
     /* a bad motoring curve is a CSV error like the others */
     char *dir = g_build_filename(tmp, "inline6-diesel", NULL);
