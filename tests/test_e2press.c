@@ -422,6 +422,13 @@ static void test_csv_errors(void **state)
         g_free(w0), g_free(w1), g_free(yp), g_free(to), g_free(yname);
         free(bad);
     }
+    /* no positive peak: at the first row's pressure */
+    char *zp = tvt_write_file(dir, "zero.csv", "crank_angle_deg,pressure_mpa\n# all zero\n0,0\n360,0\n720,0\n");
+    char *wz = g_strdup_printf("%s:3:3: the curve's peak must be > 0 MPa", zp);
+    check_fails(REF, "zero.yaml", "inline6-diesel/pressure-curve.csv", "inline6-diesel/zero.csv",
+                (const char *[]){"pressure.curve: ", wz, NULL});
+    g_free(wz);
+    free(zp);
     /* the grid's curves are read by the same reader */
     char *gd = g_build_filename(tmp, "inline6-diesel-loadgrid", NULL);
     char *bad = tvt_variant("cases/engines/inline6-diesel-loadgrid/p-1800rpm-load50.csv", gd, "neg.csv",
