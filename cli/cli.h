@@ -86,5 +86,6 @@ int cli_run(int argc, char **argv);
 int cli_diff(int argc, char **argv);
 int cli_report(int argc, char **argv);
 int cli_export(int argc, char **argv);
+int cli_migrate(int argc, char **argv);
 
 #endif

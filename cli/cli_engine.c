@@ -53,7 +53,7 @@ int cli_check(int argc, char **argv)
             int is_matrix =
                 schema && !strncmp(schema, "matrix/", 7); /* matrix/1, or a version it rejects */
             r = is_matrix                            ? cli_check_matrix(argv[0], argv[i])
-                : schema && !strcmp(schema, "engine/2") ? cli_check_engine2(argv[0], argv[i])
+                : cli_is_engine2(argv[i])                ? cli_check_engine2(argv[0], argv[i])
                                                          : cli_check_engine(argv[0], argv[i]);
         }
         g_free(schema);

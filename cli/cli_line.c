@@ -4,6 +4,7 @@
 #include "cli.h"
 
 #include "engine2_cfg.h"
+#include "engine_cfg.h"
 #include "engine2_out.h"
 #include "harm2.h"
 
@@ -17,7 +18,8 @@ int cli_is_engine2(const char *path)
 {
     tv_err err = {0};
     char *schema = cli_schema_of(path, &err);
-    int yes = schema && !strcmp(schema, "engine/2");
+    /* the paper's form (a crankshaft element) is the engine/1 model's: engine_doc_load reads it */
+    int yes = schema && !strcmp(schema, "engine/2") && !engine_file_is_paper_e2(path);
     g_free(schema);
     return yes;
 }

@@ -24,6 +24,7 @@ static const struct {
     {"report", cli_report, "the certification dossier (PDF) of a result store, by a template;\n"
                "             or the analysis document of an engine/2 harmonic result (JSON)"},
     {"export", cli_export, "the traces of a result store as CSV files"},
+    {"migrate", cli_migrate, "an engine/1 file as the engine/2 file of the paper's form"},
 };
 
 static void usage(FILE *f)

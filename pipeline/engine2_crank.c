@@ -92,19 +92,14 @@ static void load_sliders(cfg_doc *d, cfg_node *m, const char *sp, engine2_doc *e
     }
 }
 
-static void load_radial(cfg_doc *d, cfg_node *m, const char *sp, engine2_doc *e, int j,
-                        const crank_defaults *cd, int *numbers, int *nnum)
+void e2_radial_row(cfg_doc *d, cfg_node *rm, const char *rp, double bore_default, crank_throw *t,
+                   e2_radial_raw *raw, e2_cyl_fn each, void *ctx)
 {
-    crank_throw *t = &e->thr[j].ct;
-    t->kind = CRANK_RADIAL;
-    char rp[96], cp[112];
-    cfg_join(rp, sizeof rp, sp, "radial");
-    cfg_node *rm = cfg_map(d, m, sp, "radial");
-    if (!rm) return;
+    char cp[112];
     radial_row *r = &t->row;
     double v;
     if (!cfg_double_gt(d, rm, rp, "crank_radius_mm", 0, 1e4, "mm", &v)) r->r0 = v * E2_MM;
-    double bore = cd->has[0] ? cd->v[0] : NAN, mp = NAN;
+    double bore = bore_default, mp = NAN;
     cfg_double_opt(d, rm, rp, "bore_mm", 1e-3, 1e4, "mm", &bore);
     cfg_double_opt(d, rm, rp, "piston_mass_kg", 0, 1e5, "kg", &mp);
     cfg_join(cp, sizeof cp, rp, "cylinders");
@@ -119,6 +114,7 @@ static void load_radial(cfg_doc *d, cfg_node *m, const char *sp, engine2_doc *e,
         char kp[128];
         cfg_index(kp, sizeof kp, cp, k);
         cfg_node *c = cfg_seq_at(d, cs, k);
+        if (raw) raw->bore_mm[k] = raw->knuckle_deg[k] = NAN;
         if (!cfg_is_map(c)) {
             cfg_errorf(d, c, kp, "must be a mapping {cylinder_angle_deg, rod_length_mm, ...}");
             continue;
@@ -136,8 +132,10 @@ static void load_radial(cfg_doc *d, cfg_node *m, const char *sp, engine2_doc *e,
             if (!cfg_double_gt(d, c, kp, "knuckle_radius_mm", 0, 1e4, "mm", &v)) r->b[k] = v * E2_MM;
             /* from the master rod's line towards its wrist pin; radial.h's γ from the line towards
              * the crank pin is half a turn on */
-            if (!cfg_double(d, c, kp, "knuckle_angle_deg", -360, 360, "deg", &v))
+            if (!cfg_double(d, c, kp, "knuckle_angle_deg", -360, 360, "deg", &v)) {
                 r->gamma[k] = v * E2_D2R - M_PI;
+                if (raw) raw->knuckle_deg[k] = v;
+            }
         }
         if (!cfg_double_gt(d, c, kp, "rod_length_mm", 0, 1e5, "mm", &v)) r->rod[k] = v * E2_MM;
         cfg_double(d, c, kp, "rod_mass_kg", 0, 1e5, "kg", &r->m_rod[k]);
@@ -150,9 +148,34 @@ static void load_radial(cfg_doc *d, cfg_node *m, const char *sp, engine2_doc *e,
         if (isnan(pm)) cfg_errorf(d, c, kp, "needs piston_mass_kg (here or in the row)");
         t->area[k] = M_PI * b * E2_MM * b * E2_MM / 4;
         r->m_piston[k] = pm;
-        add_cyl(d, c, kp, e, j, k, numbers, nnum);
+        if (raw) raw->bore_mm[k] = b;
+        if (each) each(ctx, d, c, kp, k);
         cfg_finish_map(d, c, kp);
     }
+}
+
+typedef struct radial_ctx {
+    engine2_doc *e;
+    int j, *numbers, *nnum;
+} radial_ctx;
+
+static void radial_cyl(void *ctx, cfg_doc *d, cfg_node *c, const char *kp, int k)
+{
+    radial_ctx *x = ctx;
+    add_cyl(d, c, kp, x->e, x->j, k, x->numbers, x->nnum);
+}
+
+static void load_radial(cfg_doc *d, cfg_node *m, const char *sp, engine2_doc *e, int j,
+                        const crank_defaults *cd, int *numbers, int *nnum)
+{
+    crank_throw *t = &e->thr[j].ct;
+    t->kind = CRANK_RADIAL;
+    char rp[96];
+    cfg_join(rp, sizeof rp, sp, "radial");
+    cfg_node *rm = cfg_map(d, m, sp, "radial");
+    if (!rm) return;
+    radial_ctx x = {e, j, numbers, nnum};
+    e2_radial_row(d, rm, rp, cd->has[0] ? cd->v[0] : NAN, t, NULL, radial_cyl, &x);
     cfg_finish_map(d, rm, rp);
 }
 

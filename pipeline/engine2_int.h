@@ -20,4 +20,17 @@ void e2_load_throws(cfg_doc *d, cfg_node *root, engine2_doc *e);
 /* the throws' kinematics, firing angles and the inertia split; lm the built line (speeds) */
 void e2_check_throws(cfg_doc *d, cfg_node *root, engine2_doc *e, const line_model *lm);
 
+/* One radial row (a throw's `radial:` map rm at key path rp) into t->row and t->area: crank radius,
+ * bore and piston mass of the row (bore_default: NaN, or the cranktrain's), the cylinders (the
+ * first the master rod's).  raw (may be NULL) receives each cylinder's bore and knuckle angle as
+ * written, in mm and degrees (NaN where absent), for engine/2's paper form (engine_paper.c), which
+ * must rebuild engine/1's numbers bit for bit; each (may be NULL) is called with every cylinder's
+ * map before it is finished (the cylinder's other keys).  The caller finishes rm. */
+typedef struct e2_radial_raw {
+    double bore_mm[RADIAL_MAX_CYL], knuckle_deg[RADIAL_MAX_CYL];
+} e2_radial_raw;
+typedef void (*e2_cyl_fn)(void *ctx, cfg_doc *d, cfg_node *cyl, const char *kp, int k);
+void e2_radial_row(cfg_doc *d, cfg_node *rm, const char *rp, double bore_default, crank_throw *t,
+                   e2_radial_raw *raw, e2_cyl_fn each, void *ctx);
+
 #endif

@@ -4,6 +4,7 @@
 #include "base.h"
 
 #include "cfg.h"
+#include "engine_int.h"
 #include "input_limits.h"
 #include "polar.h"
 
@@ -110,42 +111,49 @@ static void load_masses(cfg_doc *d, cfg_node *eng, tv_engine *p)
     cfg_finish_map(d, m, P);
 }
 
+/* inertia: {constant, samples, fourier_terms}, derivative_method, fd_step_deg of map m (engine/1:
+ * the engine section; engine/2's paper form: the radial throw) */
+void eng_load_inertia_fit(cfg_doc *d, cfg_node *m, const char *P, tv_engine *p)
+{
+    char ip[128], kp[160];
+    cfg_join(ip, sizeof ip, P, "inertia");
+    cfg_node *in = cfg_map(d, m, P, "inertia");
+    if (in) {
+        cfg_bool_opt(d, in, ip, "constant", &p->constant_inertia);
+        cfg_int(d, in, ip, "samples", 16, 1 << 20, &p->inertia_samples);
+        cfg_int(d, in, ip, "fourier_terms", 1, FOURIER_MAX_TERMS, &p->inertia_terms);
+        if (p->inertia_samples > 0 && p->inertia_terms * 2 >= p->inertia_samples)
+            cfg_errorf(d, cfg_get(d, in, "fourier_terms"), cfg_join(kp, sizeof kp, ip, "fourier_terms"),
+                       "must be less than half of samples (%d) (got %d)", p->inertia_samples,
+                       p->inertia_terms);
+        cfg_finish_map(d, in, ip);
+    }
+    static const char *const methods[] = {"analytic", "fd4", NULL};
+    int meth = 1;
+    cfg_enum(d, m, P, "derivative_method", methods, &meth);
+    p->gas.fd4 = meth;
+    double h = 0.0351;
+    cfg_double_gt(d, m, P, "fd_step_deg", 0, 5, "deg", &h);
+    p->gas.fd_step = h * D2R;
+}
+
 static void load_engine(cfg_doc *d, cfg_node *root, tv_engine *p)
 {
     cfg_node *eng = cfg_map(d, root, "", "engine");
     if (!eng) return;
     load_geometry(d, eng, p);
     load_masses(d, eng, p);
-    cfg_node *in = cfg_map(d, eng, "engine", "inertia");
-    if (in) {
-        const char *P = "engine.inertia";
-        cfg_bool_opt(d, in, P, "constant", &p->constant_inertia);
-        cfg_int(d, in, P, "samples", 16, 1 << 20, &p->inertia_samples);
-        cfg_int(d, in, P, "fourier_terms", 1, FOURIER_MAX_TERMS, &p->inertia_terms);
-        if (p->inertia_samples > 0 && p->inertia_terms * 2 >= p->inertia_samples)
-            cfg_errorf(d, cfg_get(d, in, "fourier_terms"), "engine.inertia.fourier_terms",
-                       "must be less than half of samples (%d) (got %d)", p->inertia_samples,
-                       p->inertia_terms);
-        cfg_finish_map(d, in, P);
-    }
-    static const char *const methods[] = {"analytic", "fd4", NULL};
-    int m = 1;
-    cfg_enum(d, eng, "engine", "derivative_method", methods, &m);
-    p->gas.fd4 = m;
-    double h = 0.0351;
-    cfg_double_gt(d, eng, "engine", "fd_step_deg", 0, 5, "deg", &h);
-    p->gas.fd_step = h * D2R;
+    eng_load_inertia_fit(d, eng, "engine", p);
     cfg_finish_map(d, eng, "engine");
 }
 
-static void load_gas(cfg_doc *d, cfg_node *root, tv_engine *p)
+/* the parametric pressure law (Eq. 8-9) of map g at path P: every engine/1 gas key but bore_mm and
+ * firing_order (engine/2's paper form has them on the radial row and at the top) */
+void eng_load_gas_law(cfg_doc *d, cfg_node *g, const char *P, tv_engine *p)
 {
-    const char *P = "gas";
-    cfg_node *g = cfg_map(d, root, "", "gas");
-    if (!g) return;
     gas_params *q = &p->gas;
     double v;
-    if (!cfg_double_gt(d, g, P, "bore_mm", 0, 1e3, "mm", &v)) q->bore = v * MM;
+    char kp[160];
     cfg_double_gt(d, g, P, "compression_ratio", 1, 40, "", &q->compression_ratio);
     cfg_double(d, g, P, "polytropic_exponent", 1.0, 1.67, "", &q->n_poly);
     cfg_double_gt(d, g, P, "intake_pressure_pa", 0, 1e8, "Pa", &q->p_intake);
@@ -159,44 +167,56 @@ static void load_gas(cfg_doc *d, cfg_node *root, tv_engine *p)
     int ok_evo = !cfg_double(d, g, P, "exhaust_valve_open_atdc_deg", 0, 180, "deg", &evo);
     int ok_bd = !cfg_double(d, g, P, "blowdown_end_atdc_deg", 0, 360, "deg", &bd);
     if (ok_evo && q->comb_end_atdc > 0 && evo * D2R <= q->comb_end_atdc)
-        cfg_errorf(d, cfg_get(d, g, "exhaust_valve_open_atdc_deg"), "gas.exhaust_valve_open_atdc_deg",
+        cfg_errorf(d, cfg_get(d, g, "exhaust_valve_open_atdc_deg"),
+                   cfg_join(kp, sizeof kp, P, "exhaust_valve_open_atdc_deg"),
                    "must be after the end of combustion (%g deg) (got %g)", q->comb_end_atdc / D2R, evo);
     if (ok_evo && ok_bd && bd <= evo)
-        cfg_errorf(d, cfg_get(d, g, "blowdown_end_atdc_deg"), "gas.blowdown_end_atdc_deg",
+        cfg_errorf(d, cfg_get(d, g, "blowdown_end_atdc_deg"), cfg_join(kp, sizeof kp, P, "blowdown_end_atdc_deg"),
                    "must be after exhaust_valve_open_atdc_deg (%g deg) (got %g)", evo, bd);
     q->evo_atdc = evo * D2R;
     q->blowdown_end_atdc = bd * D2R;
-    cfg_int_list(d, g, P, "firing_order", 3, 3, 1, 3, q->firing_order, NULL);
     if (!cfg_double_gt(d, g, P, "firing_interval_deg", 0, 720, "deg", &v)) q->firing_interval = v * D2R;
     cfg_int(d, g, P, "samples_per_cycle", 64, 1 << 20, &q->samples);
     cfg_int(d, g, P, "fourier_terms", 1, FOURIER_MAX_TERMS, &q->nterms);
     if (q->samples > 0 && q->nterms * 2 >= q->samples)
-        cfg_errorf(d, cfg_get(d, g, "fourier_terms"), "gas.fourier_terms",
+        cfg_errorf(d, cfg_get(d, g, "fourier_terms"), cfg_join(kp, sizeof kp, P, "fourier_terms"),
                    "must be less than half of samples_per_cycle (%d) (got %d)", q->samples, q->nterms);
+}
+
+static void load_gas(cfg_doc *d, cfg_node *root, tv_engine *p)
+{
+    const char *P = "gas";
+    cfg_node *g = cfg_map(d, root, "", "gas");
+    if (!g) return;
+    double v;
+    if (!cfg_double_gt(d, g, P, "bore_mm", 0, 1e3, "mm", &v)) p->gas.bore = v * MM;
+    eng_load_gas_law(d, g, P, p);
+    cfg_int_list(d, g, P, "firing_order", 3, 3, 1, 3, p->gas.firing_order, NULL);
     cfg_finish_map(d, g, P);
 }
 
-static void load_crankshaft(cfg_doc *d, cfg_node *root, engine_doc *ed)
+/* the stepped crankshaft of map c at path P (engine/1: crankshaft; engine/2's paper form: its
+ * `kind: crankshaft` element); the caller finishes the map */
+void eng_load_crankshaft(cfg_doc *d, cfg_node *c, const char *P, engine_doc *ed)
 {
     tv_engine *p = &ed->eng;
-    const char *P = "crankshaft";
-    cfg_node *c = cfg_map(d, root, "", "crankshaft");
-    if (!c) return;
+    char sq[128];
+    cfg_join(sq, sizeof sq, P, "segments");
     double G = 0, rho = -1;
     if (!cfg_double_gt(d, c, P, "shear_modulus_gpa", 0, 1000, "GPa", &G)) p->shear_modulus = G * 1e9;
     cfg_double_opt(d, c, P, "density_kg_m3", 1, 1e5, "kg/m^3", &rho);
     int nel = 2;
-    cfg_limit_int(d, c, LIM_ELEMENTS, 1, &nel);
+    cfg_limit_key_int(d, c, P, "elements_per_segment", LIM_ELEMENTS, 1, &nel);
     cfg_node *segs = cfg_seq(d, c, P, "segments", 1);
     int n = cfg_seq_len(segs);
     if (n > ENG_MAX_SEG) {
-        cfg_errorf(d, segs, "crankshaft.segments", "at most %d segments (got %d)", ENG_MAX_SEG, n);
+        cfg_errorf(d, segs, sq, "at most %d segments (got %d)", ENG_MAX_SEG, n);
         n = ENG_MAX_SEG;
     }
     p->nseg = n;
     for (int i = 0; i < n; i++) {
-        char sp[64];
-        cfg_index(sp, sizeof sp, "crankshaft.segments", i);
+        char sp[160];
+        cfg_index(sp, sizeof sp, sq, i);
         cfg_node *s = cfg_seq_at(d, segs, i);
         if (!cfg_is_map(s)) {
             cfg_errorf(d, s, sp, "must be a mapping with length_mm, radius_stiffness_mm and inertia_kg_m2");
@@ -228,7 +248,7 @@ static void load_crankshaft(cfg_doc *d, cfg_node *root, engine_doc *ed)
         } else if (rm) {
             if (!cfg_double_gt(d, s, sp, "radius_mass_mm", 0, 1e3, "mm", &Rm)) {
                 if (rho <= 0)
-                    cfg_errorf(d, rm, sp, "radius_mass_mm needs crankshaft.density_kg_m3");
+                    cfg_errorf(d, rm, sp, "radius_mass_mm needs %s.density_kg_m3", P);
                 else
                     g->rhoj = rho * M_PI * pow(Rm * MM, 4) / 2.0;
             }
@@ -239,7 +259,14 @@ static void load_crankshaft(cfg_doc *d, cfg_node *root, engine_doc *ed)
         cfg_limit_key_int(d, s, sp, "elements", LIM_ELEMENTS, 0, &g->nelem);
         cfg_finish_map(d, s, sp);
     }
-    cfg_finish_map(d, c, P);
+}
+
+static void load_crankshaft(cfg_doc *d, cfg_node *root, engine_doc *ed)
+{
+    cfg_node *c = cfg_map(d, root, "", "crankshaft");
+    if (!c) return;
+    eng_load_crankshaft(d, c, "crankshaft", ed);
+    cfg_finish_map(d, c, "crankshaft");
 }
 
 /* ---- propeller: blade-element geometry ---- */
@@ -556,7 +583,7 @@ static double rel_residual(const engine_bem_point *c)
 
 /* Solve the blade-element propeller (the file is valid so far): eng.prop from bem_prop_table, then
  * the torque at each fit speed and the totals at the reference speed per pitch. */
-static void solve_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed)
+void eng_solve_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed)
 {
     engine_bem *b = ed->bem;
     tv_err e = {0};
@@ -789,6 +816,7 @@ int engine_doc_load(engine_doc **out, const char *path, tv_err *err)
     engine_doc *ed = g_new0(engine_doc, 1);
     ed->path = g_strdup(path);
     json_t *sources = NULL;
+    int paper = 0;
     cfg_node *root = cfg_root(d);
     if (!cfg_is_map(root)) {
         cfg_errorf(d, root, "", "an engine file is a mapping of sections (engine, gas, crankshaft, ...)");
@@ -796,39 +824,56 @@ int engine_doc_load(engine_doc **out, const char *path, tv_err *err)
     }
     const char *schema = NULL, *s = NULL;
     if (!cfg_string(d, root, "", "tvcert", &schema) && !strcmp(schema, "engine/2")) {
-        /* a valid schema of another reader (engine2_cfg.h): say so, not every engine/1 key missing */
-        cfg_errorf(d, cfg_get(d, root, "tvcert"), "tvcert",
-                   "engine/2 files are supported by modes, check, harmonic and simulate so far; "
-                   "run and the survey need an engine/1 file (got '%s')",
-                   schema);
-        goto done;
+        paper = eng_paper_form(d, root);
+        if (!paper) {
+            /* a valid schema of another reader (engine2_cfg.h): say so, not every engine/1 key missing */
+            cfg_errorf(d, cfg_get(d, root, "tvcert"), "tvcert",
+                       "engine/2 files are supported by modes, check, harmonic and simulate so far; "
+                       "run and the survey need an engine/1 file or an engine/2 file of the paper's "
+                       "form (one radial throw, a `kind: crankshaft` element to the propeller; "
+                       "engine2_cfg.h) (got '%s' with a lumped shaft line)",
+                       schema);
+            goto done;
+        }
     } else if (schema && strcmp(schema, "engine/1"))
         cfg_errorf(d, cfg_get(d, root, "tvcert"), "tvcert",
-                   "this is not an engine file of a version tvcert reads: expected 'engine/1' (got '%s')",
+                   "this is not an engine file of a version tvcert reads: expected 'engine/1' or "
+                   "'engine/2' (got '%s')",
                    schema);
+    ed->schema = paper ? 2 : 1;
     if (!cfg_string(d, root, "", "name", &s)) ed->name = g_strdup(s);
     if (!cfg_string(d, root, "", "revision", &s)) ed->revision = g_strdup(s);
     if (!cfg_string_opt(d, root, "", "description", &s) && s) ed->description = g_strdup(s);
     tv_engine *p = &ed->eng;
-    load_engine(d, root, p);
-    load_gas(d, root, p);
-    load_crankshaft(d, root, ed);
+    if (paper) {
+        eng_paper_load(d, root, ed);
+    } else {
+        load_engine(d, root, p);
+        load_gas(d, root, p);
+        load_crankshaft(d, root, ed);
+    }
     load_propeller(d, root, ed);
     load_damping(d, root, p);
     load_simulation(d, root, p);
     load_notes(d, root);
     cfg_finish_map(d, root, "");
     sources = cfg_sources(d); /* a bad source tag is an error like any other */
-    if (cfg_error_count(d) == 0) check_physics(d, root, ed);
+    if (cfg_error_count(d) == 0) {
+        if (paper)
+            eng_paper_check(d, root, ed);
+        else
+            check_physics(d, root, ed);
+    }
     /* the blade-element solution only from a file that is otherwise valid */
     if (cfg_error_count(d) == 0 && ed->bem)
-        solve_blade_element(d, cfg_get(d, cfg_get(d, root, "propeller"), "blade_element"), ed);
+        eng_solve_blade_element(d, cfg_get(d, cfg_get(d, root, "propeller"), "blade_element"), ed);
 done:
     rc = cfg_errors_to(d, err);
     if (!rc) {
         ed->data = cfg_to_json(d);
         ed->sources = sources;
         sources = NULL;
+        if (paper) eng_paper_view(ed);
         base_file_sha256(path, ed->sha256);
     }
     json_decref(sources);

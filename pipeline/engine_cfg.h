@@ -70,21 +70,36 @@ typedef struct engine_bem {
 
 typedef struct engine_doc {
     char *path;             /* as given */
+    int schema;             /* 1: engine/1; 2: an engine/2 file of the paper's form (engine2_cfg.h) */
     char *name;             /* engine name */
     char *revision;         /* design revision label */
     char *description;      /* optional free text, may be NULL */
     char sha256[65];        /* of the file bytes */
-    json_t *data;           /* the parsed document (numbers as numbers), for hashes and diffs */
-    json_t *sources;        /* key path → source tag of the tagged values (cfg_sources) */
+    json_t *data;           /* the parsed document (numbers as numbers), for hashes and diffs; of an
+                               engine/2 file its engine/1 view (engine_paper.c: the same values
+                               under engine/1's keys, `tvcert` and `reference` as in the file), so
+                               that case hashes, the dossier's tables and diff see the same model */
+    json_t *sources;        /* key path → source tag of the tagged values (cfg_sources; engine/2:
+                               under the view's keys) */
     char seg_name[ENG_MAX_SEG][64];
     char pitch_source[32];  /* "table" or "blade-element" */
     engine_bem *bem;        /* blade-element propeller (owned); NULL for torque: table */
     tv_engine eng;          /* SI numbers for models/ */
 } engine_doc;
 
-/* Load and validate.  TV_EINPUT with all messages (one per line) in err, TV_EIO if unreadable. */
+/* Load and validate an engine/1 file, or an engine/2 file of the paper's form (engine2_cfg.h "The
+ * paper's form"): both give the same tv_engine for the same values.  TV_EINPUT with all messages
+ * (one per line) in err, TV_EIO if unreadable. */
 int engine_doc_load(engine_doc **out, const char *path, tv_err *err);
 void engine_doc_free(engine_doc *e);
+
+/* 1 when path is an engine/2 file of the paper's form (a `kind: crankshaft` element: it is read by
+ * engine_doc_load, not engine2_doc_load), 0 otherwise or when unreadable */
+int engine_file_is_paper_e2(const char *path);
+
+/* 1 when the numbers of a and b that models/ uses are bit for bit the same (field by field, so that
+ * padding does not count) */
+int engine_same_numbers(const tv_engine *a, const tv_engine *b);
 
 /* The default simulation settings used when the file's `simulation:` section leaves them out. */
 void engine_sim_defaults(tv_sim_settings *s);

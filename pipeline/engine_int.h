@@ -1,0 +1,37 @@
+/* engine_int: what the engine file's readers share (engine_cfg.c: engine/1 and the sections both
+ * schemas have; engine_paper.c: engine/2's paper form).  Each section loader takes the mapping it
+ * reads and its key path, so that the same code reads `gas` (engine/1) and `pressure` (engine/2),
+ * `crankshaft` and `shaft_line.elements[0]`, and its messages name the file's own keys. */
+#ifndef TV_ENGINE_INT_H
+#define TV_ENGINE_INT_H
+
+#include "cfg.h"
+#include "engine_cfg.h"
+
+/* inertia {constant, samples, fourier_terms}, derivative_method, fd_step_deg of map m */
+void eng_load_inertia_fit(cfg_doc *d, cfg_node *m, const char *P, tv_engine *p);
+/* the parametric pressure law (paper Eq. 8-9) of map g: engine/1's gas keys but bore_mm and
+ * firing_order */
+void eng_load_gas_law(cfg_doc *d, cfg_node *g, const char *P, tv_engine *p);
+/* the stepped crankshaft of map c (shear modulus, density, elements per segment, segments); the
+ * caller finishes c */
+void eng_load_crankshaft(cfg_doc *d, cfg_node *c, const char *P, engine_doc *ed);
+/* the blade-element propeller solution (the file valid so far) */
+void eng_solve_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed);
+
+/* engine_paper.c: 1 when root (an engine/2 document) has a `kind: crankshaft` element */
+int eng_paper_form(cfg_doc *d, cfg_node *root);
+/* the paper's form into ed->eng (every section but propeller, damping, simulation and notes,
+ * which engine_cfg.c reads for both schemas); errors into d */
+void eng_paper_load(cfg_doc *d, cfg_node *root, engine_doc *ed);
+/* engine/1's physics checks on the paper's form (kinematics over a revolution, gas law) */
+void eng_paper_check(cfg_doc *d, cfg_node *root, engine_doc *ed);
+/* replace ed->data and ed->sources by their engine/1 view */
+void eng_paper_view(engine_doc *ed);
+
+/* The key paths of the paper's form: engine/2 path → engine/1 path (into buf; NULL when the key
+ * has no engine/1 counterpart: the structure of the line, the throw's node and angle,
+ * pressure.law, propeller.node).  A per-cylinder value maps to its element of engine/1's list. */
+const char *eng_paper_e1_path(const char *e2, char *buf, size_t cap);
+
+#endif
