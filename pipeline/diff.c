@@ -491,7 +491,7 @@ static void compare_modes(dif_result *r)
 /* ---- the whole comparison ------------------------------------------------------------------ */
 
 /* notes: the reviewer notes on values (engine_cfg.c load_notes), words about the data, not data */
-static const char *const ENGINE_DOC_KEYS[] = {"name", "revision", "description", "notes", NULL};
+static const char *const ENGINE_DOC_KEYS[] = {"name", "revision", "description", "reference", "notes", NULL};
 /* the matrix's document: section (applicant, sign-off, revision history) is about the dossier, not
  * the analysis: a different sign-off never makes two surveys incomparable */
 static const char *const MATRIX_DOC_KEYS[] = {"name", "description", "engine", "document", NULL};

@@ -2,6 +2,7 @@
 #include "engine2_cfg.h"
 
 #include "engine2_int.h"
+#include "engine_int.h"
 
 #include "base.h"
 #include "cfg.h"
@@ -583,6 +584,14 @@ int engine2_doc_load(engine2_doc **out, const char *path, tv_err *err)
         goto done;
     }
     const char *schema = NULL, *s = NULL;
+    if (eng_paper_form(d, root)) {
+        /* the finite-element crankshaft is the engine/1 model's (engine_paper.c) */
+        cfg_errorf(d, cfg_get(d, root, "shaft_line"), "shaft_line",
+                   "a `kind: crankshaft` element is the paper's form, read into the paper's model "
+                   "(engine_doc_load: check, modes, simulate, run take it); the lumped shaft line "
+                   "cannot take a finite-element crankshaft yet");
+        goto done;
+    }
     if (!cfg_string(d, root, "", "tvcert", &schema) && strcmp(schema, "engine/2"))
         cfg_errorf(d, cfg_get(d, root, "tvcert"), "tvcert", "expected 'engine/2' (got '%s')", schema);
     if (!cfg_string(d, root, "", "name", &s)) e->name = g_strdup(s);

@@ -71,6 +71,32 @@
  * node's throws (crank_throw.i_rot: Σ crank_inertia over them is the node's inertia at θ); a
  * constant part <= 0 is an error (the reciprocating parts alone would exceed the node).
  *
+ * The paper's form (issue 14; pipeline/engine_paper.c).  A file whose shaft line is two nodes
+ * joined by one `kind: crankshaft` element, with one radial throw of three cylinders at the
+ * crankshaft's first node and the propeller at its last, is the paper's engine exactly: the one-
+ * throw specialisation the engine/1 model (models/engine.h: Fourier-fitted I(θ), the quintic
+ * finite-element stepped shaft with its Craig–Bampton reduction, the propeller law) solves.  Such a
+ * file is read by engine_doc_load (engine_cfg.h), not here, into the same tv_engine as its engine/1
+ * file, so check, modes, simulate, run, report and diff take it; engine2_doc_load refuses it (the
+ * lumped line cannot take a finite-element shaft yet), and every other engine/2 form stays the
+ * lumped line's.  Its keys (engine/1's, moved; `tvcert migrate` writes them from an engine/1 file):
+ *   shaft_line: {reference_node?, nodes: [{name}, {name}],   (names only: the crank's inertia is
+ *                                                 the throw's I(θ), the propeller's its section's)
+ *     elements: [{name, kind: crankshaft, from, to, shear_modulus_gpa, density_kg_m3?,
+ *                 elements_per_segment, segments: [engine/1's crankshaft segments]}]}
+ *   throws: [{node, throw_angle_deg: 0, inertia: {constant?, samples, fourier_terms},
+ *             derivative_method, fd_step_deg?, radial: {crank_radius_mm, bore_mm (one bore),
+ *             counterweight_inertia_kg_m2, crank_pin_inertia_kg_m2, extra_inertia_kg_m2?,
+ *             cylinders: [3 cylinders, the radial row's keys above, piston_mass_kg each]}}]
+ *             (knuckle_angle_deg as above: engine/1's β1 is 180° − cylinder 2's, β2 cylinder 3's
+ *             − 180°; cylinder angles 0 .. 360°)
+ *   firing_order: [3 cylinders]  (engine/1's gas law: firing_interval_deg apart in this order)
+ *   pressure: {law: parametric, engine/1's gas keys but bore_mm and firing_order}
+ *   propeller: {node: the crankshaft's last node, engine/1's propeller keys (table or
+ *               blade-element)}
+ *   damping: {zeta_internal_modes, zeta_fundamental}, simulation: engine/1's, notes: engine/1's
+ *   cycle: four-stroke; reference, name, revision, description as above.  Nothing else.
+ *
  * Every problem is reported at once as file:line:column: key.path: what (got X); TV_EINPUT with
  * all messages, TV_EIO when the file cannot be read. */
 #ifndef TV_ENGINE2_CFG_H
