@@ -112,8 +112,9 @@ int cli_run(int argc, char **argv)
         fprintf(stderr, "%s: %s is not a matrix file (its tag is 'tvcert: %s', not matrix/1)%s\n",
                 argv[0], argv[1], schema,
                 strcmp(schema, "engine/2") ? ""
-                                           : "; run takes a matrix naming the engine file (an "
-                                             "engine/1 file or an engine/2 file of the paper's "
+                                           : "; engine/2 files are supported by modes, check, "
+                                             "harmonic and simulate so far (run: a matrix naming "
+                                             "an engine/1 file or an engine/2 file of the paper's "
                                              "form, engine2_cfg.h)");
         g_free(schema);
         goto done;

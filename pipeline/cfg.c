@@ -755,6 +755,11 @@ static json_t *to_json(cfg_doc *d, const cfg_node *n, int depth)
     }
 }
 
+json_t *cfg_node_json(cfg_doc *d, const cfg_node *n)
+{
+    return to_json(d, n, 0);
+}
+
 json_t *cfg_to_json(cfg_doc *d)
 {
     return to_json(d, cfg_root(d), 0);

@@ -129,6 +129,8 @@ const char *cfg_index(char *buf, size_t cap, const char *path, int i);
  * numbers → reals (integers → integers), true/false → booleans, null/~ → null, else strings.
  * Caller owns the reference. */
 json_t *cfg_to_json(cfg_doc *d);
+/* the same of one node and what it holds */
+json_t *cfg_node_json(cfg_doc *d, const cfg_node *n);
 
 /* Provenance: a value may carry a YAML tag naming where it comes from —
  *     shear_modulus_gpa: !assumption 80.0

@@ -873,7 +873,7 @@ done:
         ed->data = cfg_to_json(d);
         ed->sources = sources;
         sources = NULL;
-        if (paper) eng_paper_view(ed);
+        if (paper) eng_paper_view(d, root, ed);
         base_file_sha256(path, ed->sha256);
     }
     json_decref(sources);

@@ -26,8 +26,8 @@ int eng_paper_form(cfg_doc *d, cfg_node *root);
 void eng_paper_load(cfg_doc *d, cfg_node *root, engine_doc *ed);
 /* engine/1's physics checks on the paper's form (kinematics over a revolution, gas law) */
 void eng_paper_check(cfg_doc *d, cfg_node *root, engine_doc *ed);
-/* replace ed->data and ed->sources by their engine/1 view */
-void eng_paper_view(engine_doc *ed);
+/* replace ed->data and ed->sources by their engine/1 view (built from the document d, valid) */
+void eng_paper_view(cfg_doc *d, cfg_node *root, engine_doc *ed);
 
 /* The key paths of the paper's form: engine/2 path → engine/1 path (into buf; NULL when the key
  * has no engine/1 counterpart: the structure of the line, the throw's node and angle,

@@ -308,38 +308,31 @@ static void radial(writer *W, const cfg_node *geo, const cfg_node *mas, const cf
 
 /* ---- notes: their keys in engine/2's terms ---- */
 
-/* the engine/2 path (in the migrated document j) whose engine/1 path is want; for a whole list,
- * the cylinder 2 element's */
-static int find_e2(json_t *j, const char *path, const char *want, char *best, size_t cap)
+/* the engine/2 path (in the migrated document, node n at path) whose engine/1 path is want; for a
+ * whole list, the cylinder 2 element's */
+static int find_e2(cfg_doc *d, const cfg_node *n, const char *path, const char *want, char *best,
+                   size_t cap)
 {
-    if (json_is_object(j)) {
-        const char *k;
-        json_t *v;
-        json_object_foreach(j, k, v) {
-            char kp[256];
-            snprintf(kp, sizeof kp, "%s%s%s", path, *path ? "." : "", k);
-            if (find_e2(v, kp, want, best, cap)) return 1;
-        }
-    } else if (json_is_array(j) && strncmp(path, "notes", 5)) {
-        for (size_t i = 0; i < json_array_size(j); i++) {
-            char kp[256];
-            snprintf(kp, sizeof kp, "%s[%zu]", path, i);
-            if (find_e2(json_array_get(j, i), kp, want, best, cap)) return 1;
-        }
-    }
+    char kp[256];
+    for (int i = 0; cfg_is_map(n) && i < cfg_map_len(n); i++)
+        if (find_e2(d, cfg_map_value_at(d, n, i),
+                    cfg_join(kp, sizeof kp, path, cfg_scalar(cfg_map_key_at(d, n, i))), want, best, cap))
+            return 1;
+    for (int i = 0; cfg_is_seq(n) && strncmp(path, "notes", 5) && i < cfg_seq_len(n); i++)
+        if (find_e2(d, cfg_seq_at(d, n, i), cfg_index(kp, sizeof kp, path, i), want, best, cap)) return 1;
     char buf[256];
     const char *e1 = *path ? eng_paper_e1_path(path, buf, sizeof buf) : NULL;
     if (!e1) return 0;
-    size_t n = strlen(want);
+    size_t len = strlen(want);
     if (!strcmp(e1, want) ||
-        (!strncmp(e1, want, n) && e1[n] == '[' && strstr(path, ".cylinders[1]."))) {
+        (!strncmp(e1, want, len) && e1[len] == '[' && strstr(path, ".cylinders[1]."))) {
         snprintf(best, cap, "%s", path);
         return 1;
     }
     return 0;
 }
 
-static void notes(writer *W, const cfg_node *ns, json_t *doc2)
+static void notes(writer *W, const cfg_node *ns, cfg_doc *d2)
 {
     g_string_append(W->o, "notes:\n");
     for (int i = 0; i < cfg_seq_len(ns); i++) {
@@ -348,7 +341,7 @@ static void notes(writer *W, const cfg_node *ns, json_t *doc2)
         cfg_node *kn = NULL, *key = pair(W->d, it, "key", &kn), *nk = NULL,
                  *note = pair(W->d, it, "note", &nk);
         char e2[256] = "";
-        if (!key || !find_e2(doc2, "", cfg_scalar(key), e2, sizeof e2))
+        if (!key || !d2 || !find_e2(d2, cfg_root(d2), "", cfg_scalar(key), e2, sizeof e2))
             snprintf(e2, sizeof e2, "%s", key ? cfg_scalar(key) : "");
         g_string_append_printf(W->o, "  - key: %s\n", e2);
         if (note) entry(W, 4, 0, "note", nk, note, NULL);
@@ -385,17 +378,22 @@ static int check(const char *in_path, const char *text, const char *out_dir, tv_
     json_object_del(va, "tvcert"), json_object_del(vb, "tvcert"), json_object_del(vb, "reference");
     int same = json_equal(va, vb);
     json_decref(va), json_decref(vb);
+    /* every source tag of the engine/1 file under the same key of the view */
+    GHashTable *tb = g_hash_table_new(g_str_hash, g_str_equal);
     const char *k;
     json_t *v;
+    json_object_foreach(b->sources, k, v) g_hash_table_insert(tb, (gpointer)k, v);
     json_object_foreach(a->sources, k, v) {
-        if (!json_equal(v, json_object_get(b->sources, k))) same = 0;
+        const json_t *w = g_hash_table_lookup(tb, k);
+        if (!w || !json_equal(v, w)) same = 0;
     }
+    g_hash_table_destroy(tb);
     if (!same)
         rc = tv_err_set(err, TV_EINPUT, "%s: the migrated document's engine/1 view differs from the "
                                         "engine/1 file (a value, key or source tag not carried over)",
                         in_path);
 cleanup:
-    if (fd >= 0 && !getenv("TV_MIGRATE_KEEP")) g_unlink(tmpl);
+    if (fd >= 0) g_unlink(tmpl);
     g_free(tmpl);
     engine_doc_free(a);
     engine_doc_free(b);
@@ -502,13 +500,11 @@ int engine_migrate(const char *in_path, const char *reference, const char *out_d
         /* the note keys need the migrated document's paths */
         cfg_doc *d2 = NULL;
         tv_err e2 = {0};
-        json_t *j2 = NULL;
-        if (!cfg_load_string(&d2, "migrated", W.o->str, &e2)) j2 = cfg_to_json(d2);
-        cfg_free(d2);
+        if (cfg_load_string(&d2, "migrated", W.o->str, &e2)) d2 = NULL;
         g_string_append_c(W.o, '\n');
         comments(&W, cfg_line(nk), 0);
-        notes(&W, ns, j2);
-        json_decref(j2);
+        notes(&W, ns, d2);
+        cfg_free(d2);
     }
     if ((rc = check(in_path, W.o->str, out_dir, err))) goto cleanup;
     *out = g_string_free(W.o, FALSE);

@@ -11,6 +11,8 @@
 
 #include "engine2_int.h"
 
+#include <jansson.h>
+
 #include <glib.h>
 #include <math.h>
 #include <stdio.h>
@@ -379,168 +381,153 @@ const char *eng_paper_e1_path(const char *e2, char *buf, size_t cap)
     return buf;
 }
 
-/* o[key] = v (stolen) along a dotted path of objects (created as needed); "a.b[2]" sets element 2
- * of the array a.b (extended with nulls) */
-static void put(json_t *o, const char *path, json_t *v)
+static cfg_node *at(cfg_doc *d, const cfg_node *m, const char *key)
 {
-    gchar **parts = g_strsplit(path, ".", -1);
-    json_t *cur = o;
-    for (int i = 0; parts[i]; i++) {
-        char *br = strchr(parts[i], '[');
-        int idx = -1;
-        if (br) idx = atoi(br + 1), *br = '\0';
-        int last = !parts[i + 1];
-        json_t *next = json_object_get(cur, parts[i]);
-        if (idx >= 0) {
-            if (!json_is_array(next)) json_object_set_new(cur, parts[i], next = json_array());
-            while ((int)json_array_size(next) <= idx) json_array_append_new(next, json_null());
-            if (last) {
-                json_array_set_new(next, (size_t)idx, v);
-                v = NULL;
-            } else {
-                json_t *el = json_array_get(next, (size_t)idx);
-                if (!json_is_object(el)) json_array_set_new(next, (size_t)idx, el = json_object());
-                next = el;
-            }
-        } else if (last) {
-            json_object_set_new(cur, parts[i], v);
-            v = NULL;
-        } else if (!json_is_object(next)) {
-            json_object_set_new(cur, parts[i], next = json_object());
-        }
-        cur = next;
-    }
-    json_decref(v);
-    g_strfreev(parts);
+    return cfg_is_map(m) ? cfg_get(d, m, key) : NULL;
 }
 
-/* every leaf (and every member of objects) of x at path into the view by eng_paper_e1_path;
- * arrays of scalars move whole (a flow list such as firing_order), others element by element */
-static void move_all(json_t *view, const char *path, json_t *x)
+static void set_node(cfg_doc *d, json_t *o, const char *key, const cfg_node *n)
 {
-    char buf[256];
-    if (json_is_object(x) && (!*path || is_prefix("throws", path) || is_prefix("shaft_line", path) ||
-                              is_prefix("pressure", path) || is_prefix("propeller", path))) {
-        const char *k;
-        json_t *v;
-        json_object_foreach(x, k, v) {
-            char kp[256];
-            snprintf(kp, sizeof kp, "%s%s%s", path, *path ? "." : "", k);
-            move_all(view, kp, v);
-        }
-        return;
-    }
-    if (json_is_array(x) && (is_prefix("throws", path) || is_prefix("shaft_line", path))) {
-        for (size_t i = 0; i < json_array_size(x); i++) {
-            char kp[256];
-            snprintf(kp, sizeof kp, "%s[%zu]", path, i);
-            move_all(view, kp, json_array_get(x, i));
-        }
-        return;
-    }
-    const char *e1 = eng_paper_e1_path(path, buf, sizeof buf);
-    if (!e1) return;
-    json_t *v = json_deep_copy(x);
-    if (!strncmp(e1, "engine.geometry.knuckle_angle_deg[", 34) && json_is_number(v)) {
-        double a = json_number_value(v), beta = e1[34] == '0' ? 180.0 - a : a - 180.0;
-        json_decref(v);
-        v = json_real(beta);
-    }
-    put(view, e1, v);
+    if (n) json_object_set_new(o, key, cfg_node_json(d, n));
 }
 
-/* engine/1's order of the sections and keys, for the view's tables (json objects keep insertion) */
-static const char *const ORDER[] = {
-    "tvcert", "name", "revision", "description", "reference",
-    "engine.geometry.crank_radius_mm", "engine.geometry.master_rod_length_mm",
-    "engine.geometry.knuckle_radius_mm", "engine.geometry.knuckle_angle_deg",
-    "engine.geometry.slave_rod_length_mm", "engine.geometry.cylinder_angles_deg",
-    "engine.geometry.rod_cg_from_wrist_pin_mm", "engine.masses.piston_mass_kg",
-    "engine.masses.rod_mass_kg", "engine.masses.rod_inertia_cg_kg_m2",
-    "engine.masses.counterweight_inertia_kg_m2", "engine.masses.crank_pin_inertia_kg_m2",
-    "engine.masses.extra_inertia_kg_m2", "engine.inertia", "engine.derivative_method",
-    "engine.fd_step_deg", "gas.bore_mm", NULL};
-
-void eng_paper_view(engine_doc *ed)
+/* the members of map m into o, but skip[] and (before key `before`) the member `ins` */
+static void copy_map(cfg_doc *d, json_t *o, const cfg_node *m, const char *const *skip,
+                     const char *before, const char *ins, json_t *insv)
 {
-    json_t *src = ed->data, *view = json_object();
-    for (int i = 0; ORDER[i]; i++) put(view, ORDER[i], json_null()); /* placeholders for the order */
-    move_all(view, "", src);
-    /* gas: engine/1 lists firing_order before firing_interval_deg */
-    json_t *gas = json_object_get(view, "gas");
-    json_t *fo = json_incref(json_object_get(gas, "firing_order"));
-    if (fo) {
-        json_t *g2 = json_object();
-        const char *k;
-        json_t *v;
-        json_object_del(gas, "firing_order");
-        json_object_foreach(gas, k, v) {
-            if (!strcmp(k, "firing_interval_deg")) json_object_set(g2, "firing_order", fo);
-            json_object_set(g2, k, v);
+    for (int i = 0; cfg_is_map(m) && i < cfg_map_len(m); i++) {
+        const char *k = cfg_scalar(cfg_map_key_at(d, m, i));
+        int sk = 0;
+        for (int j = 0; skip && skip[j]; j++) sk |= !strcmp(skip[j], k);
+        if (sk) continue;
+        if (before && insv && !strcmp(k, before)) {
+            json_object_set_new(o, ins, insv);
+            insv = NULL;
         }
-        if (!json_object_get(g2, "firing_order")) json_object_set(g2, "firing_order", fo);
-        json_object_set_new(view, "gas", g2);
-        json_decref(fo);
+        json_object_set_new(o, k, cfg_node_json(d, cfg_map_value_at(d, m, i)));
     }
-    /* no value for a placeholder (an optional key absent): drop it */
-    const char *drop[] = {"description", "engine.masses.extra_inertia_kg_m2", "engine.inertia",
-                          "engine.derivative_method", "engine.fd_step_deg"};
-    for (size_t i = 0; i < sizeof drop / sizeof drop[0]; i++) {
-        const char *dot = strrchr(drop[i], '.');
-        json_t *parent = view;
-        if (dot) {
-            char pp[64];
-            snprintf(pp, sizeof pp, "%.*s", (int)(dot - drop[i]), drop[i]);
-            gchar **parts = g_strsplit(pp, ".", -1);
-            for (int j = 0; parts[j] && parent; j++) parent = json_object_get(parent, parts[j]);
-            g_strfreev(parts);
-        }
-        const char *leaf = dot ? dot + 1 : drop[i];
-        if (json_is_null(json_object_get(parent, leaf))) json_object_del(parent, leaf);
+    if (insv) json_object_set_new(o, ins, insv);
+}
+
+/* engine/1's list of the cylinders' values of key (from cylinder `first`; a cylinder without it:
+ * the row's value of rowkey, else `dflt` when not NULL) */
+static json_t *cyl_list(cfg_doc *d, const cfg_node *cs, const cfg_node *rad, const char *key,
+                        const char *rowkey, int first, json_t *dflt)
+{
+    json_t *a = json_array();
+    for (int k = first; k < cfg_seq_len(cs); k++) {
+        cfg_node *c = cfg_seq_at(d, cs, k), *v = at(d, c, key);
+        if (!v && rowkey) v = at(d, rad, rowkey);
+        json_array_append_new(a, v ? cfg_node_json(d, v) : dflt ? json_deep_copy(dflt) : json_null());
     }
-    /* a master cylinder without cylinder_angle_deg is at 0 */
-    json_t *ca = json_object_get(json_object_get(json_object_get(view, "engine"), "geometry"),
-                                 "cylinder_angles_deg");
-    if (json_is_array(ca) && json_is_null(json_array_get(ca, 0))) json_array_set_new(ca, 0, json_real(0));
+    json_decref(dflt);
+    return a;
+}
+
+void eng_paper_view(cfg_doc *d, cfg_node *root, engine_doc *ed)
+{
+    json_t *v = json_object();
+    static const char *const top[] = {"tvcert", "name", "revision", "description", "reference"};
+    for (size_t i = 0; i < sizeof top / sizeof top[0]; i++) set_node(d, v, top[i], at(d, root, top[i]));
+    cfg_node *thr = cfg_seq_at(d, at(d, root, "throws"), 0), *rad = at(d, thr, "radial"),
+             *cs = at(d, rad, "cylinders"), *c0 = cfg_seq_at(d, cs, 0);
+    json_t *geo = json_object(), *mas = json_object(), *eng = json_object();
+    set_node(d, geo, "crank_radius_mm", at(d, rad, "crank_radius_mm"));
+    set_node(d, geo, "master_rod_length_mm", at(d, c0, "rod_length_mm"));
+    json_object_set_new(geo, "knuckle_radius_mm", cyl_list(d, cs, rad, "knuckle_radius_mm", NULL, 1, NULL));
+    json_t *ka = json_array();
+    for (int k = 1; k < cfg_seq_len(cs); k++) {
+        cfg_node *n = at(d, cfg_seq_at(d, cs, k), "knuckle_angle_deg");
+        double x = 0;
+        if (n && !cfg_node_double(d, n, "", "deg", -HUGE_VAL, HUGE_VAL, &x))
+            json_array_append_new(ka, json_real(k == 1 ? 180.0 - x : x - 180.0));
+        else
+            json_array_append_new(ka, json_null());
+    }
+    json_object_set_new(geo, "knuckle_angle_deg", ka);
+    json_object_set_new(geo, "slave_rod_length_mm", cyl_list(d, cs, rad, "rod_length_mm", NULL, 1, NULL));
+    json_object_set_new(geo, "cylinder_angles_deg",
+                        cyl_list(d, cs, rad, "cylinder_angle_deg", NULL, 0, json_real(0.0)));
+    json_object_set_new(geo, "rod_cg_from_wrist_pin_mm",
+                        cyl_list(d, cs, rad, "rod_cg_from_wrist_pin_mm", NULL, 0, NULL));
+    json_object_set_new(mas, "piston_mass_kg", cyl_list(d, cs, rad, "piston_mass_kg", "piston_mass_kg", 0, NULL));
+    json_object_set_new(mas, "rod_mass_kg", cyl_list(d, cs, rad, "rod_mass_kg", NULL, 0, NULL));
+    json_object_set_new(mas, "rod_inertia_cg_kg_m2", cyl_list(d, cs, rad, "rod_inertia_kg_m2", NULL, 0, NULL));
+    static const char *const rot[] = {"counterweight_inertia_kg_m2", "crank_pin_inertia_kg_m2",
+                                      "extra_inertia_kg_m2"};
+    for (int i = 0; i < 3; i++) set_node(d, mas, rot[i], at(d, rad, rot[i]));
+    json_object_set_new(eng, "geometry", geo);
+    json_object_set_new(eng, "masses", mas);
+    set_node(d, eng, "inertia", at(d, thr, "inertia"));
+    set_node(d, eng, "derivative_method", at(d, thr, "derivative_method"));
+    set_node(d, eng, "fd_step_deg", at(d, thr, "fd_step_deg"));
+    json_object_set_new(v, "engine", eng);
+    /* gas: engine/1 has bore_mm first and firing_order before firing_interval_deg */
+    json_t *gas = json_object();
+    set_node(d, gas, "bore_mm", at(d, rad, "bore_mm"));
+    cfg_node *fo = at(d, root, "firing_order");
+    const char *gskip[] = {"law", NULL};
+    copy_map(d, gas, at(d, root, "pressure"), gskip, "firing_interval_deg", "firing_order",
+             fo ? cfg_node_json(d, fo) : NULL);
+    json_object_set_new(v, "gas", gas);
+    json_t *crank = json_object(), *prop = json_object();
+    const char *eskip[] = {"name", "kind", "from", "to", NULL}, *pskip[] = {"node", NULL};
+    copy_map(d, crank, cfg_seq_at(d, at(d, at(d, root, "shaft_line"), "elements"), 0), eskip, NULL,
+             NULL, NULL);
+    json_object_set_new(v, "crankshaft", crank);
+    copy_map(d, prop, at(d, root, "propeller"), pskip, NULL, NULL, NULL);
+    json_object_set_new(v, "propeller", prop);
+    set_node(d, v, "damping", at(d, root, "damping"));
+    set_node(d, v, "simulation", at(d, root, "simulation"));
     /* notes: their keys in engine/1's terms (a per-cylinder value: its list) */
-    json_t *notes = json_object_get(view, "notes");
-    for (size_t i = 0; json_is_array(notes) && i < json_array_size(notes); i++) {
-        json_t *n = json_array_get(notes, i);
-        const char *key = json_string_value(json_object_get(n, "key"));
-        char buf[256];
-        const char *e1 = key ? eng_paper_e1_path(key, buf, sizeof buf) : NULL;
-        if (!e1) continue;
-        char *br = strchr(buf, '[');
-        if (e1 == buf && br && !strchr(br, '.')) *br = '\0';
-        json_object_set_new(n, "key", json_string(e1));
+    cfg_node *ns = at(d, root, "notes");
+    if (ns) {
+        json_t *na = json_array();
+        for (int i = 0; i < cfg_seq_len(ns); i++) {
+            cfg_node *n = cfg_seq_at(d, ns, i), *kn = at(d, n, "key");
+            json_t *o = json_object();
+            char buf[256];
+            const char *key = cfg_scalar(kn), *e1 = key ? eng_paper_e1_path(key, buf, sizeof buf) : NULL;
+            if (e1 == buf) {
+                char *br = strchr(buf, '[');
+                if (br && !strchr(br, '.')) *br = '\0';
+            }
+            if (key) json_object_set_new(o, "key", json_string(e1 ? e1 : key));
+            const char *kskip[] = {"key", NULL};
+            copy_map(d, o, n, kskip, NULL, NULL, NULL);
+            json_array_append_new(na, o);
+        }
+        json_object_set_new(v, "notes", na);
     }
-    ed->data = view;
-    json_decref(src);
+    json_decref(ed->data);
+    ed->data = v;
     /* the sources under the view's keys; a list whose elements share one tag gets it whole */
     json_t *so = json_object();
+    GHashTable *lists = g_hash_table_new_full(g_str_hash, g_str_equal, g_free, g_free);
     const char *k;
-    json_t *v;
-    json_object_foreach(ed->sources, k, v) {
+    json_t *t;
+    json_object_foreach(ed->sources, k, t) {
         char buf[256];
-        const char *e1 = eng_paper_e1_path(k, buf, sizeof buf);
-        if (e1) json_object_set(so, e1, v);
-    }
-    json_t *lists = json_object();
-    json_object_foreach(so, k, v) {
-        const char *br = strrchr(k, '[');
+        const char *e1 = eng_paper_e1_path(k, buf, sizeof buf), *tag = json_string_value(t);
+        if (!e1 || !tag) continue;
+        json_object_set_new(so, e1, json_string(tag));
+        const char *br = strrchr(e1, '[');
         if (!br || strchr(br, '.')) continue;
-        char lk[256];
-        snprintf(lk, sizeof lk, "%.*s", (int)(br - k), k);
-        json_t *have = json_object_get(lists, lk);
+        char *lk = g_strndup(e1, (gsize)(br - e1));
+        const char *have = g_hash_table_lookup(lists, lk);
         if (!have)
-            json_object_set(lists, lk, v);
-        else if (!json_equal(have, v))
-            json_object_set_new(lists, lk, json_string(""));
+            g_hash_table_insert(lists, lk, g_strdup(tag));
+        else {
+            if (strcmp(have, tag)) g_hash_table_insert(lists, g_strdup(lk), g_strdup(""));
+            g_free(lk);
+        }
     }
-    json_object_foreach(lists, k, v) {
-        if (*json_string_value(v) && !json_object_get(so, k)) json_object_set(so, k, v);
-    }
-    json_decref(lists);
+    GHashTableIter it;
+    gpointer lk, tag;
+    g_hash_table_iter_init(&it, lists);
+    while (g_hash_table_iter_next(&it, &lk, &tag))
+        if (*(const char *)tag) json_object_set_new(so, lk, json_string(tag));
+    g_hash_table_destroy(lists);
     json_decref(ed->sources);
     ed->sources = so;
 }

@@ -70,7 +70,8 @@ static void print_engine_summary(FILE *f, const engine_doc *ed, const eng_model 
                                  double f_hi)
 {
     const tv_engine *p = &ed->eng;
-    fprintf(f, "%s: engine file OK\n", ed->path);
+    fprintf(f, "%s: engine file OK%s\n", ed->path,
+            ed->schema == 2 ? " (engine/2, the paper's form: the engine/1 model)" : "");
     fprintf(f, "  engine     %s, revision %s\n", ed->name, ed->revision);
     fprintf(f, "  sha256     %s\n", ed->sha256);
     fprintf(f, "  strokes    %.2f / %.2f / %.2f mm (TDC at %.1f / %.1f / %.1f deg)\n",

@@ -390,6 +390,15 @@ void dos_blk_conf_engine(builder *B)
                           rpt_get("engine.path", &B->R), rpt_get("engine.sha256", &B->R),
                           rpt_get("engine.description", &B->R)};
     TRY(doc_keyvalue(B->R.d, keys, vals, 5, B->R.err));
+    const char *schema = res_doc_str(e, "tvcert");
+    if (schema && !strcmp(schema, "engine/2"))
+        rpt_para(&B->R, "The engine file is an engine/2 file of the paper's form (one radial throw, a "
+                        "finite-element crankshaft to the propeller): the same model as its engine/1 "
+                        "file. The tables below give its values under engine/1's names (the file's "
+                        "cylinder entries as lists, cylinders 1, 2, 3); its knuckle angles, measured "
+                        "from the master rod's line towards its wrist pin, appear as engine/1's "
+                        "&#946;1 = 180&#176; &#8722; cylinder 2's and &#946;2 = cylinder 3's &#8722; "
+                        "180&#176;. The file itself is reproduced in the appendix.");
     eng_table(B, "Engine: masses and inertias of the linkage", "engine.masses", NULL);
     eng_table(B, "Engine: sampling of the effective inertia over a revolution and its Fourier "
                  "series", "engine.inertia", NULL);
