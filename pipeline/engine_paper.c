@@ -208,7 +208,7 @@ static void load_throw(cfg_doc *d, cfg_node *root, engine_doc *ed, int from, cha
     kin_mass *m = &p->mass;
     g->r0 = r->r0;
     for (int k = 0; k < 3; k++) {
-        char kp[96];
+        char kp[96], kk[128];
         cfg_index(kp, sizeof kp, CYL, k);
         cfg_node *c = cfg_seq_at(d, cs, k);
         g->r[k] = r->rod[k];
@@ -218,7 +218,7 @@ static void load_throw(cfg_doc *d, cfg_node *root, engine_doc *ed, int from, cha
         m->m_rod[k] = r->m_rod[k];
         m->i_rod[k] = r->i_rod[k];
         if (r->alpha[k] < 0)
-            cfg_errorf(d, cfg_get(d, c, "cylinder_angle_deg"), kp,
+            cfg_errorf(d, cfg_get(d, c, "cylinder_angle_deg"), cfg_join(kk, sizeof kk, kp, "cylinder_angle_deg"),
                        "the paper's model counts cylinder angles 0 .. 360 deg from cylinder 1 (got %g)",
                        r->alpha[k] / D2R);
         /* engine/1's rule: zero would drop the reciprocating inertia and its excitation */
@@ -229,15 +229,15 @@ static void load_throw(cfg_doc *d, cfg_node *root, engine_doc *ed, int from, cha
             g->b[k - 1] = r->b[k];
             double beta = k == 1 ? 180.0 - raw.knuckle_deg[k] : raw.knuckle_deg[k] - 180.0;
             if (!isnan(beta) && !(beta >= 0 && beta <= 180))
-                cfg_errorf(d, cfg_get(d, c, "knuckle_angle_deg"), kp,
-                           "the paper's linkage has cylinder %d's knuckle pin %s the master rod's line: "
-                           "%s (got %g deg)",
-                           k + 1, k == 1 ? "behind" : "ahead of",
-                           k == 1 ? "0 .. 180 deg" : "180 .. 360 deg", raw.knuckle_deg[k]);
+                cfg_errorf(d, cfg_get(d, c, "knuckle_angle_deg"), cfg_join(kk, sizeof kk, kp, "knuckle_angle_deg"),
+                           "the paper's linkage (kin.h: beta1, beta2 in 0 .. 180 deg) takes cylinder "
+                           "2's knuckle angle in 0 .. 180 deg and cylinder 3's in 180 .. 360 deg "
+                           "(got %g deg for cylinder %d)",
+                           raw.knuckle_deg[k], k + 1);
             g->beta[k - 1] = beta * D2R;
         }
         if (!isnan(raw.bore_mm[k]) && raw.bore_mm[k] != raw.bore_mm[0])
-            cfg_errorf(d, c, kp, "the paper's gas law has one bore for the three cylinders (%g mm) "
+            cfg_errorf(d, cfg_get(d, c, "bore_mm"), cfg_join(kk, sizeof kk, kp, "bore_mm"), "the paper's gas law has one bore for the three cylinders (%g mm) "
                                  "(got %g mm)", raw.bore_mm[0], raw.bore_mm[k]);
     }
     if (!isnan(raw.bore_mm[0])) p->gas.bore = raw.bore_mm[0] * MM;

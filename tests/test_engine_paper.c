@@ -172,6 +172,9 @@ static void test_paper_form_errors(void **state)
         "shaft_line.nodes[1]", "a node has only a name");
     bad("  node: propeller\n", "  node: crank\n", "  node: crank", "propeller.node",
         "last node 'propeller' (got 'crank')");
+    bad("          knuckle_angle_deg: !assumption 120.0", "          knuckle_angle_deg: !assumption 200.0",
+        "knuckle_angle_deg: !assumption 200.0", "throws[0].radial.cylinders[1].knuckle_angle_deg",
+        "(got 200 deg for cylinder 2)");
     bad("  law: parametric", "  law: measured", "law: measured", "pressure.law", "parametric");
     bad("      to: propeller\n", "      to: crank\n", "      to: crank", "shaft_line.elements[0].to",
         "join the two nodes");
