@@ -128,8 +128,18 @@ static void load_line(cfg_doc *d, cfg_node *root, engine_doc *ed, int *from, int
                    "propeller; a line with more elements is the lumped shaft line, which cannot take "
                    "a finite-element crankshaft yet (got %d elements)",
                    cfg_seq_len(es));
-    cfg_node *el = cfg_seq_at(d, es, 0);
-    const char *EP = "shaft_line.elements[0]";
+    /* the crankshaft element (the others, if any, are the error above) */
+    int ie = 0;
+    for (int i = 0; i < cfg_seq_len(es); i++) {
+        const char *k = kind_of(d, cfg_seq_at(d, es, i));
+        if (k && !strcmp(k, "crankshaft")) {
+            ie = i;
+            break;
+        }
+    }
+    cfg_node *el = cfg_seq_at(d, es, ie);
+    char EP[64];
+    cfg_index(EP, sizeof EP, "shaft_line.elements", ie);
     if (cfg_is_map(el)) {
         const char *s = NULL;
         static const char *const kinds[] = {"crankshaft", NULL};
@@ -138,8 +148,9 @@ static void load_line(cfg_doc *d, cfg_node *root, engine_doc *ed, int *from, int
         cfg_enum(d, el, EP, "kind", kinds, &k);
         *from = node_named(d, el, EP, "from", names);
         *to = node_named(d, el, EP, "to", names);
+        char tp[96];
         if (*from >= 0 && *from == *to)
-            cfg_errorf(d, cfg_get(d, el, "to"), "shaft_line.elements[0].to",
+            cfg_errorf(d, cfg_get(d, el, "to"), cfg_join(tp, sizeof tp, EP, "to"),
                        "the crankshaft must join the two nodes (got '%s' at both ends)", names[*to]);
         eng_load_crankshaft(d, el, EP, ed);
         cfg_finish_map(d, el, EP);

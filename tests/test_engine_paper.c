@@ -11,6 +11,7 @@
  *    and `tvcert diff` of the two stores reports no change (exit 0). */
 #include "tv_test.h"
 
+#include "engine2_cfg.h"
 #include "engine_cfg.h"
 #include "engine_migrate.h"
 #include "results.h"
@@ -182,6 +183,31 @@ static void test_paper_form_errors(void **state)
         "elements_per_segment: 0", "shaft_line.elements[0].elements_per_segment", "got 0");
 }
 
+/* a second element makes it the lumped line's form, which cannot take the crankshaft element;
+ * engine2_doc_load sends the paper's form to the paper's model; migrate's CLI */
+static void test_other_forms_and_cli(void **state)
+{
+    (void)state;
+    bad("  elements:\n", "  elements:\n    - {name: extra, kind: shaft, from: crank, to: propeller, stiffness_nm_per_rad: 100}\n",
+        "- {name: extra", "shaft_line.elements", "has one element");
+    engine2_doc *e2 = NULL;
+    tv_err err = {0};
+    assert_int_equal(engine2_doc_load(&e2, "cases/engines/saito450-e2.yaml", &err), TV_EINPUT);
+    assert_contains(err.msg, "the paper's form, read into the paper's model");
+    assert_null(e2);
+    char *out = NULL, *e = NULL;
+    /* to stdout: the shipped file */
+    assert_int_equal(tvt_run_tvcert(&out, &e, "migrate", "cases/engines/saito450-revB.yaml", NULL), 0);
+    char *ship = tvt_read_file("cases/engines/saito450-revB-e2.yaml");
+    assert_string_equal(out, ship);
+    free(ship), free(out), free(e);
+    assert_int_equal(tvt_run_tvcert(&out, &e, "migrate", "cases/engines/saito450-e2.yaml", NULL), 2);
+    assert_contains(e, "already an engine/2 file");
+    free(out), free(e);
+    assert_int_equal(tvt_run_tvcert(&out, &e, "migrate", "cases/engines/inline6-diesel.yaml", NULL), 2);
+    free(out), free(e);
+}
+
 /* ---- the smoke matrix through both files ---- */
 
 static int nnum, nstr;
@@ -317,7 +343,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_migrate_saito),     cmocka_unit_test(test_migrate_revB),
         cmocka_unit_test(test_migrate_bem),       cmocka_unit_test(test_knuckle_convention),
-        cmocka_unit_test(test_paper_form_errors), cmocka_unit_test(test_smoke_identical),
+        cmocka_unit_test(test_paper_form_errors), cmocka_unit_test(test_other_forms_and_cli),
+        cmocka_unit_test(test_smoke_identical),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
