@@ -113,7 +113,9 @@ int cli_run(int argc, char **argv)
                 argv[0], argv[1], schema,
                 strcmp(schema, "engine/2") ? ""
                                            : "; engine/2 files are supported by modes, check, "
-                                             "harmonic and simulate so far (run: engine/1 only)");
+                                             "harmonic and simulate so far (run: a matrix naming "
+                                             "an engine/1 file or an engine/2 file of the paper's "
+                                             "form, engine2_cfg.h)");
         g_free(schema);
         goto done;
     }
