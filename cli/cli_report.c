@@ -9,9 +9,52 @@
 #include "cli.h"
 
 #include "dossier_job.h"
+#include "linepdf.h"
+#include "store.h"
 
 #include <glib.h>
 #include <stdio.h>
+
+/* a line-survey store (linesurvey.h): its document (linepdf.h) */
+static int report_line(const char *prog, const char *dir, const char *out, const char *pngdir,
+                       double dpi, int quiet)
+{
+    ls_store *s = NULL;
+    tv_err err = {0};
+    char *pdf = out ? g_strdup(out) : g_build_filename(dir, "dossier.pdf", NULL);
+    int rc = 2;
+    if (store_path_in_data(dir, pdf)) {
+        fprintf(stderr, "%s: %s is a file of the store %s: refused (choose another -o)\n", prog,
+                pdf, dir);
+        goto done;
+    }
+    if (ls_store_load(&s, dir, &err)) {
+        fprintf(stderr, "%s: %s\n", prog, err.msg);
+        goto done;
+    }
+    linepdf_opts o = {.pdf_path = pdf, .png_dir = pngdir, .png_dpi = dpi};
+    if (cli_source_date(&o.created, prog)) {
+        o.date_source = "SOURCE_DATE_EPOCH";
+    } else {
+        o.created = s->inputs_mtime;
+        o.date_source = "the newest input copy of the store";
+    }
+    if (pngdir) g_mkdir_with_parents(pngdir, 0777);
+    int pages = 0;
+    o.pages = &pages;
+    if (linepdf_write(s, &o, &err)) {
+        fprintf(stderr, "%s: %s\n", prog, err.msg);
+        goto done;
+    }
+    if (!quiet)
+        printf("%s: %d pages, line survey of %d cases%s\n", pdf, pages, s->ncase,
+               s->complete ? "" : " (INCOMPLETE: the run did not finish every case)");
+    rc = s->complete ? 0 : 1;
+done:
+    ls_store_free(s);
+    g_free(pdf);
+    return rc;
+}
 
 int cli_report(int argc, char **argv)
 {
@@ -93,6 +136,15 @@ int cli_report(int argc, char **argv)
     }
     if (engine) {
         fprintf(stderr, "%s: --engine is for a harmonic result file, not a result store\n", argv[0]);
+        goto done;
+    }
+    if (ls_is_store(argv[1])) {
+        if (tpath || figdir) {
+            fprintf(stderr, "%s: %s: --template and --figures are for an engine/1 dossier, not a "
+                            "line survey\n", argv[0], argv[1]);
+            goto done;
+        }
+        rc = report_line(argv[0], argv[1], out, pngdir, dpi, quiet);
         goto done;
     }
     char *tried = NULL, *tres = cli_template_path(tpath, "regulator", &tried);

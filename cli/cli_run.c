@@ -3,6 +3,7 @@
 
 #include "batch.h"
 #include "findings.h"
+#include "linesurvey.h"
 #include "matrix.h"
 #include "results.h"
 
@@ -12,8 +13,54 @@
 #include <string.h>
 #include <unistd.h>
 
+/* a matrix of an engine/2 line: its time-domain survey (linesurvey.h) */
+static int check_line(const char *prog, const char *path)
+{
+    ls_matrix *m = NULL;
+    tv_err err = {0};
+    if (ls_load(&m, path, &err)) {
+        fprintf(stderr, "%s\n", err.msg);
+        fprintf(stderr, "%s: %s is not a valid matrix file\n", prog, path);
+        return 2;
+    }
+    ls_print_matrix(stdout, m);
+    ls_free(m);
+    return 0;
+}
+
+static int run_line(const char *prog, const char *path, const char *out, int jobs, int force,
+                    int quiet)
+{
+    ls_matrix *m = NULL;
+    tv_err err = {0};
+    if (ls_load(&m, path, &err)) {
+        fprintf(stderr, "%s\n", err.msg);
+        fprintf(stderr, "%s: %s is not a valid matrix file\n", prog, path);
+        return 2;
+    }
+    char *dir = out ? g_strdup(out) : g_build_filename("out", m->name, NULL);
+    ls_run_opts o = {.prog = prog, .jobs = jobs, .force = force, .quiet = quiet, .log = stderr};
+    ls_run_stats st;
+    int rc = ls_run(m, dir, &o, &st, &err);
+    if (rc) {
+        fprintf(stderr, "%s: %s\n", prog, err.msg);
+        rc = 2;
+    } else {
+        if (!quiet)
+            printf("%s: %d cases: %d ok, %d unreachable, %d failed (%d run now, %d cached) in "
+                   "%.1f s; %d pass, %d fail the allowable\n",
+                   dir, st.total, st.ok, st.unreachable, st.failed, st.ran, st.cached, st.wall_s,
+                   st.pass, st.fail);
+        rc = st.failed ? 3 : st.fail ? 1 : 0;
+    }
+    g_free(dir);
+    ls_free(m);
+    return rc;
+}
+
 int cli_check_matrix(const char *prog, const char *path)
 {
+    if (ls_is_line_matrix(path)) return check_line(prog, path);
     mx_matrix *m = NULL;
     tv_err err = {0};
     if (mx_load(&m, path, &err)) {
@@ -102,6 +149,15 @@ int cli_run(int argc, char **argv)
             fprintf(stderr, "%s: --shard does not combine with --mpi or --merge\n", argv[0]);
             goto done;
         }
+    }
+    if (ls_is_line_matrix(argv[1])) {
+        if (shard || mpi || merge) {
+            fprintf(stderr, "%s: %s: --shard, --mpi and --merge are for engine/1 surveys; an "
+                            "engine/2 line survey runs on one machine (-j N)\n", argv[0], argv[1]);
+            goto done;
+        }
+        rc = run_line(argv[0], argv[1], out, o.jobs, force, quiet);
+        goto done;
     }
     char *schema = cli_schema_of(argv[1], &err);
     if (err.code) {

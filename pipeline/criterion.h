@@ -46,6 +46,10 @@ typedef struct crit_section {
     double kf_notch;
     char kf_source[CRIT_SRC];       /* a measured K_f's source ("" when from K_t and q) */
     double allowable_mpa;           /* at zero mean stress */
+    /* an engine/2 line survey's section (mx_parse_limits_line): segment is the shaft element's
+     * index, radius_mm the outer radius, inner_mm the bore, stress_per_nm the nominal shear per
+     * N·m of element torque, 16·D/(π(D⁴ − d⁴)) Pa; 0 for engine/1 */
+    double inner_mm, stress_per_nm;
 } crit_section;
 
 typedef struct crit_limits {

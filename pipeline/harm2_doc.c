@@ -332,6 +332,33 @@ void harm2_doc_free(harm2_doc *d)
     g_free(d);
 }
 
+int harm2_doc_of_engine(harm2_doc **out, const char *engine_path, int nmodes, tv_err *err)
+{
+    *out = NULL;
+    harm2_doc *d = g_new0(harm2_doc, 1);
+    d->json_path = g_strdup("");
+    d->engine_path = g_strdup(engine_path);
+    int rc = engine2_doc_load(&d->e, engine_path, err);
+    if (!rc) rc = cfg_load(&d->ecfg, engine_path, err);
+    if (!rc) {
+        line_spec ls = engine2_line_spec(d->e);
+        line_model *lm = NULL;
+        int nel = 0;
+        if (!(rc = line_new(&lm, &ls, err))) nel = line_elastic_modes(lm);
+        line_free(lm);
+        if (!rc && nel < 1) rc = tv_err_set(err, TV_EINPUT, "%s: the line has no elastic mode", engine_path);
+        if (!rc) rc = e2_modes_compute(d->e, HARM2_DOC_POSITIONS, nmodes < nel ? nmodes : nel, &d->m, err);
+    }
+    if (!rc) {
+        d->h.nmodes = d->m.nmodes;
+        for (int q = 0; q < d->m.nmodes; q++) d->h.f_hz[q] = d->m.f_at_mean[q];
+        snprintf(d->h.sha256, sizeof d->h.sha256, "%s", d->e->sha256);
+    }
+    if (rc) harm2_doc_free(d);
+    else *out = d;
+    return rc;
+}
+
 int harm2_doc_load(harm2_doc **out, const char *json_path, const char *engine_path, tv_err *err)
 {
     *out = NULL;

@@ -53,6 +53,11 @@ int harm2_read(const char *path, harm2_out *out, tv_err *err);
 int harm2_doc_load(harm2_doc **out, const char *json_path, const char *engine_path, tv_err *err);
 void harm2_doc_free(harm2_doc *d);
 
+/* The document's engine part alone (no result: h holds only the natural frequencies at the mean
+ * inertia, h.nmodes of them, nmodes at most): the engine file, its source tags and its free
+ * vibration, for the pages of another analysis of that engine (the line survey's, linesurvey.h). */
+int harm2_doc_of_engine(harm2_doc **out, const char *engine_path, int nmodes, tv_err *err);
+
 /* The default engine file of a result path (caller g_frees), NULL when the name does not end in
  * ".harmonic.json". */
 char *harm2_doc_engine_of(const char *json_path);

@@ -141,6 +141,8 @@ static char *normalize_path(const char *p)
     return r;
 }
 
+char *mx_normalize_path(const char *p) { return normalize_path(p); }
+
 /* parse state */
 typedef struct ld {
     cfg_doc *d;

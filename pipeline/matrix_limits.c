@@ -60,6 +60,7 @@
 #include "matrix_int.h"
 
 #include "engine.h"
+#include "engine2_cfg.h"
 #include "fatigue.h"
 
 #include <math.h>
@@ -307,9 +308,74 @@ static int parse_rated(cfg_doc *d, const cfg_node *li, crit_limits *l)
     return ok;
 }
 
+/* a geometric shaft element's diameters (mm) from the engine file's data (engine2_cfg.h keys) */
+static void elem_diameters(const engine2_doc *e2, int k, double *D, double *di)
+{
+    json_t *g = json_object_get(
+        json_array_get(json_object_get(json_object_get(e2->data, "shaft_line"), "elements"),
+                       (size_t)k),
+        "geometry");
+    *D = json_number_value(json_object_get(g, "outer_diameter_mm"));
+    *di = json_number_value(json_object_get(g, "inner_diameter_mm"));
+}
+
+/* an engine/2 section's place (mx_parse_limits_line): the element it lies in and the diameters its
+ * stress is computed at — the section's own diameter_mm {outer, inner?, source} (the local
+ * diameter at the fillet or notch), else the element's geometry (engine2_cfg.h); a shaft given by
+ * stiffness only and no diameter has no stress, which a critical section must have */
+static void parse_line_place(cfg_doc *d, const cfg_node *n, const char *P, const engine2_doc *e2,
+                             crit_section *x)
+{
+    char kp[128];
+    const char *el = NULL;
+    x->segment = -1;
+    if (!cfg_string(d, n, P, "element", &el)) {
+        int k = engine2_elem_index(e2, el);
+        if (k < 0 || e2->elem[k].kind != LINE_SHAFT)
+            cfg_errorf(d, cfg_get(d, n, "element"), cfg_join(kp, sizeof kp, P, "element"),
+                       "must name a shaft element of %s (got '%s'%s)", e2->path, el,
+                       k < 0 ? ": no such element" : ": not a shaft");
+        else
+            x->segment = k;
+    }
+    static const char *const E1[] = {"segment", "end", "radius_mm"};
+    for (size_t i = 0; i < 3; i++)
+        if (cfg_get(d, n, E1[i]))
+            cfg_errorf(d, cfg_get(d, n, E1[i]), cfg_join(kp, sizeof kp, P, E1[i]),
+                       "is an engine/1 crankshaft place: an engine/2 section names its element "
+                       "and diameter_mm (got it)");
+    cfg_join(kp, sizeof kp, P, "diameter_mm");
+    cfg_node *dn = cfg_map_opt(d, n, P, "diameter_mm");
+    if (dn) {
+        double D = 0, di = 0;
+        cfg_double_gt(d, dn, kp, "outer", 0, 2000, "mm", &D);
+        cfg_double_opt(d, dn, kp, "inner", 0, 2000, "mm", &di);
+        source(d, dn, kp, "source", x->radius_source, sizeof x->radius_source);
+        cfg_finish_map(d, dn, kp);
+        if (D > 0 && di >= D)
+            cfg_errorf(d, cfg_get(d, dn, "inner"), "limits.sections[].diameter_mm.inner",
+                       "must be below the outer diameter %g mm (got %g)", D, di);
+        else if (D > 0) {
+            x->radius_given = 1;
+            x->radius_mm = D / 2, x->inner_mm = di;
+            x->stress_per_nm = 16.0 * D * 1e-3 / (M_PI * (pow(D * 1e-3, 4) - pow(di * 1e-3, 4)));
+        }
+    } else if (x->segment >= 0 && isfinite(e2->stress_per_nm[x->segment])) {
+        x->stress_per_nm = e2->stress_per_nm[x->segment];
+        double Dm = 0, dm = 0;
+        elem_diameters(e2, x->segment, &Dm, &dm);
+        x->radius_mm = Dm / 2, x->inner_mm = dm;
+    } else if (x->segment >= 0) {
+        cfg_errorf(d, n, kp,
+                   "missing required key: element '%s' is given by stiffness only, so the "
+                   "section's stress needs its diameters {outer, inner, source}",
+                   e2->elem[x->segment].name);
+    }
+}
+
 /* one entry of limits.sections (eng: the engine file, NULL when it did not load) */
 static void parse_section(cfg_doc *d, const cfg_node *n, const char *P, const tv_engine *eng,
-                          crit_limits *l, crit_section *x)
+                          const engine2_doc *e2, crit_limits *l, crit_section *x)
 {
     char kp[96];
     const char *name = NULL;
@@ -324,7 +390,9 @@ static void parse_section(cfg_doc *d, const cfg_node *n, const char *P, const tv
                            "names a section already listed (got '%s')", name);
     }
     int nseg = eng ? eng->nseg : ENG_MAX_SEG, seg = 0;
-    if (!cfg_get(d, n, "segment")) {
+    if (e2) {
+        parse_line_place(d, n, P, e2, x);
+    } else if (!cfg_get(d, n, "segment")) {
         cfg_errorf(d, n, cfg_join(kp, sizeof kp, P, "segment"),
                    "missing required key: the crankshaft.segments entry of the engine file (1 .. %d) "
                    "the section lies on",
@@ -337,9 +405,9 @@ static void parse_section(cfg_doc *d, const cfg_node *n, const char *P, const tv
         x->segment = seg - 1;
     }
     static const char *const ENDS[] = {"engine", "propeller", NULL};
-    cfg_enum(d, n, P, "end", ENDS, &x->end);
+    if (!e2) cfg_enum(d, n, P, "end", ENDS, &x->end);
     cfg_join(kp, sizeof kp, P, "radius_mm");
-    cfg_node *rn = cfg_map_opt(d, n, P, "radius_mm");
+    cfg_node *rn = e2 ? NULL : cfg_map_opt(d, n, P, "radius_mm");
     if (rn) {
         x->radius_given = 1;
         cfg_double_gt(d, rn, kp, "value", 0, 1000, "mm", &x->radius_mm);
@@ -394,7 +462,7 @@ static void parse_section(cfg_doc *d, const cfg_node *n, const char *P, const tv
 
 /* limits.sections: at most CRIT_MAX_SECTIONS, the first the torque plate */
 static void parse_sections(cfg_doc *d, const cfg_node *li, cfg_node *f, const tv_engine *eng,
-                           crit_limits *l)
+                           const engine2_doc *e2, crit_limits *l)
 {
     cfg_node *ss = cfg_get(d, li, "sections");
     if (!ss) return;
@@ -422,14 +490,15 @@ static void parse_sections(cfg_doc *d, const cfg_node *li, cfg_node *f, const tv
         cfg_index(kp, sizeof kp, P, i);
         cfg_node *n = cfg_seq_at(d, ss, i);
         if (!cfg_is_map(n)) {
-            cfg_errorf(d, n, kp, "must be a mapping {name, segment, end, size, notch}");
+            cfg_errorf(d, n, kp, e2 ? "must be a mapping {name, element, diameter_mm, size, notch}"
+                                    : "must be a mapping {name, segment, end, size, notch}");
             continue;
         }
         crit_section x;
         memset(&x, 0, sizeof x);
         x.k_size = 1;
         x.kf_notch = 1;
-        parse_section(d, n, kp, eng, l, &x);
+        parse_section(d, n, kp, eng, e2, l, &x);
         if (i == 0 && eng && cfg_get(d, n, "segment") &&
             (x.segment != eng->nseg - 1 || x.end != 1 || x.radius_given))
             cfg_errorf(d, n, kp,
@@ -463,7 +532,50 @@ static void former_keys(cfg_doc *d, const cfg_node *li)
     }
 }
 
+/* keys of a limits: entry that an engine/2 line survey cannot use, with the reason */
+static void line_refused(cfg_doc *d, const cfg_node *li)
+{
+    static const struct {
+        const char *key, *why;
+    } NO[] = {{"allowable_alternating_mpa",
+               "a line survey derives each named section's allowable from the material data "
+               "(limits.sections is required)"},
+              {"section", "each entry of limits.sections names its own section"},
+              {"notch", "each entry of limits.sections gives its own notch"},
+              {"certification_propeller", "an engine/2 line has no propeller pitches"},
+              {"misfire_step_rpm", "the line survey has no misfire sweep"},
+              {"refine_step_rpm", "the line survey does not refine its sweep"},
+              {"sn_curve", "the S-N curve is the transient criterion's: the line survey has no "
+                           "transients"}};
+    for (size_t i = 0; i < sizeof NO / sizeof NO[0]; i++) {
+        cfg_node *n = cfg_get(d, li, NO[i].key);
+        if (n) {
+            char kp[64];
+            cfg_errorf(d, n, cfg_join(kp, sizeof kp, "limits", NO[i].key),
+                       "not for an engine/2 line survey: %s (got it)", NO[i].why);
+        }
+    }
+    if (!cfg_get(d, li, "sections"))
+        cfg_errorf(d, li, "limits.sections",
+                   "missing required key: a line survey judges the named critical sections "
+                   "(name, element, diameter_mm, size, notch)");
+}
+
+static int parse_limits(cfg_doc *d, const cfg_node *root, const tv_engine *eng,
+                        const engine2_doc *e2, crit_limits *l);
+
 int mx_parse_limits(cfg_doc *d, const cfg_node *root, const tv_engine *eng, crit_limits *l)
+{
+    return parse_limits(d, root, eng, NULL, l);
+}
+
+int mx_parse_limits_line(cfg_doc *d, const cfg_node *root, const engine2_doc *e2, crit_limits *l)
+{
+    return parse_limits(d, root, NULL, e2, l);
+}
+
+static int parse_limits(cfg_doc *d, const cfg_node *root, const tv_engine *eng,
+                        const engine2_doc *e2, crit_limits *l)
 {
     memset(l, 0, sizeof *l);
     l->k_surface = l->k_size = l->k_reliability = l->kf_notch = l->safety_factor = 1;
@@ -472,6 +584,13 @@ int mx_parse_limits(cfg_doc *d, const cfg_node *root, const tv_engine *eng, crit
     cfg_node *li = cfg_map(d, root, "", "limits");
     if (!li) return 0;
     const char *P = "limits";
+    if (e2) {
+        line_refused(d, li);
+        if (cfg_error_count(d) != e0) {
+            parse_rated(d, li, l);
+            return 0;
+        }
+    }
     cfg_node *given = cfg_get(d, li, "allowable_alternating_mpa");
     l->allowable_given = given != NULL;
     former_keys(d, li);
@@ -502,7 +621,7 @@ int mx_parse_limits(cfg_doc *d, const cfg_node *root, const tv_engine *eng, crit
                 parse_marin(d, f, "size", "diameter_mm", l, &l->k_size, l->size_source,
                             sizeof l->size_source);
         }
-        if (multi) parse_sections(d, li, f, eng, l);
+        if (multi) parse_sections(d, li, f, eng, e2, l);
         if (f) cfg_finish_map(d, f, "limits.factors");
         parse_reliability(d, li, l);
         if (!multi) parse_notch(d, li, l);

@@ -830,6 +830,18 @@ static void method(hp *P)
                     "torques");
 }
 
+/* ---- the engine's pages for another document ---- */
+
+void harm2pdf_system(rpt *R, const harm2_doc *H)
+{
+    hp P = {.R = *R, .H = H, .o = &H->h, .e = H->e};
+    rpt_heading(&P.R, 1, "The system");
+    schematic(&P);
+    tables(&P);
+    natural_frequencies(&P);
+    *R = P.R;
+}
+
 /* ---- the document ---- */
 
 int harm2pdf_write(const harm2_doc *H, const harm2pdf_opts *op, tv_err *err)

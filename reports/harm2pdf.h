@@ -41,4 +41,10 @@ typedef struct harm2pdf_opts {
 
 int harm2pdf_write(const harm2_doc *h, const harm2pdf_opts *o, tv_err *err);
 
+/* The engine's pages alone into another document R (the line survey's, linepdf.h): the heading
+ * "The system", the shaft line drawn, the node and element tables with their sources, and the
+ * natural frequencies (H->h.f_hz at the mean inertia, H->m over a revolution).  Errors in R. */
+struct rpt;
+void harm2pdf_system(struct rpt *R, const harm2_doc *H);
+
 #endif

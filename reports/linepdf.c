@@ -1,0 +1,443 @@
+/* linepdf: the document of an engine/2 line survey (see linepdf.h).  Everything drawn is the
+ * store's: its manifest and results (read by linesurvey.h's one reader, which also assesses them
+ * against the recorded limits) and the engine file's copy (its mass-elastic data, sources and free
+ * vibration, drawn by harm2pdf_system). */
+#include "linepdf.h"
+
+#include "harm2pdf.h"
+#include "rpt.h"
+#include "version.h"
+
+#include <glib.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+typedef struct lp {
+    rpt R;
+    const ls_store *s;
+    const engine2_doc *e;
+} lp;
+
+/* rounded the safe way: a stress or torque up, a margin down */
+static const char *up1(char *b, size_t cap, double v)
+{
+    return rpt_num(b, cap, "%.1f", ceil(10 * v - 1e-9) / 10);
+}
+static const char *up0(char *b, size_t cap, double v) { return rpt_num(b, cap, "%.0f", ceil(v - 1e-9)); }
+static const char *mdown(char *b, size_t cap, double v)
+{
+    return rpt_num(b, cap, "%.3f", floor(1000 * v + 1e-9) / 1000);
+}
+
+/* the case of the lowest margin of section k among those that ran (-1: none) and whether any
+ * case did not run */
+static int worst_case(const ls_store *s, int k, int *not_run)
+{
+    int w = -1;
+    *not_run = 0;
+    for (int i = 0; i < s->ncase; i++) {
+        const crit_assessment *a = &s->cases[i].a[k];
+        if (!isfinite(a->margin)) {
+            *not_run += s->cases[i].status != LS_OK;
+            continue;
+        }
+        if (w < 0 || a->margin < s->cases[w].a[k].margin) w = i;
+    }
+    return w;
+}
+
+static void identification(lp *P, const linepdf_opts *op)
+{
+    const ls_store *s = P->s;
+    const engine2_doc *e = P->e;
+    char date[32], dline[160], mx[1024], en[1280], sp[200], md[200];
+    struct tm tm;
+    if (!gmtime_r(&op->created, &tm)) memset(&tm, 0, sizeof tm);
+    strftime(date, sizeof date, "%Y-%m-%d", &tm);
+    snprintf(dline, sizeof dline, "%s (UTC; %s)", date, op->date_source ? op->date_source : "given");
+    snprintf(mx, sizeof mx, "%s (%s)\nSHA-256 %s", s->matrix_path, s->matrix_name, s->matrix_sha256);
+    snprintf(en, sizeof en, "%s\nSHA-256 %s (the store's copy %s checked)", s->engine_path,
+             s->engine_sha256, s->engine_copy);
+    snprintf(sp, sizeof sp, "%g – %g rev/min in steps of %g: %d cases", s->from, s->to, s->step,
+             s->ncase);
+    snprintf(md, sizeof md, "%s lumped line, relative tolerance %g, %d recorded cycles per case",
+             s->model, s->rtol, s->record_cycles);
+    const char *k[] = {"Engine", "Revision", "Matrix file", "Engine file", "Result store",
+                       "Speeds", "Model", "tvcert", "Date of issue", "Status"};
+    const char *v[] = {e->name, e->revision, mx, en, s->dir, sp, md,
+                       s->tool_version[0] ? s->tool_version : TV_VERSION, dline,
+                       s->complete ? "DRAFT — a survey analysis, not a signed document"
+                                   : "DRAFT — INCOMPLETE: the run did not finish every case"};
+    rpt_heading(&P->R, 1, "Identification");
+    rpt_keyvalue(&P->R, k, v, 10);
+}
+
+static void scope(lp *P)
+{
+    const ls_store *s = P->s;
+    const engine2_doc *e = P->e;
+    const crit_limits *l = &s->limits;
+    rpt_heading(&P->R, 1, "Scope and method");
+    rpt_para(&P->R,
+             "<b>What this is.</b> A time-domain torsional-vibration survey of a <i>lumped shaft "
+             "line</i> (the engine/2 file: %d nodes, %d elements, %d crank throws), not of a "
+             "finite-element crankshaft. Each case is one steady operating point: <tt>tvcert "
+             "simulate %s --rpm N</tt> at a mean speed N of the reference node, integrated from "
+             "the rigid periodic orbit to steady state, then %d whole %s cycles recorded.",
+             e->nnode, e->nelem, e->nthrow, s->engine_path, s->record_cycles,
+             e->four_stroke ? "720°" : "360°");
+    rpt_para(&P->R,
+             "<b>Excitation and load.</b> Full load at every speed: the measured pressure curve "
+             "scaled so that its peak equals the peak-pressure table at N; each throw's inertia "
+             "varies with its crank angle (the reciprocating parts, I(θ) and ½I′θ̇²). The load is "
+             "the engine file's <tt>load:</tt> law (%s at %s) with its coefficient set per case "
+             "so that the mean load balances the mean gas torque at N, as a dynamometer holds a "
+             "speed. Damping as the engine file gives it; a loss factor η enters as a viscous "
+             "c = η·k/ω₁ at the fundamental (structural damping has no exact time-domain form: "
+             "above ω₁ it dissipates more than η, below less).",
+             e->load_law == E2_LOAD_QUADRATIC ? "quadratic, a·ω²" : "linear, c·ω",
+             e->node[e->load_node].name);
+    int covers = s->cases[0].rpm <= l->survey_lo_rpm + 1e-9 &&
+                 s->cases[s->ncase - 1].rpm >= l->survey_hi_rpm - 1e-9;
+    char lo[32], hi[32];
+    rpt_para(&P->R,
+             "<b>Speeds.</b> %g – %g rev/min; the 14 CFR 33.43(a) survey range of the ratings "
+             "(%s) is %s – %s rev/min: the sweep %s. Between two computed speeds a narrow "
+             "resonance peak can lie higher than either: the restricted ranges below are "
+             "interpolated between the computed points, not refined.",
+             s->cases[0].rpm, s->cases[s->ncase - 1].rpm, CRIT_SURVEY_RULE,
+             RPT_F(lo, "%.0f", l->survey_lo_rpm), RPT_F(hi, "%.0f", l->survey_hi_rpm),
+             covers ? "covers it" : "does NOT cover it: the speeds outside are not shown");
+    rpt_para(&P->R,
+             "<b>Stress.</b> The nominal shear of a section is τ = T·(D/2)/J, J = π(D⁴ − d⁴)/32, "
+             "from the element torque T and the section's diameters; the notch shear is "
+             "K<sub>f</sub>·τ. The verdict compares the nominal vibratory shear (half "
+             "peak-to-peak over the record) with the section's allowable "
+             "τ<sub>e</sub>′·k<sub>a</sub>·k<sub>b</sub>·k<sub>e</sub>/(K<sub>f</sub>·SF): the "
+             "same margin as the notch shear against τ<sub>e</sub>′·k<sub>a</sub>·k<sub>b</sub>·"
+             "k<sub>e</sub>/SF. Margin = allowable / vibratory − 1.");
+}
+
+/* ---- stress against speed ---- */
+
+static const plot_color COL[] = {PLOT_BLUE, PLOT_GREEN, PLOT_PURPLE, PLOT_ORANGE, PLOT_SKY,
+                                 PLOT_BLACK, PLOT_GREY, PLOT_BLUE};
+
+static void stress_figure(lp *P, int k)
+{
+    const ls_store *s = P->s;
+    const crit_section *x = &s->limits.sec[k];
+    int n = s->ncase;
+    double *rx = g_new0(double, n), *ty = g_new0(double, n), *ay = g_new0(double, n),
+           *fx = g_new0(double, n), *fy = g_new0(double, n);
+    int m = 0, nf = 0;
+    double top = 0;
+    for (int i = 0; i < n; i++) {
+        const ls_result *r = &s->cases[i];
+        if (!isfinite(r->sec_nom_vib[k])) continue;
+        rx[m] = r->rpm, ty[m] = r->sec_nom_vib[k], ay[m] = r->a[k].allowable_mpa;
+        top = fmax(top, fmax(ty[m], ay[m]));
+        if (r->a[k].v == CRIT_V_FAIL) fx[nf] = r->rpm, fy[nf++] = r->sec_nom_vib[k];
+        m++;
+    }
+    plot *p = NULL;
+    tv_err *err = P->R.err;
+    int rc = plot_new(&p, err);
+    if (!rc) rc = plot_set_axis(p, PLOT_X, "Mean speed (rev/min)", PLOT_LINEAR, err);
+    if (!rc) rc = plot_set_axis(p, PLOT_Y, "Nominal vibratory shear (MPa)", PLOT_LINEAR, err);
+    if (!rc && top > 0) rc = plot_set_range(p, PLOT_Y, 0, 1.1 * top, err);
+    plot_style st = {.label = "vibratory shear (half peak-to-peak)", .color = COL[k % 8],
+                     .width = 1.4, .marker = PLOT_MARK_CIRCLE, .marker_size = 2.5};
+    if (!rc && m > 0) rc = plot_line(p, rx, ty, (size_t)m, &st, err);
+    plot_style sa = {.label = "allowable", .color = PLOT_VERMILION, .width = 1.2, .dash = PLOT_DASHED};
+    if (!rc && m > 0) rc = plot_line(p, rx, ay, (size_t)m, &sa, err);
+    plot_style sf = {.label = "fails", .color = PLOT_VERMILION, .marker = PLOT_MARK_CROSS, .marker_size = 5};
+    if (!rc && nf > 0) rc = plot_scatter(p, fx, fy, (size_t)nf, &sf, err);
+    plot_style sv = {.color = PLOT_GREY, .width = 0.8, .dash = PLOT_DOTTED};
+    if (!rc) rc = plot_vline(p, s->limits.survey_lo_rpm, "survey from", &sv, err);
+    if (!rc) rc = plot_vline(p, s->limits.survey_hi_rpm, "survey to", &sv, err);
+    g_free(rx), g_free(ty), g_free(ay), g_free(fx), g_free(fy);
+    if (rc) {
+        P->R.rc = rc;
+        plot_free(p);
+        return;
+    }
+    char cap[900], kf[32], al[32];
+    snprintf(cap, sizeof cap,
+             "%s (element %s, D %g mm%s): the nominal vibratory shear T·(D/2)/J against mean "
+             "speed, every case that ran (circles); dashed the allowable %s MPa "
+             "(K<sub>f</sub> = %s, at zero mean); crosses the cases above it; dotted the 14 CFR "
+             "33.43 survey range. The notch shear is K<sub>f</sub> times the value drawn",
+             x->name, P->e->elem[x->segment].name, 2 * x->radius_mm,
+             x->inner_mm > 0 ? ", hollow" : ", solid", RPT_F(al, "%.2f", x->allowable_mpa),
+             RPT_F(kf, "%.3f", x->kf_notch));
+    rpt_figure(&P->R, p, 62, cap);
+}
+
+static void verdicts(lp *P)
+{
+    const ls_store *s = P->s;
+    const crit_limits *l = &s->limits;
+    rpt_heading(&P->R, 1, "Verdict per critical section");
+    const char *h[] = {"Section (element)", "Allowable (MPa)", "Largest vibratory shear, nominal / "
+                       "at the notch (MPa)", "At (rev/min)", "Lowest margin", "Cases failing",
+                       "Verdict"};
+    static const double W[] = {44, 18, 32, 18, 18, 16, 22};
+    tbl *t = rpt_table_w(&P->R, 7,
+                         "Each critical section over the whole sweep: the allowable at zero mean "
+                         "stress, the largest nominal vibratory shear with the notch value "
+                         "(× K<sub>f</sub>) and its speed, the lowest margin (rounded down) and "
+                         "how many cases fail it. FAIL when any case fails; NOT SHOWN when a "
+                         "case did not run",
+                         h, "lrrrrrl", W);
+    for (int k = 0; k < l->nsec && t; k++) {
+        int nr = 0, w = worst_case(s, k, &nr), nfail = 0;
+        for (int i = 0; i < s->ncase; i++) nfail += s->cases[i].a[k].v == CRIT_V_FAIL;
+        char nm[200], al[32], st[64], a[32], b[32], at[32], mg[32], nf[32];
+        snprintf(nm, sizeof nm, "%s (%s)", l->sec[k].name, P->e->elem[l->sec[k].segment].name);
+        RPT_F(al, "%.2f", l->sec[k].allowable_mpa);
+        if (w >= 0) {
+            snprintf(st, sizeof st, "%s / %s", up1(a, sizeof a, s->cases[w].sec_nom_vib[k]),
+                     up1(b, sizeof b, s->cases[w].sec_notch_vib[k]));
+            RPT_F(at, "%.1f", s->cases[w].rpm);
+            mdown(mg, sizeof mg, s->cases[w].a[k].margin);
+        } else {
+            snprintf(st, sizeof st, "—"), snprintf(at, sizeof at, "—"), snprintf(mg, sizeof mg, "—");
+        }
+        snprintf(nf, sizeof nf, "%d of %d", nfail, s->ncase);
+        const char *v = nr ? "NOT SHOWN" : nfail ? CRIT_FAIL : CRIT_PASS;
+        const char *cells[] = {nm, al, st, at, mg, nf, v};
+        rpt_row(&P->R, t, cells);
+    }
+    rpt_table_done(&P->R, t);
+    rpt_para(&P->R,
+             "The largest shear is that of the lowest margin: with no mean-stress correction "
+             "(limits below) the allowable is the same at every speed; with the Goodman line the "
+             "lowest margin is the governing point and its stress is shown.");
+}
+
+static void bands(lp *P)
+{
+    const ls_store *s = P->s;
+    rpt_heading(&P->R, 1, "Restricted speed ranges");
+    if (s->nband == 0) {
+        rpt_para(&P->R, "None: at every computed speed each critical section's nominal vibratory "
+                        "shear is within its allowable%s.",
+                 s->complete ? "" : " (among the cases that ran: the survey is incomplete)");
+        return;
+    }
+    const char *h[] = {"Section", "Margin negative (rev/min)", "Widened by the uncertainties "
+                       "(rev/min)", "Worst margin", "At (rev/min)"};
+    static const double W[] = {50, 36, 36, 22, 22};
+    tbl *t = rpt_table_w(&P->R, 5,
+                         "Speed ranges where a section's margin is negative, the ends "
+                         "interpolated linearly between computed speeds (≤ / ≥: the range may "
+                         "extend beyond the first or last speed computed), then widened by the "
+                         "declared tachometer and natural-frequency uncertainties (none "
+                         "declared: the same)",
+                         h, "lrrrr", W);
+    for (int b = 0; b < s->nband && t; b++) {
+        const crit_band *x = &s->bands[b];
+        char r1[64], r2[64], mg[32], at[32];
+        RPT_RANGE(r1, x->rpm_lo, x->lo_open, x->rpm_hi, x->hi_open);
+        RPT_RANGE(r2, x->rpm_lo_w, x->lo_open, x->rpm_hi_w, x->hi_open);
+        mdown(mg, sizeof mg, x->margin_min);
+        RPT_F(at, "%.1f", x->rpm_worst);
+        const char *cells[] = {s->limits.sec[(int)x->pitch_in].name, r1, r2, mg, at};
+        rpt_row(&P->R, t, cells);
+    }
+    rpt_table_done(&P->R, t);
+    rpt_para(&P->R, "Continuous operation in these ranges is not substantiated by this survey "
+                    "(14 CFR 33.43(c) asks for them to be marked and shown as such).");
+}
+
+static void element_torques(lp *P)
+{
+    const ls_store *s = P->s;
+    const engine2_doc *e = P->e;
+    rpt_heading(&P->R, 1, "Torque in every element");
+    const char *h[] = {"Element", "Largest vibratory torque (N·m)", "At (rev/min)",
+                       "Largest mean torque (N·m)", "Stress"};
+    static const double W[] = {44, 28, 20, 26, 50};
+    tbl *t = rpt_table_w(&P->R, 5,
+                         "Every shaft and coupling of the line over the sweep: the largest "
+                         "vibratory torque (half peak-to-peak, rounded up) with its speed and the "
+                         "largest mean torque; a shaft given by geometry has its nominal shear "
+                         "T·(D/2)/J, one given by stiffness only has no stress (the critical "
+                         "sections above state their own diameters)",
+                         h, "lrrrl", W);
+    for (int i = 0; i < e->nelem && t; i++) {
+        if (e->elem[i].kind == LINE_GEAR) continue;
+        int w = -1;
+        double mm = NAN;
+        for (int c = 0; c < s->ncase; c++) {
+            const ls_result *r = &s->cases[c];
+            if (r->status != LS_OK) continue;
+            if (w < 0 || r->elem[i].vib > s->cases[w].elem[i].vib) w = c;
+            if (!(fabs(r->elem[i].mean) <= fabs(mm))) mm = r->elem[i].mean;
+        }
+        char v[32], at[32], mean[32], st[160], a[32];
+        if (w >= 0) {
+            up0(v, sizeof v, s->cases[w].elem[i].vib);
+            RPT_F(at, "%.1f", s->cases[w].rpm);
+            RPT_F(mean, "%.0f", mm);
+        } else {
+            snprintf(v, sizeof v, "—"), snprintf(at, sizeof at, "—"), snprintf(mean, sizeof mean, "—");
+        }
+        if (isfinite(e->stress_per_nm[i]) && w >= 0)
+            snprintf(st, sizeof st, "%s MPa vibratory (nominal)",
+                     up1(a, sizeof a, s->cases[w].elem[i].vib * e->stress_per_nm[i] * 1e-6));
+        else
+            snprintf(st, sizeof st, "%s", LS_NO_STRESS);
+        const char *cells[] = {e->elem[i].name, v, at, mean, st};
+        rpt_row(&P->R, t, cells);
+    }
+    rpt_table_done(&P->R, t);
+}
+
+static void limits(lp *P)
+{
+    const crit_limits *l = &P->s->limits;
+    rpt_heading(&P->R, 1, "Limits and their sources");
+    char uts[64], te[64], ka[32], ke[64], sf[32], rr[160];
+    snprintf(uts, sizeof uts, "%g MPa", l->uts_mpa);
+    snprintf(te, sizeof te, "%.2f MPa (%g × %g × UTS)", l->endurance_unnotched_mpa, l->bending_ratio,
+             l->torsion_factor);
+    RPT_F(ka, "%.4f", l->k_surface);
+    snprintf(ke, sizeof ke, "%.4f (%s)", l->k_reliability, l->reliability_level);
+    RPT_F(sf, "%g", l->safety_factor);
+    snprintf(rr, sizeof rr, "idle %g, maximum continuous %g, take-off %g rev/min", l->idle_rpm,
+             l->max_continuous_rpm, l->takeoff_rpm);
+    const char *h[] = {"Quantity", "Value", "Source"};
+    static const double W[] = {38, 44, 98};
+    tbl *t = rpt_table_w(&P->R, 3, "The shared limits as recorded in the store, each with its "
+                                   "source", h, "lll", W);
+    const char *rows[][3] = {{"Material", l->material, l->material_source},
+                             {"Ultimate strength", uts, l->material_source},
+                             {"Unnotched shear endurance τe′", te, l->endurance_source},
+                             {"Surface factor k_a", ka, l->surface_source},
+                             {"Reliability factor k_e", ke, "1 − 0.08·z (Shigley Table 6-5)"},
+                             {"Safety factor", sf, l->sf_source},
+                             {"Mean stress", l->mean_stress == CRIT_MEAN_GOODMAN ? "Goodman" : "none",
+                              l->mean_reason},
+                             {"Rated speeds", rr, l->rated_source}};
+    for (size_t i = 0; i < sizeof rows / sizeof rows[0] && t; i++) rpt_row(&P->R, t, rows[i]);
+    rpt_table_done(&P->R, t);
+    const char *h2[] = {"Section", "Quantity", "Value", "Source"};
+    static const double W2[] = {34, 26, 26, 94};
+    t = rpt_table_w(&P->R, 4, "Each critical section's own data: the diameters its stress is "
+                              "computed at, the size factor, the notch (K<sub>f</sub> = 1 + "
+                              "q·(K<sub>t</sub> − 1)) and the allowable that follows", h2, "llll", W2);
+    for (int k = 0; k < l->nsec && t; k++) {
+        const crit_section *x = &l->sec[k];
+        char d[64], kb[32], kt[32], q[32], kf[32], al[32];
+        snprintf(d, sizeof d, "D %g mm, bore %g mm", 2 * x->radius_mm, x->inner_mm);
+        RPT_F(kb, "%.4f", x->k_size);
+        RPT_F(kt, "%g", x->kt);
+        RPT_F(q, "%g", x->q);
+        RPT_F(kf, "%.4f", x->kf_notch);
+        RPT_F(al, "%.3f MPa", x->allowable_mpa);
+        const char *src_d = x->radius_given ? x->radius_source : "the element's geometry (engine file)";
+        const char *r[][4] = {{x->name, "Diameters", d, src_d},
+                              {"", "Size factor k_b", kb, x->size_source},
+                              {"", "K_t", kt, x->kf_source[0] ? x->kf_source : x->kt_source},
+                              {"", "q", q, x->q_source},
+                              {"", "K_f", kf, "derived: 1 + q·(K_t − 1)"},
+                              {"", "Allowable", al, "derived: τe′·k_a·k_b·k_e/(K_f·SF)"}};
+        for (size_t i = 0; i < 6; i++) rpt_row(&P->R, t, r[i]);
+    }
+    rpt_table_done(&P->R, t);
+}
+
+static void cases(lp *P)
+{
+    const ls_store *s = P->s;
+    rpt_heading(&P->R, 1, "Every case");
+    const char *h[] = {"Case", "Mean speed (rev/min)", "Status", "Governing section",
+                       "Margin", "Verdict", "Steps", "CPU (s)"};
+    static const double W[] = {18, 22, 22, 48, 16, 26, 16, 14};
+    tbl *t = rpt_table_w(&P->R, 8,
+                         "Every case of the matrix with its governing section (the lowest margin) "
+                         "and verdict; a case that did not run is listed with its reason below",
+                         h, "lrllrlrr", W);
+    for (int i = 0; i < s->ncase && t; i++) {
+        const ls_result *r = &s->cases[i];
+        static const char *const ST[] = {"ok", "failed", "unreachable", "pending"};
+        char ms[32], mg[32], stp[32], cpu[32];
+        if (r->status == LS_OK) {
+            RPT_F(ms, "%.1f", r->rpm_mean);
+            snprintf(stp, sizeof stp, "%ld", r->steps);
+            RPT_F(cpu, "%.2f", r->cpu_s);
+        } else {
+            snprintf(ms, sizeof ms, "—"), snprintf(stp, sizeof stp, "—"), snprintf(cpu, sizeof cpu, "—");
+        }
+        if (isfinite(r->verdict.margin)) mdown(mg, sizeof mg, r->verdict.margin);
+        else snprintf(mg, sizeof mg, "—");
+        const char *gov = r->governing >= 0 && r->status == LS_OK ? s->limits.sec[r->governing].name : "—";
+        const char *cells[] = {r->id, ms, ST[r->status], gov, mg, r->verdict.verdict, stp, cpu};
+        rpt_row(&P->R, t, cells);
+    }
+    rpt_table_done(&P->R, t);
+    for (int i = 0; i < s->ncase; i++)
+        if (s->cases[i].status != LS_OK)
+            rpt_para(&P->R, "<b>%s</b>: %s", s->cases[i].id, s->cases[i].reason);
+}
+
+static void not_shown(lp *P)
+{
+    rpt_heading(&P->R, 1, "What is not shown");
+    rpt_para(&P->R,
+             "<b>Not shown.</b> Misfire, transients (speed changes, start and stop) and "
+             "part load: every case is steady at full load. No refinement around the resonances "
+             "beyond the matrix's step. No measurement: the computed stresses are not correlated "
+             "with strain-gauge or encoder data. No finite-element crankshaft: the line is "
+             "lumped, so a stress between two nodes is that of the element's torque at the "
+             "section's stated diameter, and the stress concentration is the stated "
+             "K<sub>t</sub>, q, not computed. No torque or stress at a shaft given by stiffness "
+             "only other than the named sections. The section diameters, notch data, material "
+             "and ratings are the matrix's, with the sources stated above (assumptions where so "
+             "marked): the verdict is as good as they are.");
+}
+
+int linepdf_write(const ls_store *s, const linepdf_opts *op, tv_err *err)
+{
+    lp P = {.s = s, .e = s->line->e};
+    if (s->ncase < 1 || s->limits.nsec < 1)
+        return tv_err_set(err, TV_EINPUT, "%s: no cases or no critical sections to show", s->dir);
+    char title[300], rev[96], sub1[300], sub2[200];
+    snprintf(title, sizeof title, "Torsional vibration survey (time domain): %s", P.e->name);
+    snprintf(rev, sizeof rev, "rev %s", P.e->revision);
+    doc_meta meta = {.title = title, .report_number = s->matrix_name, .engine = P.e->name,
+                     .revision = rev, .created = op->created,
+                     .status = "DRAFT: analysis, not a signed document", .draft = 1};
+    rpt_init(&P.R, NULL, err);
+    doc *d = NULL;
+    int rc = doc_new(&d, &meta, err);
+    if (rc) goto cleanup;
+    P.R.d = d;
+    snprintf(sub1, sizeof sub1, "Lumped shaft line (engine/2), %d speeds %g – %g rev/min, %d "
+                                "critical sections", s->ncase, s->from, s->to, s->limits.nsec);
+    snprintf(sub2, sizeof sub2, "14 CFR 33.43 / CS-E 340 survey analysis — tvcert %s", TV_VERSION);
+    const char *subs[] = {sub1, sub2};
+    if ((rc = doc_title_page(d, title, subs, 2, err))) goto cleanup;
+    identification(&P, op);
+    scope(&P);
+    harm2pdf_system(&P.R, s->line);
+    rpt_heading(&P.R, 1, "Vibratory stress at the critical sections");
+    for (int k = 0; k < s->limits.nsec; k++) stress_figure(&P, k);
+    verdicts(&P);
+    bands(&P);
+    element_torques(&P);
+    limits(&P);
+    cases(&P);
+    not_shown(&P);
+    if ((rc = P.R.rc)) goto cleanup;
+    if ((rc = doc_write(d, op->pdf_path, err))) goto cleanup;
+    if (op->png_dir && (rc = doc_write_png(d, op->png_dir, op->png_dpi, err))) goto cleanup;
+    if (op->pages) rc = doc_page_count(d, op->pages, err);
+cleanup:
+    doc_free(d);
+    rpt_clear(&P.R);
+    return rc;
+}
