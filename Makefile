@@ -8,6 +8,8 @@
 #   make bench      benchmarks (bench/), printing tables and JSON lines
 #   make inline6-harmonic  write cases/engines/inline6-diesel.harmonic.json (engine/2, harmonic) and
 #                   render it into out/inline6-diesel/harmonic.pdf
+#   make inline6-dossier  run cases/matrices/inline6-survey.yaml (engine/2 line, time domain, ~45 s CPU)
+#                   into out/inline6-survey and write out/inline6-survey/dossier.pdf
 #   make golden     rewrite tests/golden/smoke.json from a fresh run (a reviewed step; see tests/test_golden.c)
 #   make fuzz       build the libFuzzer targets (tests/fuzz/, clang, objects in build-fuzz/) and run each
 #                   for FUZZ_SECONDS (default 60) on a copy of its corpus; fails when one crashes
@@ -89,7 +91,7 @@ LIB := $(BUILD)/libtvcert.a
 TVCERT := $(BUILD)/tvcert
 
 .SECONDARY:
-.PHONY: all deps test bench dossier diff-demo golden inline6-harmonic clean fuzz fuzz-deps fuzz-build fuzz-merge valgrind install
+.PHONY: all deps test bench dossier diff-demo golden inline6-harmonic inline6-dossier clean fuzz fuzz-deps fuzz-build fuzz-merge valgrind install
 .DEFAULT_GOAL := all
 
 all: deps
@@ -240,6 +242,15 @@ inline6-harmonic: deps
 	@mkdir -p out/inline6-diesel
 	$(TVCERT) report cases/engines/inline6-diesel.harmonic.json -o out/inline6-diesel/harmonic.pdf
 	@echo "inline6-harmonic: cases/engines/inline6-diesel.harmonic.json, out/inline6-diesel/harmonic.pdf"
+
+# the time-domain survey of the in-line six (engine/2 line, pipeline/linesurvey.h); cached cases
+# are not rerun.  Exit 1 of the run (a section fails its allowable somewhere) is a result, not an
+# error of the target: the document says where.
+inline6-dossier: deps
+	@$(MAKE) --no-print-directory $(TVCERT)
+	$(TVCERT) run cases/matrices/inline6-survey.yaml --out out/inline6-survey || [ $$? -eq 1 ]
+	$(TVCERT) report out/inline6-survey -o out/inline6-survey/dossier.pdf
+	@echo "inline6-dossier: out/inline6-survey/dossier.pdf"
 
 # ---- fuzzing (tests/fuzz/) ----
 # The library again, compiled by clang with ASan+UBSan and libFuzzer's coverage instrumentation

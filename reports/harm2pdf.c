@@ -388,12 +388,21 @@ static void natural_frequencies(hp *P)
     const char *h[] = {"Mode", "Mean inertia (Hz)", "Over a revolution, min – max (Hz)",
                        "Mean over a revolution (Hz)", "Band (% of the mean-inertia value)"};
     static const double W[] = {14, 30, 46, 36, 44};
+    /* without a result file (another analysis's pages, harm2pdf_system) the mean-inertia values
+     * are the engine file's own free vibration */
+    const int own = P->H->json_path && P->H->json_path[0];
     tbl *t = rpt_table_w(&P->R, 5,
-                         "Undamped natural frequencies of the shaft line (the elastic modes; the "
-                         "rigid-body mode of the free line is left out): with every throw at its "
-                         "mean inertia (the result file's, used by the harmonic solution), and "
-                         "with each throw frozen at I(θ) at 72 crank positions over one "
-                         "revolution (the engine file's free vibration, as tvcert modes gives it)",
+                         own ? "Undamped natural frequencies of the shaft line (the elastic modes; the "
+                               "rigid-body mode of the free line is left out): with every throw at its "
+                               "mean inertia (the result file's, used by the harmonic solution), and "
+                               "with each throw frozen at I(θ) at 72 crank positions over one "
+                               "revolution (the engine file's free vibration, as tvcert modes gives it)"
+                             : "Undamped natural frequencies of the shaft line (the elastic modes; the "
+                               "rigid-body mode of the free line is left out), the engine file's free "
+                               "vibration as tvcert modes gives it: with every throw at its mean "
+                               "inertia, and with each throw frozen at I(θ) at 72 crank positions over "
+                               "one revolution (the time-domain model carries the varying inertia "
+                               "itself)",
                          h, "rrrrr", W);
     for (int q = 0; q < o->nmodes && t; q++) {
         char mo[16], fm[32], fr[64], fa[32], bd[64], a[32], b[32];

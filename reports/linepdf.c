@@ -394,8 +394,10 @@ static void not_shown(lp *P)
              "with strain-gauge or encoder data. No finite-element crankshaft: the line is "
              "lumped, so a stress between two nodes is that of the element's torque at the "
              "section's stated diameter, and the stress concentration is the stated "
-             "K<sub>t</sub>, q, not computed. No torque or stress at a shaft given by stiffness "
-             "only other than the named sections. The section diameters, notch data, material "
+             "K<sub>t</sub>, q, not computed. Torsional shear only: the bending of the throws by the "
+             "gas and inertia forces, which a crankshaft's fatigue assessment combines with it, is "
+             "not in a torsional model. No stress at a shaft given by stiffness only other than "
+             "at the named sections (its torque is in the element table). The section diameters, notch data, material "
              "and ratings are the matrix's, with the sources stated above (assumptions where so "
              "marked): the verdict is as good as they are.");
 }

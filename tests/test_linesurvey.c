@@ -1,0 +1,293 @@
+/* The time-domain survey of an engine/2 line (issue 14, pipeline/linesurvey.h, reports/linepdf.h):
+ * the shipped cases/matrices/inline6-survey.yaml cut to two speeds runs end to end through `tvcert
+ * run`; every stored section stress equals T·(D/2)/J·K_f from the stored element torque with D and
+ * K_f = 1 + q(K_t − 1) computed here by hand from the matrix's numbers (1e-12), every allowable
+ * τe′·k_a·k_b·k_e/(K_f·SF) from the material by hand (1e-12) and the verdict its margin's sign; the
+ * stiffness-only elements carry "no stress: stiffness only" and no stress number; the vibratory
+ * torque at 1500 rev/min equals `tvcert simulate --rpm 1500 --json` (1e-9); `tvcert report`
+ * writes a PDF whose text has the schematic's caption, the node/element tables, the verdict
+ * table with each section and the restricted ranges; a run killed after one case (its other
+ * result missing, a temporary left) resumes: one case run, one cached with unchanged bytes; keys
+ * an engine/2 line cannot use, a section without a stress and a speed outside the peak-pressure
+ * table are refused at file:line:column, exit 2. */
+#include "tv_test.h"
+
+#include <glib.h>
+#include <gsl/gsl_errno.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define MX "cases/matrices/inline6-survey.yaml"
+#define ENG "cases/engines/inline6-diesel.yaml"
+
+static char *tmp, *mx, *store;
+
+/* the shipped matrix with its engine given absolutely and the speeds replaced (and one more
+ * textual change when from is not NULL) */
+static char *variant(const char *name, const char *speeds, const char *from, const char *to)
+{
+    char *text = tvt_read_file(MX);
+    assert_non_null(text);
+    char *cwd = g_get_current_dir(), *abs = g_strdup_printf("engine: %s/%s", cwd, ENG);
+    GString *s = g_string_new(text);
+    assert_true(g_string_replace(s, "engine: ../engines/inline6-diesel.yaml", abs, 1) == 1);
+    assert_true(g_string_replace(s, "speeds_rpm: {from: 1000, to: 2550, step: 25}", speeds, 1) == 1);
+    if (from) assert_true(g_string_replace(s, from, to, 1) == 1);
+    char *p = tvt_write_file(tmp, name, s->str);
+    g_string_free(s, TRUE);
+    g_free(abs), g_free(cwd), free(text);
+    return p;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    gsl_set_error_handler_off();
+    setenv("SOURCE_DATE_EPOCH", "1766361600", 1);
+    tmp = tvt_tmpdir("linesurvey");
+    if (!tmp) return -1;
+    mx = variant("inline6-two.yaml", "speeds_rpm: [1500, 2175]", NULL, NULL);
+    store = g_build_filename(tmp, "store", NULL);
+    char *out = NULL, *er = NULL;
+    int rc = tvt_run_tvcert(&out, &er, "run", mx, "-j", "2", "-q", "--out", store, NULL);
+    if (rc != 0 && rc != 1) fprintf(stderr, "run: %d\n%s\n%s\n", rc, out, er);
+    free(out), free(er);
+    return rc == 0 || rc == 1 ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    tvt_rmtree(tmp);
+    free(tmp);
+    g_free(store);
+    free(mx);
+    return 0;
+}
+
+static json_t *load(const char *rel)
+{
+    char *p = g_build_filename(store, rel, NULL);
+    json_error_t je;
+    json_t *j = json_load_file(p, 0, &je);
+    if (!j) fail_msg("%s: %s", p, je.text);
+    g_free(p);
+    return j;
+}
+
+static json_t *elem(json_t *res, const char *name)
+{
+    size_t i;
+    json_t *o;
+    json_array_foreach(json_object_get(res, "elements"), i, o)
+        if (!strcmp(json_string_value(json_object_get(o, "name")), name)) return o;
+    fail_msg("no element %s", name);
+    return NULL;
+}
+
+static double num(const json_t *o, const char *k)
+{
+    const json_t *v = json_object_get(o, k);
+    if (!json_is_number(v)) fail_msg("%s: not a number", k);
+    return json_number_value(v);
+}
+
+/* the matrix's sections by hand: element, solid diameter (mm), K_t, q, k_b */
+static const struct {
+    const char *name, *elem;
+    double d_mm, kt, q, kb;
+} SEC[] = {{"crankpin oil hole, throw 4", "cylinder 4 - cylinder 5", 70, 2.0, 0.95, 0.77},
+           {"rear main journal fillet", "cylinder 6 - flywheel", 85, 1.55, 0.95, 0.75},
+           {"front nose keyway", "gear train - cylinder 1", 60, 2.2, 0.9, 0.79}};
+
+static void test_stress_and_verdict(void **state)
+{
+    (void)state;
+    json_t *m = load("manifest.json");
+    assert_string_equal(json_string_value(json_object_get(m, "schema")), "line-survey/1");
+    assert_true(json_is_true(json_object_get(m, "complete")));
+    /* the material by hand: 900 MPa, 0.5 × 0.577, ground k_a = 1.58·900^−0.085, 99 % k_e = 1 −
+     * 0.08·2.3263479 (Φ⁻¹(0.99)), SF 1.5 */
+    const double te = 900 * 0.5 * 0.577, ka = 1.58 * pow(900, -0.085),
+                 ke = 1 - 0.08 * 2.326347874040841, sf = 1.5;
+    json_t *cs = json_object_get(m, "cases");
+    assert_int_equal(json_array_size(cs), 2);
+    int nfail = 0;
+    for (size_t i = 0; i < 2; i++) {
+        json_t *c = json_array_get(cs, i);
+        const char *id = json_string_value(json_object_get(c, "id"));
+        assert_string_equal(json_string_value(json_object_get(c, "status")), "ok");
+        char *rel = g_build_filename("cases", id, "result.json", NULL);
+        json_t *r = load(rel);
+        g_free(rel);
+        for (size_t k = 0; k < 3; k++) {
+            json_t *s = json_array_get(json_object_get(c, "sections"), k);
+            assert_string_equal(json_string_value(json_object_get(s, "name")), SEC[k].name);
+            double T = num(elem(r, SEC[k].elem), "vibratory_torque_nm");
+            double D = SEC[k].d_mm * 1e-3, J = M_PI * pow(D, 4) / 32, kf = 1 + SEC[k].q * (SEC[k].kt - 1);
+            double tau = T * (D / 2) / J * 1e-6;
+            assert_close(num(s, "nominal_vibratory_mpa"), tau, 1e-12, 0);
+            assert_close(num(s, "notch_vibratory_mpa"), tau * kf, 1e-12, 0);
+            double allow = te * ka * SEC[k].kb * ke / (kf * sf);
+            assert_close(num(s, "allowable_mpa"), allow, 1e-12, 0);
+            assert_close(num(s, "margin"), allow / tau - 1, 1e-12, 0);
+            const char *v = json_string_value(json_object_get(s, "verdict"));
+            assert_string_equal(v, allow / tau - 1 >= 0 ? "PASS" : "FAIL");
+            nfail += !strcmp(v, "FAIL");
+        }
+        /* the engine's shafts are given by stiffness only: torque, no stress */
+        size_t q;
+        json_t *o;
+        json_array_foreach(json_object_get(r, "elements"), q, o) {
+            assert_string_equal(json_string_value(json_object_get(o, "stress")),
+                                "no stress: stiffness only");
+            assert_true(json_is_null(json_object_get(o, "vibratory_stress_mpa")));
+            assert_true(num(o, "vibratory_torque_nm") > 0);
+        }
+        json_decref(r);
+    }
+    /* at 2175 rev/min the line is at a resonance: the crankpin fails there (the shipped data) */
+    assert_true(nfail >= 1);
+    json_decref(m);
+}
+
+static void test_equals_simulate(void **state)
+{
+    (void)state;
+    char *out = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, NULL, "simulate", ENG, "--rpm", "1500", "--json", NULL), 0);
+    json_error_t je;
+    json_t *sim = json_loads(out, 0, &je);
+    assert_non_null(sim);
+    json_t *r = load("cases/n1500/result.json");
+    size_t i;
+    json_t *s;
+    int n = 0;
+    json_array_foreach(json_object_get(sim, "sections"), i, s) {
+        const char *name = json_string_value(json_object_get(s, "name"));
+        assert_close(num(elem(r, name), "vibratory_torque_nm"), num(s, "vibratory_torque_nm"), 1e-9, 0);
+        assert_close(num(elem(r, name), "mean_torque_nm"), num(s, "mean_torque_nm"), 1e-9, 1e-9);
+        n++;
+    }
+    assert_int_equal(n, 8);
+    assert_close(num(r, "rpm_mean"), num(sim, "rpm_mean"), 1e-9, 0);
+    json_decref(r);
+    json_decref(sim);
+    free(out);
+}
+
+static void test_report(void **state)
+{
+    (void)state;
+    char *pdf = g_build_filename(tmp, "survey.pdf", NULL), *out = NULL, *er = NULL;
+    int rc = tvt_run_tvcert(&out, &er, "report", store, "-o", pdf, NULL);
+    if (rc) fprintf(stderr, "%s\n%s\n", out, er);
+    assert_int_equal(rc, 0);
+    assert_true(tvt_pdf_pages(pdf) >= 6);
+    char *t = tvt_pdf_text(pdf);
+    assert_contains(t, "Torsional vibration survey (time domain)");
+    assert_contains(t, "lumped shaft");
+    assert_contains(t, "The shaft line as the engine file gives it"); /* the schematic */
+    assert_contains(t, "Nodes, SI units");                           /* the node table */
+    assert_contains(t, "Elements, SI units");                        /* the element table */
+    assert_contains(t, "Verdict per critical section");
+    for (int k = 0; k < 3; k++) assert_contains(t, SEC[k].name);
+    assert_contains(t, "no stress: stiffness only");
+    assert_contains(t, "Restricted speed ranges");
+    assert_contains(t, "FAIL");
+    assert_contains(t, "What is not shown");
+    /* an output over the store's own files is refused */
+    char *bad = g_build_filename(store, "manifest.json", NULL);
+    assert_int_equal(tvt_run_tvcert(NULL, NULL, "report", store, "-o", bad, NULL), 2);
+    g_free(bad);
+    free(t), free(out), free(er);
+    g_free(pdf);
+}
+
+/* a result's text without its "cpu_s" line (the one value that differs between runs) */
+static char *drop_cpu(const char *t)
+{
+    GString *s = g_string_new(NULL);
+    gchar **l = g_strsplit(t, "\n", -1);
+    for (int i = 0; l[i]; i++)
+        if (!strstr(l[i], "\"cpu_s\"")) g_string_append(g_string_append(s, l[i]), "\n");
+    g_strfreev(l);
+    return g_string_free(s, FALSE);
+}
+
+static void test_resume(void **state)
+{
+    (void)state;
+    char *keep = g_build_filename(store, "cases", "n1500", "result.json", NULL);
+    char *kept = tvt_read_file(keep);
+    char *gone = g_build_filename(store, "cases", "n2175", "result.json", NULL);
+    char *before = tvt_read_file(gone);
+    assert_non_null(kept);
+    assert_non_null(before);
+    /* what a run killed while n2175 was running leaves: no result, a temporary, no new manifest */
+    assert_int_equal(unlink(gone), 0);
+    char *tmpf = g_strdup_printf("%s.tmp-999999", gone);
+    g_file_set_contents(tmpf, "{\"half\": ", -1, NULL);
+    char *out = NULL;
+    int rc = tvt_run_tvcert(&out, NULL, "run", mx, "-j", "2", "--out", store, NULL);
+    assert_true(rc == 0 || rc == 1);
+    assert_contains(out, "(1 run now, 1 cached)");
+    assert_false(g_file_test(tmpf, G_FILE_TEST_EXISTS));
+    char *k2 = tvt_read_file(keep);
+    assert_string_equal(k2, kept);
+    /* the rerun case: the same numbers (only its cpu_s may differ) */
+    char *after = tvt_read_file(gone);
+    assert_non_null(after);
+    char *a = drop_cpu(before), *b = drop_cpu(after);
+    assert_string_equal(a, b);
+    g_free(a), g_free(b);
+    free(k2), free(after), free(out), free(kept), free(before);
+    g_free(tmpf), g_free(gone), g_free(keep);
+}
+
+static void refused(const char *name, const char *speeds, const char *from, const char *to,
+                    const char *needle)
+{
+    char *p = variant(name, speeds, from, to), *er = NULL;
+    assert_int_equal(tvt_run_tvcert(NULL, &er, "check", p, NULL), 2);
+    char *where = g_strdup_printf("%s:", p);
+    assert_contains(er, where);
+    assert_contains(er, needle);
+    g_free(where);
+    free(er), free(p);
+}
+
+static void test_refuses(void **state)
+{
+    (void)state;
+    refused("pitch.yaml", "speeds_rpm: [1500]\n  pitches_in: [6]", NULL, NULL,
+            "axes.pitches_in: not for an engine/2 line survey");
+    refused("trans.yaml", "speeds_rpm: [1500]\ntransients: [{from: 0.3, to: 0.6}]", NULL, NULL,
+            "transients: not for an engine/2 line survey");
+    refused("flex.yaml", "speeds_rpm: [1500]", "kind: full", "kind: flexible", "model.kind: must be full or rigid");
+    refused("slow.yaml", "speeds_rpm: [900, 1500]", NULL, NULL,
+            "axes.speeds_rpm: every speed must lie in the engine's peak-pressure table");
+    refused("nodiam.yaml", "speeds_rpm: [1500]",
+            "      element: gear train - cylinder 1\n      diameter_mm:\n        outer: 60\n        inner: 0\n"
+            "        source: \"[assumption: no drawing] front nose 60 mm under the timing gear, solid\"\n",
+            "      element: gear train - cylinder 1\n",
+            "is given by stiffness only, so the section's stress needs its diameters");
+    refused("noelem.yaml", "speeds_rpm: [1500]", "element: cylinder 6 - flywheel",
+            "element: cylinder 6 - crankcase", "must name a shaft element");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_stress_and_verdict),
+        cmocka_unit_test(test_equals_simulate),
+        cmocka_unit_test(test_report),
+        cmocka_unit_test(test_resume),
+        cmocka_unit_test(test_refuses),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
