@@ -6,8 +6,9 @@
  * stiffness-only elements carry "no stress: stiffness only" and no stress number; the vibratory
  * torque at 1500 rev/min equals `tvcert simulate --rpm 1500 --json` (1e-9); `tvcert report`
  * writes a PDF whose text has the schematic's caption, the node/element tables, the verdict
- * table with each section and the restricted ranges; a run killed after one case (its other
- * result missing, a temporary left) resumes: one case run, one cached with unchanged bytes; keys
+ * table with each section and the restricted ranges; a run SIGKILLed after its first case (a
+ * stale temporary left) resumes: the rest run, the first cached with unchanged bytes, every
+ * result as the uninterrupted run's but for cpu_s; keys
  * an engine/2 line cannot use, a section without a stress and a speed outside the peak-pressure
  * table are refused at file:line:column, exit 2. */
 #include "tv_test.h"
@@ -19,6 +20,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #define MX "cases/matrices/inline6-survey.yaml"
@@ -219,34 +222,54 @@ static char *drop_cpu(const char *t)
     return g_string_free(s, FALSE);
 }
 
-static void test_resume(void **state)
+/* a real kill: the run (one worker) SIGKILLed with its workers as soon as its first result is
+ * there, a stale temporary beside; the rerun finishes the rest and the store equals the one of the
+ * uninterrupted run (setup's) but for cpu_s */
+static void test_killed(void **state)
 {
     (void)state;
-    char *keep = g_build_filename(store, "cases", "n1500", "result.json", NULL);
-    char *kept = tvt_read_file(keep);
-    char *gone = g_build_filename(store, "cases", "n2175", "result.json", NULL);
-    char *before = tvt_read_file(gone);
-    assert_non_null(kept);
-    assert_non_null(before);
-    /* what a run killed while n2175 was running leaves: no result, a temporary, no new manifest */
-    assert_int_equal(unlink(gone), 0);
-    char *tmpf = g_strdup_printf("%s.tmp-999999", gone);
-    g_file_set_contents(tmpf, "{\"half\": ", -1, NULL);
-    char *out = NULL;
-    int rc = tvt_run_tvcert(&out, NULL, "run", mx, "-j", "2", "--out", store, NULL);
+    char *dir = g_build_filename(tmp, "killed", NULL);
+    char *first = g_build_filename(dir, "cases", "n1500", "result.json", NULL);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        setpgid(0, 0);
+        if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(126);
+        execl(tvt_tvcert(), "tvcert", "run", mx, "-j", "1", "-q", "--out", dir, (char *)NULL);
+        _exit(127);
+    }
+    for (int i = 0; i < 3000 && !g_file_test(first, G_FILE_TEST_EXISTS); i++) g_usleep(2000);
+    kill(-pid, SIGKILL);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    assert_true(WIFSIGNALED(st));
+    assert_true(g_file_test(first, G_FILE_TEST_EXISTS));
+    char *second = g_build_filename(dir, "cases", "n2175", "result.json", NULL);
+    int done = g_file_test(second, G_FILE_TEST_EXISTS);
+    char *kept = tvt_read_file(first);
+    char *stale = g_build_filename(dir, "cases", "n1500", "result.json.tmp-999998", NULL);
+    g_file_set_contents(stale, "{", -1, NULL);
+    char *out = NULL, *want = g_strdup_printf("(%d run now, %d cached)", 1 - done, 1 + done);
+    int rc = tvt_run_tvcert(&out, NULL, "run", mx, "-j", "1", "--out", dir, NULL);
     assert_true(rc == 0 || rc == 1);
-    assert_contains(out, "(1 run now, 1 cached)");
-    assert_false(g_file_test(tmpf, G_FILE_TEST_EXISTS));
-    char *k2 = tvt_read_file(keep);
+    assert_contains(out, want);
+    assert_false(g_file_test(stale, G_FILE_TEST_EXISTS));
+    char *k2 = tvt_read_file(first); /* a cached case is not rewritten */
     assert_string_equal(k2, kept);
-    /* the rerun case: the same numbers (only its cpu_s may differ) */
-    char *after = tvt_read_file(gone);
-    assert_non_null(after);
-    char *a = drop_cpu(before), *b = drop_cpu(after);
-    assert_string_equal(a, b);
-    g_free(a), g_free(b);
-    free(k2), free(after), free(out), free(kept), free(before);
-    g_free(tmpf), g_free(gone), g_free(keep);
+    free(k2), free(kept), g_free(second);
+    const char *ids[] = {"n1500", "n2175"};
+    for (int i = 0; i < 2; i++) {
+        char *a = g_build_filename(store, "cases", ids[i], "result.json", NULL),
+             *b = g_build_filename(dir, "cases", ids[i], "result.json", NULL);
+        char *ta = tvt_read_file(a), *tb = tvt_read_file(b);
+        assert_non_null(ta);
+        assert_non_null(tb);
+        char *da = drop_cpu(ta), *db = drop_cpu(tb);
+        assert_string_equal(da, db);
+        g_free(da), g_free(db), free(ta), free(tb), g_free(a), g_free(b);
+    }
+    free(out);
+    g_free(want), g_free(stale), g_free(first), g_free(dir);
 }
 
 static void refused(const char *name, const char *speeds, const char *from, const char *to,
@@ -286,7 +309,7 @@ int main(void)
         cmocka_unit_test(test_stress_and_verdict),
         cmocka_unit_test(test_equals_simulate),
         cmocka_unit_test(test_report),
-        cmocka_unit_test(test_resume),
+        cmocka_unit_test(test_killed),
         cmocka_unit_test(test_refuses),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
