@@ -168,8 +168,8 @@ int cli_run(int argc, char **argv)
         fprintf(stderr, "%s: %s is not a matrix file (its tag is 'tvcert: %s', not matrix/1)%s\n",
                 argv[0], argv[1], schema,
                 strcmp(schema, "engine/2") ? ""
-                                           : "; engine/2 files are supported by modes, check, "
-                                             "harmonic and simulate so far (run: engine/1 only)");
+                                           : "; an engine/2 line is surveyed by a matrix whose "
+                                             "engine: names it (cases/matrices/inline6-survey.yaml)");
         g_free(schema);
         goto done;
     }

@@ -387,6 +387,7 @@ static void load_elements(cfg_doc *d, cfg_node *sl, engine2_doc *e, double G_def
                     x->k = line_shaft_k(G * 1e9, L * MM, D * MM, di * MM);
                     double D4 = pow(D * MM, 4) - pow(di * MM, 4);
                     e->stress_per_nm[i] = 16.0 * D * MM / (M_PI * D4);
+                    e->outer_mm[i] = D, e->inner_mm[i] = di;
                 }
                 cfg_finish_map(d, geo, gp);
             } else {

@@ -114,6 +114,7 @@ typedef struct engine2_doc {
     line_node node[LINE_MAX_NODES];
     line_elem elem[E2_MAX_ELEMS];
     double stress_per_nm[E2_MAX_ELEMS]; /* Pa per N·m of a shaft given by geometry, NaN otherwise */
+    double outer_mm[E2_MAX_ELEMS], inner_mm[E2_MAX_ELEMS]; /* its diameters, mm (0 otherwise) */
     int nthrow;
     e2_throw thr[E2_MAX_THROWS];
     int ncyl;

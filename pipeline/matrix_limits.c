@@ -308,17 +308,6 @@ static int parse_rated(cfg_doc *d, const cfg_node *li, crit_limits *l)
     return ok;
 }
 
-/* a geometric shaft element's diameters (mm) from the engine file's data (engine2_cfg.h keys) */
-static void elem_diameters(const engine2_doc *e2, int k, double *D, double *di)
-{
-    json_t *g = json_object_get(
-        json_array_get(json_object_get(json_object_get(e2->data, "shaft_line"), "elements"),
-                       (size_t)k),
-        "geometry");
-    *D = json_number_value(json_object_get(g, "outer_diameter_mm"));
-    *di = json_number_value(json_object_get(g, "inner_diameter_mm"));
-}
-
 /* an engine/2 section's place (mx_parse_limits_line): the element it lies in and the diameters its
  * stress is computed at — the section's own diameter_mm {outer, inner?, source} (the local
  * diameter at the fillet or notch), else the element's geometry (engine2_cfg.h); a shaft given by
@@ -362,9 +351,7 @@ static void parse_line_place(cfg_doc *d, const cfg_node *n, const char *P, const
         }
     } else if (x->segment >= 0 && isfinite(e2->stress_per_nm[x->segment])) {
         x->stress_per_nm = e2->stress_per_nm[x->segment];
-        double Dm = 0, dm = 0;
-        elem_diameters(e2, x->segment, &Dm, &dm);
-        x->radius_mm = Dm / 2, x->inner_mm = dm;
+        x->radius_mm = e2->outer_mm[x->segment] / 2, x->inner_mm = e2->inner_mm[x->segment];
     } else if (x->segment >= 0) {
         cfg_errorf(d, n, kp,
                    "missing required key: element '%s' is given by stiffness only, so the "

@@ -279,16 +279,17 @@ static void test_other_verbs(void **state)
     free(out);
     free(er);
     assert_int_equal(tvt_run_tvcert(&out, &er, "run", REF, NULL), 2);
-    assert_contains(er, "engine/2 files are supported by modes, check, harmonic and simulate so far");
+    assert_contains(er, "an engine/2 line is surveyed by a matrix whose engine: names it");
     free(out);
     free(er);
-    /* a matrix naming an engine/2 file */
+    /* a matrix naming an engine/2 file is a line survey (tests/test_linesurvey.c): checked as one */
     char *cwd = g_get_current_dir();
     char *mx2 = g_strdup_printf("tvcert: matrix/1\nname: m\nengine: %s/%s\n", cwd, REF);
     char *mx = tvt_write_file(tmp, "m.yaml", mx2);
     g_free(cwd);
     assert_int_equal(tvt_run_tvcert(&out, &er, "check", mx, NULL), 2);
-    assert_contains(er, "engine/2 files are supported by modes, check, harmonic and simulate so far");
+    assert_contains(er, "m.yaml:1:1: axes: missing required section");
+    assert_contains(er, "m.yaml:1:1: limits: missing required section");
     free(out);
     free(er);
     g_free(mx2);
