@@ -10,6 +10,7 @@
 #include "diff.h"
 #include "diffpdf.h"
 #include "docctl.h"
+#include "linesurvey.h"
 #include "store.h"
 #include "template.h"
 
@@ -31,6 +32,52 @@ static void json_error(const char *msg)
     fputs(s, stdout);
     free(s);
     json_decref(j);
+}
+
+/* two line-survey stores (linesurvey.h ls_diff): text or JSON, no PDF yet */
+static int diff_line(const char *prog, const char *a, const char *b, const char *pdf,
+                     const char *tpath, int json, int all, double rel, double abs_mpa)
+{
+    if (pdf || tpath) {
+        fprintf(stderr, "%s: -o and --template: the diff of two line surveys has no PDF yet (text "
+                        "or --json)\n", prog);
+        if (json) json_error("the diff of two line surveys has no PDF yet");
+        return 2;
+    }
+    if (!ls_is_store(a) || !ls_is_store(b)) {
+        fprintf(stderr, "%s: incomparable result sets: %s is a line survey, %s is not\n", prog,
+                ls_is_store(a) ? a : b, ls_is_store(a) ? b : a);
+        if (json) json_error("one store is a line survey, the other is not");
+        return 2;
+    }
+    ls_store *sa = NULL, *sb = NULL;
+    ls_diff *d = NULL;
+    tv_err err = {0};
+    int rc = 2;
+    if (ls_store_load(&sa, a, &err) || ls_store_load(&sb, b, &err) ||
+        ls_diff_new(&d, sa, sb, rel, abs_mpa, &err)) {
+        fprintf(stderr, "%s: %s\n", prog, err.msg);
+        if (json) json_error(err.msg);
+        goto done;
+    }
+    if (json) {
+        json_t *j = ls_diff_json(d, sa, sb);
+        char *s = store_json_text(j);
+        fputs(s, stdout);
+        free(s);
+        json_decref(j);
+    } else {
+        ls_diff_print(stdout, d, sa, sb, all);
+    }
+    if (!d->comparable)
+        fprintf(stderr, "%s: incomparable result sets %s and %s: %d difference%s (listed above)\n",
+                prog, a, b, d->nincomp, d->nincomp == 1 ? "" : "s");
+    rc = d->exit_status;
+done:
+    ls_diff_free(d);
+    ls_store_free(sa);
+    ls_store_free(sb);
+    return rc;
 }
 
 int cli_diff(int argc, char **argv)
@@ -102,6 +149,10 @@ int cli_diff(int argc, char **argv)
                 "or measurements/): refusing to overwrite it\n",
                 argv[0], pdf, store_path_in_data(argv[1], pdf) ? argv[1] : argv[2]);
         if (json) json_error("-o is inside a result store it reads: refusing to overwrite it");
+        goto done;
+    }
+    if (ls_is_store(argv[1]) || ls_is_store(argv[2])) {
+        rc = diff_line(argv[0], argv[1], argv[2], pdf, tpath, json, all, rel, abs_mpa);
         goto done;
     }
     /* a template by path or by name (cli_template_path: ./templates, then next to the binary) */

@@ -170,4 +170,37 @@ void ls_store_free(ls_store *s);
  * (criterion.h): pitch_in of each band is its section's index.  Returns the count. */
 int ls_bands(const crit_limits *l, const ls_result *c, int n, crit_band *out, int cap);
 
+/* ---- diff (`tvcert diff A B` of two line-survey stores) ----
+ * Comparable when both are complete and have the same matrix name, model and sections (names,
+ * K_f, stress geometry, allowables): else exit 2 with what differs.  The engine data that differ
+ * are listed typed (node inertias, element stiffness, loss factor, damping, ratio, the pressure
+ * files).  Cases are matched by id (the speed); per case and section the nominal vibratory shear
+ * A → B, the margins and verdicts; a row has changed when its verdict changed or |B − A| >
+ * rel_tol·|A| and > abs_mpa.  Exit status 0 no change, 1 changes (or cases only in one store), 3 a
+ * section PASS in A is FAIL in B, 2 incomparable. */
+typedef struct ls_diff_row {
+    char id[32];
+    double rpm;
+    int sec;                 /* the section (-1: a case only in one store) */
+    char only;               /* 'A' or 'B' for a case in one store only, else 0 */
+    double a_mpa, b_mpa, rel, margin_a, margin_b;
+    enum crit_verdict va, vb;
+    int changed, pass_to_fail;
+} ls_diff_row;
+
+typedef struct ls_diff {
+    double rel_tol, abs_mpa;
+    int comparable, exit_status;
+    int nincomp, ninputs;
+    char *incomp, *inputs;   /* one per line */
+    int nrows, nchanged, npass_fail;
+    ls_diff_row *rows;
+} ls_diff;
+
+int ls_diff_new(ls_diff **out, const ls_store *a, const ls_store *b, double rel_tol,
+                double abs_mpa, tv_err *err);
+void ls_diff_free(ls_diff *d);
+void ls_diff_print(FILE *f, const ls_diff *d, const ls_store *a, const ls_store *b, int all);
+json_t *ls_diff_json(const ls_diff *d, const ls_store *a, const ls_store *b);
+
 #endif

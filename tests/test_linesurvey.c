@@ -272,6 +272,53 @@ static void test_killed(void **state)
     g_free(want), g_free(stale), g_free(first), g_free(dir);
 }
 
+/* the diff: a store against itself has no change (exit 0); a copy whose crankpin torque at 2175
+ * rev/min is 1.25 times larger (an edited result, as a stiffer revision might give) shows that
+ * case and section changed by +25 % (1e-9), the others not, exit 1 */
+static void test_diff(void **state)
+{
+    (void)state;
+    char *out = NULL, *er = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, &er, "diff", store, store, NULL), 0);
+    assert_contains(out, "0 changed, 0 PASS → FAIL: exit 0");
+    free(out), free(er);
+    char *b = g_build_filename(tmp, "storeB", NULL);
+    char *cmd = g_strdup_printf("cp -r '%s' '%s'", store, b);
+    assert_int_equal(system(cmd), 0);
+    char *rp = g_build_filename(b, "cases", "n2175", "result.json", NULL);
+    json_error_t je;
+    json_t *r = json_load_file(rp, 0, &je);
+    assert_non_null(r);
+    json_t *o = elem(r, "cylinder 4 - cylinder 5");
+    const double t = num(o, "vibratory_torque_nm");
+    json_object_set_new(o, "vibratory_torque_nm", json_real(1.25 * t));
+    assert_int_equal(json_dump_file(r, rp, JSON_INDENT(1) | JSON_REAL_PRECISION(17)), 0);
+    json_decref(r);
+    assert_int_equal(tvt_run_tvcert(&out, &er, "diff", store, b, "--json", NULL), 1);
+    json_t *d = json_loads(out, 0, &je);
+    assert_non_null(d);
+    assert_int_equal(json_integer_value(json_object_get(d, "changed")), 1);
+    size_t i;
+    json_t *row;
+    int seen = 0;
+    json_array_foreach(json_object_get(d, "cases"), i, row) {
+        int ch = json_is_true(json_object_get(row, "changed"));
+        const char *sec = json_string_value(json_object_get(row, "section"));
+        const char *id = json_string_value(json_object_get(row, "id"));
+        int want = !strcmp(id, "n2175") && !strcmp(sec, "crankpin oil hole, throw 4");
+        assert_int_equal(ch, want);
+        if (want) assert_close(num(row, "rel_change"), 0.25, 1e-9, 0), seen = 1;
+    }
+    assert_true(seen);
+    json_decref(d);
+    free(out), free(er);
+    /* a foreign pair: a line survey against a folder that is not one */
+    assert_int_equal(tvt_run_tvcert(NULL, &er, "diff", store, tmp, NULL), 2);
+    assert_contains(er, "is a line survey");
+    free(er);
+    g_free(rp), g_free(cmd), g_free(b);
+}
+
 static void refused(const char *name, const char *speeds, const char *from, const char *to,
                     const char *needle)
 {
@@ -310,6 +357,7 @@ int main(void)
         cmocka_unit_test(test_equals_simulate),
         cmocka_unit_test(test_report),
         cmocka_unit_test(test_killed),
+        cmocka_unit_test(test_diff),
         cmocka_unit_test(test_refuses),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
