@@ -319,6 +319,59 @@ static void test_diff(void **state)
     g_free(rp), g_free(cmd), g_free(b);
 }
 
+/* a shaft given by geometry (the flywheel shaft of the in-line six as a hollow 85/30 mm shaft):
+ * its element stress in result.json is T·(D/2)/J with J = π(D⁴ − d⁴)/32 (1e-12), and a section
+ * on it without diameter_mm takes those diameters */
+static void test_geometry(void **state)
+{
+    (void)state;
+    char *cmd = g_strdup_printf("cp -r cases/engines/inline6-diesel '%s/'", tmp);
+    assert_int_equal(system(cmd), 0);
+    g_free(cmd);
+    char *eng = tvt_variant(ENG, tmp, "geo.yaml",
+                            "to: flywheel, stiffness_nm_per_rad: 1.976e6}",
+                            "to: flywheel, geometry: {length_mm: 204.26, outer_diameter_mm: 85, "
+                            "inner_diameter_mm: 30, shear_modulus_gpa: 80}}");
+    char *text = tvt_read_file(MX);
+    GString *g = g_string_new(text);
+    char *e = g_strdup_printf("engine: %s", eng);
+    assert_true(g_string_replace(g, "engine: ../engines/inline6-diesel.yaml", e, 1) == 1);
+    assert_true(g_string_replace(g, "speeds_rpm: {from: 1000, to: 2550, step: 25}", "speeds_rpm: [1500]", 1) == 1);
+    assert_true(g_string_replace(g, "      element: cylinder 6 - flywheel\n      diameter_mm:\n        outer: 85\n"
+                                    "        inner: 0\n", "      element: cylinder 6 - flywheel\n      not_here:\n", 1) == 1);
+    assert_true(g_string_replace(g, "      not_here:\n        source: >-\n          [assumption: no drawing] main journal 85 mm, solid: 0.81 x bore, typical of 100 - 110 mm\n"
+                                    "          bore truck diesels\n", "", 1) == 1);
+    char *m = tvt_write_file(tmp, "geo-matrix.yaml", g->str);
+    char *dir = g_build_filename(tmp, "geo-store", NULL), *out = NULL, *er = NULL;
+    int rc = tvt_run_tvcert(&out, &er, "run", m, "-q", "--out", dir, NULL);
+    if (rc != 0 && rc != 1) fprintf(stderr, "%s\n%s\n", out, er);
+    assert_true(rc == 0 || rc == 1);
+    char *rp = g_build_filename(dir, "cases", "n1500", "result.json", NULL),
+         *mp = g_build_filename(dir, "manifest.json", NULL);
+    json_error_t je;
+    json_t *r = json_load_file(rp, 0, &je), *mf = json_load_file(mp, 0, &je);
+    assert_non_null(r);
+    assert_non_null(mf);
+    const double D = 0.085, d = 0.030, J = M_PI * (pow(D, 4) - pow(d, 4)) / 32;
+    json_t *o = elem(r, "cylinder 6 - flywheel");
+    const double T = num(o, "vibratory_torque_nm"), Tm = num(o, "mean_torque_nm");
+    assert_close(num(o, "stress_per_nm_mpa"), (D / 2) / J * 1e-6, 1e-12, 0);
+    assert_close(num(o, "vibratory_stress_mpa"), T * (D / 2) / J * 1e-6, 1e-12, 0);
+    assert_close(num(o, "mean_stress_mpa"), Tm * (D / 2) / J * 1e-6, 1e-12, 0);
+    assert_null(json_object_get(o, "stress"));
+    /* the section on it: the element's diameters, K_f 1 + 0.95·0.55 */
+    json_t *s = json_array_get(json_object_get(json_array_get(json_object_get(mf, "cases"), 0), "sections"), 1);
+    assert_string_equal(json_string_value(json_object_get(s, "name")), "rear main journal fillet");
+    assert_close(num(s, "notch_vibratory_mpa"), T * (D / 2) / J * 1e-6 * (1 + 0.95 * 0.55), 1e-12, 0);
+    /* the other elements are still given by stiffness only */
+    assert_string_equal(json_string_value(json_object_get(elem(r, "cylinder 5 - cylinder 6"), "stress")),
+                        "no stress: stiffness only");
+    json_decref(r), json_decref(mf);
+    free(out), free(er), free(m), free(text), free(eng);
+    g_free(rp), g_free(mp), g_free(dir), g_free(e);
+    g_string_free(g, TRUE);
+}
+
 static void refused(const char *name, const char *speeds, const char *from, const char *to,
                     const char *needle)
 {
@@ -358,6 +411,7 @@ int main(void)
         cmocka_unit_test(test_report),
         cmocka_unit_test(test_killed),
         cmocka_unit_test(test_diff),
+        cmocka_unit_test(test_geometry),
         cmocka_unit_test(test_refuses),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
