@@ -116,7 +116,13 @@ static int copy_in(const store *s, const char *src, const char *rel, tv_err *err
     gsize n = 0;
     if (!g_file_get_contents(src, &buf, &n, NULL))
         return tv_err_set(err, TV_EIO, "cannot read %s (an input of the survey)", src);
-    int rc = store_write(s, rel, buf, n, err);
+    /* the copy keeps the source's times: the document's date of issue is its inputs' (without
+     * SOURCE_DATE_EPOCH), so a rerun of unchanged inputs does not move it */
+    struct stat st;
+    struct timespec ts[2];
+    int have = stat(src, &st) == 0;
+    if (have) ts[0] = st.st_atim, ts[1] = st.st_mtim;
+    int rc = store_write_times(s, rel, buf, n, have ? ts : NULL, err);
     g_free(buf);
     return rc;
 }
@@ -233,7 +239,7 @@ int ls_run(const ls_matrix *m, const char *dir, const ls_run_opts *o, ls_run_sta
     pid_case = g_new0(int, jobs);
     fflush(NULL);
     while (next < ntodo || running > 0) {
-        while (running < jobs && next < ntodo) {
+        while (!rc && running < jobs && next < ntodo) {
             int slot = 0;
             while (pids[slot]) slot++;
             pid_t p = fork();
@@ -287,8 +293,9 @@ int ls_run(const ls_matrix *m, const char *dir, const ls_run_opts *o, ls_run_sta
     g_free(todo);
     int complete = 1;
     for (int i = 0; i < m->ncase; i++) complete &= res[i].status != LS_PENDING;
-    int mr = ls_write_manifest(s, m, res, inputs, engine_copy, complete, st, rc ? NULL : err);
-    if (!rc) rc = mr;
+    tv_err me = {0}; /* a fork failure's message comes first */
+    int mr = ls_write_manifest(s, m, res, inputs, engine_copy, complete, st, &me);
+    if (!rc && mr) rc = mr, *err = me;
 cleanup:
     st->wall_s = wall_s() - t0;
     g_free(pid_case);

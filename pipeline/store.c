@@ -160,6 +160,12 @@ int store_write(const store *s, const char *rel, const void *data, size_t len, t
     return write_rel(s, rel, data, len, NULL, err);
 }
 
+int store_write_times(const store *s, const char *rel, const void *data, size_t len,
+                      const struct timespec times[2], tv_err *err)
+{
+    return write_rel(s, rel, data, len, times, err);
+}
+
 char *store_json_text(const json_t *j)
 {
     char *t = json_dumps(j, JSON_INDENT(1) | JSON_REAL_PRECISION(17));

@@ -113,6 +113,10 @@ const char *store_dir(const store *s);
  * "cannot write DIR/rel: why".  Test hook: when fault_write is a substring of rel, the write fails
  * as if the disk were full. */
 int store_write(const store *s, const char *rel, const void *data, size_t len, tv_err *err);
+/* The same with the times (atime, mtime) the file gets: an input copy keeps its source's (the
+ * documents date themselves from their inputs) */
+int store_write_times(const store *s, const char *rel, const void *data, size_t len,
+                      const struct timespec times[2], tv_err *err);
 /* JSON with sorted keys, indent 1, 17 digits, trailing newline */
 int store_write_json(const store *s, const char *rel, const json_t *j, tv_err *err);
 char *store_json_text(const json_t *j); /* the same text (caller free()s) */

@@ -203,6 +203,15 @@ static void test_report(void **state)
     assert_contains(t, "Restricted speed ranges");
     assert_contains(t, "FAIL");
     assert_contains(t, "What is not shown");
+    /* the same store and SOURCE_DATE_EPOCH give the same bytes */
+    char *pdf2 = g_build_filename(tmp, "survey2.pdf", NULL);
+    assert_int_equal(tvt_run_tvcert(NULL, NULL, "report", store, "-o", pdf2, "-q", NULL), 0);
+    gchar *b1 = NULL, *b2 = NULL;
+    gsize n1 = 0, n2 = 0;
+    assert_true(g_file_get_contents(pdf, &b1, &n1, NULL) && g_file_get_contents(pdf2, &b2, &n2, NULL));
+    assert_int_equal(n1, n2);
+    assert_memory_equal(b1, b2, n1);
+    g_free(b1), g_free(b2), g_free(pdf2);
     /* an output over the store's own files is refused */
     char *bad = g_build_filename(store, "manifest.json", NULL);
     assert_int_equal(tvt_run_tvcert(NULL, NULL, "report", store, "-o", bad, NULL), 2);
@@ -387,6 +396,11 @@ static void refused(const char *name, const char *speeds, const char *from, cons
 static void test_refuses(void **state)
 {
     (void)state;
+    char *out = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, NULL, "check", MX, NULL), 0); /* the shipped matrix */
+    assert_contains(out, "matrix file OK (time-domain survey of the engine/2 line");
+    assert_contains(out, "63 speeds, 1000 .. 2550 rev/min");
+    free(out);
     refused("pitch.yaml", "speeds_rpm: [1500]\n  pitches_in: [6]", NULL, NULL,
             "axes.pitches_in: not for an engine/2 line survey");
     refused("trans.yaml", "speeds_rpm: [1500]\ntransients: [{from: 0.3, to: 0.6}]", NULL, NULL,
