@@ -127,9 +127,10 @@ static void parse_axes(cfg_doc *d, const cfg_node *root, ls_matrix *m, double *r
 static void case_hash(const ls_matrix *m, double rpm, char out[65])
 {
     const engine2_doc *e = m->engine;
-    json_t *c = json_pack("{s:f, s:s, s:f, s:i}", "rpm", rpm, "model",
+    json_t *c = json_pack("{s:f, s:s, s:f, s:i, s:i}", "rpm", rpm, "model",
                           m->spec.kind == LINESYS_RIGID ? "rigid" : "full", "rtol",
-                          m->spec.run.rtol, "record_cycles", m->spec.run.record_cycles);
+                          m->spec.run.rtol, "record_cycles", m->spec.run.record_cycles,
+                          "result_format", LS_RESULT_FORMAT);
     json_t *j = json_pack("{s:s, s:O, s:s, s:s, s:o}", "tool_version", TV_VERSION, "engine",
                           e->data, "curve_sha256", e->curve_sha256, "peak_sha256",
                           e->peak_sha256, "case", c);

@@ -21,7 +21,9 @@
  *
  * Case id n<speed> (n1500, n1512.5); content hash = SHA-256 of the canonical JSON (base.h) of
  * {tool_version, engine: the engine file's data, curve_sha256, peak_sha256, case: {rpm, model,
- * rtol, record_cycles}}: the limits are not in it (they change an assessment, not a torque).
+ * rtol, record_cycles, result_format}}: the limits are not in it (they change an assessment, not
+ * a torque); result_format (LS_RESULT_FORMAT) names what result.json holds, so that a store of an
+ * older layout is rerun rather than read with keys missing.
  *
  * Store (store.h's folder rules, lock and atomic writes; every file JSON with sorted keys):
  *   DIR/manifest.json            {"tvcert_store": 1, "schema": "line-survey/1", tool_version,
@@ -36,8 +38,9 @@
  *                                 the section's index), summary, complete}
  *   DIR/cases/<id>/result.json   {id, hash, rpm, status ok | failed | unreachable, reason,
  *                                 rpm_mean, converged, settle_cycles, steps, rhs, cpu_s, f1_hz,
- *                                 p_peak_mpa, load_coef, mean_gas_torque_nm, elements [{name, kind,
- *                                 mean/vibratory/max/min_torque_nm, stress_per_nm_mpa (null: no
+ *                                 p_peak_mpa, load_coef, mean_gas_torque_nm, order_step, elements
+ *                                 [{name, kind, mean/vibratory/max/min_torque_nm, orders_nm (zero-
+ *                                 to-peak per order step, step, 2 step, ...), stress_per_nm_mpa (null: no
  *                                 geometry), vibratory/mean_stress_mpa (null), stress ("no stress:
  *                                 stiffness only" when null)}]}: written last, whole (a killed run
  *                                 loses only the running cases; a rerun finds the rest cached)
@@ -63,6 +66,7 @@
 #include <stdio.h>
 
 #define LS_SCHEMA "line-survey/1"
+#define LS_RESULT_FORMAT 2 /* 2: per element orders_nm */
 #define LS_MAX_CASES 2000
 #define LS_NO_STRESS "no stress: stiffness only"
 
@@ -95,9 +99,11 @@ void ls_print_matrix(FILE *f, const ls_matrix *m);
 
 enum ls_status { LS_OK = 0, LS_FAILED = 1, LS_UNREACHABLE = 2, LS_PENDING = 3 };
 
+#define LS_MAX_ORD 64
 typedef struct ls_elem {
     double mean, vib, max, min;     /* N·m */
     double stress_per_nm;           /* Pa per N·m, NaN: stiffness only */
+    double amp[LS_MAX_ORD];         /* zero-to-peak torque of order (m + 1)·nu, N·m */
 } ls_elem;
 
 /* one case as the store holds it (result.json) with its assessment (from the limits) */
@@ -109,7 +115,8 @@ typedef struct ls_result {
     double rpm_mean, cpu_s, f1_hz, p_peak_mpa, load_coef, q_gas_mean;
     int converged, settle_cycles;
     long steps, rhs;
-    int nelem;
+    int nelem, nharm;               /* orders nu, 2 nu, ... nharm·nu (the engine's max_order) */
+    double nu;                      /* the base order: 0.5 four-stroke, 1 two-stroke */
     ls_elem elem[E2_MAX_ELEMS];
     /* per named section (the limits' order) */
     double sec_vib_nm[CRIT_MAX_SECTIONS], sec_mean_nm[CRIT_MAX_SECTIONS];
@@ -167,8 +174,14 @@ int ls_store_load(ls_store **out, const char *dir, tv_err *err);
 void ls_store_free(ls_store *s);
 
 /* The restricted bands of the cases' section assessments, widened by the limits' uncertainties
- * (criterion.h): pitch_in of each band is its section's index.  Returns the count. */
-int ls_bands(const crit_limits *l, const ls_result *c, int n, crit_band *out, int cap);
+ * (criterion.h): pitch_in of each band is its section's index.  Each is classified: resonance
+ * when the order that dominates the section's element torque at the band's worst point has a
+ * critical speed in the widened band (60·f/order with f anywhere in a mode's range over a
+ * revolution, m: the engine's free vibration; the band's mode and crit_rpm from the mean-inertia
+ * frequency), else load.  Returns the count. */
+struct e2_modes;
+int ls_bands(const crit_limits *l, const ls_result *c, int n, const struct e2_modes *m,
+             crit_band *out, int cap);
 
 /* ---- diff (`tvcert diff A B` of two line-survey stores) ----
  * Comparable when both are complete and have the same matrix name, model and sections (names,

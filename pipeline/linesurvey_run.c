@@ -21,6 +21,7 @@
 #define RPM (30.0 / M_PI)
 
 #include "linesurvey_int.h"
+#include "engine2_out.h"
 
 /* ---- assessment ---- */
 
@@ -51,16 +52,44 @@ void ls_assess(const crit_limits *l, ls_result *r)
     }
 }
 
-int ls_bands(const crit_limits *l, const ls_result *c, int n, crit_band *out, int cap)
+/* resonance or load (see ls_bands) */
+static void classify(const ls_result *c, int n, const crit_limits *l, const e2_modes *m, crit_band *b)
+{
+    b->kind = CRIT_BAND_LOAD;
+    b->order = b->crit_rpm = NAN;
+    b->mode = 0;
+    const int k = (int)b->pitch_in, el = l->sec[k].segment;
+    const ls_result *w = NULL;
+    for (int i = 0; i < n && !w; i++)
+        if (fabs(c[i].rpm - b->rpm_worst) < 1e-6 && c[i].status == LS_OK) w = &c[i];
+    if (!w || el < 0 || el >= w->nelem || w->nharm < 1) return;
+    int dom = 0;
+    for (int q = 1; q < w->nharm; q++)
+        if (w->elem[el].amp[q] > w->elem[el].amp[dom]) dom = q;
+    const double order = (dom + 1) * w->nu;
+    b->order = order;
+    for (int q = 0; m && q < m->nmodes; q++) {
+        double lo = 60 * m->f_min[q] / order, hi = 60 * m->f_max[q] / order;
+        if (hi < b->rpm_lo_w || lo > b->rpm_hi_w) continue;
+        b->kind = CRIT_BAND_RESONANCE;
+        b->mode = q + 1;
+        b->crit_rpm = 60 * m->f_at_mean[q] / order;
+        return;
+    }
+}
+
+int ls_bands(const crit_limits *l, const ls_result *c, int n, const e2_modes *m, crit_band *out,
+             int cap)
 {
     crit_point *p = g_new0(crit_point, n > 0 ? n : 1);
     int nb = 0;
     for (int k = 0; k < l->nsec && nb < cap; k++) {
         for (int i = 0; i < n; i++) p[i] = (crit_point){.pitch_in = k, .rpm = c[i].rpm, .a = c[i].a[k]};
-        int m = crit_restricted_bands(p, n, out + nb, cap - nb);
-        if (m > cap - nb) m = cap - nb;
-        crit_widen_merge(out + nb, &m, l->tach_rpm, l->freq_pct);
-        nb += m;
+        int mm = crit_restricted_bands(p, n, out + nb, cap - nb);
+        if (mm > cap - nb) mm = cap - nb;
+        crit_widen_merge(out + nb, &mm, l->tach_rpm, l->freq_pct);
+        for (int b = 0; b < mm; b++) classify(c, n, l, m, &out[nb + b]);
+        nb += mm;
     }
     g_free(p);
     return nb;
@@ -99,10 +128,13 @@ static void line_case(const ls_matrix *m, const ls_case *c, ls_result *r)
     r->load_coef = o.load_coef;
     r->q_gas_mean = o.q_gas_mean;
     r->nelem = e->nelem;
+    r->nu = sp.run.nu;
+    r->nharm = x->nharm < LS_MAX_ORD ? x->nharm : LS_MAX_ORD;
     for (int i = 0; i < e->nelem; i++) {
         const linerun_elem *y = &x->elem[i];
         r->elem[i] = (ls_elem){.mean = y->mean, .vib = y->vib, .max = y->max, .min = y->min,
                                .stress_per_nm = e->stress_per_nm[i]};
+        for (int q = 0; q < r->nharm; q++) r->elem[i].amp[q] = y->amp[q];
     }
     linesim_out_clear(&o);
 }

@@ -39,6 +39,7 @@ json_t *ls_result_json(const engine2_doc *e, const ls_result *r)
         json_object_set_new(j, "p_peak_mpa", json_real(r->p_peak_mpa));
         json_object_set_new(j, "load_coef", json_real(r->load_coef));
         json_object_set_new(j, "mean_gas_torque_nm", json_real(r->q_gas_mean));
+        json_object_set_new(j, "order_step", json_real(r->nu));
         json_t *a = json_array();
         for (int i = 0; i < r->nelem; i++) {
             const ls_elem *x = &r->elem[i];
@@ -56,6 +57,9 @@ json_t *ls_result_json(const engine2_doc *e, const ls_result *r)
             json_object_set_new(o, "mean_stress_mpa",
                                 base_json_num(st ? x->mean * x->stress_per_nm * 1e-6 : NAN));
             if (!st) json_object_set_new(o, "stress", json_string(LS_NO_STRESS));
+            json_t *am = json_array();
+            for (int q = 0; q < r->nharm; q++) json_array_append_new(am, base_json_num(x->amp[q]));
+            json_object_set_new(o, "orders_nm", am);
             json_array_append_new(a, o);
         }
         json_object_set_new(j, "elements", a);
@@ -106,8 +110,15 @@ static int result_from_json(const json_t *j, const engine2_doc *e, ls_result *r,
         return tv_err_set(err, TV_EINPUT, "%s: elements: must list the engine's %d elements", what,
                           e->nelem);
     r->nelem = e->nelem;
+    r->nu = num(j, "order_step");
     for (int i = 0; i < e->nelem; i++) {
         const json_t *o = json_array_get(a, (size_t)i);
+        const json_t *am = json_object_get(o, "orders_nm");
+        int nh = (int)json_array_size(am);
+        if (nh > LS_MAX_ORD) nh = LS_MAX_ORD;
+        if (i == 0) r->nharm = nh;
+        for (int q = 0; q < nh && q < r->nharm; q++)
+            r->elem[i].amp[q] = json_number_value(json_array_get(am, (size_t)q));
         ls_elem *x = &r->elem[i];
         x->mean = num(o, "mean_torque_nm"), x->vib = num(o, "vibratory_torque_nm");
         x->max = num(o, "max_torque_nm"), x->min = num(o, "min_torque_nm");
@@ -227,7 +238,12 @@ int ls_write_manifest(const store *s, const ls_matrix *m, ls_result *res, json_t
     }
     json_object_set_new(j, "cases", cs);
     crit_band b[64];
-    int nb = complete ? ls_bands(l, res, m->ncase, b, 64) : 0;
+    e2_modes md;
+    memset(&md, 0, sizeof md);
+    tv_err me = {0};
+    int have_modes = complete && !e2_modes_compute(m->engine, HARM2_DOC_POSITIONS, 6, &md, &me);
+    int nb = complete ? ls_bands(l, res, m->ncase, have_modes ? &md : NULL, b, 64) : 0;
+    e2_modes_clear(&md);
     json_object_set_new(j, "bands", res_bands_json(b, nb));
     json_object_set_new(j, "summary", json_pack("{s:i, s:i, s:i, s:i, s:i, s:i}", "cases", m->ncase,
                                                 "ok", st->ok, "failed", st->failed, "unreachable",
@@ -364,7 +380,7 @@ int ls_store_load(ls_store **out, const char *dir, tv_err *err)
         if (rc) goto cleanup;
         ls_assess(&s->limits, r); /* pending: did not run */
     }
-    s->nband = ls_bands(&s->limits, s->cases, s->ncase, s->bands, 64);
+    s->nband = ls_bands(&s->limits, s->cases, s->ncase, &s->line->m, s->bands, 64);
 cleanup:
     json_decref(j);
     g_free(mp);

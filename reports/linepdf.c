@@ -157,6 +157,15 @@ static void stress_figure(lp *P, int k)
     plot_style sv = {.color = PLOT_GREY, .width = 0.8, .dash = PLOT_DOTTED};
     if (!rc) rc = plot_vline(p, s->limits.survey_lo_rpm, "survey from", &sv, err);
     if (!rc) rc = plot_vline(p, s->limits.survey_hi_rpm, "survey to", &sv, err);
+    /* the critical speeds that the section's restricted ranges are resonances of */
+    plot_style sc = {.color = PLOT_PURPLE, .width = 0.8, .dash = PLOT_DASHDOT};
+    for (int b = 0; b < s->nband && !rc; b++) {
+        const crit_band *bd = &s->bands[b];
+        if ((int)bd->pitch_in != k || bd->kind != CRIT_BAND_RESONANCE) continue;
+        char lab[64];
+        snprintf(lab, sizeof lab, "order %g × mode %d", bd->order, bd->mode);
+        rc = plot_vline(p, bd->crit_rpm, lab, &sc, err);
+    }
     g_free(rx), g_free(ty), g_free(ay), g_free(fx), g_free(fy);
     if (rc) {
         P->R.rc = rc;
@@ -168,7 +177,8 @@ static void stress_figure(lp *P, int k)
              "%s (element %s, D %g mm%s): the nominal vibratory shear T·(D/2)/J against mean "
              "speed, every case that ran (circles); dashed the allowable %s MPa "
              "(K<sub>f</sub> = %s, at zero mean); crosses the cases above it; dotted the 14 CFR "
-             "33.43 survey range. The notch shear is K<sub>f</sub> times the value drawn",
+             "33.43 survey range; dash-dotted the critical speed of each restricted range that "
+             "is a resonance (Table 5). The notch shear is K<sub>f</sub> times the value drawn",
              x->name, P->e->elem[x->segment].name, 2 * x->radius_mm,
              x->inner_mm > 0 ? ", hollow" : ", solid", RPT_F(al, "%.2f", x->allowable_mpa),
              RPT_F(kf, "%.3f", x->kf_notch));
@@ -228,15 +238,19 @@ static void bands(lp *P)
         return;
     }
     const char *h[] = {"Section", "Margin negative (rev/min)", "Widened by the uncertainties "
-                       "(rev/min)", "Worst margin", "At (rev/min)"};
-    static const double W[] = {50, 36, 36, 22, 22};
-    tbl *t = rpt_table_w(&P->R, 5,
+                       "(rev/min)", "Worst margin", "At (rev/min)", "Cause"};
+    static const double W[] = {36, 26, 28, 16, 16, 58};
+    tbl *t = rpt_table_w(&P->R, 6,
                          "Speed ranges where a section's margin is negative, the ends "
                          "interpolated linearly between computed speeds (≤ / ≥: the range may "
                          "extend beyond the first or last speed computed), then widened by the "
                          "declared tachometer and natural-frequency uncertainties (none "
-                         "declared: the same)",
-                         h, "lrrrr", W);
+                         "declared: the same). Cause: the order that dominates the section's "
+                         "torque at the worst point, and a critical speed of that order in the "
+                         "range (its mode's frequency anywhere in its band over a revolution; the "
+                         "speed given at the mean inertia) — a resonance — or none: the stress "
+                         "follows the load",
+                         h, "lrrrrl", W);
     for (int b = 0; b < s->nband && t; b++) {
         const crit_band *x = &s->bands[b];
         char r1[64], r2[64], mg[32], at[32];
@@ -244,7 +258,16 @@ static void bands(lp *P)
         RPT_RANGE(r2, x->rpm_lo_w, x->lo_open, x->rpm_hi_w, x->hi_open);
         mdown(mg, sizeof mg, x->margin_min);
         RPT_F(at, "%.1f", x->rpm_worst);
-        const char *cells[] = {s->limits.sec[(int)x->pitch_in].name, r1, r2, mg, at};
+        char cause[200];
+        if (x->kind == CRIT_BAND_RESONANCE)
+            snprintf(cause, sizeof cause, "resonance: order %g × mode %d (critical speed %.1f "
+                     "rev/min)", x->order, x->mode, x->crit_rpm);
+        else if (isfinite(x->order))
+            snprintf(cause, sizeof cause, "load: order %g dominates, no critical speed of it in "
+                     "the range", x->order);
+        else
+            snprintf(cause, sizeof cause, "not classified (no order data)");
+        const char *cells[] = {s->limits.sec[(int)x->pitch_in].name, r1, r2, mg, at, cause};
         rpt_row(&P->R, t, cells);
     }
     rpt_table_done(&P->R, t);
