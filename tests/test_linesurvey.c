@@ -13,6 +13,9 @@
  * table are refused at file:line:column, exit 2. */
 #include "tv_test.h"
 
+#include "engine2_out.h"
+#include "linesurvey.h"
+
 #include <glib.h>
 #include <gsl/gsl_errno.h>
 #include <jansson.h>
@@ -381,6 +384,48 @@ static void test_geometry(void **state)
     g_string_free(g, TRUE);
 }
 
+/* restricted ranges and their cause on hand-made results (no simulation): one section of 1 MPa
+ * per N·m and a 10 MPa allowable, vibratory 8, 12, 8 N·m at 2150, 2175, 2200 rev/min: the band
+ * is 2162.5 – 2187.5 by linear interpolation (1e-12); order 6 dominating with a mode of 215 –
+ * 220 Hz over a revolution (216.6 at the mean inertia): a resonance of mode 1 at 60·216.6/6 rev/min;
+ * with order 4.5 dominating (no critical speed of it there: 2867 – 2933) a load band */
+static void test_bands(void **state)
+{
+    (void)state;
+    crit_limits l = tvt_hand_limits();
+    l.nsec = 1;
+    memset(&l.sec[0], 0, sizeof l.sec[0]);
+    snprintf(l.sec[0].name, sizeof l.sec[0].name, "hand");
+    l.sec[0].segment = 0, l.sec[0].stress_per_nm = 1e6, l.sec[0].kf_notch = 1, l.sec[0].k_size = 1;
+    l.sec[0].allowable_mpa = 10;
+    l.mean_stress = CRIT_MEAN_NONE, l.tach_rpm = 0, l.freq_pct = 0;
+    ls_result *c = calloc(3, sizeof *c);
+    const double rpm[] = {2150, 2175, 2200}, vib[] = {8, 12, 8};
+    for (int i = 0; i < 3; i++) {
+        c[i].rpm = rpm[i], c[i].status = LS_OK, c[i].nelem = 1, c[i].nharm = 24, c[i].nu = 0.5;
+        c[i].elem[0].vib = vib[i], c[i].elem[0].mean = 0;
+        c[i].elem[0].amp[11] = 5, c[i].elem[0].amp[8] = 1; /* orders 6 and 4.5 */
+        ls_assess(&l, &c[i]);
+    }
+    assert_string_equal(c[1].verdict.verdict, "FAIL");
+    assert_close(c[1].a[0].margin, 10.0 / 12 - 1, 1e-12, 0);
+    double fmin = 215, fmax = 220, fmean = 216.6;
+    e2_modes m = {.nmodes = 1, .f_min = &fmin, .f_max = &fmax, .f_at_mean = &fmean};
+    crit_band b[4];
+    assert_int_equal(ls_bands(&l, c, 3, &m, b, 4), 1);
+    assert_close(b[0].rpm_lo, 2162.5, 1e-12, 0);
+    assert_close(b[0].rpm_hi, 2187.5, 1e-12, 0);
+    assert_int_equal(b[0].kind, CRIT_BAND_RESONANCE);
+    assert_close(b[0].order, 6, 1e-12, 0);
+    assert_int_equal(b[0].mode, 1);
+    assert_close(b[0].crit_rpm, 60 * 216.6 / 6, 1e-12, 0);
+    for (int i = 0; i < 3; i++) c[i].elem[0].amp[8] = 9; /* order 4.5 now dominates */
+    assert_int_equal(ls_bands(&l, c, 3, &m, b, 4), 1);
+    assert_int_equal(b[0].kind, CRIT_BAND_LOAD);
+    assert_close(b[0].order, 4.5, 1e-12, 0);
+    free(c);
+}
+
 static void refused(const char *name, const char *speeds, const char *from, const char *to,
                     const char *needle)
 {
@@ -426,6 +471,7 @@ int main(void)
         cmocka_unit_test(test_killed),
         cmocka_unit_test(test_diff),
         cmocka_unit_test(test_geometry),
+        cmocka_unit_test(test_bands),
         cmocka_unit_test(test_refuses),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
