@@ -8,6 +8,8 @@
  * 2 bad input (neither a store nor a trace, an unknown case id, an output not writable). */
 #include "cli.h"
 
+#include "linesurvey.h"
+
 #include "export_tables.h"
 #include "store.h"
 #include "trace.h"
@@ -113,6 +115,12 @@ int cli_export(int argc, char **argv)
                     argv[0], src);
         else
             rc = export_one(argv[0], one, out);
+        goto done;
+    }
+    if (ls_is_store(src)) {
+        fprintf(stderr, "%s: %s is a line survey (engine/2): its results are the JSON of the store "
+                        "(manifest.json, cases/<id>/result.json) and its document (tvcert report); "
+                        "no traces or CSV tables yet\n", argv[0], src);
         goto done;
     }
     if (out && store_path_in_data(src, out)) {
