@@ -44,7 +44,7 @@ static int run_line(const char *prog, const char *path, const char *out, int job
     int rc = ls_run(m, dir, &o, &st, &err);
     if (rc) {
         fprintf(stderr, "%s: %s\n", prog, err.msg);
-        rc = 2;
+        rc = rc == TV_EINTERRUPT ? 130 : 2;
     } else {
         if (!quiet)
             printf("%s: %d cases: %d ok, %d unreachable, %d failed (%d run now, %d cached) in "

@@ -142,7 +142,10 @@ typedef struct ls_run_stats {
 } ls_run_stats;
 
 /* Run every case not cached into dir (created), write the manifest.  TV_EIO when the store cannot
- * be opened or written; a failed case is recorded (status failed, the reason) and is no error. */
+ * be opened or written; a failed case is recorded (status failed, the reason) and is no error.
+ * SIGINT/SIGTERM: no further case is started, the running workers are stopped (their cases stay
+ * pending: nothing half written), the manifest of what finished is written (complete: false) and
+ * TV_EINTERRUPT returned; SIGKILL loses only the running cases.  A rerun finishes the rest. */
 int ls_run(const ls_matrix *m, const char *dir, const ls_run_opts *o, ls_run_stats *st,
            tv_err *err);
 

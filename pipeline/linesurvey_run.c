@@ -214,9 +214,16 @@ static double wall_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* SIGINT/SIGTERM: the run stops forking, stops its workers and records what finished (a signal
+ * handler can only set a flag: the one process-global of the run, as batch.c's) */
+static volatile sig_atomic_t stop_sig;
+static void on_stop(int sig) { stop_sig = sig; }
+
 /* the worker of case i: run it, write its result.json whole, exit */
 static void worker(const store *s, const ls_matrix *m, int i)
 {
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
     store_forget_lock(s);
     ls_result *r = g_new0(ls_result, 1);
     line_case(m, &m->cases[i], r);
@@ -270,8 +277,21 @@ int ls_run(const ls_matrix *m, const char *dir, const ls_run_opts *o, ls_run_sta
     pid_t *pids = g_new0(pid_t, jobs);
     pid_case = g_new0(int, jobs);
     fflush(NULL);
-    while (next < ntodo || running > 0) {
-        while (!rc && running < jobs && next < ntodo) {
+    stop_sig = 0;
+    struct sigaction sa, old_int, old_term;
+    memset(&sa, 0, sizeof sa);
+    sigemptyset(&sa.sa_mask);
+    sa.sa_handler = on_stop; /* no SA_RESTART: the signal wakes waitpid */
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+    int stopping = 0;
+    while ((next < ntodo && !stop_sig) || running > 0) {
+        if (stop_sig && !stopping) {
+            stopping = 1;
+            for (int k = 0; k < jobs; k++)
+                if (pids[k]) kill(pids[k], SIGTERM);
+        }
+        while (!rc && !stop_sig && running < jobs && next < ntodo) {
             int slot = 0;
             while (pids[slot]) slot++;
             pid_t p = fork();
@@ -295,6 +315,10 @@ int ls_run(const ls_matrix *m, const char *dir, const ls_run_opts *o, ls_run_sta
         if (slot < 0) continue;
         int i = pid_case[slot];
         pids[slot] = 0, running--;
+        if (stop_sig && WIFSIGNALED(wst) && !ls_case_cached(dir, m, &m->cases[i], &res[i])) {
+            res[i].status = LS_PENDING; /* stopped, not failed: a rerun runs it */
+            continue;
+        }
         st->ran++;
         if (!ls_case_cached(dir, m, &m->cases[i], &res[i])) {
             /* the worker died before its result was written whole */
@@ -323,11 +347,16 @@ int ls_run(const ls_matrix *m, const char *dir, const ls_run_opts *o, ls_run_sta
     }
     g_free(pids);
     g_free(todo);
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
     int complete = 1;
     for (int i = 0; i < m->ncase; i++) complete &= res[i].status != LS_PENDING;
     tv_err me = {0}; /* a fork failure's message comes first */
     int mr = ls_write_manifest(s, m, res, inputs, engine_copy, complete, st, &me);
     if (!rc && mr) rc = mr, *err = me;
+    if (!rc && stop_sig)
+        rc = tv_err_set(err, TV_EINTERRUPT, "interrupted by signal %d: %d of %d cases remain; run "
+                        "the same command again to finish them", (int)stop_sig, st->pending, m->ncase);
 cleanup:
     st->wall_s = wall_s() - t0;
     g_free(pid_case);

@@ -289,6 +289,41 @@ static void test_killed(void **state)
     g_free(want), g_free(stale), g_free(first), g_free(dir);
 }
 
+/* SIGINT to the run (one worker) after its first case: it stops the worker, writes the manifest
+ * of what finished (complete false, the other case pending unless it had finished) and exits 130 */
+static void test_interrupted(void **state)
+{
+    (void)state;
+    char *dir = g_build_filename(tmp, "interrupted", NULL);
+    char *first = g_build_filename(dir, "cases", "n1500", "result.json", NULL);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(126);
+        execl(tvt_tvcert(), "tvcert", "run", mx, "-j", "1", "-q", "--out", dir, (char *)NULL);
+        _exit(127);
+    }
+    for (int i = 0; i < 3000 && !g_file_test(first, G_FILE_TEST_EXISTS); i++) g_usleep(2000);
+    kill(pid, SIGINT);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    assert_true(WIFEXITED(st));
+    char *mp = g_build_filename(dir, "manifest.json", NULL);
+    json_error_t je;
+    json_t *m = json_load_file(mp, 0, &je);
+    assert_non_null(m);
+    json_t *c1 = json_array_get(json_object_get(m, "cases"), 1);
+    int finished = !strcmp(json_string_value(json_object_get(c1, "status")), "ok");
+    if (!finished) {
+        assert_int_equal(WEXITSTATUS(st), 130);
+        assert_false(json_is_true(json_object_get(m, "complete")));
+        assert_string_equal(json_string_value(json_object_get(c1, "status")), "pending");
+    }
+    assert_string_equal(json_string_value(json_object_get(json_array_get(json_object_get(m, "cases"), 0), "status")), "ok");
+    json_decref(m);
+    g_free(mp), g_free(first), g_free(dir);
+}
+
 /* the diff: a store against itself has no change (exit 0); a copy whose crankpin torque at 2175
  * rev/min is 1.25 times larger (an edited result, as a stiffer revision might give) shows that
  * case and section changed by +25 % (1e-9), the others not, exit 1 */
@@ -474,6 +509,7 @@ int main(void)
         cmocka_unit_test(test_equals_simulate),
         cmocka_unit_test(test_report),
         cmocka_unit_test(test_killed),
+        cmocka_unit_test(test_interrupted),
         cmocka_unit_test(test_diff),
         cmocka_unit_test(test_geometry),
         cmocka_unit_test(test_bands),
