@@ -25,6 +25,11 @@ static const char *up1(char *b, size_t cap, double v)
     return rpt_num(b, cap, "%.1f", ceil(10 * v - 1e-9) / 10);
 }
 static const char *up0(char *b, size_t cap, double v) { return rpt_num(b, cap, "%.0f", ceil(v - 1e-9)); }
+/* an allowable, rounded down to 0.01 MPa */
+static const char *adown2(char *b, size_t cap, double v)
+{
+    return rpt_num(b, cap, "%.2f", floor(100 * v + 1e-9) / 100);
+}
 static const char *mdown(char *b, size_t cap, double v)
 {
     return rpt_num(b, cap, "%.3f", floor(1000 * v + 1e-9) / 1000);
@@ -180,8 +185,8 @@ static void stress_figure(lp *P, int k)
              "33.43 survey range; dash-dotted the critical speed of each restricted range that "
              "is a resonance (Table 5). The notch shear is K<sub>f</sub> times the value drawn",
              x->name, P->e->elem[x->segment].name, 2 * x->radius_mm,
-             x->inner_mm > 0 ? ", hollow" : ", solid", RPT_F(al, "%.2f", x->allowable_mpa),
-             RPT_F(kf, "%.3f", x->kf_notch));
+             x->inner_mm > 0 ? ", hollow" : ", solid", adown2(al, sizeof al, x->allowable_mpa),
+             RPT_F(kf, "%.4f", x->kf_notch));
     rpt_figure(&P->R, p, 62, cap);
 }
 
@@ -206,7 +211,7 @@ static void verdicts(lp *P)
         for (int i = 0; i < s->ncase; i++) nfail += s->cases[i].a[k].v == CRIT_V_FAIL;
         char nm[200], al[32], st[64], a[32], b[32], at[32], mg[32], nf[32];
         snprintf(nm, sizeof nm, "%s (%s)", l->sec[k].name, P->e->elem[l->sec[k].segment].name);
-        RPT_F(al, "%.2f", l->sec[k].allowable_mpa);
+        adown2(al, sizeof al, l->sec[k].allowable_mpa);
         if (w >= 0) {
             snprintf(st, sizeof st, "%s / %s", up1(a, sizeof a, s->cases[w].sec_nom_vib[k]),
                      up1(b, sizeof b, s->cases[w].sec_notch_vib[k]));
@@ -360,7 +365,8 @@ static void limits(lp *P)
         RPT_F(kt, "%g", x->kt);
         RPT_F(q, "%g", x->q);
         RPT_F(kf, "%.4f", x->kf_notch);
-        RPT_F(al, "%.3f MPa", x->allowable_mpa);
+        char a3[32];
+        snprintf(al, sizeof al, "%s MPa", rpt_num(a3, sizeof a3, "%.3f", floor(1000 * x->allowable_mpa + 1e-9) / 1000));
         const char *src_d = x->radius_given ? x->radius_source : "the element's geometry (engine file)";
         const char *r[][4] = {{x->name, "Diameters", d, src_d},
                               {"", "Size factor k_b", kb, x->size_source},

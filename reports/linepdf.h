@@ -12,8 +12,8 @@
  * torque with "no stress: stiffness only"); the limits and their sources; every case; what is
  * not shown.
  *
- * Numbers: a stress is rounded up to 0.1 MPa, a margin down to 0.001, a torque up to 1 N·m
- * (never the unsafe way); speeds are locations (0.1 rev/min).  Nothing is simulated.
+ * Numbers: a stress is rounded up to 0.1 MPa, an allowable down (0.01 / 0.001 MPa), a margin
+ * down to 0.001, a torque up to 1 N·m (never the unsafe way); speeds are locations (0.1 rev/min).  Nothing is simulated.
  * Errors: 0 or a TV_E* code with the message in err. */
 #ifndef TV_LINEPDF_H
 #define TV_LINEPDF_H
