@@ -828,10 +828,11 @@ int engine_doc_load(engine_doc **out, const char *path, tv_err *err)
         if (!paper) {
             /* a valid schema of another reader (engine2_cfg.h): say so, not every engine/1 key missing */
             cfg_errorf(d, cfg_get(d, root, "tvcert"), "tvcert",
-                       "engine/2 files are supported by modes, check, harmonic and simulate so far; "
-                       "run and the survey need an engine/1 file or an engine/2 file of the paper's "
-                       "form (one radial throw, a `kind: crankshaft` element to the propeller; "
-                       "engine2_cfg.h) (got '%s' with a lumped shaft line)",
+                       "this needs an engine/1 file or an engine/2 file of the paper's form (one "
+                       "radial throw, a `kind: crankshaft` element to the propeller; engine2_cfg.h); "
+                       "an engine/2 shaft line is checked, simulated and surveyed by its own verbs "
+                       "(check, modes, harmonic, simulate; run on a matrix naming it) "
+                       "(got '%s' with a lumped shaft line)",
                        schema);
             goto done;
         }

@@ -420,12 +420,21 @@ static void natural_frequencies(hp *P)
     const char *h[] = {"Mode", "Mean inertia (Hz)", "Over a revolution, min – max (Hz)",
                        "Mean over a revolution (Hz)", "Band (% of the mean-inertia value)"};
     static const double W[] = {14, 30, 46, 36, 44};
+    /* without a result file (another analysis's pages, harm2pdf_system) the mean-inertia values
+     * are the engine file's own free vibration */
+    const int own = P->H->json_path && P->H->json_path[0];
     tbl *t = rpt_table_w(&P->R, 5,
-                         "Undamped natural frequencies of the shaft line (the elastic modes; the "
-                         "rigid-body mode of the free line is left out): with every throw at its "
-                         "mean inertia (the result file's, used by the harmonic solution), and "
-                         "with each throw frozen at I(θ) at 72 crank positions over one "
-                         "revolution (the engine file's free vibration, as tvcert modes gives it)",
+                         own ? "Undamped natural frequencies of the shaft line (the elastic modes; the "
+                               "rigid-body mode of the free line is left out): with every throw at its "
+                               "mean inertia (the result file's, used by the harmonic solution), and "
+                               "with each throw frozen at I(θ) at 72 crank positions over one "
+                               "revolution (the engine file's free vibration, as tvcert modes gives it)"
+                             : "Undamped natural frequencies of the shaft line (the elastic modes; the "
+                               "rigid-body mode of the free line is left out), the engine file's free "
+                               "vibration as tvcert modes gives it: with every throw at its mean "
+                               "inertia, and with each throw frozen at I(θ) at 72 crank positions over "
+                               "one revolution (the time-domain model carries the varying inertia "
+                               "itself)",
                          h, "rrrrr", W);
     for (int q = 0; q < o->nmodes && t; q++) {
         char mo[16], fm[32], fr[64], fa[32], bd[64], a[32], b[32];
@@ -854,12 +863,25 @@ static void method(hp *P)
              "compliance or of exceedance (14 CFR 33.43, CS-E 340 ask for the vibratory stress "
              "against an allowable: that needs the shafts' geometry and material, which this "
              "engine file does not give). No comparison with measurement: the paper's measured "
-             "torques are not digitised here. No time-domain cross-check: tvcert does not "
-             "simulate engine/2 files in the time domain yet.",
+             "torques are not digitised here. No time-domain cross-check in this document: the "
+             "time-domain survey of the same line (tvcert run on a matrix naming the engine "
+             "file, its own document) is the one that carries an allowable and verdicts.",
              ngeo ? "the shafts given by geometry have a shear stress in the table, but no "
                     "allowable"
                   : "the shafts are given by stiffness only, so no stress follows from the "
                     "torques");
+}
+
+/* ---- the engine's pages for another document ---- */
+
+void harm2pdf_system(rpt *R, const harm2_doc *H)
+{
+    hp P = {.R = *R, .H = H, .o = &H->h, .e = H->e};
+    rpt_heading(&P.R, 1, "The system");
+    schematic(&P);
+    tables(&P);
+    natural_frequencies(&P);
+    *R = P.R;
 }
 
 /* ---- the document ---- */
