@@ -4,6 +4,7 @@
 
 #include "base.h"
 #include "cfg.h"
+#include "engine_cfg.h"
 #include "matrix_int.h"
 #include "version.h"
 
@@ -27,7 +28,10 @@ int ls_is_line_matrix(const char *path)
         if (!cfg_load(&e, ep, &err)) {
             cfg_node *er = cfg_root(e);
             cfg_node *t = cfg_is_map(er) ? cfg_get(e, er, "tvcert") : NULL;
-            yes = t && cfg_scalar(t) && !strcmp(cfg_scalar(t), "engine/2");
+            /* an engine/2 file of the paper's form is the engine/1 model's (engine_cfg.h): its
+             * matrix is an engine/1 survey */
+            yes = t && cfg_scalar(t) && !strcmp(cfg_scalar(t), "engine/2") &&
+                  !engine_file_is_paper_e2(ep);
         }
         g_free(ep);
         g_free(dir);

@@ -89,7 +89,8 @@ typedef struct ls_matrix {
     ls_case *cases;
 } ls_matrix;
 
-/* 1 when the matrix file's engine: is an engine/2 file, 0 when not (or the file does not tell:
+/* 1 when the matrix file's engine: is an engine/2 shaft line (not of the paper's form, which is the engine/1
+ * model's: engine_cfg.h), 0 when not (or the file does not tell:
  * mx_load then reports). */
 int ls_is_line_matrix(const char *path);
 int ls_load(ls_matrix **out, const char *path, tv_err *err);
