@@ -6,6 +6,7 @@
  * Here: option parsing and SOURCE_DATE_EPOCH; the work is reports/dossier_job.h (the date of
  * issue: the matrix's document: section, else SOURCE_DATE_EPOCH, else today; the template's SHA-256, the blade-element
  * torque curves from reports/dossier_prop.h).  Nothing is simulated. */
+#include "docctl.h"
 #include "cli.h"
 
 #include "dossier_job.h"
@@ -33,12 +34,11 @@ static int report_line(const char *prog, const char *dir, const char *out, const
         goto done;
     }
     linepdf_opts o = {.pdf_path = pdf, .png_dir = pngdir, .png_dpi = dpi};
-    if (cli_source_date(&o.created, prog)) {
-        o.date_source = "SOURCE_DATE_EPOCH";
-    } else {
-        o.created = s->inputs_mtime;
-        o.date_source = "the newest input copy of the store";
-    }
+    /* the date of issue as the dossier's rule (docctl.h): SOURCE_DATE_EPOCH, else the day it is
+     * rendered — never a file's time (a fresh copy of the store would date the document to it) */
+    time_t sde = 0;
+    o.created = cli_source_date(&sde, prog) ? docctl_issue_date(NULL, (long long)sde, time(NULL), &o.date_source)
+                                            : docctl_issue_date(NULL, -1, time(NULL), &o.date_source);
     if (pngdir) g_mkdir_with_parents(pngdir, 0777);
     int pages = 0;
     o.pages = &pages;

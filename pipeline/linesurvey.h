@@ -171,7 +171,6 @@ typedef struct ls_store {
     crit_band bands[64];
     harm2_doc *line;            /* the engine file (the store's copy), its sources and modes */
     char tool_version[64];
-    time_t inputs_mtime;        /* the newest input copy's modification time */
 } ls_store;
 
 int ls_store_load(ls_store **out, const char *dir, tv_err *err);

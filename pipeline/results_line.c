@@ -341,14 +341,6 @@ int ls_store_load(ls_store **out, const char *dir, tv_err *err)
     rc = harm2_doc_of_engine(&s->line, ep, 6, err);
     g_free(ep);
     if (rc) goto cleanup;
-    struct stat sb;
-    const json_t *in = json_object_get(j, "inputs");
-    for (size_t q = 0; q < json_array_size(in); q++) {
-        const char *c = json_string_value(json_object_get(json_array_get(in, q), "copy"));
-        char *p = c ? g_build_filename(dir, c, NULL) : NULL;
-        if (p && !stat(p, &sb) && sb.st_mtime > s->inputs_mtime) s->inputs_mtime = sb.st_mtime;
-        g_free(p);
-    }
     const json_t *cs = json_object_get(j, "cases");
     s->ncase = (int)json_array_size(cs);
     s->cases = g_new0(ls_result, s->ncase > 0 ? s->ncase : 1);
