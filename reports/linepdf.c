@@ -60,7 +60,7 @@ static void identification(lp *P, const linepdf_opts *op)
     struct tm tm;
     if (!gmtime_r(&op->created, &tm)) memset(&tm, 0, sizeof tm);
     strftime(date, sizeof date, "%Y-%m-%d", &tm);
-    snprintf(dline, sizeof dline, "%s (UTC; %s)", date, op->date_source ? op->date_source : "given");
+    snprintf(dline, sizeof dline, "%s (UTC): %s", date, op->date_source ? op->date_source : "given");
     snprintf(mx, sizeof mx, "%s (%s)\nSHA-256 %s", s->matrix_path, s->matrix_name, s->matrix_sha256);
     snprintf(en, sizeof en, "%s\nSHA-256 %s (the store's copy %s checked)", s->engine_path,
              s->engine_sha256, s->engine_copy);
