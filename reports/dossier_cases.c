@@ -281,7 +281,7 @@ static int envelope_plot(plot **out, const char *xlabel, const double *x, const 
     if (!rc && isfinite(allowable)) rc = plot_hline(p, allowable, al, &sh, err);
     snprintf(wt, sizeof wt, "worst 4π cycle %.2f MPa", alt[worst]);
     if (!rc) rc = plot_annotate(p, x[worst], alt[worst], wt, PLOT_MARK_CIRCLE, PLOT_VERMILION, err);
-    if (!rc) plot_set_legend(p, PLOT_LEGEND_BOTTOM_RIGHT);
+    if (!rc) plot_set_legend(p, PLOT_LEGEND_AUTO);
     if (rc) {
         plot_free(p);
         p = NULL;

@@ -361,7 +361,7 @@ int fig_campbell(plot **out, const fig_campbell_data *cd, tv_err *err)
     int rc = campbell_frame(&p, cd, err);
     if (rc) return rc;
     rc = campbell_side(p, cd, -1, NULL, cd->f_max_hz, err);
-    if (!rc) plot_set_legend(p, PLOT_LEGEND_TOP_LEFT);
+    if (!rc) plot_set_legend(p, PLOT_LEGEND_AUTO);
     return finish(out, p, rc);
 }
 
@@ -373,7 +373,7 @@ int fig_campbell_overlay(plot **out, const fig_campbell_data *a, const fig_campb
     if (rc) return rc;
     rc = campbell_side(p, a, 0, label_a, a->f_max_hz, err);
     if (!rc) rc = campbell_side(p, b, 1, label_b, a->f_max_hz, err);
-    if (!rc) plot_set_legend(p, PLOT_LEGEND_TOP_LEFT);
+    if (!rc) plot_set_legend(p, PLOT_LEGEND_AUTO);
     return finish(out, p, rc);
 }
 
@@ -528,6 +528,6 @@ int fig_prop_torque(plot **out, const fig_prop *pp, int np, double rpm_lo, doubl
             rc = plot_scatter(p, pp[i].pts_rpm, pp[i].pts_nm, pp[i].npts, &ms, err);
         }
     }
-    if (!rc) plot_set_legend(p, PLOT_LEGEND_TOP_LEFT);
+    if (!rc) plot_set_legend(p, PLOT_LEGEND_AUTO);
     return finish(out, p, rc);
 }

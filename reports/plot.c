@@ -273,6 +273,82 @@ int plot_ray(plot *p, double slope, const char *edge_label, const plot_style *st
 
 /* ---------------------------------------------------------------- drawing */
 
+/* everything but the legend, into the frame f; the labels placed go to pl */
+static void draw_body(const plot *p, cairo_t *cr, const txt *t, const frame *f, placed *pl,
+                      double x, double y, double w, double h)
+{
+    cairo_save(cr);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    plt_draw_grid(cr, f);
+    cairo_save(cr);
+    cairo_rectangle(cr, f->area.x0, f->area.y0, f->area.x1 - f->area.x0, f->area.y1 - f->area.y0);
+    cairo_clip(cr);
+    static const skind order[] = {S_VSPAN, S_BAND, S_BARS, S_RAY, S_LINE, S_SCATTER};
+    for (size_t o = 0; o < sizeof order / sizeof order[0]; o++)
+        for (size_t i = 0; i < p->ns; i++) {
+            const series *s = &p->s[i];
+            if (s->kind != order[o]) continue;
+            switch (s->kind) {
+            case S_VSPAN: plt_draw_vspan(cr, f, s); break;
+            case S_BAND: plt_draw_band(cr, f, s); break;
+            case S_BARS: plt_draw_bars(cr, p, f, s); break;
+            case S_RAY: break; /* below, unclipped, for the edge labels */
+            default: plt_draw_line_series(cr, f, s); break;
+            }
+        }
+    cairo_restore(cr);
+    /* rays: the line clipped to the area, the label outside it (inside the figure) */
+    cairo_save(cr);
+    cairo_rectangle(cr, f->area.x0, f->area.y0, f->area.x1 - f->area.x0, f->area.y1 - f->area.y0);
+    cairo_clip(cr);
+    for (size_t i = 0; i < p->ns; i++)
+        if (p->s[i].kind == S_RAY) plt_draw_ray_line(cr, f, &p->s[i]);
+    cairo_restore(cr);
+    for (size_t i = 0; i < p->ns; i++)
+        if (p->s[i].kind == S_HLINE || p->s[i].kind == S_VLINE) plt_draw_limit(cr, f, &p->s[i]);
+    plt_draw_axes(cr, p, t, f, x, y, w, h);
+    /* labels after all lines so that they stay readable; each avoids those before it */
+    for (size_t i = 0; i < p->ns; i++)
+        if (p->s[i].kind == S_VSPAN) plt_draw_vspan_label(cr, t, f, &p->s[i], pl, x, w);
+    for (size_t i = 0; i < p->ns; i++)
+        if (p->s[i].kind == S_ANNOT) plt_draw_annot(cr, p, t, f, &p->s[i], pl);
+    for (size_t i = 0; i < p->ns; i++)
+        if (p->s[i].kind == S_VLINE || p->s[i].kind == S_HLINE)
+            plt_draw_limit_label(cr, p, t, f, &p->s[i], pl);
+    cairo_save(cr);
+    cairo_rectangle(cr, x, y, w, h);
+    cairo_clip(cr);
+    for (size_t i = 0; i < p->ns; i++)
+        if (p->s[i].kind == S_RAY) plt_draw_ray_label(cr, t, f, &p->s[i], pl);
+    cairo_restore(cr);
+    cairo_restore(cr);
+}
+
+/* The legend's place (plot.h PLOT_LEGEND_AUTO): inside the plot area only where it hides
+ * nothing drawn — no datum, line, limit line, shaded range or label, judged from a dry run of the
+ * whole figure on a recording surface (the labels are placed while drawing) — else in a band
+ * below the figure, reserved by shrinking the plot area.  Returns 1 for below, with f recomputed. */
+static int legend_below(const plot *p, const txt *t, frame *f, placed *pl, double x, double y,
+                        double w, double h, tv_err *err, int *rc)
+{
+    *rc = 0;
+    if (!plt_legend_entries(p) || f->nodata) return 0;
+    if (p->legend != PLOT_LEGEND_AUTO && p->legend != PLOT_LEGEND_BELOW) return 0;
+    if (p->legend == PLOT_LEGEND_AUTO) {
+        cairo_surface_t *rs = cairo_recording_surface_create(CAIRO_CONTENT_COLOR_ALPHA, NULL);
+        cairo_t *dc = cairo_create(rs);
+        draw_body(p, dc, t, f, pl, x, y, w, h);
+        long c = plt_legend_inside_cost(p, t, f, pl);
+        cairo_destroy(dc);
+        cairo_surface_destroy(rs);
+        memset(pl, 0, sizeof *pl);
+        if (c == 0) return 0;
+    }
+    double bh = plt_legend_below_height(p, t, w);
+    if ((*rc = plt_compute_frame(p, t, x, y, w, h, bh, f, err))) return 0;
+    return 1;
+}
+
 int plot_draw(const plot *p, cairo_t *cr, double x, double y, double w, double h, tv_err *err)
 {
     int rc = 0;
@@ -291,52 +367,12 @@ int plot_draw(const plot *p, cairo_t *cr, double x, double y, double w, double h
         rc = tv_err_set(err, TV_ENOMEM, "plot: out of memory");
         goto cleanup;
     }
-    if ((rc = plt_compute_frame(p, &t, x, y, w, h, &f, err))) goto cleanup;
+    if ((rc = plt_compute_frame(p, &t, x, y, w, h, 0, &f, err))) goto cleanup;
+    int below = legend_below(p, &t, &f, pl, x, y, w, h, err, &rc);
+    if (rc) goto cleanup;
+    draw_body(p, cr, &t, &f, pl, x, y, w, h);
     cairo_save(cr);
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-    plt_draw_grid(cr, &f);
-    cairo_save(cr);
-    cairo_rectangle(cr, f.area.x0, f.area.y0, f.area.x1 - f.area.x0, f.area.y1 - f.area.y0);
-    cairo_clip(cr);
-    static const skind order[] = {S_VSPAN, S_BAND, S_BARS, S_RAY, S_LINE, S_SCATTER};
-    for (size_t o = 0; o < sizeof order / sizeof order[0]; o++)
-        for (size_t i = 0; i < p->ns; i++) {
-            const series *s = &p->s[i];
-            if (s->kind != order[o]) continue;
-            switch (s->kind) {
-            case S_VSPAN: plt_draw_vspan(cr, &f, s); break;
-            case S_BAND: plt_draw_band(cr, &f, s); break;
-            case S_BARS: plt_draw_bars(cr, p, &f, s); break;
-            case S_RAY: break; /* below, unclipped, for the edge labels */
-            default: plt_draw_line_series(cr, &f, s); break;
-            }
-        }
-    cairo_restore(cr);
-    /* rays: the line clipped to the area, the label outside it (inside the figure) */
-    cairo_save(cr);
-    cairo_rectangle(cr, f.area.x0, f.area.y0, f.area.x1 - f.area.x0, f.area.y1 - f.area.y0);
-    cairo_clip(cr);
-    for (size_t i = 0; i < p->ns; i++)
-        if (p->s[i].kind == S_RAY) plt_draw_ray_line(cr, &f, &p->s[i]);
-    cairo_restore(cr);
-    for (size_t i = 0; i < p->ns; i++)
-        if (p->s[i].kind == S_HLINE || p->s[i].kind == S_VLINE) plt_draw_limit(cr, &f, &p->s[i]);
-    plt_draw_axes(cr, p, &t, &f, x, y, w, h);
-    /* labels after all lines so that they stay readable; each avoids those before it */
-    for (size_t i = 0; i < p->ns; i++)
-        if (p->s[i].kind == S_VSPAN) plt_draw_vspan_label(cr, &t, &f, &p->s[i], pl, x, w);
-    for (size_t i = 0; i < p->ns; i++)
-        if (p->s[i].kind == S_ANNOT) plt_draw_annot(cr, p, &t, &f, &p->s[i], pl);
-    for (size_t i = 0; i < p->ns; i++)
-        if (p->s[i].kind == S_VLINE || p->s[i].kind == S_HLINE)
-            plt_draw_limit_label(cr, p, &t, &f, &p->s[i], pl);
-    cairo_save(cr);
-    cairo_rectangle(cr, x, y, w, h);
-    cairo_clip(cr);
-    for (size_t i = 0; i < p->ns; i++)
-        if (p->s[i].kind == S_RAY) plt_draw_ray_label(cr, &t, &f, &p->s[i], pl);
-    cairo_restore(cr);
-    plt_draw_legend(cr, p, &t, &f, pl);
+    plt_draw_legend(cr, p, &t, &f, pl, below, x, y, w, h);
     if (f.nodata) {
         cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
         plt_text_at(cr, &t, t.note, "no data", 0.5 * (f.area.x0 + f.area.x1),

@@ -66,13 +66,19 @@ typedef struct plot_style {
                             arbitrary floor */
 } plot_style;
 
+/* Legend placement.  AUTO: inside the plot area only in a place (a corner or the middle of the top
+ * or bottom edge) where it hides nothing drawn — no point or stretch of line, bar, band, limit line,
+ * shaded span or label — judged from the figure actually drawn; when every place would hide
+ * something, below the figure (under the x axis title, the plot area made shorter for it), in as
+ * many columns as the width holds.  BELOW: always there.  The corners: forced (may cover data). */
 typedef enum {
-    PLOT_LEGEND_AUTO = 0, /* the inside corner covering the fewest data points */
+    PLOT_LEGEND_AUTO = 0,
     PLOT_LEGEND_TOP_RIGHT,
     PLOT_LEGEND_TOP_LEFT,
     PLOT_LEGEND_BOTTOM_RIGHT,
     PLOT_LEGEND_BOTTOM_LEFT,
-    PLOT_LEGEND_NONE
+    PLOT_LEGEND_NONE,
+    PLOT_LEGEND_BELOW
 } plot_legend;
 
 int plot_new(plot **out, tv_err *err);

@@ -420,7 +420,7 @@ static int has_ray_labels(const plot *p)
 }
 
 int plt_compute_frame(const plot *p, const txt *t, double X, double Y, double W, double H,
-                      frame *f, tv_err *err)
+                      double below, frame *f, tv_err *err)
 {
     ext ex = {0}, ey = {0};
     data_extents(p, &ex, &ey);
@@ -435,7 +435,7 @@ int plt_compute_frame(const plot *p, const txt *t, double X, double Y, double W,
     int rays = has_ray_labels(p);
     double left = 40, right = 10;
     double top = (title_h > 0 ? title_h + 4 : 0) + (rays ? lab_h + 2 : lab_h / 2 + 1);
-    double bottom = TICK_LEN + 2 + lab_h + (xt_h > 0 ? 3 + xt_h : 0) + 1;
+    double bottom = TICK_LEN + 2 + lab_h + (xt_h > 0 ? 3 + xt_h : 0) + 1 + below;
     for (int round = 0; round < 3; round++) {
         f->area = (rect){X + left, Y + top, X + W - right, Y + H - bottom};
         double pw = f->area.x1 - f->area.x0, ph = f->area.y1 - f->area.y0;

@@ -351,7 +351,7 @@ void plt_draw_band(cairo_t *cr, const frame *f, const series *s)
 
 /* How much a box at r would hide: data points and samples along line segments inside it, bars
  * it overlaps, and (heavily) labels placed before. Used to place the legend and line labels. */
-static long covered(const plot *p, const frame *f, rect r, const placed *pl)
+long plt_covered(const plot *p, const frame *f, rect r, const placed *pl, int spans)
 {
     long c = 0;
     for (int i = 0; pl && i < pl->n; i++)
@@ -373,6 +373,11 @@ static long covered(const plot *p, const frame *f, rect r, const placed *pl)
         if (s->kind == S_ANNOT) {
             double x = plt_map_v(&f->mx, s->v0), y = plt_map_v(&f->my, s->v1);
             if (x >= r.x0 - 4 && x <= r.x1 + 4 && y >= r.y0 - 4 && y <= r.y1 + 4) c += 50;
+            continue;
+        }
+        if (s->kind == S_VSPAN) {
+            double a = plt_map_v(&f->mx, s->v0), b = plt_map_v(&f->mx, s->v1);
+            if (spans && fmax(a, b) >= r.x0 && fmin(a, b) <= r.x1) c += 3;
             continue;
         }
         if (s->kind == S_HLINE || s->kind == S_VLINE) {
@@ -411,7 +416,7 @@ int plt_best_spot(const plot *p, const frame *f, const rect *cand, int n, const 
     int pick = 0;
     long best = -1;
     for (int k = 0; k < n; k++) {
-        long c = covered(p, f, cand[k], pl);
+        long c = plt_covered(p, f, cand[k], pl, 0);
         if (cand[k].x0 < f->area.x0 - 0.01 || cand[k].x1 > f->area.x1 + 0.01 ||
             cand[k].y0 < f->area.y0 - 0.01 || cand[k].y1 > f->area.y1 + 0.01)
             c += 100000; /* outside the plot area: last resort */

@@ -99,8 +99,9 @@ void plt_set_rgb(cairo_t *cr, plot_color c, double alpha);
 /* ---- plot_axes.c ---- */
 double plt_bar_spacing(const plot *p);
 int plt_ray_exit(const frame *f, double slope, double *ex, double *ey, int *edge);
+/* below: height (pt) kept free under the x axis title (a legend placed below the figure) */
 int plt_compute_frame(const plot *p, const txt *t, double X, double Y, double W, double H,
-                      frame *f, tv_err *err);
+                      double below, frame *f, tv_err *err);
 
 /* ---- plot_text.c ---- */
 void plt_txt_free(txt *t);
@@ -114,7 +115,14 @@ void plt_text_boxed(cairo_t *cr, const txt *t, const PangoFontDescription *f, co
 void plt_title_size(const txt *t, const char *s, double maxw, double *w, double *h);
 void plt_title_at(cairo_t *cr, const txt *t, const char *s, double maxw, double a, double b,
                   double fa, double fb, double y);
-void plt_draw_legend(cairo_t *cr, const plot *p, const txt *t, const frame *f, const placed *pl);
+/* the legend: entries (series with a label), the least a box in one of its inside places would
+ * hide (0: nothing), the height of the band it needs below the figure (W wide, with its gap), and
+ * the drawing (below: in that band at the bottom of the figure X, Y, W, H; else inside) */
+int plt_legend_entries(const plot *p);
+long plt_legend_inside_cost(const plot *p, const txt *t, const frame *f, const placed *pl);
+double plt_legend_below_height(const plot *p, const txt *t, double W);
+void plt_draw_legend(cairo_t *cr, const plot *p, const txt *t, const frame *f, const placed *pl,
+                     int below, double X, double Y, double W, double H);
 
 /* ---- plot_draw.c ---- */
 double plt_map_v(const axmap *m, double v);
@@ -127,6 +135,8 @@ void plt_draw_line_series(cairo_t *cr, const frame *f, const series *s);
 void plt_draw_bars(cairo_t *cr, const plot *p, const frame *f, const series *s);
 void plt_draw_band(cairo_t *cr, const frame *f, const series *s);
 int plt_best_spot(const plot *p, const frame *f, const rect *cand, int n, const placed *pl);
+/* how much a box at r would hide (plt_best_spot's measure); shaded spans count too when spans */
+long plt_covered(const plot *p, const frame *f, rect r, const placed *pl, int spans);
 void plt_draw_vspan(cairo_t *cr, const frame *f, const series *s);
 int plt_span_label_fits(const txt *t, const frame *f, const series *s);
 void plt_draw_vspan_label(cairo_t *cr, const txt *t, const frame *f, const series *s,

@@ -166,49 +166,138 @@ static void draw_swatch(cairo_t *cr, const series *s, double x, double y, double
     cairo_restore(cr);
 }
 
-void plt_draw_legend(cairo_t *cr, const plot *p, const txt *t, const frame *f, const placed *pl)
+int plt_legend_entries(const plot *p)
 {
-    if (p->legend == PLOT_LEGEND_NONE) return;
     int ne = 0;
-    double tw = 0, lh = 0;
+    for (size_t i = 0; i < p->ns; i++)
+        ne += in_legend(&p->s[i]);
+    return ne;
+}
+
+enum { LEG_PAD = 4, LEG_SW = 16, LEG_GAP = 4, LEG_INSET = 5, LEG_COLGAP = 8, LEG_BELOW_GAP = 4 };
+
+/* the legend's size: entries, the widest text, the line height */
+typedef struct legend_box {
+    int ne, ncol, nrow;
+    double tw, lh, colw, bw, bh;
+} legend_box;
+
+static void legend_text(const plot *p, const txt *t, legend_box *lb)
+{
+    memset(lb, 0, sizeof *lb);
     for (size_t i = 0; i < p->ns; i++)
         if (in_legend(&p->s[i])) {
             double w, h;
             plt_text_size(t, t->small, p->s[i].label, &w, &h);
-            tw = fmax(tw, w);
-            lh = fmax(lh, h);
-            ne++;
+            lb->tw = fmax(lb->tw, w);
+            lb->lh = fmax(lb->lh, h);
+            lb->ne++;
         }
-    if (ne == 0) return;
-    const double pad = 4, sw = 16, gap = 4, inset = 5;
-    double aw = f->area.x1 - f->area.x0 - 2 * inset, ah = f->area.y1 - f->area.y0 - 2 * inset;
-    double colw = sw + gap + tw;
-    if (colw + 2 * pad > aw) { /* over-long labels: cut them visually at the area width */
-        tw = fmax(10, aw - 2 * pad - sw - gap);
-        colw = sw + gap + tw;
+}
+
+/* columns in a box at most aw wide and ah high (rows first, as many as fit; labels longer than
+ * the width are cut visually) */
+static void legend_fit(legend_box *lb, double aw, double ah)
+{
+    lb->colw = LEG_SW + LEG_GAP + lb->tw;
+    if (lb->colw + 2 * LEG_PAD > aw) {
+        lb->tw = fmax(10, aw - 2 * LEG_PAD - LEG_SW - LEG_GAP);
+        lb->colw = LEG_SW + LEG_GAP + lb->tw;
     }
-    int rows_fit = (int)((ah - 2 * pad) / lh);
+    int rows_fit = (int)((ah - 2 * LEG_PAD) / lb->lh);
     if (rows_fit < 1) rows_fit = 1;
-    int ncol = (ne + rows_fit - 1) / rows_fit;
-    int nrow = (ne + ncol - 1) / ncol;
-    double bw = 2 * pad + ncol * colw + (ncol - 1) * 8, bh = 2 * pad + nrow * lh;
-    /* the four inside corners, then the middles of the top and bottom edges (a spectrum's
-     * tall low-order stems and a limit label can fill every corner while the top middle is free) */
+    lb->ncol = (lb->ne + rows_fit - 1) / rows_fit;
+    lb->nrow = (lb->ne + lb->ncol - 1) / lb->ncol;
+    lb->bw = 2 * LEG_PAD + lb->ncol * lb->colw + (lb->ncol - 1) * LEG_COLGAP;
+    lb->bh = 2 * LEG_PAD + lb->nrow * lb->lh;
+}
+
+/* below the figure: as many columns side by side as the width W holds */
+static void legend_fit_below(legend_box *lb, double W)
+{
+    lb->colw = LEG_SW + LEG_GAP + lb->tw;
+    int ncol = (int)((W - 2 * LEG_PAD + LEG_COLGAP) / (lb->colw + LEG_COLGAP));
+    if (ncol < 1) ncol = 1;
+    if (ncol > lb->ne) ncol = lb->ne;
+    int nrow = (lb->ne + ncol - 1) / ncol;
+    ncol = (lb->ne + nrow - 1) / nrow; /* the fewest columns for those rows: balanced */
+    legend_fit(lb, W, 2 * LEG_PAD + nrow * lb->lh + 0.5);
+}
+
+/* the four inside corners, then the middles of the top and bottom edges (a spectrum's tall
+ * low-order stems and a limit label can fill every corner while the top middle is free) */
+static void inside_candidates(const frame *f, const legend_box *lb, rect cand[6])
+{
+    double bw = lb->bw, bh = lb->bh, in = LEG_INSET;
     double xm = 0.5 * (f->area.x0 + f->area.x1) - 0.5 * bw;
-    rect cand[6] = {
-        {f->area.x1 - inset - bw, f->area.y0 + inset, f->area.x1 - inset, f->area.y0 + inset + bh},
-        {f->area.x0 + inset, f->area.y0 + inset, f->area.x0 + inset + bw, f->area.y0 + inset + bh},
-        {f->area.x1 - inset - bw, f->area.y1 - inset - bh, f->area.x1 - inset, f->area.y1 - inset},
-        {f->area.x0 + inset, f->area.y1 - inset - bh, f->area.x0 + inset + bw, f->area.y1 - inset},
-        {xm, f->area.y0 + inset, xm + bw, f->area.y0 + inset + bh},
-        {xm, f->area.y1 - inset - bh, xm + bw, f->area.y1 - inset}};
-    int pick = 0;
-    if (p->legend == PLOT_LEGEND_AUTO) {
-        pick = plt_best_spot(p, f, cand, 6, pl);
-    } else {
-        pick = (int)p->legend - (int)PLOT_LEGEND_TOP_RIGHT;
+    cand[0] = (rect){f->area.x1 - in - bw, f->area.y0 + in, f->area.x1 - in, f->area.y0 + in + bh};
+    cand[1] = (rect){f->area.x0 + in, f->area.y0 + in, f->area.x0 + in + bw, f->area.y0 + in + bh};
+    cand[2] = (rect){f->area.x1 - in - bw, f->area.y1 - in - bh, f->area.x1 - in, f->area.y1 - in};
+    cand[3] = (rect){f->area.x0 + in, f->area.y1 - in - bh, f->area.x0 + in + bw, f->area.y1 - in};
+    cand[4] = (rect){xm, f->area.y0 + in, xm + bw, f->area.y0 + in + bh};
+    cand[5] = (rect){xm, f->area.y1 - in - bh, xm + bw, f->area.y1 - in};
+}
+
+static void inside_fit(const frame *f, legend_box *lb)
+{
+    legend_fit(lb, f->area.x1 - f->area.x0 - 2 * LEG_INSET, f->area.y1 - f->area.y0 - 2 * LEG_INSET);
+}
+
+long plt_legend_inside_cost(const plot *p, const txt *t, const frame *f, const placed *pl)
+{
+    legend_box lb;
+    legend_text(p, t, &lb);
+    if (lb.ne == 0) return 0;
+    inside_fit(f, &lb);
+    rect cand[6];
+    inside_candidates(f, &lb, cand);
+    long best = -1;
+    for (int k = 0; k < 6; k++) {
+        rect r = cand[k]; /* a line that grazes the box's edge reads as hidden by it */
+        r.x0 -= 2, r.y0 -= 2, r.x1 += 2, r.y1 += 2;
+        if (cand[k].x0 < f->area.x0 - 0.01 || cand[k].x1 > f->area.x1 + 0.01 ||
+            cand[k].y0 < f->area.y0 - 0.01 || cand[k].y1 > f->area.y1 + 0.01)
+            continue; /* does not fit inside */
+        long c = plt_covered(p, f, r, pl, 1);
+        if (best < 0 || c < best) best = c;
     }
-    rect b = cand[pick];
+    return best < 0 ? 1 : best;
+}
+
+double plt_legend_below_height(const plot *p, const txt *t, double W)
+{
+    legend_box lb;
+    legend_text(p, t, &lb);
+    if (lb.ne == 0) return 0;
+    legend_fit_below(&lb, W);
+    return lb.bh + LEG_BELOW_GAP;
+}
+
+void plt_draw_legend(cairo_t *cr, const plot *p, const txt *t, const frame *f, const placed *pl,
+                     int below, double X, double Y, double W, double H)
+{
+    if (p->legend == PLOT_LEGEND_NONE) return;
+    legend_box lb;
+    legend_text(p, t, &lb);
+    if (lb.ne == 0) return;
+    rect b;
+    if (below) {
+        legend_fit_below(&lb, W);
+        double x0 = X + 0.5 * (W - lb.bw);
+        b = (rect){x0, Y + H - lb.bh, x0 + lb.bw, Y + H};
+    } else {
+        inside_fit(f, &lb);
+        rect cand[6];
+        inside_candidates(f, &lb, cand);
+        int pick = 0;
+        if (p->legend == PLOT_LEGEND_AUTO)
+            pick = plt_best_spot(p, f, cand, 6, pl);
+        else
+            pick = (int)p->legend - (int)PLOT_LEGEND_TOP_RIGHT;
+        b = cand[pick];
+    }
+    int nrow = lb.nrow;
+    double tw = lb.tw, lh = lb.lh, colw = lb.colw;
     cairo_save(cr);
     cairo_rectangle(cr, b.x0, b.y0, b.x1 - b.x0, b.y1 - b.y0);
     cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
@@ -221,13 +310,13 @@ void plt_draw_legend(cairo_t *cr, const plot *p, const txt *t, const frame *f, c
         const series *s = &p->s[i];
         if (!in_legend(s)) continue;
         int col = k / nrow, row = k % nrow;
-        double ex = b.x0 + pad + col * (colw + 8), ey = b.y0 + pad + row * lh;
-        draw_swatch(cr, s, ex, ey, sw, lh);
+        double ex = b.x0 + LEG_PAD + col * (colw + LEG_COLGAP), ey = b.y0 + LEG_PAD + row * lh;
+        draw_swatch(cr, s, ex, ey, LEG_SW, lh);
         cairo_save(cr);
-        cairo_rectangle(cr, ex + sw + gap, ey, tw, lh);
+        cairo_rectangle(cr, ex + LEG_SW + LEG_GAP, ey, tw, lh);
         cairo_clip(cr);
         cairo_set_source_rgb(cr, 0, 0, 0);
-        plt_text_at(cr, t, t->small, s->label, ex + sw + gap, ey, 0, 0);
+        plt_text_at(cr, t, t->small, s->label, ex + LEG_SW + LEG_GAP, ey, 0, 0);
         cairo_restore(cr);
         k++;
     }

@@ -223,10 +223,10 @@ static void test_survey_expansion(void **state)
     assert_int_equal(m->count[MX_MISFIRE], 33);
     assert_int_equal(m->count[MX_TRANSIENT], 4);
     assert_int_equal(m->count[MX_EXTRA], 6);
-    /* the sensitivity study: 8 variations x the 6 in propeller's 86 sweep speeds and the rig's 4
+    /* the sensitivity study: 9 variations x the 6 in propeller's 86 sweep speeds and the rig's 4
      * test speeds (the rated points are on the sweep), after the baseline's 304 cases */
-    assert_int_equal(m->count[MX_SENS], 8 * 90);
-    assert_int_equal(m->ncase, 304 + 720);
+    assert_int_equal(m->count[MX_SENS], 9 * 90);
+    assert_int_equal(m->ncase, 304 + 810);
     assert_string_equal(m->cases[304].id, "p6-n1800--zeta-0.01");
     assert_int_equal(m->cases[303].group, MX_EXTRA);
     assert_string_equal(m->cases[0].id, "p4-t100");
@@ -718,8 +718,8 @@ static void test_cli_check(void **state)
     char *out = NULL, *err = NULL;
     assert_int_equal(tvt_run_tvcert(&out, &err, "check", SURVEY, NULL), 0);
     assert_contains(out, "matrix file OK");
-    assert_contains(out, "1024: 258 speed sweep, 3 throttle, 33 misfire, 4 transient, 6 extra, "
-                         "720 sensitivity\n");
+    assert_contains(out, "1114: 258 speed sweep, 3 throttle, 33 misfire, 4 transient, 6 extra, "
+                         "810 sensitivity\n");
     assert_contains(out, "f1-plus5     natural frequencies +5 %: crankshaft shear modulus 80 → "
                          "88.2 GPa (× (1 + 0.05)² = × 1.1025; f is proportional to √G)");
     assert_contains(out,

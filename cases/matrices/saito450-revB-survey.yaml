@@ -10,7 +10,7 @@
 # Run:   build/tvcert run cases/matrices/saito450-revB-survey.yaml     (→ out/saito450-revB-survey)
 #        the same cases as revision A's: 304 and 4 captures, then refinement and misfire cases
 #        (392 with revision A; the refinements follow each revision's own crossings), and the
-#        sensitivity study's 8 x 90 + its refinements (1144 in all with revision A).
+#        sensitivity study's 9 x 90 + its refinements (1386 in all, as revision A's).
 tvcert: matrix/1
 name: saito450-revB-survey
 description: >-
@@ -288,6 +288,14 @@ sensitivity:
       propeller_load_factor: 1.2
       source: >-
         [assumption] the propeller table is assumed, not measured: +20 %
+    - name: prop-x0.5
+      propeller_load_factor: 0.5
+      source: >-
+        [derived] what if the blade-element model is right: for the 24 x 6 in geometry it gives
+        0.46 of the table's torque at 4000 rev/min (0.700 against 1.519 N·m, the user guide's
+        blade-element table) and 0.48 at 5800 rev/min (from the same table's α1, α2); one factor
+        0.5 on the table (a lighter load needs less throttle at a given speed: 0.5 excites no
+        less than 0.46–0.48 would)
     - name: gas-x0.9
       gas_peak_rise_factor: 0.9
       source: >-

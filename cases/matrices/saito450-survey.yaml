@@ -9,11 +9,11 @@
 #
 # Run:   build/tvcert run cases/matrices/saito450-survey.yaml          (→ out/saito450-survey)
 #        304 cases (258 sweep, 3 throttle, 33 misfire, 4 transient, 6 extra) and 4 captures,
-#        then 12 refinement and 76 misfire cases: 392 (tvcert check counts the first 304 and the
-#        720 below); the sensitivity study below adds 8 x 90 + 32 refinement cases: 1144 in all,
-#        ~0.1 s of CPU each like the baseline's (measured 2026-12-16, when the run had 1142
-#        cases: 142 s of CPU, 5 min 43 s wall with the two cores shared with other jobs, load 6
-#        to 9).
+#        and the sensitivity study's 9 x 90 below: 1114 (what tvcert check counts); then 44
+#        refinement cases (32 of them the variations') and 228 misfire cases: 1386 in all,
+#        ~0.1 to 0.3 s of CPU each (measured 2026-12-16, when the run had 1142 cases: 142 s of
+#        CPU, 5 min 43 s wall with the two cores shared with other jobs, load 6 to 9; the 90 of
+#        prop-x0.5, added 2026-12-22: 0.2 to 0.3 s each).
 #        Rerunning reuses every case whose content hash is unchanged (the captures are reprocessed
 #        every run, ~0.1 s each).  Elsewhere: mpirun -np N build/tvcert run ... --mpi, or --shard I/N for
 #        I = 1..N on any scheduler followed by one run without --shard (the merge).
@@ -299,6 +299,14 @@ sensitivity:
       propeller_load_factor: 1.2
       source: >-
         [assumption] the propeller table is assumed, not measured: +20 %
+    - name: prop-x0.5
+      propeller_load_factor: 0.5
+      source: >-
+        [derived] what if the blade-element model is right: for the 24 x 6 in geometry it gives
+        0.46 of the table's torque at 4000 rev/min (0.700 against 1.519 N·m, the user guide's
+        blade-element table) and 0.48 at 5800 rev/min (from the same table's α1, α2); one factor
+        0.5 on the table (a lighter load needs less throttle at a given speed: 0.5 excites no
+        less than 0.46–0.48 would)
     - name: gas-x0.9
       gas_peak_rise_factor: 0.9
       source: >-
