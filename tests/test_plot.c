@@ -437,9 +437,11 @@ static void test_gallery(void **state)
     free(dir);
 }
 
-/* pixels of the palette's blue (#0072B2) in a w × h rendering of p, and dark pixels in its
- * bottom `band` rows */
-static long render_count(const plot *p, int w, int h, int band, long *dark_bottom)
+/* the ink of the palette's blue (#0072B2) in a w × h rendering of p: the sum over pixels of
+ * its coverage (blue - red) / 178, which antialiasing does not change; and in *green_bottom
+ * the ink of its green (#009E73: the legend's swatch), (green - red) / 158, in the bottom `band`
+ * rows */
+static double render_count(const plot *p, int w, int h, int band, double *green_bottom)
 {
     cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
     cairo_t *cr = cairo_create(s);
@@ -451,28 +453,28 @@ static long render_count(const plot *p, int w, int h, int band, long *dark_botto
     cairo_surface_flush(s);
     const unsigned char *px = cairo_image_surface_get_data(s);
     int stride = cairo_image_surface_get_stride(s);
-    long blue = 0, dark = 0;
+    double blue = 0, green = 0;
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
             const unsigned char *q = px + y * stride + 4 * x; /* B, G, R, unused */
-            if (q[2] < 60 && q[1] > 80 && q[1] < 150 && q[0] > 150) blue++;
-            if (y >= h - band && q[0] < 100 && q[1] < 100 && q[2] < 100) dark++;
+            if (q[0] > q[2] && q[1] < q[0]) blue += (q[0] - q[2]) / 178.0;
+            if (y >= h - band && q[1] > q[0] && q[1] > q[2]) green += (q[1] - q[2]) / 158.0;
         }
     cairo_surface_destroy(s);
-    if (dark_bottom) *dark_bottom = dark;
+    if (green_bottom) *green_bottom = green;
     return blue;
 }
 
-/* data filling every place inside: 11 unlabelled blue lines across the area, one labelled green
- * series (the legend's only entry) */
+/* data filling every place inside: 21 unlabelled blue lines across the area (closer than a
+ * legend's height), one labelled green series (the legend's only entry) */
 static plot *full_area(plot_legend where)
 {
     plot *p = NULL;
     tv_err err = {0};
     assert_int_equal(plot_new(&p, &err), 0);
     double x[2] = {0, 10}, y[2];
-    for (int k = 0; k <= 10; k++) {
-        y[0] = y[1] = 0.5 + 0.9 * k;
+    for (int k = 0; k <= 20; k++) {
+        y[0] = y[1] = 0.25 + 0.45 * k;
         plot_style st = {.color = PLOT_BLUE, .width = 1.5};
         assert_int_equal(plot_line(p, x, y, 2, &st, &err), 0);
     }
@@ -486,42 +488,47 @@ static plot *full_area(plot_legend where)
 }
 
 /* The automatic legend hides no data: where every inside place would cover a line it goes below
- * the figure, and the blue lines keep their length (within 1 % of the figure without a legend:
- * antialiasing at the shorter area's new line positions); a legend forced into a corner hides
- * more than 2 % of them (a third of one line: what the check catches).  Where a corner is empty it stays inside (the
- * bottom 14 px stay white; forced below, they hold the legend's text). */
+ * the figure, and the blue lines keep their length (within 0.5 % of the figure without a legend:
+ * the same ink in a shorter area); a legend forced into a corner hides 1.5 % of them
+ * (what the check catches).  Where a corner is empty it stays inside (no
+ * legend swatch in the bottom 14 px; forced below, it is there). */
 static void test_legend_placement(void **state)
 {
     (void)state;
     const int W = 420, H = 280;
     plot *none = full_area(PLOT_LEGEND_NONE), *aut = full_area(PLOT_LEGEND_AUTO),
          *corner = full_area(PLOT_LEGEND_TOP_RIGHT);
-    long dark = 0;
-    long b_none = render_count(none, W, H, 14, NULL), b_auto = render_count(aut, W, H, 14, &dark),
-         b_corner = render_count(corner, W, H, 14, NULL);
-    assert_true(b_none > 11 * 300);
-    assert_true(fabs((double)(b_auto - b_none)) <= 0.01 * (double)b_none);
-    assert_true(dark > 30); /* the legend's text is below the figure */
-    assert_true(b_corner < 0.98 * (double)b_none); /* measured: 4215 against 4356 */
+    double green = 0, green_none = 0;
+    double b_none = render_count(none, W, H, 14, &green_none),
+           b_auto = render_count(aut, W, H, 14, &green),
+           b_corner = render_count(corner, W, H, 14, NULL);
+    assert_true(b_none > 21 * 300);
+    assert_true(fabs(b_auto - b_none) <= 0.005 * b_none); /* measured: 12428 against 12458 */
+    assert_true(green_none < 0.5);
+    assert_true(green > 5); /* the legend's swatch is below the figure */
+    assert_true(b_corner < 0.993 * b_none); /* measured: 12268, 1.5 % hidden */
     plot_free(none);
     plot_free(aut);
     plot_free(corner);
-    /* one line low in the area: the top corners are free */
-    for (int k = 0; k < 2; k++) {
+    /* one line low in the area: the top corners are free; no swatch in the bottom rows unless
+     * the legend is forced below */
+    double d[3];
+    static const plot_legend where[3] = {PLOT_LEGEND_NONE, PLOT_LEGEND_AUTO, PLOT_LEGEND_BELOW};
+    for (int k = 0; k < 3; k++) {
         plot *p = NULL;
         tv_err err = {0};
         assert_int_equal(plot_new(&p, &err), 0);
         double x[2] = {0, 10}, y[2] = {0.5, 2.5};
-        plot_style st = {.label = "low line", .color = PLOT_BLUE};
+        plot_style st = {.label = "low line", .color = PLOT_GREEN};
         assert_int_equal(plot_line(p, x, y, 2, &st, &err), 0);
         assert_int_equal(plot_set_range(p, PLOT_Y, 0, 10, &err), 0);
-        plot_set_legend(p, k ? PLOT_LEGEND_BELOW : PLOT_LEGEND_AUTO);
-        long d = 0;
-        render_count(p, W, H, 14, &d);
-        if (k) assert_true(d > 30);
-        else assert_int_equal(d, 0);
+        plot_set_legend(p, where[k]);
+        render_count(p, W, H, 14, &d[k]);
         plot_free(p);
     }
+    assert_true(d[0] < 0.5);
+    assert_true(d[1] < 0.5);
+    assert_true(d[2] > 5);
 }
 
 static void test_bad_input(void **state)
