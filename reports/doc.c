@@ -616,6 +616,33 @@ static double repeat_h(const doc *d, const item *it)
 
 static int chain_stop(const item *it) { return it->kind == I_BREAK || it->kind == I_TITLE; }
 
+/* A table split so that its tail stands alone on a page a break (or the end) then closes — one
+ * compliance-matrix row on a page of its own — is started on a new page instead, whole, when it
+ * fits one page and the page it leaves is at least half full.  Tail alone: less than a quarter
+ * of the body.  i..j: the chain kept together (a table caption in it: the table starts there), y:
+ * the fill before it, here: the chain's height on this page. */
+#define SHORT_TAIL 0.25
+static int short_tail(const doc *d, int i, int j, double y, double here)
+{
+    int k = i;
+    while (k <= j && d->it[k].kind != I_TCAP) k++;
+    if (k > j || y < 0.5 * BH) return 0;
+    int tb = d->it[k].b, m = j + 1, split = -1;
+    double yy = y + here, whole = 0;
+    for (int q = i; q <= j; q++) whole += (q > i ? d->it[q].gap : 0) + d->it[q].h;
+    for (; m < d->nit && d->it[m].kind == I_TROW && d->it[m].b == tb; m++) {
+        const item *r = &d->it[m];
+        if (split < 0 && yy + r->gap + r->h > BH + EPS) split = m;
+        if (split < 0) yy += r->gap + r->h;
+        whole += r->gap + r->h;
+    }
+    if (split < 0 || whole > BH + EPS) return 0;
+    if (m < d->nit && !chain_stop(&d->it[m])) return 0; /* more follows on the tail's page */
+    double tail = repeat_h(d, &d->it[split]) + d->it[split].h;
+    for (int q = split + 1; q < m; q++) tail += d->it[q].gap + d->it[q].h;
+    return tail < SHORT_TAIL * BH;
+}
+
 static int paginate(doc *d)
 {
     d->npl = d->npg = 0;
@@ -646,7 +673,8 @@ static int paginate(doc *d)
         /* the chain of items kept together with this one: its height here and on a new page */
         double fresh = repeat_h(d, it) + it->h, here = it->gap + it->h;
         double pair_fresh = fresh;
-        for (int j = i; d->it[j].keep && j + 1 < d->nit && !chain_stop(&d->it[j + 1]); j++) {
+        int j = i;
+        for (; d->it[j].keep && j + 1 < d->nit && !chain_stop(&d->it[j + 1]); j++) {
             fresh += d->it[j + 1].gap + d->it[j + 1].h;
             here += d->it[j + 1].gap + d->it[j + 1].h;
             if (j == i) pair_fresh = fresh;
@@ -654,6 +682,7 @@ static int paginate(doc *d)
         int brk = 0;
         if (!empty) {
             if (y + here > BH + EPS && fresh <= BH + EPS) brk = 1;       /* move the chain */
+            else if (short_tail(d, i, j, y, here)) brk = 1;              /* a table, whole */
             else if (y + it->gap + it->h > BH + EPS) brk = 1;              /* the item alone */
             else if (fresh > BH + EPS && it->keep && y + it->gap + pair_fresh - repeat_h(d, it) > BH + EPS)
                 brk = 1; /* an over-long chain: at least keep this item with the next */
@@ -709,14 +738,25 @@ int doc_ensure_layout(doc *d, tv_err *err)
     return 0;
 }
 
-int doc_page_fill(doc *d, int pageno, double *fill, int *overflow, tv_err *err)
+int doc_page_fill(doc *d, int pageno, double *fill, int *overflow, int *tail_only, tv_err *err)
 {
     int rc = doc_ensure_layout(d, err);
     if (rc) return rc;
     if (pageno < 1 || pageno > d->npg)
         return tv_err_set(err, TV_EINPUT, "document: no page %d (of %d)", pageno, d->npg);
-    *fill = d->pg[pageno - 1].fill / BH;
-    *overflow = d->pg[pageno - 1].overflow;
+    const page *pg = &d->pg[pageno - 1];
+    *fill = pg->fill / BH;
+    *overflow = pg->overflow;
+    if (tail_only) {
+        /* a repeated header first, then rows of that table only */
+        int only = pg->n > 1 && d->pl[pg->first].item < 0;
+        int tb = only ? -1 - d->pl[pg->first].item : -1;
+        for (int k = pg->first + 1; only && k < pg->first + pg->n; k++) {
+            const item *it = &d->it[d->pl[k].item];
+            only = it->kind == I_TROW && it->b == tb;
+        }
+        *tail_only = only;
+    }
     return 0;
 }
 

@@ -95,8 +95,11 @@ int doc_page_break(doc *d, tv_err *err);
 int doc_page_count(doc *d, int *pages, tv_err *err);
 /* How full page (1-based) is: the fraction of the body height its items use, and whether it
  * ended because the next item (or the chain kept with it) did not fit — 0 for a page ended by a
- * page break, a title page or the end of the document.  TV_EINPUT for no such page. */
-int doc_page_fill(doc *d, int page, double *fill, int *overflow, tv_err *err);
+ * page break, a title page or the end of the document; tail_only (NULL allowed): 1 when the page
+ * holds nothing but the continuation of a table split on the page before (the layout starts a
+ * table on a new page rather than leave less than a quarter of a page that way before a page
+ * break).  TV_EINPUT for no such page. */
+int doc_page_fill(doc *d, int page, double *fill, int *overflow, int *tail_only, tv_err *err);
 /* Write the PDF to pdf_path atomically. */
 int doc_write(doc *d, const char *pdf_path, tv_err *err);
 /* Write every page as dir/page-001.png … at dpi (20–600); dir must exist. Each file is written

@@ -99,6 +99,17 @@ static int envelope(const dos_store *s, double pitch, double *ex, double *ey, in
     return n;
 }
 
+/* which input a variation varies (the first of them when it varies several): damping 0,
+ * natural frequencies 1, propeller load 2, combustion peak 3; none known 4 */
+static int input_of(const res_sens *v)
+{
+    if (isfinite(v->zeta1) && v->zeta1 >= 0) return 0;
+    if (isfinite(v->freq_pct)) return 1;
+    if (isfinite(v->prop_load_factor) && v->prop_load_factor > 0) return 2;
+    if (isfinite(v->gas_peak_factor) && v->gas_peak_factor > 0) return 3;
+    return 4;
+}
+
 static void figure(builder *B, const res_findings *fd, double pitch)
 {
     const dos_store *s = B->s;
@@ -106,12 +117,13 @@ static void figure(builder *B, const res_findings *fd, double pitch)
     fig_xy cur[RES_MAX_SENS + 2];
     double *buf[RES_MAX_SENS + 2];
     int ncur = 0;
-    /* never vermilion: the allowable's colour */
-    static const plot_color COL[] = {PLOT_BLUE,   PLOT_GREEN, PLOT_PURPLE,
-                                     PLOT_ORANGE, PLOT_SKY,   PLOT_LIGHTGREY};
-    /* the baseline, then each variation: a pair of variations of one input shares a colour,
-     * the first solid, the second dashed (the shipped matrix lists them in pairs) */
+    /* one colour per input varied (never vermilion: the allowable's colour); the variations of
+     * one input in matrix order solid, dashed, then dotted */
+    static const plot_color COL[] = {PLOT_BLUE, PLOT_GREEN, PLOT_PURPLE, PLOT_ORANGE, PLOT_SKY};
+    static const fig_variant VAR[] = {FIG_A, FIG_B, FIG_D};
+    int seen[5] = {0};
     for (int k = -1; k < fd->nsens; k++) {
+        int in = k < 0 ? 0 : input_of(&fd->sens[k]), nth = k < 0 ? 0 : seen[in]++;
         double *xy = g_new(double, 3 * (size_t)cap);
         int n = curve_of(k < 0 ? s->c : s->sens, k < 0 ? s->ncase : s->nsens,
                          k < 0 ? "" : fd->sens[k].name, pitch, xy, cap);
@@ -120,8 +132,8 @@ static void figure(builder *B, const res_findings *fd, double pitch)
                              .x = xy,
                              .y = xy + cap,
                              .n = (size_t)n,
-                             .variant = k < 0 ? FIG_A : (k % 2 ? FIG_B : FIG_A),
-                             .color = k < 0 ? PLOT_BLACK : COL[(k / 2) % 6],
+                             .variant = k < 0 ? FIG_A : VAR[nth < 3 ? nth : 2],
+                             .color = k < 0 ? PLOT_BLACK : COL[in],
                              .markers = 0};
         ncur++;
     }
@@ -151,7 +163,9 @@ static void figure(builder *B, const res_findings *fd, double pitch)
     char cap_text[600];
     snprintf(cap_text, sizeof cap_text,
              "Sensitivity study, %g in (certification) propeller: alternating shear at the torque "
-             "plate against mean speed for the baseline (black) and each variation, with the "
+             "plate against mean speed for the baseline (black) and each variation (one colour "
+             "per input varied; its variations solid, dashed, then dotted in the matrix's order), "
+             "with the "
              "envelope (grey dashed: the largest stress of the baseline and every variation at each "
              "speed of the baseline), the allowable (%.2f MPa, vermilion dashed) and the survey range "
              "(dotted). A "
@@ -162,6 +176,51 @@ static void figure(builder *B, const res_findings *fd, double pitch)
     g_free(esc);
     for (int i = 0; i < ncur; i++)
         g_free(buf[i]);
+}
+
+/* the variations whose finding or substantiated ratings differ from the baseline's, each with
+ * its lowest margin beside the baseline's (w: the baseline's worst case, -1 none) */
+static void changed_verdicts(builder *B, const res_findings *fd, int w)
+{
+    const dos_store *s = B->s;
+    int sub0 = 0;
+    for (int r = 0; r < fd->nrated; r++)
+        sub0 += fd->rated[r].status == CRIT_RATED_SUBSTANTIATED;
+    GString *g = g_string_new(NULL);
+    int n = 0, lifts = 0;
+    for (int k = 0; k < fd->nsens; k++) {
+        const res_sens *v = &fd->sens[k];
+        int sub = substantiated(v);
+        if (v->compliance == fd->compliance_baseline && sub == sub0) continue;
+        char m[32];
+        g_string_append_printf(g, "%s<b>%s</b> (%s): %s, %d of %d ratings substantiated, lowest "
+                               "margin %s",
+                               n++ ? "; " : "", v->name, v->change,
+                               res_compliance_name(v->compliance), sub, v->nrated,
+                               isfinite(v->margin_min) ? RPT_F(m, "%+.3f", v->margin_min) : "—");
+        if (isfinite(v->margin_min)) g_string_append_printf(g, " at %.0f rev/min", v->rpm_min);
+        lifts += v->compliance == RES_SHOWS_COMPLIANCE &&
+                 fd->compliance_baseline != RES_SHOWS_COMPLIANCE;
+    }
+    if (n == 0) {
+        rpt_para(&B->R,
+                 "No variation changes the baseline's finding or the number of ratings "
+                 "substantiated (%d of %d).",
+                 sub0, fd->nrated);
+    } else {
+        char m0[32], at[48] = "";
+        if (w >= 0) snprintf(at, sizeof at, " at %.0f rev/min", s->c[w].target_rpm);
+        rpt_para(&B->R,
+                 "<b>Verdicts the variations change</b> against the baseline (%s, %d of %d ratings "
+                 "substantiated, lowest margin %s%s): %s.%s",
+                 res_compliance_name(fd->compliance_baseline), sub0, fd->nrated,
+                 w >= 0 ? RPT_F(m0, "%+.3f", s->c[w].a.margin) : "—", at, g->str,
+                 lifts ? " By the rule a variation that shows compliance does not lift the "
+                         "baseline's finding (the worst case governs): the input it brackets "
+                         "is not known better than the baseline's value."
+                       : "");
+    }
+    g_string_free(g, TRUE);
 }
 
 void dos_blk_sensitivity(builder *B)
@@ -207,8 +266,9 @@ void dos_blk_sensitivity(builder *B)
                  "compliance; the overall finding is that the survey %s.</b>",
                  res_compliance_name(fd->compliance_baseline), nbad, fd->nsens,
                  res_compliance_name(fd->compliance));
-    /* the overview */
     int w = baseline_worst(s, pitch);
+    changed_verdicts(B, fd, w);
+    /* the overview */
     const char *heads[] = {"Variation",      "f1 (Hz)",   "PASS / FAIL / unr.",
                            "Lowest MS at (rev/min)", "Restricted, widened (rev/min)",
                            "Ratings subst.", "Finding"};

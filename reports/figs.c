@@ -46,6 +46,10 @@ static plot_style curve_style(const fig_xy *c)
     double small = c->n > 40 ? 0.55 : 1;
     if (c->variant == FIG_C) {
         st.width = 0.7;
+    } else if (c->variant == FIG_D) {
+        st.dash = PLOT_DOTTED;
+        st.width = 1.4;
+        if (markers) st.marker = PLOT_MARK_SQUARE, st.marker_size = 4 * small;
     } else if (c->variant == FIG_B) {
         st.dash = PLOT_DASHED;
         st.width = 1.1;

@@ -17,8 +17,9 @@
 #include <stddef.h>
 
 /* FIG_C: a thin line without markers, for a reference curve computed densely beside the cases
- * (the frequency-domain sweep) */
-typedef enum { FIG_A = 0, FIG_B = 1, FIG_C = 2 } fig_variant;
+ * (the frequency-domain sweep); FIG_D: dotted, a third curve of one colour family (a third
+ * sensitivity variation of one input) */
+typedef enum { FIG_A = 0, FIG_B = 1, FIG_C = 2, FIG_D = 3 } fig_variant;
 
 /* one curve: x, y of n points */
 typedef struct fig_xy {

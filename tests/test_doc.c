@@ -464,6 +464,56 @@ static void test_keep_with_next(void **state)
     free(dir);
 }
 
+/* A table whose last rows would stand alone on a page that a page break then closes (the
+ * compliance matrix's last row on a page of its own) starts on a new page instead: for filler
+ * of every length from 10 to 70 lines before a 14-row table and a page break, no page holds only a
+ * table's tail in less than a quarter of it, and where the table moved the page it left is at
+ * least half full; with a paragraph after the table instead of the break the table still splits
+ * (the rows that do not fit go on with what follows). */
+static void test_table_tail(void **state)
+{
+    (void)state;
+    int moved = 0, split_before_text = 0;
+    for (int nl = 10; nl <= 70; nl++) {
+        for (int brk = 0; brk < 2; brk++) {
+            doc *d = NULL;
+            tv_err err = {0};
+            assert_int_equal(doc_new(&d, &(doc_meta){.title = "Tail", .created = 0}, &err), 0);
+            for (int i = 0; i < nl; i++) /* one line each */
+                assert_int_equal(doc_paragraph(d, "Filler line of the test document.", DOC_LEFT,
+                                               &err),
+                                 0);
+            assert_int_equal(doc_table(d, survey_table(14), &err), 0);
+            if (brk) assert_int_equal(doc_page_break(d, &err), 0);
+            assert_int_equal(doc_paragraph(d, "After the table.", DOC_LEFT, &err), 0);
+            int pages = 0;
+            assert_int_equal(doc_page_count(d, &pages, &err), 0);
+            for (int p = 1; p <= pages; p++) {
+                double fill = 0, f1 = 0;
+                int over = 0, tail = 0, o1 = 0;
+                assert_int_equal(doc_page_fill(d, p, &fill, &over, &tail, &err), 0);
+                if (tail && fill < 0.25)
+                    print_error("%d filler lines, break %d: page %d holds a table's tail alone "
+                                "(%.0f %%)\n", nl, brk, p, 100 * fill);
+                assert_false(tail && fill < 0.25);
+                if (p == 1 && pages >= 2) {
+                    int t2 = 0;
+                    assert_int_equal(doc_page_fill(d, 2, &f1, &o1, &t2, &err), 0);
+                    /* page 1 ended before the table although it had room for some rows */
+                    if (brk && over && fill < 0.85) {
+                        assert_true(fill >= 0.5);
+                        moved++;
+                    }
+                    if (!brk && t2 == 0 && over == 1 && fill > 0.85) split_before_text++;
+                }
+            }
+            doc_free(d);
+        }
+    }
+    assert_true(moved > 0);
+    assert_true(split_before_text > 0);
+}
+
 /* A case page: a heading, its key–value metadata and the first figure stay on one page wherever
  * the filler before them ends (the reviewer found heading 15.2 and its metadata at a page foot,
  * the figure on the next page). */
@@ -664,6 +714,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_dossier),
         cmocka_unit_test(test_write_errors),
         cmocka_unit_test(test_keep_with_next),
+        cmocka_unit_test(test_table_tail),
         cmocka_unit_test(test_heading_metadata_figure),
         cmocka_unit_test(test_list_first_sentence),
         cmocka_unit_test(test_sci_numbers),

@@ -175,16 +175,20 @@ static void test_regulator_dossier(void **state)
     int nshort = 0;
     for (int pg = 1; pg <= laid; pg++) {
         double fill = 0;
-        int overflow = 0;
-        assert_int_equal(doc_page_fill(d, pg, &fill, &overflow, &err), 0);
+        int overflow = 0, tail = 0;
+        assert_int_equal(doc_page_fill(d, pg, &fill, &overflow, &tail, &err), 0);
         assert_true(fill >= 0 && fill <= 1 + 1e-9);
         if (overflow && fill < 0.5) print_error("page %d ends %.0f %% full\n", pg, 100 * fill);
         nshort += overflow && fill < 0.5;
+        /* nor is a page left to the last rows of a table split on the page before */
+        if (tail && fill < 0.25) print_error("page %d: a table's tail alone, %.0f %% full\n", pg,
+                                             100 * fill);
+        nshort += tail && fill < 0.25;
     }
     assert_int_equal(nshort, 0);
     double f0 = 0;
     int o0 = 0;
-    assert_int_equal(doc_page_fill(d, laid + 1, &f0, &o0, &err), TV_EINPUT);
+    assert_int_equal(doc_page_fill(d, laid + 1, &f0, &o0, NULL, &err), TV_EINPUT);
     assert_int_equal(dos_store_ncases(s), 6);
     /* the tally: PASS/FAIL with every cylinder firing, the misfire case apart, every case once */
     int np, nf, nfr, nu, npend, mw, mx;
