@@ -185,6 +185,11 @@ int cli_diff(int argc, char **argv)
             fprintf(stderr, "%s: %s\n", argv[0], err.msg);
             goto done;
         }
+        int nwrap = 0;
+        char wrap[400];
+        if (!doc_wrapped_numbers(d, &nwrap, wrap, sizeof wrap, &err) && nwrap > 0)
+            fprintf(stderr, "%s: warning: %d table cell(s) wrap a number, the first %s\n",
+                    argv[0], nwrap, wrap);
         if (!json) printf("PDF: %s\n", pdf);
     }
     rc = r->exit_status;

@@ -760,6 +760,26 @@ int doc_page_fill(doc *d, int pageno, double *fill, int *overflow, int *tail_onl
     return 0;
 }
 
+int doc_wrapped_numbers(doc *d, int *count, char *first, size_t n, tv_err *err)
+{
+    int rc = doc_ensure_layout(d, err);
+    *count = 0;
+    if (first && n) first[0] = 0;
+    if (rc) return rc;
+    for (int i = 0; i < d->nblk; i++) {
+        const block *b = &d->blk[i];
+        if (b->kind != B_TABLE) continue;
+        int r = -1, c = -1, k = tbl_wrapped_numbers(b->table, &r, &c);
+        if (k > 0 && *count == 0 && first && n) {
+            const char *cell = tbl_cell(b->table, r, c);
+            snprintf(first, n, "%s (page %d), row %d, column %d: \"%s\"", b->label, b->page,
+                     r + 1, c + 1, cell ? cell : "");
+        }
+        *count += k;
+    }
+    return 0;
+}
+
 int doc_page_count(doc *d, int *pages, tv_err *err)
 {
     int rc = doc_ensure_layout(d, err);

@@ -100,6 +100,10 @@ int doc_page_count(doc *d, int *pages, tv_err *err);
  * table on a new page rather than leave less than a quarter of a page that way before a page
  * break).  TV_EINPUT for no such page. */
 int doc_page_fill(doc *d, int page, double *fill, int *overflow, int *tail_only, tv_err *err);
+/* Lay out and count the table cells in which a line break falls inside a number or a range of
+ * numbers (tbl_wrapped_numbers); first (NULL allowed): where the first is, "Table 36 (page 42),
+ * row 4, column 3: "…"". */
+int doc_wrapped_numbers(doc *d, int *count, char *first, size_t n, tv_err *err);
 /* Write the PDF to pdf_path atomically. */
 int doc_write(doc *d, const char *pdf_path, tv_err *err);
 /* Write every page as dir/page-001.png … at dpi (20–600); dir must exist. Each file is written

@@ -107,8 +107,12 @@ int dos_job_run(const dos_job *j)
         rc = report_error(prog, &err);
         goto done;
     }
-    int pages = 0, pass, fail, failed, unr, pend;
+    int pages = 0, pass, fail, failed, unr, pend, nwrap = 0;
+    char wrap[400];
     doc_page_count(d, &pages, &err);
+    if (!doc_wrapped_numbers(d, &nwrap, wrap, sizeof wrap, &err) && nwrap > 0)
+        fprintf(stderr, "%s: warning: %d table cell(s) wrap a number, the first %s\n", prog,
+                nwrap, wrap);
     dos_store_counts(s, &pass, &fail, &failed, &unr, &pend);
     int mwithin, mexceeds;
     dos_store_misfire_counts(s, &mwithin, &mexceeds);

@@ -217,11 +217,122 @@ static double width_of(PangoLayout *l)
     return (double)r.width / PANGO_SCALE;
 }
 
-/* natural (unwrapped) width and widest whitespace-separated word of a text */
+/* ---------------------------------------------------------------- numbers kept whole */
+
+static int is_sign(gunichar c)
+{
+    return c == 0x2212 || c == '-' || c == '+' || c == 0x00B1 || c == 0x2013 || c == 0x2265 ||
+           c == 0x2264 || c == '<' || c == '>' || c == 0x2248 || c == '~';
+}
+
+/* byte offset after the signs and single spaces from o that end right before a digit (o if none) */
+static int signs_to_digit(const char *s, int o)
+{
+    int p = o, any = 0;
+    for (;;) {
+        int q = p;
+        if (s[q] == ' ') q++;
+        gunichar c = g_utf8_get_char(s + q);
+        if (is_sign(c)) {
+            q = (int)(g_utf8_next_char(s + q) - s);
+            any = 1;
+            p = q;
+            continue;
+        }
+        if (g_unichar_isdigit(c) && any) return q;
+        return o;
+    }
+}
+
+/* The spans of s (byte offsets, pairs in sp, at most cap pairs) that a line must not break: a
+ * number with its sign and decimals and a range or bound of numbers ("−0.218", "4905 – ≥ 6168",
+ * "1800–6050", "6-8"), and a short unit with a slash ("rev/min", "N·m/rad").  Returns the count. */
+static int glue_spans(const char *s, int *sp, int cap)
+{
+    int n = 0, len = (int)strlen(s);
+    for (int i = 0; i < len && n < cap;) {
+        gunichar c = g_utf8_get_char(s + i);
+        int start = -1, p = i;
+        if (g_unichar_isdigit(c)) start = i;
+        else if (is_sign(c) && (i == 0 || s[i - 1] == ' ' || s[i - 1] == '(')) {
+            int d = signs_to_digit(s, i);
+            if (d == i) { /* a sign straight before a digit: "−0.2" */
+                const char *nx = g_utf8_next_char(s + i);
+                if (g_unichar_isdigit(g_utf8_get_char(nx))) start = i, p = (int)(nx - s);
+            } else start = i, p = d;
+        }
+        if (start < 0) {
+            /* a short word with a slash inside: a unit */
+            if (!g_unichar_isspace(c) && (i == 0 || s[i - 1] == ' ' || s[i - 1] == '(')) {
+                int e = i, slash = 0;
+                while (e < len && s[e] != ' ') slash |= s[e++] == '/';
+                if (slash && e - i <= 12 && s[i] != '/' && s[e - 1] != '/') {
+                    sp[2 * n] = i, sp[2 * n + 1] = e, n++;
+                }
+                i = e > i ? e : (int)(g_utf8_next_char(s + i) - s);
+                continue;
+            }
+            i = (int)(g_utf8_next_char(s + i) - s);
+            continue;
+        }
+        for (;;) {
+            while (p < len && g_unichar_isdigit(g_utf8_get_char(s + p))) p++;
+            if ((s[p] == '.' || s[p] == ',') && g_unichar_isdigit(g_utf8_get_char(s + p + 1))) {
+                p++;
+                continue;
+            }
+            int d = signs_to_digit(s, p);
+            if (d > p) {
+                p = d;
+                continue;
+            }
+            if (s[p] == '%') p++;
+            break;
+        }
+        if (s[p] == ' ' && s[p + 1] == '%') p += 2; /* "99 %" */
+        if (p - start > 1) sp[2 * n] = start, sp[2 * n + 1] = p, n++;
+        i = p > i ? p : i + 1;
+    }
+    return n;
+}
+
+#define GLUE_MAX 64
+
+/* Pango's allow-breaks attribute keeps the breaks after a dash ("1800–|6050"): where a line of l
+ * still starts inside one of the n spans, the space before that span on the line above becomes a
+ * line break (the text shown is otherwise unchanged), a few times at most. */
+static void keep_spans(PangoLayout *l, const int *sp, int n)
+{
+    char *buf = NULL;
+    for (int round = 0; round < 8; round++) {
+        const char *text = pango_layout_get_text(l);
+        int fix = -1, ls = 0, prev = 0;
+        for (GSList *it = pango_layout_get_lines_readonly(l); it && fix < 0; it = it->next) {
+            const PangoLayoutLine *ln = it->data;
+            for (int k = 0; k < n && fix < 0; k++)
+                if (ln->start_index > sp[2 * k] && ln->start_index < sp[2 * k + 1]) fix = k;
+            if (fix < 0) prev = ln->start_index;
+        }
+        if (fix < 0) break;
+        ls = prev; /* the line the span starts on */
+        int pos = -1;
+        for (int q = sp[2 * fix] - 1; q > ls && pos < 0; q--)
+            if (text[q] == ' ') pos = q;
+        if (pos < 0) break; /* the span starts its line: it cannot move down */
+        if (!buf) buf = g_strdup(text);
+        buf[pos] = '\n';
+        pango_layout_set_text(l, buf, -1);
+    }
+    g_free(buf);
+}
+
+/* natural (unwrapped) width and widest whitespace-separated word of a text; hardw (NULL
+ * allowed): its widest piece that cannot break (below) */
 static void measure(PangoContext *pc, const char *text, int markup, unsigned style, double *nat,
-                    double *minw)
+                    double *minw, double *hardw)
 {
     *nat = *minw = 0;
+    if (hardw) *hardw = 0;
     if (!text || !*text) return;
     char *plain = NULL;
     if (markup && !pango_parse_markup(text, -1, 0, NULL, &plain, NULL, NULL)) return;
@@ -235,6 +346,27 @@ static void measure(PangoContext *pc, const char *text, int markup, unsigned sty
         *minw = fmax(*minw, width_of(l));
     }
     g_strfreev(words);
+    /* the narrowest the text can be without breaking where a line must not: pango breaks after
+     * a hyphen or a slash too, but not inside a number, a range or a unit (below) */
+    if (hardw) {
+        *hardw = 0;
+        words = g_strsplit_set(src, " \t\n-/", -1);
+        for (char **w = words; *w; w++) {
+            if (!**w) continue;
+            pango_layout_set_text(l, *w, -1);
+            *hardw = fmax(*hardw, width_of(l));
+        }
+        g_strfreev(words);
+    }
+    /* a number, a range or a unit is kept on one line: it is as wide as a word */
+    int sp[2 * GLUE_MAX];
+    int n = markup ? 0 : glue_spans(src, sp, GLUE_MAX);
+    for (int k = 0; k < n; k++) {
+        pango_layout_set_text(l, src + sp[2 * k], sp[2 * k + 1] - sp[2 * k]);
+        double w = width_of(l);
+        *minw = fmax(*minw, w);
+        if (hardw) *hardw = fmax(*hardw, w);
+    }
     g_object_unref(l);
     g_free(plain);
 }
@@ -261,34 +393,65 @@ int tbl_layout(tbl *t, PangoContext *pc, double width_pt, tv_err *err)
     int rc = 0;
     int nc = t->ncols;
     double *nat = calloc((size_t)nc, sizeof *nat), *mn = calloc((size_t)nc, sizeof *mn);
+    double *cnat = calloc((size_t)nc, sizeof *cnat), *cmn = calloc((size_t)nc, sizeof *cmn);
     drop_layout(t);
     t->hlay = calloc((size_t)nc, sizeof *t->hlay);
     t->clay = calloc((size_t)t->nrows * (size_t)nc + 1, sizeof *t->clay);
     t->rh = calloc((size_t)t->nrows + 1, sizeof *t->rh);
-    if (!nat || !mn || !t->hlay || !t->clay || !t->rh) {
+    if (!nat || !mn || !cnat || !cmn || !t->hlay || !t->clay || !t->rh) {
         rc = tv_err_set(err, TV_ENOMEM, "table: out of memory");
         goto cleanup;
     }
-    /* content widths */
+    /* content widths (cnat, cmn: of the body cells alone, whose numbers must not break; a
+     * header may wrap at its slashes) */
     for (int c = 0; c < nc; c++) {
         double a, b;
-        measure(pc, t->col[c].header, 1, TBL_BOLD, &a, &b);
+        measure(pc, t->col[c].header, 1, TBL_BOLD, &a, &b, NULL);
         nat[c] = a;
         mn[c] = b;
+        cnat[c] = cmn[c] = 0;
         for (int r = 0; r < t->nrows; r++) {
             unsigned st = cell_style(t, r, c);
+            double hw;
             measure(pc, t->cell[(size_t)r * (size_t)nc + (size_t)c], (st & TBL_MARKUP) != 0, st,
-                    &a, &b);
+                    &a, &b, &hw);
             nat[c] = fmax(nat[c], a);
             mn[c] = fmax(mn[c], b);
+            cnat[c] = fmax(cnat[c], a);
+            cmn[c] = fmax(cmn[c], hw);
         }
         nat[c] += 2 * PAD_X + 0.5; /* a little slack against rounding into a wrap */
         mn[c] += 2 * PAD_X + 0.5;
+        cnat[c] += 2 * PAD_X + 0.5;
+        cmn[c] += 2 * PAD_X + 0.5;
     }
-    /* widths: requested ones as given, automatic ones share the rest */
-    double fixed = 0, snat = 0, smin = 0;
+    /* widths: requested ones as given but never narrower than their widest word or number (a
+     * number is not broken: "+0.00008" in a column sized for "−0.0005"), the excess taken from
+     * the slack of the other requested ones; automatic ones share the rest */
+    double fixed = 0, snat = 0, smin = 0, over = 0;
     for (int c = 0; c < nc; c++) {
-        if (t->col[c].width_pt > 0) fixed += t->col[c].width_pt;
+        t->col[c].w = t->col[c].width_pt;
+        if (t->col[c].width_pt > 0 && cmn[c] > t->col[c].w)
+            over += cmn[c] - t->col[c].w, t->col[c].w = cmn[c];
+    }
+    /* first from the room no content uses (wider than its unwrapped text), then from the room
+     * above the widest word (the text wraps more) */
+    for (int tier = 0; tier < 2 && over > 1e-9; tier++) {
+        double slack = 0;
+        for (int c = 0; c < nc; c++)
+            if (t->col[c].width_pt > 0)
+                slack += fmax(0, t->col[c].w - (tier ? cmn[c] : cnat[c]));
+        if (slack <= 0) continue;
+        double k = fmin(1, over / slack);
+        for (int c = 0; c < nc; c++)
+            if (t->col[c].width_pt > 0) {
+                double room = fmax(0, t->col[c].w - (tier ? cmn[c] : cnat[c]));
+                t->col[c].w -= k * room;
+            }
+        over -= k * slack;
+    }
+    for (int c = 0; c < nc; c++) {
+        if (t->col[c].width_pt > 0) fixed += t->col[c].w;
         else {
             snat += nat[c];
             smin += mn[c];
@@ -302,7 +465,7 @@ int tbl_layout(tbl *t, PangoContext *pc, double width_pt, tv_err *err)
     }
     for (int c = 0; c < nc; c++) {
         if (t->col[c].width_pt > 0) {
-            t->col[c].w = t->col[c].width_pt * scale_fixed;
+            t->col[c].w *= scale_fixed;
             continue;
         }
         if (snat <= rest) {
@@ -335,17 +498,37 @@ int tbl_layout(tbl *t, PangoContext *pc, double width_pt, tv_err *err)
             size_t i = (size_t)r * (size_t)nc + (size_t)c;
             unsigned st = cell_style(t, r, c);
             PangoLayout *l = make(pc, t->cell[i], (st & TBL_MARKUP) != 0, st);
+            int sp[2 * GLUE_MAX], ng = 0;
             /* data is shown as it is: a word broken across lines gets no added hyphen (a markup
              * cell keeps the attributes of its markup) */
             if (!(st & TBL_MARKUP)) {
                 PangoAttrList *al = pango_attr_list_new();
                 pango_attr_list_insert(al, pango_attr_insert_hyphens_new(FALSE));
+                /* no break inside a number, a range of numbers or a unit — unless it is wider
+                 * than the column (then it breaks rather than overflow) */
+                const char *tx = t->cell[i] ? t->cell[i] : "";
+                ng = glue_spans(tx, sp, GLUE_MAX);
+                double cw = t->col[c].w - 2 * PAD_X;
+                PangoLayout *g = ng ? make(pc, NULL, 0, st) : NULL;
+                int nk = 0;
+                for (int k = 0; k < ng; k++) {
+                    pango_layout_set_text(g, tx + sp[2 * k], sp[2 * k + 1] - sp[2 * k]);
+                    if (width_of(g) > cw) continue;
+                    PangoAttribute *a = pango_attr_allow_breaks_new(FALSE);
+                    a->start_index = (guint)sp[2 * k];
+                    a->end_index = (guint)sp[2 * k + 1];
+                    pango_attr_list_insert(al, a);
+                    sp[2 * nk] = sp[2 * k], sp[2 * nk + 1] = sp[2 * k + 1], nk++;
+                }
+                ng = nk;
+                if (g) g_object_unref(g);
                 pango_layout_set_attributes(l, al);
                 pango_attr_list_unref(al);
             }
             pango_layout_set_width(l, (int)((t->col[c].w - 2 * PAD_X) * PANGO_SCALE));
             pango_layout_set_wrap(l, PANGO_WRAP_WORD_CHAR);
             pango_layout_set_alignment(l, pango_align(t->col[c].align));
+            if (ng) keep_spans(l, sp, ng);
             t->clay[i] = l;
             h = fmax(h, height_of(l));
         }
@@ -359,8 +542,80 @@ int tbl_layout(tbl *t, PangoContext *pc, double width_pt, tv_err *err)
 cleanup:
     free(nat);
     free(mn);
+    free(cnat);
+    free(cmn);
     if (rc) drop_layout(t);
     return rc;
+}
+
+/* ---------------------------------------------------------------- wrapped numbers */
+
+static int numc(gunichar c) { return g_unichar_isdigit(c); }
+/* signs, range dashes and bounds that belong to a number ("−0.218", "4905 – ≥ 6168") */
+static int signc(gunichar c)
+{
+    return c == 0x2212 || c == '-' || c == '+' || c == 0x00B1 || c == 0x2013 || c == 0x2265 ||
+           c == 0x2264 || c == '<' || c == '>';
+}
+
+/* does a line break at byte offset at of text fall inside a number or a range of numbers? */
+static int breaks_number(const char *text, int at)
+{
+    const char *p = text + at, *q = p;
+    while (q > text) { /* the last character before the break that is not a space */
+        q = g_utf8_prev_char(q);
+        if (!g_unichar_isspace(g_utf8_get_char(q))) break;
+    }
+    if (q == p || g_unichar_isspace(g_utf8_get_char(q))) return 0;
+    if (memchr(q, '\n', (size_t)(p - q))) return 0; /* the text's own line break */
+    gunichar a = g_utf8_get_char(q), b = g_utf8_get_char(p);
+    if (g_utf8_next_char(q) == p) { /* inside a word: a number only if the word has no letter
+                                       (a hash or an identifier is not a number) */
+        const char *w0 = q, *w1 = p;
+        while (w0 > text && !g_unichar_isspace(g_utf8_get_char(g_utf8_prev_char(w0))))
+            w0 = g_utf8_prev_char(w0);
+        while (*w1 && !g_unichar_isspace(g_utf8_get_char(w1))) w1 = g_utf8_next_char(w1);
+        for (const char *x = w0; x < w1; x = g_utf8_next_char(x))
+            if (g_unichar_isalpha(g_utf8_get_char(x))) return 0;
+    }
+    if (a == '.' || a == ',') { /* a decimal point: after a digit, before the break */
+        if (g_utf8_next_char(q) != p || q == text) return 0;
+        if (!numc(g_utf8_get_char(g_utf8_prev_char(q)))) return 0;
+        return numc(b);
+    }
+    if (numc(a)) return numc(b) || b == '.' || b == ',' || b == '%' || signc(b);
+    if (signc(a)) return numc(b) || signc(b);
+    return 0;
+}
+
+int tbl_wrapped_numbers(const tbl *t, int *row, int *col)
+{
+    int n = 0;
+    if (row) *row = -1;
+    if (col) *col = -1;
+    for (int r = 0; t->clay && r < t->nrows; r++)
+        for (int c = 0; c < t->ncols; c++) {
+            size_t i = (size_t)r * (size_t)t->ncols + (size_t)c;
+            PangoLayout *l = t->clay[i];
+            if (!l || !t->cell[i]) continue;
+            const char *text = pango_layout_get_text(l);
+            int bad = 0;
+            for (GSList *it = pango_layout_get_lines_readonly(l); it && !bad; it = it->next) {
+                const PangoLayoutLine *ln = it->data;
+                if (ln->start_index > 0 && breaks_number(text, ln->start_index)) bad = 1;
+            }
+            if (bad && n++ == 0) {
+                if (row) *row = r;
+                if (col) *col = c;
+            }
+        }
+    return n;
+}
+
+const char *tbl_cell(const tbl *t, int row, int col)
+{
+    if (row < 0 || row >= t->nrows || col < 0 || col >= t->ncols) return NULL;
+    return t->cell[(size_t)row * (size_t)t->ncols + (size_t)col];
 }
 
 double tbl_width(const tbl *t) { return t->width; }

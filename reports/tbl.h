@@ -66,6 +66,12 @@ int tbl_layout(tbl *t, PangoContext *pc, double width_pt, tv_err *err);
 double tbl_width(const tbl *t);          /* total width after layout (pt) */
 double tbl_header_height(const tbl *t);  /* pt */
 double tbl_row_height(const tbl *t, int row);
+/* After tbl_layout: how many cells have a line break inside a number or a range of numbers
+ * ("−0.218 at 58|50", "4905 –|≥ 6168", "0.|779"), the first of them in *row, *col (-1 none; NULL
+ * allowed).  A break between a number and a word is not counted. */
+int tbl_wrapped_numbers(const tbl *t, int *row, int *col);
+/* The text of a cell (NULL: empty or out of range). */
+const char *tbl_cell(const tbl *t, int row, int col);
 /* Draw the header row / a body row with its top-left corner at (x, y). last: the row closes the
  * table or the page (heavier rule below). */
 void tbl_draw_header(const tbl *t, cairo_t *cr, double x, double y);

@@ -201,6 +201,12 @@ static void test_diff_pdf(void **state)
     int laid = 0;
     assert_int_equal(doc_page_count(d, &laid, &e2), 0);
     assert_int_equal(laid, pages);
+    /* no table of the diff wraps a number inside its cell */
+    int nwrap = -1;
+    char wrap[400];
+    assert_int_equal(doc_wrapped_numbers(d, &nwrap, wrap, sizeof wrap, &e2), 0);
+    if (nwrap) print_error("%d cells wrap a number, the first %s\n", nwrap, wrap);
+    assert_int_equal(nwrap, 0);
     /* the flagged cases, from the diff itself */
     GPtrArray *flagged = g_ptr_array_new();
     for (int i = 0; i < r->ncase; i++)

@@ -514,6 +514,47 @@ static void test_table_tail(void **state)
     assert_true(split_before_text > 0);
 }
 
+/* No table wraps a number: in six narrow columns of ranges, signed margins and decimals the
+ * lines break between words, never inside "4905 – ≥ 6168", "−0.218" or "1800–6050", nor
+ * inside a column requested narrower than "+0.00008" (it is widened); the same text as markup
+ * (not kept whole: a fixed text's author places its breaks) does break there, which is what
+ * doc_wrapped_numbers counts (so the check can fail). */
+static void test_numbers_not_wrapped(void **state)
+{
+    (void)state;
+    static const char *const TEXT =
+        "restricted 4905 – ≥ 6168 rev/min, lowest margin −0.218 at 5850 rev/min (computed "
+        "5175 – ≥ 5850; survey 1800–6050 rev/min; 99 % reliability, z = 2.3263, 1 − 0.08·z)";
+    for (int markup = 0; markup < 2; markup++) {
+        doc *d = NULL;
+        tv_err err = {0};
+        assert_int_equal(doc_new(&d, &(doc_meta){.title = "Wrap", .created = 0}, &err), 0);
+        tbl *t = NULL;
+        assert_int_equal(tbl_new(&t, 7, &err), 0);
+        for (int c = 0; c < 7; c++)
+            assert_int_equal(tbl_set_column(t, c, "Col", TBL_LEFT, c == 6 ? 6 : 0, &err), 0);
+        const char *row[7];
+        for (int c = 0; c < 6; c++) row[c] = TEXT;
+        row[6] = "+0.00008";
+        for (int r = 0; r < 3; r++) {
+            assert_int_equal(tbl_add_row(t, row, &err), 0);
+            if (markup) tbl_set_row_style(t, -1, TBL_MARKUP, &err);
+        }
+        assert_int_equal(doc_table(d, t, &err), 0);
+        int n = -1;
+        char where[200];
+        assert_int_equal(doc_wrapped_numbers(d, &n, where, sizeof where, &err), 0);
+        if (!markup) {
+            if (n) print_error("%d cells wrap a number: %s\n", n, where);
+            assert_int_equal(n, 0);
+        } else {
+            assert_true(n > 0);
+            assert_contains(where, "Table 1 (page 1), row 1, column ");
+        }
+        doc_free(d);
+    }
+}
+
 /* A case page: a heading, its key–value metadata and the first figure stay on one page wherever
  * the filler before them ends (the reviewer found heading 15.2 and its metadata at a page foot,
  * the figure on the next page). */
@@ -715,6 +756,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_write_errors),
         cmocka_unit_test(test_keep_with_next),
         cmocka_unit_test(test_table_tail),
+        cmocka_unit_test(test_numbers_not_wrapped),
         cmocka_unit_test(test_heading_metadata_figure),
         cmocka_unit_test(test_list_first_sentence),
         cmocka_unit_test(test_sci_numbers),

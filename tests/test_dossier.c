@@ -186,6 +186,12 @@ static void test_regulator_dossier(void **state)
         nshort += tail && fill < 0.25;
     }
     assert_int_equal(nshort, 0);
+    /* and no table wraps a number inside its cell */
+    int nwrap = -1;
+    char wrap[400];
+    assert_int_equal(doc_wrapped_numbers(d, &nwrap, wrap, sizeof wrap, &err), 0);
+    if (nwrap) print_error("%d cells wrap a number, the first %s\n", nwrap, wrap);
+    assert_int_equal(nwrap, 0);
     double f0 = 0;
     int o0 = 0;
     assert_int_equal(doc_page_fill(d, laid + 1, &f0, &o0, NULL, &err), TV_EINPUT);
