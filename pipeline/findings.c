@@ -85,10 +85,14 @@ void fnd_print_matrix(FILE *f, const mx_matrix *m)
     for (int i = 0; i < m->npitch; i++)
         fprintf(f, " %g%s", m->pitch_in[i], i + 1 < m->npitch ? "," : " in\n");
     if (m->npitch == 0) fprintf(f, " (none on the axes)\n");
+    int nnum = 0; /* the numerical settings' cases are extra ones, named apart */
+    for (int i = 0; i < m->ncase; i++)
+        nnum += num_is_case(&m->cases[i].spec);
     fprintf(f, "  cases      %d: %d speed sweep, %d throttle, %d misfire, %d transient, %d extra",
             m->ncase, m->count[MX_SPEED], m->count[MX_THROTTLE], m->count[MX_MISFIRE],
-            m->count[MX_TRANSIENT], m->count[MX_EXTRA]);
+            m->count[MX_TRANSIENT], m->count[MX_EXTRA] - nnum);
     if (m->count[MX_SENS]) fprintf(f, ", %d sensitivity", m->count[MX_SENS]);
+    if (nnum) fprintf(f, ", %d numerical settings' evidence", nnum);
     fprintf(f, "\n");
     double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (int i = 0; i < m->ncase; i++)

@@ -1029,6 +1029,7 @@ int mx_load(mx_matrix **out, const char *path, tv_err *err)
     parse_extra(&L, root);
     if (cfg_error_count(d) == 0) add_rated_cases(&L, root);
     sens_parse(d, root, m->engine, &m->base, &m->limits, &m->sens);
+    num_parse(d, root, m->engine, &m->base, &m->limits, &m->num);
     parse_measurements(&L, root, extra);
     m->sources = cfg_sources(d); /* source tags are checked here as in the engine file */
     docctl *dc = g_new0(docctl, 1); /* validated here; the report reads it from the store's copy */
@@ -1076,6 +1077,7 @@ done:
             m->count[c->group]++;
         }
         sens_expand(m); /* the variations' copies of the certification propeller's sweep */
+        num_expand(m, &m->num); /* the numerical settings' evidence (numerics.h) */
     }
     if (L.cases) g_array_free(L.cases, TRUE);
     for (guint i = 0; L.meas && i < L.meas->len; i++) {

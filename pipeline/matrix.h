@@ -68,6 +68,7 @@
 #include "err.h"
 #include "casespec.h"
 #include "criterion.h"
+#include "numerics.h"
 #include "sensitivity.h"
 
 #include <jansson.h>
@@ -130,6 +131,7 @@ typedef struct mx_matrix {
     int nmeas;
     mx_measurement *meas; /* in matrix order */
     sens_set sens;        /* the sensitivity study's variations (sensitivity.h; n = 0: none) */
+    numerics_set num;          /* the numerical settings' evidence (numerics.h; n = 0: none) */
 } mx_matrix;
 
 /* Load and validate a matrix file and its engine file.  TV_EINPUT with every message (one per line)

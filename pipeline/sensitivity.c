@@ -2,6 +2,8 @@
  * refinement and their findings (contract and the rule over the study in sensitivity.h). */
 #include "sensitivity.h"
 
+#include "numerics.h"
+
 #include "matrix.h"
 #include "results.h"
 
@@ -122,6 +124,10 @@ static void parse_variation(cfg_doc *d, cfg_node *e, const char *kp, const engin
                    "a variation name is 1 to %d letters, digits, '.', '-' or '_', not starting "
                    "with '.' or '-' (it ends the ids of its cases: p6-n3600--NAME; got '%s')",
                    SENS_NAME_MAX - 1, name);
+    else if (name && !strncmp(name, NUM_PREFIX, strlen(NUM_PREFIX)))
+        cfg_errorf(d, cfg_get(d, e, "name"), cfg_join(kb, sizeof kb, kp, "name"),
+                   "the prefix '%s' is the numerical settings' cases' (numerics.h; got '%s')",
+                   NUM_PREFIX, name);
     else if (name)
         g_strlcpy(v.name, name, sizeof v.name);
     if (!cfg_string(d, e, kp, "source", &src)) {

@@ -736,4 +736,5 @@ void dos_blk_conf_model(builder *B)
              (char *)rpt_get("model.record_cycles", &B->R));
         break;
     }
+    dos_numerics_evidence(B);
 }

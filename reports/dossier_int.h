@@ -76,6 +76,8 @@ struct dos_store {
     dcase *c;          /* the baseline's cases, in matrix order */
     int nsens;
     dcase *sens;       /* the sensitivity variations' cases (sensitivity.h), in matrix order */
+    int nnum;
+    dcase *num;        /* the numerical settings' evidence (numerics.h), in matrix order */
     rpt_inputs inputs; /* manifest inputs, copies re-hashed */
     int nmeas;
     dmeas *meas;
@@ -207,6 +209,8 @@ void dos_blk_conf_propeller(builder *B);
 void dos_blk_conf_damping(builder *B);
 void dos_blk_conf_limits(builder *B);
 void dos_blk_conf_model(builder *B);
+/* the numerical settings' rule and measured evidence (dossier_numerics.c) */
+void dos_numerics_evidence(builder *B);
 /* dossier_freevib.c */
 void dos_blk_freq_vs_angle(builder *B);
 void dos_blk_mode_shapes(builder *B, const tpl_block *b);

@@ -6,6 +6,8 @@
  * lives here alone: the blocks take the dos_store and its dcase / dmeas. */
 #include "dossier_int.h"
 
+#include "numerics.h"
+
 const char *dos_group_label(int g)
 {
     switch (g) {
@@ -156,13 +158,18 @@ int dos_store_load(dos_store **out, const char *dir, tv_err *err)
         snprintf(s->doc.draft_reason, sizeof s->doc.draft_reason,
                  "the document control cannot be read (%s)", s->doc_error);
     }
-    /* cases: the sensitivity variations' apart (sensitivity.h: not part of the baseline's
-     * tables, figures and tally; the sensitivity block draws them) */
+    /* cases: the sensitivity variations' and the numerical settings' evidence apart
+     * (sensitivity.h, numerics.h: not part of the baseline's tables, figures and tally; their
+     * own blocks show them) */
     s->c = g_new0(dcase, s->mf->ncase > 0 ? s->mf->ncase : 1);
     s->sens = g_new0(dcase, s->mf->ncase > 0 ? s->mf->ncase : 1);
+    s->num = g_new0(dcase, s->mf->ncase > 0 ? s->mf->ncase : 1);
     for (int i = 0; i < s->mf->ncase; i++) {
-        int sens = s->mf->cases[i].spec.variation[0] != '\0';
-        dcase *c = sens ? &s->sens[s->nsens++] : &s->c[s->ncase++];
+        const case_spec *sp = &s->mf->cases[i].spec;
+        int sens = sp->variation[0] != '\0';
+        dcase *c = num_is_case(sp) ? &s->num[s->nnum++]
+                   : sens          ? &s->sens[s->nsens++]
+                                   : &s->c[s->ncase++];
         c->e = &s->mf->cases[i];
         c->r = store_rd_result(s->rd, i);
         fill_case(s, c);
@@ -228,6 +235,9 @@ void dos_store_free(dos_store *s)
     for (int i = 0; i < s->nsens; i++)
         g_free(s->sens[i].opkey);
     g_free(s->sens);
+    for (int i = 0; i < s->nnum; i++)
+        g_free(s->num[i].opkey);
+    g_free(s->num);
     rpt_inputs_clear(&s->inputs);
     g_free(s->doc_error);
     g_free(s->meas);

@@ -222,11 +222,26 @@ static void test_survey_expansion(void **state)
     assert_int_equal(m->count[MX_THROTTLE], 3);
     assert_int_equal(m->count[MX_MISFIRE], 33);
     assert_int_equal(m->count[MX_TRANSIENT], 4);
-    assert_int_equal(m->count[MX_EXTRA], 6);
+    /* the rig's speeds, the paper's case and its rigid twin, and the numerical settings'
+     * evidence: 11 settings x 2 speeds (numerics.h), after the sensitivity study's */
+    assert_int_equal(m->count[MX_EXTRA], 6 + 22);
     /* the sensitivity study: 9 variations x the 6 in propeller's 86 sweep speeds and the rig's 4
      * test speeds (the rated points are on the sweep), after the baseline's 304 cases */
     assert_int_equal(m->count[MX_SENS], 9 * 90);
-    assert_int_equal(m->ncase, 304 + 810);
+    assert_int_equal(m->ncase, 304 + 810 + 22);
+    {
+        int q = mx_find(m, "p6-n5850--num-spr1024");
+        assert_true(q == 304 + 810 + 3); /* setting-major, the speeds in order */
+        assert_int_equal(m->cases[q].spec.samples_per_rev, 1024);
+        assert_int_equal(m->cases[q].spec.record_cycles, 8); /* the rest as the survey's */
+        assert_true(num_is_case(&m->cases[q].spec));
+        int b = mx_find(m, "p6-n5850");
+        assert_true(b >= 0);
+        assert_string_not_equal(m->cases[q].hash, m->cases[b].hash);
+        int fm = mx_find(m, "p6-n5500-full--num-full"); /* the model in the id, as any case's */
+        assert_true(fm >= 0);
+        assert_int_equal(m->cases[fm].spec.model, SYS_FULL);
+    }
     assert_string_equal(m->cases[304].id, "p6-n1800--zeta-0.01");
     assert_int_equal(m->cases[303].group, MX_EXTRA);
     assert_string_equal(m->cases[0].id, "p4-t100");
@@ -718,8 +733,8 @@ static void test_cli_check(void **state)
     char *out = NULL, *err = NULL;
     assert_int_equal(tvt_run_tvcert(&out, &err, "check", SURVEY, NULL), 0);
     assert_contains(out, "matrix file OK");
-    assert_contains(out, "1114: 258 speed sweep, 3 throttle, 33 misfire, 4 transient, 6 extra, "
-                         "810 sensitivity\n");
+    assert_contains(out, "1136: 258 speed sweep, 3 throttle, 33 misfire, 4 transient, 6 extra, "
+                         "810 sensitivity, 22 numerical settings' evidence\n");
     assert_contains(out, "f1-plus5     natural frequencies +5 %: crankshaft shear modulus 80 → "
                          "88.2 GPa (× (1 + 0.05)² = × 1.1025; f is proportional to √G)");
     assert_contains(out,

@@ -8,6 +8,7 @@
 
 #include "freevib.h"
 #include "matrix.h"
+#include "numerics.h"
 #include "results.h"
 #include "sensitivity.h"
 
@@ -398,11 +399,53 @@ static void test_batch(void **state)
     free(path);
 }
 
+/* The numerical settings' evidence (numerics.h): its cases, one setting changed at a time at the
+ * certification propeller, named apart from the sensitivity study (the prefix is reserved), and
+ * its errors at file:line:column. */
+static void test_numerics(void **state)
+{
+    (void)state;
+    char *path = with_sens("num.yaml", "numerics:\n  rpm: [3000, 5000]\n  settings:\n"
+                                       "    - {samples_per_rev: 512}\n    - {model: full}\n"
+                                       "    - {rtol: 1.0e-9}\n");
+    mx_matrix *m = NULL;
+    tv_err err = {0};
+    assert_int_equal(mx_load(&m, path, &err), 0);
+    assert_int_equal(m->num.n, 3);
+    int a = mx_find(m, "p6-n3000--num-spr512"), b = mx_find(m, "p6-n5000-full--num-full"),
+        c = mx_find(m, "p6-n5000--num-rtol1e-09"), s0 = mx_find(m, "p6-n3000");
+    assert_true(a >= 0 && b >= 0 && c >= 0 && s0 >= 0);
+    assert_int_equal(m->cases[a].spec.samples_per_rev, 512);
+    assert_int_equal(m->cases[a].spec.record_cycles, m->cases[s0].spec.record_cycles);
+    assert_int_equal(m->cases[b].spec.model, SYS_FULL);
+    assert_close(m->cases[c].spec.rtol, 1e-9, 1e-12, 0);
+    assert_true(num_is_case(&m->cases[a].spec) && !num_is_case(&m->cases[s0].spec));
+    assert_string_not_equal(m->cases[a].hash, m->cases[s0].hash);
+    assert_string_equal(m->num.s[0].what, "samples per revolution 256 → 512");
+    mx_free(m);
+    free(path);
+    expect_error("num1.yaml", "numerics:\n  rpm: [3000]\n  settings:\n"
+                              "    - {samples_per_rev: 512, record_cycles: 4}\n",
+                 "{samples_per_rev: 512, record", "{",
+                 "numerics.settings[0]: give exactly one setting");
+    expect_error("num2.yaml", "numerics:\n  rpm: [3000]\n  settings:\n    - {record_cycles: 2}\n",
+                 "{record_cycles: 2}", "{",
+                 "numerics.settings[0]: equals the survey's own setting");
+    expect_error("num3.yaml", "numerics:\n  rpm: [3000]\n  settings:\n    - {rtol: 1.0e-9}\n"
+                              "    - {rtol: 1.0e-09}\n",
+                 "{rtol: 1.0e-09}", "{", "numerics.settings[1]: the same setting as the entry at");
+    expect_error("num4.yaml",
+                 "sensitivity:\n  variations:\n"
+                 "    - {name: num-z, zeta_fundamental: 0.01, source: x}\n",
+                 "num-z", "num-z", "sensitivity.variations[0].name: the prefix 'num-' is");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_parse),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_numerics),
         cmocka_unit_test(test_frequency_shift),
         cmocka_unit_test(test_batch),
     };

@@ -48,9 +48,10 @@ model:
   # [MODEL.md, DESIGN.md §4] certification runs damp the ~900 Hz fundamental with 2 % of critical
   # (stiffness-proportional shaft damping); the paper's undamped model has no steady state
   zeta_fundamental: !assumption 0.02
-  # [derived from a convergence measurement, see the batch bench] 512 samples per revolution and
-  # 8 recorded cycles change the alternating shear by < 0.03 % against 1024 and 16 (the engine
-  # file's), at half the cost and a quarter of the trace size (1 MB per case)
+  # [derived from a convergence measurement: the numerics: section below reruns the governing
+  # cases with each setting halved and doubled, and the dossier's model settings show the result]
+  # 512 samples per revolution and 8 recorded cycles instead of the engine file's 1024 and 16: half
+  # the cost and a quarter of the trace size (1 MB per case)
   samples_per_rev: !derived 512
 record_cycles: !derived 8
 
@@ -319,6 +320,26 @@ sensitivity:
       gas_peak_rise_factor: 1.1
       source: >-
         [assumption] the combustion peak rise is assumed: +10 %
+
+# The numerical settings' evidence (pipeline/numerics.h): the certification propeller at maximum
+# continuous speed and at the speed of the survey's lowest margin, rerun with one setting changed
+# at a time, each halved (or loosened tenfold) and doubled (tightened tenfold) against the
+# survey's; the dossier's model-settings section tabulates what each change does to the
+# alternating shear and the margin, beside the rule the settings were chosen by.
+numerics:
+  rpm: [5500, 5850]
+  settings:
+    - {samples_per_rev: 256}
+    - {samples_per_rev: 1024}
+    - {record_cycles: 4}
+    - {record_cycles: 16}
+    - {rtol: 1.0e-7}
+    - {rtol: 1.0e-9}
+    - {elements_per_segment: 1}
+    - {elements_per_segment: 4}
+    - {modes: 0}
+    - {modes: 2}
+    - {model: full}
 
 cases:
   # [paper Sec. 4.1] the paper's reference case: 6 in pitch, 50 % throttle (~4050 rev/min, near the
