@@ -617,10 +617,12 @@ static void transient_vs_steady(builder *B)
             double w = s->c[j].mean_rpm;
             if (k && fabs(v[k] - w) > tol * w)
                 g_string_append_printf(beyond, "%s%s", beyond->len ? ", " : "", c->id);
-            g_string_append_printf(g, "%s%s %s at %.0f rev/min, %+.2f %% from %s (%.0f rev/min, "
+            char dp[32];
+            g_string_append_printf(g, "%s%s %s at %.0f rev/min, %s %% from %s (%.0f rev/min, "
                                       "throttle %.3g)",
                                    g->len ? "; " : "", c->id, k ? "ends" : "starts", v[k],
-                                   100 * (v[k] - w) / w, s->c[j].id, w, thr[k]);
+                                   RPT_F(dp, "%+.2f", 100 * (v[k] - w) / w), s->c[j].id, w,
+                                   thr[k]);
         }
     }
     char rule[200] = "";

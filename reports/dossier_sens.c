@@ -23,6 +23,13 @@ static char *ranges_text(const res_sens *v)
     return g_string_free(g, FALSE);
 }
 
+/* a finding in a table cell: "shown" / "not shown" (the caption says of what) */
+static const char *finding_short(res_compliance c)
+{
+    return c == RES_SHOWS_COMPLIANCE ? "shown" : c == RES_NO_COMPLIANCE ? "not shown"
+                                                                          : res_compliance_name(c);
+}
+
 static int substantiated(const res_sens *v)
 {
     int n = 0;
@@ -193,7 +200,7 @@ static void changed_verdicts(builder *B, const res_findings *fd, int w)
         int sub = substantiated(v);
         if (v->compliance == fd->compliance_baseline && sub == sub0) continue;
         char m[32];
-        g_string_append_printf(g, "%s<b>%s</b> (%s): %s, %d of %d ratings substantiated, lowest "
+        g_string_append_printf(g, "%s%s (%s): %s, %d of %d ratings substantiated, lowest "
                                "margin %s",
                                n++ ? "; " : "", v->name, v->change,
                                res_compliance_name(v->compliance), sub, v->nrated,
@@ -271,11 +278,12 @@ void dos_blk_sensitivity(builder *B)
     /* the overview */
     const char *heads[] = {"Variation",      "f1 (Hz)",   "PASS / FAIL / unr.",
                            "Lowest MS at (rev/min)", "Restricted, widened (rev/min)",
-                           "Ratings subst.", "Finding"};
-    static const double W[] = {24, 24, 22, 28, 0, 16, 30};
+                           "Ratings subst.", "Compliance"};
+    static const double W[] = {22, 26, 24, 30, 0, 18, 20};
     tbl *t = rpt_table_w(&B->R, 7,
                          "Sensitivity study: each variation's assessment beside the baseline's "
-                         "(certification propeller)",
+                         "(certification propeller); Compliance: whether the survey shows "
+                         "compliance with it",
                          heads, "lrrrlrl", W);
     for (int k = -1; k < fd->nsens && t; k++) {
         char c[6][200];
@@ -313,7 +321,7 @@ void dos_blk_sensitivity(builder *B)
             for (int r = 0; r < fd->nrated; r++)
                 sub += fd->rated[r].status == CRIT_RATED_SUBSTANTIATED;
             snprintf(c[4], sizeof c[4], "%d of %d", sub, fd->nrated);
-            snprintf(c[5], sizeof c[5], "%s", res_compliance_name(fd->compliance_baseline));
+            snprintf(c[5], sizeof c[5], "%s", finding_short(fd->compliance_baseline));
             const char *cells[] = {"baseline", c[0], c[1], c[2], c[3], c[4], c[5]};
             rpt_row(&B->R, t, cells);
             continue;
@@ -338,7 +346,7 @@ void dos_blk_sensitivity(builder *B)
         snprintf(c[3], sizeof c[3], "%s", g->len ? g->str : "none");
         g_string_free(g, TRUE);
         snprintf(c[4], sizeof c[4], "%d of %d", substantiated(v), v->nrated);
-        snprintf(c[5], sizeof c[5], "%s", res_compliance_name(v->compliance));
+        snprintf(c[5], sizeof c[5], "%s", finding_short(v->compliance));
         const char *cells[] = {v->name, c[0], c[1], c[2], c[3], c[4], c[5]};
         rpt_row(&B->R, t, cells);
         if (v->compliance != RES_SHOWS_COMPLIANCE) tbl_set_row_style(t, -1, TBL_BAD, NULL);

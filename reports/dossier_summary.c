@@ -400,10 +400,11 @@ void dos_blk_compliance_matrix(builder *B)
                 w = c;
         }
         size_t n = strlen(b_txt);
+        char wm[32];
         if (w)
             snprintf(b_txt + n, sizeof b_txt - n,
-                     " The lowest margin, %+.3f (%s%s), is at its governing section, the %s.",
-                     w->a.margin, w->id,
+                     " The lowest margin, %s (%s%s), is at its governing section, the %s.",
+                     RPT_F(wm, "%+.3f", w->a.margin), w->id,
                      strcmp(w->kind, "transient") ? "" : ", a transient's damage margin",
                      l->sec[w->governing].name);
     }
