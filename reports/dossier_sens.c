@@ -278,11 +278,11 @@ void dos_blk_sensitivity(builder *B)
     /* the overview */
     const char *heads[] = {"Variation",      "f1 (Hz)",   "PASS / FAIL / unr.",
                            "Lowest MS at (rev/min)", "Restricted, widened (rev/min)",
-                           "Ratings subst.", "Compliance"};
+                           "Ratings subst.", "Finding"};
     static const double W[] = {22, 26, 24, 30, 0, 18, 20};
     tbl *t = rpt_table_w(&B->R, 7,
                          "Sensitivity study: each variation's assessment beside the baseline's "
-                         "(certification propeller); Compliance: whether the survey shows "
+                         "(certification propeller); Finding: whether the survey shows "
                          "compliance with it",
                          heads, "lrrrlrl", W);
     for (int k = -1; k < fd->nsens && t; k++) {
