@@ -535,7 +535,7 @@ void dpdf_blk_case_changes(dbuilder *B, const tpl_block *b)
     /* widths for the longest entries (rank 1001, p6-t100-misfire1, UNREACHABLE, −12.04 in bold);
      * the margins "−0.374 →" / "−0.498" on two lines, so that what changed keeps a third of the
      * width */
-    const double w[] = {10, 30, 24, 12, 12, 14, 12, 21, 0};
+    const double w[] = {8, 30, 25, 12, 12, 12, 11, 20, 0};
     tbl *t = want ? rpt_table_w(R, 9, cap, heads, "rllrrrrrl", w) : NULL;
     int n = 0;
     for (int i = 0; i < r->ncase && t && n < shown; i++) {

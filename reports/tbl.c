@@ -394,22 +394,25 @@ int tbl_layout(tbl *t, PangoContext *pc, double width_pt, tv_err *err)
     int nc = t->ncols;
     double *nat = calloc((size_t)nc, sizeof *nat), *mn = calloc((size_t)nc, sizeof *mn);
     double *cnat = calloc((size_t)nc, sizeof *cnat), *cmn = calloc((size_t)nc, sizeof *cmn);
+    double *hard = calloc((size_t)nc, sizeof *hard);
     drop_layout(t);
     t->hlay = calloc((size_t)nc, sizeof *t->hlay);
     t->clay = calloc((size_t)t->nrows * (size_t)nc + 1, sizeof *t->clay);
     t->rh = calloc((size_t)t->nrows + 1, sizeof *t->rh);
-    if (!nat || !mn || !cnat || !cmn || !t->hlay || !t->clay || !t->rh) {
+    if (!nat || !mn || !cnat || !cmn || !hard || !t->hlay || !t->clay || !t->rh) {
         rc = tv_err_set(err, TV_ENOMEM, "table: out of memory");
         goto cleanup;
     }
-    /* content widths (cnat, cmn: of the body cells alone, whose numbers must not break; a
-     * header may wrap at its slashes) */
+    /* content widths; cnat, cmn: the unwrapped and the narrowest body text, or the header's
+     * widest word if wider (the room a column keeps when another takes from it); hard: the
+     * body's widest piece that must not break (a requested width grows to it; a header may
+     * wrap at its slashes) */
     for (int c = 0; c < nc; c++) {
         double a, b;
         measure(pc, t->col[c].header, 1, TBL_BOLD, &a, &b, NULL);
         nat[c] = a;
         mn[c] = b;
-        cnat[c] = cmn[c] = 0;
+        cnat[c] = cmn[c] = b; /* the header's widest word: room it keeps */
         for (int r = 0; r < t->nrows; r++) {
             unsigned st = cell_style(t, r, c);
             double hw;
@@ -419,11 +422,13 @@ int tbl_layout(tbl *t, PangoContext *pc, double width_pt, tv_err *err)
             mn[c] = fmax(mn[c], b);
             cnat[c] = fmax(cnat[c], a);
             cmn[c] = fmax(cmn[c], hw);
+            hard[c] = fmax(hard[c], hw);
         }
         nat[c] += 2 * PAD_X + 0.5; /* a little slack against rounding into a wrap */
         mn[c] += 2 * PAD_X + 0.5;
         cnat[c] += 2 * PAD_X + 0.5;
         cmn[c] += 2 * PAD_X + 0.5;
+        hard[c] = hard[c] > 0 ? hard[c] + 2 * PAD_X + 0.5 : 0;
     }
     /* widths: requested ones as given but never narrower than their widest word or number (a
      * number is not broken: "+0.00008" in a column sized for "−0.0005"), the excess taken from
@@ -431,8 +436,8 @@ int tbl_layout(tbl *t, PangoContext *pc, double width_pt, tv_err *err)
     double fixed = 0, snat = 0, smin = 0, over = 0;
     for (int c = 0; c < nc; c++) {
         t->col[c].w = t->col[c].width_pt;
-        if (t->col[c].width_pt > 0 && cmn[c] > t->col[c].w)
-            over += cmn[c] - t->col[c].w, t->col[c].w = cmn[c];
+        if (t->col[c].width_pt > 0 && hard[c] > t->col[c].w)
+            over += hard[c] - t->col[c].w, t->col[c].w = hard[c];
     }
     /* first from the room no content uses (wider than its unwrapped text), then from the room
      * above the widest word (the text wraps more) */
@@ -544,6 +549,7 @@ cleanup:
     free(mn);
     free(cnat);
     free(cmn);
+    free(hard);
     if (rc) drop_layout(t);
     return rc;
 }
