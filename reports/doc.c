@@ -643,6 +643,31 @@ static int short_tail(const doc *d, int i, int j, double y, double here)
     return tail < SHORT_TAIL * BH;
 }
 
+/* The same for a table too long for one page: its tail would stand alone on the last page before
+ * a page break in less than a quarter of it, so the split moves up to row i, the last from which
+ * the rows left fill at least a quarter of the next page (the page it leaves stays half full). */
+static int tail_split(const doc *d, int i, double y)
+{
+    const item *it = &d->it[i];
+    if (it->kind != I_TROW || y < 0.5 * BH) return 0;
+    int tb = it->b, m = i;
+    while (m < d->nit && d->it[m].kind == I_TROW && d->it[m].b == tb) m++;
+    if (m < d->nit && !chain_stop(&d->it[m])) return 0; /* more follows on the tail's page */
+    double rem = repeat_h(d, it) + it->h; /* rows i.. on a fresh page */
+    for (int q = i + 1; q < m; q++) rem += d->it[q].gap + d->it[q].h;
+    double rem_next = m > i + 1 ? rem - it->h - d->it[i + 1].gap : 0;
+    if (rem > BH + EPS || rem < SHORT_TAIL * BH || rem_next >= SHORT_TAIL * BH) return 0;
+    /* the tail if this page is filled on */
+    double yy = y, tail = -1;
+    for (int q = i; q < m; q++) {
+        const item *r = &d->it[q];
+        if (tail < 0 && yy + r->gap + r->h > BH + EPS) tail = repeat_h(d, r) + r->h;
+        else if (tail >= 0) tail += r->gap + r->h;
+        else yy += r->gap + r->h;
+    }
+    return tail >= 0 && tail < SHORT_TAIL * BH;
+}
+
 static int paginate(doc *d)
 {
     d->npl = d->npg = 0;
@@ -683,6 +708,7 @@ static int paginate(doc *d)
         if (!empty) {
             if (y + here > BH + EPS && fresh <= BH + EPS) brk = 1;       /* move the chain */
             else if (short_tail(d, i, j, y, here)) brk = 1;              /* a table, whole */
+            else if (tail_split(d, i, y)) brk = 1; /* a long table's tail, a quarter page */
             else if (y + it->gap + it->h > BH + EPS) brk = 1;              /* the item alone */
             else if (fresh > BH + EPS && it->keep && y + it->gap + pair_fresh - repeat_h(d, it) > BH + EPS)
                 brk = 1; /* an over-long chain: at least keep this item with the next */

@@ -272,22 +272,32 @@ void dos_blk_executive_summary(builder *B)
     /* the sensitivity study: the worst case governs (results.h) */
     if (fd->nsens) {
         int bad = 0;
-        GString *g = g_string_new(NULL);
+        GString *g = g_string_new(NULL), *good = g_string_new(NULL);
         for (int k = 0; k < fd->nsens; k++) {
             const res_sens *v = &fd->sens[k];
             bad += v->compliance != RES_SHOWS_COMPLIANCE;
+            if (v->compliance == RES_SHOWS_COMPLIANCE)
+                g_string_append_printf(good, "%s%s", good->len ? ", " : "", v->name);
             char mg[32];
             g_string_append_printf(g, "%s%s %s at %.0f", k ? "; " : "", v->name,
                                    F(mg, "%+.3f", v->margin_min), v->rpm_min);
         }
+        /* a variation that shows compliance where the baseline does not is named: by the rule it
+         * does not lift the finding, and the reader should not have to infer it from a count */
+        char lift[300] = "";
+        if (good->len && fd->compliance_baseline != RES_SHOWS_COMPLIANCE)
+            snprintf(lift, sizeof lift,
+                     " %s shows compliance; by the rule that does not lift the finding.",
+                     good->str);
         rpt_para(&B->R,
                  "<b>Sensitivity (%d variation%s, the worst case governs):</b> the baseline %s; "
-                 "%d variation%s %s not show compliance. Lowest margins: %s rev/min.",
+                 "%d variation%s %s not show compliance.%s Lowest margins: %s rev/min.",
                  fd->nsens, fd->nsens == 1 ? "" : "s",
                  fd->compliance_baseline == RES_SHOWS_COMPLIANCE ? "shows compliance"
                                                                  : "does not show compliance",
-                 bad, bad == 1 ? "" : "s", bad == 1 ? "does" : "do", g->str);
+                 bad, bad == 1 ? "" : "s", bad == 1 ? "does" : "do", lift, g->str);
         g_string_free(g, TRUE);
+        g_string_free(good, TRUE);
     } else {
         rpt_para(&B->R, "<b>Sensitivity:</b> the matrix declares no sensitivity study: the "
                         "finding rests on the nominal damping, stiffness, propeller load and gas "

@@ -465,16 +465,17 @@ static void test_keep_with_next(void **state)
 }
 
 /* A table whose last rows would stand alone on a page that a page break then closes (the
- * compliance matrix's last row on a page of its own) starts on a new page instead: for filler
- * of every length from 10 to 70 lines before a 14-row table and a page break, no page holds only a
- * table's tail in less than a quarter of it, and where the table moved the page it left is at
- * least half full; with a paragraph after the table instead of the break the table still splits
+ * compliance matrix's last row on a page of its own) starts on a new page instead, or for one
+ * longer than a page splits earlier: for filler of every length from 10 to 70 lines before a
+ * 14-row or a 70-row table and a page break, no page holds only a table's tail in less than a
+ * quarter of it, and where the short table moved the page it left is at least half full; with a paragraph after the table instead of the break the table still splits
  * (the rows that do not fit go on with what follows). */
 static void test_table_tail(void **state)
 {
     (void)state;
     int moved = 0, split_before_text = 0;
-    for (int nl = 10; nl <= 70; nl++) {
+    for (int nl = 10; nl <= 70; nl++)
+        for (int big = 0; big < 2; big++)
         for (int brk = 0; brk < 2; brk++) {
             doc *d = NULL;
             tv_err err = {0};
@@ -483,7 +484,7 @@ static void test_table_tail(void **state)
                 assert_int_equal(doc_paragraph(d, "Filler line of the test document.", DOC_LEFT,
                                                &err),
                                  0);
-            assert_int_equal(doc_table(d, survey_table(14), &err), 0);
+            assert_int_equal(doc_table(d, survey_table(big ? 70 : 14), &err), 0);
             if (brk) assert_int_equal(doc_page_break(d, &err), 0);
             assert_int_equal(doc_paragraph(d, "After the table.", DOC_LEFT, &err), 0);
             int pages = 0;
@@ -493,23 +494,22 @@ static void test_table_tail(void **state)
                 int over = 0, tail = 0, o1 = 0;
                 assert_int_equal(doc_page_fill(d, p, &fill, &over, &tail, &err), 0);
                 if (tail && fill < 0.25)
-                    print_error("%d filler lines, break %d: page %d holds a table's tail alone "
-                                "(%.0f %%)\n", nl, brk, p, 100 * fill);
+                    print_error("%d filler lines, %d rows, break %d: page %d holds a table's "
+                                "tail alone (%.0f %%)\n", nl, big ? 70 : 14, brk, p, 100 * fill);
                 assert_false(tail && fill < 0.25);
                 if (p == 1 && pages >= 2) {
                     int t2 = 0;
                     assert_int_equal(doc_page_fill(d, 2, &f1, &o1, &t2, &err), 0);
                     /* page 1 ended before the table although it had room for some rows */
-                    if (brk && over && fill < 0.85) {
+                    if (!big && brk && over && fill < 0.85) {
                         assert_true(fill >= 0.5);
                         moved++;
                     }
-                    if (!brk && t2 == 0 && over == 1 && fill > 0.85) split_before_text++;
+                    if (!big && !brk && t2 == 0 && over == 1 && fill > 0.85) split_before_text++;
                 }
             }
             doc_free(d);
         }
-    }
     assert_true(moved > 0);
     assert_true(split_before_text > 0);
 }
