@@ -3,7 +3,8 @@
  * modulus checked against the free-vibration solver, and a small survey (the smoke matrix with a
  * certification propeller and two variations) through the batch: each variation its own cached
  * case set with its findings in the manifest, none of it in the baseline's tally, restricted
- * ranges or rated points. */
+ * ranges or rated points; with two numerics cases (numerics.h), likewise apart, whose evidence
+ * the dossier's model settings show. */
 #include "tv_test.h"
 
 #include "freevib.h"
@@ -289,7 +290,10 @@ static double case_number(const char *dir, const char *id, const char *key)
 static void test_batch(void **state)
 {
     (void)state;
-    char *path = with_sens("run.yaml", SENS2);
+    /* with the numerical settings' evidence too: two cases counted apart like the study's */
+    char *path = with_sens("run.yaml", SENS2 "numerics:\n  rpm: [3000]\n  settings:\n"
+                                             "    - {samples_per_rev: 512}\n"
+                                             "    - {record_cycles: 4}\n");
     char *dir = g_build_filename(tmp, "store", NULL), *dir0 = g_build_filename(tmp, "store0", NULL);
     char *out = NULL, *err = NULL;
     /* the baseline does not show compliance (the smoke sweep fails at 5000 rev/min), exit 1 */
@@ -317,7 +321,7 @@ static void test_batch(void **state)
     assert_int_equal(json_integer_value(json_object_get(s, "fail")),
                      json_integer_value(json_object_get(s0, "fail")));
     assert_int_equal(json_integer_value(json_object_get(s, "total")),
-                     json_integer_value(json_object_get(s0, "total")) + 12);
+                     json_integer_value(json_object_get(s0, "total")) + 12 + 2);
     assert_true(json_equal(json_object_get(m, "restricted"), json_object_get(m0, "restricted")));
     json_t *f = json_object_get(m, "findings"), *f0 = json_object_get(m0, "findings");
     assert_true(json_equal(json_object_get(f, "rated_points"), json_object_get(f0, "rated_points")));
@@ -390,6 +394,11 @@ static void test_batch(void **state)
     char *text = tvt_pdf_text(pdf);
     assert_contains(text, "Rule: the worst case governs.");
     assert_contains(text, "Variation prop-x1.2");
+    /* the model settings' evidence, from the two numerics cases against the sweep's own */
+    assert_contains(text, "Numerical settings: the rule and the evidence.");
+    assert_contains(text, "samples per revolution 256 → 512");
+    assert_contains(text, "recorded 4π cycles 2 → 4");
+    assert_contains(text, "none: the survey's case p6-n3000");
     free(text);
     free(out), free(err), free(out0), free(err0);
     g_free(pdf), g_free(pdf0);

@@ -10,7 +10,8 @@
 # Run:   build/tvcert run cases/matrices/saito450-revB-survey.yaml     (→ out/saito450-revB-survey)
 #        the same cases as revision A's: 304 and 4 captures, then refinement and misfire cases
 #        (392 with revision A; the refinements follow each revision's own crossings), and the
-#        sensitivity study's 9 x 90 + its refinements (1386 in all, as revision A's).
+#        sensitivity study's 9 x 90 + its refinements and the 22 numerical settings' cases (1408
+#        in all, as revision A's).
 tvcert: matrix/1
 name: saito450-revB-survey
 description: >-

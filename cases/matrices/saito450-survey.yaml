@@ -9,8 +9,9 @@
 #
 # Run:   build/tvcert run cases/matrices/saito450-survey.yaml          (→ out/saito450-survey)
 #        304 cases (258 sweep, 3 throttle, 33 misfire, 4 transient, 6 extra) and 4 captures,
-#        and the sensitivity study's 9 x 90 below: 1114 (what tvcert check counts); then 44
-#        refinement cases (32 of them the variations') and 228 misfire cases: 1386 in all,
+#        the sensitivity study's 9 x 90 and the numerical settings' 22 below: 1136 (what tvcert
+#        check counts); then 44 refinement cases (32 of them the variations') and 228 misfire
+#        cases: 1408 in all,
 #        ~0.1 to 0.3 s of CPU each (measured 2026-12-16, when the run had 1142 cases: 142 s of
 #        CPU, 5 min 43 s wall with the two cores shared with other jobs, load 6 to 9; the 90 of
 #        prop-x0.5, added 2026-12-22: 0.2 to 0.3 s each).
