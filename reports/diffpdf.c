@@ -10,6 +10,8 @@
  * dpdf_build; the blocks are in diffpdf_blocks.c (tables and text) and diffpdf_figures.c. */
 #include "diffpdf_int.h"
 
+#include "numerics.h"
+
 #include "version.h"
 
 #include <stddef.h>
@@ -50,6 +52,22 @@ int dpdf_worst_of(const dif_side *s)
 int dpdf_is_sens(const dif_sidecase *c)
 {
     return c->spec.variation[0] != '\0';
+}
+
+int dpdf_nnum(const dif_result *r)
+{
+    int n = 0;
+    for (int i = 0; i < r->a.ncase; i++)
+        n += num_is_case(&r->a.cases[i].spec);
+    for (int i = 0; i < r->b.ncase; i++)
+        n += num_is_case(&r->b.cases[i].spec);
+    return n;
+}
+
+const char *dpdf_apart_words(const dif_result *r)
+{
+    return dpdf_nnum(r) ? "of the sensitivity variations and the numerical settings' evidence"
+                        : "of the sensitivity variations";
 }
 
 static const char *const SUPDIG[] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};

@@ -12,9 +12,10 @@ static char *side_text(const dbuilder *B, int k)
 {
     const dif_side *s = dpdf_side_of(B->r, k);
     return g_strdup_printf("%s — %s, revision %s (engine file %s); matrix %s (%s); %d cases (%d "
-                           "of the survey, %d of sensitivity variations); results of tvcert %s",
+                           "of the survey, %d %s); results of tvcert %s",
                            s->dir, s->engine_name, dpdf_rev_of(s), s->engine_path, s->matrix_name,
-                           s->matrix_path, s->ncase, s->nsurvey, s->nsens, s->tool_version);
+                           s->matrix_path, s->ncase, s->nsurvey, s->nsens, dpdf_apart_words(B->r),
+                           s->tool_version);
 }
 
 static void date_cell(time_t t, char *buf, size_t cap)
@@ -190,15 +191,20 @@ void dpdf_blk_verdict_summary(dbuilder *B)
     char *ea = g_markup_escape_text(ha, -1), *eb = g_markup_escape_text(hb, -1);
     /* the survey's cases and the sensitivity variations' apart: each column adds up */
     const int sens = r->a.nsens || r->b.nsens;
-    const char *heads[] = {"", ea, eb, "B − A", "Sensitivity\nA", "Sensitivity\nB", "B − A"};
+    const int nnum = dpdf_nnum(r);
+    const char *heads[] = {"", ea, eb, "B − A", nnum ? "Apart A" : "Sensitivity\nA",
+                           nnum ? "Apart B" : "Sensitivity\nB", "B − A"};
     const int wa = dpdf_worst_of(&r->a), wb = dpdf_worst_of(&r->b);
     const int dmg = (wa >= 0 && !strcmp(r->a.cases[wa].kind, "transient")) ||
                     (wb >= 0 && !strcmp(r->b.cases[wb].kind, "transient"));
     char tcap[400];
     snprintf(tcap, sizeof tcap, "%s%s",
-             sens ? "Verdicts and restricted speed ranges of A and B: the survey's cases, and "
-                    "apart the cases of the sensitivity variations"
-                  : "Verdicts and restricted speed ranges of A and B",
+             !sens ? "Verdicts and restricted speed ranges of A and B"
+             : nnum ? "Verdicts and restricted speed ranges of A and B: the survey's cases, and "
+                      "apart the cases of the sensitivity variations and of the numerical "
+                      "settings' evidence"
+                    : "Verdicts and restricted speed ranges of A and B: the survey's cases, and "
+                      "apart the cases of the sensitivity variations",
              dmg ? ". <sup>D</sup>: a transient, whose margin is the damage margin of the "
                    "transient criterion (passages allowed / passages − 1)"
                  : "");
@@ -271,7 +277,7 @@ void dpdf_blk_verdict_summary(dbuilder *B)
     rpt_table_done(R, t);
     if (!r->comparable) return;
     rpt_para(R,
-             "%d case%s matched by settings (%d of the survey, %d of the sensitivity variations); "
+             "%d case%s matched by settings (%d of the survey, %d %s); "
              "%d compared (a stress on at least one side), of which %d changed beyond tolerance "
              "and %d stayed within it; %d UNREACHABLE or failed to run in both (no stress to "
              "compare); %d only in A, %d only in B. Verdict changes: %d (%d PASS → FAIL, %d FAIL "
@@ -281,7 +287,7 @@ void dpdf_blk_verdict_summary(dbuilder *B)
              "vanished, %d moved. Critical speeds in the survey range: %d moved, %d appeared, %d "
              "vanished.",
              s->matched, s->matched == 1 ? "" : "s", s->matched - s->matched_sens, s->matched_sens,
-             s->compared, s->flagged, s->within, s->no_numbers, s->only_a, s->only_b,
+             dpdf_apart_words(r), s->compared, s->flagged, s->within, s->no_numbers, s->only_a, s->only_b,
              s->verdict_changes, s->pass_to_fail, s->fail_to_pass, s->other_verdict_changes,
              s->worse_fail, s->worse_fail == 1 ? "" : "s", s->worse_fail_stress,
              s->bands_appeared, s->bands_vanished, s->bands_moved, s->crit_moved,
@@ -496,7 +502,7 @@ void dpdf_blk_case_changes(dbuilder *B, const tpl_block *b)
                  without_numbers(c);
     }
     const char *which = op->set == DPDF_SET_SURVEY ? " of the survey"
-                        : op->set == DPDF_SET_SENS ? " of the sensitivity variations"
+                        : op->set == DPDF_SET_SENS ? (dpdf_nnum(r) ? " of the sensitivity variations and the numerical settings' evidence" : " of the sensitivity variations")
                                                    : "";
     if (want == 0 && blank == 0) {
         rpt_para(R, "%s%s.",

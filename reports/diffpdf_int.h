@@ -76,6 +76,10 @@ char *dpdf_num4(double v, char *buf, size_t n);
  * sign (−0.0004), since the verdict rests on the sign */
 char *dpdf_margin(double m, char *buf, size_t n);
 int dpdf_is_sens(const dif_sidecase *c);
+/* the numerics cases (numerics.h) of both sides, which the diff keeps apart from the survey with
+ * the sensitivity variations' (a variation name each), and the words for that set */
+int dpdf_nnum(const dif_result *r);
+const char *dpdf_apart_words(const dif_result *r);
 /* a recorded parameter value: a number in 4 figures (dpdf_num4) into buf, else v itself */
 const char *dpdf_param_value(const char *v, char *buf, size_t n);
 

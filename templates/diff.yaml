@@ -106,9 +106,10 @@ sections:
   - title: "Appendix: sensitivity variations that changed"
     page_break: true
     text: |
-      The cases of the sensitivity variations (the same speed sweep with one input varied) compared
-      like the survey's, most significant first; their verdicts are tallied apart from the
-      survey's.
+      The cases of the sensitivity variations (the same speed sweep with one input varied), and of
+      the numerical settings' evidence where the matrices have one (ids ending --num-…: one
+      numerical setting changed), compared like the survey's, most significant first; their
+      verdicts are tallied apart from the survey's.
     blocks:
       - case-changes: {rows: flagged, cases: sensitivity}
 
