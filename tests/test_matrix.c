@@ -228,6 +228,13 @@ static void test_survey_expansion(void **state)
     /* the sensitivity study: 9 variations x the 6 in propeller's 86 sweep speeds and the rig's 4
      * test speeds (the rated points are on the sweep), after the baseline's 304 cases */
     assert_int_equal(m->count[MX_SENS], 9 * 90);
+    /* every variation's rationale whole (longer than CRIT_SRC is cut, and the dossier shows it) */
+    for (int k = 0; k < m->sens.n; k++) {
+        if (strlen(m->sens.v[k].source) >= CRIT_SRC - 1)
+            print_error("variation %s: its source is cut at %d bytes\n", m->sens.v[k].name,
+                        CRIT_SRC - 1);
+        assert_true(strlen(m->sens.v[k].source) < CRIT_SRC - 1);
+    }
     assert_int_equal(m->ncase, 304 + 810 + 22);
     {
         int q = mx_find(m, "p6-n5850--num-spr1024");

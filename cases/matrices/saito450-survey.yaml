@@ -306,11 +306,9 @@ sensitivity:
       source: >-
         [derived] what if the blade-element model is right: for the 24 x 6 in geometry it gives
         0.46 of the table's torque at 4000 rev/min (0.700 against 1.519 N·m, the user guide's
-        blade-element table) and 0.48 at 5800 rev/min (from the same table's α1, α2); one factor
-        0.5 on the table (a lighter load needs less throttle at a given speed: 0.5 excites no
-        less than 0.46–0.48 would).  Judged at the declared rated speeds, like every variation;
-        with half the load full throttle would drive the 6 in propeller faster than take-off
-        (not run: the study's cases are target-speed cases)
+        blade-element table), 0.48 at 5800 rev/min; 0.5 excites no less (a lighter load needs less
+        throttle at a speed).  Judged at the declared ratings like every variation (with half the
+        load full throttle would exceed take-off speed: not run)
     - name: gas-x0.9
       gas_peak_rise_factor: 0.9
       source: >-
