@@ -3,11 +3,13 @@
  * modulus checked against the free-vibration solver, and a small survey (the smoke matrix with a
  * certification propeller and two variations) through the batch: each variation its own cached
  * case set with its findings in the manifest, none of it in the baseline's tally, restricted
- * ranges or rated points. */
+ * ranges or rated points; with two numerics cases (numerics.h), likewise apart, whose evidence
+ * the dossier's model settings show. */
 #include "tv_test.h"
 
 #include "freevib.h"
 #include "matrix.h"
+#include "numerics.h"
 #include "results.h"
 #include "sensitivity.h"
 
@@ -288,7 +290,10 @@ static double case_number(const char *dir, const char *id, const char *key)
 static void test_batch(void **state)
 {
     (void)state;
-    char *path = with_sens("run.yaml", SENS2);
+    /* with the numerical settings' evidence too: two cases counted apart like the study's */
+    char *path = with_sens("run.yaml", SENS2 "numerics:\n  rpm: [3000]\n  settings:\n"
+                                             "    - {samples_per_rev: 512}\n"
+                                             "    - {record_cycles: 4}\n");
     char *dir = g_build_filename(tmp, "store", NULL), *dir0 = g_build_filename(tmp, "store0", NULL);
     char *out = NULL, *err = NULL;
     /* the baseline does not show compliance (the smoke sweep fails at 5000 rev/min), exit 1 */
@@ -316,7 +321,7 @@ static void test_batch(void **state)
     assert_int_equal(json_integer_value(json_object_get(s, "fail")),
                      json_integer_value(json_object_get(s0, "fail")));
     assert_int_equal(json_integer_value(json_object_get(s, "total")),
-                     json_integer_value(json_object_get(s0, "total")) + 12);
+                     json_integer_value(json_object_get(s0, "total")) + 12 + 2);
     assert_true(json_equal(json_object_get(m, "restricted"), json_object_get(m0, "restricted")));
     json_t *f = json_object_get(m, "findings"), *f0 = json_object_get(m0, "findings");
     assert_true(json_equal(json_object_get(f, "rated_points"), json_object_get(f0, "rated_points")));
@@ -389,6 +394,11 @@ static void test_batch(void **state)
     char *text = tvt_pdf_text(pdf);
     assert_contains(text, "Rule: the worst case governs.");
     assert_contains(text, "Variation prop-x1.2");
+    /* the model settings' evidence, from the two numerics cases against the sweep's own */
+    assert_contains(text, "Numerical settings: the rule and the evidence.");
+    assert_contains(text, "samples per revolution 256 → 512");
+    assert_contains(text, "recorded 4π cycles 2 → 4");
+    assert_contains(text, "none: the survey's case p6-n3000");
     free(text);
     free(out), free(err), free(out0), free(err0);
     g_free(pdf), g_free(pdf0);
@@ -398,11 +408,53 @@ static void test_batch(void **state)
     free(path);
 }
 
+/* The numerical settings' evidence (numerics.h): its cases, one setting changed at a time at the
+ * certification propeller, named apart from the sensitivity study (the prefix is reserved), and
+ * its errors at file:line:column. */
+static void test_numerics(void **state)
+{
+    (void)state;
+    char *path = with_sens("num.yaml", "numerics:\n  rpm: [3000, 5000]\n  settings:\n"
+                                       "    - {samples_per_rev: 512}\n    - {model: full}\n"
+                                       "    - {rtol: 1.0e-9}\n");
+    mx_matrix *m = NULL;
+    tv_err err = {0};
+    assert_int_equal(mx_load(&m, path, &err), 0);
+    assert_int_equal(m->num.n, 3);
+    int a = mx_find(m, "p6-n3000--num-spr512"), b = mx_find(m, "p6-n5000-full--num-full"),
+        c = mx_find(m, "p6-n5000--num-rtol1e-09"), s0 = mx_find(m, "p6-n3000");
+    assert_true(a >= 0 && b >= 0 && c >= 0 && s0 >= 0);
+    assert_int_equal(m->cases[a].spec.samples_per_rev, 512);
+    assert_int_equal(m->cases[a].spec.record_cycles, m->cases[s0].spec.record_cycles);
+    assert_int_equal(m->cases[b].spec.model, SYS_FULL);
+    assert_close(m->cases[c].spec.rtol, 1e-9, 1e-12, 0);
+    assert_true(num_is_case(&m->cases[a].spec) && !num_is_case(&m->cases[s0].spec));
+    assert_string_not_equal(m->cases[a].hash, m->cases[s0].hash);
+    assert_string_equal(m->num.s[0].what, "samples per revolution 256 → 512");
+    mx_free(m);
+    free(path);
+    expect_error("num1.yaml", "numerics:\n  rpm: [3000]\n  settings:\n"
+                              "    - {samples_per_rev: 512, record_cycles: 4}\n",
+                 "{samples_per_rev: 512, record", "{",
+                 "numerics.settings[0]: give exactly one setting");
+    expect_error("num2.yaml", "numerics:\n  rpm: [3000]\n  settings:\n    - {record_cycles: 2}\n",
+                 "{record_cycles: 2}", "{",
+                 "numerics.settings[0]: equals the survey's own setting");
+    expect_error("num3.yaml", "numerics:\n  rpm: [3000]\n  settings:\n    - {rtol: 1.0e-9}\n"
+                              "    - {rtol: 1.0e-09}\n",
+                 "{rtol: 1.0e-09}", "{", "numerics.settings[1]: the same setting as the entry at");
+    expect_error("num4.yaml",
+                 "sensitivity:\n  variations:\n"
+                 "    - {name: num-z, zeta_fundamental: 0.01, source: x}\n",
+                 "num-z", "num-z", "sensitivity.variations[0].name: the prefix 'num-' is");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_parse),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_numerics),
         cmocka_unit_test(test_frequency_shift),
         cmocka_unit_test(test_batch),
     };

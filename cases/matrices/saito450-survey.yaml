@@ -9,11 +9,12 @@
 #
 # Run:   build/tvcert run cases/matrices/saito450-survey.yaml          (→ out/saito450-survey)
 #        304 cases (258 sweep, 3 throttle, 33 misfire, 4 transient, 6 extra) and 4 captures,
-#        then 12 refinement and 76 misfire cases: 392 (tvcert check counts the first 304 and the
-#        720 below); the sensitivity study below adds 8 x 90 + 32 refinement cases: 1144 in all,
-#        ~0.1 s of CPU each like the baseline's (measured 2026-12-16, when the run had 1142
-#        cases: 142 s of CPU, 5 min 43 s wall with the two cores shared with other jobs, load 6
-#        to 9).
+#        the sensitivity study's 9 x 90 and the numerical settings' 22 below: 1136 (what tvcert
+#        check counts); then 44 refinement cases (32 of them the variations') and 228 misfire
+#        cases: 1408 in all,
+#        ~0.1 to 0.3 s of CPU each (measured 2026-12-16, when the run had 1142 cases: 142 s of
+#        CPU, 5 min 43 s wall with the two cores shared with other jobs, load 6 to 9; the 90 of
+#        prop-x0.5, added 2026-12-22: 0.2 to 0.3 s each).
 #        Rerunning reuses every case whose content hash is unchanged (the captures are reprocessed
 #        every run, ~0.1 s each).  Elsewhere: mpirun -np N build/tvcert run ... --mpi, or --shard I/N for
 #        I = 1..N on any scheduler followed by one run without --shard (the merge).
@@ -48,9 +49,10 @@ model:
   # [MODEL.md, DESIGN.md §4] certification runs damp the ~900 Hz fundamental with 2 % of critical
   # (stiffness-proportional shaft damping); the paper's undamped model has no steady state
   zeta_fundamental: !assumption 0.02
-  # [derived from a convergence measurement, see the batch bench] 512 samples per revolution and
-  # 8 recorded cycles change the alternating shear by < 0.03 % against 1024 and 16 (the engine
-  # file's), at half the cost and a quarter of the trace size (1 MB per case)
+  # [derived from a convergence measurement: the numerics: section below reruns the governing
+  # cases with each setting halved and doubled, and the dossier's model settings show the result]
+  # 512 samples per revolution and 8 recorded cycles instead of the engine file's 1024 and 16: half
+  # the cost and a quarter of the trace size (1 MB per case)
   samples_per_rev: !derived 512
 record_cycles: !derived 8
 
@@ -299,6 +301,14 @@ sensitivity:
       propeller_load_factor: 1.2
       source: >-
         [assumption] the propeller table is assumed, not measured: +20 %
+    - name: prop-x0.5
+      propeller_load_factor: 0.5
+      source: >-
+        [derived] what if the blade-element model is right: for the 24 x 6 in geometry it gives
+        0.46 of the table's torque at 4000 rev/min (0.700 against 1.519 N·m, the user guide's
+        blade-element table), 0.48 at 5800 rev/min; 0.5 excites no less (a lighter load needs less
+        throttle at a speed).  Judged at the declared ratings like every variation (with half the
+        load full throttle would exceed take-off speed: not run)
     - name: gas-x0.9
       gas_peak_rise_factor: 0.9
       source: >-
@@ -309,6 +319,26 @@ sensitivity:
       gas_peak_rise_factor: 1.1
       source: >-
         [assumption] the combustion peak rise is assumed: +10 %
+
+# The numerical settings' evidence (pipeline/numerics.h): the certification propeller at maximum
+# continuous speed and at the speed of the survey's lowest margin, rerun with one setting changed
+# at a time, each halved (or loosened tenfold) and doubled (tightened tenfold) against the
+# survey's; the dossier's model-settings section tabulates what each change does to the
+# alternating shear and the margin, beside the rule the settings were chosen by.
+numerics:
+  rpm: [5500, 5850]
+  settings:
+    - {samples_per_rev: 256}
+    - {samples_per_rev: 1024}
+    - {record_cycles: 4}
+    - {record_cycles: 16}
+    - {rtol: 1.0e-7}
+    - {rtol: 1.0e-9}
+    - {elements_per_segment: 1}
+    - {elements_per_segment: 4}
+    - {modes: 0}
+    - {modes: 2}
+    - {model: full}
 
 cases:
   # [paper Sec. 4.1] the paper's reference case: 6 in pitch, 50 % throttle (~4050 rev/min, near the
