@@ -73,7 +73,8 @@ int cli_parse_misfire(const char *prog, const char *text, const struct engine2_d
 int cli_parse_load_fraction(const char *prog, const char *text, double *v);
 /* simulate for an engine/2 file (cli_linesim.c): model NULL, "rigid" or "full"; cycles, rtol 0:
  * the defaults; load NaN: not given; misfire NULL or a list; out NULL or the --out DIR */
-int cli_simulate_engine2(const char *prog, const char *path, double rpm, const char *model,
+int cli_simulate_engine2(const char *prog, const char *path, double rpm, double pitch,
+                         const char *model,
                          int cycles, double rtol, int json, double load, const char *misfire,
                          const char *out);
 /* misfire: NULL, or a comma-separated list of cylinder numbers ("3", "2,5"); load NaN: not given */

@@ -8,7 +8,7 @@
 #include <stdio.h>
 #include <string.h>
 
-int cli_simulate_engine2(const char *prog, const char *path, double rpm, const char *model,
+int cli_simulate_engine2(const char *prog, const char *path, double rpm, double pitch, const char *model,
                          int cycles, double rtol, int json, double load, const char *misfire,
                          const char *outdir)
 {
@@ -29,6 +29,7 @@ int cli_simulate_engine2(const char *prog, const char *path, double rpm, const c
     }
     linesim_spec_default(&sp, ed);
     sp.rpm = rpm;
+    sp.pitch_in = pitch;
     sp.load = load;
     sp.kind = model && !strcmp(model, "rigid") ? LINESYS_RIGID : LINESYS_FULL;
     if (cycles > 0) sp.run.record_cycles = cycles;

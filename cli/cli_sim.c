@@ -145,10 +145,12 @@ int cli_simulate(int argc, char **argv)
              "On a terminal a run longer than half a second shows its progress on stderr\n"
              "(simulated time, cycle, speed); never when stderr is a file or a pipe.\n"
              "Output: the text (or --json) on stdout; --out DIR writes files into DIR.\n"
-             "An engine/2 file (lumped shaft line, crank throws) takes --rpm N, --model\n"
-             "rigid|full (default full), --cycles, --rtol, --json, --out DIR, --misfire LIST\n"
+             "An engine/2 file (lumped shaft line, crank throws) takes --rpm N (with a\n"
+             "balance load; without one the speed is free, set by its loads), --pitch P\n"
+             "(with a propeller load), --model rigid|full (default full), --cycles, --rtol,\n"
+             "--json, --out DIR, --misfire LIST\n"
              "and --load-fraction L (required when its pressure is a grid of measured curves;\n"
-             "a single full-load curve takes none or 1): against the file's load: entry, per\n"
+             "a single full-load curve takes none or 1): against the file's loads, per\n"
              "element vibratory torque and each node's speed; --out writes DIR/result.json and\n"
              "DIR/trace.bin (each node's speed and each element's torque over the record).\n"
              "Exit status: 0 ok, 1 the case failed or is unreachable, 2 bad input.");
@@ -168,21 +170,19 @@ int cli_simulate(int argc, char **argv)
     if (cli_is_engine2(argv[1])) {
         /* a lumped shaft line: only --rpm, --model rigid|full, --cycles, --rtol, --json, --out,
          * --misfire and --load-fraction apply */
-        if (!isnan(pitch) || !isnan(throttle) || transient || modes >= 0 || !isnan(damping) ||
+        if (!isnan(throttle) || transient || modes >= 0 || !isnan(damping) ||
             duration > 0 || elements || method) {
-            fprintf(stderr, "%s: an engine/2 file takes only --rpm, --model rigid|full, --cycles, "
-                            "--rtol, --json, --out, --misfire and --load-fraction (it runs against "
-                            "its load: entry)\n",
+            fprintf(stderr, "%s: an engine/2 file takes only --rpm, --pitch, --model rigid|full, "
+                            "--cycles, --rtol, --json, --out, --misfire and --load-fraction (it runs "
+                            "against its loads)\n",
                     argv[0]);
-            goto done;
-        }
-        if (isnan(rpm)) {
-            fprintf(stderr, "%s: an engine/2 file needs --rpm N\n", argv[0]);
             goto done;
         }
         double lf;
         if (cli_parse_load_fraction(argv[0], load_s, &lf)) goto done;
-        rc = cli_simulate_engine2(argv[0], argv[1], rpm, model, cycles, rtol, json, lf, misfire_s, out);
+        /* --rpm with a balance load, none without one; --pitch with a propeller load (linesim.h) */
+        rc = cli_simulate_engine2(argv[0], argv[1], rpm, pitch, model, cycles, rtol, json, lf,
+                                  misfire_s, out);
         goto done;
     }
     if (load_s) {

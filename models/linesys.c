@@ -227,10 +227,90 @@ static int build_sides(linesys *s, tv_err *err)
     return 0;
 }
 
+static int ok_coef(double v) { return v >= 0 && isfinite(v); }
+
+double linesys_load_torque(const linesys_load *l, double w, int *out)
+{
+    switch (l->law) {
+    case LINESYS_LAW_PROPELLER: return l->a1 * w + l->a2 * w * fabs(w);
+    case LINESYS_LAW_QUADRATIC: return l->a2 * w * fabs(w);
+    case LINESYS_LAW_LINEAR: return l->a1 * w;
+    case LINESYS_LAW_CONSTANT: return l->q;
+    case LINESYS_LAW_TABLE: {
+        const int n = l->n;
+        if (w <= l->w[0] || w >= l->w[n - 1]) {
+            if ((w < l->w[0] || w > l->w[n - 1]) && out) *out = 1;
+            return w <= l->w[0] ? l->tq[0] : l->tq[n - 1];
+        }
+        int lo = 0, hi = n - 1; /* w[lo] <= w < w[hi] */
+        while (hi - lo > 1) {
+            int mid = (lo + hi) / 2;
+            if (l->w[mid] <= w) lo = mid;
+            else hi = mid;
+        }
+        const double t = (w - l->w[lo]) / (l->w[hi] - l->w[lo]);
+        return l->tq[lo] + t * (l->tq[hi] - l->tq[lo]);
+    }
+    }
+    return NAN;
+}
+
+double linesys_load_dtorque(const linesys_load *l, double w, int *out)
+{
+    switch (l->law) {
+    case LINESYS_LAW_PROPELLER: return l->a1 + 2 * l->a2 * fabs(w);
+    case LINESYS_LAW_QUADRATIC: return 2 * l->a2 * fabs(w);
+    case LINESYS_LAW_LINEAR: return l->a1;
+    case LINESYS_LAW_CONSTANT: return 0.0;
+    case LINESYS_LAW_TABLE: {
+        const int n = l->n;
+        if (w < l->w[0] || w > l->w[n - 1]) {
+            if (out) *out = 1;
+            return 0.0;
+        }
+        int lo = 0;
+        while (lo < n - 2 && l->w[lo + 1] <= w) lo++;
+        return (l->tq[lo + 1] - l->tq[lo]) / (l->w[lo + 1] - l->w[lo]);
+    }
+    }
+    return NAN;
+}
+
+static int check_loads(const linesys_spec *sp, tv_err *err)
+{
+    const line_model *lm = sp->line;
+    if (sp->nload < 0 || sp->nload > LINESYS_MAX_LOADS)
+        return tv_err_set(err, TV_EINPUT, "line model: %d loads (at most %d)", sp->nload,
+                          LINESYS_MAX_LOADS);
+    for (int k = 0; k < sp->nload; k++) {
+        const linesys_load *l = &sp->loads[k];
+        if (l->node < 0 || l->node >= lm->nnode)
+            return tv_err_set(err, TV_EINPUT, "line model: load %d on node %d, out of range", k + 1,
+                              l->node);
+        if (l->law < LINESYS_LAW_PROPELLER || l->law > LINESYS_LAW_TABLE)
+            return tv_err_set(err, TV_EINPUT, "line model: load %d: unknown law %d", k + 1, l->law);
+        if (!ok_coef(l->a1) || !ok_coef(l->a2) || !isfinite(l->q))
+            return tv_err_set(err, TV_EINPUT, "line model: load %d: coefficients must be finite >= 0 "
+                              "(got %g, %g; torque %g)", k + 1, l->a1, l->a2, l->q);
+        if (l->law == LINESYS_LAW_TABLE) {
+            if (l->n < 2 || !l->w || !l->tq)
+                return tv_err_set(err, TV_EINPUT, "line model: load %d: a table needs 2 points (got %d)",
+                                  k + 1, l->n);
+            for (int i = 0; i < l->n; i++)
+                if (!isfinite(l->w[i]) || !isfinite(l->tq[i]) || (i && !(l->w[i] > l->w[i - 1])))
+                    return tv_err_set(err, TV_EINPUT, "line model: load %d: table point %d (%g rad/s, "
+                                      "%g N m) not finite or not ascending", k + 1, i + 1, l->w[i],
+                                      l->tq[i]);
+        }
+    }
+    return 0;
+}
+
 int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
 {
     *out = NULL;
     const line_model *lm = sp->line;
+    if (check_loads(sp, err)) return TV_EINPUT;
     if (sp->nthrow < 0 || sp->nthrow > LINESYS_MAX_THROWS)
         return tv_err_set(err, TV_EINPUT, "line model: %d throws (at most %d)", sp->nthrow,
                           LINESYS_MAX_THROWS);
@@ -295,6 +375,19 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
                         lm->node[sp->load_node].name);
         goto cleanup;
     }
+    for (int k = 0; k < sp->nload; k++) {
+        const int nd = sp->loads[k].node;
+        if (node_cdof(s, nd) < 0) {
+            rc = tv_err_set(err, TV_EINPUT,
+                            "line model: load %d is on node '%s', which has no inertia (a torque at "
+                            "a massless node: give the node inertia)", k + 1, lm->node[nd].name);
+            goto cleanup;
+        }
+        s->loads[k] = sp->loads[k];
+        s->load_cdof[k] = node_cdof(s, nd);
+        s->load_rr[k] = lm->speed[nd];
+    }
+    s->nload = sp->nload;
     s->ny = sp->kind == LINESYS_RIGID ? 2 : 2 * n;
     s->nthrow = sp->nthrow;
     if (sp->nthrow) memcpy(s->thr, sp->thr, (size_t)sp->nthrow * sizeof s->thr[0]);
@@ -527,6 +620,13 @@ static void forces(linesys *s, const double *phi, const double *phid)
         const double Q = s->law == LINESYS_LOAD_QUADRATIC ? s->load_coef * w * fabs(w)
                                                           : s->load_coef * w;
         f[s->load_dof] -= s->load_r * Q;
+    }
+    for (int k = 0; k < s->nload; k++) {
+        const int d = s->load_cdof[k];
+        const double r = s->load_rr[k];
+        int o = 0;
+        f[d] -= r * linesys_load_torque(&s->loads[k], r * phid[d], &o);
+        s->load_out += o;
     }
 }
 

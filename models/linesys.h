@@ -18,7 +18,12 @@
  * of the vibration, not a mean drag c·ω̄ (the mean losses are in the measured pressure curve);
  * ω_g = 0 makes them true dampers to a fixed ground.
  * Load torque at one node, opposing its physical speed ω = r φ̇:  quadratic Q = a ω|ω| (a propeller),
- * linear Q = c ω (a dynamometer / a viscous brake); the coefficient is the caller's.
+ * linear Q = c ω (a dynamometer / a viscous brake); the coefficient is the caller's.  And any number
+ * of further loads (linesys_load, up to LINESYS_MAX_LOADS), each at its node, opposing ω = r φ̇ and
+ * referred by r (f_d −= r Q(r φ̇_d)): a propeller Q = α1 ω + α2 ω|ω| (prop.h), quadratic, linear,
+ * a constant torque Q = q (whatever the speed: an alternator's drag), or a torque-vs-speed table
+ * (linear between its points; outside it the nearest end's torque is used and s->load_out counted,
+ * for the caller to refuse the case: no extrapolation).
  *
  * M(φ)⁻¹ is applied by the Woodbury identity on the precomputed M₀⁻¹: with U the columns e_d of the
  * throw DOFs (rank = the number of DOFs that carry throws), D = diag ΔM_d, G = Uᵀ M₀⁻¹ U,
@@ -65,6 +70,30 @@ enum linesys_kind { LINESYS_RIGID = 0, LINESYS_FULL = 1 };
 enum linesys_law { LINESYS_LOAD_NONE = 0, LINESYS_LOAD_QUADRATIC, LINESYS_LOAD_LINEAR };
 
 #define LINESYS_MAX_THROWS 64
+#define LINESYS_MAX_LOADS 16
+
+/* One load torque law at a node (at the node's own speed ω, N·m, opposing it) */
+enum linesys_llaw {
+    LINESYS_LAW_PROPELLER = 1, /* a1 ω + a2 ω|ω| */
+    LINESYS_LAW_QUADRATIC,     /* a2 ω|ω| */
+    LINESYS_LAW_LINEAR,        /* a1 ω */
+    LINESYS_LAW_CONSTANT,      /* q (sign: opposing positive rotation) */
+    LINESYS_LAW_TABLE          /* q(ω) linear between (w[i], tq[i]), w ascending, rad/s */
+};
+typedef struct linesys_load {
+    int node;
+    enum linesys_llaw law;
+    double a1, a2, q;
+    int n;                        /* table points (>= 2) */
+    const double *w, *tq;         /* viewed: must outlive the model */
+} linesys_load;
+
+/* The law's torque at the node's own speed w (N·m, opposing); *out (may be NULL) set to 1 when a
+ * table is asked outside its speeds (then the nearest end's torque), else left alone */
+double linesys_load_torque(const linesys_load *l, double w, int *out);
+/* dQ/dω at w (N·m·s/rad): the linearised damping of the law at its node's own speed (a table: the
+ * slope of the segment holding w, the right one at a point; outside: 0 and *out set) */
+double linesys_load_dtorque(const linesys_load *l, double w, int *out);
 
 /* One throw on the line: its node, its cylinders (crank.h, prepared: their geometry, bank and
  * firing angles; ct.i_rot the constant part), and its reference inertia inside M₀ (kg·m², at the
@@ -101,6 +130,8 @@ typedef struct linesys_spec {
     int load_node;                /* node index of the load (law NONE: ignored) */
     enum linesys_law law;
     double load_coef;             /* a (N·m·s²/rad²) or c (N·m·s/rad) at the node's own speed */
+    int nload;                    /* further loads, 0 … LINESYS_MAX_LOADS */
+    const linesys_load *loads;    /* copied (a table's points viewed) */
 } linesys_spec;
 
 typedef struct linesys {
@@ -129,6 +160,11 @@ typedef struct linesys {
     double load_r;
     enum linesys_law law;
     double load_coef;
+    int nload;
+    linesys_load loads[LINESYS_MAX_LOADS];
+    int load_cdof[LINESYS_MAX_LOADS];
+    double load_rr[LINESYS_MAX_LOADS]; /* speed ratio of each load's node */
+    long load_out;      /* RHS evaluations with a table load outside its speeds */
     double *ext;        /* [n] constant referred external torques (linesys_set_torque) */
     double *C;          /* [n×n] condensed viscous + η K/ω_ref */
     double *cg;         /* [n] C 1: each DOF's damping to ground */
@@ -145,7 +181,8 @@ typedef struct linesys {
 } linesys;
 
 /* TV_EINPUT for a bad throw node, too many throws, a massless DOF, a non-positive-definite M₀,
- * a negative load coefficient, a bad pressure curve when gas is on; TV_ENOMEM. */
+ * a negative load coefficient, a further load at a bad or massless node or with a bad law
+ * (negative or non-finite coefficients, a table of fewer than 2 points or not ascending), a bad pressure curve when gas is on; TV_ENOMEM. */
 int linesys_new(linesys **out, const linesys_spec *spec, tv_err *err);
 void linesys_free(linesys *s);
 

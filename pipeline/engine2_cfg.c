@@ -24,6 +24,7 @@ void engine2_doc_free(engine2_doc *e)
     g_free(e->description);
     g_free(e->reference);
     e2_pressure_free(e);
+    e2_loads_free(e);
     json_decref(e->data);
     json_decref(e->sources);
     g_free(e);
@@ -372,22 +373,6 @@ static void load_sections(cfg_doc *d, cfg_node *root, engine2_doc *e)
     }
 }
 
-/* load?: {node, law: quadratic | linear} — the load torque law of a time-domain case (linesim.h) */
-static void load_load(cfg_doc *d, cfg_node *root, engine2_doc *e)
-{
-    static const char *const laws[] = {"quadratic", "linear", NULL};
-    e->load_law = E2_LOAD_NONE;
-    e->load_node = -1;
-    cfg_node *m = cfg_map_opt(d, root, "", "load");
-    if (!m) return;
-    int law = 0, i = e2_named_node(d, m, "load", "node", e);
-    if (!cfg_enum(d, m, "load", "law", laws, &law) && i >= 0) {
-        e->load_node = i;
-        e->load_law = law == 0 ? E2_LOAD_QUADRATIC : E2_LOAD_LINEAR;
-    }
-    cfg_finish_map(d, m, "load");
-}
-
 /* consistency that needs the whole file: the line, the throws' kinematics and inertia split */
 static void check_physics(cfg_doc *d, cfg_node *root, engine2_doc *e, const char *ref_name,
                           cfg_node *ref_node)
@@ -481,7 +466,7 @@ int engine2_doc_load(engine2_doc **out, const char *path, tv_err *err)
     }
     load_damping(d, root, e);
     load_sections(d, root, e);
-    load_load(d, root, e);
+    e2_load_loads(d, root, e);
     cfg_finish_map(d, root, "");
     sources = cfg_sources(d);
     if (cfg_error_count(d) == 0) check_physics(d, root, e, ref_name, ref_node);

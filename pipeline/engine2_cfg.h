@@ -108,7 +108,24 @@
  *                                                 torque a·ω² (a propeller) or c·ω (a brake) at the
  *                                                 node opposing its speed; the coefficient is set
  *                                                 per case so that the mean load balances the mean
- *                                                 gas torque at the case's speed (a dynamometer)
+ *                                                 gas torque at the case's speed (a dynamometer).
+ *                                                 Read as a `loads:` list of one balance entry
+ *                                                 (time domain only: harm2 leaves it out, as before)
+ *   loads?: [{name?, node, law, ...}]             load torque laws, each at its node, a torque Q(ω)
+ *                                                 at the node's OWN speed ω opposing it (the
+ *                                                 equations refer it by r: f −= r Q(r φ̇),
+ *                                                 pipeline/engine2_loads.c); not with load:
+ *     propeller  pitch_table: engine/1's [{pitch_in, a1_nm_s, a2_nm_s2}], Q = α1 ω + α2 ω² at the
+ *                case's pitch (simulate --pitch P; interpolated as engine/1, prop.h); the node's
+ *                inertia_kg_m2 is the propeller's (torque: blade-element is not taken yet: error)
+ *     quadratic  a_nm_s2_per_rad2: Q = a ω²        linear  c_nm_s_per_rad: Q = c ω
+ *     constant   torque_nm: Q = q at every speed (an alternator's drag, > 0 opposing rotation)
+ *     table      csv: `speed_rpm,torque_nm`, speeds strictly increasing, at least 2 rows, linear
+ *                between them; a speed outside the table is an error (no extrapolation)
+ *     balance    shape?: quadratic (default) | linear — today's dynamometer: its coefficient set
+ *                per case so that the mean loads balance the mean gas torque at the requested
+ *                speed; at most one.  Without a balance load the speed is free: the case is
+ *                (pitch, load fraction) and its speed where the mean torques balance (linesim.h)
  *
  * The throws' inertia: the node's inertia is the published mean of its throws; the loader splits
  * it into a constant part I_node − Σ ⟨I_var⟩ (the throws at that node: slider.h's exact m⟨s′²⟩
@@ -152,6 +169,7 @@
 #include "crank.h"
 #include "line.h"
 #include "slider.h"
+#include "prop.h"
 
 #include <jansson.h>
 
@@ -160,6 +178,24 @@
 
 #define E2_MAX_CYL 64
 #define E2_MAX_GRID 16     /* speeds, and loads, of a pressure grid */
+#define E2_MAX_LOADS 16
+
+enum e2_law { E2_LAW_PROPELLER = 1, E2_LAW_QUADRATIC, E2_LAW_LINEAR, E2_LAW_CONSTANT, E2_LAW_TABLE,
+              E2_LAW_BALANCE };
+
+/* One load torque law of the file (loads:, or load: as its one balance entry) */
+typedef struct e2_load {
+    char name[LINE_NAME];  /* name:, else "load N" */
+    int node;
+    int law;               /* e2_law */
+    int shape;             /* balance: E2_LOAD_QUADRATIC or E2_LOAD_LINEAR */
+    double coef;           /* quadratic a N·m·s²/rad², linear c N·m·s/rad, constant q N·m */
+    prop_table prop;       /* propeller */
+    int ntab;              /* table: points, speeds rad/s (node's own), torques N·m (owned) */
+    double *tab_w, *tab_q;
+    char *tab_path;
+    char tab_sha256[65];
+} e2_load;
 
 /* One pressure curve read from its CSV (a grid point's, or the single curve's copy in curve_*) */
 typedef struct e2_curve {
@@ -217,6 +253,10 @@ typedef struct engine2_doc {
     int nsec, sec[E2_MAX_ELEMS];        /* reported elements */
     int load_law;                       /* E2_LOAD_NONE (no load: entry), QUADRATIC, LINEAR */
     int load_node;                      /* −1 without a load: entry */
+    int nload;                          /* load torque laws (loads:, or load: as one balance) */
+    e2_load load[E2_MAX_LOADS];
+    int ibalance;                       /* the balance load's index, −1: none (the speed is free) */
+    int has_propeller;                  /* a propeller load: a case needs a pitch */
     line_damping damp;                  /* the damping model of the line (LINE_DAMP_NONE: none) */
 } engine2_doc;
 

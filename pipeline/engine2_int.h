@@ -23,6 +23,23 @@ void e2_check_throws(cfg_doc *d, cfg_node *root, engine2_doc *e, const line_mode
 
 /* pressure: the single curve or the grid, their CSV files (engine2_press.c); errors into d */
 void e2_load_pressure(cfg_doc *d, cfg_node *root, engine2_doc *e);
+/* a CSV's rows: x, y and where each row's two fields are (line, 1-based columns) */
+typedef struct csv2 {
+    int n;
+    double *x, *y;
+    int *line, *col0, *col1;
+} csv2;
+/* Read `h0,h1` then rows of two finite numbers, the first strictly increasing ('#' comments and
+ * blank lines skipped); every error at path:line:column (engine2_press.c; the load tables too) */
+int e2_read_csv2(const char *path, const char *h0, const char *h1, csv2 *c, tv_err *err);
+void e2_csv2_clear(csv2 *c);
+/* a CSV path relative to the engine file (g_free) */
+char *e2_resolve(const char *engine_path, const char *rel);
+
+/* loads: and load: (engine2_loads.c); errors into d; after the shaft line */
+void e2_load_loads(cfg_doc *d, cfg_node *root, engine2_doc *e);
+void e2_loads_free(engine2_doc *e);
+
 /* the pressure section's allocations (engine2_doc_free) */
 void e2_pressure_free(engine2_doc *e);
 

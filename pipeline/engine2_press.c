@@ -44,14 +44,7 @@ static int csv_fail(tv_err *err, const char *name, int line, size_t col, const c
     return tv_err_set(err, TV_EINPUT, "%s:%d:%zu: %s (got %s)", name, line, col + 1, what, got);
 }
 
-/* a CSV's rows: x, y and where each row's two fields are (line, 1-based columns) */
-typedef struct csv2 {
-    int n;
-    double *x, *y;
-    int *line, *col0, *col1;
-} csv2;
-
-static void csv2_clear(csv2 *c)
+void e2_csv2_clear(csv2 *c)
 {
     g_free(c->x);
     g_free(c->y);
@@ -61,9 +54,7 @@ static void csv2_clear(csv2 *c)
     memset(c, 0, sizeof *c);
 }
 
-/* Read `h0,h1` then rows of two finite numbers, the first strictly increasing ('#' comments and
- * blank lines skipped); every error at path:line:column */
-static int read_csv2(const char *path, const char *h0, const char *h1, csv2 *c, tv_err *err)
+int e2_read_csv2(const char *path, const char *h0, const char *h1, csv2 *c, tv_err *err)
 {
     memset(c, 0, sizeof *c);
     gchar *text = NULL;
@@ -145,11 +136,11 @@ static int read_csv2(const char *path, const char *h0, const char *h1, csv2 *c, 
     if (!rc && !header)
         rc = tv_err_set(err, TV_EINPUT, "%s:1:1: empty file (expected the header %s,%s)", path, h0, h1);
     g_free(text);
-    if (rc) csv2_clear(c);
+    if (rc) e2_csv2_clear(c);
     return rc;
 }
 
-static char *resolve(const char *engine_path, const char *rel)
+char *e2_resolve(const char *engine_path, const char *rel)
 {
     if (g_path_is_absolute(rel)) return g_strdup(rel);
     gchar *dir = g_path_get_dirname(engine_path);
@@ -169,10 +160,10 @@ static int read_curve(cfg_doc *d, const cfg_node *map, const char *kp, const cha
     cfg_join(path, sizeof path, kp, key);
     if (cfg_string(d, map, kp, key, &rel)) return -1;
     const cfg_node *at = cfg_get(d, (cfg_node *)map, key);
-    cv->path = resolve(e->path, rel);
+    cv->path = e2_resolve(e->path, rel);
     csv2 c;
     tv_err ce = {0};
-    if (read_csv2(cv->path, "crank_angle_deg", "pressure_mpa", &c, &ce)) {
+    if (e2_read_csv2(cv->path, "crank_angle_deg", "pressure_mpa", &c, &ce)) {
         cfg_errorf(d, at, path, "%s", ce.msg);
         return -1;
     }
@@ -218,7 +209,7 @@ static int read_curve(cfg_doc *d, const cfg_node *map, const char *kp, const cha
             cv->p[i] *= 1e6;
         }
     }
-    csv2_clear(&c);
+    e2_csv2_clear(&c);
     return bad ? -1 : 0;
 }
 
@@ -241,8 +232,8 @@ static void load_single(cfg_doc *d, cfg_node *pr, engine2_doc *e)
     cfg_node *at = cfg_get(d, pr, "peak_pressure");
     tv_err ce = {0};
     csv2 c;
-    e->peak_path = resolve(e->path, pk);
-    if (read_csv2(e->peak_path, "speed_rpm", "peak_pressure_mpa", &c, &ce)) {
+    e->peak_path = e2_resolve(e->path, pk);
+    if (e2_read_csv2(e->peak_path, "speed_rpm", "peak_pressure_mpa", &c, &ce)) {
         cfg_errorf(d, at, "pressure.peak_pressure", "%s", ce.msg);
         return;
     }
@@ -262,7 +253,7 @@ static void load_single(cfg_doc *d, cfg_node *pr, engine2_doc *e)
     e->peak_rpm = c.x;
     e->peak_p = c.y;
     c.x = c.y = NULL;
-    csv2_clear(&c);
+    e2_csv2_clear(&c);
 }
 
 /* insert v into the sorted set xs[*n] (exact equality is the same value); −1 when full */

@@ -646,6 +646,37 @@ cleanup:
     g_free(om);
 }
 
+/* pitch_table of map pr at key path P: α1, α2 per pitch, ascending */
+void eng_load_pitch_table(cfg_doc *d, cfg_node *pr, const char *P, prop_table *t)
+{
+    char TP[96];
+    cfg_join(TP, sizeof TP, P, "pitch_table");
+    cfg_node *tab = cfg_seq(d, pr, P, "pitch_table", 1);
+    int n = cfg_seq_len(tab);
+    if (n > PROP_MAX_PITCH) {
+        cfg_errorf(d, tab, TP, "at most %d pitches (got %d)", PROP_MAX_PITCH, n);
+        n = PROP_MAX_PITCH;
+    }
+    t->n = n;
+    for (int i = 0; i < n; i++) {
+        char sp[128];
+        cfg_index(sp, sizeof sp, TP, i);
+        cfg_node *row = cfg_seq_at(d, tab, i);
+        if (!cfg_is_map(row)) {
+            cfg_errorf(d, row, sp, "must be a mapping {pitch_in, a1_nm_s, a2_nm_s2}");
+            continue;
+        }
+        if (!cfg_limit_key(d, row, sp, "pitch_in", LIM_PITCH, 1, &t->pitch_in[i]) && i > 0 &&
+            !(t->pitch_in[i] > t->pitch_in[i - 1]))
+            cfg_errorf(d, cfg_get(d, row, "pitch_in"), sp,
+                       "pitches must be listed in ascending order (%g after %g in)",
+                       t->pitch_in[i], t->pitch_in[i - 1]);
+        cfg_double(d, row, sp, "a1_nm_s", 0, 1e3, "N m s/rad", &t->a1[i]);
+        cfg_double_gt(d, row, sp, "a2_nm_s2", 0, 1e3, "N m s^2/rad^2", &t->a2[i]);
+        cfg_finish_map(d, row, sp);
+    }
+}
+
 static void load_propeller(cfg_doc *d, cfg_node *root, engine_doc *ed)
 {
     tv_engine *p = &ed->eng;
@@ -672,30 +703,7 @@ static void load_propeller(cfg_doc *d, cfg_node *root, engine_doc *ed)
     if (be)
         cfg_errorf(d, be, "propeller.blade_element",
                    "only with torque: blade-element (this file takes its torque from pitch_table)");
-    cfg_node *tab = cfg_seq(d, pr, P, "pitch_table", 1);
-    int n = cfg_seq_len(tab);
-    if (n > PROP_MAX_PITCH) {
-        cfg_errorf(d, tab, "propeller.pitch_table", "at most %d pitches (got %d)", PROP_MAX_PITCH, n);
-        n = PROP_MAX_PITCH;
-    }
-    p->prop.n = n;
-    for (int i = 0; i < n; i++) {
-        char sp[64];
-        cfg_index(sp, sizeof sp, "propeller.pitch_table", i);
-        cfg_node *row = cfg_seq_at(d, tab, i);
-        if (!cfg_is_map(row)) {
-            cfg_errorf(d, row, sp, "must be a mapping {pitch_in, a1_nm_s, a2_nm_s2}");
-            continue;
-        }
-        if (!cfg_limit_key(d, row, sp, "pitch_in", LIM_PITCH, 1, &p->prop.pitch_in[i]) && i > 0 &&
-            !(p->prop.pitch_in[i] > p->prop.pitch_in[i - 1]))
-            cfg_errorf(d, cfg_get(d, row, "pitch_in"), sp,
-                       "pitches must be listed in ascending order (%g after %g in)",
-                       p->prop.pitch_in[i], p->prop.pitch_in[i - 1]);
-        cfg_double(d, row, sp, "a1_nm_s", 0, 1e3, "N m s/rad", &p->prop.a1[i]);
-        cfg_double_gt(d, row, sp, "a2_nm_s2", 0, 1e3, "N m s^2/rad^2", &p->prop.a2[i]);
-        cfg_finish_map(d, row, sp);
-    }
+    eng_load_pitch_table(d, pr, P, &p->prop);
     cfg_finish_map(d, pr, P);
 }
 

@@ -16,6 +16,9 @@ void eng_load_gas_law(cfg_doc *d, cfg_node *g, const char *P, tv_engine *p);
 /* the stepped crankshaft of map c (shear modulus, density, elements per segment, segments); the
  * caller finishes c */
 void eng_load_crankshaft(cfg_doc *d, cfg_node *c, const char *P, engine_doc *ed);
+/* pitch_table of map pr at key path P (engine/1's propeller, engine/2's propeller loads): α1, α2
+ * per pitch, ascending */
+void eng_load_pitch_table(cfg_doc *d, cfg_node *pr, const char *P, prop_table *t);
 /* the blade-element propeller solution (the file valid so far) */
 void eng_solve_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed);
 

@@ -21,10 +21,24 @@
  *     (quadratic; linear: c·(r n)·r = Q̄_gas), as a dynamometer holds a speed.  The steady mean speed
  *     differs from n by the speed fluctuation's effect on the mean load (a·ω² averages above a·ω̄²);
  *     the result states the mean speed reached;
+ *   - the file's other loads (`loads:`, engine2_cfg.h): each at its node, opposing the node's own
+ *     speed and referred by r (linesys.h); a propeller's α1, α2 at the case's pitch (prop.h:
+ *     interpolated between the table's pitches, none outside it).  With a balance load they are
+ *     part of the mean load it completes: its coefficient balances Q̄_gas − Σ r Q(r n) at n (none
+ *     left: TV_EUNREACHABLE).  Without one the speed is free: the case is (pitch, load fraction)
+ *     and its speed n* the root of Q̄_gas(n) = Σ r Q(r n) over the pressure data's speeds
+ *     (bisection to 1e-9 rev/min; the gas torque at each n from the pressure at n); no root
+ *     inside them: TV_EUNREACHABLE naming both ends' torques.  The pressure and ω_g are then taken
+ *     at n*, and the rigid orbit searched from it: the speed reached (the result's mean speed)
+ *     differs from n* only by the speed fluctuation's effect on the mean loads.  A table load
+ *     whose node leaves the table's speeds during the run: TV_EUNREACHABLE (no extrapolation);
  *   - the record: whole cycles of the reference (crankshaft) node's angle at steady state.
  * constant_inertia (the comparison with harm2): M at the throws' mean inertia, the reciprocating
  * inertia torque kept as a forcing — the linear model that `harmonic` solves.
- * Errors: TV_EINPUT (no `load:` entry, speed outside the peak-pressure table, a damper or the load
+ * Each load's result (linesim_load_out) is at its own node's speed: the time mean of Q(ω(t)) over
+ * the record, and r times it referred.
+ * Errors: TV_EINPUT (no load at all, a propeller without a pitch or one outside its table, --rpm
+ * without a balance load or none with one, speed outside the peak-pressure table, a damper or the load
  * at a massless node),
  * TV_EUNREACHABLE, TV_ECONVERGE, TV_ESOLVER, TV_ENOMEM. */
 #ifndef TV_LINESIM_H
@@ -39,7 +53,9 @@
 #include <stdio.h>
 
 typedef struct linesim_spec {
-    double rpm;             /* requested mean speed of the reference node, rev/min */
+    double rpm;             /* requested mean speed of the reference node, rev/min (a file with a
+                               balance load); NaN: the speed is free (a file without one) */
+    double pitch_in;        /* propeller pitch, inches (a file with a propeller load); NaN: none */
     enum linesys_kind kind; /* RIGID or FULL */
     int const_inertia;      /* 1: M at the mean throw inertia (harm2's linear model) */
     double omega_ref;       /* rad/s for the loss factor; <= 0: the fundamental */
@@ -65,8 +81,35 @@ typedef struct linesim_model {
     double q_gas_mean;          /* mean gas torque at the reference speed, N·m (referred) */
     double q_ground_mean;       /* mean torque of the ground dampers at n, N·m (referred) */
     double load_coef;           /* the balancing coefficient (quadratic N·m·s², linear N·m·s) */
-    int load_node, load_law;
+    int load_node, load_law;    /* the balance load's (−1, E2_LOAD_NONE: none, the speed is free) */
+    double rpm;                 /* the case's speed: the requested one, or the free speed where
+                                   the mean torques balance (the pressure and ω_g are taken there) */
+    int nload;                  /* the file's other loads, in the linesys form (file order) */
+    linesys_load loads[E2_MAX_LOADS];
+    int load_file[E2_MAX_LOADS];/* each one's index in e->load */
+    double a1[E2_MAX_LOADS], a2[E2_MAX_LOADS]; /* a propeller's α1, α2 at the case's pitch */
 } linesim_model;
+
+/* The mean gas torque (referred, N·m; the firing cylinders', a misfiring one's motoring curve when
+ * the file has one) at rpm and load fraction (NaN: none) */
+int linesim_mean_gas(const engine2_doc *e, const line_model *lm, double rpm, double load,
+                     const unsigned char *fires, double *q, tv_err *err);
+/* Σ r Q(r ω) of the model's loads (not the balance) at uniform referred speed w (rad/s); *out set
+ * when a table is asked outside its speeds */
+double linesim_loads_mean(const linesim_model *m, double w, int *out);
+
+/* One load's result, at its node's own speed */
+typedef struct linesim_load_out {
+    char name[LINE_NAME], node[LINE_NAME];
+    int law;                 /* e2_law */
+    double r;                /* the node's speed ratio to the reference node */
+    double a1, a2, q;        /* the law's coefficients as used (propeller at the pitch; balance:
+                                a2 quadratic / a1 linear as set) */
+    double speed_rpm;        /* the node's mean speed over the record, rev/min (own speed) */
+    double torque_nm;        /* time mean of Q(ω_node(t)) over the record, N·m at its own speed */
+    double referred_nm;      /* r · torque_nm: at the reference node's speed */
+    double power_kw;         /* time mean of Q ω, kW */
+} linesim_load_out;
 
 /* Build the case's models (gas on, inertia torque on, viscous on); m must stay where it is (its
  * throws point to m->motoring) */
@@ -86,6 +129,10 @@ typedef struct linesim_out {
     double f1_hz, omega_ref, p_peak, q_gas_mean, q_ground_mean, load_coef;
     char load_node[LINE_NAME];
     int load_law, dof;
+    int balance;                   /* 1: a balance load held the requested speed; 0: free speed */
+    double rpm_case;               /* the speed the case's pressure is taken at (linesim_model.rpm) */
+    int nload;                     /* every load of the file, the balance included */
+    linesim_load_out load[E2_MAX_LOADS];
     int pgrid;                     /* the pressure: 0 the single curve scaled, 1 the grid */
     int motoring;                  /* 1: a misfiring cylinder's pressure is the motoring curve */
     linerun_result res;

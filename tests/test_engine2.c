@@ -275,7 +275,7 @@ static void test_other_verbs(void **state)
     free(out);
     free(er);
     assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", REF, "--pitch", "6", "--rpm", "2000", NULL), 2);
-    assert_contains(er, "an engine/2 file takes only --rpm");
+    assert_contains(er, "--pitch is for a file with a propeller load");
     free(out);
     free(er);
     assert_int_equal(tvt_run_tvcert(&out, &er, "run", REF, NULL), 2);

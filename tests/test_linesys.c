@@ -314,7 +314,7 @@ static void test_cli(void **state)
     char *out = NULL, *er = NULL;
     assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", REF, "--rpm", "1700", "--model", "rigid", NULL), 0);
     assert_contains(out, "eta k / w_ref");
-    assert_contains(out, "quadratic at flywheel");
+    assert_contains(out, "quadratic balance at flywheel");
     assert_contains(out, "rigid model: what each element transmits");
     free(out);
     free(er);
@@ -360,7 +360,7 @@ static void test_load_entry(void **state)
     free(out), free(er);
     char *none = tvt_variant(REF, tmp, "none.yaml", "load: !assumption {node: flywheel, law: quadratic}", "");
     assert_int_equal(tvt_run_tvcert(&out, &er, "simulate", none, "--rpm", "2000", NULL), 2);
-    assert_contains(er, "no load: entry");
+    assert_contains(er, "no load: or loads: entry");
     free(out), free(er);
     /* harmonic does not need it */
     assert_int_equal(tvt_run_tvcert(&out, &er, "harmonic", none, "--rpm", "2000:2000:25", NULL), 0);

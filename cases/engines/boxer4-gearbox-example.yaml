@@ -11,7 +11,9 @@
 # (inline6-diesel/pressure-curve.csv, Mendes et al. 2008) and scaled at each speed to the
 # illustrative table boxer4-gearbox-example/peak-pressure.csv.
 # Units are in the key names; angles are crank angles in the direction of rotation.  The
-# propeller is an inertia node only (no propeller torque law in engine/2 yet).
+# propeller is an inertia node with a torque law (loads: below, an illustrative pitch table at
+# propeller speed): `tvcert simulate FILE --pitch 66` runs at the free speed where the engine's
+# mean torque equals the propeller's, referred through the gear.
 tvcert: engine/2
 name: Flat four with reduction gearbox (illustrative example)
 revision: example
@@ -93,9 +95,22 @@ excitation:
   samples_per_cycle: !assumption 4096
 
 damping:
-  # [illustrative] the propeller's aerodynamic damping to ground (at propeller speed) and the
-  # shafts' material damping
-  absolute:
-    - !assumption {node: propeller, c_nm_s_per_rad: 4.0}
+  # [illustrative] the shafts' material damping (the propeller's aerodynamic damping is its torque
+  # law's dQ/dw, loads: below: the harmonic analysis linearises it at the mean speed, the time
+  # domain has the law itself)
   relative:
     - !assumption {elements: [alternator - throw 1, throw 1 - throw 2, throw 2 - throw 3, throw 3 - throw 4, throw 4 - drive gear, propeller shaft], loss_factor: 0.03}
+
+# [illustrative] the propeller's torque at its own speed w (rad/s), Q = a1 w + a2 w^2 per pitch
+# setting (engine/1's pitch_table: Eq. 10 of the Saito paper's form), of the magnitude that absorbs
+# the example engine's ~75 N m (crank) at ~5000-5300 rev/min through the 2.43:1 gear: about
+# 180 N m at 2100 rev/min of the propeller.  Not a real propeller's: do not certify with it.
+loads:
+  - !assumption
+    name: propeller
+    node: propeller
+    law: propeller
+    pitch_table:
+      - {pitch_in: 60, a1_nm_s: 0.040, a2_nm_s2: 0.0029}
+      - {pitch_in: 66, a1_nm_s: 0.050, a2_nm_s2: 0.0034}
+      - {pitch_in: 72, a1_nm_s: 0.060, a2_nm_s2: 0.0039}
