@@ -80,7 +80,7 @@ int cli_simulate_engine2(const char *prog, const char *path, double rpm, double 
 /* misfire: NULL, or a comma-separated list of cylinder numbers ("3", "2,5"); load NaN: not given */
 int cli_harmonic_engine2(const char *prog, const char *path, double from, double to, double step,
                          double max_order, int json, const char *csv, const char *misfire,
-                         double load);
+                         double load, double pitch);
 int cli_check_matrix(const char *prog, const char *path);
 /* `tvcert report RESULT.harmonic.json` (cli_harm2pdf.c): the analysis document of an engine/2
  * harmonic result; engine NULL: the result's name with .yaml; out required */

@@ -96,8 +96,9 @@ int cli_harmonic(int argc, char **argv)
         "0..1; errors as FILE:line:column) interpolated linearly at each speed; a speed of\n"
         "the sweep outside the table is refused.\n"
         "An engine/2 file (lumped shaft line, crank throws) takes only --rpm, --orders,\n"
-        "--json, --csv, --misfire and --load-fraction: the vibratory torque in every shaft\n"
-        "element; --misfire 2,5 leaves those cylinders' gas torque out (their inertia torque\n"
+        "--json, --csv, --misfire, --load-fraction and --pitch P (with a propeller load: its\n"
+        "loads' dQ/dw at each mean speed are dampers to ground): the vibratory torque in every\n"
+        "shaft element; --misfire 2,5 leaves those cylinders' gas torque out (their inertia torque\n"
         "stays); --load-fraction L (required when its pressure is a grid of measured curves,\n"
         "1 or none for a single full-load curve) at every speed of the sweep.\n"
         "Exit status: 0 ok, 1 a speed could not be solved, 2 bad input.");
@@ -116,12 +117,12 @@ int cli_harmonic(int argc, char **argv)
         goto done;
     }
     if (cli_is_engine2(argv[1])) {
-        /* a lumped shaft line at full load: no propeller, throttle or finite-element model */
-        if (!isnan(pitch) || !isnan(throttle) || balance || load || model || modes >= 0 ||
+        /* a lumped shaft line: no throttle or finite-element model; --pitch for a propeller load */
+        if (!isnan(throttle) || balance || load || model || modes >= 0 ||
             !isnan(damping) || elements || constant) {
             fprintf(stderr, "%s: an engine/2 file takes only --rpm, --orders, --json, --csv, "
-                            "--misfire and --load-fraction (no propeller; its damping is in the "
-                            "file)\n", argv[0]);
+                            "--misfire, --load-fraction and --pitch (with a propeller load; its "
+                            "damping is in the file)\n", argv[0]);
             goto done;
         }
         if (!range) {
@@ -136,7 +137,7 @@ int cli_harmonic(int argc, char **argv)
         double lf;
         if (cli_parse_load_fraction(argv[0], load_s, &lf)) goto done;
         rc = cli_harmonic_engine2(argv[0], argv[1], hs.rpm_from, hs.rpm_to, hs.rpm_step,
-                                  isnan(orders) ? 0 : orders, json, csv, misfire, lf);
+                                  isnan(orders) ? 0 : orders, json, csv, misfire, lf, pitch);
         goto done;
     }
     if (load_s) {

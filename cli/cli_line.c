@@ -100,7 +100,7 @@ int cli_parse_load_fraction(const char *prog, const char *text, double *v)
 
 int cli_harmonic_engine2(const char *prog, const char *path, double from, double to, double step,
                          double max_order, int json, const char *csv, const char *misfire,
-                         double load_fraction)
+                         double load_fraction, double pitch)
 {
     engine2_doc *ed = NULL;
     int rc = load(prog, path, &ed);
@@ -108,7 +108,8 @@ int cli_harmonic_engine2(const char *prog, const char *path, double from, double
     tv_err err = {0};
     harm2_out out = {0};
     harm2_spec hs = {.rpm_from = from, .rpm_to = to, .rpm_step = step, .max_order = max_order,
-                     .load_given = !isnan(load_fraction), .load = load_fraction};
+                     .load_given = !isnan(load_fraction), .load = load_fraction,
+                     .pitch_given = !isnan(pitch), .pitch_in = pitch};
     if (misfire && cli_parse_misfire(prog, misfire, ed, &hs.nmisfire, hs.misfire)) {
         engine2_doc_free(ed);
         return 2;

@@ -257,6 +257,7 @@ typedef struct engine2_doc {
     e2_load load[E2_MAX_LOADS];
     int ibalance;                       /* the balance load's index, −1: none (the speed is free) */
     int has_propeller;                  /* a propeller load: a case needs a pitch */
+    int load_legacy;                    /* 1: the file's load: (time domain only, harm2 ignores it) */
     line_damping damp;                  /* the damping model of the line (LINE_DAMP_NONE: none) */
 } engine2_doc;
 

@@ -132,6 +132,8 @@ void e2_load_loads(cfg_doc *d, cfg_node *root, engine2_doc *e)
     e->load_node = -1;
     e->ibalance = -1;
     e->nload = 0;
+    e->load_legacy = 0;
+    e->has_propeller = 0;
     cfg_node *one = cfg_get(d, root, "load"), *list = cfg_get(d, root, "loads");
     if (one && list) {
         cfg_errorf(d, one, "load", "give load: (one balancing load) or loads: (a list), not both");
@@ -150,6 +152,7 @@ void e2_load_loads(cfg_doc *d, cfg_node *root, engine2_doc *e)
             l->shape = law == 0 ? E2_LOAD_QUADRATIC : E2_LOAD_LINEAR;
             e->nload = 1;
             e->ibalance = 0;
+            e->load_legacy = 1;
         }
         cfg_finish_map(d, m, "load");
     } else if (list) {

@@ -2,6 +2,8 @@
 #include "harm2.h"
 
 #include "engine2_damp.h"
+#include "linesys.h"
+#include "prop.h"
 #include "harmonic.h"
 
 #include "base.h"
@@ -33,6 +35,13 @@ typedef struct ctx {
     unsigned char fires[E2_MAX_CYL]; /* 0: the cylinder misfires (no gas torque) */
     double *F, *x;       /* [2n] */
     int *m;              /* harmonics 1..nh */
+    int nload;           /* the loads (loads:, not load:) in linesys form; the balance one's law
+                            set per speed */
+    linesys_load ll[E2_MAX_LOADS];
+    int lfile[E2_MAX_LOADS];
+    double *Cs;          /* [n×n] C + the loads' dampers at c_rpm */
+    double c_rpm;
+    double cl[E2_MAX_LOADS]; /* each load's dQ/dω at c_rpm (own speed) */
 } ctx;
 
 static void ctx_free(ctx *c)
@@ -44,6 +53,7 @@ static void ctx_free(ctx *c)
     g_free(c->F);
     g_free(c->x);
     g_free(c->m);
+    g_free(c->Cs);
 }
 
 static int ctx_init(ctx *c, const engine2_doc *e, const harm2_spec *hs, double max_order, tv_err *err)
@@ -67,6 +77,39 @@ static int ctx_init(ctx *c, const engine2_doc *e, const harm2_spec *hs, double m
     c->x = g_new(double, 2 * n);
     c->m = g_new(int, c->nh);
     for (int k = 0; k < c->nh; k++) c->m[k] = k + 1;
+    c->c_rpm = NAN;
+    if (!e->load_legacy && e->nload) {
+        if (e->has_propeller && !hs->pitch_given)
+            return tv_err_set(err, TV_EINPUT, "%s: a propeller load needs the case's pitch for its "
+                              "damping: give --pitch P", e->path);
+        c->Cs = g_new(double, (size_t)n * (size_t)n);
+        c->sys.C = c->Cs;
+        for (int k = 0; k < e->nload; k++) {
+            const e2_load *l = &e->load[k];
+            linesys_load *x = &c->ll[c->nload];
+            *x = (linesys_load){.node = l->node};
+            switch (l->law) {
+            case E2_LAW_PROPELLER:
+                x->law = LINESYS_LAW_PROPELLER;
+                if ((rc = prop_coeffs(&l->prop, hs->pitch_in, &x->a1, &x->a2, err))) {
+                    tv_err_prefix(err, "%s: %s: ", e->path, l->name);
+                    return rc;
+                }
+                break;
+            case E2_LAW_QUADRATIC: x->law = LINESYS_LAW_QUADRATIC, x->a2 = l->coef; break;
+            case E2_LAW_LINEAR: x->law = LINESYS_LAW_LINEAR, x->a1 = l->coef; break;
+            case E2_LAW_CONSTANT: x->law = LINESYS_LAW_CONSTANT, x->q = l->coef; break;
+            case E2_LAW_TABLE: x->law = LINESYS_LAW_TABLE, x->n = l->ntab, x->w = l->tab_w, x->tq = l->tab_q; break;
+            case E2_LAW_BALANCE:
+                x->law = l->shape == E2_LOAD_QUADRATIC ? LINESYS_LAW_QUADRATIC : LINESYS_LAW_LINEAR;
+                break;
+            }
+            c->lfile[c->nload++] = k;
+        }
+    } else if (hs->pitch_given) {
+        return tv_err_set(err, TV_EINPUT, "%s: --pitch is for a file with a propeller load (it has none)",
+                          e->path);
+    }
     /* the gas series is linear in the pressure: a case's is the mix of its curves' (the bilinear
      * weights of engine2_pressure_mix, or the single curve's scale) */
     for (int i = 0; i < c->ncurve && !rc; i++) {
@@ -86,6 +129,78 @@ static int ctx_init(ctx *c, const engine2_doc *e, const harm2_spec *hs, double m
     return rc;
 }
 
+static const char *load_law_name(int law)
+{
+    static const char *const t[] = {"?", "propeller", "quadratic", "linear", "constant", "table",
+                                    "balance"};
+    return law >= 1 && law <= 6 ? t[law] : t[0];
+}
+
+/* the mean gas torque at rpm (referred; the series' means, as linesim's) with mix */
+static double mean_gas(const ctx *c, const e2_pmix *mix)
+{
+    const engine2_doc *e = c->e;
+    double q = 0;
+    for (int j = 0; j < e->nthrow; j++) {
+        const e2_throw *t = &e->thr[j];
+        const crank_series *S = &c->ser[(size_t)mix->idx[0] * (size_t)e->nthrow + (size_t)j];
+        const double r = c->lm->speed[t->node];
+        for (int cy = 0; cy < S->ncyl; cy++)
+            if (c->fires[t->cyl[cy] - 1]) {
+                double g = 0;
+                for (int m = 0; m < mix->n; m++)
+                    g += mix->w[m] * c->ser[(size_t)mix->idx[m] * (size_t)e->nthrow + (size_t)j].gas0[cy];
+                q += r * (g - e->p_crankcase * S->cc0[cy]);
+            } else if (c->mser) {
+                q += r * (c->mser[j].gas0[cy] - e->p_crankcase * S->cc0[cy]);
+            }
+    }
+    return q;
+}
+
+/* C + Σ r² dQ/dω e eᵀ of the loads at the mean speed rpm into c->Cs (c->cl per load) */
+static int set_load_damping(ctx *c, double rpm, const e2_pmix *mix, tv_err *err)
+{
+    if (!c->Cs || rpm == c->c_rpm) return 0;
+    const engine2_doc *e = c->e;
+    const int n = c->lm->n;
+    const double w = rpm / RPM;
+    memcpy(c->Cs, c->lm->C, (size_t)n * (size_t)n * sizeof(double));
+    double others = 0;
+    int bal = -1;
+    for (int k = 0; k < c->nload; k++) {
+        const double r = c->lm->speed[c->ll[k].node];
+        if (e->load[c->lfile[k]].law == E2_LAW_BALANCE) {
+            bal = k;
+            continue;
+        }
+        int out = 0;
+        others += r * linesys_load_torque(&c->ll[k], r * w, &out);
+        c->cl[k] = linesys_load_dtorque(&c->ll[k], r * w, &out);
+        if (out)
+            return tv_err_set(err, TV_EINPUT, "%s: %s: its torque table does not cover node '%s' at "
+                              "%.1f rev/min of the sweep (%.1f rev/min at its own speed; no "
+                              "extrapolation)", e->path, e->load[c->lfile[k]].name,
+                              e->node[c->ll[k].node].name, rpm, r * rpm);
+    }
+    if (bal >= 0) {
+        const double r = c->lm->speed[c->ll[bal].node], net = mean_gas(c, mix) - others;
+        if (!(net > 0))
+            return tv_err_set(err, TV_EINPUT, "%s: at %.1f rev/min the mean gas torque does not exceed "
+                              "the other loads' (%.2f N m referred): the balance load %s has nothing "
+                              "to balance", e->path, rpm, others, e->load[c->lfile[bal]].name);
+        /* quadratic a (rω)² r = net: dQ/dω = 2 a r ω = 2 net / (r² ω); linear c (rω) r = net */
+        c->cl[bal] = (c->ll[bal].law == LINESYS_LAW_QUADRATIC ? 2.0 : 1.0) * net / (r * r * w);
+    }
+    for (int k = 0; k < c->nload; k++) {
+        const int d = c->lm->dof[c->ll[k].node];
+        const double r = c->lm->speed[c->ll[k].node];
+        c->Cs[d * n + d] += r * r * c->cl[k];
+    }
+    c->c_rpm = rpm;
+    return 0;
+}
+
 /* harmonic k (1-based) at rpm: x = the referred response */
 static int solve_harmonic(ctx *c, double rpm, int k, tv_err *err)
 {
@@ -93,6 +208,7 @@ static int solve_harmonic(ctx *c, double rpm, int k, tv_err *err)
     double w = rpm / RPM;
     e2_pmix mix;
     int rc = engine2_pressure_mix(e, rpm, c->load, &mix, err);
+    if (!rc) rc = set_load_damping(c, rpm, &mix, err);
     if (rc) return rc;
     memset(c->F, 0, 2 * (size_t)c->lm->n * sizeof(double));
     for (int j = 0; j < e->nthrow; j++) {
@@ -304,6 +420,16 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
     out->load_given = hs->load_given;
     out->load = hs->load;
     for (int k = 0; k < hs->nmisfire; k++) out->misfire[k] = hs->misfire[k];
+    out->pitch_given = hs->pitch_given, out->pitch_in = hs->pitch_in;
+    out->nload = c.nload;
+    for (int k = 0; k < c.nload; k++) {
+        const e2_load *l = &e->load[c.lfile[k]];
+        harm2_load *L = &out->load_damp[k];
+        snprintf(L->name, sizeof L->name, "%s", l->name);
+        snprintf(L->node, sizeof L->node, "%s", e->node[l->node].name);
+        L->law = l->law;
+        L->r = c.lm->speed[l->node];
+    }
     const int nh = c.nh;
     out->nrpm = n;
     out->norders = nh;
@@ -349,6 +475,12 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
         out->peak_p[i] = cp.p_peak;
         engine2_case_pressure_clear(&cp);
         if ((rc = solve_speed(&c, out, rpm, T, err))) goto done;
+        for (int k = 0; k < c.nload; k++) {
+            harm2_load *L = &out->load_damp[k];
+            L->c_min = i ? fmin(L->c_min, c.cl[k]) : c.cl[k];
+            L->c_max = i ? fmax(L->c_max, c.cl[k]) : c.cl[k];
+            L->cr_min = L->r * L->r * L->c_min, L->cr_max = L->r * L->r * L->c_max;
+        }
         for (int s = 0; s < out->nsec; s++) {
             harm2_section *sec = &out->sec[s];
             const double *Ts = &T[(size_t)s * 2 * (size_t)nh];
@@ -380,6 +512,17 @@ void harm2_print(FILE *f, const harm2_out *o)
     fprintf(f, "model        lumped shaft line, %d DOF, throws at their mean inertia + the inertia "
                "torque -1/2 I' w^2\n", o->dof);
     fprintf(f, "damping      %s\n", o->damping);
+    if (o->nload) {
+        fprintf(f, "load damping each load's dQ/dw at its node's own mean speed, a damper to ground there "
+                   "(referred r^2 dQ/dw)%s:\n", o->pitch_given ? "" : "");
+        if (o->pitch_given) fprintf(f, "             propeller at pitch %g in\n", o->pitch_in);
+        for (int k = 0; k < o->nload; k++) {
+            const harm2_load *L = &o->load_damp[k];
+            fprintf(f, "  %-18s at %-14s %-10s r %.4f: %.5g .. %.5g N m s/rad (referred %.5g .. %.5g) "
+                       "over the sweep\n", L->name, L->node, load_law_name(L->law), L->r, L->c_min,
+                    L->c_max, L->cr_min, L->cr_max);
+        }
+    }
     if (o->nmisfire) {
         fprintf(f, "misfire      cylinder");
         for (int k = 0; k < o->nmisfire; k++) fprintf(f, "%s%d", k ? ", " : " ", o->misfire[k]);
@@ -451,6 +594,21 @@ int harm2_print_json(FILE *f, const harm2_out *o, tv_err *err)
     json_object_set_new(j, "zeta_fundamental", isfinite(o->zeta1) ? json_real(o->zeta1) : json_null());
     json_object_set_new(j, "beta_s", isfinite(o->beta_s) ? json_real(o->beta_s) : json_null());
     json_object_set_new(j, "damping", o->damping_json ? json_incref(o->damping_json) : json_null());
+    if (o->nload) {
+        json_t *la = json_array();
+        for (int k = 0; k < o->nload; k++) {
+            const harm2_load *L = &o->load_damp[k];
+            json_array_append_new(la, json_pack("{s:s, s:s, s:s, s:f, s:f, s:f, s:f, s:f, s:s}", "name",
+                                                L->name, "node", L->node, "law", load_law_name(L->law),
+                                                "speed_ratio", L->r, "c_min_nm_s_per_rad", L->c_min,
+                                                "c_max_nm_s_per_rad", L->c_max,
+                                                "c_referred_min_nm_s_per_rad", L->cr_min,
+                                                "c_referred_max_nm_s_per_rad", L->cr_max, "model",
+                                                "dQ/dw at the node's own mean speed, a damper to ground"));
+        }
+        json_object_set_new(j, "load_damping", la);
+        if (o->pitch_given) json_object_set_new(j, "load_pitch_in", json_real(o->pitch_in));
+    }
     json_object_set_new(j, "f1_hz", o->nmodes ? json_real(o->f_hz[0]) : json_null());
     json_object_set_new(j, "natural_frequencies_hz", jarr(o->f_hz, o->nmodes, 1));
     json_object_set_new(j, "constant_inertia", json_true());

@@ -25,6 +25,17 @@
  * the varying throw inertia (modes --json gives the band it spans) and any dependence of the gas
  * torque on the vibration.
  *
+ * Loads (engine2_cfg.h `loads:`): each load's linearised damping at the sweep's mean speed,
+ * c = dQ/dω at its node's own speed r ω̄ (a propeller α1 + 2 α2 r ω̄ at the spec's pitch, quadratic
+ * 2 a r ω̄, linear c, a table its segment's slope, constant 0; a balance load's coefficient set at
+ * each speed as the time domain's: quadratic 2 net/ω̄, linear net/ω̄ referred, net the mean gas
+ * torque less the other loads' at ω̄), a damper to ground at the load's node of referred value
+ * r² c in C, stated in the output (text, and "load_damping" in the JSON: per load its range over
+ * the sweep).  A small vibration δ about ω̄ changes the load by dQ/dω δ: the exact linearisation of
+ * the law.  The `load:` key (today's dynamometer) is a time-domain load only: left out here, as
+ * before.  A propeller load without a pitch, a table not covering a speed of the sweep, a balance
+ * with nothing left to balance: TV_EINPUT.
+ *
  * Criticals: every crossing of an order with a natural frequency (throws at their mean inertia)
  * inside the sweep, with the peak of that order's amplitude in the section within ±5 % of the
  * crossing (a 41-point scan and golden-section refinement on the solution itself).
@@ -40,6 +51,8 @@
  *    "throttle_mode": "full-load" ("load-fraction" when one is given), "pressure": "grid" (only
  *    for a grid), "load_fraction" (only when given), "misfire": [cylinder numbers] (only when some
  *    misfire), "misfire_pressure": "motoring curve" | "none" (with "misfire"),
+ *    "load_damping": [{"name", "node", "law", "speed_ratio", "c_min_nm_s_per_rad", "c_max_...",
+ *                      "c_referred_min_...", "c_referred_max_..."}] (only when the file has loads:),
  *    "rpm": [...], "throttle": [1 ... (the load fraction when given)],
  *    "peak_pressure_mpa": [...], "orders": [...],
  *    "sections": [{"name", "kind", "from", "to", "stress_per_nm_mpa" (null: not given by geometry),
@@ -73,11 +86,23 @@ typedef struct harm2_spec {
     int load_given;                    /* 1: load is the load fraction at every speed; 0 (a zeroed
                                           spec): none given (full load; a grid refuses it) */
     double load;
+    int pitch_given;                   /* 1: pitch_in is the case's pitch (a propeller load needs
+                                          one); 0: none */
+    double pitch_in;
 } harm2_spec;
 
 typedef struct harm2_critical {
     double mode_hz, order, rpm_crossing, rpm_peak, order_torque_nm, torque_alt_nm;
 } harm2_critical;
+
+/* One load's linearised damping over the sweep: r² dQ/dω at the node's own mean speed r ω̄ */
+typedef struct harm2_load {
+    char name[LINE_NAME], node[LINE_NAME];
+    int law;                           /* e2_law */
+    double r;                          /* speed ratio of its node */
+    double c_min, c_max;               /* N·m·s/rad at the node's own speed, over the sweep */
+    double cr_min, cr_max;             /* referred to the reference node: r² times */
+} harm2_load;
 
 typedef struct harm2_section {
     int elem;
@@ -108,6 +133,10 @@ typedef struct harm2_out {
     int pgrid, load_given;             /* the pressure grid; the spec's */
     int motoring;                      /* a misfiring cylinder's pressure: the motoring curve */
     double load;
+    int nload;                         /* the loads' linearised damping (HARM2 "Loads") */
+    harm2_load load_damp[E2_MAX_LOADS];
+    int pitch_given;
+    double pitch_in;
 } harm2_out;
 
 int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err *err);

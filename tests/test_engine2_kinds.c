@@ -241,7 +241,8 @@ static void test_boxer_example(void **state)
     print_message("boxer4 example: %.4f %.4f %.4f ... Hz\n", f[0], f[1], f[2]);
     modes_cli(BOXER, 6, f);
     tv_err err = {0};
-    harm2_spec hs = {.rpm_from = 3000, .rpm_to = 3000, .rpm_step = 1, .max_order = 0};
+    harm2_spec hs = {.rpm_from = 3000, .rpm_to = 3000, .rpm_step = 1, .max_order = 0,
+                     .pitch_given = 1, .pitch_in = 66}; /* the propeller load's damping */
     harm2_out o;
     assert_int_equal(harm2_run(e, &hs, &o, &err), 0);
     assert_int_equal(o.dof, 7);
@@ -439,14 +440,16 @@ static void test_cli(void **state)
     const char *rpm[2] = {"1200:2800:200", "1800:5800:500"};
     for (int i = 0; i < 2; i++) {
         char *out = NULL, *er = NULL;
+        /* the boxer's propeller load needs a pitch (its damping); NULL ends the radial's list */
+        const char *pa = i ? "--pitch" : NULL;
         assert_int_equal(tvt_run_tvcert(&out, &er, "check", files[i], NULL), 0);
         assert_contains(out, "engine file OK");
         assert_contains(out, "firing intervals (deg):");
         free(out), free(er);
-        assert_int_equal(tvt_run_tvcert(&out, &er, "harmonic", files[i], "--rpm", rpm[i], "--misfire", "2,3", "--json", NULL), 0);
+        assert_int_equal(tvt_run_tvcert(&out, &er, "harmonic", files[i], "--rpm", rpm[i], "--misfire", "2,3", "--json", pa, "66", NULL), 0);
         assert_contains(out, "\"misfire\": [\n  2,\n  3\n ]");
         free(out), free(er);
-        assert_int_equal(tvt_run_tvcert(&out, &er, "harmonic", files[i], "--rpm", rpm[i], "--misfire", "9", NULL), 2);
+        assert_int_equal(tvt_run_tvcert(&out, &er, "harmonic", files[i], "--rpm", rpm[i], "--misfire", "9", pa, "66", NULL), 2);
         assert_contains(er, "--misfire: a cylinder number 1 ..");
         free(out), free(er);
     }

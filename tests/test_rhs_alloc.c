@@ -105,33 +105,44 @@ static void test_counter_counts(void **state)
     assert_true(n_alloc >= 1);
 }
 
-/* the in-line six (engine/2): the full model (Woodbury update of M(φ)) and the rigid one */
+/* the in-line six (engine/2): the full model (Woodbury update of M(φ)) and the rigid one; its copy
+ * with several loads (a balance and an alternator's constant torque) and the boxer's geared
+ * propeller load (a free-speed case) */
 static void test_line_rhs(void **state)
 {
     (void)state;
     hooks_install();
-    engine2_doc *e = NULL;
-    tv_err err = {0};
-    int rc = engine2_doc_load(&e, "cases/engines/inline6-diesel.yaml", &err);
-    if (rc) fprintf(stderr, "%s\n", err.msg);
-    assert_int_equal(rc, 0);
-    linesim_spec sp;
-    linesim_spec_default(&sp, e);
-    sp.rpm = 1800;
-    linesim_model m;
-    assert_int_equal(linesim_build(e, &sp, &m, &err), 0);
-    linesys *sys[2] = {m.sys, m.rig};
-    for (int k = 0; k < 2; k++) {
-        linesys *s = sys[k];
-        double y[2 * LINE_MAX_NODES];
-        linesys_pack(s, 0.3, 1800 * M_PI / 30, NULL, NULL, y);
-        long n = count_rhs(linesys_rhs, s, y, s->ny, 2000);
-        printf("  linesys %s (%d states): %ld allocations in 2000 RHS calls\n",
-               s->kind == LINESYS_FULL ? "full" : "rigid", s->ny, n);
-        assert_int_equal(n, 0);
+    static const char *const files[3] = {"cases/engines/inline6-diesel.yaml",
+                                         "cases/engines/inline6-diesel-alternator.yaml",
+                                         "cases/engines/boxer4-gearbox-example.yaml"};
+    for (int f = 0; f < 3; f++) {
+        engine2_doc *e = NULL;
+        tv_err err = {0};
+        int rc = engine2_doc_load(&e, files[f], &err);
+        if (rc) fprintf(stderr, "%s\n", err.msg);
+        assert_int_equal(rc, 0);
+        linesim_spec sp;
+        linesim_spec_default(&sp, e);
+        if (f < 2) sp.rpm = 1800;
+        else sp.pitch_in = 66;
+        linesim_model m;
+        rc = linesim_build(e, &sp, &m, &err);
+        if (rc) fprintf(stderr, "%s\n", err.msg);
+        assert_int_equal(rc, 0);
+        assert_int_equal(m.sys->nload, f == 0 ? 0 : 1); /* the balance is linesys's own load */
+        linesys *sys[2] = {m.sys, m.rig};
+        for (int k = 0; k < 2; k++) {
+            linesys *s = sys[k];
+            double y[2 * LINE_MAX_NODES];
+            linesys_pack(s, 0.3, m.rpm * M_PI / 30, NULL, NULL, y);
+            long n = count_rhs(linesys_rhs, s, y, s->ny, 2000);
+            printf("  %s: linesys %s (%d states, %d further loads): %ld allocations in 2000 RHS calls\n",
+                   files[f], s->kind == LINESYS_FULL ? "full" : "rigid", s->ny, s->nload, n);
+            assert_int_equal(n, 0);
+        }
+        linesim_model_free(&m);
+        engine2_doc_free(e);
     }
-    linesim_model_free(&m);
-    engine2_doc_free(e);
 }
 
 /* the paper's model (engine/1, Saito-450): rigid, reduced (Craig–Bampton) and full */
