@@ -227,8 +227,8 @@ int linesim_build(const engine2_doc *e, const linesim_spec *sp, linesim_model *m
         if (!(net > 0)) {
             rc = tv_err_set(err, TV_EUNREACHABLE,
                             "at %.1f rev/min the mean gas torque %.2f N m does not exceed the ground "
-                            "dampers' %.2f N m and the other loads' %.2f N m (referred): no balance "
-                            "load can hold the speed", m->rpm, m->q_gas_mean, m->q_ground_mean, others);
+                            "dampers' %.2f N m and the other loads' %.2f N m (referred): no load "
+                            "can hold the speed", m->rpm, m->q_gas_mean, m->q_ground_mean, others);
             goto fail;
         }
         m->load_coef = e->load_law == E2_LOAD_QUADRATIC ? net / (rl * rl * rl * w * w) : net / (rl * rl * w);

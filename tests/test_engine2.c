@@ -417,7 +417,7 @@ static void test_harmonic_cli(void **state)
     free(out);
     free(er);
     assert_int_equal(tvt_run_tvcert(&out, &er, "harmonic", REF, "--rpm", "1000:2000:25", "--pitch", "6", NULL), 2);
-    assert_contains(er, "an engine/2 file takes only --rpm, --orders, --json, --csv, --misfire and --load-fraction");
+    assert_contains(er, "--pitch is for a file with a propeller load (it has none)");
     free(out);
     free(er);    /* a load table means a throttle: the in-line six runs at full load only */
     assert_int_equal(tvt_run_tvcert(&out, &er, "harmonic", REF, "--rpm", "1000:2000:25", "--load",
