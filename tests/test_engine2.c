@@ -423,7 +423,7 @@ static void test_harmonic_cli(void **state)
     assert_int_equal(tvt_run_tvcert(&out, &er, "harmonic", REF, "--rpm", "1000:2000:25", "--load",
                                     "cases/engines/inline6-diesel/peak-pressure.csv", NULL),
                      2);
-    assert_contains(er, "an engine/2 file takes only --rpm, --orders, --json, --csv, --misfire and --load-fraction");
+    assert_contains(er, "an engine/2 file takes only --rpm, --orders, --json, --csv, --misfire, --load-fraction and --pitch");
     free(out);
     free(er);
 }
