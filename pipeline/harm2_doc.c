@@ -227,6 +227,31 @@ int harm2_read(const char *path, harm2_out *o, tv_err *err)
         if (!cfg_string_opt(d, dj, "damping", "statement", &st) && st)
             snprintf(o->damping, sizeof o->damping, "%s", st);
     }
+    /* the loads' linearised damping (harm2.h "Loads"; optional: results without loads) */
+    cfg_node *lj = cfg_get(d, r, "load_damping");
+    for (int k = 0; cfg_is_seq(lj) && k < cfg_seq_len(lj) && k < E2_MAX_LOADS; k++) {
+        char kp[64];
+        cfg_index(kp, sizeof kp, "load_damping", k);
+        cfg_node *m = cfg_seq_at(d, lj, k);
+        harm2_load *L = &o->load_damp[k];
+        const char *nm = NULL, *nd = NULL, *law = NULL;
+        static const char *const laws[] = {"?", "propeller", "quadratic", "linear", "constant", "table",
+                                           "balance"};
+        if (!cfg_string(d, m, kp, "name", &nm)) snprintf(L->name, sizeof L->name, "%s", nm);
+        if (!cfg_string(d, m, kp, "node", &nd)) snprintf(L->node, sizeof L->node, "%s", nd);
+        if (!cfg_string(d, m, kp, "law", &law))
+            for (int q = 1; q < 7; q++)
+                if (!strcmp(law, laws[q])) L->law = q;
+        cfg_double(d, m, kp, "speed_ratio", 0, 1e6, "", &L->r);
+        cfg_double(d, m, kp, "c_min_nm_s_per_rad", 0, 1e12, "", &L->c_min);
+        cfg_double(d, m, kp, "c_max_nm_s_per_rad", 0, 1e12, "", &L->c_max);
+        cfg_double(d, m, kp, "c_referred_min_nm_s_per_rad", 0, 1e12, "", &L->cr_min);
+        cfg_double(d, m, kp, "c_referred_max_nm_s_per_rad", 0, 1e12, "", &L->cr_max);
+        cfg_get(d, m, "model");
+        o->nload = k + 1;
+    }
+    o->pitch_given = cfg_get(d, r, "load_pitch_in") != NULL;
+    if (o->pitch_given) cfg_double(d, r, "", "load_pitch_in", 0, 1e6, "in", &o->pitch_in);
     double *f = NULL;
     if (!num_array(d, r, "", "natural_frequencies_hz", -1, LINE_MAX_NODES, 0, &f, &o->nmodes))
         memcpy(o->f_hz, f, (size_t)o->nmodes * sizeof *f);

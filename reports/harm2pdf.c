@@ -408,6 +408,39 @@ static void damping(hp *P)
              e->damp.model == LINE_DAMP_MODAL ? " (the modal damping acts on no element and is not in them)"
              : e->damp.model != LINE_DAMP_NONE ? " (with the model's β·k of each element)"
                                                : "");
+    const harm2_out *o = P->o;
+    if (o->nload > 0) {
+        char pt[64] = "";
+        if (o->pitch_given) snprintf(pt, sizeof pt, "; the propeller at pitch %g in", o->pitch_in);
+        rpt_para(&P->R, "The engine file's loads (key loads%s) enter as their linearised damping: "
+                        "at each mean speed of the sweep a damper to ground at the load's node of "
+                        "c = dQ/dω, the slope of its torque law at the node's own mean speed, "
+                        "referred to the crankshaft by the speed ratio squared (table below; a "
+                        "balance load's from its coefficient set at each speed, a constant torque's "
+                        "0). A small vibration about the mean speed changes the load torque by "
+                        "c times the vibratory speed: the law's exact linearisation; the mean torque "
+                        "itself does not vibrate.", pt);
+        const char *h[] = {"Load", "Node", "Law", "Speed ratio r", "dQ/dω over the sweep (N·m·s/rad)",
+                           "Referred r² dQ/dω (N·m·s/rad)", "Source"};
+        tbl *t = rpt_table(&P->R, 7, "The loads' linearised damping (harmonic result, "
+                           "<tt>load_damping</tt>; the law's source in the engine file)", h, "lllrrrl");
+        static const char *const laws[] = {"?", "propeller", "quadratic", "linear", "constant", "table",
+                                           "balance"};
+        for (int k = 0; k < o->nload; k++) {
+            const harm2_load *L = &o->load_damp[k];
+            char r[32], c[64], cr[64];
+            snprintf(r, sizeof r, "%.5f", L->r);
+            snprintf(c, sizeof c, "%.4g – %.4g", L->c_min, L->c_max);
+            snprintf(cr, sizeof cr, "%.4g – %.4g", L->cr_min, L->cr_max);
+            char kp[64], src[96];
+            snprintf(kp, sizeof kp, "loads[%d].%s", k, L->law == 1 ? "pitch_table" : "law");
+            snprintf(src, sizeof src, "%s (%s)", harm2_doc_source(P->H, kp), kp);
+            const char *cells[] = {L->name, L->node, laws[L->law >= 1 && L->law <= 6 ? L->law : 0], r, c,
+                                   cr, src};
+            rpt_row(&P->R, t, cells);
+        }
+        rpt_table_done(&P->R, t);
+    }
 }
 
 /* ---- natural frequencies and critical speeds ---- */

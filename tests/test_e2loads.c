@@ -353,6 +353,23 @@ static void test_examples(void **state)
     assert_int_equal(rc, 0);
     assert_contains(out, "alternator         pulley         constant");
     free(out), free(er);
+    /* the boxer's harmonic result states its propeller's damping; the document shows it */
+    char *json = g_build_filename(tmp, "boxer.harmonic.json", NULL), *pdf = g_build_filename(tmp, "boxer.pdf", NULL);
+    rc = tvt_run_tvcert(&out, &er, "harmonic", "cases/engines/boxer4-gearbox-example.yaml", "--rpm",
+                        "3000:5800:200", "--pitch", "66", "--json", NULL);
+    assert_int_equal(rc, 0);
+    assert_contains(out, "\"load_damping\"");
+    free(tvt_write_file(tmp, "boxer.harmonic.json", out));
+    free(out), free(er);
+    rc = tvt_run_tvcert(&out, &er, "report", json, "--engine", "cases/engines/boxer4-gearbox-example.yaml",
+                        "-o", pdf, NULL);
+    if (rc) fprintf(stderr, "%s\n", er);
+    assert_int_equal(rc, 0);
+    char *txt = tvt_pdf_text(pdf);
+    assert_contains(txt, "The loads' linearised damping");
+    assert_contains(txt, "(loads[0].pitch_table)");
+    free(txt), free(out), free(er);
+    g_free(json), g_free(pdf);
 }
 
 int main(void)
