@@ -104,6 +104,17 @@ static int free_speed(const engine2_doc *e, const linesim_spec *sp, linesim_mode
 {
     double lo, hi, glo, ghi;
     pressure_speeds(e, &lo, &hi);
+    /* and where every torque table is defined (no extrapolation) */
+    for (int k = 0; k < m->nload; k++) {
+        const linesys_load *l = &m->loads[k];
+        if (l->law != LINESYS_LAW_TABLE) continue;
+        const double r = m->lm->speed[l->node];
+        lo = fmax(lo, l->w[0] / r * RPM);
+        hi = fmin(hi, l->w[l->n - 1] / r * RPM);
+    }
+    if (!(lo < hi))
+        return tv_err_set(err, TV_EUNREACHABLE, "free speed: the pressure data's speeds and the load "
+                          "tables' (at the crankshaft) have no speed in common: no steady speed");
     int olo = 0, ohi = 0, rc;
     if ((rc = linesim_mean_gas(e, m->lm, lo, sp->load, fires, &glo, err)) ||
         (rc = linesim_mean_gas(e, m->lm, hi, sp->load, fires, &ghi, err)))
@@ -112,11 +123,11 @@ static int free_speed(const engine2_doc *e, const linesim_spec *sp, linesim_mode
     double flo = glo - llo, fhi = ghi - lhi;
     if (olo || ohi || !(flo > 0 && fhi < 0))
         return tv_err_set(err, TV_EUNREACHABLE,
-                          "free speed: the mean torques do not balance within the pressure data's "
-                          "speeds %.1f .. %.1f rev/min (mean gas torque %.2f / %.2f N m, loads %.2f / "
+                          "free speed: the mean torques do not balance within the speeds "
+                          "%.1f .. %.1f rev/min (mean gas torque %.2f / %.2f N m, loads %.2f / "
                           "%.2f N m referred%s): no steady speed there",
                           lo, hi, glo, ghi, llo, lhi,
-                          olo || ohi ? "; a load table does not cover the whole range either" : "");
+                          olo || ohi ? "; a load table does not cover them either" : "");
     for (int it = 0; it < 200 && hi - lo > 1e-9; it++) {
         const double mid = 0.5 * (lo + hi);
         double g;

@@ -129,6 +129,39 @@ static void test_free_speed_gear(void **state)
     assert_close(o.load[0].torque_nm, G1 / r, 1e-6, 0);
     assert_close(o.load[0].referred_nm, r * o.load[0].torque_nm, 1e-12, 0);
     linesim_out_clear(&o);
+    /* a torque table through zero, Q = q₁ ω/ω₁ (linear between its two points): n* = G/(c r²) */
+    engine2_doc_free(e);
+    free(p);
+    free(tvt_write_file(tmp, "lin.csv", "speed_rpm,torque_nm\n0,0\n3000,3000\n"));
+    p = engine("t.yaml", "loads:\n  - {name: brake, node: prop, law: table, csv: lin.csv}\n");
+    e = load(p);
+    assert_int_equal(e->load[0].ntab, 2);
+    linesim_spec_default(&sp, e);
+    sp.kind = LINESYS_RIGID;
+    sp.run.rtol = 1e-10;
+    rc = linesim_run(e, &sp, &o, &err);
+    if (rc) fprintf(stderr, "%s\n", err.msg);
+    assert_int_equal(rc, 0);
+    const double ct = 3000 / (3000 / RPM), nt = G1 / (ct * r * r) * RPM;
+    printf("  table load: n* = %.6f rev/min closed form, %.6f bisection, %.6f reached\n", nt, o.rpm_case,
+           o.res.omega_mean * RPM);
+    assert_close(o.rpm_case, nt, 1e-9, 0);
+    /* 1.9e-6 here at rtol 1e-10 and 1e-11 alike: the speed fluctuation's effect (the record's time mean
+     * of ω is not the angle mean that the work balance c ⟨ω⟩_θ = G fixes) */
+    assert_close(o.res.omega_mean * RPM, nt, 5e-6, 0);
+    linesim_out_clear(&o);
+    /* a table that ends below the balance: refused, no extrapolation (its range bounds the search) */
+    engine2_doc_free(e);
+    free(p);
+    free(tvt_write_file(tmp, "short.csv", "speed_rpm,torque_nm\n0,0\n600,400\n"));
+    p = engine("t2.yaml", "loads:\n  - {name: brake, node: prop, law: table, csv: short.csv}\n");
+    e = load(p);
+    linesim_spec_default(&sp, e);
+    sp.kind = LINESYS_RIGID;
+    err = (tv_err){0};
+    assert_int_equal(linesim_run(e, &sp, &o, &err), TV_EUNREACHABLE);
+    assert_contains(err.msg, "do not balance within the speeds 500.0 .. 1200.0 rev/min");
+    linesim_out_clear(&o);
     /* a speed outside the pressure data: unreachable, with both ends' torques */
     engine2_doc_free(e);
     free(p);
@@ -136,8 +169,9 @@ static void test_free_speed_gear(void **state)
     e = load(p);
     linesim_spec_default(&sp, e);
     sp.kind = LINESYS_RIGID;
+    err = (tv_err){0};
     assert_int_equal(linesim_run(e, &sp, &o, &err), TV_EUNREACHABLE);
-    assert_contains(err.msg, "do not balance within the pressure data's speeds 500.0 .. 5000.0");
+    assert_contains(err.msg, "do not balance within the speeds 500.0 .. 5000.0");
     linesim_out_clear(&o);
     engine2_doc_free(e);
     free(p);
