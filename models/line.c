@@ -1,6 +1,7 @@
 /* line: the lumped shaft line — validation, referred assembly, free vibration, element torques
  * (see line.h). */
 #include "line.h"
+#include "linefe.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
@@ -15,6 +16,7 @@ static const char *kind_name(line_kind k)
     case LINE_COUPLING: return "coupling";
     case LINE_GEAR: return "gear";
     case LINE_DAMPER: return "damper";
+    case LINE_FESHAFT: return "crankshaft";
     }
     return "element";
 }
@@ -24,7 +26,8 @@ static int is_spine(line_kind k) { return k != LINE_DAMPER; }
 
 int line_elem_elastic(const line_elem *x)
 {
-    return x->kind == LINE_SHAFT || x->kind == LINE_COUPLING || (x->kind == LINE_GEAR && x->k > 0);
+    return x->kind == LINE_SHAFT || x->kind == LINE_COUPLING || x->kind == LINE_FESHAFT ||
+           (x->kind == LINE_GEAR && x->k > 0);
 }
 
 int line_elem_has_torque(const line_elem *x) { return x->kind != LINE_GEAR || x->k > 0; }
@@ -44,6 +47,7 @@ double line_shaft_k(double G, double length, double d_out, double d_in)
 void line_free(line_model *m)
 {
     if (!m) return;
+    line_fe_free(m);
     free(m->node);
     free(m->elem);
     free(m->speed);
@@ -115,6 +119,9 @@ static int check_values(const line_spec *s, tv_err *err)
                                   "gear '%s': damping must be finite, >= 0 and only on a compliant "
                                   "mesh (got c %g N m s/rad, loss factor %g, mesh stiffness %g N m/rad)",
                                   x->name, x->c, x->eta, x->k);
+        } else if (x->kind == LINE_FESHAFT) {
+            int rc = line_fe_check(x, err);
+            if (rc) return rc;
         } else if (line_elem_elastic(x)) {
             if (!(x->k > 0) || !isfinite(x->k))
                 return tv_err_set(err, TV_EINPUT, "%s '%s': stiffness must be finite and > 0 (got %g N m/rad)",
@@ -234,7 +241,7 @@ static void assemble_kcd(line_model *m)
      * stiffness is given at the driven side b */
     for (int e = 0; e < m->nelem; e++) {
         const line_elem *x = &m->elem[e];
-        if (!line_elem_has_torque(x)) continue;
+        if (!line_elem_has_torque(x) || x->kind == LINE_FESHAFT) continue;
         double r2 = m->speed[x->b] * m->speed[x->b];
         int p = m->dof[x->a], q = m->dof[x->b];
         if (line_elem_elastic(x)) {
@@ -243,6 +250,7 @@ static void assemble_kcd(line_model *m)
         }
         stencil(m->C, n, p, q, x->c * r2);
     }
+    line_fe_add_kd(m);
 }
 
 /* M from the node inertias; which DOFs have inertia; the massless groups must each have a
@@ -255,6 +263,7 @@ static int assemble_m(line_model *m, tv_err *err)
         double r = m->speed[i];
         m->M[m->dof[i] * n + m->dof[i]] += m->node[i].inertia * r * r;
     }
+    line_fe_add_m(m);
     int na = 0;
     for (int d = 0; d < n; d++) m->act[d] = m->M[d * n + d] > 0 ? na++ : -1;
     /* grow "reached" from the DOFs with inertia through the elastic elements: a massless DOF not
@@ -333,6 +342,7 @@ int line_new(line_model **out, const line_spec *spec, tv_err *err)
     for (int i = 0; i < m->nnode; i++) m->node[i].name[LINE_NAME - 1] = '\0';
     for (int e = 0; e < m->nelem; e++) m->elem[e].name[LINE_NAME - 1] = '\0';
     if ((rc = build_tree(m, err))) goto fail;
+    if ((rc = line_fe_build(m, spec->fe_full, err))) goto fail;
     size_t nn = (size_t)m->n * (size_t)m->n;
     m->M = malloc(nn * sizeof(double));
     m->K = malloc(nn * sizeof(double));
@@ -462,6 +472,15 @@ int line_torque_rows(const line_model *m, int e, double *row_k, double *row_d, d
                           x->name);
     const int n = m->n, p = m->dof[x->a], q = m->dof[x->b];
     const double r = m->speed[x->b];
+    if (x->kind == LINE_FESHAFT) {
+        /* the torque at the a end (its first section) */
+        const double *row = m->sec[line_elem_section(m, e)].row, v[3] = {1, x->eta, m->beta};
+        double *rows[3] = {row_k, row_d, row_c};
+        for (int t = 0; t < 3; t++)
+            if (rows[t])
+                for (int d = 0; d < n; d++) rows[t][d] = v[t] * row[d];
+        return 0;
+    }
     const int el = line_elem_elastic(x);
     double v[3] = {el ? x->k * r : 0, el ? x->eta * x->k * r : 0, line_elem_c(m, e) * r};
     double *rows[3] = {row_k, row_d, row_c};
@@ -481,6 +500,7 @@ int line_elem_torque(const line_model *m, int e, double omega, const double *x, 
         return tv_err_set(err, TV_EINPUT, "shaft line: no element %d (the line has %d)", e + 1, m->nelem);
     const line_elem *el = &m->elem[e];
     if (!line_elem_has_torque(el)) return line_torque_rows(m, e, NULL, NULL, NULL, err);
+    if (el->kind == LINE_FESHAFT) return line_section_torque(m, line_elem_section(m, e), omega, x, T, err);
     const int p = m->dof[el->a], q = m->dof[el->b];
     const double r = m->speed[el->b];
     const int ela = line_elem_elastic(el);

@@ -59,7 +59,9 @@
 #ifndef TV_LINE_H
 #define TV_LINE_H
 
+#include "cms.h"
 #include "err.h"
+#include "fe.h"
 
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_matrix.h>
@@ -67,7 +69,9 @@
 #define LINE_NAME 64
 #define LINE_MAX_NODES 256
 
-typedef enum line_kind { LINE_SHAFT, LINE_COUPLING, LINE_GEAR, LINE_DAMPER } line_kind;
+typedef enum line_kind { LINE_SHAFT, LINE_COUPLING, LINE_GEAR, LINE_DAMPER, LINE_FESHAFT } line_kind;
+
+#define LINE_FE_MAX_SEG 16
 
 typedef struct line_node {
     char name[LINE_NAME];
@@ -83,6 +87,13 @@ typedef struct line_elem {
     double c;         /* N·m·s/rad viscous (shaft, coupling: >= 0; damper: > 0) */
     double eta;       /* loss factor (shaft, coupling: >= 0) */
     double ratio;     /* gear: ω_b / ω_a > 0 */
+    /* LINE_FESHAFT (linefe.c): the stepped quintic finite-element shaft from a to b */
+    int nseg;                          /* 1 .. LINE_FE_MAX_SEG segments, from a to b */
+    fe_segment seg[LINE_FE_MAX_SEG];   /* length, G·J, ρ·J, elements (fe.h) */
+    double radius[LINE_FE_MAX_SEG];    /* stiffness radius of each segment, m (stress τ = G R θ′) */
+    double G;                          /* shear modulus, Pa */
+    int retained;                      /* Craig–Bampton fixed-interface modes kept in the reduced
+                                          model, 0 .. internal DOF; −1: every internal DOF kept */
 } line_elem;
 
 typedef enum line_damp_model {
@@ -108,7 +119,27 @@ typedef struct line_spec {
     const line_elem *elem;
     int ref;          /* the reference (crankshaft) node: speed ratio 1 */
     const line_damping *damping; /* NULL: none beyond the elements' and nodes' own */
+    int fe_full;      /* 1: every finite-element shaft keeps all its internal DOFs (the full
+                         model) whatever its retained modes say; 0: the reduced model */
 } line_spec;
+
+/* A finite-element shaft's coordinates in the line (linefe.c): q = B z, z on the line DOFs ld */
+typedef struct line_fe {
+    fe_shaft *sh;
+    cms_model *cb;    /* NULL: the full model (B = identity, every shaft DOF a line DOF) */
+    int nz;           /* the element's coordinates: full ndof; reduced k + 2 */
+    int *ld;          /* [nz] the line DOF of each coordinate (the end θ's are the nodes' DOFs) */
+} line_fe;
+
+/* A torque section at one end of a finite-element shaft's segment */
+typedef struct line_section {
+    int elem, seg, end;  /* element, segment (0 from a), end (0: a side, 1: b side) */
+    double x;            /* position from the element's a node, m */
+    double stress_per_nm;/* shear stress per torque at the surface of the stiffness radius,
+                            R/J = 2/(π R³), Pa/(N·m) */
+    double *row;         /* [n] T = row · x: the torque at the element's own speed, positive as
+                            a lumped shaft's k (θ_a − θ_b), from the referred response x */
+} line_section;
 
 typedef struct line_model {
     int nnode, nelem;
@@ -118,6 +149,13 @@ typedef struct line_model {
     double *speed;    /* [nnode] speed ratio of each node to the reference node */
     int *dof;         /* [nnode] the DOF of each node (gear-joined nodes share one) */
     int n;            /* DOFs */
+    int nnd;          /* the nodes' DOFs (the first nnd); the finite-element shafts' internal
+                         coordinates follow them */
+    double *u;        /* [n] the rigid-body vector: 1 on every angle, 0 on θ′ and modal DOFs
+                         (K u = 0; the nodes' DOFs are all 1) */
+    line_fe *fe;      /* [nelem] (sh NULL for the lumped elements) */
+    int nsec;         /* finite-element sections: 2 per segment of every FE shaft */
+    line_section *sec;
     double *M, *K, *C, *D; /* n×n row-major, referred (harm_system views them); C includes the
                               damping model's α M + β K + C_m */
     line_damping damp;     /* the model (LINE_DAMP_NONE without one) */
@@ -173,5 +211,14 @@ int line_torque_rows(const line_model *m, int e, double *row_k, double *row_d, d
 /* The torque of element e at frequency omega from x [2n] into T[2] (the rows above combined). */
 int line_elem_torque(const line_model *m, int e, double omega, const double *x, double *T,
                      tv_err *err);
+
+/* Sections of the finite-element shafts (line.h line_section): the first section of element e
+ * (its segment 1's a end; −1 for a lumped element: it has none; the element's sections follow it
+ * in order, 2 per segment), and the torque at section s at frequency omega from x [2n] into T[2]:
+ * T = (1 + iη + iω β)(row · x), η the element's loss factor, β the damping model's.  The stress
+ * at the stiffness radius is |T| · stress_per_nm. */
+int line_elem_section(const line_model *m, int e);
+int line_section_torque(const line_model *m, int s, double omega, const double *x, double *T,
+                        tv_err *err);
 
 #endif

@@ -37,6 +37,8 @@ void linesys_free(linesys *s)
     free(s->ext);
     free(s->C);
     free(s->cg);
+    free(s->u);
+    free(s->mu);
     free(s->side);
     free(s->Minv);
     free(s->G);
@@ -222,6 +224,16 @@ static int build_sides(linesys *s, tv_err *err)
                 if (!seen[j]) seen[j] = 1, stack[top++] = j;
             }
         }
+        /* a finite-element shaft's internal DOFs: on b's side for e itself (its torque is at its
+         * a end) and for every shaft whose nodes are there */
+        for (int f = 0; f < lm->nelem; f++) {
+            const line_fe *fe = &lm->fe[f];
+            if (!fe->sh || (f != e && !seen[lm->elem[f].b])) continue;
+            for (int j = 0; j < fe->nz; j++) {
+                const int d = fe->ld[j];
+                if (d >= lm->nnd && s->cdof[d] >= 0) s->side[(size_t)e * (size_t)s->n + (size_t)s->cdof[d]] = 1;
+            }
+        }
     }
     free(stack), free(seen);
     return 0;
@@ -315,6 +327,8 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
     s->thr_r = dalloc((size_t)sp->nthrow);
     s->ext = dalloc((size_t)n);
     s->cg = dalloc((size_t)n);
+    s->u = dalloc((size_t)n);
+    s->mu = dalloc((size_t)n);
     s->side = calloc((size_t)lm->nelem * (size_t)n + 1, 1);
     s->Minv = dalloc(nn);
     s->G = dalloc((size_t)sp->nthrow * (size_t)sp->nthrow);
@@ -324,7 +338,7 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
     s->S = dalloc((size_t)sp->nthrow * (size_t)sp->nthrow);
     s->z = dalloc((size_t)sp->nthrow);
     A = gsl_matrix_alloc((size_t)n, (size_t)n);
-    if (!s->widx || !s->thr_dof || !s->thr_u || !s->udof || !s->thr_r || !s->ext || !s->cg || !s->side ||
+    if (!s->widx || !s->thr_dof || !s->thr_u || !s->udof || !s->thr_r || !s->ext || !s->cg || !s->u || !s->mu || !s->side ||
         !s->Minv || !s->G || !s->q || !s->qd || !s->f || !s->x || !s->dm || !s->S || !s->z || !A) {
         rc = tv_err_set(err, TV_ENOMEM, "line model: out of memory");
         goto cleanup;
@@ -339,10 +353,14 @@ int linesys_new(linesys **out, const linesys_spec *sp, tv_err *err)
         if (u == s->nu) s->udof[s->nu++] = d;
         s->thr_u[k] = u;
     }
+    for (int d = 0; d < lm->n; d++)
+        if (s->cdof[d] >= 0) s->u[s->cdof[d]] = lm->u[d];
     for (size_t i = 0; i < nn; i++) {
-        s->m_total += s->M0[i];
-        s->c_ground += s->C[i];
-        s->cg[i / (size_t)n] += s->C[i];
+        const double uu = s->u[i / (size_t)n] * s->u[i % (size_t)n];
+        s->m_total += s->M0[i] * uu;
+        s->c_ground += s->C[i] * uu;
+        s->cg[i / (size_t)n] += s->C[i] * s->u[i % (size_t)n];
+        s->mu[i / (size_t)n] += s->M0[i] * s->u[i % (size_t)n];
     }
     s->omega_ground = sp->omega_ground;
     /* M₀⁻¹ once, by Cholesky (M₀ symmetric positive definite when every DOF has inertia) */
@@ -473,14 +491,15 @@ void linesys_unpack(const linesys *s, const double *y, double *phi, double *phid
 {
     const int n = s->n;
     if (s->kind == LINESYS_RIGID) {
-        for (int j = 0; j < n; j++) phi[j] = y[0], phid[j] = y[1];
+        for (int j = 0; j < n; j++) phi[j] = s->u[j] * y[0], phid[j] = s->u[j] * y[1];
         return;
     }
     phi[s->iref] = y[0];
     phid[s->iref] = y[n];
     for (int l = 0; l < n - 1; l++) {
-        phi[s->widx[l]] = y[0] + y[1 + l];
-        phid[s->widx[l]] = y[n] + y[n + 1 + l];
+        const double u = s->u[s->widx[l]];
+        phi[s->widx[l]] = u * y[0] + y[1 + l];
+        phid[s->widx[l]] = u * y[n] + y[n + 1 + l];
     }
 }
 
@@ -497,8 +516,8 @@ void linesys_pack(const linesys *s, double phi_ref, double omega, const double *
     y[n] = speed ? speed[s->iref] : omega;
     for (int l = 0; l < n - 1; l++) {
         int j = s->widx[l];
-        y[1 + l] = twist ? twist[j] - twist[s->iref] : 0.0;
-        y[n + 1 + l] = speed ? speed[j] - speed[s->iref] : 0.0;
+        y[1 + l] = twist ? twist[j] - s->u[j] * twist[s->iref] : 0.0;
+        y[n + 1 + l] = speed ? speed[j] - s->u[j] * speed[s->iref] : 0.0;
     }
 }
 
@@ -548,7 +567,7 @@ int linesys_rhs(double t, const double *y, double *dydt, void *params)
         dydt[1] = F / Itot;
         return isfinite(dydt[1]) ? 0 : 1;
     }
-    /* f − K w̃ − C φ̇  (K 1 = 0: the twist alone strains the line, without the rotation's round-off) */
+    /* f − K w̃ − C φ̇  (K u = 0: the twist alone strains the line, without the rotation's round-off) */
     const double *K = s->K;
     double *b = s->f;
     for (int i = 0; i < n; i++) {
@@ -564,7 +583,7 @@ int linesys_rhs(double t, const double *y, double *dydt, void *params)
     int ok = isfinite(b[s->iref]);
     for (int l = 0; l < n - 1; l++) {
         dydt[1 + l] = y[n + 1 + l];
-        dydt[n + 1 + l] = b[s->widx[l]] - b[s->iref];
+        dydt[n + 1 + l] = b[s->widx[l]] - s->u[s->widx[l]] * b[s->iref];
         ok &= isfinite(dydt[n + 1 + l]);
     }
     return ok ? 0 : 1;
@@ -594,6 +613,7 @@ double linesys_elem_torque(const linesys *s, int e, const double *y)
     if (e < 0 || e >= lm->nelem || !line_elem_has_torque(&lm->elem[e])) return NAN;
     if (s->kind == LINESYS_RIGID) return 0.0; /* no twist: the rigid model has no element torque */
     const line_elem *x = &lm->elem[e];
+    if (x->kind == LINE_FESHAFT) return linesys_section_torque(s, line_elem_section(lm, e), y);
     const int n = s->n, na = n, da = lm->dof[x->a], db = lm->dof[x->b];
     const double r = lm->speed[x->b];
     /* twist and twist rate of the line DOFs from the relative state (w_ref = 0; T 1 = 1, so the
@@ -614,6 +634,30 @@ double linesys_elem_torque(const linesys *s, int e, const double *y)
     return r * (k * (wa - wb) + c * (va - vb));
 }
 
+double linesys_section_torque(const linesys *s, int sec, const double *y)
+{
+    const line_model *lm = s->line;
+    if (sec < 0 || sec >= lm->nsec) return NAN;
+    if (s->kind == LINESYS_RIGID) return 0.0;
+    const line_section *c = &lm->sec[sec];
+    const line_elem *x = &lm->elem[c->elem];
+    const int n = s->n, nl = lm->n;
+    /* row · twist (row · u = 0: a rigid rotation has no torque), the line DOFs' twist and rate
+     * from the condensed relative state through T */
+    double w = 0, v = 0;
+    for (int d = 0; d < nl; d++) {
+        if (c->row[d] == 0.0) continue;
+        double wd = 0, vd = 0;
+        for (int l = 0; l < n - 1; l++) {
+            const double t = s->T[(size_t)d * (size_t)n + (size_t)s->widx[l]];
+            wd += t * y[1 + l], vd += t * y[n + 1 + l];
+        }
+        w += c->row[d] * wd, v += c->row[d] * vd;
+    }
+    const double cb = (s->viscous ? lm->beta : 0) + (s->omega_ref > 0 ? x->eta / s->omega_ref : 0);
+    return w + cb * v;
+}
+
 /* the b side's balance of element e with s->f, s->dm and the acceleration already evaluated */
 static double side_torque(const linesys *s, int e, const double *y, double acc)
 {
@@ -625,10 +669,10 @@ static double side_torque(const linesys *s, int e, const double *y, double acc)
     double T = 0;
     for (int d = 0; d < n; d++) {
         if (!side[d]) continue;
-        double m = s->M0[d * n + d];
+        double m = s->u[d] * s->mu[d];
         for (int u = 0; u < s->nu; u++)
             if (s->udof[u] == d) m += s->dm[u];
-        T += m * acc - s->f[d] + s->cg[d] * (y[1] - s->omega_ground);
+        T += m * acc - s->u[d] * (s->f[d] - s->cg[d] * (y[1] - s->omega_ground));
     }
     return T / lm->speed[lm->elem[e].b];
 }
@@ -667,24 +711,20 @@ int linesys_quasi_static(linesys *s, double phi_ref, double omega, double t, dou
     const int n = s->n, m = n - 1;
     if (s->kind != LINESYS_FULL)
         return tv_err_set(err, TV_EINPUT, "quasi-static twist: the rigid model has none");
-    for (int j = 0; j < n; j++) s->q[j] = phi_ref, s->qd[j] = omega, twist[j] = 0;
+    for (int j = 0; j < n; j++) s->q[j] = s->u[j] * phi_ref, s->qd[j] = s->u[j] * omega, twist[j] = 0;
     forces(s, s->q, s->qd);
     double *g = s->f, gsum = 0, msum = 0;
-    for (int j = 0; j < n; j++) gsum += g[j];
+    for (int j = 0; j < n; j++) gsum += s->u[j] * g[j];
     /* ground dampers at the rigid speed */
     for (int i = 0; i < n; i++) {
         const double d = s->cg[i] * (omega - s->omega_ground);
         g[i] -= d;
-        gsum -= d;
+        gsum -= s->u[i] * d;
     }
-    double *Mrow = s->x; /* M(φ) 1 */
-    for (int i = 0; i < n; i++) {
-        double acc = 0;
-        for (int j = 0; j < n; j++) acc += s->M0[i * n + j];
-        Mrow[i] = acc;
-    }
+    double *Mrow = s->x; /* M(φ) u */
+    for (int i = 0; i < n; i++) Mrow[i] = s->mu[i];
     for (int u = 0; u < s->nu; u++) Mrow[s->udof[u]] += s->dm[u];
-    for (int i = 0; i < n; i++) msum += Mrow[i];
+    for (int i = 0; i < n; i++) msum += s->u[i] * Mrow[i];
     const double alpha = gsum / msum;
     if (m == 0) return 0;
     gsl_matrix *A = gsl_matrix_alloc((size_t)m, (size_t)m);

@@ -131,12 +131,15 @@ typedef struct linesys {
     double load_coef;
     double *ext;        /* [n] constant referred external torques (linesys_set_torque) */
     double *C;          /* [n×n] condensed viscous + η K/ω_ref */
-    double *cg;         /* [n] C 1: each DOF's damping to ground */
+    double *cg;         /* [n] C u: each DOF's damping to ground */
+    double *u;          /* [n] the rigid-body vector (line.h m->u: 0 on a finite-element shaft's
+                           θ′ and modal DOFs, 1 on every angle) */
+    double *mu;         /* [n] M₀ u */
     double omega_ground;
     unsigned char *side;   /* [nelem × n] 1: the DOF is on the b side of shaft/coupling e */
     double *Minv;       /* [n×n] M₀⁻¹ */
     double *G;          /* [nu×nu] Uᵀ M₀⁻¹ U */
-    double m_total;     /* 1ᵀ M₀ 1 (rigid: the constant part of I_total) */
+    double m_total;     /* uᵀ M₀ u (rigid: the constant part of I_total) */
     double c_ground;    /* 1ᵀ C 1: the damping of the rigid rotation (ground dampers) */
     /* RHS workspace */
     double *q, *qd, *f, *x, *dm, *S, *z; /* [n], [n], [n], [n], [nu], [nu×nu], [nu] */
@@ -185,6 +188,10 @@ double linesys_energy(linesys *s, const double *y);
 /* Torque of element e (shaft, coupling, compliant gear, damper; an ideal gear: NaN) at its own
  * speed, N·m: r (k (φ_a − φ_b) + (c + β k + η k/ω_ref) (φ̇_a − φ̇_b)), from a state (r, β: line.h). */
 double linesys_elem_torque(const linesys *s, int e, const double *y);
+/* The torque at section sec of a finite-element shaft (line.h line_section; an FE element's own
+ * torque above is its first section's): row · twist + (β + η/ω_ref) row · twist rate, at the
+ * element's own speed; NAN for a bad section, 0 in the rigid model. */
+double linesys_section_torque(const linesys *s, int sec, const double *y);
 
 /* The rigid model's transmitted torque of element e at its own speed, N·m: the b side's inertial
  * torque less the torques applied on that side,  T = (1/r) Σ_{DOF d beyond e} (M_d φ̈ − f_d + c_g,d
