@@ -110,6 +110,45 @@ int e2_named_node(cfg_doc *d, const cfg_node *map, const char *path, const char 
     return i;
 }
 
+/* a `kind: crankshaft` element of the general line: engine/1's crankshaft keys (the same reader,
+ * eng_load_crankshaft, so the same numbers) and retained_modes (absent: every internal DOF kept) */
+static void load_feshaft(cfg_doc *d, cfg_node *m, const char *sp, line_elem *x)
+{
+    engine_doc *tmp = g_new0(engine_doc, 1);
+    eng_load_crankshaft(d, m, sp, tmp);
+    const tv_engine *p = &tmp->eng;
+    x->G = p->shear_modulus;
+    x->retained = -1;
+    x->nseg = p->nseg;
+    if (p->nseg > LINE_FE_MAX_SEG) {
+        char kp[96];
+        cfg_errorf(d, cfg_get(d, m, "segments"), cfg_join(kp, sizeof kp, sp, "segments"),
+                   "a crankshaft of the general line has at most %d segments (got %d)",
+                   LINE_FE_MAX_SEG, p->nseg);
+        x->nseg = LINE_FE_MAX_SEG;
+    }
+    int nel = 0;
+    for (int s = 0; s < x->nseg; s++) {
+        x->seg[s] = p->seg[s];
+        x->radius[s] = p->seg_radius[s];
+        nel += p->seg[s].nelem;
+    }
+    cfg_node *rm = cfg_get(d, m, "retained_modes");
+    if (rm) {
+        char kp[96];
+        cfg_join(kp, sizeof kp, sp, "retained_modes");
+        /* the internal DOFs: 2 per node of the 2·elements + 1 less the two end θ's */
+        const int nint = 4 * nel;
+        if (!cfg_int(d, m, sp, "retained_modes", 0, 1 << 20, &x->retained) && nel > 0 &&
+            x->retained > nint)
+            cfg_errorf(d, rm, kp,
+                       "at most the crankshaft's %d internal DOF (%d elements: 2 per node, less "
+                       "the two end angles) (got %d)",
+                       nint, nel, x->retained);
+    }
+    g_free(tmp);
+}
+
 static void load_elements(cfg_doc *d, cfg_node *sl, engine2_doc *e, double G_default)
 {
     cfg_node *es = cfg_seq(d, sl, "shaft_line", "elements", 1);
@@ -119,8 +158,8 @@ static void load_elements(cfg_doc *d, cfg_node *sl, engine2_doc *e, double G_def
         n = E2_MAX_ELEMS;
     }
     e->nelem = n;
-    static const char *const kinds[] = {"shaft", "coupling", "gear", "damper", NULL};
-    static const line_kind kval[] = {LINE_SHAFT, LINE_COUPLING, LINE_GEAR, LINE_DAMPER};
+    static const char *const kinds[] = {"shaft", "coupling", "gear", "damper", "crankshaft", NULL};
+    static const line_kind kval[] = {LINE_SHAFT, LINE_COUPLING, LINE_GEAR, LINE_DAMPER, LINE_FESHAFT};
     for (int i = 0; i < n; i++) {
         char sp[64];
         cfg_index(sp, sizeof sp, "shaft_line.elements", i);
@@ -155,6 +194,8 @@ static void load_elements(cfg_doc *d, cfg_node *sl, engine2_doc *e, double G_def
                 cfg_double_gt(d, m, sp, "mesh_stiffness_nm_per_rad", 0, 1e12, "N m/rad", &x->k);
         } else if (x->kind == LINE_DAMPER) {
             cfg_double_gt(d, m, sp, "damping_nm_s_per_rad", 0, 1e9, "N m s/rad", &x->c);
+        } else if (x->kind == LINE_FESHAFT) {
+            load_feshaft(d, m, sp, x);
         } else {
             cfg_double_opt(d, m, sp, "damping_nm_s_per_rad", 0, 1e9, "N m s/rad", &x->c);
             cfg_node *geo = x->kind == LINE_SHAFT ? cfg_map_opt(d, m, sp, "geometry") : NULL;
@@ -441,11 +482,10 @@ int engine2_doc_load(engine2_doc **out, const char *path, tv_err *err)
     }
     const char *schema = NULL, *s = NULL;
     if (eng_paper_form(d, root)) {
-        /* the finite-element crankshaft is the engine/1 model's (engine_paper.c) */
+        /* exactly the paper's line: the engine/1 model's (engine_paper.c) */
         cfg_errorf(d, cfg_get(d, root, "shaft_line"), "shaft_line",
-                   "a `kind: crankshaft` element is the paper's form, read into the paper's model "
-                   "(engine_doc_load: check, modes, simulate, run take it); the lumped shaft line "
-                   "cannot take a finite-element crankshaft yet");
+                   "one `kind: crankshaft` element between two nodes is the paper's form, read into "
+                   "the paper's model (engine_doc_load: check, modes, simulate, run take it)");
         goto done;
     }
     if (!cfg_string(d, root, "", "tvcert", &schema) && strcmp(schema, "engine/2"))

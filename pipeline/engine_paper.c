@@ -31,12 +31,14 @@ static const char *kind_of(cfg_doc *d, cfg_node *el)
 
 int eng_paper_form(cfg_doc *d, cfg_node *root)
 {
-    cfg_node *els = cfg_get(d, cfg_get(d, root, "shaft_line"), "elements");
-    for (int i = 0; cfg_is_seq(els) && i < cfg_seq_len(els); i++) {
-        const char *k = kind_of(d, cfg_seq_at(d, els, i));
-        if (k && !strcmp(k, "crankshaft")) return 1;
-    }
-    return 0;
+    /* exactly the paper's line: two nodes and one element, the crankshaft; any other line with a
+     * crankshaft element (a gearbox, a second throw, a damper) is the general line's */
+    cfg_node *sl = cfg_get(d, root, "shaft_line");
+    cfg_node *els = cfg_get(d, sl, "elements"), *ns = cfg_get(d, sl, "nodes");
+    if (!cfg_is_seq(els) || cfg_seq_len(els) != 1 || (cfg_is_seq(ns) && cfg_seq_len(ns) != 2))
+        return 0;
+    const char *k = kind_of(d, cfg_seq_at(d, els, 0));
+    return k && !strcmp(k, "crankshaft");
 }
 
 int engine_file_is_paper_e2(const char *path)
@@ -125,8 +127,8 @@ static void load_line(cfg_doc *d, cfg_node *root, engine_doc *ed, int *from, int
     if (es && cfg_seq_len(es) != 1)
         cfg_errorf(d, es, "shaft_line.elements",
                    "the paper's form has one element, the `kind: crankshaft` from the crank to the "
-                   "propeller; a line with more elements is the lumped shaft line, which cannot take "
-                   "a finite-element crankshaft yet (got %d elements)",
+                   "propeller; a line with more elements is the general shaft line "
+                   "(engine2_cfg.h) (got %d elements)",
                    cfg_seq_len(es));
     /* the crankshaft element (the others, if any, are the error above) */
     int ie = 0;
