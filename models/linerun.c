@@ -99,10 +99,22 @@ stalled:
 }
 
 /* ---- one sample's outputs: element torques, node speeds ---- */
+
+/* torque channels: the elements (line order), then the finite-element shafts' sections (line.h
+ * line_section; the full model's only: the rigid model has no twist along a shaft) */
+static int chan_torque(const linesys *s, int e)
+{
+    const line_model *lm = s->line;
+    if (e < lm->nelem) return line_elem_has_torque(&lm->elem[e]);
+    return s->kind == LINESYS_FULL;
+}
+
 static void sample(linesys *s, const double *y, double *te, double *wn)
 {
     const line_model *lm = s->line;
     linesys_rigid_torques(s, y, te);
+    for (int k = 0; k < lm->nsec; k++)
+        te[lm->nelem + k] = s->kind == LINESYS_FULL ? linesys_section_torque(s, k, y) : NAN;
     linesys_unpack(s, y, s->q, s->qd);
     for (int i = 0; i < lm->nnode; i++) wn[i] = lm->speed[i] * linesys_node_value(s, s->qd, i);
 }
@@ -119,7 +131,7 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
                  linerun_result *r, tv_err *err)
 {
     const line_model *lm = s->line;
-    const int ne = lm->nelem, nn = lm->nnode, ny = s->ny, spc = o->samples_per_cycle;
+    const int ne = lm->nelem + lm->nsec, nn = lm->nnode, ny = s->ny, spc = o->samples_per_cycle;
     const int nh = o->max_harm < LINERUN_MAX_HARM ? o->max_harm : LINERUN_MAX_HARM;
     int rc = 0;
     integ *g = NULL;
@@ -161,7 +173,13 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
     const long rhs_main0 = s->nrhs;
     const integ_ode ode = {.ny = ny, .rhs = linesys_rhs, .params = s,
                            .cubic_output = 0, .stopped = &s->stopped};
-    if ((rc = integ_new_ode(&g, &ode, o->method, 0.0, y0, o->rtol, scale, o->max_steps, err)))
+    /* a finite-element shaft with all its internal DOFs (no reduction) has modes far above the
+     * line's (kHz to MHz): stiff for an explicit method, so AUTO takes BDF for it */
+    enum integ_method meth = o->method;
+    if (meth == INTEG_AUTO && s->kind == LINESYS_FULL)
+        for (int e = 0; e < lm->nelem; e++)
+            if (lm->fe[e].sh && !lm->fe[e].cb) meth = INTEG_BDF;
+    if ((rc = integ_new_ode(&g, &ode, meth, 0.0, y0, o->rtol, scale, o->max_steps, err)))
         goto cleanup;
     memcpy(y, y0, (size_t)ny * sizeof(double));
     const double dt = o->cycle / r->omega_orbit / spc;
@@ -277,7 +295,7 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
         const double th0 = (boundary - 1 - R) * o->cycle;
         for (int e = 0; e < ne; e++) {
             linerun_elem *x = &r->elem[e];
-            if (!line_elem_has_torque(&lm->elem[e])) {
+            if (!chan_torque(s, e)) {
                 x->mean = x->max = x->min = x->vib = NAN;
                 for (int m = 0; m < nh; m++) x->amp[m] = x->phase[m] = NAN;
                 continue;
@@ -294,7 +312,7 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
             const int inner = j > 0 && j + 1 < rn;
             for (int c2 = 2; c2 < rw; c2++) {
                 const int e = c2 - 2, isnode = e >= ne;
-                if (!isnode && !line_elem_has_torque(&lm->elem[e])) continue;
+                if (!isnode && !chan_torque(s, e)) continue;
                 double v = row[c2], hi = v, lo = v;
                 if (inner) {
                     const double a = rec[(j - 1) * rw + c2], b = rec[(j + 1) * rw + c2];
@@ -326,7 +344,7 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
             const double u = (thq - a[1]) / (b[1] - a[1]);
             const double ang = 2 * M_PI * q / spc; /* one cycle = one period of the base order */
             for (int e = 0; e < ne; e++) {
-                if (!line_elem_has_torque(&lm->elem[e])) continue;
+                if (!chan_torque(s, e)) continue;
                 const double v = a[2 + e] + u * (b[2 + e] - a[2 + e]);
                 ms[e] += v;
                 for (int m = 0; m < nh; m++) {
@@ -342,7 +360,7 @@ int linerun_case(linesys *s, linesys *rig, double omega_guess, const linerun_opt
         }
         for (int e = 0; e < ne; e++) {
             linerun_elem *x = &r->elem[e];
-            if (!line_elem_has_torque(&lm->elem[e])) continue;
+            if (!chan_torque(s, e)) continue;
             x->mean = ms[e] / N;
             x->vib = 0.5 * (x->max - x->min);
             for (int m = 0; m < nh; m++) {

@@ -128,11 +128,14 @@ static void load_feshaft(cfg_doc *d, cfg_node *m, const char *sp, line_elem *x)
         x->nseg = LINE_FE_MAX_SEG;
     }
     int nel = 0;
+    double flex = 0;
     for (int s = 0; s < x->nseg; s++) {
         x->seg[s] = p->seg[s];
         x->radius[s] = p->seg_radius[s];
         nel += p->seg[s].nelem;
+        flex += p->seg[s].gj > 0 ? p->seg[s].length / p->seg[s].gj : INFINITY;
     }
+    x->k = flex > 0 ? 1.0 / flex : 0; /* the series static stiffness, for messages (line_fe_build) */
     cfg_node *rm = cfg_get(d, m, "retained_modes");
     if (rm) {
         char kp[96];

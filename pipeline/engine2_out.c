@@ -185,7 +185,7 @@ static int print_json(FILE *f, const engine2_doc *e, const e2_modes *m, tv_err *
 
 static void print_modes_text(FILE *f, const engine2_doc *e, const e2_modes *m, int table)
 {
-    fprintf(f, "natural frequencies (lumped shaft line, %d DOF, rigid-body mode dropped):\n", m->dof);
+    fprintf(f, "natural frequencies (shaft line, %d DOF, rigid-body mode dropped):\n", m->dof);
     fprintf(f, "  %4s %14s %12s %12s %12s\n", "mode", "mean I (Hz)", "min (Hz)", "max (Hz)",
             "mean (Hz)");
     for (int q = 0; q < m->nmodes; q++)
@@ -236,7 +236,7 @@ int e2_modes_print(FILE *f, const engine2_doc *e, int npos, int nmodes, int json
 
 static const char *kind_word(line_kind k)
 {
-    static const char *const w[] = {"shaft", "coupling", "gear", "damper"};
+    static const char *const w[] = {"shaft", "coupling", "gear", "damper", "crankshaft"};
     return w[k];
 }
 
@@ -245,7 +245,7 @@ int e2_check_print(FILE *f, const engine2_doc *e, tv_err *err)
     e2_modes m;
     int rc = e2_modes_compute(e, 72, 8, &m, err);
     if (rc) return rc;
-    fprintf(f, "%s: engine file OK (engine/2: lumped shaft line, crank throws)\n", e->path);
+    fprintf(f, "%s: engine file OK (engine/2: shaft line, crank throws)\n", e->path);
     fprintf(f, "name: %s, revision %s\n", e->name, e->revision);
     fprintf(f, "reference (the file's !paper): %s\n", e->reference);
     fprintf(f, "sha256: %s\n", e->sha256);
@@ -267,6 +267,18 @@ int e2_check_print(FILE *f, const engine2_doc *e, tv_err *err)
         else
             fprintf(f, "  %-26s %-9s %-28s %12.5g %8.4g %10.4g\n", x->name, kind_word(x->kind), ft,
                     x->k, x->eta, x->c);
+        if (x->kind == LINE_FESHAFT) {
+            int nel = 0;
+            for (int s = 0; s < x->nseg; s++) nel += x->seg[s].nelem;
+            fprintf(f, "      finite elements: %d segments, %d quintic elements, %d internal DOF; "
+                       "k above is the static series stiffness; ",
+                    x->nseg, nel, 4 * nel);
+            if (x->retained >= 0)
+                fprintf(f, "reduced model: Craig-Bampton, %d fixed-interface mode%s\n", x->retained,
+                        x->retained == 1 ? "" : "s");
+            else
+                fprintf(f, "every internal DOF kept (no retained_modes)\n");
+        }
     }
     print_throws(f, e, &m);
     if (e->pgrid) {

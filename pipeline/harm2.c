@@ -118,6 +118,14 @@ static int solve_harmonic(ctx *c, double rpm, int k, tv_err *err)
     return harm_solve(c->hw, &c->sys, k * c->nu * w, c->F, c->x, err);
 }
 
+/* a section's torque: an element's own, or a finite-element shaft's segment end */
+static int sec_torque(const line_model *lm, const harm2_section *sec, double om, const double *x,
+                      double *T, tv_err *err)
+{
+    if (sec->fesec >= 0) return line_section_torque(lm, sec->fesec, om, x, T, err);
+    return line_elem_torque(lm, sec->elem, om, x, T, err);
+}
+
 /* one speed: T[s][2 nh] per section */
 static int solve_speed(ctx *c, const harm2_out *o, double rpm, double *T, tv_err *err)
 {
@@ -126,17 +134,17 @@ static int solve_speed(ctx *c, const harm2_out *o, double rpm, double *T, tv_err
         if (rc) return rc;
         double om = k * c->nu * rpm / RPM;
         for (int s = 0; s < o->nsec; s++)
-            if ((rc = line_elem_torque(c->lm, o->sec[s].elem, om, c->x, &T[(size_t)s * 2 * (size_t)c->nh + 2 * (size_t)(k - 1)], err)))
+            if ((rc = sec_torque(c->lm, &o->sec[s], om, c->x, &T[(size_t)s * 2 * (size_t)c->nh + 2 * (size_t)(k - 1)], err)))
                 return rc;
     }
     return 0;
 }
 
-static int order_amp(ctx *c, int elem, int k, double rpm, double *amp, tv_err *err)
+static int order_amp(ctx *c, const harm2_section *sec, int k, double rpm, double *amp, tv_err *err)
 {
     int rc = solve_harmonic(c, rpm, k, err);
     double T[2];
-    if (!rc) rc = line_elem_torque(c->lm, elem, k * c->nu * rpm / RPM, c->x, T, err);
+    if (!rc) rc = sec_torque(c->lm, sec, k * c->nu * rpm / RPM, c->x, T, err);
     *amp = rc ? NAN : harm_abs(T);
     return rc;
 }
@@ -160,22 +168,22 @@ static int find_criticals(ctx *c, harm2_out *o, double lo, double hi, double *Tb
                 double a = fmax(lo, 0.95 * nc), b = fmin(hi, 1.05 * nc), best = -1, xb = nc, v;
                 for (int i = 0; i <= 40; i++) {
                     double xx = a + (b - a) * i / 40.0;
-                    if ((rc = order_amp(c, sec->elem, k, xx, &v, err))) return rc;
+                    if ((rc = order_amp(c, sec, k, xx, &v, err))) return rc;
                     if (v > best) best = v, xb = xx;
                 }
                 double h = (b - a) / 40.0, x0 = fmax(a, xb - h), x3 = fmin(b, xb + h);
                 const double g = 0.5 * (sqrt(5.0) - 1);
                 double x1 = x3 - g * (x3 - x0), x2 = x0 + g * (x3 - x0), v1, v2;
-                if ((rc = order_amp(c, sec->elem, k, x1, &v1, err)) ||
-                    (rc = order_amp(c, sec->elem, k, x2, &v2, err)))
+                if ((rc = order_amp(c, sec, k, x1, &v1, err)) ||
+                    (rc = order_amp(c, sec, k, x2, &v2, err)))
                     return rc;
                 while (x3 - x0 > 1e-6 * nc) {
                     if (v1 > v2) {
                         x3 = x2, x2 = x1, v2 = v1, x1 = x3 - g * (x3 - x0);
-                        if ((rc = order_amp(c, sec->elem, k, x1, &v1, err))) return rc;
+                        if ((rc = order_amp(c, sec, k, x1, &v1, err))) return rc;
                     } else {
                         x0 = x1, x1 = x2, v1 = v2, x2 = x0 + g * (x3 - x0);
-                        if ((rc = order_amp(c, sec->elem, k, x2, &v2, err))) return rc;
+                        if ((rc = order_amp(c, sec, k, x2, &v2, err))) return rc;
                     }
                 }
                 double xp = v1 > v2 ? x1 : x2, vp = fmax(v1, v2);
@@ -324,23 +332,39 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
     snprintf(out->reference, sizeof out->reference, "%s", e->reference);
     out->nmodes = line_elastic_modes(c.lm);
     if (out->nmodes > 0 && (rc = line_modes(c.lm, out->nmodes, out->f_hz, NULL, err))) goto done;
-    out->nsec = e->nsec;
-    out->sec = g_new0(harm2_section, e->nsec);
-    for (int s = 0; s < e->nsec; s++) {
-        harm2_section *sec = &out->sec[s];
+    /* the sections: each named element's torque; a finite-element shaft's at each segment end
+     * (its torque and the stress at that segment's stiffness radius) */
+    out->nsec = 0;
+    for (int s = 0; s < e->nsec; s++)
+        out->nsec += e->elem[e->sec[s]].kind == LINE_FESHAFT ? 2 * e->elem[e->sec[s]].nseg : 1;
+    out->sec = g_new0(harm2_section, out->nsec);
+    for (int s = 0, o = 0; s < e->nsec; s++) {
         const line_elem *x = &e->elem[e->sec[s]];
-        sec->elem = e->sec[s];
-        snprintf(sec->name, sizeof sec->name, "%s", x->name);
-        snprintf(sec->from, sizeof sec->from, "%s", e->node[x->a].name);
-        snprintf(sec->to, sizeof sec->to, "%s", e->node[x->b].name);
-        sec->kind = x->kind;
-        sec->stress_per_nm = e->stress_per_nm[e->sec[s]];
-        sec->torque_alt = g_new(double, n);
-        sec->torque_sum = g_new(double, n);
-        sec->amp = g_new(double, (size_t)nh * (size_t)n);
-        sec->phase = g_new(double, (size_t)nh * (size_t)n);
+        const int s0 = x->kind == LINE_FESHAFT ? line_elem_section(c.lm, e->sec[s]) : -1;
+        const int nsub = s0 >= 0 ? 2 * x->nseg : 1;
+        for (int j = 0; j < nsub; j++) {
+            harm2_section *sec = &out->sec[o++];
+            sec->elem = e->sec[s];
+            sec->fesec = s0 >= 0 ? s0 + j : -1;
+            if (s0 >= 0) {
+                const line_section *ls = &c.lm->sec[s0 + j];
+                snprintf(sec->name, sizeof sec->name, "%.40s seg %d %s", x->name, ls->seg + 1,
+                         ls->end ? "end" : "start");
+                sec->stress_per_nm = ls->stress_per_nm;
+            } else {
+                snprintf(sec->name, sizeof sec->name, "%s", x->name);
+                sec->stress_per_nm = e->stress_per_nm[e->sec[s]];
+            }
+            snprintf(sec->from, sizeof sec->from, "%s", e->node[x->a].name);
+            snprintf(sec->to, sizeof sec->to, "%s", e->node[x->b].name);
+            sec->kind = x->kind;
+            sec->torque_alt = g_new(double, n);
+            sec->torque_sum = g_new(double, n);
+            sec->amp = g_new(double, (size_t)nh * (size_t)n);
+            sec->phase = g_new(double, (size_t)nh * (size_t)n);
+        }
     }
-    T = g_new(double, (size_t)e->nsec * 2 * (size_t)nh);
+    T = g_new(double, (size_t)out->nsec * 2 * (size_t)nh);
     for (int i = 0; i < n; i++) {
         double rpm = hs->rpm_from + i * hs->rpm_step;
         out->rpm[i] = rpm;
@@ -377,7 +401,7 @@ void harm2_print(FILE *f, const harm2_out *o)
             o->order[o->norders - 1], lf,
             o->pgrid ? "bilinear between the pressure grid's measured curves at each speed"
                      : "pressure curve scaled to the peak-pressure table");
-    fprintf(f, "model        lumped shaft line, %d DOF, throws at their mean inertia + the inertia "
+    fprintf(f, "model        shaft line, %d DOF, throws at their mean inertia + the inertia "
                "torque -1/2 I' w^2\n", o->dof);
     fprintf(f, "damping      %s\n", o->damping);
     if (o->nmisfire) {

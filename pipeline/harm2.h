@@ -81,6 +81,8 @@ typedef struct harm2_critical {
 
 typedef struct harm2_section {
     int elem;
+    int fesec;                         /* a finite-element shaft's segment end: the line's section
+                                          (line.h line_section); −1: the element's own torque */
     char name[LINE_NAME], from[LINE_NAME], to[LINE_NAME];
     line_kind kind;
     double stress_per_nm;              /* Pa per N·m, NaN when the element has no geometry */

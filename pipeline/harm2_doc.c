@@ -100,8 +100,8 @@ static void read_crit(cfg_doc *d, const cfg_node *c, const char *path, harm2_cri
 static void read_section(cfg_doc *d, const cfg_node *m, const char *sp, harm2_out *o,
                          harm2_section *sc)
 {
-    static const char *const kinds[] = {"shaft", "coupling", "gear", "damper", NULL};
-    static const line_kind kval[] = {LINE_SHAFT, LINE_COUPLING, LINE_GEAR, LINE_DAMPER};
+    static const char *const kinds[] = {"shaft", "coupling", "gear", "damper", "crankshaft", NULL};
+    static const line_kind kval[] = {LINE_SHAFT, LINE_COUPLING, LINE_GEAR, LINE_DAMPER, LINE_FESHAFT};
     sc->stress_per_nm = NAN;
     if (!cfg_is_map(m)) {
         cfg_errorf(d, m, sp, "must be an object {name, kind, from, to, ...}");

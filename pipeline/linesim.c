@@ -158,8 +158,26 @@ int linesim_run(const engine2_doc *e, const linesim_spec *sp, linesim_out *out, 
         snprintf(out->elem_name[i], LINE_NAME, "%s", e->elem[i].name);
         out->elem_kind[i] = e->elem[i].kind;
     }
-    out->nsec = e->nsec;
-    memcpy(out->sec, e->sec, (size_t)e->nsec * sizeof e->sec[0]);
+    if (m.lm->nsec > LINESIM_MAX_FESEC) {
+        linesim_model_free(&m);
+        return tv_err_set(err, TV_EINPUT, "simulate: at most %d finite-element sections (got %d)",
+                          LINESIM_MAX_FESEC, m.lm->nsec);
+    }
+    for (int k = 0; k < m.lm->nsec; k++) {
+        const line_section *ls = &m.lm->sec[k];
+        snprintf(out->elem_name[e->nelem + k], LINE_NAME, "%.40s seg %d %s",
+                 e->elem[ls->elem].name, ls->seg + 1, ls->end ? "end" : "start");
+        out->elem_kind[e->nelem + k] = LINE_FESHAFT;
+    }
+    out->nsec = 0;
+    for (int s = 0; s < e->nsec; s++) {
+        const int s0 = line_elem_section(m.lm, e->sec[s]);
+        if (s0 < 0) {
+            out->sec[out->nsec++] = e->sec[s];
+            continue;
+        }
+        for (int j = 0; j < 2 * e->elem[e->sec[s]].nseg; j++) out->sec[out->nsec++] = e->nelem + s0 + j;
+    }
     out->f1_hz = m.f1_hz, out->omega_ref = m.omega_ref, out->p_peak = m.p_peak;
     out->q_gas_mean = m.q_gas_mean, out->q_ground_mean = m.q_ground_mean;
     out->load_coef = m.load_coef, out->load_law = m.load_law;
@@ -257,7 +275,7 @@ void linesim_print(FILE *f, const linesim_out *o)
 
 static json_t *to_json(const linesim_out *o)
 {
-    static const char *const kinds[] = {"shaft", "coupling", "gear", "damper"};
+    static const char *const kinds[] = {"shaft", "coupling", "gear", "damper", "crankshaft"};
     const linerun_result *r = &o->res;
     json_t *j = json_object();
     json_object_set_new(j, "status", json_string("ok"));

@@ -75,13 +75,17 @@ int linesim_build(const engine2_doc *e, const linesim_spec *sp, linesim_model *m
 int linesim_check_misfire(const engine2_doc *e, int n, const int *cyl, tv_err *err);
 void linesim_model_free(linesim_model *m);
 
+#define LINESIM_MAX_FESEC 256 /* finite-element sections of a line (2 per segment) */
+
 typedef struct linesim_out {
     linesim_spec spec;
     char engine[128], revision[64], sha256[65];
     char node_name[LINE_MAX_NODES][LINE_NAME];
-    char elem_name[E2_MAX_ELEMS][LINE_NAME];
-    int elem_kind[E2_MAX_ELEMS];
-    int nsec, sec[E2_MAX_ELEMS];   /* the engine file's reported elements */
+    /* torque channels (linerun.h): the elements, then the finite-element shafts' segment ends */
+    char elem_name[E2_MAX_ELEMS + LINESIM_MAX_FESEC][LINE_NAME];
+    int elem_kind[E2_MAX_ELEMS + LINESIM_MAX_FESEC];
+    int nsec, sec[E2_MAX_ELEMS + LINESIM_MAX_FESEC]; /* the engine file's reported elements (a
+                                   finite-element shaft: its segment ends' channels instead) */
     int nnode;
     double f1_hz, omega_ref, p_peak, q_gas_mean, q_ground_mean, load_coef;
     char load_node[LINE_NAME];

@@ -318,7 +318,7 @@ static void tables(hp *P)
                     "the loss factor η (material damping) and a viscous damper across the element, "
                     "with the source of each value",
                     he, "llrrrl", WE);
-    static const char *const kind[] = {"shaft", "coupling", "gear", "damper"};
+    static const char *const kind[] = {"shaft", "coupling", "gear", "damper", "crankshaft"};
     for (int i = 0; i < e->nelem && t; i++) {
         const line_elem *x = &e->elem[i];
         char kd[200], k[96], eta[32], c[32], src[400], kp[128], ds[300];

@@ -256,7 +256,7 @@ static void test_modes_cli(void **state)
     free(er);
     /* the text, and --elements-per-segment has no meaning here */
     assert_int_equal(tvt_run_tvcert(&out, &er, "modes", REF, NULL), 0);
-    assert_contains(out, "natural frequencies (lumped shaft line, 9 DOF");
+    assert_contains(out, "natural frequencies (shaft line, 9 DOF");
     free(out);
     free(er);
     assert_int_equal(tvt_run_tvcert(&out, &er, "modes", REF, "-e", "3", NULL), 2);

@@ -6,7 +6,9 @@
 #include "tv_test.h"
 
 #include "engine.h"
+#include "engine2_cfg.h"
 #include "engine_cfg.h"
+#include "linesim.h"
 #include "harmonic.h"
 #include "line.h"
 #include "modes.h"
@@ -14,7 +16,9 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_roots.h>
+#include <glib.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 static line_node node(const char *name, double inertia)
@@ -301,6 +305,110 @@ static void test_validation(void **state)
     assert_null(m);
 }
 
+/* (d) a time-domain case (`simulate`) of a general line with a finite-element propeller shaft
+ * (tests/data/radial5-fe.yaml: the five-cylinder radial example with its propeller shaft as a
+ * two-step FE shaft of 2 elements, 8 internal DOF) at 2000 rev/min, near the 5th order × 163.7 Hz
+ * resonance: the reduced model (Craig–Bampton, 2 fixed-interface modes: 7 DOF) and the full one
+ * (every internal DOF: 13, integrated by BDF: linerun's choice for an unreduced FE shaft) give the same mean speed to 1e-6 and the same mean and vibratory torques
+ * at every section to 1e-3 of the largest vibratory torque (measured: ~1e-6, the shaft's
+ * fixed-interface modes are above 20 kHz); the FE sections' mean torque equals the next
+ * coupling's (nothing on the hub but its inertia) to 1e-3 */
+static void run_case(engine2_doc *e, linesim_out *out)
+{
+    linesim_spec sp;
+    linesim_spec_default(&sp, e);
+    sp.rpm = 2000;
+    sp.run.record_cycles = 2;
+    tv_err err = {0};
+    int rc = linesim_run(e, &sp, out, &err);
+    if (rc) fprintf(stderr, "%s\n", err.msg);
+    assert_int_equal(rc, 0);
+    assert_true(out->res.converged);
+}
+
+static void test_simulate_reduced_vs_full(void **state)
+{
+    (void)state;
+    engine2_doc *e = NULL;
+    tv_err err = {0};
+    assert_int_equal(engine2_doc_load(&e, "tests/data/radial5-fe.yaml", &err), 0);
+    const int ie = engine2_elem_index(e, "propeller shaft");
+    assert_true(ie >= 0);
+    assert_int_equal(e->elem[ie].kind, LINE_FESHAFT);
+    assert_int_equal(e->elem[ie].retained, 2);
+    linesim_out *red = calloc(1, sizeof *red), *full = calloc(1, sizeof *full);
+    run_case(e, red);
+    e->elem[ie].retained = -1;
+    run_case(e, full);
+    assert_int_equal(red->dof, 5 + 2);
+    assert_int_equal(full->dof, 5 + 8);
+    assert_close(red->res.omega_mean, full->res.omega_mean, 1e-6, 0);
+    assert_int_equal(red->nsec, full->nsec);
+    assert_int_equal(red->nsec, 3 + 4); /* 3 lumped elements and the shaft's 4 segment ends */
+    double vmax = 0;
+    for (int s = 0; s < full->nsec; s++) vmax = fmax(vmax, full->res.elem[full->sec[s]].vib);
+    int nfe = 0;
+    for (int s = 0; s < full->nsec; s++) {
+        const linerun_elem *a = &red->res.elem[red->sec[s]], *b = &full->res.elem[full->sec[s]];
+        assert_close(a->vib, b->vib, 0, 1e-3 * vmax);
+        assert_close(a->mean, b->mean, 0, 1e-3 * vmax);
+        if (full->elem_kind[full->sec[s]] == LINE_FESHAFT) {
+            nfe++;
+            const int hub = engine2_elem_index(e, "hub - propeller");
+            assert_close(b->mean, full->res.elem[hub].mean, 1e-3, 0);
+            assert_true(b->vib > 1000); /* the resonance: kN·m, not a zero channel */
+        }
+    }
+    assert_int_equal(nfe, 4);
+    linesim_out_clear(red);
+    linesim_out_clear(full);
+    free(red), free(full);
+    engine2_doc_free(e);
+}
+
+/* (e) bad input at file:line:column, exit 2: a zero-length segment, more retained modes than the
+ * shaft's internal DOFs (2 elements: 8) */
+static void bad(const char *from, const char *to, const char *key, const char *what)
+{
+    char *text = tvt_read_file("tests/data/radial5-fe.yaml");
+    char *at = strstr(text, from);
+    assert_non_null(at);
+    int line = 1;
+    for (const char *c = text; c < at; c++) line += *c == '\n';
+    GString *g = g_string_new_len(text, at - text);
+    g_string_append(g, to);
+    g_string_append(g, at + strlen(from));
+    /* beside the original: the pressure CSVs are found relative to the file */
+    const char *p = "tests/data/radial5-fe-bad.yaml";
+    FILE *f = fopen(p, "w");
+    assert_non_null(f);
+    fputs(g->str, f);
+    fclose(f);
+    engine2_doc *e = NULL;
+    tv_err err = {0};
+    assert_int_equal(engine2_doc_load(&e, p, &err), TV_EINPUT);
+    char want[256];
+    snprintf(want, sizeof want, "%s:%d:", p, line);
+    assert_contains(err.msg, want);
+    assert_contains(err.msg, key);
+    assert_contains(err.msg, what);
+    char *out = NULL, *er = NULL;
+    assert_int_equal(tvt_run_tvcert(&out, &er, "check", p, NULL), 2);
+    free(out), free(er);
+    remove(p);
+    g_string_free(g, TRUE);
+    free(text);
+}
+
+static void test_bad_input(void **state)
+{
+    (void)state;
+    bad("{name: rear, length_mm: 110.0", "{name: rear, length_mm: 0", "shaft_line.elements[1].segments[1]",
+        "length_mm");
+    bad("retained_modes: !assumption 2", "retained_modes: 9", "shaft_line.elements[1].retained_modes",
+        "at most the crankshaft's 8 internal DOF (2 elements: 2 per node, less the two end angles) (got 9)");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -309,6 +417,8 @@ int main(void)
         cmocka_unit_test(test_uniform_shaft_limits),
         cmocka_unit_test(test_section_torques_static),
         cmocka_unit_test(test_validation),
+        cmocka_unit_test(test_simulate_reduced_vs_full),
+        cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
