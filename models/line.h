@@ -13,6 +13,21 @@
  *                  speed ratio to the reference), its torque reported at b's speed.  A compliant
  *                  gear may also have c, η (at b, the same algebra).
  *   LINE_DAMPER    a viscous damper between two nodes of the same speed, c (N·m·s/rad)
+ *   LINE_FESHAFT   a stepped finite-element shaft (models/linefe.c): the paper's 3-node quintic
+ *                  elements (fe.h, steps by Eq. 21) over nseg segments, G, each segment's
+ *                  stiffness radius; loss factor η (no viscous c).  Its end θ's are the DOFs of a
+ *                  and b; its internal coordinates (interior θ and every θ′ — the full model — or,
+ *                  with retained >= 0 and spec.fe_full 0, Craig–Bampton per element with a and b
+ *                  as the interface: retained fixed-interface modes, cms.h — the reduced model)
+ *                  are appended as line DOFs after the nodes' (m->nnd of them), and r²·Bᵀ M_e B,
+ *                  r²·Bᵀ K_e B, η r²·Bᵀ K_e B (B = I or cms T) assembled into M, K, D: M is then
+ *                  not diagonal (consistent mass).  x->k in the model is its series static
+ *                  stiffness (1/Σ L/GJ; β k and messages use it).  The rigid-body vector m->u is 1
+ *                  on every angle and 0 on θ′ and modal coordinates (K u = 0).  Torque sections
+ *                  at both ends of every segment (line_section: T = row·x = −GJ θ′ r from the
+ *                  referred response through B; τ = T · 2/(π R³)); the element's own torque row
+ *                  is its first section's (the a end).  The lumped elements have no internal
+ *                  DOFs, so for a purely lumped line the reduced model is the full one.
  * and at each node a viscous damper to ground c_ground (N·m·s/rad).  The shafts, couplings and
  * gears must form a tree over all nodes (dampers may close loops: they carry no kinematics).
  *

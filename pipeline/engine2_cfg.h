@@ -12,7 +12,7 @@
  *     reference_node?                             the crankshaft's speed (default: throw 1's node)
  *     shear_modulus_gpa?                          for shafts given by geometry
  *     nodes:    [{name, inertia_kg_m2}]           the published constant-equivalent inertias
- *     elements: [{name, kind: shaft|coupling|gear|damper, from, to, ...}]
+ *     elements: [{name, kind: shaft|coupling|gear|damper|crankshaft, from, to, ...}]
  *        shaft     stiffness_nm_per_rad, or geometry {length_mm, outer_diameter_mm,
  *                  inner_diameter_mm?, shear_modulus_gpa?} (k = G·J/L); damping_nm_s_per_rad?
  *        coupling  stiffness_nm_per_rad, damping_nm_s_per_rad?
@@ -22,6 +22,24 @@
  *                  ratio·θ_from; models/line.h): the two nodes stay separate DOFs joined by the
  *                  referred spring k·r_to²; absent: the ideal constraint (one DOF)
  *        damper    damping_nm_s_per_rad (between two nodes of the same speed)
+ *        crankshaft a stepped finite-element shaft (models/line.h LINE_FESHAFT): engine/1's
+ *                  crankshaft keys — shear_modulus_gpa, density_kg_m3?, elements_per_segment,
+ *                  segments: [{name?, length_mm, radius_stiffness_mm, radius_major_mm?,
+ *                  inertia_kg_m2 | radius_mass_mm, elements?}] (at most 16; read by the same
+ *                  eng_load_crankshaft, so the same numbers) — and retained_modes? (0 .. the
+ *                  shaft's internal DOFs, 4 per element).  Its end angles are the from/to nodes'
+ *                  DOFs (the nodes' inertia_kg_m2 sit on them as usual); its internal DOFs
+ *                  (interior θ, every θ′) are kept — the full model, when retained_modes is
+ *                  absent — or reduced by Craig–Bampton with its two end nodes as the interface
+ *                  and retained_modes fixed-interface modes (the reduced model).  Consistent mass:
+ *                  M is not diagonal.  Referred by r² as a shaft (both ends at one speed).  A loss
+ *                  factor (damping.relative) applies to its whole stiffness.  Its torque is
+ *                  reported at every segment end (harmonic, simulate: "NAME seg i start|end"),
+ *                  T = G J θ′ recovered through the reduction basis, with the shear stress
+ *                  τ = G R θ′ = T · 2/(π R³) at the segment's stiffness radius R; the element's
+ *                  own torque (sections:, messages) is that at its `from` end.
+ *                  The reduced model of a line is this per-element reduction: the lumped
+ *                  elements have no internal DOFs, so for a purely lumped line reduced = full.
  *   cranktrain: {bore_mm, crank_radius_mm, rod_length_mm, pin_offset_mm, reciprocating_mass_kg}
  *                                                 shared by the slider-crank cylinders; a throw or a
  *                                                 cylinder may override any
@@ -123,9 +141,10 @@
  * throw specialisation the engine/1 model (models/engine.h: Fourier-fitted I(θ), the quintic
  * finite-element stepped shaft with its Craig–Bampton reduction, the propeller law) solves.  Such a
  * file is read by engine_doc_load (engine_cfg.h), not here, into the same tv_engine as its engine/1
- * file, so check, modes, simulate, run, report and diff take it; engine2_doc_load refuses it (the
- * lumped line cannot take a finite-element shaft yet), and every other engine/2 form stays the
- * lumped line's.  Its keys (engine/1's, moved; `tvcert migrate` writes them from an engine/1 file):
+ * file, so check, modes, simulate, run, report and diff take it (the Saito results stay identical);
+ * engine2_doc_load refuses it, and every other engine/2 form is the general line's.  Exactly: two nodes and one element, the crankshaft; any other line with a
+ * crankshaft element (a gearbox, a damper, a second throw's node) is the general line above, its
+ * crankshaft the finite-element element.  Its keys (engine/1's, moved; `tvcert migrate` writes them from an engine/1 file):
  *   shaft_line: {reference_node?, nodes: [{name}, {name}],   (names only: the crank's inertia is
  *                                                 the throw's I(θ), the propeller's its section's)
  *     elements: [{name, kind: crankshaft, from, to, shear_modulus_gpa, density_kg_m3?,

@@ -183,17 +183,32 @@ static void test_paper_form_errors(void **state)
         "elements_per_segment: 0", "shaft_line.elements[0].elements_per_segment", "got 0");
 }
 
-/* a second element makes it the lumped line's form, which cannot take the crankshaft element;
- * engine2_doc_load sends the paper's form to the paper's model; migrate's CLI */
+/* a second element makes it the general line (engine2_doc_load's, with the crankshaft as a
+ * finite-element element), no longer the paper's form; engine2_doc_load sends the paper's form
+ * to the paper's model; migrate's CLI */
 static void test_other_forms_and_cli(void **state)
 {
     (void)state;
-    bad("  elements:\n", "  elements:\n    - {name: extra, kind: shaft, from: crank, to: propeller, stiffness_nm_per_rad: 100}\n",
-        "- {name: extra", "shaft_line.elements", "has one element");
+    {
+        char *text = tvt_read_file("cases/engines/saito450-e2.yaml");
+        char *at = strstr(text, "  elements:\n");
+        assert_non_null(at);
+        GString *g = g_string_new_len(text, at - text);
+        g_string_append(g, "  elements:\n    - {name: extra, kind: damper, from: crank, to: propeller, "
+                           "damping_nm_s_per_rad: 0.001}\n");
+        g_string_append(g, at + strlen("  elements:\n"));
+        char *dir = tvt_tmpdir("paper2");
+        char *p = tvt_write_file(dir, "two.yaml", g->str);
+        assert_int_equal(engine_file_is_paper_e2(p), 0);
+        assert_int_equal(engine_file_is_paper_e2("cases/engines/saito450-e2.yaml"), 1);
+        free(p), free(dir);
+        g_string_free(g, TRUE);
+        free(text);
+    }
     engine2_doc *e2 = NULL;
     tv_err err = {0};
     assert_int_equal(engine2_doc_load(&e2, "cases/engines/saito450-e2.yaml", &err), TV_EINPUT);
-    assert_contains(err.msg, "the paper's form, read into the paper's model");
+    assert_contains(err.msg, "is the paper's form, read into the paper's model");
     assert_null(e2);
     char *out = NULL, *e = NULL;
     /* to stdout: the shipped file */
