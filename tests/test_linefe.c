@@ -7,6 +7,7 @@
 
 #include "engine.h"
 #include "engine2_cfg.h"
+#include "engine2_out.h"
 #include "engine_cfg.h"
 #include "linesim.h"
 #include "harmonic.h"
@@ -156,6 +157,70 @@ static void test_saito_shaft_in_general_line(void **state)
     line_free(full);
     line_free(all);
     line_free(one);
+    eng_free(em);
+    engine_doc_free(ed);
+}
+
+/* (b) through a file: saito450-e2.yaml's crankshaft element copied into a general-line engine/2
+ * file (written here: the crank node's inertia the engine's mean at 17 digits, the propeller's,
+ * one tiny in-line throw whose mean reciprocating inertia is inside the node's, a damper so that
+ * it is not the paper's form) gives engine/1's natural frequencies at mean inertia to 1e-9 relative */
+static void test_saito_general_file(void **state)
+{
+    (void)state;
+    engine_doc *ed = NULL;
+    tv_err err = {0};
+    assert_int_equal(engine_doc_load(&ed, "cases/engines/saito450.yaml", &err), 0);
+    eng_model *em = NULL;
+    assert_int_equal(eng_new(&em, &ed->eng, &err), 0);
+    double f1[3];
+    modes_ws *w = NULL;
+    assert_int_equal(modes_ws_new(&w, em->shaft->ndof, &err), 0);
+    assert_int_equal(modes_frozen(w, em->shaft, em->i_mean, em->par.prop_inertia, 3, f1, NULL, &err), 0);
+    modes_ws_free(w);
+    /* the crankshaft element of the paper's-form file, as it stands there */
+    char *paper = tvt_read_file("cases/engines/saito450-e2.yaml");
+    const char *a = strstr(paper, "    - name: crankshaft\n"), *b = strstr(paper, "\nthrows:");
+    assert_non_null(a);
+    assert_non_null(b);
+    char *cwd = g_get_current_dir();
+    GString *g = g_string_new("tvcert: engine/2\nname: Saito shaft in a general line (test)\n"
+                              "revision: t\nreference: none\ncycle: four-stroke\nshaft_line:\n"
+                              "  reference_node: crank\n  nodes:\n");
+    g_string_append_printf(g, "    - {name: crank, inertia_kg_m2: %.17g}\n", em->i_mean);
+    g_string_append_printf(g, "    - {name: propeller, inertia_kg_m2: %.17g}\n", em->par.prop_inertia);
+    g_string_append(g, "  elements:\n");
+    g_string_append_len(g, a, b - a);
+    g_string_append(g, "\n    - {name: rig damper, kind: damper, from: crank, to: propeller, "
+                       "damping_nm_s_per_rad: 1.0e-6}\n"
+                       "cranktrain: {bore_mm: 30.5, crank_radius_mm: 2.0, rod_length_mm: 57.0, "
+                       "pin_offset_mm: 0.0, reciprocating_mass_kg: 1.0e-3}\n"
+                       "throws:\n  - {node: crank, firing_angle_deg: 0}\nfiring_order: [1]\n"
+                       "excitation: {max_order: 6}\n");
+    g_string_append_printf(g, "pressure:\n  curve: %s/cases/engines/inline6-diesel/pressure-curve.csv\n"
+                              "  firing_tdc_deg: 360.0\n"
+                              "  peak_pressure: %s/cases/engines/inline6-diesel/peak-pressure.csv\n"
+                              "  crankcase_pressure_pa: 101325.0\n",
+                           cwd, cwd);
+    char *dir = tvt_tmpdir("saitofe");
+    char *p = tvt_write_file(dir, "saito-general.yaml", g->str);
+    assert_int_equal(engine_file_is_paper_e2(p), 0);
+    engine2_doc *e = NULL;
+    int rc = engine2_doc_load(&e, p, &err);
+    if (rc) fprintf(stderr, "%s\n", err.msg);
+    assert_int_equal(rc, 0);
+    assert_int_equal(e->elem[0].kind, LINE_FESHAFT);
+    e2_modes m;
+    assert_int_equal(e2_modes_compute(e, 8, 3, &m, &err), 0);
+    for (int q = 0; q < 3; q++) assert_close(m.f_at_mean[q], f1[q], 1e-9, 0);
+    print_message("    Saito shaft via a general-line file: f1 %.9g Hz (engine/1 %.9g Hz)\n",
+                  m.f_at_mean[0], f1[0]);
+    e2_modes_clear(&m);
+    engine2_doc_free(e);
+    free(p), free(dir);
+    g_free(cwd);
+    g_string_free(g, TRUE);
+    free(paper);
     eng_free(em);
     engine_doc_free(ed);
 }
@@ -414,6 +479,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cb_all_modes_equals_full),
         cmocka_unit_test(test_saito_shaft_in_general_line),
+        cmocka_unit_test(test_saito_general_file),
         cmocka_unit_test(test_uniform_shaft_limits),
         cmocka_unit_test(test_section_torques_static),
         cmocka_unit_test(test_validation),
