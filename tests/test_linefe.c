@@ -64,7 +64,7 @@ static void two_step(fe_segment *seg, double *R)
 
 /* (a) Craig–Bampton keeping every fixed-interface mode is a change of basis: the natural
  * frequencies and a damped harmonic response at the nodes and the torque sections equal the full
- * FE line's to 1e-9 (relative; measured ~1e-12) */
+ * FE line's to 1e-9 (relative; measured 1.8e-11 on the frequencies) */
 static void test_cb_all_modes_equals_full(void **state)
 {
     (void)state;
@@ -84,7 +84,12 @@ static void test_cb_all_modes_equals_full(void **state)
     tv_err err = {0};
     assert_int_equal(line_modes(full, nm, ff, NULL, &err), 0);
     assert_int_equal(line_modes(red, nm, fr, NULL, &err), 0);
-    for (int q = 0; q < nm; q++) assert_close(fr[q], ff[q], 1e-9, 0);
+    double worst = 0;
+    for (int q = 0; q < nm; q++) {
+        assert_close(fr[q], ff[q], 1e-9, 0);
+        worst = fmax(worst, fabs(fr[q] / ff[q] - 1));
+    }
+    print_message("    CB with every mode vs full: largest relative frequency difference %.2g\n", worst);
     /* a harmonic response: a unit torque at the crank at 0.7 × the fundamental */
     const double om = 0.7 * 2 * M_PI * ff[0];
     double F[2 * 64] = {0}, xf[2 * 64], xr[2 * 64];
@@ -255,9 +260,10 @@ static double cont_lambda(double m1, double m2)
  * to the lumped f = √(k(I₁+I₂)/(I₁I₂))/2π, k = GJ/L, at first order: the relative change is
  * −(J_s/6)(I₁² − I₁I₂ + I₂²)/(I₁ I₂ (I₁ + I₂)) + O(J_s²) (Rayleigh's quotient with the lumped
  * mode's linear shape θ₁ = I₂, θ₂ = −I₁: its kinetic energy gains J_s(θ₁² + θ₁θ₂ + θ₂²)/3), checked to 2 % at J_s/I₁ = 1e-3 and
- * 1e-4, its ratio 10 between them to 1 %; (ii) with J_s comparable to the ends (μ = 0.5, 2)
+ * 1e-4, its ratio 10 between them to 1 % (measured −1.083e-4, −1.083e-5, ratio 9.998); (ii) with J_s comparable to the ends (μ = 0.5, 2)
  * the FE fundamental with 4 quintic elements equals the exact continuous frequency to 1e-9
- * relative (measured ~1e-12: the quintic's error is O(h¹⁰)), and 1 element to 1e-6 */
+ * relative and 1 element to 1e-6 (measured: 1e-13 with 4, 1.1e-10 with 1 at μ₁ = 0.5: the
+ * quintic element's frequency error falls as a high power of h) */
 static void test_uniform_shaft_limits(void **state)
 {
     (void)state;
@@ -280,6 +286,8 @@ static void test_uniform_shaft_limits(void **state)
         line_free(m);
     }
     assert_close(rel[0] / rel[1], 10.0, 0.01, 0);
+    print_message("    J_s/I1 = 1e-3: f/f_lumped - 1 = %.4g; 1e-4: %.4g (ratio %.4f: first order)\n",
+                  rel[0], rel[1], rel[0] / rel[1]);
     for (int t = 0; t < 2; t++) {
         const double Js = t ? 2 * I1 : 0.5 * I1; /* μ₁ = 2, 0.5 */
         const double c = sqrt(GJ / (Js / L));
@@ -292,6 +300,8 @@ static void test_uniform_shaft_limits(void **state)
             double f;
             assert_int_equal(line_modes(m, 1, &f, NULL, &err), 0);
             assert_close(f, f_exact, ne == 4 ? 1e-9 : 1e-6, 0);
+            print_message("    mu1 = %g, %d element(s): f %.12g Hz, continuous %.12g Hz (rel %.2g)\n",
+                          I1 / Js, ne, f, f_exact, f / f_exact - 1);
             line_free(m);
         }
     }
@@ -375,8 +385,9 @@ static void test_validation(void **state)
  * two-step FE shaft of 2 elements, 8 internal DOF) at 2000 rev/min, near the 5th order × 163.7 Hz
  * resonance: the reduced model (Craig–Bampton, 2 fixed-interface modes: 7 DOF) and the full one
  * (every internal DOF: 13, integrated by BDF: linerun's choice for an unreduced FE shaft) give the same mean speed to 1e-6 and the same mean and vibratory torques
- * at every section to 1e-3 of the largest vibratory torque (measured: ~1e-6, the shaft's
- * fixed-interface modes are above 20 kHz); the FE sections' mean torque equals the next
+ * at every section to 1e-3 of the largest vibratory torque (measured: 5.7e-4, 2.6 of 4654 N·m —
+ * the 2 retained modes' truncation in the recovered θ′ and the two integrators, ERK and BDF, at
+ * rtol 1e-8; mean speed to 5e-9); the FE sections' mean torque equals the next
  * coupling's (nothing on the hub but its inertia) to 1e-3 */
 static void run_case(engine2_doc *e, linesim_out *out)
 {
@@ -425,6 +436,12 @@ static void test_simulate_reduced_vs_full(void **state)
         }
     }
     assert_int_equal(nfe, 4);
+    double dmax = 0;
+    for (int s = 0; s < full->nsec; s++)
+        dmax = fmax(dmax, fabs(red->res.elem[red->sec[s]].vib - full->res.elem[full->sec[s]].vib));
+    print_message("    simulate reduced vs full: largest vibratory torque difference %.3g N m of %.1f N m "
+                  "(%.2g); mean speed %.9g vs %.9g rad/s\n",
+                  dmax, vmax, dmax / vmax, red->res.omega_mean, full->res.omega_mean);
     linesim_out_clear(red);
     linesim_out_clear(full);
     free(red), free(full);
