@@ -332,6 +332,8 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
     snprintf(out->reference, sizeof out->reference, "%s", e->reference);
     out->nmodes = line_elastic_modes(c.lm);
     if (out->nmodes > 0 && (rc = line_modes(c.lm, out->nmodes, out->f_hz, NULL, err))) goto done;
+    for (int i = 0; i < c.lm->nelem; i++)
+        if (c.lm->fe[i].sh) c.lm->fe[i].cb ? out->fe_reduced++ : out->fe_full++;
     /* the sections: each named element's torque; a finite-element shaft's at each segment end
      * (its torque and the stress at that segment's stiffness radius) */
     out->nsec = 0;
@@ -470,7 +472,10 @@ int harm2_print_json(FILE *f, const harm2_out *o, tv_err *err)
     json_object_set_new(j, "engine_sha256", json_string(o->sha256));
     json_object_set_new(j, "reference", json_string(o->reference));
     json_object_set_new(j, "pitch_in", json_null());
-    json_object_set_new(j, "model", json_string("lumped"));
+    /* "lumped" for a line of lumped elements alone (the shipped results' value) */
+    json_object_set_new(j, "model", json_string(!o->fe_full && !o->fe_reduced ? "lumped"
+                                                : o->fe_reduced ? "finite-element shafts reduced (Craig-Bampton)"
+                                                                : "finite-element shafts full"));
     json_object_set_new(j, "dof", json_integer(o->dof));
     json_object_set_new(j, "zeta_fundamental", isfinite(o->zeta1) ? json_real(o->zeta1) : json_null());
     json_object_set_new(j, "beta_s", isfinite(o->beta_s) ? json_real(o->beta_s) : json_null());

@@ -101,6 +101,7 @@ typedef struct harm2_out {
     harm2_section *sec;                /* [nsec] */
     double f_hz[LINE_MAX_NODES];       /* natural frequencies, mean inertia [nmodes] */
     char engine[128], revision[64], sha256[65], reference[512];
+    int fe_full, fe_reduced;           /* finite-element shafts kept whole / Craig–Bampton reduced */
     double cpu_s;                      /* the sweep (text output only) */
     int nmisfire, misfire[E2_MAX_CYL]; /* as the spec */
     char damping[1024];                /* the damping statement (engine2_damp.h) */

@@ -97,6 +97,26 @@ static void read_crit(cfg_doc *d, const cfg_node *c, const char *path, harm2_cri
     num_key(d, c, path, "vibratory_torque_nm", 0, &k->torque_alt_nm);
 }
 
+/* the element of a section's name: an element's own, or "NAME seg I start|end" of a
+ * finite-element shaft's segment end (harm2.c), I within its segments */
+static int sec_elem_index(const engine2_doc *e, const char *name)
+{
+    int i = engine2_elem_index(e, name);
+    if (i >= 0) return i;
+    const char *at = strstr(name, " seg ");
+    for (const char *q = at; q; q = strstr(q + 1, " seg ")) at = q; /* the last one */
+    if (!at) return -1;
+    int seg = 0, n = 0;
+    char end[8] = "";
+    if (sscanf(at, " seg %d %7s%n", &seg, end, &n) != 2 || at[n] || (strcmp(end, "start") && strcmp(end, "end")))
+        return -1;
+    char base[LINE_NAME];
+    snprintf(base, sizeof base, "%.*s", (int)(at - name), name);
+    i = engine2_elem_index(e, base);
+    if (i < 0 || e->elem[i].kind != LINE_FESHAFT || seg < 1 || seg > e->elem[i].nseg) return -1;
+    return i;
+}
+
 static void read_section(cfg_doc *d, const cfg_node *m, const char *sp, harm2_out *o,
                          harm2_section *sc)
 {
@@ -380,7 +400,7 @@ int harm2_doc_load(harm2_doc **out, const char *json_path, const char *engine_pa
     /* the engine file's YAML again, for the source tags of its values (harm2_doc_source) */
     if ((rc = cfg_load(&d->ecfg, d->engine_path, err))) goto cleanup;
     for (int s = 0; s < d->h.nsec; s++) {
-        d->sec_elem[s] = engine2_elem_index(d->e, d->h.sec[s].name);
+        d->sec_elem[s] = sec_elem_index(d->e, d->h.sec[s].name);
         if (d->sec_elem[s] < 0) {
             rc = tv_err_set(err, TV_EINPUT, "%s: sections[%d].name: no element '%s' in %s",
                             json_path, s, d->h.sec[s].name, d->engine_path);

@@ -171,7 +171,9 @@ int linesim_run(const engine2_doc *e, const linesim_spec *sp, linesim_out *out, 
     }
     out->nsec = 0;
     for (int s = 0; s < e->nsec; s++) {
-        const int s0 = line_elem_section(m.lm, e->sec[s]);
+        /* the rigid model has no twist along a shaft: its FE shaft is reported as the element
+         * (what it transmits), the full model's at each segment end */
+        const int s0 = sp->kind == LINESYS_FULL ? line_elem_section(m.lm, e->sec[s]) : -1;
         if (s0 < 0) {
             out->sec[out->nsec++] = e->sec[s];
             continue;
