@@ -10,6 +10,7 @@
 #include "engine2_out.h"
 #include "engine_cfg.h"
 #include "linesim.h"
+#include "harm2.h"
 #include "harmonic.h"
 #include "line.h"
 #include "modes.h"
@@ -448,6 +449,48 @@ static void test_simulate_reduced_vs_full(void **state)
     engine2_doc_free(e);
 }
 
+/* harmonic (harm2) of the same line: the shaft's four segment ends are sections with the stress
+ * per torque 2/(π R³) of their segment's stiffness radius (35 and 30 mm, to 1e-12); in this
+ * undamped-shaft line the torque along the shaft differs from the hub coupling's only by the
+ * hub's and the shaft's own inertia (60 + ~3 g·m² against the 3.4 kg·m² propeller beyond), so
+ * the peak torques agree to 3 %; the reduced and full models give them to 1e-3 */
+static void test_harmonic_sections(void **state)
+{
+    (void)state;
+    engine2_doc *e = NULL;
+    tv_err err = {0};
+    assert_int_equal(engine2_doc_load(&e, "tests/data/radial5-fe.yaml", &err), 0);
+    harm2_spec hs = {.rpm_from = 1800, .rpm_to = 2200, .rpm_step = 100};
+    harm2_out *o[2] = {calloc(1, sizeof **o), calloc(1, sizeof **o)};
+    const int ie = engine2_elem_index(e, "propeller shaft");
+    for (int k = 0; k < 2; k++) {
+        if (k) e->elem[ie].retained = -1;
+        int rc = harm2_run(e, &hs, o[k], &err);
+        if (rc) fprintf(stderr, "%s\n", err.msg);
+        assert_int_equal(rc, 0);
+    }
+    assert_int_equal(o[0]->nsec, 7);
+    const double R[2] = {35e-3, 30e-3};
+    double hub = 0;
+    for (int s = 0; s < o[0]->nsec; s++)
+        if (!strcmp(o[0]->sec[s].name, "hub - propeller")) hub = o[0]->sec[s].max_torque_nm;
+    assert_true(hub > 1000);
+    for (int s = 1; s <= 4; s++) {
+        const harm2_section *a = &o[0]->sec[s], *b = &o[1]->sec[s];
+        char want[64];
+        snprintf(want, sizeof want, "propeller shaft seg %d %s", (s - 1) / 2 + 1, (s - 1) % 2 ? "end" : "start");
+        assert_string_equal(a->name, want);
+        assert_close(a->stress_per_nm, 2 / (M_PI * pow(R[(s - 1) / 2], 3)), 1e-12, 0);
+        assert_close(a->max_torque_nm, hub, 0.03, 0);
+        assert_close(a->max_torque_nm, b->max_torque_nm, 1e-3, 0);
+    }
+    for (int k = 0; k < 2; k++) {
+        harm2_out_clear(o[k]);
+        free(o[k]);
+    }
+    engine2_doc_free(e);
+}
+
 /* (e) bad input at file:line:column, exit 2: a zero-length segment, more retained modes than the
  * shaft's internal DOFs (2 elements: 8) */
 static void bad(const char *from, const char *to, const char *key, const char *what)
@@ -501,6 +544,7 @@ int main(void)
         cmocka_unit_test(test_section_torques_static),
         cmocka_unit_test(test_validation),
         cmocka_unit_test(test_simulate_reduced_vs_full),
+        cmocka_unit_test(test_harmonic_sections),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
