@@ -106,6 +106,8 @@ typedef struct harm2_load {
 
 typedef struct harm2_section {
     int elem;
+    int fesec;                         /* a finite-element shaft's segment end: the line's section
+                                          (line.h line_section); −1: the element's own torque */
     char name[LINE_NAME], from[LINE_NAME], to[LINE_NAME];
     line_kind kind;
     double stress_per_nm;              /* Pa per N·m, NaN when the element has no geometry */
@@ -124,6 +126,7 @@ typedef struct harm2_out {
     harm2_section *sec;                /* [nsec] */
     double f_hz[LINE_MAX_NODES];       /* natural frequencies, mean inertia [nmodes] */
     char engine[128], revision[64], sha256[65], reference[512];
+    int fe_full, fe_reduced;           /* finite-element shafts kept whole / Craig–Bampton reduced */
     double cpu_s;                      /* the sweep (text output only) */
     int nmisfire, misfire[E2_MAX_CYL]; /* as the spec */
     char damping[1024];                /* the damping statement (engine2_damp.h) */
