@@ -191,8 +191,10 @@ int ls_load(ls_matrix **out, const char *path, tv_err *err)
                        ee.msg);
         } else if (m->engine->load_law == E2_LOAD_NONE) {
             cfg_errorf(d, cfg_get(d, root, "engine"), "engine",
-                       "%s has no load: entry: a time-domain case needs the load that holds its "
-                       "speed (got none)", m->engine_path);
+                       "%s has no balancing load (load:, or a loads: entry with law: balance): "
+                       "each case of the survey is held at its speed by it, as on a dynamometer; "
+                       "a free-speed line (its propeller or table loads alone) is run by "
+                       "tvcert simulate, not surveyed by speed (got none)", m->engine_path);
         }
     }
     if (m->engine) linesim_spec_default(&m->spec, m->engine);
