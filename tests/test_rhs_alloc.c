@@ -7,7 +7,7 @@
  * How allocations are counted: without AddressSanitizer this executable defines malloc, calloc,
  * realloc (and the aligned forms) over glibc's __libc_* entry points, so every allocation in the
  * process passes through the counter; with it (make test SAN=1) ASan owns malloc, and its documented
- * hook interface (sanitizer/allocator_interface.h) reports each allocation instead. */
+ * hook interface (__sanitizer_install_malloc_and_free_hooks) reports each allocation instead. */
 #include "tv_test.h"
 
 #include "engine_cfg.h"
@@ -23,7 +23,9 @@ static volatile long n_alloc;
 static volatile int counting;
 
 #if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/allocator_interface.h>
+/* declared by libasan's sanitizer/allocator_interface.h, which gcc's Debian packages do not install */
+int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void *, size_t),
+                                              void (*free_hook)(const volatile void *));
 static void on_malloc(const volatile void *p, size_t size)
 {
     (void)p;
