@@ -1,11 +1,12 @@
-/* cli_export: `tvcert export STORE [--case ID ...|--all] [--out DIR]` — the traces of a result
+/* cli_export: `tvcert export STORE [--case ID ...|--all] [-o|--out DIR]` — the traces of a result
  * store (cases/<id>/trace.bin, trace.h) as CSV files for other tools: DIR/<id>/trace.csv (the
  * recorded samples, the header the store's trace.csv had), phase_plane.csv, poincare.csv and
  * spectrum_hz.csv (store_rd_export_case).  `tvcert export TRACE [--out DIR]`: one trace file, or the
  * directory of `tvcert simulate --out` holding one, its CSV files straight into DIR.  Reads only:
  * no lock, nothing simulated.  Exit status: 0 every selected case exported; 1 some case has no
  * trace (not run yet, failed, unreachable) or one that cannot be read, the others are exported;
- * 2 bad input (neither a store nor a trace, an unknown case id, an output not writable). */
+ * 2 bad input (neither a store nor a trace, an unknown case id, an output not writable).
+ * A line-survey store (linesurvey.h): its tables as CSV (ls_export_tables), exit 0 or 2. */
 #include "cli.h"
 
 #include "linesurvey.h"
@@ -55,6 +56,35 @@ static int export_one(const char *prog, const char *path, const char *out)
     return rc;
 }
 
+/* a line-survey store (linesurvey.h): its tables as CSV (ls_export_tables); exit status 0 or 2 */
+static int export_line(const char *prog, const char *src, const char *out, int selected)
+{
+    if (selected) {
+        fprintf(stderr, "%s: %s is a line survey (engine/2): it has no traces, its export is the "
+                        "survey's tables (no --case or --all)\n", prog, src);
+        return 2;
+    }
+    if (out && store_path_in_data(src, out)) {
+        fprintf(stderr, "%s: --out %s is inside the result store %s it reads (its manifest, cases/ "
+                        "or inputs/): refusing to write there\n", prog, out, src);
+        return 2;
+    }
+    ls_store *s = NULL;
+    char *dir = out ? g_strdup(out) : g_build_filename(src, "export", NULL), *names = NULL;
+    tv_err err = {0};
+    int rc = 0;
+    if (ls_store_load(&s, src, &err) || ls_export_tables(s, dir, &names, &err)) {
+        fprintf(stderr, "%s: %s\n", prog, err.msg);
+        rc = 2;
+    } else {
+        printf("%s/{%s}\n", dir, names);
+    }
+    ls_store_free(s);
+    g_free(names);
+    g_free(dir);
+    return rc;
+}
+
 int cli_export(int argc, char **argv)
 {
     char **cases = NULL, *out = NULL;
@@ -67,7 +97,7 @@ int cli_export(int argc, char **argv)
          "the survey's tables instead of the traces: cases, orders, critical speeds, natural "
          "frequencies, rated points, restricted ranges (RFC 4180 CSV)",
          NULL},
-        {"out", 0, 0, G_OPTION_ARG_FILENAME, &out, "output directory (default STORE/export)",
+        {"out", 'o', 0, G_OPTION_ARG_FILENAME, &out, "output directory (default STORE/export)",
          "DIR"},
         {NULL, 0, 0, 0, NULL, NULL, NULL}};
     GOptionContext *ctx =
@@ -82,6 +112,10 @@ int cli_export(int argc, char **argv)
         "rest float32, 9 digits (each reads back as the stored float).  Without --case, every\n"
         "case.  TRACE: one trace file, or a directory of 'tvcert simulate --out' holding\n"
         "trace.bin: its CSV files straight into DIR (default: the trace's directory/export).\n"
+        "A line-survey store (engine/2, tvcert run of a shaft line): its tables, always (--tables\n"
+        "implied): cases.csv (per case and section: torque, nominal and notch shear, allowable,\n"
+        "margin, verdict), element_torques.csv, orders.csv (per section and order),\n"
+        "natural_frequencies.csv, restricted_ranges.csv; RFC 4180, 17 significant digits.\n"
         "With --tables, the survey's tables instead, as RFC 4180 CSV (CRLF, quoted fields) for a\n"
         "spreadsheet: DIR/cases.csv (settings, status, speed, stress, allowable, margin, verdict),\n"
         "orders.csv (shear amplitude per case and order), critical_speeds.csv,\n"
@@ -118,9 +152,7 @@ int cli_export(int argc, char **argv)
         goto done;
     }
     if (ls_is_store(src)) {
-        fprintf(stderr, "%s: %s is a line survey (engine/2): its results are the JSON of the store "
-                        "(manifest.json, cases/<id>/result.json) and its document (tvcert report); "
-                        "no traces or CSV tables yet\n", argv[0], src);
+        rc = export_line(argv[0], src, out, all || cases);
         goto done;
     }
     if (out && store_path_in_data(src, out)) {

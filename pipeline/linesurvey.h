@@ -219,4 +219,25 @@ void ls_diff_free(ls_diff *d);
 void ls_diff_print(FILE *f, const ls_diff *d, const ls_store *a, const ls_store *b, int all);
 json_t *ls_diff_json(const ls_diff *d, const ls_store *a, const ls_store *b);
 
+/* ---- export (`tvcert export STORE` of a line-survey store) ----
+ * The store's tables into dir (created) as RFC 4180 CSV (csvout.h: header row, CRLF, a field
+ * quoted when it holds a comma, a quote or a line end, '.' decimal, 17 significant digits: every
+ * number reads back as the store's double; empty: no value):
+ *   cases.csv                per case and section: id, rpm, status, rpm_mean, section, element,
+ *                            vibratory/mean torque (N·m), nominal vibratory/mean and notch
+ *                            vibratory shear (MPa), allowable (MPa), margin, verdict, governing
+ *                            (1: the case's governing section), reason
+ *   element_torques.csv      per case that ran and element: kind, mean/vibratory/max/min torque
+ *                            (N·m), nominal vibratory/mean shear (MPa; empty: stiffness only)
+ *   orders.csv               per case that ran, section and order (order_step, 2·order_step, ...):
+ *                            the zero-to-peak torque of the section's element (N·m) and its
+ *                            nominal shear (MPa)
+ *   natural_frequencies.csv  per mode: at the mean inertia, lowest, highest and mean over a
+ *                            revolution (Hz; the store's engine copy's free vibration)
+ *   restricted_ranges.csv    the bands of ls_bands: section, computed and widened ends, open
+ *                            ends, worst margin and speed, class, order, mode, critical speed
+ * *names: the files written, comma-separated (caller g_free()s).  TV_EIO naming a file that
+ * cannot be written (those before it stay). */
+int ls_export_tables(const ls_store *s, const char *dir, char **names, tv_err *err);
+
 #endif
