@@ -10,6 +10,9 @@
 #                   render it into out/inline6-diesel/harmonic.pdf
 #   make inline6-dossier  run cases/matrices/inline6-survey.yaml (engine/2 line, time domain, ~45 s CPU)
 #                   into out/inline6-survey and write out/inline6-survey/dossier.pdf
+#   make inline6-diff-demo  run the in-line six survey and its revision B (a lighter flywheel:
+#                   cases/matrices/inline6-revB-survey.yaml; ~45 s CPU each, cached cases not rerun)
+#                   and write out/inline6-diff/diff.pdf (tvcert diff A B -o)
 #   make golden     rewrite tests/golden/smoke.json from a fresh run (a reviewed step; see tests/test_golden.c)
 #   make fuzz       build the libFuzzer targets (tests/fuzz/, clang, objects in build-fuzz/) and run each
 #                   for FUZZ_SECONDS (default 60) on a copy of its corpus; fails when one crashes
@@ -91,7 +94,7 @@ LIB := $(BUILD)/libtvcert.a
 TVCERT := $(BUILD)/tvcert
 
 .SECONDARY:
-.PHONY: all deps test bench dossier diff-demo golden inline6-harmonic inline6-dossier clean fuzz fuzz-deps fuzz-build fuzz-merge valgrind install
+.PHONY: all deps test bench dossier diff-demo golden inline6-harmonic inline6-dossier inline6-diff-demo clean fuzz fuzz-deps fuzz-build fuzz-merge valgrind install
 .DEFAULT_GOAL := all
 
 all: deps
@@ -251,6 +254,19 @@ inline6-dossier: deps
 	$(TVCERT) run cases/matrices/inline6-survey.yaml --out out/inline6-survey || [ $$? -eq 1 ]
 	$(TVCERT) report out/inline6-survey -o out/inline6-survey/dossier.pdf
 	@echo "inline6-dossier: out/inline6-survey/dossier.pdf"
+
+# revision A against revision B of the in-line six (a lighter flywheel): both surveys (cached cases
+# are not rerun, so a second make is cheap), then the diff document.  The exit status of the runs
+# (1: a section fails somewhere) and of the diff (1: changes, 3: a PASS turned FAIL) are results,
+# not errors of the target.
+inline6-diff-demo: deps
+	@$(MAKE) --no-print-directory $(TVCERT)
+	$(TVCERT) run cases/matrices/inline6-survey.yaml --out out/inline6-survey || [ $$? -eq 1 ]
+	$(TVCERT) run cases/matrices/inline6-revB-survey.yaml --out out/inline6-revB-survey || [ $$? -eq 1 ]
+	@mkdir -p out/inline6-diff
+	$(TVCERT) diff out/inline6-survey out/inline6-revB-survey -o out/inline6-diff/diff.pdf \
+	  > out/inline6-diff/diff.txt; rc=$$?; [ $$rc -le 1 ] || [ $$rc -eq 3 ]
+	@echo "inline6-diff-demo: out/inline6-diff/diff.pdf (the text: out/inline6-diff/diff.txt)"
 
 # ---- fuzzing (tests/fuzz/) ----
 # The library again, compiled by clang with ASan+UBSan and libFuzzer's coverage instrumentation

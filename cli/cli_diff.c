@@ -10,6 +10,7 @@
 #include "diff.h"
 #include "diffpdf.h"
 #include "docctl.h"
+#include "linediffpdf.h"
 #include "linesurvey.h"
 #include "store.h"
 #include "template.h"
@@ -34,14 +35,15 @@ static void json_error(const char *msg)
     json_decref(j);
 }
 
-/* two line-survey stores (linesurvey.h ls_diff): text or JSON, no PDF yet */
+/* two line-survey stores (linesurvey.h ls_diff): text or JSON, and with -o the PDF
+ * (linediffpdf.h; it has no template: --template is refused) */
 static int diff_line(const char *prog, const char *a, const char *b, const char *pdf,
                      const char *tpath, int json, int all, double rel, double abs_mpa)
 {
-    if (pdf || tpath) {
-        fprintf(stderr, "%s: -o and --template: the diff of two line surveys has no PDF yet (text "
-                        "or --json)\n", prog);
-        if (json) json_error("the diff of two line surveys has no PDF yet");
+    if (tpath) {
+        fprintf(stderr, "%s: --template: the diff of two line surveys has one fixed layout (the "
+                        "answer, the Δτ figures, the appendices): no template\n", prog);
+        if (json) json_error("the diff of two line surveys takes no template");
         return 2;
     }
     if (!ls_is_store(a) || !ls_is_store(b)) {
@@ -72,6 +74,26 @@ static int diff_line(const char *prog, const char *a, const char *b, const char 
     if (!d->comparable)
         fprintf(stderr, "%s: incomparable result sets %s and %s: %d difference%s (listed above)\n",
                 prog, a, b, d->nincomp, d->nincomp == 1 ? "" : "s");
+    if (pdf) {
+        char *dir = g_path_get_dirname(pdf);
+        int made = !g_mkdir_with_parents(dir, 0755);
+        if (!made) fprintf(stderr, "%s: cannot create %s: %s\n", prog, dir, g_strerror(errno));
+        g_free(dir);
+        if (!made) goto done;
+        /* SOURCE_DATE_EPOCH, else today: never a file's time, which a checkout or copy moves */
+        time_t created = 0;
+        const char *date_source = NULL;
+        long long sde = cli_source_date(&created, prog) ? (long long)created : -1;
+        created = docctl_issue_date(NULL, sde, time(NULL), &date_source);
+        linediffpdf_opts po = {.pdf_path = pdf, .created = created, .date_source = date_source};
+        if (linediffpdf_write(d, sa, sb, &po, &err)) {
+            fprintf(stderr, "%s: %s\n", prog, err.msg);
+            if (json) json_error(err.msg);
+            rc = 2;
+            goto done;
+        }
+        if (!json) printf("PDF: %s\n", pdf);
+    }
     rc = d->exit_status;
 done:
     ls_diff_free(d);

@@ -5,6 +5,7 @@
 #include <jansson.h>
 #include <stdarg.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -35,6 +36,7 @@ static void add_text(char **list, int *n, const char *fmt, ...)
 static void engine_changes(const engine2_doc *a, const engine2_doc *b, ls_diff *d)
 {
     if (!strcmp(a->sha256, b->sha256)) return;
+    const int n0 = d->ninputs; /* the revision may already be listed */
     if (a->nnode != b->nnode || a->nelem != b->nelem) {
         add_text(&d->inputs, &d->ninputs, "shaft line: %d nodes, %d elements → %d nodes, %d elements",
                  a->nnode, a->nelem, b->nnode, b->nelem);
@@ -66,9 +68,56 @@ static void engine_changes(const engine2_doc *a, const engine2_doc *b, ls_diff *
     if (strcmp(a->peak_sha256, b->peak_sha256))
         add_text(&d->inputs, &d->ninputs, "peak-pressure table: SHA-256 %.12s… → %.12s…",
                  a->peak_sha256, b->peak_sha256);
-    if (d->ninputs == 0)
+    if (d->ninputs == n0)
         add_text(&d->inputs, &d->ninputs, "engine file: SHA-256 %.12s… → %.12s… (cranktrain, "
                  "firing, damping or other data)", a->sha256, b->sha256);
+}
+
+/* the matrices' limits that differ, in engineering terms: the ratings and uncertainties (which
+ * move the survey range and the widened bands), the material and factors and each section's
+ * notch and diameter data (which change an allowable: the pair is then incomparable, and this
+ * names the cause) */
+static void limit_changes(const crit_limits *a, const crit_limits *b, ls_diff *d)
+{
+    static const struct {
+        const char *what, *unit;
+        size_t off;
+    } R[] = {{"idle speed", "rev/min", offsetof(crit_limits, idle_rpm)},
+             {"maximum continuous speed", "rev/min", offsetof(crit_limits, max_continuous_rpm)},
+             {"take-off speed", "rev/min", offsetof(crit_limits, takeoff_rpm)},
+             {"overspeed", "rev/min", offsetof(crit_limits, overspeed_rpm)},
+             {"speed-indication uncertainty", "± rev/min", offsetof(crit_limits, tach_rpm)},
+             {"natural-frequency uncertainty", "± %", offsetof(crit_limits, freq_pct)},
+             {"material ultimate strength", "MPa", offsetof(crit_limits, uts_mpa)},
+             {"unnotched shear endurance τe′", "MPa", offsetof(crit_limits, endurance_unnotched_mpa)},
+             {"surface factor k_a", "", offsetof(crit_limits, k_surface)},
+             {"reliability factor k_e", "", offsetof(crit_limits, k_reliability)},
+             {"safety factor", "", offsetof(crit_limits, safety_factor)}};
+    for (size_t i = 0; i < sizeof R / sizeof R[0]; i++) {
+        double x = *(const double *)((const char *)a + R[i].off),
+               y = *(const double *)((const char *)b + R[i].off);
+        if (x != y)
+            add_text(&d->inputs, &d->ninputs, "%s: %.6g → %.6g%s%s", R[i].what, x, y,
+                     R[i].unit[0] ? " " : "", R[i].unit);
+    }
+    if (strcmp(a->material, b->material))
+        add_text(&d->inputs, &d->ninputs, "material: %s → %s", a->material, b->material);
+    for (int k = 0; k < a->nsec && k < b->nsec; k++) {
+        const crit_section *x = &a->sec[k], *y = &b->sec[k];
+        if (x->radius_mm != y->radius_mm || x->inner_mm != y->inner_mm)
+            add_text(&d->inputs, &d->ninputs, "section %s diameters: %.6g / %.6g → %.6g / %.6g mm "
+                     "(outer / bore)", x->name, 2 * x->radius_mm, x->inner_mm, 2 * y->radius_mm,
+                     y->inner_mm);
+        if (x->kt != y->kt)
+            add_text(&d->inputs, &d->ninputs, "section %s stress concentration K_t: %.6g → %.6g",
+                     x->name, x->kt, y->kt);
+        if (x->q != y->q)
+            add_text(&d->inputs, &d->ninputs, "section %s notch sensitivity q: %.6g → %.6g",
+                     x->name, x->q, y->q);
+        if (x->k_size != y->k_size)
+            add_text(&d->inputs, &d->ninputs, "section %s size factor k_b: %.6g → %.6g", x->name,
+                     x->k_size, y->k_size);
+    }
 }
 
 int ls_diff_new(ls_diff **out, const ls_store *a, const ls_store *b, double rel_tol, double abs_mpa,
@@ -101,7 +150,11 @@ int ls_diff_new(ls_diff **out, const ls_store *a, const ls_store *b, double rel_
         }
     }
     d->comparable = d->nincomp == 0;
+    if (strcmp(a->line->e->revision, b->line->e->revision))
+        add_text(&d->inputs, &d->ninputs, "engine revision: %s → %s", a->line->e->revision,
+                 b->line->e->revision);
     engine_changes(a->line->e, b->line->e, d);
+    limit_changes(&a->limits, &b->limits, d);
     const int nsec = a->limits.nsec;
     d->rows = g_new0(ls_diff_row, (size_t)(a->ncase + b->ncase) * (size_t)(nsec > 0 ? nsec : 1) + 1);
     for (int i = 0; d->comparable && i < a->ncase; i++) {
