@@ -29,7 +29,10 @@ static const char *up1(char *b, size_t cap, double v)
 static const char *mdown(char *b, size_t cap, double v)
 {
     if (!isfinite(v)) return rpt_num(b, cap, "%.3f", v);
-    return rpt_num(b, cap, "%+.3f", floor(1000 * v + 1e-9) / 1000);
+    double d = floor(1000 * v + 1e-9) / 1000;
+    /* a margin that would print ±0.000 keeps the sign the verdict rests on: 0.0001 steps, down */
+    if (d == 0 && v != 0) return rpt_num(b, cap, "%+.4f", floor(10000 * v + 1e-9) / 10000);
+    return rpt_num(b, cap, "%+.3f", d);
 }
 static const char *dchg2(char *b, size_t cap, double v)
 {
@@ -121,8 +124,8 @@ static void rating_at(const ls_store *s, double rpm, rating_v *v)
 
 static const char *band_range(char *buf, size_t cap, const crit_band *b)
 {
-    char r[64];
-    RPT_RANGE(r, b->rpm_lo_w, b->lo_open, b->rpm_hi_w, b->hi_open);
+    char r[64]; /* outward to whole rev/min: a restricted range is never shown narrower */
+    RPT_RANGE(r, floor(b->rpm_lo_w + 1e-9), b->lo_open, ceil(b->rpm_hi_w - 1e-9), b->hi_open);
     snprintf(buf, cap, "%s rev/min", r);
     return buf;
 }
@@ -200,13 +203,32 @@ static void identification(ld *P, const linediffpdf_opts *op)
     snprintf(dl, sizeof dl, "%s (UTC): %s", date, op->date_source ? op->date_source : "given");
     for (int k = 0; k < 2; k++) {
         const ls_store *s = P->s[k];
-        snprintf(side[k], sizeof side[k], "%s, revision %s — store %s (matrix %s, engine file %s)",
-                 s->line->e->name, s->line->e->revision, s->dir, s->matrix_path, s->engine_path);
+        snprintf(side[k], sizeof side[k], "revision %s — store %s (its files: Appendix B)",
+                 s->line->e->revision, s->dir);
     }
-    const char *kk[] = {"A (before)", "B (after)", "Date of issue", "Status"};
+    const char *kk[] = {"A (before)", "B (after)", "Issued", "Status"};
     const char *vv[] = {side[0], side[1], dl,
                         "DRAFT — a comparison of two survey analyses, not a signed document"};
     rpt_keyvalue(&P->R, kk, vv, 4);
+}
+
+static void changed_inputs(ld *P)
+{
+    if (!P->d->ninputs) {
+        rpt_para(&P->R, "<b>What B changes.</b> No engine or limit value differs: the same engine "
+                        "data and ratings (the result changes, if any, are the tool's).");
+        return;
+    }
+    GString *g = g_string_new(NULL);
+    gchar **l = g_strsplit(P->d->inputs, "\n", -1);
+    for (int i = 0; l[i]; i++) g_string_append_printf(g, "%s• %s", i ? "\n" : "", l[i]);
+    g_strfreev(l);
+    rpt_para_left(&P->R, "<b>What B changes.</b> Every engine and limit value that differs%s:\n%s",
+                  strcmp(P->s[0]->matrix_sha256, P->s[1]->matrix_sha256)
+                      ? " (the matrix files differ in their bytes too: Appendix B)"
+                      : "",
+                  g->str);
+    g_string_free(g, TRUE);
 }
 
 /* the finding in one sentence and the per-section table */
@@ -247,15 +269,29 @@ static void answer(ld *P)
                                SIDE[s], verdict, mdown(m[s], sizeof m[s], r->a[k].margin),
                                l->sec[k].name, r->rpm);
     }
+    /* the PASS → FAIL results by name (the first three) */
+    GString *pf = g_string_new(NULL);
+    for (int q = 0, n = 0; q < P->d->nrows; q++) {
+        const ls_diff_row *r = &P->d->rows[q];
+        if (!r->pass_to_fail) continue;
+        if (n < 3)
+            g_string_append_printf(pf, "%s%s at %.1f rev/min", n ? ", " : ": ", l->sec[r->sec].name,
+                                   r->rpm);
+        else if (n == 3)
+            g_string_append(pf, ", …");
+        n++;
+    }
     rpt_heading(&P->R, 1, "The answer");
-    rpt_para(&P->R,
-             "<b>Over the 14 CFR 33.43(a) survey range %s – %s rev/min: %s. Ratings substantiated: "
-             "%d of 3 in A, %d of 3 in B. %d case-section result%s changed beyond tolerance, %d "
-             "from PASS to FAIL.</b>",
-             RPT_F(lo, "%.0f", l->survey_lo_rpm), RPT_F(hi, "%.0f", l->survey_hi_rpm), g->str,
-             subst[0], subst[1], P->d->nchanged, P->d->nchanged == 1 ? "" : "s",
-             P->d->npass_fail);
+    rpt_para_left(&P->R,
+                  "<b>Over the 14 CFR 33.43(a) survey range %s – %s rev/min: %s. Ratings "
+                  "substantiated: %d of 3 in A, %d of 3 in B. %d case-section result%s changed "
+                  "beyond tolerance, %d from PASS to FAIL%s.</b>",
+                  RPT_F(lo, "%.0f", l->survey_lo_rpm), RPT_F(hi, "%.0f", l->survey_hi_rpm), g->str,
+                  subst[0], subst[1], P->d->nchanged, P->d->nchanged == 1 ? "" : "s",
+                  P->d->npass_fail, pf->str);
+    g_string_free(pf, TRUE);
     g_string_free(g, TRUE);
+    changed_inputs(P);
     const char *h[] = {"Critical section", "A: verdict, lowest margin (at rev/min)",
                        "B: verdict, lowest margin (at rev/min)", "Restricted ranges A → B"};
     static const double W[] = {40, 34, 34, 72};
@@ -358,6 +394,27 @@ static void answer(ld *P)
                                        "only %s (at %.1f rev/min)", wn->len ? "\n" : "", SIDE[s],
                                        l->sec[k].name, mdown(mm, sizeof mm, r->a[k].margin), r->rpm);
         }
+        /* the passing cases in the range that clear by less than LDPDF_THIN (the first three) */
+        for (int k = 0; k < l->nsec; k++) {
+            GString *c = g_string_new(NULL);
+            int n = 0;
+            for (int i = 0; i < P->s[s]->ncase; i++) {
+                const ls_result *r = &P->s[s]->cases[i];
+                char mm[32];
+                if (!in_survey(l, r->rpm) || !(r->a[k].margin >= 0 && r->a[k].margin < LDPDF_THIN))
+                    continue;
+                if (n < 3)
+                    g_string_append_printf(c, "%s%s at %.1f", n ? ", " : "",
+                                           mdown(mm, sizeof mm, r->a[k].margin), r->rpm);
+                n++;
+            }
+            if (n)
+                g_string_append_printf(wn, "%s• %c: %s passes %d speed%s of the survey range by "
+                                       "less than %g: %s%s rev/min", wn->len ? "\n" : "", SIDE[s],
+                                       l->sec[k].name, n, n == 1 ? "" : "s", LDPDF_THIN, c->str,
+                                       n > 3 ? ", …" : "");
+            g_string_free(c, TRUE);
+        }
         for (int i = 0; i < 3; i++) {
             const rating_v *v = &rv[s][i];
             char mm[32];
@@ -379,26 +436,6 @@ static void answer(ld *P)
                         "A or B.", LDPDF_THIN);
     }
     g_string_free(wn, TRUE);
-}
-
-static void changed_inputs(ld *P)
-{
-    rpt_heading(&P->R, 2, "What was changed (B against A)");
-    if (!P->d->ninputs) {
-        rpt_para(&P->R, "No engine or limit data differ: the same engine file data and ratings "
-                        "(the result changes, if any, are the tool's or the matrix's).");
-        return;
-    }
-    GString *g = g_string_new(NULL);
-    gchar **l = g_strsplit(P->d->inputs, "\n", -1);
-    for (int i = 0; l[i]; i++) g_string_append_printf(g, "%s• %s", i ? "\n" : "", l[i]);
-    g_strfreev(l);
-    rpt_para_left(&P->R, "%s", g->str);
-    g_string_free(g, TRUE);
-    if (strcmp(P->s[0]->matrix_sha256, P->s[1]->matrix_sha256))
-        rpt_para(&P->R, "The matrix files differ in their bytes (SHA-256 in Appendix B); every "
-                        "value that enters a result is listed above or makes the pair "
-                        "incomparable.");
 }
 
 static void delta_figure(ld *P, int k)
@@ -458,7 +495,7 @@ static void case_table(ld *P)
     rpt_heading(&P->R, 1, "Appendix A: every case and section");
     const char *h[] = {"Speed (rev/min)", "Section", "τ A (MPa)", "τ B (MPa)", "Δτ (MPa)",
                        "Margin A", "Margin B", "Verdict A → B", "Changed"};
-    static const double W[] = {16, 48, 13, 13, 14, 16, 16, 22, 12};
+    static const double W[] = {16, 45, 13, 13, 14, 16, 16, 22, 15};
     char capt[400];
     snprintf(capt, sizeof capt,
              "Every case matched by its speed and every critical section: the nominal vibratory "
@@ -492,6 +529,14 @@ static void case_table(ld *P)
 static void hashes(ld *P)
 {
     rpt_heading(&P->R, 1, "Appendix B: the inputs and cases by SHA-256");
+    char fa[2][1400];
+    for (int k = 0; k < 2; k++)
+        snprintf(fa[k], sizeof fa[k], "store %s: matrix %s (%s), engine file %s (%s, revision %s)",
+                 P->s[k]->dir, P->s[k]->matrix_path, P->s[k]->matrix_name, P->s[k]->engine_path,
+                 P->s[k]->line->e->name, P->s[k]->line->e->revision);
+    const char *fk[] = {"A", "B"};
+    const char *fv[] = {fa[0], fa[1]};
+    rpt_keyvalue(&P->R, fk, fv, 2);
     const char *h[] = {"Input", "Side", "SHA-256"};
     static const double W[] = {40, 12, 128};
     tbl *t = rpt_table_w(&P->R, 3,
@@ -558,12 +603,12 @@ int linediffpdf_write(const ls_diff *d, const ls_store *a, const ls_store *b,
         incomparable(&P);
     } else {
         answer(&P);
-        changed_inputs(&P);
         RPT_TRY(&P.R, doc_page_break(dc, err));
         rpt_heading(&P.R, 1, "Δτ(B − A) against speed at each critical section");
         for (int k = 0; k < P.l->nsec; k++) delta_figure(&P, k);
         RPT_TRY(&P.R, doc_page_break(dc, err));
         case_table(&P);
+        RPT_TRY(&P.R, doc_page_break(dc, err));
         hashes(&P);
     }
     if ((rc = P.R.rc)) goto cleanup;

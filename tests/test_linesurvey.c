@@ -215,11 +215,11 @@ static void test_report(void **state)
     assert_int_equal(n1, n2);
     assert_memory_equal(b1, b2, n1);
     g_free(b1), g_free(b2), g_free(pdf2);
-    /* export has no line-survey tables yet: said, not a confusing engine/1 error */
-    char *xe = NULL;
-    assert_int_equal(tvt_run_tvcert(NULL, &xe, "export", store, "--tables", NULL), 2);
-    assert_contains(xe, "is a line survey (engine/2)");
-    free(xe);
+    /* export of a line survey: its tables (--tables implied; test_linediff checks their numbers) */
+    char *xo = NULL, *xd = g_build_filename(tmp, "line-export", NULL);
+    assert_int_equal(tvt_run_tvcert(&xo, NULL, "export", store, "--tables", "-o", xd, NULL), 0);
+    assert_contains(xo, "cases.csv");
+    free(xo), g_free(xd);
     /* an output over the store's own files is refused */
     char *bad = g_build_filename(store, "manifest.json", NULL);
     assert_int_equal(tvt_run_tvcert(NULL, NULL, "report", store, "-o", bad, NULL), 2);
