@@ -1,9 +1,10 @@
 /* cli_diff: `tvcert diff RESULTS_A RESULTS_B [-o diff.pdf [--template T]]` — what a design change
  * did to the certification results (diff.h has the rules; reports/diffpdf.h lays the PDF out by a
- * diff template, templates/diff.yaml by default).  The PDF's date: SOURCE_DATE_EPOCH when set,
- * else today (never a file's time, which a checkout moves), so that the same two stores give the
- * same bytes on the same day.  The exit status is the diff's (0, 1, 3); 2 for bad input, an
- * incomparable pair, a bad template or a PDF that cannot be written. */
+ * diff template, templates/diff.yaml by default; two line-survey stores: linesurvey.h's ls_diff
+ * and reports/linediffpdf.h's document, which has no template).  The PDF's date:
+ * SOURCE_DATE_EPOCH when set, else today (never a file's time, which a checkout moves), so that
+ * the same two stores give the same bytes on the same day.  The exit status is the diff's (0, 1,
+ * 3); 2 for bad input, an incomparable pair, a bad template or a PDF that cannot be written. */
 #include "cli.h"
 
 #include "base.h"
@@ -138,7 +139,9 @@ int cli_diff(int argc, char **argv)
         "A stress has changed when |d| > rel-tol x |A| and |d| > abs-tol-mpa; a speed or a\n"
         "frequency when |d| > rel-tol x |A|.\n"
         "With -o, the PDF is laid out by a diff template (templates/diff.yaml, or --template),\n"
-        "dated SOURCE_DATE_EPOCH when set, else today (UTC).\n"
+        "dated SOURCE_DATE_EPOCH when set, else today (UTC).  Two line-survey stores (engine/2):\n"
+        "the line diff document instead (page 1 the answer, the delta-tau figures, appendices; no\n"
+        "template).\n"
         "Output: the text (or --json) on stdout; the PDF only with -o FILE.\n"
         "Exit status: 0 no change beyond tolerance; 1 changes beyond tolerance; 3 a case PASS in "
         "A\n"

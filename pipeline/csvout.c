@@ -49,7 +49,8 @@ void csv_row_end(csv *c)
 
 void csv_header(csv *c, const char *const *h)
 {
-    for (int i = 0; h[i]; i++) csv_field(c, h[i]);
+    for (int i = 0; h[i]; i++)
+        csv_field(c, h[i]);
     csv_row_end(c);
 }
 

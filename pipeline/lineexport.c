@@ -16,10 +16,23 @@ static const char *const KIND[] = {"shaft", "coupling", "gear", "damper"};
 
 static void cases_csv(csv *c, const ls_store *s)
 {
-    static const char *const H[] = {
-        "id", "rpm", "status", "rpm_mean", "section", "element", "vibratory_torque_nm",
-        "mean_torque_nm", "nominal_vibratory_mpa", "nominal_mean_mpa", "notch_vibratory_mpa",
-        "allowable_mpa", "margin", "verdict", "governing", "reason", NULL};
+    static const char *const H[] = {"id",
+                                    "rpm",
+                                    "status",
+                                    "rpm_mean",
+                                    "section",
+                                    "element",
+                                    "vibratory_torque_nm",
+                                    "mean_torque_nm",
+                                    "nominal_vibratory_mpa",
+                                    "nominal_mean_mpa",
+                                    "notch_vibratory_mpa",
+                                    "allowable_mpa",
+                                    "margin",
+                                    "verdict",
+                                    "governing",
+                                    "reason",
+                                    NULL};
     csv_header(c, H);
     const crit_limits *l = &s->limits;
     for (int i = 0; i < s->ncase; i++) {
@@ -48,9 +61,18 @@ static void cases_csv(csv *c, const ls_store *s)
 
 static void elements_csv(csv *c, const ls_store *s)
 {
-    static const char *const H[] = {
-        "id", "rpm", "element", "kind", "mean_torque_nm", "vibratory_torque_nm", "max_torque_nm",
-        "min_torque_nm", "nominal_vibratory_mpa", "nominal_mean_mpa", "stress", NULL};
+    static const char *const H[] = {"id",
+                                    "rpm",
+                                    "element",
+                                    "kind",
+                                    "mean_torque_nm",
+                                    "vibratory_torque_nm",
+                                    "max_torque_nm",
+                                    "min_torque_nm",
+                                    "nominal_vibratory_mpa",
+                                    "nominal_mean_mpa",
+                                    "stress",
+                                    NULL};
     csv_header(c, H);
     const engine2_doc *e = s->line->e;
     for (int i = 0; i < s->ncase; i++) {
@@ -77,8 +99,14 @@ static void elements_csv(csv *c, const ls_store *s)
 
 static void orders_csv(csv *c, const ls_store *s)
 {
-    static const char *const H[] = {"id", "rpm", "section", "element", "order",
-                                    "torque_amplitude_nm", "nominal_shear_amplitude_mpa", NULL};
+    static const char *const H[] = {"id",
+                                    "rpm",
+                                    "section",
+                                    "element",
+                                    "order",
+                                    "torque_amplitude_nm",
+                                    "nominal_shear_amplitude_mpa",
+                                    NULL};
     csv_header(c, H);
     const crit_limits *l = &s->limits;
     for (int i = 0; i < s->ncase; i++) {
@@ -102,8 +130,8 @@ static void orders_csv(csv *c, const ls_store *s)
 
 static void modes_csv(csv *c, const ls_store *s)
 {
-    static const char *const H[] = {"mode", "f_at_mean_inertia_hz", "f_min_hz", "f_max_hz",
-                                    "f_mean_hz", NULL};
+    static const char *const H[] = {
+        "mode", "f_at_mean_inertia_hz", "f_min_hz", "f_max_hz", "f_mean_hz", NULL};
     csv_header(c, H);
     const e2_modes *m = &s->line->m;
     for (int k = 0; k < m->nmodes; k++) {
@@ -119,8 +147,9 @@ static void modes_csv(csv *c, const ls_store *s)
 static void bands_csv(csv *c, const ls_store *s)
 {
     static const char *const H[] = {
-        "section", "rpm_lo", "rpm_hi", "lo_open", "hi_open", "rpm_lo_widened", "rpm_hi_widened",
-        "margin_min", "rpm_worst", "class", "order", "mode", "critical_rpm", NULL};
+        "section",        "rpm_lo",         "rpm_hi",       "lo_open",   "hi_open",
+        "rpm_lo_widened", "rpm_hi_widened", "margin_min",   "rpm_worst", "class",
+        "order",          "mode",           "critical_rpm", NULL};
     csv_header(c, H);
     for (int b = 0; b < s->nband; b++) {
         const crit_band *x = &s->bands[b];
@@ -136,8 +165,10 @@ static void bands_csv(csv *c, const ls_store *s)
         csv_num(c, x->rpm_worst);
         csv_field(c, res ? "resonance" : "load");
         csv_num(c, x->order);
-        if (res) csv_inum(c, x->mode);
-        else csv_field(c, NULL);
+        if (res)
+            csv_inum(c, x->mode);
+        else
+            csv_field(c, NULL);
         csv_num(c, res ? x->crit_rpm : NAN);
         csv_row_end(c);
     }

@@ -136,8 +136,8 @@ static int overlaps(const crit_band *x, const crit_band *y)
 }
 
 /* the restricted ranges of section k, A → B, matched by overlap: vanished (no range of B
- * overlaps it), unchanged (one does, both ends within 0.5 rev/min), moved (one does), split (several
- * do); appeared: a range of B that no range of A overlaps */
+ * overlaps it), unchanged (one does, both ends within 0.5 rev/min), moved (one does), split
+ * (several do); appeared: a range of B that no range of A overlaps */
 static void band_words(const ld *P, int k, GString *g)
 {
     const ls_store *a = P->s[0], *b = P->s[1];
@@ -185,7 +185,8 @@ static void incomparable(ld *P)
     rpt_heading(&P->R, 1, "A and B are not comparable");
     GString *g = g_string_new(NULL);
     gchar **l = g_strsplit(P->d->incomp ? P->d->incomp : "", "\n", -1);
-    for (int i = 0; l[i]; i++) g_string_append_printf(g, "%s• %s", i ? "\n" : "", l[i]);
+    for (int i = 0; l[i]; i++)
+        g_string_append_printf(g, "%s• %s", i ? "\n" : "", l[i]);
     g_strfreev(l);
     rpt_para_left(&P->R, "%s", g->str);
     g_string_free(g, TRUE);
@@ -221,7 +222,8 @@ static void changed_inputs(ld *P)
     }
     GString *g = g_string_new(NULL);
     gchar **l = g_strsplit(P->d->inputs, "\n", -1);
-    for (int i = 0; l[i]; i++) g_string_append_printf(g, "%s• %s", i ? "\n" : "", l[i]);
+    for (int i = 0; l[i]; i++)
+        g_string_append_printf(g, "%s• %s", i ? "\n" : "", l[i]);
     g_strfreev(l);
     rpt_para_left(&P->R, "<b>What B changes.</b> Every engine and limit value that differs%s:\n%s",
                   strcmp(P->s[0]->matrix_sha256, P->s[1]->matrix_sha256)
@@ -261,7 +263,8 @@ static void answer(ld *P)
         int k = gov[s];
         const char *verdict = unshown[s] ? "is not shown" : fails[s] ? "fails" : "passes";
         if (k < 0) {
-            g_string_append_printf(g, "%s%c: no case ran in the survey range", s ? "; " : "", SIDE[s]);
+            g_string_append_printf(g, "%s%c: no case ran in the survey range", s ? "; " : "",
+                                   SIDE[s]);
             continue;
         }
         const ls_result *r = &P->s[s]->cases[w[s][k]];
@@ -352,10 +355,10 @@ static void answer(ld *P)
         rpt_row(&P->R, t, cells);
         for (int s = 0; s < 2 && !P->R.rc; s++) {
             const rating_v *v = &rv[s][i];
-            unsigned st = !v->shown ? TBL_WARN
+            unsigned st = !v->shown                           ? TBL_WARN
                           : v->band >= 0 || !(v->margin >= 0) ? TBL_BAD
-                          : v->margin < LDPDF_THIN ? TBL_WARN
-                                                   : TBL_PLAIN;
+                          : v->margin < LDPDF_THIN            ? TBL_WARN
+                                                              : TBL_PLAIN;
             if (st) RPT_TRY(&P->R, tbl_set_cell_style(t, tbl_nrows(t) - 1, 2 + s, st, P->R.err));
         }
     }
@@ -371,8 +374,10 @@ static void answer(ld *P)
         int b = band_at(st, k, r->rpm);
         char cause[200];
         if (b >= 0 && st->bands[b].kind == CRIT_BAND_RESONANCE)
-            snprintf(cause, sizeof cause, "a resonance: order %g × mode %d, critical speed %.1f "
-                     "rev/min", st->bands[b].order, st->bands[b].mode, st->bands[b].crit_rpm);
+            snprintf(cause, sizeof cause,
+                     "a resonance: order %g × mode %d, critical speed %.1f "
+                     "rev/min",
+                     st->bands[b].order, st->bands[b].mode, st->bands[b].crit_rpm);
         else if (b >= 0)
             snprintf(cause, sizeof cause, "load: no critical speed of the order in the range");
         else
@@ -390,9 +395,11 @@ static void answer(ld *P)
             const ls_result *r = &P->s[s]->cases[w[s][k]];
             char mm[32];
             if (r->a[k].margin >= 0 && r->a[k].margin < LDPDF_THIN)
-                g_string_append_printf(wn, "%s• %c: %s passes the survey range by a margin of "
-                                       "only %s (at %.1f rev/min)", wn->len ? "\n" : "", SIDE[s],
-                                       l->sec[k].name, mdown(mm, sizeof mm, r->a[k].margin), r->rpm);
+                g_string_append_printf(wn,
+                                       "%s• %c: %s passes the survey range by a margin of "
+                                       "only %s (at %.1f rev/min)",
+                                       wn->len ? "\n" : "", SIDE[s], l->sec[k].name,
+                                       mdown(mm, sizeof mm, r->a[k].margin), r->rpm);
         }
         /* the passing cases in the range that clear by less than LDPDF_THIN (the first three) */
         for (int k = 0; k < l->nsec; k++) {
@@ -409,31 +416,37 @@ static void answer(ld *P)
                 n++;
             }
             if (n)
-                g_string_append_printf(wn, "%s• %c: %s passes %d speed%s of the survey range by "
-                                       "less than %g: %s%s rev/min", wn->len ? "\n" : "", SIDE[s],
-                                       l->sec[k].name, n, n == 1 ? "" : "s", LDPDF_THIN, c->str,
-                                       n > 3 ? ", …" : "");
+                g_string_append_printf(wn,
+                                       "%s• %c: %s passes %d speed%s of the survey range by "
+                                       "less than %g: %s%s rev/min",
+                                       wn->len ? "\n" : "", SIDE[s], l->sec[k].name, n,
+                                       n == 1 ? "" : "s", LDPDF_THIN, c->str, n > 3 ? ", …" : "");
             g_string_free(c, TRUE);
         }
         for (int i = 0; i < 3; i++) {
             const rating_v *v = &rv[s][i];
             char mm[32];
             if (v->shown && v->band < 0 && v->margin >= 0 && v->margin < LDPDF_THIN)
-                g_string_append_printf(wn, "%s• %c: %s (%.0f rev/min) clears by a margin of only "
-                                       "%s (%s)", wn->len ? "\n" : "", SIDE[s], RN[i], rr[i],
+                g_string_append_printf(wn,
+                                       "%s• %c: %s (%.0f rev/min) clears by a margin of only "
+                                       "%s (%s)",
+                                       wn->len ? "\n" : "", SIDE[s], RN[i], rr[i],
                                        mdown(mm, sizeof mm, v->margin), l->sec[v->sec].name);
         }
     }
     rpt_heading(&P->R, 2, "Warnings: thin margins");
     if (wn->len) {
         rpt_para_left(&P->R, "%s", wn->str);
-        rpt_para(&P->R, "A margin below %g hinges on the allowable: a %g %% lower allowable (the "
-                        "material minimum, K<sub>t</sub>, q, the size factor: see each store's "
-                        "document for their sources) turns it into FAIL.", LDPDF_THIN,
-                 100 * LDPDF_THIN);
+        rpt_para(&P->R,
+                 "A margin below %g hinges on the allowable: a %g %% lower allowable (the "
+                 "material minimum, K<sub>t</sub>, q, the size factor: see each store's "
+                 "document for their sources) turns it into FAIL.",
+                 LDPDF_THIN, 100 * LDPDF_THIN);
     } else {
-        rpt_para(&P->R, "None: no passing margin below %g in the survey range or at a rating, in "
-                        "A or B.", LDPDF_THIN);
+        rpt_para(&P->R,
+                 "None: no passing margin below %g in the survey range or at a rating, in "
+                 "A or B.",
+                 LDPDF_THIN);
     }
     g_string_free(wn, TRUE);
 }
@@ -456,17 +469,18 @@ static void delta_figure(ld *P, int k)
     plot *p = NULL;
     int rc = plot_new(&p, err);
     if (!rc) rc = plot_set_axis(p, PLOT_X, "Mean speed (rev/min)", PLOT_LINEAR, err);
-    if (!rc) rc = plot_set_axis(p, PLOT_Y, "Δτ, B − A (MPa)",
-                                PLOT_LINEAR, err);
+    if (!rc) rc = plot_set_axis(p, PLOT_Y, "Δτ, B − A (MPa)", PLOT_LINEAR, err);
     plot_style sz = {.color = PLOT_BLACK, .width = 0.6};
     if (!rc) rc = plot_hline(p, 0, NULL, &sz, err);
-    plot_style st = {.color = PLOT_BLUE, .width = 1.4, .marker = PLOT_MARK_CIRCLE, .marker_size = 2.5};
+    plot_style st = {
+        .color = PLOT_BLUE, .width = 1.4, .marker = PLOT_MARK_CIRCLE, .marker_size = 2.5};
     if (!rc && m > 0) rc = plot_line(p, rx, dy, (size_t)m, &st, err);
     plot_style sv = {.color = PLOT_GREY, .width = 0.8, .dash = PLOT_DOTTED};
     if (!rc) rc = plot_vline(p, P->l->survey_lo_rpm, "survey from", &sv, err);
     if (!rc) rc = plot_vline(p, P->l->survey_hi_rpm, "survey to", &sv, err);
-    if (!rc) rc = fig_rated_lines(p, P->l->max_continuous_rpm, P->l->takeoff_rpm,
-                                  P->l->overspeed_rpm, err);
+    if (!rc)
+        rc = fig_rated_lines(p, P->l->max_continuous_rpm, P->l->takeoff_rpm, P->l->overspeed_rpm,
+                             err);
     char cap[1200], al[32], a1[32], a2[32];
     if (m > 0)
         snprintf(cap, sizeof cap,
@@ -474,7 +488,8 @@ static void delta_figure(ld *P, int k)
                  "speed computed in both (blue line, circles at the computed points); above the "
                  "black zero line B is worse. Largest increase %s MPa at %.1f rev/min, largest "
                  "decrease %s MPa at %.1f rev/min (rounded up). Grey dotted: the survey range; "
-                 "dash-dot: the rated speeds (idle is the survey range's lower end). The allowable, %s MPa, is the same in A and B",
+                 "dash-dot: the rated speeds (idle is the survey range's lower end). The "
+                 "allowable, %s MPa, is the same in A and B",
                  x->name, P->s[0]->line->e->elem[x->segment].name, dchg2(a1, sizeof a1, dy[up]),
                  rx[up], dchg2(a2, sizeof a2, dy[dn]), rx[dn],
                  adown2(al, sizeof al, x->allowable_mpa));
@@ -493,14 +508,15 @@ static void case_table(ld *P)
 {
     const ls_diff *d = P->d;
     rpt_heading(&P->R, 1, "Appendix A: every case and section");
-    const char *h[] = {"Speed (rev/min)", "Section", "τ A (MPa)", "τ B (MPa)", "Δτ (MPa)",
-                       "Margin A", "Margin B", "Verdict A → B", "Changed"};
+    const char *h[] = {"Speed (rev/min)", "Section",  "τ A (MPa)",     "τ B (MPa)", "Δτ (MPa)",
+                       "Margin A",        "Margin B", "Verdict A → B", "Changed"};
     static const double W[] = {16, 45, 13, 13, 14, 16, 16, 22, 15};
     char capt[400];
     snprintf(capt, sizeof capt,
              "Every case matched by its speed and every critical section: the nominal vibratory "
              "shear (rounded up), its change (rounded up), the margins (rounded down) and "
-             "verdicts. Changed: beyond tolerance — the verdict changed, or |Δτ| > %g × |τ A| and > %g MPa",
+             "verdicts. Changed: beyond tolerance — the verdict changed, or |Δτ| > %g × |τ A| and "
+             "> %g MPa",
              d->rel_tol, d->abs_mpa);
     tbl *t = rpt_table_w(&P->R, 9, capt, h, "rlrrrrrll", W);
     for (int q = 0; q < d->nrows && t; q++) {
@@ -515,10 +531,15 @@ static void case_table(ld *P)
             continue;
         }
         snprintf(vv, sizeof vv, "%s → %s", crit_verdict_name(r->va), crit_verdict_name(r->vb));
-        const char *cells[] = {sp, P->l->sec[r->sec].name, up1(ta, sizeof ta, r->a_mpa),
-                               up1(tb, sizeof tb, r->b_mpa), dchg2(dt, sizeof dt, r->b_mpa - r->a_mpa),
-                               mdown(ma, sizeof ma, r->margin_a), mdown(mb, sizeof mb, r->margin_b),
-                               vv, r->changed ? "yes" : "no"};
+        const char *cells[] = {sp,
+                               P->l->sec[r->sec].name,
+                               up1(ta, sizeof ta, r->a_mpa),
+                               up1(tb, sizeof tb, r->b_mpa),
+                               dchg2(dt, sizeof dt, r->b_mpa - r->a_mpa),
+                               mdown(ma, sizeof ma, r->margin_a),
+                               mdown(mb, sizeof mb, r->margin_b),
+                               vv,
+                               r->changed ? "yes" : "no"};
         rpt_row(&P->R, t, cells);
         if (r->pass_to_fail && !P->R.rc)
             RPT_TRY(&P->R, tbl_set_row_style(t, tbl_nrows(t) - 1, TBL_BAD, P->R.err));
@@ -589,9 +610,13 @@ int linediffpdf_write(const ls_diff *d, const ls_store *a, const ls_store *b,
     snprintf(title, sizeof title, "Torsional vibration survey diff: %s, revision %s → %s",
              a->line->e->name, a->line->e->revision, b->line->e->revision);
     snprintf(rev, sizeof rev, "rev %s → %s", a->line->e->revision, b->line->e->revision);
-    doc_meta meta = {.title = title, .report_number = a->matrix_name, .engine = a->line->e->name,
-                     .revision = rev, .created = op->created,
-                     .status = "DRAFT: analysis comparison, not a signed document", .draft = 1};
+    doc_meta meta = {.title = title,
+                     .report_number = a->matrix_name,
+                     .engine = a->line->e->name,
+                     .revision = rev,
+                     .created = op->created,
+                     .status = "DRAFT: analysis comparison, not a signed document",
+                     .draft = 1};
     rpt_init(&P.R, NULL, err);
     doc *dc = NULL;
     int rc = doc_new(&dc, &meta, err);
@@ -605,7 +630,8 @@ int linediffpdf_write(const ls_diff *d, const ls_store *a, const ls_store *b,
         answer(&P);
         RPT_TRY(&P.R, doc_page_break(dc, err));
         rpt_heading(&P.R, 1, "Δτ(B − A) against speed at each critical section");
-        for (int k = 0; k < P.l->nsec; k++) delta_figure(&P, k);
+        for (int k = 0; k < P.l->nsec; k++)
+            delta_figure(&P, k);
         RPT_TRY(&P.R, doc_page_break(dc, err));
         case_table(&P);
         RPT_TRY(&P.R, doc_page_break(dc, err));

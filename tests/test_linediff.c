@@ -12,7 +12,7 @@
  *     margin; the changed input in engineering terms "node flywheel inertia: 2.075 → 1.66
  *     kg·m²"); the Δτ caption's largest increase equals max(τB − τA) rounded up to 0.01 MPa, and
  *     the appendices hold every case and the full engine SHA-256 of both stores; the exit status
- *     is the text diff's;
+ *     is the text diff's, and a second render is the same to the byte;
  *   - a pair of different matrices gives a one-page "not comparable" PDF and exit 2; --template
  *     and export --case are refused (exit 2). */
 #include "tv_test.h"
@@ -108,7 +108,8 @@ typedef struct csv_table {
 
 static void csv_table_free(csv_table *t)
 {
-    for (int r = 0; r < t->nrow; r++) g_strfreev(t->cell[r]);
+    for (int r = 0; r < t->nrow; r++)
+        g_strfreev(t->cell[r]);
     g_free(t->cell);
 }
 
@@ -126,9 +127,12 @@ static void csv_parse(const char *path, csv_table *t)
         if (*p == '"') { /* a quoted field: up to the closing quote, "" a quote */
             for (p++;; p++) {
                 if (!*p) fail_msg("%s:%d: unterminated quoted field", path, line);
-                if (*p == '"' && p[1] == '"') g_string_append_c(f, '"'), p++;
-                else if (*p == '"') break;
-                else g_string_append_c(f, *p);
+                if (*p == '"' && p[1] == '"')
+                    g_string_append_c(f, '"'), p++;
+                else if (*p == '"')
+                    break;
+                else
+                    g_string_append_c(f, *p);
             }
             p++;
             if (*p != ',' && !(p[0] == '\r' && p[1] == '\n'))
@@ -152,7 +156,8 @@ static void csv_parse(const char *path, csv_table *t)
         g_ptr_array_add(row, NULL);
         char **cells = (char **)g_ptr_array_free(row, FALSE);
         int n = (int)g_strv_length(cells);
-        if (rows->len == 0) t->ncol = n;
+        if (rows->len == 0)
+            t->ncol = n;
         else if (n != t->ncol)
             fail_msg("%s:%d: %d fields, the header has %d", path, line, n, t->ncol);
         g_ptr_array_add(rows, cells);
@@ -188,8 +193,10 @@ static double fnum(const csv_table *t, int r, const char *name)
 
 static void same(double got, double want)
 {
-    if (isnan(want)) assert_true(isnan(got));
-    else assert_close(got, want, 1e-12, 0);
+    if (isnan(want))
+        assert_true(isnan(got));
+    else
+        assert_close(got, want, 1e-12, 0);
 }
 
 static void test_export(void **state)
@@ -214,7 +221,8 @@ static void test_export(void **state)
             const ls_result *c = &s->cases[i];
             assert_string_equal(t.cell[r][col(&t, "id")], c->id);
             assert_string_equal(t.cell[r][col(&t, "section")], l->sec[k].name);
-            assert_string_equal(t.cell[r][col(&t, "element")], s->line->e->elem[l->sec[k].segment].name);
+            assert_string_equal(t.cell[r][col(&t, "element")],
+                                s->line->e->elem[l->sec[k].segment].name);
             seen_comma += !strcmp(t.cell[r][col(&t, "element")], NEW_EL);
             same(fnum(&t, r, "rpm"), c->rpm);
             same(fnum(&t, r, "rpm_mean"), c->rpm_mean);
@@ -325,12 +333,14 @@ static void test_diff_pdf(void **state)
     (void)state;
     ls_store *s[2] = {NULL, NULL};
     tv_err err = {0};
-    for (int k = 0; k < 2; k++) assert_int_equal(ls_store_load(&s[k], store[k], &err), 0);
+    for (int k = 0; k < 2; k++)
+        assert_int_equal(ls_store_load(&s[k], store[k], &err), 0);
     char *pdf = g_build_filename(tmp, "diff", "diff.pdf", NULL), *out = NULL, *er = NULL;
     int text_rc = tvt_run_tvcert(&out, &er, "diff", store[0], store[1], NULL);
     free(out), free(er);
     assert_true(text_rc == 1 || text_rc == 3);
-    assert_int_equal(tvt_run_tvcert(&out, &er, "diff", store[0], store[1], "-o", pdf, NULL), text_rc);
+    assert_int_equal(tvt_run_tvcert(&out, &er, "diff", store[0], store[1], "-o", pdf, NULL),
+                     text_rc);
     assert_contains(out, "PDF: ");
     free(out), free(er);
     char *p1 = flat(tvt_run_tool("pdftotext", "-f", "1", "-l", "1", pdf, "-"));
@@ -383,11 +393,23 @@ static void test_diff_pdf(void **state)
     assert_contains(all, "Appendix B");
     assert_contains(all, s[0]->engine_sha256);
     assert_contains(all, s[1]->engine_sha256);
-    for (int i = 0; i < s[0]->ncase; i++) assert_contains(all, s[0]->cases[i].id);
+    for (int i = 0; i < s[0]->ncase; i++)
+        assert_contains(all, s[0]->cases[i].id);
     free(all);
+    /* the same two stores and SOURCE_DATE_EPOCH: the same bytes */
+    char *pdf2 = g_build_filename(tmp, "diff", "diff2.pdf", NULL);
+    assert_int_equal(tvt_run_tvcert(NULL, NULL, "diff", store[0], store[1], "-o", pdf2, NULL),
+                     text_rc);
+    gchar *b1 = NULL, *b2 = NULL;
+    gsize n1 = 0, n2 = 0;
+    assert_true(g_file_get_contents(pdf, &b1, &n1, NULL) &&
+                g_file_get_contents(pdf2, &b2, &n2, NULL));
+    assert_int_equal(n1, n2);
+    assert_memory_equal(b1, b2, n1);
+    g_free(b1), g_free(b2), g_free(pdf2);
     /* --template: no template for a line diff */
-    assert_int_equal(tvt_run_tvcert(NULL, &er, "diff", store[0], store[1], "-o", pdf, "-t",
-                                    "diff", NULL), 2);
+    assert_int_equal(
+        tvt_run_tvcert(NULL, &er, "diff", store[0], store[1], "-o", pdf, "-t", "diff", NULL), 2);
     assert_contains(er, "no template");
     free(er);
     ls_store_free(s[0]), ls_store_free(s[1]);
