@@ -1,15 +1,17 @@
 /* cli_diff: `tvcert diff RESULTS_A RESULTS_B [-o diff.pdf [--template T]]` — what a design change
  * did to the certification results (diff.h has the rules; reports/diffpdf.h lays the PDF out by a
- * diff template, templates/diff.yaml by default).  The PDF's date: SOURCE_DATE_EPOCH when set,
- * else today (never a file's time, which a checkout moves), so that the same two stores give the
- * same bytes on the same day.  The exit status is the diff's (0, 1, 3); 2 for bad input, an
- * incomparable pair, a bad template or a PDF that cannot be written. */
+ * diff template, templates/diff.yaml by default; two line-survey stores: linesurvey.h's ls_diff
+ * and reports/linediffpdf.h's document, which has no template).  The PDF's date:
+ * SOURCE_DATE_EPOCH when set, else today (never a file's time, which a checkout moves), so that
+ * the same two stores give the same bytes on the same day.  The exit status is the diff's (0, 1,
+ * 3); 2 for bad input, an incomparable pair, a bad template or a PDF that cannot be written. */
 #include "cli.h"
 
 #include "base.h"
 #include "diff.h"
 #include "diffpdf.h"
 #include "docctl.h"
+#include "linediffpdf.h"
 #include "linesurvey.h"
 #include "store.h"
 #include "template.h"
@@ -34,14 +36,15 @@ static void json_error(const char *msg)
     json_decref(j);
 }
 
-/* two line-survey stores (linesurvey.h ls_diff): text or JSON, no PDF yet */
+/* two line-survey stores (linesurvey.h ls_diff): text or JSON, and with -o the PDF
+ * (linediffpdf.h; it has no template: --template is refused) */
 static int diff_line(const char *prog, const char *a, const char *b, const char *pdf,
                      const char *tpath, int json, int all, double rel, double abs_mpa)
 {
-    if (pdf || tpath) {
-        fprintf(stderr, "%s: -o and --template: the diff of two line surveys has no PDF yet (text "
-                        "or --json)\n", prog);
-        if (json) json_error("the diff of two line surveys has no PDF yet");
+    if (tpath) {
+        fprintf(stderr, "%s: --template: the diff of two line surveys has one fixed layout (the "
+                        "answer, the Δτ figures, the appendices): no template\n", prog);
+        if (json) json_error("the diff of two line surveys takes no template");
         return 2;
     }
     if (!ls_is_store(a) || !ls_is_store(b)) {
@@ -72,6 +75,26 @@ static int diff_line(const char *prog, const char *a, const char *b, const char 
     if (!d->comparable)
         fprintf(stderr, "%s: incomparable result sets %s and %s: %d difference%s (listed above)\n",
                 prog, a, b, d->nincomp, d->nincomp == 1 ? "" : "s");
+    if (pdf) {
+        char *dir = g_path_get_dirname(pdf);
+        int made = !g_mkdir_with_parents(dir, 0755);
+        if (!made) fprintf(stderr, "%s: cannot create %s: %s\n", prog, dir, g_strerror(errno));
+        g_free(dir);
+        if (!made) goto done;
+        /* SOURCE_DATE_EPOCH, else today: never a file's time, which a checkout or copy moves */
+        time_t created = 0;
+        const char *date_source = NULL;
+        long long sde = cli_source_date(&created, prog) ? (long long)created : -1;
+        created = docctl_issue_date(NULL, sde, time(NULL), &date_source);
+        linediffpdf_opts po = {.pdf_path = pdf, .created = created, .date_source = date_source};
+        if (linediffpdf_write(d, sa, sb, &po, &err)) {
+            fprintf(stderr, "%s: %s\n", prog, err.msg);
+            if (json) json_error(err.msg);
+            rc = 2;
+            goto done;
+        }
+        if (!json) printf("PDF: %s\n", pdf);
+    }
     rc = d->exit_status;
 done:
     ls_diff_free(d);
@@ -116,7 +139,9 @@ int cli_diff(int argc, char **argv)
         "A stress has changed when |d| > rel-tol x |A| and |d| > abs-tol-mpa; a speed or a\n"
         "frequency when |d| > rel-tol x |A|.\n"
         "With -o, the PDF is laid out by a diff template (templates/diff.yaml, or --template),\n"
-        "dated SOURCE_DATE_EPOCH when set, else today (UTC).\n"
+        "dated SOURCE_DATE_EPOCH when set, else today (UTC).  Two line-survey stores (engine/2):\n"
+        "the line diff document instead (page 1 the answer, the delta-tau figures, appendices; no\n"
+        "template).\n"
         "Output: the text (or --json) on stdout; the PDF only with -o FILE.\n"
         "Exit status: 0 no change beyond tolerance; 1 changes beyond tolerance; 3 a case PASS in "
         "A\n"
