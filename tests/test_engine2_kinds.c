@@ -166,10 +166,12 @@ static void test_radial_example(void **state)
         assert_true(fabs(stroke[j] / stroke[0] - 1) < 0.02);
     }
     assert_close(t->i_rot + t->mean_var, 0.42, 1e-14, 0);
-    double m_in[4] = {0}, in[4];
+    /* every node's inertia (five since the tuned absorber: sized by the file, not by the test) */
+    assert_int_equal(e->nnode, 5);
+    double m_in[LINE_MAX_NODES] = {0}, in[LINE_MAX_NODES];
     for (int p = 0; p < 720; p++) {
         engine2_frozen_inertia(e, 2 * M_PI * p / 720, in);
-        for (int i = 0; i < 4; i++) m_in[i] += in[i] / 720;
+        for (int i = 0; i < e->nnode; i++) m_in[i] += in[i] / 720;
     }
     assert_close(m_in[1], 0.42, 1e-12, 0);
     /* I(θ) of the loader's throw = the test's row (with the constant part) at odd angles */
