@@ -535,6 +535,13 @@ static void summarise(dif_result *r)
     if (r->a.nmode != r->b.nmode) s->modes_changed++;
 }
 
+/* "1 case", "2 cases": the count with its noun (the exit reason is read by people, not parsed) */
+static const char *nn(char *buf, size_t cap, int n, const char *one, const char *many)
+{
+    snprintf(buf, cap, "%d %s", n, n == 1 ? one : many);
+    return buf;
+}
+
 static void decide_exit(dif_result *r)
 {
     const dif_summary *s = &r->sum;
@@ -546,8 +553,9 @@ static void decide_exit(dif_result *r)
     }
     if (s->pass_to_fail) {
         r->exit_status = 3;
-        snprintf(r->exit_reason, sizeof r->exit_reason,
-                 "%d case(s) PASS in A are FAIL in B (margin turned negative)", s->pass_to_fail);
+        char a[48];
+        snprintf(r->exit_reason, sizeof r->exit_reason, "%s PASS in A %s FAIL in B (margin turned negative)",
+                 nn(a, sizeof a, s->pass_to_fail, "case", "cases"), s->pass_to_fail == 1 ? "is" : "are");
         return;
     }
     int results = s->flagged + s->only_a + s->only_b + s->bands_appeared + s->bands_vanished +
@@ -555,19 +563,25 @@ static void decide_exit(dif_result *r)
                   s->modes_changed;
     if (results) {
         r->exit_status = 1;
+        char a[48], b[48], c[64], d[64], e[64];
         snprintf(r->exit_reason, sizeof r->exit_reason,
-                 "changes beyond tolerance: %d case(s) (%d verdict change(s)), %d only in A, %d "
-                 "only in B, %d restricted range change(s), %d critical speed change(s), %d "
-                 "natural frequency change(s)",
-                 s->flagged, s->verdict_changes, s->only_a, s->only_b,
-                 s->bands_appeared + s->bands_vanished + s->bands_moved,
-                 s->crit_moved + s->crit_appeared + s->crit_vanished, s->modes_changed);
+                 "changes beyond tolerance: %s (%s), %d only in A, %d only in B, %s, %s, %s",
+                 nn(a, sizeof a, s->flagged, "case", "cases"),
+                 nn(b, sizeof b, s->verdict_changes, "verdict change", "verdict changes"), s->only_a,
+                 s->only_b,
+                 nn(c, sizeof c, s->bands_appeared + s->bands_vanished + s->bands_moved,
+                    "restricted range change", "restricted range changes"),
+                 nn(d, sizeof d, s->crit_moved + s->crit_appeared + s->crit_vanished,
+                    "critical speed change", "critical speed changes"),
+                 nn(e, sizeof e, s->modes_changed, "natural frequency change",
+                    "natural frequency changes"));
         return;
     }
     r->exit_status = 0;
-    snprintf(r->exit_reason, sizeof r->exit_reason,
-             "no change beyond tolerance (%d case(s) compared, %d input parameter(s) differ)",
-             s->compared, s->params_physical);
+    char a[48], b[64];
+    snprintf(r->exit_reason, sizeof r->exit_reason, "no change beyond tolerance (%s compared, %s)",
+             nn(a, sizeof a, s->compared, "case", "cases"),
+             nn(b, sizeof b, s->params_physical, "input parameter differs", "input parameters differ"));
 }
 
 int dif_new(dif_result **out, const char *dir_a, const char *dir_b, const dif_opts *o, tv_err *err)

@@ -232,7 +232,7 @@ typedef struct dif_result {
     int nwarn;
     char **warnings; /* tool versions differ, manifest verdicts that disagree with result.json */
     int exit_status; /* 0, 1, 2 or 3 (see above) */
-    char exit_reason[256];
+    char exit_reason[512];
 } dif_result;
 
 /* Read both stores and compare them.  TV_EIO: a manifest cannot be read (missing directory or

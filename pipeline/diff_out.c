@@ -468,7 +468,8 @@ void dif_print_text(const dif_result *r, FILE *f, int all_cases)
             if (all_cases || r->cases[i].flagged) print_case(f, r, &r->cases[i]);
     }
     if (!all_cases && s->within)
-        fprintf(f, "  (%d case(s) within tolerance not listed: --all lists them)\n", s->within);
+        fprintf(f, "  (%d %s within tolerance not listed: --all lists them)\n", s->within,
+                s->within == 1 ? "case" : "cases");
 result:
     if (r->nwarn) fprintf(f, "\nWarnings:\n");
     for (int i = 0; i < r->nwarn; i++)

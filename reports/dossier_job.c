@@ -124,14 +124,14 @@ int dos_job_run(const dos_job *j)
     rc = dos_store_complete(s) && !ndamage ? 0 : 1;
     if (!dos_store_complete(s))
         fprintf(stderr,
-                "%s: %s is incomplete (%d case(s) pending): the dossier says so; finish the run "
+                "%s: %s is incomplete (%d %s pending): the dossier says so; finish the run "
                 "with 'tvcert run' first\n",
-                prog, store_dir, pend);
+                prog, store_dir, pend, pend == 1 ? "case" : "cases");
     if (ndamage)
         fprintf(stderr,
-                "%s: %s is damaged (%d file(s), above): the dossier marks what it could not read "
+                "%s: %s is damaged (%d %s, above): the dossier marks what it could not read "
                 "or verify; rerun the matrix into it to repair the results\n",
-                prog, store_dir, ndamage);
+                prog, store_dir, ndamage, ndamage == 1 ? "file" : "files");
 done:
     doc_free(d);
     dos_store_free(s);
