@@ -193,6 +193,28 @@ int docctl_parse(cfg_doc *d, const cfg_node *root, docctl *dc)
             snprintf(dc->dist[dc->ndist++], DOCCTL_TEXT, "%s", s);
         }
     }
+    cfg_node *oi = cfg_get(d, doc, "open_items");
+    if (oi && !cfg_is_seq(oi))
+        cfg_errorf(d, oi, "document.open_items", "must be a list of open items (text)");
+    else if (oi) {
+        int n = cfg_seq_len(oi);
+        if (n > DOCCTL_MAX_OPEN)
+            cfg_errorf(d, oi, "document.open_items", "at most %d open items (got %d)",
+                       DOCCTL_MAX_OPEN, n);
+        for (int i = 0; i < n && i < DOCCTL_MAX_OPEN; i++) {
+            char kp[64];
+            cfg_index(kp, sizeof kp, "document.open_items", i);
+            cfg_node *e = cfg_seq_at(d, oi, i);
+            const char *s = cfg_scalar(e);
+            if (!cfg_is_scalar(e) || !s || !*s || strlen(s) >= DOCCTL_OPEN_TEXT ||
+                !g_utf8_validate(s, -1, NULL)) {
+                cfg_errorf(d, e, kp, "must be a text of 1 to %d bytes stating the open item",
+                           DOCCTL_OPEN_TEXT - 1);
+                continue;
+            }
+            snprintf(dc->open[dc->nopen++], DOCCTL_OPEN_TEXT, "%s", s);
+        }
+    }
     cfg_finish_map(d, doc, P);
     /* an issued document is a signed one */
     if (dc->status == DOCCTL_ISSUED) {

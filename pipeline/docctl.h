@@ -14,6 +14,10 @@
  *     revisions:                                      the revision history, oldest first
  *       - {revision: A, date: 2026-12-16, description: First issue}
  *     distribution: [Authority (EASA), Applicant file]
+ *     open_items: [text, ...]                         what the applicant knows is unresolved and
+ *                                                     the numbers cannot show (e.g. an input the
+ *                                                     model disagrees with): listed among the
+ *                                                     executive summary's open items, verbatim
  *
  * Rules (an issued document is a signed one):
  *   - status issued needs the date of issue, and prepared, checked and approved each with a name
@@ -35,6 +39,8 @@
 #define DOCCTL_TEXT 256
 #define DOCCTL_MAX_REV 64
 #define DOCCTL_MAX_DIST 32
+#define DOCCTL_MAX_OPEN 16
+#define DOCCTL_OPEN_TEXT 600
 
 typedef struct docctl_sign {
     char name[DOCCTL_TEXT];  /* "" when not signed */
@@ -61,6 +67,8 @@ typedef struct docctl {
     docctl_rev rev[DOCCTL_MAX_REV];
     int ndist;
     char dist[DOCCTL_MAX_DIST][DOCCTL_TEXT];
+    int nopen;
+    char open[DOCCTL_MAX_OPEN][DOCCTL_OPEN_TEXT];
     int draft;                   /* the dossier is a draft (see draft_reason) */
     char draft_reason[512];
 } docctl;

@@ -221,7 +221,8 @@ void dos_blk_critical_speeds(builder *B);
  * to its full-throttle speed, a lighter load bracket above); the statement in buf (e.g. "The
  * survey range 1800–6050 rev/min is covered to 5857 rev/min (its full-throttle speed) by the
  * certification propeller (6 in); above, by the 4 in load bracket, …: MS −0.047 at 6050
- * rev/min (p4-n6050)."). 1 covered, 0 not. */
+ * rev/min (p4-n6050)."). 1 covered (by the certification propeller), 2 partly (above its
+ * full-throttle speed only by a load bracket: 33.43(a) asks for the certification propeller), 0 not. */
 int dos_range_coverage(const dos_store *s, char *buf, size_t cap);
 /* dossier_results.c */
 /* The misfire cases' result apart from the PASS/FAIL tally (14 CFR 33.43(d)), e.g. "73 cases with

@@ -96,13 +96,16 @@ int dos_range_coverage(const dos_store *s, char *buf, size_t cap)
     }
     char ms[128] = "", m[32];
     if (w)
-        snprintf(ms, sizeof ms, ": MS %s at %.0f rev/min (%s)", F(m, "%+.3f", w->a.margin),
+        snprintf(ms, sizeof ms, " (MS %s at %.0f rev/min, %s)", F(m, "%+.3f", w->a.margin),
                  w->mean_rpm, w->id);
+    /* 33.43(a) asks for the survey with the propeller of the endurance test: a lighter load
+     * bracket shows the shaft at the speeds above, but not with that propeller — partly covered */
     snprintf(buf, cap,
              "The survey range %.0f–%s rev/min is covered to %s by the certification propeller "
-             "(%g in); above, by the %g in load bracket, whose steady cases reach %.0f rev/min%s.",
-             l->survey_lo_rpm, top, rc, l->cert_pitch_in, pr[br].pitch, pr[br].reached, ms);
-    return 1;
+             "(%g in); above, only the %g in load bracket reaches it%s, which is not the "
+             "propeller 33.43(a) asks for: the range above %.0f rev/min is partly covered.",
+             l->survey_lo_rpm, top, rc, l->cert_pitch_in, pr[br].pitch, ms, pr[cert].reached);
+    return 2;
 }
 
 /* "§N Title" of the level-1 section of the template that holds the first of the named blocks
@@ -228,7 +231,7 @@ void dos_blk_executive_summary(builder *B)
                                                                      : "load bracket";
         if (isfinite(r->reached))
             snprintf(reach, sizeof reach, "%.0f%s", r->reached,
-                     r->reached < l->survey_hi_rpm - 0.5 ? " (below the survey top)" : "");
+                     r->reached < l->survey_hi_rpm - 0.5 ? " (full throttle)" : "");
         else
             snprintf(reach, sizeof reach, "—");
         const dcase *w = r->worst >= 0 ? &s->c[r->worst] : NULL;
@@ -273,13 +276,22 @@ void dos_blk_executive_summary(builder *B)
     if (fd->nsens) {
         int bad = 0;
         GString *g = g_string_new(NULL), *good = g_string_new(NULL);
+        /* the lowest margin (the sensitivity chapter has every variation's) */
+        int ord[RES_MAX_SENS > 0 ? RES_MAX_SENS : 1], no = 0;
         for (int k = 0; k < fd->nsens; k++) {
             const res_sens *v = &fd->sens[k];
             bad += v->compliance != RES_SHOWS_COMPLIANCE;
             if (v->compliance == RES_SHOWS_COMPLIANCE)
                 g_string_append_printf(good, "%s%s", good->len ? ", " : "", v->name);
+            if (!isfinite(v->margin_min)) continue;
+            int at = no++;
+            while (at > 0 && fd->sens[ord[at - 1]].margin_min > v->margin_min) ord[at] = ord[at - 1], at--;
+            ord[at] = k;
+        }
+        for (int q = 0; q < no && q < 1; q++) {
+            const res_sens *v = &fd->sens[ord[q]];
             char mg[32];
-            g_string_append_printf(g, "%s%s %s at %.0f", k ? "; " : "", v->name,
+            g_string_append_printf(g, "%s%s %s at %.0f rev/min", q ? "; " : "", v->name,
                                    F(mg, "%+.3f", v->margin_min), v->rpm_min);
         }
         /* a variation that shows compliance where the baseline does not is named: by the rule it
@@ -287,11 +299,12 @@ void dos_blk_executive_summary(builder *B)
         char lift[300] = "";
         if (good->len && fd->compliance_baseline != RES_SHOWS_COMPLIANCE)
             snprintf(lift, sizeof lift,
-                     " %s shows compliance; by the rule that does not lift the finding.",
+                     " %s shows compliance, which by that rule does not lift the finding (open "
+                     "items).",
                      good->str);
         rpt_para(&B->R,
                  "<b>Sensitivity (%d variation%s, the worst case governs):</b> the baseline %s; "
-                 "%d variation%s %s not show compliance.%s Lowest margins: %s rev/min.",
+                 "%d variation%s %s not show compliance.%s Lowest margin: %s.",
                  fd->nsens, fd->nsens == 1 ? "" : "s",
                  fd->compliance_baseline == RES_SHOWS_COMPLIANCE ? "shows compliance"
                                                                  : "does not show compliance",
@@ -320,23 +333,34 @@ void dos_blk_executive_summary(builder *B)
     int n = 0;
     const docctl *dc = &s->doc;
     if (dc->draft) g_string_append_printf(open, "\n%d. This dossier is a DRAFT (%s).", ++n, dc->draft_reason);
-    for (int k = 0; k < fd->nrated; k++)
-        if (fd->rated[k].status != CRIT_RATED_SUBSTANTIATED)
-            g_string_append_printf(open, "\n%d. %s (%.0f rev/min): %s.", ++n,
-                                   crit_rated_label(fd->rated[k].name), fd->rated[k].rpm,
-                                   crit_rated_status_name(fd->rated[k].status));
-    g_string_append_printf(open,
-                           "\n%d. The survey of 14 CFR 33.43(a) is an engine test: this analysis "
-                           "defines where it must look and does not replace it.",
-                           ++n);
+    /* the ratings not substantiated, on one line (Table "rated points" gives each one's reason) */
+    GString *rb = g_string_new(NULL);
+    for (int k = 0; k < fd->nrated; k++) {
+        if (fd->rated[k].status == CRIT_RATED_SUBSTANTIATED) continue;
+        /* ratings of the same status together: "A (5500) and B (5800 rev/min): not substantiated" */
+        int last = 1;
+        for (int q = k + 1; q < fd->nrated; q++)
+            if (fd->rated[q].status == fd->rated[k].status) last = 0;
+        int first = 1;
+        for (int q = 0; q < k; q++)
+            if (fd->rated[q].status == fd->rated[k].status) first = 0;
+        const char *lab = crit_rated_label(fd->rated[k].name);
+        g_string_append_printf(rb, "%s%c%s (%.0f%s", first ? (rb->len ? "; " : "") : ", ",
+                               first && !rb->len ? lab[0] : g_ascii_tolower(lab[0]), lab + 1,
+                               fd->rated[k].rpm, last ? " rev/min)" : ")");
+        if (last) g_string_append_printf(rb, ": %s", crit_rated_status_name(fd->rated[k].status));
+    }
+    if (rb->len) g_string_append_printf(open, "\n%d. %s.", ++n, rb->str);
+    g_string_free(rb, TRUE);
     char secs[160];
     if (l->nsec > 0)
         snprintf(secs, sizeof secs, "%d named critical sections", l->nsec);
     else
         snprintf(secs, sizeof secs, "%s", l->section[0] ? l->section : "critical section");
     g_string_append_printf(open,
-                           "\n%d. Not covered: bending vibration, stresses at sections other than the "
-                           "%s, accessory drives and mountings (33.43(c)).",
+                           "\n%d. Not covered: the engine survey test of 33.43(a), bending "
+                           "vibration, sections other than the %s, accessory drives and mountings "
+                           "(33.43(c)).",
                            ++n, secs);
     int synth = 0;
     for (int i = 0; i < s->nmeas; i++) synth += s->meas[i].e && s->meas[i].e->synthetic;
@@ -347,6 +371,23 @@ void dos_blk_executive_summary(builder *B)
                                "\n%d. The %d attached capture%s synthetic: the model is not yet "
                                "correlated with a measurement.",
                                ++n, s->nmeas, s->nmeas == 1 ? " is" : "s are");
+    /* a variation under which the finding reverses: the input it varies decides the verdict, so
+     * resolving it (a measurement) is open — the worst case governs, but the reader must see it */
+    for (int k = 0; k < fd->nsens; k++)
+        if (fd->sens[k].compliance == RES_SHOWS_COMPLIANCE &&
+            fd->compliance_baseline != RES_SHOWS_COMPLIANCE) {
+            char mg[32];
+            g_string_append_printf(open,
+                                   "\n%d. The finding reverses under %s (compliance shown, lowest "
+                                   "margin %s): the input it varies decides the verdict and must be "
+                                   "resolved by measurement.",
+                                   ++n, fd->sens[k].name,
+                                   F(mg, "%+.3f", floor(fd->sens[k].margin_min * 1000) / 1000));
+        }
+    for (int k = 0; k < dc->nopen; k++) {
+        /* plain text: rpt_para_left escapes its arguments (only its format is markup) */
+        g_string_append_printf(open, "\n%d. Stated by the applicant: %s", ++n, dc->open[k]);
+    }
     rpt_para_left(&B->R, "<b>Open items.</b> %s", open->str);
     g_string_free(open, TRUE);
 }
@@ -374,7 +415,7 @@ void dos_blk_compliance_matrix(builder *B)
     /* (a) the survey range, steady and transient: covered by the rule of dos_range_coverage */
     char cov[400];
     int covered = dos_range_coverage(s, cov, sizeof cov);
-    a_st = covered ? "analysed" : "not met";
+    a_st = covered == 1 ? "analysed" : covered == 2 ? "partly covered" : "not met";
     snprintf(a_txt, sizeof a_txt,
              "%s Steady every 50 rev/min, refined at crossings, and %d throttle transient%s on the "
              "certification propeller; the survey itself is an engine test (Amdt. 33-33).",

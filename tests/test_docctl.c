@@ -21,7 +21,8 @@ static const char *FULL =
     "  revisions:\n"
     "    - {revision: '-', date: 2026-11-01, description: First issue}\n"
     "    - {revision: A, date: 2026-12-18, description: Rev B crankshaft}\n"
-    "  distribution: [EASA, Applicant file]\n";
+    "  distribution: [EASA, Applicant file]\n"
+    "  open_items: [engine power to be measured, \"propeller torque: Cq < 0.004 & > 0.002\"]\n";
 
 static int parse(const char *text, docctl *dc, tv_err *err)
 {
@@ -49,6 +50,8 @@ static void test_full_section(void **state)
     assert_string_equal(dc.rev[1].description, "Rev B crankshaft");
     assert_int_equal(dc.ndist, 2);
     assert_string_equal(dc.dist[1], "Applicant file");
+    assert_int_equal(dc.nopen, 2);
+    assert_string_equal(dc.open[1], "propeller torque: Cq < 0.004 & > 0.002");
     /* the date of issue: the section's, before SOURCE_DATE_EPOCH and today */
     const char *src = NULL;
     assert_int_equal((long long)docctl_issue_date(&dc, 1700000000, 1800000000, &src),
@@ -154,6 +157,10 @@ static void test_errors(void **state)
     g_string_free(g, TRUE);
     bad("document:\n  applicant: X\n  distribution: [A, [B]]\n",
         "document.distribution[1]: must be one line of text naming a recipient", NULL);
+    bad("document:\n  applicant: X\n  open_items: one\n",
+        "document.open_items: must be a list of open items", NULL);
+    bad("document:\n  applicant: X\n  open_items: [a, {b: c}]\n",
+        "document.open_items[1]: must be a text of 1 to 599 bytes", NULL);
 }
 
 int main(void)

@@ -410,7 +410,8 @@ static void test_front_matter(void **state)
                           "  approved: {name: C. Approver, role: Chief engineer, date: 2026-12-17}\n"
                           "  revisions:\n"
                           "    - {revision: A, date: 2026-12-18, description: First issue}\n"
-                          "  distribution: [Authority]\n");
+                          "  distribution: [Authority]\n"
+                          "  open_items: [\"torque table < measured & unconfirmed\"]\n");
     char *st = path_in(dir, "store");
     copy_tree(store, st);
     char *out = NULL, *err = NULL;
@@ -431,6 +432,8 @@ static void test_front_matter(void **state)
     assert_contains(text, "2026-12-18 (the date of issue in the survey matrix's document data)");
     assert_contains(text, "First issue");
     assert_null(strstr(text, "not signed"));
+    /* the applicant's open item among the executive summary's, verbatim (markup characters too) */
+    assert_contains(text, "Stated by the applicant: torque table < measured & unconfirmed");
     free(text);
     g_free(pdf2);
     g_free(st);

@@ -29,6 +29,12 @@ document:
   revisions:
     - {revision: B, date: 2026-12-16, description: Reference survey of engine revision B (draft)}
   distribution: [tvcert repository (worked example)]
+  # what the numbers cannot show and the applicant knows is unresolved (the executive summary lists it)
+  open_items:
+    - >-
+      engine power not confirmed: the model reaches 5857 rev/min at full throttle on the 6 in
+      propeller (about 1.9 kW); the paper states 7 hp (5.2 kW) at 8000 rev/min. The rated speeds
+      rest on the model's full-throttle speed: to be measured.
 
 model:
   # [paper Sec. 4.2, Fig. 16] the reduced model with one internal mode reproduces the full one

@@ -14,7 +14,7 @@
 #        cases: 1408 in all,
 #        ~0.1 to 0.3 s of CPU each (measured 2026-12-16, when the run had 1142 cases: 142 s of
 #        CPU, 5 min 43 s wall with the two cores shared with other jobs, load 6 to 9; the 90 of
-#        prop-x0.5, added 2026-12-22: 0.2 to 0.3 s each).
+#        prop-x0.5: 0.2 to 0.3 s each).
 #        Rerunning reuses every case whose content hash is unchanged (the captures are reprocessed
 #        every run, ~0.1 s each).  Elsewhere: mpirun -np N build/tvcert run ... --mpi, or --shard I/N for
 #        I = 1..N on any scheduler followed by one run without --shard (the merge).
@@ -41,6 +41,12 @@ document:
   revisions:
     - {revision: A, date: 2026-12-16, description: Reference survey of engine revision A (draft)}
   distribution: [tvcert repository (worked example)]
+  # what the numbers cannot show and the applicant knows is unresolved (the executive summary lists it)
+  open_items:
+    - >-
+      engine power not confirmed: the model reaches 5857 rev/min at full throttle on the 6 in
+      propeller (about 1.9 kW); the paper states 7 hp (5.2 kW) at 8000 rev/min. The rated speeds
+      rest on the model's full-throttle speed: to be measured.
 
 model:
   # [paper Sec. 4.2, Fig. 16] the reduced model with one internal mode reproduces the full one
