@@ -269,7 +269,9 @@ static void param_table(builder *B, const char *caption, const res_doc *o,
 /* The engine file's notes (engine_cfg.c load_notes: a known anomaly of a source and its
  * disposition, a calibration's target) on the values under path, each after the table that shows
  * them */
-static void eng_notes(builder *B, const char *path)
+/* the notes on the keys under path, except those under path.SKIP for a skip entry (a table that
+ * leaves out a sub-map leaves out its notes too: that sub-map's own table prints them) */
+static void eng_notes(builder *B, const char *path, const char *const *skip)
 {
     const res_doc *ns = res_doc_get(dos_engine_data(B), "notes");
     const size_t lp = strlen(path);
@@ -277,6 +279,14 @@ static void eng_notes(builder *B, const char *path)
         const char *key = res_doc_str(&ns->kid[i], "key"), *note = res_doc_str(&ns->kid[i], "note");
         if (!key || !note || strncmp(key, path, lp) || (key[lp] && key[lp] != '.' && key[lp] != '['))
             continue;
+        int skipped = 0;
+        for (const char *const *sk = skip; sk && *sk && key[lp] == '.'; sk++) {
+            size_t ls = strlen(*sk);
+            const char *rest = key + lp + 1;
+            if (!strncmp(rest, *sk, ls) && (!rest[ls] || rest[ls] == '.' || rest[ls] == '['))
+                skipped = 1;
+        }
+        if (skipped) continue;
         const char *leaf = strrchr(key, '.');
         char label[160];
         const char *unit;
@@ -288,7 +298,7 @@ static void eng_notes(builder *B, const char *path)
 static void eng_table(builder *B, const char *caption, const char *path, const char *const *skip)
 {
     param_table_at(B, caption, res_doc_get(dos_engine_data(B), path), skip, path);
-    eng_notes(B, path);
+    eng_notes(B, path, skip);
 }
 
 /* a list of maps (rows[0..n)) as a table: columns from the keys of them all, in first-seen order */
