@@ -410,7 +410,7 @@ void dos_blk_compliance_matrix(builder *B)
             ntr++;
             ntr_fail += s->c[i].a.v == CRIT_V_FAIL;
         }
-    char a_txt[720], b_txt[600], d_txt[300], cse[400];
+    char a_txt[720], b_txt[600], d_txt[520], cse[400];
     const char *a_st, *b_st, *d_st, *cse_st;
     /* (a) the survey range, steady and transient: covered by the rule of dos_range_coverage */
     char cov[400];
@@ -462,11 +462,22 @@ void dos_blk_compliance_matrix(builder *B)
     /* (d) misfire */
     if (fd->misfire_cylinder) {
         d_st = "conditions stated";
+        /* the highest rating: with a cylinder out the engine may not reach it — say so, the
+         * speeds above the misfire cases' highest are then not surveyed (not "safe") */
+        double rated_top = NAN;
+        for (int k = 0; k < fd->nrated; k++)
+            if (!(fd->rated[k].rpm <= rated_top)) rated_top = fd->rated[k].rpm;
+        char above[200] = "";
+        if (isfinite(rated_top) && fd->misfire_hi_rpm < rated_top - 0.5)
+            snprintf(above, sizeof above,
+                     " With cylinder %d out no case runs above %.0f rev/min (full throttle): the "
+                     "speeds above, to %.0f rev/min, are not reached and not surveyed.",
+                     fd->misfire_cylinder, fd->misfire_hi_rpm, rated_top);
         snprintf(d_txt, sizeof d_txt,
                  "Cylinder %d most adverse; %d steady cases %.0f–%.0f rev/min; %d range%s where it "
-                 "exceeds the allowable (the conditions of safe operation are the rest).",
+                 "exceeds the allowable (the conditions of safe operation are the rest).%s",
                  fd->misfire_cylinder, fd->misfire_cases, fd->misfire_lo_rpm, fd->misfire_hi_rpm,
-                 fd->nmisfire_band, fd->nmisfire_band == 1 ? "" : "s");
+                 fd->nmisfire_band, fd->nmisfire_band == 1 ? "" : "s", above);
     } else {
         d_st = "not covered";
         snprintf(d_txt, sizeof d_txt, "No misfire case was run.");
