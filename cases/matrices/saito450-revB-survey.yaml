@@ -301,8 +301,8 @@ sensitivity:
       source: >-
         [derived] what if the blade-element model is right: for the 24 x 6 in geometry it gives
         0.46 of the table's torque at 4000 rev/min (0.700 against 1.519 N·m, the user guide's
-        blade-element table), 0.48 at 5800 rev/min; 0.5 excites no less (a lighter load needs less
-        throttle at a speed).  Judged at the declared ratings like every variation (with half the
+        blade-element table), 0.48 at 5800 rev/min; 0.5 is the safe rounding: a heavier load needs
+        more throttle at a speed, so it excites no less.  Judged at the declared ratings like every variation (with half the
         load full throttle would exceed take-off speed: not run)
     - name: gas-x0.9
       gas_peak_rise_factor: 0.9
