@@ -97,6 +97,36 @@ static void draft_because(docctl *dc, const char *why)
     dc->draft = 1;
 }
 
+/* document.KEY: a list of at most max texts, each 1 .. cap−1 bytes of UTF-8 (one line when
+ * one_line) stored in out[i·cap]; errors name the entry.  Returns the number stored. */
+static int text_list(cfg_doc *d, const cfg_node *doc, const char *key, const char *what, int max,
+                     size_t cap, int one_line, const char *each, char *out)
+{
+    char path[64];
+    snprintf(path, sizeof path, "document.%s", key);
+    cfg_node *ls = cfg_get(d, doc, key);
+    if (!ls) return 0;
+    if (!cfg_is_seq(ls)) {
+        cfg_errorf(d, ls, path, "must be a list of %s", what);
+        return 0;
+    }
+    int n = cfg_seq_len(ls), got = 0;
+    if (n > max) cfg_errorf(d, ls, path, "at most %d %s (got %d)", max, what, n);
+    for (int i = 0; i < n && i < max; i++) {
+        char kp[80];
+        cfg_index(kp, sizeof kp, path, i);
+        cfg_node *e = cfg_seq_at(d, ls, i);
+        const char *s = cfg_scalar(e);
+        if (!cfg_is_scalar(e) || !s || !*s || strlen(s) >= cap || !g_utf8_validate(s, -1, NULL) ||
+            (one_line && strpbrk(s, "\n\r\t"))) {
+            cfg_errorf(d, e, kp, "must be %s (1 to %zu bytes)", each, cap - 1);
+            continue;
+        }
+        snprintf(out + (size_t)got++ * cap, cap, "%s", s);
+    }
+    return got;
+}
+
 int docctl_parse(cfg_doc *d, const cfg_node *root, docctl *dc)
 {
     memset(dc, 0, sizeof *dc);
@@ -172,49 +202,10 @@ int docctl_parse(cfg_doc *d, const cfg_node *root, docctl *dc)
                            "dated after the date of issue of the document");
         }
     }
-    cfg_node *ds = cfg_get(d, doc, "distribution");
-    if (ds && !cfg_is_seq(ds))
-        cfg_errorf(d, ds, "document.distribution", "must be a list of recipients");
-    else if (ds) {
-        int n = cfg_seq_len(ds);
-        if (n > DOCCTL_MAX_DIST)
-            cfg_errorf(d, ds, "document.distribution", "at most %d recipients (got %d)",
-                       DOCCTL_MAX_DIST, n);
-        for (int i = 0; i < n && i < DOCCTL_MAX_DIST; i++) {
-            char kp[64];
-            cfg_index(kp, sizeof kp, "document.distribution", i);
-            cfg_node *e = cfg_seq_at(d, ds, i);
-            const char *s = cfg_scalar(e);
-            if (!cfg_is_scalar(e) || !s || !*s || strlen(s) >= DOCCTL_TEXT ||
-                !g_utf8_validate(s, -1, NULL) || strpbrk(s, "\n\r\t")) {
-                cfg_errorf(d, e, kp, "must be one line of text naming a recipient");
-                continue;
-            }
-            snprintf(dc->dist[dc->ndist++], DOCCTL_TEXT, "%s", s);
-        }
-    }
-    cfg_node *oi = cfg_get(d, doc, "open_items");
-    if (oi && !cfg_is_seq(oi))
-        cfg_errorf(d, oi, "document.open_items", "must be a list of open items (text)");
-    else if (oi) {
-        int n = cfg_seq_len(oi);
-        if (n > DOCCTL_MAX_OPEN)
-            cfg_errorf(d, oi, "document.open_items", "at most %d open items (got %d)",
-                       DOCCTL_MAX_OPEN, n);
-        for (int i = 0; i < n && i < DOCCTL_MAX_OPEN; i++) {
-            char kp[64];
-            cfg_index(kp, sizeof kp, "document.open_items", i);
-            cfg_node *e = cfg_seq_at(d, oi, i);
-            const char *s = cfg_scalar(e);
-            if (!cfg_is_scalar(e) || !s || !*s || strlen(s) >= DOCCTL_OPEN_TEXT ||
-                !g_utf8_validate(s, -1, NULL)) {
-                cfg_errorf(d, e, kp, "must be a text of 1 to %d bytes stating the open item",
-                           DOCCTL_OPEN_TEXT - 1);
-                continue;
-            }
-            snprintf(dc->open[dc->nopen++], DOCCTL_OPEN_TEXT, "%s", s);
-        }
-    }
+    dc->ndist = text_list(d, doc, "distribution", "recipients", DOCCTL_MAX_DIST, DOCCTL_TEXT, 1,
+                          "one line of text naming a recipient", &dc->dist[0][0]);
+    dc->nopen = text_list(d, doc, "open_items", "open items", DOCCTL_MAX_OPEN, DOCCTL_OPEN_TEXT, 0,
+                          "a text stating the open item", &dc->open[0][0]);
     cfg_finish_map(d, doc, P);
     /* an issued document is a signed one */
     if (dc->status == DOCCTL_ISSUED) {

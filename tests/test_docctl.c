@@ -160,7 +160,7 @@ static void test_errors(void **state)
     bad("document:\n  applicant: X\n  open_items: one\n",
         "document.open_items: must be a list of open items", NULL);
     bad("document:\n  applicant: X\n  open_items: [a, {b: c}]\n",
-        "document.open_items[1]: must be a text of 1 to 599 bytes", NULL);
+        "document.open_items[1]: must be a text stating the open item (1 to 599 bytes)", NULL);
 }
 
 int main(void)
