@@ -28,7 +28,7 @@ void engine_sim_defaults(tv_sim_settings *s)
     s->retained_modes = 1;
 }
 
-static void engine_bem_free(engine_bem *b)
+void eng_bem_free(engine_bem *b)
 {
     if (!b) return;
     bem_prop_free((bem_prop *)b->prop);
@@ -43,7 +43,7 @@ static void engine_bem_free(engine_bem *b)
 void engine_doc_free(engine_doc *e)
 {
     if (!e) return;
-    engine_bem_free(e->bem);
+    eng_bem_free(e->bem);
     g_free(e->path);
     g_free(e->name);
     g_free(e->revision);
@@ -271,7 +271,6 @@ static void load_crankshaft(cfg_doc *d, cfg_node *root, engine_doc *ed)
 
 /* ---- propeller: blade-element geometry ---- */
 
-#define BE "propeller.blade_element"
 #define INCH 0.0254
 #define RPM (M_PI / 30.0)
 
@@ -319,25 +318,26 @@ static void load_row_polar(cfg_doc *d, const cfg_node *n, const char *kp, const 
 }
 
 /* sections: the geometry rows as parallel lists, root to tip */
-#define SEC BE ".sections"
-static void load_sections(cfg_doc *d, cfg_node *be, engine_bem *b, int need_beta, const char *dir,
-                          double hub_r_over_R)
+static void load_sections(cfg_doc *d, cfg_node *be, const char *BE, engine_bem *b, int need_beta,
+                          const char *dir, double hub_r_over_R)
 {
     cfg_node *s = cfg_map(d, be, BE, "sections");
     if (!s) return;
     bem_geom *g = &b->geom;
-    char ip[128];
+    char ip[192], SEC[128], kp[160];
+    cfg_join(SEC, sizeof SEC, BE, "sections");
     /* r/R first: its length is the row count every other list must match */
     cfg_node *xs = cfg_seq(d, s, SEC, "r_over_R", 2);
+    cfg_join(kp, sizeof kp, SEC, "r_over_R");
     int n = cfg_seq_len(xs), ok = xs != NULL;
     if (n > BEM_MAX_ROWS) {
-        cfg_errorf(d, xs, SEC ".r_over_R", "at most %d sections (got %d)", BEM_MAX_ROWS, n);
+        cfg_errorf(d, xs, kp, "at most %d sections (got %d)", BEM_MAX_ROWS, n);
         n = 0, ok = 0;
     }
     double prev = 0;
     for (int i = 0; i < n; i++) {
         cfg_node *e = cfg_seq_at(d, xs, i);
-        cfg_index(ip, sizeof ip, SEC ".r_over_R", i);
+        cfg_index(ip, sizeof ip, kp, i);
         double v = 0;
         if (cfg_node_double(d, e, ip, "", -HUGE_VAL, HUGE_VAL, &v)) {
             ok = 0;
@@ -354,11 +354,11 @@ static void load_sections(cfg_doc *d, cfg_node *be, engine_bem *b, int need_beta
     }
     if (ok) {
         if (g->row[n - 1].r_over_R != 1.0)
-            cfg_errorf(d, cfg_seq_at(d, xs, n - 1), cfg_index(ip, sizeof ip, SEC ".r_over_R", n - 1),
+            cfg_errorf(d, cfg_seq_at(d, xs, n - 1), cfg_index(ip, sizeof ip, kp, n - 1),
                        "the last section must be at the tip, r/R = 1 (got %g)", g->row[n - 1].r_over_R);
         /* the model's rows must cover hub to tip; same tolerance as bem_prop_new */
         if (hub_r_over_R > 0 && g->row[0].r_over_R > hub_r_over_R + 1e-9)
-            cfg_errorf(d, cfg_seq_at(d, xs, 0), SEC ".r_over_R[0]",
+            cfg_errorf(d, cfg_seq_at(d, xs, 0), cfg_index(ip, sizeof ip, kp, 0),
                        "the first section must be at or inside the blade root, r/R <= hub_radius_mm / "
                        "(diameter_mm / 2) = %.6g (got %g)",
                        hub_r_over_R, g->row[0].r_over_R);
@@ -372,7 +372,7 @@ static void load_sections(cfg_doc *d, cfg_node *be, engine_bem *b, int need_beta
         for (int i = 1; i < n - 1; i++)
             if (!(c[i] > 0))
                 cfg_errorf(d, cfg_seq_at(d, cfg_get(d, s, "chord_mm"), i),
-                           cfg_index(ip, sizeof ip, SEC ".chord_mm", i),
+                           cfg_index(ip, sizeof ip, cfg_join(kp, sizeof kp, SEC, "chord_mm"), i),
                            "must be > 0 between root and tip (got %g mm)", c[i]);
     }
     if (!cfg_int_list(d, s, SEC, "naca", n, BEM_MAX_ROWS, 1, 9999, codes, NULL)) {
@@ -381,7 +381,7 @@ static void load_sections(cfg_doc *d, cfg_node *be, engine_bem *b, int need_beta
             double m, pp, t;
             tv_err e = {0};
             if (bem_naca_decode(codes[i], &m, &pp, &t, &e))
-                cfg_errorf(d, cfg_seq_at(d, ns, i), cfg_index(ip, sizeof ip, SEC ".naca", i), "%s",
+                cfg_errorf(d, cfg_seq_at(d, ns, i), cfg_index(ip, sizeof ip, cfg_join(kp, sizeof kp, SEC, "naca"), i), "%s",
                            e.msg);
             g->row[i].naca = codes[i];
         }
@@ -395,18 +395,19 @@ static void load_sections(cfg_doc *d, cfg_node *be, engine_bem *b, int need_beta
     cfg_node *pf = cfg_get(d, s, "polar_file");
     if (pf && cfg_is_seq(pf)) {
         if (cfg_seq_len(pf) != n && n > 0)
-            cfg_errorf(d, pf, SEC ".polar_file",
+            cfg_errorf(d, pf, cfg_join(kp, sizeof kp, SEC, "polar_file"),
                        "must have one entry per section, %d (got %d); ~ for the default polar", n,
                        cfg_seq_len(pf));
         else
             for (int i = 0; i < n; i++)
-                load_row_polar(d, cfg_seq_at(d, pf, i), cfg_index(ip, sizeof ip, SEC ".polar_file", i),
+                load_row_polar(d, cfg_seq_at(d, pf, i),
+                               cfg_index(ip, sizeof ip, cfg_join(kp, sizeof kp, SEC, "polar_file"), i),
                                dir, b, i);
     } else if (pf && cfg_is_scalar(pf)) { /* one file for every section */
-        if (n > 0) load_row_polar(d, pf, SEC ".polar_file", dir, b, 0);
+        if (n > 0) load_row_polar(d, pf, cfg_join(kp, sizeof kp, SEC, "polar_file"), dir, b, 0);
         for (int i = 1; i < n; i++) b->row_polar[i] = b->row_polar[0];
     } else if (pf) {
-        cfg_errorf(d, pf, SEC ".polar_file", "must be a file name or a list of them (got a mapping)");
+        cfg_errorf(d, pf, cfg_join(kp, sizeof kp, SEC, "polar_file"), "must be a file name or a list of them (got a mapping)");
     }
     for (int i = 0; i < n; i++)
         g->row[i].polar = b->row_polar[i] >= 0 ? b->polar[b->row_polar[i]] : NULL;
@@ -414,9 +415,10 @@ static void load_sections(cfg_doc *d, cfg_node *be, engine_bem *b, int need_beta
 }
 
 /* pitch: exactly one list of settings; each becomes a prop_table row keyed by its pitch in inches */
-static void load_pitch(cfg_doc *d, cfg_node *be, engine_bem *b, double diameter_m)
+static void load_pitch(cfg_doc *d, cfg_node *be, const char *BE, engine_bem *b, double diameter_m)
 {
-    const char *P = BE ".pitch";
+    char P[128];
+    cfg_join(P, sizeof P, BE, "pitch");
     cfg_node *pm = cfg_map(d, be, BE, "pitch");
     if (!pm) return;
     static const char *const keys[] = {"helix_pitch_in", "pitch_75_in", "blade_angle_75_deg"};
@@ -444,7 +446,7 @@ static void load_pitch(cfg_doc *d, cfg_node *be, engine_bem *b, double diameter_
     int deg = b->pitch_kind == BEM_PITCH_BETA75_DEG;
     double v[PROP_MAX_PITCH];
     int n = 0;
-    char kp[128], ip[160];
+    char kp[160], ip[192];
     cfg_join(kp, sizeof kp, P, keys[which]);
     if (!cfg_double_list(d, pm, P, keys[which], 0, PROP_MAX_PITCH, 0, deg ? 89 : 1000,
                          deg ? "deg" : "in", v, &n)) {
@@ -481,9 +483,10 @@ static void load_pitch(cfg_doc *d, cfg_node *be, engine_bem *b, double diameter_
     cfg_finish_map(d, pm, P);
 }
 
-static void load_operating(cfg_doc *d, cfg_node *be, engine_bem *b)
+static void load_operating(cfg_doc *d, cfg_node *be, const char *BE, engine_bem *b)
 {
-    const char *P = BE ".operating";
+    char P[128], kp[160];
+    cfg_join(P, sizeof P, BE, "operating");
     b->oper = bem_oper_sea_level(0.0);
     cfg_node *op = cfg_map(d, be, BE, "operating");
     if (!op) return;
@@ -496,7 +499,7 @@ static void load_operating(cfg_doc *d, cfg_node *be, engine_bem *b)
     } else {
         cfg_node *v = cfg_get(d, op, "flight_speed_m_s");
         if (v)
-            cfg_errorf(d, v, BE ".operating.flight_speed_m_s",
+            cfg_errorf(d, v, cfg_join(kp, sizeof kp, P, "flight_speed_m_s"),
                        "only with condition: flight (a static test rig has no flight speed)");
     }
     cfg_double_gt(d, op, P, "air_density_kg_m3", 0, 10, "kg/m^3", &b->oper.rho_kg_m3);
@@ -504,15 +507,16 @@ static void load_operating(cfg_doc *d, cfg_node *be, engine_bem *b)
     cfg_finish_map(d, op, P);
 }
 
-static void load_fit(cfg_doc *d, cfg_node *be, engine_bem *b)
+static void load_fit(cfg_doc *d, cfg_node *be, const char *BE, engine_bem *b)
 {
-    const char *P = BE ".fit";
+    char P[128], kp[160];
+    cfg_join(P, sizeof P, BE, "fit");
     cfg_node *f = cfg_map(d, be, BE, "fit");
     if (!f) return;
     int ok = !cfg_double_gt(d, f, P, "speed_min_rpm", 0, 1e6, "rev/min", &b->rpm_min);
     ok &= !cfg_double_gt(d, f, P, "speed_max_rpm", 0, 1e6, "rev/min", &b->rpm_max);
     if (ok && !(b->rpm_max > b->rpm_min))
-        cfg_errorf(d, cfg_get(d, f, "speed_max_rpm"), BE ".fit.speed_max_rpm",
+        cfg_errorf(d, cfg_get(d, f, "speed_max_rpm"), cfg_join(kp, sizeof kp, P, "speed_max_rpm"),
                    "must be greater than speed_min_rpm (%g rev/min) (got %g)", b->rpm_min, b->rpm_max);
     cfg_int(d, f, P, "points", 3, 1000, &b->npoints);
     b->ref_rpm = 0.5 * (b->rpm_min + b->rpm_max);
@@ -527,9 +531,10 @@ static void load_fit(cfg_doc *d, cfg_node *be, engine_bem *b)
 }
 
 /* optional constants of the default (thin-airfoil) section polar, bem.h's defaults otherwise */
-static void load_default_polar(cfg_doc *d, cfg_node *be, bem_model *m)
+static void load_default_polar(cfg_doc *d, cfg_node *be, const char *BE, bem_model *m)
 {
-    const char *P = BE ".default_polar";
+    char P[128];
+    cfg_join(P, sizeof P, BE, "default_polar");
     cfg_node *dp = cfg_map_opt(d, be, BE, "default_polar");
     if (!dp) return;
     cfg_double_opt(d, dp, P, "lift_slope_factor", 0.1, 2, "", &m->slope_factor);
@@ -542,16 +547,17 @@ static void load_default_polar(cfg_doc *d, cfg_node *be, bem_model *m)
     cfg_finish_map(d, dp, P);
 }
 
-static void load_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed)
+engine_bem *eng_load_blade_element(cfg_doc *d, cfg_node *be, const char *BE, const char *dir)
 {
-    engine_bem *b = ed->bem = g_new0(engine_bem, 1);
+    engine_bem *b = g_new0(engine_bem, 1);
     bem_geom *g = &b->geom;
+    char kp[160];
     bem_model_default(&b->model);
     double D = 0, rh = 0;
     int okd = !cfg_double_gt(d, be, BE, "diameter_mm", 0, 1e5, "mm", &D);
     int okh = !cfg_double_gt(d, be, BE, "hub_radius_mm", 0, 1e5, "mm", &rh);
     if (okd && okh && !(rh < 0.5 * D)) {
-        cfg_errorf(d, cfg_get(d, be, "hub_radius_mm"), BE ".hub_radius_mm",
+        cfg_errorf(d, cfg_get(d, be, "hub_radius_mm"), cfg_join(kp, sizeof kp, BE, "hub_radius_mm"),
                    "must be less than the tip radius, diameter_mm / 2 = %g mm (got %g)", 0.5 * D, rh);
         okh = 0;
     }
@@ -563,15 +569,14 @@ static void load_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed)
     cfg_enum_opt(d, be, BE, "station_spacing", spacings, &b->model.spacing);
     cfg_bool_opt(d, be, BE, "tip_loss", &b->model.tip_loss);
     cfg_bool_opt(d, be, BE, "hub_loss", &b->model.hub_loss);
-    load_default_polar(d, be, &b->model);
-    load_pitch(d, be, b, g->diameter_m);
-    gchar *dir = g_path_get_dirname(ed->path);
-    load_sections(d, be, b, b->pitch_key && b->pitch_kind != BEM_PITCH_HELIX_IN, dir,
+    load_default_polar(d, be, BE, &b->model);
+    load_pitch(d, be, BE, b, g->diameter_m);
+    load_sections(d, be, BE, b, b->pitch_key && b->pitch_kind != BEM_PITCH_HELIX_IN, dir,
                   okd && okh ? rh / (0.5 * D) : -1);
-    g_free(dir);
-    load_operating(d, be, b);
-    load_fit(d, be, b);
+    load_operating(d, be, BE, b);
+    load_fit(d, be, BE, b);
     cfg_finish_map(d, be, BE);
+    return b;
 }
 
 /* |fit − BEM| / |BEM| as bem_fit_torque measures it */
@@ -583,9 +588,9 @@ static double rel_residual(const engine_bem_point *c)
 
 /* Solve the blade-element propeller (the file is valid so far): eng.prop from bem_prop_table, then
  * the torque at each fit speed and the totals at the reference speed per pitch. */
-void eng_solve_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed)
+void eng_solve_blade_element(cfg_doc *d, cfg_node *be, const char *BE, engine_bem *b, prop_table *t)
 {
-    engine_bem *b = ed->bem;
+    char kp[160];
     tv_err e = {0};
     bem_work *w = NULL;
     bem_prop *prop = NULL;
@@ -601,7 +606,7 @@ void eng_solve_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed)
     for (int k = 0; k < b->npitch; k++) pin[k] = b->pitch[k].pitch_in;
     /* β75 settings are keyed by their geometric pitch at 0.75 R, which is what the nominal kind takes */
     int kind = b->pitch_kind == BEM_PITCH_HELIX_IN ? BEM_PITCH_HELIX_IN : BEM_PITCH_NOMINAL_IN;
-    rc = bem_prop_table(prop, kind, pin, b->npitch, &b->oper, om, b->npoints, w, &ed->eng.prop, fits,
+    rc = bem_prop_table(prop, kind, pin, b->npitch, &b->oper, om, b->npoints, w, t, fits,
                         &e);
     for (int k = 0; k < b->npitch && !rc; k++) {
         engine_bem_pitch *q = &b->pitch[k];
@@ -629,7 +634,7 @@ void eng_solve_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed)
                 if (rel_residual(&q->curve[i]) > rel_residual(&q->curve[worst])) worst = i;
             cfg_node *fn = cfg_get(d, be, "fit");
             cfg_errorf(d, cfg_get(d, fn, "max_residual_pct") ? cfg_get(d, fn, "max_residual_pct") : fn,
-                       BE ".fit",
+                       cfg_join(kp, sizeof kp, BE, "fit"),
                        "pitch %g in: Eq. 10 misses the blade-element torque by %.3g %% at %.0f rev/min "
                        "(%.4g N m fitted, %.4g N m computed), more than max_residual_pct = %g %%; "
                        "narrow the speed range",
@@ -695,7 +700,11 @@ static void load_propeller(cfg_doc *d, cfg_node *root, engine_doc *ed)
                        "not used with torque: blade-element (the table is derived from "
                        "blade_element); remove it or set torque: table");
         cfg_node *be = cfg_map(d, pr, P, "blade_element");
-        if (be) load_blade_element(d, be, ed);
+        if (be) {
+            gchar *dir = g_path_get_dirname(ed->path);
+            ed->bem = eng_load_blade_element(d, be, "propeller.blade_element", dir);
+            g_free(dir);
+        }
         cfg_finish_map(d, pr, P);
         return;
     }
@@ -875,7 +884,8 @@ int engine_doc_load(engine_doc **out, const char *path, tv_err *err)
     }
     /* the blade-element solution only from a file that is otherwise valid */
     if (cfg_error_count(d) == 0 && ed->bem)
-        eng_solve_blade_element(d, cfg_get(d, cfg_get(d, root, "propeller"), "blade_element"), ed);
+        eng_solve_blade_element(d, cfg_get(d, cfg_get(d, root, "propeller"), "blade_element"),
+                                "propeller.blade_element", ed->bem, &ed->eng.prop);
 done:
     rc = cfg_errors_to(d, err);
     if (!rc) {

@@ -19,8 +19,16 @@ void eng_load_crankshaft(cfg_doc *d, cfg_node *c, const char *P, engine_doc *ed)
 /* pitch_table of map pr at key path P (engine/1's propeller, engine/2's propeller loads): α1, α2
  * per pitch, ascending */
 void eng_load_pitch_table(cfg_doc *d, cfg_node *pr, const char *P, prop_table *t);
-/* the blade-element propeller solution (the file valid so far) */
-void eng_solve_blade_element(cfg_doc *d, cfg_node *be, engine_doc *ed);
+/* the blade_element map be at key path P (engine/1's propeller.blade_element, engine/2's
+ * loads[i].blade_element): geometry, pitch settings, operating point, fit range; polar files named
+ * relative to dir (the engine file's directory) and their SHA-256 kept.  Returns a new engine_bem
+ * (eng_bem_free), errors into d; the caller finishes be's parent */
+engine_bem *eng_load_blade_element(cfg_doc *d, cfg_node *be, const char *P, const char *dir);
+/* solve it (the file valid so far): one Eq. 10 fit α1 ω + α2 ω² per pitch setting over the fit
+ * speeds into t, the curves and the reference-speed totals into b; a fit residual over
+ * max_residual_pct, a2 <= 0 or a failed solution is an error at be's keys */
+void eng_solve_blade_element(cfg_doc *d, cfg_node *be, const char *P, engine_bem *b, prop_table *t);
+void eng_bem_free(engine_bem *b);
 
 /* engine_paper.c: 1 when root (an engine/2 document) has a `kind: crankshaft` element */
 int eng_paper_form(cfg_doc *d, cfg_node *root);
