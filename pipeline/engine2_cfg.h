@@ -209,7 +209,8 @@ typedef struct e2_load {
     int law;               /* e2_law */
     int shape;             /* balance: E2_LOAD_QUADRATIC or E2_LOAD_LINEAR */
     double coef;           /* quadratic a N·m·s²/rad², linear c N·m·s/rad, constant q N·m */
-    prop_table prop;       /* propeller */
+    prop_table prop;       /* propeller: the file's pitch_table, or the blade-element fit */
+    struct engine_bem *bem; /* propeller, torque: blade-element: the solved blade (owned), else NULL */
     int ntab;              /* table: points, speeds rad/s (node's own), torques N·m (owned) */
     double *tab_w, *tab_q;
     char *tab_path;

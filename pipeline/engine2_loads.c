@@ -20,6 +20,8 @@ void e2_loads_free(engine2_doc *e)
         g_free(e->load[i].tab_w);
         g_free(e->load[i].tab_q);
         g_free(e->load[i].tab_path);
+        eng_bem_free(e->load[i].bem);
+        e->load[i].bem = NULL;
     }
     e->nload = 0;
 }
@@ -83,19 +85,36 @@ static void load_one(cfg_doc *d, cfg_node *m, const char *sp, engine2_doc *e, e2
     l->law = law + 1;
     switch (l->law) {
     case E2_LAW_PROPELLER: {
-        cfg_node *tq = cfg_get(d, m, "torque");
-        const char *t = tq ? cfg_scalar(tq) : NULL;
+        static const char *const kinds[] = {"table", "blade-element", NULL};
+        int kind = 0;
         char kp[128];
-        if (tq && !(t && !strcmp(t, "table")))
-            cfg_errorf(d, tq, cfg_join(kp, sizeof kp, sp, "torque"),
-                       "a propeller load takes its torque from pitch_table (torque: table); a "
-                       "blade-element propeller on an engine/2 line is not taken yet (got '%s')",
-                       t ? t : "?");
-        if (!cfg_get(d, m, "pitch_table"))
-            cfg_errorf(d, m, sp, "a propeller load needs pitch_table: [{pitch_in, a1_nm_s, a2_nm_s2}] "
-                                 "(engine/1's propeller table, at the node's own speed)");
-        else
-            eng_load_pitch_table(d, m, sp, &l->prop);
+        cfg_enum_opt(d, m, sp, "torque", kinds, &kind);
+        cfg_node *tab = cfg_get(d, m, "pitch_table"), *be = cfg_get(d, m, "blade_element");
+        if (kind == 1) {
+            /* engine/1's blade-element propeller, solved at load time into this load's table */
+            if (tab)
+                cfg_errorf(d, tab, cfg_join(kp, sizeof kp, sp, "pitch_table"),
+                           "not used with torque: blade-element (the table is derived from "
+                           "blade_element); remove it or set torque: table");
+            cfg_node *bm = cfg_map(d, m, sp, "blade_element");
+            if (bm) {
+                gchar *dir = g_path_get_dirname(e->path);
+                l->bem = eng_load_blade_element(d, bm, cfg_join(kp, sizeof kp, sp, "blade_element"),
+                                                dir);
+                g_free(dir);
+            }
+        } else {
+            if (be)
+                cfg_errorf(d, be, cfg_join(kp, sizeof kp, sp, "blade_element"),
+                           "only with torque: blade-element (this load takes its torque from "
+                           "pitch_table)");
+            if (!tab)
+                cfg_errorf(d, m, sp, "a propeller load needs pitch_table: [{pitch_in, a1_nm_s, "
+                                     "a2_nm_s2}] (engine/1's propeller table, at the node's own "
+                                     "speed), or torque: blade-element with blade_element: {...}");
+            else
+                eng_load_pitch_table(d, m, sp, &l->prop);
+        }
         e->has_propeller = 1;
         break;
     }
@@ -176,6 +195,17 @@ void e2_load_loads(cfg_doc *d, cfg_node *root, engine2_doc *e)
                                "and %d)", e->load[k].name, j + 1, k + 1);
         }
     }
+    /* the blade-element solutions only from a file valid so far (as engine/1); loads: is the
+     * document's last section */
+    for (int k = 0; k < e->nload && cfg_error_count(d) == 0; k++)
+        if (e->load[k].bem) {
+            char sp[64], kp[96];
+            cfg_index(sp, sizeof sp, "loads", k);
+            cfg_node *m = cfg_seq_at(d, list, k);
+            eng_solve_blade_element(d, cfg_get(d, m, "blade_element"),
+                                    cfg_join(kp, sizeof kp, sp, "blade_element"), e->load[k].bem,
+                                    &e->load[k].prop);
+        }
     if (e->ibalance >= 0 && e->load[e->ibalance].node >= 0) {
         e->load_node = e->load[e->ibalance].node;
         e->load_law = e->load[e->ibalance].shape;

@@ -1,5 +1,6 @@
 /* engine2_out: free vibration and the terminal summaries of an engine/2 file (see engine2_out.h). */
 #include "engine2_out.h"
+#include "summary.h"
 
 #include "engine2_damp.h"
 
@@ -240,6 +241,35 @@ static const char *kind_word(line_kind k)
     return w[k];
 }
 
+/* the loads with their laws; a propeller's table, or its blade-element solution as engine/1's
+ * check prints it */
+static void print_loads(FILE *f, const engine2_doc *e)
+{
+    static const char *const law[] = {"?", "propeller", "quadratic", "linear", "constant", "table",
+                                      "balance"};
+    for (int k = 0; k < e->nload; k++) {
+        const e2_load *l = &e->load[k];
+        fprintf(f, "load '%s' at '%s': %s", l->name, e->node[l->node].name,
+                l->law >= 1 && l->law <= 6 ? law[l->law] : law[0]);
+        if (l->law != E2_LAW_PROPELLER) {
+            fprintf(f, "\n");
+            continue;
+        }
+        fprintf(f, ", torque from %s (at the node's own speed):\n",
+                l->bem ? "blade-element" : "table");
+        if (l->bem)
+            sum_print_bem(f, l->bem, &l->prop);
+        else
+            for (int i = 0; i < l->prop.n; i++)
+                fprintf(f, "             pitch %5.2f in  a1 %.4e N m s  a2 %.4e N m s^2\n",
+                        l->prop.pitch_in[i], l->prop.a1[i], l->prop.a2[i]);
+        if (l->bem)
+            for (int i = 0; i < l->bem->npolar; i++)
+                fprintf(f, "             polar %s\n               sha256 %s\n", l->bem->polar_path[i],
+                        l->bem->polar_sha256[i]);
+    }
+}
+
 int e2_check_print(FILE *f, const engine2_doc *e, tv_err *err)
 {
     e2_modes m;
@@ -313,6 +343,7 @@ int e2_check_print(FILE *f, const engine2_doc *e, tv_err *err)
         fprintf(f, "motoring curve: none (a misfiring cylinder has no gas torque: the bounding case)\n");
     fprintf(f, "excitation: orders %g .. %g, %d samples per cycle\n", e->four_stroke ? 0.5 : 1.0,
             e->max_order, e->samples);
+    print_loads(f, e);
     fprintf(f, "sections (torque reported):");
     for (int k = 0; k < e->nsec; k++) fprintf(f, "%s '%s'", k ? "," : "", e->elem[e->sec[k]].name);
     fprintf(f, "\n\n");

@@ -138,6 +138,14 @@ static void case_hash(const ls_matrix *m, double rpm, char out[65])
     json_t *j = json_pack("{s:s, s:O, s:s, s:s, s:o}", "tool_version", TV_VERSION, "engine",
                           e->data, "curve_sha256", e->curve_sha256, "peak_sha256",
                           e->peak_sha256, "case", c);
+    /* the blade-element propellers' polar files: their bytes are inputs like the pressure CSVs
+     * (the key only when there are any: the hashes of other files are unchanged) */
+    json_t *pol = json_array();
+    for (int k = 0; k < e->nload; k++)
+        for (int i = 0; e->load[k].bem && i < e->load[k].bem->npolar; i++)
+            json_array_append_new(pol, json_string(e->load[k].bem->polar_sha256[i]));
+    if (json_array_size(pol)) json_object_set(j, "polar_sha256", pol);
+    json_decref(pol);
     base_json_sha256(j, out);
     json_decref(j);
 }

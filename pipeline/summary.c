@@ -12,7 +12,7 @@
 
 /* the blade-element propeller: geometry in one line, then the derived Eq. 10 table with its fit
  * residuals and the blade-element totals at the reference speed */
-static void print_bem_summary(FILE *f, const engine_bem *b, const prop_table *t)
+void sum_print_bem(FILE *f, const engine_bem *b, const prop_table *t)
 {
     const bem_geom *g = &b->geom;
     int nfile = 0;
@@ -88,7 +88,7 @@ static void print_engine_summary(FILE *f, const engine_doc *ed, const eng_model 
     fprintf(f, "  propeller  I_p %.3e kg m^2, torque from %s:\n", p->prop_inertia,
             ed->pitch_source);
     if (ed->bem)
-        print_bem_summary(f, ed->bem, &p->prop);
+        sum_print_bem(f, ed->bem, &p->prop);
     else
         for (int i = 0; i < p->prop.n; i++)
             fprintf(f, "             pitch %5.2f in  a1 %.4e N m s  a2 %.4e N m s^2\n",

@@ -21,6 +21,10 @@
  * its fit residuals and the totals at the reference speed, when the file uses one), damping, and
  * the fundamental's band over a revolution (72 crank positions). */
 int sum_check_engine(FILE *f, const engine_doc *ed, tv_err *err);
+/* the blade-element propeller b with its derived table t, as sum_check_engine prints it (geometry,
+ * pitch settings, α1, α2 and the fit residuals per pitch, totals at the reference speed); also
+ * `tvcert check` of an engine/2 file for a `torque: blade-element` propeller load */
+void sum_print_bem(FILE *f, const engine_bem *b, const prop_table *t);
 
 typedef struct sum_modes_opts {
     int elements;  /* per crankshaft segment; 0: the engine file's */
