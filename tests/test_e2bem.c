@@ -6,12 +6,15 @@
  *   (b) a rigid run at --pitch 6, 5000 rev/min: the propeller's reported mean torque at its own
  *       speed equals the trapezoid time mean of α1 ω + α2 ω² over the record's propeller-node
  *       speed (the mean linesim_load_out defines), to 1e-9; `tvcert simulate --pitch 6` runs;
+ *   (d) a polar file's bytes are in the line survey's case hash (and its SHA-256 in the doc);
  *   (c) a missing polar file and a fit residual over max_residual_pct: exit 2 at file:line. */
 #include "tv_test.h"
 
+#include "base.h"
 #include "engine2_cfg.h"
 #include "engine_cfg.h"
 #include "linesim.h"
+#include "linesurvey.h"
 
 #include <glib.h>
 #include <glib/gstdio.h>
@@ -186,6 +189,64 @@ static void test_simulate_mean_torque(void **state)
     free(p);
 }
 
+/* the survey matrix of the in-line six, its engine and sections replaced, one speed */
+static char *matrix(const char *name, const char *engine)
+{
+    char *m = tvt_read_file("cases/matrices/inline6-survey.yaml");
+    char *e = g_strdup_printf("engine: %s", engine);
+    m = replace(m, "engine: ../engines/inline6-diesel.yaml", e);
+    m = replace(m, "speeds_rpm: {from: 1000, to: 2550, step: 25}", "speeds_rpm: [5000]");
+    m = replace(m, "element: cylinder 4 - cylinder 5", "element: propeller shaft");
+    m = replace(m, "element: cylinder 6 - flywheel", "element: propeller shaft");
+    m = replace(m, "element: gear train - cylinder 1", "element: propeller shaft");
+    char *p = tvt_write_file(tmp, name, m);
+    g_free(m), g_free(e);
+    return p;
+}
+
+static void case_hash(const char *mx, char out[65])
+{
+    ls_matrix *m = NULL;
+    tv_err err = {0};
+    int rc = ls_load(&m, mx, &err);
+    if (rc) fprintf(stderr, "%s\n", err.msg);
+    assert_int_equal(rc, 0);
+    assert_int_equal(m->ncase, 1);
+    snprintf(out, 65, "%s", m->cases[0].hash);
+    ls_free(m);
+}
+
+/* (d) the polar file's bytes in the case hash */
+static void test_polar_in_case_hash(void **state)
+{
+    (void)state;
+    static const char polar[] = "# test polar\nalpha CL CD\n-8.0 -0.42 0.0300\n-4.0 0.00 0.0160\n"
+                                "0.0 0.42 0.0110\n4.0 0.84 0.0130\n8.0 1.18 0.0210\n12.0 1.30 0.0420\n";
+    free(tvt_write_file(tmp, "n4412.dat", polar));
+    char *p = variant("d.yaml", "      naca: !assumption", "      polar_file: n4412.dat\n        naca: !assumption");
+    engine2_doc *e = load2(p);
+    assert_int_equal(e->load[0].bem->npolar, 1);
+    char want[65];
+    char *pp = g_build_filename(tmp, "n4412.dat", NULL);
+    assert_int_equal(base_file_sha256(pp, want), 0);
+    assert_string_equal(e->load[0].bem->polar_sha256[0], want);
+    engine2_doc_free(e);
+    char *mx = matrix("m.yaml", p), h1[65], h2[65], h3[65];
+    case_hash(mx, h1);
+    /* one drag value changed in the polar file only: a different case */
+    free(tvt_write_file(tmp, "n4412.dat", "# test polar\nalpha CL CD\n"
+                        "-8.0 -0.42 0.0300\n-4.0 0.00 0.0160\n0.0 0.42 0.0111\n4.0 0.84 0.0130\n"
+                        "8.0 1.18 0.0210\n12.0 1.30 0.0420\n"));
+    case_hash(mx, h2);
+    free(tvt_write_file(tmp, "n4412.dat", polar));
+    case_hash(mx, h3);
+    printf("  case hash %.12s, polar edited %.12s, restored %.12s\n", h1, h2, h3);
+    assert_string_not_equal(h1, h2);
+    assert_string_equal(h1, h3);
+    g_free(pp);
+    free(mx), free(p);
+}
+
 static void expect_bad(const char *name, const char *from, const char *to, const char *needle,
                        const char *at)
 {
@@ -220,6 +281,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fit_equals_engine1),
         cmocka_unit_test(test_simulate_mean_torque),
+        cmocka_unit_test(test_polar_in_case_hash),
         cmocka_unit_test(test_bad_inputs),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
