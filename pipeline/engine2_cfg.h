@@ -135,7 +135,16 @@
  *                                                 pipeline/engine2_loads.c); not with load:
  *     propeller  pitch_table: engine/1's [{pitch_in, a1_nm_s, a2_nm_s2}], Q = α1 ω + α2 ω² at the
  *                case's pitch (simulate --pitch P; interpolated as engine/1, prop.h); the node's
- *                inertia_kg_m2 is the propeller's (torque: blade-element is not taken yet: error)
+ *                inertia_kg_m2 is the propeller's.  torque?: table (default) | blade-element: with
+ *                blade-element, blade_element: {engine/1's propeller.blade_element keys} instead
+ *                of pitch_table, read and solved by engine/1's code (engine_int.h
+ *                eng_load_blade_element / eng_solve_blade_element) once the rest of the file is
+ *                valid: one Eq. 10 fit per pitch setting over fit.speed_min_rpm .. speed_max_rpm
+ *                at the node's OWN speed, written into the load's pitch table (e2_load.prop), the
+ *                blade, curves and residuals kept (e2_load.bem); a residual over
+ *                fit.max_residual_pct is an error at loads[i].blade_element.fit.  Polar files are
+ *                named relative to the engine file, their SHA-256 in bem->polar_sha256 (a line
+ *                survey's case hash covers them; its store copies them beside the engine copy)
  *     quadratic  a_nm_s2_per_rad2: Q = a ω²        linear  c_nm_s_per_rad: Q = c ω
  *     constant   torque_nm: Q = q at every speed (an alternator's drag, > 0 opposing rotation)
  *     table      csv: `speed_rpm,torque_nm`, speeds strictly increasing, at least 2 rows, linear
