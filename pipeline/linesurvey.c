@@ -138,14 +138,19 @@ static void case_hash(const ls_matrix *m, double rpm, char out[65])
     json_t *j = json_pack("{s:s, s:O, s:s, s:s, s:o}", "tool_version", TV_VERSION, "engine",
                           e->data, "curve_sha256", e->curve_sha256, "peak_sha256",
                           e->peak_sha256, "case", c);
-    /* the blade-element propellers' polar files: their bytes are inputs like the pressure CSVs
-     * (the key only when there are any: the hashes of other files are unchanged) */
-    json_t *pol = json_array();
-    for (int k = 0; k < e->nload; k++)
+    /* the loads' files — a blade-element propeller's polars, a torque table's CSV — are inputs
+     * like the pressure CSVs (each key only when there are any: other files' hashes unchanged) */
+    json_t *pol = json_array(), *tab = json_array();
+    for (int k = 0; k < e->nload; k++) {
         for (int i = 0; e->load[k].bem && i < e->load[k].bem->npolar; i++)
             json_array_append_new(pol, json_string(e->load[k].bem->polar_sha256[i]));
+        if (e->load[k].law == E2_LAW_TABLE)
+            json_array_append_new(tab, json_string(e->load[k].tab_sha256));
+    }
     if (json_array_size(pol)) json_object_set(j, "polar_sha256", pol);
+    if (json_array_size(tab)) json_object_set(j, "load_table_sha256", tab);
     json_decref(pol);
+    json_decref(tab);
     base_json_sha256(j, out);
     json_decref(j);
 }

@@ -201,23 +201,28 @@ static int write_inputs(const store *s, const ls_matrix *m, json_t *inputs, char
                                                   shas[i], rel));
         g_free(rel);
     }
-    /* a blade-element propeller's polar files: the store's engine copy is reloaded from beside them */
-    for (int k = 0; k < e->nload && !rc; k++)
-        for (int i = 0; e->load[k].bem && i < e->load[k].bem->npolar && !rc; i++) {
-            const engine_bem *b = e->load[k].bem;
-            const char *t = csv_text(e, b->polar_path[i]);
+    /* the loads' files (a blade-element propeller's polars, a torque table's CSV): the store's
+     * engine copy is reloaded from beside them */
+    for (int k = 0; k < e->nload && !rc; k++) {
+        const e2_load *l = &e->load[k];
+        int nf = l->bem ? l->bem->npolar : l->law == E2_LAW_TABLE;
+        for (int i = 0; i < nf && !rc; i++) {
+            const char *path = l->bem ? l->bem->polar_path[i] : l->tab_path,
+                       *sha = l->bem ? l->bem->polar_sha256[i] : l->tab_sha256;
+            const char *t = csv_text(e, path);
             if (!t) {
                 rc = tv_err_set(err, TV_EIO, "%s: %s: the store copies the engine file's inputs "
-                                "beside it: give the polar file a relative name without '..' (got %s)",
-                                m->engine_path, e->load[k].name, b->polar_path[i]);
+                                "beside it: give the load's file a relative name without '..' (got %s)",
+                                m->engine_path, l->name, path);
                 break;
             }
             char *rel = g_build_filename("inputs", "engine", t, NULL);
-            rc = copy_in(s, b->polar_path[i], rel, err);
-            json_array_append_new(inputs, ls_input_entry("propeller_polar", b->polar_path[i],
-                                                      b->polar_sha256[i], rel));
+            rc = copy_in(s, path, rel, err);
+            json_array_append_new(inputs, ls_input_entry(l->bem ? "propeller_polar" : "load_table",
+                                                      path, sha, rel));
             g_free(rel);
         }
+    }
     g_free(mb), g_free(eb), g_free(mrel), g_free(erel);
     return rc;
 }

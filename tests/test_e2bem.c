@@ -6,7 +6,8 @@
  *   (b) a rigid run at --pitch 6, 5000 rev/min: the propeller's reported mean torque at its own
  *       speed equals the trapezoid time mean of α1 ω + α2 ω² over the record's propeller-node
  *       speed (the mean linesim_load_out defines), to 1e-9; `tvcert simulate --pitch 6` runs;
- *   (d) a polar file's bytes are in the line survey's case hash (and its SHA-256 in the doc);
+ *   (d) a polar file's bytes, and a torque table's, are in the line survey's case hash (the polar's
+ *       SHA-256 in the doc);
  *   (c) a missing polar file and a fit residual over max_residual_pct: exit 2 at file:line. */
 #include "tv_test.h"
 
@@ -244,6 +245,16 @@ static void test_polar_in_case_hash(void **state)
     assert_string_not_equal(h1, h2);
     assert_string_equal(h1, h3);
     g_free(pp);
+    free(mx), free(p);
+    /* a torque table's CSV likewise (the other file a load reads) */
+    free(tvt_write_file(tmp, "alt.csv", "speed_rpm,torque_nm\n0,2\n3000,6\n9000,10\n"));
+    p = variant("d2.yaml", "law: balance}\n", "law: balance}\n  - {name: alt, node: driven gear, law: table, csv: alt.csv}\n");
+    mx = matrix("m2.yaml", p);
+    case_hash(mx, h1);
+    free(tvt_write_file(tmp, "alt.csv", "speed_rpm,torque_nm\n0,2\n3000,6\n9000,11\n"));
+    case_hash(mx, h2);
+    printf("  with a torque table: case hash %.12s, table edited %.12s\n", h1, h2);
+    assert_string_not_equal(h1, h2);
     free(mx), free(p);
 }
 
