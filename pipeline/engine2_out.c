@@ -252,6 +252,15 @@ static void print_loads(FILE *f, const engine2_doc *e)
         fprintf(f, "load '%s' at '%s': %s", l->name, e->node[l->node].name,
                 l->law >= 1 && l->law <= 6 ? law[l->law] : law[0]);
         if (l->law != E2_LAW_PROPELLER) {
+            if (l->law == E2_LAW_QUADRATIC) fprintf(f, ", Q = %.6g w^2", l->coef);
+            else if (l->law == E2_LAW_LINEAR) fprintf(f, ", Q = %.6g w", l->coef);
+            else if (l->law == E2_LAW_CONSTANT) fprintf(f, ", Q = %.6g N m", l->coef);
+            else if (l->law == E2_LAW_TABLE)
+                fprintf(f, ", Q(w) from %s, %d points, linear\n  sha256 %s", l->tab_path, l->ntab,
+                        l->tab_sha256);
+            else if (l->law == E2_LAW_BALANCE)
+                fprintf(f, " (%s, its coefficient set per case)",
+                        l->shape == E2_LOAD_LINEAR ? "linear" : "quadratic");
             fprintf(f, "\n");
             continue;
         }

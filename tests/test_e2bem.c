@@ -124,7 +124,8 @@ static void test_fit_equals_engine1(void **state)
     /* check prints the fit per pitch as engine/1's check does */
     char *out = NULL, *er = NULL;
     assert_int_equal(tvt_run_tvcert(&out, &er, "check", p, NULL), 0);
-    assert_contains(out, "torque from blade-element");
+    assert_contains(out, "load 'propeller' at 'propeller': propeller, torque from blade-element");
+    assert_contains(out, "load 'brake' at 'alternator': balance (quadratic");
     assert_contains(out, "pitch in  beta75 deg  a1 N m s    a2 N m s^2   fit rms %  max %");
     char row[128];
     snprintf(row, sizeof row, "%.4e  %.4e  %9.3f  %6.3f", e1->eng.prop.a1[1], e1->eng.prop.a2[1],
