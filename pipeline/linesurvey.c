@@ -96,7 +96,28 @@ static void parse_axes(cfg_doc *d, const cfg_node *root, ls_matrix *m, double *r
     *n = 0;
     cfg_node *ax = cfg_map(d, root, "", "axes");
     if (!ax) return;
-    refuse(d, ax, "axes", "pitches_in", "an engine/2 line has no propeller pitch");
+    /* one pitch per line survey for an engine whose loads include a propeller (a matrix per
+     * pitch: the cases are the speeds); none for one without */
+    cfg_node *pn = cfg_get(d, ax, "pitches_in");
+    const int prop = m->engine && m->engine->has_propeller;
+    if (pn && !prop) {
+        refuse(d, ax, "axes", "pitches_in",
+               "the engine's loads include no propeller, so a case has no pitch");
+    } else if (pn) {
+        double pv[8];
+        int np = 0;
+        cfg_double_list(d, ax, "axes", "pitches_in", 0, 8, 1e-3, 1e3, "in", pv, &np);
+        if (np > 1)
+            cfg_errorf(d, pn, "axes.pitches_in",
+                       "one pitch per line survey: the cases are its speeds (a matrix per pitch; "
+                       "got %d)", np);
+        else if (np == 1)
+            m->spec.pitch_in = pv[0];
+    } else if (prop) {
+        cfg_errorf(d, ax, "axes.pitches_in",
+                   "missing required key: the engine's propeller load needs the pitch of the "
+                   "survey's cases ([P] in inches)");
+    }
     refuse(d, ax, "axes", "throttles", "every case runs at full load at a held speed (linesim.h)");
     refuse(d, ax, "axes", "expand", "the speeds are the only axis");
     cfg_node *sp = cfg_get(d, ax, "speeds_rpm");
@@ -135,6 +156,8 @@ static void case_hash(const ls_matrix *m, double rpm, char out[65])
                           m->spec.kind == LINESYS_RIGID ? "rigid" : "full", "rtol",
                           m->spec.run.rtol, "record_cycles", m->spec.run.record_cycles,
                           "result_format", LS_RESULT_FORMAT);
+    /* the propeller's pitch (only when there is one: other cases' hashes unchanged) */
+    if (isfinite(m->spec.pitch_in)) json_object_set_new(c, "pitch_in", json_real(m->spec.pitch_in));
     json_t *j = json_pack("{s:s, s:O, s:s, s:s, s:o}", "tool_version", TV_VERSION, "engine",
                           e->data, "curve_sha256", e->curve_sha256, "peak_sha256",
                           e->peak_sha256, "case", c);
@@ -191,7 +214,8 @@ int ls_load(ls_matrix **out, const char *path, tv_err *err)
     refuse(d, root, "", "sensitivity", "no sensitivity study for a line survey yet");
     refuse(d, root, "", "measurements", "no encoder correlation for a line survey yet");
     refuse(d, root, "", "document",
-           "the survey document's date of issue is SOURCE_DATE_EPOCH or the input copies' date");
+           "no document control for a line survey yet: its document is a DRAFT dated by "
+           "SOURCE_DATE_EPOCH or the day it is rendered");
     if (!cfg_string(d, root, "", "engine", &s)) {
         char *dir = g_path_get_dirname(path);
         char *j = g_path_is_absolute(s) ? g_strdup(s) : g_build_filename(dir, s, NULL);

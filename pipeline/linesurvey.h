@@ -39,6 +39,7 @@
  *   DIR/cases/<id>/result.json   {id, hash, rpm, status ok | failed | unreachable, reason,
  *                                 rpm_mean, converged, settle_cycles, steps, rhs, cpu_s, f1_hz,
  *                                 p_peak_mpa, load_coef, mean_gas_torque_nm, order_step, elements
+ *                                 (and pitch_in with a propeller load)
  *                                 [{name, kind, mean/vibratory/max/min_torque_nm, orders_nm (zero-
  *                                 to-peak per order step, step, 2 step, ...), stress_per_nm_mpa (null: no
  *                                 geometry), vibratory/mean_stress_mpa (null), stress ("no stress:
@@ -114,6 +115,7 @@ typedef struct ls_result {
     enum ls_status status;
     char reason[TV_ERR_MSG];
     double rpm_mean, cpu_s, f1_hz, p_peak_mpa, load_coef, q_gas_mean;
+    double pitch_in;                /* the propeller's pitch, NaN without a propeller load */
     int converged, settle_cycles;
     long steps, rhs;
     int nelem, nharm;               /* orders nu, 2 nu, ... nharm·nu (the engine's max_order) */

@@ -104,6 +104,7 @@ static void line_case(const ls_matrix *m, const ls_case *c, ls_result *r)
     snprintf(r->id, sizeof r->id, "%s", c->id);
     snprintf(r->hash, sizeof r->hash, "%s", c->hash);
     r->rpm = c->rpm;
+    r->pitch_in = m->spec.pitch_in;
     linesim_spec sp = m->spec;
     sp.rpm = c->rpm;
     linesim_out o;
@@ -170,6 +171,8 @@ static const char *csv_text(const engine2_doc *e, const char *resolved)
         t = resolved;
     else if (!strncmp(resolved, dir, n) && resolved[n] == '/' && !strstr(resolved + n, ".."))
         t = resolved + n + 1;
+    /* "./x.csv" (an engine file in the working directory) is x.csv inside the store */
+    while (t && t[0] == '.' && t[1] == '/') t += 2;
     g_free(dir);
     return t;
 }

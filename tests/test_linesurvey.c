@@ -478,6 +478,68 @@ static void refused(const char *name, const char *speeds, const char *from, cons
     free(er), free(p);
 }
 
+/* a line whose loads include a propeller: the survey's one pitch reaches every case (its result
+ * records it, its hash covers it), and a matrix without it — or with two — is refused */
+static void test_propeller_pitch(void **state)
+{
+    (void)state;
+    char *sub = g_build_filename(tmp, "prop", NULL);
+    const char *csv[] = {"inline6-diesel/pressure-curve.csv", "boxer4-gearbox-example/peak-pressure.csv"};
+    for (int i = 0; i < 2; i++) {
+        char *src = g_build_filename("cases/engines", csv[i], NULL), *t = tvt_read_file(src);
+        assert_non_null(t);
+        char *dst = g_build_filename(sub, csv[i], NULL), *dd = g_path_get_dirname(dst);
+        g_mkdir_with_parents(dd, 0755);
+        assert_true(g_file_set_contents(dst, t, -1, NULL));
+        g_free(src), free(t), g_free(dst), g_free(dd);
+    }
+    /* the boxer four (propeller pitch table at its propeller) with a dynamometer at the alternator */
+    char *eng = tvt_read_file("cases/engines/boxer4-gearbox-example.yaml");
+    GString *e = g_string_new(eng);
+    g_string_append(e, "  - {name: dynamometer, node: alternator, law: balance}\n");
+    free(tvt_write_file(sub, "e.yaml", e->str));
+    g_string_free(e, TRUE), free(eng);
+    char *mt = tvt_read_file(MX);
+    const char *pitches[] = {"[66]", "[60]", "[60, 66]", NULL};
+    char hash[2][65] = {"", ""};
+    for (int k = 0; k < 4; k++) {
+        GString *m = g_string_new(mt);
+        assert_true(g_string_replace(m, "engine: ../engines/inline6-diesel.yaml", "engine: e.yaml", 1) == 1);
+        char sp[96];
+        snprintf(sp, sizeof sp, "speeds_rpm: [5000]%s%s", pitches[k] ? "\n  pitches_in: " : "",
+                 pitches[k] ? pitches[k] : "");
+        assert_true(g_string_replace(m, "speeds_rpm: {from: 1000, to: 2550, step: 25}", sp, 1) == 1);
+        g_string_replace(m, "element: cylinder 4 - cylinder 5", "element: throw 2 - throw 3", 1);
+        g_string_replace(m, "element: cylinder 6 - flywheel", "element: throw 4 - drive gear", 1);
+        g_string_replace(m, "element: gear train - cylinder 1", "element: alternator - throw 1", 1);
+        char name[32];
+        snprintf(name, sizeof name, "m%d.yaml", k);
+        char *mp = tvt_write_file(sub, name, m->str), *er = NULL, *out = NULL;
+        g_string_free(m, TRUE);
+        if (k >= 2) { /* two pitches, none */
+            assert_int_equal(tvt_run_tvcert(NULL, &er, "check", mp, NULL), 2);
+            assert_contains(er, k == 2 ? "axes.pitches_in: one pitch per line survey"
+                                       : "axes.pitches_in: missing required key");
+            free(er), free(mp);
+            continue;
+        }
+        char *st = g_build_filename(sub, k ? "st60" : "st66", NULL);
+        int rc = tvt_run_tvcert(&out, &er, "run", mp, "--out", st, "-q", NULL);
+        if (rc > 1) print_error("%s%s", out, er);
+        assert_true(rc == 0 || rc == 1);
+        char *rp = g_build_filename(st, "cases", "n5000", "result.json", NULL);
+        json_t *j = json_load_file(rp, 0, NULL);
+        assert_non_null(j);
+        assert_string_equal(json_string_value(json_object_get(j, "status")), "ok");
+        assert_close(json_number_value(json_object_get(j, "pitch_in")), k ? 60 : 66, 0, 0);
+        snprintf(hash[k], 65, "%s", json_string_value(json_object_get(j, "hash")));
+        json_decref(j);
+        g_free(rp), g_free(st), free(out), free(er), free(mp);
+    }
+    assert_string_not_equal(hash[0], hash[1]);
+    free(mt), g_free(sub);
+}
+
 static void test_refuses(void **state)
 {
     (void)state;
@@ -508,6 +570,7 @@ int main(void)
         cmocka_unit_test(test_stress_and_verdict),
         cmocka_unit_test(test_equals_simulate),
         cmocka_unit_test(test_report),
+        cmocka_unit_test(test_propeller_pitch),
         cmocka_unit_test(test_killed),
         cmocka_unit_test(test_interrupted),
         cmocka_unit_test(test_diff),
