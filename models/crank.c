@@ -86,15 +86,28 @@ void crank_arms(const crank_throw *t, double theta, double *arm)
     for (int c = 0; c < t->ncyl; c++) arm[c] = bad ? NAN : -st.ds[c];
 }
 
-double crank_gas_torque(const crank_throw *t, const slider_pcurve *pc, double scale, double p_cc,
-                        const unsigned char *fires, double theta)
+/* cylinder c's curve is pc[c·stride] */
+static double gas_torque(const crank_throw *t, const slider_pcurve *pc, int stride, double scale,
+                         double p_cc, const unsigned char *fires, double theta)
 {
     double arm[CRANK_MAX_CYL], T = 0;
     crank_arms(t, theta, arm);
     for (int c = 0; c < t->ncyl; c++)
         if (!fires || fires[c])
-            T += (scale * slider_pcurve_at(pc, theta - t->fire[c]) - p_cc) * t->area[c] * arm[c];
+            T += (scale * slider_pcurve_at(&pc[c * stride], theta - t->fire[c]) - p_cc) * t->area[c] * arm[c];
     return T;
+}
+
+double crank_gas_torque(const crank_throw *t, const slider_pcurve *pc, double scale, double p_cc,
+                        const unsigned char *fires, double theta)
+{
+    return gas_torque(t, pc, 0, scale, p_cc, fires, theta);
+}
+
+double crank_gas_torque_cyl(const crank_throw *t, const slider_pcurve *pcs, double scale, double p_cc,
+                            const unsigned char *fires, double theta)
+{
+    return gas_torque(t, pcs, 1, scale, p_cc, fires, theta);
 }
 
 double crank_torque(const crank_throw *t, const slider_pcurve *pc, double scale, double p_cc,
@@ -115,10 +128,13 @@ static void take(const fourier *f, int nh, double *mean, double *X)
     }
 }
 
-int crank_throw_series(const crank_throw *t, const slider_pcurve *pc, int nh, int nsamp,
-                       crank_series *out, tv_err *err)
+static int throw_series(const crank_throw *t, const slider_pcurve *pc, int stride, int nh, int nsamp,
+                        crank_series *out, tv_err *err)
 {
-    int rc = slider_pcurve_check(pc, err);
+    int rc = 0;
+    for (int c = 0; c < (stride ? t->ncyl : 1) && !rc; c++)
+        if ((rc = slider_pcurve_check(&pc[c * stride], err)) && stride)
+            tv_err_prefix(err, "cylinder %d's curve: ", c + 1);
     if (rc) return rc;
     if (nh < 1 || nh > SLIDER_MAX_HARM || nh > FOURIER_MAX_TERMS || nsamp <= 2 * nh)
         return tv_err_set(err, TV_EINPUT,
@@ -139,7 +155,7 @@ int crank_throw_series(const crank_throw *t, const slider_pcurve *pc, int nh, in
         crank_inertia(t, theta, NULL, &dI);
         for (int c = 0; c < nc; c++) {
             y[(size_t)(2 * c) * (size_t)nsamp + (size_t)i] =
-                slider_pcurve_at(pc, theta - t->fire[c]) * t->area[c] * arm[c];
+                slider_pcurve_at(&pc[c * stride], theta - t->fire[c]) * t->area[c] * arm[c];
             y[(size_t)(2 * c + 1) * (size_t)nsamp + (size_t)i] = t->area[c] * arm[c];
         }
         y[(size_t)(2 * nc) * (size_t)nsamp + (size_t)i] = -0.5 * dI;
@@ -166,4 +182,16 @@ cleanup:
     free(y);
     free(f);
     return rc;
+}
+
+int crank_throw_series(const crank_throw *t, const slider_pcurve *pc, int nh, int nsamp,
+                       crank_series *out, tv_err *err)
+{
+    return throw_series(t, pc, 0, nh, nsamp, out, err);
+}
+
+int crank_throw_series_cyl(const crank_throw *t, const slider_pcurve *pcs, int nh, int nsamp,
+                           crank_series *out, tv_err *err)
+{
+    return throw_series(t, pcs, 1, nh, nsamp, out, err);
 }

@@ -70,6 +70,11 @@ double crank_torque(const crank_throw *t, const slider_pcurve *pc, double scale,
 double crank_gas_torque(const crank_throw *t, const slider_pcurve *pc, double scale, double p_cc,
                         const unsigned char *fires, double theta);
 
+/* The same with a curve per cylinder: cylinder c's pressure is pcs[c] (pcs[ncyl], each over the same
+ * cycle; the parametric law, which follows each cylinder's own volume) */
+double crank_gas_torque_cyl(const crank_throw *t, const slider_pcurve *pcs, double scale, double p_cc,
+                            const unsigned char *fires, double theta);
+
 /* Per-cylinder gas series and the throw's inertia series over the cycle, each
  * T₀ + Σ_{m=1..nh} Re(X_m e^{i m ν θ}) (slider.h's layout: X interleaved re, im):
  *   gas[c]  p_curve(θ − fire_c) A_c a_c(θ)   (times peak/curve peak)
@@ -91,5 +96,8 @@ typedef struct crank_series {
  * TV_ENOMEM. */
 int crank_throw_series(const crank_throw *t, const slider_pcurve *pc, int nh, int nsamp,
                        crank_series *out, tv_err *err);
+/* with cylinder c's curve pcs[c] (crank_gas_torque_cyl) */
+int crank_throw_series_cyl(const crank_throw *t, const slider_pcurve *pcs, int nh, int nsamp,
+                           crank_series *out, tv_err *err);
 
 #endif

@@ -24,27 +24,27 @@ static double volume(const gas_model *gm, int j, const kin_state *st)
     return gm->v_clear + gm->area * (gm->s_tdc - st->s[j]);
 }
 
-static double p_motored(const gas_model *gm, int j, double V)
+static double p_motored_v(const gas_params *p, double v_ref, double V)
 {
-    return gm->p.p_intake * pow(gm->v_ref[j] / V, gm->p.n_poly);
+    return p->p_intake * pow(v_ref / V, p->n_poly);
 }
 
-/* combustion rise per unit throttle at u in [0,1] */
-static double quartic(const gas_model *gm, int j, double u, double c)
+/* combustion rise per unit throttle at u in [0,1] (E, dE: the expansion excess and its slope at ψb) */
+static double quartic(const gas_params *p, double E, double dE, double u, double c)
 {
-    double span = gm->p.comb_end_atdc + gm->p.comb_start_btdc;
+    double span = p->comb_end_atdc + p->comb_start_btdc;
     double h01 = u * u * (3.0 - 2.0 * u), h11 = u * u * (u - 1.0);
     double w = u * (1.0 - u);
-    return gm->E[j] * h01 + gm->dE[j] * span * h11 + c * w * w;
+    return E * h01 + dE * span * h11 + c * w * w;
 }
 
-static double quartic_max(const gas_model *gm, int j, double c)
+static double quartic_max(const gas_params *p, double E, double dE, double c)
 {
     enum { N = 512 };
     double best = -HUGE_VAL;
     int kb = 0;
     for (int k = 0; k <= N; k++) {
-        double v = quartic(gm, j, (double)k / N, c);
+        double v = quartic(p, E, dE, (double)k / N, c);
         if (v > best) best = v, kb = k;
     }
     /* golden-section refinement in the neighbouring intervals (the quartic is smooth and unimodal
@@ -53,21 +53,52 @@ static double quartic_max(const gas_model *gm, int j, double c)
         const double gr = 0.5 * (sqrt(5.0) - 1.0);
         double a = (double)(kb - 1) / N, b = (double)(kb + 1) / N;
         double x1 = b - gr * (b - a), x2 = a + gr * (b - a);
-        double f1 = quartic(gm, j, x1, c), f2 = quartic(gm, j, x2, c);
+        double f1 = quartic(p, E, dE, x1, c), f2 = quartic(p, E, dE, x2, c);
         for (int it = 0; it < 60; it++) {
             if (f1 > f2) {
                 b = x2, x2 = x1, f2 = f1;
                 x1 = b - gr * (b - a);
-                f1 = quartic(gm, j, x1, c);
+                f1 = quartic(p, E, dE, x1, c);
             } else {
                 a = x1, x1 = x2, f1 = f2;
                 x2 = a + gr * (b - a);
-                f2 = quartic(gm, j, x2, c);
+                f2 = quartic(p, E, dE, x2, c);
             }
         }
         best = fmax(best, fmax(f1, f2));
     }
     return best;
+}
+
+/* E, dE and the quartic's c of one cylinder from V and dV/dψ at ψb; cyl (1-based) for the message */
+static int fit_rise(const gas_params *p, double v_ref, double V, double dV, int cyl, double *E,
+                    double *dE, double *c, tv_err *err)
+{
+    double pm = p_motored_v(p, v_ref, V);
+    /* d p_mot/dψ = −n p_mot / V · dV/dψ */
+    double dpm = -p->n_poly * pm / V * dV;
+    *E = (p->r_full - 1.0) * pm;
+    *dE = (p->r_full - 1.0) * dpm;
+    /* c: max Δp(c) = peak is increasing in c; bisect */
+    double peak = p->peak_rise_full;
+    double lo = -16.0 * (fabs(peak) + fabs(*E) + 4.0 * fabs(*dE)) - 1.0;
+    double hi = -lo;
+    if (quartic_max(p, *E, *dE, lo) >= peak)
+        return tv_err_set(err, TV_EINPUT,
+                          "gas law: peak_rise_full (%.4g Pa) is below the expansion excess at "
+                          "the end of combustion (%.4g Pa) for cylinder %d; no clamped quartic "
+                          "can join them",
+                          peak, *E, cyl);
+    for (int it = 0; it < 120; it++) {
+        double mid = 0.5 * (lo + hi);
+        if (quartic_max(p, *E, *dE, mid) < peak)
+            lo = mid;
+        else
+            hi = mid;
+        if (hi - lo <= 1e-12 * fabs(hi)) break;
+    }
+    *c = 0.5 * (lo + hi);
+    return 0;
 }
 
 int gas_init(gas_model *gm, const kin_geom *g, const gas_params *p, tv_err *err)
@@ -108,51 +139,29 @@ int gas_init(gas_model *gm, const kin_geom *g, const gas_params *p, tv_err *err)
         gm->v_ref[j] = volume(gm, j, &st);
         if ((rc = eval_state(gm, gm->fire[j] + psi_b, &st, err))) return rc;
         double V = volume(gm, j, &st);
-        double pm = p_motored(gm, j, V);
-        /* d p_mot/dψ = −n p_mot / V · dV/dθ,  dV/dθ = −A_p ds/dθ */
-        double dpm = -p->n_poly * pm / V * (-gm->area * st.ds[j]);
-        gm->E[j] = (p->r_full - 1.0) * pm;
-        gm->dE[j] = (p->r_full - 1.0) * dpm;
-        /* c: max Δp(c) = peak is increasing in c; bisect */
-        double peak = p->peak_rise_full;
-        double lo = -16.0 * (fabs(peak) + fabs(gm->E[j]) + 4.0 * fabs(gm->dE[j])) - 1.0;
-        double hi = -lo;
-        if (quartic_max(gm, j, lo) >= peak)
-            return tv_err_set(err, TV_EINPUT,
-                              "gas law: peak_rise_full (%.4g Pa) is below the expansion excess at "
-                              "the end of combustion (%.4g Pa) for cylinder %d; no clamped quartic "
-                              "can join them",
-                              peak, gm->E[j], j + 1);
-        for (int it = 0; it < 120; it++) {
-            double mid = 0.5 * (lo + hi);
-            if (quartic_max(gm, j, mid) < peak)
-                lo = mid;
-            else
-                hi = mid;
-            if (hi - lo <= 1e-12 * fabs(hi)) break;
-        }
-        gm->c[j] = 0.5 * (lo + hi);
+        if ((rc = fit_rise(p, gm->v_ref[j], V, -gm->area * st.ds[j], j + 1, &gm->E[j], &gm->dE[j],
+                           &gm->c[j], err)))
+            return rc;
     }
     return 0;
 }
 
-void gas_pressure_parts(const gas_model *gm, int j, double theta, const kin_state *st, int misfire,
-                        double *base, double *excess)
+/* the law at ψ in [−π, 3π) on volume V */
+static void parts(const gas_params *p, double v_ref, double E, double dE, double c, double psi,
+                  double V, int misfire, double *base, double *excess)
 {
-    const gas_params *p = &gm->p;
-    double psi = psi_of(gm, j, theta);
     double psi_a = -p->comb_start_btdc, psi_b = p->comb_end_atdc;
     double b = 0.0, x = 0.0;
     if (psi < psi_a) {
-        b = p_motored(gm, j, volume(gm, j, st));
+        b = p_motored_v(p, v_ref, V);
     } else if (psi <= psi_b) {
-        b = p_motored(gm, j, volume(gm, j, st));
-        x = quartic(gm, j, (psi - psi_a) / (psi_b - psi_a), gm->c[j]);
+        b = p_motored_v(p, v_ref, V);
+        x = quartic(p, E, dE, (psi - psi_a) / (psi_b - psi_a), c);
     } else if (psi <= p->evo_atdc) {
-        b = p_motored(gm, j, volume(gm, j, st));
+        b = p_motored_v(p, v_ref, V);
         x = (p->r_full - 1.0) * b;
     } else if (psi <= p->blowdown_end_atdc) {
-        double pm = p_motored(gm, j, volume(gm, j, st));
+        double pm = p_motored_v(p, v_ref, V);
         double v = (psi - p->evo_atdc) / (p->blowdown_end_atdc - p->evo_atdc);
         double S = v * v * (3.0 - 2.0 * v);
         b = pm * (1.0 - S) + p->p_exhaust * S;
@@ -165,6 +174,37 @@ void gas_pressure_parts(const gas_model *gm, int j, double theta, const kin_stat
     if (misfire) x = 0.0;
     *base = b;
     *excess = x;
+}
+
+void gas_pressure_parts(const gas_model *gm, int j, double theta, const kin_state *st, int misfire,
+                        double *base, double *excess)
+{
+    double V = volume(gm, j, st);
+    parts(&gm->p, gm->v_ref[j], gm->E[j], gm->dE[j], gm->c[j], psi_of(gm, j, theta), V, misfire,
+          base, excess);
+}
+
+double gas_wrap_psi(double psi)
+{
+    psi = fmod(psi + M_PI, 4.0 * M_PI);
+    if (psi < 0) psi += 4.0 * M_PI;
+    return psi - M_PI;
+}
+
+int gas_cyl_init(gas_cyl *gc, const gas_params *p, double v_ref, double v_b, double dv_b, int cyl,
+                 tv_err *err)
+{
+    gc->p = *p;
+    gc->v_ref = v_ref;
+    if (!(v_ref > 0) || !(v_b > 0))
+        return tv_err_set(err, TV_EINPUT, "gas law: cylinder %d's volume must be > 0 (got %g m^3 at "
+                                          "-180 deg, %g m^3 at the end of combustion)", cyl, v_ref, v_b);
+    return fit_rise(p, v_ref, v_b, dv_b, cyl, &gc->E, &gc->dE, &gc->c, err);
+}
+
+void gas_cyl_parts(const gas_cyl *gc, double psi, double V, int misfire, double *base, double *excess)
+{
+    parts(&gc->p, gc->v_ref, gc->E, gc->dE, gc->c, gas_wrap_psi(psi), V, misfire, base, excess);
 }
 
 /* torque parts at θ: Q = qb + throttle·qx */

@@ -70,4 +70,24 @@ int gas_torque_series(const gas_model *gm, int misfire_cyl, fourier *q_mot, four
 int gas_sample(const gas_model *gm, int misfire_cyl, double throttle, int nsamp, double *theta,
                double *torque, double *p1, double *p2, double *p3, tv_err *err);
 
+/* One cylinder of any kinematics (engine/2's parametric law, issue 14): the same law on that
+ * cylinder's own volume V(ψ), given by the caller.  v_ref = V at ψ = −180°; v_b, dv_b = V and dV/dψ
+ * at ψb (the end of combustion) fix E, E′ and c as gas_init does (E′ = (r−1)·(−n p_mot/V)·dV/dψ).
+ * firing_order, firing_interval, bore, samples, nterms, fd4 of p are not used.  cyl (1-based) names
+ * the cylinder in a message. */
+typedef struct gas_cyl {
+    gas_params p;
+    double v_ref;         /* m³ */
+    double E, dE, c;      /* per unit throttle: Pa, Pa/rad, Pa */
+} gas_cyl;
+
+/* TV_EINPUT for a volume <= 0 or a peak_rise_full no quartic reaches (gas_init's message) */
+int gas_cyl_init(gas_cyl *gc, const gas_params *p, double v_ref, double v_b, double dv_b, int cyl,
+                 tv_err *err);
+/* base and per-throttle excess at ψ (rad after firing TDC, any real: wrapped into [−π, 3π)) on the
+ * cylinder's volume V there (m³); misfire: no excess.  p = base + throttle·excess, Pa. */
+void gas_cyl_parts(const gas_cyl *gc, double psi, double V, int misfire, double *base, double *excess);
+/* ψ wrapped into [−π, 3π) */
+double gas_wrap_psi(double psi);
+
 #endif

@@ -16,6 +16,15 @@ void linesys_throw_eval(const linesys_throw *t, double theta, double *I, double 
 double linesys_throw_gas(const linesys_throw *t, const slider_pcurve *pc, double scale,
                          double p_cc, double theta)
 {
+    if (t->pcyl) {
+        double q = crank_gas_torque_cyl(&t->ct, t->pcyl, scale, p_cc, t->misfire ? t->fires : NULL, theta);
+        if (t->misfire) {
+            unsigned char mis[CRANK_MAX_CYL];
+            for (int c = 0; c < t->ct.ncyl; c++) mis[c] = !t->fires[c];
+            q += crank_gas_torque_cyl(&t->ct, t->mcyl, 1.0, p_cc, mis, theta);
+        }
+        return q;
+    }
     if (!t->misfire) return crank_gas_torque(&t->ct, pc, scale, p_cc, NULL, theta);
     double q = crank_gas_torque(&t->ct, pc, scale, p_cc, t->fires, theta);
     if (t->motoring) {

@@ -109,6 +109,10 @@ typedef struct linesys_throw {
     int misfire;
     unsigned char fires[CRANK_MAX_CYL];
     const slider_pcurve *motoring;   /* viewed (must outlive the model), NULL: none */
+    /* the parametric law (engine/2's pressure.law): each cylinder's own curve at the case's load
+     * and its motored curve (a misfiring cylinder's), [ct.ncyl] each, used with scale 1 instead of
+     * pc and motoring; NULL: pc and motoring.  Viewed (must outlive the model). */
+    const slider_pcurve *pcyl, *mcyl;
 } linesys_throw;
 
 typedef struct linesys_spec {

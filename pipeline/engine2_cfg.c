@@ -441,6 +441,12 @@ static void check_physics(cfg_doc *d, cfg_node *root, engine2_doc *e, const char
     e2_check_throws(d, root, e, lm);
     line_free(lm);
     lm = NULL;
+    if (e->plaw && cfg_error_count(d) == 0) {
+        e->gcyl = g_new0(gas_cyl, e->ncyl);
+        tv_err ge = {0};
+        if (e2_law_prepare(e, e->gcyl, &ge))
+            cfg_errorf(d, cfg_get(d, root, "pressure"), "pressure", "%s", ge.msg);
+    }
     /* the damping model on the line it is set at (its modes at the published inertias) */
     if (e->damp.model != LINE_DAMP_NONE) {
         static const char *const keys[] = {"", "modal", "stiffness_proportional", "rayleigh"};

@@ -186,6 +186,7 @@
 
 #include "err.h"
 #include "crank.h"
+#include "gas.h"
 #include "line.h"
 #include "slider.h"
 #include "prop.h"
@@ -263,6 +264,9 @@ typedef struct engine2_doc {
     double *peak_rpm, *peak_p;          /* rev/min, Pa */
     double fire_curve;                  /* rad: the curve's (the grid's curves') firing TDC */
     int pgrid;                          /* 1: pressure.grid (curve_*, peak_* unused, NULL) */
+    int plaw;                           /* 1: pressure.law parametric (curve_*, peak_*, grid unused) */
+    gas_params law;                     /* its keys, SI (firing order, bore, samples not used) */
+    gas_cyl *gcyl;                      /* [ncyl] by cylinder number − 1: the law on its volume */
     int ngs, ngl;                       /* the grid's speeds and loads (each >= 1) */
     double grid_rpm[E2_MAX_GRID], grid_load[E2_MAX_GRID]; /* strictly increasing */
     e2_curve *grid;                     /* [ngs × ngl], speed-major: grid[is·ngl + il] */
@@ -329,10 +333,25 @@ typedef struct e2_case_pressure {
     double scale, p_peak;   /* −, Pa */
     e2_pmix mix;
     double *own;            /* the grid form's angles and pressures (2 × pc.n), else NULL */
+    /* the parametric law: each cylinder's curve at the case's load and its motored curve, throw by
+     * throw (throw j's cylinder c at off[j] + c), scale 1; pc = cyl[0] and p_peak the largest
+     * sample of all.  NULL otherwise. */
+    slider_pcurve *cyl, *mot;
+    int off[E2_MAX_THROWS];
+    double load;            /* the throttle used (the parametric law), else NaN */
 } e2_case_pressure;
 int engine2_case_pressure(const engine2_doc *e, double rpm, double load, e2_case_pressure *cp,
                           tv_err *err);
 void engine2_case_pressure_clear(e2_case_pressure *cp);
+
+/* The parametric law's curve resolution: E2_LAW_STEPS uniform steps over the cycle (0.1° of crank
+ * angle) plus the law's own breakpoints (combustion start and end, EVO, blowdown end, the step from
+ * exhaust to intake pressure at 360° after firing TDC as two points E2_LAW_JUMP rad apart) */
+#define E2_LAW_STEPS 7200
+#define E2_LAW_JUMP 1e-9
+/* Cylinder cyl0's (0-based) volume V (m³) and dV/dψ at ψ rad after its firing TDC (the parametric
+ * law's rule, engine2_cfg.h pressure.law) */
+double engine2_cyl_volume(const engine2_doc *e, int cyl0, double psi, double *dv);
 
 /* Node inertias with every throw frozen at engine crank angle theta (rad) into inertia[nnode]:
  * the node's published mean plus each of its throws' deviation I(θ) − ⟨I⟩ */

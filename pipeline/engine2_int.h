@@ -19,6 +19,8 @@ int e2_node_index(const engine2_doc *e, const char *name);
 /* cranktrain, throws and firing_order: the syntax (errors into d); after the shaft line */
 void e2_load_throws(cfg_doc *d, cfg_node *root, engine2_doc *e);
 /* the throws' kinematics, firing angles and the inertia split; lm the built line (speeds) */
+/* the parametric law on each cylinder's volume into g[ncyl] (TV_EINPUT: gas_cyl_init's reason) */
+int e2_law_prepare(const engine2_doc *e, gas_cyl *g, tv_err *err);
 void e2_check_throws(cfg_doc *d, cfg_node *root, engine2_doc *e, const line_model *lm);
 
 /* pressure: the single curve or the grid, their CSV files (engine2_press.c); errors into d */

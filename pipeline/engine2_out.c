@@ -281,7 +281,29 @@ int e2_check_print(FILE *f, const engine2_doc *e, tv_err *err)
         }
     }
     print_throws(f, e, &m);
-    if (e->pgrid) {
+    if (e->plaw) {
+        const gas_params *q = &e->law;
+        fprintf(f, "\npressure: the parametric law (paper Eq. 8-9) on each cylinder's own volume (a "
+                   "slider-crank's clearance from its own stroke, a radial row's from its master's), "
+                   "throttle = the case's load fraction (default 1); sampled every %g deg plus the law's "
+                   "breakpoints; a misfiring cylinder: its motored curve\n  compression ratio %g, n %g, "
+                   "intake %.6g MPa, exhaust %.6g MPa, crankcase %.6g MPa, combustion %g deg BTDC .. %g "
+                   "deg ATDC, peak rise %.6g MPa, r_full %g, EVO %g deg, blowdown end %g deg\n",
+                720.0 / E2_LAW_STEPS, q->compression_ratio, q->n_poly, q->p_intake / 1e6,
+                q->p_exhaust / 1e6, q->p_crankcase / 1e6, q->comb_start_btdc * R2D,
+                q->comb_end_atdc * R2D, q->peak_rise_full / 1e6, q->r_full, q->evo_atdc * R2D,
+                q->blowdown_end_atdc * R2D);
+        e2_case_pressure cp;
+        tv_err pe = {0};
+        if (!engine2_case_pressure(e, 0, 1.0, &cp, &pe)) {
+            for (int j = 0; j < e->ncyl; j++) {
+                const int k = cp.off[e->cyl[j].thr] + e->cyl[j].k;
+                fprintf(f, "  cylinder %d: peak %.4g MPa at full load, motored %.4g MPa\n", j + 1,
+                        slider_pcurve_peak(&cp.cyl[k]) / 1e6, slider_pcurve_peak(&cp.mot[k]) / 1e6);
+            }
+            engine2_case_pressure_clear(&cp);
+        }
+    } else if (e->pgrid) {
         fprintf(f, "\npressure grid: %d speeds x %d load fractions, a measured curve at each point used "
                    "as measured (bilinear in speed and load at each crank angle, linear in angle; "
                    "outside the grid: an error); firing TDC at %g deg; crankcase %.6g MPa\n",
@@ -306,10 +328,10 @@ int e2_check_print(FILE *f, const engine2_doc *e, tv_err *err)
                 e->peak_sha256);
     }
     slider_pcurve mc;
-    if (engine2_motoring(e, &mc))
+    if (!e->plaw && engine2_motoring(e, &mc))
         fprintf(f, "motoring curve (a misfiring cylinder's pressure): %s, %d points, peak %.4g MPa\n  "
                    "sha256 %s\n", e->motoring.path, mc.n, slider_pcurve_peak(&mc) / 1e6, e->motoring.sha256);
-    else
+    else if (!e->plaw)
         fprintf(f, "motoring curve: none (a misfiring cylinder has no gas torque: the bounding case)\n");
     fprintf(f, "excitation: orders %g .. %g, %d samples per cycle\n", e->four_stroke ? 0.5 : 1.0,
             e->max_order, e->samples);

@@ -7,6 +7,7 @@
 
 #include "base.h"
 #include "cfg.h"
+#include "engine_int.h"
 #include "textline.h"
 
 #include <glib.h>
@@ -34,6 +35,7 @@ void e2_pressure_free(engine2_doc *e)
     g_free(e->motoring.path);
     g_free(e->motoring.angle);
     g_free(e->motoring.p);
+    g_free(e->gcyl);
 }
 
 /* ---- the CSV files: a header naming both columns with their units, then number pairs ---- */
@@ -381,11 +383,40 @@ static void load_grid(cfg_doc *d, cfg_node *g, engine2_doc *e, int have_fire,
     g_free(fire);
 }
 
+/* pressure: {law: parametric, engine/1's gas keys of the law}: the shared reader */
+static void load_law(cfg_doc *d, cfg_node *pr, engine2_doc *e)
+{
+    const char *P = "pressure";
+    static const char *const laws[] = {"parametric", NULL};
+    int law = 0;
+    if (cfg_enum(d, pr, P, "law", laws, &law)) return;
+    if (!e->four_stroke)
+        cfg_errorf(d, cfg_get(d, pr, "law"), "pressure.law",
+                   "the parametric law is a four-stroke cycle (compression, expansion, exhaust and "
+                   "intake strokes): a two-stroke takes a measured curve (got law: parametric with "
+                   "cycle: two-stroke)");
+    static const char *const other[] = {"curve", "peak_pressure", "grid", "firing_tdc_deg", "motoring", NULL};
+    for (int i = 0; other[i]; i++)
+        if (cfg_get(d, pr, other[i]))
+            cfg_errorf(d, cfg_get(d, pr, other[i]), P,
+                       "law: parametric is the pressure of every cylinder and of a misfiring one (its "
+                       "motored curve): no measured curve with it (got %s)", other[i]);
+    eng_load_gas_law(d, pr, P, &e->law);
+    e->p_crankcase = e->law.p_crankcase;
+    e->plaw = 1;
+    e->fire_curve = M_PI;
+    cfg_finish_map(d, pr, P);
+}
+
 void e2_load_pressure(cfg_doc *d, cfg_node *root, engine2_doc *e)
 {
     const char *P = "pressure";
     cfg_node *pr = cfg_map(d, root, "", "pressure");
     if (!pr) return;
+    if (cfg_get(d, pr, "law")) {
+        load_law(d, pr, e);
+        return;
+    }
     cfg_double(d, pr, P, "crankcase_pressure_pa", 0, 1e7, "Pa", &e->p_crankcase);
     cfg_node *grid = cfg_get(d, pr, "grid"), *curve = cfg_get(d, pr, "curve");
     cfg_node *peak = cfg_get(d, pr, "peak_pressure"), *fn = cfg_get(d, pr, "firing_tdc_deg");
@@ -464,6 +495,15 @@ static int bracket(const double *xs, int n, double q, int *i, double *t)
 int engine2_pressure_mix(const engine2_doc *e, double rpm, double load, e2_pmix *mix, tv_err *err)
 {
     memset(mix, 0, sizeof *mix);
+    if (e->plaw) {
+        if (!isnan(load) && !(load >= 0 && load <= 1))
+            return tv_err_set(err, TV_EINPUT, "%s: the parametric pressure law takes a load fraction "
+                                              "(its throttle) from 0 (motored) to 1 (full) (got %g)",
+                              e->path, load);
+        mix->n = 1;
+        mix->w[0] = 1;
+        return 0;
+    }
     if (!e->pgrid) {
         if (!isnan(load) && load != 1)
             return tv_err_set(err, TV_EINPUT,
@@ -501,6 +541,108 @@ int engine2_pressure_mix(const engine2_doc *e, double rpm, double load, e2_pmix 
     return 0;
 }
 
+/* ---- the parametric law: each cylinder's volume and its sampled curves ---- */
+
+double engine2_cyl_volume(const engine2_doc *e, int cyl0, double psi, double *dv)
+{
+    const crank_throw *t = &e->thr[e->cyl[cyl0].thr].ct;
+    const int c = e->cyl[cyl0].k;
+    const double A = t->area[c], cr = e->law.compression_ratio;
+    if (t->kind == CRANK_SLIDERS) {
+        /* its own stroke and travel from its own TDC (the firing TDC is one of its TDCs) */
+        double s, ds;
+        slider_kin(&t->sl[c], psi, &s, &ds, NULL);
+        if (dv) *dv = A * ds;
+        return A * t->stroke[c] / (cr - 1) + A * s;
+    }
+    /* a radial row: engine/1's rule (gas.h) — the clearance volume from the master's stroke, the
+     * volume measured from the master piston's TDC position */
+    radial_state st, s0;
+    tv_err ge = {0};
+    radial_eval(&t->row, t->tdc[0] - t->angle, &s0, &ge);
+    radial_eval(&t->row, t->fire[c] + psi - t->angle, &st, &ge);
+    if (dv) *dv = -A * st.ds[c];
+    return A * t->stroke[0] / (cr - 1) + A * (s0.s[0] - st.s[c]);
+}
+
+int e2_law_prepare(const engine2_doc *e, gas_cyl *g, tv_err *err)
+{
+    for (int j = 0; j < e->ncyl; j++) {
+        double dvb, vb = engine2_cyl_volume(e, j, e->law.comb_end_atdc, &dvb);
+        double vr = engine2_cyl_volume(e, j, -M_PI, NULL);
+        int rc = gas_cyl_init(&g[j], &e->law, vr, vb, dvb, j + 1, err);
+        if (rc) return rc;
+    }
+    return 0;
+}
+
+static int cmp_double(const void *a, const void *b);
+
+/* the curve's sample points ψ (rad after firing TDC, −180° .. 540° as gas.h; the curve's angle is
+ * ψ + π: its firing TDC at π), n of them, into psi[] (cap: E2_LAW_STEPS + 8): the uniform steps and
+ * the law's breakpoints, each evaluated at its exact ψ */
+static int law_points(const gas_params *p, double *psi)
+{
+    int n = 0;
+    for (int i = 0; i <= E2_LAW_STEPS; i++) psi[n++] = -M_PI + 4 * M_PI * i / E2_LAW_STEPS;
+    const double bp[] = {-p->comb_start_btdc, p->comb_end_atdc, p->evo_atdc, p->blowdown_end_atdc,
+                         2 * M_PI, 2 * M_PI + E2_LAW_JUMP};
+    for (size_t k = 0; k < sizeof bp / sizeof bp[0]; k++) psi[n++] = bp[k];
+    qsort(psi, (size_t)n, sizeof psi[0], cmp_double);
+    int u = 0;
+    for (int i = 0; i < n; i++)
+        if (u == 0 || psi[i] > psi[u - 1] + 1e-12) psi[u++] = psi[i];
+        else if (psi[i] == 2 * M_PI || psi[i] == p->comb_end_atdc) psi[u - 1] = psi[i]; /* the breakpoint wins */
+    return u;
+}
+
+static int law_curves(const engine2_doc *e, double load, e2_case_pressure *cp, tv_err *err)
+{
+    double *psi = g_new(double, E2_LAW_STEPS + 8);
+    const int n = law_points(&e->law, psi), nc = e->ncyl;
+    /* the angles, then each cylinder's curve and its motored curve */
+    double *buf = g_new(double, (size_t)n * (1 + 2 * (size_t)nc));
+    for (int i = 0; i < n; i++) buf[i] = psi[i] + M_PI;
+    buf[0] = 0, buf[n - 1] = 4 * M_PI;
+    cp->own = buf;
+    cp->cyl = g_new0(slider_pcurve, 2 * (size_t)nc);
+    cp->mot = cp->cyl + nc;
+    cp->load = load;
+    cp->scale = 1;
+    cp->mix = (e2_pmix){.n = 1, .w = {1}};
+    int m = 0;
+    for (int j = 0; j < e->nthrow; j++) {
+        cp->off[j] = m;
+        for (int c = 0; c < e->thr[j].ct.ncyl; c++, m++) {
+            const int cy = e->thr[j].cyl[c] - 1;
+            double *p = buf + (size_t)n * (1 + 2 * (size_t)m), *pm = p + n;
+            for (int i = 0; i < n; i++) {
+                /* the last point is the first one a cycle on (−180° again: the same value) */
+                const double q = i == n - 1 ? -M_PI : psi[i], V = engine2_cyl_volume(e, cy, q, NULL);
+                double b, x;
+                gas_cyl_parts(&e->gcyl[cy], q, V, 0, &b, &x);
+                p[i] = b + load * x;
+                pm[i] = b;
+            }
+            cp->cyl[m] = (slider_pcurve){.n = n, .angle = buf, .p = p, .cycle = e->cycle, .fire = M_PI};
+            cp->mot[m] = (slider_pcurve){.n = n, .angle = buf, .p = pm, .cycle = e->cycle, .fire = M_PI};
+            const double pk = slider_pcurve_peak(&cp->cyl[m]);
+            if (m == 0 || pk > cp->p_peak) cp->p_peak = pk;
+        }
+    }
+    g_free(psi);
+    cp->pc = cp->cyl[0];
+    for (int k = 0; k < 2 * nc; k++) {
+        int rc = slider_pcurve_check(&cp->cyl[k], err);
+        if (rc) {
+            tv_err_prefix(err, "%s: the parametric law: ", e->path);
+            engine2_case_pressure_clear(cp);
+            return rc;
+        }
+    }
+    return 0;
+}
+
 /* curve c at its own angle a (no wrap: a in [0, cycle]), linear; a breakpoint gives its sample */
 static double curve_at(const e2_curve *c, double a)
 {
@@ -528,6 +670,7 @@ void engine2_case_pressure_clear(e2_case_pressure *cp)
 {
     if (!cp) return;
     g_free(cp->own);
+    g_free(cp->cyl);
     memset(cp, 0, sizeof *cp);
 }
 
@@ -537,6 +680,8 @@ int engine2_case_pressure(const engine2_doc *e, double rpm, double load, e2_case
     memset(cp, 0, sizeof *cp);
     int rc = engine2_pressure_mix(e, rpm, load, &cp->mix, err);
     if (rc) return rc;
+    cp->load = NAN;
+    if (e->plaw) return law_curves(e, isnan(load) ? 1.0 : load, cp, err);
     if (!e->pgrid) {
         cp->pc = engine2_pcurve(e);
         cp->scale = cp->mix.w[0];

@@ -147,11 +147,11 @@ static void load_engine(cfg_doc *d, cfg_node *root, tv_engine *p)
     cfg_finish_map(d, eng, "engine");
 }
 
-/* the parametric pressure law (Eq. 8-9) of map g at path P: every engine/1 gas key but bore_mm and
- * firing_order (engine/2's paper form has them on the radial row and at the top) */
-void eng_load_gas_law(cfg_doc *d, cfg_node *g, const char *P, tv_engine *p)
+/* the parametric pressure law (Eq. 8-9) of map g at path P: engine/1's gas keys of the law itself
+ * (no bore_mm, firing_order, firing_interval_deg, samples_per_cycle, fourier_terms: the three-cylinder
+ * model's; eng_load_gas_sampling) — engine/1, engine/2's paper form and any engine/2 line */
+void eng_load_gas_law(cfg_doc *d, cfg_node *g, const char *P, gas_params *q)
 {
-    gas_params *q = &p->gas;
     double v;
     char kp[160];
     cfg_double_gt(d, g, P, "compression_ratio", 1, 40, "", &q->compression_ratio);
@@ -175,6 +175,12 @@ void eng_load_gas_law(cfg_doc *d, cfg_node *g, const char *P, tv_engine *p)
                    "must be after exhaust_valve_open_atdc_deg (%g deg) (got %g)", evo, bd);
     q->evo_atdc = evo * D2R;
     q->blowdown_end_atdc = bd * D2R;
+}
+
+void eng_load_gas_sampling(cfg_doc *d, cfg_node *g, const char *P, gas_params *q)
+{
+    double v;
+    char kp[160];
     if (!cfg_double_gt(d, g, P, "firing_interval_deg", 0, 720, "deg", &v)) q->firing_interval = v * D2R;
     cfg_int(d, g, P, "samples_per_cycle", 64, 1 << 20, &q->samples);
     cfg_int(d, g, P, "fourier_terms", 1, FOURIER_MAX_TERMS, &q->nterms);
@@ -190,7 +196,8 @@ static void load_gas(cfg_doc *d, cfg_node *root, tv_engine *p)
     if (!g) return;
     double v;
     if (!cfg_double_gt(d, g, P, "bore_mm", 0, 1e3, "mm", &v)) p->gas.bore = v * MM;
-    eng_load_gas_law(d, g, P, p);
+    eng_load_gas_law(d, g, P, &p->gas);
+    eng_load_gas_sampling(d, g, P, &p->gas);
     cfg_int_list(d, g, P, "firing_order", 3, 3, 1, 3, p->gas.firing_order, NULL);
     cfg_finish_map(d, g, P);
 }

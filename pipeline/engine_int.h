@@ -10,9 +10,14 @@
 
 /* inertia {constant, samples, fourier_terms}, derivative_method, fd_step_deg of map m */
 void eng_load_inertia_fit(cfg_doc *d, cfg_node *m, const char *P, tv_engine *p);
-/* the parametric pressure law (paper Eq. 8-9) of map g: engine/1's gas keys but bore_mm and
- * firing_order */
-void eng_load_gas_law(cfg_doc *d, cfg_node *g, const char *P, tv_engine *p);
+/* the parametric pressure law (paper Eq. 8-9) of map g: engine/1's gas keys of the law alone
+ * (compression ratio, polytropic exponent, intake/exhaust/crankcase pressure, combustion start and
+ * end, peak rise, r_full, EVO, blowdown end) — shared by engine/1, engine/2's paper form and any
+ * engine/2 line's `pressure: {law: parametric}`; the caller finishes g */
+void eng_load_gas_law(cfg_doc *d, cfg_node *g, const char *P, gas_params *q);
+/* the three-cylinder model's keys of the same map: firing_interval_deg, samples_per_cycle,
+ * fourier_terms (engine/1's gas, the paper form's pressure) */
+void eng_load_gas_sampling(cfg_doc *d, cfg_node *g, const char *P, gas_params *q);
 /* the stepped crankshaft of map c (shear modulus, density, elements per segment, segments); the
  * caller finishes c */
 void eng_load_crankshaft(cfg_doc *d, cfg_node *c, const char *P, engine_doc *ed);

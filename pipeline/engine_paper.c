@@ -282,7 +282,8 @@ void eng_paper_load(cfg_doc *d, cfg_node *root, engine_doc *ed)
                        "lumped shaft line, not a crankshaft element)");
         else
             cfg_enum(d, pr, "pressure", "law", laws, &law);
-        eng_load_gas_law(d, pr, "pressure", p);
+        eng_load_gas_law(d, pr, "pressure", &p->gas);
+        eng_load_gas_sampling(d, pr, "pressure", &p->gas);
         cfg_finish_map(d, pr, "pressure");
     }
     /* the propeller at its node; the rest of the section is engine/1's (engine_cfg.c) */

@@ -112,6 +112,21 @@ static int ctx_init(ctx *c, const engine2_doc *e, const harm2_spec *hs, double m
     }
     /* the gas series is linear in the pressure: a case's is the mix of its curves' (the bilinear
      * weights of engine2_pressure_mix, or the single curve's scale) */
+    if (e->plaw) {
+        /* the parametric law: one curve per cylinder at the load (its throttle; speed-independent),
+         * its motored curve for a misfiring cylinder */
+        e2_case_pressure cp;
+        if ((rc = engine2_case_pressure(e, 0, c->load, &cp, err))) return rc;
+        if (hs->nmisfire) c->mser = g_new(crank_series, e->nthrow);
+        for (int j = 0; j < e->nthrow && !rc; j++) {
+            if ((rc = crank_throw_series_cyl(&e->thr[j].ct, cp.cyl + cp.off[j], c->nh, e->samples, &c->ser[j], err)) ||
+                (c->mser && (rc = crank_throw_series_cyl(&e->thr[j].ct, cp.mot + cp.off[j], c->nh, e->samples,
+                                                         &c->mser[j], err))))
+                tv_err_prefix(err, "throw %d: ", j + 1);
+        }
+        engine2_case_pressure_clear(&cp);
+        return rc;
+    }
     for (int i = 0; i < c->ncurve && !rc; i++) {
         slider_pcurve pc = engine2_curve_view(e, i);
         for (int j = 0; j < e->nthrow && !rc; j++)
@@ -423,7 +438,7 @@ int harm2_run(const engine2_doc *e, const harm2_spec *hs, harm2_out *out, tv_err
     double *T = NULL;
     if ((rc = ctx_init(&c, e, hs, max_order, err))) goto done;
     out->nmisfire = hs->nmisfire;
-    out->pgrid = e->pgrid;
+    out->pgrid = e->plaw ? 2 : e->pgrid;
     out->motoring = c.mser != NULL;
     out->load_given = hs->load_given;
     out->load = hs->load;
@@ -533,8 +548,10 @@ void harm2_print(FILE *f, const harm2_out *o)
     else snprintf(lf, sizeof lf, "full load");
     fprintf(f, "method       frequency domain, orders %g .. %g, %s (%s)\n", o->order[0],
             o->order[o->norders - 1], lf,
-            o->pgrid ? "bilinear between the pressure grid's measured curves at each speed"
-                     : "pressure curve scaled to the peak-pressure table");
+            o->pgrid == 2 ? "the parametric pressure law on each cylinder's volume, the load fraction "
+                            "its throttle"
+            : o->pgrid    ? "bilinear between the pressure grid's measured curves at each speed"
+                          : "pressure curve scaled to the peak-pressure table");
     fprintf(f, "model        shaft line, %d DOF, throws at their mean inertia + the inertia "
                "torque -1/2 I' w^2\n", o->dof);
     fprintf(f, "damping      %s\n", o->damping);
@@ -552,7 +569,9 @@ void harm2_print(FILE *f, const harm2_out *o)
     if (o->nmisfire) {
         fprintf(f, "misfire      cylinder");
         for (int k = 0; k < o->nmisfire; k++) fprintf(f, "%s%d", k ? ", " : " ", o->misfire[k]);
-        fprintf(f, o->motoring ? ": its pressure the file's motoring curve (no combustion), its "
+        fprintf(f, o->pgrid == 2 ? ": its pressure the law's motored curve (no combustion excess), its "
+                                   "inertia kept\n" :
+                   o->motoring ? ": its pressure the file's motoring curve (no combustion), its "
                                  "inertia torque kept\n"
                                : ": its gas torque (p - p_cc) A s' left out, its inertia torque kept\n");
     }
@@ -642,13 +661,14 @@ int harm2_print_json(FILE *f, const harm2_out *o, tv_err *err)
     json_object_set_new(j, "natural_frequencies_hz", jarr(o->f_hz, o->nmodes, 1));
     json_object_set_new(j, "constant_inertia", json_true());
     json_object_set_new(j, "throttle_mode", json_string(o->load_given ? "load-fraction" : "full-load"));
-    if (o->pgrid) json_object_set_new(j, "pressure", json_string("grid")); /* absent: the curve */
+    if (o->pgrid) /* absent: the curve */
+        json_object_set_new(j, "pressure", json_string(o->pgrid == 2 ? "parametric law" : "grid"));
     if (o->load_given) json_object_set_new(j, "load_fraction", json_real(o->load));
     if (o->nmisfire) { /* absent when every cylinder fires: the shipped JSON is unchanged */
         json_t *mf = json_array();
         for (int k = 0; k < o->nmisfire; k++) json_array_append_new(mf, json_integer(o->misfire[k]));
         json_object_set_new(j, "misfire", mf);
-        json_object_set_new(j, "misfire_pressure", json_string(o->motoring ? "motoring curve" : "none"));
+        json_object_set_new(j, "misfire_pressure", json_string(o->pgrid == 2 ? "motored law" : o->motoring ? "motoring curve" : "none"));
     }
     json_object_set_new(j, "rpm", jarr(o->rpm, o->nrpm, 1));
     json_object_set_new(j, "throttle", jfill(o->nrpm, o->load_given ? o->load : 1.0));

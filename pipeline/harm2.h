@@ -133,7 +133,7 @@ typedef struct harm2_out {
     json_t *damping_json;              /* its JSON object (owned; harm2_out_clear releases it) */
     double zeta1, beta_s;              /* the stiffness-proportional ζ₁ and β of the model, NaN
                                           when the model is not that one (β also for Rayleigh) */
-    int pgrid, load_given;             /* the pressure grid; the spec's */
+    int pgrid, load_given;             /* the pressure grid (2: the parametric law); the spec's */
     int motoring;                      /* a misfiring cylinder's pressure: the motoring curve */
     double load;
     int nload;                         /* the loads' linearised damping (HARM2 "Loads") */

@@ -67,13 +67,18 @@ int linesim_mean_gas(const engine2_doc *e, const line_model *lm, double rpm, dou
     for (int k = 0; k < e->nthrow && !rc; k++) {
         const e2_throw *t = &e->thr[k];
         crank_series *S = g_new(crank_series, 2);
-        rc = crank_throw_series(&t->ct, &cp.pc, 1, e->samples, S, err);
-        if (!rc && has_mot && anymis) rc = crank_throw_series(&t->ct, &mot, 1, e->samples, S + 1, err);
+        if (e->plaw) { /* each cylinder's curve, and its motored one when it misfires */
+            rc = crank_throw_series_cyl(&t->ct, cp.cyl + cp.off[k], 1, e->samples, S, err);
+            if (!rc && anymis) rc = crank_throw_series_cyl(&t->ct, cp.mot + cp.off[k], 1, e->samples, S + 1, err);
+        } else {
+            rc = crank_throw_series(&t->ct, &cp.pc, 1, e->samples, S, err);
+            if (!rc && has_mot && anymis) rc = crank_throw_series(&t->ct, &mot, 1, e->samples, S + 1, err);
+        }
         const double r = lm->speed[t->node];
         for (int c = 0; !rc && c < S->ncyl; c++)
             if (fires[t->cyl[c] - 1])
                 *q += r * (cp.scale * S->gas0[c] - e->p_crankcase * S->cc0[c]);
-            else if (has_mot)
+            else if (has_mot || e->plaw)
                 *q += r * (S[1].gas0[c] - e->p_crankcase * S[1].cc0[c]);
         g_free(S);
     }
@@ -94,7 +99,8 @@ double linesim_loads_mean(const linesim_model *m, double w, int *out)
 /* the pressure data's speed range, rev/min */
 static void pressure_speeds(const engine2_doc *e, double *lo, double *hi)
 {
-    if (e->pgrid) *lo = e->grid_rpm[0], *hi = e->grid_rpm[e->ngs - 1];
+    if (e->plaw) *lo = 1, *hi = 1e5; /* the law does not depend on speed: cfg's speed range */
+    else if (e->pgrid) *lo = e->grid_rpm[0], *hi = e->grid_rpm[e->ngs - 1];
     else *lo = e->peak_rpm[0], *hi = e->peak_rpm[e->npeak - 1];
 }
 
@@ -217,6 +223,7 @@ int linesim_build(const engine2_doc *e, const linesim_spec *sp, linesim_model *m
         const e2_throw *t = &e->thr[k];
         m->thr[k] = (linesys_throw){.node = t->node, .ct = t->ct, .i_ref = t->ct.i_rot + t->ct.mean_var,
                                     .motoring = m->has_motoring ? &m->motoring : NULL};
+        if (e->plaw) m->thr[k].pcyl = m->cp.cyl + m->cp.off[k], m->thr[k].mcyl = m->cp.mot + m->cp.off[k];
         for (int c = 0; c < t->ct.ncyl; c++) {
             m->thr[k].fires[c] = fires[t->cyl[c] - 1];
             if (!m->thr[k].fires[c]) m->thr[k].misfire = 1;
@@ -362,7 +369,7 @@ int linesim_run(const engine2_doc *e, const linesim_spec *sp, linesim_out *out, 
     out->dof = m.sys->n; /* the DOFs with inertia (massless ones condensed) */
     engine2_damping_text(e, m.lm, out->damping, sizeof out->damping);
     out->damping_json = engine2_damping_json(e, m.lm);
-    out->pgrid = e->pgrid;
+    out->pgrid = e->plaw ? 2 : e->pgrid;
     out->motoring = m.has_motoring;
     out->balance = e->ibalance >= 0;
     out->rpm_case = m.rpm;
@@ -414,7 +421,10 @@ void linesim_print(FILE *f, const linesim_out *o)
             o->spec.const_inertia ? "throws at their mean inertia + the inertia torque -1/2 I' w^2 "
                                     "(the harmonic model's)"
                                   : "throw inertia varying with each throw's angle");
-    if (o->pgrid)
+    if (o->pgrid == 2)
+        fprintf(f, "pressure     %s: the parametric law (paper Eq. 8-9) on each cylinder's volume, the "
+                   "load fraction its throttle (peak %.3f MPa)\n", lf, o->p_peak / 1e6);
+    else if (o->pgrid)
         fprintf(f, "pressure     %s at %.1f rev/min: bilinear between the pressure grid's measured "
                    "curves (peak %.3f MPa)\n", lf, o->rpm_case, o->p_peak / 1e6);
     else
@@ -423,7 +433,9 @@ void linesim_print(FILE *f, const linesim_out *o)
     if (o->spec.nmisfire) {
         fprintf(f, "misfire      cylinder");
         for (int k = 0; k < o->spec.nmisfire; k++) fprintf(f, "%s%d", k ? ", " : " ", o->spec.misfire[k]);
-        if (o->motoring)
+        if (o->pgrid == 2)
+            fprintf(f, ": the law's motored curve (no combustion excess), inertia torque kept\n");
+        else if (o->motoring)
             fprintf(f, ": its pressure the file's motoring curve (compression and expansion, no "
                        "combustion), inertia torque kept (as harmonic --misfire)\n");
         else
@@ -515,7 +527,7 @@ static json_t *to_json(const linesim_out *o)
     json_object_set_new(j, "constant_inertia", json_boolean(o->spec.const_inertia));
     json_object_set_new(j, "rpm_requested", isnan(o->spec.rpm) ? json_null() : json_real(o->spec.rpm));
     json_object_set_new(j, "rpm_mean", json_real(r->omega_mean * RPM));
-    json_object_set_new(j, "pressure", json_string(o->pgrid ? "grid" : "curve"));
+    json_object_set_new(j, "pressure", json_string(o->pgrid == 2 ? "parametric law" : o->pgrid ? "grid" : "curve"));
     json_object_set_new(j, "load_fraction", isnan(o->spec.load) ? json_null() : json_real(o->spec.load));
     json_object_set_new(j, "peak_pressure_mpa", json_real(o->p_peak / 1e6));
     if (o->spec.nmisfire) { /* absent when every cylinder fires */

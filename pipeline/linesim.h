@@ -137,7 +137,8 @@ typedef struct linesim_out {
     double rpm_case;               /* the speed the case's pressure is taken at (linesim_model.rpm) */
     int nload;                     /* every load of the file, the balance included */
     linesim_load_out load[E2_MAX_LOADS];
-    int pgrid;                     /* the pressure: 0 the single curve scaled, 1 the grid */
+    int pgrid;                     /* the pressure: 0 the single curve scaled, 1 the grid, 2 the
+                                      parametric law */
     int motoring;                  /* 1: a misfiring cylinder's pressure is the motoring curve */
     linerun_result res;
     double cpu_s;                  /* text output only */
