@@ -32,6 +32,13 @@ int cli_report_harm2(const char *prog, const char *json, const char *engine, con
                 prog, json);
         return err.code == TV_EINPUT || err.code == TV_EIO ? 2 : 1;
     }
+    if (h->e->plaw) {
+        fprintf(stderr, "%s: %s: its engine's pressure is the parametric law (%s): the harmonic "
+                        "analysis document shows only the single-curve form yet; the JSON holds the "
+                        "result\n", prog, json, h->engine_path);
+        rc = 2;
+        goto done;
+    }
     if (h->e->pgrid) {
         /* the document's method and identification describe the single full-load curve scaled to
          * the peak-pressure table; a pressure grid's result would be misdescribed */

@@ -69,7 +69,28 @@
  *                 after the previous one's firing, all within one cycle (even or uneven intervals
  *                 alike; a two-stroke's are its TDCs).  The firing angle used is the exact
  *                 kinematic TDC, the given number only chooses which (a four-stroke has two).
- *   pressure: one of two forms (pipeline/engine2_press.c), and crankcase_pressure_pa
+ *   pressure: one of three forms (pipeline/engine2_press.c), and crankcase_pressure_pa
+ *     {law: parametric, compression_ratio, polytropic_exponent, intake_pressure_pa,
+ *      exhaust_pressure_pa, crankcase_pressure_pa, combustion_start_btdc_deg,
+ *      combustion_end_atdc_deg, peak_rise_full_pa, expansion_pressure_ratio_full,
+ *      exhaust_valve_open_atdc_deg, blowdown_end_atdc_deg}   the paper's parametric law (models/gas.h;
+ *       engine/1's gas keys of the law, read by the same reader, eng_load_gas_law), for any line.
+ *       Four-stroke only (it has intake and exhaust strokes: a two-stroke is an error at `law`);
+ *       no curve, peak_pressure, grid, firing_tdc_deg or motoring with it.  Each cylinder has its
+ *       own volume V(ψ) (ψ after its firing TDC): a slider-crank V = V_c + A s(ψ), s its travel
+ *       from its own TDC (slider.h) and V_c = A·stroke/(CR − 1) from its own stroke; a radial row
+ *       engine/1's rule, V = V_c + A (s_TDC,master − s_c), V_c = A·stroke_master/(CR − 1) (the
+ *       articulated cylinders' compression ratios follow from their strokes).  p = base +
+ *       throttle·excess with the throttle = the case's load fraction (--load-fraction, 0 .. 1,
+ *       default 1 = full; 0 is the motored curve exactly); the law is independent of speed.  It is
+ *       sampled per cylinder and case into a curve (E2_LAW_STEPS: every 0.1° of the cycle plus the
+ *       law's breakpoints; the exhaust-to-intake step as two points E2_LAW_JUMP rad apart),
+ *       linear between samples: against the law evaluated directly the error is below 20 Pa on a
+ *       4 MPa peak for the shipped example (tests/test_e2law.c).  A misfiring cylinder
+ *       (`--misfire`) has no excess: its motored curve, its inertia kept.  The time domain and the
+ *       harmonic analysis take it; the line survey (`run`) and the harmonic document (`report`)
+ *       refuse it yet (they describe a measured curve).  An error of the law (peak_rise_full below
+ *       the expansion excess of a cylinder) is reported at `pressure`.
  *     {curve: CSV, peak_pressure: CSV, firing_tdc_deg, crankcase_pressure_pa}   one curve, scaled
  *       curve          `crank_angle_deg,pressure_mpa`: absolute pressure over the cycle, angles
  *                      strictly increasing from 0 to 720 (360), firing TDC at firing_tdc_deg

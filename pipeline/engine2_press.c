@@ -468,6 +468,9 @@ int engine2_ncurves(const engine2_doc *e) { return e->pgrid ? e->ngs * e->ngl : 
 
 int engine2_peak_at(const engine2_doc *e, double rpm, double *p, tv_err *err)
 {
+    if (e->plaw)
+        return tv_err_set(err, TV_EINPUT, "%s: the pressure is the parametric law (pressure.law): no "
+                                          "peak-pressure table", e->path);
     if (e->pgrid)
         return tv_err_set(err, TV_EINPUT, "%s: the pressure is a grid of measured curves: no peak-pressure "
                                           "table", e->path);

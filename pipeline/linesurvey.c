@@ -207,7 +207,12 @@ int ls_load(ls_matrix **out, const char *path, tv_err *err)
     parse_axes(d, root, m, rpm, &n, &at);
     if (m->engine) {
         mx_parse_limits_line(d, root, m->engine, &m->limits);
-        for (int i = 0; i < n; i++) {
+        if (m->engine->plaw)
+            cfg_errorf(d, at, "axes.speeds_rpm",
+                       "the line survey takes an engine whose pressure is one measured curve scaled by "
+                       "speed (pressure.curve, peak_pressure) yet; %s has the parametric law: "
+                       "`tvcert simulate` and `harmonic` take it", m->engine->path);
+        for (int i = 0; i < n && !m->engine->plaw; i++) {
             double p;
             tv_err pe = {0};
             if (engine2_peak_at(m->engine, rpm[i], &p, &pe)) {
