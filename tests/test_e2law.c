@@ -11,6 +11,8 @@
 #include "engine2_cfg.h"
 #include "engine_cfg.h"
 #include "gas.h"
+#include "line.h"
+#include "linesim.h"
 #include "slider.h"
 
 #include <glib.h>
@@ -210,6 +212,35 @@ static void test_saito_row(void **state)
     free(p);
 }
 
+/* Misfire = that cylinder's excess zero: the boxer's four cylinders are alike (the same geometry,
+ * all at crank speed), so with cylinder 2 misfiring the mean gas torque is the all-firing one less
+ * a quarter of the combustion part (all firing at L = 1 minus all at L = 0, the motored curve);
+ * at L = 0 a misfire changes nothing.  To 1e-9 relative (the same sums in another order). */
+static void test_misfire(void **state)
+{
+    (void)state;
+    engine2_doc *e = load_ok(BOXER);
+    line_spec ls = engine2_line_spec(e);
+    line_model *lm = NULL;
+    tv_err err = {0};
+    assert_int_equal(line_new(&lm, &ls, &err), 0);
+    unsigned char all[E2_MAX_CYL], mis[E2_MAX_CYL];
+    memset(all, 1, sizeof all);
+    memset(mis, 1, sizeof mis);
+    mis[1] = 0;
+    double q1, q0, qm1, qm0;
+    assert_int_equal(linesim_mean_gas(e, lm, 3000, 1.0, all, &q1, &err), 0);
+    assert_int_equal(linesim_mean_gas(e, lm, 3000, 0.0, all, &q0, &err), 0);
+    assert_int_equal(linesim_mean_gas(e, lm, 3000, 1.0, mis, &qm1, &err), 0);
+    assert_int_equal(linesim_mean_gas(e, lm, 3000, 0.0, mis, &qm0, &err), 0);
+    print_message("boxer mean gas torque: %.6f N m firing, %.6f motored, %.6f with cylinder 2 misfiring\n", q1, q0, qm1);
+    assert_true(q1 > 10 * fabs(q0));
+    assert_close(qm1, q1 - (q1 - q0) / 4, 1e-9, 0);
+    assert_close(qm0, q0, 1e-9, 1e-12);
+    line_free(lm);
+    engine2_doc_free(e);
+}
+
 /* the example through the CLI: harmonic at part load and with a misfire, simulate at full load */
 static void test_cli(void **state)
 {
@@ -259,6 +290,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_slider_curve),
         cmocka_unit_test(test_saito_row),
+        cmocka_unit_test(test_misfire),
         cmocka_unit_test(test_cli),
         cmocka_unit_test(test_errors),
     };
