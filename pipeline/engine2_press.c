@@ -1,6 +1,7 @@
 /* engine2_press: the engine/2 file's pressure section (engine2_cfg.h "pressure"): one curve scaled
- * by a peak-pressure table, or a measured curve per operating point of a speed × load grid; their
- * CSV files; and the pressure of an operating point (the bilinear rule of the header). */
+ * by a peak-pressure table, a measured curve per operating point of a speed × load grid (their CSV
+ * files), or the paper's parametric law on each cylinder's own volume; and the pressure of an
+ * operating point (the bilinear rule of the header; the law's per-cylinder curves at the load). */
 #include "engine2_cfg.h"
 
 #include "engine2_int.h"

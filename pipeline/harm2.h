@@ -48,9 +48,10 @@
  *    stiffness-proportional model, else null), "beta_s" (its β, or Rayleigh's; else null),
  *    "damping": {engine2_damp.h's object: the model and the file's dampers},
  *    "f1_hz", "natural_frequencies_hz": [...], "constant_inertia": true,
- *    "throttle_mode": "full-load" ("load-fraction" when one is given), "pressure": "grid" (only
- *    for a grid), "load_fraction" (only when given), "misfire": [cylinder numbers] (only when some
- *    misfire), "misfire_pressure": "motoring curve" | "none" (with "misfire"),
+ *    "throttle_mode": "full-load" ("load-fraction" when one is given), "pressure": "grid" |
+ *    "parametric law" (only for a grid or the law), "load_fraction" (only when given), "misfire":
+ *    [cylinder numbers] (only when some misfire), "misfire_pressure": "motoring curve" | "none" |
+ *    "motored law" (with "misfire"),
  *    "load_damping": [{"name", "node", "law", "speed_ratio", "c_min_nm_s_per_rad", "c_max_...",
  *                      "c_referred_min_...", "c_referred_max_..."}] (only when the file has loads:),
  *    "rpm": [...], "throttle": [1 ... (the load fraction when given)],

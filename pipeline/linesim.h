@@ -5,8 +5,9 @@
  *
  * The case at mean speed n (rev/min) and load fraction L (engine2_cfg.h "pressure"): the single
  * curve scaled so that its peak equals the peak-pressure table at n (full load, L = 1 or not
- * given), or the grid's curves bilinear at (n, L) (L required); engine2_case_pressure.  Cylinders
- * may misfire (a set: their pressure the file's motoring curve, or without one their gas torque
+ * given), or the grid's curves bilinear at (n, L) (L required), or the parametric law's curve of
+ * each cylinder at throttle L (default 1; linesys_throw.pcyl); engine2_case_pressure.  Cylinders
+ * may misfire (a set: their pressure the file's motoring curve or the law's motored curve, or without one their gas torque
  * (p − p_cc)·A·a left out; their inertia torque kept — the harmonic model's misfire; the load then
  * balances the mean gas torque of the engine as it runs).  Choices it makes, each printed with the result:
  *   - the loss factor: c = η·k/ω_ref per element, ω_ref the fundamental (throws at their mean
