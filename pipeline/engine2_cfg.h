@@ -69,7 +69,28 @@
  *                 after the previous one's firing, all within one cycle (even or uneven intervals
  *                 alike; a two-stroke's are its TDCs).  The firing angle used is the exact
  *                 kinematic TDC, the given number only chooses which (a four-stroke has two).
- *   pressure: one of two forms (pipeline/engine2_press.c), and crankcase_pressure_pa
+ *   pressure: one of three forms (pipeline/engine2_press.c), and crankcase_pressure_pa
+ *     {law: parametric, compression_ratio, polytropic_exponent, intake_pressure_pa,
+ *      exhaust_pressure_pa, crankcase_pressure_pa, combustion_start_btdc_deg,
+ *      combustion_end_atdc_deg, peak_rise_full_pa, expansion_pressure_ratio_full,
+ *      exhaust_valve_open_atdc_deg, blowdown_end_atdc_deg}   the paper's parametric law (models/gas.h;
+ *       engine/1's gas keys of the law, read by the same reader, eng_load_gas_law), for any line.
+ *       Four-stroke only (it has intake and exhaust strokes: a two-stroke is an error at `law`);
+ *       no curve, peak_pressure, grid, firing_tdc_deg or motoring with it.  Each cylinder has its
+ *       own volume V(ψ) (ψ after its firing TDC): a slider-crank V = V_c + A s(ψ), s its travel
+ *       from its own TDC (slider.h) and V_c = A·stroke/(CR − 1) from its own stroke; a radial row
+ *       engine/1's rule, V = V_c + A (s_TDC,master − s_c), V_c = A·stroke_master/(CR − 1) (the
+ *       articulated cylinders' compression ratios follow from their strokes).  p = base +
+ *       throttle·excess with the throttle = the case's load fraction (--load-fraction, 0 .. 1,
+ *       default 1 = full; 0 is the motored curve exactly); the law is independent of speed.  It is
+ *       sampled per cylinder and case into a curve (E2_LAW_STEPS: every 0.1° of the cycle plus the
+ *       law's breakpoints; the exhaust-to-intake step as two points E2_LAW_JUMP rad apart),
+ *       linear between samples: against the law evaluated directly the error is below 20 Pa on a
+ *       4 MPa peak for the shipped example (tests/test_e2law.c).  A misfiring cylinder
+ *       (`--misfire`) has no excess: its motored curve, its inertia kept.  The time domain and the
+ *       harmonic analysis take it; the line survey (`run`) and the harmonic document (`report`)
+ *       refuse it yet (they describe a measured curve).  An error of the law (peak_rise_full below
+ *       the expansion excess of a cylinder) is reported at `pressure`.
  *     {curve: CSV, peak_pressure: CSV, firing_tdc_deg, crankcase_pressure_pa}   one curve, scaled
  *       curve          `crank_angle_deg,pressure_mpa`: absolute pressure over the cycle, angles
  *                      strictly increasing from 0 to 720 (360), firing TDC at firing_tdc_deg
@@ -195,6 +216,7 @@
 
 #include "err.h"
 #include "crank.h"
+#include "gas.h"
 #include "line.h"
 #include "slider.h"
 #include "prop.h"
@@ -273,6 +295,9 @@ typedef struct engine2_doc {
     double *peak_rpm, *peak_p;          /* rev/min, Pa */
     double fire_curve;                  /* rad: the curve's (the grid's curves') firing TDC */
     int pgrid;                          /* 1: pressure.grid (curve_*, peak_* unused, NULL) */
+    int plaw;                           /* 1: pressure.law parametric (curve_*, peak_*, grid unused) */
+    gas_params law;                     /* its keys, SI (firing order, bore, samples not used) */
+    gas_cyl *gcyl;                      /* [ncyl] by cylinder number − 1: the law on its volume */
     int ngs, ngl;                       /* the grid's speeds and loads (each >= 1) */
     double grid_rpm[E2_MAX_GRID], grid_load[E2_MAX_GRID]; /* strictly increasing */
     e2_curve *grid;                     /* [ngs × ngl], speed-major: grid[is·ngl + il] */
@@ -339,10 +364,25 @@ typedef struct e2_case_pressure {
     double scale, p_peak;   /* −, Pa */
     e2_pmix mix;
     double *own;            /* the grid form's angles and pressures (2 × pc.n), else NULL */
+    /* the parametric law: each cylinder's curve at the case's load and its motored curve, throw by
+     * throw (throw j's cylinder c at off[j] + c), scale 1; pc = cyl[0] and p_peak the largest
+     * sample of all.  NULL otherwise. */
+    slider_pcurve *cyl, *mot;
+    int off[E2_MAX_THROWS];
+    double load;            /* the throttle used (the parametric law), else NaN */
 } e2_case_pressure;
 int engine2_case_pressure(const engine2_doc *e, double rpm, double load, e2_case_pressure *cp,
                           tv_err *err);
 void engine2_case_pressure_clear(e2_case_pressure *cp);
+
+/* The parametric law's curve resolution: E2_LAW_STEPS uniform steps over the cycle (0.1° of crank
+ * angle) plus the law's own breakpoints (combustion start and end, EVO, blowdown end, the step from
+ * exhaust to intake pressure at 360° after firing TDC as two points E2_LAW_JUMP rad apart) */
+#define E2_LAW_STEPS 7200
+#define E2_LAW_JUMP 1e-9
+/* Cylinder cyl0's (0-based) volume V (m³) and dV/dψ at ψ rad after its firing TDC (the parametric
+ * law's rule, engine2_cfg.h pressure.law) */
+double engine2_cyl_volume(const engine2_doc *e, int cyl0, double psi, double *dv);
 
 /* Node inertias with every throw frozen at engine crank angle theta (rad) into inertia[nnode]:
  * the node's published mean plus each of its throws' deviation I(θ) − ⟨I⟩ */

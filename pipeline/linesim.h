@@ -5,8 +5,9 @@
  *
  * The case at mean speed n (rev/min) and load fraction L (engine2_cfg.h "pressure"): the single
  * curve scaled so that its peak equals the peak-pressure table at n (full load, L = 1 or not
- * given), or the grid's curves bilinear at (n, L) (L required); engine2_case_pressure.  Cylinders
- * may misfire (a set: their pressure the file's motoring curve, or without one their gas torque
+ * given), or the grid's curves bilinear at (n, L) (L required), or the parametric law's curve of
+ * each cylinder at throttle L (default 1; linesys_throw.pcyl); engine2_case_pressure.  Cylinders
+ * may misfire (a set: their pressure the file's motoring curve or the law's motored curve, or without one their gas torque
  * (p − p_cc)·A·a left out; their inertia torque kept — the harmonic model's misfire; the load then
  * balances the mean gas torque of the engine as it runs).  Choices it makes, each printed with the result:
  *   - the loss factor: c = η·k/ω_ref per element, ω_ref the fundamental (throws at their mean
@@ -137,7 +138,8 @@ typedef struct linesim_out {
     double rpm_case;               /* the speed the case's pressure is taken at (linesim_model.rpm) */
     int nload;                     /* every load of the file, the balance included */
     linesim_load_out load[E2_MAX_LOADS];
-    int pgrid;                     /* the pressure: 0 the single curve scaled, 1 the grid */
+    int pgrid;                     /* the pressure: 0 the single curve scaled, 1 the grid, 2 the
+                                      parametric law */
     int motoring;                  /* 1: a misfiring cylinder's pressure is the motoring curve */
     linerun_result res;
     double cpu_s;                  /* text output only */
