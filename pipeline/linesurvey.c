@@ -1,6 +1,7 @@
 /* linesurvey: the matrix file of an engine/2 time-domain survey and its cases (see linesurvey.h;
  * the run and the store are linesurvey_run.c). */
 #include "linesurvey.h"
+#include "linesurvey_int.h"
 
 #include "base.h"
 #include "cfg.h"
@@ -118,7 +119,11 @@ static void parse_axes(cfg_doc *d, const cfg_node *root, ls_matrix *m, double *r
                    "missing required key: the engine's propeller load needs the pitch of the "
                    "survey's cases ([P] in inches)");
     }
-    refuse(d, ax, "axes", "throttles", "every case runs at full load at a held speed (linesim.h)");
+    refuse(d, ax, "axes", "throttles",
+           "a line survey runs at one load fraction (axes.load_fraction) at held speeds (linesim.h)");
+    /* one load fraction per survey: a pressure grid needs it, the parametric law takes it as its
+     * throttle (default 1 = full), a single full-load curve only 1 (engine2_cfg.h) */
+    cfg_double_opt(d, ax, "axes", "load_fraction", 0, 1, "", &m->spec.load);
     refuse(d, ax, "axes", "expand", "the speeds are the only axis");
     cfg_node *sp = cfg_get(d, ax, "speeds_rpm");
     *at = sp;
@@ -149,6 +154,27 @@ static void parse_axes(cfg_doc *d, const cfg_node *root, ls_matrix *m, double *r
     cfg_finish_map(d, ax, "axes");
 }
 
+int ls_pressure_files(const engine2_doc *e, const char **role, const char **path, const char **sha,
+                      int max)
+{
+    int n = 0;
+#define ADD(r, p, h)                                                                                \
+    do {                                                                                           \
+        if ((p) && n < max) role[n] = (r), path[n] = (p), sha[n] = (h), n++;                       \
+    } while (0)
+    if (e->plaw) {
+        /* the law's keys are in the engine file itself */
+    } else if (e->pgrid) {
+        for (int i = 0; i < e->ngs * e->ngl; i++) ADD("pressure_grid_curve", e->grid[i].path, e->grid[i].sha256);
+    } else {
+        ADD("pressure_curve", e->curve_path, e->curve_sha256);
+        ADD("peak_pressure", e->peak_path, e->peak_sha256);
+    }
+    if (e->motoring.n > 0) ADD("motoring_curve", e->motoring.path, e->motoring.sha256);
+#undef ADD
+    return n;
+}
+
 static void case_hash(const ls_matrix *m, double rpm, char out[65])
 {
     const engine2_doc *e = m->engine;
@@ -158,9 +184,20 @@ static void case_hash(const ls_matrix *m, double rpm, char out[65])
                           "result_format", LS_RESULT_FORMAT);
     /* the propeller's pitch (only when there is one: other cases' hashes unchanged) */
     if (isfinite(m->spec.pitch_in)) json_object_set_new(c, "pitch_in", json_real(m->spec.pitch_in));
+    if (isfinite(m->spec.load)) json_object_set_new(c, "load_fraction", json_real(m->spec.load));
     json_t *j = json_pack("{s:s, s:O, s:s, s:s, s:o}", "tool_version", TV_VERSION, "engine",
                           e->data, "curve_sha256", e->curve_sha256, "peak_sha256",
                           e->peak_sha256, "case", c);
+    /* a grid's curves and a motoring curve are inputs too (only when there are any: the single
+     * form's hashes unchanged) */
+    const char *role[LS_MAX_PFILES], *path[LS_MAX_PFILES], *sha[LS_MAX_PFILES];
+    int np = ls_pressure_files(e, role, path, sha, LS_MAX_PFILES);
+    json_t *extra = json_array();
+    for (int i = 0; i < np; i++)
+        if (strcmp(role[i], "pressure_curve") && strcmp(role[i], "peak_pressure"))
+            json_array_append_new(extra, json_string(sha[i]));
+    if (json_array_size(extra)) json_object_set(j, "pressure_files_sha256", extra);
+    json_decref(extra);
     /* the loads' files — a blade-element propeller's polars, a torque table's CSV — are inputs
      * like the pressure CSVs (each key only when there are any: other files' hashes unchanged) */
     json_t *pol = json_array(), *tab = json_array();
@@ -244,18 +281,18 @@ int ls_load(ls_matrix **out, const char *path, tv_err *err)
     parse_axes(d, root, m, rpm, &n, &at);
     if (m->engine) {
         mx_parse_limits_line(d, root, m->engine, &m->limits);
-        if (m->engine->plaw)
-            cfg_errorf(d, at, "axes.speeds_rpm",
-                       "the line survey takes an engine whose pressure is one measured curve scaled by "
-                       "speed (pressure.curve, peak_pressure) yet; %s has the parametric law: "
-                       "`tvcert simulate` and `harmonic` take it", m->engine->path);
-        for (int i = 0; i < n && !m->engine->plaw; i++) {
-            double p;
+        /* every case's pressure exists: the single curve's peak table, the grid at the load
+         * fraction, the parametric law at it (measured data are not extrapolated) */
+        for (int i = 0; i < n; i++) {
+            e2_case_pressure cp;
             tv_err pe = {0};
-            if (engine2_peak_at(m->engine, rpm[i], &p, &pe)) {
+            int bad = engine2_case_pressure(m->engine, rpm[i], m->spec.load, &cp, &pe);
+            if (!bad) engine2_case_pressure_clear(&cp);
+            if (bad) {
                 cfg_errorf(d, at, "axes.speeds_rpm",
-                           "every speed must lie in the engine's peak-pressure table (measured "
-                           "data are not extrapolated; got %g rev/min): %s", rpm[i], pe.msg);
+                           "every speed must have the engine's pressure at the survey's load (the "
+                           "peak-pressure table or the grid: measured data are not extrapolated; "
+                           "got %g rev/min): %s", rpm[i], pe.msg);
                 break;
             }
         }

@@ -7,17 +7,21 @@
  *   name?, description?, engine: ENGINE.yaml (engine/2, relative to the matrix file)
  *   model?: {kind: full | rigid (default full), rtol?}    linesim.h's models
  *   record_cycles?: N                                     whole cycles recorded (linerun.h)
- *   axes: {speeds_rpm: {from, to, step} | [n, ...]}       mean speeds of the reference node; every
- *                                                         one inside the engine's peak-pressure table
+ *   axes: {speeds_rpm: {from, to, step} | [n, ...],       mean speeds of the reference node; every
+ *          pitches_in?: [P], load_fraction?: L}           one with the engine's pressure at L (the
+ *                                                         peak table, the grid; the parametric law
+ *                                                         takes L as its throttle); one propeller
+ *                                                         pitch, required with a propeller load
  *   limits: matrix_limits.c with mx_parse_limits_line: the material, factors, reliability, safety
  *           factor, mean stress, rated_rpm, uncertainty?, and sections: [{name, element,
  *           diameter_mm?: {outer, inner?, source}, size, notch}] — each a shaft element of the
  *           engine file, its stress radius the section's own diameter or the element's geometry
- * What an engine/2 line cannot run is refused at its place, never ignored: pitches, throttles,
+ * What an engine/2 line cannot run is refused at its place, never ignored: several pitches, throttles,
  * expand, misfires, transients, explicit cases, sensitivity, measurements, document, the
  * flexible/harmonic model keys (modes, zeta_*, elements_per_segment, integrator, samples_per_rev).
- * The load of every case is the engine file's `load:` (linesim.h: set to balance the mean gas
- * torque at the case's speed, full load).
+ * Every case's speed is held by the engine file's balancing load (`load:` or a `loads:` entry with
+ * law balance; linesim.h: set to balance the mean gas torque less the other loads at the case's
+ * speed).
  *
  * Case id n<speed> (n1500, n1512.5); content hash = SHA-256 of the canonical JSON (base.h) of
  * {tool_version, engine: the engine file's data, curve_sha256, peak_sha256, case: {rpm, model,
@@ -39,7 +43,7 @@
  *   DIR/cases/<id>/result.json   {id, hash, rpm, status ok | failed | unreachable, reason,
  *                                 rpm_mean, converged, settle_cycles, steps, rhs, cpu_s, f1_hz,
  *                                 p_peak_mpa, load_coef, mean_gas_torque_nm, order_step, elements
- *                                 (and pitch_in with a propeller load)
+ *                                 (and pitch_in with a propeller load, load_fraction when given)
  *                                 [{name, kind, mean/vibratory/max/min_torque_nm, orders_nm (zero-
  *                                 to-peak per order step, step, 2 step, ...), stress_per_nm_mpa (null: no
  *                                 geometry), vibratory/mean_stress_mpa (null), stress ("no stress:
@@ -116,6 +120,7 @@ typedef struct ls_result {
     char reason[TV_ERR_MSG];
     double rpm_mean, cpu_s, f1_hz, p_peak_mpa, load_coef, q_gas_mean;
     double pitch_in;                /* the propeller's pitch, NaN without a propeller load */
+    double load_fraction;           /* the survey's load fraction, NaN when it gives none */
     int converged, settle_cycles;
     long steps, rhs;
     int nelem, nharm;               /* orders nu, 2 nu, ... nharm·nu (the engine's max_order) */

@@ -20,4 +20,12 @@ json_t *ls_input_entry(const char *role, const char *path, const char *sha, cons
 int ls_write_manifest(const store *s, const ls_matrix *m, ls_result *res, json_t *inputs,
                       const char *engine_copy, int complete, ls_run_stats *st, tv_err *err);
 
+/* The engine's pressure input files — the single form's curve and peak-pressure table, every
+ * curve of a pressure grid, the motoring curve; none for the parametric law — as (role, resolved
+ * path, SHA-256), at most max of them; returns how many.  The case hash and the store's input
+ * copies take the same list (a changed grid curve must change the hash). */
+#define LS_MAX_PFILES (E2_MAX_GRID * E2_MAX_GRID + 3)
+int ls_pressure_files(const engine2_doc *e, const char **role, const char **path, const char **sha,
+                      int max);
+
 #endif

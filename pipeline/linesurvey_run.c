@@ -105,6 +105,7 @@ static void line_case(const ls_matrix *m, const ls_case *c, ls_result *r)
     snprintf(r->hash, sizeof r->hash, "%s", c->hash);
     r->rpm = c->rpm;
     r->pitch_in = m->spec.pitch_in;
+    r->load_fraction = m->spec.load;
     linesim_spec sp = m->spec;
     sp.rpm = c->rpm;
     linesim_out o;
@@ -188,20 +189,19 @@ static int write_inputs(const store *s, const ls_matrix *m, json_t *inputs, char
     json_array_append_new(inputs, ls_input_entry("matrix", m->path, m->sha256, mrel));
     json_array_append_new(inputs, ls_input_entry("engine", m->engine_path, e->sha256, erel));
     snprintf(engine_copy, cap, "%s", erel);
-    const char *keys[] = {"curve", "peak_pressure"}, *paths[] = {e->curve_path, e->peak_path},
-               *shas[] = {e->curve_sha256, e->peak_sha256};
-    for (int i = 0; i < 2 && !rc; i++) {
+    const char *role[LS_MAX_PFILES], *paths[LS_MAX_PFILES], *shas[LS_MAX_PFILES];
+    int np = ls_pressure_files(e, role, paths, shas, LS_MAX_PFILES);
+    for (int i = 0; i < np && !rc; i++) {
         const char *t = csv_text(e, paths[i]);
         if (!t) {
-            rc = tv_err_set(err, TV_EIO, "%s: pressure.%s: the store copies the engine file's "
-                            "inputs beside it: give a relative name without '..' (got %s)",
-                            m->engine_path, keys[i], paths[i]);
+            rc = tv_err_set(err, TV_EIO, "%s: %s: the store copies the engine file's inputs beside "
+                            "it: give a relative name without '..' (got %s)",
+                            m->engine_path, role[i], paths[i]);
             break;
         }
         char *rel = g_build_filename("inputs", "engine", t, NULL);
         rc = copy_in(s, paths[i], rel, err);
-        json_array_append_new(inputs, ls_input_entry(i ? "peak_pressure" : "pressure_curve", paths[i],
-                                                  shas[i], rel));
+        json_array_append_new(inputs, ls_input_entry(role[i], paths[i], shas[i], rel));
         g_free(rel);
     }
     /* the loads' files (a blade-element propeller's polars, a torque table's CSV): the store's

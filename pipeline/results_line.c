@@ -39,6 +39,8 @@ json_t *ls_result_json(const engine2_doc *e, const ls_result *r)
         json_object_set_new(j, "p_peak_mpa", json_real(r->p_peak_mpa));
         json_object_set_new(j, "load_coef", json_real(r->load_coef));
         if (isfinite(r->pitch_in)) json_object_set_new(j, "pitch_in", json_real(r->pitch_in));
+        if (isfinite(r->load_fraction))
+            json_object_set_new(j, "load_fraction", json_real(r->load_fraction));
         json_object_set_new(j, "mean_gas_torque_nm", json_real(r->q_gas_mean));
         json_object_set_new(j, "order_step", json_real(r->nu));
         json_t *a = json_array();
@@ -105,7 +107,8 @@ static int result_from_json(const json_t *j, const engine2_doc *e, ls_result *r,
     r->f1_hz = num(j, "f1_hz");
     r->p_peak_mpa = num(j, "p_peak_mpa");
     r->load_coef = num(j, "load_coef");
-    r->pitch_in = json_is_number(json_object_get(j, "pitch_in")) ? num(j, "pitch_in") : NAN;
+    r->pitch_in = num(j, "pitch_in");
+    r->load_fraction = num(j, "load_fraction");
     r->q_gas_mean = num(j, "mean_gas_torque_nm");
     const json_t *a = json_object_get(j, "elements");
     if (!json_is_array(a) || (int)json_array_size(a) != e->nelem)

@@ -537,6 +537,33 @@ static void test_propeller_pitch(void **state)
         g_free(rp), g_free(st), free(out), free(er), free(mp);
     }
     assert_string_not_equal(hash[0], hash[1]);
+    /* the parametric pressure law at a load fraction (its throttle): the same survey runs, the
+     * load fraction recorded; no pressure file is copied (the law is in the engine file) */
+    char *pe = tvt_read_file("cases/engines/boxer4-gearbox-parametric.yaml");
+    GString *e2 = g_string_new(pe);
+    g_string_append(e2, "  - {name: dynamometer, node: alternator, law: balance}\n");
+    free(tvt_write_file(sub, "ep.yaml", e2->str));
+    g_string_free(e2, TRUE), free(pe);
+    GString *m = g_string_new(mt);
+    g_string_replace(m, "engine: ../engines/inline6-diesel.yaml", "engine: ep.yaml", 1);
+    g_string_replace(m, "speeds_rpm: {from: 1000, to: 2550, step: 25}",
+                     "speeds_rpm: [4500]\n  pitches_in: [66]\n  load_fraction: 1", 1);
+    g_string_replace(m, "element: cylinder 4 - cylinder 5", "element: throw 2 - throw 3", 1);
+    g_string_replace(m, "element: cylinder 6 - flywheel", "element: throw 4 - drive gear", 1);
+    g_string_replace(m, "element: gear train - cylinder 1", "element: alternator - throw 1", 1);
+    char *mp = tvt_write_file(sub, "mlaw.yaml", m->str), *st = g_build_filename(sub, "stlaw", NULL);
+    g_string_free(m, TRUE);
+    char *out = NULL, *er = NULL;
+    int rc = tvt_run_tvcert(&out, &er, "run", mp, "--out", st, "-q", NULL);
+    if (rc > 1) print_error("%s%s", out, er);
+    assert_true(rc == 0 || rc == 1);
+    char *rp = g_build_filename(st, "cases", "n4500", "result.json", NULL);
+    json_t *j = json_load_file(rp, 0, NULL);
+    assert_non_null(j);
+    assert_string_equal(json_string_value(json_object_get(j, "status")), "ok");
+    assert_close(json_number_value(json_object_get(j, "load_fraction")), 1, 0, 0);
+    json_decref(j);
+    g_free(rp), g_free(st), free(out), free(er), free(mp);
     free(mt), g_free(sub);
 }
 
@@ -554,7 +581,7 @@ static void test_refuses(void **state)
             "transients: not for an engine/2 line survey");
     refused("flex.yaml", "speeds_rpm: [1500]", "kind: full", "kind: flexible", "model.kind: must be full or rigid");
     refused("slow.yaml", "speeds_rpm: [900, 1500]", NULL, NULL,
-            "axes.speeds_rpm: every speed must lie in the engine's peak-pressure table");
+            "axes.speeds_rpm: every speed must have the engine's pressure at the survey's load");
     refused("nodiam.yaml", "speeds_rpm: [1500]",
             "      element: gear train - cylinder 1\n      diameter_mm:\n        outer: 60\n        inner: 0\n"
             "        source: \"[assumption: no drawing] front nose 60 mm under the timing gear, solid\"\n",
