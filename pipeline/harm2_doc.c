@@ -366,8 +366,10 @@ void harm2_doc_damping_source(const harm2_doc *h, const char *list, const char *
         if (!cfg_is_map(v) || !names(d, v, one, many, name)) continue;
         char kp[128], one_src[160];
         snprintf(kp, sizeof kp, "damping.%s[%d].%s", list, i, key);
-        snprintf(one_src, sizeof one_src, "%s%s (damping.%s[%d])", buf[0] ? ", " : "",
-                 harm2_doc_source(h, kp), list, i);
+        /* in the reader's words: the entry's kind and its number (1-based), not the key path */
+        snprintf(one_src, sizeof one_src, "%s%s (%s entry %d)", buf[0] ? ", " : "",
+                 harm2_doc_source(h, kp),
+                 !strcmp(list, "absolute") ? "damper to ground" : "relative damping", i + 1);
         g_strlcat(buf, one_src, cap);
     }
 }

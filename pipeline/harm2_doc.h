@@ -66,8 +66,9 @@ char *harm2_doc_engine_of(const char *json_path);
  * list gives its tag to its keys, so the nearest tagged parent counts), "not tagged" when none. */
 const char *harm2_doc_source(const harm2_doc *h, const char *path);
 /* The sources of the damping entries of damping.<list> (absolute or relative) that name `name`
- * under key one or many ("node"/"nodes", "element"/"elements"), each as "TAG (damping.LIST[i])"
- * joined by ", " into buf; "" when none names it.  key: the value's key in the entry. */
+ * under key one or many ("node"/"nodes", "element"/"elements"), each as "TAG (damper to ground entry
+ * N)" (absolute) or "TAG (relative damping entry N)", N = i + 1 of damping.LIST[i], joined by ", "
+ * into buf; "" when none names it.  key: the value's key in the entry. */
 void harm2_doc_damping_source(const harm2_doc *h, const char *list, const char *one,
                               const char *many, const char *key, const char *name, char *buf,
                               size_t cap);

@@ -43,6 +43,7 @@ int doc_new(doc **out, const doc_meta *meta, tv_err *err)
     d->title = dup0(meta->title ? meta->title : "Untitled");
     d->report = dup0(meta->report_number);
     d->engine = dup0(meta->engine);
+    d->engine_label = dup0(meta->engine_label);
     d->revision = dup0(meta->revision);
     d->applicant = dup0(meta->applicant);
     d->status = dup0(meta->status);
@@ -50,6 +51,7 @@ int doc_new(doc **out, const doc_meta *meta, tv_err *err)
     d->draft = meta->draft;
     d->pc = text_context_new();
     if (!d->title || (meta->report_number && !d->report) || (meta->engine && !d->engine) ||
+        (meta->engine_label && !d->engine_label) ||
         (meta->revision && !d->revision) || (meta->applicant && !d->applicant) ||
         (meta->status && !d->status) || !d->pc) {
         doc_free(d);
@@ -124,6 +126,7 @@ void doc_free(doc *d)
     free(d->status);
     free(d->report);
     free(d->engine);
+    free(d->engine_label);
     free(d->revision);
     free(d);
 }

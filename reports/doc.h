@@ -40,6 +40,7 @@ typedef struct doc_meta {
     const char *title;         /* document title: PDF Title, footer, title page */
     const char *report_number; /* e.g. "TVC-450-017"; NULL = none */
     const char *engine;        /* e.g. "Saito FA-450R3"; NULL = none */
+    const char *engine_label;  /* its title-page key; NULL = "Engine and propeller" */
     const char *revision;      /* engine/report revision, e.g. "rev A"; NULL = none */
     time_t created;            /* the date of issue (the document control's, SOURCE_DATE_EPOCH
                                   or today): PDF CreationDate and ModDate, title page (UTC) */

@@ -80,6 +80,7 @@ typedef struct page {
 
 struct doc {
     char *title, *report, *engine, *revision, *applicant, *status;
+    char *engine_label; /* the title page's key of engine (NULL: "Engine and propeller") */
     time_t created;
     int draft;
     PangoContext *pc;

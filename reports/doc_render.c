@@ -62,7 +62,8 @@ static void draw_title_page(const doc *d, cairo_t *cr, const block *b)
     /* document facts, as a small key–value block with rules above and below */
     char date[32];
     date_string(d->created, date, sizeof date, "%Y-%m-%d");
-    const char *keys[7] = {"Report number", "Applicant", "Engine and propeller", "Revision",
+    const char *keys[7] = {"Report number", "Applicant",
+                           d->engine_label ? d->engine_label : "Engine and propeller", "Revision",
                            "Date of issue", "Status",    "Prepared with"};
     const char *vals[7] = {d->report, d->applicant, d->engine, d->revision, date, d->status,
                            "tvcert"};

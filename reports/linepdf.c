@@ -17,23 +17,31 @@ typedef struct lp {
     rpt R;
     const ls_store *s;
     const engine2_doc *e;
+    char number[160]; /* the report number: TVS-<matrix name>-<revision>-<matrix SHA-256, 8> */
 } lp;
 
 /* rounded the safe way: a stress or torque up, a margin down */
-static const char *up1(char *b, size_t cap, double v)
-{
-    return rpt_num(b, cap, "%.1f", ceil(10 * v - 1e-9) / 10);
-}
 static const char *up0(char *b, size_t cap, double v) { return rpt_num(b, cap, "%.0f", ceil(v - 1e-9)); }
-/* an allowable, rounded down to 0.01 MPa */
-static const char *adown2(char *b, size_t cap, double v)
-{
-    return rpt_num(b, cap, "%.2f", floor(100 * v + 1e-9) / 100);
-}
 static const char *mdown(char *b, size_t cap, double v)
 {
-    return rpt_num(b, cap, "%.3f", floor(1000 * v + 1e-9) / 1000);
+    return rpt_num(b, cap, "%+.3f", floor(1000 * v + 1e-9) / 1000);
 }
+/* The rounding rule of the whole document (stated in the scope): each shown number is rounded the
+ * safe way — a stress up to 0.01 MPa, a torque up to 1 N·m, an allowable down to 0.01 MPa, K_f up
+ * to 0.0001 — and a margin beside its allowable and stress is computed from the numbers as shown
+ * (allowable shown / stress shown − 1, rounded down to 0.001): it reproduces from the table and is
+ * never above the computed margin.  A speed is a location, rounded to the nearest 0.1 rev/min. */
+static double up2v(double v) { return ceil(100 * v - 1e-9) / 100; }
+static double adown2v(double v) { return floor(100 * v + 1e-9) / 100; }
+static double kfupv(double v) { return ceil(1e4 * v - 1e-9) / 1e4; }
+static const char *up2(char *b, size_t cap, double v) { return rpt_num(b, cap, "%.2f", up2v(v)); }
+/* the margin as shown beside an allowable and a stress (see above) */
+static double shown_margin(double allowable, double stress)
+{
+    return adown2v(allowable) / up2v(stress) - 1;
+}
+/* an allowable, rounded down to 0.01 MPa */
+static const char *adown2(char *b, size_t cap, double v) { return rpt_num(b, cap, "%.2f", adown2v(v)); }
 
 /* the case of the lowest margin of section k among those that ran (-1: none) and whether any
  * case did not run */
@@ -66,16 +74,184 @@ static void identification(lp *P, const linepdf_opts *op)
              s->engine_sha256, s->engine_copy);
     snprintf(sp, sizeof sp, "%g – %g rev/min in steps of %g: %d cases", s->from, s->to, s->step,
              s->ncase);
-    snprintf(md, sizeof md, "%s lumped line, relative tolerance %g, %d recorded cycles per case",
-             s->model, s->rtol, s->record_cycles);
-    const char *k[] = {"Engine", "Revision", "Matrix file", "Engine file", "Result store",
-                       "Speeds", "Model", "tvcert", "Date of issue", "Status"};
-    const char *v[] = {e->name, e->revision, mx, en, s->dir, sp, md,
+    char rt[48];
+    snprintf(md, sizeof md, "%s lumped line, integrator relative tolerance %s, %d recorded cycles "
+             "per case", s->model, RPT_SCI(rt, 2, s->rtol), s->record_cycles);
+    const char *k[] = {"Report number", "Engine", "Revision", "Matrix file", "Engine file",
+                       "Result store", "Speeds", "Model", "tvcert", "Date of issue", "Status"};
+    const char *v[] = {P->number, e->name, e->revision, mx, en, s->dir, sp, md,
                        s->tool_version[0] ? s->tool_version : TV_VERSION, dline,
                        s->complete ? "DRAFT — a survey analysis, not a signed document"
                                    : "DRAFT — INCOMPLETE: the run did not finish every case"};
     rpt_heading(&P->R, 1, "Identification");
-    rpt_keyvalue(&P->R, k, v, 10);
+    rpt_keyvalue(&P->R, k, v, 11);
+}
+
+/* ---- the result ---- */
+
+/* the order (a multiple of the case's base order) whose zero-to-peak torque is the largest in
+ * element el of case r; NaN when the case holds no order data */
+static double dominant_order(const ls_result *r, int el)
+{
+    int best = -1;
+    for (int m = 0; m < r->nharm && m < LS_MAX_ORD; m++)
+        if (best < 0 || r->elem[el].amp[m] > r->elem[el].amp[best]) best = m;
+    return best < 0 || !(r->elem[el].amp[best] > 0) ? NAN : (best + 1) * r->nu;
+}
+
+/* the restricted range (widened) that holds rpm, any section; -1: none */
+static int band_at(const ls_store *s, double rpm)
+{
+    for (int b = 0; b < s->nband; b++) {
+        const crit_band *x = &s->bands[b];
+        if ((x->lo_open || rpm >= x->rpm_lo_w - 1e-9) && (x->hi_open || rpm <= x->rpm_hi_w + 1e-9))
+            return b;
+    }
+    return -1;
+}
+
+static int case_at(const ls_store *s, double rpm)
+{
+    for (int i = 0; i < s->ncase; i++)
+        if (fabs(s->cases[i].rpm - rpm) < 1e-6) return i;
+    return -1;
+}
+
+#define LP_THIN 0.05
+
+static void result(lp *P)
+{
+    const ls_store *s = P->s;
+    const crit_limits *l = &s->limits;
+    rpt_heading(&P->R, 1, "Result");
+    /* the governing point: the lowest margin of any section in any case that ran */
+    int gk = -1, gi = -1, nfail = 0, nrun = 0;
+    for (int i = 0; i < s->ncase; i++) {
+        const ls_result *r = &s->cases[i];
+        if (r->status != LS_OK || !isfinite(r->verdict.margin)) continue;
+        nrun++;
+        nfail += r->verdict.v == CRIT_V_FAIL;
+        if (gi < 0 || r->verdict.margin < s->cases[gi].verdict.margin) gi = i, gk = r->governing;
+    }
+    /* the rated points */
+    struct { const char *name; double rpm; } rt[3] = {{"Idle", l->idle_rpm},
+                                                     {"Maximum continuous (MCS)", l->max_continuous_rpm},
+                                                     {"Take-off", l->takeoff_rpm}};
+    int rated_bad = 0, rated_unknown = 0;
+    const char *h[] = {"Rating", "Speed (rev/min)", "Lowest margin there", "Governing section",
+                       "Restricted range", "Substantiated"};
+    static const double W[] = {30, 17, 18, 46, 40, 29};
+    tbl *t = rpt_table_w(&P->R, 6,
+                         "The rated speeds of the limits (their source in the limits table): "
+                         "the lowest margin of any section in the case at that speed, and "
+                         "whether the speed lies in a restricted range (widened ends). "
+                         "Substantiated: a case ran at that speed, every section's margin is "
+                         "≥ 0 and no restricted range holds it",
+                         h, "lrrlll", W);
+    char rated_txt[600] = "";
+    for (int j = 0; j < 3 && t; j++) {
+        if (!(rt[j].rpm > 0)) continue;
+        int c = case_at(s, rt[j].rpm), b = band_at(s, rt[j].rpm);
+        const ls_result *r = c >= 0 ? &s->cases[c] : NULL;
+        int ran = r && r->status == LS_OK && isfinite(r->verdict.margin);
+        char sp[32], mg[32], rg[96], sub[96];
+        RPT_F(sp, "%.0f", rt[j].rpm);
+        if (ran) mdown(mg, sizeof mg, r->verdict.margin);
+        else snprintf(mg, sizeof mg, "not computed");
+        if (b >= 0) {
+            char r1[64];
+            RPT_RANGE(r1, s->bands[b].rpm_lo_w, s->bands[b].lo_open, s->bands[b].rpm_hi_w,
+                      s->bands[b].hi_open);
+            snprintf(rg, sizeof rg, "%s (%s)", r1, l->sec[(int)s->bands[b].pitch_in].name);
+        } else snprintf(rg, sizeof rg, "none");
+        int ok = ran && r->verdict.margin >= 0 && b < 0;
+        if (ok) snprintf(sub, sizeof sub, "yes");
+        else if (!ran && b < 0) snprintf(sub, sizeof sub, "not shown (no case at this speed)"), rated_unknown++;
+        else snprintf(sub, sizeof sub, "NO"), rated_bad++;
+        const char *cells[] = {rt[j].name, sp, mg,
+                               ran && r->governing >= 0 ? l->sec[r->governing].name : "—", rg, sub};
+        rpt_row(&P->R, t, cells);
+        if (!ok && ran) {
+            char one[200];
+            snprintf(one, sizeof one, "%s%s at %s rev/min (margin %s%s)", rated_txt[0] ? "; " : "",
+                     rt[j].name, sp, mg, b >= 0 ? ", inside a restricted range" : "");
+            g_strlcat(rated_txt, one, sizeof rated_txt);
+        }
+    }
+    rpt_table_done(&P->R, t);
+    /* the finding in one sentence */
+    char gm[32] = "—", ga[32] = "—";
+    if (gi >= 0 && gk >= 0) /* as the verdict table shows it (the rounding rule) */
+        mdown(gm, sizeof gm, fmin(s->cases[gi].verdict.margin,
+                                  shown_margin(s->cases[gi].a[gk].allowable_mpa, s->cases[gi].sec_nom_vib[gk]))),
+            RPT_F(ga, "%.1f", s->cases[gi].rpm);
+    if (!s->complete || nrun < s->ncase)
+        rpt_para(&P->R, "<b>Finding.</b> Not shown: %d of %d cases did not run (Every case, below); "
+                        "no finding covers the speeds they stand for.",
+                 s->ncase - nrun, s->ncase);
+    else if (nfail == 0 && rated_bad == 0 && rated_unknown == 0)
+        rpt_para(&P->R, "<b>Finding.</b> At every computed speed %.0f – %.0f rev/min every critical "
+                        "section's vibratory shear is within its allowable (lowest margin %s at "
+                        "%s rev/min), and the rated speeds are substantiated — within what this "
+                        "survey covers (What is not shown, the last section).",
+                 s->cases[0].rpm, s->cases[s->ncase - 1].rpm, gm, ga);
+    else
+        rpt_para(&P->R, "<b>Finding.</b> The survey does not show compliance: %d of %d cases "
+                        "fail (lowest margin %s at %s rev/min)%s%s%s.",
+                 nfail, s->ncase, gm, ga, rated_txt[0] ? "; not substantiated: " : "", rated_txt,
+                 rated_unknown ? "; a rated speed has no case" : "");
+    if (gi >= 0 && gk >= 0) {
+        const ls_result *r = &s->cases[gi];
+        double od = dominant_order(r, l->sec[gk].segment);
+        char cause[200] = "";
+        for (int b = 0; b < s->nband; b++) {
+            const crit_band *x = &s->bands[b];
+            if ((int)x->pitch_in == gk && x->kind == CRIT_BAND_RESONANCE &&
+                r->rpm >= x->rpm_lo_w - 1e-9 && r->rpm <= x->rpm_hi_w + 1e-9) {
+                snprintf(cause, sizeof cause, ": the resonance of order %g with mode %d (critical "
+                         "speed %.1f rev/min)", x->order, x->mode, x->crit_rpm);
+                break;
+            }
+        }
+        char al[32], st[32], os[32];
+        if (isfinite(od)) RPT_F(os, "%g", od);
+        else snprintf(os, sizeof os, "not known (no order data)");
+        rpt_para(&P->R,
+                 "<b>Governs.</b> %s (element %s; allowable %s MPa) at %.1f rev/min, vibratory "
+                 "shear %s MPa, margin %s; the order dominating its torque there is %s%s.",
+                 l->sec[gk].name, P->e->elem[l->sec[gk].segment].name,
+                 adown2(al, sizeof al, r->a[gk].allowable_mpa), r->rpm,
+                 up2(st, sizeof st, r->sec_nom_vib[gk]), gm,
+                 os, cause);
+    }
+    /* thin margins: passing cases whose margin is below LP_THIN */
+    int idx[LS_MAX_CASES], nt = 0;
+    for (int i = 0; i < s->ncase && nt < LS_MAX_CASES; i++) {
+        const ls_result *r = &s->cases[i];
+        if (r->status == LS_OK && r->verdict.margin >= 0 && r->verdict.margin < LP_THIN) idx[nt++] = i;
+    }
+    for (int a = 1; a < nt; a++) /* by margin, the thinnest first (insertion: few) */
+        for (int b = a; b > 0 && s->cases[idx[b]].verdict.margin < s->cases[idx[b - 1]].verdict.margin; b--) {
+            int x = idx[b];
+            idx[b] = idx[b - 1], idx[b - 1] = x;
+        }
+    if (nt == 0) {
+        rpt_para(&P->R, "<b>Thin margins.</b> None: no passing case has a margin below %.2f.", LP_THIN);
+    } else {
+        GString *g = g_string_new(NULL);
+        for (int a = 0; a < nt; a++) {
+            const ls_result *r = &s->cases[idx[a]];
+            char mg[32];
+            g_string_append_printf(g, "%s%.1f rev/min %s (%s)", a ? "; " : "", r->rpm,
+                                   mdown(mg, sizeof mg, r->verdict.margin),
+                                   r->governing >= 0 ? l->sec[r->governing].name : "—");
+        }
+        rpt_para(&P->R, "<b>Thin margins (warning).</b> %d passing case%s with a margin below %.2f, "
+                        "which a small change of an allowable, a damping or a speed can turn: %s. "
+                        "A restricted range's ends next to them rest on these margins.",
+                 nt, nt == 1 ? "" : "s", LP_THIN, g->str);
+        g_string_free(g, TRUE);
+    }
 }
 
 static void scope(lp *P)
@@ -86,17 +262,17 @@ static void scope(lp *P)
     rpt_heading(&P->R, 1, "Scope and method");
     rpt_para(&P->R,
              "<b>What this is.</b> A time-domain torsional-vibration survey of a <i>lumped shaft "
-             "line</i> (the engine/2 file: %d nodes, %d elements, %d crank throws), not of a "
-             "finite-element crankshaft. Each case is one steady operating point: <tt>tvcert "
-             "simulate %s --rpm N</tt> at a mean speed N of the reference node, integrated from "
-             "the rigid periodic orbit to steady state, then %d whole %s cycles recorded.",
-             e->nnode, e->nelem, e->nthrow, s->engine_path, s->record_cycles,
-             e->four_stroke ? "720°" : "360°");
+             "line</i> (the engine file: %d nodes, %d elements, %d crank throws), not of a "
+             "finite-element crankshaft. Each case is one steady operating point at a mean speed "
+             "N of the reference node, integrated in time from the rigid periodic motion to "
+             "steady state, then %d whole %s cycles recorded.",
+             e->nnode, e->nelem, e->nthrow, s->record_cycles, e->four_stroke ? "720°" : "360°");
     rpt_para(&P->R,
              "<b>Excitation and load.</b> Full load at every speed: the measured pressure curve "
              "scaled so that its peak equals the peak-pressure table at N; each throw's inertia "
-             "varies with its crank angle (the reciprocating parts, I(θ) and ½I′θ̇²). The load is "
-             "the engine file's <tt>load:</tt> law (%s at %s) with its coefficient set per case "
+             "varies with its crank angle (the reciprocating parts, I(θ) and ½I′θ̇²); the pressure "
+             "data and the cranktrain are in the Excitation section. The load is the engine "
+             "file's load law (%s at %s) with its coefficient set per case "
              "so that the mean load balances the mean gas torque at N, as a dynamometer holds a "
              "speed. Damping as the engine file gives it; a loss factor η enters as a viscous "
              "c = η·k/ω₁ at the fundamental (structural damping has no exact time-domain form: "
@@ -122,6 +298,14 @@ static void scope(lp *P)
              "τ<sub>e</sub>′·k<sub>a</sub>·k<sub>b</sub>·k<sub>e</sub>/(K<sub>f</sub>·SF): the "
              "same margin as the notch shear against τ<sub>e</sub>′·k<sub>a</sub>·k<sub>b</sub>·"
              "k<sub>e</sub>/SF. Margin = allowable / vibratory − 1.");
+    rpt_para(&P->R,
+             "<b>Rounding.</b> Every number is rounded the safe way: a stress up to 0.01 MPa, a "
+             "torque up to 1 N·m, an allowable down to 0.01 MPa, K<sub>f</sub> up to 0.0001, a "
+             "margin down to 0.001. A margin shown beside its allowable and stress is the "
+             "allowable shown over the stress shown, less 1, rounded down: it reproduces from "
+             "the table and is never above the computed one; a notch stress is the K<sub>f</sub> "
+             "shown times the nominal shown. A speed is a location, to the nearest 0.1 rev/min "
+             "(a case's speed is its nominal one; its computed mean is in the last table).");
 }
 
 /* ---- stress against speed ---- */
@@ -186,7 +370,7 @@ static void stress_figure(lp *P, int k)
              "is a resonance (Table 5). The notch shear is K<sub>f</sub> times the value drawn",
              x->name, P->e->elem[x->segment].name, 2 * x->radius_mm,
              x->inner_mm > 0 ? ", hollow" : ", solid", adown2(al, sizeof al, x->allowable_mpa),
-             RPT_F(kf, "%.4f", x->kf_notch));
+             RPT_F(kf, "%.4f", kfupv(x->kf_notch)));
     rpt_figure(&P->R, p, 62, cap);
 }
 
@@ -202,8 +386,9 @@ static void verdicts(lp *P)
     tbl *t = rpt_table_w(&P->R, 7,
                          "Each critical section over the whole sweep: the allowable at zero mean "
                          "stress, the largest nominal vibratory shear with the notch value "
-                         "(× K<sub>f</sub>) and its speed, the lowest margin (rounded down) and "
-                         "how many cases fail it. FAIL when any case fails; NOT SHOWN when a "
+                         "(× K<sub>f</sub>) and its speed, the lowest margin and how many cases "
+                         "fail it (rounded as the scope states: the margin is the allowable "
+                         "shown over the shear shown, less 1, rounded down). FAIL when any case fails; NOT SHOWN when a "
                          "case did not run",
                          h, "lrrrrrl", W);
     for (int k = 0; k < l->nsec && t; k++) {
@@ -213,10 +398,13 @@ static void verdicts(lp *P)
         snprintf(nm, sizeof nm, "%s (%s)", l->sec[k].name, P->e->elem[l->sec[k].segment].name);
         adown2(al, sizeof al, l->sec[k].allowable_mpa);
         if (w >= 0) {
-            snprintf(st, sizeof st, "%s / %s", up1(a, sizeof a, s->cases[w].sec_nom_vib[k]),
-                     up1(b, sizeof b, s->cases[w].sec_notch_vib[k]));
+            /* the notch value from the shown nominal and the shown K_f (both rounded up) */
+            double nom = up2v(s->cases[w].sec_nom_vib[k]);
+            snprintf(st, sizeof st, "%s / %s", up2(a, sizeof a, nom),
+                     up2(b, sizeof b, fmax(kfupv(l->sec[k].kf_notch) * nom, s->cases[w].sec_notch_vib[k])));
             RPT_F(at, "%.1f", s->cases[w].rpm);
-            mdown(mg, sizeof mg, s->cases[w].a[k].margin);
+            mdown(mg, sizeof mg, fmin(s->cases[w].a[k].margin,
+                                      shown_margin(s->cases[w].a[k].allowable_mpa, s->cases[w].sec_nom_vib[k])));
         } else {
             snprintf(st, sizeof st, "—"), snprintf(at, sizeof at, "—"), snprintf(mg, sizeof mg, "—");
         }
@@ -226,10 +414,12 @@ static void verdicts(lp *P)
         rpt_row(&P->R, t, cells);
     }
     rpt_table_done(&P->R, t);
-    rpt_para(&P->R,
-             "The largest shear is that of the lowest margin: with no mean-stress correction "
-             "(limits below) the allowable is the same at every speed; with the Goodman line the "
-             "lowest margin is the governing point and its stress is shown.");
+    if (l->mean_stress == CRIT_MEAN_GOODMAN)
+        rpt_para(&P->R, "With the Goodman line the allowable depends on the mean stress: the "
+                        "lowest margin is the governing point and its stress is shown.");
+    else
+        rpt_para(&P->R, "No mean-stress correction (limits below): the allowable is the same at "
+                        "every speed, so the largest shear is that of the lowest margin.");
 }
 
 static void bands(lp *P)
@@ -315,9 +505,15 @@ static void element_torques(lp *P)
         }
         if (isfinite(e->stress_per_nm[i]) && w >= 0)
             snprintf(st, sizeof st, "%s MPa vibratory (nominal)",
-                     up1(a, sizeof a, s->cases[w].elem[i].vib * e->stress_per_nm[i] * 1e-6));
-        else
-            snprintf(st, sizeof st, "%s", LS_NO_STRESS);
+                     up2(a, sizeof a, s->cases[w].elem[i].vib * e->stress_per_nm[i] * 1e-6));
+        else {
+            /* stiffness only, but a critical section may state its own diameter on it */
+            int ks = -1;
+            for (int k = 0; k < s->limits.nsec && ks < 0; k++)
+                if (s->limits.sec[k].segment == i) ks = k;
+            if (ks >= 0) snprintf(st, sizeof st, "stress: see %s", s->limits.sec[ks].name);
+            else snprintf(st, sizeof st, "%s", LS_NO_STRESS);
+        }
         const char *cells[] = {e->elem[i].name, v, at, mean, st};
         rpt_row(&P->R, t, cells);
     }
@@ -364,7 +560,7 @@ static void limits(lp *P)
         RPT_F(kb, "%.4f", x->k_size);
         RPT_F(kt, "%g", x->kt);
         RPT_F(q, "%g", x->q);
-        RPT_F(kf, "%.4f", x->kf_notch);
+        RPT_F(kf, "%.4f", kfupv(x->kf_notch));
         char a3[32];
         snprintf(al, sizeof al, "%s MPa", rpt_num(a3, sizeof a3, "%.3f", floor(1000 * x->allowable_mpa + 1e-9) / 1000));
         const char *src_d = x->radius_given ? x->radius_source : "the element's geometry (engine file)";
@@ -437,9 +633,12 @@ int linepdf_write(const ls_store *s, const linepdf_opts *op, tv_err *err)
     if (s->ncase < 1 || s->limits.nsec < 1)
         return tv_err_set(err, TV_EINPUT, "%s: no cases or no critical sections to show", s->dir);
     char title[300], rev[96], sub1[300], sub2[200];
-    snprintf(title, sizeof title, "Torsional vibration survey (time domain): %s", P.e->name);
+    snprintf(title, sizeof title, "Torsional vibration survey (time domain)");
     snprintf(rev, sizeof rev, "rev %s", P.e->revision);
-    doc_meta meta = {.title = title, .report_number = s->matrix_name, .engine = P.e->name,
+    snprintf(P.number, sizeof P.number, "TVS-%s-%s-%.8s", s->matrix_name, P.e->revision,
+             s->matrix_sha256);
+    doc_meta meta = {.title = title, .report_number = P.number, .engine = P.e->name,
+                     .engine_label = P.e->has_propeller ? NULL : "Engine",
                      .revision = rev, .created = op->created,
                      .status = "DRAFT: analysis, not a signed document", .draft = 1};
     rpt_init(&P.R, NULL, err);
@@ -447,13 +646,15 @@ int linepdf_write(const ls_store *s, const linepdf_opts *op, tv_err *err)
     int rc = doc_new(&d, &meta, err);
     if (rc) goto cleanup;
     P.R.d = d;
-    snprintf(sub1, sizeof sub1, "Lumped shaft line (engine/2), %d speeds %g – %g rev/min, %d "
-                                "critical sections", s->ncase, s->from, s->to, s->limits.nsec);
+    snprintf(sub1, sizeof sub1, "Lumped shaft line, %d speeds %g – %g rev/min, %d critical "
+                                "sections", s->ncase, s->from, s->to, s->limits.nsec);
     snprintf(sub2, sizeof sub2, "14 CFR 33.43 / CS-E 340 survey analysis — tvcert %s", TV_VERSION);
-    const char *subs[] = {sub1, sub2};
-    if ((rc = doc_title_page(d, title, subs, 2, err))) goto cleanup;
+    const char *subs[] = {P.e->name, sub1, sub2};
+    if ((rc = doc_title_page(d, title, subs, 3, err))) goto cleanup;
+    result(&P);
     identification(&P, op);
     scope(&P);
+    harm2pdf_excitation(&P.R, s->line);
     harm2pdf_system(&P.R, s->line);
     rpt_heading(&P.R, 1, "Vibratory stress at the critical sections");
     for (int k = 0; k < s->limits.nsec; k++) stress_figure(&P, k);
