@@ -355,6 +355,22 @@ static void stress_figure(lp *P, int k)
         snprintf(lab, sizeof lab, "order %g × mode %d", bd->order, bd->mode);
         rc = plot_vline(p, bd->crit_rpm, lab, &sc, err);
     }
+    /* the section's restricted ranges shaded, the rated speeds marked (one line per speed) */
+    for (int b = 0; b < s->nband && !rc; b++) {
+        const crit_band *bd = &s->bands[b];
+        if ((int)bd->pitch_in != k) continue;
+        rc = plot_vspan(p, bd->rpm_lo_w, bd->rpm_hi_w, b == 0 ? "restricted" : NULL, PLOT_VERMILION, err);
+    }
+    const crit_limits *l = &s->limits;
+    double rr[3] = {l->idle_rpm, l->max_continuous_rpm, l->takeoff_rpm};
+    static const char *const RN[3] = {"idle", "MCS", "take-off"};
+    plot_style sr = {.color = PLOT_BLACK, .width = 0.7, .dash = PLOT_DASHED};
+    for (int j = 0; j < 3 && !rc; j++) {
+        if (!(rr[j] > 0) || (j > 0 && rr[j] == rr[j - 1])) continue;
+        char lab[64];
+        snprintf(lab, sizeof lab, "%s%s %.0f", RN[j], j < 2 && rr[j + 1] == rr[j] ? ", take-off" : "", rr[j]);
+        rc = plot_vline(p, rr[j], lab, &sr, err);
+    }
     g_free(rx), g_free(ty), g_free(ay), g_free(fx), g_free(fy);
     if (rc) {
         P->R.rc = rc;
@@ -366,8 +382,9 @@ static void stress_figure(lp *P, int k)
              "%s (element %s, D %g mm%s): the nominal vibratory shear T·(D/2)/J against mean "
              "speed, every case that ran (circles); dashed the allowable %s MPa "
              "(K<sub>f</sub> = %s, at zero mean); crosses the cases above it; dotted the 14 CFR "
-             "33.43 survey range; dash-dotted the critical speed of each restricted range that "
-             "is a resonance (Table 5). The notch shear is K<sub>f</sub> times the value drawn",
+             "33.43 survey range; shaded the section's restricted ranges (widened ends), dashed "
+             "black the rated speeds; dash-dotted the critical speed of each restricted range that "
+             "is a resonance (Restricted speed ranges). The notch shear is K<sub>f</sub> times the value drawn",
              x->name, P->e->elem[x->segment].name, 2 * x->radius_mm,
              x->inner_mm > 0 ? ", hollow" : ", solid", adown2(al, sizeof al, x->allowable_mpa),
              RPT_F(kf, "%.4f", kfupv(x->kf_notch)));
