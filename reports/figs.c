@@ -343,14 +343,19 @@ static int campbell_frame(plot **out, const fig_campbell_data *cd, tv_err *err)
         snprintf(lab, sizeof lab, "survey range %.0f–%.0f rev/min", cd->op_lo_rpm, cd->op_hi_rpm);
         rc = plot_vspan(p, cd->op_lo_rpm, cd->op_hi_rpm, lab, PLOT_GREEN, err);
     }
+    /* each ray's label at its own exit point; a label that would overlap one placed before is
+     * left out, so the integer orders are added first (their labels placed first, the highest
+     * order first: the right frame's top) and the half orders then fill the room between */
     int nord = (int)floor(2 * cd->max_order + 1e-9);
-    for (int k = 1; k <= nord && !rc; k++) {
-        char lab[16];
-        double order = 0.5 * k;
-        fig_order_text(order, lab, sizeof lab);
-        plot_style st = {.color = k % 2 ? PLOT_LIGHTGREY : PLOT_GREY, .width = k % 2 ? 0.45 : 0.6};
-        rc = plot_ray(p, order / 60.0, lab, &st, err);
-    }
+    for (int pass = 0; pass < 2 && !rc; pass++)
+        for (int k = nord; k >= 1 && !rc; k--) {
+            if (k % 2 != pass) continue;
+            char lab[16];
+            double order = 0.5 * k;
+            fig_order_text(order, lab, sizeof lab);
+            plot_style st = {.color = k % 2 ? PLOT_LIGHTGREY : PLOT_GREY, .width = k % 2 ? 0.45 : 0.6};
+            rc = plot_ray(p, order / 60.0, lab, &st, err);
+        }
     if (rc) {
         plot_free(p);
         return rc;

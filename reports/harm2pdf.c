@@ -99,14 +99,13 @@ static void identification(hp *P, const harm2pdf_opts *op)
     rpt_heading(&P->R, 1, "Identification");
     rpt_keyvalue(&P->R, k, v, 12);
     rpt_para(&P->R,
-             "This document shows the result file above as computed by <tt>tvcert harmonic %s "
-             "--rpm %g:%g:%g --orders %g --json</tt>: the steady forced torsional response of the "
-             "engine's shaft line at full load, order by order, over the speed sweep. The result "
-             "was computed from the engine file with the SHA-256 above (checked when this "
-             "document was made); the mass-elastic data, the source tags and the damping below "
-             "are read from that file.",
-             H->engine_path, P->o->rpm[0], P->o->rpm[P->o->nrpm - 1],
-             P->o->nrpm > 1 ? P->o->rpm[1] - P->o->rpm[0] : 0, P->o->order[P->o->norders - 1]);
+             "This document shows the result file above: the steady forced torsional response of "
+             "the engine's shaft line at full load, order by order (orders %s – %g), over the "
+             "speed sweep %g – %g rev/min in steps of %g rev/min. The result was computed from "
+             "the engine file with the SHA-256 above (checked when this document was made); the "
+             "mass-elastic data, the source tags and the damping below are read from that file.",
+             P->o->order[0] == 0.5 ? "½" : "1", P->o->order[P->o->norders - 1], P->o->rpm[0],
+             P->o->rpm[P->o->nrpm - 1], P->o->nrpm > 1 ? P->o->rpm[1] - P->o->rpm[0] : 0);
 }
 
 static void cranktrain(hp *P);
@@ -115,14 +114,15 @@ static void source_and_data(hp *P)
 {
     const engine2_doc *e = P->e;
     rpt_heading(&P->R, 1, "Source and data");
-    rpt_para(&P->R, "<b>Source.</b> %s (the engine file's <tt>reference</tt>; its tag "
-                    "<tt>!paper</tt> means that publication).",
+    rpt_para(&P->R, "<b>Source.</b> %s (the engine file's reference: the source tag "
+                    "<i>paper</i> below means that publication).",
              e->reference ? e->reference : "none given");
     rpt_para(&P->R,
              "Source tags: <i>paper</i> the reference above; <i>assumption</i> chosen by the "
              "analyst (the engine file gives the reason beside the value); <i>derived</i> "
              "computed from other values; <i>not tagged</i> the engine file names no source.");
-    if (e->description) rpt_para(&P->R, "%s", e->description);
+    /* the engine file's free-text description is the file's comment to its readers, not this
+     * document's: the paragraph below says what the data are */
     int nshaft = 0;
     for (int i = 0; i < e->nelem; i++) nshaft += e->elem[i].kind != LINE_DAMPER;
     char fo[128] = "";
@@ -391,12 +391,13 @@ static void damping(hp *P)
             eta = neta++ ? eta : e->elem[i].eta;
     const line_elem *kx = &e->elem[P->H->sec_elem[P->key]];
     double w1 = 2 * M_PI * P->o->f_hz[0];
-    char c1[32], e1[32], cc[32];
+    char c1[32], e1[32], cc[32], ks[48];
     rpt_num(e1, sizeof e1, "%g", eta);
     rpt_num(cc, sizeof cc, "%.2f", kx->eta * kx->k / w1);
     if (e->damp.model == LINE_DAMP_NONE) {
-        rpt_para(&P->R, "Damping model of the whole line: none (no modal, stiffness-proportional or "
-                        "Rayleigh damping in the engine file).");
+        rpt_para(&P->R, "No global damping of the whole line (no modal, stiffness-proportional or "
+                        "Rayleigh damping in the engine file); the local dampers and loss factors "
+                        "below are the line's damping.");
     } else {
         /* the model's numbers from the engine file the result was made of (its SHA-256 checked) */
         line_spec ls = engine2_line_spec(e);
@@ -418,12 +419,12 @@ static void damping(hp *P)
              "(absolute) at %d node%s, %s N·m·s/rad in all; material damping of %d element%s as a "
              "loss factor (first: η = %s), structural damping D = η·K in each order's solve, "
              "which is a viscous c = η·k/ω at that order's frequency ω — for the element %s "
-             "(k = %.4g N·m/rad, η = %g) at the fundamental %.1f Hz, c = %s N·m·s/rad. The "
+             "(k = %s N·m/rad, η = %g) at the fundamental %.1f Hz, c = %s N·m·s/rad. The "
              "element torques include the material and viscous parts with the elastic one%s.",
-             e->damp.model == LINE_DAMP_NONE ? "As the engine file gives it (tables above), nothing else:"
+             e->damp.model == LINE_DAMP_NONE ? "Local damping, as the engine file gives it (tables above):"
                                              : "Beside it, as the engine file gives them (tables above):",
              ng, ng == 1 ? "" : "s", rpt_num(c1, sizeof c1, "%g", cg), neta, neta == 1 ? "" : "s",
-             e1, kx->name, kx->k, kx->eta, P->o->f_hz[0], cc,
+             e1, kx->name, rpt_sci(ks, sizeof ks, 4, kx->k), kx->eta, P->o->f_hz[0], cc,
              e->damp.model == LINE_DAMP_MODAL ? " (the modal damping acts on no element and is not in them)"
              : e->damp.model != LINE_DAMP_NONE ? " (with the model's β·k of each element)"
                                                : "");
@@ -480,10 +481,10 @@ static void natural_frequencies(hp *P)
                                "rigid-body mode of the free line is left out): with every throw at its "
                                "mean inertia (the result file's, used by the harmonic solution), and "
                                "with each throw frozen at I(θ) at 72 crank positions over one "
-                               "revolution (the engine file's free vibration, as tvcert modes gives it)"
+                               "revolution (the engine file's free vibration)"
                              : "Undamped natural frequencies of the shaft line (the elastic modes; the "
                                "rigid-body mode of the free line is left out), the engine file's free "
-                               "vibration as tvcert modes gives it: with every throw at its mean "
+                               "vibration: with every throw at its mean "
                                "inertia, and with each throw frozen at I(θ) at 72 crank positions over "
                                "one revolution (the time-domain model carries the varying inertia "
                                "itself)",
@@ -507,6 +508,48 @@ static void natural_frequencies(hp *P)
         rpt_row(&P->R, t, cells);
     }
     rpt_table_done(&P->R, t);
+}
+
+/* The crossings the computed orders leave out: each mode (at the mean inertia) that an order
+ * above the last computed one crosses inside the sweep, with the range of those orders and, for
+ * the lowest such mode, each major order's crossing speed.  "" when none. */
+static void uncomputed_crossings(const hp *P, char *buf, size_t cap)
+{
+    const harm2_out *o = P->o;
+    double top = o->order[o->norders - 1], lo = o->rpm[0], hi = o->rpm[o->nrpm - 1];
+    buf[0] = 0;
+    int first = 1;
+    for (int q = 0; q < o->nmodes; q++) {
+        double f = o->f_hz[q];
+        /* orders k (multiples of ½ for a four-stroke, of 1 for a two-stroke) with 60 f / k in
+         * [lo, hi] and k > top */
+        double step = P->e->four_stroke ? 0.5 : 1;
+        double k0 = fmax(ceil(60 * f / hi / step - 1e-9) * step, floor(top / step + 1e-9) * step + step);
+        double k1 = floor(60 * f / lo / step + 1e-9) * step;
+        if (!(k0 <= k1)) continue;
+        char one[700], a[16], b[16];
+        if (k1 - k0 < 1e-9)
+            snprintf(one, sizeof one, "%smode %d (%.1f Hz) by the order %s at %.0f rev/min",
+                     buf[0] ? "; " : "", q + 1, f, fig_order_text(k0, a, sizeof a), 60 * f / k0);
+        else
+            snprintf(one, sizeof one, "%smode %d (%.1f Hz) by the orders %s – %s", buf[0] ? "; " : "",
+                     q + 1, f, fig_order_text(k0, a, sizeof a), fig_order_text(k1, b, sizeof b));
+        if (first && ceil(k0 / P->per_rev - 1e-9) * P->per_rev <= k1 + 1e-9) {
+            char mj[500] = "";
+            for (double k = ceil(k0 / P->per_rev - 1e-9) * P->per_rev; k <= k1 + 1e-9; k += P->per_rev) {
+                char x[48];
+                snprintf(x, sizeof x, "%s%g at %.0f rev/min", mj[0] ? ", " : "", k, 60 * f / k);
+                g_strlcat(mj, x, sizeof mj);
+            }
+            if (mj[0]) {
+                g_strlcat(one, " (the major ones: ", sizeof one);
+                g_strlcat(one, mj, sizeof one);
+                g_strlcat(one, ")", sizeof one);
+            }
+            first = 0;
+        }
+        g_strlcat(buf, one, cap);
+    }
 }
 
 static int by_crossing(const void *a, const void *b)
@@ -540,6 +583,14 @@ static void criticals(hp *P)
              "crossing.",
              o->order[0], o->order[o->norders - 1], o->rpm[0], o->rpm[o->nrpm - 1], ks->ncrit,
              P->per_rev, mj, ks->name);
+    char unc[2000];
+    uncomputed_crossings(P, unc, sizeof unc);
+    if (unc[0])
+        rpt_para(&P->R,
+                 "<b>Not assessed.</b> The result's orders stop at %g, so the crossings of higher "
+                 "orders inside the sweep are not in this table and their response is not "
+                 "computed: %s.",
+                 o->order[o->norders - 1], unc);
     const char *h[] = {"Order", "Mode (Hz)", "Crossing (rev/min)", "Band (rev/min)",
                        "Damped peak (rev/min)", "Order torque there (N·m)",
                        "All orders there (N·m)"};
@@ -586,7 +637,11 @@ static void criticals(hp *P)
         char od[16];
         cr[i] = c[i].rpm_crossing;
         cf[i] = c[i].mode_hz;
-        ct[i] = g_strdup(fig_order_text(c[i].order, od, sizeof od));
+        /* an integer order's crossing labelled; a half order's marked only (its label would
+         * crowd its neighbours': the table gives it) */
+        ct[i] = fabs(c[i].order - round(c[i].order)) < 1e-9
+                    ? g_strdup(fig_order_text(c[i].order, od, sizeof od))
+                    : NULL;
     }
     fig_campbell_data cd = {.nmodes = nm, .f_lo = m->f_min, .f_hi = m->f_max, .f_mid = o->f_hz,
                             .max_order = o->order[o->norders - 1], .rpm_max = rpm_max,
@@ -609,18 +664,20 @@ static void criticals(hp *P)
         P->R.rc = P->R.rc ? P->R.rc : rc;
         plot_free(p);
     } else {
-        char above[200] = "";
+        char above[300] = "";
         for (int q = 0; q < nm; q++)
             if (m->f_min[q] > fmax) {
                 snprintf(above, sizeof above,
-                         "; mode %d (%.1f Hz) and above lie above every order's line in the sweep",
+                         "; mode %d (%.1f Hz) and above lie above every computed order's line in "
+                         "the sweep (higher orders cross them: not assessed, Critical speeds)",
                          q + 1, o->f_hz[q]);
                 break;
             }
         char *capc = g_markup_printf_escaped(
             "Campbell diagram: the natural frequencies as bands over a revolution (the line at the "
             "mean inertia), engine orders ½ – %g as rays (integers darker, the major orders %s "
-            "black), the sweep shaded, each crossing in the sweep marked with its order%s",
+            "black), the sweep shaded, each crossing in the sweep marked (an integer order's "
+            "labelled; the half orders' in the table above)%s",
             cd.max_order, mj, above);
         rpt_figure(&P->R, p, 95, capc);
         g_free(capc);
@@ -661,7 +718,7 @@ static void torque_figure(hp *P)
     for (int s = 0; s < o->nsec; s++) top = fmax(top, o->sec[s].max_torque_nm);
     if (!rc) rc = plot_set_range(p, PLOT_X, o->rpm[0], o->rpm[o->nrpm - 1], err);
     if (!rc) rc = plot_set_range(p, PLOT_Y, 0, 1.3 * top, err);
-    plot_set_legend(p, PLOT_LEGEND_TOP_LEFT);
+    plot_set_legend(p, PLOT_LEGEND_BELOW); /* below the frame: over it, it hid a critical's line */
     /* the major orders' crossings with the fundamental, for orientation */
     const harm2_section *ks = &o->sec[P->key];
     for (int k = 0; k < ks->ncrit && !rc; k++) {
@@ -680,10 +737,14 @@ static void torque_figure(hp *P)
         if (s == P->key) st.color = PLOT_BLACK;
         rc = plot_line(p, o->rpm, sc->torque_alt, (size_t)o->nrpm, &st, err);
     }
+    /* the element of the largest torque of all: its maximum labelled */
+    int top_s = 0;
+    for (int s = 1; s < o->nsec; s++)
+        if (o->sec[s].max_torque_nm > o->sec[top_s].max_torque_nm) top_s = s;
     for (int s = 0; s < o->nsec && !rc; s++) {
         const harm2_section *sc = &o->sec[s];
         char lab[160], a[32], b[32];
-        int lead = s == P->key || s == 0;
+        int lead = s == top_s;
         if (lead)
             snprintf(lab, sizeof lab, "%s: %s N·m at %s rev/min", sc->name,
                      t_up(a, sizeof a, sc->max_torque_nm), rpt_num(b, sizeof b, "%.1f", sc->rpm_at_max));
@@ -700,9 +761,9 @@ static void torque_figure(hp *P)
                "cycle) in every shaft element against engine speed, at full load: the result "
                "file's value at each speed of the sweep, each element at its own speed; the "
                "circle marks each element's largest value (refined between the sweep's speeds, "
-               "so it may lie above the line), labelled for the element next to the flywheel "
-               "(black) and the front element (vermilion); dotted: the major orders' crossings "
-               "with the fundamental");
+               "so it may lie above the line), labelled for the element of the largest value "
+               "of all (every element's is in the next table); black the element next to the "
+               "flywheel; dotted: the major orders' crossings with the fundamental");
 }
 
 static void torque_table(hp *P)
@@ -904,8 +965,9 @@ static void method(hp *P)
              "effect (secondary resonances, a peak that moves within the band); the gas torque "
              "does not depend on the vibration; the engine is at full load at every speed; the "
              "pressure curve is one measured cycle scaled to the peak-pressure table (its shape "
-             "is the same at every speed); orders above %g are not in the excitation. The "
-             "damping is only what the engine file gives.",
+             "is the same at every speed); orders above %g are not in the excitation, so their "
+             "crossings inside the sweep (Critical speeds in the sweep: not assessed) are not "
+             "assessed. The damping is only what the engine file gives.",
              o->order[o->norders - 1]);
     int ngeo = 0;
     for (int s = 0; s < o->nsec; s++) ngeo += isfinite(o->sec[s].stress_per_nm);
@@ -916,7 +978,7 @@ static void method(hp *P)
              "against an allowable: that needs the shafts' geometry and material, which this "
              "engine file does not give). No comparison with measurement: the paper's measured "
              "torques are not digitised here. No time-domain cross-check in this document: the "
-             "time-domain survey of the same line (tvcert run on a matrix naming the engine "
+             "time-domain survey of the same line (a survey matrix naming the engine "
              "file, its own document) is the one that carries an allowable and verdicts.",
              ngeo ? "the shafts given by geometry have a shear stress in the table, but no "
                     "allowable"
@@ -1026,8 +1088,11 @@ int harm2pdf_write(const harm2_doc *H, const harm2pdf_opts *op, tv_err *err)
     char title[256], rev[96];
     snprintf(title, sizeof title, "Frequency-domain torsional response: %s", P.e->name);
     snprintf(rev, sizeof rev, "rev %s", P.e->revision);
+    /* the report number: TVH-<revision>-<the result file's SHA-256, 8 hex digits> */
+    char number[96];
+    snprintf(number, sizeof number, "TVH-%s-%.8s", P.e->revision, H->json_sha256);
     doc_meta meta = {.title = title,
-                     .report_number = "engine/2 harmonic analysis",
+                     .report_number = number,
                      .engine = P.e->name,
                      .revision = rev,
                      .created = op->created,
