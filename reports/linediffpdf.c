@@ -22,9 +22,10 @@ typedef struct ld {
 static const char SIDE[2] = {'A', 'B'};
 
 /* rounded the safe way: a stress up, a margin down, a change up (an increase never understated) */
+/* a stress to 0.01 MPa, as the survey document shows it (linepdf.c) */
 static const char *up1(char *b, size_t cap, double v)
 {
-    return rpt_num(b, cap, "%.1f", ceil(10 * v - 1e-9) / 10);
+    return rpt_num(b, cap, "%.2f", ceil(100 * v - 1e-9) / 100);
 }
 static const char *mdown(char *b, size_t cap, double v)
 {
@@ -157,6 +158,20 @@ static void band_words(const ld *P, int k, GString *g)
             ny++;
         }
         band_range(r1, sizeof r1, x);
+        /* a split: the passing cases of B between its pieces; margins below LDPDF_SPLIT make the
+         * split a matter of rounding, not of engineering */
+        GString *gap = g_string_new(NULL);
+        if (ny > 1) {
+            for (int c = 0; c < b->ncase; c++) {
+                const ls_result *r = &b->cases[c];
+                if (!(r->rpm > x->rpm_lo_w && r->rpm < x->rpm_hi_w) || r->a[k].v != CRIT_V_PASS ||
+                    !(r->a[k].margin < LDPDF_SPLIT) || band_at(b, k, r->rpm) >= 0)
+                    continue;
+                char mm[32];
+                g_string_append_printf(gap, "%s%.1f rev/min %s", gap->len ? ", " : "", r->rpm,
+                                       mdown(mm, sizeof mm, r->a[k].margin));
+            }
+        }
         if (ny == 0)
             g_string_append_printf(g, "%svanished: %s", any ? "; " : "", r1);
         else if (ny == 1 && same)
@@ -164,6 +179,10 @@ static void band_words(const ld *P, int k, GString *g)
         else
             g_string_append_printf(g, "%s%s: %s → %s", any ? "; " : "", ny > 1 ? "split" : "moved",
                                    r1, to->str);
+        if (gap->len)
+            g_string_append_printf(g, " (WARNING: the split rests on B passing at %s, margins "
+                                   "below %g)", gap->str, LDPDF_SPLIT);
+        g_string_free(gap, TRUE);
         g_string_free(to, TRUE);
         any = 1;
     }
@@ -272,38 +291,55 @@ static void answer(ld *P)
                                SIDE[s], verdict, mdown(m[s], sizeof m[s], r->a[k].margin),
                                l->sec[k].name, r->rpm);
     }
-    /* the PASS → FAIL results by name (the first three) */
-    GString *pf = g_string_new(NULL);
-    for (int q = 0, n = 0; q < P->d->nrows; q++) {
-        const ls_diff_row *r = &P->d->rows[q];
-        if (!r->pass_to_fail) continue;
-        if (n < 3)
-            g_string_append_printf(pf, "%s%s at %.1f rev/min", n ? ", " : ": ", l->sec[r->sec].name,
-                                   r->rpm);
-        else if (n == 3)
-            g_string_append(pf, ", …");
-        n++;
+    /* the verdict changes, both ways, every one, by section: "SECTION at N1, N2 rev/min" */
+    GString *pf = g_string_new(NULL), *fp = g_string_new(NULL);
+    int nfp = 0;
+    for (int way = 0; way < 2; way++) {
+        GString *o = way ? fp : pf;
+        for (int k = 0; k < l->nsec; k++) {
+            int n = 0;
+            for (int q = 0; q < P->d->nrows; q++) {
+                const ls_diff_row *r = &P->d->rows[q];
+                int hit = way ? r->va == CRIT_V_FAIL && r->vb == CRIT_V_PASS : r->pass_to_fail;
+                if (r->only || r->sec != k || !hit) continue;
+                if (n++ == 0)
+                    g_string_append_printf(o, "%s%s at %.1f", o->len ? "; " : ": ", l->sec[k].name,
+                                           r->rpm);
+                else
+                    g_string_append_printf(o, ", %.1f", r->rpm);
+                nfp += way;
+            }
+            if (n) g_string_append(o, " rev/min");
+        }
     }
     rpt_heading(&P->R, 1, "The answer");
     rpt_para_left(&P->R,
                   "<b>Over the 14 CFR 33.43(a) survey range %s – %s rev/min: %s. Ratings "
                   "substantiated: %d of 3 in A, %d of 3 in B. %d case-section result%s changed "
-                  "beyond tolerance, %d from PASS to FAIL%s.</b>",
+                  "beyond tolerance, %d from PASS to FAIL%s; %d from FAIL to PASS%s.</b>",
                   RPT_F(lo, "%.0f", l->survey_lo_rpm), RPT_F(hi, "%.0f", l->survey_hi_rpm), g->str,
                   subst[0], subst[1], P->d->nchanged, P->d->nchanged == 1 ? "" : "s",
-                  P->d->npass_fail, pf->str);
+                  P->d->npass_fail, pf->str, nfp, fp->str);
     g_string_free(pf, TRUE);
+    g_string_free(fp, TRUE);
     g_string_free(g, TRUE);
     changed_inputs(P);
     const char *h[] = {"Critical section", "A: verdict, lowest margin (at rev/min)",
                        "B: verdict, lowest margin (at rev/min)", "Restricted ranges A → B"};
     static const double W[] = {40, 34, 34, 72};
     tbl *t = rpt_table_w(&P->R, 4,
-                         "Per critical section, over the cases inside the survey range: FAIL when "
-                         "any fails its allowable, NOT SHOWN when one did not run; the lowest "
-                         "margin rounded down. Restricted ranges as widened by the declared "
-                         "uncertainties, matched by overlap (unchanged: both ends within 0.5 "
-                         "rev/min)",
+                         l->tach_rpm > 0 || l->freq_pct > 0
+                             ? "Per critical section, over the cases inside the survey range: FAIL "
+                               "when any fails its allowable, NOT SHOWN when one did not run; the "
+                               "lowest margin rounded down. Restricted ranges as widened by the declared "
+                               "uncertainties, ends outward to whole rev/min, matched by overlap "
+                               "(unchanged: both ends within 0.5 rev/min)"
+                             : "Per critical section, over the cases inside the survey range: FAIL "
+                               "when any fails its allowable, NOT SHOWN when one did not run; the "
+                               "lowest margin rounded down. Restricted ranges (no uncertainty declared: "
+                               "not widened), ends outward to whole rev/min as in the survey "
+                               "document, matched by overlap (unchanged: both ends within 0.5 "
+                               "rev/min)",
                          h, "llll", W);
     for (int k = 0; k < l->nsec && t; k++) {
         char c[2][96], mm[32];
@@ -401,7 +437,7 @@ static void answer(ld *P)
                                        wn->len ? "\n" : "", SIDE[s], l->sec[k].name,
                                        mdown(mm, sizeof mm, r->a[k].margin), r->rpm);
         }
-        /* the passing cases in the range that clear by less than LDPDF_THIN (the first three) */
+        /* the passing cases in the range that clear by less than LDPDF_THIN, every one */
         for (int k = 0; k < l->nsec; k++) {
             GString *c = g_string_new(NULL);
             int n = 0;
@@ -410,9 +446,8 @@ static void answer(ld *P)
                 char mm[32];
                 if (!in_survey(l, r->rpm) || !(r->a[k].margin >= 0 && r->a[k].margin < LDPDF_THIN))
                     continue;
-                if (n < 3)
-                    g_string_append_printf(c, "%s%s at %.1f", n ? ", " : "",
-                                           mdown(mm, sizeof mm, r->a[k].margin), r->rpm);
+                g_string_append_printf(c, "%s%s at %.1f", n ? ", " : "",
+                                       mdown(mm, sizeof mm, r->a[k].margin), r->rpm);
                 n++;
             }
             if (n)
@@ -420,7 +455,7 @@ static void answer(ld *P)
                                        "%s• %c: %s passes %d speed%s of the survey range by "
                                        "less than %g: %s%s rev/min",
                                        wn->len ? "\n" : "", SIDE[s], l->sec[k].name, n,
-                                       n == 1 ? "" : "s", LDPDF_THIN, c->str, n > 3 ? ", …" : "");
+                                       n == 1 ? "" : "s", LDPDF_THIN, c->str, "");
             g_string_free(c, TRUE);
         }
         for (int i = 0; i < 3; i++) {
@@ -510,7 +545,7 @@ static void case_table(ld *P)
     rpt_heading(&P->R, 1, "Appendix A: every case and section");
     const char *h[] = {"Speed (rev/min)", "Section",  "τ A (MPa)",     "τ B (MPa)", "Δτ (MPa)",
                        "Margin A",        "Margin B", "Verdict A → B", "Changed"};
-    static const double W[] = {16, 45, 13, 13, 14, 16, 16, 22, 15};
+    static const double W[] = {16, 40, 14, 14, 14, 15, 15, 22, 20}; /* "Changed" unbroken */
     char capt[400];
     snprintf(capt, sizeof capt,
              "Every case matched by its speed and every critical section: the nominal vibratory "
@@ -610,8 +645,17 @@ int linediffpdf_write(const ls_diff *d, const ls_store *a, const ls_store *b,
     snprintf(title, sizeof title, "Torsional vibration survey diff: %s, revision %s → %s",
              a->line->e->name, a->line->e->revision, b->line->e->revision);
     snprintf(rev, sizeof rev, "rev %s → %s", a->line->e->revision, b->line->e->revision);
-    doc_meta meta = {.title = title,
-                     .report_number = a->matrix_name,
+    /* the report number, not a store's name: TVD-<matrix>-<rev A>-<rev B> (the stores' SHA-256
+     * are in Appendix B) */
+    char number[200];
+    snprintf(number, sizeof number, "TVD-%s-%s-%s", a->matrix_name, a->line->e->revision,
+             b->line->e->revision);
+    /* the footer's title, short enough to fit its field (the engine is in the running head) */
+    char foot[200];
+    snprintf(foot, sizeof foot, "Torsional vibration survey diff, revision %s → %s",
+             a->line->e->revision, b->line->e->revision);
+    doc_meta meta = {.title = foot,
+                     .report_number = number,
                      .engine = a->line->e->name,
                      .revision = rev,
                      .created = op->created,

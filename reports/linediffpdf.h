@@ -11,12 +11,14 @@
  * engineering terms with units (ls_diff's list: node inertias kg·m², element stiffness N·m/rad,
  * damping, the pressure files, ratings, the allowable's inputs); warnings for margins below
  * LDPDF_THIN (0.05) — a section's lowest in the survey range, the passing speeds of the range
- * (the first three named) and the ratings — results that a 5 % lower allowable would turn.  Then one figure per critical section: Δτ = τ_B − τ_A, the nominal vibratory
+ * (every one named) and the ratings — results that a 5 % lower allowable would turn; a restricted
+ * range split in B whose gap rests on passes by less than LDPDF_SPLIT (0.01) is flagged beside it;
+ * the verdict changes listed both ways, PASS → FAIL and FAIL → PASS.  Then one figure per critical section: Δτ = τ_B − τ_A, the nominal vibratory
  * shear, against speed with the rated speeds and the survey range; then the appendices: every
  * matched case and section (within tolerance or not) and the SHA-256 of the inputs and of every
  * case.  Incomparable stores: page 1 lists why, nothing else is drawn.
  *
- * Numbers: margins rounded down to 0.001, stresses up to 0.1 MPa, Δτ up to 0.01 MPa (an increase
+ * Numbers: margins rounded down to 0.001, stresses up to 0.01 MPa (as the survey document), Δτ up to 0.01 MPa (an increase
  * never understated, a decrease never overstated); speeds as locations to 0.1 rev/min, the ends
  * of a restricted range outward to whole rev/min.
  * Errors: 0 or a TV_E* code with the message in err. */
@@ -29,6 +31,7 @@
 #include <time.h>
 
 #define LDPDF_THIN 0.05
+#define LDPDF_SPLIT 0.01
 
 typedef struct linediffpdf_opts {
     const char *pdf_path;

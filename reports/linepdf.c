@@ -42,6 +42,12 @@ static double shown_margin(double allowable, double stress)
 }
 /* an allowable, rounded down to 0.01 MPa */
 static const char *adown2(char *b, size_t cap, double v) { return rpt_num(b, cap, "%.2f", adown2v(v)); }
+/* a restricted range, its ends outward to whole rev/min (never shown narrower; the diff of two
+ * surveys, linediffpdf.c, rounds them the same way) */
+static const char *range_out(char *b, size_t cap, double lo, int lo_open, double hi, int hi_open)
+{
+    return rpt_range(b, cap, floor(lo + 1e-9), lo_open, ceil(hi - 1e-9), hi_open);
+}
 
 /* the case of the lowest margin of section k among those that ran (-1: none) and whether any
  * case did not run */
@@ -160,7 +166,7 @@ static void result(lp *P)
         else snprintf(mg, sizeof mg, "not computed");
         if (b >= 0) {
             char r1[64];
-            RPT_RANGE(r1, s->bands[b].rpm_lo_w, s->bands[b].lo_open, s->bands[b].rpm_hi_w,
+            range_out(r1, sizeof r1, s->bands[b].rpm_lo_w, s->bands[b].lo_open, s->bands[b].rpm_hi_w,
                       s->bands[b].hi_open);
             snprintf(rg, sizeof rg, "%s (%s)", r1, l->sec[(int)s->bands[b].pitch_in].name);
         } else snprintf(rg, sizeof rg, "none");
@@ -454,7 +460,8 @@ static void bands(lp *P)
     static const double W[] = {36, 26, 28, 16, 16, 58};
     tbl *t = rpt_table_w(&P->R, 6,
                          "Speed ranges where a section's margin is negative, the ends "
-                         "interpolated linearly between computed speeds (≤ / ≥: the range may "
+                         "interpolated linearly between computed speeds and rounded outward to "
+                         "whole rev/min (≤ / ≥: the range may "
                          "extend beyond the first or last speed computed), then widened by the "
                          "declared tachometer and natural-frequency uncertainties (none "
                          "declared: the same). Cause: the order that dominates the section's "
@@ -466,8 +473,8 @@ static void bands(lp *P)
     for (int b = 0; b < s->nband && t; b++) {
         const crit_band *x = &s->bands[b];
         char r1[64], r2[64], mg[32], at[32];
-        RPT_RANGE(r1, x->rpm_lo, x->lo_open, x->rpm_hi, x->hi_open);
-        RPT_RANGE(r2, x->rpm_lo_w, x->lo_open, x->rpm_hi_w, x->hi_open);
+        range_out(r1, sizeof r1, x->rpm_lo, x->lo_open, x->rpm_hi, x->hi_open);
+        range_out(r2, sizeof r2, x->rpm_lo_w, x->lo_open, x->rpm_hi_w, x->hi_open);
         mdown(mg, sizeof mg, x->margin_min);
         RPT_F(at, "%.1f", x->rpm_worst);
         char cause[200];
