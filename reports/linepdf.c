@@ -78,8 +78,12 @@ static void identification(lp *P, const linepdf_opts *op)
     snprintf(mx, sizeof mx, "%s (%s)\nSHA-256 %s", s->matrix_path, s->matrix_name, s->matrix_sha256);
     snprintf(en, sizeof en, "%s\nSHA-256 %s (the store's copy %s checked)", s->engine_path,
              s->engine_sha256, s->engine_copy);
-    snprintf(sp, sizeof sp, "%g – %g rev/min in steps of %g: %d cases", s->from, s->to, s->step,
-             s->ncase);
+    if (s->step > 0)
+        snprintf(sp, sizeof sp, "%g – %g rev/min in steps of %g: %d cases", s->from, s->to, s->step,
+                 s->ncase);
+    else /* a list of speeds */
+        snprintf(sp, sizeof sp, "%d listed speeds, %g – %g rev/min", s->ncase, s->cases[0].rpm,
+                 s->cases[s->ncase - 1].rpm);
     char rt[48];
     snprintf(md, sizeof md, "%s lumped line, integrator relative tolerance %s, %d recorded cycles "
              "per case", s->model, RPT_SCI(rt, 2, s->rtol), s->record_cycles);
@@ -671,7 +675,7 @@ int linepdf_write(const ls_store *s, const linepdf_opts *op, tv_err *err)
     if (rc) goto cleanup;
     P.R.d = d;
     snprintf(sub1, sizeof sub1, "Lumped shaft line, %d speeds %g – %g rev/min, %d critical "
-                                "sections", s->ncase, s->from, s->to, s->limits.nsec);
+                                "sections", s->ncase, s->cases[0].rpm, s->cases[s->ncase - 1].rpm, s->limits.nsec);
     snprintf(sub2, sizeof sub2, "14 CFR 33.43 / CS-E 340 survey analysis — tvcert %s", TV_VERSION);
     const char *subs[] = {P.e->name, sub1, sub2};
     if ((rc = doc_title_page(d, title, subs, 3, err))) goto cleanup;

@@ -228,6 +228,119 @@ static void test_report(void **state)
     g_free(pdf);
 }
 
+/* the text with every run of white space one space (a paragraph's line breaks gone) */
+static char *flat(const char *t)
+{
+    GString *s = g_string_new(NULL);
+    for (const char *c = t; *c; c++) {
+        int ws = *c == ' ' || *c == '\n' || *c == '\t' || *c == '\f' || *c == '\r';
+        if (!ws) g_string_append_c(s, *c);
+        else if (s->len && s->str[s->len - 1] != ' ') g_string_append_c(s, ' ');
+    }
+    return g_string_free(s, FALSE);
+}
+
+/* a margin as the document prints it: sign, 3 decimals, U+2212 for minus */
+static void margin_text(char *b, size_t cap, double m)
+{
+    double d = floor(1000 * m + 1e-9) / 1000;
+    snprintf(b, cap, "%s%.3f", d < 0 ? "−" : "+", fabs(d));
+}
+
+/* The Result section (review (2)): first after the cover; its governing margin is the lowest of
+ * the store, taken as the allowable rounded down to 0.01 MPa over the shear rounded up to 0.01
+ * MPa, less 1, rounded down (computed here from manifest.json, so the shown numbers reproduce);
+ * the finding's count of failing cases is the manifest's; the three ratings are listed; the
+ * excitation carries the pressure files' SHA-256 (computed here from the files' bytes) and the
+ * peak-pressure table's first row from the CSV; the report number is TVS-<matrix>-<rev>-<SHA 8>;
+ * no CLI text, key path or "propeller" label on a line without a propeller. */
+static void test_result_section(void **state)
+{
+    (void)state;
+    char *pdf = g_build_filename(tmp, "result.pdf", NULL);
+    assert_int_equal(tvt_run_tvcert(NULL, NULL, "report", store, "-o", pdf, "-q", NULL), 0);
+    char *raw = tvt_pdf_text(pdf), *t = flat(raw);
+    json_t *m = load("manifest.json");
+    size_t i, j;
+    json_t *c, *x;
+    double gmin = INFINITY, g_al = NAN, g_st = NAN, g_rpm = NAN;
+    const char *g_sec = NULL;
+    int nfail = 0, nthin = 0;
+    json_array_foreach(json_object_get(m, "cases"), i, c) {
+        int fails = 0;
+        double cmin = INFINITY;
+        json_array_foreach(json_object_get(c, "sections"), j, x) {
+            double mg = num(x, "margin");
+            fails |= mg < 0;
+            cmin = fmin(cmin, mg);
+            if (mg < gmin)
+                gmin = mg, g_al = num(x, "allowable_mpa"), g_st = num(x, "nominal_vibratory_mpa"),
+                g_rpm = num(c, "rpm"), g_sec = json_string_value(json_object_get(x, "name"));
+        }
+        nfail += fails;
+        nthin += cmin >= 0 && cmin < 0.05;
+    }
+    assert_non_null(g_sec);
+    /* the section order: Result before Identification */
+    const char *res = strstr(t, "1 Result"), *idn = strstr(t, "2 Identification");
+    assert_non_null(res);
+    assert_non_null(idn);
+    assert_true(res < idn);
+    char want[400], mg[32];
+    double shown = floor(100 * g_al + 1e-9) / 100 / (ceil(100 * g_st - 1e-9) / 100) - 1;
+    margin_text(mg, sizeof mg, fmin(gmin, shown));
+    snprintf(want, sizeof want, "margin %s at %.1f rev/min", mg, g_rpm);
+    if (nfail) {
+        char f[600];
+        snprintf(f, sizeof f, "The survey does not show compliance: %d of 2 cases fail (lowest %s",
+                 nfail, want);
+        assert_contains(t, f);
+    }
+    snprintf(want, sizeof want, "Governs. %s", g_sec);
+    assert_contains(t, want);
+    snprintf(want, sizeof want, "shear %.2f MPa, margin %s", ceil(100 * g_st - 1e-9) / 100, mg);
+    assert_contains(t, want);
+    assert_contains(t, "Idle");
+    assert_contains(t, "(MCS)");
+    assert_contains(t, "Take-off");
+    assert_contains(t, nthin ? "Thin margins (warning)" : "Thin margins. None");
+    /* the excitation: the pressure files' SHA-256 of their bytes, the peak table's first row */
+    const char *csv[] = {"cases/engines/inline6-diesel/pressure-curve.csv",
+                         "cases/engines/inline6-diesel/peak-pressure.csv"};
+    for (int k = 0; k < 2; k++) {
+        gchar *b = NULL;
+        gsize n = 0;
+        assert_true(g_file_get_contents(csv[k], &b, &n, NULL));
+        gchar *h = g_compute_checksum_for_data(G_CHECKSUM_SHA256, (const guchar *)b, n);
+        snprintf(want, sizeof want, "SHA-256 %s", h);
+        assert_contains(t, want);
+        if (k == 1) { /* the first data row: speed to 0.1 rev/min, pressure to 0.001 MPa */
+            double rpm = 0, p = 0;
+            assert_int_equal(sscanf(strchr(b, '\n') + 1, "%lf,%lf", &rpm, &p), 2);
+            snprintf(want, sizeof want, "%.1f %.3f", rpm, p);
+            assert_contains(t, want);
+        }
+        g_free(h), g_free(b);
+    }
+    assert_contains(t, "Bore 105.0 mm (paper)");
+    assert_contains(t, "Reciprocating mass 2.521 kg per cylinder (paper)");
+    /* the report number and the cover */
+    json_t *jm = json_object_get(m, "matrix");
+    snprintf(want, sizeof want, "Report number TVS-%s-A-%.8s",
+             json_string_value(json_object_get(jm, "name")),
+             json_string_value(json_object_get(jm, "sha256")));
+    assert_contains(t, want);
+    assert_null(strstr(t, "Engine and propeller"));
+    assert_null(strstr(t, "engine/2"));
+    assert_contains(t, "2 speeds 1500 – 2175 rev/min"); /* a list's speeds, not 0 – 0 */
+    assert_null(strstr(t, "tvcert simulate"));
+    assert_null(strstr(t, "1e-08"));
+    assert_null(strstr(t, "(damping."));
+    assert_contains(t, "relative tolerance 1.0 × 10⁻⁸");
+    json_decref(m);
+    free(raw), g_free(t), g_free(pdf);
+}
+
 /* a result's text without its "cpu_s" line (the one value that differs between runs) */
 static char *drop_cpu(const char *t)
 {
@@ -508,6 +621,7 @@ int main(void)
         cmocka_unit_test(test_stress_and_verdict),
         cmocka_unit_test(test_equals_simulate),
         cmocka_unit_test(test_report),
+        cmocka_unit_test(test_result_section),
         cmocka_unit_test(test_killed),
         cmocka_unit_test(test_interrupted),
         cmocka_unit_test(test_diff),
