@@ -4,7 +4,9 @@
  * torque of the element between cylinder 6 and the flywheel with its speed as the JSON has them
  * (rounded up to 0.1 N·m, the speed to 0.1 rev/min), and every natural frequency; a damaged, a
  * non-engine/2 or a foreign result is refused with file:line:column, exit 2; the same
- * SOURCE_DATE_EPOCH gives the same bytes. */
+ * SOURCE_DATE_EPOCH gives the same bytes.  Review (4): the crossings above the computed orders are
+ * named as not assessed, the damping text has no contradiction, no CLI text or key path; the
+ * Campbell diagram's integer order labels sit at their own rays' exits (from pdftotext -bbox). */
 #include "tv_test.h"
 
 #include "harm2_doc.h"
@@ -88,7 +90,7 @@ static void test_reads_back(void **state)
     assert_string_equal(harm2_doc_source(h, "shaft_line.reference_node"), "not tagged");
     char ds[256];
     harm2_doc_damping_source(h, "absolute", "node", "nodes", "c_nm_s_per_rad", "cylinder 4", ds, sizeof ds);
-    assert_string_equal(ds, "paper (damping.absolute[0])");
+    assert_string_equal(ds, "paper (damper to ground entry 1)"); /* words, not a key path */
     harm2_doc_damping_source(h, "absolute", "node", "nodes", "c_nm_s_per_rad", "flywheel", ds, sizeof ds);
     assert_string_equal(ds, "");
     harm2_doc_free(h);
@@ -148,6 +150,30 @@ static void test_renders(void **state)
     assert_contains(text, "6 (major)");
     assert_contains(text, "inertia paper; range derived");
     assert_contains(text, "2165.8");
+    /* review (4): the crossings above the computed orders named as not assessed — mode 2 by the
+     * order 15 at 60·f₂/15 rev/min, f₂ from the JSON — the global damping said absent beside the
+     * local dampers, k typeset, no CLI line, key path or project history */
+    {
+        char *ft = g_strdup(text), *p;
+        for (p = ft; *p; p++)
+            if (*p == '\n') *p = ' ';
+        GRegex *ws = g_regex_new(" +", 0, 0, NULL);
+        gchar *fl = g_regex_replace_literal(ws, ft, -1, 0, " ", 0, NULL);
+        g_regex_unref(ws);
+        double f2 = json_real_value(json_array_get(json_object_get(j, "natural_frequencies_hz"), 1));
+        char w15[64];
+        snprintf(w15, sizeof w15, "15 at %.0f rev/min", 60 * f2 / 15);
+        assert_contains(fl, "Not assessed.");
+        assert_contains(fl, w15);
+        assert_contains(fl, "No global damping of the whole line");
+        assert_contains(fl, "1.976 × 10⁶ N·m/rad");
+        assert_null(strstr(fl, "e+06"));
+        assert_null(strstr(fl, "tvcert harmonic"));
+        assert_null(strstr(fl, "engine/2"));
+        assert_null(strstr(fl, "!paper"));
+        assert_null(strstr(fl, "(damping."));
+        g_free(fl), g_free(ft);
+    }
     free(text);
     /* the same SOURCE_DATE_EPOCH: the same bytes */
     rc = tvt_run_tvcert(NULL, NULL, "report", RES, "-o", pdf2, "-q", NULL);
@@ -162,6 +188,89 @@ static void test_renders(void **state)
     json_decref(j);
     g_free(pdf);
     g_free(pdf2);
+}
+
+/* a word of pdftotext -bbox: its box (pt, y down) and text */
+typedef struct bword {
+    double x0, y0, x1, y1;
+    char t[16];
+} bword;
+
+/* the words of the first page of pdf whose text holds both markers (at most cap) */
+static int page_words(const char *pdf, const char *marker, const char *marker2, bword *w, int cap)
+{
+    char *html = tvt_run_tool("pdftotext", "-bbox", pdf, "-", NULL, NULL, NULL);
+    assert_non_null(html);
+    gchar **pages = g_strsplit(html, "<page ", -1);
+    GRegex *re = g_regex_new("<word xMin=\"([0-9.]+)\" yMin=\"([0-9.]+)\" xMax=\"([0-9.]+)\" "
+                             "yMax=\"([0-9.]+)\">([^<]*)</word>", 0, 0, NULL);
+    int n = 0;
+    for (int p = 1; pages[p] && !n; p++) {
+        if (!strstr(pages[p], marker) || !strstr(pages[p], marker2)) continue;
+        GMatchInfo *mi = NULL;
+        g_regex_match(re, pages[p], 0, &mi);
+        while (g_match_info_matches(mi) && n < cap) {
+            double v[4];
+            for (int k = 0; k < 4; k++) {
+                gchar *x = g_match_info_fetch(mi, k + 1);
+                v[k] = g_ascii_strtod(x, NULL);
+                g_free(x);
+            }
+            gchar *t = g_match_info_fetch(mi, 5);
+            w[n] = (bword){v[0], v[1], v[2], v[3], ""};
+            g_strlcpy(w[n].t, t, sizeof w[n].t);
+            g_free(t);
+            n++;
+            g_match_info_next(mi, NULL);
+        }
+        g_match_info_free(mi);
+    }
+    g_regex_unref(re);
+    g_strfreev(pages);
+    free(html);
+    return n;
+}
+
+/* The Campbell diagram's order labels at the right frame (review (4): order 12's ray was read as
+ * "11½"): each integer order's label sits at its own ray's exit.  From the page's text boxes: the
+ * frequency axis is calibrated by its tick labels "0" and "600" (right-aligned left of the frame,
+ * centred on their value), the right-frame column is the order labels' rightmost x; the centre of
+ * the label "k" must map to k·rpm_max/60 Hz (the ray f = k·n/60 at the frame's right end, rpm_max
+ * = 2900: 1.1 × 2550 rounded up to 100) within 4 Hz — a label one ray off is 24 Hz away. */
+static void test_campbell_labels(void **state)
+{
+    (void)state;
+    char *pdf = g_build_filename(tmp, "campbell.pdf", NULL);
+    assert_int_equal(tvt_run_tvcert(NULL, NULL, "report", RES, "-o", pdf, "-q", NULL), 0);
+    static bword w[4000];
+    int n = page_words(pdf, ">Campbell<", ">600<", w, 4000); /* the figure's page */
+    assert_true(n > 50);
+    /* the frequency axis: "600" and the "0" right-aligned with it */
+    int i600 = -1, i0 = -1;
+    for (int i = 0; i < n; i++)
+        if (!strcmp(w[i].t, "600") && (i600 < 0 || w[i].x1 < w[i600].x1)) i600 = i;
+    assert_true(i600 >= 0);
+    for (int i = 0; i < n; i++)
+        if (!strcmp(w[i].t, "0") && fabs(w[i].x1 - w[i600].x1) < 0.6 && w[i].y0 > w[i600].y0) i0 = i;
+    assert_true(i0 >= 0);
+    double yz = 0.5 * (w[i0].y0 + w[i0].y1), y6 = 0.5 * (w[i600].y0 + w[i600].y1);
+    /* the right-frame column: the rightmost x of an order label within the frame's height (the
+     * table above the figure has numbers further right) */
+    double xr = 0, ytop = w[i600].y0 - 30, ybot = w[i0].y1;
+#define ORDER_WORD(i) (w[i].y0 > ytop && w[i].y1 < ybot && g_regex_match_simple("^[0-9]+(½)?$", w[i].t, 0, 0))
+    for (int i = 0; i < n; i++)
+        if (ORDER_WORD(i)) xr = fmax(xr, w[i].x0);
+    int seen = 0;
+    for (int i = 0; i < n; i++) {
+        if (fabs(w[i].x0 - xr) > 0.6 || !ORDER_WORD(i)) continue;
+        double k = g_ascii_strtod(w[i].t, NULL) + (strstr(w[i].t, "½") ? 0.5 : 0);
+        double f = 600 * (yz - 0.5 * (w[i].y0 + w[i].y1)) / (yz - y6);
+        assert_close(f, k * 2900 / 60, 0, 4.0);
+        seen |= k == 12 ? 1 : k == 9 ? 2 : k == 6 ? 4 : k == 3 ? 8 : 0;
+    }
+#undef ORDER_WORD
+    assert_int_equal(seen, 15); /* the major orders 12, 9, 6, 3 are all labelled at the frame */
+    g_free(pdf);
 }
 
 /* a variant of the result must be refused, exit 2, the message holding want */
@@ -232,6 +341,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reads_back),
         cmocka_unit_test(test_renders),
+        cmocka_unit_test(test_campbell_labels),
         cmocka_unit_test(test_refuses),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
