@@ -12,7 +12,9 @@
  *     margin; the changed input in engineering terms "node flywheel inertia: 2.075 → 1.66
  *     kg·m²"); the Δτ caption's largest increase equals max(τB − τA) rounded up to 0.01 MPa, and
  *     the appendices hold every case and the full engine SHA-256 of both stores; the exit status
- *     is the text diff's, and a second render is the same to the byte;
+ *     is the text diff's, and a second render is the same to the byte; the verdict changes are
+ *     counted both ways (PASS → FAIL and FAIL → PASS, counted here from the stores), the running
+ *     head holds the report number TVD-<matrix>-A-B, Appendix A's "Changed" is not hyphenated;
  *   - a pair of different matrices gives a one-page "not comparable" PDF and exit 2; --template
  *     and export --case are refused (exit 2). */
 #include "tv_test.h"
@@ -374,7 +376,30 @@ static void test_diff_pdf(void **state)
     /* maximum continuous (2300 rev/min): its case fails in A, so it cannot be substantiated */
     assert_true(s[0]->cases[1].verdict.margin < 0);
     assert_contains(p1, "NOT substantiated");
+    /* the verdict changes both ways (review (3)), counted here from the two stores */
+    int npf = 0, nfp = 0;
+    for (int i = 0; i < s[0]->ncase; i++)
+        for (int k = 0; k < l->nsec; k++) {
+            enum crit_verdict va = s[0]->cases[i].a[k].v, vb = s[1]->cases[i].a[k].v;
+            npf += va == CRIT_V_PASS && vb == CRIT_V_FAIL;
+            nfp += va == CRIT_V_FAIL && vb == CRIT_V_PASS;
+        }
+    want = g_strdup_printf("%d from PASS to FAIL", npf);
+    assert_contains(p1, want);
+    g_free(want);
+    want = g_strdup_printf("%d from FAIL to PASS", nfp);
+    assert_contains(p1, want);
+    g_free(want);
+    /* a report number, not a store's name, in the running head */
+    want = g_strdup_printf("TVD-%s-A-B ·", s[0]->matrix_name);
+    assert_contains(p1, want);
+    g_free(want);
     free(p1);
+    /* Appendix A's header: "Changed" whole, not hyphenated over two lines */
+    char *lay = tvt_pdf_text(pdf);
+    assert_contains(lay, "Changed");
+    assert_null(strstr(lay, "Chang-"));
+    free(lay);
     /* the whole document: the Δτ caption of the first section and the appendices */
     char *all = flat(tvt_pdf_text(pdf));
     double up = -INFINITY, at = NAN;
