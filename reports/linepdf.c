@@ -567,14 +567,19 @@ static void limits(lp *P)
                                    "source", h, "lll", W);
     const char *rows[][3] = {{"Material", l->material, l->material_source},
                              {"Ultimate strength", uts, l->material_source},
-                             {"Unnotched shear endurance τe′", te, l->endurance_source},
-                             {"Surface factor k_a", ka, l->surface_source},
-                             {"Reliability factor k_e", ke, "1 − 0.08·z (Shigley Table 6-5)"},
+                             {"Unnotched shear endurance τ<sub>e</sub>′", te, l->endurance_source},
+                             {"Surface factor k<sub>a</sub>", ka, l->surface_source},
+                             {"Reliability factor k<sub>e</sub>", ke, "1 − 0.08·z (Shigley Table 6-5)"},
                              {"Safety factor", sf, l->sf_source},
                              {"Mean stress", l->mean_stress == CRIT_MEAN_GOODMAN ? "Goodman" : "none",
                               l->mean_reason},
                              {"Rated speeds", rr, l->rated_source}};
-    for (size_t i = 0; i < sizeof rows / sizeof rows[0] && t; i++) rpt_row(&P->R, t, rows[i]);
+    for (size_t i = 0; i < sizeof rows / sizeof rows[0] && t; i++) {
+        rpt_row(&P->R, t, rows[i]);
+        /* the quantity's name is fixed text with subscripts (markup); values and sources are the
+         * matrix's text, shown as written */
+        if (!P->R.rc) RPT_TRY(&P->R, tbl_set_cell_style(t, tbl_nrows(t) - 1, 0, TBL_MARKUP, P->R.err));
+    }
     rpt_table_done(&P->R, t);
     const char *h2[] = {"Section", "Quantity", "Value", "Source"};
     static const double W2[] = {34, 26, 26, 94};
@@ -593,12 +598,17 @@ static void limits(lp *P)
         snprintf(al, sizeof al, "%s MPa", rpt_num(a3, sizeof a3, "%.3f", floor(1000 * x->allowable_mpa + 1e-9) / 1000));
         const char *src_d = x->radius_given ? x->radius_source : "the element's geometry (engine file)";
         const char *r[][4] = {{x->name, "Diameters", d, src_d},
-                              {"", "Size factor k_b", kb, x->size_source},
-                              {"", "K_t", kt, x->kf_source[0] ? x->kf_source : x->kt_source},
+                              {"", "Size factor k<sub>b</sub>", kb, x->size_source},
+                              {"", "K<sub>t</sub>", kt, x->kf_source[0] ? x->kf_source : x->kt_source},
                               {"", "q", q, x->q_source},
-                              {"", "K_f", kf, "derived: 1 + q·(K_t − 1)"},
-                              {"", "Allowable", al, "derived: τe′·k_a·k_b·k_e/(K_f·SF)"}};
-        for (size_t i = 0; i < 6; i++) rpt_row(&P->R, t, r[i]);
+                              {"", "K<sub>f</sub>", kf, "derived: 1 + q·(K<sub>t</sub> − 1)"},
+                              {"", "Allowable", al, "derived: τ<sub>e</sub>′·k<sub>a</sub>·k<sub>b</sub>·k<sub>e</sub>/(K<sub>f</sub>·SF)"}};
+        for (size_t i = 0; i < 6; i++) {
+            rpt_row(&P->R, t, r[i]);
+            if (!P->R.rc) RPT_TRY(&P->R, tbl_set_cell_style(t, tbl_nrows(t) - 1, 1, TBL_MARKUP, P->R.err));
+            if (i >= 4 && !P->R.rc) /* the derived rows' source is fixed text too */
+                RPT_TRY(&P->R, tbl_set_cell_style(t, tbl_nrows(t) - 1, 3, TBL_MARKUP, P->R.err));
+        }
     }
     rpt_table_done(&P->R, t);
 }
