@@ -3,6 +3,7 @@
  * document engine (doc.h, rpt.h, figs.h, plot.h) — issue 15's "shown on a dossier page of that
  * engine".  `tvcert report RESULT.harmonic.json [--engine ENGINE.yaml] -o FILE.pdf`.
  *
+ * Running head: the report number TVH-<revision>-<the result file's SHA-256, 8 hex digits>.
  * Contents, in order: the identification (engine, revision, the engine file's and the result's
  * SHA-256 and the pressure files', tvcert version, date of issue and where it comes from, DRAFT:
  * an analysis, not a signed document; every page is marked DRAFT); the source and what the data
@@ -11,8 +12,12 @@
  * natural frequencies at the mean inertia (the result's) and over a revolution (the engine file's
  * free vibration, 72 positions); the critical speeds in the sweep with their orders, the major
  * orders (multiples of the throws per revolution: 3, 6, 9, 12 for a four-stroke six) marked, as a
- * table and on a Campbell diagram; the vibratory torque (half peak-to-peak of the synthesis)
- * against speed for every reported element, each maximum marked; each element's largest value and
+ * table and on a Campbell diagram (each ray's label at its exit, the integer orders placed
+ * first; the crossings of integer orders labelled, of half orders marked), and the crossings of
+ * orders above the computed ones inside the sweep named as not assessed (per mode the range of
+ * those orders, the lowest such mode's major orders with their speeds); the vibratory torque (half
+ * peak-to-peak of the synthesis) against speed for every reported element, each maximum marked, the
+ * largest of all labelled, the legend below the frame; each element's largest value and
  * its speed; the per-order torque of the element next to the largest inertia (the flywheel) with
  * each critical marked; the method and what it leaves out, and what is not shown (no allowable,
  * no stress, no verdict).
