@@ -17,7 +17,8 @@ typedef struct lp {
     rpt R;
     const ls_store *s;
     const engine2_doc *e;
-    char number[160]; /* the report number: TVS-<matrix name>-<revision>-<matrix SHA-256, 8> */
+    char number[160]; /* the report number: TVS-<matrix name>-<revision> (the matrix's SHA-256 is
+                         in the identification), short enough for the title page's field */
 } lp;
 
 /* rounded the safe way: a stress or torque up, a margin down */
@@ -673,8 +674,7 @@ int linepdf_write(const ls_store *s, const linepdf_opts *op, tv_err *err)
     char title[300], rev[96], sub1[300], sub2[200];
     snprintf(title, sizeof title, "Torsional vibration survey (time domain)");
     snprintf(rev, sizeof rev, "rev %s", P.e->revision);
-    snprintf(P.number, sizeof P.number, "TVS-%s-%s-%.8s", s->matrix_name, P.e->revision,
-             s->matrix_sha256);
+    snprintf(P.number, sizeof P.number, "TVS-%s-%s", s->matrix_name, P.e->revision);
     doc_meta meta = {.title = title, .report_number = P.number, .engine = P.e->name,
                      .engine_label = P.e->has_propeller ? NULL : "Engine",
                      .revision = rev, .created = op->created,

@@ -2,7 +2,7 @@
  * `tvcert report STORE -o FILE.pdf` when the store's manifest is a line survey's.
  *
  * Contents, in order: the title page (doc_title_page, as the dossier's; the report number
- * TVS-<matrix name>-<revision>-<the matrix file's SHA-256, 8 hex digits>, the engine's key
+ * TVS-<matrix name>-<revision> (as the line diff's TVD-<matrix>-<A>-<B>), the engine's key
  * "Engine" when the line has no propeller); the result (the rated speeds of the limits, each with
  * its lowest margin, governing section, the restricted range holding it and whether it is
  * substantiated: a case at that speed, every margin ≥ 0 and no range holding it; the finding in

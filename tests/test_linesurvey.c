@@ -252,7 +252,7 @@ static void margin_text(char *b, size_t cap, double m)
  * MPa, less 1, rounded down (computed here from manifest.json, so the shown numbers reproduce);
  * the finding's count of failing cases is the manifest's; the three ratings are listed; the
  * excitation carries the pressure files' SHA-256 (computed here from the files' bytes) and the
- * peak-pressure table's first row from the CSV; the report number is TVS-<matrix>-<rev>-<SHA 8>;
+ * peak-pressure table's first row from the CSV; the report number is TVS-<matrix>-<rev>;
  * no CLI text, key path or "propeller" label on a line without a propeller. */
 static void test_result_section(void **state)
 {
@@ -326,9 +326,8 @@ static void test_result_section(void **state)
     assert_contains(t, "Reciprocating mass 2.521 kg per cylinder (paper)");
     /* the report number and the cover */
     json_t *jm = json_object_get(m, "matrix");
-    snprintf(want, sizeof want, "Report number TVS-%s-A-%.8s",
-             json_string_value(json_object_get(jm, "name")),
-             json_string_value(json_object_get(jm, "sha256")));
+    snprintf(want, sizeof want, "Report number TVS-%s-A ",
+             json_string_value(json_object_get(jm, "name")));
     assert_contains(t, want);
     assert_null(strstr(t, "Engine and propeller"));
     assert_null(strstr(t, "engine/2"));
