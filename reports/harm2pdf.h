@@ -51,9 +51,9 @@ int harm2pdf_write(const harm2_doc *h, const harm2pdf_opts *o, tv_err *err);
  * natural frequencies (H->h.f_hz at the mean inertia, H->m over a revolution).  Errors in R. */
 struct rpt;
 void harm2pdf_system(struct rpt *R, const harm2_doc *H);
-/* The excitation the survey's verdicts rest on, into R: the heading "Excitation", the cranktrain
- * (bore, crank radius and stroke, rod, pin offset, reciprocating mass, each with its source tag),
- * the pressure files with their SHA-256 and the peak-pressure table. */
-void harm2pdf_excitation(struct rpt *R, const harm2_doc *H);
+/* The cranktrain of the throws into R as a key-value block (bore, crank radius and stroke, rod,
+ * pin offset, reciprocating mass, each with its source tag), as this document's "Source and data"
+ * shows it; the line survey's excitation section (linepdf.h) uses it. */
+void harm2pdf_cranktrain(struct rpt *R, const harm2_doc *H);
 
 #endif

@@ -265,6 +265,69 @@ static void result(lp *P)
     }
 }
 
+/* the excitation the verdicts rest on: the cranktrain with its sources (harm2pdf_cranktrain), the
+ * pressure files with the SHA-256 of their bytes and the peak-pressure table */
+static void excitation(lp *L)
+{
+    const harm2_doc *H = L->s->line;
+    rpt *R = &L->R;
+    const engine2_doc *e = H->e;
+    rpt_heading(R, 1, "Excitation");
+    char fo[128] = "";
+    for (int k = 0; k < e->nthrow; k++) {
+        char b[16];
+        snprintf(b, sizeof b, "%s%d", k ? "-" : "", e->firing_order[k]);
+        g_strlcat(fo, b, sizeof fo);
+    }
+    rpt_para(R,
+             "The gas torque of every throw is the cylinder pressure over the cycle (%s, firing "
+             "order %s) acting on the piston through its slider-crank; the reciprocating mass "
+             "adds the inertia torque. The data below are the engine file's, each with its "
+             "source, and the pressure files with the SHA-256 of their bytes (the store's copies "
+             "were checked against them when the survey ran).",
+             e->four_stroke ? "four-stroke, 720°" : "two-stroke, 360°", fo);
+    harm2pdf_cranktrain(R, H);
+    /* the pressure files: each its path and the SHA-256 of its bytes */
+    int nf = e->pgrid ? e->ngs * e->ngl : 2;
+    if (nf > 16) nf = 16;
+    char kk[16][96], vv[16][700];
+    const char *kp[16], *vp[16];
+    for (int i = 0; i < nf; i++) {
+        if (!e->pgrid && i == 0) {
+            snprintf(kk[i], sizeof kk[i], "Pressure curve");
+            snprintf(vv[i], sizeof vv[i], "%s (%d points)\nSHA-256 %s", e->curve_path, e->ncurve,
+                     e->curve_sha256);
+        } else if (!e->pgrid) {
+            snprintf(kk[i], sizeof kk[i], "Peak pressures");
+            snprintf(vv[i], sizeof vv[i], "%s (%d speeds)\nSHA-256 %s", e->peak_path, e->npeak,
+                     e->peak_sha256);
+        } else {
+            snprintf(kk[i], sizeof kk[i], "Curve at %g rev/min, load %g", e->grid[i].rpm, e->grid[i].load);
+            snprintf(vv[i], sizeof vv[i], "%s\nSHA-256 %s", e->grid[i].path, e->grid[i].sha256);
+        }
+        kp[i] = kk[i], vp[i] = vv[i];
+    }
+    rpt_keyvalue(R, kp, vp, nf);
+    if (!e->pgrid && e->npeak > 0) {
+        const char *h2[] = {"Speed (rev/min)", "Peak pressure (MPa)"};
+        tbl *t2 = rpt_table(R, 2,
+                            "The peak-pressure table as the engine file gives it: the measured "
+                            "curve is scaled at each speed so that its peak is this value, "
+                            "interpolated linearly between the rows (shown to the nearest "
+                            "0.1 rev/min and 0.001 MPa; the file holds the digitised values "
+                            "to more digits and those are used)",
+                            h2, "rr");
+        for (int i = 0; i < e->npeak && t2; i++) {
+            char a[32], b[32];
+            rpt_num(a, sizeof a, "%.1f", e->peak_rpm[i]);
+            rpt_num(b, sizeof b, "%.3f", e->peak_p[i] / 1e6);
+            const char *c[] = {a, b};
+            rpt_row(R, t2, c);
+        }
+        rpt_table_done(R, t2);
+    }
+}
+
 static void scope(lp *P)
 {
     const ls_store *s = P->s;
@@ -692,7 +755,7 @@ int linepdf_write(const ls_store *s, const linepdf_opts *op, tv_err *err)
     result(&P);
     identification(&P, op);
     scope(&P);
-    harm2pdf_excitation(&P.R, s->line);
+    excitation(&P);
     harm2pdf_system(&P.R, s->line);
     rpt_heading(&P.R, 1, "Vibratory stress at the critical sections");
     for (int k = 0; k < s->limits.nsec; k++) stress_figure(&P, k);

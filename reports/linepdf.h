@@ -11,8 +11,8 @@
  * 0.05 as a warning); the identification (the engine, the matrix and engine files with their
  * SHA-256 as the run recorded them, the store, tvcert, the date of issue, DRAFT); the scope (a
  * time-domain survey of a lumped shaft line: what each case is, the load, the damping, the speeds
- * against the 14 CFR 33.43 survey range, the rounding rule); the excitation (harm2pdf_excitation:
- * the cranktrain with sources, the pressure files with their SHA-256, the peak-pressure table);
+ * against the 14 CFR 33.43 survey range, the rounding rule); the excitation (the cranktrain with
+ * sources by harm2pdf_cranktrain, the pressure files with their SHA-256, the peak-pressure table);
  * the system drawn and tabulated with each value's source and the natural frequencies
  * (harm2pdf_system); the vibratory shear against speed at every critical section with its
  * allowable, its restricted ranges shaded and the rated speeds marked; the verdict table (per
