@@ -287,6 +287,33 @@ static void excitation(lp *L)
              "were checked against them when the survey ran).",
              e->four_stroke ? "four-stroke, 720°" : "two-stroke, 360°", fo);
     harm2pdf_cranktrain(R, H);
+    if (e->plaw) {
+        /* the parametric law (models/gas.h) on each cylinder's own volume: its values as read */
+        const gas_params *g = &e->law;
+        char v[11][64];
+        const char *k[] = {"Pressure law", "Compression ratio", "Polytropic exponent",
+                           "Intake / exhaust pressure", "Crankcase pressure", "Combustion",
+                           "Peak rise at full load", "Expansion / motored, full load",
+                           "Exhaust valve opens", "Blowdown ends", "Load fraction (throttle)"};
+        snprintf(v[0], sizeof v[0], "parametric (the paper's Eq. 8–9), the engine file's");
+        snprintf(v[1], sizeof v[1], "%.3g", g->compression_ratio);
+        snprintf(v[2], sizeof v[2], "%.3g", g->n_poly);
+        snprintf(v[3], sizeof v[3], "%.4g / %.4g MPa", g->p_intake / 1e6, g->p_exhaust / 1e6);
+        snprintf(v[4], sizeof v[4], "%.4g MPa", e->p_crankcase / 1e6);
+        snprintf(v[5], sizeof v[5], "%.1f° before to %.1f° after firing TDC",
+                 g->comb_start_btdc * 180 / M_PI, g->comb_end_atdc * 180 / M_PI);
+        snprintf(v[6], sizeof v[6], "%.4g MPa", g->peak_rise_full / 1e6);
+        snprintf(v[7], sizeof v[7], "%.4g", g->r_full);
+        snprintf(v[8], sizeof v[8], "%.1f° after firing TDC", g->evo_atdc * 180 / M_PI);
+        snprintf(v[9], sizeof v[9], "%.1f° after firing TDC", g->blowdown_end_atdc * 180 / M_PI);
+        const double lf = L->s->ncase > 0 ? L->s->cases[0].load_fraction : NAN;
+        if (isfinite(lf)) snprintf(v[10], sizeof v[10], "%g", lf);
+        else snprintf(v[10], sizeof v[10], "1 (full load: the survey gives none)");
+        const char *vp[11];
+        for (int i = 0; i < 11; i++) vp[i] = v[i];
+        rpt_keyvalue(R, k, vp, 11);
+        return;
+    }
     /* the pressure files: each its path and the SHA-256 of its bytes */
     int nf = e->pgrid ? e->ngs * e->ngl : 2;
     if (nf > 16) nf = 16;
@@ -341,18 +368,35 @@ static void scope(lp *P)
              "N of the reference node, integrated in time from the rigid periodic motion to "
              "steady state, then %d whole %s cycles recorded.",
              e->nnode, e->nelem, e->nthrow, s->record_cycles, e->four_stroke ? "720°" : "360°");
+    /* the pressure as the engine file gives it, at the survey's load fraction */
+    const double lf = s->ncase > 0 ? s->cases[0].load_fraction : NAN,
+                 pitch = s->ncase > 0 ? s->cases[0].pitch_in : NAN;
+    char pres[320], others[200] = "";
+    if (e->plaw)
+        snprintf(pres, sizeof pres, "The engine file's parametric pressure law on each cylinder's "
+                 "own volume, at load fraction %g as its throttle", isfinite(lf) ? lf : 1.0);
+    else if (e->pgrid)
+        snprintf(pres, sizeof pres, "At load fraction %g at every speed: the pressure bilinear "
+                 "between the measured pressure grid's curves at N", lf);
+    else
+        snprintf(pres, sizeof pres, "Full load at every speed: the measured pressure curve scaled "
+                 "so that its peak equals the peak-pressure table at N");
+    char pb[40] = "";
+    if (isfinite(pitch)) rpt_num(pb, sizeof pb, "%g", pitch);
+    if (e->nload > 1)
+        snprintf(others, sizeof others, "; the file's other loads act at their nodes besides%s%s%s",
+                 isfinite(pitch) ? " (the propeller at " : "", pb, isfinite(pitch) ? " in pitch)" : "");
     rpt_para(&P->R,
-             "<b>Excitation and load.</b> Full load at every speed: the measured pressure curve "
-             "scaled so that its peak equals the peak-pressure table at N; each throw's inertia "
+             "<b>Excitation and load.</b> %s; each throw's inertia "
              "varies with its crank angle (the reciprocating parts, I(θ) and ½I′θ̇²); the pressure "
-             "data and the cranktrain are in the Excitation section. The load is the engine "
-             "file's load law (%s at %s) with its coefficient set per case "
+             "data and the cranktrain are in the Excitation section. The speed is held by the engine "
+             "file's balancing load (%s at %s) with its coefficient set per case "
              "so that the mean load balances the mean gas torque at N, as a dynamometer holds a "
-             "speed. Damping as the engine file gives it; a loss factor η enters as a viscous "
+             "speed%s. Damping as the engine file gives it; a loss factor η enters as a viscous "
              "c = η·k/ω₁ at the fundamental (structural damping has no exact time-domain form: "
              "above ω₁ it dissipates more than η, below less).",
-             e->load_law == E2_LOAD_QUADRATIC ? "quadratic, a·ω²" : "linear, c·ω",
-             e->node[e->load_node].name);
+             pres, e->load_law == E2_LOAD_QUADRATIC ? "quadratic, a·ω²" : "linear, c·ω",
+             e->node[e->load_node].name, others);
     int covers = s->cases[0].rpm <= l->survey_lo_rpm + 1e-9 &&
                  s->cases[s->ncase - 1].rpm >= l->survey_hi_rpm - 1e-9;
     char lo[32], hi[32];
