@@ -197,7 +197,8 @@ static char *matrix(const char *name, const char *engine)
     char *m = tvt_read_file("cases/matrices/inline6-survey.yaml");
     char *e = g_strdup_printf("engine: %s", engine);
     m = replace(m, "engine: ../engines/inline6-diesel.yaml", e);
-    m = replace(m, "speeds_rpm: {from: 1000, to: 2550, step: 25}", "speeds_rpm: [5000]");
+    m = replace(m, "speeds_rpm: {from: 1000, to: 2550, step: 25}",
+                "speeds_rpm: [5000]\n  pitches_in: [6]"); /* the propeller load needs its pitch */
     m = replace(m, "element: cylinder 4 - cylinder 5", "element: propeller shaft");
     m = replace(m, "element: cylinder 6 - flywheel", "element: propeller shaft");
     m = replace(m, "element: gear train - cylinder 1", "element: propeller shaft");
