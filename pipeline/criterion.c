@@ -277,6 +277,62 @@ void crit_widen_merge(crit_band *b, int *n, double tach_rpm, double freq_pct)
     *n = m;
 }
 
+static int band_lo_w_cmp(const void *a, const void *b)
+{
+    const crit_band *x = a, *y = b;
+    if (x->pitch_in != y->pitch_in) return x->pitch_in < y->pitch_in ? -1 : 1;
+    return (x->rpm_lo_w > y->rpm_lo_w) - (x->rpm_lo_w < y->rpm_lo_w);
+}
+
+int crit_misfire_bands(const crit_mpoint *p, int n, int cylinder, double tach_rpm, double freq_pct,
+                       crit_band *out, int cap)
+{
+    if (n <= 0 || cap <= 0) return 0;
+    crit_point *pt = malloc((size_t)n * sizeof *pt);
+    crit_band *all = NULL, *one = malloc(64 * sizeof *one);
+    int nall = 0;
+    if (!pt || !one) goto done;
+    for (int cy = 1; cy <= 64; cy++) {
+        if (cylinder > 0 && cy != cylinder) continue;
+        int npt = 0;
+        for (int i = 0; i < n; i++)
+            if (p[i].cylinder == cy) pt[npt++] = (crit_point){0, p[i].rpm, p[i].a};
+        if (!npt) continue;
+        int nb = crit_restricted_bands(pt, npt, one, 64);
+        if (nb > 64) nb = 64;
+        crit_widen_merge(one, &nb, tach_rpm, freq_pct); /* its own widened ranges */
+        crit_band *g = realloc(all, (size_t)(nall + nb + 1) * sizeof *all);
+        if (!g) goto done;
+        all = g;
+        memcpy(all + nall, one, (size_t)nb * sizeof *one);
+        nall += nb;
+    }
+    /* the union of the widened ranges: an open end stays open (the range may extend beyond it) */
+    qsort(all, (size_t)nall, sizeof *all, band_lo_w_cmp);
+    int m = 0;
+    for (int i = 0; i < nall; i++) {
+        if (m > 0 && all[i].rpm_lo_w <= all[m - 1].rpm_hi_w) {
+            crit_band *o = &all[m - 1], *b = &all[i];
+            o->lo_open |= b->lo_open && b->rpm_lo_w <= o->rpm_lo_w;
+            o->rpm_lo = fmin(o->rpm_lo, b->rpm_lo);
+            o->rpm_hi = fmax(o->rpm_hi, b->rpm_hi);
+            o->rpm_hi_w = fmax(o->rpm_hi_w, b->rpm_hi_w);
+            o->hi_open |= b->hi_open;
+            if (b->margin_min < o->margin_min) o->margin_min = b->margin_min, o->rpm_worst = b->rpm_worst;
+            o->merged += b->merged;
+            continue;
+        }
+        all[m++] = all[i];
+    }
+    nall = m;
+    for (int i = 0; i < nall && i < cap; i++) out[i] = all[i];
+done:
+    free(pt);
+    free(one);
+    free(all);
+    return nall < cap ? nall : cap;
+}
+
 int crit_worst_cylinder(const crit_mpoint *p, int n)
 {
     int best = 0;

@@ -233,6 +233,15 @@ typedef struct crit_mpoint {
  * 0 when no case ran. */
 int crit_worst_cylinder(const crit_mpoint *p, int n);
 
+/* The speeds to avoid with a cylinder out (14 CFR 33.43(d)) over misfire points p[0..n) of one
+ * pitch: each cylinder's own restricted bands (crit_restricted_bands over its points), each
+ * widened by crit_widen_merge(tach_rpm, freq_pct), then — the engine may lose any cylinder — the
+ * UNION over the cylinders: overlapping widened ranges merge; an end open in any merged range stays
+ * open; margin_min / rpm_worst the lowest among them.  cylinder > 0: that cylinder's own ranges
+ * only.  pitch_in of the bands is 0.  Returns the count (at most cap written, ascending). */
+int crit_misfire_bands(const crit_mpoint *p, int n, int cylinder, double tach_rpm, double freq_pct,
+                       crit_band *out, int cap);
+
 /* ---- rated points ------------------------------------------------------------------------ */
 
 /* A rated point is run on the certification propeller and is

@@ -201,7 +201,7 @@ void fnd_print_run(FILE *f, const char *dir)
                 fd->misfire_hi_rpm);
         if (!fd->nmisfire_band) fprintf(f, " within the allowable throughout\n");
         for (int k = 0; k < fd->nmisfire_band; k++)
-            fprintf(f, "%s unsafe %.0f .. %.0f%s rev/min (widened %.0f .. %.0f)%s",
+            fprintf(f, "%s unsafe with any cylinder out %.0f .. %.0f%s rev/min (widened %.0f .. %.0f)%s",
                     k ? "," : "", fd->misfire_band[k].rpm_lo, fd->misfire_band[k].rpm_hi,
                     fd->misfire_band[k].hi_open ? "+" : "", fd->misfire_band[k].rpm_lo_w,
                     fd->misfire_band[k].rpm_hi_w, k + 1 == fd->nmisfire_band ? "\n" : "");

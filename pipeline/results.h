@@ -444,8 +444,9 @@ typedef struct res_findings {
     int nreason;
     char reason[RES_MAX_REASONS][240];
     /* 14 CFR 33.43(d): the most adverse misfiring cylinder on the certification propeller (0:
-     * none run) and where, with it not firing, the engine exceeds the allowable: the conditions
-     * of safe operation are the rest of the survey range */
+     * none run; it names the lowest margin) and the speeds to avoid with a cylinder out — the
+     * union of EVERY cylinder's own widened exceedance ranges (crit_misfire_bands: the engine may
+     * lose any cylinder): the conditions of safe operation are the rest of the survey range */
     int misfire_cylinder;
     double misfire_pitch_in;
     int misfire_cases;              /* its steady cases that ran */

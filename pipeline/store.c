@@ -939,21 +939,19 @@ static void findings_of(const mx_matrix *m, const res_manifest *mf, res_findings
     f->misfire_pitch_in = pitch;
     f->misfire_lo_rpm = f->misfire_hi_rpm = NAN;
     if (f->misfire_cylinder) {
-        crit_point *pt = g_new0(crit_point, nmp + 1);
-        int npt = 0;
         for (int i = 0; i < nmp; i++) {
             if (mp[i].cylinder != f->misfire_cylinder) continue;
-            pt[npt++] = (crit_point){pitch, mp[i].rpm, mp[i].a};
             if (mp[i].a.v == CRIT_V_PASS || mp[i].a.v == CRIT_V_FAIL) {
                 f->misfire_cases++;
                 f->misfire_lo_rpm = isfinite(f->misfire_lo_rpm) ? fmin(f->misfire_lo_rpm, mp[i].rpm) : mp[i].rpm;
                 f->misfire_hi_rpm = isfinite(f->misfire_hi_rpm) ? fmax(f->misfire_hi_rpm, mp[i].rpm) : mp[i].rpm;
             }
         }
-        f->nmisfire_band = crit_restricted_bands(pt, npt, f->misfire_band, 8);
-        if (f->nmisfire_band > 8) f->nmisfire_band = 8;
-        crit_widen_merge(f->misfire_band, &f->nmisfire_band, m->limits.tach_rpm, m->limits.freq_pct);
-        g_free(pt);
+        /* the engine may lose any cylinder: the speeds to avoid are the union of every
+         * cylinder's own widened exceedance ranges, not the most adverse one's alone */
+        f->nmisfire_band = crit_misfire_bands(mp, nmp, 0, m->limits.tach_rpm, m->limits.freq_pct,
+                                              f->misfire_band, 8);
+        for (int k = 0; k < f->nmisfire_band; k++) f->misfire_band[k].pitch_in = pitch;
     }
     g_free(mp);
     int incomplete = 0;

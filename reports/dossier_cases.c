@@ -758,9 +758,9 @@ static double misfire_rpm(const dcase *c)
     return !strcmp(c->kind, "rpm") ? c->target_rpm : c->mean_rpm;
 }
 
-/* The selection rule in words and, per cylinder run, its lowest margin and where, and whether
- * each of its exceedances lies inside the avoid range (the most adverse cylinder's widened bands):
- * the range that range avoids must cover every cylinder's, not only the chosen one's. */
+/* The selection rule in words and, per cylinder run, its lowest margin and where, its own widened
+ * exceedance ranges (crit_misfire_bands of that cylinder), and whether each of its exceedances
+ * lies inside the avoid range (the union of every cylinder's widened ranges: findings). */
 static void misfire_rule_text(builder *B, const res_findings *fd)
 {
     const dos_store *s = B->s;
@@ -786,6 +786,17 @@ static void misfire_rule_text(builder *B, const res_findings *fd)
         }
         if (worst < 0) continue;
         const dcase *w = &s->c[worst];
+        crit_mpoint *mp = g_new0(crit_mpoint, s->ncase + 1);
+        int nmp = 0;
+        for (int i = 0; i < s->ncase; i++) {
+            const dcase *c = &s->c[i];
+            if (c->misfire == cy && fabs(c->pitch - fd->misfire_pitch_in) <= 1e-9 &&
+                isfinite(misfire_rpm(c)))
+                mp[nmp++] = (crit_mpoint){cy, misfire_rpm(c), c->a};
+        }
+        crit_band own[8];
+        int nown = crit_misfire_bands(mp, nmp, cy, s->lim.tach_rpm, s->lim.freq_pct, own, 8);
+        g_free(mp);
         char ms[32], how[32];
         if (!strcmp(w->kind, "rpm"))
             snprintf(how, sizeof how, "target speed");
@@ -796,6 +807,12 @@ static void misfire_rule_text(builder *B, const res_findings *fd)
         g_string_append_printf(g, "%scylinder %d: %d cases, lowest margin %s at %.0f rev/min (%s)",
                                g->len ? "; " : "", cy, nrun, margin_text(ms, sizeof ms, w->a.margin),
                                misfire_rpm(w), how);
+        for (int k = 0; k < nown; k++) {
+            char r1[48], r2[48];
+            g_string_append_printf(g, "%s%s rev/min, widened %s", k ? " and " : ", exceeds the allowable over ",
+                                   RPT_RANGE(r1, own[k].rpm_lo, own[k].lo_open, own[k].rpm_hi, own[k].hi_open),
+                                   RPT_RANGE(r2, own[k].rpm_lo_w, own[k].lo_open, own[k].rpm_hi_w, own[k].hi_open));
+        }
         if (nex && !nout)
             g_string_append_printf(g, ", its %d exceedance%s inside the avoid range", nex,
                                    nex == 1 ? "" : "s");
@@ -810,8 +827,11 @@ static void misfire_rule_text(builder *B, const res_findings *fd)
              "Selection rule: the most adverse cylinder is the one whose misfire cases — every "
              "target-speed case (the matrix's, then each cylinder swept over the survey range at "
              "%g rev/min) and each throttle case (full throttle, at the speed it runs at) — reach "
-             "the lowest margin of safety (a tie goes to the lower mean margin). The avoid range "
-             "is the most adverse cylinder's widened range above; per cylinder: %s.",
+             "the lowest margin of safety (a tie goes to the lower mean margin); it names the margin. "
+             "The engine may lose any cylinder, so the avoid range is the union of every "
+             "cylinder's own exceedance ranges, each widened by the same rule (the crossings of the "
+             "allowable interpolated between neighbouring cases, then ×(1 − f) − tachometer below and "
+             "×(1 + f) + tachometer above); per cylinder: %s.",
              s->lim.misfire_step_rpm, g->str);
     g_string_free(g, TRUE);
 }
@@ -867,14 +887,16 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
         }
         rpt_para(&B->R,
                  "<b>14 CFR 33.43(d): with cylinder %d not firing — the most adverse of the "
-                 "cylinders run — the engine on the %g in propeller ran %d steady cases from %.0f to "
-                 "%.0f rev/min (it reaches no higher).</b> %s%s%s These are findings of the "
-                 "conditions of safe operation with a cylinder out, not part of the compliance "
-                 "finding (33.43(b) need not be met).",
+                 "cylinders run (the lowest margin) — the engine on the %g in propeller ran %d "
+                 "steady cases from %.0f to %.0f rev/min (it reaches no higher).</b> %s%s%s These "
+                 "are findings of the conditions of safe operation with a cylinder out, not part of "
+                 "the compliance finding (33.43(b) need not be met).",
                  fd->misfire_cylinder, fd->misfire_pitch_in, fd->misfire_cases,
                  fd->misfire_lo_rpm, fd->misfire_hi_rpm,
-                 fd->nmisfire_band ? "It exceeds the allowable in " : "It stays within the allowable "
-                                                                      "throughout.",
+                 fd->nmisfire_band ? "With any one cylinder not firing the engine exceeds the "
+                                     "allowable in (the union of every cylinder's own ranges) "
+                                   : "With any one cylinder not firing it stays within the "
+                                     "allowable throughout.",
                  g->str, fd->nmisfire_band ? ": steady operation with a misfiring cylinder must "
                                              "avoid that range." : "");
         g_string_free(g, TRUE);

@@ -40,16 +40,18 @@ char *dos_misfire_tally(const dos_store *s)
                            "PASS/FAIL tally): %d within the allowable, %d exceed%s it",
                            within + exceeds, within + exceeds == 1 ? "" : "s", within, exceeds,
                            exceeds == 1 ? "s" : "");
-    for (int k = 0; k < fd->nmisfire_band; k++) { /* widened: tachometer, frequency margins */
+    /* widened: tachometer, frequency margins; the union over every cylinder (findings), its ends
+     * rounded outwards (the safe side) */
+    for (int k = 0; k < fd->nmisfire_band; k++) {
         const crit_band *x = &fd->misfire_band[k];
         if (x->hi_open) /* it exceeds up to the highest speed run: no upper end is known */
             g_string_append_printf(g, "%s%.0f rev/min and above", k ? ", " : "; avoid ",
-                                   x->rpm_lo_w);
+                                   floor(x->rpm_lo_w));
         else
-            g_string_append_printf(g, "%s%.0f–%.0f rev/min", k ? ", " : "; avoid ", x->rpm_lo_w,
-                                   x->rpm_hi_w);
+            g_string_append_printf(g, "%s%.0f–%.0f rev/min", k ? ", " : "; avoid ",
+                                   floor(x->rpm_lo_w), ceil(x->rpm_hi_w));
     }
-    if (fd->nmisfire_band) g_string_append(g, " with a cylinder misfiring");
+    if (fd->nmisfire_band) g_string_append(g, " with any one cylinder misfiring");
     return g_string_free(g, FALSE);
 }
 

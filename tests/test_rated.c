@@ -363,6 +363,60 @@ static void test_sources_fit(void **state)
     mx_free(m);
 }
 
+/* The speeds to avoid with a cylinder out are the union of every cylinder's widened ranges, not
+ * the most adverse cylinder's (the Saito-450 review, p.37).  Allowable 49.56 MPa; tachometer
+ * ±25 rev/min, frequencies ±5 %.  Cylinder 1 (the most adverse: 54 MPa at 4700) crosses between
+ * 4500 (49.36) and 4550 (49.76): 4500 + 50·0.2/0.4 = 4525, widened 4525·0.95 − 25 = 4273.75.
+ * Cylinder 3 crosses between 4450 (49.06) and 4500 (50.06): 4475, widened 4226.25 — lower.
+ * Cylinder 2 exceeds only between 2975 and 3025 (crossings at ±0.5 MPa midway), widened
+ * 2975·0.95 − 25 = 2801.25 to 3025·1.05 + 25 = 3201.25. */
+static void test_misfire_union(void **state)
+{
+    (void)state;
+    crit_limits l;
+    memset(&l, 0, sizeof l);
+    l.allowable_mpa = 49.56;
+    static const struct {
+        int cyl;
+        double rpm, alt;
+    } P[] = {{1, 4400, 45.0}, {1, 4500, 49.36}, {1, 4550, 49.76}, {1, 4700, 54.0},
+             {3, 4400, 46.0}, {3, 4450, 49.06}, {3, 4500, 50.06}, {3, 4600, 52.0},
+             {2, 2950, 49.06}, {2, 3000, 50.06}, {2, 3050, 49.06}, {2, 4700, 40.0}};
+    const int n = (int)(sizeof P / sizeof P[0]);
+    crit_mpoint mp[12];
+    for (int i = 0; i < n; i++) {
+        mp[i] = (crit_mpoint){P[i].cyl, P[i].rpm, {0}};
+        crit_assess(&l, CRIT_RAN, P[i].alt, &mp[i].a);
+    }
+    assert_int_equal(crit_worst_cylinder(mp, n), 1);
+    crit_band b[8];
+    /* the most adverse cylinder's own range: what the old rule avoided */
+    assert_int_equal(crit_misfire_bands(mp, n, 1, 25, 5, b, 8), 1);
+    assert_close(b[0].rpm_lo, 4525, 1e-9, 0);
+    assert_close(b[0].rpm_lo_w, 4273.75, 1e-9, 0);
+    assert_true(b[0].hi_open);
+    assert_int_equal(crit_misfire_bands(mp, n, 3, 25, 5, b, 8), 1);
+    assert_close(b[0].rpm_lo_w, 4226.25, 1e-9, 0);
+    /* the union: cylinder 2's closed range apart, then cylinders 1 and 3 merged from cylinder 3's
+     * lower widened end, open above, carrying cylinder 1's margin 49.56/54 − 1 at 4700 */
+    assert_int_equal(crit_misfire_bands(mp, n, 0, 25, 5, b, 8), 2);
+    assert_close(b[0].rpm_lo, 2975, 1e-9, 0);
+    assert_close(b[0].rpm_hi, 3025, 1e-9, 0);
+    assert_close(b[0].rpm_lo_w, 2801.25, 1e-9, 0);
+    assert_close(b[0].rpm_hi_w, 3201.25, 1e-9, 0);
+    assert_false(b[0].lo_open || b[0].hi_open);
+    assert_close(b[1].rpm_lo, 4475, 1e-9, 0);
+    assert_close(b[1].rpm_lo_w, 4226.25, 1e-9, 0);
+    assert_true(b[1].hi_open);
+    assert_false(b[1].lo_open);
+    assert_close(b[1].margin_min, 49.56 / 54.0 - 1, 1e-12, 0);
+    assert_close(b[1].rpm_worst, 4700, 0, 0);
+    assert_int_equal(b[1].merged, 2);
+    /* cap respected */
+    assert_int_equal(crit_misfire_bands(mp, n, 0, 25, 5, b, 1), 1);
+    assert_close(b[0].rpm_lo_w, 2801.25, 1e-9, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -375,6 +429,7 @@ int main(void)
         cmocka_unit_test(test_widen_merge),
         cmocka_unit_test(test_worst_cylinder),
         cmocka_unit_test(test_worst_cylinder_full_throttle),
+        cmocka_unit_test(test_misfire_union),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
