@@ -1,5 +1,6 @@
 /* criterion: see criterion.h. */
 #include "criterion.h"
+#include "freevib.h"
 
 #include <gsl/gsl_cdf.h>
 #include <math.h>
@@ -275,6 +276,47 @@ void crit_widen_merge(crit_band *b, int *n, double tach_rpm, double freq_pct)
         b[m++] = b[i];
     }
     *n = m;
+}
+
+void crit_band_classify(crit_band *b, const double *ord, const double *mpa, int n, double allow_mpa,
+                        const fv_critical *crit, int ncrit, double fscale)
+{
+    b->kind = CRIT_BAND_LOAD;
+    b->order = b->crit_rpm = b->dom_order = b->dom_mpa = NAN;
+    b->mode = b->nres = b->load_too = 0;
+    int dom = -1;
+    for (int k = 0; k < n; k++)
+        if (isfinite(mpa[k]) && (dom < 0 || mpa[k] > mpa[dom])) dom = k;
+    if (dom < 0) return;
+    b->order = b->dom_order = ord[dom];
+    b->dom_mpa = mpa[dom];
+    int dom_res = 0;
+    /* the orders by falling amplitude, so that res_* are largest first */
+    int used[64] = {0};
+    for (int pass = 0; pass < n && pass < 64; pass++) {
+        int k = -1;
+        for (int j = 0; j < n && j < 64; j++)
+            if (!used[j] && isfinite(mpa[j]) && (k < 0 || mpa[j] > mpa[k])) k = j;
+        if (k < 0 || !(mpa[k] >= CRIT_RES_SHARE * allow_mpa)) break;
+        used[k] = 1;
+        for (int c = 0; c < ncrit; c++) {
+            const fv_critical *x = &crit[c];
+            if (fabs(x->order - ord[k]) > 1e-6 || x->rpm_hi * fscale < b->rpm_lo_w ||
+                x->rpm_lo * fscale > b->rpm_hi_w)
+                continue;
+            if (b->nres < CRIT_BAND_MAXRES) {
+                int r = b->nres++;
+                b->res_order[r] = ord[k], b->res_mpa[r] = mpa[k];
+                b->res_rpm[r] = x->rpm * fscale, b->res_mode[r] = x->mode;
+            }
+            dom_res |= k == dom;
+            break;
+        }
+    }
+    if (!b->nres) return;
+    b->kind = CRIT_BAND_RESONANCE;
+    b->load_too = !dom_res;
+    b->order = b->res_order[0], b->mode = b->res_mode[0], b->crit_rpm = b->res_rpm[0];
 }
 
 static int band_lo_w_cmp(const void *a, const void *b)

@@ -184,6 +184,7 @@ typedef struct crit_point {
  * could not be interpolated (the first or last point of the sweep, or a neighbour that is
  * unreachable or failed) is the point's own speed and marked open (the band may extend beyond it). */
 enum crit_band_kind { CRIT_BAND_LOAD = 0, CRIT_BAND_RESONANCE = 1 };
+#define CRIT_BAND_MAXRES 6
 
 typedef struct crit_band {
     double pitch_in;
@@ -194,12 +195,35 @@ typedef struct crit_band {
      * rpm_lo / rpm_hi when none is declared */
     double rpm_lo_w, rpm_hi_w;
     int merged;                   /* computed bands merged into this one (1: itself only) */
-    /* resonance: a critical speed of the order that dominates the worst point's stress lies in
-     * the band (order, mode, its speed); load: none does (the stress rises with the load) */
+    /* the class (crit_band_classify): resonance when an order carrying at least CRIT_RES_SHARE
+     * of the allowable at the worst point has a critical speed in the widened band — order,
+     * mode, crit_rpm its largest such order's; load when none does (order: the dominant one) */
     enum crit_band_kind kind;
     double order, crit_rpm;
     int mode;
+    int nres;                     /* the resonant orders, largest amplitude first */
+    double res_order[CRIT_BAND_MAXRES], res_mpa[CRIT_BAND_MAXRES], res_rpm[CRIT_BAND_MAXRES];
+    int res_mode[CRIT_BAND_MAXRES];
+    int load_too;                 /* resonance + load: the dominant order is not resonant */
+    double dom_order, dom_mpa;    /* the dominant order at the worst point (NAN unknown) */
 } crit_band;
+
+struct fv_critical;
+/* Class a band by the order amplitudes at its worst point (ord[k], mpa[k] zero-to-peak shear, MPa;
+ * n of them) against the allowable allow_mpa there and the critical speeds crit[0..ncrit) (their
+ * speeds × fscale: a variation's frequency shift, 1 otherwise):
+ *   resonance         an order with mpa ≥ CRIT_RES_SHARE·allow_mpa has a critical speed whose
+ *                     band [rpm_lo, rpm_hi] overlaps the widened band [rpm_lo_w, rpm_hi_w],
+ *                     and the dominant order is one of them;
+ *   resonance + load  such orders exist but the dominant (largest) order is not resonant
+ *                     (kind resonance, load_too 1);
+ *   load              no such order.
+ * The share: an order at 10 % of the allowable moves the margin by about 0.1 when detuned, more
+ * than the declared ±5 % frequency uncertainty moves a sweep's margin away from a peak; a smaller
+ * order cannot decide the verdict alone.  n = 0: load, orders unknown. */
+#define CRIT_RES_SHARE 0.10
+void crit_band_classify(crit_band *b, const double *ord, const double *mpa, int n, double allow_mpa,
+                        const struct fv_critical *crit, int ncrit, double fscale);
 
 /* Bands over the sweep points p[0..n) (any order; sorted internally by pitch then speed), each
  * point judged against its own allowable (p[i].a.allowable_mpa).  Returns

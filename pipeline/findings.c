@@ -148,7 +148,13 @@ void fnd_print_run(FILE *f, const char *dir)
                 "rev/min); widened %.0f .. %.0f, %s\n",
                 b->pitch_in, b->lo_open ? "<= " : "", b->rpm_lo, b->hi_open ? ">= " : "",
                 b->rpm_hi, b->margin_min, b->rpm_worst, b->rpm_lo_w,
-                b->rpm_hi_w, b->kind == CRIT_BAND_RESONANCE ? "resonance" : "load-driven");
+                b->rpm_hi_w,
+                b->kind != CRIT_BAND_RESONANCE ? "load-driven"
+                : b->load_too                  ? "resonance + load"
+                                               : "resonance");
+        for (int r = 0; b->kind == CRIT_BAND_RESONANCE && r < b->nres; r++)
+            fprintf(f, "             order %g mode %d (critical %.0f rev/min): %.2f MPa at the worst point\n",
+                    b->res_order[r], b->res_mode[r], b->res_rpm[r], b->res_mpa[r]);
     }
     for (int k = 0; k < m->nmeas; k++) {
         const res_meas_entry *e = &m->meas[k];

@@ -177,11 +177,13 @@ int ls_store_load(ls_store **out, const char *dir, tv_err *err);
 void ls_store_free(ls_store *s);
 
 /* The restricted bands of the cases' section assessments, widened by the limits' uncertainties
- * (criterion.h): pitch_in of each band is its section's index.  Each is classified: resonance
- * when the order that dominates the section's element torque at the band's worst point has a
- * critical speed in the widened band (60·f/order with f anywhere in a mode's range over a
- * revolution, m: the engine's free vibration; the band's mode and crit_rpm from the mean-inertia
- * frequency), else load.  Returns the count. */
+ * (criterion.h): pitch_in of each band is its section's index.  Each is classified by
+ * crit_band_classify: the orders of the section's element torque at the band's worst point as
+ * nominal stress against the section's allowable there; resonance when an order of at least
+ * CRIT_RES_SHARE of it has a critical speed in the widened band (60·f/order with f anywhere in a
+ * mode's range over a revolution, m: the engine's free vibration; mode and crit_rpm from the
+ * mean-inertia frequency), resonance + load when the dominant order is not one of them, else
+ * load.  Returns the count. */
 struct e2_modes;
 int ls_bands(const crit_limits *l, const ls_result *c, int n, const struct e2_modes *m,
              crit_band *out, int cap);

@@ -52,30 +52,32 @@ void ls_assess(const crit_limits *l, ls_result *r)
     }
 }
 
-/* resonance or load (see ls_bands) */
+/* resonance, resonance + load or load (see ls_bands; crit_band_classify's rule): the element
+ * torque's orders at the band's worst point as the section's nominal stress against its allowable,
+ * the critical speeds 60·f/order of every mode over its range over a revolution */
 static void classify(const ls_result *c, int n, const crit_limits *l, const e2_modes *m, crit_band *b)
 {
-    b->kind = CRIT_BAND_LOAD;
-    b->order = b->crit_rpm = NAN;
-    b->mode = 0;
     const int k = (int)b->pitch_in, el = l->sec[k].segment;
     const ls_result *w = NULL;
     for (int i = 0; i < n && !w; i++)
         if (fabs(c[i].rpm - b->rpm_worst) < 1e-6 && c[i].status == LS_OK) w = &c[i];
-    if (!w || el < 0 || el >= w->nelem || w->nharm < 1) return;
-    int dom = 0;
-    for (int q = 1; q < w->nharm; q++)
-        if (w->elem[el].amp[q] > w->elem[el].amp[dom]) dom = q;
-    const double order = (dom + 1) * w->nu;
-    b->order = order;
-    for (int q = 0; m && q < m->nmodes; q++) {
-        double lo = 60 * m->f_min[q] / order, hi = 60 * m->f_max[q] / order;
-        if (hi < b->rpm_lo_w || lo > b->rpm_hi_w) continue;
-        b->kind = CRIT_BAND_RESONANCE;
-        b->mode = q + 1;
-        b->crit_rpm = 60 * m->f_at_mean[q] / order;
+    if (!w || el < 0 || el >= w->nelem || w->nharm < 1) {
+        crit_band_classify(b, NULL, NULL, 0, NAN, NULL, 0, 1);
         return;
     }
+    const int nh = w->nharm < LS_MAX_ORD ? w->nharm : LS_MAX_ORD, nm = m ? m->nmodes : 0;
+    double ord[LS_MAX_ORD], mpa[LS_MAX_ORD];
+    fv_critical *cr = g_new0(fv_critical, (size_t)(nh * nm + 1));
+    int ncr = 0;
+    for (int q = 0; q < nh; q++) {
+        ord[q] = (q + 1) * w->nu;
+        mpa[q] = w->elem[el].amp[q] * l->sec[k].stress_per_nm * 1e-6;
+        for (int md = 0; md < nm; md++)
+            cr[ncr++] = (fv_critical){ord[q], md + 1, 60 * m->f_at_mean[md] / ord[q],
+                                      60 * m->f_min[md] / ord[q], 60 * m->f_max[md] / ord[q], 0};
+    }
+    crit_band_classify(b, ord, mpa, nh, w->a[k].allowable_mpa, cr, ncr, 1);
+    g_free(cr);
 }
 
 int ls_bands(const crit_limits *l, const ls_result *c, int n, const e2_modes *m, crit_band *out,

@@ -232,6 +232,18 @@ json_t *res_bands_json(const crit_band *b, int n)
         json_object_set_new(e, "order", base_json_num(b[i].order));
         json_object_set_new(e, "mode", json_integer(b[i].mode));
         json_object_set_new(e, "critical_rpm", base_json_num(b[i].crit_rpm));
+        if (b[i].kind == CRIT_BAND_RESONANCE) {
+            json_t *ro = json_array();
+            for (int r = 0; r < b[i].nres; r++)
+                json_array_append_new(
+                    ro, json_pack("{s:f, s:i, s:f, s:f}", "order", b[i].res_order[r], "mode",
+                                  b[i].res_mode[r], "critical_rpm", b[i].res_rpm[r],
+                                  "amplitude_mpa", b[i].res_mpa[r]));
+            json_object_set_new(e, "resonant_orders", ro);
+            json_object_set_new(e, "load_too", json_boolean(b[i].load_too));
+        }
+        json_object_set_new(e, "dominant_order", base_json_num(b[i].dom_order));
+        json_object_set_new(e, "dominant_mpa", base_json_num(b[i].dom_mpa));
         json_array_append_new(a, e);
     }
     return a;
@@ -266,6 +278,22 @@ void rd_bands(rd *R, const json_t *a, crit_band **out, int *n)
         b->order = rd_num(R, e, "order", 0);
         b->mode = (int)rd_int(R, e, "mode", 0, 0);
         b->crit_rpm = rd_num(R, e, "critical_rpm", 0);
+        /* (a store from before resonant_orders: its one order) */
+        const json_t *ro = rd_get(e, "resonant_orders");
+        for (size_t r = 0; r < json_array_size(ro) && b->nres < CRIT_BAND_MAXRES; r++) {
+            const json_t *x = json_array_get(ro, r);
+            b->res_order[b->nres] = rd_num(R, x, "order", 1);
+            b->res_mode[b->nres] = (int)rd_int(R, x, "mode", 0, 0);
+            b->res_rpm[b->nres] = rd_num(R, x, "critical_rpm", 0);
+            b->res_mpa[b->nres++] = rd_num(R, x, "amplitude_mpa", 0);
+        }
+        if (!ro && b->kind == CRIT_BAND_RESONANCE && isfinite(b->order))
+            b->res_order[0] = b->order, b->res_mode[0] = b->mode, b->res_rpm[0] = b->crit_rpm,
+            b->res_mpa[0] = NAN, b->nres = 1;
+        b->load_too = rd_bool(e, "load_too");
+        b->dom_order = rd_num(R, e, "dominant_order", 0);
+        b->dom_mpa = rd_num(R, e, "dominant_mpa", 0);
+        if (!isfinite(b->dom_order) && b->kind == CRIT_BAND_LOAD) b->dom_order = b->order;
     }
     *n = (int)m;
 }

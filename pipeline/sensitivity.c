@@ -306,35 +306,25 @@ int sens_refine(mx_matrix *m, const res_manifest *mf)
 
 /* ---- findings -------------------------------------------------------------------------------- */
 
-/* resonance or load (store.c's rule for the baseline): a critical speed of the order dominating
- * the band's worst point inside the widened band — the baseline's critical speeds moved by the
- * variation's frequency shift (exact for a shear-modulus factor: every frequency scales by its
- * square root) */
+/* resonance or load (store.c's rule for the baseline, crit_band_classify) — the baseline's
+ * critical speeds moved by the variation's frequency shift (exact for a shear-modulus factor:
+ * every frequency scales by its square root) */
 static void classify(const res_manifest *mf, const char *v, double fscale, crit_band *b,
                      const fv_critical *crit, int ncrit)
 {
-    b->kind = CRIT_BAND_LOAD;
-    b->order = b->crit_rpm = NAN;
-    b->mode = 0;
-    double dom = NAN;
+    const res_entry *w = NULL;
     for (int i = 0; i < mf->ncase; i++) {
         const res_entry *e = &mf->cases[i];
         if (e->spec.kind == CASE_RPM && !e->spec.misfire && !strcmp(e->spec.variation, v) &&
             fabs(e->spec.pitch_in - b->pitch_in) < 1e-9 &&
             fabs(e->spec.target_rpm - b->rpm_worst) < 1e-6)
-            dom = e->dominant_order;
+            w = e;
     }
-    b->order = dom;
-    for (int c = 0; isfinite(dom) && c < ncrit; c++) {
-        const fv_critical *x = &crit[c];
-        if (fabs(x->order - dom) > 1e-6 || x->rpm_hi * fscale < b->rpm_lo_w ||
-            x->rpm_lo * fscale > b->rpm_hi_w)
-            continue;
-        b->kind = CRIT_BAND_RESONANCE;
-        b->mode = x->mode;
-        b->crit_rpm = x->rpm * fscale;
-        return;
-    }
+    if (w && w->nord)
+        crit_band_classify(b, w->ord, w->ord_mpa, w->nord, w->a.allowable_mpa, crit, ncrit, fscale);
+    else
+        crit_band_classify(b, w ? &w->dominant_order : NULL, w ? &w->dominant_mpa : NULL, w ? 1 : 0,
+                           w ? w->a.allowable_mpa : NAN, crit, ncrit, fscale);
 }
 
 static double nan_unless(double v, int varied)

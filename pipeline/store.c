@@ -620,9 +620,11 @@ void store_entry(const mx_matrix *m, int i, const res_case *r, res_entry *e)
             r->spec.kind == CASE_TRANSIENT && !res_case_miner(&m->limits, r, &e->miner, &me);
     if (r->has_post) e->mean_rpm = r->post.mean_rpm;
     if (r->has_throttle) e->throttle = r->throttle;
-    for (int k = 0; r->has_post && !r->post.transient && k < r->post.norders; k++)
+    for (int k = 0; r->has_post && !r->post.transient && k < r->post.norders; k++) {
         if (!(r->post.shear_amp[k] <= e->dominant_mpa))
             e->dominant_order = r->post.order[k], e->dominant_mpa = r->post.shear_amp[k];
+        e->ord[e->nord] = r->post.order[k], e->ord_mpa[e->nord++] = r->post.shear_amp[k];
+    }
 }
 
 void store_read_missing(const store *s, const mx_matrix *m, res_entry *e)
@@ -1002,29 +1004,22 @@ static void findings_of(const mx_matrix *m, const res_manifest *mf, res_findings
     }
 }
 
-/* resonance or load: is there, in the band (widened), a critical speed of the order that
- * dominates the stress at the band's worst point? */
+/* resonance, resonance + load or load (crit_band_classify) by the order amplitudes of the band's
+ * worst point */
 static void classify_band(const res_manifest *mf, crit_band *b, const fv_critical *crit, int ncrit)
 {
-    b->kind = CRIT_BAND_LOAD;
-    b->order = b->crit_rpm = NAN;
-    b->mode = 0;
-    double dom = NAN;
+    const res_entry *w = NULL;
     for (int i = 0; i < mf->ncase; i++) {
         const res_entry *e = &mf->cases[i];
         if (e->spec.kind == CASE_RPM && !e->spec.misfire && !e->spec.variation[0] &&
             fabs(e->spec.pitch_in - b->pitch_in) < 1e-9 && fabs(e->spec.target_rpm - b->rpm_worst) < 1e-6)
-            dom = e->dominant_order;
+            w = e;
     }
-    b->order = dom;
-    for (int c = 0; isfinite(dom) && c < ncrit; c++) {
-        const fv_critical *x = &crit[c];
-        if (fabs(x->order - dom) > 1e-6 || x->rpm_hi < b->rpm_lo_w || x->rpm_lo > b->rpm_hi_w) continue;
-        b->kind = CRIT_BAND_RESONANCE;
-        b->mode = x->mode;
-        b->crit_rpm = x->rpm;
-        return;
-    }
+    if (w && w->nord)
+        crit_band_classify(b, w->ord, w->ord_mpa, w->nord, w->a.allowable_mpa, crit, ncrit, 1);
+    else /* no orders (a store read back): the dominant order alone */
+        crit_band_classify(b, w ? &w->dominant_order : NULL, w ? &w->dominant_mpa : NULL, w ? 1 : 0,
+                           w ? w->a.allowable_mpa : NAN, crit, ncrit, 1);
 }
 
 void store_manifest_build(const mx_matrix *m, const res_entry *ents,

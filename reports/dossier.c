@@ -89,6 +89,27 @@ char *dos_band_words(const dos_store *s, const crit_band *b)
     return g_strdup_printf("%s rev/min", r);
 }
 
+const char *dos_band_class(const crit_band *b, char *buf, size_t cap)
+{
+    char o[16];
+    if (b->kind != CRIT_BAND_RESONANCE) {
+        if (isfinite(b->order))
+            snprintf(buf, cap, "load (dominant order %s)", fig_order_text(b->order, o, sizeof o));
+        else
+            snprintf(buf, cap, "load");
+        return buf;
+    }
+    int n = snprintf(buf, cap, "%s: order%s ", b->load_too ? "resonance + load" : "resonance",
+                     b->nres > 1 ? "s" : "");
+    for (int r = 0; r < b->nres && n > 0 && (size_t)n < cap; r++)
+        n += snprintf(buf + n, cap - (size_t)n, "%s%s (mode %d, %.0f rev/min)", r ? ", " : "",
+                      fig_order_text(b->res_order[r], o, sizeof o), b->res_mode[r], b->res_rpm[r]);
+    if (b->load_too && isfinite(b->dom_order) && n > 0 && (size_t)n < cap)
+        snprintf(buf + n, cap - (size_t)n, "; dominant order %s not resonant",
+                 fig_order_text(b->dom_order, o, sizeof o));
+    return buf;
+}
+
 char *dos_restricted_text(const dos_store *s)
 {
     if (s->nband == 0) return g_strdup("none");

@@ -811,7 +811,8 @@ static void misfire_rule_text(builder *B, const res_findings *fd)
             char r1[48], r2[48];
             g_string_append_printf(g, "%s%s rev/min, widened %s", k ? " and " : ", exceeds the allowable over ",
                                    RPT_RANGE(r1, own[k].rpm_lo, own[k].lo_open, own[k].rpm_hi, own[k].hi_open),
-                                   RPT_RANGE(r2, own[k].rpm_lo_w, own[k].lo_open, own[k].rpm_hi_w, own[k].hi_open));
+                                   RPT_RANGE(r2, floor(own[k].rpm_lo_w), own[k].lo_open,
+                                             ceil(own[k].rpm_hi_w), own[k].hi_open));
         }
         if (nex && !nout)
             g_string_append_printf(g, ", its %d exceedance%s inside the avoid range", nex,
@@ -880,7 +881,9 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
             g_string_append_printf(g, "%s%s rev/min (widened by the declared uncertainties: %s%s)",
                                    k ? "; " : "",
                                    RPT_RANGE(r1, mb->rpm_lo, mb->lo_open, mb->rpm_hi, mb->hi_open),
-                                   RPT_RANGE(r2, mb->rpm_lo_w, mb->lo_open, mb->rpm_hi_w, mb->hi_open),
+                                   /* outwards: the safe side of a range to avoid */
+                                   RPT_RANGE(r2, floor(mb->rpm_lo_w), mb->lo_open,
+                                             ceil(mb->rpm_hi_w), mb->hi_open),
                                    mb->hi_open ? "; open: the range may extend beyond the last "
                                                  "speed reached"
                                                : "");

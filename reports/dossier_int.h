@@ -165,6 +165,10 @@ int dos_crit_inside_count(const dos_store *s);
 int dos_crit_in_band(const fv_critical *e, const crit_band *b);
 char *dos_pitch_list(const dos_store *s);
 char *dos_band_words(const dos_store *s, const crit_band *b);
+/* a restricted range's class in words (crit_band_classify): "resonance: orders 10½ (mode 1, 5270
+ * rev/min), 9½ (…)", "resonance + load: …; dominant order 1½ not resonant", "load (dominant
+ * order 1½)"; buf returned */
+const char *dos_band_class(const crit_band *b, char *buf, size_t cap);
 char *dos_restricted_text(const dos_store *s);
 int dos_worst_case_of(const dos_store *s, double pitch, int sweep);
 

@@ -620,13 +620,22 @@ void dos_blk_restricted(builder *B)
              "end (the last speed the pitch reaches, or the end of the sweep) means the range may "
              "extend beyond it. Each range is then widened by the declared uncertainties — ±%g "
              "rev/min of speed indication and ±%g %% of natural frequency (%s) — and ranges whose "
-             "gap is smaller than the widening are merged; findings use the widened range. A "
-             "range is a resonance when it contains a critical speed of the order that dominates "
-             "the stress at its worst point, else it is load-driven.",
+             "gap is smaller than the widening are merged; findings use the widened range. Class: "
+             "a range is a <i>resonance</i> (naming the orders) when an order whose critical speed "
+             "band overlaps the widened range carries, at the range's worst point, at least %.0f %% "
+             "of the allowable (%.2f MPa zero-to-peak) — detuning such an order moves the margin "
+             "by about %.2f or more, more than the ±%g %% frequency uncertainty moves it, so it "
+             "decides the remedy; <i>resonance + load</i> when such orders exist but the order "
+             "with the largest amplitude there is not resonant (its stress rises with the load); "
+             "<i>load</i> only when no order of that share is resonant. (The order with the "
+             "largest amplitude alone cannot decide: order 1½, the firing order, dominates "
+             "nearly every point.)",
              s->nband, s->nband == 1 ? "" : "s", s->lim.allowable_mpa,
              s->lim.refine_step_rpm > 0 ? ", the sweep refined around each crossing" : "",
              s->lim.tach_rpm, s->lim.freq_pct,
-             s->lim.uncertainty_source[0] ? s->lim.uncertainty_source : "none declared");
+             s->lim.uncertainty_source[0] ? s->lim.uncertainty_source : "none declared",
+             100 * CRIT_RES_SHARE, CRIT_RES_SHARE * s->lim.allowable_mpa, CRIT_RES_SHARE,
+             s->lim.freq_pct);
         for (int k = 0; k < s->nband; k++) {
             char *w = dos_band_words(s, &s->band[k]);
             char m[32];
@@ -644,7 +653,7 @@ void dos_blk_restricted(builder *B)
                                      "speed the pitch reached%s",
                                      dos_method_note(s));
         /* widths so that a range ("5675 – ≥ 6378") stays on one line */
-        static const double RW[8] = {14, 11, 25, 25, 14, 14, 28, 39};
+        static const double RW[8] = {12, 10, 22, 24, 13, 13, 46, 30};
         tbl *t = rpt_table_w(&B->R, 8, rcap, heads, "lrrrrrll", RW);
         g_free(rcap);
         for (int k = 0; k < s->nband && t; k++) {
@@ -658,19 +667,12 @@ void dos_blk_restricted(builder *B)
                      b->merged > 1 ? " (merged)" : "");
             F(c[3], "%+.3f", b->margin_min);
             F(c[4], "%.0f", b->rpm_worst);
-            char o[16];
-            if (b->kind == CRIT_BAND_RESONANCE)
-                snprintf(c[5], sizeof c[5], "resonance, order %s, mode %d",
-                         fig_order_text(b->order, o, sizeof o), b->mode);
-            else if (isfinite(b->order))
-                snprintf(c[5], sizeof c[5], "load (dominant order %s)",
-                         fig_order_text(b->order, o, sizeof o));
-            else
-                snprintf(c[5], sizeof c[5], "load");
+            char cls[256];
+            dos_band_class(b, cls, sizeof cls);
             char *cr = criticals_in(s, b);
             char rn[16];
             snprintf(rn, sizeof rn, "R%d", k + 1);
-            const char *cells[] = {rn, c[0], c[1], c[2], c[3], c[4], c[5], cr};
+            const char *cells[] = {rn, c[0], c[1], c[2], c[3], c[4], cls, cr};
             rpt_row(&B->R, t, cells);
             g_free(cr);
         }

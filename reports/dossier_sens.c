@@ -10,15 +10,11 @@ static char *ranges_text(const res_sens *v)
     GString *g = g_string_new(NULL);
     for (int k = 0; k < v->nband; k++) {
         const crit_band *b = &v->band[k];
-        char o[16];
-        g_string_append_printf(g, "%s%.0f – %s%.0f rev/min (computed %s%.0f – %s%.0f; %s", k ? "; " : "",
-                               b->rpm_lo_w, b->hi_open ? "≥ " : "", b->rpm_hi_w,
+        char cls[256];
+        g_string_append_printf(g, "%s%.0f – %s%.0f rev/min (computed %s%.0f – %s%.0f; %s)",
+                               k ? "; " : "", b->rpm_lo_w, b->hi_open ? "≥ " : "", b->rpm_hi_w,
                                b->lo_open ? "≤ " : "", b->rpm_lo, b->hi_open ? "≥ " : "",
-                               b->rpm_hi, b->kind == CRIT_BAND_RESONANCE ? "resonance" : "load");
-        if (isfinite(b->order))
-            g_string_append_printf(g, ", order %s%s", fig_order_text(b->order, o, sizeof o),
-                                   b->kind == CRIT_BAND_RESONANCE ? "" : " dominant");
-        g_string_append(g, ")");
+                               b->rpm_hi, dos_band_class(b, cls, sizeof cls));
     }
     return g_string_free(g, FALSE);
 }

@@ -136,14 +136,11 @@ static void see(const builder *B, const char *const *blocks, char *buf, size_t c
 
 static const char *band_class(const crit_band *b, char *buf, size_t cap)
 {
-    if (b->kind == CRIT_BAND_RESONANCE) {
-        char o[32];
-        fig_order_text(b->order, o, sizeof o);
-        snprintf(buf, cap, "resonance: order %s × mode %d at %.0f rev/min", o, b->mode,
-                 b->crit_rpm);
-    } else {
-        snprintf(buf, cap, "load: stress rises with load, no critical speed dominates");
-    }
+    dos_band_class(b, buf, cap);
+    if (b->kind != CRIT_BAND_RESONANCE)
+        snprintf(buf + strlen(buf), cap - strlen(buf),
+                 ": stress rises with load, no order of %.0f %% of the allowable is resonant",
+                 100 * CRIT_RES_SHARE);
     return buf;
 }
 

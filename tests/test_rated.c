@@ -6,6 +6,7 @@
 #include "tv_test.h"
 
 #include "criterion.h"
+#include "freevib.h"
 #include "matrix.h"
 #include "store.h"
 
@@ -417,6 +418,57 @@ static void test_misfire_union(void **state)
     assert_close(b[0].rpm_lo_w, 2801.25, 1e-9, 0);
 }
 
+/* The class of a restricted range by the orders at its worst point (crit_band_classify), the
+ * Saito-450 R2 shape: widened 4905 – 6168 rev/min, allowable 49.56 MPa (10 %: 4.956 MPa); at
+ * 5850 rev/min order 1½ 25.79 MPa (dominant, no critical speed near), order 3 10.86 (its critical
+ * 18000 rev/min, outside), order 9 9.29 MPa with its critical 6151 (band 5987 – 6359) inside,
+ * order 9½ 2.69 MPa (5.4 %: below the share) with its critical 5828 inside. */
+static void test_band_classify(void **state)
+{
+    (void)state;
+    const double ord[] = {1.5, 3, 9, 9.5}, mpa[] = {25.79, 10.86, 9.29, 2.69};
+    const fv_critical cr[] = {{9, 1, 6151, 5987, 6359, 1}, {9.5, 1, 5828, 5670, 6020, 0},
+                              {3, 1, 18000, 17500, 18500, 1}};
+    crit_band b;
+    memset(&b, 0, sizeof b);
+    b.rpm_lo_w = 4905, b.rpm_hi_w = 6168, b.hi_open = 1;
+    crit_band_classify(&b, ord, mpa, 4, 49.56, cr, 3, 1);
+    assert_int_equal(b.kind, CRIT_BAND_RESONANCE);
+    assert_true(b.load_too); /* the dominant 1½ is not resonant: resonance + load */
+    assert_int_equal(b.nres, 1);
+    assert_close(b.res_order[0], 9, 0, 0);
+    assert_close(b.res_mpa[0], 9.29, 0, 0);
+    assert_close(b.res_rpm[0], 6151, 0, 0);
+    assert_close(b.dom_order, 1.5, 0, 0);
+    assert_close(b.order, 9, 0, 0);
+    /* the old rule's answer once order 9 falls below 10 % of the allowable (4.95 < 4.956) */
+    const double mpa2[] = {25.79, 10.86, 4.95, 2.69};
+    crit_band_classify(&b, ord, mpa2, 4, 49.56, cr, 3, 1);
+    assert_int_equal(b.kind, CRIT_BAND_LOAD);
+    assert_int_equal(b.nres, 0);
+    assert_close(b.order, 1.5, 0, 0);
+    /* order 9 dominant: resonance, not load; order 9½ now 5.0 MPa (≥ 4.956) joins, second */
+    const double mpa3[] = {25.79, 10.86, 30.0, 5.0};
+    crit_band_classify(&b, ord, mpa3, 4, 49.56, cr, 3, 1);
+    assert_int_equal(b.kind, CRIT_BAND_RESONANCE);
+    assert_false(b.load_too);
+    assert_int_equal(b.nres, 2);
+    assert_close(b.res_order[0], 9, 0, 0);
+    assert_close(b.res_order[1], 9.5, 0, 0);
+    /* frequencies +5 %: order 9's band starts at 5987·1.05 = 6286 > 6168, order 9½'s at 5953.5
+     * (inside, 5828·1.05 = 6119.4) */
+    crit_band_classify(&b, ord, mpa, 4, 49.56, cr, 3, 1.05);
+    assert_int_equal(b.kind, CRIT_BAND_LOAD);
+    crit_band_classify(&b, ord, mpa3, 4, 49.56, cr, 3, 1.05);
+    assert_int_equal(b.nres, 1);
+    assert_close(b.res_rpm[0], 5828 * 1.05, 1e-9, 0);
+    assert_true(b.load_too); /* dominant 9 is not resonant when shifted */
+    /* no orders: load, unknown */
+    crit_band_classify(&b, NULL, NULL, 0, 49.56, cr, 3, 1);
+    assert_int_equal(b.kind, CRIT_BAND_LOAD);
+    assert_true(isnan(b.order));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -430,6 +482,7 @@ int main(void)
         cmocka_unit_test(test_worst_cylinder),
         cmocka_unit_test(test_worst_cylinder_full_throttle),
         cmocka_unit_test(test_misfire_union),
+        cmocka_unit_test(test_band_classify),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
