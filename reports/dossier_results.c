@@ -122,16 +122,18 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                            "τ<sub>max</sub> (MPa)",
                            "τ<sub>alt</sub> (MPa)",
                            "τ<sub>allow</sub> (MPa)",
-                           "MS",
+                           "Stress MS",
                            "Verdict"};
     char cap[900];
     snprintf(cap, sizeof cap,
-             "%s: %s, margin of safety MS = "
-             "τ<sub>allow</sub>/τ<sub>alt</sub> − 1 (a transient: its worst cycle's speed and "
-             "stress, and its damage margin D<sub>allow</sub>/(D·n) − 1 of the transient "
-             "criterion; shaded: inside a restricted speed range as widened by the uncertainties, "
-             "the range the findings use; a raised number: the note of "
-             "that number after the table)%s",
+             "%s: %s, stress margin of safety MS = "
+             "τ<sub>allow</sub>/τ<sub>alt</sub> − 1 of a steady case; a transient shows its worst "
+             "cycle's speed and stress, but is judged by the transient criterion, its Miner damage "
+             "D for the declared passages n against D<sub>allow</sub>: its verdict gives the damage "
+             "ratio D·n/D<sub>allow</sub> (PASS at ≤ 1; rounded up), and its stress MS is not "
+             "given (shaded: inside a restricted speed "
+             "range as widened by the uncertainties, the range the findings use; a raised number: "
+             "the note of that number after the table)%s",
              op->rows == DOS_ROWS_NOT_PASS ? "Cases that do not PASS"
              : op->rows == DOS_ROWS_FAIL   ? "Cases that FAIL or FAILED-TO-RUN"
                                           : "Results of every case",
@@ -140,9 +142,9 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                                "note names another)"
                              : "peak and alternating shear at the torque plate",
              dos_method_note(B->s));
-    /* widths measured for the longest entries: a misfire id, "exceeds allowable" (bold), an MS of
-     * "−0.0005" */
-    static const double W[10] = {29.5, 18, 11, 13.5, 13, 12.5, 12, 12.5, 14.5, 33.5};
+    /* widths measured for the longest entries (170 mm in all): a misfire id, "exceeds allowable"
+     * (bold), an MS of "+0.00008", the header "Throttle" unbroken */
+    static const double W[10] = {29.5, 18, 10.5, 15.2, 12, 12.3, 11.8, 12.5, 16.4, 31.8};
     tbl *t = rpt_table_w(&B->R, 10, cap, heads, "llrrrrrrrl", W);
     if (!t) return;
     /* notes: reasons of non-ok cases and out-of-range speeds */
@@ -158,7 +160,7 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
              (c->misfire && c->a.v == CRIT_V_FAIL)) && /* exceeds, no FAIL: dos_store_counts */
             strcmp(c->verdict, "PENDING"))
             continue;
-        char kind[48], pit[16], thr[32], rpm[32], tmax[32], talt[32], tall[32], ms[32], verdict[48];
+        char kind[48], pit[16], thr[32], rpm[32], tmax[32], talt[32], tall[32], ms[32], verdict[96];
         dos_case_kind_text(c, kind, sizeof kind);
         F(pit, "%g", c->pitch);
         throttle_text(c, thr, sizeof thr);
@@ -171,8 +173,17 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
         F(tmax, "%.2f", c->tau_max);
         F(talt, "%.2f", c->a.alternating_mpa);
         F(tall, "%.2f", c->a.allowable_mpa);
-        F(ms, "%+.3f", c->a.margin);
-        if (isinf(c->a.margin) && c->a.margin > 0) snprintf(ms, sizeof ms, "+∞"); /* no damage */
+        char dmg[48] = "";
+        if (!strcmp(c->kind, "transient")) {
+            /* judged by damage: D·n / D_allow, rounded up (the safe side); no stress MS */
+            double ratio = c->e && c->e->has_miner && c->e->miner.d.d_allow > 0
+                               ? c->e->miner.d.damage_ratio
+                               : 1 / (1 + c->a.margin);
+            if (isfinite(ratio)) F(dmg, "damage ratio %.3f", ceil(ratio * 1000 - 1e-9) / 1000);
+            snprintf(ms, sizeof ms, "—");
+        } else {
+            F(ms, "%+.3f", c->a.margin);
+        }
         char *why = NULL;
         if (c->reason && strcmp(c->status, "ok"))
             why = g_strdup(c->reason);
@@ -203,6 +214,10 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                 g_strlcat(verdict, SUP[*q - '0'], sizeof verdict);
         } else
             snprintf(verdict, sizeof verdict, "%s", c->verdict);
+        if (dmg[0]) { /* a transient: its damage, labelled, beside its verdict */
+            size_t vl = strlen(verdict);
+            snprintf(verdict + vl, sizeof verdict - vl, " (%s)", dmg);
+        }
         const char *cells[] = {c->id, kind, pit, thr, rpm, tmax, talt, tall, ms, verdict};
         dos_case_row(B, t, c, cells, 9);
         if (c->band) tbl_set_row_style(t, -1, TBL_SHADE, NULL);

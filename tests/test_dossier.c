@@ -272,6 +272,24 @@ static void test_regulator_dossier(void **state)
         }
         if (!strstr(ln, v)) print_error("row of %s lacks its verdict %s: %s\n", id, v, ln);
         assert_non_null(strstr(ln, v));
+        /* a transient is judged by damage: its ratio labelled beside the verdict, no stress MS
+         * (the smoke transient's cycles do no damage: margin +inf, ratio 0) */
+        if (!strcmp(json_string_value(json_object_get(json_object_get(e, "settings"), "kind")),
+                    "transient")) {
+            int found = 0;
+            for (const char *q = r; q && !found; q = row_of(q + 1, id)) {
+                /* the results table's row: its verdict wraps and the DRAFT watermark splits
+                 * lines, so the row spans several text lines */
+                const char *end = q;
+                for (int k = 0; k < 6 && end && *end; k++)
+                    end = strchr(end + 1, '\n');
+                char *l2 = g_strndup(q, end ? (size_t)(end - q) : strlen(q));
+                if (strstr(l2, "transient") && strstr(l2, "(damage") && strstr(l2, "0.000)"))
+                    found = 1, assert_null(strstr(l2, "+∞"));
+                g_free(l2);
+            }
+            assert_true(found);
+        }
         g_free(ln);
     }
     /* the smoke matrix's one misfire case (6 in, 3000 rev/min) is out of the PASS/FAIL tally */
@@ -1246,7 +1264,10 @@ static void test_incomplete_and_altered_store(void **state)
     char *text = tvt_pdf_text(pdf);
     const char *r = row_of(text, "p8-n3000");
     assert_non_null(r);
-    char *ln = line_at(r);
+    /* the row and the next text line: the DRAFT watermark's letters can split a row's text into
+     * two lines (pdftotext), the verdict on the second */
+    const char *e1 = strchr(r, '\n'), *e2 = e1 ? strchr(e1 + 1, '\n') : NULL;
+    char *ln = g_strndup(r, e2 ? (size_t)(e2 - r) : strlen(r));
     assert_contains(ln, "PENDING");
     g_free(ln);
     assert_contains(text, "INCOMPLETE");
