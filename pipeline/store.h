@@ -244,6 +244,11 @@ const char *store_rd_warning(const store_rd *r, int i);
  * case has no trace (no result yet, not ok) or its trace is damaged, TV_EIO when it cannot be
  * read or the CSV cannot be written; the message names the case (read under the reader's lock). */
 int store_rd_export_case(const store_rd *r, int i, const char *out_dir, char **names, tv_err *err);
+/* Case i's recorded shear history at the torque plate from its trace (t_s, shear_mpa of the
+ * trace's series holding both; a float32 column widened exactly): *t_s, *tau_mpa g_free'd by the
+ * caller, *n samples.  TV_EIO unreadable, TV_EINPUT no trace or no such columns. */
+int store_rd_shear_history(const store_rd *r, int i, double **t_s, double **tau_mpa, int *n,
+                           tv_err *err);
 
 /* DIR/rel (caller g_free()s); NULL when rel would leave the store (absolute, "..", or a link
  * whose target lies outside it) */

@@ -735,6 +735,43 @@ int store_rd_export_case(const store_rd *r, int i, const char *out_dir, char **n
     return rc;
 }
 
+int store_rd_shear_history(const store_rd *r, int i, double **t_s, double **tau_mpa, int *n,
+                           tv_err *err)
+{
+    *t_s = *tau_mpa = NULL;
+    *n = 0;
+    if (i < 0 || i >= r->mf.ncase) return tv_err_set(err, TV_EINPUT, "no case %d in %s", i, r->dir);
+    const res_entry *e = &r->mf.cases[i];
+    char *rel = g_strdup_printf("cases/%s/%s", e->id, STORE_TRACE_FILE), *why = NULL;
+    char *tp = resolve(r, rel, &why);
+    trace_file *t = NULL;
+    int rc = tp ? trace_read(&t, tp, err)
+                : tv_err_set(err, TV_EINPUT, "case %s: %s/%s: %s", e->id, r->dir, rel, why);
+    g_free(rel);
+    g_free(why);
+    g_free(tp);
+    const double *tv = NULL, *sv = NULL;
+    int len = 0;
+    for (int k = 0; !rc && k < t->nseries && !(tv && sv); k++) {
+        const trace_series *x = &t->series[k];
+        tv = sv = NULL;
+        for (int c = 0; c < x->ncol; c++) {
+            if (!strcmp(x->col[c].name, "t_s")) tv = x->col[c].v;
+            if (!strcmp(x->col[c].name, "shear_mpa")) sv = x->col[c].v;
+        }
+        len = x->n;
+    }
+    if (!rc && !(tv && sv && len > 0))
+        rc = tv_err_set(err, TV_EINPUT, "case %s: its trace holds no t_s and shear_mpa", e->id);
+    if (!rc) {
+        *t_s = g_memdup2(tv, (gsize)len * sizeof(double));
+        *tau_mpa = g_memdup2(sv, (gsize)len * sizeof(double));
+        *n = len;
+    }
+    trace_free(t);
+    return rc;
+}
+
 /* ---- what a folder is, to a writer -------------------------------------------------------- */
 
 /* a name a store holds at its top before its first manifest */

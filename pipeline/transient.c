@@ -163,3 +163,33 @@ void trn_assess(const trn_miner *m, double worst_alt_mpa, double allowable_mpa, 
                 : m->d.d_total > 0     ? m->d.d_allow / m->d.d_total - 1.0
                                        : INFINITY;
 }
+
+int trn_miner_window(const crit_limits *l, const double *t_s, const double *tau_mpa, int n,
+                     double t0, double t1, double passages, trn_miner *m, tv_err *err)
+{
+    int i0 = 0, i1 = n;
+    while (i0 < n && t_s[i0] < t0)
+        i0++;
+    while (i1 > i0 && t_s[i1 - 1] > t1)
+        i1--;
+    if (i1 - i0 < 2) return tv_err_set(err, TV_EINPUT, "no samples between %g and %g s", t0, t1);
+    double *tau = malloc((size_t)(i1 - i0) * sizeof *tau);
+    if (!tau) return tv_err_set(err, TV_ENOMEM, "transient: out of memory");
+    for (int i = i0; i < i1; i++)
+        tau[i - i0] = tau_mpa[i] * 1e6; /* trn_rainflow reads Pa */
+    run_trace view;
+    memset(&view, 0, sizeof view);
+    view.n = view.cap = i1 - i0;
+    view.t = (double *)(t_s + i0);
+    view.tau = tau;
+    post_result p;
+    memset(&p, 0, sizeof p);
+    p.transient = 1;
+    int rc = trn_rainflow(&view, &p, err);
+    if (!rc) rc = trn_miner_assess(l, &p, passages, m, err);
+    free(p.rf_range);
+    free(p.rf_mean);
+    free(p.rf_count);
+    free(tau);
+    return rc;
+}

@@ -67,6 +67,14 @@ typedef struct trn_miner {
 int trn_miner_assess(const crit_limits *l, const post_result *p, double passages, trn_miner *m,
                      tv_err *err);
 
+/* The Miner damage of one time window of a shear history (t_s[0..n) ascending, tau_mpa in MPa):
+ * the rainflow cycles (trn_rainflow's counting and compaction) of the samples with
+ * t0 <= t <= t1 alone, as trn_miner_assess for the declared passages — e.g. a throttle ramp
+ * without the steady holds before and after it.  TV_EINPUT: fewer than two samples in the window,
+ * or trn_miner_assess's reasons; TV_ENOMEM. */
+int trn_miner_window(const crit_limits *l, const double *t_s, const double *tau_mpa, int n,
+                     double t0, double t1, double passages, trn_miner *m, tv_err *err);
+
 /* The transient criterion's verdict into a (crit_assessment): outcome as crit_assess; a case that
  * ran PASSES when fat_miner passes.  alternating_mpa is the worst 4π-cycle alternating shear,
  * allowable_mpa the steady allowable at the record's mean shear (for reference: the curve's knee

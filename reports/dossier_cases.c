@@ -180,6 +180,48 @@ static void passages_text(char *buf, size_t cap, double n)
     rpt_sci(buf, cap, 3, floor(n / q) * q);
 }
 
+/* The ramp's own damage beside the total: the rainflow cycles of the ramp alone (its trace
+ * between ramp start and end, trn_miner_window), without the steady holds before it and after it
+ * at the end speed — the hold lasts until the steady-state test is met, a numerical setting, and
+ * a steady speed is judged by the steady criterion — and which part governs the verdict. */
+static void ramp_text(builder *B, const dcase *c, const res_case *r, const trn_miner *all)
+{
+    const dos_store *s = B->s;
+    const post_result *p = &r->post;
+    if (!s->rd || !isfinite(p->tr_ramp_start_s) || !isfinite(p->tr_ramp_end_s)) return;
+    double *t = NULL, *tau = NULL;
+    int n = 0;
+    tv_err e = {0};
+    trn_miner m;
+    int rc = store_rd_shear_history(s->rd, (int)(c->e - s->mf->cases), &t, &tau, &n, &e);
+    if (!rc)
+        rc = trn_miner_window(&s->lim, t, tau, n, p->tr_ramp_start_s, p->tr_ramp_end_s,
+                              r->spec.passages, &m, &e);
+    g_free(t);
+    g_free(tau);
+    if (rc) {
+        rpt_para(&B->R, "<b>Ramp alone:</b> not shown (%s).", e.msg);
+        return;
+    }
+    char sd[40], dr[2][40];
+    const int ramp_pass = m.d.pass, all_pass = all->d.pass;
+    const char *gov =
+        all_pass   ? "ramp and holds together pass: the total governs and is the verdict"
+        : ramp_pass ? "the ramp alone passes: the FAIL comes from the hold at the end speed, whose "
+                      "length is the steady-state test's, and whose stress the steady criterion "
+                      "judges at that speed — the ramp does not govern"
+                    : "the ramp alone fails: the ramp governs the FAIL, whatever the holds";
+    rpt_para(&B->R,
+             "<b>Ramp alone</b> (rainflow over the throttle ramp only, t = %.3f – %.3f s, "
+             "without the steady hold before it and the %.2f s hold at the end speed %.0f "
+             "rev/min after it; the speed still changes for a while after the throttle stops, so "
+             "the hold holds the end of the speed change too): D × n = %s, damage ratio %s "
+             "against %s for ramp and holds together: %s.",
+             p->tr_ramp_start_s, p->tr_ramp_end_s, p->tr_hold_s, p->tr_rpm_end,
+             RPT_SCI(sd, 3, m.d.d_total), RPT_SCI(dr[0], 3, m.d.damage_ratio),
+             RPT_SCI(dr[1], 3, all->d.damage_ratio), gov);
+}
+
 static void miner_text(builder *B, const dcase *c, const res_case *r)
 {
     const crit_limits *l = &B->s->lim;
@@ -226,6 +268,7 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
         l->mean_stress == CRIT_MEAN_GOODMAN ? " (mean-corrected)" : "", d->worst_eq_mpa,
         sn->tau_e_mpa,
         d->cycles_beyond > 0 ? "; cycles beyond the 10³-cycle strength" : "", c->verdict);
+    ramp_text(B, c, r, &m);
 }
 
 /* What the steady allowable drawn on a transient's envelope means on the S–N curve in use (the

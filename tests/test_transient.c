@@ -298,6 +298,26 @@ static void test_miner_whole_path(void **state)
         assert_close(a.margin, FAT_D_ALLOW / m.d.d_total - 1, 1e-12, 0);
         assert_close(a.allowable_mpa, l.allowable_mpa, 1e-12, 0);
     }
+    /* one window of the history (trn_miner_window: a ramp without its holds): before the
+     * excursion (t < 0.0999 s, samples 0..999) only the ripple, below the knee: no damage;
+     * from 0.09 s on the excursion holds the window's extremes as it held the record's, so
+     * the same half cycle: D as by hand, to the compaction's 0.5 % and never below */
+    {
+        double *mpa = g_new(double, n);
+        for (int i = 0; i < n; i++)
+            mpa[i] = tr.tau[i] / 1e6;
+        trn_miner wm;
+        assert_int_equal(trn_miner_window(&l, tr.t, mpa, n, 0, 0.0999, 1e4, &wm, &err), 0);
+        assert_close(wm.d.d_passage, 0, 0, 0);
+        assert_true(wm.d.pass);
+        assert_int_equal(trn_miner_window(&l, tr.t, mpa, n, 0.09, 1, 1e4, &wm, &err), 0);
+        assert_true(wm.d.d_passage >= D * (1 - 1e-12));
+        assert_close(wm.d.d_passage, D, 5e-3, 0);
+        assert_close(wm.d.d_total, wm.d.d_passage * 1e4, 1e-12, 0);
+        /* an empty window is refused */
+        assert_int_equal(trn_miner_window(&l, tr.t, mpa, n, 5, 6, 1e4, &wm, &err), TV_EINPUT);
+        g_free(mpa);
+    }
     /* without material data (an allowable given directly) the worst cycle against it */
     crit_limits g;
     memset(&g, 0, sizeof g);
