@@ -219,12 +219,14 @@ void dos_blk_critical_speeds(builder *B)
     int nmajor = 0, ninside = dos_crit_inside_count(s);
     for (int i = 0; i < s->freevib->ncrit; i++)
         nmajor += s->freevib->crit[i].major && dos_in_survey(s, s->freevib->crit[i].rpm);
-    char cap[400], outw[96];
+    char cap[700], outw[96];
     outside_words(s, outw, sizeof outw);
     snprintf(
         cap, sizeof cap,
-        "Critical speeds inside the survey range %.0f – %.0f rev/min%s%s: engine order × speed = natural frequency (mean over a revolution); the band "
-        "follows the frequency's variation",
+        "Critical speeds inside the survey range %.0f – %.0f rev/min%s%s: engine order × speed = natural frequency (basis: the mean of the "
+        "frequency over a revolution, as in the restricted-range table); the band follows the "
+        "frequency's variation (the frequency-domain severity table crosses the orders with the "
+        "frequency at the mean inertia instead, so its crossings differ by a few rev/min)",
         s->lim.survey_lo_rpm, s->lim.survey_hi_rpm, outw, outw[0] ? " (marked “outside”)" : "");
     tbl *t = rpt_table(&B->R, 5, cap, heads, "rrrrl");
     for (int i = 0; i < s->freevib->ncrit; i++) {

@@ -665,7 +665,9 @@ void dos_blk_restricted(builder *B)
         char *rcap = g_strdup_printf("Restricted speed ranges (negative margin of the steady "
                                      "speed sweep), as marked R1, R2, … on the figures; "
                                      "“≥ n”: an open end, the range may extend beyond the last "
-                                     "speed the pitch reached%s",
+                                     "speed the pitch reached; critical speeds on the basis of the "
+                                     "free-vibration table (the mean of the frequency over a "
+                                     "revolution)%s",
                                      dos_method_note(s));
         /* widths so that a range ("5675 – ≥ 6378") stays on one line */
         static const double RW[8] = {12, 10, 22, 24, 13, 13, 46, 30};
