@@ -360,14 +360,16 @@ int crit_misfire_bands(const crit_mpoint *p, int n, int cylinder, double tach_rp
             o->rpm_hi = fmax(o->rpm_hi, b->rpm_hi);
             o->rpm_hi_w = fmax(o->rpm_hi_w, b->rpm_hi_w);
             o->hi_open |= b->hi_open;
-            if (b->margin_min < o->margin_min) o->margin_min = b->margin_min, o->rpm_worst = b->rpm_worst;
+            if (b->margin_min < o->margin_min)
+                o->margin_min = b->margin_min, o->rpm_worst = b->rpm_worst;
             o->merged += b->merged;
             continue;
         }
         all[m++] = all[i];
     }
     nall = m;
-    for (int i = 0; i < nall && i < cap; i++) out[i] = all[i];
+    for (int i = 0; i < nall && i < cap; i++)
+        out[i] = all[i];
 done:
     free(pt);
     free(one);

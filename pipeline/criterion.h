@@ -201,11 +201,11 @@ typedef struct crit_band {
     enum crit_band_kind kind;
     double order, crit_rpm;
     int mode;
-    int nres;                     /* the resonant orders, largest amplitude first */
+    int nres; /* the resonant orders, largest amplitude first */
     double res_order[CRIT_BAND_MAXRES], res_mpa[CRIT_BAND_MAXRES], res_rpm[CRIT_BAND_MAXRES];
     int res_mode[CRIT_BAND_MAXRES];
-    int load_too;                 /* resonance + load: the dominant order is not resonant */
-    double dom_order, dom_mpa;    /* the dominant order at the worst point (NAN unknown) */
+    int load_too;              /* resonance + load: the dominant order is not resonant */
+    double dom_order, dom_mpa; /* the dominant order at the worst point (NAN unknown) */
 } crit_band;
 
 struct fv_critical;

@@ -146,14 +146,15 @@ void fnd_print_run(FILE *f, const char *dir)
         fprintf(f,
                 "  restricted pitch %g in: %s%.0f .. %s%.0f rev/min (margin down to %.3f at %.0f "
                 "rev/min); widened %.0f .. %.0f, %s\n",
-                b->pitch_in, b->lo_open ? "<= " : "", b->rpm_lo, b->hi_open ? ">= " : "",
-                b->rpm_hi, b->margin_min, b->rpm_worst, b->rpm_lo_w,
-                b->rpm_hi_w,
+                b->pitch_in, b->lo_open ? "<= " : "", b->rpm_lo, b->hi_open ? ">= " : "", b->rpm_hi,
+                b->margin_min, b->rpm_worst, b->rpm_lo_w, b->rpm_hi_w,
                 b->kind != CRIT_BAND_RESONANCE ? "load-driven"
                 : b->load_too                  ? "resonance + load"
                                                : "resonance");
         for (int r = 0; b->kind == CRIT_BAND_RESONANCE && r < b->nres; r++)
-            fprintf(f, "             order %g mode %d (critical %.0f rev/min): %.2f MPa at the worst point\n",
+            fprintf(f,
+                    "             order %g mode %d (critical %.0f rev/min): %.2f MPa at the worst "
+                    "point\n",
                     b->res_order[r], b->res_mode[r], b->res_rpm[r], b->res_mpa[r]);
     }
     for (int k = 0; k < m->nmeas; k++) {
@@ -207,10 +208,12 @@ void fnd_print_run(FILE *f, const char *dir)
                 fd->misfire_hi_rpm);
         if (!fd->nmisfire_band) fprintf(f, " within the allowable throughout\n");
         for (int k = 0; k < fd->nmisfire_band; k++)
-            fprintf(f, "%s unsafe with any cylinder out %.0f .. %.0f%s rev/min (widened %.0f .. %.0f)%s",
-                    k ? "," : "", fd->misfire_band[k].rpm_lo, fd->misfire_band[k].rpm_hi,
-                    fd->misfire_band[k].hi_open ? "+" : "", fd->misfire_band[k].rpm_lo_w,
-                    fd->misfire_band[k].rpm_hi_w, k + 1 == fd->nmisfire_band ? "\n" : "");
+            fprintf(
+                f,
+                "%s unsafe with any cylinder out %.0f .. %.0f%s rev/min (widened %.0f .. %.0f)%s",
+                k ? "," : "", fd->misfire_band[k].rpm_lo, fd->misfire_band[k].rpm_hi,
+                fd->misfire_band[k].hi_open ? "+" : "", fd->misfire_band[k].rpm_lo_w,
+                fd->misfire_band[k].rpm_hi_w, k + 1 == fd->nmisfire_band ? "\n" : "");
     }
     for (int k = 0; k < fd->nsens; k++) {
         const res_sens *v = &fd->sens[k];

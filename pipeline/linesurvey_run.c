@@ -73,8 +73,12 @@ static void classify(const ls_result *c, int n, const crit_limits *l, const e2_m
         ord[q] = (q + 1) * w->nu;
         mpa[q] = w->elem[el].amp[q] * l->sec[k].stress_per_nm * 1e-6;
         for (int md = 0; md < nm; md++)
-            cr[ncr++] = (fv_critical){ord[q], md + 1, 60 * m->f_at_mean[md] / ord[q],
-                                      60 * m->f_min[md] / ord[q], 60 * m->f_max[md] / ord[q], 0};
+            cr[ncr++] = (fv_critical){ord[q],
+                                      md + 1,
+                                      60 * m->f_at_mean[md] / ord[q],
+                                      60 * m->f_min[md] / ord[q],
+                                      60 * m->f_max[md] / ord[q],
+                                      0};
     }
     crit_band_classify(b, ord, mpa, nh, w->a[k].allowable_mpa, cr, ncr, 1);
     g_free(cr);

@@ -374,9 +374,9 @@ typedef struct res_entry {        /* one case in the manifest */
     crit_assessment a;
     double mean_rpm, throttle;    /* NAN when not recorded */
     double dominant_order, dominant_mpa; /* the largest shear order of a steady case, NAN none */
-    int nord;                     /* a steady case's shear orders (order, MPa zero-to-peak), for the
-                                     restricted ranges' class; in memory only (not in the manifest
-                                     file: 0 when read back) */
+    int nord; /* a steady case's shear orders (order, MPa zero-to-peak), for the
+                 restricted ranges' class; in memory only (not in the manifest
+                 file: 0 when read back) */
     double ord[POST_MAX_ORDERS], ord_mpa[POST_MAX_ORDERS];
     int has_miner;                /* a transient assessed by Miner damage (res_case_miner; with
                                      sections its governing section's) */

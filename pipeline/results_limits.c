@@ -235,10 +235,10 @@ json_t *res_bands_json(const crit_band *b, int n)
         if (b[i].kind == CRIT_BAND_RESONANCE) {
             json_t *ro = json_array();
             for (int r = 0; r < b[i].nres; r++)
-                json_array_append_new(
-                    ro, json_pack("{s:f, s:i, s:f, s:f}", "order", b[i].res_order[r], "mode",
-                                  b[i].res_mode[r], "critical_rpm", b[i].res_rpm[r],
-                                  "amplitude_mpa", b[i].res_mpa[r]));
+                json_array_append_new(ro,
+                                      json_pack("{s:f, s:i, s:f, s:f}", "order", b[i].res_order[r],
+                                                "mode", b[i].res_mode[r], "critical_rpm",
+                                                b[i].res_rpm[r], "amplitude_mpa", b[i].res_mpa[r]));
             json_object_set_new(e, "resonant_orders", ro);
             json_object_set_new(e, "load_too", json_boolean(b[i].load_too));
         }

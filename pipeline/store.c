@@ -953,7 +953,8 @@ static void findings_of(const mx_matrix *m, const res_manifest *mf, res_findings
          * cylinder's own widened exceedance ranges, not the most adverse one's alone */
         f->nmisfire_band = crit_misfire_bands(mp, nmp, 0, m->limits.tach_rpm, m->limits.freq_pct,
                                               f->misfire_band, 8);
-        for (int k = 0; k < f->nmisfire_band; k++) f->misfire_band[k].pitch_in = pitch;
+        for (int k = 0; k < f->nmisfire_band; k++)
+            f->misfire_band[k].pitch_in = pitch;
     }
     g_free(mp);
     int incomplete = 0;

@@ -206,7 +206,7 @@ static void ramp_text(builder *B, const dcase *c, const res_case *r, const trn_m
     char sd[40], dr[2][40];
     const int ramp_pass = m.d.pass, all_pass = all->d.pass;
     const char *gov =
-        all_pass   ? "ramp and holds together pass: the total governs and is the verdict"
+        all_pass    ? "ramp and holds together pass: the total governs and is the verdict"
         : ramp_pass ? "the ramp alone passes: the FAIL comes from the hold at the end speed, whose "
                       "length is the steady-state test's, and whose stress the steady criterion "
                       "judges at that speed — the ramp does not govern"
@@ -852,10 +852,11 @@ static void misfire_rule_text(builder *B, const res_findings *fd)
                                misfire_rpm(w), how);
         for (int k = 0; k < nown; k++) {
             char r1[48], r2[48];
-            g_string_append_printf(g, "%s%s rev/min, widened %s", k ? " and " : ", exceeds the allowable over ",
-                                   RPT_RANGE(r1, own[k].rpm_lo, own[k].lo_open, own[k].rpm_hi, own[k].hi_open),
-                                   RPT_RANGE(r2, floor(own[k].rpm_lo_w), own[k].lo_open,
-                                             ceil(own[k].rpm_hi_w), own[k].hi_open));
+            g_string_append_printf(
+                g, "%s%s rev/min, widened %s", k ? " and " : ", exceeds the allowable over ",
+                RPT_RANGE(r1, own[k].rpm_lo, own[k].lo_open, own[k].rpm_hi, own[k].hi_open),
+                RPT_RANGE(r2, floor(own[k].rpm_lo_w), own[k].lo_open, ceil(own[k].rpm_hi_w),
+                          own[k].hi_open));
         }
         if (nex && !nout)
             g_string_append_printf(g, ", its %d exceedance%s inside the avoid range", nex,
@@ -867,16 +868,17 @@ static void misfire_rule_text(builder *B, const res_findings *fd)
         else
             g_string_append(g, ", no exceedance");
     }
-    rpt_para(&B->R,
-             "Selection rule: the most adverse cylinder is the one whose misfire cases — every "
-             "target-speed case (the matrix's, then each cylinder swept over the survey range at "
-             "%g rev/min) and each throttle case (full throttle, at the speed it runs at) — reach "
-             "the lowest margin of safety (a tie goes to the lower mean margin); it names the margin. "
-             "The engine may lose any cylinder, so the avoid range is the union of every "
-             "cylinder's own exceedance ranges, each widened by the same rule (the crossings of the "
-             "allowable interpolated between neighbouring cases, then ×(1 − f) − tachometer below and "
-             "×(1 + f) + tachometer above); per cylinder: %s.",
-             s->lim.misfire_step_rpm, g->str);
+    rpt_para(
+        &B->R,
+        "Selection rule: the most adverse cylinder is the one whose misfire cases — every "
+        "target-speed case (the matrix's, then each cylinder swept over the survey range at "
+        "%g rev/min) and each throttle case (full throttle, at the speed it runs at) — reach "
+        "the lowest margin of safety (a tie goes to the lower mean margin); it names the margin. "
+        "The engine may lose any cylinder, so the avoid range is the union of every "
+        "cylinder's own exceedance ranges, each widened by the same rule (the crossings of the "
+        "allowable interpolated between neighbouring cases, then ×(1 − f) − tachometer below and "
+        "×(1 + f) + tachometer above); per cylinder: %s.",
+        s->lim.misfire_step_rpm, g->str);
     g_string_free(g, TRUE);
 }
 
@@ -921,30 +923,32 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
         {
             const crit_band *mb = &fd->misfire_band[k];
             char r1[48], r2[48];
-            g_string_append_printf(g, "%s%s rev/min (widened by the declared uncertainties: %s%s)",
-                                   k ? "; " : "",
-                                   RPT_RANGE(r1, mb->rpm_lo, mb->lo_open, mb->rpm_hi, mb->hi_open),
-                                   /* outwards: the safe side of a range to avoid */
-                                   RPT_RANGE(r2, floor(mb->rpm_lo_w), mb->lo_open,
-                                             ceil(mb->rpm_hi_w), mb->hi_open),
-                                   mb->hi_open ? "; open: the range may extend beyond the last "
-                                                 "speed reached"
-                                               : "");
+            g_string_append_printf(
+                g, "%s%s rev/min (widened by the declared uncertainties: %s%s)", k ? "; " : "",
+                RPT_RANGE(r1, mb->rpm_lo, mb->lo_open, mb->rpm_hi, mb->hi_open),
+                /* outwards: the safe side of a range to avoid */
+                RPT_RANGE(r2, floor(mb->rpm_lo_w), mb->lo_open, ceil(mb->rpm_hi_w), mb->hi_open),
+                mb->hi_open ? "; open: the range may extend beyond the last "
+                              "speed reached"
+                            : "");
         }
-        rpt_para(&B->R,
-                 "<b>14 CFR 33.43(d): with cylinder %d not firing — the most adverse of the "
-                 "cylinders run (the lowest margin) — the engine on the %g in propeller ran %d "
-                 "steady cases from %.0f to %.0f rev/min (it reaches no higher).</b> %s%s%s These "
-                 "are findings of the conditions of safe operation with a cylinder out, not part of "
-                 "the compliance finding (33.43(b) need not be met).",
-                 fd->misfire_cylinder, fd->misfire_pitch_in, fd->misfire_cases,
-                 fd->misfire_lo_rpm, fd->misfire_hi_rpm,
-                 fd->nmisfire_band ? "With any one cylinder not firing the engine exceeds the "
-                                     "allowable in (the union of every cylinder's own ranges) "
-                                   : "With any one cylinder not firing it stays within the "
-                                     "allowable throughout.",
-                 g->str, fd->nmisfire_band ? ": steady operation with a misfiring cylinder must "
-                                             "avoid that range." : "");
+        rpt_para(
+            &B->R,
+            "<b>14 CFR 33.43(d): with cylinder %d not firing — the most adverse of the "
+            "cylinders run (the lowest margin) — the engine on the %g in propeller ran %d "
+            "steady cases from %.0f to %.0f rev/min (it reaches no higher).</b> %s%s%s These "
+            "are findings of the conditions of safe operation with a cylinder out, not part of "
+            "the compliance finding (33.43(b) need not be met).",
+            fd->misfire_cylinder, fd->misfire_pitch_in, fd->misfire_cases, fd->misfire_lo_rpm,
+            fd->misfire_hi_rpm,
+            fd->nmisfire_band ? "With any one cylinder not firing the engine exceeds the "
+                                "allowable in (the union of every cylinder's own ranges) "
+                              : "With any one cylinder not firing it stays within the "
+                                "allowable throughout.",
+            g->str,
+            fd->nmisfire_band ? ": steady operation with a misfiring cylinder must "
+                                "avoid that range."
+                              : "");
         g_string_free(g, TRUE);
         misfire_rule_text(B, fd);
     }

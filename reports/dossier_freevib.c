@@ -223,7 +223,8 @@ void dos_blk_critical_speeds(builder *B)
     outside_words(s, outw, sizeof outw);
     snprintf(
         cap, sizeof cap,
-        "Critical speeds inside the survey range %.0f – %.0f rev/min%s%s: engine order × speed = natural frequency (basis: the mean of the "
+        "Critical speeds inside the survey range %.0f – %.0f rev/min%s%s: engine order × speed = "
+        "natural frequency (basis: the mean of the "
         "frequency over a revolution, as in the restricted-range table); the band follows the "
         "frequency's variation (the frequency-domain severity table crosses the orders with the "
         "frequency at the mean inertia instead, so its crossings differ by a few rev/min)",

@@ -242,15 +242,16 @@ void dos_blk_critical_severity(builder *B)
                                "Share of the allowable"};
         static const double W[] = {22, 18, 24, 22, 30, 30, 24};
         char cap[600];
-        snprintf(cap, sizeof cap,
-                 "Critical speeds in the survey range on the %g in propeller, ranked by severity: the "
-                 "frequency-domain shear amplitude of the order at its damped peak (ζ₁ = %g; the "
-                 "linear model about each mean speed). Basis: Mode is the frequency at the mean "
-                 "inertia (the linear model's) and Crossing = 60 × Mode / order; the free-vibration "
-                 "table of critical speeds and the restricted-range table use the mean of the "
-                 "frequency over a revolution instead, so the same critical speed differs there by "
-                 "a few rev/min",
-                 hp->pitch_in, h->zeta1);
+        snprintf(
+            cap, sizeof cap,
+            "Critical speeds in the survey range on the %g in propeller, ranked by severity: the "
+            "frequency-domain shear amplitude of the order at its damped peak (ζ₁ = %g; the "
+            "linear model about each mean speed). Basis: Mode is the frequency at the mean "
+            "inertia (the linear model's) and Crossing = 60 × Mode / order; the free-vibration "
+            "table of critical speeds and the restricted-range table use the mean of the "
+            "frequency over a revolution instead, so the same critical speed differs there by "
+            "a few rev/min",
+            hp->pitch_in, h->zeta1);
         tbl *t = rpt_table_w(&B->R, 7, cap, heads, "lrrrrrr", W);
         int shown = 0, rest = 0;
         double rest_max = 0;

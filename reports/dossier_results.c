@@ -125,23 +125,24 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                            "Stress MS",
                            "Verdict"};
     char cap[900];
-    snprintf(cap, sizeof cap,
-             "%s: %s, stress margin of safety MS = "
-             "τ<sub>allow</sub>/τ<sub>alt</sub> − 1 of a steady case; a transient shows its worst "
-             "cycle's speed and stress, but is judged by the transient criterion, its Miner damage "
-             "D for the declared passages n against D<sub>allow</sub>: its verdict gives the damage "
-             "ratio D·n/D<sub>allow</sub> (PASS at ≤ 1; rounded up), and its stress MS is not "
-             "given (shaded: inside a restricted speed "
-             "range as widened by the uncertainties, the range the findings use; a raised number: "
-             "the note of that number after the table)%s",
-             op->rows == DOS_ROWS_NOT_PASS ? "Cases that do not PASS"
-             : op->rows == DOS_ROWS_FAIL   ? "Cases that FAIL or FAILED-TO-RUN"
-                                          : "Results of every case",
-             s->lim.nsec > 0 ? "peak shear at the torque plate, alternating shear and allowable "
-                               "at each case's governing section (the torque plate unless its "
-                               "note names another)"
-                             : "peak and alternating shear at the torque plate",
-             dos_method_note(B->s));
+    snprintf(
+        cap, sizeof cap,
+        "%s: %s, stress margin of safety MS = "
+        "τ<sub>allow</sub>/τ<sub>alt</sub> − 1 of a steady case; a transient shows its worst "
+        "cycle's speed and stress, but is judged by the transient criterion, its Miner damage "
+        "D for the declared passages n against D<sub>allow</sub>: its verdict gives the damage "
+        "ratio D·n/D<sub>allow</sub> (PASS at ≤ 1; rounded up), and its stress MS is not "
+        "given (shaded: inside a restricted speed "
+        "range as widened by the uncertainties, the range the findings use; a raised number: "
+        "the note of that number after the table)%s",
+        op->rows == DOS_ROWS_NOT_PASS ? "Cases that do not PASS"
+        : op->rows == DOS_ROWS_FAIL   ? "Cases that FAIL or FAILED-TO-RUN"
+                                      : "Results of every case",
+        s->lim.nsec > 0 ? "peak shear at the torque plate, alternating shear and allowable "
+                          "at each case's governing section (the torque plate unless its "
+                          "note names another)"
+                        : "peak and alternating shear at the torque plate",
+        dos_method_note(B->s));
     /* widths measured for the longest entries (170 mm in all): a misfire id, "exceeds allowable"
      * (bold), an MS of "+0.00008", the header "Throttle" unbroken */
     static const double W[10] = {29.5, 18, 10.5, 15.2, 12, 12.3, 11.8, 12.5, 16.4, 31.8};
@@ -628,29 +629,30 @@ void dos_blk_restricted(builder *B)
              "non-negative margin of safety against the allowable alternating shear of %.2f MPa.",
              s->lim.allowable_mpa);
     } else {
-        rpt_para(&B->R,
-             "<b>The survey shows %d restricted speed range%s</b>, where the alternating shear at "
-             "the torque plate of the steady speed sweep exceeds the allowable of %.2f MPa. The "
-             "ends are interpolated linearly in the margin between neighbouring speeds%s; an open "
-             "end (the last speed the pitch reaches, or the end of the sweep) means the range may "
-             "extend beyond it. Each range is then widened by the declared uncertainties — ±%g "
-             "rev/min of speed indication and ±%g %% of natural frequency (%s) — and ranges whose "
-             "gap is smaller than the widening are merged; findings use the widened range. Class: "
-             "a range is a <i>resonance</i> (naming the orders) when an order whose critical speed "
-             "band overlaps the widened range carries, at the range's worst point, at least %.0f %% "
-             "of the allowable (%.2f MPa zero-to-peak) — detuning such an order moves the margin "
-             "by about %.2f or more, more than the ±%g %% frequency uncertainty moves it, so it "
-             "decides the remedy; <i>resonance + load</i> when such orders exist but the order "
-             "with the largest amplitude there is not resonant (its stress rises with the load); "
-             "<i>load</i> only when no order of that share is resonant. (The order with the "
-             "largest amplitude alone cannot decide: order 1½, the firing order, dominates "
-             "nearly every point.)",
-             s->nband, s->nband == 1 ? "" : "s", s->lim.allowable_mpa,
-             s->lim.refine_step_rpm > 0 ? ", the sweep refined around each crossing" : "",
-             s->lim.tach_rpm, s->lim.freq_pct,
-             s->lim.uncertainty_source[0] ? s->lim.uncertainty_source : "none declared",
-             100 * CRIT_RES_SHARE, CRIT_RES_SHARE * s->lim.allowable_mpa, CRIT_RES_SHARE,
-             s->lim.freq_pct);
+        rpt_para(
+            &B->R,
+            "<b>The survey shows %d restricted speed range%s</b>, where the alternating shear at "
+            "the torque plate of the steady speed sweep exceeds the allowable of %.2f MPa. The "
+            "ends are interpolated linearly in the margin between neighbouring speeds%s; an open "
+            "end (the last speed the pitch reaches, or the end of the sweep) means the range may "
+            "extend beyond it. Each range is then widened by the declared uncertainties — ±%g "
+            "rev/min of speed indication and ±%g %% of natural frequency (%s) — and ranges whose "
+            "gap is smaller than the widening are merged; findings use the widened range. Class: "
+            "a range is a <i>resonance</i> (naming the orders) when an order whose critical speed "
+            "band overlaps the widened range carries, at the range's worst point, at least %.0f %% "
+            "of the allowable (%.2f MPa zero-to-peak) — detuning such an order moves the margin "
+            "by about %.2f or more, more than the ±%g %% frequency uncertainty moves it, so it "
+            "decides the remedy; <i>resonance + load</i> when such orders exist but the order "
+            "with the largest amplitude there is not resonant (its stress rises with the load); "
+            "<i>load</i> only when no order of that share is resonant. (The order with the "
+            "largest amplitude alone cannot decide: order 1½, the firing order, dominates "
+            "nearly every point.)",
+            s->nband, s->nband == 1 ? "" : "s", s->lim.allowable_mpa,
+            s->lim.refine_step_rpm > 0 ? ", the sweep refined around each crossing" : "",
+            s->lim.tach_rpm, s->lim.freq_pct,
+            s->lim.uncertainty_source[0] ? s->lim.uncertainty_source : "none declared",
+            100 * CRIT_RES_SHARE, CRIT_RES_SHARE * s->lim.allowable_mpa, CRIT_RES_SHARE,
+            s->lim.freq_pct);
         for (int k = 0; k < s->nband; k++) {
             char *w = dos_band_words(s, &s->band[k]);
             char m[32];

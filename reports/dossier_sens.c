@@ -13,8 +13,8 @@ static char *ranges_text(const res_sens *v)
         char cls[256];
         g_string_append_printf(g, "%s%.0f – %s%.0f rev/min (computed %s%.0f – %s%.0f; %s)",
                                k ? "; " : "", b->rpm_lo_w, b->hi_open ? "≥ " : "", b->rpm_hi_w,
-                               b->lo_open ? "≤ " : "", b->rpm_lo, b->hi_open ? "≥ " : "",
-                               b->rpm_hi, dos_band_class(b, cls, sizeof cls));
+                               b->lo_open ? "≤ " : "", b->rpm_lo, b->hi_open ? "≥ " : "", b->rpm_hi,
+                               dos_band_class(b, cls, sizeof cls));
     }
     return g_string_free(g, FALSE);
 }

@@ -265,19 +265,20 @@ static void bands(lp *P)
         RPT_F(at, "%.1f", x->rpm_worst);
         char cause[200];
         if (x->kind == CRIT_BAND_RESONANCE) {
-            int nc = snprintf(cause, sizeof cause, "%s:", x->load_too ? "resonance + load"
-                                                                      : "resonance");
+            int nc = snprintf(cause, sizeof cause,
+                              "%s:", x->load_too ? "resonance + load" : "resonance");
             for (int r = 0; r < x->nres && nc > 0 && (size_t)nc < sizeof cause; r++)
                 nc += snprintf(cause + nc, sizeof cause - (size_t)nc,
-                               "%s order %g × mode %d (critical speed %.1f rev/min)",
-                               r ? "," : "", x->res_order[r], x->res_mode[r], x->res_rpm[r]);
+                               "%s order %g × mode %d (critical speed %.1f rev/min)", r ? "," : "",
+                               x->res_order[r], x->res_mode[r], x->res_rpm[r]);
             if (x->load_too && nc > 0 && (size_t)nc < sizeof cause)
                 snprintf(cause + nc, sizeof cause - (size_t)nc,
                          "; order %g dominates, not resonant", x->dom_order);
         } else if (isfinite(x->order))
-            snprintf(cause, sizeof cause, "load: order %g dominates, no order of %.0f %% of the "
-                     "allowable has a critical speed in the range", x->order,
-                     100 * CRIT_RES_SHARE);
+            snprintf(cause, sizeof cause,
+                     "load: order %g dominates, no order of %.0f %% of the "
+                     "allowable has a critical speed in the range",
+                     x->order, 100 * CRIT_RES_SHARE);
         else
             snprintf(cause, sizeof cause, "not classified (no order data)");
         const char *cells[] = {s->limits.sec[(int)x->pitch_in].name, r1, r2, mg, at, cause};

@@ -427,9 +427,9 @@ static void test_geometry(void **state)
 /* restricted ranges and their cause on hand-made results (no simulation): one section of 1 MPa
  * per N·m and a 10 MPa allowable, vibratory 8, 12, 8 N·m at 2150, 2175, 2200 rev/min: the band
  * is 2162.5 – 2187.5 by linear interpolation (1e-12); order 6 dominating with a mode of 215 –
- * 220 Hz over a revolution (216.6 at the mean inertia): a resonance of mode 1 at 60·216.6/6 rev/min;
- * with order 4.5 dominating (no critical speed of it there: 2867 – 2933) resonance + load while
- * order 6 keeps 10 % of the allowable, a load band once it does not */
+ * 220 Hz over a revolution (216.6 at the mean inertia): a resonance of mode 1 at 60·216.6/6
+ * rev/min; with order 4.5 dominating (no critical speed of it there: 2867 – 2933) resonance + load
+ * while order 6 keeps 10 % of the allowable, a load band once it does not */
 static void test_bands(void **state)
 {
     (void)state;
@@ -463,7 +463,8 @@ static void test_bands(void **state)
     assert_false(b[0].load_too);
     /* order 4.5 now dominates, but order 6 (5 MPa, 50 % of the allowable 10) is still resonant:
      * resonance + load */
-    for (int i = 0; i < 3; i++) c[i].elem[0].amp[8] = 9;
+    for (int i = 0; i < 3; i++)
+        c[i].elem[0].amp[8] = 9;
     assert_int_equal(ls_bands(&l, c, 3, &m, b, 4), 1);
     assert_int_equal(b[0].kind, CRIT_BAND_RESONANCE);
     assert_true(b[0].load_too);
@@ -471,7 +472,8 @@ static void test_bands(void **state)
     assert_close(b[0].res_mpa[0], 5, 1e-12, 0);
     assert_close(b[0].dom_order, 4.5, 1e-12, 0);
     /* order 6 at 0.9 MPa, below 10 % of the allowable: load, dominated by 4.5 */
-    for (int i = 0; i < 3; i++) c[i].elem[0].amp[11] = 0.9;
+    for (int i = 0; i < 3; i++)
+        c[i].elem[0].amp[11] = 0.9;
     assert_int_equal(ls_bands(&l, c, 3, &m, b, 4), 1);
     assert_int_equal(b[0].kind, CRIT_BAND_LOAD);
     assert_close(b[0].order, 4.5, 1e-12, 0);
