@@ -374,6 +374,10 @@ typedef struct res_entry {        /* one case in the manifest */
     crit_assessment a;
     double mean_rpm, throttle;    /* NAN when not recorded */
     double dominant_order, dominant_mpa; /* the largest shear order of a steady case, NAN none */
+    int nord; /* a steady case's shear orders (order, MPa zero-to-peak), for the
+                 restricted ranges' class; in memory only (not in the manifest
+                 file: 0 when read back) */
+    double ord[POST_MAX_ORDERS], ord_mpa[POST_MAX_ORDERS];
     int has_miner;                /* a transient assessed by Miner damage (res_case_miner; with
                                      sections its governing section's) */
     trn_miner miner;
@@ -444,8 +448,9 @@ typedef struct res_findings {
     int nreason;
     char reason[RES_MAX_REASONS][240];
     /* 14 CFR 33.43(d): the most adverse misfiring cylinder on the certification propeller (0:
-     * none run) and where, with it not firing, the engine exceeds the allowable: the conditions
-     * of safe operation are the rest of the survey range */
+     * none run; it names the lowest margin) and the speeds to avoid with a cylinder out — the
+     * union of EVERY cylinder's own widened exceedance ranges (crit_misfire_bands: the engine may
+     * lose any cylinder): the conditions of safe operation are the rest of the survey range */
     int misfire_cylinder;
     double misfire_pitch_in;
     int misfire_cases;              /* its steady cases that ran */

@@ -180,6 +180,48 @@ static void passages_text(char *buf, size_t cap, double n)
     rpt_sci(buf, cap, 3, floor(n / q) * q);
 }
 
+/* The ramp's own damage beside the total: the rainflow cycles of the ramp alone (its trace
+ * between ramp start and end, trn_miner_window), without the steady holds before it and after it
+ * at the end speed — the hold lasts until the steady-state test is met, a numerical setting, and
+ * a steady speed is judged by the steady criterion — and which part governs the verdict. */
+static void ramp_text(builder *B, const dcase *c, const res_case *r, const trn_miner *all)
+{
+    const dos_store *s = B->s;
+    const post_result *p = &r->post;
+    if (!s->rd || !isfinite(p->tr_ramp_start_s) || !isfinite(p->tr_ramp_end_s)) return;
+    double *t = NULL, *tau = NULL;
+    int n = 0;
+    tv_err e = {0};
+    trn_miner m;
+    int rc = store_rd_shear_history(s->rd, (int)(c->e - s->mf->cases), &t, &tau, &n, &e);
+    if (!rc)
+        rc = trn_miner_window(&s->lim, t, tau, n, p->tr_ramp_start_s, p->tr_ramp_end_s,
+                              r->spec.passages, &m, &e);
+    g_free(t);
+    g_free(tau);
+    if (rc) {
+        rpt_para(&B->R, "<b>Ramp alone:</b> not shown (%s).", e.msg);
+        return;
+    }
+    char sd[40], dr[2][40];
+    const int ramp_pass = m.d.pass, all_pass = all->d.pass;
+    const char *gov =
+        all_pass    ? "ramp and holds together pass: the total governs and is the verdict"
+        : ramp_pass ? "the ramp alone passes: the FAIL comes from the hold at the end speed, whose "
+                      "length is the steady-state test's, and whose stress the steady criterion "
+                      "judges at that speed — the ramp does not govern"
+                    : "the ramp alone fails: the ramp governs the FAIL, whatever the holds";
+    rpt_para(&B->R,
+             "<b>Ramp alone</b> (rainflow over the throttle ramp only, t = %.3f – %.3f s, "
+             "without the steady hold before it and the %.2f s hold at the end speed %.0f "
+             "rev/min after it; the speed still changes for a while after the throttle stops, so "
+             "the hold holds the end of the speed change too): D × n = %s, damage ratio %s "
+             "against %s for ramp and holds together: %s.",
+             p->tr_ramp_start_s, p->tr_ramp_end_s, p->tr_hold_s, p->tr_rpm_end,
+             RPT_SCI(sd, 3, m.d.d_total), RPT_SCI(dr[0], 3, m.d.damage_ratio),
+             RPT_SCI(dr[1], 3, all->d.damage_ratio), gov);
+}
+
 static void miner_text(builder *B, const dcase *c, const res_case *r)
 {
     const crit_limits *l = &B->s->lim;
@@ -226,6 +268,7 @@ static void miner_text(builder *B, const dcase *c, const res_case *r)
         l->mean_stress == CRIT_MEAN_GOODMAN ? " (mean-corrected)" : "", d->worst_eq_mpa,
         sn->tau_e_mpa,
         d->cycles_beyond > 0 ? "; cycles beyond the 10³-cycle strength" : "", c->verdict);
+    ramp_text(B, c, r, &m);
 }
 
 /* What the steady allowable drawn on a transient's envelope means on the S–N curve in use (the
@@ -758,9 +801,9 @@ static double misfire_rpm(const dcase *c)
     return !strcmp(c->kind, "rpm") ? c->target_rpm : c->mean_rpm;
 }
 
-/* The selection rule in words and, per cylinder run, its lowest margin and where, and whether
- * each of its exceedances lies inside the avoid range (the most adverse cylinder's widened bands):
- * the range that range avoids must cover every cylinder's, not only the chosen one's. */
+/* The selection rule in words and, per cylinder run, its lowest margin and where, its own widened
+ * exceedance ranges (crit_misfire_bands of that cylinder), and whether each of its exceedances
+ * lies inside the avoid range (the union of every cylinder's widened ranges: findings). */
 static void misfire_rule_text(builder *B, const res_findings *fd)
 {
     const dos_store *s = B->s;
@@ -786,6 +829,17 @@ static void misfire_rule_text(builder *B, const res_findings *fd)
         }
         if (worst < 0) continue;
         const dcase *w = &s->c[worst];
+        crit_mpoint *mp = g_new0(crit_mpoint, s->ncase + 1);
+        int nmp = 0;
+        for (int i = 0; i < s->ncase; i++) {
+            const dcase *c = &s->c[i];
+            if (c->misfire == cy && fabs(c->pitch - fd->misfire_pitch_in) <= 1e-9 &&
+                isfinite(misfire_rpm(c)))
+                mp[nmp++] = (crit_mpoint){cy, misfire_rpm(c), c->a};
+        }
+        crit_band own[8];
+        int nown = crit_misfire_bands(mp, nmp, cy, s->lim.tach_rpm, s->lim.freq_pct, own, 8);
+        g_free(mp);
         char ms[32], how[32];
         if (!strcmp(w->kind, "rpm"))
             snprintf(how, sizeof how, "target speed");
@@ -796,6 +850,14 @@ static void misfire_rule_text(builder *B, const res_findings *fd)
         g_string_append_printf(g, "%scylinder %d: %d cases, lowest margin %s at %.0f rev/min (%s)",
                                g->len ? "; " : "", cy, nrun, margin_text(ms, sizeof ms, w->a.margin),
                                misfire_rpm(w), how);
+        for (int k = 0; k < nown; k++) {
+            char r1[48], r2[48];
+            g_string_append_printf(
+                g, "%s%s rev/min, widened %s", k ? " and " : ", exceeds the allowable over ",
+                RPT_RANGE(r1, own[k].rpm_lo, own[k].lo_open, own[k].rpm_hi, own[k].hi_open),
+                RPT_RANGE(r2, floor(own[k].rpm_lo_w), own[k].lo_open, ceil(own[k].rpm_hi_w),
+                          own[k].hi_open));
+        }
         if (nex && !nout)
             g_string_append_printf(g, ", its %d exceedance%s inside the avoid range", nex,
                                    nex == 1 ? "" : "s");
@@ -806,13 +868,17 @@ static void misfire_rule_text(builder *B, const res_findings *fd)
         else
             g_string_append(g, ", no exceedance");
     }
-    rpt_para(&B->R,
-             "Selection rule: the most adverse cylinder is the one whose misfire cases — every "
-             "target-speed case (the matrix's, then each cylinder swept over the survey range at "
-             "%g rev/min) and each throttle case (full throttle, at the speed it runs at) — reach "
-             "the lowest margin of safety (a tie goes to the lower mean margin). The avoid range "
-             "is the most adverse cylinder's widened range above; per cylinder: %s.",
-             s->lim.misfire_step_rpm, g->str);
+    rpt_para(
+        &B->R,
+        "Selection rule: the most adverse cylinder is the one whose misfire cases — every "
+        "target-speed case (the matrix's, then each cylinder swept over the survey range at "
+        "%g rev/min) and each throttle case (full throttle, at the speed it runs at) — reach "
+        "the lowest margin of safety (a tie goes to the lower mean margin); it names the margin. "
+        "The engine may lose any cylinder, so the avoid range is the union of every "
+        "cylinder's own exceedance ranges, each widened by the same rule (the crossings of the "
+        "allowable interpolated between neighbouring cases, then ×(1 − f) − tachometer below and "
+        "×(1 + f) + tachometer above); per cylinder: %s.",
+        s->lim.misfire_step_rpm, g->str);
     g_string_free(g, TRUE);
 }
 
@@ -857,26 +923,32 @@ void dos_blk_misfires(builder *B, const tpl_block *b)
         {
             const crit_band *mb = &fd->misfire_band[k];
             char r1[48], r2[48];
-            g_string_append_printf(g, "%s%s rev/min (widened by the declared uncertainties: %s%s)",
-                                   k ? "; " : "",
-                                   RPT_RANGE(r1, mb->rpm_lo, mb->lo_open, mb->rpm_hi, mb->hi_open),
-                                   RPT_RANGE(r2, mb->rpm_lo_w, mb->lo_open, mb->rpm_hi_w, mb->hi_open),
-                                   mb->hi_open ? "; open: the range may extend beyond the last "
-                                                 "speed reached"
-                                               : "");
+            g_string_append_printf(
+                g, "%s%s rev/min (widened by the declared uncertainties: %s%s)", k ? "; " : "",
+                RPT_RANGE(r1, mb->rpm_lo, mb->lo_open, mb->rpm_hi, mb->hi_open),
+                /* outwards: the safe side of a range to avoid */
+                RPT_RANGE(r2, floor(mb->rpm_lo_w), mb->lo_open, ceil(mb->rpm_hi_w), mb->hi_open),
+                mb->hi_open ? "; open: the range may extend beyond the last "
+                              "speed reached"
+                            : "");
         }
-        rpt_para(&B->R,
-                 "<b>14 CFR 33.43(d): with cylinder %d not firing — the most adverse of the "
-                 "cylinders run — the engine on the %g in propeller ran %d steady cases from %.0f to "
-                 "%.0f rev/min (it reaches no higher).</b> %s%s%s These are findings of the "
-                 "conditions of safe operation with a cylinder out, not part of the compliance "
-                 "finding (33.43(b) need not be met).",
-                 fd->misfire_cylinder, fd->misfire_pitch_in, fd->misfire_cases,
-                 fd->misfire_lo_rpm, fd->misfire_hi_rpm,
-                 fd->nmisfire_band ? "It exceeds the allowable in " : "It stays within the allowable "
-                                                                      "throughout.",
-                 g->str, fd->nmisfire_band ? ": steady operation with a misfiring cylinder must "
-                                             "avoid that range." : "");
+        rpt_para(
+            &B->R,
+            "<b>14 CFR 33.43(d): with cylinder %d not firing — the most adverse of the "
+            "cylinders run (the lowest margin) — the engine on the %g in propeller ran %d "
+            "steady cases from %.0f to %.0f rev/min (it reaches no higher).</b> %s%s%s These "
+            "are findings of the conditions of safe operation with a cylinder out, not part of "
+            "the compliance finding (33.43(b) need not be met).",
+            fd->misfire_cylinder, fd->misfire_pitch_in, fd->misfire_cases, fd->misfire_lo_rpm,
+            fd->misfire_hi_rpm,
+            fd->nmisfire_band ? "With any one cylinder not firing the engine exceeds the "
+                                "allowable in (the union of every cylinder's own ranges) "
+                              : "With any one cylinder not firing it stays within the "
+                                "allowable throughout.",
+            g->str,
+            fd->nmisfire_band ? ": steady operation with a misfiring cylinder must "
+                                "avoid that range."
+                              : "");
         g_string_free(g, TRUE);
         misfire_rule_text(B, fd);
     }

@@ -40,16 +40,18 @@ char *dos_misfire_tally(const dos_store *s)
                            "PASS/FAIL tally): %d within the allowable, %d exceed%s it",
                            within + exceeds, within + exceeds == 1 ? "" : "s", within, exceeds,
                            exceeds == 1 ? "s" : "");
-    for (int k = 0; k < fd->nmisfire_band; k++) { /* widened: tachometer, frequency margins */
+    /* widened: tachometer, frequency margins; the union over every cylinder (findings), its ends
+     * rounded outwards (the safe side) */
+    for (int k = 0; k < fd->nmisfire_band; k++) {
         const crit_band *x = &fd->misfire_band[k];
         if (x->hi_open) /* it exceeds up to the highest speed run: no upper end is known */
             g_string_append_printf(g, "%s%.0f rev/min and above", k ? ", " : "; avoid ",
-                                   x->rpm_lo_w);
+                                   floor(x->rpm_lo_w));
         else
-            g_string_append_printf(g, "%s%.0f–%.0f rev/min", k ? ", " : "; avoid ", x->rpm_lo_w,
-                                   x->rpm_hi_w);
+            g_string_append_printf(g, "%s%.0f–%.0f rev/min", k ? ", " : "; avoid ",
+                                   floor(x->rpm_lo_w), ceil(x->rpm_hi_w));
     }
-    if (fd->nmisfire_band) g_string_append(g, " with a cylinder misfiring");
+    if (fd->nmisfire_band) g_string_append(g, " with any one cylinder misfiring");
     return g_string_free(g, FALSE);
 }
 
@@ -120,27 +122,30 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                            "τ<sub>max</sub> (MPa)",
                            "τ<sub>alt</sub> (MPa)",
                            "τ<sub>allow</sub> (MPa)",
-                           "MS",
+                           "Stress MS",
                            "Verdict"};
     char cap[900];
-    snprintf(cap, sizeof cap,
-             "%s: %s, margin of safety MS = "
-             "τ<sub>allow</sub>/τ<sub>alt</sub> − 1 (a transient: its worst cycle's speed and "
-             "stress, and its damage margin D<sub>allow</sub>/(D·n) − 1 of the transient "
-             "criterion; shaded: inside a restricted speed range as widened by the uncertainties, "
-             "the range the findings use; a raised number: the note of "
-             "that number after the table)%s",
-             op->rows == DOS_ROWS_NOT_PASS ? "Cases that do not PASS"
-             : op->rows == DOS_ROWS_FAIL   ? "Cases that FAIL or FAILED-TO-RUN"
-                                          : "Results of every case",
-             s->lim.nsec > 0 ? "peak shear at the torque plate, alternating shear and allowable "
-                               "at each case's governing section (the torque plate unless its "
-                               "note names another)"
-                             : "peak and alternating shear at the torque plate",
-             dos_method_note(B->s));
-    /* widths measured for the longest entries: a misfire id, "exceeds allowable" (bold), an MS of
-     * "−0.0005" */
-    static const double W[10] = {29.5, 18, 11, 13.5, 13, 12.5, 12, 12.5, 14.5, 33.5};
+    snprintf(
+        cap, sizeof cap,
+        "%s: %s, stress margin of safety MS = "
+        "τ<sub>allow</sub>/τ<sub>alt</sub> − 1 of a steady case; a transient shows its worst "
+        "cycle's speed and stress, but is judged by the transient criterion, its Miner damage "
+        "D for the declared passages n against D<sub>allow</sub>: its verdict gives the damage "
+        "ratio D·n/D<sub>allow</sub> (PASS at ≤ 1; rounded up), and its stress MS is not "
+        "given (shaded: inside a restricted speed "
+        "range as widened by the uncertainties, the range the findings use; a raised number: "
+        "the note of that number after the table)%s",
+        op->rows == DOS_ROWS_NOT_PASS ? "Cases that do not PASS"
+        : op->rows == DOS_ROWS_FAIL   ? "Cases that FAIL or FAILED-TO-RUN"
+                                      : "Results of every case",
+        s->lim.nsec > 0 ? "peak shear at the torque plate, alternating shear and allowable "
+                          "at each case's governing section (the torque plate unless its "
+                          "note names another)"
+                        : "peak and alternating shear at the torque plate",
+        dos_method_note(B->s));
+    /* widths measured for the longest entries (170 mm in all): a misfire id, "exceeds allowable"
+     * (bold), an MS of "+0.00008", the header "Throttle" unbroken */
+    static const double W[10] = {29.5, 18, 10.5, 15.2, 12, 12.3, 11.8, 12.5, 16.4, 31.8};
     tbl *t = rpt_table_w(&B->R, 10, cap, heads, "llrrrrrrrl", W);
     if (!t) return;
     /* notes: reasons of non-ok cases and out-of-range speeds */
@@ -156,7 +161,7 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
              (c->misfire && c->a.v == CRIT_V_FAIL)) && /* exceeds, no FAIL: dos_store_counts */
             strcmp(c->verdict, "PENDING"))
             continue;
-        char kind[48], pit[16], thr[32], rpm[32], tmax[32], talt[32], tall[32], ms[32], verdict[48];
+        char kind[48], pit[16], thr[32], rpm[32], tmax[32], talt[32], tall[32], ms[32], verdict[96];
         dos_case_kind_text(c, kind, sizeof kind);
         F(pit, "%g", c->pitch);
         throttle_text(c, thr, sizeof thr);
@@ -169,8 +174,17 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
         F(tmax, "%.2f", c->tau_max);
         F(talt, "%.2f", c->a.alternating_mpa);
         F(tall, "%.2f", c->a.allowable_mpa);
-        F(ms, "%+.3f", c->a.margin);
-        if (isinf(c->a.margin) && c->a.margin > 0) snprintf(ms, sizeof ms, "+∞"); /* no damage */
+        char dmg[48] = "";
+        if (!strcmp(c->kind, "transient")) {
+            /* judged by damage: D·n / D_allow, rounded up (the safe side); no stress MS */
+            double ratio = c->e && c->e->has_miner && c->e->miner.d.d_allow > 0
+                               ? c->e->miner.d.damage_ratio
+                               : 1 / (1 + c->a.margin);
+            if (isfinite(ratio)) F(dmg, "damage ratio %.3f", ceil(ratio * 1000 - 1e-9) / 1000);
+            snprintf(ms, sizeof ms, "—");
+        } else {
+            F(ms, "%+.3f", c->a.margin);
+        }
         char *why = NULL;
         if (c->reason && strcmp(c->status, "ok"))
             why = g_strdup(c->reason);
@@ -201,6 +215,10 @@ void dos_blk_summary_table(builder *B, const tpl_block *b)
                 g_strlcat(verdict, SUP[*q - '0'], sizeof verdict);
         } else
             snprintf(verdict, sizeof verdict, "%s", c->verdict);
+        if (dmg[0]) { /* a transient: its damage, labelled, beside its verdict */
+            size_t vl = strlen(verdict);
+            snprintf(verdict + vl, sizeof verdict - vl, " (%s)", dmg);
+        }
         const char *cells[] = {c->id, kind, pit, thr, rpm, tmax, talt, tall, ms, verdict};
         dos_case_row(B, t, c, cells, 9);
         if (c->band) tbl_set_row_style(t, -1, TBL_SHADE, NULL);
@@ -611,20 +629,30 @@ void dos_blk_restricted(builder *B)
              "non-negative margin of safety against the allowable alternating shear of %.2f MPa.",
              s->lim.allowable_mpa);
     } else {
-        rpt_para(&B->R,
-             "<b>The survey shows %d restricted speed range%s</b>, where the alternating shear at "
-             "the torque plate of the steady speed sweep exceeds the allowable of %.2f MPa. The "
-             "ends are interpolated linearly in the margin between neighbouring speeds%s; an open "
-             "end (the last speed the pitch reaches, or the end of the sweep) means the range may "
-             "extend beyond it. Each range is then widened by the declared uncertainties — ±%g "
-             "rev/min of speed indication and ±%g %% of natural frequency (%s) — and ranges whose "
-             "gap is smaller than the widening are merged; findings use the widened range. A "
-             "range is a resonance when it contains a critical speed of the order that dominates "
-             "the stress at its worst point, else it is load-driven.",
-             s->nband, s->nband == 1 ? "" : "s", s->lim.allowable_mpa,
-             s->lim.refine_step_rpm > 0 ? ", the sweep refined around each crossing" : "",
-             s->lim.tach_rpm, s->lim.freq_pct,
-             s->lim.uncertainty_source[0] ? s->lim.uncertainty_source : "none declared");
+        rpt_para(
+            &B->R,
+            "<b>The survey shows %d restricted speed range%s</b>, where the alternating shear at "
+            "the torque plate of the steady speed sweep exceeds the allowable of %.2f MPa. The "
+            "ends are interpolated linearly in the margin between neighbouring speeds%s; an open "
+            "end (the last speed the pitch reaches, or the end of the sweep) means the range may "
+            "extend beyond it. Each range is then widened by the declared uncertainties — ±%g "
+            "rev/min of speed indication and ±%g %% of natural frequency (%s) — and ranges whose "
+            "gap is smaller than the widening are merged; findings use the widened range. Class: "
+            "a range is a <i>resonance</i> (naming the orders) when an order whose critical speed "
+            "band overlaps the widened range carries, at the range's worst point, at least %.0f %% "
+            "of the allowable (%.2f MPa zero-to-peak) — detuning such an order moves the margin "
+            "by about %.2f or more, more than the ±%g %% frequency uncertainty moves it, so it "
+            "decides the remedy; <i>resonance + load</i> when such orders exist but the order "
+            "with the largest amplitude there is not resonant (its stress rises with the load); "
+            "<i>load</i> only when no order of that share is resonant. (The order with the "
+            "largest amplitude alone cannot decide: order 1½, the firing order, dominates "
+            "nearly every point.)",
+            s->nband, s->nband == 1 ? "" : "s", s->lim.allowable_mpa,
+            s->lim.refine_step_rpm > 0 ? ", the sweep refined around each crossing" : "",
+            s->lim.tach_rpm, s->lim.freq_pct,
+            s->lim.uncertainty_source[0] ? s->lim.uncertainty_source : "none declared",
+            100 * CRIT_RES_SHARE, CRIT_RES_SHARE * s->lim.allowable_mpa, CRIT_RES_SHARE,
+            s->lim.freq_pct);
         for (int k = 0; k < s->nband; k++) {
             char *w = dos_band_words(s, &s->band[k]);
             char m[32];
@@ -639,10 +667,12 @@ void dos_blk_restricted(builder *B)
         char *rcap = g_strdup_printf("Restricted speed ranges (negative margin of the steady "
                                      "speed sweep), as marked R1, R2, … on the figures; "
                                      "“≥ n”: an open end, the range may extend beyond the last "
-                                     "speed the pitch reached%s",
+                                     "speed the pitch reached; critical speeds on the basis of the "
+                                     "free-vibration table (the mean of the frequency over a "
+                                     "revolution)%s",
                                      dos_method_note(s));
         /* widths so that a range ("5675 – ≥ 6378") stays on one line */
-        static const double RW[8] = {14, 11, 25, 25, 14, 14, 28, 39};
+        static const double RW[8] = {12, 10, 22, 24, 13, 13, 46, 30};
         tbl *t = rpt_table_w(&B->R, 8, rcap, heads, "lrrrrrll", RW);
         g_free(rcap);
         for (int k = 0; k < s->nband && t; k++) {
@@ -656,19 +686,12 @@ void dos_blk_restricted(builder *B)
                      b->merged > 1 ? " (merged)" : "");
             F(c[3], "%+.3f", b->margin_min);
             F(c[4], "%.0f", b->rpm_worst);
-            char o[16];
-            if (b->kind == CRIT_BAND_RESONANCE)
-                snprintf(c[5], sizeof c[5], "resonance, order %s, mode %d",
-                         fig_order_text(b->order, o, sizeof o), b->mode);
-            else if (isfinite(b->order))
-                snprintf(c[5], sizeof c[5], "load (dominant order %s)",
-                         fig_order_text(b->order, o, sizeof o));
-            else
-                snprintf(c[5], sizeof c[5], "load");
+            char cls[256];
+            dos_band_class(b, cls, sizeof cls);
             char *cr = criticals_in(s, b);
             char rn[16];
             snprintf(rn, sizeof rn, "R%d", k + 1);
-            const char *cells[] = {rn, c[0], c[1], c[2], c[3], c[4], c[5], cr};
+            const char *cells[] = {rn, c[0], c[1], c[2], c[3], c[4], cls, cr};
             rpt_row(&B->R, t, cells);
             g_free(cr);
         }

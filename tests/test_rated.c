@@ -6,6 +6,7 @@
 #include "tv_test.h"
 
 #include "criterion.h"
+#include "freevib.h"
 #include "matrix.h"
 #include "store.h"
 
@@ -363,6 +364,111 @@ static void test_sources_fit(void **state)
     mx_free(m);
 }
 
+/* The speeds to avoid with a cylinder out are the union of every cylinder's widened ranges, not
+ * the most adverse cylinder's (the Saito-450 review, p.37).  Allowable 49.56 MPa; tachometer
+ * ±25 rev/min, frequencies ±5 %.  Cylinder 1 (the most adverse: 54 MPa at 4700) crosses between
+ * 4500 (49.36) and 4550 (49.76): 4500 + 50·0.2/0.4 = 4525, widened 4525·0.95 − 25 = 4273.75.
+ * Cylinder 3 crosses between 4450 (49.06) and 4500 (50.06): 4475, widened 4226.25 — lower.
+ * Cylinder 2 exceeds only between 2975 and 3025 (crossings at ±0.5 MPa midway), widened
+ * 2975·0.95 − 25 = 2801.25 to 3025·1.05 + 25 = 3201.25. */
+static void test_misfire_union(void **state)
+{
+    (void)state;
+    crit_limits l;
+    memset(&l, 0, sizeof l);
+    l.allowable_mpa = 49.56;
+    static const struct {
+        int cyl;
+        double rpm, alt;
+    } P[] = {{1, 4400, 45.0},  {1, 4500, 49.36}, {1, 4550, 49.76}, {1, 4700, 54.0},
+             {3, 4400, 46.0},  {3, 4450, 49.06}, {3, 4500, 50.06}, {3, 4600, 52.0},
+             {2, 2950, 49.06}, {2, 3000, 50.06}, {2, 3050, 49.06}, {2, 4700, 40.0}};
+    const int n = (int)(sizeof P / sizeof P[0]);
+    crit_mpoint mp[12];
+    for (int i = 0; i < n; i++) {
+        mp[i] = (crit_mpoint){P[i].cyl, P[i].rpm, {0}};
+        crit_assess(&l, CRIT_RAN, P[i].alt, &mp[i].a);
+    }
+    assert_int_equal(crit_worst_cylinder(mp, n), 1);
+    crit_band b[8];
+    /* the most adverse cylinder's own range: what the old rule avoided */
+    assert_int_equal(crit_misfire_bands(mp, n, 1, 25, 5, b, 8), 1);
+    assert_close(b[0].rpm_lo, 4525, 1e-9, 0);
+    assert_close(b[0].rpm_lo_w, 4273.75, 1e-9, 0);
+    assert_true(b[0].hi_open);
+    assert_int_equal(crit_misfire_bands(mp, n, 3, 25, 5, b, 8), 1);
+    assert_close(b[0].rpm_lo_w, 4226.25, 1e-9, 0);
+    /* the union: cylinder 2's closed range apart, then cylinders 1 and 3 merged from cylinder 3's
+     * lower widened end, open above, carrying cylinder 1's margin 49.56/54 − 1 at 4700 */
+    assert_int_equal(crit_misfire_bands(mp, n, 0, 25, 5, b, 8), 2);
+    assert_close(b[0].rpm_lo, 2975, 1e-9, 0);
+    assert_close(b[0].rpm_hi, 3025, 1e-9, 0);
+    assert_close(b[0].rpm_lo_w, 2801.25, 1e-9, 0);
+    assert_close(b[0].rpm_hi_w, 3201.25, 1e-9, 0);
+    assert_false(b[0].lo_open || b[0].hi_open);
+    assert_close(b[1].rpm_lo, 4475, 1e-9, 0);
+    assert_close(b[1].rpm_lo_w, 4226.25, 1e-9, 0);
+    assert_true(b[1].hi_open);
+    assert_false(b[1].lo_open);
+    assert_close(b[1].margin_min, 49.56 / 54.0 - 1, 1e-12, 0);
+    assert_close(b[1].rpm_worst, 4700, 0, 0);
+    assert_int_equal(b[1].merged, 2);
+    /* cap respected */
+    assert_int_equal(crit_misfire_bands(mp, n, 0, 25, 5, b, 1), 1);
+    assert_close(b[0].rpm_lo_w, 2801.25, 1e-9, 0);
+}
+
+/* The class of a restricted range by the orders at its worst point (crit_band_classify), the
+ * Saito-450 R2 shape: widened 4905 – 6168 rev/min, allowable 49.56 MPa (10 %: 4.956 MPa); at
+ * 5850 rev/min order 1½ 25.79 MPa (dominant, no critical speed near), order 3 10.86 (its critical
+ * 18000 rev/min, outside), order 9 9.29 MPa with its critical 6151 (band 5987 – 6359) inside,
+ * order 9½ 2.69 MPa (5.4 %: below the share) with its critical 5828 inside. */
+static void test_band_classify(void **state)
+{
+    (void)state;
+    const double ord[] = {1.5, 3, 9, 9.5}, mpa[] = {25.79, 10.86, 9.29, 2.69};
+    const fv_critical cr[] = {
+        {9, 1, 6151, 5987, 6359, 1}, {9.5, 1, 5828, 5670, 6020, 0}, {3, 1, 18000, 17500, 18500, 1}};
+    crit_band b;
+    memset(&b, 0, sizeof b);
+    b.rpm_lo_w = 4905, b.rpm_hi_w = 6168, b.hi_open = 1;
+    crit_band_classify(&b, ord, mpa, 4, 49.56, cr, 3, 1);
+    assert_int_equal(b.kind, CRIT_BAND_RESONANCE);
+    assert_true(b.load_too); /* the dominant 1½ is not resonant: resonance + load */
+    assert_int_equal(b.nres, 1);
+    assert_close(b.res_order[0], 9, 0, 0);
+    assert_close(b.res_mpa[0], 9.29, 0, 0);
+    assert_close(b.res_rpm[0], 6151, 0, 0);
+    assert_close(b.dom_order, 1.5, 0, 0);
+    assert_close(b.order, 9, 0, 0);
+    /* the old rule's answer once order 9 falls below 10 % of the allowable (4.95 < 4.956) */
+    const double mpa2[] = {25.79, 10.86, 4.95, 2.69};
+    crit_band_classify(&b, ord, mpa2, 4, 49.56, cr, 3, 1);
+    assert_int_equal(b.kind, CRIT_BAND_LOAD);
+    assert_int_equal(b.nres, 0);
+    assert_close(b.order, 1.5, 0, 0);
+    /* order 9 dominant: resonance, not load; order 9½ now 5.0 MPa (≥ 4.956) joins, second */
+    const double mpa3[] = {25.79, 10.86, 30.0, 5.0};
+    crit_band_classify(&b, ord, mpa3, 4, 49.56, cr, 3, 1);
+    assert_int_equal(b.kind, CRIT_BAND_RESONANCE);
+    assert_false(b.load_too);
+    assert_int_equal(b.nres, 2);
+    assert_close(b.res_order[0], 9, 0, 0);
+    assert_close(b.res_order[1], 9.5, 0, 0);
+    /* frequencies +5 %: order 9's band starts at 5987·1.05 = 6286 > 6168, order 9½'s at 5953.5
+     * (inside, 5828·1.05 = 6119.4) */
+    crit_band_classify(&b, ord, mpa, 4, 49.56, cr, 3, 1.05);
+    assert_int_equal(b.kind, CRIT_BAND_LOAD);
+    crit_band_classify(&b, ord, mpa3, 4, 49.56, cr, 3, 1.05);
+    assert_int_equal(b.nres, 1);
+    assert_close(b.res_rpm[0], 5828 * 1.05, 1e-9, 0);
+    assert_true(b.load_too); /* dominant 9 is not resonant when shifted */
+    /* no orders: load, unknown */
+    crit_band_classify(&b, NULL, NULL, 0, 49.56, cr, 3, 1);
+    assert_int_equal(b.kind, CRIT_BAND_LOAD);
+    assert_true(isnan(b.order));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -375,6 +481,8 @@ int main(void)
         cmocka_unit_test(test_widen_merge),
         cmocka_unit_test(test_worst_cylinder),
         cmocka_unit_test(test_worst_cylinder_full_throttle),
+        cmocka_unit_test(test_misfire_union),
+        cmocka_unit_test(test_band_classify),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
