@@ -76,7 +76,12 @@ static void case_label(dif_sidecase *c)
 /* per-case values from its result */
 static void case_values(dif_sidecase *c, const res_case *r, const crit_limits *l)
 {
-    res_case_assess(l, r, &c->as);
+    crit_assessment sa[CRIT_MAX_SECTIONS];
+    c->section = res_case_assess_sections(l, r, sa); /* res_case_assess, keeping which section */
+    if (c->section >= 0)
+        c->as = sa[c->section];
+    else
+        res_case_assess(l, r, &c->as);
     snprintf(c->status, sizeof c->status, "%s", res_status_name(r->status));
     c->reason = r->reason ? g_strdup(r->reason) : NULL;
     c->mean_rpm = r->has_post ? r->post.mean_rpm : NAN;

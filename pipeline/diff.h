@@ -104,6 +104,8 @@ typedef struct dif_sidecase {
     char status[16];                   /* ok, failed, unreachable */
     char *reason;                      /* NULL if none */
     crit_assessment as;                /* recomputed from result.json with the manifest's limits */
+    int section;                       /* the named section (limits.sec[]) whose margin is as's,
+                                          the lowest; -1 when the limits name no sections */
     double mean_rpm, max_mpa, alt_mpa; /* max: transient peak for transients */
     double f1_min_hz, f1_max_hz;
     double amp[DIF_NORD]; /* shear amplitude per order (order = (i+1)/2), NAN if absent */

@@ -238,7 +238,7 @@ char *dpdf_params_words(const dif_result *r)
         if (n < 6) {
             char va[64], vb[64], name[200];
             const char *unit;
-            dpdf_eng_name(p->path, name, sizeof name, &unit);
+            dpdf_eng_name(r, p->path, name, sizeof name, &unit);
             if (n) name[0] = (char)g_ascii_tolower(name[0]);
             g_string_append_printf(g, "%s%s%s %s → %s%s%s", n ? "; " : "", name,
                                    strcmp(p->source, "limits") ? "" : " (derived from the engine)",
@@ -588,7 +588,12 @@ int dpdf_build(doc **out, const dif_result *r, const tpl_template *t, const dpdf
     for (int k = 0; k < 2; k++) {
         const dif_side *s = dpdf_side_of(r, k);
         rpt_inputs_load(&B->in[k], s->rd);
-        snprintf(B->label[k], sizeof B->label[k], "%s: rev %s", k ? "B" : "A", dpdf_rev_of(s));
+        /* "Revision A"; "B: revision C" when the engine's revision is not the side's letter */
+        if (!strcmp(dpdf_rev_of(s), k ? "B" : "A"))
+            snprintf(B->label[k], sizeof B->label[k], "Revision %s", dpdf_rev_of(s));
+        else
+            snprintf(B->label[k], sizeof B->label[k], "%s: revision %s", k ? "B" : "A",
+                     dpdf_rev_of(s));
         for (int i = 0; i < s->ncase; i++) {
             const dif_sidecase *c = &s->cases[i];
             if (!dpdf_is_sweep(c) || !isfinite(c->pitch_in)) continue;
@@ -612,6 +617,7 @@ int dpdf_build(doc **out, const dif_result *r, const tpl_template *t, const dpdf
     else
         B->status = g_strdup("Issued (both surveys prepared, checked and approved)");
     B->R.status = B->status;
+    B->R.no_title_page = 1; /* the answer opens page 1; its control block carries the fields */
     B->R.draft = da->draft || db->draft;
     B->R.applicant = db->applicant[0] ? db->applicant : da->applicant[0] ? da->applicant
                                                                           : "not stated";

@@ -6,6 +6,8 @@
  * the allowable.  Everything comes from the two manifests and the matched cases (diff.h). */
 #include "diffpdf_int.h"
 
+#include "version.h"
+
 /* ---- parameter names in engineering terms ---------------------------------------------------- */
 
 static const struct {
@@ -43,9 +45,29 @@ static const struct {
              {"size", "size factor kb"},
              {"radius", "stress radius"}};
 
-/* "crankshaft.segments[1].radius_stiffness_mm" → "crankshaft segment 2: stiffness radius" and
- * unit "mm" (the words of the keys this maps, the key itself otherwise) */
-void dpdf_eng_name(const char *path, char *name, size_t cap, const char **unit)
+/* the name a side's engine gives crankshaft segment idx ("step 2 (spline)"), or NULL */
+static const char *segment_name(const dif_side *s, int idx)
+{
+    if (!s || !s->rd) return NULL;
+    const res_doc *l = res_doc_get(store_rd_manifest(s->rd)->engine_data, "crankshaft.segments");
+    if (!l || l->type != RES_DOC_LIST || idx < 0 || idx >= l->n) return NULL;
+    const char *n = res_doc_str(&l->kid[idx], "name");
+    return n && *n ? n : NULL;
+}
+
+/* the name of named section idx of a side's limits, or NULL */
+static const char *named_section(const dif_side *s, int idx)
+{
+    if (!s || idx < 0 || idx >= s->limits.nsec || !s->limits.sec[idx].name[0]) return NULL;
+    return s->limits.sec[idx].name;
+}
+
+/* "crankshaft.segments[1].radius_stiffness_mm" → "Crankshaft step 2 (spline): stiffness radius"
+ * (the segment's name in B's engine, else A's, else "segment 2"), "sections[1].size" → "Crank-journal
+ * shoulder fillet: size factor kb" (the named section of the limits), unit "mm" (the words of the
+ * keys this maps, the key itself otherwise) */
+void dpdf_eng_name(const dif_result *r, const char *path, char *name, size_t cap,
+                   const char **unit)
 {
     *unit = "";
     name[0] = '\0';
@@ -69,6 +91,15 @@ void dpdf_eng_name(const char *path, char *name, size_t cap, const char **unit)
                     break;
                 }
             }
+        /* a crankshaft segment or a named section by the name its input gives it */
+        const char *own = NULL;
+        if (r && idx >= 0 && i == 1 && !strcmp(key, "segments") && !strcmp(parts[0], "crankshaft")) {
+            own = segment_name(&r->b, idx);
+            if (!own) own = segment_name(&r->a, idx);
+        } else if (r && idx >= 0 && i == 0 && !strcmp(key, "sections") && np > 1) {
+            own = named_section(&r->b, idx);
+            if (!own) own = named_section(&r->a, idx);
+        }
         const char *w = key;
         for (size_t k = 0; k < sizeof WORDS / sizeof WORDS[0]; k++)
             if (!strcmp(WORDS[k].key, key)) w = WORDS[k].words;
@@ -77,13 +108,39 @@ void dpdf_eng_name(const char *path, char *name, size_t cap, const char **unit)
         snprintf(wbuf, sizeof wbuf, "%s", w);
         for (char *p = wbuf; *p; p++)
             if (*p == '_') *p = ' ';
-        if (idx >= 0)
+        if (own)
+            snprintf(name + n, cap - n, "%s%s", n ? " " : "", own);
+        else if (idx >= 0)
             snprintf(name + n, cap - n, "%s%s %d", n ? " " : "", wbuf, idx + 1);
         else
             snprintf(name + n, cap - n, "%s%s", n ? (i == np - 1 ? ": " : " ") : "", wbuf);
     }
     g_strfreev(parts);
     if (name[0]) name[0] = (char)g_ascii_toupper(name[0]);
+}
+
+/* For a crankshaft segment's stiffness radius changed from a to b mm: the ratio of the segment's
+ * torsional stiffness k = G·π·r⁴/(2·L), B over A, when neither its length nor the shear modulus
+ * changed too (else NAN: the ratio would need them, and the engine's own stiffness is then the
+ * evidence, not this note) */
+double dpdf_stiffness_ratio(const dif_result *r, const dif_param *p)
+{
+    int idx = -1, end = 0;
+    if (strcmp(p->source, "engine") || !p->a || !p->b ||
+        sscanf(p->path, "crankshaft.segments[%d]%n", &idx, &end) != 1 || !end ||
+        strcmp(p->path + end, ".radius_stiffness_mm"))
+        return NAN;
+    char len[96];
+    snprintf(len, sizeof len, "crankshaft.segments[%d].length_mm", idx);
+    for (int i = 0; i < r->nparam; i++)
+        if (!strcmp(r->params[i].source, "engine") &&
+            (!strcmp(r->params[i].path, len) ||
+             !strcmp(r->params[i].path, "crankshaft.shear_modulus_gpa")))
+            return NAN;
+    char *e1 = NULL, *e2 = NULL;
+    double a = strtod(p->a, &e1), b = strtod(p->b, &e2);
+    if (*e1 || *e2 || !(a > 0) || !(b > 0)) return NAN;
+    return pow(b / a, 4);
 }
 
 /* ---- per pitch, the lowest margin in the survey range ------------------------------------------ */
@@ -174,11 +231,387 @@ char *dpdf_headline(const dif_result *r)
     return g_string_free(g, FALSE);
 }
 
-#define THIN 0.05
+#define THIN 0.05 /* a margin of safety closer to zero than this is thin (issue 13) */
+#define MAX_LIST 3  /* cases named per line of the warnings; the rest are counted */
+
+/* an engine order in words: 4, 4½ */
+static const char *order_words(double o, char *buf, size_t n)
+{
+    if (!isfinite(o)) return snprintf(buf, n, "—"), buf;
+    int h = (int)lround(fmin(fmax(2 * o, -999), 999));
+    if (h % 2)
+        snprintf(buf, n, "%d½", h / 2);
+    else
+        snprintf(buf, n, "%d", h / 2);
+    return buf;
+}
+
+/* the shear order of a case with the largest amplitude (its amp[], diff.h; *amp that amplitude,
+ * MPa), NAN when it has none */
+static double dominant_order(const dif_sidecase *c, double *amp)
+{
+    int k = -1;
+    for (int i = 0; i < DIF_NORD; i++)
+        if (isfinite(c->amp[i]) && (k < 0 || c->amp[i] > c->amp[k])) k = i;
+    *amp = k < 0 ? NAN : c->amp[k];
+    return k < 0 ? NAN : (k + 1) / 2.0;
+}
+
+/* the name of the section whose margin a case's is (its governing named section, else the
+ * limits' critical section) */
+static const char *section_of(const dif_side *s, const dif_sidecase *c)
+{
+    if (c->section >= 0 && c->section < s->limits.nsec) return s->limits.sec[c->section].name;
+    return s->limits.section[0] ? s->limits.section : "the critical section";
+}
+
+/* A's case matched with B's case ib, or NULL */
+static const dif_sidecase *a_of(const dif_result *r, int ib)
+{
+    for (int i = 0; i < r->ncase; i++)
+        if (r->cases[i].ib == ib && r->cases[i].ia >= 0) return &r->a.cases[r->cases[i].ia];
+    return NULL;
+}
+
+static int is_transient(const dif_sidecase *c)
+{
+    return !strcmp(c->kind, "transient");
+}
+
+/* a case's margin with its D mark (a transient's damage margin) */
+static char *margin_d(const dif_sidecase *c, char *buf, size_t n)
+{
+    if (!c || !isfinite(c->as.margin)) return snprintf(buf, n, "—"), buf;
+    dpdf_margin(c->as.margin, buf, n);
+    if (is_transient(c)) g_strlcat(buf, "D", n);
+    return buf;
+}
+
+/* an allowable change that turns margin m's sign, in per cent: MS = τa/τ − 1 changes sign when
+ * τa becomes τa/(1 + MS); the magnitude is rounded up to 0.1 % so that the change stated does
+ * turn it (a margin exactly 0 passes) */
+static double flip_pct(double m)
+{
+    return ceil(fabs(100 * (1 / (1 + m) - 1)) * 10 - 1e-9) / 10;
+}
+
+/* The survey's cases of a side that count for the answer: no sensitivity variation, no
+ * numerical-settings evidence (the ids ending --num-, kept apart like the variations) */
+static int survey_case(const dif_sidecase *c)
+{
+    return !dpdf_is_sens(c) && !strstr(c->id, "--num-");
+}
+
+/* one compact status line of the two surveys' document control (the full one, with the
+ * signatures, is in the appendix) */
+static char *status_words(const dbuilder *B)
+{
+    if (!B->R.draft) return g_strdup(B->status);
+    char *w[2];
+    for (int k = 0; k < 2; k++) {
+        const docctl *dc = B->dc[k];
+        if (!dc->draft) {
+            w[k] = g_strdup("issued");
+            continue;
+        }
+        if (B->dc_error[k]) {
+            w[k] = g_strdup("document control not readable");
+            continue;
+        }
+        GString *g = g_string_new("a draft");
+        const docctl_sign *sg[3] = {&dc->prepared, &dc->checked, &dc->approved};
+        static const char *const ROLE[3] = {"prepared", "checked", "approved"};
+        int n = 0;
+        for (int i = 0; i < 3; i++)
+            if (!sg[i]->name[0])
+                g_string_append_printf(g, "%s%s", n++ ? ", " : ", not signed as ", ROLE[i]);
+        w[k] = g_string_free(g, FALSE);
+    }
+    char *out = !strcmp(w[0], w[1])
+                    ? g_strdup_printf("DRAFT, not a certification document: surveys A and B are "
+                                      "each %s",
+                                      w[0])
+                    : g_strdup_printf("DRAFT, not a certification document: survey A %s; "
+                                      "survey B %s",
+                                      w[0], w[1]);
+    g_free(w[0]);
+    g_free(w[1]);
+    return out;
+}
+
+/* the controlled-document fields on page 1 (the appendix holds the full document control) */
+static void control_block(dbuilder *B)
+{
+    rpt *R = &B->R;
+    char *status = status_words(B);
+    char *issued = g_strdup_printf("%s, tvcert %s; signatures, input hashes and revision "
+                                   "histories in the appendix",
+                                   rpt_get("report.date", R), TV_VERSION);
+    const char *keys[] = {"Document", "Report number", "Applicant", "Status", "Issued"};
+    const char *vals[] = {rpt_get("report.title", R), rpt_get("report.number", R),
+                          B->R.applicant, status, issued};
+    rpt_keyvalue(R, keys, vals, 5);
+    g_free(status);
+    g_free(issued);
+}
+
+/* the rated points of A and B side by side, with the allowable change that turns B's margin */
+static void rated_table(dbuilder *B, const res_findings *fa, const res_findings *fb)
+{
+    char m1[32], m2[32];
+    const dif_side *sb = &B->r->b;
+    char cap[200];
+    snprintf(cap, sizeof cap,
+             "Rated points on the %g in certification propeller: the finding and the margin of "
+             "safety of each revision, and the change of the allowable that turns B's margin's "
+             "sign",
+             sb->limits.cert_pitch_in);
+    const char *heads[] = {"Rating", "rev/min", B->label[0], B->label[1],
+                           "B's margin turns with an allowable"};
+    static const double W[] = {30, 15, 45, 45, 35};
+    tbl *t = rpt_table_w(&B->R, 5, cap, heads, "lrlll", W);
+    const res_findings *base = fb->nrated ? fb : fa;
+    for (int k = 0; k < base->nrated && t; k++) {
+        const crit_rated *rb = &base->rated[k], *ra = NULL, *rbb = NULL;
+        if (!strcmp(rb->name, "survey_top")) continue; /* the 33.43(a) survey limit */
+        for (int q = 0; q < fa->nrated; q++)
+            if (!strcmp(fa->rated[q].name, rb->name)) ra = &fa->rated[q];
+        for (int q = 0; q < fb->nrated; q++)
+            if (!strcmp(fb->rated[q].name, rb->name)) rbb = &fb->rated[q];
+        char rpm[16], ca[96], cb[96], fl[48] = "—";
+        F(rpm, "%.0f", rb->rpm);
+        snprintf(ca, sizeof ca, "%s (MS %s)", ra ? crit_rated_status_name(ra->status) : "—",
+                 ra && isfinite(ra->margin) ? dpdf_margin(ra->margin, m1, sizeof m1) : "—");
+        snprintf(cb, sizeof cb, "%s (MS %s)", rbb ? crit_rated_status_name(rbb->status) : "—",
+                 rbb && isfinite(rbb->margin) ? dpdf_margin(rbb->margin, m2, sizeof m2) : "—");
+        const int has = rbb && isfinite(rbb->margin) && rbb->margin > -1;
+        if (has)
+            snprintf(fl, sizeof fl, "%s %% %s", F(m1, "%.1f", flip_pct(rbb->margin)),
+                     rbb->margin < 0 ? "higher" : "lower");
+        const char *cells[] = {crit_rated_label(rb->name), rpm, ca, cb, fl};
+        rpt_row(&B->R, t, cells);
+        if (ra && ra->status != CRIT_RATED_SUBSTANTIATED)
+            RPT_TRY(&B->R, tbl_set_cell_style(t, -1, 2, TBL_BAD, B->R.err));
+        if (rbb && rbb->status != CRIT_RATED_SUBSTANTIATED)
+            RPT_TRY(&B->R, tbl_set_cell_style(t, -1, 3, TBL_BAD, B->R.err));
+        else if (rbb && isfinite(rbb->margin) && rbb->margin < THIN)
+            RPT_TRY(&B->R, tbl_set_cell_style(t, -1, 3, TBL_WARN, B->R.err));
+        if (has && fabs(rbb->margin) < THIN)
+            RPT_TRY(&B->R, tbl_set_cell_style(t, -1, 4, TBL_WARN, B->R.err));
+    }
+    rpt_table_done(&B->R, t);
+}
+
+/* the ratings of B that lie inside one of B's restricted ranges, per range, in words */
+static void ratings_in_bands(dbuilder *B, const res_findings *fb)
+{
+    const dif_side *sb = &B->r->b;
+    for (int i = 0; i < sb->nband; i++) {
+        const crit_band *b = &sb->bands[i];
+        GString *g = g_string_new(NULL);
+        int n = 0, last = -1;
+        for (int k = 0; k < fb->nrated; k++) {
+            const crit_rated *x = &fb->rated[k];
+            if (!strcmp(x->name, "survey_top") || fabs(b->pitch_in - x->pitch_in) > 1e-9 ||
+                x->rpm < b->rpm_lo - 0.5 || x->rpm > b->rpm_hi + 0.5)
+                continue;
+            last = k, n++;
+        }
+        int q = 0;
+        for (int k = 0; k < fb->nrated && n; k++) {
+            const crit_rated *x = &fb->rated[k];
+            if (!strcmp(x->name, "survey_top") || fabs(b->pitch_in - x->pitch_in) > 1e-9 ||
+                x->rpm < b->rpm_lo - 0.5 || x->rpm > b->rpm_hi + 0.5)
+                continue;
+            const char *lab = crit_rated_label(x->name);
+            g_string_append_printf(g, "%s%c%s (%.0f rev/min)", !q ? "" : k == last ? " and " : ", ",
+                                   !q ? lab[0] : g_ascii_tolower(lab[0]), lab + 1, x->rpm);
+            q++;
+        }
+        if (n) {
+            char t[96];
+            dpdf_band_text(t, sizeof t, b);
+            rpt_para(&B->R, "%s lie%s inside B's restricted range %s on the %g in certification "
+                     "propeller.", g->str, n == 1 ? "s" : "", t, b->pitch_in);
+        }
+        g_string_free(g, TRUE);
+    }
+}
+
+/* what governs B's in-range speed sweep: its section and allowable (A's too), the dominant
+ * order, the pitch and speed */
+static void governs_line(dbuilder *B, int gov)
+{
+    const dif_result *r = B->r;
+    const dif_side *sa = &r->a, *sb = &r->b;
+    const dif_sidecase *g = &sb->cases[gov], *ga = a_of(r, gov);
+    char m[32], ma[32], o[24], al[32], ala[32];
+    const char *sec = section_of(sb, g);
+    F(al, "%.2f", g->as.allowable_mpa);
+    const double aa = ga ? ga->as.allowable_mpa : NAN;
+    const int same_sec = ga && !strcmp(section_of(sa, ga), sec);
+    const int same_allow = same_sec && isfinite(aa) && fabs(aa - g->as.allowable_mpa) < 5e-3;
+    F(ala, "%.2f", aa);
+    double amp;
+    const double dom = dominant_order(g, &amp);
+    char ampx[32];
+    F(ampx, "%.1f", amp);
+    rpt_para(&B->R,
+             "<b>Governs in B's speed sweep:</b> the %s (allowable %s MPa, %s), %g in at %.0f "
+             "rev/min, largest shear order %s (%s MPa of the %.1f MPa alternating shear): MS %s "
+             "(A: %s at the same setting%s%s).",
+             sec, al, same_allow ? "the same in A" : same_sec ? "A's differs" : "another section in A",
+             g->pitch_in, g->mean_rpm, order_words(dom, o, sizeof o), ampx, g->alt_mpa,
+             dpdf_margin(g->as.margin, m, sizeof m), margin_d(ga, ma, sizeof ma),
+             ga && !same_sec ? ", " : "", ga && !same_sec ? section_of(sa, ga) : "");
+    if (same_sec && !same_allow)
+        rpt_para(&B->R, "A's allowable there is %s MPa.", ala);
+}
+
+/* B's survey cases that fail outside the in-range speed sweep under normal operation:
+ * transients (their damage margins), throttle points (with their speeds; above the survey
+ * range's top is said), misfire cases and sweep points outside the survey range */
+static void outside_sweep(dbuilder *B)
+{
+    const dif_result *r = B->r;
+    const dif_side *sb = &r->b;
+    static const char *const WHAT[] = {"transients (damage margin D)", "throttle points",
+                                       "misfire cases", "speed-sweep points outside the survey "
+                                                        "range"};
+    GString *g = g_string_new(NULL);
+    int above = 0;
+    double above_rpm = 0;
+    for (int cat = 0; cat < 4; cat++) {
+        int idx[512], n = 0;
+        for (int i = 0; i < sb->ncase && n < 512; i++) {
+            const dif_sidecase *c = &sb->cases[i];
+            if (!survey_case(c) || c->as.v != CRIT_V_FAIL) continue;
+            const int in_range = c->mean_rpm >= sb->limits.survey_lo_rpm - 0.5 &&
+                                 c->mean_rpm <= sb->limits.survey_hi_rpm + 0.5;
+            const int k = is_transient(c)              ? 0
+                          : !strcmp(c->kind, "throttle") ? 1
+                          : c->misfire                   ? 2
+                          : dpdf_is_sweep(c) && !in_range ? 3
+                                                          : -1;
+            if (k != cat) continue;
+            /* lowest margin first */
+            int q = n++;
+            while (q > 0 && sb->cases[idx[q - 1]].as.margin > c->as.margin) {
+                idx[q] = idx[q - 1];
+                q--;
+            }
+            idx[q] = i;
+        }
+        if (!n) continue;
+        g_string_append_printf(g, "%s%d %s: ", g->len ? "; " : "", n, WHAT[cat]);
+        for (int q = 0; q < n && q < MAX_LIST; q++) {
+            const dif_sidecase *c = &sb->cases[idx[q]], *ca = a_of(r, idx[q]);
+            char m1[32], m2[32], sp[64] = "";
+            if (!strcmp(c->kind, "throttle") && isfinite(c->mean_rpm))
+                snprintf(sp, sizeof sp, ", %.0f rev/min", c->mean_rpm);
+            if (!is_transient(c) && c->mean_rpm > sb->limits.survey_hi_rpm + 0.5) {
+                above++;
+                above_rpm = fmax(above_rpm, c->mean_rpm);
+            }
+            g_string_append_printf(g, "%s%s (%s%s) %s → %s", q ? ", " : "", c->id, c->label, sp,
+                                   margin_d(ca, m1, sizeof m1), margin_d(c, m2, sizeof m2));
+        }
+        if (n > MAX_LIST) g_string_append_printf(g, " and %d more", n - MAX_LIST);
+    }
+    if (g->len)
+        rpt_para(&B->R, "<b>Failing in B outside the in-range speed sweep</b> (MS A → B): %s.",
+                 g->str);
+    if (above)
+        rpt_para(&B->R,
+                 "%d of these run%s above the survey range's top, %.0f rev/min (up to %.0f "
+                 "rev/min): whether that speed is an operating condition (an overspeed the "
+                 "propeller or its governor would prevent) is not shown by the inputs.",
+                 above, above == 1 ? "s" : "", sb->limits.survey_hi_rpm, above_rpm);
+    g_string_free(g, TRUE);
+}
+
+/* the thin margins of B, |MS| < THIN, per pitch: the survey's cases closest to zero */
+static int thin_margins(dbuilder *B)
+{
+    const dif_result *r = B->r;
+    const dif_side *sb = &r->b;
+    GString *g = g_string_new(NULL);
+    int total = 0;
+    for (int p = 0; p < B->npitch; p++) {
+        int idx[512], n = 0;
+        double lo = INFINITY, hi = -INFINITY;
+        for (int i = 0; i < sb->ncase && n < 512; i++) {
+            const dif_sidecase *c = &sb->cases[i];
+            if (!survey_case(c) || fabs(c->pitch_in - B->pitch[p]) > 1e-9 ||
+                !isfinite(c->as.margin) || fabs(c->as.margin) >= THIN)
+                continue;
+            lo = fmin(lo, c->as.margin), hi = fmax(hi, c->as.margin);
+            int q = n++;
+            while (q > 0 && fabs(sb->cases[idx[q - 1]].as.margin) > fabs(c->as.margin)) {
+                idx[q] = idx[q - 1];
+                q--;
+            }
+            idx[q] = i;
+        }
+        if (!n) continue;
+        total += n;
+        char a[32], b[32];
+        g_string_append_printf(g, "%s%g in: %d case%s from %s to %s, closest to zero ",
+                               g->len ? "; " : "", B->pitch[p], n, n == 1 ? "" : "s",
+                               dpdf_margin(lo, a, sizeof a), dpdf_margin(hi, b, sizeof b));
+        for (int q = 0; q < n && q < MAX_LIST; q++) {
+            const dif_sidecase *c = &sb->cases[idx[q]];
+            char m[32];
+            g_string_append_printf(g, "%s%s (%s) %s", q ? ", " : "", c->id, c->label,
+                                   margin_d(c, m, sizeof m));
+        }
+    }
+    if (total)
+        rpt_para(&B->R,
+                 "<b>Warning — thin margins in B</b> (|MS| &lt; %.2f: a change of a few per cent "
+                 "of the stress or of the allowable reverses the verdict): %s.",
+                 THIN, g->str);
+    else
+        rpt_para(&B->R, "No survey case of B has a margin of safety within ±%.2f of zero.", THIN);
+    g_string_free(g, TRUE);
+    return total;
+}
+
+/* per rating: does B's finding hinge on the allowable within THIN? */
+static void rating_hinges(dbuilder *B, const res_findings *fb)
+{
+    GString *g = g_string_new(NULL);
+    int n = 0;
+    for (int k = 0; k < fb->nrated; k++) {
+        const crit_rated *x = &fb->rated[k];
+        if (!strcmp(x->name, "survey_top") || !isfinite(x->margin) || x->margin <= -1) continue;
+        if (fabs(1 / (1 + x->margin) - 1) >= THIN) continue;
+        char m[32], f[16];
+        const char *lab = crit_rated_label(x->name);
+        g_string_append_printf(g, "%s%c%s (MS %s: an allowable %s %% %s %s it)", n++ ? "; " : "",
+                               g_ascii_tolower(lab[0]), lab + 1,
+                               dpdf_margin(x->margin, m, sizeof m),
+                               F(f, "%.1f", flip_pct(x->margin)),
+                               x->margin < 0 ? "higher" : "lower",
+                               x->margin < 0 ? "would pass" : "would fail");
+    }
+    if (n)
+        rpt_para(&B->R,
+                 "<b>Warning — the rating hinges on the allowable</b> (within %.0f %%): %s; the "
+                 "allowable is %.2f MPa.",
+                 100 * THIN, g->str, B->r->b.limits.allowable_mpa);
+    else
+        rpt_para(&B->R,
+                 "No rating of B hinges on the allowable within %.0f %%: each rated margin "
+                 "keeps its sign with an allowable %.0f %% higher or lower.",
+                 100 * THIN, 100 * THIN);
+    g_string_free(g, TRUE);
+}
 
 void dpdf_blk_answer(dbuilder *B)
 {
     const dif_result *r = B->r;
+    control_block(B);
     if (dpdf_not_comparable(B, "ratings or margins")) return;
     const dif_side *sa = &r->a, *sb = &r->b;
     const res_findings *fa = &store_rd_manifest(sa->rd)->findings,
@@ -189,35 +622,8 @@ void dpdf_blk_answer(dbuilder *B)
              res_compliance_name(fb->compliance));
     /* the rated points, side by side (matched by name) */
     if (fa->nrated || fb->nrated) {
-        const char *heads[] = {"Rating", "rev/min", B->label[0], B->label[1]};
-        static const double W[] = {40, 18, 56, 56};
-        tbl *t = rpt_table_w(&B->R, 4,
-                             "Rated points on the certification propeller: the finding and the "
-                             "margin of safety of each revision",
-                             heads, "lrll", W);
-        const res_findings *base = fb->nrated ? fb : fa;
-        for (int k = 0; k < base->nrated && t; k++) {
-            const crit_rated *rb = &base->rated[k], *ra = NULL, *rbb = NULL;
-            for (int q = 0; q < fa->nrated; q++)
-                if (!strcmp(fa->rated[q].name, rb->name)) ra = &fa->rated[q];
-            for (int q = 0; q < fb->nrated; q++)
-                if (!strcmp(fb->rated[q].name, rb->name)) rbb = &fb->rated[q];
-            char rpm[16], ca[96], cb[96];
-            F(rpm, "%.0f", rb->rpm);
-            snprintf(ca, sizeof ca, "%s (MS %s)", ra ? crit_rated_status_name(ra->status) : "—",
-                     F(m1, "%+.3f", ra ? ra->margin : NAN));
-            snprintf(cb, sizeof cb, "%s (MS %s)", rbb ? crit_rated_status_name(rbb->status) : "—",
-                     F(m2, "%+.3f", rbb ? rbb->margin : NAN));
-            const char *cells[] = {crit_rated_label(rb->name), rpm, ca, cb};
-            rpt_row(&B->R, t, cells);
-            if (ra && ra->status != CRIT_RATED_SUBSTANTIATED)
-                RPT_TRY(&B->R, tbl_set_cell_style(t, -1, 2, TBL_BAD, B->R.err));
-            if (rbb && rbb->status != CRIT_RATED_SUBSTANTIATED)
-                RPT_TRY(&B->R, tbl_set_cell_style(t, -1, 3, TBL_BAD, B->R.err));
-            else if (rbb && isfinite(rbb->margin) && rbb->margin < THIN)
-                RPT_TRY(&B->R, tbl_set_cell_style(t, -1, 3, TBL_WARN, B->R.err));
-        }
-        rpt_table_done(&B->R, t);
+        rated_table(B, fa, fb);
+        ratings_in_bands(B, fb);
     }
     /* per pitch: the lowest margin in the survey range and the restricted ranges */
     const char *h2[] = {"Pitch (in)", "Lowest margin in range A", "Lowest margin in range B",
@@ -227,8 +633,7 @@ void dpdf_blk_answer(dbuilder *B)
                           "Per pitch: the lowest margin of safety inside the survey range (speed "
                           "sweep, normal operation) and the restricted speed ranges, A → B",
                           h2, "rllll", W2);
-    int thin = 0, hinge = 0, gov = -1; /* gov: B's lowest in-range margin over every pitch */
-    GString *thin_pass = g_string_new(NULL);
+    int gov = -1; /* B's lowest in-range margin over every pitch */
     for (int p = 0; p < B->npitch && t2; p++) {
         double pitch = B->pitch[p];
         int wa = worst_in_range(sa, pitch), wb = worst_in_range(sb, pitch);
@@ -266,26 +671,20 @@ void dpdf_blk_answer(dbuilder *B)
         rpt_row(&B->R, t2, cells);
         if (wb >= 0 && sb->cases[wb].as.margin < 0)
             RPT_TRY(&B->R, tbl_set_cell_style(t2, -1, 2, TBL_BAD, B->R.err));
-        else if (wb >= 0 && sb->cases[wb].as.margin < THIN) {
+        else if (wb >= 0 && sb->cases[wb].as.margin < THIN)
             RPT_TRY(&B->R, tbl_set_cell_style(t2, -1, 2, TBL_WARN, B->R.err));
-            thin++;
-        }
-        if (wb >= 0) {
-            double m = sb->cases[wb].as.margin;
-            /* a PASS that an allowable lower by THIN would turn into a FAIL */
-            if (m >= 0 && (1 + m) * (1 - THIN) - 1 < 0) {
-                char x[32];
-                g_string_append_printf(thin_pass, "%s%g in (%s at %.0f rev/min)",
-                                       hinge ? ", " : "", pitch,
-                                       dpdf_margin(m, x, sizeof x), sb->cases[wb].mean_rpm);
-                hinge++;
-            }
-            if (gov < 0 || m < sb->cases[gov].as.margin) gov = wb;
-        }
+        if (wa >= 0 && sa->cases[wa].as.margin < 0)
+            RPT_TRY(&B->R, tbl_set_cell_style(t2, -1, 1, TBL_BAD, B->R.err));
+        if (wb >= 0 && (gov < 0 || sb->cases[wb].as.margin < sb->cases[gov].as.margin)) gov = wb;
         g_string_free(ga, TRUE);
         g_string_free(gb, TRUE);
     }
     rpt_table_done(&B->R, t2);
+    /* what governs, what fails outside the sweep, the warnings */
+    if (gov >= 0) governs_line(B, gov);
+    rating_hinges(B, fb);
+    thin_margins(B);
+    outside_sweep(B);
     /* what changed, in engineering terms */
     int nphys = 0;
     for (int i = 0; i < r->nparam; i++) nphys += !r->params[i].documentary;
@@ -306,7 +705,14 @@ void dpdf_blk_answer(dbuilder *B)
             const int derived = !strcmp(pp->source, "limits");
             char name[200], ch[32] = "—", da[48], db[48];
             const char *unit;
-            dpdf_eng_name(pp->path, name, sizeof name, &unit);
+            dpdf_eng_name(r, pp->path, name, sizeof name, &unit);
+            const double kr = dpdf_stiffness_ratio(r, pp);
+            if (isfinite(kr)) {
+                char kx[80];
+                snprintf(kx, sizeof kx, "; torsional stiffness ×%s (%s %%)", F(m1, "%.3f", kr),
+                         F(m2, "%+.1f", 100 * (kr - 1)));
+                g_strlcat(name, kx, sizeof name);
+            }
             char *end1 = NULL, *end2 = NULL;
             double va = pp->a ? strtod(pp->a, &end1) : NAN, vb = pp->b ? strtod(pp->b, &end2) : NAN;
             const int numeric = pp->a && pp->b && end1 && !*end1 && end2 && !*end2;
@@ -380,40 +786,4 @@ void dpdf_blk_answer(dbuilder *B)
     } else {
         plot_free(p);
     }
-    /* warnings */
-    if (thin)
-        rpt_para(&B->R,
-                 "<b>Warning:</b> %d pitch%s of B %s a lowest in-range margin of safety below "
-                 "+%.2f: a few per cent on the stress or the allowable changes the verdict.",
-                 thin, thin == 1 ? "" : "es", thin == 1 ? "has" : "have", THIN);
-    /* does the finding hinge on the allowable?  Only where a change of the allowable by THIN
-     * would change a verdict that matters: a PASS that would fail (a new or wider restricted
-     * range), or — when B fails — every in-range failure passing with an allowable higher by
-     * THIN (the governing margin, the lowest, decides) */
-    const double gm = gov >= 0 ? sb->cases[gov].as.margin : NAN;
-    char gx[32];
-    if (hinge)
-        rpt_para(&B->R,
-                 "<b>The result hinges on the allowable:</b> at %d pitch%s of B the lowest "
-                 "in-range margin is positive but below %+.3f — %s — so an allowable lower by "
-                 "%.0f %% (e.g. another reliability basis or K<sub>f</sub>) would make it "
-                 "negative there%s; the allowable is %.2f MPa.",
-                 hinge, hinge == 1 ? "" : "es", 1 / (1 - THIN) - 1, thin_pass->str, 100 * THIN,
-                 gm >= 0 ? " and change the finding" : " (a new or wider restricted range)",
-                 sb->limits.allowable_mpa);
-    if (gov >= 0 && gm < 0 && (1 + gm) * (1 + THIN) - 1 >= 0)
-        rpt_para(&B->R,
-                 "<b>The finding hinges on the allowable:</b> B's governing in-range margin is "
-                 "only %s (%g in at %.0f rev/min): an allowable higher by %.0f %% would pass "
-                 "every in-range case of B.",
-                 dpdf_margin(gm, gx, sizeof gx), sb->cases[gov].pitch_in, sb->cases[gov].mean_rpm,
-                 100 * THIN);
-    else if (gov >= 0 && gm < 0)
-        rpt_para(&B->R,
-                 "The finding of B does not hinge on the allowable within %.0f %%: its governing "
-                 "in-range margin is %s (%g in at %.0f rev/min), which an allowable higher by "
-                 "%.0f %% would not make positive.",
-                 100 * THIN, dpdf_margin(gm, gx, sizeof gx), sb->cases[gov].pitch_in,
-                 sb->cases[gov].mean_rpm, 100 * THIN);
-    g_string_free(thin_pass, TRUE);
 }

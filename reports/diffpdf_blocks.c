@@ -374,7 +374,7 @@ void dpdf_blk_changed_parameters(dbuilder *B, const tpl_block *b)
         if (is_docsection(p)) continue;
         char name[200], va[64], vb[64];
         const char *unit;
-        dpdf_eng_name(p->path, name, sizeof name, &unit);
+        dpdf_eng_name(r, p->path, name, sizeof name, &unit);
         if (p->documentary) { /* a text: named here, its values in the appendix */
             name[0] = (char)g_ascii_tolower(name[0]);
             g_string_append_printf(docs, "%s%s (%s)", docs->len ? "; " : "", name,

@@ -31,7 +31,7 @@ typedef struct dbuilder {
     const dif_result *r;
     const dpdf_opts *o;
     rpt_inputs in[2];  /* A's and B's input files, copies re-hashed */
-    char label[2][80]; /* "A (rev A)", "B (rev B)" */
+    char label[2][80]; /* "Revision A", "Revision B" ("B: revision C" when the letters differ) */
     int npitch;
     double pitch[MAX_PITCH]; /* pitches of either side's speed sweep, ascending */
     docctl *dc[2];     /* each side's document control (its matrix copy's document: section) */
@@ -85,9 +85,15 @@ const char *dpdf_param_value(const char *v, char *buf, size_t n);
 
 /* ---- diffpdf_answer.c ---- */
 void dpdf_blk_answer(dbuilder *B);
-/* "crankshaft.segments[1].radius_stiffness_mm" → "Crankshaft segment 2: stiffness radius", unit
- * "mm" ("" when the key names none) */
-void dpdf_eng_name(const char *path, char *name, size_t cap, const char **unit);
+/* "crankshaft.segments[1].radius_stiffness_mm" → "Crankshaft step 2 (spline): stiffness radius"
+ * (the segment's own name in the engine, "segment 2" when it has none), "sections[1].size" →
+ * "Crank-journal shoulder fillet: size factor kb" (the limits' named section); unit "mm" (""
+ * when the key names none).  r NULL: by the keys alone. */
+void dpdf_eng_name(const dif_result *r, const char *path, char *name, size_t cap,
+                   const char **unit);
+/* a changed crankshaft stiffness radius's effect on its segment's torsional stiffness, (b/a)⁴
+ * (k = G·π·r⁴/(2·L)); NAN for any other parameter or when its length or G changed too */
+double dpdf_stiffness_ratio(const dif_result *r, const dif_param *p);
 /* The diff's headline, subject B, for comparable sets whose manifests both judge ratings: each
  * rating's margin and finding A → B (the survey-range top is the 33.43(a) survey limit, not a
  * rating: left out), B's finding, the FAIL → PASS count and the PASS → FAIL cases by where they

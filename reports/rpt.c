@@ -259,7 +259,7 @@ int rpt_render(doc **out, rpt *R, time_t created, const char *default_header_eng
         R->rc = doc_new(&R->d, &meta, R->err);
     }
     /* title page */
-    if (!R->rc) {
+    if (!R->rc && !R->no_title_page) {
         GPtrArray *subs = g_ptr_array_new_with_free_func(g_free);
         for (int i = 0; t->subtitles && t->subtitles[i] && !R->rc; i++) {
             char *sx = rpt_expand(R, t->subtitles[i], "subtitle");

@@ -35,6 +35,8 @@ typedef struct rpt {
     const char *report_number; /* replaces the template's report_number pattern */
     const char *applicant, *status;
     int draft;
+    int no_title_page; /* 1: no title page; the first section opens page 1 (a report whose answer
+                          must be on page 1 carries its document control in a block there) */
 } rpt;
 
 /* A context for template t; errors go to err.  rpt_clear frees the values (not the document). */

@@ -19,12 +19,7 @@ header:
   revision: "rev {a.engine.revision} → {b.engine.revision}"
 
 sections:
-  - title: The answer
-    page_break: true
-    text: |
-      What the revision does to the certification: the finding of each revision, its rated
-      points, the lowest margin in the survey range and the restricted ranges per pitch, what
-      changed in the inputs, and the change of the stress against speed.
+  - title: "The answer: what revision {b.engine.revision} does to the certification"
     blocks: [answer]
 
   - title: Result

@@ -235,17 +235,22 @@ static void test_diff_pdf(void **state)
     assert_contains(text, "B (rev B)");
     assert_contains(text, "Result: "); /* the exit status 1 is the program's, not the document's */
     assert_null(strstr(text, "exit status"));
-    /* the engineering answer first: the findings of both, the changed parameter in engineering
-     * terms with its unit and change (6.0 → 6.5 mm: +8.33 %), Δτ against speed; the cover names
-     * no exit status */
+    /* the engineering answer on page 1, with the document control folded into it (no cover):
+     * the findings of both, the changed parameter by the engine's own segment name with its unit
+     * and change (6.0 → 6.5 mm: +8.33 %, the segment's stiffness (6.5/6)⁴ = 1.377: +37.7 %),
+     * Δτ against speed; page 1 names no exit status */
     char **pg = g_strsplit(text, "\f", -1);
     assert_null(strstr(pg[0], "exit status"));
-    assert_contains(pg[0], "Revision A: ");
-    assert_contains(pg[1], "The answer");
-    assert_contains(pg[1], "Revision A ");
-    assert_contains(pg[1], "Crankshaft segment 2: stiffness radius");
-    assert_contains(pg[1], "+8.33 %");
-    assert_contains(pg[1], "Change of the alternating shear at the torque plate, B − A");
+    assert_contains(pg[0], "The answer");
+    assert_contains(pg[0], "Report number");
+    assert_contains(pg[0], "Applicant");
+    assert_contains(pg[0], "DRAFT, not a certification document");
+    assert_contains(pg[0], "Revision A ");
+    assert_contains(pg[0], "Crankshaft step 2 (spline): stiffness radius");
+    assert_contains(pg[0], "×1.377 (+37.7 %)");
+    assert_contains(pg[0], "+8.33 %");
+    assert_null(strstr(text, "Crankshaft segment 2"));
+    assert_contains(text, "Change of the alternating shear at the torque plate, B − A");
     g_strfreev(pg);
     /* each flagged case on a row of the case table, marked beyond tolerance */
     for (guint k = 0; k < flagged->len; k++) {
@@ -447,7 +452,7 @@ static void test_block_options(void **state)
     assert_contains(text, "Every matched case, most significant first");
     assert_contains(text, "the first 3 of 6");
     /* the changed parameter by its engineering name and unit; its key only in parameter-keys */
-    assert_contains(text, "Crankshaft segment 2: stiffness radius");
+    assert_contains(text, "Crankshaft step 2 (spline): stiffness radius");
     assert_null(strstr(text, "crankshaft.segments[1].radius_stiffness_mm"));
     assert_null(strstr(text, "\"smoke-revB\"")); /* the matrix name is documentary */
     assert_contains(text, "engine-order lines ½ to 12");
