@@ -249,9 +249,14 @@ static void compare_case(dif_case *d, const dif_sidecase *a, const dif_sidecase 
     d->max_mpa.flagged = beyond_stress(&d->max_mpa, o);
     d->alt_mpa.flagged = beyond_stress(&d->alt_mpa, o);
     /* the same allowable: the margin follows the stress; an allowable derived anew from a changed
-     * engine moves the margin by itself (beyond 0.001 of margin: flagged) */
+     * engine moves the margin by itself (beyond 0.001 of margin: flagged) — only where this
+     * case's allowable did change (its governing section's): a case at a section whose
+     * allowable is the same, with the stress within tolerance, is within tolerance (issue 13:
+     * 361 such cases of the Saito revision B were rows "beyond tolerance" of the body) */
+    const double aa = a->as.allowable_mpa, ab = b->as.allowable_mpa;
+    const int allow_moved = isfinite(aa) && isfinite(ab) && fabs(ab - aa) > 1e-9 * fabs(aa);
     d->margin.flagged = d->alt_mpa.flagged ||
-                        (limits_differ && fabs(d->margin.b - d->margin.a) > 1e-3);
+                        (limits_differ && allow_moved && fabs(d->margin.b - d->margin.a) > 1e-3);
     d->f1_min_hz.flagged = beyond_rel(&d->f1_min_hz, o);
     d->f1_max_hz.flagged = beyond_rel(&d->f1_max_hz, o);
     /* dominant orders: the DIF_TOP_ORDERS largest amplitudes of each side */

@@ -368,7 +368,7 @@ static void rated_table(dbuilder *B, const res_findings *fa, const res_findings 
              sb->limits.cert_pitch_in);
     const char *heads[] = {"Rating", "rev/min", B->label[0], B->label[1],
                            "B's margin turns with an allowable"};
-    static const double W[] = {30, 15, 45, 45, 35};
+    static const double W[] = {27, 16, 49, 49, 29};
     tbl *t = rpt_table_w(&B->R, 5, cap, heads, "lrlll", W);
     const res_findings *base = fb->nrated ? fb : fa;
     for (int k = 0; k < base->nrated && t; k++) {
@@ -457,11 +457,12 @@ static void governs_line(dbuilder *B, int gov)
     char ampx[32];
     F(ampx, "%.1f", amp);
     rpt_para(&B->R,
-             "<b>Governs in B's speed sweep:</b> the %s (allowable %s MPa, %s), %g in at %.0f "
-             "rev/min, largest shear order %s (%s MPa of the %.1f MPa alternating shear): MS %s "
-             "(A: %s at the same setting%s%s).",
-             sec, al, same_allow ? "the same in A" : same_sec ? "A's differs" : "another section in A",
-             g->pitch_in, g->mean_rpm, order_words(dom, o, sizeof o), ampx, g->alt_mpa,
+             "<b>Governs in B's speed sweep:</b> %g in at %.0f rev/min, the %s, allowable %s MPa "
+             "(%s); largest shear order %s, %s of %.1f MPa alternating: MS %s (A: %s at the same "
+             "setting%s%s).",
+             g->pitch_in, g->mean_rpm, sec, al,
+             same_allow ? "the same in A" : same_sec ? "A's differs" : "another section in A",
+             order_words(dom, o, sizeof o), ampx, g->alt_mpa,
              dpdf_margin(g->as.margin, m, sizeof m), margin_d(ga, ma, sizeof ma),
              ga && !same_sec ? ", " : "", ga && !same_sec ? section_of(sa, ga) : "");
     if (same_sec && !same_allow)
@@ -513,7 +514,10 @@ static void outside_sweep(dbuilder *B)
                 above++;
                 above_rpm = fmax(above_rpm, c->mean_rpm);
             }
-            g_string_append_printf(g, "%s%s (%s%s) %s → %s", q ? ", " : "", c->id, c->label, sp,
+            /* a speed point's id names its setting; a transient's or throttle point's label */
+            const int lab = is_transient(c) || !strcmp(c->kind, "throttle");
+            g_string_append_printf(g, "%s%s%s%s%s%s %s → %s", q ? ", " : "", c->id,
+                                   lab ? " (" : "", lab ? c->label : "", sp, lab ? ")" : "",
                                    margin_d(ca, m1, sizeof m1), margin_d(c, m2, sizeof m2));
         }
         if (n > MAX_LIST) g_string_append_printf(g, " and %d more", n - MAX_LIST);
@@ -556,14 +560,18 @@ static int thin_margins(dbuilder *B)
         if (!n) continue;
         total += n;
         char a[32], b[32];
-        g_string_append_printf(g, "%s%g in: %d case%s from %s to %s, closest to zero ",
-                               g->len ? "; " : "", B->pitch[p], n, n == 1 ? "" : "s",
-                               dpdf_margin(lo, a, sizeof a), dpdf_margin(hi, b, sizeof b));
+        if (n == 1)
+            g_string_append_printf(g, "%s%g in: 1 case, ", g->len ? "; " : "", B->pitch[p]);
+        else
+            g_string_append_printf(g, "%s%g in: %d cases from %s to %s, closest to zero ",
+                                   g->len ? "; " : "", B->pitch[p], n,
+                                   dpdf_margin(lo, a, sizeof a), dpdf_margin(hi, b, sizeof b));
         for (int q = 0; q < n && q < MAX_LIST; q++) {
             const dif_sidecase *c = &sb->cases[idx[q]];
             char m[32];
-            g_string_append_printf(g, "%s%s (%s) %s", q ? ", " : "", c->id, c->label,
-                                   margin_d(c, m, sizeof m));
+            const int lab = is_transient(c) || !strcmp(c->kind, "throttle");
+            g_string_append_printf(g, "%s%s%s%s%s %s", q ? ", " : "", c->id, lab ? " (" : "",
+                                   lab ? c->label : "", lab ? ")" : "", margin_d(c, m, sizeof m));
         }
     }
     if (total)
@@ -608,6 +616,47 @@ static void rating_hinges(dbuilder *B, const res_findings *fb)
     g_string_free(g, TRUE);
 }
 
+/* what changed, in one sentence of engineering names with units (Table 3 below has them all):
+ * the engine's physical values first, then the limits derived from them */
+static void changed_line(dbuilder *B)
+{
+    const dif_result *r = B->r;
+    GString *g = g_string_new(NULL);
+    int n = 0, nd = 0;
+    for (int pass = 0; pass < 2; pass++)
+        for (int i = 0; i < r->nparam; i++) {
+            const dif_param *p = &r->params[i];
+            const int derived = !strcmp(p->source, "limits");
+            if (p->documentary || derived != pass) continue;
+            if (n == 4) {
+                n++;
+                continue;
+            }
+            if (n > 4) continue;
+            char name[200], va[48], vb[48], m[32], m2[32];
+            const char *unit;
+            dpdf_eng_name(r, p->path, name, sizeof name, &unit);
+            if (n) name[0] = (char)g_ascii_tolower(name[0]);
+            char *colon = strstr(name, ": "); /* "X: inertia" → "X inertia" */
+            if (colon) memmove(colon, colon + 1, strlen(colon + 1) + 1);
+            char *x = g_strdup_printf("%s %s → %s%s%s", name, dpdf_param_value(p->a, va, sizeof va),
+                                      dpdf_param_value(p->b, vb, sizeof vb), unit[0] ? " " : "",
+                                      unit);
+            g_string_append_printf(g, "%s%s%s", n ? "; " : "", derived && !nd++ ? "derived: " : "",
+                                   x);
+            g_free(x);
+            const double kr = dpdf_stiffness_ratio(r, p);
+            if (isfinite(kr))
+                g_string_append_printf(g, " (torsional stiffness ×%s, %s %%)", F(m, "%.3f", kr),
+                                       F(m2, "%+.1f", 100 * (kr - 1)));
+            n++;
+        }
+    if (n)
+        rpt_para(&B->R, "<b>What changed:</b> %s%s.", g->str,
+                 n > 4 ? "; and more (Table 3)" : "");
+    g_string_free(g, TRUE);
+}
+
 void dpdf_blk_answer(dbuilder *B)
 {
     const dif_result *r = B->r;
@@ -620,6 +669,7 @@ void dpdf_blk_answer(dbuilder *B)
     rpt_para(&B->R, "<b>Revision %s — %s; revision %s — %s.</b>", dpdf_rev_of(sa),
              res_compliance_name(fa->compliance), dpdf_rev_of(sb),
              res_compliance_name(fb->compliance));
+    changed_line(B);
     /* the rated points, side by side (matched by name) */
     if (fa->nrated || fb->nrated) {
         rated_table(B, fa, fb);

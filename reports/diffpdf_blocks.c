@@ -419,6 +419,14 @@ static char *flag_text(const dif_result *r, const dif_case *c)
     if (c->flags & DIF_F_VERDICT) g_string_append(s, "; verdict");
     if (c->flags & DIF_F_WORSE_FAIL) g_string_append(s, "; worse FAIL");
     if (c->alt_mpa.flagged) g_string_append(s, "; τ");
+    /* the margin moved by the allowable alone (derived anew from the changed engine, diff.h) */
+    if (c->margin.flagged && !c->alt_mpa.flagged) {
+        const dif_sidecase *xa = &r->a.cases[c->ia], *xb = &r->b.cases[c->ib];
+        char y[24];
+        g_string_append_printf(s, "; margin (allowable" NBSP "%s" NBSP "→" NBSP "%s" NBSP "MPa)",
+                               F(x, "%.2f", xa->as.allowable_mpa),
+                               F(y, "%.2f", xb->as.allowable_mpa));
+    }
     if (c->max_mpa.flagged)
         g_string_append_printf(s, "; max" NBSP "%s" NBSP "%%", F(x, "%+.1f", 100 * c->max_mpa.rel));
     if (c->mean_rpm.flagged)

@@ -23,7 +23,6 @@ sections:
     blocks: [answer]
 
   - title: Result
-    page_break: true
     text: |
       Finding: {diff.conclusion}.
     blocks: [verdict-summary]

@@ -296,6 +296,119 @@ static void test_diff_pdf(void **state)
     g_free(pdf);
 }
 
+/* the text of page 1 with its line breaks and runs of spaces as one space (a word broken at a
+ * hyphen joined again), so that a sentence is found however the page wraps it */
+static char *page1_flat(const char *pdf)
+{
+    char *raw = tvt_run_tool("pdftotext", "-f", "1", "-l", "1", pdf, "-");
+    assert_non_null(raw);
+    GString *g = g_string_new(NULL);
+    for (const char *p = raw; *p; p++) {
+        if (*p == '-' && p[1] == '\n') {
+            g_string_append_c(g, '-');
+            while (p[1] == '\n' || p[1] == ' ')
+                p++;
+        } else if (*p == '\n' || *p == ' ' || *p == '\t') {
+            if (g->len && g->str[g->len - 1] != ' ') g_string_append_c(g, ' ');
+        } else {
+            g_string_append_c(g, *p);
+        }
+    }
+    free(raw);
+    return g_string_free(g, FALSE);
+}
+
+/* a copy of a smoke store as certification-propeller results: 6 in declared, and rated points
+ * (idle at p6-n3000's margin, maximum continuous at p6-n5000's) written into its findings; in B
+ * p6-n5000's alternating shear is the allowable / 1.02, so its margin is +0.020 exactly */
+static char *rated_store(const char *src, const char *name, int thin, double *rpm5000)
+{
+    char *dst = path_in(tmp, name);
+    char *argv[] = {"/bin/cp", "-a", (char *)src, dst, NULL};
+    assert_int_equal(tvt_run_argv(NULL, NULL, argv), 0);
+    json_t *m = load(dst, "manifest.json");
+    json_t *lim = json_object_get(m, "limits");
+    const double allow = json_number_value(json_object_get(lim, "allowable_alternating_mpa"));
+    json_object_set_new(lim, "certification_propeller",
+                        json_pack("{s:f, s:s}", "pitch_in", 6.0, "source", "test"));
+    json_t *r5 = load(dst, "cases/p6-n5000/result.json");
+    json_t *sh = json_object_get(r5, "shear_mpa");
+    if (thin) {
+        json_object_set_new(sh, "alternating", json_real(allow / 1.02));
+        assert_int_equal(save(dst, "cases/p6-n5000/result.json", r5), 0);
+    }
+    const double m5 = allow / json_number_value(json_object_get(sh, "alternating")) - 1;
+    *rpm5000 = json_number_value(json_object_get(r5, "mean_rpm"));
+    json_t *r3 = load(dst, "cases/p6-n3000/result.json");
+    const double m3 =
+        allow / json_number_value(json_object_get(json_object_get(r3, "shear_mpa"), "alternating")) -
+        1;
+    json_t *f = json_object_get(m, "findings");
+    json_object_set_new(
+        f, "rated_points",
+        json_pack("[{s:s, s:f, s:f, s:s, s:f, s:s, s:s}, {s:s, s:f, s:f, s:s, s:f, s:s, s:s}]",
+                  "name", "idle", "rpm", 3000.0, "pitch_in", 6.0, "status", "substantiated",
+                  "margin", m3, "case", "p6-n3000", "reason", "test", "name", "max_continuous",
+                  "rpm", 5000.0, "pitch_in", 6.0, "status", "substantiated", "margin", m5,
+                  "case", "p6-n5000", "reason", "test"));
+    json_object_set_new(f, "compliance", json_string("shows compliance"));
+    assert_int_equal(save(dst, "manifest.json", m), 0);
+    json_decref(m);
+    json_decref(r5);
+    json_decref(r3);
+    return dst;
+}
+
+/* issue 13: page 1 carries the answer — the rated points of A and B, what governs B's sweep, the
+ * thin margin of B (|MS| < 0.05) and the rating that hinges on the allowable: MS +0.020 turns
+ * with an allowable lower by 1 − 1/1.02 = 1.96 %, stated rounded up, 2.0 % */
+static void test_answer_page(void **state)
+{
+    (void)state;
+    double rpm_a, rpm_b;
+    char *ra = rated_store(store_a, "rated-A", 0, &rpm_a);
+    char *rb = rated_store(store_b, "rated-B", 1, &rpm_b);
+    char *pdf = path_in(tmp, "rated.pdf"), *err = NULL;
+    int rc = diff_pdf(ra, rb, pdf, NULL, &err);
+    if (rc == 2) print_error("%s", err);
+    assert_true(rc == 1 || rc == 3);
+    free(err);
+    keep(pdf, "smoke-diff-rated.pdf");
+    char *p1 = page1_flat(pdf);
+    assert_contains(p1, "The answer");
+    assert_contains(p1, "Rated points on the 6 in certification propeller");
+    assert_contains(p1, "Maximum continuous");
+    assert_contains(p1, "substantiated (MS +0.020)");
+    assert_contains(p1, "2.0 % lower");
+    /* governs: the smoke limits' critical section, the setting of B's lowest in-range margin */
+    char want[200];
+    snprintf(want, sizeof want,
+             "Governs in B's speed sweep: 6 in at %.0f rev/min, the spline root at the torque "
+             "plate (12 mm root diameter), allowable 49.56 MPa (the same in A)",
+             rpm_b);
+    assert_contains(p1, want);
+    assert_contains(p1, "MS +0.020");
+    assert_contains(p1, "Warning — thin margins in B (|MS| < 0.05");
+    assert_contains(p1, "6 in: 1 case, p6-n5000 +0.020");
+    assert_contains(p1, "Warning — the rating hinges on the allowable (within 5 %): maximum "
+                        "continuous (MS +0.020: an allowable 2.0 % lower would fail it)");
+    /* A's idle and maximum continuous are far from zero: no warning names A's side */
+    assert_null(strstr(p1, "No survey case of B has a margin"));
+    free(p1);
+    /* and without the thin case: no warning, and said so */
+    char *pdf2 = path_in(tmp, "rated-AA.pdf");
+    rc = diff_pdf(ra, ra, pdf2, NULL, &err);
+    free(err);
+    p1 = page1_flat(pdf2);
+    assert_null(strstr(p1, "Warning — the rating hinges"));
+    assert_contains(p1, "No rating of B hinges on the allowable within 5 %");
+    free(p1);
+    g_free(pdf2);
+    g_free(pdf);
+    g_free(ra);
+    g_free(rb);
+}
+
 /* PASS -> FAIL (exit 3) and back (exit 1): the transitions on their rows */
 static void test_verdict_transitions(void **state)
 {
@@ -312,7 +425,17 @@ static void test_verdict_transitions(void **state)
     ln = row_of(text, "p6-n5000", "6 in, 5000 rev/min"); /* the transitions table */
     assert_non_null(ln);
     assert_contains(ln, "PASS");
-    assert_contains(ln, "FAIL");
+    /* B's verdict on the row, or on the line below it where the layout text splits the row
+     * (the DRAFT mark's letters and the repeated column heads in between) */
+    const char *at = strstr(text, ln);
+    assert_non_null(at);
+    char *after = g_strndup(at, 400);
+    char *nx = strstr(after + strlen(ln), "\n");
+    for (int k = 0; k < 3 && nx; k++)
+        nx = strstr(nx + 1, "\n");
+    if (nx) *nx = '\0'; /* the row and the three lines below it (a split row's headers) */
+    assert_contains(after, "FAIL");
+    g_free(after);
     g_free(ln);
     assert_contains(text, "Result: "); /* the exit status 3 is the program's, not the document's */
     assert_null(strstr(text, "exit status"));
@@ -582,7 +705,7 @@ int main(void)
         cmocka_unit_test(test_reproducible),
         cmocka_unit_test(test_number_formats),       cmocka_unit_test(test_every_key_resolves),
         cmocka_unit_test(test_block_options),      cmocka_unit_test(test_incomparable),
-        cmocka_unit_test(test_bad_templates),
+        cmocka_unit_test(test_bad_templates),        cmocka_unit_test(test_answer_page),
     };
     return cmocka_run_group_tests_name("diffreport", tests, setup, teardown);
 }
