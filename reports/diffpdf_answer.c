@@ -527,9 +527,8 @@ static void outside_sweep(dbuilder *B)
                  g->str);
     if (above)
         rpt_para(&B->R,
-                 "%d of these run%s above the survey range's top, %.0f rev/min (up to %.0f "
-                 "rev/min): whether that speed is an operating condition (an overspeed the "
-                 "propeller or its governor would prevent) is not shown by the inputs.",
+                 "%d of these run%s above the survey range's top (%.0f rev/min), up to %.0f "
+                 "rev/min: whether that is an operating condition is not shown by the inputs.",
                  above, above == 1 ? "s" : "", sb->limits.survey_hi_rpm, above_rpm);
     g_string_free(g, TRUE);
 }
@@ -730,6 +729,31 @@ void dpdf_blk_answer(dbuilder *B)
         g_string_free(gb, TRUE);
     }
     rpt_table_done(&B->R, t2);
+    /* the widened ranges: by what, and where they leave the speeds surveyed */
+    int widened = 0, beyond = 0;
+    for (int k = 0; k < r->nband; k++)
+        for (int q = 0; q < 2; q++) {
+            const dif_band *db = &r->bands[k];
+            if ((q == 0 && db->change == DIF_APPEARED) || (q == 1 && db->change == DIF_VANISHED))
+                continue;
+            const crit_band *b = q ? &db->b : &db->a;
+            const dif_side *s = q ? sb : sa;
+            widened |= b->rpm_lo_w != b->rpm_lo || b->rpm_hi_w != b->rpm_hi;
+            beyond |= b->rpm_hi_w > s->limits.survey_hi_rpm + 0.5 ||
+                      b->rpm_lo_w < s->limits.survey_lo_rpm - 0.5;
+        }
+    if (widened) {
+        char ft[48] = "", tt[48] = "", sv[160] = "";
+        if (sb->limits.freq_pct > 0)
+            snprintf(ft, sizeof ft, "natural frequencies ±%g %%", sb->limits.freq_pct);
+        if (sb->limits.tach_rpm > 0)
+            snprintf(tt, sizeof tt, "speed indication ±%g rev/min", sb->limits.tach_rpm);
+        if (beyond)
+            snprintf(sv, sizeof sv, "; an end outside %.0f – %.0f rev/min is that reach, where no "
+                     "case ran", sb->limits.survey_lo_rpm, sb->limits.survey_hi_rpm);
+        rpt_para(&B->R, "Widened: by the declared uncertainties (%s%s%s)%s.",
+                 ft, ft[0] && tt[0] ? ", " : "", tt, sv);
+    }
     /* what governs, what fails outside the sweep, the warnings */
     if (gov >= 0) governs_line(B, gov);
     rating_hinges(B, fb);

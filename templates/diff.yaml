@@ -62,9 +62,9 @@ sections:
   - title: Natural frequencies and critical speeds
     page_break: true
     text: |
-      The fundamental moves from {diff.f1.text}. {diff.summary.critical_moved} critical speed(s)
-      inside the survey range {limits.survey_rpm.0}–{limits.survey_rpm.1} rev/min moved,
-      {diff.summary.critical_appeared} came into it and {diff.summary.critical_vanished} left it.
+      The fundamental moves from {diff.f1.text}. Critical speeds inside the survey range
+      {limits.survey_rpm.0}–{limits.survey_rpm.1} rev/min: moved {diff.summary.critical_moved},
+      came into it {diff.summary.critical_appeared}, left it {diff.summary.critical_vanished}.
     blocks: [natural-frequencies, campbell-overlay, critical-speed-changes]
 
   - title: Cases in one result set only
