@@ -184,10 +184,14 @@ void dpdf_blk_verdict_summary(dbuilder *B)
     const dif_result *r = B->r;
     const dif_summary *s = &r->sum;
     rpt *R = &B->R;
-    rpt_para(R, "<b>Result:</b> %s.", r->exit_reason); /* the exit status is the program's */
+    /* the exit status in words, the program's; where the finding above (the headline, per
+     * rating and the PASS → FAIL cases by where they lie) already says it, not repeated */
+    char *hl = r->exit_status ? dpdf_headline(r) : NULL;
+    if (!hl) rpt_para(R, "<b>Result:</b> %s.", r->exit_reason);
+    g_free(hl);
     char ha[96], hb[96];
-    snprintf(ha, sizeof ha, "A (rev %s)", dpdf_rev_of(&r->a));
-    snprintf(hb, sizeof hb, "B (rev %s)", dpdf_rev_of(&r->b));
+    snprintf(ha, sizeof ha, "%s", B->label[0]);
+    snprintf(hb, sizeof hb, "%s", B->label[1]);
     char *ea = g_markup_escape_text(ha, -1), *eb = g_markup_escape_text(hb, -1);
     /* the survey's cases and the sensitivity variations' apart: each column adds up */
     const int sens = r->a.nsens || r->b.nsens;

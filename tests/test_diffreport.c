@@ -231,8 +231,11 @@ static void test_diff_pdf(void **state)
     assert_contains(text, "crankshaft.segments[1].radius_stiffness_mm");
     assert_contains(text, "Revision diff: Saito");
     assert_contains(text, "revision A → B");
-    assert_contains(text, "A (rev A)");
-    assert_contains(text, "B (rev B)");
+    /* the revisions by name in the tables and legends, not "A: rev A" / "A (rev A)" */
+    assert_contains(text, "Revision A");
+    assert_contains(text, "Revision B");
+    assert_null(strstr(text, "A (rev A)"));
+    assert_null(strstr(text, "A: rev A"));
     assert_contains(text, "Result: "); /* the exit status 1 is the program's, not the document's */
     assert_null(strstr(text, "exit status"));
     /* the engineering answer on page 1, with the document control folded into it (no cover):
