@@ -861,3 +861,21 @@ void dpdf_blk_answer(dbuilder *B)
         plot_free(p);
     }
 }
+
+/* the warnings of section 1 counted, for the warnings section (contract in diffpdf_int.h) */
+void dpdf_margin_warnings(const dif_result *r, int *nthin, int *nhinge)
+{
+    const dif_side *sb = &r->b;
+    *nthin = *nhinge = 0;
+    for (int i = 0; i < sb->ncase; i++) {
+        const dif_sidecase *c = &sb->cases[i];
+        *nthin += survey_case(c) && isfinite(c->as.margin) && fabs(c->as.margin) < THIN;
+    }
+    if (!r->comparable || !sb->rd) return;
+    const res_findings *fb = &store_rd_manifest(sb->rd)->findings;
+    for (int k = 0; k < fb->nrated; k++) {
+        const crit_rated *x = &fb->rated[k];
+        *nhinge += strcmp(x->name, "survey_top") && isfinite(x->margin) && x->margin > -1 &&
+                   fabs(1 / (1 + x->margin) - 1) < THIN;
+    }
+}

@@ -820,9 +820,19 @@ void dpdf_blk_incomparable(dbuilder *B)
 void dpdf_blk_warnings(dbuilder *B)
 {
     const dif_result *r = B->r;
+    /* the engineering warnings of section 1 first, then the stores' own */
+    int nthin = 0, nhinge = 0;
+    dpdf_margin_warnings(r, &nthin, &nhinge);
+    if (nthin || nhinge)
+        rpt_para(&B->R,
+                 "<b>Margins:</b> %d survey case%s of B %s a margin of safety within ±0.05 of "
+                 "zero, and %d rating%s of B turn%s with an allowable within 5 %%: see the "
+                 "warnings of section 1.",
+                 nthin, nthin == 1 ? "" : "s", nthin == 1 ? "has" : "have", nhinge,
+                 nhinge == 1 ? "" : "s", nhinge == 1 ? "s" : "");
     if (r->nwarn == 0) {
-        rpt_para(&B->R, "None: both stores were made by the same tvcert version and every "
-                        "verdict recorded in their manifests agrees with its result.");
+        rpt_para(&B->R, "<b>Stores:</b> none: both stores were made by the same tvcert version "
+                        "and every verdict recorded in their manifests agrees with its result.");
         return;
     }
     for (int i = 0; i < r->nwarn; i++)

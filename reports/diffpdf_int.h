@@ -101,6 +101,10 @@ double dpdf_stiffness_ratio(const dif_result *r, const dif_param *p);
  * does not apply.  Caller g_free()s. */
 char *dpdf_headline(const dif_result *r);
 
+/* B's survey cases with a thin margin, |MS| < 0.05, and B's ratings whose margin an allowable
+ * within 5 % turns: the warnings the answer (section 1) gives, counted */
+void dpdf_margin_warnings(const dif_result *r, int *nthin, int *nhinge);
+
 /* ---- diffpdf_blocks.c ---- */
 void dpdf_blk_document_control(dbuilder *B);
 void dpdf_blk_input_hashes(dbuilder *B);

@@ -395,9 +395,13 @@ static void test_answer_page(void **state)
     assert_contains(p1, "6 in: 1 case, p6-n5000 +0.020");
     assert_contains(p1, "Warning — the rating hinges on the allowable (within 5 %): maximum "
                         "continuous (MS +0.020: an allowable 2.0 % lower would fail it)");
-    /* A's idle and maximum continuous are far from zero: no warning names A's side */
     assert_null(strstr(p1, "No survey case of B has a margin"));
     free(p1);
+    /* and the warnings section counts them: the one thin case, the one rating */
+    char *all = tvt_pdf_text(pdf);
+    assert_contains(all, "1 survey case of B has a margin of safety within ±0.05");
+    assert_contains(all, "1 rating of B turns");
+    free(all);
     /* and without the thin case: no warning, and said so */
     char *pdf2 = path_in(tmp, "rated-AA.pdf");
     rc = diff_pdf(ra, ra, pdf2, NULL, &err);
