@@ -63,11 +63,10 @@ static const char *named_section(const dif_side *s, int idx)
 }
 
 /* "crankshaft.segments[1].radius_stiffness_mm" → "Crankshaft step 2 (spline): stiffness radius"
- * (the segment's name in B's engine, else A's, else "segment 2"), "sections[1].size" → "Crank-journal
- * shoulder fillet: size factor kb" (the named section of the limits), unit "mm" (the words of the
- * keys this maps, the key itself otherwise) */
-void dpdf_eng_name(const dif_result *r, const char *path, char *name, size_t cap,
-                   const char **unit)
+ * (the segment's name in B's engine, else A's, else "segment 2"), "sections[1].size" →
+ * "Crank-journal shoulder fillet: size factor kb" (the named section of the limits), unit "mm" (the
+ * words of the keys this maps, the key itself otherwise) */
+void dpdf_eng_name(const dif_result *r, const char *path, char *name, size_t cap, const char **unit)
 {
     *unit = "";
     name[0] = '\0';
@@ -93,7 +92,8 @@ void dpdf_eng_name(const dif_result *r, const char *path, char *name, size_t cap
             }
         /* a crankshaft segment or a named section by the name its input gives it */
         const char *own = NULL;
-        if (r && idx >= 0 && i == 1 && !strcmp(key, "segments") && !strcmp(parts[0], "crankshaft")) {
+        if (r && idx >= 0 && i == 1 && !strcmp(key, "segments") &&
+            !strcmp(parts[0], "crankshaft")) {
             own = segment_name(&r->b, idx);
             if (!own) own = segment_name(&r->a, idx);
         } else if (r && idx >= 0 && i == 0 && !strcmp(key, "sections") && np > 1) {
@@ -231,8 +231,8 @@ char *dpdf_headline(const dif_result *r)
     return g_string_free(g, FALSE);
 }
 
-#define THIN 0.05 /* a margin of safety closer to zero than this is thin (issue 13) */
-#define MAX_LIST 3  /* cases named per line of the warnings; the rest are counted */
+#define THIN 0.05  /* a margin of safety closer to zero than this is thin (issue 13) */
+#define MAX_LIST 3 /* cases named per line of the warnings; the rest are counted */
 
 /* an engine order in words: 4, 4½ */
 static const char *order_words(double o, char *buf, size_t n)
@@ -348,8 +348,8 @@ static void control_block(dbuilder *B)
                                    "histories in the appendix",
                                    rpt_get("report.date", R), TV_VERSION);
     const char *keys[] = {"Document", "Report number", "Applicant", "Status", "Issued"};
-    const char *vals[] = {rpt_get("report.title", R), rpt_get("report.number", R),
-                          B->R.applicant, status, issued};
+    const char *vals[] = {rpt_get("report.title", R), rpt_get("report.number", R), B->R.applicant,
+                          status, issued};
     rpt_keyvalue(R, keys, vals, 5);
     g_free(status);
     g_free(issued);
@@ -424,15 +424,20 @@ static void ratings_in_bands(dbuilder *B, const res_findings *fb)
                 x->rpm < b->rpm_lo - 0.5 || x->rpm > b->rpm_hi + 0.5)
                 continue;
             const char *lab = crit_rated_label(x->name);
-            g_string_append_printf(g, "%s%c%s (%.0f rev/min)", !q ? "" : k == last ? " and " : ", ",
+            g_string_append_printf(g, "%s%c%s (%.0f rev/min)",
+                                   !q          ? ""
+                                   : k == last ? " and "
+                                               : ", ",
                                    !q ? lab[0] : g_ascii_tolower(lab[0]), lab + 1, x->rpm);
             q++;
         }
         if (n) {
             char t[96];
             dpdf_band_text(t, sizeof t, b);
-            rpt_para(&B->R, "%s lie%s inside B's restricted range %s on the %g in certification "
-                     "propeller.", g->str, n == 1 ? "s" : "", t, b->pitch_in);
+            rpt_para(&B->R,
+                     "%s lie%s inside B's restricted range %s on the %g in certification "
+                     "propeller.",
+                     g->str, n == 1 ? "s" : "", t, b->pitch_in);
         }
         g_string_free(g, TRUE);
     }
@@ -461,12 +466,13 @@ static void governs_line(dbuilder *B, int gov)
              "(%s); largest shear order %s, %s of %.1f MPa alternating: MS %s (A: %s at the same "
              "setting%s%s).",
              g->pitch_in, g->mean_rpm, sec, al,
-             same_allow ? "the same in A" : same_sec ? "A's differs" : "another section in A",
+             same_allow ? "the same in A"
+             : same_sec ? "A's differs"
+                        : "another section in A",
              order_words(dom, o, sizeof o), ampx, g->alt_mpa,
              dpdf_margin(g->as.margin, m, sizeof m), margin_d(ga, ma, sizeof ma),
              ga && !same_sec ? ", " : "", ga && !same_sec ? section_of(sa, ga) : "");
-    if (same_sec && !same_allow)
-        rpt_para(&B->R, "A's allowable there is %s MPa.", ala);
+    if (same_sec && !same_allow) rpt_para(&B->R, "A's allowable there is %s MPa.", ala);
 }
 
 /* B's survey cases that fail outside the in-range speed sweep under normal operation:
@@ -477,8 +483,9 @@ static void outside_sweep(dbuilder *B)
     const dif_result *r = B->r;
     const dif_side *sb = &r->b;
     static const char *const WHAT[] = {"transients (damage margin D)", "throttle points",
-                                       "misfire cases", "speed-sweep points outside the survey "
-                                                        "range"};
+                                       "misfire cases",
+                                       "speed-sweep points outside the survey "
+                                       "range"};
     GString *g = g_string_new(NULL);
     int above = 0;
     double above_rpm = 0;
@@ -489,9 +496,9 @@ static void outside_sweep(dbuilder *B)
             if (!survey_case(c) || c->as.v != CRIT_V_FAIL) continue;
             const int in_range = c->mean_rpm >= sb->limits.survey_lo_rpm - 0.5 &&
                                  c->mean_rpm <= sb->limits.survey_hi_rpm + 0.5;
-            const int k = is_transient(c)              ? 0
-                          : !strcmp(c->kind, "throttle") ? 1
-                          : c->misfire                   ? 2
+            const int k = is_transient(c)                 ? 0
+                          : !strcmp(c->kind, "throttle")  ? 1
+                          : c->misfire                    ? 2
                           : dpdf_is_sweep(c) && !in_range ? 3
                                                           : -1;
             if (k != cat) continue;
@@ -516,8 +523,8 @@ static void outside_sweep(dbuilder *B)
             }
             /* a speed point's id names its setting; a transient's or throttle point's label */
             const int lab = is_transient(c) || !strcmp(c->kind, "throttle");
-            g_string_append_printf(g, "%s%s%s%s%s%s %s → %s", q ? ", " : "", c->id,
-                                   lab ? " (" : "", lab ? c->label : "", sp, lab ? ")" : "",
+            g_string_append_printf(g, "%s%s%s%s%s%s %s → %s", q ? ", " : "", c->id, lab ? " (" : "",
+                                   lab ? c->label : "", sp, lab ? ")" : "",
                                    margin_d(ca, m1, sizeof m1), margin_d(c, m2, sizeof m2));
         }
         if (n > MAX_LIST) g_string_append_printf(g, " and %d more", n - MAX_LIST);
@@ -563,8 +570,8 @@ static int thin_margins(dbuilder *B)
             g_string_append_printf(g, "%s%g in: 1 case, ", g->len ? "; " : "", B->pitch[p]);
         else
             g_string_append_printf(g, "%s%g in: %d cases from %s to %s, closest to zero ",
-                                   g->len ? "; " : "", B->pitch[p], n,
-                                   dpdf_margin(lo, a, sizeof a), dpdf_margin(hi, b, sizeof b));
+                                   g->len ? "; " : "", B->pitch[p], n, dpdf_margin(lo, a, sizeof a),
+                                   dpdf_margin(hi, b, sizeof b));
         for (int q = 0; q < n && q < MAX_LIST; q++) {
             const dif_sidecase *c = &sb->cases[idx[q]];
             char m[32];
@@ -595,12 +602,11 @@ static void rating_hinges(dbuilder *B, const res_findings *fb)
         if (fabs(1 / (1 + x->margin) - 1) >= THIN) continue;
         char m[32], f[16];
         const char *lab = crit_rated_label(x->name);
-        g_string_append_printf(g, "%s%c%s (MS %s: an allowable %s %% %s %s it)", n++ ? "; " : "",
-                               g_ascii_tolower(lab[0]), lab + 1,
-                               dpdf_margin(x->margin, m, sizeof m),
-                               F(f, "%.1f", flip_pct(x->margin)),
-                               x->margin < 0 ? "higher" : "lower",
-                               x->margin < 0 ? "would pass" : "would fail");
+        g_string_append_printf(
+            g, "%s%c%s (MS %s: an allowable %s %% %s %s it)", n++ ? "; " : "",
+            g_ascii_tolower(lab[0]), lab + 1, dpdf_margin(x->margin, m, sizeof m),
+            F(f, "%.1f", flip_pct(x->margin)), x->margin < 0 ? "higher" : "lower",
+            x->margin < 0 ? "would pass" : "would fail");
     }
     if (n)
         rpt_para(&B->R,
@@ -638,9 +644,9 @@ static void changed_line(dbuilder *B)
             if (n) name[0] = (char)g_ascii_tolower(name[0]);
             char *colon = strstr(name, ": "); /* "X: inertia" → "X inertia" */
             if (colon) memmove(colon, colon + 1, strlen(colon + 1) + 1);
-            char *x = g_strdup_printf("%s %s → %s%s%s", name, dpdf_param_value(p->a, va, sizeof va),
-                                      dpdf_param_value(p->b, vb, sizeof vb), unit[0] ? " " : "",
-                                      unit);
+            char *x =
+                g_strdup_printf("%s %s → %s%s%s", name, dpdf_param_value(p->a, va, sizeof va),
+                                dpdf_param_value(p->b, vb, sizeof vb), unit[0] ? " " : "", unit);
             g_string_append_printf(g, "%s%s%s", n ? "; " : "", derived && !nd++ ? "derived: " : "",
                                    x);
             g_free(x);
@@ -651,8 +657,7 @@ static void changed_line(dbuilder *B)
             n++;
         }
     if (n)
-        rpt_para(&B->R, "<b>What changed:</b> %s%s.", g->str,
-                 n > 4 ? "; and more (Table 3)" : "");
+        rpt_para(&B->R, "<b>What changed:</b> %s%s.", g->str, n > 4 ? "; and more (Table 3)" : "");
     g_string_free(g, TRUE);
 }
 
@@ -749,10 +754,12 @@ void dpdf_blk_answer(dbuilder *B)
         if (sb->limits.tach_rpm > 0)
             snprintf(tt, sizeof tt, "speed indication ±%g rev/min", sb->limits.tach_rpm);
         if (beyond)
-            snprintf(sv, sizeof sv, "; an end outside %.0f – %.0f rev/min is that reach, where no "
-                     "case ran", sb->limits.survey_lo_rpm, sb->limits.survey_hi_rpm);
-        rpt_para(&B->R, "Widened: by the declared uncertainties (%s%s%s)%s.",
-                 ft, ft[0] && tt[0] ? ", " : "", tt, sv);
+            snprintf(sv, sizeof sv,
+                     "; an end outside %.0f – %.0f rev/min is that reach, where no "
+                     "case ran",
+                     sb->limits.survey_lo_rpm, sb->limits.survey_hi_rpm);
+        rpt_para(&B->R, "Widened: by the declared uncertainties (%s%s%s)%s.", ft,
+                 ft[0] && tt[0] ? ", " : "", tt, sv);
     }
     /* what governs, what fails outside the sweep, the warnings */
     if (gov >= 0) governs_line(B, gov);

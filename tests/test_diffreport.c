@@ -343,17 +343,17 @@ static char *rated_store(const char *src, const char *name, int thin, double *rp
     const double m5 = allow / json_number_value(json_object_get(sh, "alternating")) - 1;
     *rpm5000 = json_number_value(json_object_get(r5, "mean_rpm"));
     json_t *r3 = load(dst, "cases/p6-n3000/result.json");
-    const double m3 =
-        allow / json_number_value(json_object_get(json_object_get(r3, "shear_mpa"), "alternating")) -
-        1;
+    const double m3 = allow / json_number_value(json_object_get(json_object_get(r3, "shear_mpa"),
+                                                                "alternating")) -
+                      1;
     json_t *f = json_object_get(m, "findings");
     json_object_set_new(
         f, "rated_points",
         json_pack("[{s:s, s:f, s:f, s:s, s:f, s:s, s:s}, {s:s, s:f, s:f, s:s, s:f, s:s, s:s}]",
                   "name", "idle", "rpm", 3000.0, "pitch_in", 6.0, "status", "substantiated",
                   "margin", m3, "case", "p6-n3000", "reason", "test", "name", "max_continuous",
-                  "rpm", 5000.0, "pitch_in", 6.0, "status", "substantiated", "margin", m5,
-                  "case", "p6-n5000", "reason", "test"));
+                  "rpm", 5000.0, "pitch_in", 6.0, "status", "substantiated", "margin", m5, "case",
+                  "p6-n5000", "reason", "test"));
     json_object_set_new(f, "compliance", json_string("shows compliance"));
     assert_int_equal(save(dst, "manifest.json", m), 0);
     json_decref(m);
@@ -709,10 +709,10 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_diff_pdf),           cmocka_unit_test(test_verdict_transitions),
-        cmocka_unit_test(test_reproducible),
-        cmocka_unit_test(test_number_formats),       cmocka_unit_test(test_every_key_resolves),
-        cmocka_unit_test(test_block_options),      cmocka_unit_test(test_incomparable),
-        cmocka_unit_test(test_bad_templates),        cmocka_unit_test(test_answer_page),
+        cmocka_unit_test(test_reproducible),       cmocka_unit_test(test_number_formats),
+        cmocka_unit_test(test_every_key_resolves), cmocka_unit_test(test_block_options),
+        cmocka_unit_test(test_incomparable),       cmocka_unit_test(test_bad_templates),
+        cmocka_unit_test(test_answer_page),
     };
     return cmocka_run_group_tests_name("diffreport", tests, setup, teardown);
 }
