@@ -184,10 +184,14 @@ void dpdf_blk_verdict_summary(dbuilder *B)
     const dif_result *r = B->r;
     const dif_summary *s = &r->sum;
     rpt *R = &B->R;
-    rpt_para(R, "<b>Result:</b> %s.", r->exit_reason); /* the exit status is the program's */
+    /* the exit status in words, the program's; where the finding above (the headline, per
+     * rating and the PASS → FAIL cases by where they lie) already says it, not repeated */
+    char *hl = r->exit_status ? dpdf_headline(r) : NULL;
+    if (!hl) rpt_para(R, "<b>Result:</b> %s.", r->exit_reason);
+    g_free(hl);
     char ha[96], hb[96];
-    snprintf(ha, sizeof ha, "A (rev %s)", dpdf_rev_of(&r->a));
-    snprintf(hb, sizeof hb, "B (rev %s)", dpdf_rev_of(&r->b));
+    snprintf(ha, sizeof ha, "%s", B->label[0]);
+    snprintf(hb, sizeof hb, "%s", B->label[1]);
     char *ea = g_markup_escape_text(ha, -1), *eb = g_markup_escape_text(hb, -1);
     /* the survey's cases and the sensitivity variations' apart: each column adds up */
     const int sens = r->a.nsens || r->b.nsens;
@@ -374,7 +378,7 @@ void dpdf_blk_changed_parameters(dbuilder *B, const tpl_block *b)
         if (is_docsection(p)) continue;
         char name[200], va[64], vb[64];
         const char *unit;
-        dpdf_eng_name(p->path, name, sizeof name, &unit);
+        dpdf_eng_name(r, p->path, name, sizeof name, &unit);
         if (p->documentary) { /* a text: named here, its values in the appendix */
             name[0] = (char)g_ascii_tolower(name[0]);
             g_string_append_printf(docs, "%s%s (%s)", docs->len ? "; " : "", name,
@@ -419,6 +423,14 @@ static char *flag_text(const dif_result *r, const dif_case *c)
     if (c->flags & DIF_F_VERDICT) g_string_append(s, "; verdict");
     if (c->flags & DIF_F_WORSE_FAIL) g_string_append(s, "; worse FAIL");
     if (c->alt_mpa.flagged) g_string_append(s, "; τ");
+    /* the margin moved by the allowable alone (derived anew from the changed engine, diff.h) */
+    if (c->margin.flagged && !c->alt_mpa.flagged) {
+        const dif_sidecase *xa = &r->a.cases[c->ia], *xb = &r->b.cases[c->ib];
+        char y[24];
+        g_string_append_printf(s, "; margin (allowable" NBSP "%s" NBSP "→" NBSP "%s" NBSP "MPa)",
+                               F(x, "%.2f", xa->as.allowable_mpa),
+                               F(y, "%.2f", xb->as.allowable_mpa));
+    }
     if (c->max_mpa.flagged)
         g_string_append_printf(s, "; max" NBSP "%s" NBSP "%%", F(x, "%+.1f", 100 * c->max_mpa.rel));
     if (c->mean_rpm.flagged)
@@ -808,9 +820,19 @@ void dpdf_blk_incomparable(dbuilder *B)
 void dpdf_blk_warnings(dbuilder *B)
 {
     const dif_result *r = B->r;
+    /* the engineering warnings of section 1 first, then the stores' own */
+    int nthin = 0, nhinge = 0;
+    dpdf_margin_warnings(r, &nthin, &nhinge);
+    if (nthin || nhinge)
+        rpt_para(&B->R,
+                 "<b>Margins:</b> %d survey case%s of B %s a margin of safety within ±0.05 of "
+                 "zero, and %d rating%s of B turn%s with an allowable within 5 %%: see the "
+                 "warnings of section 1.",
+                 nthin, nthin == 1 ? "" : "s", nthin == 1 ? "has" : "have", nhinge,
+                 nhinge == 1 ? "" : "s", nhinge == 1 ? "s" : "");
     if (r->nwarn == 0) {
-        rpt_para(&B->R, "None: both stores were made by the same tvcert version and every "
-                        "verdict recorded in their manifests agrees with its result.");
+        rpt_para(&B->R, "<b>Stores:</b> none: both stores were made by the same tvcert version "
+                        "and every verdict recorded in their manifests agrees with its result.");
         return;
     }
     for (int i = 0; i < r->nwarn; i++)

@@ -19,16 +19,10 @@ header:
   revision: "rev {a.engine.revision} → {b.engine.revision}"
 
 sections:
-  - title: The answer
-    page_break: true
-    text: |
-      What the revision does to the certification: the finding of each revision, its rated
-      points, the lowest margin in the survey range and the restricted ranges per pitch, what
-      changed in the inputs, and the change of the stress against speed.
+  - title: "The answer: what revision {b.engine.revision} does to the certification"
     blocks: [answer]
 
   - title: Result
-    page_break: true
     text: |
       Finding: {diff.conclusion}.
     blocks: [verdict-summary]
@@ -68,9 +62,9 @@ sections:
   - title: Natural frequencies and critical speeds
     page_break: true
     text: |
-      The fundamental moves from {diff.f1.text}. {diff.summary.critical_moved} critical speed(s)
-      inside the survey range {limits.survey_rpm.0}–{limits.survey_rpm.1} rev/min moved,
-      {diff.summary.critical_appeared} came into it and {diff.summary.critical_vanished} left it.
+      The fundamental moves from {diff.f1.text}. Critical speeds inside the survey range
+      {limits.survey_rpm.0}–{limits.survey_rpm.1} rev/min: moved {diff.summary.critical_moved},
+      came into it {diff.summary.critical_appeared}, left it {diff.summary.critical_vanished}.
     blocks: [natural-frequencies, campbell-overlay, critical-speed-changes]
 
   - title: Cases in one result set only
