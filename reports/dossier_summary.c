@@ -137,8 +137,23 @@ static void see(const builder *B, const char *const *blocks, char *buf, size_t c
     if (!buf[0]) snprintf(buf, cap, "—");
 }
 
+/* the class in the summary's words: "resonance (order 9, mode 1) + load (order 1½)"; the
+ * chapter's table has the critical speeds (dos_band_class) */
 static const char *band_class(const crit_band *b, char *buf, size_t cap)
 {
+    if (b->kind == CRIT_BAND_RESONANCE) {
+        char o[16];
+        int n = snprintf(buf, cap, "resonance (order%s ", b->nres > 1 ? "s" : "");
+        for (int r = 0; r < b->nres && n > 0 && (size_t)n < cap; r++)
+            n += snprintf(buf + n, cap - (size_t)n, "%s%s", r ? ", " : "",
+                          fig_order_text(b->res_order[r], o, sizeof o));
+        if (n > 0 && (size_t)n < cap)
+            n += snprintf(buf + n, cap - (size_t)n, ", mode %d)", b->nres ? b->res_mode[0] : 0);
+        if (b->load_too && isfinite(b->dom_order) && n > 0 && (size_t)n < cap)
+            snprintf(buf + n, cap - (size_t)n, " + load (order %s)",
+                     fig_order_text(b->dom_order, o, sizeof o));
+        return buf;
+    }
     dos_band_class(b, buf, cap);
     if (b->kind != CRIT_BAND_RESONANCE)
         snprintf(buf + strlen(buf), cap - strlen(buf),
