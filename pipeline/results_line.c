@@ -28,6 +28,9 @@ json_t *ls_result_json(const engine2_doc *e, const ls_result *r)
     json_object_set_new(j, "rpm", json_real(r->rpm));
     json_object_set_new(j, "status", json_string(STATUS[r->status]));
     json_object_set_new(j, "reason", base_json_str(r->reason));
+    /* the case's settings besides its speed, whatever its status */
+    if (isfinite(r->pitch_in)) json_object_set_new(j, "pitch_in", json_real(r->pitch_in));
+    if (isfinite(r->load_fraction)) json_object_set_new(j, "load_fraction", json_real(r->load_fraction));
     if (r->status == LS_OK) {
         json_object_set_new(j, "rpm_mean", json_real(r->rpm_mean));
         json_object_set_new(j, "converged", json_boolean(r->converged));
@@ -38,9 +41,6 @@ json_t *ls_result_json(const engine2_doc *e, const ls_result *r)
         json_object_set_new(j, "f1_hz", json_real(r->f1_hz));
         json_object_set_new(j, "p_peak_mpa", json_real(r->p_peak_mpa));
         json_object_set_new(j, "load_coef", json_real(r->load_coef));
-        if (isfinite(r->pitch_in)) json_object_set_new(j, "pitch_in", json_real(r->pitch_in));
-        if (isfinite(r->load_fraction))
-            json_object_set_new(j, "load_fraction", json_real(r->load_fraction));
         json_object_set_new(j, "mean_gas_torque_nm", json_real(r->q_gas_mean));
         json_object_set_new(j, "order_step", json_real(r->nu));
         json_t *a = json_array();
@@ -97,6 +97,8 @@ static int result_from_json(const json_t *j, const engine2_doc *e, ls_result *r,
         return tv_err_set(err, TV_EINPUT, "%s: status: ok, failed or unreachable (got '%s')", what, st);
     const char *re = json_string_value(json_object_get(j, "reason"));
     snprintf(r->reason, sizeof r->reason, "%s", re ? re : "");
+    r->pitch_in = num(j, "pitch_in");
+    r->load_fraction = num(j, "load_fraction");
     if (r->status != LS_OK) return 0;
     r->rpm_mean = num(j, "rpm_mean");
     r->converged = json_is_true(json_object_get(j, "converged"));
@@ -107,8 +109,6 @@ static int result_from_json(const json_t *j, const engine2_doc *e, ls_result *r,
     r->f1_hz = num(j, "f1_hz");
     r->p_peak_mpa = num(j, "p_peak_mpa");
     r->load_coef = num(j, "load_coef");
-    r->pitch_in = num(j, "pitch_in");
-    r->load_fraction = num(j, "load_fraction");
     r->q_gas_mean = num(j, "mean_gas_torque_nm");
     const json_t *a = json_object_get(j, "elements");
     if (!json_is_array(a) || (int)json_array_size(a) != e->nelem)
