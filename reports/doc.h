@@ -110,6 +110,10 @@ int doc_write(doc *d, const char *pdf_path, tv_err *err);
 /* Write every page as dir/page-001.png … at dpi (20–600); dir must exist. Each file is written
  * atomically; on failure earlier pages stay. */
 int doc_write_png(doc *d, const char *dir, double dpi, tv_err *err);
+/* The usual end of a document: the PDF (doc_write), then the pages as PNG into png_dir when it is
+ * not NULL (doc_write_png at dpi), then the page count into *pages when it is not NULL. */
+int doc_write_outputs(doc *d, const char *pdf_path, const char *png_dir, double dpi, int *pages,
+                      tv_err *err);
 /* Write every figure alone, at its size in the document: dir/figure-NNN.svg and .png (the panels of
  * a figure row as figure-NNN-a, -b, …), the PNG at dpi, and dir/figures.txt listing each file with
  * its figure's number and caption (plain text).  dir must exist; each file is written atomically.

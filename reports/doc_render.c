@@ -319,6 +319,15 @@ static int render_page(const doc *d, cairo_t *cr, int pgi, cairo_surface_t *pdf,
     return 0;
 }
 
+int doc_write_outputs(doc *d, const char *pdf_path, const char *png_dir, double dpi, int *pages,
+                      tv_err *err)
+{
+    int rc = doc_write(d, pdf_path, err);
+    if (!rc && png_dir) rc = doc_write_png(d, png_dir, dpi, err);
+    if (!rc && pages) rc = doc_page_count(d, pages, err);
+    return rc;
+}
+
 int doc_write(doc *d, const char *pdf_path, tv_err *err)
 {
     int rc = doc_ensure_layout(d, err);

@@ -1061,9 +1061,7 @@ int harm2pdf_write(const harm2_doc *H, const harm2pdf_opts *op, tv_err *err)
     response(&P);
     method(&P);
     if ((rc = P.R.rc)) goto cleanup;
-    if ((rc = doc_write(d, op->pdf_path, err))) goto cleanup;
-    if (op->png_dir && (rc = doc_write_png(d, op->png_dir, op->png_dpi, err))) goto cleanup;
-    if (op->pages) rc = doc_page_count(d, op->pages, err);
+    rc = doc_write_outputs(d, op->pdf_path, op->png_dir, op->png_dpi, op->pages, err);
 cleanup:
     doc_free(d);
     rpt_clear(&P.R);

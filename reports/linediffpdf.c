@@ -682,8 +682,7 @@ int linediffpdf_write(const ls_diff *d, const ls_store *a, const ls_store *b,
         hashes(&P);
     }
     if ((rc = P.R.rc)) goto cleanup;
-    if ((rc = doc_write(dc, op->pdf_path, err))) goto cleanup;
-    if (op->pages) rc = doc_page_count(dc, op->pages, err);
+    rc = doc_write_outputs(dc, op->pdf_path, NULL, 0, op->pages, err);
 cleanup:
     doc_free(dc);
     rpt_clear(&P.R);

@@ -819,9 +819,7 @@ int linepdf_write(const ls_store *s, const linepdf_opts *op, tv_err *err)
     cases(&P);
     not_shown(&P);
     if ((rc = P.R.rc)) goto cleanup;
-    if ((rc = doc_write(d, op->pdf_path, err))) goto cleanup;
-    if (op->png_dir && (rc = doc_write_png(d, op->png_dir, op->png_dpi, err))) goto cleanup;
-    if (op->pages) rc = doc_page_count(d, op->pages, err);
+    rc = doc_write_outputs(d, op->pdf_path, op->png_dir, op->png_dpi, op->pages, err);
 cleanup:
     doc_free(d);
     rpt_clear(&P.R);
