@@ -114,10 +114,16 @@ static void test_line_rhs(void **state)
 {
     (void)state;
     hooks_install();
-    static const char *const files[3] = {"cases/engines/inline6-diesel.yaml",
+    /* ... and the boxer with the parametric pressure law (a curve per cylinder) and the radial
+     * with a finite-element shaft (its internal DOFs in M and K) */
+    static const char *const files[5] = {"cases/engines/inline6-diesel.yaml",
                                          "cases/engines/inline6-diesel-alternator.yaml",
-                                         "cases/engines/boxer4-gearbox-example.yaml"};
-    for (int f = 0; f < 3; f++) {
+                                         "cases/engines/boxer4-gearbox-example.yaml",
+                                         "cases/engines/boxer4-gearbox-parametric.yaml",
+                                         "tests/data/radial5-fe.yaml"};
+    static const double rpm[5] = {1800, 1800, NAN, NAN, 2400};
+    static const int nload[5] = {0, 1, 1, 1, 0}; /* the balance is linesys's own load */
+    for (int f = 0; f < 5; f++) {
         engine2_doc *e = NULL;
         tv_err err = {0};
         int rc = engine2_doc_load(&e, files[f], &err);
@@ -125,13 +131,13 @@ static void test_line_rhs(void **state)
         assert_int_equal(rc, 0);
         linesim_spec sp;
         linesim_spec_default(&sp, e);
-        if (f < 2) sp.rpm = 1800;
+        if (isfinite(rpm[f])) sp.rpm = rpm[f];
         else sp.pitch_in = 66;
         linesim_model m;
         rc = linesim_build(e, &sp, &m, &err);
         if (rc) fprintf(stderr, "%s\n", err.msg);
         assert_int_equal(rc, 0);
-        assert_int_equal(m.sys->nload, f == 0 ? 0 : 1); /* the balance is linesys's own load */
+        assert_int_equal(m.sys->nload, nload[f]);
         linesys *sys[2] = {m.sys, m.rig};
         for (int k = 0; k < 2; k++) {
             linesys *s = sys[k];
